@@ -1,0 +1,5 @@
+"""`python -m mpc`: the command line."""
+
+from mpc.cli import entry
+
+entry()

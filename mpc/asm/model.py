@@ -1,0 +1,235 @@
+"""The canonical ASM model: frozen dataclasses built from plain data, every element with its span."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+from mpc.asm.vocabulary import TERMINALS
+from mpc.diagnostics import Span
+
+Path = tuple[object, ...]  # a JSON path into the canonical data: ("states", 0, "movement")
+
+
+class SpanTable:
+    """Spans of the canonical data, keyed by JSON path; lookups fall back to the nearest parent."""
+
+    def __init__(self, file: str, spans: dict[Path, Span] | None = None) -> None:
+        self.file = file
+        self.spans: dict[Path, Span] = spans if spans is not None else {}
+
+    def __setitem__(self, path: Path, span: Span) -> None:
+        self.spans[path] = span
+
+    def at(self, path: Path) -> Span:
+        path = tuple(path)
+        while path:
+            if path in self.spans:
+                return self.spans[path]
+            path = path[:-1]
+        return self.spans.get((), Span(self.file, 1, 1))
+
+
+@dataclass(frozen=True)
+class Waypoint:
+    position: tuple[float, float, float]
+    orientation: tuple[float, float, float] | None
+    span: Span
+
+
+@dataclass(frozen=True)
+class Event:
+    type: str
+    span: Span
+    duration: float | None = None
+
+
+@dataclass(frozen=True)
+class State:
+    name: str
+    type: str
+    span: Span
+    index: int
+    params: Mapping[str, Any] = field(default_factory=dict)
+    param_spans: Mapping[str, Span] = field(default_factory=dict)
+
+    @property
+    def terminal(self) -> bool:
+        return self.type in TERMINALS
+
+    @property
+    def path(self) -> tuple[Waypoint, ...]:
+        return tuple(_waypoint(w, self.span) for w in self.params.get("path") or ())
+
+    def param_span(self, name: str) -> Span:
+        return self.param_spans.get(name, self.span)
+
+
+@dataclass(frozen=True)
+class Transition:
+    origin: str
+    destination: str
+    events: tuple[Event, ...]
+    span: Span
+    index: int
+
+    @property
+    def event_types(self) -> frozenset[str]:
+        return frozenset(e.type for e in self.events)
+
+
+@dataclass(frozen=True)
+class EnvObject:
+    name: str
+    shape: str
+    span: Span
+    data: Mapping[str, Any]
+
+    @property
+    def position(self) -> tuple[float, float, float]:
+        return _vec(self.data.get("position"), (0.0, 0.0, 0.0))
+
+    @property
+    def orientation(self) -> tuple[float, float, float]:
+        return _vec(self.data.get("orientation"), (0.0, 0.0, 0.0))
+
+    @property
+    def approach(self) -> tuple[float, float, float]:
+        return _vec(self.data.get("approach"), (0.0, 0.0, -1.0))
+
+
+@dataclass(frozen=True)
+class Environment:
+    objects: tuple[EnvObject, ...] = ()
+    obstacles: tuple[EnvObject, ...] = ()
+    surface: Mapping[str, Any] | None = None
+
+    def object(self, name: str | None) -> EnvObject | None:
+        """The named object, or the first one when `name` is None."""
+        if name is None:
+            return self.objects[0] if self.objects else None
+        return next((o for o in self.objects if o.name == name), None)
+
+
+@dataclass(frozen=True)
+class Asm:
+    """An abstract state machine (paper Sec. 3.1) with the spans of its source."""
+
+    name: str
+    initial: str | None
+    states: tuple[State, ...]
+    transitions: tuple[Transition, ...]
+    environment: Environment
+    data: Mapping[str, Any]
+    spans: SpanTable
+
+    @property
+    def file(self) -> str:
+        return self.spans.file
+
+    def state(self, name: str) -> State | None:
+        return next((s for s in self.states if s.name == name), None)
+
+    def outgoing(self, name: str) -> list[Transition]:
+        return [t for t in self.transitions if t.origin == name]
+
+    def to_data(self) -> dict[str, Any]:
+        """The canonical plain data (what the schema validates and bundles embed)."""
+        return dict(self.data)
+
+    @classmethod
+    def from_data(cls, data: Mapping[str, Any], spans: SpanTable) -> Asm:
+        """Build the model leniently: malformed entries (already diagnosed by the schema) are skipped."""
+        states = tuple(_states(data, spans))
+        if "initial" not in data and states:
+            data = {**data, "initial": states[0].name}
+        initial = data.get("initial") if isinstance(data.get("initial"), str) else None
+        return cls(
+            name=str(data.get("name") or _stem(spans.file)),
+            initial=initial,
+            states=states,
+            transitions=tuple(_transitions(data, spans)),
+            environment=_environment(data.get("environment"), spans),
+            data=data,
+            spans=spans,
+        )
+
+
+def _stem(file: str) -> str:
+    from pathlib import PurePath
+
+    return PurePath(file).stem or "asm"
+
+
+def _vec(value: object, default: tuple[float, float, float]) -> tuple[float, float, float]:
+    if isinstance(value, list | tuple) and len(value) == 3 and all(_is_number(v) for v in value):
+        return (float(value[0]), float(value[1]), float(value[2]))
+    return default
+
+
+def _is_number(v: object) -> bool:
+    return isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v)
+
+
+def _waypoint(w: object, span: Span) -> Waypoint:
+    w = w if isinstance(w, Mapping) else {}
+    orientation = w.get("orientation")
+    return Waypoint(
+        position=_vec(w.get("position"), (0.0, 0.0, 0.0)),
+        orientation=_vec(orientation, (0.0, 0.0, 0.0)) if orientation is not None else None,
+        span=span,
+    )
+
+
+def _items(data: Mapping[str, Any], key: str) -> list[tuple[int, Mapping[str, Any]]]:
+    value = data.get(key)
+    if not isinstance(value, list):
+        return []
+    return [(i, item) for i, item in enumerate(value) if isinstance(item, Mapping)]
+
+
+def _states(data: Mapping[str, Any], spans: SpanTable) -> list[State]:
+    out = []
+    for i, item in _items(data, "states"):
+        name, kind = item.get("name"), item.get("type")
+        if not isinstance(name, str) or not isinstance(kind, str):
+            continue
+        params = {k: v for k, v in item.items() if k not in ("name", "type")}
+        param_spans = {k: spans.at(("states", i, k)) for k in params}
+        out.append(State(name, kind, spans.at(("states", i)), i, params, param_spans))
+    return out
+
+
+def _transitions(data: Mapping[str, Any], spans: SpanTable) -> list[Transition]:
+    out = []
+    for i, item in _items(data, "transitions"):
+        origin, destination = item.get("origin"), item.get("destination")
+        if not isinstance(origin, str) or not isinstance(destination, str):
+            continue
+        events = []
+        for k, ev in _items(item, "events"):
+            if isinstance(ev.get("type"), str):
+                duration = ev.get("duration")
+                duration = float(duration) if _is_number(duration) else None
+                events.append(Event(ev["type"], spans.at(("transitions", i, "events", k)), duration))
+        out.append(Transition(origin, destination, tuple(events), spans.at(("transitions", i)), i))
+    return out
+
+
+def _environment(env: object, spans: SpanTable) -> Environment:
+    if not isinstance(env, Mapping):
+        return Environment()
+
+    def objects(key: str) -> tuple[EnvObject, ...]:
+        return tuple(
+            EnvObject(o["name"], str(o.get("shape", "box")), spans.at(("environment", key, i)), o)
+            for i, o in _items(env, key)
+            if isinstance(o.get("name"), str)
+        )
+
+    surface = env.get("surface")
+    return Environment(
+        objects("objects"), objects("obstacles"), surface if isinstance(surface, Mapping) else None
+    )

@@ -1,0 +1,54 @@
+"""Raw source handling shared by the readers: size limit, UTF-8, offsets to line and column."""
+
+from __future__ import annotations
+
+import bisect
+from dataclasses import dataclass, field
+
+from mpc.diagnostics import BAD_ENCODING, FILE_TOO_LARGE, Diagnostic, Span
+
+MAX_BYTES = 64 * 1024 * 1024  # refuse files above 64 MiB (the 100,000-state benchmark is ~20 MiB)
+
+
+@dataclass
+class Source:
+    """The bytes of one file with a line index for turning offsets into spans."""
+
+    file: str
+    raw: bytes
+    _starts: list[int] = field(default_factory=list)
+
+    def __post_init__(self) -> None:
+        starts, i = [0], self.raw.find(b"\n")
+        while i != -1:
+            starts.append(i + 1)
+            i = self.raw.find(b"\n", i + 1)
+        self._starts = starts
+
+    def span(self, offset: int) -> Span:
+        """The span of a byte offset (column counted in characters)."""
+        line = bisect.bisect_right(self._starts, offset) - 1
+        start = self._starts[line]
+        col = len(self.raw[start:offset].decode("utf-8", "replace")) + 1
+        return Span(self.file, line + 1, col)
+
+    def line_text(self, line: int) -> str:
+        if not 1 <= line <= len(self._starts):
+            return ""
+        start = self._starts[line - 1]
+        end = self._starts[line] - 1 if line < len(self._starts) else len(self.raw)
+        return self.raw[start:end].decode("utf-8", "replace").rstrip("\r")
+
+
+def admit(file: str, raw: bytes, max_bytes: int = MAX_BYTES) -> tuple[Source | None, list[Diagnostic]]:
+    """Refuse oversized or non-UTF-8 input before any parser sees it."""
+    if len(raw) > max_bytes:
+        msg = f"file is {len(raw):,} bytes, over the limit of {max_bytes:,} bytes ({max_bytes >> 20} MiB)"
+        return None, [Diagnostic(FILE_TOO_LARGE, msg, Span(file, 1, 1), hint="split the task into actions")]
+    try:
+        raw.decode("utf-8")
+    except UnicodeDecodeError as err:
+        source = Source(file, raw)
+        msg = f"invalid UTF-8: byte 0x{raw[err.start]:02x} cannot start or continue a character"
+        return None, [Diagnostic(BAD_ENCODING, msg, source.span(err.start), hint="save the file as UTF-8")]
+    return Source(file, raw), []

@@ -1,0 +1,156 @@
+"""Graph checks (networkx): names, reachability, terminals, dead ends, overlapping transitions."""
+
+from __future__ import annotations
+
+from collections import Counter
+from collections.abc import Iterator
+from typing import Any
+
+import networkx as nx
+
+from mpc.asm.model import Asm, Transition
+from mpc.asm.vocabulary import FAILURE_EXITS, STATE_TYPES, exclusive
+from mpc.diagnostics import (
+    DEAD_END,
+    DUPLICATE_STATE,
+    NO_FAILURE_EXIT,
+    NO_INITIAL,
+    NO_TERMINAL_PATH,
+    OVERLAP,
+    TERMINAL_EXIT,
+    UNGRASPED,
+    UNKNOWN_STATE,
+    UNREACHABLE,
+    Diagnostic,
+    did_you_mean,
+)
+
+
+def state_graph(asm: Asm) -> Any:
+    """The directed graph of states (nodes) and transitions (edges) with known endpoints."""
+    graph = nx.MultiDiGraph()
+    graph.add_nodes_from(s.name for s in asm.states)
+    names = set(graph)
+    for t in asm.transitions:
+        if t.origin in names and t.destination in names:
+            graph.add_edge(t.origin, t.destination, index=t.index)
+    return graph
+
+
+def duplicate_states(asm: Asm, graph: Any) -> Iterator[Diagnostic]:
+    counts = Counter(s.name for s in asm.states)
+    first: dict[str, Any] = {}
+    for s in asm.states:
+        if counts[s.name] > 1 and s.name in first:
+            note = f"first defined at line {first[s.name].line}"
+            yield Diagnostic(DUPLICATE_STATE, f"duplicate state name '{s.name}'", s.span,
+                             hint="give each state its own name", notes=(note,))
+        first.setdefault(s.name, s.span)
+
+
+def unknown_endpoints(asm: Asm, graph: Any) -> Iterator[Diagnostic]:
+    names = [s.name for s in asm.states]
+    for t in asm.transitions:
+        for role in ("origin", "destination"):
+            name = getattr(t, role)
+            if name not in graph:
+                span = asm.spans.at(("transitions", t.index, role))
+                yield Diagnostic(UNKNOWN_STATE, f"transition {role} '{name}' is not a state", span,
+                                 hint=did_you_mean(name, names))
+
+
+def initial_state(asm: Asm, graph: Any) -> Iterator[Diagnostic]:
+    if asm.states and asm.initial not in graph:
+        span = asm.spans.at(("initial",))
+        yield Diagnostic(NO_INITIAL, f"initial state '{asm.initial}' does not exist", span,
+                         hint=did_you_mean(str(asm.initial), [s.name for s in asm.states]))
+
+
+def unreachable(asm: Asm, graph: Any) -> Iterator[Diagnostic]:
+    if asm.initial not in graph:
+        return
+    reached = nx.descendants(graph, asm.initial) | {asm.initial}
+    for s in asm.states:
+        if s.name not in reached:
+            yield Diagnostic(UNREACHABLE, f"state '{s.name}' is unreachable from '{asm.initial}'", s.span,
+                             hint=f"add a transition into '{s.name}' or remove it")
+
+
+def terminal_structure(asm: Asm, graph: Any) -> Iterator[Diagnostic]:
+    terminals = {s.name for s in asm.states if s.terminal}
+    can_finish = set(terminals)
+    for t in terminals:
+        can_finish |= nx.ancestors(graph, t)
+    for s in asm.states:
+        out = asm.outgoing(s.name)
+        if s.terminal and out:
+            span = asm.spans.at(("transitions", out[0].index))
+            yield Diagnostic(TERMINAL_EXIT, f"terminal state '{s.name}' ({s.type}) has an outgoing transition",
+                             span, hint="a success or failure state ends the action")
+        elif not s.terminal and not out and s.type in STATE_TYPES:
+            yield Diagnostic(DEAD_END, f"state '{s.name}' has no outgoing transition", s.span,
+                             hint="add a transition, e.g. on success, to the next state")
+        elif not s.terminal and s.name not in can_finish and s.type in STATE_TYPES:
+            yield Diagnostic(NO_TERMINAL_PATH, f"no success or failure state is reachable from '{s.name}'",
+                             s.span, hint="every path should end in a success or failure state")
+
+
+def overlapping(asm: Asm, graph: Any) -> Iterator[Diagnostic]:
+    by_origin: dict[str, list[Transition]] = {}
+    for t in asm.transitions:
+        by_origin.setdefault(t.origin, []).append(t)
+    for transitions in by_origin.values():
+        for i, a in enumerate(transitions):
+            for b in transitions[i + 1 :]:
+                if a.destination == b.destination or not a.events or not b.events:
+                    continue
+                if not exclusive(a.event_types, b.event_types):
+                    yield _overlap(asm, a, b)
+
+
+def _overlap(asm: Asm, a: Transition, b: Transition) -> Diagnostic:
+    def show(t: Transition) -> str:
+        return "{" + ", ".join(sorted(t.event_types)) + "}"
+
+    msg = (f"transitions from '{a.origin}' to '{a.destination}' on {show(a)} and to "
+           f"'{b.destination}' on {show(b)} can be enabled at once")
+    note = f"the other transition is at line {a.span.line}"
+    hint = "make them exclusive, e.g. add grasp_stable to one and grasp_lost to the other"
+    return Diagnostic(OVERLAP, msg, b.span, hint=hint, notes=(note,))
+
+
+def failure_exits(asm: Asm, graph: Any) -> Iterator[Diagnostic]:
+    for s in asm.states:
+        if s.terminal or s.type not in STATE_TYPES:
+            continue
+        events = {e.type for t in asm.outgoing(s.name) for e in t.events}
+        if not events & set(FAILURE_EXITS):
+            yield Diagnostic(NO_FAILURE_EXIT, f"state '{s.name}' has no timeout or hardware_failure way out",
+                             s.span, hint="add e.g. <transition ...><timeout duration=\"10\"/></transition>"
+                             " to a failure state")
+
+
+def ungrasped(asm: Asm, graph: Any) -> Iterator[Diagnostic]:
+    if asm.initial not in graph:
+        return
+    grasps = {s.name for s in asm.states if s.type == "grasp"}
+    free = graph.subgraph(n for n in graph if n not in grasps)
+    if asm.initial not in free:
+        return
+    reached = nx.descendants(free, asm.initial) | {asm.initial}
+    for s in asm.states:
+        if s.type in ("transport", "place", "release") and s.name in reached:
+            yield Diagnostic(UNGRASPED, f"{s.type} state '{s.name}' is reachable without a grasp before it",
+                             s.span, hint="a transport carries an object: grasp it first, or use move")
+
+
+RULES = (
+    duplicate_states,
+    unknown_endpoints,
+    initial_state,
+    unreachable,
+    terminal_structure,
+    overlapping,
+    failure_exits,
+    ungrasped,
+)

@@ -1,0 +1,134 @@
+"""Schema check: the canonical data against schemas/asm.schema.json, errors mapped to spans and codes."""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from typing import Any
+
+from mpc import schema
+from mpc.asm.model import SpanTable
+from mpc.asm.vocabulary import EVENTS, HAND_SHAPES, STATE_TYPES
+from mpc.diagnostics import (
+    BAD_VALUE,
+    MISSING_PARAM,
+    SCHEMA,
+    UNEXPECTED_PARAM,
+    UNKNOWN_ELEMENT,
+    UNKNOWN_EVENT,
+    UNKNOWN_PRIMITIVE,
+    Diagnostic,
+    did_you_mean,
+)
+
+_VALUE_RULES = {
+    "type", "minimum", "maximum", "exclusiveMinimum", "exclusiveMaximum", "minItems", "maxItems",
+    "uniqueItems", "pattern", "enum", "const",
+}
+
+
+def schema_diagnostics(data: Any, spans: SpanTable) -> Iterator[Diagnostic]:
+    """Every schema violation of `data`, as a diagnostic at the element it concerns."""
+    for error in schema.validator("asm").iter_errors(data):
+        yield from _explain(error, data, spans)
+
+
+def _where(path: tuple[Any, ...]) -> str:
+    if len(path) >= 2 and path[0] == "states":
+        return "state"
+    if len(path) >= 2 and path[0] == "transitions":
+        return "event" if "events" in path[2:3] else "transition"
+    if path[:1] == ("environment",):
+        return "environment"
+    return "document"
+
+
+def _state_type(data: Any, path: tuple[Any, ...]) -> str:
+    try:
+        return str(data["states"][path[1]]["type"])
+    except (KeyError, IndexError, TypeError):
+        return "?"
+
+
+def _explain(error: Any, data: Any, spans: SpanTable) -> Iterator[Diagnostic]:
+    path = tuple(error.absolute_path)
+    where = _where(path)
+    rule = error.validator
+    if rule == "additionalProperties":
+        yield from _extra_keys(error, data, path, where, spans)
+    elif rule == "required":
+        missing = error.message.split("'")[1] if "'" in error.message else "?"
+        if where == "state" and len(path) == 2 and missing not in ("name", "type"):
+            kind = _state_type(data, path)
+            yield Diagnostic(MISSING_PARAM, f"{kind} requires parameter '{missing}'", spans.at(path),
+                             hint=f"add <{missing}> to the state")
+        elif where == "event":
+            yield Diagnostic(BAD_VALUE, f"the timeout event needs a {missing}", spans.at(path),
+                             hint='write <timeout duration="5"/> (seconds)')
+        else:
+            yield Diagnostic(SCHEMA, f"{where} is missing '{missing}'", spans.at(path))
+    elif rule == "enum" and path[-1:] == ("type",) and where == "state":
+        yield _unknown(UNKNOWN_PRIMITIVE, "state type", error.instance, STATE_TYPES, spans.at(path))
+    elif rule == "enum" and path[-1:] == ("type",) and where == "event":
+        yield _unknown(UNKNOWN_EVENT, "event", error.instance, EVENTS, spans.at(path))
+    elif rule == "enum" and path[-1:] == ("hand_shape",):
+        yield _unknown(BAD_VALUE, "hand shape", error.instance, HAND_SHAPES, spans.at(path))
+    elif rule == "not" and path[:1] == ("transitions",):
+        yield Diagnostic(BAD_VALUE, "only a timeout event takes a duration", spans.at(path))
+    elif rule in _VALUE_RULES:
+        yield Diagnostic(BAD_VALUE, _value_message(error, path), spans.at(path))
+    else:
+        yield Diagnostic(SCHEMA, error.message, spans.at(path))
+
+
+def _unknown(code: Any, what: str, value: Any, choices: tuple[str, ...], span: Any) -> Diagnostic:
+    hint = did_you_mean(str(value), choices) if isinstance(value, str) else None
+    return Diagnostic(code, f"unknown {what} {value!r}", span,
+                      hint=hint or f"one of: {', '.join(choices)}")
+
+
+def _name(path: tuple[Any, ...]) -> str:
+    names = [p for p in path if isinstance(p, str)]
+    return names[-1] if names else "value"
+
+
+def _value_message(error: Any, path: tuple[Any, ...]) -> str:
+    name, got, rule, limit = _name(path), error.instance, error.validator, error.validator_value
+    if isinstance(path[-1] if path else None, int):
+        name = f"{name}[{path[-1]}]"
+    words = {
+        "minimum": f"at least {limit}",
+        "maximum": f"at most {limit}",
+        "exclusiveMinimum": f"greater than {limit}",
+        "exclusiveMaximum": f"less than {limit}",
+        "minItems": f"at least {limit} values",
+        "maxItems": f"at most {limit} values",
+        "uniqueItems": "without repeated values",
+        "pattern": "a name of letters, digits and _ (starting with a letter or _)",
+        "type": f"of type {limit}",
+        "enum": "one of " + ", ".join(map(str, limit)) if isinstance(limit, list) else "",
+        "const": f"{limit!r}",
+    }
+    return f"'{name}' must be {words[rule]} (got {_short(got)})"
+
+
+def _short(value: Any) -> str:
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def _extra_keys(error: Any, data: Any, path: tuple[Any, ...], where: str, spans: SpanTable) -> Iterator[Diagnostic]:
+    allowed = [k for k in error.schema.get("properties", {}) if k not in ("name", "type")]
+    for key in sorted(set(error.instance) - set(error.schema.get("properties", {}))):
+        at = spans.at((*path, key))
+        if where == "state" and len(path) == 2:
+            kind = _state_type(data, path)
+            hint = did_you_mean(key, allowed) or (
+                f"{kind} takes: {', '.join(allowed)}" if allowed else f"{kind} takes no parameters"
+            )
+            yield Diagnostic(UNEXPECTED_PARAM, f"parameter '{key}' does not belong to {kind}", at, hint)
+        elif where == "event":
+            yield Diagnostic(BAD_VALUE, f"unknown event attribute '{key}'", at,
+                             hint="only timeout takes an attribute: duration")
+        else:
+            hint = did_you_mean(key, allowed) or (f"expected one of: {', '.join(allowed)}" if allowed else None)
+            yield Diagnostic(UNKNOWN_ELEMENT, f"unknown {where} key '{key}'", at, hint)

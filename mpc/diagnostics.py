@@ -1,0 +1,146 @@
+"""Diagnostics shared by every stage: spans, severities, the code table, sorting."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from enum import Enum
+
+
+@dataclass(frozen=True, order=True)
+class Span:
+    """A position in a source file: 1-based line and column."""
+
+    file: str
+    line: int = 1
+    col: int = 1
+
+    def to_data(self) -> dict[str, object]:
+        return {"file": self.file, "line": self.line, "col": self.col}
+
+
+class Severity(str, Enum):
+    ERROR = "error"
+    WARNING = "warning"
+    NOTE = "note"
+
+
+@dataclass(frozen=True)
+class Code:
+    """A stable diagnostic code with a short name (like mypy's error codes)."""
+
+    code: str
+    name: str
+    severity: Severity
+    summary: str
+
+
+# The one table of codes. Messages are built by the checks; code and name never change.
+CODES: dict[str, Code] = {}
+
+
+def _code(code: str, name: str, severity: Severity, summary: str) -> Code:
+    entry = Code(code, name, severity, summary)
+    CODES[code] = entry
+    return entry
+
+
+E, W, N = Severity.ERROR, Severity.WARNING, Severity.NOTE
+# Reading (MPC0xx)
+FILE_TOO_LARGE = _code("MPC001", "file-too-large", E, "the file is larger than the size limit")
+BAD_ENCODING = _code("MPC002", "bad-encoding", E, "the file is not valid UTF-8")
+XML_SYNTAX = _code("MPC003", "xml-syntax", E, "the XML is not well formed")
+YAML_SYNTAX = _code("MPC004", "yaml-syntax", E, "the YAML is not well formed")
+FORBIDDEN = _code("MPC005", "forbidden-construct", E, "DTDs, entities and YAML tags are refused")
+UNKNOWN_FORMAT = _code("MPC006", "unknown-format", E, "the file is neither XML nor YAML")
+UNREADABLE = _code("MPC007", "unreadable", E, "the file cannot be read")
+SCHEMA = _code("MPC010", "schema", E, "the document does not match schemas/asm.schema.json")
+UNKNOWN_ELEMENT = _code("MPC011", "unknown-element", E, "an element or key that mpc does not know")
+# Graph (MPC1xx)
+UNKNOWN_PRIMITIVE = _code("MPC101", "unknown-primitive", E, "a state type that is not a primitive")
+UNKNOWN_EVENT = _code("MPC102", "unknown-event", E, "a transition event that is not in Table 2")
+DUPLICATE_STATE = _code("MPC103", "duplicate-state", E, "two states share a name")
+UNREACHABLE = _code("MPC104", "unreachable-state", E, "no path leads from the initial state here")
+UNKNOWN_STATE = _code("MPC105", "unknown-state", E, "a transition names a state that does not exist")
+NO_INITIAL = _code("MPC106", "missing-initial", E, "the initial state is missing")
+NO_TERMINAL_PATH = _code("MPC107", "no-terminal-path", E, "no terminal state is reachable")
+DEAD_END = _code("MPC108", "dead-end", E, "a non-terminal state has no outgoing transition")
+TERMINAL_EXIT = _code("MPC109", "terminal-exit", E, "a terminal state has outgoing transitions")
+OVERLAP = _code("MPC110", "ambiguous-transitions", E, "two transitions can be enabled at once")
+UNKNOWN_OBJECT = _code("MPC111", "unknown-object", E, "a state names an object not in the environment")
+NO_STATES = _code("MPC112", "no-states", E, "the state machine has no states")
+DUPLICATE_OBJECT = _code("MPC113", "duplicate-object", E, "two environment objects share a name")
+# Parameters (MPC2xx)
+MISSING_PARAM = _code("MPC201", "missing-parameter", E, "a required parameter is missing")
+UNEXPECTED_PARAM = _code("MPC202", "unexpected-parameter", E, "a parameter the primitive lacks")
+BAD_VALUE = _code("MPC203", "bad-value", E, "a value out of range or of the wrong form")
+NO_TARGET = _code("MPC204", "no-motion-target", W, "an arm motion has neither path nor object")
+# Lowering (MPC3xx)
+UNMAPPED_PRIMITIVE = _code("MPC301", "unmapped-primitive", E, "the target has no controller for it")
+MISSING_SENSOR = _code("MPC302", "missing-sensor", E, "the target lacks a sensor it needs")
+OUT_OF_WORKSPACE = _code("MPC303", "outside-workspace", E, "a waypoint outside the workspace")
+NO_FALLBACK = _code("MPC304", "no-hand-shape", E, "a hand shape with no fallback on the target")
+FALLBACK = _code("MPC305", "hand-shape-fallback", N, "a hand shape replaced by the closest one")
+UNKNOWN_TARGET = _code("MPC306", "unknown-target", E, "no such embodiment")
+BAD_EMBODIMENT = _code("MPC307", "bad-embodiment", E, "the embodiment description is invalid")
+UNMAPPED_EVENT = _code("MPC308", "unmapped-event", E, "the target has no detector for an event")
+# Warnings (MPC5xx)
+NO_FAILURE_EXIT = _code("MPC501", "no-failure-exit", W, "a state without timeout/hardware_failure")
+UNGRASPED = _code("MPC502", "ungrasped-transport", W, "reachable without a grasp before it")
+# Bundles (MPC6xx)
+BAD_BUNDLE = _code("MPC601", "bad-bundle", E, "a bundle that fails its integrity check")
+
+
+@dataclass(frozen=True)
+class Diagnostic:
+    """One finding: what is wrong, where, and how to fix it."""
+
+    code: Code
+    message: str
+    span: Span
+    hint: str | None = None
+    notes: tuple[str, ...] = field(default=())
+    severity: Severity | None = None  # overrides code.severity (e.g. --strict)
+
+    @property
+    def level(self) -> Severity:
+        return self.severity or self.code.severity
+
+    def sort_key(self) -> tuple[str, int, int, str, str]:
+        return (self.span.file, self.span.line, self.span.col, self.code.code, self.message)
+
+    def to_data(self) -> dict[str, object]:
+        return {
+            "file": self.span.file,
+            "line": self.span.line,
+            "column": self.span.col,
+            "severity": self.level.value,
+            "code": self.code.code,
+            "name": self.code.name,
+            "message": self.message,
+            "hint": self.hint,
+            "notes": list(self.notes),
+        }
+
+
+def finalize(diagnostics: list[Diagnostic]) -> list[Diagnostic]:
+    """Sort by position and drop exact duplicates."""
+    seen: set[tuple[object, ...]] = set()
+    out = []
+    for d in sorted(diagnostics, key=Diagnostic.sort_key):
+        key = (*d.sort_key(), d.hint)
+        if key not in seen:
+            seen.add(key)
+            out.append(d)
+    return out
+
+
+def has_errors(diagnostics: list[Diagnostic]) -> bool:
+    return any(d.level is Severity.ERROR for d in diagnostics)
+
+
+def did_you_mean(word: str, choices: list[str] | tuple[str, ...]) -> str | None:
+    """A 'did you mean' hint for a misspelt vocabulary word."""
+    import difflib
+
+    close = difflib.get_close_matches(word, choices, n=1, cutoff=0.6)
+    return f"did you mean '{close[0]}'?" if close else None

@@ -1,0 +1,54 @@
+"""Loading the JSON Schemas in schemas/ (the single source of truth for structure)."""
+
+from __future__ import annotations
+
+import json
+from functools import cache
+from typing import Any
+
+from mpc.resources import data_dir
+
+
+@cache
+def load(name: str) -> dict[str, Any]:
+    """The schema `schemas/<name>.schema.json`."""
+    path = data_dir("schemas") / f"{name}.schema.json"
+    return json.loads(path.read_text(encoding="utf-8"))
+
+
+@cache
+def validator(name: str) -> Any:
+    import jsonschema
+
+    schema = load(name)
+    cls = jsonschema.validators.validator_for(schema)
+    return cls(schema, format_checker=cls.FORMAT_CHECKER)
+
+
+def _resolve(node: dict[str, Any], root: dict[str, Any]) -> dict[str, Any]:
+    while "$ref" in node:
+        ref = node["$ref"]
+        node = root
+        for part in ref.removeprefix("#/").split("/"):
+            node = node[part]
+    return node
+
+
+@cache
+def form(section: str, key: str) -> str:
+    """How an XML text value of `key` in `section` (parameters, object, surface) is read.
+
+    One of "number", "numbers" (whitespace separated), "words", "text"; derived from the schema.
+    """
+    root = load("asm")
+    owner = root["$defs"][section]["properties"]
+    if key not in owner:
+        return "text"
+    node = _resolve(owner[key], root)
+    kind = node.get("type")
+    if kind == "number":
+        return "number"
+    if kind == "array":
+        items = _resolve(node.get("items", {}), root)
+        return "numbers" if items.get("type") == "number" else "words"
+    return "text"
