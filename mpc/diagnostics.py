@@ -69,6 +69,7 @@ OVERLAP = _code("MPC110", "ambiguous-transitions", E, "two transitions can be en
 UNKNOWN_OBJECT = _code("MPC111", "unknown-object", E, "a state names an object not in the environment")
 NO_STATES = _code("MPC112", "no-states", E, "the state machine has no states")
 DUPLICATE_OBJECT = _code("MPC113", "duplicate-object", E, "two environment objects share a name")
+IMPOSSIBLE = _code("MPC114", "impossible-transition", E, "a transition whose events exclude each other")
 # Parameters (MPC2xx)
 MISSING_PARAM = _code("MPC201", "missing-parameter", E, "a required parameter is missing")
 UNEXPECTED_PARAM = _code("MPC202", "unexpected-parameter", E, "a parameter the primitive lacks")

@@ -107,8 +107,11 @@ class _Reader:
             handler = {"state": self.state, "transition": self.transition}.get(child.tag)
             if handler is not None:
                 handler(child, data)
-            elif child.tag == "environment":
+            elif child.tag == "environment" and "environment" not in data:
                 self.environment(child, data)
+            elif child.tag == "environment":
+                self.error(UNKNOWN_ELEMENT, "a second <environment>: describe everything in one",
+                           self.span(child))
             else:
                 hint = did_you_mean(child.tag, ("state", "transition", "environment"))
                 self.error(UNKNOWN_ELEMENT, f"unknown element <{child.tag}> in <statemachine>",

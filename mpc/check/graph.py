@@ -9,10 +9,11 @@ from typing import Any
 import networkx as nx
 
 from mpc.asm.model import Asm, Transition
-from mpc.asm.vocabulary import FAILURE_EXITS, STATE_TYPES, exclusive
+from mpc.asm.vocabulary import EVENTS, EXCLUSIVE, FAILURE_EXITS, STATE_TYPES, exclusive
 from mpc.diagnostics import (
     DEAD_END,
     DUPLICATE_STATE,
+    IMPOSSIBLE,
     NO_FAILURE_EXIT,
     NO_INITIAL,
     NO_TERMINAL_PATH,
@@ -102,18 +103,32 @@ def overlapping(asm: Asm, graph: Any) -> Iterator[Diagnostic]:
     for transitions in by_origin.values():
         for i, a in enumerate(transitions):
             for b in transitions[i + 1 :]:
-                if a.destination == b.destination or not a.events or not b.events:
+                if a.destination == b.destination or not (_known(a) and _known(b)):
                     continue
                 if not exclusive(a.event_types, b.event_types):
                     yield _overlap(asm, a, b)
+
+
+def _known(t: Transition) -> bool:
+    return bool(t.events) and t.event_types <= set(EVENTS)
+
+
+def impossible(asm: Asm, graph: Any) -> Iterator[Diagnostic]:
+    for t in asm.transitions:
+        if _known(t) and exclusive(t.event_types, frozenset()):
+            pair = next(sorted(p) for p in EXCLUSIVE if p <= t.event_types)
+            yield Diagnostic(IMPOSSIBLE, f"transition from '{t.origin}' to '{t.destination}' can never fire: "
+                             f"{pair[0]} and {pair[1]} exclude each other", t.span,
+                             hint="a transition fires when all its events hold; split it into two")
 
 
 def _overlap(asm: Asm, a: Transition, b: Transition) -> Diagnostic:
     def show(t: Transition) -> str:
         return "{" + ", ".join(sorted(t.event_types)) + "}"
 
-    msg = (f"transitions from '{a.origin}' to '{a.destination}' on {show(a)} and to "
-           f"'{b.destination}' on {show(b)} can be enabled at once")
+    first, second = sorted((a, b), key=lambda t: (t.destination, show(t)))
+    msg = (f"transitions from '{a.origin}' to '{first.destination}' on {show(first)} and to "
+           f"'{second.destination}' on {show(second)} can be enabled at once")
     note = f"the other transition is at line {a.span.line}"
     hint = "make them exclusive, e.g. add grasp_stable to one and grasp_lost to the other"
     return Diagnostic(OVERLAP, msg, b.span, hint=hint, notes=(note,))
@@ -126,14 +141,15 @@ def failure_exits(asm: Asm, graph: Any) -> Iterator[Diagnostic]:
         events = {e.type for t in asm.outgoing(s.name) for e in t.events}
         if not events & set(FAILURE_EXITS):
             yield Diagnostic(NO_FAILURE_EXIT, f"state '{s.name}' has no timeout or hardware_failure way out",
-                             s.span, hint="add e.g. <transition ...><timeout duration=\"10\"/></transition>"
+                             s.span, hint="add a transition on a timeout (with a duration) or hardware_failure"
                              " to a failure state")
 
 
 def ungrasped(asm: Asm, graph: Any) -> Iterator[Diagnostic]:
     if asm.initial not in graph:
         return
-    grasps = {s.name for s in asm.states if s.type == "grasp"}
+    # a state of unknown type (already an error) might be meant as a grasp: don't warn past it
+    grasps = {s.name for s in asm.states if s.type == "grasp" or s.type not in STATE_TYPES}
     free = graph.subgraph(n for n in graph if n not in grasps)
     if asm.initial not in free:
         return
@@ -151,6 +167,7 @@ RULES = (
     unreachable,
     terminal_structure,
     overlapping,
+    impossible,
     failure_exits,
     ungrasped,
 )

@@ -60,7 +60,7 @@ def _explain(error: Any, data: Any, spans: SpanTable) -> Iterator[Diagnostic]:
         if where == "state" and len(path) == 2 and missing not in ("name", "type"):
             kind = _state_type(data, path)
             yield Diagnostic(MISSING_PARAM, f"{kind} requires parameter '{missing}'", spans.at(path),
-                             hint=f"add <{missing}> to the state")
+                             hint=f"add '{missing}' to the state")
         elif where == "event":
             yield Diagnostic(BAD_VALUE, f"the timeout event needs a {missing}", spans.at(path),
                              hint='write <timeout duration="5"/> (seconds)')
@@ -74,6 +74,9 @@ def _explain(error: Any, data: Any, spans: SpanTable) -> Iterator[Diagnostic]:
         yield _unknown(BAD_VALUE, "hand shape", error.instance, HAND_SHAPES, spans.at(path))
     elif rule == "not" and path[:1] == ("transitions",):
         yield Diagnostic(BAD_VALUE, "only a timeout event takes a duration", spans.at(path))
+    elif rule == "type" and isinstance(error.instance, str) and error.validator_value == "array":
+        msg = f"'{_name(path)}' must be numbers separated by spaces (got {_short(error.instance)})"
+        yield Diagnostic(BAD_VALUE, msg, spans.at(path))
     elif rule in _VALUE_RULES:
         yield Diagnostic(BAD_VALUE, _value_message(error, path), spans.at(path))
     else:

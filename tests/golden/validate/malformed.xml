@@ -1,0 +1,5 @@
+<statemachine>
+  <state name="approach" type="move">
+    <movement>free</movement>
+  </stat>
+</statemachine>

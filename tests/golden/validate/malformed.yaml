@@ -1,0 +1,4 @@
+statemachine:
+  states:
+    - name: a
+      type: [move

@@ -1,0 +1,4 @@
+statemachine:
+  states:
+    - name: a
+      type: !!python/object/apply:os.system ["echo pwned"]
