@@ -2,8 +2,11 @@
 
 from __future__ import annotations
 
+import contextlib
+import gc
 import json
 import sys
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -51,11 +54,14 @@ def format_diagnostic(d: Any, line_text: str) -> str:
     return "\n".join(lines)
 
 
-def print_diagnostics(diags: list[Any], fmt: str, *, json_out: list[Any] | None = None) -> None:
-    """Text to stderr-free stdout for people; JSON objects collected for tools."""
+def print_diagnostics(diags: list[Any], fmt: str, *, json_out: list[Any] | None = None,
+                      err: bool = False) -> None:
+    """Text for people (on stderr when stdout carries other output); JSON objects collected for tools."""
     if fmt == "json":
         if json_out is not None:
             json_out.extend(d.to_data() for d in diags)
+        return
+    if fmt == "quiet":
         return
     from mpc.asm.read import source_line
 
@@ -64,8 +70,8 @@ def print_diagnostics(diags: list[Any], fmt: str, *, json_out: list[Any] | None 
         key = (d.span.file, d.span.line)
         if key not in cache:
             cache[key] = source_line(*key)
-        click.echo(format_diagnostic(d, cache[key]))
-        click.echo()
+        click.echo(format_diagnostic(d, cache[key]), err=err)
+        click.echo(err=err)
 
 
 def _counts(diags: list[Any]) -> str:
@@ -74,6 +80,17 @@ def _counts(diags: list[Any]) -> str:
     c = Counter(d.level.value for d in diags)
     parts = [f"{c[k]} {k}{'s' if c[k] != 1 else ''}" for k in ("error", "warning", "note") if c[k]]
     return ", ".join(parts) or "no problems"
+
+
+@contextlib.contextmanager
+def _no_gc() -> Iterator[None]:
+    """Pause the cyclic garbage collector while a big model is built (it has no cycles to find):
+    with it running, reading a 100,000-state file spends most of its time in collections."""
+    gc.disable()
+    try:
+        yield
+    finally:
+        gc.enable()
 
 
 # --- validate -----------------------------------------------------------------------------
@@ -89,7 +106,8 @@ def validate(files: tuple[str, ...], strict: bool, fmt: str) -> None:
     collected: list[Any] = []
     failed = False
     for file in files:
-        _, diags = validate_file(file, strict=strict)
+        with _no_gc():
+            _, diags = validate_file(file, strict=strict)
         failed |= has_errors(diags)
         print_diagnostics(diags, fmt, json_out=collected)
         if fmt == "text":
@@ -98,6 +116,187 @@ def validate(files: tuple[str, ...], strict: bool, fmt: str) -> None:
     if fmt == "json":
         click.echo(json.dumps(collected, indent=2))
     if failed:
+        raise Failed
+
+
+def _front_end(file: str, fmt: str, collected: list[Any], *, err: bool = False) -> Any:
+    """Validate `file`; print its diagnostics; the model, or raise Failed when it has errors."""
+    from mpc.check import validate_file
+    from mpc.diagnostics import has_errors
+
+    with _no_gc():
+        asm, diags = validate_file(file)
+    print_diagnostics(diags, fmt, json_out=collected, err=err)
+    if has_errors(diags) or asm is None:
+        _flush_json(fmt, collected, err=err)
+        raise Failed
+    return asm
+
+
+def _flush_json(fmt: str, collected: list[Any], *, err: bool = False) -> None:
+    if fmt == "json":
+        click.echo(json.dumps(collected, indent=2), err=err)
+
+
+def _compile(asm: Any, target: str, fmt: str, collected: list[Any], *, err: bool = False) -> dict[str, Any]:
+    from mpc.lower import compile_asm
+
+    bundle, diags = compile_asm(asm, target)
+    print_diagnostics(diags, fmt, json_out=collected, err=err)
+    if bundle is None:
+        _flush_json(fmt, collected, err=err)
+        raise Failed
+    return bundle
+
+
+# --- compile ------------------------------------------------------------------------------
+@cli.command("compile")
+@click.argument("file", type=click.Path(exists=True, dir_okay=False))
+@click.option("--target", "-t", required=True, help="embodiment name (see `mpc targets`) or a description file")
+@click.option("--output", "-o", type=click.Path(dir_okay=False), help="default: ./<stem>.<target>.bundle.json")
+@format_option
+def compile_cmd(file: str, target: str, output: str | None, fmt: str) -> None:
+    """Lower an ASM through an embodiment description into an FSM bundle."""
+    from mpc import bundle as bundles
+
+    collected: list[Any] = []
+    asm = _front_end(file, fmt, collected)
+    bundle = _compile(asm, target, fmt, collected)
+    out = Path(output) if output else Path(f"{Path(file).stem}.{bundle['target']}.bundle.json")
+    bundles.write_atomic(out, bundles.dumps(bundle))
+    if fmt == "json":
+        _flush_json(fmt, collected)
+    else:
+        states, transitions = len(bundle["fsm"]["states"]), len(bundle["fsm"]["transitions"])
+        click.echo(f"wrote {out} ({bundle['target']}: {states} states, {transitions} transitions)")
+
+
+# --- targets and explain ------------------------------------------------------------------
+@cli.command()
+@click.option("--task", type=click.Path(exists=True, dir_okay=False), help="tell for each target whether it compiles")
+@format_option
+def targets(task: str | None, fmt: str) -> None:
+    """The embodiments mpc can compile for; with --task, the task's portability matrix."""
+    from mpc import lower
+    from mpc.lower import report
+
+    if task is None:
+        rows = lower.targets()
+        click.echo(json.dumps(rows, indent=2) if fmt == "json" else report.targets_text(rows))
+        return
+    collected: list[Any] = []
+    asm = _front_end(task, "json" if fmt == "json" else "quiet", collected)
+    rows = lower.portability(asm)
+    click.echo(json.dumps(rows, indent=2) if fmt == "json" else report.portability_text(rows))
+
+
+@cli.command()
+@click.option("--target", "-t", required=True, help="embodiment name or description file")
+@format_option
+def explain(target: str, fmt: str) -> None:
+    """How an embodiment maps each abstract primitive and event (the paper's Tables 3 and 5)."""
+    from mpc import lower
+    from mpc.lower import report
+
+    try:
+        info = lower.explain(target)
+    except lower.EmbodimentError as e:
+        print_diagnostics(list(e.diagnostics), fmt if fmt == "text" else "text")
+        raise Failed from e
+    click.echo(json.dumps(info, indent=2) if fmt == "json" else report.explain_text(info))
+
+
+# --- render -------------------------------------------------------------------------------
+def _is_bundle(file: str) -> bool:
+    with open(file, "rb") as fh:
+        head = fh.read(4096).lstrip()
+    return head.startswith(b"{")
+
+
+def _read_bundle(file: str) -> dict[str, Any]:
+    from mpc import bundle as bundles
+
+    try:
+        return bundles.read(file)
+    except bundles.BundleError as e:
+        click.echo(f"error[MPC601]: {e}", err=True)
+        raise Failed from e
+
+
+@cli.command()
+@click.argument("file", type=click.Path(exists=True, dir_okay=False))
+@click.option("--output", "-o", required=True, type=click.Path(dir_okay=False),
+              help="the diagram: .svg, .png, .pdf (need graphviz's dot), .dot or .mmd")
+@click.option("--trace", "trace_file", type=click.Path(exists=True, dir_okay=False),
+              help="a run's trace (from `mpc run --trace`) to highlight")
+@format_option
+def render(file: str, output: str, trace_file: str | None, fmt: str) -> None:
+    """Draw an ASM, a bundle, or a run's path through them."""
+    from mpc.render import RenderError, render_to_file
+
+    collected: list[Any] = []
+    data = _read_bundle(file) if _is_bundle(file) else _front_end(file, fmt, collected).to_data()
+    trace = None
+    if trace_file:
+        try:
+            trace = json.loads(Path(trace_file).read_text(encoding="utf-8"))
+        except (OSError, ValueError) as e:
+            click.echo(f"{trace_file}: error: not a trace file: {e}", err=True)
+            raise Failed from e
+    try:
+        render_to_file(data, Path(output), trace=trace)
+    except RenderError as e:
+        click.echo(f"error: {e}", err=True)
+        raise Failed from e
+    if fmt == "text":
+        click.echo(f"wrote {output}")
+
+
+# --- run ----------------------------------------------------------------------------------
+@cli.command()
+@click.argument("file", type=click.Path(exists=True, dir_okay=False))
+@click.option("--target", "-t", help="compile FILE (an ASM) for this embodiment in memory")
+@click.option("--seed", type=int, default=0, show_default=True, help="seed of sensor noise and the scene")
+@click.option("--scene", type=click.Path(exists=True, dir_okay=False), help="a scene file (YAML)")
+@click.option("--max-time", type=click.FloatRange(min=0.1), default=120.0, show_default=True,
+              help="simulated seconds after which the run ends in failure")
+@click.option("--inject", multiple=True, metavar="FAULT@STATE",
+              help="force hardware_failure or grasp_lost when STATE is entered (repeatable)")
+@click.option("--trace", "trace_out", type=click.Path(dir_okay=False), help="write the trace as JSON")
+@click.option("--record", type=click.Path(dir_okay=False), help="record the run as a GIF")
+@click.option("--gui", is_flag=True, help="open a PyBullet window")
+@format_option
+def run(file: str, target: str | None, seed: int, scene: str | None, max_time: float,
+        inject: tuple[str, ...], trace_out: str | None, record: str | None, gui: bool, fmt: str) -> None:
+    """Execute a bundle (or an ASM with --target) in PyBullet with reactive controllers."""
+    from mpc import bundle as bundles
+
+    collected: list[Any] = []
+    if _is_bundle(file):
+        bundle = _read_bundle(file)
+    elif target is None:
+        raise click.UsageError("FILE is an ASM: name the robot with --target (or compile it first)")
+    else:
+        asm = _front_end(file, fmt, collected, err=True)
+        bundle = _compile(asm, target, fmt, collected, err=True)
+    from mpc.sim.runner import RunError, run as run_bundle, trace_text
+
+    try:
+        trace = run_bundle(bundle, seed=seed, scene=scene, max_time=max_time, inject=inject,
+                           record=record, gui=gui)
+    except RunError as e:
+        click.echo(f"error: {e}", err=True)
+        raise Failed from e
+    if trace_out:
+        bundles.write_atomic(trace_out, json.dumps(trace, indent=2, sort_keys=True) + "\n")
+    if fmt == "json":
+        click.echo(json.dumps(trace, indent=2, sort_keys=True))
+    else:
+        click.echo(trace_text(trace))
+        for path, what in ((trace_out, "trace"), (record, "recording")):
+            if path:
+                click.echo(f"wrote {what} {path}")
+    if trace["outcome"] != "success":
         raise Failed
 
 

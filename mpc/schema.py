@@ -25,6 +25,16 @@ def validator(name: str) -> Any:
     return cls(schema, format_checker=cls.FORMAT_CHECKER)
 
 
+@cache
+def fast_validator(name: str) -> Any:
+    """jsonschema-rs for the same schema, or None where it is not installed."""
+    try:
+        import jsonschema_rs
+    except ImportError:
+        return None
+    return jsonschema_rs.validator_for(load(name))
+
+
 def _resolve(node: dict[str, Any], root: dict[str, Any]) -> dict[str, Any]:
     while "$ref" in node:
         ref = node["$ref"]

@@ -85,3 +85,28 @@ def test_fig2_xml_and_yaml_are_the_same_model() -> None:
     yml, _ = read_bytes((root / "grasp_and_lift.yaml").read_bytes(), "grasp_and_lift.yaml")
     assert xml is not None and yml is not None
     assert xml.to_data() == yml.to_data()
+
+
+def test_accelerated_schema_check_agrees_with_the_reference() -> None:
+    from pathlib import Path
+
+    from mpc.asm.read import parse
+    from mpc.asm.source import admit
+    from mpc.check.schema import schema_diagnostics
+
+    root = Path(__file__).resolve().parent.parent
+    files = [*root.glob("tasks/*.*"), *root.glob("tests/golden/validate/*.xml"),
+             *root.glob("tests/golden/validate/*.yaml")]
+    checked = 0
+    for path in files:
+        source, _ = admit(path.name, path.read_bytes())
+        if source is None:
+            continue
+        data, spans, _ = parse(source)
+        if data is None:
+            continue
+        fast = sorted(d.sort_key() for d in schema_diagnostics(data, spans))
+        reference = sorted(d.sort_key() for d in schema_diagnostics(data, spans, accelerate=False))
+        assert fast == reference, path.name
+        checked += 1
+    assert checked >= 8

@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Any
 
 from mpc.asm.vocabulary import TERMINALS
@@ -14,22 +15,34 @@ Path = tuple[object, ...]  # a JSON path into the canonical data: ("states", 0, 
 
 
 class SpanTable:
-    """Spans of the canonical data, keyed by JSON path; lookups fall back to the nearest parent."""
+    """Spans of the canonical data, keyed by JSON path; lookups fall back to the nearest parent.
 
-    def __init__(self, file: str, spans: dict[Path, Span] | None = None) -> None:
+    A reader may store a Span, or (cheaper, resolved only when asked) a byte offset into its
+    source, or an (offset, attribute) pair for an XML attribute of the element at that offset.
+    """
+
+    def __init__(self, file: str, spans: dict[Path, Any] | None = None, source: Any = None) -> None:
         self.file = file
-        self.spans: dict[Path, Span] = spans if spans is not None else {}
+        self.spans: dict[Path, Any] = spans if spans is not None else {}
+        self.source = source
 
-    def __setitem__(self, path: Path, span: Span) -> None:
+    def __setitem__(self, path: Path, span: Any) -> None:
         self.spans[path] = span
 
     def at(self, path: Path) -> Span:
         path = tuple(path)
         while path:
             if path in self.spans:
-                return self.spans[path]
+                return self._resolve(self.spans[path])
             path = path[:-1]
-        return self.spans.get((), Span(self.file, 1, 1))
+        return self._resolve(self.spans.get((), Span(self.file, 1, 1)))
+
+    def _resolve(self, value: Any) -> Span:
+        if isinstance(value, Span):
+            return value
+        if isinstance(value, int):
+            return self.source.span(value)
+        return self.source.attribute_span(*value)
 
 
 @dataclass(frozen=True)
@@ -39,21 +52,36 @@ class Waypoint:
     span: Span
 
 
-@dataclass(frozen=True)
-class Event:
+class _Located:
+    """An element that finds its span in the shared span table only when asked (cheap to build)."""
+
+    spans: SpanTable
+    where: Path
+
+    @property
+    def span(self) -> Span:
+        return self.spans.at(self.where)
+
+
+@dataclass(frozen=True, eq=False)
+class Event(_Located):
     type: str
-    span: Span
-    duration: float | None = None
+    duration: float | None
+    spans: SpanTable = field(repr=False)
+    where: Path = field(repr=False)
 
 
-@dataclass(frozen=True)
-class State:
+@dataclass(frozen=True, eq=False)
+class State(_Located):
     name: str
     type: str
-    span: Span
     index: int
-    params: Mapping[str, Any] = field(default_factory=dict)
-    param_spans: Mapping[str, Span] = field(default_factory=dict)
+    params: Mapping[str, Any]
+    spans: SpanTable = field(repr=False)
+
+    @property
+    def where(self) -> Path:  # type: ignore[override]
+        return ("states", self.index)
 
     @property
     def terminal(self) -> bool:
@@ -61,31 +89,39 @@ class State:
 
     @property
     def path(self) -> tuple[Waypoint, ...]:
-        return tuple(_waypoint(w, self.span) for w in self.params.get("path") or ())
+        return tuple(
+            _waypoint(w, self.spans.at(("states", self.index, "path", i)))
+            for i, w in enumerate(self.params.get("path") or ())
+        )
 
     def param_span(self, name: str) -> Span:
-        return self.param_spans.get(name, self.span)
+        return self.spans.at(("states", self.index, name))
 
 
-@dataclass(frozen=True)
-class Transition:
+@dataclass(frozen=True, eq=False)
+class Transition(_Located):
     origin: str
     destination: str
     events: tuple[Event, ...]
-    span: Span
     index: int
+    spans: SpanTable = field(repr=False)
 
     @property
+    def where(self) -> Path:  # type: ignore[override]
+        return ("transitions", self.index)
+
+    @cached_property
     def event_types(self) -> frozenset[str]:
         return frozenset(e.type for e in self.events)
 
 
-@dataclass(frozen=True)
-class EnvObject:
+@dataclass(frozen=True, eq=False)
+class EnvObject(_Located):
     name: str
     shape: str
-    span: Span
     data: Mapping[str, Any]
+    spans: SpanTable = field(repr=False)
+    where: Path = field(repr=False)
 
     @property
     def position(self) -> tuple[float, float, float]:
@@ -129,11 +165,27 @@ class Asm:
     def file(self) -> str:
         return self.spans.file
 
+    @cached_property
+    def _by_name(self) -> dict[str, State]:
+        out: dict[str, State] = {}
+        for s in self.states:
+            out.setdefault(s.name, s)
+        return out
+
+    @cached_property
+    def _outgoing(self) -> dict[str, list[Transition]]:
+        out: dict[str, list[Transition]] = {}
+        for t in self.transitions:
+            out.setdefault(t.origin, []).append(t)
+        return out
+
     def state(self, name: str) -> State | None:
-        return next((s for s in self.states if s.name == name), None)
+        """The first state called `name`."""
+        return self._by_name.get(name)
 
     def outgoing(self, name: str) -> list[Transition]:
-        return [t for t in self.transitions if t.origin == name]
+        """The transitions leaving `name`, in file order."""
+        return self._outgoing.get(name, [])
 
     def to_data(self) -> dict[str, Any]:
         """The canonical plain data (what the schema validates and bundles embed)."""
@@ -197,8 +249,7 @@ def _states(data: Mapping[str, Any], spans: SpanTable) -> list[State]:
         if not isinstance(name, str) or not isinstance(kind, str):
             continue
         params = {k: v for k, v in item.items() if k not in ("name", "type")}
-        param_spans = {k: spans.at(("states", i, k)) for k in params}
-        out.append(State(name, kind, spans.at(("states", i)), i, params, param_spans))
+        out.append(State(name, kind, i, params, spans))
     return out
 
 
@@ -213,8 +264,8 @@ def _transitions(data: Mapping[str, Any], spans: SpanTable) -> list[Transition]:
             if isinstance(ev.get("type"), str):
                 duration = ev.get("duration")
                 duration = float(duration) if _is_number(duration) else None
-                events.append(Event(ev["type"], spans.at(("transitions", i, "events", k)), duration))
-        out.append(Transition(origin, destination, tuple(events), spans.at(("transitions", i)), i))
+                events.append(Event(ev["type"], duration, spans, ("transitions", i, "events", k)))
+        out.append(Transition(origin, destination, tuple(events), i, spans))
     return out
 
 
@@ -224,7 +275,7 @@ def _environment(env: object, spans: SpanTable) -> Environment:
 
     def objects(key: str) -> tuple[EnvObject, ...]:
         return tuple(
-            EnvObject(o["name"], str(o.get("shape", "box")), spans.at(("environment", key, i)), o)
+            EnvObject(o["name"], str(o.get("shape", "box")), o, spans, ("environment", key, i))
             for i, o in _items(env, key)
             if isinstance(o.get("name"), str)
         )

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import io
 import math
 import re
 from typing import Any
@@ -20,47 +21,35 @@ from mpc.diagnostics import (
 )
 
 _FORBIDDEN = re.compile(rb"<!(DOCTYPE|ENTITY)", re.IGNORECASE)
+_TOP = ("state", "transition", "environment")
 
 
 class _Reader:
+    """Turns elements into canonical data; spans are stored as byte offsets, resolved on demand."""
+
     def __init__(self, source: Source) -> None:
         self.source = source
-        self.spans = SpanTable(source.file)
+        self.spans = SpanTable(source.file, source=source)
         self.diags: list[Diagnostic] = []
         self._cursors: dict[str, Any] = {}
-        self._offset = -1
+        self.data: dict[str, Any] = {"states": [], "transitions": []}
 
     # --- spans ------------------------------------------------------------------------------
-    def span(self, el: Any) -> Span:
-        """The span of an element's start tag: lxml gives the line, the text gives the column."""
+    def offset(self, el: Any) -> int:
+        """The byte offset of an element's start tag (elements are visited in document order)."""
         tag = el.tag
         it = self._cursors.get(tag)
         if it is None:
             pattern = re.compile(rb"<" + re.escape(tag.encode()) + rb"(?=[\s/>])")
             it = self._cursors[tag] = pattern.finditer(self.source.raw)
         match = next(it, None)
-        if match is None:
-            self._offset = -1
-            return Span(self.source.file, el.sourceline or 1, 1)
-        self._offset = match.start()
-        return self.source.span(match.start())
+        return match.start() if match else 0
 
-    def attr_span(self, name: str, fallback: Span) -> Span:
-        """The span of attribute `name` of the element whose span was taken last."""
-        if self._offset < 0:
-            return fallback
-        end = self.source.raw.find(b">", self._offset)
-        found = re.compile(rb"\s" + name.encode() + rb"\s*=").search(self.source.raw, self._offset, end)
-        return self.source.span(found.start() + 1) if found else fallback
-
-    def record(self, path: Path, span: Span) -> None:
-        self.spans[path] = span
-
-    def error(self, code: Any, message: str, span: Span, hint: str | None = None) -> None:
-        self.diags.append(Diagnostic(code, message, span, hint))
+    def error(self, code: Any, message: str, at: int, hint: str | None = None) -> None:
+        self.diags.append(Diagnostic(code, message, self.source.span(at), hint))
 
     # --- values -----------------------------------------------------------------------------
-    def value(self, section: str, key: str, el: Any, span: Span) -> Any:
+    def value(self, section: str, key: str, el: Any) -> Any:
         text = (el.text or "").strip()
         kind = schema.form(section, key)
         try:
@@ -74,140 +63,128 @@ class _Reader:
             return text.split()
         return text
 
-    def children(self, el: Any) -> list[Any]:
-        out = []
-        for child in el:
-            if not isinstance(child.tag, str):
-                continue  # comments and processing instructions
-            out.append(child)
-        return out
-
-    def check_attrs(self, el: Any, span: Span, allowed: tuple[str, ...]) -> None:
+    def check_attrs(self, el: Any, at: int, allowed: tuple[str, ...]) -> None:
         for name in el.attrib:
             if name not in allowed:
                 hint = did_you_mean(name, allowed) or (
                     f"<{el.tag}> takes {', '.join(allowed)}" if allowed else f"<{el.tag}> takes none"
                 )
-                self.error(UNKNOWN_ELEMENT, f"unknown attribute '{name}' on <{el.tag}>", span, hint)
+                self.error(UNKNOWN_ELEMENT, f"unknown attribute '{name}' on <{el.tag}>", at, hint)
+
+    def attributes(self, el: Any, at: int, names: tuple[str, ...], path: Path) -> dict[str, Any]:
+        self.check_attrs(el, at, names)
+        out = {k: el.attrib[k] for k in names if k in el.attrib}
+        for key in out:
+            self.spans[(*path, key)] = (at, key)
+        return out
 
     # --- document ---------------------------------------------------------------------------
-    def document(self, root: Any) -> dict[str, Any] | None:
-        span = self.span(root)
-        self.record((), span)
-        if root.tag != "statemachine":
-            self.error(UNKNOWN_ELEMENT, f"the root element is <{root.tag}>, not <statemachine>", span)
-            return None
-        self.check_attrs(root, span, ("name", "initial"))
-        data: dict[str, Any] = {"states": [], "transitions": []}
-        for key in ("name", "initial"):
-            if key in root.attrib:
-                data[key] = root.attrib[key]
-                self.record((key,), self.attr_span(key, span))
-        for child in self.children(root):
-            handler = {"state": self.state, "transition": self.transition}.get(child.tag)
-            if handler is not None:
-                handler(child, data)
-            elif child.tag == "environment" and "environment" not in data:
-                self.environment(child, data)
-            elif child.tag == "environment":
-                self.error(UNKNOWN_ELEMENT, "a second <environment>: describe everything in one",
-                           self.span(child))
-            else:
-                hint = did_you_mean(child.tag, ("state", "transition", "environment"))
-                self.error(UNKNOWN_ELEMENT, f"unknown element <{child.tag}> in <statemachine>",
-                           self.span(child), hint)
-        return data
+    def root(self, el: Any) -> bool:
+        at = self.offset(el)
+        self.spans[()] = at
+        if el.tag != "statemachine":
+            self.error(UNKNOWN_ELEMENT, f"the root element is <{el.tag}>, not <statemachine>", at)
+            return False
+        self.data.update(self.attributes(el, at, ("name", "initial"), ()))
+        return True
 
-    def state(self, el: Any, data: dict[str, Any]) -> None:
-        i = len(data["states"])
-        span = self.span(el)
-        self.record(("states", i), span)
-        self.check_attrs(el, span, ("name", "type"))
-        state: dict[str, Any] = {k: el.attrib[k] for k in ("name", "type") if k in el.attrib}
-        for key in state:
-            self.record(("states", i, key), self.attr_span(key, span))
-        for child in self.children(el):
-            cspan = self.span(child)
+    def top(self, el: Any) -> None:
+        """One child of <statemachine>, complete."""
+        if el.tag == "state":
+            self.state(el)
+        elif el.tag == "transition":
+            self.transition(el)
+        elif el.tag == "environment" and "environment" not in self.data:
+            self.environment(el)
+        elif el.tag == "environment":
+            self.error(UNKNOWN_ELEMENT, "a second <environment>: describe everything in one", self.offset(el))
+        else:
+            self.error(UNKNOWN_ELEMENT, f"unknown element <{el.tag}> in <statemachine>", self.offset(el),
+                       did_you_mean(el.tag, _TOP))
+
+    def state(self, el: Any) -> None:
+        i = len(self.data["states"])
+        at = self.offset(el)
+        self.spans[("states", i)] = at
+        state = self.attributes(el, at, ("name", "type"), ("states", i))
+        for child in _children(el):
+            c_at = self.offset(child)
             key = child.tag
             if key in state:
-                self.error(BAD_VALUE, f"parameter '{key}' is given twice in state", cspan)
+                self.error(BAD_VALUE, f"parameter '{key}' is given twice in state", c_at)
                 continue
-            self.record(("states", i, key), cspan)
+            self.spans[("states", i, key)] = c_at
             if key == "path":
                 state[key] = self.path(child, ("states", i, key))
             else:
-                state[key] = self.value("parameters", key, child, cspan)
-        data["states"].append(state)
+                state[key] = self.value("parameters", key, child)
+        self.data["states"].append(state)
 
     def path(self, el: Any, at: Path) -> list[dict[str, Any]]:
         waypoints: list[dict[str, Any]] = []
-        for child in self.children(el):
-            cspan = self.span(child)
+        for child in _children(el):
+            c_at = self.offset(child)
             if child.tag == "position":
-                self.record((*at, len(waypoints)), cspan)
-                self.record((*at, len(waypoints), "position"), cspan)
-                waypoints.append({"position": self.value("object", "position", child, cspan)})
+                self.spans[(*at, len(waypoints))] = c_at
+                waypoints.append({"position": self.value("object", "position", child)})
             elif child.tag == "orientation" and waypoints and "orientation" not in waypoints[-1]:
-                self.record((*at, len(waypoints) - 1, "orientation"), cspan)
-                waypoints[-1]["orientation"] = self.value("object", "orientation", child, cspan)
+                self.spans[(*at, len(waypoints) - 1, "orientation")] = c_at
+                waypoints[-1]["orientation"] = self.value("object", "orientation", child)
             else:
                 hint = "a <path> holds <position> elements, each optionally followed by <orientation>"
-                self.error(UNKNOWN_ELEMENT, f"unexpected <{child.tag}> in <path>", cspan, hint)
+                self.error(UNKNOWN_ELEMENT, f"unexpected <{child.tag}> in <path>", c_at, hint)
         return waypoints
 
-    def transition(self, el: Any, data: dict[str, Any]) -> None:
-        i = len(data["transitions"])
-        span = self.span(el)
-        self.record(("transitions", i), span)
-        self.check_attrs(el, span, ("origin", "destination"))
-        tr: dict[str, Any] = {k: el.attrib[k] for k in ("origin", "destination") if k in el.attrib}
-        for key in tr:
-            self.record(("transitions", i, key), self.attr_span(key, span))
+    def transition(self, el: Any) -> None:
+        i = len(self.data["transitions"])
+        at = self.offset(el)
+        self.spans[("transitions", i)] = at
+        tr = self.attributes(el, at, ("origin", "destination"), ("transitions", i))
         events = []
-        for child in self.children(el):
-            espan = self.span(child)
-            self.record(("transitions", i, "events", len(events)), espan)
+        for child in _children(el):
+            e_at = self.offset(child)
+            self.spans[("transitions", i, "events", len(events))] = e_at
             event: dict[str, Any] = {"type": child.tag}
             for name, text in child.attrib.items():
-                self.record(("transitions", i, "events", len(events), name), self.attr_span(name, espan))
+                self.spans[("transitions", i, "events", len(events), name)] = (e_at, name)
                 try:
                     event[name] = _finite(float(text)) if name == "duration" else text
                 except ValueError:
                     event[name] = text
             events.append(event)
         tr["events"] = events
-        data["transitions"].append(tr)
+        self.data["transitions"].append(tr)
 
-    def environment(self, el: Any, data: dict[str, Any]) -> None:
-        span = self.span(el)
-        self.record(("environment",), span)
+    def environment(self, el: Any) -> None:
+        self.spans[("environment",)] = self.offset(el)
         env: dict[str, Any] = {}
-        for child in self.children(el):
-            cspan = self.span(child)
+        for child in _children(el):
+            c_at = self.offset(child)
             if child.tag == "surface":
-                self.record(("environment", "surface"), cspan)
+                self.spans[("environment", "surface")] = c_at
                 env["surface"] = self.fields(child, "surface", ("environment", "surface"))
             elif child.tag in ("object", "obstacle"):
-                key = child.tag + "s"
-                items = env.setdefault(key, [])
-                at = ("environment", key, len(items))
-                self.record(at, cspan)
-                self.check_attrs(child, cspan, ("name",))
-                item = {"name": child.attrib["name"]} if "name" in child.attrib else {}
+                items = env.setdefault(child.tag + "s", [])
+                at = ("environment", child.tag + "s", len(items))
+                self.spans[at] = c_at
+                item = self.attributes(child, c_at, ("name",), at)
                 item.update(self.fields(child, "object", at))
                 items.append(item)
             else:
-                hint = did_you_mean(child.tag, ("surface", "object", "obstacle"))
-                self.error(UNKNOWN_ELEMENT, f"unknown element <{child.tag}> in <environment>", cspan, hint)
-        data["environment"] = env
+                self.error(UNKNOWN_ELEMENT, f"unknown element <{child.tag}> in <environment>", c_at,
+                           did_you_mean(child.tag, ("surface", "object", "obstacle")))
+        self.data["environment"] = env
 
     def fields(self, el: Any, section: str, at: Path) -> dict[str, Any]:
         out: dict[str, Any] = {}
-        for child in self.children(el):
-            cspan = self.span(child)
-            self.record((*at, child.tag), cspan)
-            out[child.tag] = self.value(section, child.tag, child, cspan)
+        for child in _children(el):
+            self.spans[(*at, child.tag)] = self.offset(child)
+            out[child.tag] = self.value(section, child.tag, child)
         return out
+
+
+def _children(el: Any) -> list[Any]:
+    return [c for c in el if isinstance(c.tag, str)]  # skip comments and processing instructions
 
 
 def _finite(x: float) -> float:
@@ -217,7 +194,11 @@ def _finite(x: float) -> float:
 
 
 def read_xml(source: Source) -> tuple[dict[str, Any] | None, SpanTable, list[Diagnostic]]:
-    """Parse XML with entities, DTDs and network access off; DOCTYPE and ENTITY are refused."""
+    """Parse XML with entities, DTDs and network access off; DOCTYPE and ENTITY are refused.
+
+    The document is read incrementally: each child of <statemachine> is converted when it ends and
+    then freed, so memory follows the canonical data, not the element tree.
+    """
     from lxml import etree
 
     reader = _Reader(source)
@@ -226,20 +207,29 @@ def read_xml(source: Source) -> tuple[dict[str, Any] | None, SpanTable, list[Dia
         msg = f"<!{forbidden.group(1).decode().upper()}> is not allowed: DTDs and entities are refused"
         hint = "remove the DOCTYPE; an ASM needs no entities or DTD"
         return None, reader.spans, [Diagnostic(FORBIDDEN, msg, source.span(forbidden.start()), hint)]
-    parser = etree.XMLParser(
-        resolve_entities=False,
-        no_network=True,
-        load_dtd=False,
-        dtd_validation=False,
-        huge_tree=False,
-        remove_comments=True,
-        remove_pis=True,
+    events = etree.iterparse(
+        io.BytesIO(source.raw), events=("start", "end"), resolve_entities=False, no_network=True,
+        load_dtd=False, dtd_validation=False, huge_tree=False, remove_comments=True, remove_pis=True,
     )
+    depth, ok = 0, True
     try:
-        root = etree.fromstring(source.raw, parser)
+        for event, el in events:
+            if event == "start":
+                depth += 1
+                if depth == 1:
+                    ok = reader.root(el)
+                continue
+            depth -= 1
+            if depth == 1 and ok:
+                reader.top(el)
+                el.clear()
+                parent = el.getparent()
+                while parent is not None and el.getprevious() is not None:
+                    del parent[0]
     except etree.XMLSyntaxError as err:
         line, col = err.position if err.position else (1, 1)
         message = str(err.msg or err).split(", line ")[0]
         return None, reader.spans, [Diagnostic(XML_SYNTAX, message, Span(source.file, line, col))]
-    data = reader.document(root)
-    return data, reader.spans, reader.diags
+    if not ok:
+        return None, reader.spans, reader.diags
+    return reader.data, reader.spans, reader.diags

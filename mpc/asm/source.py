@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import bisect
+import re
 from dataclasses import dataclass, field
+from functools import cache
 
 from mpc.diagnostics import BAD_ENCODING, FILE_TOO_LARGE, Diagnostic, Span
 
@@ -32,12 +34,23 @@ class Source:
         col = len(self.raw[start:offset].decode("utf-8", "replace")) + 1
         return Span(self.file, line + 1, col)
 
+    def attribute_span(self, offset: int, name: str) -> Span:
+        """The span of attribute `name` in the start tag at `offset` (the tag's span if absent)."""
+        end = self.raw.find(b">", offset)
+        found = _attribute(name).search(self.raw, offset, end if end != -1 else len(self.raw))
+        return self.span(found.start() + 1 if found else offset)
+
     def line_text(self, line: int) -> str:
         if not 1 <= line <= len(self._starts):
             return ""
         start = self._starts[line - 1]
         end = self._starts[line] - 1 if line < len(self._starts) else len(self.raw)
         return self.raw[start:end].decode("utf-8", "replace").rstrip("\r")
+
+
+@cache
+def _attribute(name: str) -> re.Pattern[bytes]:
+    return re.compile(rb"\s" + re.escape(name.encode()) + rb"\s*=")
 
 
 def admit(file: str, raw: bytes, max_bytes: int = MAX_BYTES) -> tuple[Source | None, list[Diagnostic]]:

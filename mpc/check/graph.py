@@ -29,12 +29,12 @@ from mpc.diagnostics import (
 
 def state_graph(asm: Asm) -> Any:
     """The directed graph of states (nodes) and transitions (edges) with known endpoints."""
-    graph = nx.MultiDiGraph()
+    graph = nx.DiGraph()
     graph.add_nodes_from(s.name for s in asm.states)
     names = set(graph)
     for t in asm.transitions:
         if t.origin in names and t.destination in names:
-            graph.add_edge(t.origin, t.destination, index=t.index)
+            graph.add_edge(t.origin, t.destination)
     return graph
 
 

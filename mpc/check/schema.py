@@ -26,10 +26,60 @@ _VALUE_RULES = {
 }
 
 
-def schema_diagnostics(data: Any, spans: SpanTable) -> Iterator[Diagnostic]:
-    """Every schema violation of `data`, as a diagnostic at the element it concerns."""
-    for error in schema.validator("asm").iter_errors(data):
+def schema_diagnostics(data: Any, spans: SpanTable, *, accelerate: bool = True) -> Iterator[Diagnostic]:
+    """Every schema violation of `data`, as a diagnostic at the element it concerns.
+
+    python-jsonschema is the reference and explains each error; jsonschema-rs (about 800x faster)
+    decides first whether there is anything to explain and where, so a valid 100,000-state file
+    costs milliseconds and an invalid one only the failing items' worth of Python validation.
+    """
+    for error in reference_errors(data, accelerate=accelerate):
         yield from _explain(error, data, spans)
+
+
+def reference_errors(data: Any, *, accelerate: bool = True) -> Iterator[Any]:
+    fast = schema.fast_validator("asm") if accelerate else None
+    if fast is None:
+        yield from schema.validator("asm").iter_errors(data)
+        return
+    if fast.is_valid(data):
+        return
+    failing = sorted({_item(list(e.instance_path)) for e in fast.iter_errors(data)}, key=str)
+    for prefix in failing:
+        yield from _errors_at(data, prefix)
+
+
+_ITEM_DEFS = {"states": "state", "transitions": "transition", "environment": "environment"}
+
+
+def _item(path: list[Any]) -> tuple[Any, ...]:
+    """The smallest independently checkable part holding an error: one state, transition, or env."""
+    if len(path) >= 2 and path[0] in ("states", "transitions") and isinstance(path[1], int):
+        return (path[0], path[1])
+    if path[:1] == ["environment"]:
+        return ("environment",)
+    return ()
+
+
+def _errors_at(data: Any, prefix: tuple[Any, ...]) -> Iterator[Any]:
+    ref = schema.validator("asm")
+    if not prefix:
+        # the document's own keys: check it with its item lists emptied (their items are checked apart)
+        skeleton = {k: ([] if k in ("states", "transitions") and isinstance(v, list) else v)
+                    for k, v in data.items()} if isinstance(data, dict) else data
+        for error in ref.iter_errors(skeleton):
+            path = list(error.absolute_path)
+            emptied = path == ["states"] and error.validator == "minItems" and data.get("states")
+            if not emptied and not (path[:1] == ["environment"]):
+                yield error
+        return
+    instance = data
+    for key in prefix:
+        instance = instance[key]
+    sub = ref.evolve(schema=schema.load("asm")["$defs"][_ITEM_DEFS[prefix[0]]])
+    for error in sub.iter_errors(instance):
+        error.path.extendleft(reversed(prefix))
+        yield error
 
 
 def _where(path: tuple[Any, ...]) -> str:

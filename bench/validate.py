@@ -1,0 +1,102 @@
+"""Benchmark `mpc validate`: ASMs of 1,000 / 10,000 / 100,000 states, and the cold start on Fig. 2.
+
+Run: .venv/bin/python bench/validate.py [--sizes 1000,10000,100000] [--repeat 10]
+Each size runs in its own process; peak memory is that process's maximum resident set size.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+MEASURE = """
+import resource, sys, time
+t = time.perf_counter()
+from mpc.cli import main
+code = main(["validate", "--format", "json", sys.argv[1]])
+wall = time.perf_counter() - t
+peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+print(f"{wall:.3f} {peak:.1f} {code}", file=sys.stderr)
+"""
+
+
+def chain(n: int) -> dict:
+    states = [{"name": f"s{i}", "type": "move", "movement": "guarded",
+               "path": [{"position": [0.1 + (i % 7) * 0.01, 0.6, 0.2]}], "velocity": 0.2}
+              for i in range(n)]
+    states += [{"name": "done", "type": "success"}, {"name": "failed", "type": "failure"}]
+    transitions = []
+    for i in range(n):
+        nxt = f"s{i + 1}" if i + 1 < n else "done"
+        transitions.append({"origin": f"s{i}", "destination": nxt, "events": [{"type": "success"}]})
+        transitions.append({"origin": f"s{i}", "destination": "failed",
+                            "events": [{"type": "timeout", "duration": 10.0}]})
+    return {"name": f"chain{n}", "states": states, "transitions": transitions}
+
+
+def write(n: int, kind: str, folder: Path) -> Path:
+    from mpc.asm.write_xml import to_xml
+
+    data = chain(n)
+    path = folder / f"chain{n}.{kind}"
+    if kind == "xml":
+        path.write_text(to_xml(data))
+    else:
+        import yaml
+
+        events = [{**t, "events": [e["type"] if e["type"] != "timeout" else {"timeout": {"duration": 10.0}}
+                                   for e in t["events"]]} for t in data["transitions"]]
+        path.write_text(yaml.safe_dump({"statemachine": {**data, "transitions": events}}, sort_keys=False))
+    return path
+
+
+def measure(path: Path) -> tuple[float, float]:
+    out = subprocess.run([sys.executable, "-c", MEASURE, str(path)], capture_output=True, text=True,
+                         cwd=ROOT, check=False)
+    wall, peak, _ = out.stderr.strip().splitlines()[-1].split()
+    return float(wall), float(peak)
+
+
+def timed(cmd: list[str]) -> float:
+    t = time.perf_counter()
+    subprocess.run(cmd, capture_output=True, check=False, cwd=ROOT)
+    return time.perf_counter() - t
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--sizes", default="1000,10000,100000")
+    parser.add_argument("--repeat", type=int, default=10)
+    args = parser.parse_args()
+    mpc = str(Path(sys.executable).with_name("mpc"))
+    with tempfile.TemporaryDirectory() as tmp:
+        print("| states | format | file size | validate wall | per 1k states | peak RSS |")
+        print("|---:|---|---:|---:|---:|---:|")
+        for n in map(int, args.sizes.split(",")):
+            for kind in ("xml", "yaml"):
+                path = write(n, kind, Path(tmp))
+                wall, peak = measure(path)
+                size = path.stat().st_size / 2**20
+                print(f"| {n:,} | {kind} | {size:.1f} MiB | {wall:.2f} s | {wall / n * 1000:.3f} s "
+                      f"| {peak:.0f} MiB |", flush=True)
+    fig2 = str(ROOT / "tasks" / "grasp_and_lift.xml")
+    imports = [sys.executable, "-c", "import click, lxml.etree, jsonschema, networkx, yaml"]
+    ours, theirs = [], []
+    for _ in range(args.repeat):  # interleaved, so both see the same machine load
+        ours.append(timed([mpc, "validate", fig2]))
+        theirs.append(timed(imports))
+    a, b = statistics.median(ours), statistics.median(theirs)
+    print(f"\ncold start (median of {args.repeat}): mpc validate Fig. 2 {a * 1000:.0f} ms; "
+          f"import click, lxml.etree, jsonschema, networkx, yaml {b * 1000:.0f} ms; ratio {a / b:.2f}")
+
+
+if __name__ == "__main__":
+    main()

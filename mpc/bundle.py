@@ -1,0 +1,132 @@
+"""Bundles: the executable FSM as plain data (schemas/bundle.schema.json); build, write, read."""
+
+from __future__ import annotations
+
+import contextlib
+import hashlib
+import json
+import os
+import tempfile
+from functools import cache
+from pathlib import Path, PurePath
+from typing import TYPE_CHECKING, Any
+
+import jsonschema
+from referencing import Registry, Resource
+
+from mpc import __version__, schema
+
+if TYPE_CHECKING:
+    from mpc.asm.model import Asm
+    from mpc.lower.embodiment import Embodiment
+
+FORMAT = "mpc-bundle"
+VERSION = "1.0"
+MAJOR = VERSION.split(".", maxsplit=1)[0]
+
+
+class BundleError(Exception):
+    """A bundle that cannot be used: unreadable, not JSON, tampered with, or of another version."""
+
+
+def canonical_json(data: Any) -> str:
+    """The canonical JSON the integrity hash is taken of."""
+    return json.dumps(data, sort_keys=True, separators=(",", ":"), ensure_ascii=False,
+                      allow_nan=False)
+
+
+def integrity(bundle: dict[str, Any]) -> str:
+    """sha256 of the canonical JSON of everything in `bundle` but its "integrity"."""
+    body = {k: v for k, v in bundle.items() if k != "integrity"}
+    return hashlib.sha256(canonical_json(body).encode("utf-8")).hexdigest()
+
+
+def build(asm: Asm, fsm: dict[str, Any], embodiment: Embodiment, source: bytes) -> dict[str, Any]:
+    """The bundle for `fsm`, lowered from `asm` (read from the bytes `source`) for `embodiment`."""
+    bundle: dict[str, Any] = {
+        "format": FORMAT,
+        "version": VERSION,
+        "compiler": f"mpc {__version__}",
+        "target": embodiment.name,
+        "source": {"file": PurePath(asm.file).name, "sha256": hashlib.sha256(source).hexdigest()},
+        "embodiment": {"name": embodiment.name, "sha256": embodiment.sha256,
+                       "description": _plain(embodiment.data)},
+        "asm": _plain(asm.to_data()),
+        "fsm": fsm,
+    }
+    bundle["integrity"] = integrity(bundle)
+    return bundle
+
+
+def _plain(data: Any) -> Any:
+    """`data` as JSON would give it back (tuples to lists), so a read bundle equals a built one."""
+    return json.loads(canonical_json(data))
+
+
+def dumps(bundle: dict[str, Any]) -> str:
+    """The bundle's text: keys sorted, 2-space indent, trailing newline; deterministic."""
+    return json.dumps(bundle, sort_keys=True, indent=2, ensure_ascii=False, allow_nan=False) + "\n"
+
+
+def write_atomic(path: str | os.PathLike[str], text: str) -> None:
+    """Write `text` to `path` so that readers see the old file or the new one, never a part."""
+    target = Path(path)
+    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent or ".")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as fh:
+            fh.write(text)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, target)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise
+
+
+def read(path: str | os.PathLike[str]) -> dict[str, Any]:
+    """Read and verify a bundle; raise BundleError saying what is wrong with it."""
+    try:
+        text = Path(path).read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as err:
+        raise BundleError(f"{path}: cannot read the bundle: {err}") from err
+    return loads(text, str(path))
+
+
+def loads(text: str, name: str = "<bundle>") -> dict[str, Any]:
+    """Parse and verify bundle text; see `read`."""
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as err:
+        raise BundleError(f"{name}: not valid JSON (truncated or corrupted?): {err.msg} at line "
+                          f"{err.lineno} column {err.colno}") from err
+    verify(data, name)
+    return data
+
+
+@cache
+def _validator() -> Any:
+    """The bundle schema's validator, its references to the ASM and embodiment schemas resolved."""
+    resources = [(s["$id"], Resource.from_contents(s))
+                 for s in (schema.load(n) for n in ("asm", "embodiment", "bundle"))]
+    root = schema.load("bundle")
+    cls = jsonschema.validators.validator_for(root)
+    return cls(root, registry=Registry().with_resources(resources))
+
+
+def verify(data: Any, name: str = "<bundle>") -> None:
+    """Raise BundleError unless `data` is an intact bundle of a version this mpc reads."""
+    if not isinstance(data, dict) or data.get("format") != FORMAT:
+        raise BundleError(f"{name}: not an mpc bundle (no \"format\": \"{FORMAT}\")")
+    version = data.get("version")
+    if not isinstance(version, str) or version.split(".", maxsplit=1)[0] != MAJOR:
+        raise BundleError(f"{name}: bundle version {version!r} is not supported; this mpc reads "
+                          f"version {MAJOR}.x (recompile the task with this mpc)")
+    if data.get("integrity") != integrity(data):
+        raise BundleError(f"{name}: integrity check failed: the bundle was modified or truncated "
+                          "after it was written (recompile it)")
+    errors = sorted(_validator().iter_errors(data), key=lambda e: list(e.path))
+    if errors:
+        where = "/".join(str(p) for p in errors[0].absolute_path) or "the top level"
+        raise BundleError(f"{name}: does not match schemas/bundle.schema.json at {where}: "
+                          f"{errors[0].message}")

@@ -1,0 +1,135 @@
+"""Lowering (Sec. 3.2): the translator and the per-embodiment factory turn an ASM into a bundle."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from mpc import bundle
+from mpc.asm.model import Asm
+from mpc.diagnostics import Diagnostic, Severity, finalize, has_errors
+from mpc.lower.embodiment import (
+    Embodiment,
+    EmbodimentError,
+    list_embodiments,
+    load_embodiment,
+    require,
+)
+from mpc.lower.factory import Factory
+from mpc.lower.translator import TranslationError, translate
+
+__all__ = [
+    "Embodiment",
+    "EmbodimentError",
+    "TranslationError",
+    "compile_asm",
+    "explain",
+    "list_embodiments",
+    "load_embodiment",
+    "lower",
+    "portability",
+    "targets",
+]
+
+
+def lower(asm: Asm, embodiment: Embodiment) -> tuple[dict[str, Any] | None, list[Diagnostic]]:
+    """The FSM of `asm` for `embodiment` (None when the mapping fails) and the diagnostics."""
+    fsm, diags = translate(asm, Factory(embodiment))
+    diags = finalize(diags)
+    return (None if has_errors(diags) else fsm), diags
+
+
+def compile_asm(asm: Asm, target: str,
+                source: bytes | None = None) -> tuple[dict[str, Any] | None, list[Diagnostic]]:
+    """The bundle of `asm` for the embodiment `target` (a name or a description path).
+
+    `source` is the ASM file's bytes (hashed into the bundle); read from `asm.file` when not
+    given, and the canonical ASM's JSON when that cannot be read either.
+    """
+    embodiment, diags = load_embodiment(target, asm.spans.at(()))
+    if embodiment is None:
+        return None, diags
+    fsm, diags = lower(asm, embodiment)
+    if fsm is None:
+        return None, diags
+    return bundle.build(asm, fsm, embodiment, _source_bytes(asm, source)), diags
+
+
+def _source_bytes(asm: Asm, source: bytes | None) -> bytes:
+    if source is not None:
+        return source
+    try:
+        return Path(asm.file).read_bytes()
+    except OSError:
+        return bundle.canonical_json(asm.to_data()).encode("utf-8")
+
+
+def explain(target: str) -> dict[str, Any]:
+    """The mapping table of `target` (like the paper's Tables 3 and 5) plus its event detectors.
+
+    Raises EmbodimentError when the target cannot be loaded.
+    """
+    emb = require(target)
+    return {
+        "name": emb.name,
+        "summary": emb.data.get("summary", ""),
+        "sensors": sorted(emb.capabilities),
+        "primitives": [_primitive_row(emb, p, m) for p, m in emb.data["primitives"].items()],
+        "events": [_event_row(e, m) for e, m in emb.data["events"].items()],
+        "hand": {"kind": emb.data["hand"]["kind"], "shapes": list(emb.shapes),
+                 "fallbacks": dict(emb.fallbacks)},
+    }
+
+
+def _primitive_row(emb: Embodiment, primitive: str, entry: Any) -> dict[str, Any]:
+    if not entry:
+        return {"primitive": primitive, "controller": None, "implementation": None,
+                "other_parameters": "", "parameters": [], "requires": []}
+    controller = emb.controller(entry["controller"])
+    return {
+        "primitive": primitive,
+        "controller": entry["controller"],
+        "implementation": controller["implementation"],
+        "other_parameters": entry.get("other_parameters", ""),
+        "parameters": list(entry.get("parameters") or []),
+        "requires": sorted(set(entry["requires"]) | set(controller["requires"])),
+    }
+
+
+def _event_row(event: str, entry: Any) -> dict[str, Any]:
+    return {
+        "event": event,
+        "combine": entry["combine"],
+        "detectors": [{"implementation": d["implementation"], "requires": list(d["requires"]),
+                       "negate": bool(d.get("negate", False))} for d in entry["detectors"]],
+    }
+
+
+def targets() -> list[dict[str, Any]]:
+    """The shipped embodiments: name, summary and the primitives each maps."""
+    rows = []
+    for name in list_embodiments():
+        embodiment, _ = load_embodiment(name)
+        if embodiment is not None:
+            rows.append({"name": name, "summary": embodiment.data.get("summary", ""),
+                         "maps": embodiment.mapped_primitives})
+    return rows
+
+
+def portability(asm: Asm, targets: list[str] | None = None) -> list[dict[str, Any]]:
+    """Per embodiment: does `asm` compile for it, and if not, why."""
+    rows = []
+    for target in targets if targets is not None else list_embodiments():
+        embodiment, diags = load_embodiment(target, asm.spans.at(()))
+        if embodiment is not None:
+            _, diags = lower(asm, embodiment)
+        errors = [d for d in diags if d.level is Severity.ERROR]
+        rows.append({
+            "target": target,
+            "compiles": not errors,
+            "errors": len(errors),
+            "notes": sum(d.level is Severity.NOTE for d in diags),
+            "reasons": [f"{d.code.code} {d.message}" for d in errors],
+            "diagnostics": [d.to_data() for d in diags],
+        })
+    return rows

@@ -1,0 +1,201 @@
+"""Lowering: embodiment descriptions (embodiments/NAME.yaml), loaded, validated and queried."""
+
+from __future__ import annotations
+
+import hashlib
+from collections.abc import Iterator, Mapping
+from dataclasses import dataclass
+from functools import cached_property
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from mpc import schema
+from mpc.diagnostics import BAD_EMBODIMENT, UNKNOWN_TARGET, Diagnostic, Span, did_you_mean
+from mpc.resources import data_dir
+
+# Capabilities every embodiment has; the rest are the keys of its `sensors` section.
+BASE_CAPABILITIES = ("arm", "hand", "clock")
+# The shapes a hand is assumed to have while its description lists no `hand.shapes`.
+DEFAULT_SHAPES = {
+    "parallel": ("open", "closed", "parallel_preshape", "parallel"),
+    "three_finger": (
+        "open", "closed", "cylindrical_preshape", "cylindrical", "spherical_preshape",
+        "spherical", "hook", "pinch_grasp_preshape", "pinch_grasp",
+    ),
+}
+
+
+class EmbodimentError(Exception):
+    """An embodiment that cannot be loaded; `diagnostics` says why."""
+
+    def __init__(self, diagnostics: list[Diagnostic]) -> None:
+        super().__init__("; ".join(d.message for d in diagnostics))
+        self.diagnostics = diagnostics
+
+
+@dataclass(frozen=True)
+class Embodiment:
+    """A validated embodiment description: the YAML as data, its file and its hash."""
+
+    name: str
+    file: str  # as shown in diagnostics: embodiments/NAME.yaml or the path given
+    data: Mapping[str, Any]
+    sha256: str
+
+    @cached_property
+    def capabilities(self) -> frozenset[str]:
+        return frozenset(BASE_CAPABILITIES) | frozenset(self.data.get("sensors") or {})
+
+    @cached_property
+    def shapes(self) -> tuple[str, ...]:
+        hand = self.data["hand"]
+        if hand.get("shapes"):
+            return tuple(hand["shapes"])
+        return DEFAULT_SHAPES[hand["kind"]]
+
+    @property
+    def fallbacks(self) -> Mapping[str, str]:
+        return self.data["hand"].get("fallbacks") or {}
+
+    def primitive(self, name: str) -> Mapping[str, Any] | None:
+        return (self.data.get("primitives") or {}).get(name)
+
+    def controller(self, name: str) -> Mapping[str, Any]:
+        return self.data["controllers"][name]
+
+    def event(self, name: str) -> Mapping[str, Any] | None:
+        return (self.data.get("events") or {}).get(name)
+
+    @property
+    def mapped_primitives(self) -> list[str]:
+        return [p for p, m in (self.data.get("primitives") or {}).items() if m]
+
+    @property
+    def workspace(self) -> tuple[tuple[float, ...], tuple[float, ...]]:
+        ws = self.data["workspace"]
+        return tuple(ws["min"]), tuple(ws["max"])
+
+    def pads(self) -> list[str]:
+        return list((self.data["sensors"].get("tactile") or {}).get("pads") or [])
+
+    def finger_joints(self) -> list[str]:
+        return list(self.data["hand"]["joints"])
+
+
+def list_embodiments() -> list[str]:
+    """The names of the shipped embodiments, sorted."""
+    return sorted(p.stem for p in data_dir("embodiments").glob("*.yaml"))
+
+
+def load_embodiment(
+    target: str, span: Span | None = None
+) -> tuple[Embodiment | None, list[Diagnostic]]:
+    """Load and validate the embodiment `target` (a shipped name or a path to a .yaml file)."""
+    where = span or Span("<target>")
+    path, shown = _locate(target)
+    if path is None:
+        return None, [_unknown(target, where)]
+    try:
+        raw = path.read_bytes()
+    except OSError as err:
+        return None, [Diagnostic(UNKNOWN_TARGET, f"cannot read '{shown}': {err.strerror}", where)]
+    return parse_embodiment(raw, shown)
+
+
+def require(target: str) -> Embodiment:
+    """The embodiment `target`, raising EmbodimentError when it cannot be loaded."""
+    embodiment, diags = load_embodiment(target)
+    if embodiment is None:
+        raise EmbodimentError(diags)
+    return embodiment
+
+
+def parse_embodiment(raw: bytes, file: str) -> tuple[Embodiment | None, list[Diagnostic]]:
+    """Validate description bytes: YAML, then the schema, then cross references."""
+    try:
+        data = yaml.safe_load(raw.decode("utf-8"))
+    except (UnicodeDecodeError, yaml.YAMLError) as err:
+        return None, [Diagnostic(BAD_EMBODIMENT, f"not a readable YAML file: {err}", Span(file))]
+    lines = _line_table(raw)
+    diags = [_at(file, lines, path, msg) for path, msg in _problems(data)]
+    if diags:
+        return None, diags
+    return Embodiment(data["name"], file, data, hashlib.sha256(raw).hexdigest()), []
+
+
+def _locate(target: str) -> tuple[Path | None, str]:
+    if target in list_embodiments():
+        return data_dir("embodiments") / f"{target}.yaml", f"embodiments/{target}.yaml"
+    path = Path(target)
+    if path.suffix in (".yaml", ".yml") and path.is_file():
+        return path, target
+    return None, target
+
+
+def _unknown(target: str, span: Span) -> Diagnostic:
+    names = list_embodiments()
+    hint = did_you_mean(target, names) or f"the embodiments are {', '.join(names)}"
+    return Diagnostic(UNKNOWN_TARGET, f"no embodiment '{target}'", span, hint)
+
+
+def _problems(data: Any) -> Iterator[tuple[tuple[Any, ...], str]]:
+    errors = sorted(schema.validator("embodiment").iter_errors(data), key=lambda e: list(e.path))
+    for error in errors:
+        yield tuple(error.absolute_path), error.message
+    if not errors:
+        yield from _references(data)
+
+
+def _references(data: Mapping[str, Any]) -> Iterator[tuple[tuple[Any, ...], str]]:
+    controllers = data["controllers"]
+    for prim, entry in data["primitives"].items():  # absent or null: not mapped
+        if entry and entry["controller"] not in controllers:
+            yield ("primitives", prim, "controller"), (
+                f"primitive '{prim}' names the controller '{entry['controller']}', "
+                f"which is not in the catalogue ({', '.join(controllers)})")
+    hand = data["hand"]
+    shapes = set(hand.get("shapes") or DEFAULT_SHAPES[hand["kind"]])
+    reachable = shapes | set(hand.get("fallbacks") or {})
+    for name, entry in controllers.items():
+        shape = entry["defaults"].get("hand_shape")
+        if shape is not None and shape not in reachable:
+            yield ("controllers", name, "defaults", "hand_shape"), (
+                f"the default hand shape '{shape}' is not a shape of the hand")
+    for lacking, closest in (hand.get("fallbacks") or {}).items():
+        if closest not in shapes:
+            yield ("hand", "fallbacks", lacking), (
+                f"fallback '{lacking}' -> '{closest}': the hand has no shape '{closest}'")
+
+
+def _line_table(raw: bytes) -> dict[tuple[Any, ...], tuple[int, int]]:
+    """Line and column of every mapping key and sequence item, by JSON path."""
+    try:
+        root = yaml.compose(raw.decode("utf-8"))
+    except (UnicodeDecodeError, yaml.YAMLError):
+        return {}
+    table: dict[tuple[Any, ...], tuple[int, int]] = {}
+    stack: list[tuple[tuple[Any, ...], Any]] = [((), root)]
+    while stack:
+        path, node = stack.pop()
+        if node is None:
+            continue
+        table.setdefault(path, (node.start_mark.line + 1, node.start_mark.column + 1))
+        if isinstance(node, yaml.MappingNode):
+            for key, value in node.value:
+                table[(*path, key.value)] = (key.start_mark.line + 1, key.start_mark.column + 1)
+                stack.append(((*path, key.value), value))
+        elif isinstance(node, yaml.SequenceNode):
+            stack.extend(((*path, i), item) for i, item in enumerate(node.value))
+    return table
+
+
+def _at(file: str, lines: dict[tuple[Any, ...], tuple[int, int]], path: tuple[Any, ...],
+        message: str) -> Diagnostic:
+    while path and path not in lines:
+        path = path[:-1]
+    line, col = lines.get(path, (1, 1))
+    where = "/".join(str(p) for p in path) or "the document"
+    return Diagnostic(BAD_EMBODIMENT, f"invalid embodiment description at {where}: {message}",
+                      Span(file, line, col))

@@ -1,0 +1,168 @@
+"""Lowering: the factory (Sec. 3.2), per embodiment, driven by its description.
+
+The factory maps ONE abstract state or ONE abstract event at a time to a concrete controller or
+to concrete detectors, seeing also the ASM's environment. An optional hook module
+`mpc/lower/hooks/<embodiment>.py` may choose the controller or the hand shape.
+"""
+
+from __future__ import annotations
+
+import importlib
+import importlib.util
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from functools import lru_cache
+from pathlib import PurePath
+from types import ModuleType
+from typing import Any
+
+from mpc.asm.model import Environment, Event, SpanTable, State, Transition
+from mpc.diagnostics import (
+    BAD_VALUE,
+    MISSING_SENSOR,
+    UNMAPPED_EVENT,
+    UNMAPPED_PRIMITIVE,
+    Diagnostic,
+    Span,
+)
+from mpc.lower import params as concrete
+from mpc.lower.embodiment import Embodiment
+
+SENSOR_NAMES = {
+    "arm": "arm control",
+    "hand": "a hand",
+    "clock": "a clock",
+    "wrist_ft": "a wrist force-torque sensor (wrist_ft)",
+    "tactile": "tactile sensors (tactile)",
+    "joint_encoders": "joint encoders (joint_encoders)",
+}
+
+
+@dataclass(frozen=True)
+class StateContext:
+    """What the translator tells the factory about a state besides the state itself."""
+
+    environment: Environment
+    spans: SpanTable
+    entry: tuple[float, float, float] | None = None  # tool position on entry, when known
+
+
+@dataclass
+class MappedState:
+    controller: str | None = None
+    implementation: str | None = None
+    params: dict[str, Any] | None = None
+    sensors: list[str] = field(default_factory=list)
+    diagnostics: list[Diagnostic] = field(default_factory=list)
+
+
+@lru_cache(maxsize=64)
+def _basename(file: str) -> str:
+    return PurePath(file).name
+
+
+def span_data(span: Span) -> dict[str, Any]:
+    """A span as bundles hold it: the file's basename only."""
+    return {"file": _basename(span.file), "line": span.line, "col": span.col}
+
+
+def load_hook(name: str) -> ModuleType | None:
+    """The module mpc.lower.hooks.<name>, if there is one."""
+    module = f"mpc.lower.hooks.{name}"
+    if not name.isidentifier() or importlib.util.find_spec(module) is None:
+        return None
+    return importlib.import_module(module)
+
+
+class Factory:
+    """Maps abstract states and events to one embodiment's controllers and detectors."""
+
+    def __init__(self, embodiment: Embodiment, hook: ModuleType | None = None) -> None:
+        self.embodiment = embodiment
+        self.hook = hook if hook is not None else load_hook(embodiment.name)
+
+    # --- states ---------------------------------------------------------------------------
+
+    def map_state(self, state: State, ctx: StateContext) -> MappedState:
+        """The controller, concrete parameters and sensors for one ASM state."""
+        if state.terminal:
+            return MappedState()
+        entry = self.embodiment.primitive(state.type)
+        if not entry:
+            return MappedState(diagnostics=[self._unmapped(state)])
+        obj = ctx.environment.object(state.params.get("object"))
+        name = self._hook("choose_controller", state, obj) or entry["controller"]
+        controller = self.embodiment.controller(name)
+        sensors = sorted(set(entry["requires"]) | set(controller["requires"]))
+        out = MappedState(name, controller["implementation"], None, sensors)
+        out.diagnostics += self._missing(sensors, f"{state.type} -> {name}", state.span)
+        build = concrete.Build(
+            self.embodiment, state, obj, ctx.environment, ctx.spans,
+            {**controller["defaults"], **(entry.get("defaults") or {})},
+            entry.get("stand_off") or {}, ctx.entry, self._hook("hand_shape", state, obj),
+        )
+        out.params = concrete.build(controller["implementation"], build)
+        out.diagnostics += build.diagnostics
+        return out
+
+    def _hook(self, function: str, state: State, obj: Any) -> Any:
+        fn = getattr(self.hook, function, None)
+        return fn(state, obj, self.embodiment) if callable(fn) else None
+
+    def _unmapped(self, state: State) -> Diagnostic:
+        emb = self.embodiment
+        return Diagnostic(
+            UNMAPPED_PRIMITIVE,
+            f"{emb.name} has no controller for the primitive '{state.type}' "
+            f"(state '{state.name}'): {emb.name} maps {', '.join(emb.mapped_primitives)}",
+            state.span,
+            f"compile for an embodiment that maps '{state.type}', or describe the task "
+            "without it",
+        )
+
+    def _missing(self, needs: list[str], what: str, span: Span) -> list[Diagnostic]:
+        lacking = [n for n in needs if n not in self.embodiment.capabilities]
+        if not lacking:
+            return []
+        names = ", ".join(SENSOR_NAMES.get(n, n) for n in lacking)
+        return [Diagnostic(MISSING_SENSOR,
+                           f"{self.embodiment.name} lacks {names}, which {what} needs", span)]
+
+    # --- events ---------------------------------------------------------------------------
+
+    def map_event(self, event: Event, transition: Transition,
+                  environment: Environment) -> tuple[dict[str, Any] | None, list[Diagnostic]]:
+        """The concrete condition (one or more detectors) for one abstract event."""
+        del transition, environment  # the shipped detectors need neither; hooks may
+        entry = self.embodiment.event(event.type)
+        if not entry:
+            return None, [Diagnostic(UNMAPPED_EVENT,
+                                     f"{self.embodiment.name} has no detector for the event "
+                                     f"'{event.type}'", event.span)]
+        diags: list[Diagnostic] = []
+        detectors = []
+        for det in entry["detectors"]:
+            diags += self._missing(list(det["requires"]),
+                                   f"the {event.type} detector {det['implementation']}", event.span)
+            params, problems = self._detector_params(det, event)
+            diags += problems
+            detectors.append({"implementation": det["implementation"], "params": params,
+                              "negate": bool(det.get("negate", False))})
+        mapped = {"event": event.type, "span": span_data(event.span),
+                  "combine": entry["combine"], "detectors": detectors}
+        return mapped, diags
+
+    def _detector_params(self, det: Mapping[str, Any],
+                         event: Event) -> tuple[dict[str, Any], list[Diagnostic]]:
+        params = dict(det["params"])
+        kind = det["implementation"]
+        if kind == "timer":
+            if event.duration is None:
+                return params, [Diagnostic(BAD_VALUE, "a timeout event needs a duration (s)",
+                                           event.span, "write e.g. duration=\"20.0\"")]
+            params["duration"] = event.duration
+        elif kind in ("tactile_contact", "tactile_release"):
+            params.setdefault("pads", self.embodiment.pads())
+        elif kind == "finger_closure":
+            params.setdefault("joints", self.embodiment.finger_joints())
+        return params, []

@@ -1,0 +1,274 @@
+"""Lowering: concrete controller parameters (DESIGN.md), one builder per implementation."""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+from mpc.asm.model import Environment, EnvObject, SpanTable, State, Waypoint
+from mpc.diagnostics import (
+    FALLBACK,
+    MISSING_PARAM,
+    NO_FALLBACK,
+    OUT_OF_WORKSPACE,
+    UNMAPPED_PRIMITIVE,
+    Diagnostic,
+    Span,
+)
+from mpc.lower import geometry
+from mpc.lower.embodiment import Embodiment
+
+PLACE_PRESS = 0.01  # m: a place aims this far below resting contact, so the force stop fires
+PLACE_MARGIN = 0.05  # m: a place controller may travel this much past the expected contact
+
+
+@dataclass
+class Build:
+    """Everything one state's builder sees: the state, its object, the merged defaults."""
+
+    embodiment: Embodiment
+    state: State
+    obj: EnvObject | None
+    environment: Environment
+    spans: SpanTable
+    defaults: Mapping[str, Any]
+    stand_off: Mapping[str, float]
+    entry: tuple[float, float, float] | None
+    hand_shape_hint: str | None = None
+    diagnostics: list[Diagnostic] = field(default_factory=list)
+    path: tuple[Waypoint, ...] = field(init=False)
+
+    def __post_init__(self) -> None:
+        self.path = self.state.path  # the model builds the waypoints on each access
+
+    def get(self, abstract: str, concrete: str | None = None) -> Any:
+        """The ASM parameter `abstract` if given, else the default of `concrete`."""
+        value = self.state.params.get(abstract)
+        return value if value is not None else self.defaults.get(concrete or abstract)
+
+    def error(self, code: Any, message: str, span: Span | None = None,
+              hint: str | None = None) -> None:
+        self.diagnostics.append(Diagnostic(code, message, span or self.state.span, hint))
+
+    @property
+    def where(self) -> str:
+        return f"state '{self.state.name}' ({self.state.type})"
+
+
+# --- hand shapes ---------------------------------------------------------------------------
+
+
+def hand_shape(b: Build, default: str | None) -> str | None:
+    """The concrete shape for the state's hand_shape (or `default`), applying fallbacks."""
+    wanted = b.state.params.get("hand_shape") or b.hand_shape_hint
+    if wanted is None:
+        return default
+    span = b.state.param_span("hand_shape")
+    emb = b.embodiment
+    if wanted in emb.shapes:
+        return str(wanted)
+    if wanted in emb.fallbacks:
+        closest = emb.fallbacks[wanted]
+        b.diagnostics.append(Diagnostic(
+            FALLBACK, f"{emb.name} has no hand shape '{wanted}'; {b.where} uses '{closest}'", span))
+        return closest
+    b.error(NO_FALLBACK, f"{b.where} needs the hand shape '{wanted}', which {emb.name} lacks "
+            f"and has no fallback for", span,
+            f"{emb.name} has the shapes {', '.join(emb.shapes)}")
+    return default
+
+
+# --- motion targets ------------------------------------------------------------------------
+
+
+def _pose_estimate(obj: EnvObject | None) -> dict[str, Any] | None:
+    if obj is None:
+        return None
+    return {"position": geometry.vec(obj.position),
+            "orientation": geometry.quat_from_euler_deg(obj.orientation)}
+
+
+def _path_waypoints(b: Build) -> list[dict[str, Any]]:
+    out = []
+    for k, w in enumerate(b.path):
+        orientation = None if w.orientation is None else geometry.quat_from_euler_deg(w.orientation)
+        out.append({"position": geometry.vec(w.position), "orientation": orientation})
+        _check_workspace(b, w.position, b.spans.at(("states", b.state.index, "path", k)), k + 1)
+    return out
+
+
+def _check_workspace(b: Build, position: Any, span: Span, number: int | None = None) -> None:
+    low, high = b.embodiment.workspace
+    why = geometry.outside(position, low, high)
+    if why:
+        what = f"waypoint {number}" if number else "the target"
+        at = ", ".join(f"{v:g}" for v in position)
+        b.error(OUT_OF_WORKSPACE, f"{what} of {b.where} at ({at}) is outside {b.embodiment.name}'s "
+                f"workspace: {'; '.join(why)}", span,
+                f"the workspace is {list(low)} .. {list(high)} (task frame, m)")
+
+
+def _rest_height(b: Build) -> float:
+    """Tool height at which the state's object, held at its centre, touches the surface."""
+    surface = float((b.environment.surface or {}).get("height", 0.0))
+    if b.obj is None:
+        return surface + 0.02
+    return surface + max(b.obj.position[2] - surface, 0.0)
+
+
+def _stand_off_waypoint(b: Build) -> list[dict[str, Any]]:
+    obj = b.obj
+    if obj is None:  # no arm motion, only the hand shape (the checker warns: MPC204)
+        return []
+    movement = b.state.params.get("movement", "free")
+    distance = b.state.params.get("distance")
+    if distance is None:
+        distance = b.stand_off.get(movement, 0.12)
+    position = geometry.stand_off(obj.position, obj.approach, float(distance))
+    _check_workspace(b, position, b.state.span)
+    return [{"position": position, "orientation": geometry.approach_quat(obj.approach,
+                                                                         obj.orientation[2])}]
+
+
+def _place_down_waypoint(b: Build) -> list[dict[str, Any]]:
+    if b.entry is None:
+        b.error(UNMAPPED_PRIMITIVE,
+                f"{b.where}: {b.embodiment.name} places with the transport controller and needs "
+                "to know where to put the object down",
+                hint="give the place state a path, or reach it from a state with a path")
+        return []
+    position = geometry.vec((b.entry[0], b.entry[1], _rest_height(b) - PLACE_PRESS))
+    _check_workspace(b, position, b.state.span)
+    return [{"position": position, "orientation": None}]
+
+
+def _waypoints(b: Build) -> list[dict[str, Any]]:
+    if b.path:
+        return _path_waypoints(b)
+    if b.state.type == "place":
+        return _place_down_waypoint(b)
+    if b.state.type in ("move", "transport", "push"):
+        return _stand_off_waypoint(b)
+    return []
+
+
+def _last_target(b: Build) -> list[float] | None:
+    waypoints = _path_waypoints(b)
+    if not waypoints:
+        b.error(MISSING_PARAM, f"{b.where} has no path to slide the object along",
+                hint="add a path with the target position")
+        return None
+    return waypoints[-1]["position"]
+
+
+# --- builders, one per implementation --------------------------------------------------------
+
+
+def transport(b: Build) -> dict[str, Any]:
+    d = b.defaults
+    return {
+        "waypoints": _waypoints(b),
+        "mode": b.get("movement", "mode"),
+        "fixed_axes": list(b.get("fixed_axes") or []),
+        "max_velocity": b.get("velocity", "max_velocity"),
+        "max_angular_velocity": d["max_angular_velocity"],
+        "max_acceleration": b.get("acceleration", "max_acceleration"),
+        "force_threshold": b.get("force_threshold"),
+        "position_tolerance": d["position_tolerance"],
+        "orientation_tolerance": d["orientation_tolerance"],
+        "hand_shape": hand_shape(b, d.get("hand_shape")),
+        "hold": bool(d["hold"]),
+    }
+
+
+def place(b: Build) -> dict[str, Any]:
+    max_distance = b.defaults["max_distance"]
+    if b.path:
+        _path_waypoints(b)  # only checked: the place controller moves down to contact
+    if b.entry is not None:
+        max_distance = round(max(b.entry[2] - _rest_height(b), 0.0) + PLACE_MARGIN, 6)
+    return {
+        "velocity": b.get("velocity"),
+        "force_threshold": b.get("force_threshold"),
+        "max_distance": max_distance,
+        "direction": geometry.vec(b.defaults["direction"]),
+        "hold": bool(b.defaults["hold"]),
+    }
+
+
+def release(b: Build) -> dict[str, Any]:
+    return {
+        "hand_shape": hand_shape(b, b.defaults["hand_shape"]),
+        "open_time": b.defaults["open_time"],
+        "retreat_velocity": b.get("velocity", "retreat_velocity"),
+        "retreat_distance": b.get("distance", "retreat_distance"),
+        "force_threshold": b.get("force_threshold"),
+    }
+
+
+def grasp(b: Build) -> dict[str, Any]:
+    return {
+        "hand_shape": hand_shape(b, b.defaults["hand_shape"]),
+        "contact_force": b.defaults["contact_force"],
+        "grip_force": b.get("grip_force"),
+        "close_velocity": b.get("velocity", "close_velocity"),
+        "settle_time": b.defaults["settle_time"],
+    }
+
+
+def robust_grasp(b: Build) -> dict[str, Any]:
+    d = b.defaults
+    return {
+        "hand_shape": hand_shape(b, d["hand_shape"]),
+        "vx": d["vx"],
+        "vz": b.get("velocity", "vz"),
+        "torque_threshold": d["torque_threshold"],
+        "fz_threshold": d["fz_threshold"],
+        "contact_force": d["contact_force"],
+        "grip_force": b.get("grip_force"),
+        "max_approach": d["max_approach"],
+    }
+
+
+def naive_grasp(b: Build) -> dict[str, Any]:
+    d = b.defaults
+    return {
+        "hand_shape": hand_shape(b, d["hand_shape"]),
+        "max_approach": d["max_approach"],
+        "contact_force": d["contact_force"],
+        "grip_force": b.get("grip_force"),
+    }
+
+
+def slide(b: Build) -> dict[str, Any]:
+    d = b.defaults
+    force_range = b.state.params.get("force_range") or (d["force_min"], d["force_max"])
+    return {
+        "target": _last_target(b),
+        "force_min": force_range[0],
+        "force_max": force_range[1],
+        "velocity": b.get("velocity"),
+        "down_velocity": d["down_velocity"],
+        "position_tolerance": d["position_tolerance"],
+        "hand_shape": hand_shape(b, d["hand_shape"]),
+    }
+
+
+BUILDERS: dict[str, Callable[[Build], dict[str, Any]]] = {
+    "transport": transport,
+    "place": place,
+    "release": release,
+    "grasp": grasp,
+    "robust_grasp": robust_grasp,
+    "naive_grasp": naive_grasp,
+    "slide": slide,
+}
+
+
+def build(implementation: str, b: Build) -> dict[str, Any]:
+    """The concrete parameters of `implementation` for the state in `b`, plus the object."""
+    params = BUILDERS[implementation](b)
+    params["object"] = b.obj.name if b.obj else None
+    params["object_pose_estimate"] = _pose_estimate(b.obj)
+    return params

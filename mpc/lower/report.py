@@ -1,0 +1,74 @@
+"""Lowering: plain-text tables of explain(), targets() and portability() for the CLI to print."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+
+def table(headers: Sequence[str], rows: Sequence[Sequence[str]]) -> str:
+    """A left-aligned text table with a rule under the headers; trailing spaces stripped."""
+    widths = [max([len(h)] + [len(r[i]) for r in rows]) for i, h in enumerate(headers)]
+
+    def line(cells: Sequence[str]) -> str:
+        return "  ".join(c.ljust(w) for c, w in zip(cells, widths, strict=True)).rstrip()
+
+    out = [line(headers), line(["-" * w for w in widths])]
+    out += [line(r) for r in rows]
+    return "\n".join(out) + "\n"
+
+
+def _words(items: Sequence[str]) -> str:
+    return ", ".join(items) if items else "-"
+
+
+def explain_text(info: dict[str, Any]) -> str:
+    """The mapping table of one embodiment (like the paper's Tables 3 and 5), then its events."""
+    prims = [
+        [
+            r["primitive"],
+            r["controller"] or "-",
+            r["implementation"] or "-",
+            r["other_parameters"] or "-",
+            _words(r["requires"]),
+        ]
+        for r in info["primitives"]
+    ]
+    events = [
+        [
+            r["event"],
+            r["combine"],
+            _words([("not " if d["negate"] else "") + d["implementation"] for d in r["detectors"]]),
+            _words(sorted({s for d in r["detectors"] for s in d["requires"]})),
+        ]
+        for r in info["events"]
+    ]
+    hand = info["hand"]
+    fallbacks = [f"{k} -> {v}" for k, v in hand["fallbacks"].items()]
+    return "\n".join([
+        f"{info['name']}: {info['summary']}",
+        f"sensors: {_words(info['sensors'])}",
+        "",
+        table(["abstract primitive", "controller", "implementation", "other parameters",
+               "control and sensor requirements"], prims),
+        table(["abstract event", "combine", "detectors", "sensors"], events),
+        f"hand ({hand['kind']}): {_words(hand['shapes'])}",
+        f"fallbacks: {_words(fallbacks)}",
+        "",
+    ])
+
+
+def targets_text(rows: Sequence[dict[str, Any]]) -> str:
+    """One line per embodiment: name, the primitives it maps, summary."""
+    return table(["target", "maps", "summary"],
+                 [[r["name"], _words(r["maps"]), r["summary"]] for r in rows])
+
+
+def portability_text(rows: Sequence[dict[str, Any]]) -> str:
+    """One line per embodiment: compiles or not, and the first reason when not."""
+    body = []
+    for r in rows:
+        why = r["reasons"][0] if r["reasons"] else (f"{r['notes']} note(s)" if r["notes"] else "")
+        more = f" (+{len(r['reasons']) - 1} more)" if len(r["reasons"]) > 1 else ""
+        body.append([r["target"], "yes" if r["compiles"] else "no", why + more])
+    return table(["target", "compiles", "why"], body)

@@ -1,0 +1,152 @@
+"""Lowering: the translator (Sec. 3.2), embodiment independent.
+
+It walks the ASM, keeps the book, asks the factory for one state or one event at a time and
+builds the FSM, then asserts the translation rules:
+  - each ASM state corresponds to exactly one FSM state;
+  - each ASM transition corresponds to exactly one FSM transition;
+  - each abstract event is represented by one or more concrete conditions (detectors).
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from typing import Any
+
+from mpc.asm.defaults import environment_or_default
+from mpc.asm.model import Asm, Environment, SpanTable, State
+from mpc.asm.vocabulary import ARM_MOTIONS
+from mpc.diagnostics import Diagnostic
+from mpc.lower.factory import Factory, MappedState, StateContext, span_data
+
+Position = tuple[float, float, float]
+PASS_THROUGH = ("grasp", "release")  # states that leave the tool about where it entered
+
+
+class TranslationError(AssertionError):
+    """The FSM broke a translation rule: a bug in mpc, not in the input."""
+
+
+def translate(asm: Asm, factory: Factory) -> tuple[dict[str, Any], list[Diagnostic]]:
+    """The embodiment-specific FSM of `asm` and every diagnostic the factory raised."""
+    diags: list[Diagnostic] = []
+    entries = entry_positions(asm)
+    environment = environment_of(asm)
+    states = []
+    for state in asm.states:
+        ctx = StateContext(environment, asm.spans, entries.get(state.name))
+        mapped = factory.map_state(state, ctx)
+        diags += mapped.diagnostics
+        states.append(_fsm_state(state, mapped))
+    transitions = []
+    for t in asm.transitions:
+        events = []
+        for event in t.events:
+            mapped_event, problems = factory.map_event(event, t, environment)
+            diags += problems
+            events.append(mapped_event or _unmapped_event(event.type, event.span))
+        transitions.append({"index": t.index, "origin": t.origin, "destination": t.destination,
+                            "span": span_data(t.span), "events": events})
+    fsm = {"initial": asm.initial, "states": states, "transitions": transitions}
+    check_rules(asm, fsm)
+    return fsm, diags
+
+
+def environment_of(asm: Asm) -> Environment:
+    """The ASM's environment, or DESIGN.md's default one when it names no object."""
+    data = environment_or_default(dict(asm.data))
+    if data is asm.data.get("environment"):
+        return asm.environment
+    return Asm.from_data({"states": [], "environment": data}, SpanTable(asm.file)).environment
+
+
+def _fsm_state(state: State, mapped: MappedState) -> dict[str, Any]:
+    return {
+        "name": state.name,
+        "asm_state": state.name,
+        "primitive": state.type,
+        "span": span_data(state.span),
+        "terminal": state.type if state.terminal else None,
+        "controller": mapped.controller,
+        "implementation": mapped.implementation,
+        "params": mapped.params,
+        "sensors": mapped.sensors,
+    }
+
+
+def _unmapped_event(kind: str, span: Any) -> dict[str, Any]:
+    # Stands in for an event the factory could not map (already an error): keeps the FSM 1:1.
+    return {"event": kind, "span": span_data(span), "combine": "all", "detectors": []}
+
+
+def check_rules(asm: Asm, fsm: dict[str, Any]) -> None:
+    """Raise TranslationError unless `fsm` keeps the translation rules for `asm`."""
+    states, transitions = fsm["states"], fsm["transitions"]
+    if [s["asm_state"] for s in states] != [s.name for s in asm.states]:
+        raise TranslationError("each ASM state must correspond to exactly one FSM state")
+    if [t["index"] for t in transitions] != [t.index for t in asm.transitions]:
+        raise TranslationError("each ASM transition must correspond to exactly one FSM transition")
+    for fsm_t, asm_t in zip(transitions, asm.transitions, strict=True):
+        if (fsm_t["origin"], fsm_t["destination"]) != (asm_t.origin, asm_t.destination):
+            raise TranslationError(f"FSM transition {asm_t.index} does not link its ASM origin")
+        if [e["event"] for e in fsm_t["events"]] != [e.type for e in asm_t.events]:
+            raise TranslationError(f"FSM transition {asm_t.index} lost or reordered an event")
+
+
+def conditions_complete(fsm: dict[str, Any]) -> bool:
+    """Every abstract event has one or more concrete detectors (true of every compiled FSM)."""
+    return all(e["detectors"] for t in fsm["transitions"] for e in t["events"])
+
+
+# --- book-keeping: where the tool is when a state starts ---------------------------------------
+
+
+def _exit_of(state: State) -> Position | None:
+    if state.type in ARM_MOTIONS and state.path:
+        return state.path[-1].position
+    return None
+
+
+def entry_positions(asm: Asm) -> dict[str, Position]:
+    """Tool positions on entry, where every way into a state ends at the same known point.
+
+    A state's exit is the last waypoint of its path; grasp and release keep their entry. A
+    state's entry is known when all its predecessors' exits are known and equal. Computed as a
+    fixed point by a work list, so the result does not depend on the order of the transitions.
+    """
+    by_name = {s.name: s for s in asm.states}
+    preds: dict[str, set[str]] = {name: set() for name in by_name}
+    succs: dict[str, set[str]] = {name: set() for name in by_name}
+    for t in asm.transitions:
+        if t.origin in by_name and t.destination in by_name:
+            preds[t.destination].add(t.origin)
+            succs[t.origin].add(t.destination)
+    pending = {name: len(p) for name, p in preds.items()}
+    exits: dict[str, Position | None] = {}
+    entries: dict[str, Position | None] = {}
+    queue = deque(name for name in by_name if by_name[name].type not in PASS_THROUGH)
+    queue.extend(n for n in by_name if by_name[n].type in PASS_THROUGH and not pending[n])
+    while queue:
+        name = queue.popleft()
+        if name in exits:
+            continue
+        state = by_name[name]
+        if state.type in PASS_THROUGH:
+            exits[name] = _entry(name, preds, exits)
+        else:
+            exits[name] = _exit_of(state)
+        for succ in succs[name]:
+            pending[succ] -= 1
+            if pending[succ] == 0:
+                entries[succ] = _entry(succ, preds, exits)
+                if by_name[succ].type in PASS_THROUGH:
+                    queue.append(succ)
+    return {name: pos for name, pos in entries.items() if pos is not None}
+
+
+def _entry(
+    name: str, preds: dict[str, set[str]], exits: dict[str, Position | None]
+) -> Position | None:
+    found = {exits.get(p) for p in preds[name]}
+    if len(found) == 1:
+        return found.pop()
+    return None

@@ -1,0 +1,144 @@
+"""Bundles: round trip, byte-identical output, tampering, truncation, versions, atomic writes."""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from mpc import bundle
+from mpc.asm.model import Asm, SpanTable
+from mpc.lower import compile_asm
+
+DATA = {
+    "name": "lift",
+    "initial": "approach",
+    "environment": {"objects": [{"name": "box", "shape": "box", "size": [0.05, 0.05, 0.1],
+                                 "position": [0.2, 0.6, 0.05], "approach": [0, 0, -1]}]},
+    "states": [
+        {"name": "approach", "type": "move", "movement": "free", "hand_shape": "open"},
+        {"name": "grasp_it", "type": "grasp", "hand_shape": "parallel"},
+        {"name": "lift", "type": "transport", "movement": "guarded",
+         "path": [{"position": [0.2, 0.6, 0.25]}]},
+        {"name": "done", "type": "success"},
+        {"name": "failed", "type": "failure"},
+    ],
+    "transitions": [
+        {"origin": "approach", "destination": "grasp_it", "events": [{"type": "success"}]},
+        {"origin": "grasp_it", "destination": "lift",
+         "events": [{"type": "success"}, {"type": "grasp_stable"}]},
+        {"origin": "lift", "destination": "done", "events": [{"type": "success"}]},
+        {"origin": "lift", "destination": "failed", "events": [{"type": "grasp_lost"}]},
+    ],
+}
+SOURCE = json.dumps(DATA).encode()
+
+
+def compiled(target: str = "melfa", file: str = "/some/where/lift.yaml") -> dict[str, Any]:
+    bun, diags = compile_asm(Asm.from_data(DATA, SpanTable(file)), target, SOURCE)
+    assert bun is not None, diags
+    return bun
+
+
+def test_bundle_header() -> None:
+    bun = compiled()
+    assert bun["format"] == "mpc-bundle" and bun["version"] == "1.0"
+    assert bun["compiler"].startswith("mpc ")
+    assert bun["target"] == "melfa" and bun["embodiment"]["name"] == "melfa"
+    assert bun["source"]["file"] == "lift.yaml"  # basename only
+    assert len(bun["source"]["sha256"]) == 64 and len(bun["embodiment"]["sha256"]) == 64
+    assert bun["asm"]["states"][0]["name"] == "approach"
+    assert bun["integrity"] == bundle.integrity(bun)
+    assert {s["span"]["file"] for s in bun["fsm"]["states"]} == {"lift.yaml"}
+
+
+def test_round_trip(tmp_path: Path) -> None:
+    bun = compiled()
+    path = tmp_path / "lift.melfa.json"
+    bundle.write_atomic(path, bundle.dumps(bun))
+    assert bundle.read(path) == bun
+    text = path.read_text()
+    assert text.endswith("}\n") and text == bundle.dumps(json.loads(text))
+    assert list(tmp_path.iterdir()) == [path]  # no temporary file left behind
+
+
+def test_dumps_is_byte_identical() -> None:
+    assert bundle.dumps(compiled()) == bundle.dumps(compiled(file="other/dir/lift.yaml"))
+    assert "/some/where" not in bundle.dumps(compiled())
+
+
+@pytest.mark.parametrize("target", ["melfa", "uji", "panda"])
+def test_every_target_matches_the_schema(target: str) -> None:
+    bundle.verify(json.loads(bundle.dumps(compiled(target))))
+
+
+def test_tampered_bundle(tmp_path: Path) -> None:
+    bun = compiled()
+    bun["fsm"]["states"][0]["params"]["max_velocity"] = 9.0
+    path = tmp_path / "b.json"
+    path.write_text(bundle.dumps(bun))
+    with pytest.raises(bundle.BundleError, match="integrity check failed"):
+        bundle.read(path)
+
+
+def test_truncated_bundle(tmp_path: Path) -> None:
+    text = bundle.dumps(compiled())
+    path = tmp_path / "b.json"
+    path.write_text(text[: len(text) // 2])
+    with pytest.raises(bundle.BundleError, match="not valid JSON"):
+        bundle.read(path)
+
+
+def test_unknown_major_version(tmp_path: Path) -> None:
+    bun = compiled()
+    bun["version"] = "2.0"
+    bun["integrity"] = bundle.integrity(bun)
+    path = tmp_path / "b.json"
+    path.write_text(bundle.dumps(bun))
+    with pytest.raises(bundle.BundleError, match=r"version '2.0' is not supported"):
+        bundle.read(path)
+
+
+def test_newer_minor_version_is_read() -> None:
+    bun = compiled()
+    bun["version"] = "1.7"
+    bun["integrity"] = bundle.integrity(bun)
+    bundle.verify(bun)
+
+
+def test_schema_invalid_bundle() -> None:
+    bun = compiled()
+    del bun["fsm"]["states"][0]["params"]["waypoints"]
+    bun["integrity"] = bundle.integrity(bun)
+    with pytest.raises(bundle.BundleError, match=r"does not match schemas/bundle\.schema\.json"):
+        bundle.verify(bun)
+
+
+@pytest.mark.parametrize("text", ["[]", "{}", '{"format": "mpc-bundle"}', "null"])
+def test_not_a_bundle(text: str) -> None:
+    with pytest.raises(bundle.BundleError):
+        bundle.loads(text)
+
+
+def test_unreadable(tmp_path: Path) -> None:
+    with pytest.raises(bundle.BundleError, match="cannot read"):
+        bundle.read(tmp_path / "missing.json")
+
+
+def test_failed_write_leaves_the_old_bundle(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    path = tmp_path / "b.json"
+    path.write_text("old\n")
+
+    def broken_replace(src: str, dst: str) -> None:
+        raise OSError("disk full")
+
+    monkeypatch.setattr(os, "replace", broken_replace)
+    with pytest.raises(OSError, match="disk full"):
+        bundle.write_atomic(path, "new\n")
+    assert path.read_text() == "old\n"
+    assert list(tmp_path.iterdir()) == [path]
