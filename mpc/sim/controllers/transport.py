@@ -1,0 +1,150 @@
+"""Simulation stage: the transport controller (Eq. 3): free, guarded and constrained arm motion."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any, ClassVar
+
+import numpy as np
+
+from mpc.sim.controllers.base import Context, Controller, Status, register
+from mpc.sim.controllers.motion import (
+    CartesianLine,
+    JointPath,
+    force_norm,
+    pose_error,
+    servo_twist,
+)
+from mpc.sim.world import quat_from_degrees
+
+
+def waypoint_orientation(wp: Mapping[str, Any]) -> np.ndarray | None:
+    """A waypoint's quaternion [x, y, z, w] (3 numbers are read as roll, pitch, yaw degrees)."""
+    orn = wp.get("orientation")
+    if orn is None:
+        return None
+    if len(orn) == 3:
+        return np.asarray(quat_from_degrees(orn))
+    return np.asarray(orn, dtype=float)
+
+
+@register("transport")
+class Transport(Controller):
+    """Move the tool through waypoints; stop when the wrist force reaches the threshold (Eq. 3).
+
+    `free` moves in joint space to the IK solution of each waypoint, `guarded` tracks a straight
+    Cartesian line, `constrained` also servos the `fixed_axes` rotations to the start orientation.
+    Each waypoint ends with a short Cartesian settle until within the tolerances.
+    """
+
+    defaults: ClassVar[dict[str, Any]] = {
+        "waypoints": [], "mode": "guarded", "fixed_axes": [], "max_velocity": 0.1,
+        "max_angular_velocity": 0.8, "max_acceleration": 0.5, "force_threshold": None,
+        "position_tolerance": 0.003, "orientation_tolerance": 0.03, "hand_shape": None,
+        "hold": False, "joint_speed_scale": 0.5, "settle_timeout": 2.0,
+        "force_stop_status": "failure",
+    }
+
+    def start(self, ctx: Context) -> None:
+        super().start(ctx)
+        robot = ctx.robot
+        self.waypoints = list(self.p("waypoints", []))
+        self.mode = str(self.p("mode", "guarded"))
+        self.fixed_axes = list(self.p("fixed_axes", []))
+        self.hold_quat = robot.tool_pose()[1].copy()
+        self.index = -1
+        self.unreachable = False
+        self.force_limit = self.p("force_threshold")
+        if self.force_limit is not None and robot.has_wrist_ft:
+            robot.tare()
+        if not self.p("hold", False) and self.p("hand_shape"):
+            ctx.hand.command_shape(self.p("hand_shape"))
+        self._next_segment(ctx)
+
+    def _next_segment(self, ctx: Context) -> bool:
+        """Plan the motion to the next waypoint; False when there is none or it is unreachable."""
+        self.index += 1
+        if self.index >= len(self.waypoints):
+            return False
+        robot = ctx.robot
+        wp = self.waypoints[self.index]
+        p0, q0 = robot.tool_pose()
+        self.target = np.asarray(wp["position"], dtype=float)
+        orn = waypoint_orientation(wp)
+        self.target_quat = q0.copy() if orn is None else orn / np.linalg.norm(orn)
+        self.segment_start = ctx.time
+        self.settling = False
+        v, w = float(self.p("max_velocity")), float(self.p("max_angular_velocity"))
+        a = float(self.p("max_acceleration"))
+        if self.mode == "free":
+            q_goal = robot.ik(self.target, self.target_quat)
+            if q_goal is None:
+                self.unreachable = True
+                return False
+            path = JointPath.plan(robot.joint_positions(), q_goal,
+                                  float(self.p("joint_speed_scale")) * robot.max_joint_velocity)
+            path.duration = max(path.duration, 1.875 * float(np.linalg.norm(self.target - p0)) / v)
+            self.path: JointPath | CartesianLine = path
+        else:
+            self.path = CartesianLine.plan(p0, self.target, q0, self.target_quat,
+                                           v_max=v, w_max=w, a_max=a)
+        return True
+
+    def step(self, ctx: Context) -> Status:
+        if not self.due(ctx):
+            return Status.RUNNING
+        robot = ctx.robot
+        if self.p("hold", False):
+            ctx.hand.hold()
+        if self.unreachable or self.index >= len(self.waypoints):
+            return self._done(ctx)
+        if self.force_limit is not None and force_norm(robot) >= float(self.force_limit):
+            robot.stop()
+            status = Status.SUCCESS if self.p("force_stop_status") == "success" else Status.FAILURE
+            return self.finish(ctx, status, f"force {force_norm(robot):.1f} N >= threshold")
+        t = ctx.time - self.segment_start
+        if not self.settling and t >= self.path.duration:
+            self.settling = True
+            self.settle_start = ctx.time
+        if not self.settling:
+            self._track(ctx, t)
+            return Status.RUNNING
+        return self._settle(ctx)
+
+    def _track(self, ctx: Context, t: float) -> None:
+        robot = ctx.robot
+        if isinstance(self.path, JointPath):
+            robot.set_joint_velocities(self.path.velocity_command(
+                t, robot.joint_positions(), 0.5 * self.control_dt, 5.0))
+            return
+        pos, quat, vel, omega = self.path.at(t)
+        v, w = servo_twist(robot, pos, quat, vel=vel, omega=omega, fixed_axes=self._fixed(),
+                           hold_quat=self.hold_quat)
+        robot.set_tool_velocity(v, w)
+
+    def _fixed(self) -> list[str]:
+        return self.fixed_axes if self.mode == "constrained" else []
+
+    def _settle(self, ctx: Context) -> Status:
+        robot = ctx.robot
+        d_pos, d_rot = pose_error(robot, self.target, self.target_quat)
+        if d_pos <= float(self.p("position_tolerance")) and (
+                d_rot <= float(self.p("orientation_tolerance")) or self._fixed()):
+            robot.hold_position()
+            if not self._next_segment(ctx):
+                return self._done(ctx)
+            return Status.RUNNING
+        if ctx.time - self.settle_start > float(self.p("settle_timeout")):
+            robot.stop()
+            return self.finish(ctx, Status.FAILURE,
+                               f"waypoint {self.index} not reached ({d_pos * 1000:.1f} mm off)")
+        v, w = servo_twist(robot, self.target, self.target_quat, fixed_axes=self._fixed(),
+                           hold_quat=self.hold_quat, v_max=float(self.p("max_velocity")))
+        robot.set_tool_velocity(v, w)
+        return Status.RUNNING
+
+    def _done(self, ctx: Context) -> Status:
+        if self.unreachable:
+            ctx.robot.stop()
+            return self.finish(ctx, Status.FAILURE, f"waypoint {self.index} unreachable (IK)")
+        return self.finish(ctx, Status.SUCCESS)

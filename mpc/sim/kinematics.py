@@ -1,0 +1,192 @@
+"""Simulation stage: a pure-numpy kinematic chain (FK, Jacobian, damped least-squares IK).
+
+pybullet's calculateInverseKinematics converges poorly for large moves and cannot be iterated
+from a seed without resetting the simulated state, so the arm carries its own kinematic model,
+read once from the loaded body (joint frames relative to the parent's inertial frame, as pybullet
+stores them).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from mpc.sim.world import pb
+
+
+def quat_to_matrix(q: Sequence[float]) -> np.ndarray:
+    """3x3 rotation matrix of a quaternion [x, y, z, w]."""
+    x, y, z, w = (float(v) for v in q)
+    return np.array([
+        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+    ])
+
+
+def _qmul(a: Sequence[float], b: Sequence[float]) -> tuple[float, float, float, float]:
+    ax, ay, az, aw = a
+    bx, by, bz, bw = b
+    return (aw * bx + ax * bw + ay * bz - az * by, aw * by - ax * bz + ay * bw + az * bx,
+            aw * bz + ax * by - ay * bx + az * bw, aw * bw - ax * bx - ay * by - az * bz)
+
+
+def quat_multiply(a: Sequence[float], b: Sequence[float]) -> np.ndarray:
+    """Hamilton product a * b of quaternions [x, y, z, w]."""
+    return np.array(_qmul([float(v) for v in a], [float(v) for v in b]))
+
+
+def quat_conjugate(q: Sequence[float]) -> np.ndarray:
+    """The inverse of a unit quaternion."""
+    return np.array([-q[0], -q[1], -q[2], q[3]], dtype=float)
+
+
+def rotation_error(target: Sequence[float], current: Sequence[float]) -> np.ndarray:
+    """Rotation vector (task frame, rad) that turns `current` into `target`."""
+    cx, cy, cz, cw = (float(v) for v in current)
+    x, y, z, w = _qmul([float(v) for v in target], (-cx, -cy, -cz, cw))
+    if w < 0:
+        x, y, z, w = -x, -y, -z, -w
+    s = math.sqrt(x * x + y * y + z * z)
+    k = 2.0 if s < 1e-9 else 2.0 * math.atan2(s, w) / s
+    return np.array([x * k, y * k, z * k])
+
+
+def quat_slerp(a: Sequence[float], b: Sequence[float], t: float) -> np.ndarray:
+    """Spherical interpolation from a (t = 0) to b (t = 1)."""
+    a = [float(v) for v in a]
+    b = [float(v) for v in b]
+    dot = sum(x * y for x, y in zip(a, b, strict=True))
+    if dot < 0:
+        b, dot = [-v for v in b], -dot
+    if dot > 0.9995:
+        q = np.array([x + t * (y - x) for x, y in zip(a, b, strict=True)])
+        return q / np.linalg.norm(q)
+    th = math.acos(dot)
+    sa, sb = math.sin((1 - t) * th) / math.sin(th), math.sin(t * th) / math.sin(th)
+    return np.array([sa * x + sb * y for x, y in zip(a, b, strict=True)])
+
+
+def _transform(pos: Sequence[float], orn: Sequence[float]) -> np.ndarray:
+    t = np.eye(4)
+    t[:3, :3] = np.asarray(pb.getMatrixFromQuaternion(orn)).reshape(3, 3)
+    t[:3, 3] = pos
+    return t
+
+
+def _axis_rotation(axis: np.ndarray, angle: float) -> np.ndarray:
+    x, y, z = axis
+    c, s = np.cos(angle), np.sin(angle)
+    v = 1 - c
+    return np.array([
+        [c + x * x * v, x * y * v - z * s, x * z * v + y * s],
+        [y * x * v + z * s, c + y * y * v, y * z * v - x * s],
+        [z * x * v - y * s, z * y * v + x * s, c + z * z * v],
+    ])
+
+
+def rotation_vector(r_err: np.ndarray) -> np.ndarray:
+    """Rotation vector of a rotation matrix."""
+    cos = np.clip((np.trace(r_err) - 1) / 2, -1.0, 1.0)
+    angle = np.arccos(cos)
+    w = np.array([r_err[2, 1] - r_err[1, 2], r_err[0, 2] - r_err[2, 0], r_err[1, 0] - r_err[0, 1]])
+    if angle < 1e-6:
+        return 0.5 * w
+    if np.pi - angle < 1e-4:
+        d = np.sqrt(np.maximum((np.diag(r_err) + 1) / 2, 0))
+        k = int(np.argmax(d))
+        axis = r_err[:, k] + np.eye(3)[:, k]
+        return angle * axis / np.linalg.norm(axis)
+    return angle * w / (2 * np.sin(angle))
+
+
+class Chain:
+    """The serial chain from the robot base to one link, over the given arm joints."""
+
+    def __init__(self, client: Any, body: int, link: int, arm_joints: Sequence[int]) -> None:
+        self.arm = list(arm_joints)
+        path = []
+        j = link
+        while j >= 0:
+            path.append(j)
+            j = client.getJointInfo(body, j)[16]
+        path.reverse()
+        self.steps: list[tuple[np.ndarray, int, np.ndarray, int, np.ndarray]] = []
+        self._types = [pb.JOINT_REVOLUTE] * len(self.arm)
+        for j in path:
+            info = client.getJointInfo(body, j)
+            dyn = client.getDynamicsInfo(body, j)
+            var = self.arm.index(j) if j in self.arm else -1
+            if var >= 0:
+                self._types[var] = info[2]
+            # pybullet reports the joint frame relative to the parent's inertial frame, with the
+            # rotation as the conjugate of the URDF origin's (checked against getLinkState)
+            orn = (-info[15][0], -info[15][1], -info[15][2], info[15][3])
+            self.steps.append((_transform(info[14], orn), info[2],
+                               np.asarray(info[13], float), var, _transform(dyn[3], dyn[4])))
+        base_pos, base_orn = client.getBasePositionAndOrientation(body)
+        self.base = _transform(base_pos, base_orn)
+
+    def forward(self, q: Sequence[float]) -> tuple[np.ndarray, list[tuple[np.ndarray, np.ndarray]]]:
+        """World transform of the chain's link frame and the arm joints' (origin, axis).
+
+        Joints not in the arm (e.g. a fixed-value finger) are taken at 0."""
+        t = self.base
+        axes: list[tuple[np.ndarray, np.ndarray]] = [(np.zeros(3), np.zeros(3))] * len(self.arm)
+        last = len(self.steps) - 1
+        for k, (t_pf, jtype, axis, var, inertial) in enumerate(self.steps):
+            t = t @ t_pf
+            if var >= 0:
+                axes[var] = (t[:3, 3].copy(), t[:3, :3] @ axis)
+                motion = np.eye(4)
+                if jtype == pb.JOINT_REVOLUTE:
+                    motion[:3, :3] = _axis_rotation(axis, q[var])
+                elif jtype == pb.JOINT_PRISMATIC:
+                    motion[:3, 3] = axis * q[var]
+                t = t @ motion
+            if k < last:
+                t = t @ inertial
+        return t, axes
+
+    def jacobian(self, q: Sequence[float]) -> tuple[np.ndarray, np.ndarray]:
+        """Tool transform and 6 x n geometric Jacobian at q."""
+        t, axes = self.forward(q)
+        p = t[:3, 3]
+        jac = np.zeros((6, len(self.arm)))
+        for i, (origin, axis) in enumerate(axes):
+            if self._types[i] == pb.JOINT_PRISMATIC:
+                jac[:3, i] = axis
+            else:
+                jac[:3, i] = np.cross(axis, p - origin)
+                jac[3:, i] = axis
+        return t, jac
+
+    def ik(self, position: Sequence[float], rotation: np.ndarray | None, seed: Sequence[float],
+           lower: np.ndarray, upper: np.ndarray, *, iterations: int = 200,
+           tolerance: float = 1e-5) -> tuple[np.ndarray, float]:
+        """Damped least-squares IK from `seed`; returns (q, residual) with q within limits."""
+        q = np.clip(np.asarray(seed, float), lower, upper)
+        target = np.asarray(position, float)
+        err = np.inf
+        for _ in range(iterations):
+            t, jac = self.jacobian(q)
+            e = np.zeros(6)
+            e[:3] = target - t[:3, 3]
+            if rotation is not None:
+                e[3:] = rotation_vector(rotation @ t[:3, :3].T)
+            else:
+                jac = jac[:3]
+                e = e[:3]
+            err = float(np.linalg.norm(e))
+            if err < tolerance:
+                break
+            lam = 0.05 if err > 0.05 else 0.01
+            dq = jac.T @ np.linalg.solve(jac @ jac.T + lam**2 * np.eye(len(e)), e)
+            step = np.max(np.abs(dq))
+            if step > 0.3:
+                dq *= 0.3 / step
+            q = np.clip(q + dq, lower, upper)
+        return q, err

@@ -1,0 +1,388 @@
+"""Simulation stage: a Robot loads an embodiment's URDF and offers the common arm interface."""
+
+from __future__ import annotations
+
+import hashlib
+import re
+import tempfile
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from mpc.resources import data_dir
+from mpc.sim.hands import make_hand
+from mpc.sim.kinematics import (  # re-exported: controllers use them through robot
+    Chain,
+    quat_conjugate,
+    quat_multiply,
+    quat_slerp,
+    quat_to_matrix,
+    rotation_error,
+)
+from mpc.sim.sensors import TactilePads, WristFT
+from mpc.sim.world import World, _quiet_stdout, pb, pybullet_data, quat_from_degrees
+
+__all__ = ["Robot", "quat_conjugate", "quat_multiply", "quat_slerp", "quat_to_matrix",
+           "resolve_urdf", "rotation_error"]
+
+Pose = tuple[np.ndarray, np.ndarray]
+_PACKAGE_RE = re.compile(r"package://([^/\"']+)/")
+
+
+def resolve_urdf(urdf: str, base_dir: Path) -> str:
+    """A loadable path for a model: `pybullet_data:NAME`, or a URDF relative to `base_dir`.
+
+    `package://NAME/...` mesh paths that do not exist beside the URDF are rewritten, in a cached
+    temporary copy, to absolute paths inside pybullet_data (pybullet's search path does not apply
+    to package:// URIs).
+    """
+    if urdf.startswith("pybullet_data:"):
+        return str(Path(pybullet_data.getDataPath()) / urdf.split(":", 1)[1])
+    path = (base_dir / urdf).resolve()
+    text = path.read_text()
+    data = Path(pybullet_data.getDataPath())
+
+    def _sub(m: re.Match[str]) -> str:
+        name = m.group(1)
+        if (path.parent / name).exists() or not (data / name).exists():
+            return m.group(0)
+        return f"{(data / name).as_posix()}/"
+
+    new = _PACKAGE_RE.sub(_sub, text)
+    if new == text:
+        return str(path)
+    digest = hashlib.sha256(new.encode()).hexdigest()[:16]
+    out = Path(tempfile.gettempdir()) / f"mpc-{path.stem}-{digest}.urdf"
+    if not out.exists():
+        tmp = out.with_suffix(f".{digest}.tmp")
+        tmp.write_text(new)
+        tmp.replace(out)
+    return str(out)
+
+
+class Robot:
+    """An arm + hand from an embodiment description, placed at its task-frame base pose.
+
+    Readings (joints, tool pose, wrist F/T, pads) are taken lazily, at most once per physics
+    tick; commands go straight to pybullet's joint motors and persist until replaced.
+    """
+
+    def __init__(
+        self,
+        world: World,
+        description: Mapping[str, Any],
+        base_dir: str | Path | None = None,
+        seed: int | None = None,
+    ) -> None:
+        self.world = world
+        self.client = world.fast  # the BulletClient's API, bound once per function
+        self.description = description
+        self.name = str(description.get("name", "robot"))
+        self.id = self._load(base_dir)
+        self._index_joints()
+        arm = description["arm"]
+        self.arm = np.array([self.joint_index(n) for n in arm["joints"]])
+        self.tool_link = self.link_index(arm["tool"])
+        self.flange_link = self.link_index(arm.get("flange", arm["tool"]))
+        self.home = np.array(arm.get("home", [0.0] * len(self.arm)), dtype=float)
+        self.max_joint_velocity = np.array(
+            arm.get("max_joint_velocity", self.joint_velocity_limits[self._arm_dof]), dtype=float)
+        self.arm_forces = self.joint_efforts[self._arm_dof].copy()
+        self._arm_list = self.arm.tolist()
+        self._arm_force_list = self.arm_forces.tolist()
+        cols = self._arm_dof
+        contiguous = np.array_equal(cols, np.arange(cols[0], cols[0] + len(cols)))
+        self._arm_cols: slice | np.ndarray = (
+            slice(int(cols[0]), int(cols[0]) + len(cols)) if contiguous else cols)
+        self._vel_limits = self.max_joint_velocity.tolist()
+        self._eye6 = np.eye(6)
+        self._zeros_all = [0.0] * len(self.movable)
+        self._jac = np.zeros((6, len(self.movable)))
+        self._inv_vel = 1.0 / self.max_joint_velocity
+        self.dls_damping = 0.02
+        self.dls_max_age = 24  # ticks (0.1 s): the Jacobian changes little in that time
+        self._dls: tuple[int, np.ndarray, np.ndarray | None] | None = None
+        self._tick = -1
+        self._pose_tick = -1
+        self._pose: Pose = (np.zeros(3), np.array([0.0, 0.0, 0.0, 1.0]))
+        self._tool_local = self._local_position(self.tool_link)
+        self._base_rotation = quat_to_matrix(self.client.getBasePositionAndOrientation(self.id)[1])
+        self.chain = Chain(self.client, self.id, self.tool_link, self.arm.tolist())
+        self.reset(self.home)
+        rng = np.random.default_rng([world.seed if seed is None else seed, 7])
+        sensors = description.get("sensors") or {}
+        self.wrist_ft = WristFT.from_description(self, sensors.get("wrist_ft"), rng)
+        self.tactile = TactilePads.from_description(self, sensors.get("tactile"), rng)
+        if self.wrist_ft is not None:
+            self._read_list = [*self.movable, self.wrist_ft.joint]
+        self.hand = make_hand(self, description.get("hand") or {})
+
+    # -- loading ---------------------------------------------------------------------------
+    def _load(self, base_dir: str | Path | None) -> int:
+        if base_dir is None:
+            base_dir = data_dir("embodiments")
+        model = self.description["model"]
+        urdf = resolve_urdf(str(model["urdf"]), Path(base_dir))
+        tf = self.description.get("task_frame") or {}
+        pos = list(tf.get("base_position", [0.0, 0.0, 0.0]))
+        orn = quat_from_degrees(tf.get("base_orientation", [0, 0, 0]))
+        flags = pb.URDF_USE_INERTIA_FROM_FILE if model.get("inertia_from_file") else 0
+        with _quiet_stdout():
+            return self.client.loadURDF(urdf, pos, orn, useFixedBase=True, flags=flags)
+
+    def _index_joints(self) -> None:
+        c = self.client
+        self.joints: dict[str, int] = {}
+        self.links: dict[str, int] = {c.getBodyInfo(self.id)[0].decode(): -1}
+        movable, lower, upper, effort, vel = [], [], [], [], []
+        for j in range(c.getNumJoints(self.id)):
+            info = c.getJointInfo(self.id, j)
+            self.joints[info[1].decode()] = j
+            self.links[info[12].decode()] = j
+            if info[2] != pb.JOINT_FIXED:
+                movable.append(j)
+                lower.append(info[8])
+                upper.append(info[9])
+                effort.append(info[10] if info[10] > 0 else 100.0)
+                vel.append(info[11] if info[11] > 0 else 2.0)
+        self.movable = movable
+        self._dof_of = {j: k for k, j in enumerate(movable)}
+        self.lower, self.upper = np.array(lower), np.array(upper)
+        self.joint_efforts, self.joint_velocity_limits = np.array(effort), np.array(vel)
+        self._read_list = list(movable)
+        self._reaction: tuple[float, ...] = (0.0,) * 6
+        self._q = np.zeros(len(movable))
+        self._qd = np.zeros(len(movable))
+        self._tau = np.zeros(len(movable))
+
+    def joint_index(self, name: str) -> int:
+        """Joint index by URDF name."""
+        if name not in self.joints:
+            raise KeyError(f"{self.name}: no joint {name!r} (have {sorted(self.joints)})")
+        return self.joints[name]
+
+    def link_index(self, name: str) -> int:
+        """Link index by URDF name (-1 for the base link)."""
+        if name not in self.links:
+            raise KeyError(f"{self.name}: no link {name!r} (have {sorted(self.links)})")
+        return self.links[name]
+
+    def dof(self, joints: Sequence[int]) -> np.ndarray:
+        """Positions of the given joint indices within the movable-DOF vector."""
+        return np.array([self._dof_of[j] for j in joints], dtype=int)
+
+    @property
+    def _arm_dof(self) -> np.ndarray:
+        return self.dof(self.arm)
+
+    def _local_position(self, link: int) -> list[float]:
+        """Link frame origin expressed in the link's inertial frame (for calculateJacobian)."""
+        if link < 0:
+            return [0.0, 0.0, 0.0]
+        st = self.client.getLinkState(self.id, link)
+        inv_p, _ = pb.invertTransform(st[2], st[3])
+        return list(inv_p)
+
+    def reset(self, q: Sequence[float]) -> None:
+        """Set the arm joints (setup only, never during a run) and hold them there."""
+        for j, v in zip(self.arm, q, strict=True):
+            self.client.resetJointState(self.id, int(j), float(v))
+        self.invalidate()
+        self.set_joint_targets(np.asarray(q, dtype=float))
+
+    # -- state -----------------------------------------------------------------------------
+    def invalidate(self) -> None:
+        """Forget cached readings (after resetJointState during setup)."""
+        self._tick = -1
+        self._pose_tick = -1
+        self._dls = None
+
+    def _read_joints(self) -> None:
+        states = self.client.getJointStates(self.id, self._read_list)
+        n = len(self.movable)
+        if len(states) > n:
+            self._reaction = states[-1][2]
+        q, qd, _, tau = zip(*states[:n], strict=True)
+        self._q, self._qd, self._tau = np.array(q), np.array(qd), np.array(tau)
+        self._tick = self.world.tick
+
+    def _fresh(self) -> None:
+        if self._tick != self.world.tick:
+            self._read_joints()
+
+    @property
+    def q_all(self) -> np.ndarray:
+        """Positions of every movable joint (this tick)."""
+        self._fresh()
+        return self._q
+
+    @property
+    def qd_all(self) -> np.ndarray:
+        """Velocities of every movable joint (this tick)."""
+        self._fresh()
+        return self._qd
+
+    @property
+    def tau_all(self) -> np.ndarray:
+        """Applied motor efforts of every movable joint (last step)."""
+        self._fresh()
+        return self._tau
+
+    def reaction(self) -> tuple[float, ...]:
+        """The wrist sensor joint's reaction wrench of the last step (raw pybullet order)."""
+        self._fresh()
+        return self._reaction
+
+    def joint_positions(self) -> np.ndarray:
+        """Arm joint positions (rad)."""
+        return self.q_all[self._arm_cols]
+
+    def joint_velocities(self) -> np.ndarray:
+        """Arm joint velocities (rad/s)."""
+        return self.qd_all[self._arm_cols]
+
+    def joint_efforts_applied(self) -> np.ndarray:
+        """Arm motor torques applied in the last step (N m)."""
+        return self.tau_all[self._arm_cols]
+
+    def tool_pose(self) -> Pose:
+        """Tool frame position and quaternion [x, y, z, w] in the task frame."""
+        if self._pose_tick != self.world.tick:
+            st = self.client.getLinkState(self.id, self.tool_link, computeForwardKinematics=1)
+            self._pose = (np.array(st[4]), np.array(st[5]))
+            self._pose_tick = self.world.tick
+        return self._pose
+
+    def tool_velocity(self) -> tuple[np.ndarray, np.ndarray]:
+        """Tool linear (m/s) and angular (rad/s) velocity in the task frame."""
+        st = self.client.getLinkState(self.id, self.tool_link, computeLinkVelocity=1,
+                                      computeForwardKinematics=1)
+        return np.array(st[6]), np.array(st[7])
+
+    def link_pose(self, link: int) -> Pose:
+        """World pose of a link frame."""
+        st = self.client.getLinkState(self.id, link, computeForwardKinematics=1)
+        return np.array(st[4]), np.array(st[5])
+
+    # -- commands --------------------------------------------------------------------------
+    def set_joint_targets(
+        self,
+        q: Sequence[float],
+        velocities: Sequence[float] | None = None,
+    ) -> None:
+        """Position-control the arm joints to `q` (optionally with feed-forward velocities)."""
+        n = len(self.arm)
+        self.client.setJointMotorControlArray(
+            self.id, self.arm.tolist(), pb.POSITION_CONTROL,
+            targetPositions=[float(v) for v in q],
+            targetVelocities=[0.0] * n if velocities is None else [float(v) for v in velocities],
+            forces=self.arm_forces.tolist(),
+            positionGains=[0.2] * n,
+            velocityGains=[1.0] * n,
+        )
+
+    def jacobian(self) -> np.ndarray:
+        """6 x n_arm geometric Jacobian of the tool frame origin (task frame)."""
+        jl, ja = self.client.calculateJacobian(
+            self.id, self.tool_link, self._tool_local, self.q_all.tolist(), self._zeros_all,
+            self._zeros_all)
+        jac = self._jac
+        jac[:3], jac[3:] = jl, ja
+        rb = self._base_rotation  # calculateJacobian answers in the base frame
+        return np.vstack((rb @ jac[:3, self._arm_cols], rb @ jac[3:, self._arm_cols]))
+
+    def set_tool_velocity(
+        self,
+        v_lin: Sequence[float],
+        w_ang: Sequence[float] = (0.0, 0.0, 0.0),
+        nullspace_gain: float = 0.5,
+    ) -> np.ndarray:
+        """Track a tool twist (task frame) by damped least squares; returns the joint velocities.
+
+        The damped pseudo-inverse is recomputed when older than `dls_max_age` ticks (the
+        Jacobian changes little between control ticks; position feedback absorbs the rest).
+        Redundant arms also pull towards `home` in the Jacobian's null space."""
+        pinv, null = self._damped_pinv()
+        qd = pinv @ np.concatenate((v_lin, w_ang))
+        if null is not None and nullspace_gain > 0:
+            qd += null @ (nullspace_gain * (self.home - self.joint_positions()))
+        scale = float((np.abs(qd) * self._inv_vel).max())
+        if scale > 1.0:
+            qd = qd / scale
+        self._command_velocities(qd)
+        return qd
+
+    def _damped_pinv(self) -> tuple[np.ndarray, np.ndarray | None]:
+        tick = self.world.tick
+        if self._dls is not None and 0 <= tick - self._dls[0] < self.dls_max_age:
+            return self._dls[1], self._dls[2]
+        jac = self.jacobian()
+        jjt = jac @ jac.T + (self.dls_damping**2) * self._eye6
+        pinv = np.linalg.solve(jjt, jac).T
+        null = np.eye(len(self.arm)) - pinv @ jac if len(self.arm) > 6 else None
+        self._dls = (tick, pinv, null)
+        return pinv, null
+
+    def set_joint_velocities(self, qd: Sequence[float]) -> None:
+        """Velocity-control the arm joints (rad/s, clipped to the description's limits)."""
+        values = qd.tolist() if isinstance(qd, np.ndarray) else [float(v) for v in qd]
+        self.client.setJointMotorControlArray(
+            self.id, self._arm_list, pb.VELOCITY_CONTROL,
+            targetVelocities=[min(max(v, -lim), lim)
+                              for v, lim in zip(values, self._vel_limits, strict=True)],
+            forces=self._arm_force_list)
+
+    def _command_velocities(self, qd: np.ndarray) -> None:
+        self.client.setJointMotorControlArray(
+            self.id, self._arm_list, pb.VELOCITY_CONTROL,
+            targetVelocities=qd.tolist(), forces=self._arm_force_list)
+
+    def stop(self) -> None:
+        """Stop the arm: zero joint velocities (Eq. 3-5's v = 0)."""
+        self.set_joint_velocities(np.zeros(len(self.arm)))
+
+    def hold_position(self) -> None:
+        """Servo the arm to stay at its current joint positions."""
+        self.set_joint_targets(self.joint_positions())
+
+    def ik(self, position: Sequence[float], orientation: Sequence[float] | None = None,
+           seed: Sequence[float] | None = None, tolerance: float = 1e-4) -> np.ndarray | None:
+        """Arm joint positions putting the tool at the pose, or None if unreachable.
+
+        Damped least squares on the numpy kinematic model, seeded from `seed` (default: the
+        current joints), retried from home; the solution closest to the seed wins."""
+        rot = None if orientation is None else quat_to_matrix(orientation)
+        lo, hi = self.lower[self._arm_dof], self.upper[self._arm_dof]
+        start = self.joint_positions() if seed is None else np.asarray(seed, float)
+        best: np.ndarray | None = None
+        for s0 in (start, self.home, 0.5 * (start + self.home)):
+            q, err = self.chain.ik(position, rot, s0, lo, hi)
+            if err <= tolerance and (
+                    best is None or np.linalg.norm(q - start) < np.linalg.norm(best - start)):
+                best = q
+            if best is not None and s0 is start:
+                break
+        return best
+
+    # -- sensors ---------------------------------------------------------------------------
+    @property
+    def has_wrist_ft(self) -> bool:
+        """Whether the embodiment has a wrist force-torque sensor."""
+        return self.wrist_ft is not None
+
+    def wrist_wrench(self) -> np.ndarray | None:
+        """Tared, filtered wrist wrench [Fx, Fy, Fz, Tx, Ty, Tz] in tool axes, or None."""
+        return None if self.wrist_ft is None else self.wrist_ft.wrench()
+
+    def tare(self) -> None:
+        """Zero the wrist F/T at the current load (and the pads' load reference)."""
+        if self.wrist_ft is not None:
+            self.wrist_ft.tare()
+        if self.tactile is not None:
+            self.tactile.tare()
+
+    def pad_forces(self) -> dict[str, float]:
+        """Filtered normal force (N) on each tactile pad, by link name."""
+        return {} if self.tactile is None else self.tactile.forces()

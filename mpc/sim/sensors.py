@@ -1,0 +1,243 @@
+"""Simulation stage: the robot's sensors: a tared, filtered wrist F/T and summed tactile pads."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from mpc.sim.world import pb
+
+if TYPE_CHECKING:
+    from mpc.sim.robot import Robot
+
+GRAVITY = np.array([0.0, 0.0, -9.81])
+
+
+def low_pass_alpha(cutoff_hz: float, dt: float) -> float:
+    """Smoothing factor of a first-order low-pass filter sampled every `dt` seconds."""
+    if cutoff_hz <= 0:
+        return 1.0
+    return float(1.0 - np.exp(-2.0 * np.pi * cutoff_hz * dt))
+
+
+def _matrix(q: Sequence[float]) -> np.ndarray:
+    return np.asarray(pb.getMatrixFromQuaternion(q)).reshape(3, 3)
+
+
+class LowPass:
+    """First-order IIR low-pass filter over a vector signal, sampled every k base periods."""
+
+    def __init__(self, size: int, cutoff_hz: float, dt: float) -> None:
+        self.alpha = low_pass_alpha(cutoff_hz, dt)
+        self.value = np.zeros(size)
+        self._primed = False
+        self._gain: dict[int, float] = {}
+
+    def __call__(self, x: np.ndarray, k: int = 1) -> np.ndarray:
+        """Feed a sample taken `k` base periods after the previous one."""
+        if not self._primed:
+            self.value = np.array(x, dtype=float)
+            self._primed = True
+            return self.value
+        gain = self._gain.get(k)
+        if gain is None:
+            gain = self._gain[k] = 1.0 - (1.0 - self.alpha) ** max(k, 1)
+        self.value += gain * (x - self.value)
+        return self.value
+
+
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """3-vector cross product (np.cross is slow for single vectors)."""
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
+                     a[0] * b[1] - a[1] * b[0]])
+
+
+class Sampled:
+    """A sensor read lazily: at most once per physics tick, filtered over the ticks between."""
+
+    def __init__(self, robot: Robot) -> None:
+        self.robot = robot
+        self._tick = -1
+
+    def _sample_if_stale(self) -> None:
+        tick = self.robot.world.tick
+        if tick != self._tick:
+            k = 1 if self._tick < 0 else tick - self._tick
+            self._tick = tick
+            self.sample(k)
+
+    def sample(self, k: int) -> None:
+        """Read the sensor once; `k` ticks passed since the previous reading."""
+        raise NotImplementedError
+
+
+class WristFT(Sampled):
+    """A 6-axis wrist force-torque sensor on a fixed joint between flange and hand.
+
+    Reads pybullet's joint reaction (the parent's support wrench on the hand, in the hand's
+    inertial frame, moment about the hand's centre of mass), removes the weight of everything
+    below the sensor, and reports the **external wrench on the hand**: force in tool axes, torque
+    about the sensor origin in tool axes. `tare()` zeroes the rest (e.g. a held object's weight).
+    """
+
+    def __init__(self, robot: Robot, joint: int, rng: np.random.Generator, *,
+                 cutoff_hz: float = 15.0, noise_force: float = 0.0,
+                 noise_torque: float = 0.0) -> None:
+        super().__init__(robot)
+        self.joint = joint
+        self.rng = rng
+        self.noise = np.array([noise_force] * 3 + [noise_torque] * 3)
+        c, body = robot.client, robot.id
+        c.enableJointForceTorqueSensor(body, joint, True)
+        self._setup_frames()
+        self.filter = LowPass(6, cutoff_hz, robot.world.dt)
+        self.bias = np.zeros(6)
+        self.raw = np.zeros(6)
+        self._value = np.zeros(6)
+
+    @classmethod
+    def from_description(cls, robot: Robot, spec: Mapping[str, Any] | None,
+                         rng: np.random.Generator) -> WristFT | None:
+        """The sensor named in `sensors.wrist_ft` (None when the embodiment has none)."""
+        if not spec:
+            return None
+        return cls(robot, robot.joint_index(spec["joint"]), rng,
+                   cutoff_hz=float(spec.get("cutoff_hz", 15.0)),
+                   noise_force=float(spec.get("noise_force", 0.0)),
+                   noise_torque=float(spec.get("noise_torque", 0.0)))
+
+    def _setup_frames(self) -> None:
+        c, body, j = self.robot.client, self.robot.id, self.joint
+        st = c.getLinkState(body, j, computeForwardKinematics=1)
+        s_pos, s_orn = np.array(st[4]), st[5]
+        r_s = _matrix(s_orn)
+        self.r_inertial = _matrix(st[3])          # inertial axes in sensor axes
+        self.c_hand = np.array(st[2])             # hand COM in the sensor frame
+        below = self._descendants(j)
+        masses, coms = [], []
+        for link in below:
+            masses.append(c.getDynamicsInfo(body, link)[0])
+            coms.append(r_s.T @ (np.array(c.getLinkState(body, link)[0]) - s_pos))
+        self.mass = float(sum(masses))
+        self.weight = self.mass * GRAVITY
+        weights = np.array(masses) / self.mass if self.mass > 0 else np.zeros(len(masses))
+        self.c_total = weights @ np.array(coms)
+        _, t_orn = self.robot.tool_pose()
+        self.r_tool_sensor = _matrix(t_orn).T @ r_s  # sensor axes -> tool axes
+
+    def _descendants(self, joint: int) -> list[int]:
+        c, body = self.robot.client, self.robot.id
+        out = [joint]
+        for k in range(joint + 1, c.getNumJoints(body)):
+            if c.getJointInfo(body, k)[16] in out:
+                out.append(k)
+        return out
+
+    def sample(self, k: int) -> None:
+        """Read the joint reaction, remove the hand's weight, express it in tool axes, filter."""
+        reaction = self.robot.reaction()
+        f_s = self.r_inertial @ np.asarray(reaction[:3])
+        m_s = self.r_inertial @ np.asarray(reaction[3:]) + _cross(self.c_hand, f_s)
+        _, t_orn = self.robot.tool_pose()
+        r_s = _matrix(t_orn) @ self.r_tool_sensor
+        g_s = r_s.T @ self.weight
+        f_ext = -f_s - g_s
+        m_ext = -m_s - _cross(self.c_total, g_s)
+        rt = self.r_tool_sensor
+        raw = np.concatenate([rt @ f_ext, rt @ m_ext])
+        if self.noise.any():
+            raw = raw + self.rng.normal(0.0, self.noise)
+        self.raw = raw
+        self._value = self.filter(raw, k)
+
+    def tare(self) -> None:
+        """Zero the current (filtered) reading."""
+        self._sample_if_stale()
+        self.bias = self._value.copy()
+
+    def wrench(self) -> np.ndarray:
+        """Tared, filtered external wrench [Fx, Fy, Fz, Tx, Ty, Tz] (tool axes)."""
+        self._sample_if_stale()
+        return self._value - self.bias
+
+
+class TactilePads(Sampled):
+    """Tactile pads: per-pad summed contact normal force, plus the pads' total 3-D load.
+
+    A pad reads every contact on its link (getContactPoints with linkIndexA); points inside the
+    contact margin carry 0 N, so readings below `threshold` are reported as 0.
+    """
+
+    def __init__(self, robot: Robot, pads: Sequence[str], rng: np.random.Generator, *,
+                 cutoff_hz: float = 20.0, noise: float = 0.0, threshold: float = 0.05) -> None:
+        super().__init__(robot)
+        self.names = list(pads)
+        self.links = [robot.link_index(n) for n in self.names]
+        self.rng = rng
+        self.noise = noise
+        self.threshold = threshold
+        dt = robot.world.dt
+        self.filter = LowPass(len(self.links), cutoff_hz, dt)
+        self.load_filter = LowPass(3, cutoff_hz, dt)
+        self._forces = np.zeros(len(self.links))
+        self._load = np.zeros(3)
+        self.load_bias = np.zeros(3)
+
+    @classmethod
+    def from_description(cls, robot: Robot, spec: Mapping[str, Any] | None,
+                         rng: np.random.Generator) -> TactilePads | None:
+        """The pads named in `sensors.tactile.pads` (None when the embodiment has none)."""
+        if not spec or not spec.get("pads"):
+            return None
+        return cls(robot, spec["pads"], rng,
+                   cutoff_hz=float(spec.get("cutoff_hz", 20.0)),
+                   noise=float(spec.get("noise", 0.0)),
+                   threshold=float(spec.get("threshold", 0.05)))
+
+    def sample(self, k: int) -> None:
+        """Read the contacts of every pad and filter the sums."""
+        c, body = self.robot.client, self.robot.id
+        normal = np.zeros(len(self.links))
+        lx = ly = lz = 0.0
+        for k_pad, link in enumerate(self.links):
+            total = 0.0
+            for pt in c.getContactPoints(bodyA=body, linkIndexA=link):
+                fn, n, f1, d1, f2, d2 = pt[9], pt[7], pt[10], pt[11], pt[12], pt[13]
+                total += fn
+                lx += fn * n[0] + f1 * d1[0] + f2 * d2[0]
+                ly += fn * n[1] + f1 * d1[1] + f2 * d2[1]
+                lz += fn * n[2] + f1 * d1[2] + f2 * d2[2]
+            normal[k_pad] = total
+        load = np.array([lx, ly, lz])
+        if self.noise > 0:
+            normal = normal + self.rng.normal(0.0, self.noise, len(normal))
+        self._forces = self.filter(normal, k)
+        self._load = self.load_filter(load, k)
+
+    def forces(self) -> dict[str, float]:
+        """Filtered normal force (N) per pad; values under the threshold read 0."""
+        self._sample_if_stale()
+        return {n: (float(f) if f >= self.threshold else 0.0)
+                for n, f in zip(self.names, self._forces, strict=True)}
+
+    def force_array(self) -> np.ndarray:
+        """Filtered normal forces in pad order (thresholded)."""
+        self._sample_if_stale()
+        return np.where(self._forces >= self.threshold, self._forces, 0.0)
+
+    def load(self) -> np.ndarray:
+        """Filtered total contact force on the pads (normal + friction, world frame, N)."""
+        self._sample_if_stale()
+        return self._load
+
+    def tare(self) -> None:
+        """Remember the current load as the reference for `load_change()`."""
+        self._sample_if_stale()
+        self.load_bias = self._load.copy()
+
+    def load_change(self) -> np.ndarray:
+        """Pad load minus the load at the last tare (world frame, N)."""
+        self._sample_if_stale()
+        return self._load - self.load_bias

@@ -1,0 +1,229 @@
+"""Simulation stage: the World owns one headless BulletClient, the table, objects and obstacles."""
+
+from __future__ import annotations
+
+import contextlib
+import ctypes
+import functools
+import os
+import sys
+from collections.abc import Callable, Iterator, Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+
+@contextlib.contextmanager
+def _quiet_stdout(fds: tuple[int, ...] = (1,)) -> Iterator[None]:
+    """Point file descriptors (default: 1) at /dev/null; pybullet prints from C."""
+    sys.stdout.flush()
+    saved = [os.dup(fd) for fd in fds]
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    try:
+        for fd in fds:
+            os.dup2(devnull, fd)
+        yield
+    finally:
+        sys.stdout.flush()
+        with contextlib.suppress(Exception):
+            ctypes.CDLL(None).fflush(None)
+        for fd, copy in zip(fds, saved, strict=True):
+            os.dup2(copy, fd)
+            os.close(copy)
+        os.close(devnull)
+
+
+with _quiet_stdout((1, 2)):  # the "pybullet build time" banner (stdout or stderr by build)
+    import pybullet as pb
+    import pybullet_data
+    from pybullet_utils.bullet_client import BulletClient
+
+__all__ = ["DT", "BoundClient", "World", "pb", "pybullet_data"]
+
+DT = 1.0 / 240.0
+TABLE_THICKNESS = 0.05
+DEFAULT_FRICTION = 0.8
+Pose = tuple[np.ndarray, np.ndarray]
+
+
+class BoundClient:
+    """pybullet's functions bound to one client id, each bound once.
+
+    BulletClient re-binds (inspect + functools.partial) on every attribute access, a few
+    microseconds per call; hot paths (robot, sensors, hands) use this instead. Same API."""
+
+    def __init__(self, client_id: int) -> None:
+        self._client = client_id
+
+    def __getattr__(self, name: str) -> Any:
+        attribute = getattr(pb, name)
+        if callable(attribute):
+            attribute = functools.partial(attribute, physicsClientId=self._client)
+        setattr(self, name, attribute)
+        return attribute
+
+
+def quat_from_degrees(rpy: Any) -> list[float]:
+    """Quaternion [x, y, z, w] from extrinsic XYZ roll, pitch, yaw in degrees."""
+    r = np.radians(np.asarray(rpy if rpy is not None else [0, 0, 0], dtype=float))
+    return list(pb.getQuaternionFromEuler(r.tolist()))
+
+
+def load_scene(scene: Mapping[str, Any] | str | Path | None) -> dict[str, Any]:
+    """The environment mapping from an ASM environment, an ASM/scene mapping, or a YAML file."""
+    if scene is None:
+        return {}
+    if isinstance(scene, str | Path):
+        scene = yaml.safe_load(Path(scene).read_text()) or {}
+    data = dict(scene)
+    for key in ("statemachine", "asm"):
+        if key in data and isinstance(data[key], Mapping):
+            data = dict(data[key])
+    if "environment" in data:
+        return dict(data["environment"] or {})
+    return data
+
+
+class World:
+    """One deterministic physics world (240 Hz) built from an ASM environment."""
+
+    def __init__(
+        self,
+        scene: Mapping[str, Any] | str | Path | None = None,
+        seed: int = 0,
+        gui: bool = False,
+        solver_iterations: int = 50,
+    ) -> None:
+        with _quiet_stdout():
+            self.client = BulletClient(connection_mode=pb.GUI if gui else pb.DIRECT)
+        self.fast = BoundClient(self.client._client)
+        self._step = self.fast.stepSimulation
+        self.seed = seed
+        self.rng = np.random.default_rng(seed)
+        self.dt = DT
+        self.tick = 0
+        self.objects: dict[str, int] = {}
+        self.obstacles: dict[str, int] = {}
+        self.table_id: int | None = None
+        self._post_step: list[Callable[[], None]] = []
+        self._configure(solver_iterations)
+        self.environment = load_scene(scene)
+        self._build(self.environment)
+
+    @property
+    def time(self) -> float:
+        """Simulated seconds since the world was built."""
+        return self.tick * self.dt
+
+    def _configure(self, solver_iterations: int) -> None:
+        c = self.client
+        c.setAdditionalSearchPath(pybullet_data.getDataPath())
+        c.setGravity(0.0, 0.0, -9.81)
+        c.setPhysicsEngineParameter(
+            fixedTimeStep=self.dt,
+            numSolverIterations=solver_iterations,
+            numSubSteps=0,
+            deterministicOverlappingPairs=1,
+        )
+
+    def _build(self, env: Mapping[str, Any]) -> None:
+        surface = env.get("surface")
+        if surface is not None or env.get("objects"):
+            self.table_id = self._add_table(surface or {})
+        for spec in env.get("obstacles") or []:
+            self.obstacles[spec["name"]] = self.add_body(spec, static=spec.get("mass") is None)
+        for spec in env.get("objects") or []:
+            self.objects[spec["name"]] = self.add_body(spec, static=False)
+
+    def _add_table(self, surface: Mapping[str, Any]) -> int:
+        pos = list(surface.get("position", [0.3, 0.5]))[:2]
+        size = list(surface.get("size", [1.0, 1.0]))[:2]
+        height = float(surface.get("height", 0.0))
+        half = [size[0] / 2, size[1] / 2, TABLE_THICKNESS / 2]
+        c = self.client
+        col = c.createCollisionShape(pb.GEOM_BOX, halfExtents=half)
+        vis = c.createVisualShape(pb.GEOM_BOX, halfExtents=half, rgbaColor=[0.6, 0.45, 0.3, 1])
+        body = c.createMultiBody(0.0, col, vis, [pos[0], pos[1], height - half[2]])
+        friction = float(surface.get("friction", DEFAULT_FRICTION))
+        c.changeDynamics(body, -1, lateralFriction=friction)
+        return body
+
+    def add_body(self, spec: Mapping[str, Any], static: bool = False) -> int:
+        """Create an object or obstacle from its ASM description; returns the body id."""
+        c = self.client
+        pos = [float(v) for v in spec.get("position", [0, 0, 0])]
+        orn = quat_from_degrees(spec.get("orientation"))
+        mass = 0.0 if static else float(spec.get("mass", 0.1))
+        if spec.get("shape", "box") == "mesh":
+            scale = float(spec.get("scale", 1.0))
+            body = c.loadURDF(spec["mesh"], pos, orn, globalScaling=scale, useFixedBase=static)
+            if not static and "mass" in spec:
+                c.changeDynamics(body, -1, mass=mass)
+        else:
+            col, vis = self._primitive_shapes(spec)
+            body = c.createMultiBody(mass, col, vis, pos, orn)
+        c.changeDynamics(
+            body,
+            -1,
+            lateralFriction=float(spec.get("friction", DEFAULT_FRICTION)),
+            spinningFriction=float(spec.get("spinning_friction", 0.001)),
+            rollingFriction=float(spec.get("rolling_friction", 0.0)),
+            activationState=pb.ACTIVATION_STATE_DISABLE_SLEEPING,
+        )
+        return body
+
+    def _primitive_shapes(self, spec: Mapping[str, Any]) -> tuple[int, int]:
+        c = self.client
+        shape = spec.get("shape", "box")
+        size = [float(v) for v in spec.get("size", [0.05, 0.05, 0.05])]
+        rgba = spec.get("color", [0.2, 0.4, 0.8, 1] if spec.get("mass") else [0.5, 0.5, 0.5, 1])
+        if shape == "box":
+            half = [s / 2 for s in size]
+            col = c.createCollisionShape(pb.GEOM_BOX, halfExtents=half)
+            vis = c.createVisualShape(pb.GEOM_BOX, halfExtents=half, rgbaColor=rgba)
+        elif shape == "cylinder":
+            col = c.createCollisionShape(pb.GEOM_CYLINDER, radius=size[0], height=size[1])
+            vis = c.createVisualShape(pb.GEOM_CYLINDER, radius=size[0], length=size[1],
+                                      rgbaColor=rgba)
+        elif shape == "sphere":
+            col = c.createCollisionShape(pb.GEOM_SPHERE, radius=size[0])
+            vis = c.createVisualShape(pb.GEOM_SPHERE, radius=size[0], rgbaColor=rgba)
+        else:
+            raise ValueError(f"unknown object shape {shape!r}")
+        return col, vis
+
+    def add_post_step(self, hook: Callable[[], None]) -> None:
+        """Call `hook` after every physics step (robots refresh their sensors here)."""
+        self._post_step.append(hook)
+
+    def step(self) -> None:
+        """Advance the physics by one tick and refresh every registered sensor."""
+        self._step()
+        self.tick += 1
+        for hook in self._post_step:
+            hook()
+
+    def object_pose(self, name: str) -> Pose:
+        """Ground-truth pose of an object or obstacle: for traces and tests, never controllers."""
+        body = self.objects.get(name, self.obstacles.get(name))
+        if body is None:
+            raise KeyError(f"no object named {name!r}")
+        pos, orn = self.client.getBasePositionAndOrientation(body)
+        return np.array(pos), np.array(orn)
+
+    def body_id(self, name: str) -> int:
+        """The body id of an object or obstacle by name."""
+        return self.objects.get(name, self.obstacles.get(name, -1))
+
+    def close(self) -> None:
+        """Disconnect the physics client."""
+        with contextlib.suppress(Exception):
+            self.client.disconnect()
+
+    def __enter__(self) -> World:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
