@@ -15,8 +15,24 @@ $(VENV)/.installed: pyproject.toml
 
 demo: $(VENV)/.installed
 	@mkdir -p $(OUT)
-	@echo "== validate every bundled task"
+	@echo "== 1. validate every bundled task"
 	$(MPC) validate tasks/*.xml tasks/*.yaml
+	@echo "== 2. where can each task run? (the portability matrix)"
+	@for t in tasks/*.xml tasks/*.yaml; do echo "-- $$t"; $(MPC) targets --task $$t; done
+	@echo "== 3. compile grasp-and-lift (the paper's Fig. 2) for two robots"
+	$(MPC) compile tasks/grasp_and_lift.xml --target melfa -o $(OUT)/grasp_and_lift.melfa.bundle.json
+	$(MPC) compile tasks/grasp_and_lift.xml --target uji -o $(OUT)/grasp_and_lift.uji.bundle.json
+	@echo "== 4. run both bundles in PyBullet (headless)"
+	$(MPC) run $(OUT)/grasp_and_lift.melfa.bundle.json --trace $(OUT)/grasp_and_lift.melfa.trace.json --record $(OUT)/grasp_and_lift.melfa.gif
+	$(MPC) run $(OUT)/grasp_and_lift.uji.bundle.json --trace $(OUT)/grasp_and_lift.uji.trace.json --record $(OUT)/grasp_and_lift.uji.gif
+	@echo "== 5. draw every task, both bundles, and the runs"
+	@for t in tasks/*.xml tasks/*.yaml; do $(MPC) render $$t -o $(OUT)/$$(basename $$t | tr . _).svg; done
+	@for r in melfa uji; do \
+	  $(MPC) render $(OUT)/grasp_and_lift.$$r.bundle.json -o $(OUT)/grasp_and_lift.$$r.svg && \
+	  $(MPC) render $(OUT)/grasp_and_lift.$$r.bundle.json --trace $(OUT)/grasp_and_lift.$$r.trace.json -o $(OUT)/grasp_and_lift.$$r.run.svg; done
+	@echo
+	@echo "Outputs are in $(OUT)/: bundles (*.bundle.json), run traces (*.trace.json),"
+	@echo "recordings (*.gif) and diagrams (*.svg)."
 
 test: $(VENV)/.installed
 	$(PY) -m pytest -n 2 --durations=10

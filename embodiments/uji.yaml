@@ -21,8 +21,8 @@ controllers:
   robust_grasp:   # Fig. 4: alignment (Eq. 1), sliding grasp (Eq. 2), force adaptation
     implementation: robust_grasp
     requires: [arm, hand, wrist_ft, tactile]
-    defaults: {hand_shape: cylindrical, vx: 0.02, vz: 0.02, torque_threshold: 0.3,
-               fz_threshold: 2.0, contact_force: 1.0, grip_force: 10.0, max_approach: 0.10}
+    defaults: {hand_shape: cylindrical, vx: 0.02, vz: 0.03, torque_threshold: 0.07,
+               fz_threshold: 2.0, contact_force: 1.0, grip_force: 10.0, max_approach: 0.30}
   naive_grasp:    # Sec. 5.1's baseline: forward 10 cm or to contact, close, squeeze
     implementation: naive_grasp
     requires: [arm, hand, tactile]
@@ -41,7 +41,7 @@ controllers:
   slide:          # Sec. 4.5, Eq. 6
     implementation: slide
     requires: [arm, wrist_ft]
-    defaults: {force_min: 2.0, force_max: 8.0, velocity: 0.05, down_velocity: 0.02,
+    defaults: {force_min: 6.0, force_max: 12.0, velocity: 0.05, down_velocity: 0.02,
                position_tolerance: 0.01, hand_shape: hook}
   release:        # Sec. 4.4, Eq. 5
     implementation: release

@@ -20,7 +20,7 @@ statemachine:
       hand_shape: hook
       path:
         - position: [0.2, 0.48, 0.015]
-      force_range: [3.0, 12.0]
+      force_range: [6.0, 12.0]
       velocity: 0.05
     - name: retreat
       type: move
