@@ -21,6 +21,16 @@ def _xsd() -> etree.XMLSchema:
     return etree.XMLSchema(etree.parse(str(ROOT / "schemas" / "asm.xsd")))
 
 
+def _conditional(error: object) -> bool:
+    """A rule that depends on another field: which parameters a state type takes (and requires),
+    which sizes an object shape takes. Value rules of the parameters themselves are structural."""
+    path = list(error.schema_path)  # type: ignore[attr-defined]
+    if "then" not in path or list(error.absolute_path)[:1] == ["transitions"]:  # type: ignore[attr-defined]
+        return False
+    rest = path[len(path) - path[::-1].index("then"):]
+    return rest in (["additionalProperties"], ["required"]) or rest[:2] == ["properties", "size"]
+
+
 def _json_structurally_valid(path: Path) -> bool | None:
     """None for files that are not well formed XML (both refuse them before any schema)."""
     source, diags = admit(str(path), path.read_bytes())
@@ -30,7 +40,7 @@ def _json_structurally_valid(path: Path) -> bool | None:
         return None
     errors = list(schema.validator("asm").iter_errors(data))
     # XSD 1.0 cannot express rules that depend on a state's type or an object's shape
-    conditional = [e for e in errors if "then" in e.schema_path and list(e.absolute_path)[:1] != ["transitions"]]
+    conditional = [e for e in errors if _conditional(e)]
     structural = [e for e in errors if e not in conditional]
     return not structural and not reader_diags
 

@@ -21,21 +21,27 @@ class SpanTable:
     source, or an (offset, attribute) pair for an XML attribute of the element at that offset.
     """
 
-    def __init__(self, file: str, spans: dict[Path, Any] | None = None, source: Any = None) -> None:
+    def __init__(self, file: str, spans: dict[Path, Any] | None = None, source: Any = None,
+                 refine: Any = None) -> None:
         self.file = file
         self.spans: dict[Path, Any] = spans if spans is not None else {}
         self.source = source
+        self.refine = refine  # (offset, rest of path) -> offset, for readers that record coarsely
 
     def __setitem__(self, path: Path, span: Any) -> None:
         self.spans[path] = span
 
     def at(self, path: Path) -> Span:
-        path = tuple(path)
+        full = tuple(path)
+        path = full
         while path:
             if path in self.spans:
-                return self._resolve(self.spans[path])
+                break
             path = path[:-1]
-        return self._resolve(self.spans.get((), Span(self.file, 1, 1)))
+        value = self.spans.get(path, Span(self.file, 1, 1))
+        if self.refine is not None and isinstance(value, int) and len(path) < len(full):
+            value = self.refine(value, full[len(path):])
+        return self._resolve(value)
 
     def _resolve(self, value: Any) -> Span:
         if isinstance(value, Span):
@@ -55,6 +61,7 @@ class Waypoint:
 class _Located:
     """An element that finds its span in the shared span table only when asked (cheap to build)."""
 
+    __slots__ = ()
     spans: SpanTable
     where: Path
 
@@ -63,7 +70,7 @@ class _Located:
         return self.spans.at(self.where)
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, slots=True)
 class Event(_Located):
     type: str
     duration: float | None
@@ -71,7 +78,7 @@ class Event(_Located):
     where: Path = field(repr=False)
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, slots=True)
 class State(_Located):
     name: str
     type: str
@@ -98,24 +105,21 @@ class State(_Located):
         return self.spans.at(("states", self.index, name))
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, slots=True)
 class Transition(_Located):
     origin: str
     destination: str
     events: tuple[Event, ...]
     index: int
     spans: SpanTable = field(repr=False)
+    event_types: frozenset[str] = field(default=frozenset(), repr=False)
 
     @property
     def where(self) -> Path:  # type: ignore[override]
         return ("transitions", self.index)
 
-    @cached_property
-    def event_types(self) -> frozenset[str]:
-        return frozenset(e.type for e in self.events)
 
-
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, slots=True)
 class EnvObject(_Located):
     name: str
     shape: str
@@ -255,6 +259,7 @@ def _states(data: Mapping[str, Any], spans: SpanTable) -> list[State]:
 
 def _transitions(data: Mapping[str, Any], spans: SpanTable) -> list[Transition]:
     out = []
+    shared: dict[frozenset[str], frozenset[str]] = {}  # one frozenset per distinct event set
     for i, item in _items(data, "transitions"):
         origin, destination = item.get("origin"), item.get("destination")
         if not isinstance(origin, str) or not isinstance(destination, str):
@@ -265,7 +270,8 @@ def _transitions(data: Mapping[str, Any], spans: SpanTable) -> list[Transition]:
                 duration = ev.get("duration")
                 duration = float(duration) if _is_number(duration) else None
                 events.append(Event(ev["type"], duration, spans, ("transitions", i, "events", k)))
-        out.append(Transition(origin, destination, tuple(events), i, spans))
+        types = frozenset(e.type for e in events)
+        out.append(Transition(origin, destination, tuple(events), i, spans, shared.setdefault(types, types)))
     return out
 
 

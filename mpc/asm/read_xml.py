@@ -29,7 +29,7 @@ class _Reader:
 
     def __init__(self, source: Source) -> None:
         self.source = source
-        self.spans = SpanTable(source.file, source=source)
+        self.spans = SpanTable(source.file, source=source, refine=self.refine)
         self.diags: list[Diagnostic] = []
         self._cursors: dict[str, Any] = {}
         self.data: dict[str, Any] = {"states": [], "transitions": []}
@@ -71,12 +71,36 @@ class _Reader:
                 )
                 self.error(UNKNOWN_ELEMENT, f"unknown attribute '{name}' on <{el.tag}>", at, hint)
 
-    def attributes(self, el: Any, at: int, names: tuple[str, ...], path: Path) -> dict[str, Any]:
+    def attributes(self, el: Any, at: int, names: tuple[str, ...]) -> dict[str, Any]:
         self.check_attrs(el, at, names)
-        out = {k: el.attrib[k] for k in names if k in el.attrib}
-        for key in out:
-            self.spans[(*path, key)] = (at, key)
-        return out
+        return {k: el.attrib[k] for k in names if k in el.attrib}
+
+    def refine(self, offset: int, rest: Path) -> Any:
+        """The span of `rest` (attribute, parameter element, waypoint) inside the element at `offset`.
+
+        Only items (states, transitions, events) are recorded while reading, which keeps memory
+        proportional to the model; finer spans are found in the text when a diagnostic asks.
+        """
+        raw = self.source.raw
+        end = raw.find(b">", offset)
+        for i, part in enumerate(rest):
+            if part == "position" and i > 0 and isinstance(rest[i - 1], int):
+                continue  # a waypoint's span is its <position> element
+            if isinstance(part, str):
+                found = re.compile(rb"\s" + re.escape(part.encode()) + rb"\s*=").search(raw, offset, end)
+                if found:
+                    return (offset, part)
+                child = re.compile(rb"<" + re.escape(part.encode()) + rb"(?=[\s/>])").search(raw, offset + 1)
+                if child is None:
+                    return offset
+                offset, end = child.start(), raw.find(b">", child.start())
+            elif i > 0 and rest[i - 1] == "path":
+                positions = re.compile(rb"<position(?=[\s/>])").finditer(raw, offset)
+                match = next((m for k, m in enumerate(positions) if k == part), None)
+                if match is None:
+                    return offset
+                offset, end = match.start(), raw.find(b">", match.start())
+        return offset
 
     # --- document ---------------------------------------------------------------------------
     def root(self, el: Any) -> bool:
@@ -85,7 +109,7 @@ class _Reader:
         if el.tag != "statemachine":
             self.error(UNKNOWN_ELEMENT, f"the root element is <{el.tag}>, not <statemachine>", at)
             return False
-        self.data.update(self.attributes(el, at, ("name", "initial"), ()))
+        self.data.update(self.attributes(el, at, ("name", "initial")))
         return True
 
     def top(self, el: Any) -> None:
@@ -106,29 +130,26 @@ class _Reader:
         i = len(self.data["states"])
         at = self.offset(el)
         self.spans[("states", i)] = at
-        state = self.attributes(el, at, ("name", "type"), ("states", i))
+        state = self.attributes(el, at, ("name", "type"))
         for child in _children(el):
             c_at = self.offset(child)
             key = child.tag
             if key in state:
                 self.error(BAD_VALUE, f"parameter '{key}' is given twice in state", c_at)
                 continue
-            self.spans[("states", i, key)] = c_at
             if key == "path":
-                state[key] = self.path(child, ("states", i, key))
+                state[key] = self.path(child)
             else:
                 state[key] = self.value("parameters", key, child)
         self.data["states"].append(state)
 
-    def path(self, el: Any, at: Path) -> list[dict[str, Any]]:
+    def path(self, el: Any) -> list[dict[str, Any]]:
         waypoints: list[dict[str, Any]] = []
         for child in _children(el):
             c_at = self.offset(child)
             if child.tag == "position":
-                self.spans[(*at, len(waypoints))] = c_at
                 waypoints.append({"position": self.value("object", "position", child)})
             elif child.tag == "orientation" and waypoints and "orientation" not in waypoints[-1]:
-                self.spans[(*at, len(waypoints) - 1, "orientation")] = c_at
                 waypoints[-1]["orientation"] = self.value("object", "orientation", child)
             else:
                 hint = "a <path> holds <position> elements, each optionally followed by <orientation>"
@@ -139,14 +160,13 @@ class _Reader:
         i = len(self.data["transitions"])
         at = self.offset(el)
         self.spans[("transitions", i)] = at
-        tr = self.attributes(el, at, ("origin", "destination"), ("transitions", i))
+        tr = self.attributes(el, at, ("origin", "destination"))
         events = []
         for child in _children(el):
             e_at = self.offset(child)
             self.spans[("transitions", i, "events", len(events))] = e_at
             event: dict[str, Any] = {"type": child.tag}
             for name, text in child.attrib.items():
-                self.spans[("transitions", i, "events", len(events), name)] = (e_at, name)
                 try:
                     event[name] = _finite(float(text)) if name == "duration" else text
                 except ValueError:
@@ -167,7 +187,7 @@ class _Reader:
                 items = env.setdefault(child.tag + "s", [])
                 at = ("environment", child.tag + "s", len(items))
                 self.spans[at] = c_at
-                item = self.attributes(child, c_at, ("name",), at)
+                item = self.attributes(child, c_at, ("name",))
                 item.update(self.fields(child, "object", at))
                 items.append(item)
             else:

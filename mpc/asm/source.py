@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import bisect
+from array import array
+from typing import Any
 import re
 from dataclasses import dataclass, field
 from functools import cache
@@ -18,10 +20,10 @@ class Source:
 
     file: str
     raw: bytes
-    _starts: list[int] = field(default_factory=list)
+    _starts: Any = field(default_factory=list)
 
     def __post_init__(self) -> None:
-        starts, i = [0], self.raw.find(b"\n")
+        starts, i = array("q", [0]), self.raw.find(b"\n")
         while i != -1:
             starts.append(i + 1)
             i = self.raw.find(b"\n", i + 1)
