@@ -1,0 +1,94 @@
+"""Simulation stage: Sec. 5.1's naive grasp: forward to contact, close to contact, squeeze."""
+
+from __future__ import annotations
+
+from typing import Any, ClassVar
+
+import numpy as np
+
+from mpc.sim.controllers.base import Context, Controller, Status, register
+from mpc.sim.controllers.robust_grasp import (
+    close_hand,
+    contacts,
+    grasp_shapes,
+    opposed,
+    to_tool,
+    tool_twist,
+)
+
+
+@register("naive_grasp")
+class NaiveGrasp(Controller):
+    """The baseline the paper compares with: no corrections. Move forward (tool z) up to
+    `max_approach` or until a contact (wrist force or a pad), close stopping each finger at
+    contact, raise the force slightly to `grip_force`; success if two opposing pads feel it."""
+
+    defaults: ClassVar[dict[str, Any]] = {
+        "hand_shape": "cylindrical", "max_approach": 0.10, "contact_force": 0.5,
+        "grip_force": 3.0, "velocity": 0.03, "force_threshold": 2.0, "close_speed": 0.8,
+        "settle_time": 0.5,
+    }
+    control_rate: ClassVar[float] = 60.0
+
+    def start(self, ctx: Context) -> None:
+        super().start(ctx)
+        robot = ctx.robot
+        self.hold_quat = robot.tool_pose()[1].copy()
+        self.origin = robot.tool_pose()[0].copy()
+        self.preshape, self.grasp = grasp_shapes(robot.hand, str(self.p("hand_shape")))
+        robot.hand.command_shape(self.preshape)
+        self.phase, self.phase_start = "preshape", ctx.time
+
+    def _next(self, ctx: Context, phase: str) -> None:
+        self.phase, self.phase_start = phase, ctx.time
+
+    def step(self, ctx: Context) -> Status:
+        if not self.due(ctx):
+            return Status.RUNNING
+        t = ctx.time - self.phase_start
+        robot = ctx.robot
+        if self.phase == "preshape":
+            robot.stop()
+            if (t > 0.3 and robot.hand.is_still(0.02)) or t > 2.5:
+                robot.tare()
+                self.origin = robot.tool_pose()[0].copy()
+                self._next(ctx, "approach")
+            return Status.RUNNING
+        if self.phase == "approach":
+            return self._approach(ctx)
+        robot.stop()
+        if self.phase == "close":
+            hand = robot.hand
+            if t > 0.2 and (hand.settled if hasattr(hand, "settled") else hand.is_still()):
+                hand.set_force(float(self.p("grip_force")))
+                self._next(ctx, "squeeze")
+            return Status.RUNNING if t < 8.0 else self.finish(
+                ctx, Status.FAILURE, "the fingers never stopped")
+        if t < float(self.p("settle_time")):
+            return Status.RUNNING
+        return self._result(ctx)
+
+    def _approach(self, ctx: Context) -> Status:
+        robot = ctx.robot
+        w = robot.wrist_wrench()
+        force = 0.0 if w is None else float(np.linalg.norm(w[:3]))
+        touch = force >= float(self.p("force_threshold")) or any(
+            contacts(robot, float(self.p("contact_force"))))
+        travelled = -float(to_tool(robot, self.origin)[2])
+        if touch or travelled >= float(self.p("max_approach")):
+            self.note(ctx, f"approach: {'contact' if touch else 'max_approach'} after "
+                           f"{travelled:.3f} m; closing")
+            robot.stop()
+            cf = float(self.p("contact_force"))
+            close_hand(robot.hand, self.grasp, float(self.p("close_speed")), cf, cf)
+            self._next(ctx, "close")
+            return Status.RUNNING
+        tool_twist(robot, np.array([0.0, 0.0, float(self.p("velocity"))]), self.hold_quat)
+        return Status.RUNNING
+
+    def _result(self, ctx: Context) -> Status:
+        touching = contacts(ctx.robot, 0.5 * float(self.p("contact_force")))
+        spread = float(ctx.robot.hand.finger_positions()[0])
+        if opposed(touching, spread):
+            return self.finish(ctx, Status.SUCCESS, f"grasped, contacts {touching}")
+        return self.finish(ctx, Status.FAILURE, f"no opposing contacts {touching}")

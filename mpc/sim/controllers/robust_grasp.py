@@ -1,0 +1,272 @@
+"""Simulation stage: UJI's robust grasp (Fig. 4): alignment, sliding grasp, force adaptation."""
+
+from __future__ import annotations
+
+from typing import Any, ClassVar
+
+import numpy as np
+
+from mpc.sim.controllers.base import Context, Controller, Status, register
+from mpc.sim.robot import Robot, quat_to_matrix, rotation_error
+
+FINGERS = ("F1", "F2", "F3")
+
+
+class Ramp:
+    """Acceleration-limited linear velocity: a velocity step would shake the hand and the wrist
+    F/T would read its inertia (1.3 kg at 7 m/s^2 is 9 N) as a contact."""
+
+    def __init__(self, accel: float, dt: float) -> None:
+        self.dv = float(accel) * dt
+        self.v = np.zeros(3)
+
+    def __call__(self, target: np.ndarray) -> np.ndarray:
+        """The next command, at most `accel` m/s^2 away from the last one."""
+        self.v = self.v + np.clip(np.asarray(target, float) - self.v, -self.dv, self.dv)
+        return self.v
+
+
+def task_twist(robot: Robot, v_task: np.ndarray, hold_quat: np.ndarray, kr: float = 4.0) -> None:
+    """Command a task-frame linear velocity while servoing the orientation to `hold_quat`."""
+    _, quat = robot.tool_pose()
+    robot.set_tool_velocity(v_task, kr * rotation_error(hold_quat, quat))
+
+
+def tool_twist(robot: Robot, v_tool: np.ndarray, hold_quat: np.ndarray, kr: float = 4.0) -> None:
+    """Command a tool-frame linear velocity while servoing the orientation to `hold_quat`."""
+    _, quat = robot.tool_pose()
+    robot.set_tool_velocity(quat_to_matrix(quat) @ v_tool, kr * rotation_error(hold_quat, quat))
+
+
+def to_tool(robot: Robot, point: np.ndarray) -> np.ndarray:
+    """A task-frame point in tool coordinates."""
+    pos, quat = robot.tool_pose()
+    return quat_to_matrix(quat).T @ (np.asarray(point, float) - pos)
+
+
+def grasp_shapes(hand: Any, name: str) -> tuple[str, str]:
+    """(preshape, grasp shape) for a shape name such as `cylindrical` or `pinch_grasp_preshape`."""
+    grasp = hand.resolve_shape(name.removesuffix("_preshape"))
+    pre = f"{grasp}_preshape"
+    return (hand.resolve_shape(pre) if pre in hand.shapes or pre in hand.fallbacks
+            else "open"), grasp
+
+
+def contacts(robot: Robot, level: float) -> list[bool]:
+    """Per finger: the pad feels at least `level` N."""
+    hand = robot.hand
+    if hasattr(hand, "finger_contacts"):
+        return list(hand.finger_contacts(level))
+    return [f >= level for f in robot.pad_forces().values()]
+
+
+def close_hand(hand: Any, grasp: str, speed: float, force: float, stop_force: float) -> None:
+    """Close towards the grasp shape; a three-finger hand stops each finger at `stop_force`."""
+    if getattr(hand, "kind", "") == "three_finger":
+        hand.grasp_shape = grasp
+        hand.close(speed, force, stop_force=stop_force)
+    else:
+        hand.close(speed, force)
+
+
+def opposed(touching: list[bool], spread: float) -> bool:
+    """Whether the touching fingers oppose each other (F3 vs F1/F2, or F1 vs F2 spread wide;
+    any two pads of a parallel gripper)."""
+    if len(touching) < 3:
+        return sum(touching) >= 2
+    if touching[2] and (touching[0] or touching[1]):
+        return True
+    return touching[0] and touching[1] and spread > 1.2
+
+
+@register("robust_grasp")
+class RobustGrasp(Controller):
+    """Fig. 4. Phases: preshape, align (Eq. 1), slide (Eq. 2, fingers closing), adapt; a lost
+    finger (the hand closed but a finger missed) opens the hand, shifts towards the contacts and
+    retries. Sensors only: wrist F/T (tool axes, external wrench), pads, joint encoders."""
+
+    defaults: ClassVar[dict[str, Any]] = {
+        "hand_shape": "cylindrical", "vx": 0.02, "vz": 0.03, "torque_threshold": 0.05,
+        "fz_threshold": 1.5, "contact_force": 0.5, "grip_force": 8.0, "max_approach": 0.30,
+        "close_speed": 0.8, "settle_time": 0.5, "max_retries": 2, "retreat": 0.03,
+        "accel": 1.0, "correction_time": 0.3,
+    }
+    control_rate: ClassVar[float] = 60.0
+
+    def start(self, ctx: Context) -> None:
+        super().start(ctx)
+        robot = ctx.robot
+        self.hold_quat = robot.tool_pose()[1].copy()
+        self.ramp = Ramp(float(self.p("accel")), self.control_dt)
+        self.preshape, self.grasp = grasp_shapes(robot.hand, str(self.p("hand_shape")))
+        self.retries = 0
+        self.corrections = 0
+        self._enter(ctx, "preshape")
+        robot.hand.command_shape(self.preshape)
+        self.note(ctx, f"preshape {self.preshape}, grasp {self.grasp}")
+
+    def _enter(self, ctx: Context, phase: str) -> None:
+        self.phase = phase
+        self.phase_start = ctx.time
+        self.phase_origin = ctx.robot.tool_pose()[0].copy()
+        self.debounce = 0.0
+        self.align_sign = 0
+        self.correct_until = -1.0
+
+    def _move(self, ctx: Context, v_tool: np.ndarray) -> None:
+        tool_twist(ctx.robot, self.ramp(v_tool), self.hold_quat)
+
+    def _in_phase(self, ctx: Context) -> float:
+        return ctx.time - self.phase_start
+
+    def step(self, ctx: Context) -> Status:
+        if not self.due(ctx):
+            return Status.RUNNING
+        handler = getattr(self, f"_{self.phase}")
+        status: Status = handler(ctx)
+        return status
+
+    # -- phases ----------------------------------------------------------------------------
+    def _preshape(self, ctx: Context) -> Status:
+        self._move(ctx, np.zeros(3))
+        hand = ctx.robot.hand
+        t = self._in_phase(ctx)
+        if (t > 0.3 and hand.is_still(0.02)) or t > 2.5:
+            ctx.robot.tare()
+            self._enter(ctx, "align")
+        return Status.RUNNING
+
+    def _align(self, ctx: Context) -> Status:
+        """Eq. 1: forward until contact; an off-centre contact moves sideways and back.
+
+        Ty is compared at the contact-detection force (Ty * fz_threshold / |Fz|): the torque
+        threshold then bounds the estimated contact point, |x_c| = |Ty / Fz| <= T / Fz_t, so a
+        centred hand resting harder on the support does not read as off-centre. A correction
+        lasts at least `correction_time` (hysteresis against chattering on an edge)."""
+        robot = ctx.robot
+        w = robot.wrist_wrench()
+        fz, fz_t = float(w[2]), float(self.p("fz_threshold"))
+        ty = float(w[4]) * fz_t / max(-fz, fz_t)
+        touch = fz <= -fz_t or any(contacts(robot, float(self.p("contact_force"))))
+        vx, vz, thr = float(self.p("vx")), float(self.p("vz")), float(self.p("torque_threshold"))
+        if touch and abs(ty) > thr:
+            self._correct(ctx, 1 if ty > 0 else -1, fz, float(w[4]))
+        if ctx.time < self.correct_until:
+            v = np.array([self.align_sign * vx, 0.0, -vz])
+        elif touch:
+            self.debounce += self.control_dt
+            v = np.zeros(3)
+            if self.debounce >= 0.05:
+                self.note(ctx, f"align: contact centred (Fz={fz:+.2f} N, Ty={w[4]:+.3f} N m), "
+                               f"{self.corrections} correction(s)")
+                self._start_close(ctx)
+                return Status.RUNNING
+        else:
+            self.debounce = 0.0
+            v = np.array([0.0, 0.0, vz])
+        if self._advance(ctx) > float(self.p("max_approach")):
+            return self.finish(ctx, Status.FAILURE, "align: no contact within max_approach")
+        self._move(ctx, v)
+        return Status.RUNNING
+
+    def _correct(self, ctx: Context, sign: int, fz: float, ty: float) -> None:
+        """Start (or extend) Eq. 1's correction: Ty > T: v_x - v_z; Ty < -T: -v_x - v_z."""
+        if ctx.time >= self.correct_until or sign != self.align_sign:
+            self.corrections += 1
+            self.note(ctx, f"align: Ty={ty:+.3f} N m at Fz={fz:+.2f} N (contact at "
+                           f"x={-ty / min(fz, -1e-6):+.3f} m): off-centre, moving "
+                           f"{'+' if sign > 0 else '-'}x")
+        self.align_sign, self.debounce = sign, 0.0
+        self.correct_until = ctx.time + float(self.p("correction_time"))
+
+    def _advance(self, ctx: Context) -> float:
+        """Distance moved along the approach (tool z) since the phase began."""
+        return float(to_tool(ctx.robot, self.phase_origin)[2] * -1.0)
+
+    def _start_close(self, ctx: Context) -> None:
+        self._enter(ctx, "slide")
+        cf = float(self.p("contact_force"))
+        close_hand(ctx.robot.hand, self.grasp, float(self.p("close_speed")), 2.0 * cf, cf)
+
+    def _slide(self, ctx: Context) -> Status:
+        """Eq. 2: keep light contact with the support while the fingers close: back off at
+        Fz <= -Fz_t, forward at Fz >= Fz_t and also when no contact is felt (Fz > -Fz_t / 2,
+        Fig. 6b), hold in between. Ends when no finger can close further."""
+        robot = ctx.robot
+        fz = float(robot.wrist_wrench()[2])
+        thr, vz = float(self.p("fz_threshold")), float(self.p("vz"))
+        if fz <= -thr:
+            v = -vz
+        elif fz >= thr or fz > -0.5 * thr:
+            v = vz          # no contact: forward (Fig. 6b) until the light contact band
+        else:
+            v = 0.0
+        self._move(ctx, np.array([0.0, 0.0, v]))
+        hand = robot.hand
+        done = hand.settled if hasattr(hand, "settled") else hand.is_still()
+        if self._in_phase(ctx) < 0.2 or not done:
+            return Status.RUNNING if self._in_phase(ctx) < 8.0 else self.finish(
+                ctx, Status.FAILURE, "slide: the fingers never stopped")
+        return self._evaluate_close(ctx)
+
+    def _evaluate_close(self, ctx: Context) -> Status:
+        touching = contacts(ctx.robot, 0.5 * float(self.p("contact_force")))
+        spread = float(ctx.robot.hand.finger_positions()[0])
+        names = [n for n, t in zip(FINGERS, touching, strict=False) if t]
+        if not any(touching):
+            return self.finish(ctx, Status.FAILURE, "slide: the fingers closed on nothing")
+        self.touch_y = self._contact_y(ctx, touching)
+        if opposed(touching, spread):
+            self.note(ctx, f"slide: fingers stopped, contacts {names}; force adaptation")
+            ctx.robot.hand.set_force(float(self.p("grip_force")))
+            self._enter(ctx, "adapt")
+            return Status.RUNNING
+        return self._finger_lost(ctx, f"only {names} touch")
+
+    def _contact_y(self, ctx: Context, touching: list[bool]) -> float:
+        """Mean tool-y of the touching pads (across the hand, normal to the opposition axis)."""
+        robot = ctx.robot
+        pads = robot.tactile.links if robot.tactile is not None else []
+        ys = [to_tool(robot, robot.link_pose(link)[0])[1]
+              for link, t in zip(pads, touching, strict=False) if t]
+        return float(np.clip(np.mean(ys), -0.04, 0.04)) if ys else 0.0
+
+    def _finger_lost(self, ctx: Context, why: str) -> Status:
+        """Open, back off and shift across the hand towards the detected contacts."""
+        if self.retries >= int(self.p("max_retries")):
+            return self.finish(ctx, Status.FAILURE, f"finger lost ({why}), no retries left")
+        robot = ctx.robot
+        shift = self.touch_y
+        self.retries += 1
+        self.note(ctx, f"finger lost ({why}): open, back off, shift y {shift:+.3f} m "
+                       f"(retry {self.retries})")
+        robot.hand.command_shape(self.preshape)
+        self.shift = np.array([0.0, shift, -float(self.p("retreat"))])
+        self._enter(ctx, "lost")
+        return Status.RUNNING
+
+    def _lost(self, ctx: Context) -> Status:
+        robot = ctx.robot
+        moved = to_tool(robot, self.phase_origin) * -1.0
+        err = self.shift - moved
+        if np.linalg.norm(err) < 0.002 and self._in_phase(ctx) > 0.5:
+            robot.tare()
+            self._enter(ctx, "align")
+            return Status.RUNNING
+        speed = max(float(self.p("vx")), float(self.p("vz")))
+        v = 4.0 * err
+        n = float(np.linalg.norm(v))
+        self._move(ctx, v if n <= speed else v * (speed / n))
+        return Status.RUNNING
+
+    def _adapt(self, ctx: Context) -> Status:
+        """Force adaptation: squeeze harder, then check the object is still held."""
+        self._move(ctx, np.zeros(3))
+        if self._in_phase(ctx) < float(self.p("settle_time")):
+            return Status.RUNNING
+        touching = contacts(ctx.robot, 0.5 * float(self.p("contact_force")))
+        spread = float(ctx.robot.hand.finger_positions()[0])
+        forces = np.round(ctx.robot.tactile.force_array(), 2).tolist() if ctx.robot.tactile else []
+        if opposed(touching, spread):
+            return self.finish(ctx, Status.SUCCESS, f"grasp stable, pad forces {forces} N")
+        return self._finger_lost(ctx, f"grasp lost in force adaptation, pads {forces} N")

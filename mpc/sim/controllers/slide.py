@@ -1,0 +1,88 @@
+"""Simulation stage: UJI's slide (Eq. 6): press an object from the top and drag it to a target."""
+
+from __future__ import annotations
+
+from typing import Any, ClassVar
+
+import numpy as np
+
+from mpc.sim.controllers.base import Context, Controller, Status, register
+from mpc.sim.controllers.robust_grasp import Ramp, task_twist
+
+
+@register("slide")
+class Slide(Controller):
+    """Eq. 6 on the wrist force norm: below `force_min` move down, above `force_max` move up,
+    in between move horizontally towards the target (the hand carries the object by friction).
+    The first press goes on to mid-range, and in range the height follows the force error to
+    mid-range, so the friction margin does not sit at `force_min` (Sec. 4.5: "keeping the
+    applied force constant").
+
+    The target is where the object should end; the hand aims at it plus the hand's offset from
+    the planner's `object_pose_estimate` (none: the hand itself goes to the target)."""
+
+    defaults: ClassVar[dict[str, Any]] = {
+        "force_min": 4.0, "force_max": 10.0, "velocity": 0.04, "down_velocity": 0.02,
+        "position_tolerance": 0.005, "hand_shape": "hook", "max_press": 0.25, "gain": 2.0,
+        "accel": 0.5,
+    }
+    control_rate: ClassVar[float] = 60.0
+
+    def start(self, ctx: Context) -> None:
+        super().start(ctx)
+        robot = ctx.robot
+        pos, self.hold_quat = robot.tool_pose()
+        self.hold_quat = self.hold_quat.copy()
+        self.start_z = float(pos[2])
+        target = np.asarray(self.p("target"), float)[:2]
+        estimate = (self.p("object_pose_estimate") or {}).get("position")
+        offset = np.zeros(2) if estimate is None else pos[:2] - np.asarray(estimate, float)[:2]
+        self.goal = target + offset
+        self.pressing = False
+        self.ramp = Ramp(float(self.p("accel")), self.control_dt)
+        shape = self.p("hand_shape")
+        if shape:
+            robot.hand.command_shape(str(shape))
+        self.phase, self.phase_start = "preshape", ctx.time
+
+    def step(self, ctx: Context) -> Status:
+        if not self.due(ctx):
+            return Status.RUNNING
+        robot = ctx.robot
+        if self.phase == "preshape":
+            task_twist(robot, self.ramp(np.zeros(3)), self.hold_quat)
+            t = ctx.time - self.phase_start
+            if (t > 0.3 and robot.hand.is_still(0.02)) or t > 2.5:
+                robot.tare()
+                self.phase = "slide"
+            return Status.RUNNING
+        pos = robot.tool_pose()[0]
+        error = self.goal - pos[:2]
+        dist = float(np.linalg.norm(error))
+        if dist <= float(self.p("position_tolerance")):
+            return self.finish(ctx, Status.SUCCESS, f"slide: at target, error {dist:.4f} m")
+        if self.start_z - float(pos[2]) > float(self.p("max_press")):
+            return self.finish(ctx, Status.FAILURE, "slide: nothing under the hand")
+        v = self._eq6(ctx, robot.wrist_wrench(), error)
+        task_twist(robot, self.ramp(v), self.hold_quat)
+        return Status.RUNNING
+
+    def _eq6(self, ctx: Context, wrench: np.ndarray | None, error: np.ndarray) -> np.ndarray:
+        """Task-frame velocity of Eq. 6."""
+        force = 0.0 if wrench is None else float(np.linalg.norm(wrench[:3]))
+        fmin, fmax = float(self.p("force_min")), float(self.p("force_max"))
+        down = float(self.p("down_velocity"))
+        engage = 0.5 * (fmin + fmax)   # the first press goes to mid-range, then Eq. 6 holds it
+        if force <= fmin or (not self.pressing and force < engage):
+            return np.array([0.0, 0.0, -down])
+        if force >= fmax:
+            return np.array([0.0, 0.0, down])
+        if not self.pressing:
+            self.pressing = True
+            self.note(ctx, f"pressing with {force:.1f} N, sliding towards {self.goal.round(3)}")
+        v = float(self.p("gain")) * error
+        n, vmax = float(np.linalg.norm(v)), float(self.p("velocity"))
+        v = v if n <= vmax else v * (vmax / n)
+        # in range: "keeping the applied force constant" (Sec. 4.5), a gentle pull to mid-range
+        vz = down * (force - engage) / (0.5 * (fmax - fmin))
+        return np.array([v[0], v[1], vz])

@@ -1,0 +1,246 @@
+"""Simulation stage: the three-finger (Barrett BH8-282-like) hand and its per-finger firmware."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from mpc.sim.hands import Hand
+from mpc.sim.world import pb
+
+if TYPE_CHECKING:
+    from mpc.sim.robot import Robot
+
+PROXIMAL_ARM = 0.07     # m, proximal to distal joint (the pad force lever is 0.07 cos(qd) + 0.03)
+PAD_OFFSET = 0.03       # m, pad centre beyond the distal joint
+LEAD = 0.12             # rad, how far a closing finger's target may run ahead of the finger
+STALL_TIME = 0.25       # s, a blocked finger (no pad contact) stops after this long
+SHAPE_TORQUE = 5.0      # N m, finger motors while following a shape
+HOLD_TORQUE = 5.0       # N m, distal joints holding their coupled angle
+
+
+class Finger:
+    """One finger: a proximal and a distal joint driven by one motor, a fingertip pad."""
+
+    def __init__(self, proximal: int, distal: int, dof: tuple[int, int], pad: int) -> None:
+        self.proximal, self.distal, self.dof, self.pad = proximal, distal, dof, pad
+        self.mode = "shape"            # shape | closing | squeeze | stopped
+        self.start = np.zeros(2)       # joint targets where the close began
+        self.goal = np.zeros(2)        # joint targets of the closed grasp shape
+        self.target = 0.0              # proximal target while closing
+        self.contact = False
+        self.stall = 0.0
+        self.sent: tuple[float, float] | None = None   # last squeeze command (q, force)
+
+    def coupled(self, proximal: float) -> float:
+        """Distal target for a proximal angle (linear between the start and the grasp shape)."""
+        span = self.goal[0] - self.start[0]
+        u = 0.0 if abs(span) < 1e-9 else np.clip((proximal - self.start[0]) / span, 0.0, 1.0)
+        return float(self.start[1] + u * (self.goal[1] - self.start[1]))
+
+
+class ThreeFingerHand(Hand):
+    """Spread (F1 and F2 together), three two-joint fingers, tactile fingertip pads.
+
+    `close()` mimics the Barrett firmware: each finger closes at `speed` until its pad feels
+    `stop_force` (or it stalls, or reaches the grasp shape), then squeezes with `max_force` N at
+    the pad (a torque limit on the proximal joint). The firmware runs as a World post-step hook.
+    """
+
+    kind = "three_finger"
+
+    def __init__(self, robot: Robot, description: Mapping[str, Any]) -> None:
+        super().__init__(robot, description)
+        names = list(self.names)
+        self.spread = robot.joint_index("finger_spread_joint")
+        mirror = description.get("spread_mirror", "finger2_spread_joint")
+        self.spread_mirror = robot.joints.get(mirror, -1)
+        self.max_force = float(description.get("max_force", 20.0))
+        self.max_speed = float(description.get("max_speed", 2.0))
+        tactile = (robot.description.get("sensors") or {}).get("tactile") or {}
+        pads = list(description.get("pads") or tactile.get("pads") or [])
+        self.pad_names = pads
+        self.fingers = [self._finger(names, k, pads) for k in (1, 2, 3)]
+        self.stop_force = float(description.get("stop_force", 0.3))
+        self.squeeze_force = 0.0
+        self.speed = 1.0
+        self.grasp_shape = "closed"
+        rate = float(description.get("firmware_rate", 60.0))  # Hz
+        self.period = max(1, round(1.0 / (rate * robot.world.dt)))
+        self._dt = self.period * robot.world.dt
+        self._set_friction(description)
+        if "open" in self.shapes:
+            self.command_shape("open")
+        robot.world.add_post_step(self.update)
+
+    def _finger(self, names: list[str], k: int, pads: list[str]) -> Finger:
+        prox, dist = f"finger{k}_proximal_joint", f"finger{k}_distal_joint"
+        jp, jd = self.robot.joint_index(prox), self.robot.joint_index(dist)
+        dof = (names.index(prox), names.index(dist))
+        pad = pads.index(f"finger{k}_tip") if f"finger{k}_tip" in pads else -1
+        return Finger(jp, jd, dof, pad)
+
+    def _set_friction(self, description: Mapping[str, Any]) -> None:
+        """Rubber-covered fingers and palm: high friction, compliant contact (the wrist F/T then
+        sees a force that grows with penetration instead of a rigid-contact spike)."""
+        mu = float(description.get("pad_friction", 1.2))
+        k = float(description.get("contact_stiffness", 1000.0))
+        d = float(description.get("contact_damping", 20.0))
+        links = [f.proximal for f in self.fingers] + [f.distal for f in self.fingers]
+        links += [self.robot.link_index(n) for n in self.pad_names]
+        links += [self.robot.link_index(n) for n in ("hand_base", "finger1_knuckle",
+                                                      "finger2_knuckle") if n in self.robot.links]
+        for link in links:
+            self.client.changeDynamics(self.body, link, lateralFriction=mu,
+                                       spinningFriction=0.01, frictionAnchor=True,
+                                       contactStiffness=k, contactDamping=d)
+
+    # -- commands --------------------------------------------------------------------------
+    def command_shape(self, name: str, speed: float | None = None,
+                      max_force: float | None = None) -> None:
+        """Drive to a shape; a grasp shape (`closed`, or one with a `_preshape`) closes to
+        contact, finger by finger; any other shape (open, preshapes, hook) is a posture."""
+        concrete = self.resolve_shape(name)
+        if self.is_grasp_shape(concrete):
+            if self.closed and self.grasp_shape == concrete:
+                return
+            self._drive_spread(self.shapes[concrete][0], speed)
+            self.grasp_shape = concrete
+            self.close(speed or self.speed, max_force or self.squeeze_force or 5.0)
+            self.shape = concrete
+            return
+        target = self.shapes[concrete]
+        self._drive_spread(target[0], speed)
+        for f in self.fingers:
+            f.mode, f.contact = "shape", False
+            for j, q in zip((f.proximal, f.distal), target[list(f.dof)], strict=True):
+                self._position(j, float(q), SHAPE_TORQUE, speed)
+        grasp = concrete.removesuffix("_preshape")
+        self.grasp_shape = grasp if grasp in self.shapes else "closed"
+        self.shape = concrete
+        self.closed = False
+
+    def is_grasp_shape(self, name: str) -> bool:
+        """Whether commanding the shape closes the hand on an object."""
+        return name == "closed" or f"{name}_preshape" in self.shapes
+
+    def _drive_spread(self, angle: float, speed: float | None = None) -> None:
+        self._position(self.spread, angle, SHAPE_TORQUE, speed)
+        if self.spread_mirror >= 0:
+            self._position(self.spread_mirror, angle, SHAPE_TORQUE, speed)
+
+    def _position(self, joint: int, q: float, torque: float, speed: float | None = None) -> None:
+        speed = self.max_speed if speed is None else min(float(speed), self.max_speed)
+        self.client.setJointMotorControl2(self.body, int(joint), pb.POSITION_CONTROL,
+                                          targetPosition=q, force=torque, maxVelocity=speed)
+
+    def close(self, speed: float, max_force: float, stop_force: float | None = None) -> None:
+        """Close every finger at `speed` (rad/s) to contact, then squeeze with `max_force` N."""
+        self.speed = min(abs(float(speed)), self.max_speed)
+        self.squeeze_force = float(np.clip(max_force, 0.0, self.max_force))
+        if stop_force is not None:
+            self.stop_force = float(stop_force)
+        q = self.finger_positions()
+        goal = self.shapes.get(self.grasp_shape, self.shapes.get("closed"))
+        for f in self.fingers:
+            f.start, f.goal = q[list(f.dof)], np.asarray(goal)[list(f.dof)]
+            f.target, f.mode, f.contact, f.stall = float(f.start[0]), "closing", False, 0.0
+        self.closed = True
+        self.shape = None
+
+    def set_force(self, max_force: float) -> None:
+        """Change the pad force every squeezing finger pushes with (N)."""
+        self.squeeze_force = float(np.clip(max_force, 0.0, self.max_force))
+
+    # -- firmware --------------------------------------------------------------------------
+    def update(self) -> None:
+        """One firmware tick (a World post-step hook, every `period` physics ticks): close,
+        stop each finger at contact, squeeze."""
+        if not self.closed or self.robot.world.tick % self.period:
+            return
+        closing = [f for f in self.fingers if f.mode == "closing"]
+        squeezing = [f for f in self.fingers if f.mode == "squeeze"]
+        if not closing and not squeezing:
+            return
+        q = self.finger_positions()
+        if closing:
+            forces, qd = self.pad_force_array(), self.finger_velocities()
+            for f in closing:
+                self._closing(f, q, qd, forces)
+        for f in squeezing:
+            self._squeeze(f, q)
+
+    def _closing(self, f: Finger, q: np.ndarray, qd: np.ndarray, forces: np.ndarray) -> None:
+        qp = float(q[f.dof[0]])
+        felt = float(forces[f.pad]) if f.pad >= 0 else 0.0
+        if felt >= self.stop_force:
+            self._grip(f, q)
+            return
+        f.target = min(f.target + self.speed * self._dt, qp + LEAD, float(f.goal[0]))
+        blocked = abs(float(qd[f.dof[0]])) < 0.05 and f.target - qp > 0.5 * LEAD
+        f.stall = f.stall + self._dt if blocked else 0.0
+        if f.stall > STALL_TIME and felt >= 0.3 * self.stop_force:
+            self._grip(f, q)     # blocked by the object it (lightly) feels
+            return
+        if f.stall > STALL_TIME or qp >= float(f.goal[0]) - 0.01:
+            f.mode = "stopped"
+            f.target = qp
+        self._position(f.proximal, f.target, self._torque(f, q))
+        self._position(f.distal, f.coupled(f.target), HOLD_TORQUE)
+
+    def _grip(self, f: Finger, q: np.ndarray) -> None:
+        f.mode, f.contact, f.sent = "squeeze", True, None
+        f.target = float(q[f.dof[0]])
+        self._squeeze(f, q)
+
+    def _squeeze(self, f: Finger, q: np.ndarray) -> None:
+        """Push with the finger's torque; re-command only when the finger or the force moved."""
+        qp = float(q[f.dof[0]])
+        key = (round(qp, 3), self.squeeze_force)
+        if key == f.sent:
+            return
+        f.sent = key
+        push = min(qp + LEAD, float(f.goal[0]) + 0.05)
+        self._position(f.proximal, push, self._torque(f, q), self.speed)
+        self._position(f.distal, f.coupled(qp), HOLD_TORQUE)
+
+    def force_weight(self, f: Finger) -> float:
+        """Share of `squeeze_force` a finger pushes with: F3 balances F1 and F2, which push
+        along directions turned by the spread angle s, so F3 carries 2 cos(s) (at least 0.3)."""
+        if f is not self.fingers[2]:
+            return 1.0
+        spread = float(self.finger_positions()[0])
+        return max(2.0 * float(np.cos(spread)), 0.3)
+
+    def _torque(self, f: Finger, q: np.ndarray) -> float:
+        """Proximal torque that presses the pad with the finger's share of `squeeze_force` N."""
+        lever = PROXIMAL_ARM * float(np.cos(q[f.dof[1]])) + PAD_OFFSET
+        return self.squeeze_force * self.force_weight(f) * lever
+
+    # -- state -----------------------------------------------------------------------------
+    def pad_force_array(self) -> np.ndarray:
+        """Filtered pad normal forces in `pad_names` order (N)."""
+        tactile = self.robot.tactile
+        return np.zeros(len(self.pad_names)) if tactile is None else tactile.force_array()
+
+    def finger_contacts(self, min_force: float | None = None) -> list[bool]:
+        """Per finger (F1, F2, F3): does its pad feel at least `min_force` N."""
+        forces = self.pad_force_array()
+        level = self.stop_force if min_force is None else min_force
+        return [f.pad >= 0 and bool(forces[f.pad] >= level) for f in self.fingers]
+
+    def finger_modes(self) -> list[str]:
+        """Per finger firmware mode: shape, closing, squeeze or stopped."""
+        return [f.mode for f in self.fingers]
+
+    @property
+    def settled(self) -> bool:
+        """True once no finger is still closing."""
+        return all(f.mode != "closing" for f in self.fingers)
+
+    def is_fully_closed(self, tolerance: float = 0.02) -> bool:
+        """True when every finger reached its grasp shape's closed angle (nothing held)."""
+        q = self.finger_positions()
+        return self.closed and all(q[f.dof[0]] >= f.goal[0] - tolerance for f in self.fingers)
