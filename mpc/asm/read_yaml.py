@@ -1,4 +1,4 @@
-"""The YAML reader: the same model as the XML, read with a safe loader, with spans from node marks."""
+"""The YAML reader: the same model as the XML, read with a safe loader, with spans from event marks."""
 
 from __future__ import annotations
 
@@ -12,8 +12,9 @@ from mpc.asm.source import Source
 from mpc.diagnostics import FORBIDDEN, UNKNOWN_ELEMENT, YAML_SYNTAX, Diagnostic, Span
 
 _CORE = "tag:yaml.org,2002:"
-_ALLOWED_TAGS = {_CORE + t for t in ("str", "int", "float", "bool", "null", "map", "seq")}
-_Loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+_PLAIN = {_CORE + t for t in ("str", "int", "float", "bool", "null")}
+_COLLECTIONS = {_CORE + "map", _CORE + "seq"}
+_Parser = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
 
 class _Refused(Exception):
@@ -21,53 +22,97 @@ class _Refused(Exception):
         self.diagnostic = diagnostic
 
 
-class _Walker:
-    """Turns composed nodes into plain data, recording spans and refusing tags and aliases."""
+class _Builder:
+    """Builds plain data straight from the parser's events (no node tree), recording spans.
+
+    Tags other than the core scalars, lists and mappings are refused, and so are aliases: with
+    no node tree and no aliases, memory follows the data and an alias bomb cannot expand.
+    """
 
     def __init__(self, file: str) -> None:
+        self.file = file
         self.spans = SpanTable(file)
         self.diags: list[Diagnostic] = []
-        self.file = file
-        self._seen: set[int] = set()
-        self._constructor = yaml.SafeLoader("")
+        self._resolver = yaml.resolver.Resolver()
+        self._constructor = yaml.constructor.SafeConstructor()
 
-    def mark(self, node: yaml.Node) -> Span:
-        m = node.start_mark
+    def mark(self, event: Any) -> Span:
+        m = event.start_mark
         return Span(self.file, m.line + 1, m.column + 1)
 
-    def convert(self, node: yaml.Node, path: Path) -> Any:
-        if id(node) in self._seen:
-            hint = "write the value out; anchors and aliases are not supported in ASM files"
-            raise _Refused(Diagnostic(FORBIDDEN, "YAML aliases are refused", self.mark(node), hint))
-        self._seen.add(id(node))
-        if node.tag not in _ALLOWED_TAGS:
-            msg = f"YAML tag '{node.tag}' is refused: only plain scalars, lists and mappings"
-            raise _Refused(Diagnostic(FORBIDDEN, msg, self.mark(node), "remove the tag"))
-        self.spans.spans.setdefault(path, self.mark(node))
-        if isinstance(node, yaml.MappingNode):
-            return self.mapping(node, path)
-        if isinstance(node, yaml.SequenceNode):
-            return [self.convert(item, (*path, i)) for i, item in enumerate(node.value)]
+    def scalar(self, event: Any) -> Any:
+        tag = event.tag
+        if tag is None or tag == "!":
+            tag = self._resolver.resolve(yaml.ScalarNode, event.value, event.implicit)
+        if tag not in _PLAIN:
+            raise _Refused(self._tag_refused(tag, event))
+        if tag == _CORE + "str":
+            return event.value
+        node = yaml.ScalarNode(tag, event.value, event.start_mark, event.end_mark)
         value = self._constructor.construct_object(node)
         if isinstance(value, float) and not math.isfinite(value):
-            return node.value  # the schema reports a non-number here
+            return event.value  # the schema reports a non-number here
         return value
 
-    def mapping(self, node: yaml.MappingNode, path: Path) -> dict[Any, Any]:
-        out: dict[Any, Any] = {}
-        for key_node, value_node in node.value:
-            key = self.convert(key_node, (*path, "<key>"))
-            if not isinstance(key, str):
-                key = str(key)
+    def _tag_refused(self, tag: str, event: Any) -> Diagnostic:
+        msg = f"YAML tag '{tag}' is refused: only plain scalars, lists and mappings"
+        return Diagnostic(FORBIDDEN, msg, self.mark(event), "remove the tag")
+
+    def value(self, events: Any, event: Any, path: Path | None) -> Any:
+        """The value starting with `event`, its span recorded at `path` unless the key's was (or
+        `path` is None: mapping keys, and numbers in a list, which point at their list)."""
+        if path is not None and not (isinstance(event, yaml.ScalarEvent) and path and isinstance(path[-1], int)
+                                     and event.implicit[0] and event.value[:1] in "-+.0123456789"):
+            self.spans.spans.setdefault(path, self.mark(event))
+        if isinstance(event, yaml.AliasEvent):
+            hint = "write the value out; anchors and aliases are not supported in ASM files"
+            raise _Refused(Diagnostic(FORBIDDEN, "YAML aliases are refused", self.mark(event), hint))
+        if isinstance(event, yaml.ScalarEvent):
+            return self.scalar(event)
+        if event.tag not in (None, "!") and event.tag not in _COLLECTIONS:
+            raise _Refused(self._tag_refused(event.tag, event))
+        if isinstance(event, yaml.SequenceStartEvent):
+            out: list[Any] = []
+            for item in iter(lambda: next(events), None):
+                if isinstance(item, yaml.SequenceEndEvent):
+                    return out
+                out.append(self.value(events, item, (*path, len(out))))
+        return self.mapping(events, path)  # type: ignore[arg-type]
+
+    def mapping(self, events: Any, path: Path) -> dict[str, Any]:
+        out: dict[str, Any] = {}
+        for key_event in iter(lambda: next(events), None):
+            if isinstance(key_event, yaml.MappingEndEvent):
+                return out
+            key = self.value(events, key_event, None)
+            key = key if isinstance(key, str) else str(key)
+            value_event = next(events)
             if key in out:
-                self.diags.append(
-                    Diagnostic(UNKNOWN_ELEMENT, f"duplicate key '{key}'", self.mark(key_node),
-                               "each key may appear once in a mapping")
-                )
+                self.diags.append(Diagnostic(UNKNOWN_ELEMENT, f"duplicate key '{key}'", self.mark(key_event),
+                                             "each key may appear once in a mapping"))
+                self.value(events, value_event, None)
                 continue
-            self.spans[(*path, key)] = self.mark(key_node)
-            out[key] = self.convert(value_node, (*path, key))
+            # the ASM under the top-level `statemachine:` key is recorded from the root path ()
+            child = () if path == ("<root>",) and key == "statemachine" else (*path, key)
+            self.spans[child] = self.mark(key_event)
+            out[key] = self.value(events, value_event, child)
         return out
+
+    def document(self, raw: bytes) -> Any:
+        events = iter(yaml.parse(raw, Loader=_Parser))
+        documents = []
+        for event in events:
+            if isinstance(event, (yaml.StreamStartEvent, yaml.StreamEndEvent, yaml.DocumentEndEvent)):
+                continue
+            if isinstance(event, yaml.DocumentStartEvent):
+                root = next(events)
+                if isinstance(root, yaml.DocumentEndEvent):
+                    continue
+                documents.append(self.value(events, root, ("<root>",)))
+                if len(documents) > 1:
+                    raise _Refused(Diagnostic(YAML_SYNTAX, "more than one YAML document", self.mark(event),
+                                              "an ASM file holds one document"))
+        return documents[0] if documents else None
 
 
 def _normalise_events(data: Any, spans: SpanTable) -> None:
@@ -79,7 +124,7 @@ def _normalise_events(data: Any, spans: SpanTable) -> None:
             if isinstance(ev, str):
                 events[k] = {"type": ev}
             elif isinstance(ev, dict) and len(ev) == 1:
-                (name, attrs), = ev.items()
+                ((name, attrs),) = ev.items()
                 attrs = attrs if isinstance(attrs, dict) else ({} if attrs is None else {"value": attrs})
                 events[k] = {"type": name, **attrs}
                 for attr in attrs:
@@ -89,38 +134,33 @@ def _normalise_events(data: Any, spans: SpanTable) -> None:
 
 
 def read_yaml(source: Source) -> tuple[dict[str, Any] | None, SpanTable, list[Diagnostic]]:
-    """Compose with the safe loader (no Python objects), then convert with spans."""
-    walker = _Walker(source.file)
+    """Parse with the safe parser (nothing is constructed but plain scalars), then re-root the spans."""
+    builder = _Builder(source.file)
     try:
-        node = yaml.compose(source.raw, Loader=_Loader)
+        document = builder.document(source.raw)
+    except _Refused as refused:
+        return None, builder.spans, [refused.diagnostic]
     except yaml.MarkedYAMLError as err:
         mark = err.problem_mark or err.context_mark
         span = Span(source.file, mark.line + 1, mark.column + 1) if mark else Span(source.file)
         msg = " ".join(filter(None, [err.context, err.problem])) or "malformed YAML"
-        return None, walker.spans, [Diagnostic(YAML_SYNTAX, msg, span)]
+        return None, builder.spans, [Diagnostic(YAML_SYNTAX, msg, span)]
     except yaml.YAMLError as err:
-        return None, walker.spans, [Diagnostic(YAML_SYNTAX, str(err), Span(source.file))]
-    if node is None:
-        return None, walker.spans, [Diagnostic(YAML_SYNTAX, "the file is empty", Span(source.file))]
-    try:
-        document = walker.convert(node, ("<root>",))
-    except _Refused as refused:
-        return None, walker.spans, [refused.diagnostic]
+        return None, builder.spans, [Diagnostic(YAML_SYNTAX, str(err), Span(source.file))]
+    if document is None:
+        return None, builder.spans, [Diagnostic(YAML_SYNTAX, "the file is empty", Span(source.file))]
+    top = builder.spans.at(("<root>",))
     if not isinstance(document, dict) or "statemachine" not in document:
         hint = "an ASM in YAML is a mapping with one key, `statemachine:`"
-        return None, walker.spans, [Diagnostic(UNKNOWN_ELEMENT, "no `statemachine:` at the top",
-                                               walker.mark(node), hint)]
-    extra = [k for k in document if k != "statemachine"]
-    for key in extra:
-        walker.diags.append(Diagnostic(UNKNOWN_ELEMENT, f"unknown top-level key '{key}'",
-                                       walker.spans.at(("<root>", key))))
-    # re-root the span table at the statemachine mapping
-    root = ("<root>", "statemachine")
-    spans = SpanTable(source.file, {p[2:]: s for p, s in walker.spans.spans.items() if p[:2] == root})
-    spans[()] = walker.spans.at(root)
+        return None, builder.spans, [Diagnostic(UNKNOWN_ELEMENT, "no `statemachine:` at the top", top, hint)]
+    for key in document:
+        if key != "statemachine":
+            builder.diags.append(Diagnostic(UNKNOWN_ELEMENT, f"unknown top-level key '{key}'",
+                                            builder.spans.at(("<root>", key))))
+    spans = builder.spans
     data = document["statemachine"]
     if not isinstance(data, dict):
-        return None, spans, [*walker.diags, Diagnostic(UNKNOWN_ELEMENT, "`statemachine:` must be a mapping",
-                                                       spans.at(()))]
+        diag = Diagnostic(UNKNOWN_ELEMENT, "`statemachine:` must be a mapping", spans.at(()))
+        return None, spans, [*builder.diags, diag]
     _normalise_events(data, spans)
-    return data, spans, walker.diags
+    return data, spans, builder.diags
