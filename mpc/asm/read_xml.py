@@ -5,6 +5,7 @@ from __future__ import annotations
 import io
 import math
 import re
+import sys
 from typing import Any
 
 from mpc import schema
@@ -60,8 +61,8 @@ class _Reader:
         except ValueError:
             return text  # the schema reports the wrong form at this span
         if kind == "words":
-            return text.split()
-        return text
+            return [sys.intern(w) for w in text.split()]
+        return sys.intern(text) if len(text) <= 64 else text  # names and enum values repeat a lot
 
     def check_attrs(self, el: Any, at: int, allowed: tuple[str, ...]) -> None:
         for name in el.attrib:
@@ -73,7 +74,7 @@ class _Reader:
 
     def attributes(self, el: Any, at: int, names: tuple[str, ...]) -> dict[str, Any]:
         self.check_attrs(el, at, names)
-        return {k: el.attrib[k] for k in names if k in el.attrib}
+        return {k: sys.intern(el.attrib[k]) for k in names if k in el.attrib}
 
     def refine(self, offset: int, rest: Path) -> Any:
         """The span of `rest` (attribute, parameter element, waypoint) inside the element at `offset`.
@@ -133,7 +134,7 @@ class _Reader:
         state = self.attributes(el, at, ("name", "type"))
         for child in _children(el):
             c_at = self.offset(child)
-            key = child.tag
+            key = sys.intern(child.tag)
             if key in state:
                 self.error(BAD_VALUE, f"parameter '{key}' is given twice in state", c_at)
                 continue
@@ -165,7 +166,7 @@ class _Reader:
         for child in _children(el):
             e_at = self.offset(child)
             self.spans[("transitions", i, "events", len(events))] = e_at
-            event: dict[str, Any] = {"type": child.tag}
+            event: dict[str, Any] = {"type": sys.intern(child.tag)}
             for name, text in child.attrib.items():
                 try:
                     event[name] = _finite(float(text)) if name == "duration" else text

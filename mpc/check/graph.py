@@ -38,6 +38,24 @@ def state_graph(asm: Asm) -> Any:
     return graph
 
 
+def reach(graph: Any, sources: Any, *, backwards: bool = False, avoid: set[str] | None = None) -> set[str]:
+    """The states reachable from any of `sources` (against the edges when `backwards`), not
+    entering `avoid`: one breadth-first search over networkx's adjacency, whatever the sources."""
+    adjacency = graph.pred if backwards else graph.succ
+    avoid = avoid or set()
+    seen = set(sources)
+    frontier = list(seen)
+    while frontier:
+        nxt = []
+        for node in frontier:
+            for other in adjacency[node]:
+                if other not in seen and other not in avoid:
+                    seen.add(other)
+                    nxt.append(other)
+        frontier = nxt
+    return seen
+
+
 def duplicate_states(asm: Asm, graph: Any) -> Iterator[Diagnostic]:
     counts = Counter(s.name for s in asm.states)
     first: dict[str, Any] = {}
@@ -70,7 +88,7 @@ def initial_state(asm: Asm, graph: Any) -> Iterator[Diagnostic]:
 def unreachable(asm: Asm, graph: Any) -> Iterator[Diagnostic]:
     if asm.initial not in graph:
         return
-    reached = nx.descendants(graph, asm.initial) | {asm.initial}
+    reached = reach(graph, [asm.initial])
     for s in asm.states:
         if s.name not in reached:
             yield Diagnostic(UNREACHABLE, f"state '{s.name}' is unreachable from '{asm.initial}'", s.span,
@@ -79,9 +97,7 @@ def unreachable(asm: Asm, graph: Any) -> Iterator[Diagnostic]:
 
 def terminal_structure(asm: Asm, graph: Any) -> Iterator[Diagnostic]:
     terminals = {s.name for s in asm.states if s.terminal}
-    can_finish = set(terminals)
-    for t in terminals:
-        can_finish |= nx.ancestors(graph, t)
+    can_finish = reach(graph, terminals, backwards=True)
     for s in asm.states:
         out = asm.outgoing(s.name)
         if s.terminal and out:
@@ -150,10 +166,9 @@ def ungrasped(asm: Asm, graph: Any) -> Iterator[Diagnostic]:
         return
     # a state of unknown type (already an error) might be meant as a grasp: don't warn past it
     grasps = {s.name for s in asm.states if s.type == "grasp" or s.type not in STATE_TYPES}
-    free = graph.subgraph(n for n in graph if n not in grasps)
-    if asm.initial not in free:
+    if asm.initial in grasps:
         return
-    reached = nx.descendants(free, asm.initial) | {asm.initial}
+    reached = reach(graph, [asm.initial], avoid=grasps)
     for s in asm.states:
         if s.type in ("transport", "place", "release") and s.name in reached:
             yield Diagnostic(UNGRASPED, f"{s.type} state '{s.name}' is reachable without a grasp before it",

@@ -1,0 +1,81 @@
+"""Render stage: write a diagram file, the format chosen by the output suffix, atomically."""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+from mpc.render import dot, mermaid
+from mpc.render.graph import RenderError, build_graph
+
+BINARY_SUFFIXES = {".svg": "svg", ".png": "png", ".pdf": "pdf"}
+TEXT_SUFFIXES = (".dot", ".gv", ".mmd")
+SUFFIXES = (*BINARY_SUFFIXES, *TEXT_SUFFIXES)
+
+__all__ = ["SUFFIXES", "RenderError", "render_bytes", "render_to_file"]
+
+
+def render_to_file(
+    data: Mapping[str, Any], out: Path | str, *, trace: Mapping[str, Any] | None = None
+) -> None:
+    """Draw an ASM or bundle dict (optionally a run trace over it) into `out`.
+
+    .svg/.png/.pdf need the graphviz `dot` program; .dot/.gv and .mmd do not. The file is
+    replaced atomically: on any error an existing `out` is left untouched.
+    """
+    out = Path(out)
+    payload = render_bytes(data, out.suffix, trace=trace)
+    _write_atomic(out, payload)
+
+
+def render_bytes(
+    data: Mapping[str, Any], suffix: str, *, trace: Mapping[str, Any] | None = None
+) -> bytes:
+    """The file content for an output suffix (".svg", ".dot", ".mmd", ...)."""
+    suffix = suffix.lower()
+    if suffix not in SUFFIXES:
+        raise RenderError(
+            f"cannot tell the diagram format from suffix '{suffix or '(none)'}'; "
+            f"use one of {', '.join(SUFFIXES)}"
+        )
+    graph = build_graph(data, trace)
+    if suffix in BINARY_SUFFIXES:
+        return dot.pipe(graph, BINARY_SUFFIXES[suffix])
+    text = mermaid.flowchart(graph) if suffix == ".mmd" else dot.digraph(graph).source
+    return text.encode("utf-8")
+
+
+def _write_atomic(out: Path, payload: bytes) -> None:
+    """Write via a temporary file in the same directory and os.replace; never a partial file."""
+    directory = out.parent if str(out.parent) else Path(".")
+    if not directory.is_dir():
+        raise RenderError(f"cannot write '{out}': directory '{directory}' does not exist")
+    mode = _target_mode(out)
+    tmp_name = None
+    try:
+        with tempfile.NamedTemporaryFile(
+            dir=directory, prefix=f".{out.name}.", suffix=".tmp", delete=False
+        ) as tmp:
+            tmp_name = tmp.name
+            tmp.write(payload)
+            tmp.flush()
+            os.fsync(tmp.fileno())
+        os.chmod(tmp_name, mode)
+        os.replace(tmp_name, out)
+        tmp_name = None
+    except OSError as exc:
+        raise RenderError(f"cannot write '{out}': {exc.strerror or exc}") from exc
+    finally:
+        if tmp_name is not None:
+            Path(tmp_name).unlink(missing_ok=True)
+
+
+def _target_mode(out: Path) -> int:
+    """Keep an existing file's permissions; a new file gets rw-r--r--."""
+    try:
+        return out.stat().st_mode & 0o777
+    except OSError:
+        return 0o644
