@@ -1,6 +1,6 @@
 """The ASM front end: the canonical model and its XML and YAML readers."""
 
-from mpc.asm.model import Asm, EnvObject, Environment, Event, State, Transition, Waypoint
+from mpc.asm.model import Asm, Environment, EnvObject, Event, State, Transition, Waypoint
 from mpc.asm.read import load, read_bytes
 
 __all__ = [

@@ -6,6 +6,7 @@ import io
 import math
 import re
 import sys
+from array import array
 from typing import Any
 
 from mpc import schema
@@ -34,6 +35,8 @@ class _Reader:
         self.diags: list[Diagnostic] = []
         self._cursors: dict[str, Any] = {}
         self.data: dict[str, Any] = {"states": [], "transitions": []}
+        # where each state and transition starts: 8 bytes an item, instead of a span-table entry
+        self.items: dict[str, array[int]] = {"states": array("q"), "transitions": array("q")}
 
     # --- spans ------------------------------------------------------------------------------
     def offset(self, el: Any) -> int:
@@ -77,16 +80,21 @@ class _Reader:
         return {k: sys.intern(el.attrib[k]) for k in names if k in el.attrib}
 
     def refine(self, offset: int, rest: Path) -> Any:
-        """The span of `rest` (attribute, parameter element, waypoint) inside the element at `offset`.
+        """The span of `rest` (attribute, parameter, waypoint, event) inside the element at `offset`.
 
-        Only items (states, transitions, events) are recorded while reading, which keeps memory
+        Only items (states, transitions) are recorded while reading, which keeps memory
         proportional to the model; finer spans are found in the text when a diagnostic asks.
         """
         raw = self.source.raw
+        if rest[:1] in (("states",), ("transitions",)) and len(rest) > 1 and isinstance(rest[1], int):
+            offsets = self.items[rest[0]]
+            if not 0 <= rest[1] < len(offsets):
+                return offset
+            offset, rest = offsets[rest[1]], rest[2:]
         end = raw.find(b">", offset)
         for i, part in enumerate(rest):
-            if part == "position" and i > 0 and isinstance(rest[i - 1], int):
-                continue  # a waypoint's span is its <position> element
+            if part == "events" or (part == "position" and i > 0 and isinstance(rest[i - 1], int)):
+                continue  # events are the transition's children; a waypoint's span is its <position>
             if isinstance(part, str):
                 found = re.compile(rb"\s" + re.escape(part.encode()) + rb"\s*=").search(raw, offset, end)
                 if found:
@@ -95,6 +103,12 @@ class _Reader:
                 if child is None:
                     return offset
                 offset, end = child.start(), raw.find(b">", child.start())
+            elif i > 0 and rest[i - 1] == "events":
+                tags = re.compile(rb"<(?![/!?])").finditer(raw, offset + 1)
+                match = next((m for k, m in enumerate(tags) if k == part), None)
+                if match is None:
+                    return offset
+                offset, end = match.start(), raw.find(b">", match.start())
             elif i > 0 and rest[i - 1] == "path":
                 positions = re.compile(rb"<position(?=[\s/>])").finditer(raw, offset)
                 match = next((m for k, m in enumerate(positions) if k == part), None)
@@ -128,9 +142,8 @@ class _Reader:
                        did_you_mean(el.tag, _TOP))
 
     def state(self, el: Any) -> None:
-        i = len(self.data["states"])
         at = self.offset(el)
-        self.spans[("states", i)] = at
+        self.items["states"].append(at)
         state = self.attributes(el, at, ("name", "type"))
         for child in _children(el):
             c_at = self.offset(child)
@@ -158,14 +171,12 @@ class _Reader:
         return waypoints
 
     def transition(self, el: Any) -> None:
-        i = len(self.data["transitions"])
         at = self.offset(el)
-        self.spans[("transitions", i)] = at
+        self.items["transitions"].append(at)
         tr = self.attributes(el, at, ("origin", "destination"))
         events = []
         for child in _children(el):
-            e_at = self.offset(child)
-            self.spans[("transitions", i, "events", len(events))] = e_at
+            self.offset(child)  # keeps the per-tag cursors in document order
             event: dict[str, Any] = {"type": sys.intern(child.tag)}
             for name, text in child.attrib.items():
                 try:

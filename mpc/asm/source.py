@@ -3,11 +3,11 @@
 from __future__ import annotations
 
 import bisect
-from array import array
-from typing import Any
 import re
+from array import array
 from dataclasses import dataclass, field
 from functools import cache
+from typing import Any
 
 from mpc.diagnostics import BAD_ENCODING, FILE_TOO_LARGE, Diagnostic, Span
 
@@ -20,14 +20,18 @@ class Source:
 
     file: str
     raw: bytes
-    _starts: Any = field(default_factory=list)
+    _index: Any = field(default=None, repr=False)
 
-    def __post_init__(self) -> None:
-        starts, i = array("q", [0]), self.raw.find(b"\n")
-        while i != -1:
-            starts.append(i + 1)
-            i = self.raw.find(b"\n", i + 1)
-        self._starts = starts
+    @property
+    def _starts(self) -> Any:
+        """Offsets of line starts, built on the first diagnostic (a valid file never needs it)."""
+        if self._index is None:
+            starts, i = array("q", [0]), self.raw.find(b"\n")
+            while i != -1:
+                starts.append(i + 1)
+                i = self.raw.find(b"\n", i + 1)
+            self._index = starts
+        return self._index
 
     def span(self, offset: int) -> Span:
         """The span of a byte offset (column counted in characters)."""
