@@ -2,11 +2,9 @@
 
 from __future__ import annotations
 
-import contextlib
 import hashlib
 import json
 import os
-import tempfile
 from functools import cache
 from pathlib import Path, PurePath
 from typing import TYPE_CHECKING, Any
@@ -15,6 +13,7 @@ import jsonschema
 from referencing import Registry, Resource
 
 from mpc import __version__, schema
+from mpc.fileio import write_atomic  # noqa: F401  (re-exported: bundles are written with it)
 
 if TYPE_CHECKING:
     from mpc.asm.model import Asm
@@ -66,22 +65,6 @@ def _plain(data: Any) -> Any:
 def dumps(bundle: dict[str, Any]) -> str:
     """The bundle's text: keys sorted, 2-space indent, trailing newline; deterministic."""
     return json.dumps(bundle, sort_keys=True, indent=2, ensure_ascii=False, allow_nan=False) + "\n"
-
-
-def write_atomic(path: str | os.PathLike[str], text: str) -> None:
-    """Write `text` to `path` so that readers see the old file or the new one, never a part."""
-    target = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent or ".")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as fh:
-            fh.write(text)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, target)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
-        raise
 
 
 def read(path: str | os.PathLike[str]) -> dict[str, Any]:

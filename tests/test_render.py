@@ -355,7 +355,7 @@ def test_failed_write_leaves_existing_output(
     def boom(src: str, dst: str) -> None:
         raise OSError(28, "No space left on device")
 
-    monkeypatch.setattr(render.output.os, "replace", boom)
+    monkeypatch.setattr("mpc.fileio.os.replace", boom)
     with pytest.raises(RenderError, match="No space left"):
         render_to_file(grasp_and_lift(), out)
     assert out.read_text() == "old"

@@ -2,12 +2,11 @@
 
 from __future__ import annotations
 
-import os
-import tempfile
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
+from mpc.fileio import write_atomic
 from mpc.render import dot, mermaid
 from mpc.render.graph import RenderError, build_graph
 
@@ -49,33 +48,10 @@ def render_bytes(
 
 
 def _write_atomic(out: Path, payload: bytes) -> None:
-    """Write via a temporary file in the same directory and os.replace; never a partial file."""
     directory = out.parent if str(out.parent) else Path(".")
     if not directory.is_dir():
         raise RenderError(f"cannot write '{out}': directory '{directory}' does not exist")
-    mode = _target_mode(out)
-    tmp_name = None
     try:
-        with tempfile.NamedTemporaryFile(
-            dir=directory, prefix=f".{out.name}.", suffix=".tmp", delete=False
-        ) as tmp:
-            tmp_name = tmp.name
-            tmp.write(payload)
-            tmp.flush()
-            os.fsync(tmp.fileno())
-        os.chmod(tmp_name, mode)
-        os.replace(tmp_name, out)
-        tmp_name = None
+        write_atomic(out, payload)
     except OSError as exc:
         raise RenderError(f"cannot write '{out}': {exc.strerror or exc}") from exc
-    finally:
-        if tmp_name is not None:
-            Path(tmp_name).unlink(missing_ok=True)
-
-
-def _target_mode(out: Path) -> int:
-    """Keep an existing file's permissions; a new file gets rw-r--r--."""
-    try:
-        return out.stat().st_mode & 0o777
-    except OSError:
-        return 0o644
