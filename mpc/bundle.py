@@ -63,8 +63,15 @@ def _plain(data: Any) -> Any:
 
 
 def dumps(bundle: dict[str, Any]) -> str:
-    """The bundle's text: keys sorted, 2-space indent, trailing newline; deterministic."""
-    return json.dumps(bundle, sort_keys=True, indent=2, ensure_ascii=False, allow_nan=False) + "\n"
+    """The bundle's text: keys sorted, 2-space indent, trailing newline; deterministic.
+
+    orjson writes the same bytes as `json.dumps(sort_keys=True, indent=2, ensure_ascii=False)`
+    (tests/test_bundle.py checks it) but in native code: Python's json falls back to its pure
+    Python encoder whenever it indents, which made writing a 100,000-state bundle take 27 s.
+    """
+    import orjson
+
+    return orjson.dumps(bundle, option=orjson.OPT_INDENT_2 | orjson.OPT_SORT_KEYS).decode() + "\n"
 
 
 def read(path: str | os.PathLike[str]) -> dict[str, Any]:

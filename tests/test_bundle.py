@@ -142,3 +142,15 @@ def test_failed_write_leaves_the_old_bundle(
         bundle.write_atomic(path, "new\n")
     assert path.read_text() == "old\n"
     assert list(tmp_path.iterdir()) == [path]
+
+
+def test_dumps_matches_the_standard_library_byte_for_byte() -> None:
+    import json
+    from pathlib import Path
+
+    golden = sorted((Path(__file__).parent / "golden" / "bundles").glob("*.json"))
+    assert golden
+    for path in golden:
+        data = json.loads(path.read_text(encoding="utf-8"))
+        expected = json.dumps(data, sort_keys=True, indent=2, ensure_ascii=False, allow_nan=False) + "\n"
+        assert bundle.dumps(data) == expected, path.name
