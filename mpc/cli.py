@@ -279,7 +279,8 @@ def run(file: str, target: str | None, seed: int, scene: str | None, max_time: f
     else:
         asm = _front_end(file, fmt, collected, err=True)
         bundle = _compile(asm, target, fmt, collected, err=True)
-    from mpc.sim.runner import RunError, run as run_bundle, trace_text
+    from mpc.sim.runner import RunError, trace_text
+    from mpc.sim.runner import run as run_bundle
 
     try:
         trace = run_bundle(bundle, seed=seed, scene=scene, max_time=max_time, inject=inject,
@@ -292,7 +293,7 @@ def run(file: str, target: str | None, seed: int, scene: str | None, max_time: f
     if fmt == "json":
         click.echo(json.dumps(trace, indent=2, sort_keys=True))
     else:
-        click.echo(trace_text(trace))
+        click.echo(trace_text(trace).rstrip("\n"))
         for path, what in ((trace_out, "trace"), (record, "recording")):
             if path:
                 click.echo(f"wrote {what} {path}")

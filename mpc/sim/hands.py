@@ -163,7 +163,7 @@ def make_hand(robot: Robot, description: Mapping[str, Any]) -> Hand:
     if kind == "parallel":
         return ParallelHand(robot, description)
     if kind == "three_finger":
-        from mpc.sim.hand_three_finger import ThreeFingerHand  # noqa: PLC0415 (optional)
+        from mpc.sim.hand_three_finger import ThreeFingerHand
 
         return ThreeFingerHand(robot, description)
     raise ValueError(f"unknown hand kind {kind!r}")

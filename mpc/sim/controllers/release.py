@@ -29,7 +29,9 @@ class Release(Controller):
     def start(self, ctx: Context) -> None:
         super().start(ctx)
         robot, hand = ctx.robot, ctx.hand
-        robot.tare()
+        # No tare here: the hand may still press the object onto the support, and Fz relative
+        # to that load would never read the surface blocking the fingers (Eq. 5). The last
+        # tare (place's, in free air) is the reference.
         target = hand.shape_targets(str(self.p("hand_shape")))
         travel = float(np.max(np.abs(target - hand.finger_positions())))
         self.open_time = float(self.p("open_time"))

@@ -42,7 +42,7 @@ class Transport(Controller):
         "max_angular_velocity": 0.8, "max_acceleration": 0.5, "force_threshold": None,
         "position_tolerance": 0.003, "orientation_tolerance": 0.03, "hand_shape": None,
         "hold": False, "joint_speed_scale": 0.5, "settle_timeout": 2.0,
-        "force_stop_status": "failure",
+        "force_stop_status": "failure", "arrive_distance": 0.05,
     }
 
     def start(self, ctx: Context) -> None:
@@ -55,8 +55,8 @@ class Transport(Controller):
         self.index = -1
         self.unreachable = False
         self.force_limit = self.p("force_threshold")
-        if self.force_limit is not None and robot.has_wrist_ft:
-            robot.tare()
+        if self.force_limit is not None:
+            robot.tare()  # the wrist F/T, or the pads' load reference without one
         if not self.p("hold", False) and self.p("hand_shape"):
             ctx.hand.command_shape(self.p("hand_shape"))
         self._next_segment(ctx)
@@ -98,10 +98,14 @@ class Transport(Controller):
             ctx.hand.hold()
         if self.unreachable or self.index >= len(self.waypoints):
             return self._done(ctx)
-        if self.force_limit is not None and force_norm(robot) >= float(self.force_limit):
+        if self.force_limit is not None and self._force(robot) >= float(self.force_limit):
             robot.stop()
-            status = Status.SUCCESS if self.p("force_stop_status") == "success" else Status.FAILURE
-            return self.finish(ctx, status, f"force {force_norm(robot):.1f} N >= threshold")
+            arrived = (self.index == len(self.waypoints) - 1 and float(np.linalg.norm(
+                robot.tool_pose()[0] - self.target)) <= float(self.p("arrive_distance")))
+            status = (Status.SUCCESS if arrived or self.p("force_stop_status") == "success"
+                      else Status.FAILURE)
+            return self.finish(ctx, status, f"force {self._force(robot):.1f} N >= threshold"
+                               + (" at the last waypoint" if arrived else ""))
         t = ctx.time - self.segment_start
         if not self.settling and t >= self.path.duration:
             self.settling = True
@@ -121,6 +125,13 @@ class Transport(Controller):
         v, w = servo_twist(robot, pos, quat, vel=vel, omega=omega, fixed_axes=self._fixed(),
                            hold_quat=self.hold_quat)
         robot.set_tool_velocity(v, w)
+
+    @staticmethod
+    def _force(robot: Any) -> float:
+        """Eq. 3's |F|: the wrist F/T; without one the tactile pads' load change (the Melfa)."""
+        if robot.has_wrist_ft or robot.tactile is None:
+            return force_norm(robot)
+        return float(np.linalg.norm(robot.tactile.load_change()))
 
     def _fixed(self) -> list[str]:
         return self.fixed_axes if self.mode == "constrained" else []

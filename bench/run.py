@@ -1,0 +1,136 @@
+"""Bench: the runner's overhead over bare physics, per embodiment, on grasp_and_lift.xml.
+
+For each embodiment: the wall time of the run's loop (`trace["wall_time_s"]`) against the same
+number of bare stepSimulation calls in the same scene (a fresh World + Robot, no controllers,
+no detectors), measured interleaved in one process (run, bare, run, bare, ...) so machine load
+affects both alike; the median of the per-pair ratios is that overhead. Physics with the hand
+grasping and the joints moving costs 2-3x the idle physics of the bare baseline, so a second
+figure times stepSimulation inside the run itself (CPU time): it separates the runner's and
+the controllers' own cost (sensors, detectors, loop) from the physics.
+
+    .venv/bin/python bench/run.py [--repeat 5] [--task grasp_and_lift.xml] [EMBODIMENT ...]
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+from typing import Any
+
+from mpc.asm import load
+from mpc.lower import compile_asm, list_embodiments
+from mpc.resources import data_dir
+from mpc.sim import runner, scene
+from mpc.sim.robot import Robot
+from mpc.sim.world import World
+
+
+class TimedWorld(World):
+    """A World that measures the CPU time (this thread's, so other load does not count) spent
+    inside stepSimulation and between its calls."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        raw, clock = self._step, time.thread_time
+        self.physics = 0.0
+        self.first = self.last = None
+
+        def timed() -> None:
+            t = clock()
+            raw()
+            self.last = clock()
+            self.physics += self.last - t
+            if self.first is None:
+                self.first = t
+
+        self._step = timed
+
+    def split(self) -> float:
+        """CPU time from the first step to the last over the CPU time inside the steps."""
+        assert self.first is not None and self.last is not None
+        return (self.last - self.first) / self.physics
+
+
+def compiled(task: str, target: str) -> dict[str, Any]:
+    asm, diags = load(data_dir("tasks") / task)
+    if asm is None:
+        raise SystemExit(f"{task}: {diags}")
+    bundle, diags = compile_asm(asm, target)
+    if bundle is None:
+        raise SystemExit(f"{task} does not compile for {target}")
+    return bundle
+
+
+def bare(bundle: dict[str, Any], ticks: int) -> float:
+    """Wall time of `ticks` stepSimulation calls in the bundle's scene, robot idle."""
+    env, _ = scene.resolve(bundle["asm"], None)
+    world = World(scene.environment(env), seed=0)
+    Robot(world, bundle["embodiment"]["description"], base_dir=data_dir("embodiments"))
+    step = world.client.stepSimulation
+    t0 = time.perf_counter()
+    for _ in range(ticks):
+        step()
+    wall = time.perf_counter() - t0
+    world.close()
+    return wall
+
+
+def in_run_split(bundle: dict[str, Any]) -> float:
+    """The runner's cost over its own physics, tick by tick, in one run."""
+    worlds: list[TimedWorld] = []
+
+    def make(*args: Any, **kwargs: Any) -> TimedWorld:
+        worlds.append(TimedWorld(*args, **kwargs))
+        return worlds[-1]
+
+    saved = runner.World
+    runner.World = make  # type: ignore[assignment, misc]
+    try:
+        runner.run(bundle)
+    finally:
+        runner.World = saved  # type: ignore[misc]
+    return worlds[0].split()
+
+
+def measure(target: str, task: str, repeat: int) -> dict[str, Any]:
+    bundle = compiled(task, target)
+    first = runner.run(bundle)  # warm-up: imports, caches, URDF rewrites
+    ticks = round(first["sim_time_s"] * 240)
+    runs, bares, ratios = [], [], []
+    for _ in range(repeat):
+        trace = runner.run(bundle)
+        b = bare(bundle, ticks)
+        runs.append(float(trace["wall_time_s"]))
+        bares.append(b)
+        ratios.append(runs[-1] / b)
+    splits = [in_run_split(bundle) for _ in range(repeat)]
+    return {"target": target, "outcome": first["outcome"], "ticks": ticks,
+            "sim": first["sim_time_s"], "run": statistics.median(runs),
+            "bare": statistics.median(bares), "ratio": statistics.median(ratios),
+            "in_run": statistics.median(splits)}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("targets", nargs="*", default=None)
+    ap.add_argument("--task", default="grasp_and_lift.xml")
+    ap.add_argument("--repeat", type=int, default=5)
+    args = ap.parse_args()
+    rows = [measure(t, args.task, args.repeat) for t in args.targets or list_embodiments()]
+    print(f"{args.task}, {args.repeat} interleaved pairs, medians\n")
+    print("| embodiment | outcome | ticks | sim (s) | run loop (s) | bare steps (s) | "
+          "overhead vs bare | overhead in run | real-time factor |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for r in rows:
+        print(f"| {r['target']} | {r['outcome']} | {r['ticks']} | {r['sim']:.2f} | "
+              f"{r['run']:.3f} | {r['bare']:.3f} | {r['ratio']:.3f}x | {r['in_run']:.3f}x | "
+              f"{r['sim'] / r['run']:.1f}x |")
+    print("\noverhead vs bare: run loop wall time / as many bare stepSimulation calls (robot "
+          "idle: no contacts, no moving joints, so cheaper physics);\noverhead in run: the "
+          "loop's CPU time / the CPU time of its own stepSimulation calls (the runner's, "
+          "controllers' and sensors' cost, state entries included, other load excluded).")
+
+
+if __name__ == "__main__":
+    main()

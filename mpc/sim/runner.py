@@ -1,0 +1,516 @@
+"""Simulation stage: the runner executes a bundle's FSM in a World (controllers, detectors, clock).
+
+The runner owns the loop and the clock (240 Hz). Each tick it senses and decides, then acts:
+on evaluation ticks (the controller's own control ticks, at most EVAL_RATE Hz, so detectors
+and controller share that tick's sensor readings; and the tick after a controller ends) it
+samples every detector of every transition leaving the current state, and the first transition
+in file order whose abstract events ALL hold fires; then it steps the state's controller
+(`start` on entry, `step` until SUCCESS or FAILURE, `stop` once when it ends or the state is
+left) and the physics. Terminal states end the run with their outcome. The run also ends
+(outcome failure) when
+
+- a controller returned FAILURE and no transition fired within `FAILURE_GRACE` s;
+- `hardware_failure` holds (the embodiment's detectors: physics blow-up, a joint far past its
+  limit; a NaN or exploding object; or an injected fault) and no transition of the state
+  handles it (checked at MONITOR_RATE whatever the state's transitions are);
+- the simulated time reaches `max_time` ("max time").
+
+`inject=["grasp_lost@carry_object+0.5"]` forces the abstract event FAULT (hardware_failure or
+grasp_lost) to hold from DELAY s (default 0) after STATE is first entered until it is left, and
+the event it excludes (grasp_stable, resp. success) not to hold. Each injection fires once.
+
+Same bundle + scene + seed give the same trace: nothing in the loop reads the wall clock (only
+`wall_time_s` and the GUI's real-time pacing do).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+import os
+import sys
+import time
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from mpc import bundle as bundle_io
+from mpc.resources import data_dir
+from mpc.sim import scene as scenes
+from mpc.sim.controllers.base import Context, Controller, Status, make_controller
+from mpc.sim.detectors import Condition, Probe
+from mpc.sim.trace import FORMAT, VERSION, pose_data, rounded, trace_text
+from mpc.sim.world import World, pb
+
+__all__ = ["FAILURE_GRACE", "RunError", "parse_injection", "run", "trace_text"]
+
+INJECTABLE = ("hardware_failure", "grasp_lost")
+SUPPRESSES = {"grasp_lost": ("grasp_stable",), "hardware_failure": ("success",)}
+FAILURE_GRACE = 0.5  # s a failed controller waits for a transition
+EVAL_RATE = 60.0  # Hz: detectors are sampled at most this often (on controller ticks)
+MONITOR_RATE = 10.0  # Hz: the always-on hardware_failure check
+MAX_OBJECT_SPEED = 50.0  # m/s: an object faster than this means the physics blew up
+DEFAULT_HARDWARE = {"combine": "any", "detectors": [
+    {"implementation": "physics_fault", "params": {"max_velocity": 20.0}},
+    {"implementation": "joint_limits", "params": {"margin": 0.05}}]}
+
+
+class RunError(Exception):
+    """Input the runner cannot use (a bad bundle, scene, injection or option); for users."""
+
+
+@dataclass(frozen=True)
+class Injection:
+    """`FAULT@STATE[+DELAY]`: force an abstract event after entering a state."""
+
+    fault: str
+    state: str
+    delay: float = 0.0
+
+    def __str__(self) -> str:
+        return f"{self.fault}@{self.state}" + (f"+{self.delay:g}" if self.delay else "")
+
+
+def parse_injection(text: str | Injection, states: Iterable[str] = ()) -> Injection:
+    """Read `FAULT@STATE` or `FAULT@STATE+DELAY`; RunError saying what is wrong."""
+    if isinstance(text, Injection):
+        inj = text
+    else:
+        fault, sep, rest = str(text).strip().partition("@")
+        if not sep or not rest:
+            raise RunError(f"--inject {text!r}: write FAULT@STATE or FAULT@STATE+DELAY, e.g. "
+                           "grasp_lost@lift_object+0.5")
+        state, plus, delay_text = rest.partition("+")
+        try:
+            delay = float(delay_text) if plus else 0.0
+        except ValueError:
+            raise RunError(f"--inject {text!r}: the delay {delay_text!r} is not a number of "
+                           "seconds") from None
+        if not math.isfinite(delay) or delay < 0:
+            raise RunError(f"--inject {text!r}: the delay must be >= 0 s")
+        inj = Injection(fault.strip(), state.strip(), delay)
+    if inj.fault not in INJECTABLE:
+        raise RunError(f"--inject {str(inj)!r}: cannot inject {inj.fault!r}; the faults are "
+                       f"{', '.join(INJECTABLE)}")
+    names = list(states)
+    if names and inj.state not in names:
+        from mpc.diagnostics import did_you_mean
+
+        hint = did_you_mean(inj.state, names) or f"the states are {', '.join(names)}"
+        raise RunError(f"--inject {str(inj)!r}: the task has no state {inj.state!r} to inject "
+                       f"into ({hint})")
+    return inj
+
+
+@dataclass
+class Visit:
+    """One stay in one FSM state."""
+
+    state: dict[str, Any]
+    entered: float
+    controller: Controller | None = None
+    ctx: Context | None = None
+    status: Status = Status.RUNNING
+    ended: float | None = None  # when the controller returned SUCCESS or FAILURE
+    next_eval: int = 0  # physics tick of the next detector evaluation
+    period: int = 1  # ticks between evaluations
+    conditions: list[tuple[dict[str, Any], list[Condition]]] = field(default_factory=list)
+    due: list[tuple[float, Injection]] = field(default_factory=list)
+    record: dict[str, Any] = field(default_factory=dict)
+
+
+class Execution:
+    """The loop: one World, one Robot, one bundle's FSM."""
+
+    def __init__(self, world: World, robot: Any, fsm: Mapping[str, Any], *,
+                 max_time: float, injections: Sequence[Injection],
+                 hardware: Mapping[str, Any], recorder: Any = None, gui: bool = False) -> None:
+        self.world, self.robot = world, robot
+        self.states = {s["name"]: s for s in fsm["states"]}
+        self.initial = str(fsm["initial"])
+        self.leaving: dict[str, list[dict[str, Any]]] = {name: [] for name in self.states}
+        for tr in fsm["transitions"]:
+            self.leaving[tr["origin"]].append(tr)
+        self.max_time = max_time
+        self.pending = list(injections)
+        self.hardware = {"event": "hardware_failure", **hardware}
+        self.recorder, self.gui = recorder, gui
+        self.period = max(1, round(1.0 / (EVAL_RATE * world.dt)))
+        self.monitor_period = max(1, round(1.0 / (MONITOR_RATE * world.dt)))
+        self.next_monitor = 0
+        self.probe = Probe(robot)
+        self.visits: list[dict[str, Any]] = []
+        self.transitions: list[dict[str, Any]] = []
+        self.injected: list[dict[str, Any]] = []
+        self.outcome: str | None = None
+        self.reason = ""
+        self.visit: Visit | None = None
+        self.monitor = Condition.from_bundle(self.hardware, robot)
+        self._gui_text = -1
+        self._wall0 = time.perf_counter()
+
+    # -- checks before the run -------------------------------------------------------------
+    def check(self) -> None:
+        """Build every detector once, so a bundle that does not fit the robot fails early."""
+        for trs in self.leaving.values():
+            for tr in trs:
+                for event in tr["events"]:
+                    Condition.from_bundle(event, self.robot)
+
+    # -- the loop --------------------------------------------------------------------------
+    def execute(self) -> None:
+        """Sense, decide, act: on evaluation ticks sample the detectors (sharing that tick's
+        sensor readings with the controller), maybe change state; step the controller; step
+        the physics."""
+        world = self.world
+        self._wall0 = time.perf_counter()
+        self._enter(self.initial)
+        while self.outcome is None:
+            visit = self.visit
+            assert visit is not None and visit.controller is not None and visit.ctx is not None
+            if world.tick >= visit.next_eval:
+                visit.next_eval += visit.period
+                self._evaluate(visit)
+                if self.outcome is not None:
+                    break
+                visit = self.visit
+                assert visit.controller is not None and visit.ctx is not None
+            if world.time >= self.max_time - 1e-9:
+                self._end("failure", f"max time ({self.max_time:g} s) reached in state "
+                                     f"'{visit.state['name']}'")
+                break
+            if visit.status is Status.RUNNING:
+                visit.ctx.time = world.time
+                status = visit.controller.step(visit.ctx)
+                if status is not Status.RUNNING:
+                    self._controller_ended(visit, status)
+            world.step()
+            if self.recorder is not None and self.recorder.due(world.tick):
+                self.recorder.capture()
+            if self.gui:
+                self._pace()
+
+    def _controller_ended(self, visit: Visit, status: Status) -> None:
+        """The controller returned SUCCESS or FAILURE: stop it once (the arm holds) and let
+        the detectors see it on the next tick."""
+        assert visit.controller is not None and visit.ctx is not None
+        visit.status, visit.ended = status, self.world.time
+        visit.controller.stop(visit.ctx)
+        visit.next_eval = self.world.tick + 1
+
+    def _evaluate(self, visit: Visit) -> None:
+        probe = self.probe
+        probe.time, probe.status = self.world.time, visit.status
+        if visit.due:
+            self._inject(visit)
+        fired = None
+        for tr, conditions in visit.conditions:
+            results = [c.holds(probe) for c in conditions]  # sample all: debounce timers
+            if fired is None and all(results):
+                fired = tr
+        if fired is not None:
+            self._fire(fired)
+            return
+        if self.monitor.forced or self.world.tick >= self.next_monitor:
+            self.next_monitor = self.world.tick + self.monitor_period
+            broken = ((self.monitor.why() or "detected") if self.monitor.holds(probe)
+                      else self._physics_broken())
+            if broken:
+                self._end("failure", f"hardware failure in state '{visit.state['name']}': "
+                                     f"{broken}")
+                return
+        if visit.status is Status.FAILURE and visit.ended is not None and \
+                self.world.time - visit.ended >= FAILURE_GRACE - 1e-9:
+            notes = visit.record["notes"]
+            why = notes[-1].split(": ", 1)[-1] if notes else "no reason given"
+            self._end("failure", f"controller '{visit.state['controller']}' failed in state "
+                                 f"'{visit.state['name']}' ({why}) and no transition fired")
+
+    def _physics_broken(self) -> str:
+        """A NaN or exploding object (ground truth: the simulator's own sanity check)."""
+        c = self.world.fast
+        for name, body in self.world.objects.items():
+            pos, _ = c.getBasePositionAndOrientation(body)
+            lin, _ = c.getBaseVelocity(body)
+            if not all(math.isfinite(v) for v in (*pos, *lin)):
+                return f"object '{name}' has a non-finite pose"
+            if lin[0] ** 2 + lin[1] ** 2 + lin[2] ** 2 > MAX_OBJECT_SPEED**2:
+                return f"object '{name}' moves faster than {MAX_OBJECT_SPEED:g} m/s"
+        return ""
+
+    # -- injections ------------------------------------------------------------------------
+    def _inject(self, visit: Visit) -> None:
+        now = self.world.time
+        for at, inj in [d for d in visit.due if d[0] <= now + 1e-9]:
+            visit.due.remove((at, inj))
+            used = False
+            for _, conditions in visit.conditions:
+                for c in conditions:
+                    if c.event == inj.fault:
+                        c.forced = used = True
+                    elif c.event in SUPPRESSES[inj.fault]:
+                        c.suppressed = True
+            if inj.fault == "hardware_failure":
+                self.monitor.forced = True
+            entry = {"fault": inj.fault, "state": inj.state, "time": rounded(now)}
+            self.injected.append(entry)
+            visit.record["injected"].append(entry)
+            if not used:
+                visit.record["notes"].append(
+                    f"{now:.3f} runner: injected {inj.fault}, which no transition of "
+                    f"'{inj.state}' waits for")
+
+    # -- states ----------------------------------------------------------------------------
+    def _enter(self, name: str) -> None:
+        state = self.states[name]
+        now = self.world.time
+        visit = Visit(state, now)
+        visit.record = {"state": name, "asm_state": state.get("asm_state", name),
+                        "primitive": state.get("primitive"), "terminal": state.get("terminal"),
+                        "controller": state.get("controller"),
+                        "implementation": state.get("implementation"),
+                        "entered": rounded(now), "left": None, "status": None,
+                        "injected": [], "notes": []}
+        self.visits.append(visit.record)
+        self.visit = visit
+        self._show(name)
+        if state.get("terminal"):
+            self._end(str(state["terminal"]),
+                      f"reached the {state['terminal']} state '{name}'")
+            return
+        self.probe.entered, self.probe.time, self.probe.status = now, now, Status.RUNNING
+        visit.conditions = [(tr, [Condition.from_bundle(e, self.robot) for e in tr["events"]])
+                            for tr in self.leaving[name]]
+        for _, conditions in visit.conditions:
+            for c in conditions:
+                c.start(self.probe)
+        self.monitor.start(self.probe)
+        for inj in [i for i in self.pending if i.state == state.get("asm_state", name)]:
+            self.pending.remove(inj)
+            visit.due.append((now + inj.delay, inj))
+        visit.controller = make_controller(str(state["implementation"]), state.get("params"))
+        visit.ctx = Context(robot=self.robot, params={}, time=now, dt=self.world.dt,
+                            log=visit.record["notes"])
+        visit.controller.start(visit.ctx)
+        # Evaluate on the controller's own ticks (it samples the sensors then), at most at
+        # EVAL_RATE: a multiple of its period.
+        ctl_period = int(getattr(visit.controller, "period", 1)) or 1
+        visit.period = ctl_period * max(1, math.ceil(self.period / ctl_period))
+        visit.next_eval = self.world.tick + visit.period
+        if visit.due:
+            self._inject(visit)  # a delay of 0: before the first step
+
+    def _fire(self, tr: Mapping[str, Any]) -> None:
+        now = self.world.time
+        self.transitions.append({"index": tr.get("index"), "origin": tr["origin"],
+                                 "destination": tr["destination"],
+                                 "events": [e["event"] for e in tr["events"]],
+                                 "time": rounded(now)})
+        self._leave()
+        self._enter(str(tr["destination"]))
+
+    def _leave(self) -> None:
+        visit = self.visit
+        if visit is None or visit.record["left"] is not None:
+            return
+        if visit.controller is not None and visit.ctx is not None:
+            if visit.status is Status.RUNNING:
+                visit.ctx.time = self.world.time
+                visit.controller.stop(visit.ctx)
+            visit.record["status"] = visit.status.value
+        visit.record["left"] = rounded(self.world.time)
+
+    def _end(self, outcome: str, reason: str) -> None:
+        self.outcome, self.reason = outcome, reason
+        self._leave()
+
+    # -- GUI -------------------------------------------------------------------------------
+    def _show(self, name: str) -> None:
+        if self.recorder is not None:
+            self.recorder.caption = name
+        if not self.gui:
+            return
+        c = self.world.client
+        self._gui_text = c.addUserDebugText(
+            f"{self.world.time:6.2f} s  {name}", [0.0, 0.3, 0.55], textColorRGB=[0, 0, 0.6],
+            textSize=1.6, replaceItemUniqueId=self._gui_text)
+
+    def _pace(self) -> None:
+        """GUI only: keep the simulation at real-time speed (wall clock, never in control)."""
+        if self.world.tick % 8:
+            return
+        ahead = self.world.time - (time.perf_counter() - self._wall0)
+        if ahead > 0:
+            time.sleep(ahead)
+
+
+# --- setup ------------------------------------------------------------------------------------
+
+
+def _verify_bundle(data: Any) -> dict[str, Any]:
+    try:
+        bundle_io.verify(data)
+    except bundle_io.BundleError as err:
+        raise RunError(str(err)) from None
+    return data
+
+
+def _model_path(description: Mapping[str, Any], base: Path) -> Path | None:
+    urdf = str(description["model"]["urdf"])
+    if urdf.startswith("pybullet_data:"):
+        return None
+    return (base / urdf).resolve()
+
+
+def _make_robot(world: World, description: Mapping[str, Any], base: Path) -> Any:
+    from mpc.sim.robot import Robot
+
+    model = description["model"]
+    path = _model_path(description, base)
+    if path is not None and not path.is_file():
+        raise RunError(f"the model of embodiment '{description.get('name')}' is missing: "
+                       f"{path} (reinstall mpc, or pass the embodiments directory)")
+    expected = model.get("sha256")
+    if expected and path is not None:
+        actual = hashlib.sha256(path.read_bytes()).hexdigest()
+        if actual != expected:
+            raise RunError(f"the model {path.name} of embodiment '{description.get('name')}' "
+                           f"differs from the one the bundle was compiled for (sha256 {actual[:12]}"
+                           f"... != {str(expected)[:12]}...); recompile the task")
+    try:
+        return Robot(world, description, base_dir=base)
+    except (KeyError, ValueError, pb.error) as err:
+        raise RunError(f"cannot build the robot '{description.get('name')}' from the bundle: "
+                       f"{err.args[0] if err.args else err}") from None
+
+
+def _add_noise(robot: Any, noise: Mapping[str, float]) -> None:
+    if robot.wrist_ft is not None and (noise["force"] or noise["torque"]):
+        robot.wrist_ft.noise = np.array([noise["force"]] * 3 + [noise["torque"]] * 3)
+    if robot.tactile is not None and noise["tactile"]:
+        robot.tactile.noise = float(noise["tactile"])
+
+
+def _gui_camera(world: World, camera: Mapping[str, Any]) -> None:
+    c = world.client
+    c.configureDebugVisualizer(pb.COV_ENABLE_GUI, 0)
+    c.resetDebugVisualizerCamera(cameraDistance=float(camera["distance"]),
+                                 cameraYaw=float(camera["yaw"]),
+                                 cameraPitch=float(camera["pitch"]),
+                                 cameraTargetPosition=[float(v) for v in camera["target"]])
+
+
+def _object_poses(world: World, names: Iterable[str]) -> dict[str, dict[str, list[float]]]:
+    return {name: pose_data(world.object_pose(name)) for name in names}
+
+
+def _tracked(world: World, scene: Mapping[str, Any]) -> list[str]:
+    """Objects, and obstacles with a mass (the ones that can move)."""
+    movable = [o["name"] for o in scene.get("obstacles", []) if o.get("mass")]
+    return [*world.objects, *movable]
+
+
+def _check_options(seed: Any, max_time: Any, gui: bool) -> None:
+    if gui and sys.platform.startswith("linux") and not (
+            os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+        raise RunError("--gui needs a display (no DISPLAY is set); run without --gui, or "
+                       "record a GIF with --record")
+    if not isinstance(seed, int) or isinstance(seed, bool) or seed < 0:
+        raise RunError(f"the seed must be a whole number >= 0, not {seed!r}")
+    if not isinstance(max_time, int | float) or not math.isfinite(max_time) or max_time <= 0:
+        raise RunError(f"the maximum time must be a positive number of seconds, not {max_time!r}")
+
+
+def _injections(fsm: Mapping[str, Any],
+                inject: str | Injection | Iterable[str | Injection]) -> list[Injection]:
+    names = [s.get("asm_state", s["name"]) for s in fsm["states"] if not s["terminal"]]
+    items = [inject] if isinstance(inject, str | Injection) else list(inject)
+    return [parse_injection(i, names) for i in items]
+
+
+def _world_scene(asm: Mapping[str, Any], scene: Any, noise: Any,
+                 seed: int) -> tuple[dict[str, Any], str, dict[str, float]]:
+    """The scene to build (perturbed by the seeded object noise), its source, the noise."""
+    try:
+        world_scene, source = scenes.resolve(asm, scene)
+        levels = scenes.noise_of(world_scene, noise)
+    except scenes.SceneError as err:
+        raise RunError(str(err)) from None
+    return scenes.perturb(world_scene, levels, seed), source, levels
+
+
+def _setup(world: World, data: Mapping[str, Any], world_scene: Mapping[str, Any],
+           levels: Mapping[str, float], base: Path, **options: Any) -> Execution:
+    """The robot, recorder and execution for `data` in `world`; RunError when they don't fit."""
+    description = data["embodiment"]["description"]
+    robot = _make_robot(world, description, base)
+    _add_noise(robot, levels)
+    camera = scenes.camera_of(world_scene)
+    recorder = None
+    if options["record"] is not None:
+        from mpc.sim.record import Recorder
+
+        recorder = Recorder(world, options["record"], camera)
+    if options["gui"]:
+        _gui_camera(world, camera)
+    hardware = (description.get("events") or {}).get("hardware_failure") or DEFAULT_HARDWARE
+    execution = Execution(world, robot, data["fsm"], max_time=float(options["max_time"]),
+                          injections=options["injections"], hardware=hardware,
+                          recorder=recorder, gui=options["gui"])
+    try:
+        execution.check()
+    except (KeyError, ValueError) as err:
+        raise RunError(f"the bundle does not fit its robot: "
+                       f"{err.args[0] if err.args else err}") from None
+    return execution
+
+
+def run(bundle: dict[str, Any], *, seed: int = 0,
+        scene: str | Path | Mapping[str, Any] | None = None, max_time: float = 120.0,
+        inject: str | Iterable[str | Injection] = (), record: str | Path | None = None,
+        gui: bool = False, noise: Mapping[str, float] | None = None,
+        embodiments_dir: str | Path | None = None) -> dict[str, Any]:
+    """Execute `bundle` in the world of `scene` (a scene file, a scene mapping, or None for the
+    bundle's ASM environment) and return its trace (mpc.sim.trace). `inject`: FAULT@STATE[+s]
+    items; `record`: a GIF path; `noise`: levels over the scene's (mpc.sim.scene);
+    `embodiments_dir`: where the embodiment's model lives (default: the installed
+    embodiments). RunError for input that cannot be used; the library never prints."""
+    data = _verify_bundle(bundle)
+    _check_options(seed, max_time, gui)
+    injections = _injections(data["fsm"], inject)
+    world_scene, source, levels = _world_scene(data["asm"], scene, noise, seed)
+    base = Path(embodiments_dir) if embodiments_dir is not None else data_dir("embodiments")
+    world = World(scenes.environment(world_scene), seed=seed, gui=gui)
+    try:
+        execution = _setup(world, data, world_scene, levels, base, record=record, gui=gui,
+                           max_time=max_time, injections=injections)
+        names = _tracked(world, world_scene)
+        initial = _object_poses(world, names)
+        if execution.recorder is not None:
+            execution.recorder.capture()
+        wall0 = time.perf_counter()
+        execution.execute()
+        wall = time.perf_counter() - wall0
+        final = _object_poses(world, names)
+        sim_time = world.time
+    finally:
+        world.close()
+    if execution.recorder is not None:
+        execution.recorder.save()
+    return {
+        "format": FORMAT, "version": VERSION,
+        "task": data["asm"].get("name") or Path(data["source"]["file"]).stem,
+        "target": data["target"], "bundle_sha256": data["integrity"], "seed": seed,
+        "scene": source, "noise": rounded(levels), "max_time_s": rounded(float(max_time)),
+        "outcome": execution.outcome, "final_state": execution.visits[-1]["state"],
+        "reason": execution.reason,
+        "visited": [v["asm_state"] for v in execution.visits],
+        "transitions": execution.transitions,
+        "states": execution.visits,
+        "injected": execution.injected,
+        "objects": {n: {"initial": initial[n], "final": final[n]} for n in names},
+        "sim_time_s": rounded(sim_time), "wall_time_s": round(wall, 3),
+    }

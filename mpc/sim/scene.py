@@ -1,0 +1,211 @@
+"""Simulation stage: scenes, the world a bundle runs in (the ASM's environment or a scene file).
+
+A scene file (`mpc run --scene FILE.yaml`, validated by `schemas/scene.schema.json`) is the
+ASM's `environment` mapping plus a camera and noise; every key is optional::
+
+    format: mpc-scene                     # optional marker
+    name: two mugs                        # optional, shown in traces
+    surface: {position: [0.2, 0.55], size: [1.0, 0.8], height: 0.0, friction: 0.8}
+    objects:                              # movable bodies (need a mass, default 0.1 kg)
+      - {name: box, shape: box, size: [0.05, 0.05, 0.10], mass: 0.15,
+         position: [0.2, 0.6, 0.05], orientation: [0, 0, 0], friction: 0.8,
+         color: [0.2, 0.4, 0.8, 1]}
+      - {name: can, shape: cylinder, size: [0.03, 0.12], mass: 0.2, position: [0.3, 0.6, 0.06]}
+      - {name: ball, shape: sphere, size: [0.03], mass: 0.05, position: [0.1, 0.6, 0.03]}
+      - {name: mug, shape: mesh, mesh: mug, mass: 0.3, position: [0.2, 0.6, 0.0]}
+    obstacles:                            # static unless given a mass
+      - {name: wall, shape: box, size: [0.02, 0.3, 0.1], position: [0.4, 0.6, 0.05]}
+    camera: {target: [0.2, 0.55, 0.15], distance: 1.2, yaw: 140, pitch: -30,
+             width: 320, height: 240, fps: 10}           # for --record
+    noise: {object_position: 0.01, object_yaw: 5, force: 0.1, torque: 0.005, tactile: 0.05}
+
+Shapes: `box` (size = full x, y, z extents), `cylinder` ([radius, height], axis z), `sphere`
+([radius]), `mesh` (a URDF inside pybullet_data, e.g. `objects/mug.urdf`, or an alias: `mug`,
+`duck`, `teddy`, `soccerball`, `random_urdfs/NNN` for `random_urdfs/NNN/NNN.urdf`; optional
+`scale`). A box's position is its centre; a mesh's is its URDF origin. A file holding a whole
+ASM is not a scene; a scene with only a surface (or nothing) is a table without objects.
+
+`noise` (all default 0, drawn from the run's seed, so a seed gives the same world every time):
+`object_position` (m, standard deviation of each object's x and y), `object_yaw` (deg),
+`force` / `torque` (wrist F/T, N / N m, per reading), `tactile` (N per pad reading).
+"""
+
+from __future__ import annotations
+
+import copy
+import re
+from collections.abc import Mapping
+from functools import cache
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from mpc import schema
+from mpc.asm.defaults import environment_or_default
+
+MESH_ALIASES = {
+    "mug": "objects/mug.urdf",
+    "duck": "duck_vhacd.urdf",
+    "teddy": "teddy_vhacd.urdf",
+    "soccerball": "soccerball.urdf",
+}
+_RANDOM = re.compile(r"^random_urdfs/(\d{3})$")
+NOISE_KEYS = ("object_position", "object_yaw", "force", "torque", "tactile")
+DEFAULT_CAMERA: dict[str, Any] = {"distance": 1.2, "yaw": 140.0, "pitch": -30.0, "width": 320,
+                                  "height": 240, "fps": 10.0}
+MAX_BYTES = 1 << 20
+
+
+class SceneError(ValueError):
+    """A scene that cannot be used; the message says what is wrong and where."""
+
+
+def _data_path() -> Path:
+    from mpc.sim.world import pybullet_data
+
+    return Path(pybullet_data.getDataPath())
+
+
+def mesh_path(mesh: str) -> str:
+    """The absolute path of a mesh object's URDF inside pybullet_data (aliases resolved)."""
+    name = MESH_ALIASES.get(mesh, mesh)
+    match = _RANDOM.match(name)
+    if match:
+        name = f"random_urdfs/{match.group(1)}/{match.group(1)}.urdf"
+    if ".." in Path(name).parts or Path(name).is_absolute():
+        raise SceneError(f"mesh {mesh!r}: give a path inside pybullet_data")
+    path = _data_path() / name
+    if path.suffix != ".urdf" or not path.is_file():
+        raise SceneError(f"mesh {mesh!r}: no URDF {name!r} in pybullet_data (aliases: "
+                         f"{', '.join(MESH_ALIASES)}, random_urdfs/000 .. random_urdfs/999)")
+    return str(path)
+
+
+@cache
+def _validator() -> Any:
+    return schema.validator("scene")
+
+
+def validate(data: Any, name: str = "<scene>") -> dict[str, Any]:
+    """The scene mapping if `data` is a valid scene; SceneError listing every problem."""
+    if data is None:
+        data = {}
+    if not isinstance(data, Mapping):
+        raise SceneError(f"{name}: a scene is a mapping (surface, objects, obstacles, camera, "
+                         f"noise), not a {type(data).__name__}")
+    if "statemachine" in data:
+        raise SceneError(f"{name}: this is a task (ASM) file, not a scene; its environment is "
+                         "used anyway when you run the task without --scene")
+    errors = sorted(_validator().iter_errors(data), key=lambda e: [str(p) for p in e.path])
+    if errors:
+        lines = [f"{name}: {'/'.join(str(p) for p in e.absolute_path) or 'top level'}: "
+                 f"{e.message}" for e in errors[:10]]
+        more = f"\n... and {len(errors) - 10} more" if len(errors) > 10 else ""
+        raise SceneError("\n".join(lines) + more + "\n(see schemas/scene.schema.json)")
+    names = [o["name"] for o in [*data.get("objects", []), *data.get("obstacles", [])]]
+    duplicates = sorted({n for n in names if names.count(n) > 1})
+    if duplicates:
+        raise SceneError(f"{name}: the name {duplicates[0]!r} is used twice; objects and "
+                         "obstacles need distinct names")
+    out = dict(data)
+    try:
+        out["objects"] = [_resolve_mesh(o) for o in data.get("objects", [])]
+        out["obstacles"] = [_resolve_mesh(o) for o in data.get("obstacles", [])]
+    except SceneError as err:
+        raise SceneError(f"{name}: {err}") from None
+    return out
+
+
+def _resolve_mesh(spec: Mapping[str, Any]) -> dict[str, Any]:
+    out = dict(spec)
+    if out.get("shape") == "mesh":
+        out["mesh"] = mesh_path(str(out["mesh"]))
+    return out
+
+
+def load(path: str | Path) -> dict[str, Any]:
+    """Read and validate a scene file."""
+    file = Path(path)
+    try:
+        raw = file.read_bytes()
+    except OSError as err:
+        raise SceneError(f"{path}: cannot read the scene file: {err.strerror}") from err
+    if len(raw) > MAX_BYTES:
+        raise SceneError(f"{path}: the scene file is larger than {MAX_BYTES} bytes")
+    try:
+        data = yaml.safe_load(raw.decode("utf-8"))
+    except (UnicodeDecodeError, yaml.YAMLError) as err:
+        raise SceneError(f"{path}: not a readable YAML file: {err}") from err
+    return validate(data, file.name)
+
+
+def resolve(asm_data: Mapping[str, Any],
+            scene: str | Path | Mapping[str, Any] | None) -> tuple[dict[str, Any], str]:
+    """The scene to build and where it came from: the scene file or mapping when given, else
+    the ASM's environment (or the default environment when the ASM names no object)."""
+    if scene is None:
+        asm_env = asm_data.get("environment") or {}
+        env = environment_or_default(dict(asm_data))
+        source = "asm environment" if env is asm_env else "default environment"
+        return validate(copy.deepcopy(dict(env)), source), source
+    if isinstance(scene, str | Path):
+        return load(scene), Path(scene).name
+    return validate(copy.deepcopy(dict(scene)), "<scene>"), "<scene>"
+
+
+def noise_of(scene: Mapping[str, Any], override: Mapping[str, Any] | float | None) -> dict[str, float]:
+    """The noise levels: the scene's, replaced key by key by `override` (a mapping)."""
+    levels = dict.fromkeys(NOISE_KEYS, 0.0)
+    levels.update({k: float(v) for k, v in (scene.get("noise") or {}).items()})
+    if override is None:
+        return levels
+    if not isinstance(override, Mapping):
+        raise SceneError(f"noise must be a mapping of {', '.join(NOISE_KEYS)}")
+    unknown = sorted(set(override) - set(NOISE_KEYS))
+    if unknown:
+        raise SceneError(f"unknown noise {unknown[0]!r}; the noise keys are {', '.join(NOISE_KEYS)}")
+    for key, value in override.items():
+        if not isinstance(value, int | float) or value < 0:
+            raise SceneError(f"noise {key} must be a number >= 0, not {value!r}")
+        levels[key] = float(value)
+    return levels
+
+
+def perturb(scene: Mapping[str, Any], noise: Mapping[str, float], seed: int) -> dict[str, Any]:
+    """The scene with each object's x, y and yaw drawn around its nominal pose (seeded)."""
+    out = dict(scene)
+    sigma_p, sigma_yaw = noise.get("object_position", 0.0), noise.get("object_yaw", 0.0)
+    if sigma_p <= 0 and sigma_yaw <= 0:
+        return out
+    rng = np.random.default_rng([seed, 11])
+    objects = []
+    for spec in scene.get("objects", []):
+        obj = dict(spec)
+        dx, dy, dyaw = rng.normal(0.0, 1.0, 3) * [sigma_p, sigma_p, sigma_yaw]
+        pos = list(obj.get("position", [0.0, 0.0, 0.0]))
+        obj["position"] = [float(pos[0] + dx), float(pos[1] + dy), float(pos[2])]
+        rpy = list(obj.get("orientation", [0.0, 0.0, 0.0]))
+        obj["orientation"] = [float(rpy[0]), float(rpy[1]), float(rpy[2] + dyaw)]
+        objects.append(obj)
+    out["objects"] = objects
+    return out
+
+
+def camera_of(scene: Mapping[str, Any]) -> dict[str, Any]:
+    """The recording camera: the scene's settings over the defaults, aimed at the table."""
+    surface = scene.get("surface") or {}
+    x, y = list(surface.get("position", [0.2, 0.55]))[:2]
+    cam = {**DEFAULT_CAMERA, "target": [float(x), float(y), float(surface.get("height", 0.0))
+                                        + 0.15]}
+    cam.update(scene.get("camera") or {})
+    return cam
+
+
+def environment(scene: Mapping[str, Any]) -> dict[str, Any]:
+    """The part of a scene the World builds (surface, objects, obstacles)."""
+    env: dict[str, Any] = {"surface": dict(scene.get("surface") or {})}
+    env["objects"] = list(scene.get("objects") or [])
+    env["obstacles"] = list(scene.get("obstacles") or [])
+    return env

@@ -1,0 +1,94 @@
+"""Simulation stage: run traces, plain JSON-serialisable dicts, and their text for people.
+
+A trace (`runner.run`'s result) holds, in ASM vocabulary so a task planner can reason about it:
+`outcome` (success / failure), `final_state`, `reason`, `visited` (ASM states in order),
+`transitions` ([{index, origin, destination, events, time}]), `states` (one entry per visit:
+entered, left, controller, implementation, status, the controller's notes), `injected`,
+`objects` ({name: {initial, final}} ground-truth poses), `sim_time_s`, `wall_time_s`, `seed`,
+`bundle_sha256`, `target`, `task`, `scene`, `noise`, `max_time_s`. Everything but `wall_time_s`
+is a function of bundle + scene + seed (floats rounded to 6 decimals).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping
+from typing import Any
+
+import numpy as np
+
+FORMAT = "mpc-trace"
+VERSION = "1.0"
+DIGITS = 6
+
+
+def rounded(value: Any, digits: int = DIGITS) -> Any:
+    """`value` with every float rounded (numpy scalars and arrays become plain lists/floats)."""
+    if isinstance(value, np.ndarray):
+        value = value.tolist()
+    if isinstance(value, np.floating | float):
+        v = round(float(value), digits)
+        return 0.0 if v == 0 else v  # no "-0.0"
+    if isinstance(value, np.integer):
+        return int(value)
+    if isinstance(value, Mapping):
+        return {str(k): rounded(v, digits) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [rounded(v, digits) for v in value]
+    return value
+
+
+def pose_data(pose: tuple[Iterable[float], Iterable[float]]) -> dict[str, list[float]]:
+    """{position, orientation} of a (position, quaternion) pair, rounded."""
+    pos, orn = pose
+    return {"position": rounded(list(pos)), "orientation": rounded(list(orn))}
+
+
+def without_wall_time(trace: Mapping[str, Any]) -> dict[str, Any]:
+    """The deterministic part of a trace (everything but `wall_time_s`)."""
+    return {k: v for k, v in trace.items() if k != "wall_time_s"}
+
+
+# --- text -------------------------------------------------------------------------------------
+
+
+def _vec(v: Iterable[float]) -> str:
+    return "(" + ", ".join(f"{x:.3f}" for x in v) + ")"
+
+
+def _state_line(visit: Mapping[str, Any], after: Mapping[str, Any] | None, width: int) -> str:
+    what = visit.get("primitive") or ""
+    if visit.get("implementation"):
+        what = f"{what} -> {visit['implementation']}"
+    elif visit.get("terminal"):
+        what = f"{visit['terminal']} state"
+    line = f"{visit['entered']:8.3f} s  {visit['state']:<{width}}  {what}"
+    if after is not None:
+        line += f"   (after {' + '.join(after['events'])})"
+    return line
+
+
+def trace_text(trace: Mapping[str, Any], *, notes: bool = True) -> str:
+    """A run for people: each state entered with its time and the events that moved the run
+    on to it, the controllers' notes (when `notes`), the outcome and the objects' motion."""
+    head = (f"{trace.get('task') or 'task'} on {trace.get('target')}, seed {trace.get('seed')}"
+            f" ({trace.get('scene')})")
+    lines = [head]
+    visits = list(trace.get("states") or [])
+    width = max([len(v["state"]) for v in visits] + [8])
+    transitions = list(trace.get("transitions") or [])
+    for k, visit in enumerate(visits):  # every visit after the first follows a transition
+        after = transitions[k - 1] if 0 < k <= len(transitions) else None
+        lines.append(_state_line(visit, after, width))
+        for inj in visit.get("injected") or []:
+            lines.append(f"{'':12}{inj['time']:8.3f} injected {inj['fault']}")
+        if notes:
+            lines.extend(f"{'':12}{note}" for note in visit.get("notes") or [])
+    lines.append(f"outcome: {trace.get('outcome')}: {trace.get('reason')}")
+    sim, wall = float(trace.get("sim_time_s") or 0.0), float(trace.get("wall_time_s") or 0.0)
+    rtf = f" ({sim / wall:.1f}x real time)" if wall > 0 else ""
+    lines.append(f"simulated {sim:.2f} s in {wall:.2f} s{rtf}")
+    for name, poses in (trace.get("objects") or {}).items():
+        p0, p1 = poses["initial"]["position"], poses["final"]["position"]
+        moved = float(np.linalg.norm(np.subtract(p1, p0)))
+        lines.append(f"object {name}: {_vec(p0)} -> {_vec(p1)}, moved {moved:.3f} m")
+    return "\n".join(lines) + "\n"

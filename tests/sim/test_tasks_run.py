@@ -1,0 +1,132 @@
+"""Every bundled task on every embodiment it compiles for, run by the runner (headless, seeded).
+
+Each case checks the outcome the FSM reports AND what happened to the objects (ground truth).
+Cases that do not work yet are strict xfails with the reason, so fixing one shows up.
+"""
+
+from __future__ import annotations
+
+from functools import cache
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+
+from mpc.asm import load
+from mpc.lower import compile_asm, list_embodiments
+from mpc.resources import data_dir
+from mpc.sim.runner import run
+
+TASKS = sorted(p.name for p in data_dir("tasks").glob("*") if p.suffix in (".xml", ".yaml"))
+KNOWN = {
+    ("push.xml", "uji"): "the closed three-finger hand curls its fingers ~10 cm above uji's tool "
+                         "point (the grasp centre), so the 3.5 cm push path passes over the "
+                         "blocker: needs a per-hand-shape tool offset in the factory",
+    ("slide.yaml", "panda"): "Eq. 6 chatters on the Panda's rigid finger contact (force spikes "
+                             "past force_max, then below force_min): the book moves ~4 cm and "
+                             "the 20 s timeout fires",
+}
+
+
+@cache
+def bundle_for(task: str, target: str) -> dict[str, Any] | None:
+    asm, diags = load(data_dir("tasks") / task)
+    assert asm is not None, diags
+    bundle, _ = compile_asm(asm, target)
+    return bundle
+
+
+CASES = [(t, e) for t in TASKS for e in list_embodiments()]
+
+
+def params(case: tuple[str, str]) -> Any:
+    marks = [pytest.mark.slow]
+    if case in KNOWN:
+        marks.append(pytest.mark.xfail(reason=KNOWN[case], strict=True))
+    return pytest.param(*case, marks=marks, id=f"{case[0]}-{case[1]}")
+
+
+def moved(trace: dict[str, Any], name: str) -> tuple[np.ndarray, np.ndarray]:
+    obj = trace["objects"][name]
+    return np.array(obj["initial"]["position"]), np.array(obj["final"]["position"])
+
+
+def tilt_deg(quat: list[float]) -> float:
+    """Angle between the object's z axis and the task frame's z axis."""
+    x, y = quat[0], quat[1]
+    zz = 1 - 2 * (x * x + y * y)
+    return float(np.degrees(np.arccos(np.clip(zz, -1, 1))))
+
+
+def place_target(bundle: dict[str, Any]) -> np.ndarray:
+    """Where the object should end: the last waypoint of the state that leads to the place."""
+    fsm = bundle["fsm"]
+    place = next(s["name"] for s in fsm["states"] if s["primitive"] == "place")
+    before = next(t["origin"] for t in fsm["transitions"] if t["destination"] == place
+                  and "success" in [e["event"] for e in t["events"]])
+    state = next(s for s in fsm["states"] if s["name"] == before)
+    return np.array(state["params"]["waypoints"][-1]["position"][:2])
+
+
+def held_object(bundle: dict[str, Any]) -> str:
+    grasp = next(s for s in bundle["fsm"]["states"] if s["primitive"] == "grasp")
+    return str(grasp["params"]["object"])
+
+
+def check_grasp_and_lift(bundle: dict[str, Any], trace: dict[str, Any]) -> None:
+    p0, p1 = moved(trace, held_object(bundle))
+    assert p1[2] - p0[2] >= 0.10, (p0, p1)
+
+
+def check_pick_and_place(bundle: dict[str, Any], trace: dict[str, Any]) -> None:
+    name = held_object(bundle)
+    p0, p1 = moved(trace, name)
+    target = place_target(bundle)
+    assert np.linalg.norm(p1[:2] - target) < 0.03, (p1, target)
+    assert abs(p1[2] - p0[2]) < 0.01, (p0, p1)  # resting on the table again
+    assert tilt_deg(trace["objects"][name]["final"]["orientation"]) < 10
+    assert "release_object" in trace["visited"] or "release" in trace["visited"]
+
+
+def check_push(bundle: dict[str, Any], trace: dict[str, Any]) -> None:
+    del bundle
+    p0, p1 = moved(trace, "blocker")
+    assert np.linalg.norm(p1[:2] - p0[:2]) >= 0.05, (p0, p1)
+    assert p1[0] < p0[0]  # pushed along the path, towards -x
+    q0, q1 = moved(trace, "target")
+    assert np.linalg.norm(q1 - q0) < 0.01  # the other object stays put
+
+
+def check_slide(bundle: dict[str, Any], trace: dict[str, Any]) -> None:
+    slide = next(s for s in bundle["fsm"]["states"] if s["implementation"] == "slide")
+    target = np.array(slide["params"]["target"][:2])
+    p0, p1 = moved(trace, "book")
+    towards = (p1[:2] - p0[:2]) @ (target - p0[:2]) / np.linalg.norm(target - p0[:2])
+    assert towards >= 0.05, (p0, p1, target)
+    assert np.linalg.norm(p1[:2] - target) < 0.03, (p1, target)
+    assert abs(p1[2] - p0[2]) < 0.01  # slid, not lifted
+
+
+CHECKS = {"grasp_and_lift": check_grasp_and_lift, "pick_and_place": check_pick_and_place,
+          "pick_and_place_fig18": check_pick_and_place, "push": check_push,
+          "slide": check_slide}
+
+
+@pytest.mark.parametrize(("task", "target"), [params(c) for c in CASES])
+def test_task_runs_on_embodiment(task: str, target: str) -> None:
+    bundle = bundle_for(task, target)
+    if bundle is None:
+        pytest.skip(f"{task} does not compile for {target}")
+    trace = run(bundle, seed=0, max_time=60.0)
+    assert trace["outcome"] == "success", (trace["reason"], trace["visited"])
+    assert trace["final_state"] == "success_end"
+    assert trace["visited"][0] == bundle["fsm"]["initial"]
+    assert len(trace["transitions"]) == len(trace["visited"]) - 1
+    CHECKS[Path(task).stem](bundle, trace)
+
+
+def test_every_task_compiles_somewhere() -> None:
+    for task in TASKS:
+        assert any(bundle_for(task, e) is not None for e in list_embodiments()), task
+    assert bundle_for("slide.yaml", "melfa") is None  # no wrist F/T: slide is not mapped
