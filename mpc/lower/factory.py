@@ -45,6 +45,7 @@ class StateContext:
     environment: Environment
     spans: SpanTable
     entry: tuple[float, float, float] | None = None  # tool position on entry, when known
+    held: str | None = None  # the object a grasp before this state took, when known
 
 
 @dataclass
@@ -90,7 +91,7 @@ class Factory:
         entry = self.embodiment.primitive(state.type)
         if not entry:
             return MappedState(diagnostics=[self._unmapped(state)])
-        obj = ctx.environment.object(state.params.get("object"))
+        obj = ctx.environment.object(state.params.get("object") or ctx.held)
         name = self._hook("choose_controller", state, obj) or entry["controller"]
         controller = self.embodiment.controller(name)
         sensors = sorted(set(entry["requires"]) | set(controller["requires"]))

@@ -31,9 +31,10 @@ def translate(asm: Asm, factory: Factory) -> tuple[dict[str, Any], list[Diagnost
     diags: list[Diagnostic] = []
     entries = entry_positions(asm)
     environment = environment_of(asm)
+    held = held_objects(asm, environment)
     states = []
     for state in asm.states:
-        ctx = StateContext(environment, asm.spans, entries.get(state.name))
+        ctx = StateContext(environment, asm.spans, entries.get(state.name), held.get(state.name))
         mapped = factory.map_state(state, ctx)
         diags += mapped.diagnostics
         states.append(_fsm_state(state, mapped))
@@ -95,6 +96,38 @@ def check_rules(asm: Asm, fsm: dict[str, Any]) -> None:
 def conditions_complete(fsm: dict[str, Any]) -> bool:
     """Every abstract event has one or more concrete detectors (true of every compiled FSM)."""
     return all(e["detectors"] for t in fsm["transitions"] for e in t["events"])
+
+
+# --- book-keeping: which object the hand holds in a state ------------------------------------
+
+
+def held_objects(asm: Asm, environment: Environment) -> dict[str, str]:
+    """The object a transport, place or release carries when every grasp before it names the same one.
+
+    Each grasp labels the states it reaches before the next grasp or release; a state reached
+    from grasps of different objects is left unlabelled (the factory then uses its default).
+    """
+    by_name = {s.name: s for s in asm.states}
+    succs: dict[str, set[str]] = {name: set() for name in by_name}
+    for t in asm.transitions:
+        if t.origin in by_name and t.destination in by_name:
+            succs[t.origin].add(t.destination)
+    labels: dict[str, set[str]] = {}
+    for grasp in (s for s in asm.states if s.type == "grasp"):
+        obj = environment.object(grasp.params.get("object"))
+        if obj is None:
+            continue
+        seen, frontier = {grasp.name}, [grasp.name]
+        while frontier:
+            node = frontier.pop()
+            for nxt in succs[node]:
+                if nxt not in seen and by_name[nxt].type != "grasp":
+                    seen.add(nxt)
+                    labels.setdefault(nxt, set()).add(obj.name)
+                    if by_name[nxt].type != "release":
+                        frontier.append(nxt)
+    return {name: next(iter(objs)) for name, objs in labels.items()
+            if len(objs) == 1 and by_name[name].type in ("transport", "place", "release")}
 
 
 # --- book-keeping: where the tool is when a state starts ---------------------------------------
