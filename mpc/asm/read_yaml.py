@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import sys
 from typing import Any
 
 import yaml
@@ -47,7 +48,8 @@ class _Builder:
         if tag not in _PLAIN:
             raise _Refused(self._tag_refused(tag, event))
         if tag == _CORE + "str":
-            return event.value
+            value = event.value
+            return sys.intern(value) if len(value) <= 64 else value  # names and enum values repeat
         node = yaml.ScalarNode(tag, event.value, event.start_mark, event.end_mark)
         value = self._constructor.construct_object(node)
         if isinstance(value, float) and not math.isfinite(value):
@@ -85,7 +87,7 @@ class _Builder:
             if isinstance(key_event, yaml.MappingEndEvent):
                 return out
             key = self.value(events, key_event, None)
-            key = key if isinstance(key, str) else str(key)
+            key = sys.intern(key if isinstance(key, str) else str(key))
             value_event = next(events)
             if key in out:
                 self.diags.append(Diagnostic(UNKNOWN_ELEMENT, f"duplicate key '{key}'", self.mark(key_event),
