@@ -119,14 +119,17 @@ def validate(files: tuple[str, ...], strict: bool, fmt: str) -> None:
         raise Failed
 
 
-def _front_end(file: str, fmt: str, collected: list[Any], *, err: bool = False) -> Any:
-    """Validate `file`; print its diagnostics; the model, or raise Failed when it has errors."""
+def _front_end(file: str, fmt: str, collected: list[Any], *, err: bool = False,
+               only_if_invalid: bool = False) -> Any:
+    """Validate `file`; print its diagnostics (with `only_if_invalid`, only when it has errors);
+    return the model, or raise Failed when it has errors."""
     from mpc.check import validate_file
     from mpc.diagnostics import has_errors
 
     with _no_gc():
         asm, diags = validate_file(file)
-    print_diagnostics(diags, fmt, json_out=collected, err=err)
+    if has_errors(diags) or not only_if_invalid:
+        print_diagnostics(diags, fmt, json_out=collected, err=err)
     if has_errors(diags) or asm is None:
         _flush_json(fmt, collected, err=err)
         raise Failed
@@ -235,7 +238,10 @@ def render(file: str, output: str, trace_file: str | None, fmt: str) -> None:
     from mpc.render import RenderError, render_to_file
 
     collected: list[Any] = []
-    data = _read_bundle(file) if _is_bundle(file) else _front_end(file, fmt, collected).to_data()
+    if _is_bundle(file):
+        data = _read_bundle(file)
+    else:
+        data = _front_end(file, fmt, collected, only_if_invalid=True).to_data()
     trace = None
     if trace_file:
         try:
@@ -299,6 +305,66 @@ def run(file: str, target: str | None, seed: int, scene: str | None, max_time: f
                 click.echo(f"wrote {what} {path}")
     if trace["outcome"] != "success":
         raise Failed
+
+
+# --- experiment ---------------------------------------------------------------------------
+EXPERIMENTS = {
+    "grasp": ("run_grasp", "trials_per_condition", "Sec. 5.1: robust vs naive grasp on uji (Table 4, Fig. 12)"),
+    "empty-box": ("run_empty_box", "runs", "Sec. 5.2: empty a box with three approach strategies (Fig. 17)"),
+    "cross-embodiment": ("run_cross_embodiment", "repeats",
+                         "Sec. 5.3: push, then pick and place, on melfa, uji and panda (Figs. 18-19)"),
+}
+
+
+class _Progress:
+    """A progress bar with the time left, on stderr (stdout stays for the summary)."""
+
+    def __init__(self, enabled: bool) -> None:
+        self.enabled = enabled and sys.stderr.isatty()
+        self.last = ""
+
+    def __call__(self, done: int, total: int, eta: float | None) -> None:
+        if not self.enabled and done < total:
+            return
+        width = 30
+        filled = int(width * done / total) if total else width
+        left = "" if eta is None else f", {eta:5.0f} s left"
+        line = f"[{'#' * filled}{'.' * (width - filled)}] {done}/{total} trials{left}"
+        if line != self.last:
+            click.echo("\r" + line, nl=done >= total, err=True)
+            self.last = line
+
+
+@cli.command()
+@click.argument("name", type=click.Choice(sorted(EXPERIMENTS)))
+@click.option("--trials", type=click.IntRange(min=1), help="trials per condition (default: the paper's)")
+@click.option("--seed", type=int, default=0, show_default=True)
+@click.option("--workers", type=click.IntRange(min=1), help="worker processes (default: all cores)")
+@click.option("--out", "out_dir", type=click.Path(file_okay=False), help="default: out/experiment-NAME")
+@click.option("--backend", type=click.Choice(["process", "ray"]), default="process", show_default=True)
+@click.option("--address", help="Ray cluster address (with --backend ray)")
+@format_option
+def experiment(name: str, trials: int | None, seed: int, workers: int | None, out_dir: str | None,
+               backend: str, address: str | None, fmt: str) -> None:
+    """Reproduce one of the paper's experiments in simulation (resumable; see OUT/results.jsonl)."""
+    import mpc.experiment as experiments
+
+    function, count, _ = EXPERIMENTS[name]
+    out = Path(out_dir or f"out/experiment-{name}")
+    kwargs: dict[str, Any] = {"seed": seed, "workers": workers, "backend": backend, "address": address,
+                              "progress": _Progress(fmt == "text")}
+    if trials is not None:
+        kwargs[count] = trials
+    try:
+        summary = getattr(experiments, function)(out, **kwargs)
+    except (experiments.ExperimentError, ImportError) as e:
+        click.echo(f"error: {e}", err=True)
+        raise Failed from e
+    if fmt == "json":
+        click.echo(json.dumps(summary, indent=2, sort_keys=True))
+    else:
+        click.echo(summary.get("text") or json.dumps(summary, indent=2, sort_keys=True))
+        click.echo(f"results in {out}/ (results.jsonl, summary.json and plots)")
 
 
 def main(argv: list[str] | None = None) -> int:
