@@ -8,28 +8,17 @@ and a timeout to the failure state. Run: .venv/bin/python bench/compile.py [--ta
 from __future__ import annotations
 
 import argparse
+import sys
 import time
-from typing import Any
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from asms import chain
 
 from mpc import bundle
 from mpc.asm.model import Asm, SpanTable
 from mpc.lower import load_embodiment, lower
-
-
-def chain(n: int) -> dict[str, Any]:
-    states: list[dict[str, Any]] = [
-        {"name": f"m{i}", "type": "move", "movement": "guarded" if i % 2 else "free",
-         "path": [{"position": [0.1 + 0.3 * ((i * 7) % 10) / 10, 0.5, 0.2]}]}
-        for i in range(n)
-    ]
-    states += [{"name": "done", "type": "success"}, {"name": "failed", "type": "failure"}]
-    transitions = []
-    for i in range(n):
-        nxt = f"m{i + 1}" if i + 1 < n else "done"
-        transitions.append({"origin": f"m{i}", "destination": nxt, "events": [{"type": "success"}]})
-        transitions.append({"origin": f"m{i}", "destination": "failed",
-                            "events": [{"type": "timeout", "duration": 10.0}]})
-    return {"name": f"chain{n}", "initial": "m0", "states": states, "transitions": transitions}
 
 
 def measure(n: int, target: str) -> tuple[float, float, float, int]:

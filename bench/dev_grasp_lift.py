@@ -12,6 +12,7 @@ import yaml
 from mpc.resources import data_dir
 from mpc.sim.controllers.base import Context, Status, make_controller
 from mpc.sim.robot import Robot
+from mpc.sim.sequence import run_sequence
 from mpc.sim.world import World
 
 BOX = {"name": "box", "shape": "box", "size": [0.05, 0.05, 0.10], "mass": 0.15,
@@ -43,24 +44,7 @@ def sequence(x: float = 0.2, y: float = 0.6, z: float = 0.07) -> list[tuple[str,
 def run(world: World, robot: Robot, steps: list[tuple[str, dict[str, Any]]],
         max_time: float = 10.0, log: list[str] | None = None) -> list[Status]:
     """Run controllers one after another; each until it ends or `max_time` passes."""
-    out = []
-    log = [] if log is None else log
-    for impl, params in steps:
-        ctl = make_controller(impl, params)
-        ctx = Context(robot=robot, params={}, time=world.time, dt=world.dt, log=log)
-        ctl.start(ctx)
-        status = Status.RUNNING
-        t_end = world.time + max_time
-        while status is Status.RUNNING and world.time < t_end:
-            ctx.time = world.time
-            status = ctl.step(ctx)
-            world.step()
-        ctx.time = world.time
-        ctl.stop(ctx)
-        out.append(status)
-        if status is not Status.SUCCESS:
-            break
-    return out
+    return run_sequence(world, robot, steps, [] if log is None else log, max_time)
 
 
 def overhead(embodiment: str) -> tuple[float, float, int]:

@@ -16,6 +16,9 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "bench"))
+
+from asms import chain  # noqa: E402
 
 MEASURE = """
 import resource, sys, time
@@ -26,20 +29,6 @@ wall = time.perf_counter() - t
 peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
 print(f"{wall:.3f} {peak:.1f} {code}", file=sys.stderr)
 """
-
-
-def chain(n: int) -> dict:
-    states = [{"name": f"s{i}", "type": "move", "movement": "guarded",
-               "path": [{"position": [0.1 + (i % 7) * 0.01, 0.6, 0.2]}], "velocity": 0.2}
-              for i in range(n)]
-    states += [{"name": "done", "type": "success"}, {"name": "failed", "type": "failure"}]
-    transitions = []
-    for i in range(n):
-        nxt = f"s{i + 1}" if i + 1 < n else "done"
-        transitions.append({"origin": f"s{i}", "destination": nxt, "events": [{"type": "success"}]})
-        transitions.append({"origin": f"s{i}", "destination": "failed",
-                            "events": [{"type": "timeout", "duration": 10.0}]})
-    return {"name": f"chain{n}", "states": states, "transitions": transitions}
 
 
 def write(n: int, kind: str, folder: Path) -> Path:

@@ -9,8 +9,9 @@ import pytest
 import yaml
 
 from mpc.resources import data_dir
-from mpc.sim.controllers.base import Context, Status, make_controller
+from mpc.sim.controllers.base import Status
 from mpc.sim.robot import Robot, quat_multiply
+from mpc.sim.sequence import idle, run_sequence
 from mpc.sim.world import World
 
 BOX = {"name": "box", "shape": "box", "size": [0.05, 0.05, 0.10], "mass": 0.15,
@@ -43,29 +44,9 @@ def lift() -> tuple[str, dict[str, Any]]:
                           "waypoints": [{"position": [0.2, 0.6, 0.25], "orientation": None}]})
 
 
-def run(world: World, robot: Robot, steps: list[tuple[str, dict[str, Any]]],
-        log: list[str], max_time: float = 8.0) -> list[Status]:
-    """The runner's loop in miniature: step(ctx) then world.step() each tick."""
-    out = []
-    for impl, params in steps:
-        ctl = make_controller(impl, params)
-        ctx = Context(robot=robot, params={}, time=world.time, dt=world.dt, log=log)
-        ctl.start(ctx)
-        status, t_end = Status.RUNNING, world.time + max_time
-        while status is Status.RUNNING and world.time < t_end:
-            ctx.time = world.time
-            status = ctl.step(ctx)
-            world.step()
-        ctl.stop(ctx)
-        out.append(status)
-        if status is not Status.SUCCESS:
-            break
-    return out
-
-
-def idle(world: World, seconds: float) -> None:
-    for _ in range(round(seconds / world.dt)):
-        world.step()
+def run(world: World, robot: Robot, steps: list[Any], log: list[str],
+        max_time: float = 8.0) -> list[Status]:
+    return run_sequence(world, robot, steps, log, max_time)
 
 
 def only_hand_constraints(world: World, robot: Robot) -> bool:

@@ -12,8 +12,9 @@ from mpc.asm.defaults import environment_or_default
 from mpc.asm.read import load
 from mpc.lower import compile_asm
 from mpc.resources import data_dir
-from mpc.sim.controllers.base import Context, Status, make_controller
+from mpc.sim.controllers.base import Status
 from mpc.sim.robot import Robot, quat_to_matrix
+from mpc.sim.sequence import idle, run_sequence
 from mpc.sim.world import World
 
 BOX = {"name": "box", "shape": "box", "size": [0.05, 0.05, 0.10], "mass": 0.15,
@@ -35,29 +36,9 @@ def rig(objects: list[dict[str, Any]]) -> tuple[World, Robot]:
     return world, Robot(world, description())
 
 
-def run(world: World, robot: Robot, steps: list[Step], log: list[str],
+def run(world: World, robot: Robot, steps: list[Any], log: list[str],
         max_time: float = 20.0) -> list[Status]:
-    """The runner's loop in miniature: step(ctx) then world.step() each tick."""
-    out = []
-    for impl, params in steps:
-        ctl = make_controller(impl, params)
-        ctx = Context(robot=robot, params={}, time=world.time, dt=world.dt, log=log)
-        ctl.start(ctx)
-        status, t_end = Status.RUNNING, world.time + max_time
-        while status is Status.RUNNING and world.time < t_end:
-            ctx.time = world.time
-            status = ctl.step(ctx)
-            world.step()
-        ctl.stop(ctx)
-        out.append(status)
-        if status is not Status.SUCCESS:
-            break
-    return out
-
-
-def idle(world: World, seconds: float) -> None:
-    for _ in range(round(seconds / world.dt)):
-        world.step()
+    return run_sequence(world, robot, steps, log, max_time)
 
 
 def estimate() -> dict[str, Any]:

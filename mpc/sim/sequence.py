@@ -1,0 +1,38 @@
+"""Simulation stage: a fixed sequence of controllers, without an FSM (tests, experiments, tools).
+
+The runner's loop in miniature: each tick `controller.step(ctx)`, then `world.step()`; the next
+controller starts when one succeeds, and the sequence stops at the first that does not.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping
+from typing import Any
+
+from mpc.sim.controllers.base import Context, Status, make_controller
+
+
+def run_sequence(world: Any, robot: Any, steps: Iterable[tuple[str, Mapping[str, Any]]],
+                 log: list[str], max_time: float = 20.0) -> list[Status]:
+    """Run (implementation, params) steps in order; the status each one ended with."""
+    out = []
+    for implementation, params in steps:
+        controller = make_controller(implementation, dict(params))
+        ctx = Context(robot=robot, params={}, time=world.time, dt=world.dt, log=log)
+        controller.start(ctx)
+        status, t_end = Status.RUNNING, world.time + max_time
+        while status is Status.RUNNING and world.time < t_end:
+            ctx.time = world.time
+            status = controller.step(ctx)
+            world.step()
+        controller.stop(ctx)
+        out.append(status)
+        if status is not Status.SUCCESS:
+            break
+    return out
+
+
+def idle(world: Any, seconds: float) -> None:
+    """Let the physics run with the last commands held."""
+    for _ in range(round(seconds / world.dt)):
+        world.step()
