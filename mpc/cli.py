@@ -309,10 +309,9 @@ def run(file: str, target: str | None, seed: int, scene: str | None, max_time: f
 
 # --- experiment ---------------------------------------------------------------------------
 EXPERIMENTS = {
-    "grasp": ("run_grasp", "trials_per_condition", "Sec. 5.1: robust vs naive grasp on uji (Table 4, Fig. 12)"),
-    "empty-box": ("run_empty_box", "runs", "Sec. 5.2: empty a box with three approach strategies (Fig. 17)"),
-    "cross-embodiment": ("run_cross_embodiment", "repeats",
-                         "Sec. 5.3: push, then pick and place, on melfa, uji and panda (Figs. 18-19)"),
+    "grasp": "run_grasp",  # Sec. 5.1: robust vs naive grasp on uji (Table 4, Fig. 12)
+    "empty-box": "run_empty_box",  # Sec. 5.2: empty a box, three approach strategies (Fig. 17)
+    "cross-embodiment": "run_cross_embodiment",  # Sec. 5.3: push, then pick and place (Figs. 18-19)
 }
 
 
@@ -337,33 +336,39 @@ class _Progress:
 
 @cli.command()
 @click.argument("name", type=click.Choice(sorted(EXPERIMENTS)))
-@click.option("--trials", type=click.IntRange(min=1), help="trials per condition (default: the paper's)")
+@click.option("--trials", type=click.IntRange(min=1),
+              help="trials per condition (default: the paper's: 10 per object, controller and condition; "
+                   "10 runs per strategy; 1 per robot)")
 @click.option("--seed", type=int, default=0, show_default=True)
 @click.option("--workers", type=click.IntRange(min=1), help="worker processes (default: all cores)")
 @click.option("--out", "out_dir", type=click.Path(file_okay=False), help="default: out/experiment-NAME")
-@click.option("--backend", type=click.Choice(["process", "ray"]), default="process", show_default=True)
+@click.option("--backend", type=click.Choice(["process", "ray", "inline"]), default="process",
+              show_default=True, help="ray needs `pip install mpc[ray]`")
 @click.option("--address", help="Ray cluster address (with --backend ray)")
 @format_option
 def experiment(name: str, trials: int | None, seed: int, workers: int | None, out_dir: str | None,
                backend: str, address: str | None, fmt: str) -> None:
-    """Reproduce one of the paper's experiments in simulation (resumable; see OUT/results.jsonl)."""
+    """Reproduce one of the paper's experiments in simulation: grasp (Sec. 5.1), empty-box
+    (Sec. 5.2) or cross-embodiment (Sec. 5.3). Resumable: trials already in OUT/results.jsonl
+    are not run again."""
     import mpc.experiment as experiments
+    from mpc.experiment.campaign import CampaignError
+    from mpc.experiment.report import report
 
-    function, count, _ = EXPERIMENTS[name]
     out = Path(out_dir or f"out/experiment-{name}")
     kwargs: dict[str, Any] = {"seed": seed, "workers": workers, "backend": backend, "address": address,
                               "progress": _Progress(fmt == "text")}
     if trials is not None:
-        kwargs[count] = trials
+        kwargs["trials_per_condition"] = trials
     try:
-        summary = getattr(experiments, function)(out, **kwargs)
-    except (experiments.ExperimentError, ImportError) as e:
+        summary = getattr(experiments, EXPERIMENTS[name])(out, **kwargs)
+    except (CampaignError, ImportError) as e:
         click.echo(f"error: {e}", err=True)
         raise Failed from e
     if fmt == "json":
         click.echo(json.dumps(summary, indent=2, sort_keys=True))
     else:
-        click.echo(summary.get("text") or json.dumps(summary, indent=2, sort_keys=True))
+        click.echo(report(name, summary).rstrip("\n"))
         click.echo(f"results in {out}/ (results.jsonl, summary.json and plots)")
 
 

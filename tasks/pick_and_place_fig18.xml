@@ -5,7 +5,7 @@
     <surface><position>0.2 0.55</position><size>1.0 0.8</size><height>0.0</height></surface>
     <object name="blocker">
       <shape>box</shape><size>0.05 0.05 0.05</size><mass>0.1</mass>
-      <position>0.25 0.5 0.025</position><approach>-1 0 0</approach>
+      <position>0.25 0.5 0.025</position><approach>1 0 0</approach>
     </object>
     <object name="target">
       <shape>box</shape><size>0.05 0.05 0.10</size><mass>0.15</mass>

@@ -90,10 +90,11 @@ def check_pick_and_place(bundle: dict[str, Any], trace: dict[str, Any]) -> None:
 
 
 def check_push(bundle: dict[str, Any], trace: dict[str, Any]) -> None:
-    del bundle
     p0, p1 = moved(trace, "blocker")
     assert np.linalg.norm(p1[:2] - p0[:2]) >= 0.05, (p0, p1)
-    assert p1[0] < p0[0]  # pushed along the path, towards -x
+    push = next(s for s in bundle["asm"]["states"] if s["type"] == "push")
+    along = np.array(push["path"][-1]["position"][:2]) - p0[:2]
+    assert np.dot(p1[:2] - p0[:2], along) > 0  # pushed along the push path
     q0, q1 = moved(trace, "target")
     assert np.linalg.norm(q1 - q0) < 0.01  # the other object stays put
 

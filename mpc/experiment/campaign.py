@@ -1,0 +1,281 @@
+"""Experiment stage: the campaign engine: trials as plain dicts, a worker pool, a resumable log.
+
+A campaign is a list of trials (plain dicts with `experiment`, `condition`, `object`, `index`)
+and a trial function (a module-level callable: picklable by reference) mapping a trial to a
+result dict. Each trial's `seed` comes from the campaign seed and the trial's key through
+numpy's SeedSequence, never from worker order, so the results do not depend on the number of
+workers. Every finished trial is appended to OUT/results.jsonl at once (one JSON line,
+flushed and fsync'd); a campaign started again on the same OUT skips the keys already there.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import contextlib
+import hashlib
+import json
+import multiprocessing
+import os
+import tempfile
+import time
+import traceback
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+__all__ = [
+    "BACKENDS",
+    "CampaignError",
+    "Progress",
+    "TrialFn",
+    "atomic_write",
+    "key_of",
+    "read_results",
+    "run_campaign",
+    "trial_seed",
+]
+
+RESULTS = "results.jsonl"
+META = "campaign.json"
+BACKENDS = ("process", "inline", "ray")
+TrialFn = Callable[[dict[str, Any]], dict[str, Any]]
+Progress = Callable[[int, int, float | None], None]
+KEY_FIELDS = ("experiment", "condition", "object", "index")
+
+
+class CampaignError(RuntimeError):
+    """The campaign cannot run as asked (bad backend, OUT belongs to another campaign)."""
+
+
+# -- keys and seeds ------------------------------------------------------------------------
+def key_of(trial: Mapping[str, Any]) -> str:
+    """The trial's identity: `experiment/condition/object/index` (its `key` field if given)."""
+    if "key" in trial:
+        return str(trial["key"])
+    return "/".join(str(trial.get(f, "")) for f in KEY_FIELDS)
+
+
+def trial_seed(seed: int, key: str) -> int:
+    """A 32-bit seed from the campaign seed and the trial key (SeedSequence: no worker order)."""
+    digest = hashlib.sha256(key.encode("utf-8")).digest()
+    words = [int.from_bytes(digest[i:i + 4], "little") for i in range(0, 16, 4)]
+    return int(np.random.SeedSequence([int(seed), *words]).generate_state(1)[0])
+
+
+def _prepare(trials: Iterable[Mapping[str, Any]], seed: int) -> list[dict[str, Any]]:
+    out, seen = [], set()
+    for t in trials:
+        key = key_of(t)
+        if key in seen:
+            raise CampaignError(f"two trials have the key {key!r}")
+        seen.add(key)
+        out.append({**t, "key": key, "seed": trial_seed(seed, key)})
+    return out
+
+
+# -- files ---------------------------------------------------------------------------------
+def atomic_write(path: Path, data: str | bytes) -> None:
+    """Write a file whole or not at all: a temporary file beside it, fsync, rename."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    raw = data.encode("utf-8") if isinstance(data, str) else data
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        os.chmod(tmp, 0o644)
+        with os.fdopen(fd, "wb") as f:
+            f.write(raw)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise
+
+
+def read_results(out: Path) -> dict[str, dict[str, Any]]:
+    """The records of OUT/results.jsonl by key; a torn last line (a crash mid-write) is ignored.
+
+    A record is `{"key", "trial", "result", "wall"}`; `result` has `error` when the trial raised."""
+    path = Path(out) / RESULTS
+    records: dict[str, dict[str, Any]] = {}
+    if not path.exists():
+        return records
+    for line in path.read_text(encoding="utf-8").splitlines():
+        try:
+            rec = json.loads(line)
+        except json.JSONDecodeError:
+            continue
+        if isinstance(rec, dict) and "key" in rec and "result" in rec:
+            records[rec["key"]] = rec
+    return records
+
+
+def _repair_tail(path: Path) -> None:
+    """Cut a torn last line so appends start on a fresh line."""
+    if not path.exists() or path.stat().st_size == 0:
+        return
+    raw = path.read_bytes()
+    if raw.endswith(b"\n"):
+        return
+    cut = raw.rfind(b"\n") + 1
+    with path.open("r+b") as f:
+        f.truncate(cut)
+        f.flush()
+        os.fsync(f.fileno())
+
+
+def _check_meta(out: Path, meta: Mapping[str, Any]) -> None:
+    path = out / META
+    if path.exists():
+        old = json.loads(path.read_text(encoding="utf-8"))
+        for field in ("experiment", "seed"):
+            if old.get(field) != meta.get(field):
+                raise CampaignError(
+                    f"{out} holds a campaign with {field}={old.get(field)!r}, not "
+                    f"{meta.get(field)!r}: use another --out or delete {out / RESULTS}")
+    atomic_write(path, json.dumps(dict(meta), indent=2, sort_keys=True) + "\n")
+
+
+class _Log:
+    """OUT/results.jsonl opened for appending; every record flushed and fsync'd."""
+
+    def __init__(self, path: Path) -> None:
+        _repair_tail(path)
+        self.file = path.open("a", encoding="utf-8", buffering=1)
+
+    def append(self, record: Mapping[str, Any]) -> None:
+        self.file.write(json.dumps(record, sort_keys=True, default=_jsonable) + "\n")
+        self.file.flush()
+        os.fsync(self.file.fileno())
+
+    def close(self) -> None:
+        self.file.close()
+
+
+def _jsonable(value: Any) -> Any:
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    raise TypeError(f"{type(value).__name__} is not JSON serialisable")
+
+
+# -- running one trial (in a worker) -------------------------------------------------------
+def execute(fn: TrialFn, trial: dict[str, Any]) -> dict[str, Any]:
+    """Run one trial and wrap it as a record; an exception becomes `result.error`."""
+    t0 = time.perf_counter()
+    try:
+        result = dict(fn(trial))
+    except Exception as exc:  # a trial's bug must not stop the campaign; it is recorded
+        tb = traceback.extract_tb(exc.__traceback__)
+        where = f"{Path(tb[-1].filename).name}:{tb[-1].lineno}" if tb else "?"
+        result = {"error": f"{type(exc).__name__}: {exc} ({where})"}
+    return {"key": trial["key"], "trial": trial, "result": result,
+            "wall": round(time.perf_counter() - t0, 3)}
+
+
+def _backend_iter(backend: str, fn: TrialFn, todo: Sequence[dict[str, Any]],
+                  workers: int | None, address: str | None) -> Iterator[dict[str, Any]]:
+    if backend == "inline":
+        for trial in todo:
+            yield execute(fn, trial)
+    elif backend == "process":
+        yield from _process_iter(fn, todo, workers or 1)
+    elif backend == "ray":
+        yield from _ray_iter(fn, todo, workers, address)
+    else:
+        raise CampaignError(f"unknown backend {backend!r}; choose one of {', '.join(BACKENDS)}")
+
+
+def _process_iter(fn: TrialFn, todo: Sequence[dict[str, Any]],
+                  workers: int) -> Iterator[dict[str, Any]]:
+    methods = multiprocessing.get_all_start_methods()
+    ctx = multiprocessing.get_context("forkserver" if "forkserver" in methods else "spawn")
+    with cf.ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
+        pending = {pool.submit(execute, fn, t) for t in todo}
+        try:
+            while pending:
+                done, pending = cf.wait(pending, return_when=cf.FIRST_COMPLETED)
+                for fut in done:
+                    yield fut.result()
+        finally:
+            for fut in pending:
+                fut.cancel()
+
+
+def _ray_iter(fn: TrialFn, todo: Sequence[dict[str, Any]], workers: int | None,
+              address: str | None) -> Iterator[dict[str, Any]]:
+    """Ray tasks (the optional extra `mpc[ray]`): `address` None starts a local instance.
+
+    At most `workers` trials are in flight, so a big cluster is not flooded at once."""
+    try:
+        import ray
+    except ImportError as exc:
+        raise CampaignError("the ray backend needs Ray: pip install 'mpc[ray]'") from exc
+    started = not ray.is_initialized()
+    if started:
+        ray.init(address=address, include_dashboard=False, log_to_driver=False,
+                 configure_logging=False)
+    remote = ray.remote(num_cpus=1)(execute)
+    if not workers:
+        workers = max(1, int(ray.cluster_resources().get("CPU", 1)))
+    try:
+        queue, pending = list(todo), []
+        while queue or pending:
+            while queue and len(pending) < workers:
+                pending.append(remote.remote(fn, queue.pop(0)))
+            ready, pending = ray.wait(pending, num_returns=1)
+            yield ray.get(ready[0])
+    finally:
+        if started:
+            ray.shutdown()
+
+
+# -- the campaign --------------------------------------------------------------------------
+def run_campaign(
+    out: Path,
+    trials: Iterable[Mapping[str, Any]],
+    fn: TrialFn,
+    *,
+    seed: int = 0,
+    workers: int | None = None,
+    progress: Progress | None = None,
+    backend: str = "process",
+    address: str | None = None,
+    meta: Mapping[str, Any] | None = None,
+) -> list[dict[str, Any]]:
+    """Run the trials not yet in OUT/results.jsonl; return every record in trial order.
+
+    `workers` defaults to os.cpu_count() (the ray backend: the cluster's CPUs); `progress` is
+    called as progress(done, total, eta_seconds) after each trial (eta None until one trial of
+    this run has finished). Errors inside a trial are recorded (`result.error`) and retried
+    when the campaign is resumed; other records are kept."""
+    if backend not in BACKENDS:
+        raise CampaignError(f"unknown backend {backend!r}; choose one of {', '.join(BACKENDS)}")
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    prepared = _prepare(trials, seed)
+    experiment = prepared[0].get("experiment") if prepared else None
+    _check_meta(out, {"experiment": experiment, "seed": int(seed), **dict(meta or {})})
+    records = {k: r for k, r in read_results(out).items() if "error" not in r["result"]}
+    todo = [t for t in prepared if t["key"] not in records]
+    total, done = len(prepared), len(prepared) - len(todo)
+    if progress is not None:
+        progress(done, total, None if todo else 0.0)
+    if todo:
+        n = None if backend == "ray" and not workers else max(
+            1, min(int(workers or os.cpu_count() or 1), len(todo)))
+        log, t0, fresh = _Log(out / RESULTS), time.monotonic(), 0
+        try:
+            for rec in _backend_iter(backend, fn, todo, n, address):
+                log.append(rec)
+                records[rec["key"]] = rec
+                done, fresh = done + 1, fresh + 1
+                if progress is not None:
+                    rate = (time.monotonic() - t0) / fresh
+                    progress(done, total, rate * (total - done))
+        finally:
+            log.close()
+    return [records[t["key"]] for t in prepared if t["key"] in records]
