@@ -41,7 +41,8 @@ def _colour(text: str, level: str) -> str:
 
 def format_diagnostic(d: Any, line_text: str) -> str:
     level = d.level.value
-    head = f"{d.span.file}:{d.span.line}:{d.span.col}: {_colour(f'{level}[{d.code.code}]', level)} {d.message}"
+    where = f"{d.span.file}:{d.span.line}:{d.span.col}"
+    head = f"{where}: {_colour(f'{level}[{d.code.code}]', level)} {d.message}"
     lines = [head]
     if line_text:
         gutter = " " * len(str(d.span.line))
@@ -155,8 +156,10 @@ def _compile(asm: Any, target: str, fmt: str, collected: list[Any], *, err: bool
 # --- compile ------------------------------------------------------------------------------
 @cli.command("compile")
 @click.argument("file", type=click.Path(exists=True, dir_okay=False))
-@click.option("--target", "-t", required=True, help="embodiment name (see `mpc targets`) or a description file")
-@click.option("--output", "-o", type=click.Path(dir_okay=False), help="default: ./<stem>.<target>.bundle.json")
+@click.option("--target", "-t", required=True,
+              help="embodiment name (see `mpc targets`) or a description file")
+@click.option("--output", "-o", type=click.Path(dir_okay=False),
+              help="default: ./<stem>.<target>.bundle.json")
 @format_option
 def compile_cmd(file: str, target: str, output: str | None, fmt: str) -> None:
     """Lower an ASM through an embodiment description into an FSM bundle."""
@@ -176,7 +179,8 @@ def compile_cmd(file: str, target: str, output: str | None, fmt: str) -> None:
 
 # --- targets and explain ------------------------------------------------------------------
 @cli.command()
-@click.option("--task", type=click.Path(exists=True, dir_okay=False), help="tell for each target whether it compiles")
+@click.option("--task", type=click.Path(exists=True, dir_okay=False),
+              help="tell for each target whether it compiles")
 @format_option
 def targets(task: str | None, fmt: str) -> None:
     """The embodiments mpc can compile for; with --task, the task's portability matrix."""

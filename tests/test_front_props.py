@@ -58,7 +58,7 @@ def test_random_bytes_never_crash(raw: bytes, name: str) -> None:
 @settings(max_examples=100, deadline=None)
 @given(asms())
 def test_random_graphs_never_crash_and_order_does_not_matter(data: dict) -> None:
-    asm, diags = read_bytes(to_xml(data).encode(), "g.xml")
+    asm, _ = read_bytes(to_xml(data).encode(), "g.xml")
     assert asm is not None
     found = {(d.code.code, d.message) for d in check_asm(asm)}
     shuffled = dict(data, transitions=random.Random(0).sample(data["transitions"], len(data["transitions"])))

@@ -28,7 +28,8 @@ def test_external_entities_are_never_read(tmp_path: Path) -> None:
 
 
 def test_entity_bomb_is_refused_quickly() -> None:
-    entities = "".join(f'<!ENTITY e{i} "{("&e%d;" % (i - 1)) * 10}">' for i in range(1, 12))
+    refs = [f"&e{i - 1};" * 10 for i in range(1, 12)]
+    entities = "".join(f'<!ENTITY e{i} "{ref}">' for i, ref in enumerate(refs, start=1))
     raw = f'<!DOCTYPE s [<!ENTITY e0 "boom">{entities}]><statemachine>&e11;</statemachine>'
     start = time.perf_counter()
     assert codes(raw.encode()) == {"MPC005"}

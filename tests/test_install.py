@@ -28,8 +28,8 @@ def test_wheel_ships_data_and_validates_from_elsewhere(tmp_path: Path) -> None:
     env = {**os.environ, "PYTHONPATH": str(site)}
     script = (
         "import mpc, mpc.resources as r; from mpc.cli import main; "
-        "assert str(r.data_dir('schemas')).startswith(%r), r.data_dir('schemas'); "
-        "raise SystemExit(main(['validate', str(r.data_dir('tasks') / 'pick_and_place.xml')]))" % str(site)
+        f"assert str(r.data_dir('schemas')).startswith({str(site)!r}), r.data_dir('schemas'); "
+        "raise SystemExit(main(['validate', str(r.data_dir('tasks') / 'pick_and_place.xml')]))"
     )
     out = subprocess.run([sys.executable, "-c", script], cwd=elsewhere, env=env, capture_output=True,
                          text=True, check=False)

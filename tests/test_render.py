@@ -12,7 +12,6 @@ from typing import Any
 
 import pytest
 
-from mpc import render
 from mpc.render import RenderError, render_to_file, to_dot, to_mermaid
 from mpc.render import dot as dot_module
 from mpc.render.graph import STYLES, build_graph

@@ -33,7 +33,7 @@ def _conditional(error: object) -> bool:
 
 def _json_structurally_valid(path: Path) -> bool | None:
     """None for files that are not well formed XML (both refuse them before any schema)."""
-    source, diags = admit(str(path), path.read_bytes())
+    source, _ = admit(str(path), path.read_bytes())
     assert source is not None
     data, _, reader_diags = parse(source)
     if data is None:

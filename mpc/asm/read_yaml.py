@@ -63,8 +63,9 @@ class _Builder:
     def value(self, events: Any, event: Any, path: Path | None) -> Any:
         """The value starting with `event`, its span recorded at `path` unless the key's was (or
         `path` is None: mapping keys, and numbers in a list, which point at their list)."""
-        if path is not None and not (isinstance(event, yaml.ScalarEvent) and path and isinstance(path[-1], int)
-                                     and event.implicit[0] and event.value[:1] in "-+.0123456789"):
+        number_in_list = (isinstance(event, yaml.ScalarEvent) and path and isinstance(path[-1], int)
+                          and event.implicit[0] and event.value[:1] in "-+.0123456789")
+        if path is not None and not number_in_list:
             self.spans.spans.setdefault(path, self.mark(event))
         if isinstance(event, yaml.AliasEvent):
             hint = "write the value out; anchors and aliases are not supported in ASM files"

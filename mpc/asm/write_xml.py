@@ -48,7 +48,8 @@ def to_xml(data: dict[str, Any]) -> str:
         out += _fields(s, ("name", "type"), "    ")
         out.append("  </state>")
     for t in data.get("transitions", []):
-        out.append(f"  <transition origin={quoteattr(t['origin'])} destination={quoteattr(t['destination'])}>")
+        ends = f"origin={quoteattr(t['origin'])} destination={quoteattr(t['destination'])}"
+        out.append(f"  <transition {ends}>")
         for e in t["events"]:
             extra = "".join(f" {k}={quoteattr(_text(v))}" for k, v in e.items() if k != "type")
             out.append(f"    <{e['type']}{extra}/>")

@@ -102,8 +102,8 @@ def terminal_structure(asm: Asm, graph: Any) -> Iterator[Diagnostic]:
         out = asm.outgoing(s.name)
         if s.terminal and out:
             span = asm.spans.at(("transitions", out[0].index))
-            yield Diagnostic(TERMINAL_EXIT, f"terminal state '{s.name}' ({s.type}) has an outgoing transition",
-                             span, hint="a success or failure state ends the action")
+            msg = f"terminal state '{s.name}' ({s.type}) has an outgoing transition"
+            yield Diagnostic(TERMINAL_EXIT, msg, span, hint="a success or failure state ends the action")
         elif not s.terminal and not out and s.type in STATE_TYPES:
             yield Diagnostic(DEAD_END, f"state '{s.name}' has no outgoing transition", s.span,
                              hint="add a transition, e.g. on success, to the next state")
@@ -157,8 +157,8 @@ def failure_exits(asm: Asm, graph: Any) -> Iterator[Diagnostic]:
         events = {e.type for t in asm.outgoing(s.name) for e in t.events}
         if not events & set(FAILURE_EXITS):
             yield Diagnostic(NO_FAILURE_EXIT, f"state '{s.name}' has no timeout or hardware_failure way out",
-                             s.span, hint="add a transition on a timeout (with a duration) or hardware_failure"
-                             " to a failure state")
+                             s.span, hint="add a transition on a timeout (with a duration) or "
+                             "hardware_failure to a failure state")
 
 
 def ungrasped(asm: Asm, graph: Any) -> Iterator[Diagnostic]:

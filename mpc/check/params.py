@@ -22,10 +22,12 @@ def constrained_axes(asm: Asm, state: State) -> Iterator[Diagnostic]:
     movement, axes = state.params.get("movement"), state.params.get("fixed_axes")
     if movement == "constrained" and axes is None:
         yield Diagnostic(MISSING_PARAM, "constrained movement requires 'fixed_axes'",
-                         state.param_span("movement"), hint="add fixed_axes (e.g. x y: keep the object level)")
+                         state.param_span("movement"),
+                         hint="add fixed_axes (e.g. x y: keep the object level)")
     elif axes is not None and movement != "constrained" and "fixed_axes" in _allowed(state):
         yield Diagnostic(BAD_VALUE, f"'fixed_axes' only applies to constrained movement, not {movement}",
-                         state.param_span("fixed_axes"), hint="set movement to constrained, or remove fixed_axes")
+                         state.param_span("fixed_axes"),
+                         hint="set movement to constrained, or remove fixed_axes")
 
 
 def _allowed(state: State) -> set[str]:

@@ -70,7 +70,7 @@ def _errors_at(data: Any, prefix: tuple[Any, ...]) -> Iterator[Any]:
         for error in ref.iter_errors(skeleton):
             path = list(error.absolute_path)
             emptied = path == ["states"] and error.validator == "minItems" and data.get("states")
-            if not emptied and not (path[:1] == ["environment"]):
+            if not emptied and path[:1] != ["environment"]:
                 yield error
         return
     instance = data
@@ -169,7 +169,8 @@ def _short(value: Any) -> str:
     return text if len(text) <= 60 else text[:57] + "..."
 
 
-def _extra_keys(error: Any, data: Any, path: tuple[Any, ...], where: str, spans: SpanTable) -> Iterator[Diagnostic]:
+def _extra_keys(error: Any, data: Any, path: tuple[Any, ...], where: str,
+                spans: SpanTable) -> Iterator[Diagnostic]:
     allowed = [k for k in error.schema.get("properties", {}) if k not in ("name", "type")]
     for key in sorted(set(error.instance) - set(error.schema.get("properties", {}))):
         at = spans.at((*path, key))
@@ -183,5 +184,6 @@ def _extra_keys(error: Any, data: Any, path: tuple[Any, ...], where: str, spans:
             yield Diagnostic(BAD_VALUE, f"unknown event attribute '{key}'", at,
                              hint="only timeout takes an attribute: duration")
         else:
-            hint = did_you_mean(key, allowed) or (f"expected one of: {', '.join(allowed)}" if allowed else None)
+            expected = f"expected one of: {', '.join(allowed)}" if allowed else None
+            hint = did_you_mean(key, allowed) or expected
             yield Diagnostic(UNKNOWN_ELEMENT, f"unknown {where} key '{key}'", at, hint)
