@@ -92,6 +92,9 @@ events:
 hand:
   kind: three_finger
   fallbacks: {parallel_preshape: pinch_grasp_preshape, parallel: pinch_grasp}
+  # where a shape meets what the arm moves against, in the tool frame (default: the tool point,
+  # the grasp centre 0.10 m beyond the palm): the closed fist pushes with its curled fingers
+  work_points: {closed: [0.0, 0.0, -0.08]}
   joints: [finger_spread_joint, finger1_proximal_joint, finger1_distal_joint,
            finger2_proximal_joint, finger2_distal_joint, finger3_proximal_joint, finger3_distal_joint]
   # joint targets (rad) in `joints` order: [spread, F1 proximal, F1 distal, F2 proximal, F2 distal,

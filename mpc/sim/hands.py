@@ -37,6 +37,14 @@ class Hand:
         self.max_speed = float(description.get("max_speed", limits.min() if len(limits) else 1))
         self.closed = False
         self.shape: str | None = None
+        self.work_points = {k: np.asarray(v, float) for k, v in (description.get("work_points") or {}).items()}
+
+    def work_point(self) -> np.ndarray:
+        """Where, in the tool frame, the hand in its current shape meets what it moves against.
+
+        The tool point is the grasp centre; a shape may name another point (`hand.work_points`):
+        a three-finger hand closed into a fist pushes with its curled fingers, well behind it."""
+        return self.work_points.get(self.shape or "", np.zeros(3))
 
     def resolve_shape(self, name: str) -> str:
         """The concrete shape for `name`, following `hand.fallbacks` (KeyError if none)."""

@@ -20,9 +20,6 @@ from mpc.sim.runner import run
 
 TASKS = sorted(p.name for p in data_dir("tasks").glob("*") if p.suffix in (".xml", ".yaml"))
 KNOWN = {
-    ("push.xml", "uji"): "the closed three-finger hand curls its fingers ~10 cm above uji's tool "
-                         "point (the grasp centre), so the 3.5 cm push path passes over the "
-                         "blocker: needs a per-hand-shape tool offset in the factory",
     ("slide.yaml", "panda"): "Eq. 6 chatters on the Panda's rigid finger contact (force spikes "
                              "past force_max, then below force_min): the book moves ~4 cm and "
                              "the 20 s timeout fires",

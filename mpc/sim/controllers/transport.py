@@ -15,6 +15,7 @@ from mpc.sim.controllers.motion import (
     pose_error,
     servo_twist,
 )
+from mpc.sim.robot import quat_to_matrix
 from mpc.sim.world import quat_from_degrees
 
 
@@ -69,9 +70,12 @@ class Transport(Controller):
         robot = ctx.robot
         wp = self.waypoints[self.index]
         p0, q0 = robot.tool_pose()
-        self.target = np.asarray(wp["position"], dtype=float)
         orn = waypoint_orientation(wp)
         self.target_quat = q0.copy() if orn is None else orn / np.linalg.norm(orn)
+        # the waypoint is for the hand's work point in its current shape (the tool point unless
+        # the description names another): aim the tool point so that the work point gets there
+        offset = ctx.hand.work_point() if ctx.hand is not None else np.zeros(3)
+        self.target = np.asarray(wp["position"], dtype=float) - quat_to_matrix(self.target_quat) @ offset
         self.segment_start = ctx.time
         self.settling = False
         v, w = float(self.p("max_velocity")), float(self.p("max_angular_velocity"))
