@@ -5,7 +5,7 @@ PY := $(VENV)/bin/python
 MPC := $(VENV)/bin/mpc
 OUT ?= out
 
-.PHONY: demo test lint bench clean
+.PHONY: demo test lint bench experiments clean
 
 $(VENV)/.installed: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -35,6 +35,7 @@ demo: $(VENV)/.installed
 	@echo "recordings (*.gif) and diagrams (*.svg)."
 
 test: $(VENV)/.installed
+	$(VENV)/bin/ruff check mpc tests bench
 	$(PY) -m pytest -n 2 --durations=10
 
 lint: $(VENV)/.installed
@@ -42,6 +43,15 @@ lint: $(VENV)/.installed
 
 bench: $(VENV)/.installed
 	$(PY) bench/validate.py
+	$(PY) bench/compile.py
+	$(PY) bench/render.py
+	$(PY) bench/run.py
+	$(PY) bench/campaign.py
+
+experiments: $(VENV)/.installed
+	$(MPC) experiment grasp
+	$(MPC) experiment empty-box
+	$(MPC) experiment cross-embodiment
 
 clean:
 	rm -rf $(OUT) .pytest_cache
