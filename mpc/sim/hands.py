@@ -37,7 +37,8 @@ class Hand:
         self.max_speed = float(description.get("max_speed", limits.min() if len(limits) else 1))
         self.closed = False
         self.shape: str | None = None
-        self.work_points = {k: np.asarray(v, float) for k, v in (description.get("work_points") or {}).items()}
+        points = description.get("work_points") or {}
+        self.work_points = {k: np.asarray(v, float) for k, v in points.items()}
 
     def work_point(self) -> np.ndarray:
         """Where, in the tool frame, the hand in its current shape meets what it moves against.
