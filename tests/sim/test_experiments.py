@@ -115,3 +115,16 @@ def test_push_then_pick_and_place_continue_one_world_on_panda() -> None:
                                  "result": result}]))
     assert "| panda | 1/1 success (success_end), blocker moved 0.1" in table
     assert "| 1/1 success (success_end), target moved 0.2" in table
+
+
+def test_robust_grasp_stops_aligning_on_the_support() -> None:
+    """A tilted approach whose fingertip lands on the table reads an off-centre torque that no
+    sideways correction removes; the alignment gives up after max_shift and closes instead of
+    sliding sideways until the time cap (trial seed from a campaign run that used to time out)."""
+    from mpc.experiment.grasp import grasp_trial
+
+    trial = {"condition": "robust-perturbed", "controller": "robust", "experiment": "grasp",
+             "index": 0, "key": "grasp/robust-perturbed/box/0", "object": "box", "seed": 972158484}
+    result = grasp_trial(trial)
+    assert result["grasp"] != "timeout", result
+    assert "the support, not the object" in result["note"] or result["grasp"] == "success", result

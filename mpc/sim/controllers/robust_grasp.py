@@ -89,7 +89,8 @@ class RobustGrasp(Controller):
         "hand_shape": "cylindrical", "vx": 0.02, "vz": 0.03, "torque_threshold": 0.05,
         "fz_threshold": 1.5, "contact_force": 0.5, "grip_force": 8.0, "max_approach": 0.30,
         "close_speed": 0.8, "settle_time": 0.5, "max_retries": 2, "retreat": 0.03,
-        "accel": 1.0, "correction_time": 0.3,
+        "accel": 1.0, "correction_time": 0.3, "max_shift": 0.06,
+        "max_corrections": 6,
     }
     control_rate: ClassVar[float] = 60.0
 
@@ -149,6 +150,16 @@ class RobustGrasp(Controller):
         ty = float(w[4]) * fz_t / max(-fz, fz_t)
         touch = fz <= -fz_t or any(contacts(robot, float(self.p("contact_force"))))
         vx, vz, thr = float(self.p("vx")), float(self.p("vz")), float(self.p("torque_threshold"))
+        shift = abs(float(to_tool(robot, self.phase_origin)[0]))
+        if touch and abs(ty) > thr and (shift > float(self.p("max_shift"))
+                                        or self.corrections >= int(self.p("max_corrections"))):
+            # corrections that do not centre the contact (it stays off-centre however far the hand
+            # moves, or flips from side to side): the support under a tilted hand, or an edge
+            # between the fingers, not the object's side; stop aligning and close (Eq. 2)
+            self.note(ctx, f"align: still off-centre after {self.corrections} correction(s), "
+                           f"{shift * 100:.1f} cm sideways: the support, not the object; closing")
+            self._start_close(ctx)
+            return Status.RUNNING
         if touch and abs(ty) > thr:
             self._correct(ctx, 1 if ty > 0 else -1, fz, float(w[4]))
         if ctx.time < self.correct_until:
