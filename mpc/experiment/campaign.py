@@ -11,12 +11,10 @@ flushed and fsync'd); a campaign started again on the same OUT skips the keys al
 from __future__ import annotations
 
 import concurrent.futures as cf
-import contextlib
 import hashlib
 import json
 import multiprocessing
 import os
-import tempfile
 import time
 import traceback
 from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
@@ -24,6 +22,8 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+
+from mpc.fileio import write_atomic
 
 __all__ = [
     "BACKENDS",
@@ -77,21 +77,9 @@ def _prepare(trials: Iterable[Mapping[str, Any]], seed: int) -> list[dict[str, A
 
 # -- files ---------------------------------------------------------------------------------
 def atomic_write(path: Path, data: str | bytes) -> None:
-    """Write a file whole or not at all: a temporary file beside it, fsync, rename."""
+    """Write a file whole or not at all (mpc.fileio), creating its directory."""
     path.parent.mkdir(parents=True, exist_ok=True)
-    raw = data.encode("utf-8") if isinstance(data, str) else data
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        os.chmod(tmp, 0o644)
-        with os.fdopen(fd, "wb") as f:
-            f.write(raw)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
-        raise
+    write_atomic(path, data)
 
 
 def read_results(out: Path) -> dict[str, dict[str, Any]]:

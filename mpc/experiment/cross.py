@@ -192,6 +192,17 @@ def markdown(summary: Mapping[str, Any]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _diagram(bundle: Mapping[str, Any], trace: Mapping[str, Any], stem: Path) -> None:
+    """The bundle's graph with the run's path highlighted (Fig. 19's role): SVG where graphviz's
+    `dot` is installed, DOT source otherwise."""
+    import shutil
+
+    from mpc.render import render_to_file
+
+    stem.parent.mkdir(parents=True, exist_ok=True)
+    render_to_file(bundle, stem.with_suffix(".svg" if shutil.which("dot") else ".dot"), trace=trace)
+
+
 def run_cross_embodiment(
     out: Path,
     *,
@@ -204,7 +215,8 @@ def run_cross_embodiment(
     backend: str = "process",
     address: str | None = None,
 ) -> dict[str, Any]:
-    """Run (or resume) Sec. 5.3 into OUT: summary.json, table.md, traces/ROBOT_STEP[_N].json."""
+    """Run (or resume) Sec. 5.3 into OUT: summary.json, table.md, traces/ROBOT_STEP[_N].json and
+    diagrams/ROBOT_STEP[_N].svg (each step's bundle with the path its run took)."""
     out = Path(out)
     records = run_campaign(out, trials(trials_per_condition, robots, mode), cross_trial,
                            seed=seed, workers=workers, progress=progress, backend=backend,
@@ -213,10 +225,12 @@ def run_cross_embodiment(
     summary.update(seed=seed, repeats=trials_per_condition)
     for rec in records:
         res, idx = rec["result"], rec["trial"]["index"]
+        compiled = dict(bundles(res["robot"])) if res.get("traces") else {}
         for (step, _), tr in zip(STEPS, res.get("traces", []), strict=False):
             name = f"{res['robot']}_{step}" + (f"_{idx}" if trials_per_condition > 1 else "")
             atomic_write(out / "traces" / f"{name}.json",
                          json.dumps(tr, indent=2, sort_keys=True) + "\n")
+            _diagram(compiled[step], tr, out / "diagrams" / name)
     atomic_write(out / "summary.json", json.dumps(summary, indent=2, sort_keys=True) + "\n")
     atomic_write(out / "table.md", markdown(summary))
     return summary
