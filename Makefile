@@ -10,6 +10,10 @@ OUT ?= out
 $(VENV)/.installed: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
+	$(PY) -m pip install -q -e .
+	touch $@
+
+$(VENV)/.installed-test: $(VENV)/.installed
 	$(PY) -m pip install -q -e '.[test]'
 	touch $@
 
@@ -34,11 +38,11 @@ demo: $(VENV)/.installed
 	@echo "Outputs are in $(OUT)/: bundles (*.bundle.json), run traces (*.trace.json),"
 	@echo "recordings (*.gif) and diagrams (*.svg)."
 
-test: $(VENV)/.installed
+test: $(VENV)/.installed-test
 	$(VENV)/bin/ruff check mpc tests bench
 	$(PY) -m pytest -n 2 --durations=10
 
-lint: $(VENV)/.installed
+lint: $(VENV)/.installed-test
 	$(VENV)/bin/ruff check mpc tests bench
 
 bench: $(VENV)/.installed
