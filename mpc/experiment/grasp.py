@@ -23,8 +23,9 @@ import yaml
 from mpc.experiment.campaign import Progress, atomic_write, run_campaign
 from mpc.experiment.plots import bar_chart
 from mpc.resources import data_dir
-from mpc.sim.controllers.base import Context, Status, make_controller
+from mpc.sim.controllers.base import Status
 from mpc.sim.robot import Robot
+from mpc.sim.sequence import drive as run_one
 from mpc.sim.world import World, pb
 
 __all__ = ["CONDITIONS", "CONTROLLERS", "OBJECTS", "PAPER", "grasp_trial", "run_grasp",
@@ -65,16 +66,7 @@ Step = tuple[str, dict[str, Any]]
 def drive(world: Any, robot: Any, impl: str, params: Mapping[str, Any], log: list[str], *,
           max_time: float = 20.0) -> str:
     """Run one controller until it ends or `max_time` passes; its status ('timeout' if cut)."""
-    ctl = make_controller(impl, dict(params))
-    ctx = Context(robot=robot, params={}, time=world.time, dt=world.dt, log=log)
-    ctl.start(ctx)
-    status, t_end = Status.RUNNING, world.time + max_time
-    while status is Status.RUNNING and world.time < t_end:
-        ctx.time = world.time
-        status = ctl.step(ctx)
-        world.step()
-    ctx.time = world.time
-    ctl.stop(ctx)
+    status = run_one(world, robot, impl, params, log, max_time)
     return "timeout" if status is Status.RUNNING else status.value
 
 

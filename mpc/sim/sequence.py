@@ -12,22 +12,29 @@ from typing import Any
 from mpc.sim.controllers.base import Context, Status, make_controller
 
 
+def drive(world: Any, robot: Any, implementation: str, params: Mapping[str, Any], log: list[str],
+          max_time: float = 20.0) -> Status:
+    """Run one controller until it ends or `max_time` passes (then RUNNING is returned)."""
+    controller = make_controller(implementation, dict(params))
+    ctx = Context(robot=robot, params={}, time=world.time, dt=world.dt, log=log)
+    controller.start(ctx)
+    status, t_end = Status.RUNNING, world.time + max_time
+    while status is Status.RUNNING and world.time < t_end:
+        ctx.time = world.time
+        status = controller.step(ctx)
+        world.step()
+    ctx.time = world.time
+    controller.stop(ctx)
+    return status
+
+
 def run_sequence(world: Any, robot: Any, steps: Iterable[tuple[str, Mapping[str, Any]]],
                  log: list[str], max_time: float = 20.0) -> list[Status]:
     """Run (implementation, params) steps in order; the status each one ended with."""
     out = []
     for implementation, params in steps:
-        controller = make_controller(implementation, dict(params))
-        ctx = Context(robot=robot, params={}, time=world.time, dt=world.dt, log=log)
-        controller.start(ctx)
-        status, t_end = Status.RUNNING, world.time + max_time
-        while status is Status.RUNNING and world.time < t_end:
-            ctx.time = world.time
-            status = controller.step(ctx)
-            world.step()
-        controller.stop(ctx)
-        out.append(status)
-        if status is not Status.SUCCESS:
+        out.append(drive(world, robot, implementation, params, log, max_time))
+        if out[-1] is not Status.SUCCESS:
             break
     return out
 
