@@ -21,6 +21,11 @@ class Failed(Exception):
     """The input had errors or the run failed: exit 1 (the message was already printed)."""
 
 
+class BadRunInput(Failed):
+    """`mpc run` was given input it cannot run (an invalid task, bundle or scene): exit 2, so a
+    caller can tell bad input from a run that failed (issue: 0 success, 1 failure, 2 bad input)."""
+
+
 format_option = click.option(
     "--format", "fmt", type=click.Choice(["text", "json"]), default="text", show_default=True,
     help="text for people, json for tools",
@@ -282,13 +287,16 @@ def run(file: str, target: str | None, seed: int, scene: str | None, max_time: f
     from mpc import bundle as bundles
 
     collected: list[Any] = []
-    if _is_bundle(file):
-        bundle = _read_bundle(file)
-    elif target is None:
-        raise click.UsageError("FILE is an ASM: name the robot with --target (or compile it first)")
-    else:
-        asm = _front_end(file, fmt, collected, err=True)
-        bundle = _compile(asm, target, fmt, collected, err=True)
+    try:
+        if _is_bundle(file):
+            bundle = _read_bundle(file)
+        elif target is None:
+            raise click.UsageError("FILE is an ASM: name the robot with --target (or compile it first)")
+        else:
+            asm = _front_end(file, fmt, collected, err=True)
+            bundle = _compile(asm, target, fmt, collected, err=True)
+    except Failed as e:
+        raise BadRunInput from e
     from mpc.sim.runner import RunError, trace_text
     from mpc.sim.runner import run as run_bundle
 
@@ -297,7 +305,7 @@ def run(file: str, target: str | None, seed: int, scene: str | None, max_time: f
                            record=record, gui=gui)
     except RunError as e:
         click.echo(f"error: {e}", err=True)
-        raise Failed from e
+        raise BadRunInput from e
     if trace_out:
         bundles.write_atomic(trace_out, json.dumps(trace, indent=2, sort_keys=True) + "\n")
     if fmt == "json":
@@ -380,6 +388,8 @@ def main(argv: list[str] | None = None) -> int:
     """Run the CLI and map outcomes to exit codes in one place: 0 ok, 1 input errors, 2 usage."""
     try:
         cli.main(args=argv, prog_name="mpc", standalone_mode=False)
+    except BadRunInput:
+        return USAGE
     except Failed:
         return FAILED
     except click.exceptions.Exit as e:

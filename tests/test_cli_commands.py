@@ -120,7 +120,11 @@ def test_run_exit_codes(tmp_path: Path) -> None:
     tampered = tmp_path / "b.json"
     run("compile", FIG2, "-t", "melfa", "-o", str(tampered))
     tampered.write_text(tampered.read_text().replace('"approach"', '"approach2"', 1))
-    assert main(["run", str(tampered)]) == 1
+    assert main(["run", str(tampered)]) == 2  # bad input
+    bad_scene = tmp_path / "scene.yaml"
+    bad_scene.write_text("objects:\n  - {name: a, shape: cube}\n")
+    assert main(["run", FIG2, "-t", "melfa", "--scene", str(bad_scene)]) == 2
+    assert main(["run", BAD, "-t", "melfa"]) == 2
 
 
 def test_run_json_keeps_stdout_for_the_trace(tmp_path: Path) -> None:
