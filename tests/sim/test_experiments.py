@@ -118,9 +118,10 @@ def test_push_then_pick_and_place_continue_one_world_on_panda() -> None:
 
 
 def test_robust_grasp_stops_aligning_on_the_support() -> None:
-    """A tilted approach whose fingertip lands on the table reads an off-centre torque that no
-    sideways correction removes; the alignment gives up after max_shift and closes instead of
-    sliding sideways until the time cap (trial seed from a campaign run that used to time out)."""
+    """A tilted approach whose fingertips land on the table reads an off-centre torque that flips
+    side as soon as a correction starts; the alignment gives up after max_reversals and closes
+    instead of sliding to and fro until the time cap (trial seed from a campaign run that used
+    to time out)."""
     from mpc.experiment.grasp import grasp_trial
 
     trial = {"condition": "robust-perturbed", "controller": "robust", "experiment": "grasp",

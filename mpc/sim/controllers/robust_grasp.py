@@ -89,8 +89,7 @@ class RobustGrasp(Controller):
         "hand_shape": "cylindrical", "vx": 0.02, "vz": 0.03, "torque_threshold": 0.05,
         "fz_threshold": 1.5, "contact_force": 0.5, "grip_force": 8.0, "max_approach": 0.30,
         "close_speed": 0.8, "settle_time": 0.5, "max_retries": 2, "retreat": 0.03,
-        "accel": 1.0, "correction_time": 0.3, "max_shift": 0.06,
-        "max_corrections": 6,
+        "accel": 1.0, "correction_time": 0.3, "max_reversals": 3,
     }
     control_rate: ClassVar[float] = 60.0
 
@@ -113,6 +112,7 @@ class RobustGrasp(Controller):
         self.debounce = 0.0
         self.align_sign = 0
         self.correct_until = -1.0
+        self.reversals = 0
 
     def _move(self, ctx: Context, v_tool: np.ndarray) -> None:
         tool_twist(ctx.robot, self.ramp(v_tool), self.hold_quat)
@@ -150,14 +150,12 @@ class RobustGrasp(Controller):
         ty = float(w[4]) * fz_t / max(-fz, fz_t)
         touch = fz <= -fz_t or any(contacts(robot, float(self.p("contact_force"))))
         vx, vz, thr = float(self.p("vx")), float(self.p("vz")), float(self.p("torque_threshold"))
-        shift = abs(float(to_tool(robot, self.phase_origin)[0]))
-        if touch and abs(ty) > thr and (shift > float(self.p("max_shift"))
-                                        or self.corrections >= int(self.p("max_corrections"))):
-            # corrections that do not centre the contact (it stays off-centre however far the hand
-            # moves, or flips from side to side): the support under a tilted hand, or an edge
-            # between the fingers, not the object's side; stop aligning and close (Eq. 2)
-            self.note(ctx, f"align: still off-centre after {self.corrections} correction(s), "
-                           f"{shift * 100:.1f} cm sideways: the support, not the object; closing")
+        if touch and abs(ty) > thr and self.reversals >= int(self.p("max_reversals")):
+            # the off-centre torque flips side as soon as a correction starts: contacts on both
+            # sides (a tilted hand's fingertips on the support, or an edge between the fingers),
+            # which Eq. 1 cannot centre; stop aligning and close (Eq. 2)
+            self.note(ctx, f"align: the contact flips side ({self.reversals} quick reversals, "
+                           f"{self.corrections} corrections): the support, not the object; closing")
             self._start_close(ctx)
             return Status.RUNNING
         if touch and abs(ty) > thr:
@@ -182,6 +180,8 @@ class RobustGrasp(Controller):
 
     def _correct(self, ctx: Context, sign: int, fz: float, ty: float) -> None:
         """Start (or extend) Eq. 1's correction: Ty > T: v_x - v_z; Ty < -T: -v_x - v_z."""
+        if sign == -self.align_sign and ctx.time < self.correct_until:
+            self.reversals += 1  # reversed before the previous correction had run its course
         if ctx.time >= self.correct_until or sign != self.align_sign:
             self.corrections += 1
             self.note(ctx, f"align: Ty={ty:+.3f} N m at Fz={fz:+.2f} N (contact at "
