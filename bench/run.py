@@ -82,12 +82,12 @@ class RecordingWorld(World):
         return call
 
 
-def record(bundle: dict[str, Any]) -> tuple[dict[str, Any], list[Any]]:
-    """Run the bundle once, logging its physics; the trace and the log."""
-    worlds: list[RecordingWorld] = []
+def run_in(world_class: type[World], bundle: dict[str, Any]) -> tuple[dict[str, Any], Any]:
+    """Run the bundle with the runner building a `world_class` world; the trace and the world."""
+    worlds: list[World] = []
 
-    def make(*args: Any, **kwargs: Any) -> RecordingWorld:
-        worlds.append(RecordingWorld(*args, **kwargs))
+    def make(*args: Any, **kwargs: Any) -> World:
+        worlds.append(world_class(*args, **kwargs))
         return worlds[-1]
 
     saved = runner.World
@@ -96,7 +96,13 @@ def record(bundle: dict[str, Any]) -> tuple[dict[str, Any], list[Any]]:
         trace = runner.run(bundle)
     finally:
         runner.World = saved  # type: ignore[misc]
-    return trace, worlds[0].log
+    return trace, worlds[0]
+
+
+def record(bundle: dict[str, Any]) -> tuple[dict[str, Any], list[Any]]:
+    """Run the bundle once, logging its physics; the trace and the log."""
+    trace, world = run_in(RecordingWorld, bundle)
+    return trace, world.log
 
 
 def replay(bundle: dict[str, Any], log: list[Any]) -> tuple[float, Any]:
@@ -142,19 +148,7 @@ def bare(bundle: dict[str, Any], ticks: int) -> float:
 
 def in_run_split(bundle: dict[str, Any]) -> float:
     """The runner's cost over its own physics, tick by tick, in one run."""
-    worlds: list[TimedWorld] = []
-
-    def make(*args: Any, **kwargs: Any) -> TimedWorld:
-        worlds.append(TimedWorld(*args, **kwargs))
-        return worlds[-1]
-
-    saved = runner.World
-    runner.World = make  # type: ignore[assignment, misc]
-    try:
-        runner.run(bundle)
-    finally:
-        runner.World = saved  # type: ignore[misc]
-    return worlds[0].split()
+    return run_in(TimedWorld, bundle)[1].split()
 
 
 def measure(target: str, task: str, repeat: int) -> dict[str, Any]:
