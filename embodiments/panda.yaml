@@ -96,3 +96,4 @@ hand:
            parallel: [0.0, 0.0]}
   max_force: 20.0       # N per finger (URDF effort)
   max_speed: 0.2        # m/s per finger (URDF velocity)
+  pad_friction: 1.5     # assumption: rubber finger pads (the URDF says 1.0)

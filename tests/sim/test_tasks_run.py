@@ -19,11 +19,7 @@ from mpc.resources import data_dir
 from mpc.sim.runner import run
 
 TASKS = sorted(p.name for p in data_dir("tasks").glob("*") if p.suffix in (".xml", ".yaml"))
-KNOWN = {
-    ("slide.yaml", "panda"): "Eq. 6 chatters on the Panda's rigid finger contact (force spikes "
-                             "past force_max, then below force_min): the book moves ~4 cm and "
-                             "the 20 s timeout fires",
-}
+KNOWN: dict[tuple[str, str], str] = {}  # (task, robot) cases that do not work yet: strict xfails
 
 
 @cache

@@ -24,7 +24,7 @@ class Slide(Controller):
     defaults: ClassVar[dict[str, Any]] = {
         "force_min": 4.0, "force_max": 10.0, "velocity": 0.04, "down_velocity": 0.02,
         "position_tolerance": 0.005, "hand_shape": "hook", "max_press": 0.25, "gain": 2.0,
-        "accel": 0.5,
+        "accel": 0.5, "debounce": 0.15,
     }
     control_rate: ClassVar[float] = 60.0
 
@@ -39,6 +39,7 @@ class Slide(Controller):
         offset = np.zeros(2) if estimate is None else pos[:2] - np.asarray(estimate, float)[:2]
         self.goal = target + offset
         self.pressing = False
+        self.outside_since: float | None = None
         self.ramp = Ramp(float(self.p("accel")), self.control_dt)
         shape = self.p("hand_shape")
         if shape:
@@ -73,10 +74,17 @@ class Slide(Controller):
         fmin, fmax = float(self.p("force_min")), float(self.p("force_max"))
         down = float(self.p("down_velocity"))
         engage = 0.5 * (fmin + fmax)   # the first press goes to mid-range, then Eq. 6 holds it
-        if force <= fmin or (not self.pressing and force < engage):
+        outside = force <= fmin or force >= fmax
+        # while sliding, a force out of range for less than `debounce` is contact chatter (a rigid
+        # finger on the object reads spikes every few ticks): keep sliding and let the in-range
+        # height law below pull the force back; only a lasting excursion stops the slide (Eq. 6)
+        self.outside_since = (self.outside_since if outside and self.outside_since is not None
+                              else ctx.time if outside else None)
+        lasting = outside and ctx.time - self.outside_since >= float(self.p("debounce"))
+        if not self.pressing and force < engage:
             return np.array([0.0, 0.0, -down])
-        if force >= fmax:
-            return np.array([0.0, 0.0, down])
+        if lasting or (outside and not self.pressing):
+            return np.array([0.0, 0.0, -down if force <= fmin else down])
         if not self.pressing:
             self.pressing = True
             self.note(ctx, f"pressing with {force:.1f} N, sliding towards {self.goal.round(3)}")
@@ -84,5 +92,5 @@ class Slide(Controller):
         n, vmax = float(np.linalg.norm(v)), float(self.p("velocity"))
         v = v if n <= vmax else v * (vmax / n)
         # in range: "keeping the applied force constant" (Sec. 4.5), a gentle pull to mid-range
-        vz = down * (force - engage) / (0.5 * (fmax - fmin))
+        vz = float(np.clip(down * (force - engage) / (0.5 * (fmax - fmin)), -down, down))
         return np.array([v[0], v[1], vz])
