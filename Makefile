@@ -4,6 +4,8 @@ VENV ?= .venv
 PY := $(VENV)/bin/python
 MPC := $(VENV)/bin/mpc
 OUT ?= out
+# diagrams as SVG where graphviz's dot is installed, else as DOT source (apt-get install graphviz)
+DIAGRAM := $(if $(shell command -v dot 2>/dev/null),svg,dot)
 
 .PHONY: demo test lint bench experiments clean
 
@@ -30,13 +32,13 @@ demo: $(VENV)/.installed
 	$(MPC) run $(OUT)/grasp_and_lift.melfa.bundle.json --trace $(OUT)/grasp_and_lift.melfa.trace.json --record $(OUT)/grasp_and_lift.melfa.gif
 	$(MPC) run $(OUT)/grasp_and_lift.uji.bundle.json --trace $(OUT)/grasp_and_lift.uji.trace.json --record $(OUT)/grasp_and_lift.uji.gif
 	@echo "== 5. draw every task, both bundles, and the runs"
-	@for t in tasks/*.xml tasks/*.yaml; do $(MPC) render $$t -o $(OUT)/$$(basename $$t | tr . _).svg; done
+	@for t in tasks/*.xml tasks/*.yaml; do $(MPC) render $$t -o $(OUT)/$$(basename $$t | tr . _).$(DIAGRAM); done
 	@for r in melfa uji; do \
-	  $(MPC) render $(OUT)/grasp_and_lift.$$r.bundle.json -o $(OUT)/grasp_and_lift.$$r.svg && \
-	  $(MPC) render $(OUT)/grasp_and_lift.$$r.bundle.json --trace $(OUT)/grasp_and_lift.$$r.trace.json -o $(OUT)/grasp_and_lift.$$r.run.svg; done
+	  $(MPC) render $(OUT)/grasp_and_lift.$$r.bundle.json -o $(OUT)/grasp_and_lift.$$r.$(DIAGRAM) && \
+	  $(MPC) render $(OUT)/grasp_and_lift.$$r.bundle.json --trace $(OUT)/grasp_and_lift.$$r.trace.json -o $(OUT)/grasp_and_lift.$$r.run.$(DIAGRAM); done
 	@echo
 	@echo "Outputs are in $(OUT)/: bundles (*.bundle.json), run traces (*.trace.json),"
-	@echo "recordings (*.gif) and diagrams (*.svg)."
+	@echo "recordings (*.gif) and diagrams (*.$(DIAGRAM))."
 
 test: $(VENV)/.installed-test
 	$(VENV)/bin/ruff check mpc tests bench
