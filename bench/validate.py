@@ -47,6 +47,13 @@ def write(n: int, kind: str, folder: Path) -> Path:
     return path
 
 
+def generate(n: int, kind: str, folder: Path) -> Path:
+    """Write the file in a child process: a child inherits its parent's peak RSS figure on Linux
+    (fork copies the accounting), so the parent must stay small for the figures to be true."""
+    subprocess.run([sys.executable, __file__, "--write", f"{n},{kind},{folder}"], check=True, cwd=ROOT)
+    return folder / f"chain{n}.{kind}"
+
+
 def measure(path: Path) -> tuple[float, float]:
     out = subprocess.run([sys.executable, "-c", MEASURE, str(path)], capture_output=True, text=True,
                          cwd=ROOT, check=False)
@@ -64,14 +71,19 @@ def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--sizes", default="1000,10000,100000")
     parser.add_argument("--repeat", type=int, default=10)
+    parser.add_argument("--write", help=argparse.SUPPRESS)  # internal: N,KIND,FOLDER
     args = parser.parse_args()
+    if args.write:
+        n, kind, folder = args.write.split(",", 2)
+        write(int(n), kind, Path(folder))
+        return
     mpc = str(Path(sys.executable).with_name("mpc"))
     with tempfile.TemporaryDirectory() as tmp:
         print("| states | format | file size | validate wall | per 1k states | peak RSS |")
         print("|---:|---|---:|---:|---:|---:|")
         for n in map(int, args.sizes.split(",")):
             for kind in ("xml", "yaml"):
-                path = write(n, kind, Path(tmp))
+                path = generate(n, kind, Path(tmp))
                 wall, peak = measure(path)
                 size = path.stat().st_size / 2**20
                 print(f"| {n:,} | {kind} | {size:.1f} MiB | {wall:.2f} s | {wall / n * 1000:.3f} s "

@@ -27,12 +27,20 @@ class SpanTable:
         self.spans: dict[Path, Any] = spans if spans is not None else {}
         self.source = source
         self.refine = refine  # (offset, rest of path) -> offset, for readers that record coarsely
+        self.detail: Any = None  # path -> Span | None: finer spans recorded on demand
 
     def __setitem__(self, path: Path, span: Any) -> None:
         self.spans[path] = span
 
     def at(self, path: Path) -> Span:
         full = tuple(path)
+        if self.detail is not None and full not in self.spans:
+            while full:
+                found = self.detail(full)
+                if found is not None:
+                    return found
+                full = full[:-1]
+            full = tuple(path)
         path = full
         while path:
             if path in self.spans:

@@ -30,7 +30,8 @@ class _Builder:
     no node tree and no aliases, memory follows the data and an alias bomb cannot expand.
     """
 
-    def __init__(self, file: str) -> None:
+    def __init__(self, file: str, depth: int | None = None) -> None:
+        self.depth = depth  # record spans of paths up to this length (None: all)
         self.file = file
         self.spans = SpanTable(file)
         self.diags: list[Diagnostic] = []
@@ -51,7 +52,9 @@ class _Builder:
             value = event.value
             return sys.intern(value) if len(value) <= 64 else value  # names and enum values repeat
         node = yaml.ScalarNode(tag, event.value, event.start_mark, event.end_mark)
-        value = self._constructor.construct_object(node)
+        # the tag's constructor directly: construct_object would keep every node (with its marks)
+        # in the constructor's cache for the whole read
+        value = self._constructor.yaml_constructors[tag](self._constructor, node)
         if isinstance(value, float) and not math.isfinite(value):
             return event.value  # the schema reports a non-number here
         return value
@@ -65,7 +68,7 @@ class _Builder:
         `path` is None: mapping keys, and numbers in a list, which point at their list)."""
         number_in_list = (isinstance(event, yaml.ScalarEvent) and path and isinstance(path[-1], int)
                           and event.implicit[0] and event.value[:1] in "-+.0123456789")
-        if path is not None and not number_in_list:
+        if path is not None and not number_in_list and (self.depth is None or len(path) <= self.depth):
             self.spans.spans.setdefault(path, self.mark(event))
         if isinstance(event, yaml.AliasEvent):
             hint = "write the value out; anchors and aliases are not supported in ASM files"
@@ -97,7 +100,8 @@ class _Builder:
                 continue
             # the ASM under the top-level `statemachine:` key is recorded from the root path ()
             child = () if path == ("<root>",) and key == "statemachine" else (*path, key)
-            self.spans[child] = self.mark(key_event)
+            if self.depth is None or len(child) <= self.depth:
+                self.spans[child] = self.mark(key_event)
             out[key] = self.value(events, value_event, child)
         return out
 
@@ -131,14 +135,36 @@ def _normalise_events(data: Any, spans: SpanTable) -> None:
                 attrs = attrs if isinstance(attrs, dict) else ({} if attrs is None else {"value": attrs})
                 events[k] = {"type": name, **attrs}
                 for attr in attrs:
-                    spans[("transitions", i, "events", k, attr)] = spans.at(
-                        ("transitions", i, "events", k, name, attr)
-                    )
+                    written = ("transitions", i, "events", k, name, attr)
+                    if written in spans.spans:  # recorded at full depth only
+                        spans[("transitions", i, "events", k, attr)] = spans.spans[written]
 
 
 def read_yaml(source: Source) -> tuple[dict[str, Any] | None, SpanTable, list[Diagnostic]]:
-    """Parse with the safe parser (nothing is constructed but plain scalars), then re-root the spans."""
-    builder = _Builder(source.file)
+    """Parse with the safe parser (nothing is constructed but plain scalars).
+
+    Spans are recorded down to the states and transitions only; the first diagnostic that needs
+    a finer one (a parameter, a waypoint, an event) parses the file again recording all of them,
+    so a valid file costs memory for its data, not for a span per node."""
+    data, spans, diags = _read(source, depth=2)
+    if data is not None:
+        spans.detail = _details(source)
+    return data, spans, diags
+
+
+def _details(source: Source) -> Any:
+    table: list[SpanTable] = []
+
+    def detail(path: Any) -> Span | None:
+        if not table:
+            table.append(_read(source, depth=None)[1])
+        return table[0].spans.get(tuple(path))
+
+    return detail
+
+
+def _read(source: Source, depth: int | None) -> tuple[dict[str, Any] | None, SpanTable, list[Diagnostic]]:
+    builder = _Builder(source.file, depth)
     try:
         document = builder.document(source.raw)
     except _Refused as refused:
