@@ -145,3 +145,18 @@ def did_you_mean(word: str, choices: list[str] | tuple[str, ...]) -> str | None:
 
     close = difflib.get_close_matches(word, choices, n=1, cutoff=0.6)
     return f"did you mean '{close[0]}'?" if close else None
+
+
+class DiagnosticError(Exception):
+    """A failure that crosses a stage boundary: it carries coded diagnostics, never preformatted text.
+
+    Every stage raises this (or a subclass) for bad input; the CLI routes `diagnostics` through its
+    one formatter. `str()` gives the first message, for logs and tests only.
+    """
+
+    def __init__(self, diagnostics: Diagnostic | list[Diagnostic] | tuple[Diagnostic, ...]) -> None:
+        diags = (diagnostics,) if isinstance(diagnostics, Diagnostic) else tuple(diagnostics)
+        if not diags:
+            raise ValueError("DiagnosticError needs at least one diagnostic")
+        self.diagnostics: tuple[Diagnostic, ...] = diags
+        super().__init__(diags[0].message)
