@@ -10,10 +10,10 @@ import numpy as np
 import yaml
 
 from mpc.resources import data_dir
-from mpc.sim.controllers.base import Context, Status, make_controller
-from mpc.sim.robot import Robot
-from mpc.sim.sequence import run_sequence
-from mpc.sim.world import World
+from mpc.sim.execution.controllers.base import Context, Status, make_controller
+from mpc.sim.execution.sequence import run_sequence
+from mpc.sim.robot.robot import Robot
+from mpc.sim.world.world import World
 
 BOX = {"name": "box", "shape": "box", "size": [0.05, 0.05, 0.10], "mass": 0.15,
        "position": [0.2, 0.6, 0.05], "orientation": [0, 0, 0], "approach": [0, 0, -1]}

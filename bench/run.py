@@ -21,9 +21,10 @@ from typing import Any
 from mpc.asm import load
 from mpc.lower import compile_asm, list_embodiments
 from mpc.resources import data_dir
-from mpc.sim import runner, scene
-from mpc.sim.robot import Robot
-from mpc.sim.world import World
+from mpc.sim.execution import runner
+from mpc.sim.robot.robot import Robot
+from mpc.sim.world import scene
+from mpc.sim.world.world import World
 
 
 class TimedWorld(World):

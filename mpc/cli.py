@@ -297,8 +297,8 @@ def run(file: str, target: str | None, seed: int, scene: str | None, max_time: f
             bundle = _compile(asm, target, fmt, collected, err=True)
     except Failed as e:
         raise BadRunInput from e
-    from mpc.sim.runner import RunError, trace_text
-    from mpc.sim.runner import run as run_bundle
+    from mpc.sim.execution.runner import RunError, trace_text
+    from mpc.sim.execution.runner import run as run_bundle
 
     try:
         trace = run_bundle(bundle, seed=seed, scene=scene, max_time=max_time, inject=inject,

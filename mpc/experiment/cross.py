@@ -5,9 +5,9 @@ target, place it elsewhere), compiled from the same files for each robot and exe
 after the other in the SAME world:
 
 - `same-world` (default): one World and one Robot; the runner's FSM loop
-  (`mpc.sim.runner.Execution`) executes the push bundle, then the pick-and-place bundle from the
+  (`mpc.sim.execution.runner.Execution`) executes the push bundle, then the pick-and-place bundle from the
   state the push left (objects where they ended, the robot where it stopped);
-- `handoff`: `mpc.sim.runner.run` twice through its public API: the push, then the
+- `handoff`: `mpc.sim.execution.runner.run` twice through its public API: the push, then the
   pick-and-place in a new world whose objects stand where the push trace's `objects.final`
   poses say (the robot starts from home again).
 
@@ -28,11 +28,11 @@ from mpc.asm.read import load
 from mpc.experiment.campaign import Progress, atomic_write, run_campaign
 from mpc.lower import compile_asm
 from mpc.resources import data_dir
-from mpc.sim import scene as scenes
-from mpc.sim.robot import Robot
-from mpc.sim.runner import DEFAULT_HARDWARE, Execution, run
-from mpc.sim.trace import FORMAT, VERSION, pose_data, rounded
-from mpc.sim.world import World, pb
+from mpc.sim.execution.runner import DEFAULT_HARDWARE, Execution, run
+from mpc.sim.execution.trace import FORMAT, VERSION, pose_data, rounded
+from mpc.sim.robot.robot import Robot
+from mpc.sim.world import scene as scenes
+from mpc.sim.world.world import World, pb
 
 __all__ = ["MODES", "ROBOTS", "STEPS", "cross_trial", "run_cross_embodiment", "summarize"]
 

@@ -4,7 +4,7 @@ One run: a box (four static walls on the table) holding five objects at random p
 until the box is empty or ATTEMPT_CAP attempts. Each attempt is an ASM built as plain data
 (Fig. 14: retract, approach from the top, grasp, lift, transport out of the box, release),
 compiled with `mpc.lower.compile_asm` for uji and executed by the runner's FSM loop
-(`mpc.sim.runner.Execution`) in one World that lives through the whole run, so every attempt
+(`mpc.sim.execution.runner.Execution`) in one World that lives through the whole run, so every attempt
 starts from the state the previous one left. Three approach-vector strategies:
 
 - `random`: top grasps at uniformly random points inside the known box;
@@ -37,9 +37,9 @@ from mpc.experiment.campaign import Progress, atomic_write, run_campaign
 from mpc.experiment.grasp import OBJECTS, description, idle
 from mpc.experiment.plots import mean_std_chart
 from mpc.lower import compile_asm
-from mpc.sim.robot import Robot
-from mpc.sim.runner import DEFAULT_HARDWARE, Execution
-from mpc.sim.world import World, pb
+from mpc.sim.execution.runner import DEFAULT_HARDWARE, Execution
+from mpc.sim.robot.robot import Robot
+from mpc.sim.world.world import World, pb
 
 __all__ = ["STRATEGIES", "empty_box_trial", "run_empty_box", "summarize"]
 

@@ -23,10 +23,10 @@ import yaml
 from mpc.experiment.campaign import Progress, atomic_write, run_campaign
 from mpc.experiment.plots import bar_chart
 from mpc.resources import data_dir
-from mpc.sim.controllers.base import Status
-from mpc.sim.robot import Robot
-from mpc.sim.sequence import drive as run_one
-from mpc.sim.world import World, pb
+from mpc.sim.execution.controllers.base import Status
+from mpc.sim.execution.sequence import drive as run_one
+from mpc.sim.robot.robot import Robot
+from mpc.sim.world.world import World, pb
 
 __all__ = ["CONDITIONS", "CONTROLLERS", "OBJECTS", "PAPER", "grasp_trial", "run_grasp",
            "summarize", "trials"]

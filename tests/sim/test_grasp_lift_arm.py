@@ -9,10 +9,10 @@ import pytest
 import yaml
 
 from mpc.resources import data_dir
-from mpc.sim.controllers.base import Status
-from mpc.sim.robot import Robot, quat_multiply
-from mpc.sim.sequence import idle, run_sequence
-from mpc.sim.world import World
+from mpc.sim.execution.controllers.base import Status
+from mpc.sim.execution.sequence import idle, run_sequence
+from mpc.sim.robot.robot import Robot, quat_multiply
+from mpc.sim.world.world import World
 
 BOX = {"name": "box", "shape": "box", "size": [0.05, 0.05, 0.10], "mass": 0.15,
        "position": [0.2, 0.6, 0.05], "orientation": [0, 0, 0], "approach": [0, 0, -1]}

@@ -16,11 +16,11 @@ from mpc import bundle as bundle_io
 from mpc.asm import load
 from mpc.lower import compile_asm
 from mpc.resources import data_dir
-from mpc.sim import scene as scenes
-from mpc.sim.controllers.base import Status
-from mpc.sim.detectors import Condition, Probe, make_detector
-from mpc.sim.runner import FAILURE_GRACE, RunError, parse_injection, run, trace_text
-from mpc.sim.trace import without_wall_time
+from mpc.sim.execution.controllers.base import Status
+from mpc.sim.execution.detectors import Condition, Probe, make_detector
+from mpc.sim.execution.runner import FAILURE_GRACE, RunError, parse_injection, run, trace_text
+from mpc.sim.execution.trace import without_wall_time
+from mpc.sim.world import scene as scenes
 
 TABLE = {"surface": {"position": [0.2, 0.55], "size": [1.0, 0.8], "height": 0.0}}
 

@@ -16,7 +16,7 @@ import pytest
 from mpc.asm import load
 from mpc.lower import compile_asm, list_embodiments
 from mpc.resources import data_dir
-from mpc.sim.runner import run
+from mpc.sim.execution.runner import run
 
 TASKS = sorted(p.name for p in data_dir("tasks").glob("*") if p.suffix in (".xml", ".yaml"))
 KNOWN: dict[tuple[str, str], str] = {}  # (task, robot) cases that do not work yet: strict xfails

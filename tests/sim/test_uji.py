@@ -12,10 +12,10 @@ from mpc.asm.defaults import environment_or_default
 from mpc.asm.read import load
 from mpc.lower import compile_asm
 from mpc.resources import data_dir
-from mpc.sim.controllers.base import Status
-from mpc.sim.robot import Robot, quat_to_matrix
-from mpc.sim.sequence import idle, run_sequence
-from mpc.sim.world import World
+from mpc.sim.execution.controllers.base import Status
+from mpc.sim.execution.sequence import idle, run_sequence
+from mpc.sim.robot.robot import Robot, quat_to_matrix
+from mpc.sim.world.world import World
 
 BOX = {"name": "box", "shape": "box", "size": [0.05, 0.05, 0.10], "mass": 0.15,
        "position": [0.2, 0.6, 0.05], "orientation": [0, 0, 0], "approach": [0, 0, -1]}

@@ -11,10 +11,10 @@ import pytest
 import yaml
 
 from mpc.resources import data_dir
-from mpc.sim.controllers.base import CONTROLLERS, Context, Status, make_controller
-from mpc.sim.hands import ParallelHand, make_hand
-from mpc.sim.robot import Robot, quat_to_matrix
-from mpc.sim.world import World, pb
+from mpc.sim.execution.controllers.base import CONTROLLERS, Context, Status, make_controller
+from mpc.sim.robot.hands import ParallelHand, make_hand
+from mpc.sim.robot.robot import Robot, quat_to_matrix
+from mpc.sim.world.world import World, pb
 
 BOX = {"name": "box", "shape": "box", "size": [0.05, 0.05, 0.10], "mass": 0.15,
        "position": [0.2, 0.6, 0.05]}
@@ -38,7 +38,7 @@ def rig(request: pytest.FixtureRequest) -> Any:
 
 
 def test_import_prints_nothing_on_stdout() -> None:
-    code = "import mpc.sim.world, mpc.sim.robot; w = mpc.sim.world.World(); w.close()"
+    code = "import mpc.sim.world.world, mpc.sim.robot.robot; w = mpc.sim.world.world.World(); w.close()"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout == ""
 

@@ -7,10 +7,10 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from mpc.sim.world import pb
+from mpc.sim.world.world import pb
 
 if TYPE_CHECKING:
-    from mpc.sim.robot import Robot
+    from mpc.sim.robot.robot import Robot
 
 GRAVITY = np.array([0.0, 0.0, -9.81])
 

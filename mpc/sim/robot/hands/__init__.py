@@ -7,10 +7,10 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from mpc.sim.world import pb
+from mpc.sim.world.world import pb
 
 if TYPE_CHECKING:
-    from mpc.sim.robot import Robot
+    from mpc.sim.robot.robot import Robot
 
 OPEN_SHAPES = ("open",)
 
@@ -172,7 +172,7 @@ def make_hand(robot: Robot, description: Mapping[str, Any]) -> Hand:
     if kind == "parallel":
         return ParallelHand(robot, description)
     if kind == "three_finger":
-        from mpc.sim.hand_three_finger import ThreeFingerHand
+        from mpc.sim.robot.hands.three_finger import ThreeFingerHand
 
         return ThreeFingerHand(robot, description)
     raise ValueError(f"unknown hand kind {kind!r}")

@@ -7,11 +7,11 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from mpc.sim.hands import Hand
-from mpc.sim.world import pb
+from mpc.sim.robot.hands import Hand
+from mpc.sim.world.world import pb
 
 if TYPE_CHECKING:
-    from mpc.sim.robot import Robot
+    from mpc.sim.robot.robot import Robot
 
 PROXIMAL_ARM = 0.07     # m, proximal to distal joint (the pad force lever is 0.07 cos(qd) + 0.03)
 PAD_OFFSET = 0.03       # m, pad centre beyond the distal joint

@@ -6,8 +6,8 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from mpc.sim.controllers.base import Context, Controller, Status, register
-from mpc.sim.robot import Robot, quat_to_matrix, rotation_error
+from mpc.sim.execution.controllers.base import Context, Controller, Status, register
+from mpc.sim.robot.robot import Robot, quat_to_matrix, rotation_error
 
 FINGERS = ("F1", "F2", "F3")
 

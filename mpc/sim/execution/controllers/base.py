@@ -9,8 +9,8 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, ClassVar
 
 if TYPE_CHECKING:
-    from mpc.sim.hands import Hand
-    from mpc.sim.robot import Robot
+    from mpc.sim.robot.hands import Hand
+    from mpc.sim.robot.robot import Robot
 
 
 class Status(enum.Enum):
@@ -116,14 +116,14 @@ def register(name: str) -> Callable[[type[Controller]], type[Controller]]:
 
 
 def make_controller(implementation: str, params: Mapping[str, Any] | None = None) -> Controller:
-    """A controller instance; imports mpc.sim.controllers.<implementation> on first use."""
+    """A controller instance; imports mpc.sim.execution.controllers.<implementation> on first use."""
     if implementation not in CONTROLLERS:
         try:
-            importlib.import_module(f"mpc.sim.controllers.{implementation}")
+            importlib.import_module(f"mpc.sim.execution.controllers.{implementation}")
         except ModuleNotFoundError as exc:
-            if exc.name != f"mpc.sim.controllers.{implementation}":
+            if exc.name != f"mpc.sim.execution.controllers.{implementation}":
                 raise
             raise KeyError(f"no controller implementation {implementation!r}") from exc
     if implementation not in CONTROLLERS:
-        raise KeyError(f"module mpc.sim.controllers.{implementation} registers no controller")
+        raise KeyError(f"module mpc.sim.execution.controllers.{implementation} registers no controller")
     return CONTROLLERS[implementation](params)

@@ -6,8 +6,8 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from mpc.sim.controllers.base import Context, Controller, Status, register
-from mpc.sim.controllers.robust_grasp import (
+from mpc.sim.execution.controllers.base import Context, Controller, Status, register
+from mpc.sim.execution.controllers.robust_grasp import (
     close_hand,
     contacts,
     grasp_shapes,

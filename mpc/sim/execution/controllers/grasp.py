@@ -6,7 +6,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from mpc.sim.controllers.base import Context, Controller, Status, register
+from mpc.sim.execution.controllers.base import Context, Controller, Status, register
 
 
 @register("grasp")

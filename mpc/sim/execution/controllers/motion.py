@@ -7,8 +7,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from mpc.sim.kinematics import rotation_error
-from mpc.sim.robot import Robot
+from mpc.sim.robot.kinematics import rotation_error
+from mpc.sim.robot.robot import Robot
 
 AXES = {"x": 0, "y": 1, "z": 2}
 

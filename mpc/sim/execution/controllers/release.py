@@ -6,9 +6,9 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from mpc.sim.controllers.base import Context, Controller, Status, register
-from mpc.sim.controllers.motion import servo_twist
-from mpc.sim.robot import quat_to_matrix
+from mpc.sim.execution.controllers.base import Context, Controller, Status, register
+from mpc.sim.execution.controllers.motion import servo_twist
+from mpc.sim.robot.robot import quat_to_matrix
 
 
 @register("release")

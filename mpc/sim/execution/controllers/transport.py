@@ -7,16 +7,16 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from mpc.sim.controllers.base import Context, Controller, Status, register
-from mpc.sim.controllers.motion import (
+from mpc.sim.execution.controllers.base import Context, Controller, Status, register
+from mpc.sim.execution.controllers.motion import (
     CartesianLine,
     JointPath,
     force_norm,
     pose_error,
     servo_twist,
 )
-from mpc.sim.robot import quat_to_matrix
-from mpc.sim.world import quat_from_degrees
+from mpc.sim.robot.robot import quat_to_matrix
+from mpc.sim.world.world import quat_from_degrees
 
 
 def waypoint_orientation(wp: Mapping[str, Any]) -> np.ndarray | None:

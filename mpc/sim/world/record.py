@@ -13,8 +13,8 @@ from typing import Any
 
 import numpy as np
 
-from mpc.sim.scene import DEFAULT_CAMERA
-from mpc.sim.world import World, pb
+from mpc.sim.world.scene import DEFAULT_CAMERA
+from mpc.sim.world.world import World, pb
 
 MAX_FRAMES = 3000
 

@@ -6,8 +6,8 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from mpc.sim.controllers.base import Context, Controller, Status, register
-from mpc.sim.controllers.motion import force_norm, servo_twist
+from mpc.sim.execution.controllers.base import Context, Controller, Status, register
+from mpc.sim.execution.controllers.motion import force_norm, servo_twist
 
 
 @register("place")

@@ -16,10 +16,10 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from mpc.sim.controllers.base import Status
+from mpc.sim.execution.controllers.base import Status
 
 if TYPE_CHECKING:
-    from mpc.sim.robot import Robot
+    from mpc.sim.robot.robot import Robot
 
 # Abstract events that exclude each other (DESIGN.md): forcing one makes its partners not hold.
 EXCLUDES: dict[str, tuple[str, ...]] = {
@@ -200,7 +200,7 @@ class WristLoad(Debounced):
             raise ValueError(f"{robot.name} has no wrist force-torque sensor for wrist_load")
 
     def raw(self, probe: Probe) -> bool:
-        from mpc.sim.robot import quat_to_matrix
+        from mpc.sim.robot.robot import quat_to_matrix
 
         ft = self.robot.wrist_ft
         force_tool = (ft.wrench() + ft.bias)[:3]

@@ -39,11 +39,11 @@ import numpy as np
 
 from mpc import bundle as bundle_io
 from mpc.resources import data_dir
-from mpc.sim import scene as scenes
-from mpc.sim.controllers.base import Context, Controller, Status, make_controller
-from mpc.sim.detectors import Condition, Probe
-from mpc.sim.trace import FORMAT, VERSION, pose_data, rounded, trace_text
-from mpc.sim.world import World, pb
+from mpc.sim.execution.controllers.base import Context, Controller, Status, make_controller
+from mpc.sim.execution.detectors import Condition, Probe
+from mpc.sim.execution.trace import FORMAT, VERSION, pose_data, rounded, trace_text
+from mpc.sim.world import scene as scenes
+from mpc.sim.world.world import World, pb
 
 __all__ = ["FAILURE_GRACE", "RunError", "parse_injection", "run", "trace_text"]
 
@@ -366,7 +366,7 @@ def _model_path(description: Mapping[str, Any], base: Path) -> Path | None:
 
 
 def _make_robot(world: World, description: Mapping[str, Any], base: Path) -> Any:
-    from mpc.sim.robot import Robot
+    from mpc.sim.robot.robot import Robot
 
     model = description["model"]
     path = _model_path(description, base)
@@ -451,7 +451,7 @@ def _setup(world: World, data: Mapping[str, Any], world_scene: Mapping[str, Any]
     camera = scenes.camera_of(world_scene)
     recorder = None
     if options["record"] is not None:
-        from mpc.sim.record import Recorder
+        from mpc.sim.world.record import Recorder
 
         recorder = Recorder(world, options["record"], camera)
     if options["gui"]:
@@ -474,8 +474,8 @@ def run(bundle: dict[str, Any], *, seed: int = 0,
         gui: bool = False, noise: Mapping[str, float] | None = None,
         embodiments_dir: str | Path | None = None) -> dict[str, Any]:
     """Execute `bundle` in the world of `scene` (a scene file, a scene mapping, or None for the
-    bundle's ASM environment) and return its trace (mpc.sim.trace). `inject`: FAULT@STATE[+s]
-    items; `record`: a GIF path; `noise`: levels over the scene's (mpc.sim.scene);
+    bundle's ASM environment) and return its trace (mpc.sim.execution.trace). `inject`: FAULT@STATE[+s]
+    items; `record`: a GIF path; `noise`: levels over the scene's (mpc.sim.world.scene);
     `embodiments_dir`: where the embodiment's model lives (default: the installed
     embodiments). RunError for input that cannot be used; the library never prints."""
     data = _verify_bundle(bundle)

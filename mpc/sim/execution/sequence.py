@@ -9,7 +9,7 @@ from __future__ import annotations
 from collections.abc import Iterable, Mapping
 from typing import Any
 
-from mpc.sim.controllers.base import Context, Status, make_controller
+from mpc.sim.execution.controllers.base import Context, Status, make_controller
 
 
 def drive(world: Any, robot: Any, implementation: str, params: Mapping[str, Any], log: list[str],

@@ -6,8 +6,8 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from mpc.sim.controllers.base import Context, Controller, Status, register
-from mpc.sim.controllers.robust_grasp import Ramp, task_twist
+from mpc.sim.execution.controllers.base import Context, Controller, Status, register
+from mpc.sim.execution.controllers.robust_grasp import Ramp, task_twist
 
 
 @register("slide")

@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from mpc.sim.world import pb
+from mpc.sim.world.world import pb
 
 
 def quat_to_matrix(q: Sequence[float]) -> np.ndarray:

@@ -63,7 +63,7 @@ class SceneError(ValueError):
 
 
 def _data_path() -> Path:
-    from mpc.sim.world import pybullet_data
+    from mpc.sim.world.world import pybullet_data
 
     return Path(pybullet_data.getDataPath())
 

@@ -12,8 +12,8 @@ from typing import Any
 import numpy as np
 
 from mpc.resources import data_dir
-from mpc.sim.hands import make_hand
-from mpc.sim.kinematics import (  # re-exported: controllers use them through robot
+from mpc.sim.robot.hands import make_hand
+from mpc.sim.robot.kinematics import (  # re-exported: controllers use them through robot
     Chain,
     quat_conjugate,
     quat_multiply,
@@ -21,8 +21,8 @@ from mpc.sim.kinematics import (  # re-exported: controllers use them through ro
     quat_to_matrix,
     rotation_error,
 )
-from mpc.sim.sensors import TactilePads, WristFT
-from mpc.sim.world import World, _quiet_stdout, pb, pybullet_data, quat_from_degrees
+from mpc.sim.robot.sensors import TactilePads, WristFT
+from mpc.sim.world.world import World, _quiet_stdout, pb, pybullet_data, quat_from_degrees
 
 __all__ = ["Robot", "quat_conjugate", "quat_multiply", "quat_slerp", "quat_to_matrix",
            "resolve_urdf", "rotation_error"]

@@ -1,0 +1,1 @@
+"""Simulation stage, execution: the runner, event detectors, traces and controllers."""

@@ -1,0 +1,1 @@
+"""Simulation stage, robot model: the arm (robot), its kinematics, sensors and hands."""

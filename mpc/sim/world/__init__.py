@@ -1,0 +1,1 @@
+"""Simulation stage, world: the physics client (world), scenes and recording."""
