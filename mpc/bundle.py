@@ -104,6 +104,11 @@ def _validator() -> Any:
     return cls(root, registry=Registry().with_resources(resources))
 
 
+def schema_errors(data: Any) -> list[Any]:
+    """Every way `data` differs from schemas/bundle.schema.json (jsonschema errors, by path)."""
+    return sorted(_validator().iter_errors(data), key=lambda e: [str(p) for p in e.path])
+
+
 def verify(data: Any, name: str = "<bundle>") -> None:
     """Raise BundleError unless `data` is an intact bundle of a version this mpc reads."""
     if not isinstance(data, dict) or data.get("format") != FORMAT:

@@ -275,6 +275,8 @@ def render(file: str, output: str, trace_file: str | None, fmt: str) -> None:
 @click.option("--scene", type=click.Path(exists=True, dir_okay=False), help="a scene file (YAML)")
 @click.option("--max-time", type=click.FloatRange(min=0.1), default=120.0, show_default=True,
               help="simulated seconds after which the run ends in failure")
+@click.option("--max-wall", type=float, default=None,
+              help="wall-clock seconds after which the run ends in failure [default: 20 x --max-time]")
 @click.option("--inject", multiple=True, metavar="FAULT@STATE",
               help="force hardware_failure or grasp_lost when STATE is entered (repeatable)")
 @click.option("--trace", "trace_out", type=click.Path(dir_okay=False), help="write the trace as JSON")
@@ -282,7 +284,8 @@ def render(file: str, output: str, trace_file: str | None, fmt: str) -> None:
 @click.option("--gui", is_flag=True, help="open a PyBullet window")
 @format_option
 def run(file: str, target: str | None, seed: int, scene: str | None, max_time: float,
-        inject: tuple[str, ...], trace_out: str | None, record: str | None, gui: bool, fmt: str) -> None:
+        max_wall: float | None, inject: tuple[str, ...], trace_out: str | None, record: str | None,
+        gui: bool, fmt: str) -> None:
     """Execute a bundle (or an ASM with --target) in PyBullet with reactive controllers."""
     from mpc import bundle as bundles
 
@@ -302,7 +305,7 @@ def run(file: str, target: str | None, seed: int, scene: str | None, max_time: f
 
     try:
         trace = run_bundle(bundle, seed=seed, scene=scene, max_time=max_time, inject=inject,
-                           record=record, gui=gui)
+                           record=record, gui=gui, max_wall=max_wall)
     except RunError as e:
         click.echo(f"error: {e}", err=True)
         raise BadRunInput from e

@@ -84,11 +84,49 @@ FALLBACK = _code("MPC305", "hand-shape-fallback", N, "a hand shape replaced by t
 UNKNOWN_TARGET = _code("MPC306", "unknown-target", E, "no such embodiment")
 BAD_EMBODIMENT = _code("MPC307", "bad-embodiment", E, "the embodiment description is invalid")
 UNMAPPED_EVENT = _code("MPC308", "unmapped-event", E, "the target has no detector for an event")
+# Embodiment descriptions, checked completely at compile time (MPC310-329)
+EMB_LENGTH = _code("MPC310", "embodiment-vector-length", E,
+                   "a home, velocity or hand-shape vector of the wrong length for its joints")
+EMB_MISSING_DEFAULT = _code("MPC311", "embodiment-missing-default", E,
+                            "a controller default the factory needs is missing")
+EMB_SHIPPED_NAME = _code("MPC312", "embodiment-shipped-name", E,
+                         "a description named like a shipped robot with other content")
+EMB_UNKNOWN_HOOK = _code("MPC313", "embodiment-unknown-hook", E, "lowering_hook names no hook module")
+EMB_MODEL_PATH = _code("MPC314", "embodiment-model-path", E,
+                       "the model lies outside the allowed model directories")
 # Warnings (MPC5xx)
 NO_FAILURE_EXIT = _code("MPC501", "no-failure-exit", W, "a state without timeout/hardware_failure")
 UNGRASPED = _code("MPC502", "ungrasped-transport", W, "reachable without a grasp before it")
 # Bundles (MPC6xx)
 BAD_BUNDLE = _code("MPC601", "bad-bundle", E, "a bundle that fails its integrity check")
+# Bundle semantics, re-verified before every run (MPC620-639)
+BUNDLE_SCHEMA = _code("MPC620", "bundle-schema", E, "the bundle does not match its schema")
+BUNDLE_DUPLICATE_STATE = _code("MPC621", "bundle-duplicate-state", E, "two FSM states share a name")
+BUNDLE_UNKNOWN_STATE = _code("MPC622", "bundle-unknown-state", E,
+                             "a transition or the initial state names a missing state")
+BUNDLE_TERMINAL_INITIAL = _code("MPC623", "bundle-terminal-initial", E,
+                                "the initial state is terminal")
+BUNDLE_NO_EVENTS = _code("MPC624", "bundle-no-events", E, "a transition without events")
+BUNDLE_NO_DETECTORS = _code("MPC625", "bundle-no-detectors", E, "an event without detectors")
+BUNDLE_BAD_TIMEOUT = _code("MPC626", "bundle-bad-timeout", E, "a timer that is not positive")
+BUNDLE_MALFORMED = _code("MPC627", "bundle-malformed", E, "the FSM is not the shape bundles have")
+# Runs: models and limits (MPC840-859)
+MODEL_OUTSIDE = _code("MPC840", "model-outside-roots", E,
+                      "a model path outside the embodiment folder, pybullet_data and MPC_MODEL_PATH")
+MODEL_MISSING = _code("MPC841", "model-missing", E, "the model file does not exist")
+CACHE_UNSAFE = _code("MPC842", "cache-unsafe", E,
+                     "the model cache directory is not private to this user")
+BAD_LIMIT = _code("MPC843", "bad-limit", E, "a run limit that is not a positive number")
+# Recording (MPC860-869)
+RECORD_FRAME_TOO_LARGE = _code("MPC860", "record-frame-too-large", E,
+                               "the camera's frame is larger than the recording limit")
+RECORD_TOO_MANY_FRAMES = _code("MPC861", "record-too-many-frames", E,
+                               "the run could take more frames than the recording limit")
+# render --trace (MPC950-959)
+TRACE_OTHER_BUNDLE = _code("MPC950", "trace-other-bundle", E, "the trace is of another bundle")
+TRACE_UNKNOWN_STATE = _code("MPC951", "trace-unknown-state", E,
+                            "the trace names a state the drawing lacks")
+TRACE_MALFORMED = _code("MPC952", "trace-malformed", E, "the trace is not a run trace")
 
 
 @dataclass(frozen=True)

@@ -13,14 +13,18 @@ left) and the physics. Terminal states end the run with their outcome. The run a
 - `hardware_failure` holds (the embodiment's detectors: physics blow-up, a joint far past its
   limit; a NaN or exploding object; or an injected fault) and no transition of the state
   handles it (checked at MONITOR_RATE whatever the state's transitions are);
-- the simulated time reaches `max_time` ("max time").
+- the simulated time reaches `max_time` ("max time");
+- the wall clock reaches `max_wall` ("wall-clock limit"; default WALL_FACTOR x max_time), read
+  every WALL_CHECK ticks: a scene that makes the physics slow (hundreds of interpenetrating
+  bodies) cannot hold a run, or a campaign worker, for much longer than it would simulate.
 
 `inject=["grasp_lost@carry_object+0.5"]` forces the abstract event FAULT (hardware_failure or
 grasp_lost) to hold from DELAY s (default 0) after STATE is first entered until it is left, and
 the event it excludes (grasp_stable, resp. success) not to hold. Each injection fires once.
 
-Same bundle + scene + seed give the same trace: nothing in the loop reads the wall clock (only
-`wall_time_s` and the GUI's real-time pacing do).
+Same bundle + scene + seed give the same trace: nothing in the loop reads the wall clock but
+`wall_time_s`, the GUI's real-time pacing and the wall-clock limit (which only ends a run that
+would otherwise have gone on).
 """
 
 from __future__ import annotations
@@ -38,6 +42,8 @@ from typing import Any
 import numpy as np
 
 from mpc import bundle as bundle_io
+from mpc import bundle_semantics
+from mpc.diagnostics import BAD_LIMIT, Diagnostic, DiagnosticError, Span
 from mpc.resources import data_dir
 from mpc.sim.execution.controllers.base import Context, Controller, Status, make_controller
 from mpc.sim.execution.detectors import Condition, Probe
@@ -53,6 +59,8 @@ FAILURE_GRACE = 0.5  # s a failed controller waits for a transition
 EVAL_RATE = 60.0  # Hz: detectors are sampled at most this often (on controller ticks)
 MONITOR_RATE = 10.0  # Hz: the always-on hardware_failure check
 MAX_OBJECT_SPEED = 50.0  # m/s: an object faster than this means the physics blew up
+WALL_FACTOR = 20.0  # the default wall-clock limit, in multiples of the simulated max_time
+WALL_CHECK = 24  # ticks between wall-clock reads (0.1 simulated seconds; a read costs < 0.1 µs)
 DEFAULT_HARDWARE = {"combine": "any", "detectors": [
     {"implementation": "physics_fault", "params": {"max_velocity": 20.0}},
     {"implementation": "joint_limits", "params": {"margin": 0.05}}]}
@@ -60,6 +68,15 @@ DEFAULT_HARDWARE = {"combine": "any", "detectors": [
 
 class RunError(Exception):
     """Input the runner cannot use (a bad bundle, scene, injection or option); for users."""
+
+
+class RunRefused(RunError, DiagnosticError):
+    """Input refused with coded diagnostics. A RunError too, so callers that catch RunError keep
+    working; `str()` lists every diagnostic with its code and hint for them."""
+
+    def __str__(self) -> str:
+        return "\n".join(f"[{d.code.code}] {d.message}" + (f" (help: {d.hint})" if d.hint else "")
+                         for d in self.diagnostics)
 
 
 @dataclass(frozen=True)
@@ -126,7 +143,7 @@ class Execution:
     """The loop: one World, one Robot, one bundle's FSM."""
 
     def __init__(self, world: World, robot: Any, fsm: Mapping[str, Any], *,
-                 max_time: float, injections: Sequence[Injection],
+                 max_time: float, injections: Sequence[Injection], max_wall: float | None = None,
                  hardware: Mapping[str, Any], recorder: Any = None, gui: bool = False) -> None:
         self.world, self.robot = world, robot
         self.states = {s["name"]: s for s in fsm["states"]}
@@ -135,6 +152,7 @@ class Execution:
         for tr in fsm["transitions"]:
             self.leaving[tr["origin"]].append(tr)
         self.max_time = max_time
+        self.max_wall = WALL_FACTOR * max_time if max_wall is None else max_wall
         self.pending = list(injections)
         self.hardware = {"event": "hardware_failure", **hardware}
         self.recorder, self.gui = recorder, gui
@@ -192,6 +210,15 @@ class Execution:
                 self.recorder.capture()
             if self.gui:
                 self._pace()
+            if world.tick % WALL_CHECK == 0 and self._out_of_wall(visit):
+                break
+
+    def _out_of_wall(self, visit: Visit) -> bool:
+        if time.perf_counter() - self._wall0 < self.max_wall:
+            return False
+        self._end("failure", f"wall-clock limit ({self.max_wall:g} s) reached in state "
+                             f"'{visit.state['name']}' at {self.world.time:.2f} s simulated")
+        return True
 
     def _controller_ended(self, visit: Visit, status: Status) -> None:
         """The controller returned SUCCESS or FAILURE: stop it once (the arm holds) and let
@@ -351,6 +378,12 @@ class Execution:
 
 
 def _verify_bundle(data: Any) -> dict[str, Any]:
+    """The bundle, intact and meaning what the compiler writes (mpc.bundle_semantics)."""
+    if bundle_semantics.sealed(data):
+        problems = bundle_semantics.problems(data)
+        if problems:
+            raise RunRefused(problems)
+        return data  # the schema was checked with the semantics
     try:
         bundle_io.verify(data)
     except bundle_io.BundleError as err:
@@ -413,6 +446,17 @@ def _tracked(world: World, scene: Mapping[str, Any]) -> list[str]:
     return [*world.objects, *movable]
 
 
+def _check_wall(max_wall: Any) -> None:
+    if max_wall is None:
+        return
+    if isinstance(max_wall, bool) or not isinstance(max_wall, int | float) or \
+            not math.isfinite(max_wall) or max_wall <= 0:
+        raise RunRefused(Diagnostic(BAD_LIMIT, f"the wall-clock limit must be a positive number "
+                                    f"of seconds, not {max_wall!r}", Span("<options>"),
+                                    "pass e.g. --max-wall 60, or leave it out for "
+                                    f"{WALL_FACTOR:g} x --max-time"))
+
+
 def _check_options(seed: Any, max_time: Any, gui: bool) -> None:
     if gui and sys.platform.startswith("linux") and not (
             os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
@@ -459,6 +503,7 @@ def _setup(world: World, data: Mapping[str, Any], world_scene: Mapping[str, Any]
     hardware = (description.get("events") or {}).get("hardware_failure") or DEFAULT_HARDWARE
     execution = Execution(world, robot, data["fsm"], max_time=float(options["max_time"]),
                           injections=options["injections"], hardware=hardware,
+                          max_wall=options["max_wall"],
                           recorder=recorder, gui=options["gui"])
     try:
         execution.check()
@@ -472,21 +517,24 @@ def run(bundle: dict[str, Any], *, seed: int = 0,
         scene: str | Path | Mapping[str, Any] | None = None, max_time: float = 120.0,
         inject: str | Iterable[str | Injection] = (), record: str | Path | None = None,
         gui: bool = False, noise: Mapping[str, float] | None = None,
-        embodiments_dir: str | Path | None = None) -> dict[str, Any]:
+        embodiments_dir: str | Path | None = None,
+        max_wall: float | None = None) -> dict[str, Any]:
     """Execute `bundle` in the world of `scene` (a scene file, a scene mapping, or None for the
     bundle's ASM environment) and return its trace (mpc.sim.execution.trace). `inject`: FAULT@STATE[+s]
     items; `record`: a GIF path; `noise`: levels over the scene's (mpc.sim.world.scene);
     `embodiments_dir`: where the embodiment's model lives (default: the installed
-    embodiments). RunError for input that cannot be used; the library never prints."""
+    embodiments); `max_wall`: wall-clock seconds before the run ends in failure (default
+    WALL_FACTOR x max_time). RunError for input that cannot be used; the library never prints."""
     data = _verify_bundle(bundle)
     _check_options(seed, max_time, gui)
+    _check_wall(max_wall)
     injections = _injections(data["fsm"], inject)
     world_scene, source, levels = _world_scene(data["asm"], scene, noise, seed)
     base = Path(embodiments_dir) if embodiments_dir is not None else data_dir("embodiments")
     world = World(scenes.environment(world_scene), seed=seed, gui=gui)
     try:
         execution = _setup(world, data, world_scene, levels, base, record=record, gui=gui,
-                           max_time=max_time, injections=injections)
+                           max_time=max_time, injections=injections, max_wall=max_wall)
         names = _tracked(world, world_scene)
         initial = _object_poses(world, names)
         if execution.recorder is not None:

@@ -1,0 +1,144 @@
+"""Bundles: re-verify what a bundle means before it runs (the FSM's graph, then the schema's
+types and ranges), so a re-sealed bundle that the compiler never produced is refused with coded
+diagnostics instead of failing inside the runner. Cheap: one pass over states and transitions."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterator, Mapping
+from typing import Any
+
+from mpc.diagnostics import (
+    BUNDLE_BAD_TIMEOUT,
+    BUNDLE_DUPLICATE_STATE,
+    BUNDLE_MALFORMED,
+    BUNDLE_NO_DETECTORS,
+    BUNDLE_NO_EVENTS,
+    BUNDLE_SCHEMA,
+    BUNDLE_TERMINAL_INITIAL,
+    BUNDLE_UNKNOWN_STATE,
+    Code,
+    Diagnostic,
+    DiagnosticError,
+    Span,
+)
+
+RECOMPILE = "recompile the task with `mpc compile` (a bundle is only ever written by the compiler)"
+
+
+def check(data: Any, name: str = "<bundle>") -> None:
+    """Raise DiagnosticError listing every semantic problem of the bundle `data`."""
+    diags = problems(data, name)
+    if diags:
+        raise DiagnosticError(diags)
+
+
+def problems(data: Any, name: str = "<bundle>") -> list[Diagnostic]:
+    """The FSM's graph problems; when there are none, the schema's (types and ranges)."""
+    graph = [_diag(code, name, path, msg) for code, path, msg in _graph(data)]
+    if graph:
+        return graph
+    return [_diag(BUNDLE_SCHEMA, name, _path(e.absolute_path), e.message)
+            for e in _schema_errors(data)]
+
+
+def _schema_errors(data: Any) -> list[Any]:
+    from mpc import bundle
+
+    return bundle.schema_errors(data)
+
+
+def _path(parts: Any) -> str:
+    return "/".join(str(p) for p in parts) or "the top level"
+
+
+def _diag(code: Code, name: str, path: str, message: str) -> Diagnostic:
+    return Diagnostic(code, f"bundle at {path}: {message}", Span(name), RECOMPILE)
+
+
+Finding = tuple[Code, str, str]
+
+
+def _graph(data: Any) -> Iterator[Finding]:
+    fsm = data.get("fsm") if isinstance(data, Mapping) else None
+    states = fsm.get("states") if isinstance(fsm, Mapping) else None
+    transitions = fsm.get("transitions") if isinstance(fsm, Mapping) else None
+    if not (isinstance(states, list) and isinstance(transitions, list)
+            and all(isinstance(s, Mapping) for s in states)
+            and all(isinstance(t, Mapping) for t in transitions)):
+        yield BUNDLE_MALFORMED, "fsm", "the FSM needs lists of states and transitions"
+        return
+    names = yield from _states(states)
+    yield from _initial(fsm.get("initial"), names)
+    for i, tr in enumerate(transitions):
+        yield from _transition(f"fsm/transitions/{i}", tr, names)
+
+
+def _states(states: list[Mapping[str, Any]]) -> Iterator[Finding]:
+    """Duplicate names; returns name -> terminal kind (None for a controller state)."""
+    names: dict[str, Any] = {}
+    for i, state in enumerate(states):
+        name = state.get("name")
+        if name in names:
+            yield BUNDLE_DUPLICATE_STATE, f"fsm/states/{i}/name", f"a second state '{name}'"
+        elif isinstance(name, str):
+            names[name] = state.get("terminal")
+    return names
+
+
+def _initial(initial: Any, names: Mapping[str, Any]) -> Iterator[Finding]:
+    if initial not in names:
+        yield BUNDLE_UNKNOWN_STATE, "fsm/initial", f"the initial state '{initial}' does not exist"
+    elif names[initial]:
+        yield BUNDLE_TERMINAL_INITIAL, "fsm/initial", (
+            f"the initial state '{initial}' is a {names[initial]} state: the run would end "
+            "before any controller ran")
+
+
+def _transition(at: str, tr: Mapping[str, Any], names: Mapping[str, Any]) -> Iterator[Finding]:
+    for end in ("origin", "destination"):
+        if tr.get(end) not in names:
+            yield BUNDLE_UNKNOWN_STATE, f"{at}/{end}", (
+                f"the transition's {end} '{tr.get(end)}' is not a state of the FSM")
+    events = tr.get("events")
+    if not isinstance(events, list) or not events:
+        yield BUNDLE_NO_EVENTS, f"{at}/events", "a transition without events would fire at once"
+        return
+    for k, event in enumerate(events):
+        yield from _event(f"{at}/events/{k}", event)
+
+
+def _event(at: str, event: Any) -> Iterator[Finding]:
+    detectors = event.get("detectors") if isinstance(event, Mapping) else None
+    if not isinstance(detectors, list) or not detectors:
+        what = event.get("event") if isinstance(event, Mapping) else event
+        yield BUNDLE_NO_DETECTORS, f"{at}/detectors", f"the event '{what}' has no detectors"
+        return
+    for j, det in enumerate(detectors):
+        if isinstance(det, Mapping) and det.get("implementation") == "timer":
+            yield from _timer(f"{at}/detectors/{j}/params/duration", det.get("params"))
+
+
+def _timer(at: str, params: Any) -> Iterator[Finding]:
+    duration = params.get("duration") if isinstance(params, Mapping) else None
+    ok = isinstance(duration, int | float) and not isinstance(duration, bool) and \
+        math.isfinite(duration) and duration > 0
+    if not ok:
+        yield BUNDLE_BAD_TIMEOUT, at, (
+            f"the timeout's duration {duration!r} is not a positive number of seconds")
+
+
+def sealed(data: Any) -> bool:
+    """Whether `data` is an mpc bundle of a version this mpc reads whose integrity hash holds
+    (its content may still be wrong: a re-sealed bundle passes this)."""
+    from mpc import bundle
+
+    if not isinstance(data, Mapping) or data.get("format") != bundle.FORMAT:
+        return False
+    version = data.get("version")
+    if not isinstance(version, str) or version.split(".", maxsplit=1)[0] != bundle.MAJOR:
+        return False
+    try:
+        return data.get("integrity") == bundle.integrity(dict(data))
+    except (TypeError, ValueError):
+        return False
