@@ -60,7 +60,7 @@ EVAL_RATE = 60.0  # Hz: detectors are sampled at most this often (on controller 
 MONITOR_RATE = 10.0  # Hz: the always-on hardware_failure check
 MAX_OBJECT_SPEED = 50.0  # m/s: an object faster than this means the physics blew up
 WALL_FACTOR = 20.0  # the default wall-clock limit, in multiples of the simulated max_time
-WALL_CHECK = 24  # ticks between wall-clock reads (0.1 simulated seconds; a read costs < 0.1 µs)
+WALL_CHECK = 8  # ticks between wall-clock reads (a read costs < 0.1 µs; a tick at least 30 µs)
 DEFAULT_HARDWARE = {"combine": "any", "detectors": [
     {"implementation": "physics_fault", "params": {"max_velocity": 20.0}},
     {"implementation": "joint_limits", "params": {"margin": 0.05}}]}

@@ -1,0 +1,61 @@
+"""Input surface: run options and scenes. A run is bounded in wall-clock time as well as in
+simulated time, whatever the scene makes the physics cost."""
+
+from __future__ import annotations
+
+import json
+import time
+from pathlib import Path
+
+import pytest
+import yaml
+
+from mpc.cli import main
+from mpc.sim.execution import runner
+
+ROOT = Path(__file__).resolve().parents[2]
+FIG2 = str(ROOT / "tasks" / "grasp_and_lift.xml")
+
+
+def _crowded_scene(path: Path, boxes: int = 30) -> Path:
+    """The issue's reproduction: many boxes interpenetrating in one spot (slow contacts)."""
+    objects = [{"name": f"b{i}", "shape": "box", "size": [0.05, 0.05, 0.05], "mass": 0.1,
+                "position": [0.2 + 0.001 * (i % 7), 0.6, 0.03 + 0.001 * i]} for i in range(boxes)]
+    path.write_text(yaml.safe_dump({"objects": objects}), encoding="utf-8")
+    return path
+
+
+def test_max_wall_ends_a_slow_run_with_the_wall_clock_reason(tmp_path: Path,
+                                                             capsys: pytest.CaptureFixture[str]) -> None:
+    scene = _crowded_scene(tmp_path / "crowded.yaml")
+    trace = tmp_path / "trace.json"
+    start = time.perf_counter()
+    code = main(["run", FIG2, "--target", "panda", "--scene", str(scene), "--max-time", "60",
+                 "--max-wall", "1", "--trace", str(trace)])
+    elapsed = time.perf_counter() - start
+    assert code == 1, capsys.readouterr()
+    data = json.loads(trace.read_text(encoding="utf-8"))
+    assert data["outcome"] == "failure"
+    assert data["reason"].startswith("wall-clock limit (1 s) reached"), data["reason"]
+    assert data["sim_time_s"] < 60
+    assert elapsed < 10  # setup plus 1 s of stepping and one check period (unbounded: ~20 s)
+
+
+def test_the_default_wall_limit_is_wall_factor_times_max_time(monkeypatch: pytest.MonkeyPatch) -> None:
+    from mpc.asm import load
+    from mpc.lower import compile_asm
+
+    asm, _ = load(FIG2)
+    bundle, _ = compile_asm(asm, "melfa")
+    assert runner.WALL_FACTOR == 20.0
+    monkeypatch.setattr(runner, "WALL_FACTOR", 1e-9)  # 5 s simulated -> 5 ns of wall clock
+    trace = runner.run(bundle, max_time=5.0)
+    assert trace["reason"].startswith("wall-clock limit (5e-09 s) reached"), trace["reason"]
+
+
+@pytest.mark.parametrize("value", ["0", "-1", "nan", "inf"])
+def test_a_bad_wall_limit_is_refused_before_the_run(value: str,
+                                                     capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["run", FIG2, "--target", "melfa", "--max-wall", value]) == 2
+    err = capsys.readouterr().err
+    assert "[MPC843]" in err and "wall-clock limit" in err, err
