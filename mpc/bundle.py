@@ -13,7 +13,6 @@ import jsonschema
 from referencing import Registry, Resource
 
 from mpc import __version__, schema
-from mpc.fileio import write_atomic  # noqa: F401  (re-exported: bundles are written with it)
 
 if TYPE_CHECKING:
     from mpc.asm.model import Asm
@@ -120,3 +119,10 @@ def verify(data: Any, name: str = "<bundle>") -> None:
         where = "/".join(str(p) for p in errors[0].absolute_path) or "the top level"
         raise BundleError(f"{name}: does not match schemas/bundle.schema.json at {where}: "
                           f"{errors[0].message}")
+
+
+def write(path: str | os.PathLike[str], bundle: dict[str, Any]) -> None:
+    """Write a bundle by the output rule of mpc.fileio (a failed write leaves the old file)."""
+    from mpc.fileio import write_atomic
+
+    write_atomic(path, dumps(bundle))

@@ -84,6 +84,13 @@ FALLBACK = _code("MPC305", "hand-shape-fallback", N, "a hand shape replaced by t
 UNKNOWN_TARGET = _code("MPC306", "unknown-target", E, "no such embodiment")
 BAD_EMBODIMENT = _code("MPC307", "bad-embodiment", E, "the embodiment description is invalid")
 UNMAPPED_EVENT = _code("MPC308", "unmapped-event", E, "the target has no detector for an event")
+# Outputs (MPC4xx): checked before any work is done
+OUTPUT_EMPTY = _code("MPC401", "empty-output-path", E, "an output path that is empty")
+OUTPUT_IS_DIRECTORY = _code("MPC402", "output-is-directory", E, "an output file path that is a directory")
+OUTPUT_NO_DIRECTORY = _code("MPC403", "missing-output-directory", E, "the output's directory does not exist")
+OUTPUT_UNWRITABLE = _code("MPC404", "unwritable-output", E, "the output's directory cannot be written")
+OUTPUT_NOT_DIRECTORY = _code("MPC405", "output-under-file", E, "an output path under a file")
+OUTPUT_SUFFIX = _code("MPC406", "unsupported-output-suffix", E, "an output suffix mpc cannot write")
 # Warnings (MPC5xx)
 NO_FAILURE_EXIT = _code("MPC501", "no-failure-exit", W, "a state without timeout/hardware_failure")
 UNGRASPED = _code("MPC502", "ungrasped-transport", W, "reachable without a grasp before it")

@@ -11,6 +11,7 @@ import pytest
 
 from mpc import bundle
 from mpc.asm.model import Asm, SpanTable
+from mpc.fileio import write_atomic
 from mpc.lower import compile_asm
 
 DATA = {
@@ -58,7 +59,7 @@ def test_bundle_header() -> None:
 def test_round_trip(tmp_path: Path) -> None:
     bun = compiled()
     path = tmp_path / "lift.melfa.json"
-    bundle.write_atomic(path, bundle.dumps(bun))
+    bundle.write(path, bun)
     assert bundle.read(path) == bun
     text = path.read_text()
     assert text.endswith("}\n") and text == bundle.dumps(json.loads(text))
@@ -139,7 +140,7 @@ def test_failed_write_leaves_the_old_bundle(
 
     monkeypatch.setattr(os, "replace", broken_replace)
     with pytest.raises(OSError, match="disk full"):
-        bundle.write_atomic(path, "new\n")
+        write_atomic(path, "new\n")
     assert path.read_text() == "old\n"
     assert list(tmp_path.iterdir()) == [path]
 

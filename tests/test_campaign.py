@@ -13,6 +13,7 @@ import pytest
 from mpc.experiment import campaign
 from mpc.experiment.campaign import CampaignError, key_of, read_results, run_campaign, trial_seed
 from mpc.experiment.plots import bar_chart, mean_std_chart
+from mpc.fileio import write_atomic
 
 STOP_FILE = "stop-after"
 
@@ -124,8 +125,8 @@ def test_another_campaign_in_the_same_out_is_refused(tmp_path: Path) -> None:
 
 
 def test_atomic_write_leaves_no_temporary_files(tmp_path: Path) -> None:
-    campaign.atomic_write(tmp_path / "summary.json", "{}\n")
-    campaign.atomic_write(tmp_path / "summary.json", '{"a": 1}\n')
+    write_atomic(tmp_path / "summary.json", "{}\n")
+    write_atomic(tmp_path / "summary.json", '{"a": 1}\n')
     assert os.listdir(tmp_path) == ["summary.json"]
     assert json.loads((tmp_path / "summary.json").read_text()) == {"a": 1}
 

@@ -12,7 +12,8 @@ from typing import Any
 
 import pytest
 
-from mpc.render import RenderError, render_to_file, to_dot, to_mermaid
+from mpc.diagnostics import DiagnosticError
+from mpc.render import RenderError, render_bytes, render_to_file, to_dot, to_mermaid
 from mpc.render import dot as dot_module
 from mpc.render.graph import STYLES, build_graph
 
@@ -370,12 +371,16 @@ def test_overwrite_replaces_atomically(tmp_path: Path) -> None:
 
 
 def test_bad_suffix_and_bad_data(tmp_path: Path) -> None:
-    with pytest.raises(RenderError, match=r"suffix '\.txt'"):
+    with pytest.raises(DiagnosticError, match=r"unsupported suffix \.txt") as bad_suffix:
         render_to_file(grasp_and_lift(), tmp_path / "g.txt")
+    assert bad_suffix.value.diagnostics[0].code.code == "MPC406"
+    with pytest.raises(RenderError, match=r"suffix '\.txt'"):
+        render_bytes(grasp_and_lift(), ".txt")
     with pytest.raises(RenderError, match="canonical ASM"):
         render_to_file({"nothing": 1}, tmp_path / "g.dot")
-    with pytest.raises(RenderError, match="does not exist"):
+    with pytest.raises(DiagnosticError, match="does not exist") as missing:
         render_to_file(grasp_and_lift(), tmp_path / "missing" / "g.dot")
+    assert missing.value.diagnostics[0].code.code == "MPC403"
     assert list(tmp_path.iterdir()) == []
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path as FsPath
 from typing import Any
 
@@ -67,7 +68,11 @@ def load(path: str | FsPath, max_bytes: int = MAX_BYTES) -> tuple[Asm | None, li
 
 
 def source_line(file: str, line: int) -> str:
-    """The text of one line of a file (for printing diagnostics); empty when unavailable."""
+    """The text of one line of a file (for printing diagnostics); empty when unavailable.
+
+    Only regular files are read (a diagnostic about a FIFO or a device must not block on it)."""
+    if line < 1 or not os.path.isfile(file):
+        return ""
     try:
         with open(file, "rb") as fh:
             raw = fh.read(MAX_BYTES)

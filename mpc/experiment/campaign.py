@@ -23,14 +23,13 @@ from typing import Any
 
 import numpy as np
 
-from mpc.fileio import write_atomic
+from mpc.fileio import check_output_dir, write_atomic
 
 __all__ = [
     "BACKENDS",
     "CampaignError",
     "Progress",
     "TrialFn",
-    "atomic_write",
     "key_of",
     "read_results",
     "run_campaign",
@@ -76,12 +75,6 @@ def _prepare(trials: Iterable[Mapping[str, Any]], seed: int) -> list[dict[str, A
 
 
 # -- files ---------------------------------------------------------------------------------
-def atomic_write(path: Path, data: str | bytes) -> None:
-    """Write a file whole or not at all (mpc.fileio), creating its directory."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    write_atomic(path, data)
-
-
 def read_results(out: Path) -> dict[str, dict[str, Any]]:
     """The records of OUT/results.jsonl by key; a torn last line (a crash mid-write) is ignored.
 
@@ -123,7 +116,7 @@ def _check_meta(out: Path, meta: Mapping[str, Any]) -> None:
                 raise CampaignError(
                     f"{out} holds a campaign with {field}={old.get(field)!r}, not "
                     f"{meta.get(field)!r}: use another --out or delete {out / RESULTS}")
-    atomic_write(path, json.dumps(dict(meta), indent=2, sort_keys=True) + "\n")
+    write_atomic(path, json.dumps(dict(meta), indent=2, sort_keys=True) + "\n")
 
 
 class _Log:
@@ -242,8 +235,7 @@ def run_campaign(
     when the campaign is resumed; other records are kept."""
     if backend not in BACKENDS:
         raise CampaignError(f"unknown backend {backend!r}; choose one of {', '.join(BACKENDS)}")
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = check_output_dir(out, what="campaign directory")
     prepared = _prepare(trials, seed)
     experiment = prepared[0].get("experiment") if prepared else None
     _check_meta(out, {"experiment": experiment, "seed": int(seed), **dict(meta or {})})

@@ -25,11 +25,14 @@ from typing import Any
 import numpy as np
 
 from mpc.asm.read import load
-from mpc.experiment.campaign import Progress, atomic_write, run_campaign
+from mpc.experiment.campaign import Progress, run_campaign
+from mpc.fileio import check_output_dir, write_atomic
 from mpc.lower import compile_asm
 from mpc.resources import data_dir
 from mpc.sim.execution.runner import DEFAULT_HARDWARE, Execution, run
-from mpc.sim.execution.trace import FORMAT, VERSION, pose_data, rounded
+from mpc.sim.execution.trace import build as build_trace
+from mpc.sim.execution.trace import object_motion, pose_data
+from mpc.sim.execution.trace import write as write_trace
 from mpc.sim.robot.robot import Robot
 from mpc.sim.world import scene as scenes
 from mpc.sim.world.world import World, pb
@@ -58,21 +61,8 @@ def bundles(robot: str) -> list[tuple[str, dict[str, Any]]]:
     return out
 
 
-def _trace(bundle: Mapping[str, Any], exe: Execution, world: World, *, seed: int,
-           initial: Mapping[str, Any], scene: str, wall: float) -> dict[str, Any]:
-    """The runner's trace format for an Execution the caller ran in its own world."""
-    final = {n: pose_data(world.object_pose(n)) for n in world.objects}
-    return {
-        "format": FORMAT, "version": VERSION,
-        "task": bundle["asm"].get("name") or Path(bundle["source"]["file"]).stem,
-        "target": bundle["target"], "bundle_sha256": bundle["integrity"], "seed": seed,
-        "scene": scene, "noise": {}, "max_time_s": rounded(MAX_TIME),
-        "outcome": exe.outcome, "final_state": exe.visits[-1]["state"], "reason": exe.reason,
-        "visited": [v["asm_state"] for v in exe.visits], "transitions": exe.transitions,
-        "states": exe.visits, "injected": exe.injected,
-        "objects": {n: {"initial": initial[n], "final": final[n]} for n in world.objects},
-        "sim_time_s": rounded(world.time), "wall_time_s": round(wall, 3),
-    }
+def _poses(world: World) -> dict[str, dict[str, list[float]]]:
+    return {n: pose_data(world.object_pose(n)) for n in world.objects}
 
 
 def same_world(robot: str, seed: int) -> list[dict[str, Any]]:
@@ -85,14 +75,16 @@ def same_world(robot: str, seed: int) -> list[dict[str, Any]]:
     with World(scenes.environment(scene), seed=seed) as world:
         bot = Robot(world, desc, base_dir=data_dir("embodiments"))
         for k, (_, bundle) in enumerate(steps):
-            initial = {n: pose_data(world.object_pose(n)) for n in world.objects}
+            initial = _poses(world)
             t0, wall0 = world.time, time.perf_counter()
             exe = Execution(world, bot, bundle["fsm"], max_time=t0 + MAX_TIME, injections=[],
                             hardware=hardware)
             exe.execute()
             where = "asm environment" if k == 0 else "continued from the previous step"
-            traces.append(_trace(bundle, exe, world, seed=seed, initial=initial, scene=where,
-                                 wall=time.perf_counter() - wall0))
+            motion = object_motion(initial, _poses(world), list(world.objects))
+            traces.append(build_trace(bundle, exe, seed=seed, scene=where, noise={},
+                                      max_time=MAX_TIME, objects=motion, sim_time=world.time,
+                                      wall=time.perf_counter() - wall0))
             if exe.outcome != "success":
                 break
     return traces
@@ -199,7 +191,7 @@ def _diagram(bundle: Mapping[str, Any], trace: Mapping[str, Any], stem: Path) ->
 
     from mpc.render import render_to_file
 
-    stem.parent.mkdir(parents=True, exist_ok=True)
+    check_output_dir(stem.parent)
     render_to_file(bundle, stem.with_suffix(".svg" if shutil.which("dot") else ".dot"), trace=trace)
 
 
@@ -228,9 +220,8 @@ def run_cross_embodiment(
         compiled = dict(bundles(res["robot"])) if res.get("traces") else {}
         for (step, _), tr in zip(STEPS, res.get("traces", []), strict=False):
             name = f"{res['robot']}_{step}" + (f"_{idx}" if trials_per_condition > 1 else "")
-            atomic_write(out / "traces" / f"{name}.json",
-                         json.dumps(tr, indent=2, sort_keys=True) + "\n")
+            write_trace(check_output_dir(out / "traces") / f"{name}.json", tr)
             _diagram(compiled[step], tr, out / "diagrams" / name)
-    atomic_write(out / "summary.json", json.dumps(summary, indent=2, sort_keys=True) + "\n")
-    atomic_write(out / "table.md", markdown(summary))
+    write_atomic(out / "summary.json", json.dumps(summary, indent=2, sort_keys=True) + "\n")
+    write_atomic(out / "table.md", markdown(summary))
     return summary

@@ -33,9 +33,10 @@ from typing import Any
 import numpy as np
 
 from mpc.asm.model import Asm, SpanTable
-from mpc.experiment.campaign import Progress, atomic_write, run_campaign
+from mpc.experiment.campaign import Progress, run_campaign
 from mpc.experiment.grasp import OBJECTS, description, idle
 from mpc.experiment.plots import mean_std_chart
+from mpc.fileio import write_atomic
 from mpc.lower import compile_asm
 from mpc.sim.execution.runner import DEFAULT_HARDWARE, Execution
 from mpc.sim.robot.robot import Robot
@@ -459,7 +460,7 @@ def summarize(records: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
 
 def write_outputs(out: Path, summary: Mapping[str, Any]) -> None:
     """OUT/summary.json and Fig. 17 (mean +- std attempts per objects left) as PNG."""
-    atomic_write(out / "summary.json", json.dumps(summary, indent=2, sort_keys=True) + "\n")
+    write_atomic(out / "summary.json", json.dumps(summary, indent=2, sort_keys=True) + "\n")
     xs = list(range(N_OBJECTS, 0, -1))
     series = []
     for s in STRATEGIES:
@@ -469,7 +470,7 @@ def write_outputs(out: Path, summary: Mapping[str, Any]) -> None:
                            [_num(per[str(k)]["std"]) for k in xs]))
     png = mean_std_chart(xs, series, "Attempts to lift an object vs objects in the box "
                          "(cf. Fig. 17)", "objects remaining", "attempts")
-    atomic_write(out / "empty_box_attempts.png", png)
+    write_atomic(out / "empty_box_attempts.png", png)
 
 
 def _num(v: float | None) -> float:

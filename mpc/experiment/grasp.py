@@ -20,8 +20,9 @@ from typing import Any
 import numpy as np
 import yaml
 
-from mpc.experiment.campaign import Progress, atomic_write, run_campaign
+from mpc.experiment.campaign import Progress, run_campaign
 from mpc.experiment.plots import bar_chart
+from mpc.fileio import write_atomic
 from mpc.resources import data_dir
 from mpc.sim.execution.controllers.base import Status
 from mpc.sim.execution.sequence import drive as run_one
@@ -231,7 +232,7 @@ def summarize(records: Iterable[Mapping[str, Any]]) -> dict[str, Any]:
 
 def write_outputs(out: Path, summary: Mapping[str, Any]) -> list[Path]:
     """OUT/summary.json and one Fig. 12 bar chart per condition (PNG), written atomically."""
-    atomic_write(out / "summary.json", json.dumps(summary, indent=2, sort_keys=True) + "\n")
+    write_atomic(out / "summary.json", json.dumps(summary, indent=2, sort_keys=True) + "\n")
     paths = [out / "summary.json"]
     per = summary["per_object"]
     for cond in CONDITIONS:
@@ -239,7 +240,7 @@ def write_outputs(out: Path, summary: Mapping[str, Any]) -> list[Path]:
         path = out / f"grasp_{cond}.png"
         fig = "12" + "ab"[CONDITIONS.index(cond)]
         title = f"Grasp success per object, {cond} approach (cf. Fig. {fig})"
-        atomic_write(path, bar_chart(groups, list(CONTROLLERS), title, "success rate"))
+        write_atomic(path, bar_chart(groups, list(CONTROLLERS), title, "success rate"))
         paths.append(path)
     return paths
 

@@ -6,7 +6,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from mpc.fileio import write_atomic
+from mpc.fileio import check_output, write_atomic
 from mpc.render import dot, mermaid
 from mpc.render.graph import RenderError, build_graph
 
@@ -23,11 +23,16 @@ def render_to_file(
     """Draw an ASM or bundle dict (optionally a run trace over it) into `out`.
 
     .svg/.png/.pdf need the graphviz `dot` program; .dot/.gv and .mmd do not. The file is
-    replaced atomically: on any error an existing `out` is left untouched.
+    written by the output rule of mpc.fileio: on any error an existing `out` is left untouched.
+    Raises DiagnosticError (before drawing) for an output path that cannot be written or has a
+    suffix that is not a diagram format, RenderError for data that cannot be drawn.
     """
-    out = Path(out)
+    out = check_output(out, suffixes=SUFFIXES, what="diagram")
     payload = render_bytes(data, out.suffix, trace=trace)
-    _write_atomic(out, payload)
+    try:
+        write_atomic(out, payload)
+    except OSError as exc:
+        raise RenderError(f"cannot write '{out}': {exc.strerror or exc}") from exc
 
 
 def render_bytes(
@@ -45,13 +50,3 @@ def render_bytes(
         return dot.pipe(graph, BINARY_SUFFIXES[suffix])
     text = mermaid.flowchart(graph) if suffix == ".mmd" else dot.digraph(graph).source
     return text.encode("utf-8")
-
-
-def _write_atomic(out: Path, payload: bytes) -> None:
-    directory = out.parent if str(out.parent) else Path(".")
-    if not directory.is_dir():
-        raise RenderError(f"cannot write '{out}': directory '{directory}' does not exist")
-    try:
-        write_atomic(out, payload)
-    except OSError as exc:
-        raise RenderError(f"cannot write '{out}': {exc.strerror or exc}") from exc

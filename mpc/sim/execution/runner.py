@@ -39,9 +39,10 @@ import numpy as np
 
 from mpc import bundle as bundle_io
 from mpc.resources import data_dir
+from mpc.sim.execution import trace as traces
 from mpc.sim.execution.controllers.base import Context, Controller, Status, make_controller
 from mpc.sim.execution.detectors import Condition, Probe
-from mpc.sim.execution.trace import FORMAT, VERSION, pose_data, rounded, trace_text
+from mpc.sim.execution.trace import pose_data, rounded, trace_text
 from mpc.sim.world import scene as scenes
 from mpc.sim.world.world import World, pb
 
@@ -424,6 +425,15 @@ def _check_options(seed: Any, max_time: Any, gui: bool) -> None:
         raise RunError(f"the maximum time must be a positive number of seconds, not {max_time!r}")
 
 
+def check_recording(path: str | Path) -> Path:
+    """The recording path when a GIF can be written there; DiagnosticError (an output code of
+    mpc.diagnostics) otherwise. `run` calls it before it builds the world."""
+    from mpc.fileio import check_output
+    from mpc.sim.world.record import SUFFIXES
+
+    return check_output(path, suffixes=SUFFIXES, what="recording")
+
+
 def _injections(fsm: Mapping[str, Any],
                 inject: str | Injection | Iterable[str | Injection]) -> list[Injection]:
     names = [s.get("asm_state", s["name"]) for s in fsm["states"] if not s["terminal"]]
@@ -480,6 +490,8 @@ def run(bundle: dict[str, Any], *, seed: int = 0,
     embodiments). RunError for input that cannot be used; the library never prints."""
     data = _verify_bundle(bundle)
     _check_options(seed, max_time, gui)
+    if record is not None:
+        check_recording(record)
     injections = _injections(data["fsm"], inject)
     world_scene, source, levels = _world_scene(data["asm"], scene, noise, seed)
     base = Path(embodiments_dir) if embodiments_dir is not None else data_dir("embodiments")
@@ -500,17 +512,6 @@ def run(bundle: dict[str, Any], *, seed: int = 0,
         world.close()
     if execution.recorder is not None:
         execution.recorder.save()
-    return {
-        "format": FORMAT, "version": VERSION,
-        "task": data["asm"].get("name") or Path(data["source"]["file"]).stem,
-        "target": data["target"], "bundle_sha256": data["integrity"], "seed": seed,
-        "scene": source, "noise": rounded(levels), "max_time_s": rounded(float(max_time)),
-        "outcome": execution.outcome, "final_state": execution.visits[-1]["state"],
-        "reason": execution.reason,
-        "visited": [v["asm_state"] for v in execution.visits],
-        "transitions": execution.transitions,
-        "states": execution.visits,
-        "injected": execution.injected,
-        "objects": {n: {"initial": initial[n], "final": final[n]} for n in names},
-        "sim_time_s": rounded(sim_time), "wall_time_s": round(wall, 3),
-    }
+    return traces.build(data, execution, seed=seed, scene=source, noise=levels, max_time=max_time,
+                        objects=traces.object_motion(initial, final, names), sim_time=sim_time,
+                        wall=wall)

@@ -11,8 +11,10 @@ is a function of bundle + scene + seed (floats rounded to 6 decimals).
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping
-from typing import Any
+import json
+from collections.abc import Iterable, Mapping, Sequence
+from pathlib import Path
+from typing import Any, Protocol
 
 import numpy as np
 
@@ -41,6 +43,57 @@ def pose_data(pose: tuple[Iterable[float], Iterable[float]]) -> dict[str, list[f
     """{position, orientation} of a (position, quaternion) pair, rounded."""
     pos, orn = pose
     return {"position": rounded(list(pos)), "orientation": rounded(list(orn))}
+
+
+class Executed(Protocol):
+    """What a trace records of an execution (mpc.sim.execution.runner.Execution after `execute`)."""
+
+    outcome: str | None
+    reason: str
+    visits: list[dict[str, Any]]
+    transitions: list[dict[str, Any]]
+    injected: list[dict[str, Any]]
+
+
+def build(bundle: Mapping[str, Any], execution: Executed, *, seed: int, scene: str,
+          noise: Mapping[str, float], max_time: float,
+          objects: Mapping[str, Mapping[str, Any]], sim_time: float, wall: float) -> dict[str, Any]:
+    """The trace of `execution` (the one trace builder: `runner.run` and experiments use it).
+
+    `objects` maps each tracked object to its `{initial, final}` poses (pose_data); `scene` says
+    where the world came from; `wall` is the wall time of the execution in seconds."""
+    return {
+        "format": FORMAT, "version": VERSION,
+        "task": bundle["asm"].get("name") or Path(bundle["source"]["file"]).stem,
+        "target": bundle["target"], "bundle_sha256": bundle["integrity"], "seed": seed,
+        "scene": scene, "noise": rounded(dict(noise)), "max_time_s": rounded(float(max_time)),
+        "outcome": execution.outcome, "final_state": execution.visits[-1]["state"],
+        "reason": execution.reason,
+        "visited": [v["asm_state"] for v in execution.visits],
+        "transitions": execution.transitions,
+        "states": execution.visits,
+        "injected": execution.injected,
+        "objects": {n: dict(poses) for n, poses in objects.items()},
+        "sim_time_s": rounded(sim_time), "wall_time_s": round(wall, 3),
+    }
+
+
+def object_motion(initial: Mapping[str, Any], final: Mapping[str, Any],
+                  names: Sequence[str]) -> dict[str, dict[str, Any]]:
+    """`{name: {initial, final}}` for the objects `names`, from two snapshots of poses."""
+    return {n: {"initial": initial[n], "final": final[n]} for n in names}
+
+
+def dumps(trace: Mapping[str, Any]) -> str:
+    """A trace's file text: JSON, keys sorted, 2-space indent, trailing newline."""
+    return json.dumps(trace, indent=2, sort_keys=True) + "\n"
+
+
+def write(path: str | Path, trace: Mapping[str, Any]) -> None:
+    """Write a trace file by the output rule of mpc.fileio (`mpc run --trace`, experiments)."""
+    from mpc.fileio import write_atomic
+
+    write_atomic(path, dumps(trace))
 
 
 def without_wall_time(trace: Mapping[str, Any]) -> dict[str, Any]:

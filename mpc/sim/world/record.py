@@ -17,6 +17,7 @@ from mpc.sim.world.scene import DEFAULT_CAMERA
 from mpc.sim.world.world import World, pb
 
 MAX_FRAMES = 3000
+SUFFIXES = (".gif",)  # what --record can write
 
 
 class Recorder:
@@ -57,8 +58,13 @@ class Recorder:
         self.captions.append(f"{self.world.time:6.2f} s  {label}".rstrip())
 
     def save(self) -> Path:
-        """Write the GIF (one frame per 1/fps s, looping); returns its path."""
+        """Write the GIF (one frame per 1/fps s, looping) by the output rule of mpc.fileio;
+        returns its path."""
+        import io
+
         from PIL import Image, ImageDraw
+
+        from mpc.fileio import write_atomic
 
         if not self.frames:
             self.capture()
@@ -69,7 +75,8 @@ class Recorder:
                 draw.rectangle([0, 0, self.width, 14], fill=(255, 255, 255))
                 draw.text((4, 2), caption, fill=(0, 0, 0))
             frames.append(image.quantize(colors=128, method=Image.Quantize.MEDIANCUT, dither=0))
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        frames[0].save(self.path, save_all=True, append_images=frames[1:],
+        buf = io.BytesIO()
+        frames[0].save(buf, format="GIF", save_all=True, append_images=frames[1:],
                        duration=round(1000.0 / self.fps), loop=0, optimize=False)
+        write_atomic(self.path, buf.getvalue())
         return self.path
