@@ -142,6 +142,20 @@ def _front_end(file: str, fmt: str, collected: list[Any], *, err: bool = False,
     return asm
 
 
+def _check_outputs(fmt: str, *checks: Any) -> None:
+    """Run the library's output checks (mpc.fileio) before any work; their diagnostics exit 2."""
+    from mpc.diagnostics import DiagnosticError
+
+    try:
+        for check in checks:
+            check()
+    except DiagnosticError as e:
+        collected: list[Any] = []
+        print_diagnostics(list(e.diagnostics), fmt, json_out=collected, err=True)
+        _flush_json(fmt, collected, err=True)
+        raise BadRunInput from e
+
+
 def _flush_json(fmt: str, collected: list[Any], *, err: bool = False) -> None:
     if fmt == "json":
         click.echo(json.dumps(collected, indent=2), err=err)
@@ -169,17 +183,22 @@ def _compile(asm: Any, target: str, fmt: str, collected: list[Any], *, err: bool
 def compile_cmd(file: str, target: str, output: str | None, fmt: str) -> None:
     """Lower an ASM through an embodiment description into an FSM bundle."""
     from mpc import bundle as bundles
+    from mpc.fileio import check_output, writes_through
 
+    if output is not None:
+        _check_outputs(fmt, lambda: check_output(output, what="bundle"))
+    piped = output is not None and writes_through(output)  # -o /dev/stdout: the bundle alone
     collected: list[Any] = []
-    asm = _front_end(file, fmt, collected)
-    bundle = _compile(asm, target, fmt, collected)
+    asm = _front_end(file, fmt, collected, err=piped)
+    bundle = _compile(asm, target, fmt, collected, err=piped)
     out = Path(output) if output else Path(f"{Path(file).stem}.{bundle['target']}.bundle.json")
-    bundles.write_atomic(out, bundles.dumps(bundle))
+    bundles.write(out, bundle)
     if fmt == "json":
-        _flush_json(fmt, collected)
+        _flush_json(fmt, collected, err=piped)
     else:
         states, transitions = len(bundle["fsm"]["states"]), len(bundle["fsm"]["transitions"])
-        click.echo(f"wrote {out} ({bundle['target']}: {states} states, {transitions} transitions)")
+        click.echo(f"wrote {out} ({bundle['target']}: {states} states, {transitions} transitions)",
+                   err=piped)
 
 
 # --- targets and explain ------------------------------------------------------------------
@@ -244,8 +263,10 @@ def _read_bundle(file: str) -> dict[str, Any]:
 @format_option
 def render(file: str, output: str, trace_file: str | None, fmt: str) -> None:
     """Draw an ASM, a bundle, or a run's path through them."""
-    from mpc.render import RenderError, render_to_file
+    from mpc.fileio import check_output
+    from mpc.render import SUFFIXES, RenderError, render_to_file
 
+    _check_outputs(fmt, lambda: check_output(output, suffixes=SUFFIXES, what="diagram"))
     collected: list[Any] = []
     if _is_bundle(file):
         data = _read_bundle(file)
@@ -284,8 +305,11 @@ def render(file: str, output: str, trace_file: str | None, fmt: str) -> None:
 def run(file: str, target: str | None, seed: int, scene: str | None, max_time: float,
         inject: tuple[str, ...], trace_out: str | None, record: str | None, gui: bool, fmt: str) -> None:
     """Execute a bundle (or an ASM with --target) in PyBullet with reactive controllers."""
-    from mpc import bundle as bundles
+    from mpc.fileio import check_output
+    from mpc.sim.execution.runner import check_recording
 
+    _check_outputs(fmt, lambda: trace_out is None or check_output(trace_out, what="trace"),
+                   lambda: record is None or check_recording(record))
     collected: list[Any] = []
     try:
         if _is_bundle(file):
@@ -299,6 +323,7 @@ def run(file: str, target: str | None, seed: int, scene: str | None, max_time: f
         raise BadRunInput from e
     from mpc.sim.execution.runner import RunError, trace_text
     from mpc.sim.execution.runner import run as run_bundle
+    from mpc.sim.execution.trace import write as write_trace
 
     try:
         trace = run_bundle(bundle, seed=seed, scene=scene, max_time=max_time, inject=inject,
@@ -307,7 +332,7 @@ def run(file: str, target: str | None, seed: int, scene: str | None, max_time: f
         click.echo(f"error: {e}", err=True)
         raise BadRunInput from e
     if trace_out:
-        bundles.write_atomic(trace_out, json.dumps(trace, indent=2, sort_keys=True) + "\n")
+        write_trace(trace_out, trace)
     if fmt == "json":
         click.echo(json.dumps(trace, indent=2, sort_keys=True))
     else:
@@ -366,8 +391,10 @@ def experiment(name: str, trials: int | None, seed: int, workers: int | None, ou
     import mpc.experiment as experiments
     from mpc.experiment.campaign import CampaignError
     from mpc.experiment.report import report
+    from mpc.fileio import check_output_dir
 
     out = Path(out_dir or f"out/experiment-{name}")
+    _check_outputs(fmt, lambda: check_output_dir(out))
     kwargs: dict[str, Any] = {"seed": seed, "workers": workers, "backend": backend, "address": address,
                               "progress": _Progress(fmt == "text")}
     if trials is not None:
