@@ -11,7 +11,7 @@ from mpc.asm import read_bytes
 from mpc.asm.vocabulary import EVENTS, HAND_SHAPES, MOVEMENTS, STATE_TYPES
 from mpc.asm.write_xml import to_xml
 from mpc.asm.write_yaml import to_yaml
-from mpc.check import check_asm
+from mpc.check import check_asm, check_bytes
 from mpc.diagnostics import Diagnostic
 
 NAMES = st.sampled_from(["a", "b", "c", "d", "e", "grasp_it", "lift", "done", "fail"])
@@ -51,8 +51,9 @@ def asms(draw: st.DrawFn) -> dict:
 def test_random_bytes_never_crash(raw: bytes, name: str) -> None:
     asm, diags = read_bytes(raw, name)
     assert all(isinstance(d, Diagnostic) for d in diags)
-    if asm is not None:
-        check_asm(asm)
+    checked, all_diags = check_bytes(raw, name)
+    assert all(isinstance(d, Diagnostic) for d in all_diags)
+    assert (checked is None) == (asm is None)
 
 
 @settings(max_examples=100, deadline=None)

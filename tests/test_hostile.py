@@ -8,12 +8,12 @@ from pathlib import Path
 import pytest
 
 from mpc.asm import read_bytes
-from mpc.check import validate_file
+from mpc.check import check_bytes, validate_file
 from mpc.diagnostics import has_errors
 
 
 def codes(raw: bytes, name: str = "x.xml") -> set[str]:
-    _, diags = read_bytes(raw, name)
+    _, diags = check_bytes(raw, name)
     return {d.code.code for d in diags}
 
 
@@ -79,3 +79,13 @@ def test_broken_input_gets_a_diagnostic(raw: bytes, name: str, code: str) -> Non
 def test_unreadable_file_is_a_diagnostic(tmp_path: Path) -> None:
     _, diags = validate_file(tmp_path)  # a directory cannot be read as a file
     assert has_errors(diags)
+
+
+def test_reading_does_not_check_the_schema_the_check_stage_does() -> None:
+    raw = (b"statemachine: {states: [{name: a, type: move, movement: 3}, {name: b, type: success}],"
+           b" transitions: [{origin: a, destination: b, events: [success]}]}\n")
+    asm, diags = read_bytes(raw, "x.yaml")
+    assert asm is not None and diags == []  # the model of schema-invalid data is still built
+    _, checked = check_bytes(raw, "x.yaml")
+    assert "MPC203" in {d.code.code for d in checked}
+    assert any("must be one of free, guarded, constrained" in d.message for d in checked)

@@ -1,4 +1,8 @@
-"""Reading an ASM file: admit the bytes, parse XML or YAML, validate against the schema, build the model."""
+"""Reading an ASM file: admit the bytes, parse XML or YAML into plain data and spans, build the model.
+
+Reading does not check: the schema, graph and parameter checks are the check stage's
+(`mpc.check.validate_file`, `check_bytes`).
+"""
 
 from __future__ import annotations
 
@@ -42,29 +46,40 @@ def parse(source: Source) -> tuple[dict[str, Any] | None, SpanTable, list[Diagno
                                                       Span(source.file), hint)]
 
 
-def read_bytes(raw: bytes, file: str, max_bytes: int = MAX_BYTES) -> tuple[Asm | None, list[Diagnostic]]:
-    """Read an ASM from bytes: the model (None when unreadable) and every diagnostic found."""
-    from mpc.check.schema import schema_diagnostics
-
+def parse_bytes(raw: bytes, file: str,
+                max_bytes: int = MAX_BYTES) -> tuple[dict[str, Any] | None, SpanTable, list[Diagnostic]]:
+    """Admit and parse bytes: the canonical data (None when unreadable), its spans, the
+    reading diagnostics."""
     source, diags = admit(file, raw, max_bytes)
     if source is None:
-        return None, diags
-    data, spans, diags = parse(source)
+        return None, SpanTable(file), diags
+    return parse(source)
+
+
+def read_bytes(raw: bytes, file: str, max_bytes: int = MAX_BYTES) -> tuple[Asm | None, list[Diagnostic]]:
+    """Read an ASM from bytes, unchecked: the model (None when unreadable) and the reading
+    diagnostics. The model of schema-invalid data keeps what it can (mpc.check reports why)."""
+    data, spans, diags = parse_bytes(raw, file, max_bytes)
     if data is None:
         return None, diags
-    diags = diags + list(schema_diagnostics(data, spans))
     return Asm.from_data(data, spans), diags
 
 
-def load(path: str | FsPath, max_bytes: int = MAX_BYTES) -> tuple[Asm | None, list[Diagnostic]]:
-    """Read an ASM file; see `read_bytes`."""
-    file = str(path)
+def read_file(path: str | FsPath, max_bytes: int = MAX_BYTES) -> tuple[bytes | None, list[Diagnostic]]:
+    """The bytes of an ASM file (at most max_bytes + 1, so admit can refuse a larger one)."""
     try:
         with open(path, "rb") as fh:
-            raw = fh.read(max_bytes + 1)
+            return fh.read(max_bytes + 1), []
     except OSError as err:
-        return None, [Diagnostic(UNREADABLE, f"cannot read the file: {err.strerror}", Span(file))]
-    return read_bytes(raw, file, max_bytes)
+        return None, [Diagnostic(UNREADABLE, f"cannot read the file: {err.strerror}", Span(str(path)))]
+
+
+def load(path: str | FsPath, max_bytes: int = MAX_BYTES) -> tuple[Asm | None, list[Diagnostic]]:
+    """Read an ASM file, unchecked; see `read_bytes`."""
+    raw, diags = read_file(path, max_bytes)
+    if raw is None:
+        return None, diags
+    return read_bytes(raw, str(path), max_bytes)
 
 
 def source_line(file: str, line: int) -> str:

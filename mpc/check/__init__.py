@@ -5,11 +5,13 @@ from __future__ import annotations
 from pathlib import Path
 
 from mpc.asm.model import Asm
+from mpc.asm.source import MAX_BYTES
 from mpc.diagnostics import Diagnostic, Severity, finalize
 
 
 def check_asm(asm: Asm) -> list[Diagnostic]:
-    """Graph and parameter diagnostics of a model (schema diagnostics come with reading)."""
+    """Graph and parameter diagnostics of a model (the schema is checked on its plain data:
+    `check_bytes`)."""
     from mpc.check import graph, params
 
     g = graph.state_graph(asm)
@@ -23,13 +25,28 @@ def check_asm(asm: Asm) -> list[Diagnostic]:
     return out
 
 
+def check_bytes(raw: bytes, file: str, max_bytes: int = MAX_BYTES) -> tuple[Asm | None, list[Diagnostic]]:
+    """Read and check an ASM's bytes: reading, then the schema on the plain data, then the graph
+    and parameter checks on the model (None if unreadable); diagnostics unsorted."""
+    from mpc.asm.read import parse_bytes
+    from mpc.check.schema import schema_diagnostics
+
+    data, spans, diags = parse_bytes(raw, file, max_bytes)
+    if data is None:
+        return None, diags
+    diags = diags + list(schema_diagnostics(data, spans))
+    asm = Asm.from_data(data, spans)
+    return asm, diags + check_asm(asm)
+
+
 def validate_file(path: str | Path, strict: bool = False) -> tuple[Asm | None, list[Diagnostic]]:
     """Read and check one file: the model (None if unreadable) and all its diagnostics, sorted."""
-    from mpc.asm import load
+    from mpc.asm.read import read_file
 
-    asm, diags = load(path)
-    if asm is not None:
-        diags = diags + check_asm(asm)
+    raw, diags = read_file(path)
+    asm = None
+    if raw is not None:
+        asm, diags = check_bytes(raw, str(path))
     if strict:
         diags = [
             Diagnostic(d.code, d.message, d.span, d.hint, d.notes, Severity.ERROR)
