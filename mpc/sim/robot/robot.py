@@ -56,9 +56,9 @@ def resolve_urdf(urdf: str, base_dir: Path) -> str:
     digest = hashlib.sha256(new.encode()).hexdigest()[:16]
     out = Path(tempfile.gettempdir()) / f"mpc-{path.stem}-{digest}.urdf"
     if not out.exists():
-        tmp = out.with_suffix(f".{digest}.tmp")
-        tmp.write_text(new)
-        tmp.replace(out)
+        from mpc.fileio import write_atomic
+
+        write_atomic(out, new)
     return str(out)
 
 
