@@ -16,7 +16,8 @@ from __future__ import annotations
 import argparse
 import statistics
 import time
-from typing import Any
+from collections.abc import Callable
+from typing import Any, TypeVar
 
 from mpc.asm import load
 from mpc.lower import compile_asm, list_embodiments
@@ -24,28 +25,31 @@ from mpc.resources import data_dir
 from mpc.sim.execution import runner
 from mpc.sim.robot.robot import Robot
 from mpc.sim.world import scene
-from mpc.sim.world.world import World
+from mpc.sim.world.world import PhysicsCall, World
+
+T = TypeVar("T")
 
 
-class TimedWorld(World):
-    """A World that measures the CPU time (this thread's, so other load does not count) spent
-    inside stepSimulation and between its calls."""
+class StepTimer:
+    """The CPU time (this thread's, so other load does not count) spent inside a world's
+    stepSimulation and between its calls, from the world's step hooks (attach it before the
+    robot, so its post-step hook runs first, right after the physics)."""
 
-    def __init__(self, *args: Any, **kwargs: Any) -> None:
-        super().__init__(*args, **kwargs)
-        raw, clock = self._step, time.thread_time
-        self.physics = 0.0
-        self.first = self.last = None
+    def __init__(self, world: World) -> None:
+        self.physics, self.started = 0.0, 0.0
+        self.first: float | None = None
+        self.last: float | None = None
+        world.add_pre_step(self._before)
+        world.add_post_step(self._after)
 
-        def timed() -> None:
-            t = clock()
-            raw()
-            self.last = clock()
-            self.physics += self.last - t
-            if self.first is None:
-                self.first = t
+    def _before(self) -> None:
+        self.started = time.thread_time()
+        if self.first is None:
+            self.first = self.started
 
-        self._step = timed
+    def _after(self) -> None:
+        self.last = time.thread_time()
+        self.physics += self.last - self.started
 
     def split(self) -> float:
         """CPU time from the first step to the last over the CPU time inside the steps."""
@@ -53,57 +57,17 @@ class TimedWorld(World):
         return (self.last - self.first) / self.physics
 
 
-COMMANDS = ("setJointMotorControl2", "setJointMotorControlArray", "changeDynamics",
-            "changeConstraint", "resetJointState", "resetBasePositionAndOrientation")
+def run_in(instrument: Callable[[World], T], bundle: dict[str, Any]) -> tuple[dict[str, Any], T]:
+    """Run the bundle with `instrument` attached to the runner's world (runner.run's on_world);
+    the trace and what `instrument` returned."""
+    made: list[T] = []
+    trace = runner.run(bundle, on_world=lambda world: made.append(instrument(world)))
+    return trace, made[0]
 
 
-class RecordingWorld(World):
-    """A World that logs, in order, every physics step and every command that changes the
-    simulation (motor commands, dynamics, resets). Replaying the log in a fresh world gives the
-    same physics without any controller, sensor, detector or runner code."""
-
-    def __init__(self, *args: Any, **kwargs: Any) -> None:
-        super().__init__(*args, **kwargs)
-        self.log: list[tuple[str, tuple[Any, ...], dict[str, Any]]] = []
-        raw = self._step
-
-        def step() -> None:
-            self.log.append(("stepSimulation", (), {}))
-            raw()
-
-        self._step = step
-        for name in COMMANDS:
-            setattr(self.fast, name, self._recorder(name, getattr(self.fast, name)))
-
-    def _recorder(self, name: str, real: Any) -> Any:
-        def call(*args: Any, **kwargs: Any) -> Any:
-            self.log.append((name, args, kwargs))
-            return real(*args, **kwargs)
-
-        return call
-
-
-def run_in(world_class: type[World], bundle: dict[str, Any]) -> tuple[dict[str, Any], Any]:
-    """Run the bundle with the runner building a `world_class` world; the trace and the world."""
-    worlds: list[World] = []
-
-    def make(*args: Any, **kwargs: Any) -> World:
-        worlds.append(world_class(*args, **kwargs))
-        return worlds[-1]
-
-    saved = runner.World
-    runner.World = make  # type: ignore[assignment, misc]
-    try:
-        trace = runner.run(bundle)
-    finally:
-        runner.World = saved  # type: ignore[misc]
-    return trace, worlds[0]
-
-
-def record(bundle: dict[str, Any]) -> tuple[dict[str, Any], list[Any]]:
-    """Run the bundle once, logging its physics; the trace and the log."""
-    trace, world = run_in(RecordingWorld, bundle)
-    return trace, world.log
+def record(bundle: dict[str, Any]) -> tuple[dict[str, Any], list[PhysicsCall]]:
+    """Run the bundle once, logging its physics (World.log_physics); the trace and the log."""
+    return run_in(World.log_physics, bundle)
 
 
 def replay(bundle: dict[str, Any], log: list[Any]) -> tuple[float, Any]:
@@ -149,7 +113,7 @@ def bare(bundle: dict[str, Any], ticks: int) -> float:
 
 def in_run_split(bundle: dict[str, Any]) -> float:
     """The runner's cost over its own physics, tick by tick, in one run."""
-    return run_in(TimedWorld, bundle)[1].split()
+    return run_in(StepTimer, bundle)[1].split()
 
 
 def measure(target: str, task: str, repeat: int) -> dict[str, Any]:

@@ -416,3 +416,37 @@ def test_condition_combines_with_negate_and_can_be_forced() -> None:
 def test_unknown_detector_is_named() -> None:
     with pytest.raises(KeyError, match="no detector implementation 'sixth_sense'"):
         make_detector("sixth_sense", {}, FakeRobot())  # type: ignore[arg-type]
+
+
+# --- the world's public hooks (benches) ---------------------------------------------------------
+
+
+def test_a_logged_run_replays_to_the_same_physics() -> None:
+    from mpc.sim.robot.robot import Robot
+    from mpc.sim.world.world import World
+
+    bundle = compiled("grasp_and_lift.xml", "panda")
+    logs: list[Any] = []
+    ticks: list[int] = []
+
+    def instrument(world: World) -> None:
+        assert world.tick == 0
+        logs.append(world.log_physics())
+        world.add_pre_step(lambda: ticks.append(world.tick))
+
+    trace = run(bundle, on_world=instrument)
+    assert trace["outcome"] == "success"
+    [log] = logs
+    steps = [name for name, _, _ in log if name == "stepSimulation"]
+    assert len(steps) == len(ticks) == round(trace["sim_time_s"] * 240)
+    assert ticks == list(range(len(ticks)))
+    assert any(name == "setJointMotorControlArray" for name, _, _ in log)
+    env, _ = scenes.resolve(bundle["asm"], None)
+    with World(scenes.environment(env), seed=0) as fresh:
+        Robot(fresh, bundle["embodiment"]["description"], base_dir=data_dir("embodiments"))
+        for name, args, kwargs in log:
+            getattr(fresh.fast, name)(*args, **kwargs)
+        [(obj, poses)] = trace["objects"].items()
+        replayed = fresh.object_pose(obj)[0]
+    assert poses["final"]["position"][2] - poses["initial"]["position"][2] > 0.05  # lifted
+    assert np.allclose(replayed, poses["final"]["position"], atol=1e-5)

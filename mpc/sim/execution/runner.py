@@ -30,7 +30,7 @@ import math
 import os
 import sys
 import time
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -482,12 +482,15 @@ def run(bundle: dict[str, Any], *, seed: int = 0,
         scene: str | Path | Mapping[str, Any] | None = None, max_time: float = 120.0,
         inject: str | Iterable[str | Injection] = (), record: str | Path | None = None,
         gui: bool = False, noise: Mapping[str, float] | None = None,
-        embodiments_dir: str | Path | None = None) -> dict[str, Any]:
+        embodiments_dir: str | Path | None = None,
+        on_world: Callable[[World], None] | None = None) -> dict[str, Any]:
     """Execute `bundle` in the world of `scene` (a scene file, a scene mapping, or None for the
     bundle's ASM environment) and return its trace (mpc.sim.execution.trace). `inject`: FAULT@STATE[+s]
     items; `record`: a GIF path; `noise`: levels over the scene's (mpc.sim.world.scene);
     `embodiments_dir`: where the embodiment's model lives (default: the installed
-    embodiments). RunError for input that cannot be used; the library never prints."""
+    embodiments); `on_world`: called with the world once it is built, before the robot (benches
+    attach step hooks or World.log_physics here). RunError for input that cannot be used,
+    DiagnosticError for a recording path that cannot be written; the library never prints."""
     data = _verify_bundle(bundle)
     _check_options(seed, max_time, gui)
     if record is not None:
@@ -497,6 +500,8 @@ def run(bundle: dict[str, Any], *, seed: int = 0,
     base = Path(embodiments_dir) if embodiments_dir is not None else data_dir("embodiments")
     world = World(scenes.environment(world_scene), seed=seed, gui=gui)
     try:
+        if on_world is not None:
+            on_world(world)
         execution = _setup(world, data, world_scene, levels, base, record=record, gui=gui,
                            max_time=max_time, injections=injections)
         names = _tracked(world, world_scene)

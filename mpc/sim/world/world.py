@@ -7,7 +7,7 @@ import ctypes
 import functools
 import os
 import sys
-from collections.abc import Callable, Iterator, Mapping
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -86,6 +86,20 @@ def load_scene(scene: Mapping[str, Any] | str | Path | None) -> dict[str, Any]:
     return data
 
 
+PhysicsCall = tuple[str, tuple[Any, ...], dict[str, Any]]
+# The calls that change the simulation (World.log_physics): motor commands, dynamics, resets.
+PHYSICS_COMMANDS = ("setJointMotorControl2", "setJointMotorControlArray", "changeDynamics",
+                    "changeConstraint", "resetJointState", "resetBasePositionAndOrientation")
+
+
+def _logged(log: list[PhysicsCall], name: str, real: Callable[..., Any]) -> Callable[..., Any]:
+    def call(*args: Any, **kwargs: Any) -> Any:
+        log.append((name, args, kwargs))
+        return real(*args, **kwargs)
+
+    return call
+
+
 class World:
     """One deterministic physics world (240 Hz) built from an ASM environment."""
 
@@ -107,6 +121,7 @@ class World:
         self.objects: dict[str, int] = {}
         self.obstacles: dict[str, int] = {}
         self.table_id: int | None = None
+        self._pre_step: list[Callable[[], None]] = []
         self._post_step: list[Callable[[], None]] = []
         self._configure(solver_iterations)
         self.environment = load_scene(scene)
@@ -194,12 +209,30 @@ class World:
             raise ValueError(f"unknown object shape {shape!r}")
         return col, vis
 
+    def add_pre_step(self, hook: Callable[[], None]) -> None:
+        """Call `hook` right before every physics step (benches time or log the physics here)."""
+        self._pre_step.append(hook)
+
     def add_post_step(self, hook: Callable[[], None]) -> None:
-        """Call `hook` after every physics step (robots refresh their sensors here)."""
+        """Call `hook` after every physics step, in the order added (robots refresh their
+        sensors here)."""
         self._post_step.append(hook)
+
+    def log_physics(self, commands: Sequence[str] = PHYSICS_COMMANDS) -> list[PhysicsCall]:
+        """From now on, log in order every physics step and every call of `commands` made
+        through `fast`, as (name, args, kwargs): replaying the log in a fresh world of the same
+        scene and robot gives the same physics. Call it before the robot is built. Returns the
+        log, which grows as the world runs."""
+        log: list[PhysicsCall] = []
+        self.add_pre_step(lambda: log.append(("stepSimulation", (), {})))
+        for name in commands:
+            setattr(self.fast, name, _logged(log, name, getattr(self.fast, name)))
+        return log
 
     def step(self) -> None:
         """Advance the physics by one tick and refresh every registered sensor."""
+        for hook in self._pre_step:
+            hook()
         self._step()
         self.tick += 1
         for hook in self._post_step:
