@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import copy
 import math
 import shutil
 from pathlib import Path
@@ -23,7 +22,7 @@ from mpc.lower import (
     portability,
     targets,
 )
-from mpc.lower.embodiment import EmbodimentError, parse_embodiment
+from mpc.lower.embodiment import EmbodimentError, description, parse_embodiment
 from mpc.lower.geometry import quat_from_euler_deg
 from mpc.lower.report import explain_text, portability_text, targets_text
 from mpc.lower.translator import TranslationError, check_rules
@@ -306,7 +305,7 @@ def test_waypoint_outside_workspace() -> None:
 
 
 def _edited(tmp_path: Path, name: str, edit: Any) -> str:
-    data = yaml.safe_load((data_dir("embodiments") / f"{name}.yaml").read_text())
+    data = description(name)
     edit(data)
     path = tmp_path / f"{name}_edited.yaml"
     path.write_text(yaml.safe_dump(data))
@@ -361,8 +360,7 @@ def test_invalid_description_points_at_the_line() -> None:
 
 
 def test_description_cross_references() -> None:
-    data = yaml.safe_load((data_dir("embodiments") / "melfa.yaml").read_text())
-    broken = copy.deepcopy(data)
+    broken = description("melfa")
     broken["primitives"]["grasp"]["controller"] = "gripper"
     broken["hand"]["fallbacks"]["hook"] = "spherical"
     _, diags = parse_embodiment(yaml.safe_dump(broken).encode(), "m.yaml")

@@ -34,11 +34,13 @@ import numpy as np
 
 from mpc.asm.model import Asm, SpanTable
 from mpc.experiment.campaign import Progress, run_campaign
-from mpc.experiment.grasp import OBJECTS, description, idle
+from mpc.experiment.grasp import OBJECTS
 from mpc.experiment.plots import mean_std_chart
 from mpc.fileio import write_atomic
 from mpc.lower import compile_asm
+from mpc.lower.embodiment import description
 from mpc.sim.execution.runner import DEFAULT_HARDWARE, Execution
+from mpc.sim.execution.sequence import idle
 from mpc.sim.robot.robot import Robot
 from mpc.sim.world.world import World, pb
 

@@ -18,14 +18,14 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import yaml
 
 from mpc.experiment.campaign import Progress, run_campaign
 from mpc.experiment.plots import bar_chart
 from mpc.fileio import write_atomic
-from mpc.resources import data_dir
+from mpc.lower.embodiment import description
 from mpc.sim.execution.controllers.base import Status
 from mpc.sim.execution.sequence import drive as run_one
+from mpc.sim.execution.sequence import idle
 from mpc.sim.robot.robot import Robot
 from mpc.sim.world.world import World, pb
 
@@ -69,18 +69,6 @@ def drive(world: Any, robot: Any, impl: str, params: Mapping[str, Any], log: lis
     """Run one controller until it ends or `max_time` passes; its status ('timeout' if cut)."""
     status = run_one(world, robot, impl, params, log, max_time)
     return "timeout" if status is Status.RUNNING else status.value
-
-
-def idle(world: Any, seconds: float) -> None:
-    """Step the world with no controller (the last commands persist)."""
-    for _ in range(round(seconds / world.dt)):
-        world.step()
-
-
-def description(name: str) -> dict[str, Any]:
-    """An embodiment description by name."""
-    data: dict[str, Any] = yaml.safe_load((data_dir("embodiments") / f"{name}.yaml").read_text())
-    return data
 
 
 def controller_defaults(desc: Mapping[str, Any], name: str) -> dict[str, Any]:

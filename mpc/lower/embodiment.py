@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import hashlib
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
@@ -110,6 +111,13 @@ def require(target: str) -> Embodiment:
     if embodiment is None:
         raise EmbodimentError(diags)
     return embodiment
+
+
+def description(target: str) -> dict[str, Any]:
+    """The validated description of `target` as plain data (the YAML), a fresh copy the caller
+    may change; raises EmbodimentError when it cannot be loaded. Simulations, experiments and
+    tests load descriptions through this, never from the YAML files directly."""
+    return copy.deepcopy(dict(require(target).data))
 
 
 def parse_embodiment(raw: bytes, file: str) -> tuple[Embodiment | None, list[Diagnostic]]:

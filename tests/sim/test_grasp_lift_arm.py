@@ -6,9 +6,8 @@ from typing import Any
 
 import numpy as np
 import pytest
-import yaml
 
-from mpc.resources import data_dir
+from mpc.lower.embodiment import description
 from mpc.sim.execution.controllers.base import Status
 from mpc.sim.execution.sequence import idle, run_sequence
 from mpc.sim.robot.robot import Robot, quat_multiply
@@ -20,10 +19,6 @@ TABLE = {"position": [0.3, 0.5], "size": [1.0, 1.0], "height": 0.0}
 DOWN = [0.7071068, 0.7071068, 0.0, 0.0]  # tool z down, tool x along task +y
 GRASP_Z = 0.07  # tool height: the palm clears the 10 cm box top, the fingertips the table
 ARMS = ["melfa", "panda"]
-
-
-def description(name: str) -> dict[str, Any]:
-    return yaml.safe_load((data_dir("embodiments") / f"{name}.yaml").read_text())
 
 
 def approach_and_grasp() -> list[tuple[str, dict[str, Any]]]:

@@ -6,11 +6,11 @@ from typing import Any
 
 import numpy as np
 import pytest
-import yaml
 
 from mpc.asm.defaults import environment_or_default
 from mpc.asm.read import load
 from mpc.lower import compile_asm
+from mpc.lower.embodiment import description
 from mpc.resources import data_dir
 from mpc.sim.execution.controllers.base import Status
 from mpc.sim.execution.sequence import idle, run_sequence
@@ -27,13 +27,13 @@ ABOVE = 0.25                 # tool 15 cm above the box top
 Step = tuple[str, dict[str, Any]]
 
 
-def description() -> dict[str, Any]:
-    return yaml.safe_load((data_dir("embodiments") / "uji.yaml").read_text())
+def uji() -> dict[str, Any]:
+    return description("uji")
 
 
 def rig(objects: list[dict[str, Any]]) -> tuple[World, Robot]:
     world = World({"surface": TABLE, "objects": objects}, seed=0)
-    return world, Robot(world, description())
+    return world, Robot(world, uji())
 
 
 def run(world: World, robot: Robot, steps: list[Any], log: list[str],
@@ -92,7 +92,7 @@ def test_home_and_workspace_are_reachable_pointing_down() -> None:
     pos, quat = robot.tool_pose()
     assert pos == pytest.approx([0.2, 0.5, 0.35], abs=0.005)
     assert quat_to_matrix(quat)[:, 2] == pytest.approx([0, 0, -1], abs=5e-3)
-    ws = description()["workspace"]
+    ws = uji()["workspace"]
     for corner in np.array(np.meshgrid(*zip(ws["min"], ws["max"], strict=True))).T.reshape(-1, 3):
         assert robot.ik(corner, DOWN) is not None, corner
     world.close()
@@ -219,7 +219,7 @@ def test_compiled_task_runs_on_uji(task: str) -> None:
     assert bundle is not None, diags
     env = environment_or_default(bundle["asm"])
     world = World(env, seed=0)
-    robot = Robot(world, description())
+    robot = Robot(world, uji())
     log: list[str] = []
     assert follow_success(world, robot, bundle["fsm"], log) == "success_end", log
     obj = env["objects"][0]

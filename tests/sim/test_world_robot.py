@@ -8,9 +8,8 @@ from typing import Any
 
 import numpy as np
 import pytest
-import yaml
 
-from mpc.resources import data_dir
+from mpc.lower.embodiment import description
 from mpc.sim.execution.controllers.base import CONTROLLERS, Context, Status, make_controller
 from mpc.sim.robot.hands import ParallelHand, make_hand
 from mpc.sim.robot.robot import Robot, quat_to_matrix
@@ -23,10 +22,6 @@ SCENE = {"surface": {"position": [0.3, 0.5], "size": [1.0, 1.0], "height": 0.0},
          "obstacles": [{"name": "wall", "shape": "box", "size": [0.02, 0.3, 0.1],
                         "position": [0.6, 0.6, 0.05]}]}
 ARMS = ["melfa", "panda"]
-
-
-def description(name: str) -> dict[str, Any]:
-    return yaml.safe_load((data_dir("embodiments") / f"{name}.yaml").read_text())
 
 
 @pytest.fixture(params=ARMS)
