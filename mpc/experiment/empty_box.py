@@ -219,7 +219,6 @@ class Rig:
         self.hardware = (self.desc.get("events") or {}).get("hardware_failure") or \
             DEFAULT_HARDWARE
         self.sim_budget = 90.0
-        self._bundles: dict[str, dict[str, Any]] = {}
         c, body = self.world.client, self.robot.id
         hand = range(self.robot.flange_link + 1, c.getNumJoints(body))  # links past the flange
         lowest = min(c.getAABB(body, k)[0][2] for k in hand)

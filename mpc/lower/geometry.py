@@ -6,7 +6,6 @@ import math
 from collections.abc import Sequence
 
 Vec = tuple[float, float, float]
-Quat = tuple[float, float, float, float]
 
 
 def _round(values: Sequence[float]) -> list[float]:

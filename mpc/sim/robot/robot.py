@@ -15,17 +15,14 @@ from mpc.resources import data_dir
 from mpc.sim.robot.hands import make_hand
 from mpc.sim.robot.kinematics import (  # re-exported: controllers use them through robot
     Chain,
-    quat_conjugate,
     quat_multiply,
-    quat_slerp,
     quat_to_matrix,
     rotation_error,
 )
 from mpc.sim.robot.sensors import TactilePads, WristFT
 from mpc.sim.world.world import World, _quiet_stdout, pb, pybullet_data, quat_from_degrees
 
-__all__ = ["Robot", "quat_conjugate", "quat_multiply", "quat_slerp", "quat_to_matrix",
-           "resolve_urdf", "rotation_error"]
+__all__ = ["Robot", "quat_multiply", "quat_to_matrix", "resolve_urdf", "rotation_error"]
 
 Pose = tuple[np.ndarray, np.ndarray]
 _PACKAGE_RE = re.compile(r"package://([^/\"']+)/")
@@ -155,7 +152,6 @@ class Robot:
         self._reaction: tuple[float, ...] = (0.0,) * 6
         self._q = np.zeros(len(movable))
         self._qd = np.zeros(len(movable))
-        self._tau = np.zeros(len(movable))
 
     def joint_index(self, name: str) -> int:
         """Joint index by URDF name."""
@@ -204,8 +200,8 @@ class Robot:
         n = len(self.movable)
         if len(states) > n:
             self._reaction = states[-1][2]
-        q, qd, _, tau = zip(*states[:n], strict=True)
-        self._q, self._qd, self._tau = np.array(q), np.array(qd), np.array(tau)
+        q, qd, _, _ = zip(*states[:n], strict=True)
+        self._q, self._qd = np.array(q), np.array(qd)
         self._tick = self.world.tick
 
     def _fresh(self) -> None:
@@ -224,12 +220,6 @@ class Robot:
         self._fresh()
         return self._qd
 
-    @property
-    def tau_all(self) -> np.ndarray:
-        """Applied motor efforts of every movable joint (last step)."""
-        self._fresh()
-        return self._tau
-
     def reaction(self) -> tuple[float, ...]:
         """The wrist sensor joint's reaction wrench of the last step (raw pybullet order)."""
         self._fresh()
@@ -238,14 +228,6 @@ class Robot:
     def joint_positions(self) -> np.ndarray:
         """Arm joint positions (rad)."""
         return self.q_all[self._arm_cols]
-
-    def joint_velocities(self) -> np.ndarray:
-        """Arm joint velocities (rad/s)."""
-        return self.qd_all[self._arm_cols]
-
-    def joint_efforts_applied(self) -> np.ndarray:
-        """Arm motor torques applied in the last step (N m)."""
-        return self.tau_all[self._arm_cols]
 
     def tool_pose(self) -> Pose:
         """Tool frame position and quaternion [x, y, z, w] in the task frame."""

@@ -246,10 +246,6 @@ class World:
         pos, orn = self.client.getBasePositionAndOrientation(body)
         return np.array(pos), np.array(orn)
 
-    def body_id(self, name: str) -> int:
-        """The body id of an object or obstacle by name."""
-        return self.objects.get(name, self.obstacles.get(name, -1))
-
     def close(self) -> None:
         """Disconnect the physics client."""
         with contextlib.suppress(Exception):
