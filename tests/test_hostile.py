@@ -69,7 +69,7 @@ def test_files_over_the_size_limit_are_refused_with_the_limit_named() -> None:
         (b"statemachine: 3\n", "x.yaml", "MPC011"),
         (b"statemachine: {states: 1, transitions: x}\n", "x.yaml", "MPC203"),
         (b"statemachine: {states: [{name: a, type: move, movement: .nan}], transitions: []}\n",
-         "x.yaml", "MPC203"),
+         "x.yaml", "MPC012"),  # NaN is refused by the reader, before the schema sees it
     ],
 )
 def test_broken_input_gets_a_diagnostic(raw: bytes, name: str, code: str) -> None:

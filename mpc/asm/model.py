@@ -10,53 +10,7 @@ from typing import Any
 
 from mpc.asm.vocabulary import TERMINALS
 from mpc.diagnostics import Span
-
-Path = tuple[object, ...]  # a JSON path into the canonical data: ("states", 0, "movement")
-
-
-class SpanTable:
-    """Spans of the canonical data, keyed by JSON path; lookups fall back to the nearest parent.
-
-    A reader may store a Span, or (cheaper, resolved only when asked) a byte offset into its
-    source, or an (offset, attribute) pair for an XML attribute of the element at that offset.
-    """
-
-    def __init__(self, file: str, spans: dict[Path, Any] | None = None, source: Any = None,
-                 refine: Any = None) -> None:
-        self.file = file
-        self.spans: dict[Path, Any] = spans if spans is not None else {}
-        self.source = source
-        self.refine = refine  # (offset, rest of path) -> offset, for readers that record coarsely
-        self.detail: Any = None  # path -> Span | None: finer spans recorded on demand
-
-    def __setitem__(self, path: Path, span: Any) -> None:
-        self.spans[path] = span
-
-    def at(self, path: Path) -> Span:
-        full = tuple(path)
-        if self.detail is not None and full not in self.spans:
-            while full:
-                found = self.detail(full)
-                if found is not None:
-                    return found
-                full = full[:-1]
-            full = tuple(path)
-        path = full
-        while path:
-            if path in self.spans:
-                break
-            path = path[:-1]
-        value = self.spans.get(path, Span(self.file, 1, 1))
-        if self.refine is not None and isinstance(value, int) and len(path) < len(full):
-            value = self.refine(value, full[len(path):])
-        return self._resolve(value)
-
-    def _resolve(self, value: Any) -> Span:
-        if isinstance(value, Span):
-            return value
-        if isinstance(value, int):
-            return self.source.span(value)
-        return self.source.attribute_span(*value)
+from mpc.strictload import Path, SpanTable  # the shared loader's span table, used by both readers
 
 
 @dataclass(frozen=True)

@@ -7,7 +7,7 @@ from typing import Any
 
 from mpc.asm.model import Asm, SpanTable
 from mpc.asm.source import MAX_BYTES, Source, admit
-from mpc.diagnostics import UNKNOWN_FORMAT, UNREADABLE, Diagnostic, Span
+from mpc.diagnostics import UNKNOWN_FORMAT, Diagnostic, Span
 
 XML_SUFFIXES = (".xml", ".asm")
 YAML_SUFFIXES = (".yaml", ".yml")
@@ -57,13 +57,14 @@ def read_bytes(raw: bytes, file: str, max_bytes: int = MAX_BYTES) -> tuple[Asm |
 
 def load(path: str | FsPath, max_bytes: int = MAX_BYTES) -> tuple[Asm | None, list[Diagnostic]]:
     """Read an ASM file; see `read_bytes`."""
-    file = str(path)
+    from mpc.diagnostics import DiagnosticError
+    from mpc.strictload import read_bounded
+
     try:
-        with open(path, "rb") as fh:
-            raw = fh.read(max_bytes + 1)
-    except OSError as err:
-        return None, [Diagnostic(UNREADABLE, f"cannot read the file: {err.strerror}", Span(file))]
-    return read_bytes(raw, file, max_bytes)
+        raw = read_bounded(path, max_bytes, "task file")
+    except DiagnosticError as err:
+        return None, list(err.diagnostics)
+    return read_bytes(raw, str(path), max_bytes)
 
 
 def source_line(file: str, line: int) -> str:

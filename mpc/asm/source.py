@@ -10,8 +10,9 @@ from functools import cache
 from typing import Any
 
 from mpc.diagnostics import BAD_ENCODING, FILE_TOO_LARGE, Diagnostic, Span
+from mpc.strictload import MAX_ASM_BYTES
 
-MAX_BYTES = 64 * 1024 * 1024  # refuse files above 64 MiB (the 100,000-state benchmark is ~20 MiB)
+MAX_BYTES = MAX_ASM_BYTES  # the limit and its reason: mpc/strictload.py
 
 
 @dataclass

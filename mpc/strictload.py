@@ -1,0 +1,464 @@
+"""Reading untrusted files, shared by every stage: bounded reads, strict YAML and JSON, spans.
+
+Every file mpc reads (ASMs, embodiment descriptions, scenes, bundles, traces, campaign files) comes
+through here, so every reader refuses the same things the same way, as coded diagnostics:
+oversized input (checked before the whole file is read, so `/dev/zero` costs `max_bytes`), bytes
+that are not UTF-8, YAML tags and aliases (no alias bomb can expand), duplicate keys, nesting
+deeper than `MAX_DEPTH` (no RecursionError), integers longer than `MAX_INT_DIGITS` digits, NaN
+and infinity. The loaders return plain data (dict, list, str, int, float, bool, None) and a
+`SpanTable` (JSON path -> Span, falling back to the nearest recorded ancestor).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import re
+import stat
+import sys
+from dataclasses import dataclass
+from typing import Any
+
+from mpc.diagnostics import (
+    BAD_ENCODING,
+    BAD_KEY,
+    BAD_NUMBER,
+    DUPLICATE_KEY,
+    FILE_TOO_LARGE,
+    FORBIDDEN,
+    JSON_SYNTAX,
+    TOO_DEEP,
+    UNREADABLE,
+    YAML_SYNTAX,
+    Diagnostic,
+    DiagnosticError,
+    Span,
+)
+
+Path = tuple[object, ...]  # a JSON path into plain data: ("states", 0, "movement")
+
+MiB = 1 << 20
+# Limits, each with its reason. A file over its limit is refused before it is read in full.
+MAX_ASM_BYTES = 64 * MiB  # the 100,000-state benchmark ASM is 34 MiB (XML), 28 MiB (YAML)
+MAX_DESCRIPTION_BYTES = 1 * MiB  # embodiment descriptions and scenes: the shipped ones are < 20 KiB
+MAX_BUNDLE_BYTES = 512 * MiB  # the 100,000-state benchmark bundle is 316 MB (bench/compile.py)
+MAX_TRACE_BYTES = 64 * MiB  # a trace lists visits and transitions: a 120 s run writes < 100 KiB
+MAX_CAMPAIGN_BYTES = 256 * MiB  # results.jsonl: one ~1 KiB line a trial; 100,000 trials is 100 MiB
+MAX_DEPTH = 64  # nesting of lists and mappings: ASMs, bundles and traces need about 10
+MAX_INT_DIGITS = 64  # an integer longer than this is not a seed, count or index (2**64 has 20)
+_CHUNK = 1 * MiB  # what a pipe or device is read in
+
+
+# --- span table ---------------------------------------------------------------------------------
+class SpanTable:
+    """Spans of plain data, keyed by JSON path; lookups fall back to the nearest parent.
+
+    A reader may store a Span, or (cheaper, resolved only when asked) a byte offset into its
+    source, or an (offset, attribute) pair for an XML attribute of the element at that offset.
+    """
+
+    def __init__(self, file: str, spans: dict[Path, Any] | None = None, source: Any = None,
+                 refine: Any = None) -> None:
+        self.file = file
+        self.spans: dict[Path, Any] = spans if spans is not None else {}
+        self.source = source
+        self.refine = refine  # (offset, rest of path) -> offset, for readers that record coarsely
+        self.detail: Any = None  # path -> Span | None: finer spans recorded on demand
+
+    def __setitem__(self, path: Path, span: Any) -> None:
+        self.spans[path] = span
+
+    def at(self, path: Path) -> Span:
+        full = tuple(path)
+        if self.detail is not None and full not in self.spans:
+            while full:
+                found = self.detail(full)
+                if found is not None:
+                    return found
+                full = full[:-1]
+            full = tuple(path)
+        path = full
+        while path:
+            if path in self.spans:
+                break
+            path = path[:-1]
+        value = self.spans.get(path, Span(self.file, 1, 1))
+        if self.refine is not None and isinstance(value, int) and len(path) < len(full):
+            value = self.refine(value, full[len(path):])
+        return self._resolve(value)
+
+    def _resolve(self, value: Any) -> Span:
+        if isinstance(value, Span):
+            return value
+        if isinstance(value, int):
+            return self.source.span(value)
+        return self.source.attribute_span(*value)
+
+
+@dataclass(frozen=True)
+class Loaded:
+    """What a loader returns: the plain data and where each part of it was written."""
+
+    data: Any
+    spans: SpanTable
+
+
+# --- bytes --------------------------------------------------------------------------------------
+def _refuse(code: Any, message: str, span: Span, hint: str | None = None) -> DiagnosticError:
+    return DiagnosticError(Diagnostic(code, message, span, hint))
+
+
+def too_large(file: str, size: int | None, max_bytes: int, what: str) -> DiagnosticError:
+    size_text = f"{size:,} bytes" if size is not None else "more than that"
+    return _refuse(FILE_TOO_LARGE, f"the {what} is {size_text}, over the limit of {max_bytes:,} bytes "
+                   f"({_human(max_bytes)})", Span(file),
+                   f"a {what} is at most {_human(max_bytes)}; check that this is the right file")
+
+
+def _human(n: int) -> str:
+    return f"{n / MiB:g} MiB" if n >= MiB else f"{n:,} bytes"
+
+
+def read_bounded(path: str | os.PathLike[str], max_bytes: int, what: str) -> bytes:
+    """The bytes of `path`, refused (DiagnosticError) when there are more than `max_bytes`.
+
+    A regular file's size is checked before reading; a pipe or device (`<(cat b.json)`,
+    `/dev/zero`) is read in chunks up to `max_bytes + 1`, so it is read once and never beyond
+    the limit. Directories and unreadable files are refused with MPC007.
+    """
+    file = os.fspath(path)
+    file = file if isinstance(file, str) else file.decode("utf-8", "replace")
+    try:
+        with open(file, "rb", buffering=0) as fh:
+            info = os.fstat(fh.fileno())
+            if stat.S_ISREG(info.st_mode) and info.st_size > max_bytes:
+                raise too_large(file, info.st_size, max_bytes, what)
+            first = min(info.st_size + 1, max_bytes + 1) if stat.S_ISREG(info.st_mode) else _CHUNK
+            chunks, total = [], 0
+            while total <= max_bytes:
+                chunk = fh.read(min(first if not chunks else _CHUNK, max_bytes + 1 - total))
+                if not chunk:
+                    break
+                chunks.append(chunk)
+                total += len(chunk)
+    except IsADirectoryError:
+        raise _refuse(UNREADABLE, f"'{file}' is a directory, not a {what}", Span(file),
+                      f"give the path of a {what}") from None
+    except OSError as err:
+        raise _refuse(UNREADABLE, f"cannot read the {what}: {err.strerror or err}", Span(file),
+                      "check the path and its permissions") from None
+    if total > max_bytes:
+        raise too_large(file, None, max_bytes, what)
+    return b"".join(chunks)
+
+
+def decode_utf8(raw: bytes, file: str) -> str:
+    """`raw` as text; MPC002 at the first byte that is not UTF-8."""
+    try:
+        return raw.decode("utf-8")
+    except UnicodeDecodeError as err:
+        line = raw.count(b"\n", 0, err.start) + 1
+        start = raw.rfind(b"\n", 0, err.start) + 1
+        col = len(raw[start:err.start].decode("utf-8", "replace")) + 1
+        msg = f"invalid UTF-8: byte 0x{raw[err.start]:02x} cannot start or continue a character"
+        raise _refuse(BAD_ENCODING, msg, Span(file, line, col), "save the file as UTF-8") from None
+
+
+# --- YAML ---------------------------------------------------------------------------------------
+_CORE = "tag:yaml.org,2002:"
+_PLAIN = {_CORE + t for t in ("str", "int", "float", "bool", "null")}
+_COLLECTIONS = {_CORE + "map", _CORE + "seq"}
+
+
+def _yaml() -> Any:
+    """PyYAML, imported on first use (a command that reads no YAML does not pay for it)."""
+    import yaml
+
+    return yaml
+
+
+class Refused(Exception):
+    """A builder's fatal refusal (tag, alias, depth, number, key): reading stops here."""
+
+    def __init__(self, diagnostic: Diagnostic) -> None:
+        super().__init__(diagnostic.message)
+        self.diagnostic = diagnostic
+
+
+class Builder:
+    """Builds plain data straight from the parser's events (no node tree), recording spans.
+
+    Tags other than the core scalars, lists and mappings are refused, and so are aliases: with
+    no node tree and no aliases, memory follows the data and an alias bomb cannot expand.
+    Nesting past `max_depth`, integers past `max_int_digits`, NaN, infinity and keys that are
+    lists or mappings stop the read; duplicate keys are reported (`diags`) and the first kept.
+    Readers that map paths differently (the ASM under `statemachine:`) override `child`.
+    """
+
+    def __init__(self, file: str, depth: int | None = None, *, max_depth: int = MAX_DEPTH,
+                 max_int_digits: int = MAX_INT_DIGITS) -> None:
+        self.depth = depth  # record spans of paths up to this length (None: all)
+        self.file = file
+        self.max_depth = max_depth
+        self.max_int_digits = max_int_digits
+        self.spans = SpanTable(file)
+        self.diags: list[Diagnostic] = []
+        self.yaml = yaml = _yaml()
+        self._resolver = yaml.resolver.Resolver()
+        self._constructor = yaml.constructor.SafeConstructor()
+        self._level = 0
+
+    def mark(self, event: Any) -> Span:
+        m = event.start_mark
+        return Span(self.file, m.line + 1, m.column + 1)
+
+    def child(self, path: Path, key: str) -> Path:
+        """The path of `key` inside the mapping at `path`."""
+        return (*path, key)
+
+    def scalar(self, event: Any) -> Any:
+        yaml = self.yaml
+        tag = event.tag
+        if tag is None or tag == "!":
+            tag = self._resolver.resolve(yaml.ScalarNode, event.value, event.implicit)
+        if tag not in _PLAIN:
+            raise Refused(self._tag_refused(tag, event))
+        if tag == _CORE + "str":
+            value = event.value
+            return sys.intern(value) if len(value) <= 64 else value  # names and enum values repeat
+        if tag == _CORE + "int" and sum(c.isdigit() for c in event.value) > self.max_int_digits:
+            raise Refused(_long_int(self.mark(event), len(event.value), self.max_int_digits))
+        node = yaml.ScalarNode(tag, event.value, event.start_mark, event.end_mark)
+        # the tag's constructor directly: construct_object would keep every node (with its marks)
+        # in the constructor's cache for the whole read
+        value = self._constructor.yaml_constructors[tag](self._constructor, node)
+        if isinstance(value, float) and not math.isfinite(value):
+            raise Refused(_not_finite(self.mark(event), event.value))
+        return value
+
+    def _tag_refused(self, tag: str, event: Any) -> Diagnostic:
+        msg = f"YAML tag '{tag}' is refused: only plain scalars, lists and mappings"
+        return Diagnostic(FORBIDDEN, msg, self.mark(event), "remove the tag")
+
+    def value(self, events: Any, event: Any, path: Path | None) -> Any:
+        """The value starting with `event`, its span recorded at `path` unless the key's was (or
+        `path` is None: mapping keys, skipped duplicates, and numbers in a list, which point at
+        their list)."""
+        yaml = self.yaml
+        number_in_list = (isinstance(event, yaml.ScalarEvent) and path and isinstance(path[-1], int)
+                          and event.implicit[0] and event.value[:1] in "-+.0123456789")
+        if path is not None and not number_in_list and (self.depth is None or len(path) <= self.depth):
+            self.spans.spans.setdefault(path, self.mark(event))
+        if isinstance(event, yaml.AliasEvent):
+            raise Refused(Diagnostic(FORBIDDEN, "YAML aliases are refused", self.mark(event),
+                                     "write the value out; anchors and aliases are not supported"))
+        if isinstance(event, yaml.ScalarEvent):
+            return self.scalar(event)
+        if event.tag not in (None, "!") and event.tag not in _COLLECTIONS:
+            raise Refused(self._tag_refused(event.tag, event))
+        self._level += 1
+        if self._level > self.max_depth:
+            raise Refused(too_deep(self.mark(event), self.max_depth))
+        try:
+            if isinstance(event, yaml.SequenceStartEvent):
+                return self.sequence(events, path)
+            return self.mapping(events, path)
+        finally:
+            self._level -= 1
+
+    def sequence(self, events: Any, path: Path | None) -> list[Any]:
+        yaml = self.yaml
+        out: list[Any] = []
+        for item in iter(lambda: next(events), None):
+            if isinstance(item, yaml.SequenceEndEvent):
+                return out
+            out.append(self.value(events, item, None if path is None else (*path, len(out))))
+        return out  # not reached: the parser ends every sequence it starts
+
+    def mapping(self, events: Any, path: Path | None) -> dict[str, Any]:
+        yaml = self.yaml
+        out: dict[str, Any] = {}
+        for key_event in iter(lambda: next(events), None):
+            if isinstance(key_event, yaml.MappingEndEvent):
+                return out
+            if not isinstance(key_event, yaml.ScalarEvent | yaml.AliasEvent):
+                kind = "list" if isinstance(key_event, yaml.SequenceStartEvent) else "mapping"
+                raise Refused(Diagnostic(BAD_KEY, f"a {kind} used as a mapping key", self.mark(key_event),
+                                         "a key is a plain word; write `name: value`"))
+            key = self.value(events, key_event, None)
+            key = sys.intern(key if isinstance(key, str) else str(key))
+            value_event = next(events)
+            if key in out:
+                self.diags.append(Diagnostic(DUPLICATE_KEY, f"duplicate key '{key}'", self.mark(key_event),
+                                             "each key may appear once in a mapping; remove one of them"))
+                self.value(events, value_event, None)  # read (and checked), not kept
+                continue
+            child = None if path is None else self.child(path, key)
+            if child is not None and (self.depth is None or len(child) <= self.depth):
+                self.spans[child] = self.mark(key_event)
+            out[key] = self.value(events, value_event, child)
+        return out  # not reached: the parser ends every mapping it starts
+
+    def document(self, raw: bytes, root: Path = ()) -> Any:
+        """The one document of `raw` (None when empty); Refused or yaml.YAMLError otherwise."""
+        yaml = self.yaml
+        events = iter(yaml.parse(raw, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader)))
+        documents = []
+        for event in events:
+            if isinstance(event, yaml.StreamStartEvent | yaml.StreamEndEvent | yaml.DocumentEndEvent):
+                continue
+            if isinstance(event, yaml.DocumentStartEvent):
+                if documents:
+                    raise Refused(Diagnostic(YAML_SYNTAX, "more than one YAML document", self.mark(event),
+                                             "a file holds one document: remove the `---` and what follows"))
+                first = next(events)
+                if isinstance(first, yaml.DocumentEndEvent):
+                    continue
+                documents.append(self.value(events, first, root))
+        return documents[0] if documents else None
+
+
+def too_deep(span: Span, max_depth: int) -> Diagnostic:
+    return Diagnostic(TOO_DEEP, f"lists and mappings nested more than {max_depth} deep", span,
+                      f"flatten the structure; mpc reads at most {max_depth} levels")
+
+
+def _long_int(span: Span, digits: int, max_digits: int) -> Diagnostic:
+    return Diagnostic(BAD_NUMBER, f"an integer of {digits:,} digits (the limit is {max_digits})", span,
+                      "write a number of ordinary size")
+
+
+def _not_finite(span: Span, text: str) -> Diagnostic:
+    shown = text if len(text) <= 20 else text[:17] + "..."
+    return Diagnostic(BAD_NUMBER, f"'{shown}' is not a finite number: NaN and infinity are refused",
+                      span, "write a finite number")
+
+
+def yaml_error(err: Any, file: str) -> Diagnostic:
+    """A parser error (a yaml.YAMLError) as MPC004 at its mark."""
+    yaml = _yaml()
+    if isinstance(err, yaml.MarkedYAMLError):
+        mark = err.problem_mark or err.context_mark
+        span = Span(file, mark.line + 1, mark.column + 1) if mark else Span(file)
+        if "maximum nesting depth" in str(err.problem):  # libyaml's own limit (1,000 levels)
+            return too_deep(span, MAX_DEPTH)
+        msg = " ".join(filter(None, [err.context, err.problem])) or "malformed YAML"
+        return Diagnostic(YAML_SYNTAX, msg, span, "fix the YAML syntax at this position")
+    return Diagnostic(YAML_SYNTAX, str(err), Span(file), "save the file as UTF-8 YAML")
+
+
+def load_yaml(raw: bytes, file: str, *, max_depth: int = MAX_DEPTH,
+              max_int_digits: int = MAX_INT_DIGITS) -> Loaded:
+    """Strict YAML: plain data and a span for every key and item; DiagnosticError listing what
+    is refused (bad UTF-8, syntax, tags, aliases, duplicate keys, depth, huge integers, NaN)."""
+    decode_utf8(raw, file)
+    builder = Builder(file, max_depth=max_depth, max_int_digits=max_int_digits)
+    try:
+        data = builder.document(raw)
+    except Refused as refused:
+        raise DiagnosticError([*builder.diags, refused.diagnostic]) from None
+    except builder.yaml.YAMLError as err:
+        raise DiagnosticError([*builder.diags, yaml_error(err, file)]) from None
+    if builder.diags:
+        raise DiagnosticError(builder.diags)
+    return Loaded(data, builder.spans)
+
+
+# --- JSON ---------------------------------------------------------------------------------------
+_STRING = re.compile(rb'"[^"\\]*(?:\\.[^"\\]*)*"', re.DOTALL)
+_NOT_BRACKET = bytes(b for b in range(256) if b not in b"[]{}")
+_OPEN_CLOSE = bytes.maketrans(b"{}", b"[]")
+_RISKY_FLOAT = re.compile(rb"[eE]\+?[0-9]{3,}|[0-9]{300,}")  # could overflow to infinity
+
+
+class _Duplicate(Exception):
+    def __init__(self, key: str) -> None:
+        self.key = key
+
+
+def _pairs(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
+    out = dict(pairs)
+    if len(out) != len(pairs):
+        seen: set[str] = set()
+        raise _Duplicate(next(k for k, _ in pairs if k in seen or seen.add(k)))  # type: ignore[func-returns-value]
+    return out
+
+
+def _constant(name: str) -> Any:
+    raise ValueError(f"mpc-not-finite:{name}")
+
+
+def _finite_float(text: str) -> float:
+    value = float(text)
+    if not math.isfinite(value):
+        raise ValueError(f"mpc-not-finite:{text}")
+    return value
+
+
+def _chars(raw: bytes, pos: int) -> int:
+    """The character offset of byte offset `pos` in the UTF-8 `raw`."""
+    return len(raw[:pos].decode("utf-8", "replace"))
+
+
+def _span_of(text: str, file: str, pos: int) -> Span:
+    line = text.count("\n", 0, pos) + 1
+    return Span(file, line, pos - (text.rfind("\n", 0, pos) + 1) + 1)
+
+
+def json_depth(raw: bytes, limit: int) -> int:
+    """The nesting depth of the JSON `raw`, counted up to `limit + 1` without recursion.
+
+    Strings are cut out, the rest reduced to its brackets; each pass of removing the innermost
+    `[]` pairs takes one level off, so a bomb 100,000 deep costs `limit` passes over its brackets.
+    """
+    brackets = _STRING.sub(b"", raw).translate(_OPEN_CLOSE, _NOT_BRACKET)
+    depth = 0
+    while brackets and depth <= limit:
+        shorter = brackets.replace(b"[]", b"")
+        if len(shorter) == len(brackets):
+            break  # unbalanced: json.loads reports where
+        brackets, depth = shorter, depth + 1
+    return depth
+
+
+def load_json(raw: bytes, file: str, *, max_depth: int = MAX_DEPTH,
+              max_int_digits: int = MAX_INT_DIGITS) -> Loaded:
+    """Strict JSON: plain data; DiagnosticError for bad UTF-8, syntax (at its line:col), duplicate
+    keys, nesting past `max_depth`, integers past `max_int_digits` digits, NaN and infinity.
+
+    The span table records the document only (bundles and traces are written by machines)."""
+    text = decode_utf8(raw, file)
+    spans = SpanTable(file, {(): Span(file)})
+    stripped = _STRING.sub(b"", raw)
+    if json_depth(raw, max_depth) > max_depth:
+        first = re.search(rb"[\[{]", raw)
+        span = _span_of(text, file, _chars(raw, first.start() if first else 0))
+        raise DiagnosticError(too_deep(span, max_depth))
+    long_int = re.compile(rb"(?<![.0-9])[0-9]{%d,}(?![.eE0-9])" % (max_int_digits + 1))
+    found = long_int.search(stripped)
+    if found:
+        where = long_int.search(raw)
+        span = _span_of(text, file, _chars(raw, where.start() if where else 0))
+        raise DiagnosticError(_long_int(span, len(found.group()), max_int_digits))
+    risky = _RISKY_FLOAT.search(stripped) is not None
+    try:
+        data = json.loads(text, object_pairs_hook=_pairs, parse_constant=_constant,
+                          parse_float=_finite_float if risky else None)
+    except _Duplicate as dup:
+        found = list(re.finditer(re.escape(json.dumps(dup.key)) + r"\s*:", text))
+        pos = found[1].start() if len(found) > 1 else 0
+        raise _refuse(DUPLICATE_KEY, f"duplicate key '{dup.key}'", _span_of(text, file, pos),
+                      "each key may appear once in an object; remove one of them") from None
+    except json.JSONDecodeError as err:
+        raise _refuse(JSON_SYNTAX, f"not valid JSON: {err.msg}",
+                      Span(file, err.lineno, err.colno),
+                      "the file is truncated or corrupted; write it again") from None
+    except ValueError as err:
+        message = str(err)
+        if not message.startswith("mpc-not-finite:"):
+            raise
+        shown = message.removeprefix("mpc-not-finite:")
+        pos = text.find(shown)
+        raise DiagnosticError(_not_finite(_span_of(text, file, max(pos, 0)), shown)) from None
+    return Loaded(data, spans)

@@ -1,0 +1,144 @@
+"""The shared strict loader (mpc/strictload.py): bounded reads, strict YAML and JSON, spans."""
+
+from __future__ import annotations
+
+import os
+import time
+from pathlib import Path
+
+import pytest
+
+from mpc import strictload
+from mpc.diagnostics import DiagnosticError, Span
+from mpc.strictload import load_json, load_yaml, read_bounded
+
+
+def refusal(call: object, *args: object, **kwargs: object) -> tuple[str, Span, str | None]:
+    with pytest.raises(DiagnosticError) as info:
+        call(*args, **kwargs)  # type: ignore[operator]
+    d = info.value.diagnostics[0]
+    return d.code.code, d.span, d.hint
+
+
+# --- read_bounded ------------------------------------------------------------------------------
+def test_a_file_within_the_limit_is_read(tmp_path: Path) -> None:
+    path = tmp_path / "a.yaml"
+    path.write_bytes(b"x: 1\n")
+    assert read_bounded(path, 100, "scene file") == b"x: 1\n"
+
+
+def test_a_regular_file_over_the_limit_is_refused_by_its_size(tmp_path: Path) -> None:
+    path = tmp_path / "a.yaml"
+    path.write_bytes(b"#" * 101)
+    code, span, hint = refusal(read_bounded, path, 100, "scene file")
+    assert (code, span) == ("MPC001", Span(str(path)))
+    assert hint and "100 bytes" in hint
+
+
+def test_dev_zero_is_read_only_up_to_the_limit() -> None:
+    start = time.perf_counter()
+    code, span, _ = refusal(read_bounded, "/dev/zero", 4 << 20, "trace")
+    assert (code, span.file) == ("MPC001", "/dev/zero")
+    assert time.perf_counter() - start < 5
+
+
+def test_a_pipe_is_read_once(tmp_path: Path) -> None:
+    read_end, write_end = os.pipe()
+    os.write(write_end, b'{"a": 1}')
+    os.close(write_end)
+    try:
+        assert read_bounded(f"/dev/fd/{read_end}", 100, "bundle") == b'{"a": 1}'
+    finally:
+        os.close(read_end)
+
+
+def test_directories_and_missing_files_are_unreadable(tmp_path: Path) -> None:
+    assert refusal(read_bounded, tmp_path, 100, "scene file")[0] == "MPC007"
+    assert refusal(read_bounded, tmp_path / "none.yaml", 100, "scene file")[0] == "MPC007"
+
+
+# --- YAML --------------------------------------------------------------------------------------
+def test_yaml_gives_plain_data_and_spans() -> None:
+    loaded = load_yaml(b"a:\n  b: [1, 2.5]\n  c: x\n", "s.yaml")
+    assert loaded.data == {"a": {"b": [1, 2.5], "c": "x"}}
+    assert loaded.spans.at(("a", "c")) == Span("s.yaml", 3, 3)
+    assert loaded.spans.at(("a", "c", "deeper")) == Span("s.yaml", 3, 3)  # nearest ancestor
+
+
+@pytest.mark.parametrize(
+    ("raw", "code", "line"),
+    [
+        (b"a: &x [1]\nb: *x\n", "MPC005", 2),
+        (b"a: !!python/object:os.system x\n", "MPC005", 1),
+        (b"a: 1\na: 2\n", "MPC008", 2),
+        (b"a: 1\na: [1, 2]\n", "MPC008", 2),
+        (b"a: 1\na: {b: 1}\n", "MPC008", 2),
+        (b"? [1, 2]\n: x\n", "MPC014", 1),
+        (b"? {a: 1}\n: x\n", "MPC014", 1),
+        (b"a: " + b"[" * 100_000 + b"]" * 100_000 + b"\n", "MPC009", 1),
+        (b"a: " + b"9" * 10_000 + b"\n", "MPC012", 1),
+        (b"a: .nan\n", "MPC012", 1),
+        (b"a:\n  - .inf\n", "MPC012", 2),
+        (b"a: -.Inf\n", "MPC012", 1),
+        (b"a: 1.0e+999\n", "MPC012", 1),
+        (b"a: [1,\n", "MPC004", 2),
+        (b"a: 1\n---\nb: 2\n", "MPC004", 2),
+        (b"a: \xff\n", "MPC002", 1),
+    ],
+)
+def test_yaml_refusals_are_coded_with_a_position(raw: bytes, code: str, line: int) -> None:
+    got, span, hint = refusal(load_yaml, raw, "s.yaml")
+    assert (got, span.file, span.line) == (code, "s.yaml", line)
+    assert hint
+
+
+def test_an_alias_bomb_is_refused_quickly_with_a_short_message() -> None:
+    bomb = b"a: &a [x, x, x, x, x, x, x, x, x]\n" + b"".join(
+        b"%c: &%c [%s]\n" % (98 + i, 98 + i, b",".join([b"*%c" % (97 + i)] * 9)) for i in range(9))
+    start = time.perf_counter()
+    with pytest.raises(DiagnosticError) as info:
+        load_yaml(bomb, "s.yaml")
+    assert time.perf_counter() - start < 1
+    assert info.value.diagnostics[0].code.code == "MPC005"
+    assert len(str(info.value)) < 200
+
+
+def test_every_duplicate_key_is_reported() -> None:
+    with pytest.raises(DiagnosticError) as info:
+        load_yaml(b"a: 1\na: 2\nb: {c: 1, c: 2}\n", "s.yaml")
+    assert [(d.code.code, d.span.line) for d in info.value.diagnostics] == [("MPC008", 2), ("MPC008", 3)]
+
+
+# --- JSON --------------------------------------------------------------------------------------
+def test_json_gives_plain_data() -> None:
+    assert load_json(b'{"a": [1, 2.5, "x", null, true]}', "b.json").data == {"a": [1, 2.5, "x", None, True]}
+
+
+@pytest.mark.parametrize(
+    ("raw", "code", "line", "col"),
+    [
+        (b'{"a": 1,\n "a": 2}', "MPC008", 2, 2),
+        (b'{"a": {"b": 1, "b": 2}}', "MPC008", 1, 16),
+        (b"[" * 100_000 + b"]" * 100_000, "MPC009", 1, 1),
+        (b'{"a": ' + b"9" * 10_000 + b"}", "MPC012", 1, 7),
+        (b'{"a": NaN}', "MPC012", 1, 7),
+        (b'{"a": [1,\n -Infinity]}', "MPC012", 2, 2),
+        (b'{"a": 1e999}', "MPC012", 1, 7),
+        (b'{"a": 1,\n', "MPC013", 2, 1),
+        (b'{"a": "\xff"}', "MPC002", 1, 8),
+    ],
+)
+def test_json_refusals_are_coded_with_a_position(raw: bytes, code: str, line: int, col: int) -> None:
+    got, span, hint = refusal(load_json, raw, "b.json")
+    assert (got, span) == (code, Span("b.json", line, col))
+    assert hint
+
+
+def test_json_strings_do_not_count_as_nesting_or_numbers() -> None:
+    raw = b'{"a": "' + b"[" * 1000 + b"9" * 1000 + b'", "b": "NaN"}'
+    assert load_json(raw, "b.json").data["b"] == "NaN"
+
+
+def test_json_depth_counts_levels() -> None:
+    assert strictload.json_depth(b'{"a": [[1], {"b": []}]}', 64) == 4
+    assert strictload.json_depth(b"[" * 500 + b"]" * 500, 64) == 65
