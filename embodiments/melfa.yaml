@@ -84,6 +84,10 @@ hand:
               cylindrical_preshape: parallel_preshape, cylindrical: parallel,
               spherical_preshape: parallel_preshape, spherical: parallel}
   joints: [finger_left_joint, finger_right_joint]
+  fingers:           # the jaws, each with its joint and tactile pad
+    left: {joints: [finger_left_joint], pad: pad_left}
+    right: {joints: [finger_right_joint], pad: pad_right}
+  opposition: [{sides: [[left], [right]]}]   # the two jaws oppose each other
   # finger joint q = each pad's distance from the grasp centre (m); PG-70 stroke 0 .. 0.034
   shapes: {open: [0.034, 0.034], closed: [0.0, 0.0], parallel_preshape: [0.034, 0.034],
            parallel: [0.0, 0.0]}

@@ -91,6 +91,10 @@ hand:
               spherical_preshape: parallel_preshape, spherical: parallel,
               hook: closed}   # slide presses on the object with the closed fingers
   joints: [panda_finger_joint1, panda_finger_joint2]
+  fingers:           # the jaws, each with its joint and tactile pad
+    left: {joints: [panda_finger_joint1], pad: panda_leftfinger}
+    right: {joints: [panda_finger_joint2], pad: panda_rightfinger}
+  opposition: [{sides: [[left], [right]]}]   # the two jaws oppose each other
   # finger joint q = each finger's opening (m), 0 .. 0.04
   shapes: {open: [0.04, 0.04], closed: [0.0, 0.0], parallel_preshape: [0.04, 0.04],
            parallel: [0.0, 0.0]}

@@ -97,6 +97,18 @@ hand:
   work_points: {closed: [0.0, 0.0, -0.08]}
   joints: [finger_spread_joint, finger1_proximal_joint, finger1_distal_joint,
            finger2_proximal_joint, finger2_distal_joint, finger3_proximal_joint, finger3_distal_joint]
+  # the fingers in order, each with its joints (proximal, distal) and fingertip pad (a tactile pad)
+  fingers:
+    F1: {joints: [finger1_proximal_joint, finger1_distal_joint], pad: finger1_tip}
+    F2: {joints: [finger2_proximal_joint, finger2_distal_joint], pad: finger2_tip}
+    F3: {joints: [finger3_proximal_joint, finger3_distal_joint], pad: finger3_tip}
+  spread: {joint: finger_spread_joint, mirror: finger2_spread_joint}   # turns F1 and F2 together
+  # which touching fingers make an opposed grasp: F3 against F1 or F2; F1 against F2 once the
+  # spread turns them towards each other (rad)
+  opposition:
+    - {sides: [[F3], [F1, F2]]}
+    - {sides: [[F1], [F2]], min_spread: 1.2}
+  rubber_links: [hand_base, finger1_knuckle, finger2_knuckle]   # covered like the fingers
   # joint targets (rad) in `joints` order: [spread, F1 proximal, F1 distal, F2 proximal, F2 distal,
   # F3 proximal, F3 distal]. A grasp shape is where the fingers close to (each stops at contact);
   # distal follows proximal linearly from the preshape to it. Spread 0: F1 and F2 oppose F3.

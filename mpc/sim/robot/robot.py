@@ -65,6 +65,8 @@ def resolve_urdf(urdf: str, base_dir: Path) -> str:
 class Robot:
     """An arm + hand from an embodiment description, placed at its task-frame base pose.
 
+    Hands and sensors see it as a `RobotModel` (mpc.sim.robot.interface).
+
     Readings (joints, tool pose, wrist F/T, pads) are taken lazily, at most once per physics
     tick; commands go straight to pybullet's joint motors and persist until replaced.
     """
@@ -77,6 +79,7 @@ class Robot:
         seed: int | None = None,
     ) -> None:
         self.world = world
+        self.clock = world  # the clock hands and sensors see (RobotModel)
         self.client = world.fast  # the BulletClient's API, bound once per function
         self.description = description
         self.name = str(description.get("name", "robot"))

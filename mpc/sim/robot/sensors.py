@@ -3,14 +3,12 @@
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
+from mpc.sim.robot.interface import RobotModel
 from mpc.sim.world.world import pb
-
-if TYPE_CHECKING:
-    from mpc.sim.robot.robot import Robot
 
 GRAVITY = np.array([0.0, 0.0, -9.81])
 
@@ -57,12 +55,12 @@ def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 class Sampled:
     """A sensor read lazily: at most once per physics tick, filtered over the ticks between."""
 
-    def __init__(self, robot: Robot) -> None:
+    def __init__(self, robot: RobotModel) -> None:
         self.robot = robot
         self._tick = -1
 
     def _sample_if_stale(self) -> None:
-        tick = self.robot.world.tick
+        tick = self.robot.clock.tick
         if tick != self._tick:
             k = 1 if self._tick < 0 else tick - self._tick
             self._tick = tick
@@ -82,7 +80,7 @@ class WristFT(Sampled):
     about the sensor origin in tool axes. `tare()` zeroes the rest (e.g. a held object's weight).
     """
 
-    def __init__(self, robot: Robot, joint: int, rng: np.random.Generator, *,
+    def __init__(self, robot: RobotModel, joint: int, rng: np.random.Generator, *,
                  cutoff_hz: float = 15.0, noise_force: float = 0.0,
                  noise_torque: float = 0.0) -> None:
         super().__init__(robot)
@@ -92,13 +90,13 @@ class WristFT(Sampled):
         c, body = robot.client, robot.id
         c.enableJointForceTorqueSensor(body, joint, True)
         self._setup_frames()
-        self.filter = LowPass(6, cutoff_hz, robot.world.dt)
+        self.filter = LowPass(6, cutoff_hz, robot.clock.dt)
         self.bias = np.zeros(6)
         self.raw = np.zeros(6)
         self._value = np.zeros(6)
 
     @classmethod
-    def from_description(cls, robot: Robot, spec: Mapping[str, Any] | None,
+    def from_description(cls, robot: RobotModel, spec: Mapping[str, Any] | None,
                          rng: np.random.Generator) -> WristFT | None:
         """The sensor named in `sensors.wrist_ft` (None when the embodiment has none)."""
         if not spec:
@@ -170,7 +168,7 @@ class TactilePads(Sampled):
     contact margin carry 0 N, so readings below `threshold` are reported as 0.
     """
 
-    def __init__(self, robot: Robot, pads: Sequence[str], rng: np.random.Generator, *,
+    def __init__(self, robot: RobotModel, pads: Sequence[str], rng: np.random.Generator, *,
                  cutoff_hz: float = 20.0, noise: float = 0.0, threshold: float = 0.05) -> None:
         super().__init__(robot)
         self.names = list(pads)
@@ -178,7 +176,7 @@ class TactilePads(Sampled):
         self.rng = rng
         self.noise = noise
         self.threshold = threshold
-        dt = robot.world.dt
+        dt = robot.clock.dt
         self.filter = LowPass(len(self.links), cutoff_hz, dt)
         self.load_filter = LowPass(3, cutoff_hz, dt)
         self._forces = np.zeros(len(self.links))
@@ -186,7 +184,7 @@ class TactilePads(Sampled):
         self.load_bias = np.zeros(3)
 
     @classmethod
-    def from_description(cls, robot: Robot, spec: Mapping[str, Any] | None,
+    def from_description(cls, robot: RobotModel, spec: Mapping[str, Any] | None,
                          rng: np.random.Generator) -> TactilePads | None:
         """The pads named in `sensors.tactile.pads` (None when the embodiment has none)."""
         if not spec or not spec.get("pads"):

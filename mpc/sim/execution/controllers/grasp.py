@@ -43,7 +43,7 @@ class Grasp(Controller):
     def step(self, ctx: Context) -> Status:
         if not self.due(ctx):
             return Status.RUNNING
-        forces = ctx.robot.tactile.force_array()
+        forces = ctx.hand.pad_forces()
         if self.elapsed(ctx) > float(self.p("timeout")):
             return self.finish(ctx, Status.FAILURE, f"no stable grasp in {self.p('timeout')} s")
         if self.phase == "closing":

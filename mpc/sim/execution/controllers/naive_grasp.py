@@ -7,14 +7,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from mpc.sim.execution.controllers.base import Context, Controller, Status, register
-from mpc.sim.execution.controllers.robust_grasp import (
-    close_hand,
-    contacts,
-    grasp_shapes,
-    opposed,
-    to_tool,
-    tool_twist,
-)
+from mpc.sim.execution.controllers.robust_grasp import to_tool, tool_twist
 
 
 @register("naive_grasp")
@@ -35,7 +28,7 @@ class NaiveGrasp(Controller):
         robot = ctx.robot
         self.hold_quat = robot.tool_pose()[1].copy()
         self.origin = robot.tool_pose()[0].copy()
-        self.preshape, self.grasp = grasp_shapes(robot.hand, str(self.p("hand_shape")))
+        self.preshape, self.grasp = robot.hand.grasp_shapes(str(self.p("hand_shape")))
         robot.hand.command_shape(self.preshape)
         self.phase, self.phase_start = "preshape", ctx.time
 
@@ -59,7 +52,7 @@ class NaiveGrasp(Controller):
         robot.stop()
         if self.phase == "close":
             hand = robot.hand
-            if t > 0.2 and (hand.settled if hasattr(hand, "settled") else hand.is_still()):
+            if t > 0.2 and hand.settled():
                 hand.set_force(float(self.p("grip_force")))
                 self._next(ctx, "squeeze")
             return Status.RUNNING if t < 8.0 else self.finish(
@@ -73,22 +66,21 @@ class NaiveGrasp(Controller):
         w = robot.wrist_wrench()
         force = 0.0 if w is None else float(np.linalg.norm(w[:3]))
         touch = force >= float(self.p("force_threshold")) or any(
-            contacts(robot, float(self.p("contact_force"))))
+            robot.hand.finger_contacts(float(self.p("contact_force"))))
         travelled = -float(to_tool(robot, self.origin)[2])
         if touch or travelled >= float(self.p("max_approach")):
             self.note(ctx, f"approach: {'contact' if touch else 'max_approach'} after "
                            f"{travelled:.3f} m; closing")
             robot.stop()
             cf = float(self.p("contact_force"))
-            close_hand(robot.hand, self.grasp, float(self.p("close_speed")), cf, cf)
+            robot.hand.close(float(self.p("close_speed")), cf, stop_force=cf, shape=self.grasp)
             self._next(ctx, "close")
             return Status.RUNNING
         tool_twist(robot, np.array([0.0, 0.0, float(self.p("velocity"))]), self.hold_quat)
         return Status.RUNNING
 
     def _result(self, ctx: Context) -> Status:
-        touching = contacts(ctx.robot, 0.5 * float(self.p("contact_force")))
-        spread = float(ctx.robot.hand.finger_positions()[0])
-        if opposed(touching, spread):
+        touching = ctx.robot.hand.finger_contacts(0.5 * float(self.p("contact_force")))
+        if ctx.robot.hand.opposed(touching):
             return self.finish(ctx, Status.SUCCESS, f"grasped, contacts {touching}")
         return self.finish(ctx, Status.FAILURE, f"no opposing contacts {touching}")

@@ -9,8 +9,6 @@ import numpy as np
 from mpc.sim.execution.controllers.base import Context, Controller, Status, register
 from mpc.sim.robot.robot import Robot, quat_to_matrix, rotation_error
 
-FINGERS = ("F1", "F2", "F3")
-
 
 class Ramp:
     """Acceleration-limited linear velocity: a velocity step would shake the hand and the wrist
@@ -44,41 +42,6 @@ def to_tool(robot: Robot, point: np.ndarray) -> np.ndarray:
     return quat_to_matrix(quat).T @ (np.asarray(point, float) - pos)
 
 
-def grasp_shapes(hand: Any, name: str) -> tuple[str, str]:
-    """(preshape, grasp shape) for a shape name such as `cylindrical` or `pinch_grasp_preshape`."""
-    grasp = hand.resolve_shape(name.removesuffix("_preshape"))
-    pre = f"{grasp}_preshape"
-    return (hand.resolve_shape(pre) if pre in hand.shapes or pre in hand.fallbacks
-            else "open"), grasp
-
-
-def contacts(robot: Robot, level: float) -> list[bool]:
-    """Per finger: the pad feels at least `level` N."""
-    hand = robot.hand
-    if hasattr(hand, "finger_contacts"):
-        return list(hand.finger_contacts(level))
-    return [f >= level for f in robot.pad_forces().values()]
-
-
-def close_hand(hand: Any, grasp: str, speed: float, force: float, stop_force: float) -> None:
-    """Close towards the grasp shape; a three-finger hand stops each finger at `stop_force`."""
-    if getattr(hand, "kind", "") == "three_finger":
-        hand.grasp_shape = grasp
-        hand.close(speed, force, stop_force=stop_force)
-    else:
-        hand.close(speed, force)
-
-
-def opposed(touching: list[bool], spread: float) -> bool:
-    """Whether the touching fingers oppose each other (F3 vs F1/F2, or F1 vs F2 spread wide;
-    any two pads of a parallel gripper)."""
-    if len(touching) < 3:
-        return sum(touching) >= 2
-    if touching[2] and (touching[0] or touching[1]):
-        return True
-    return touching[0] and touching[1] and spread > 1.2
-
-
 @register("robust_grasp")
 class RobustGrasp(Controller):
     """Fig. 4. Phases: preshape, align (Eq. 1), slide (Eq. 2, fingers closing), adapt; a lost
@@ -98,7 +61,7 @@ class RobustGrasp(Controller):
         robot = ctx.robot
         self.hold_quat = robot.tool_pose()[1].copy()
         self.ramp = Ramp(float(self.p("accel")), self.control_dt)
-        self.preshape, self.grasp = grasp_shapes(robot.hand, str(self.p("hand_shape")))
+        self.preshape, self.grasp = robot.hand.grasp_shapes(str(self.p("hand_shape")))
         self.retries = 0
         self.corrections = 0
         self._enter(ctx, "preshape")
@@ -148,7 +111,7 @@ class RobustGrasp(Controller):
         w = robot.wrist_wrench()
         fz, fz_t = float(w[2]), float(self.p("fz_threshold"))
         ty = float(w[4]) * fz_t / max(-fz, fz_t)
-        touch = fz <= -fz_t or any(contacts(robot, float(self.p("contact_force"))))
+        touch = fz <= -fz_t or any(robot.hand.finger_contacts(float(self.p("contact_force"))))
         vx, vz, thr = float(self.p("vx")), float(self.p("vz")), float(self.p("torque_threshold"))
         if touch and abs(ty) > thr and self.reversals >= int(self.p("max_reversals")):
             # the off-centre torque flips side as soon as a correction starts: contacts on both
@@ -197,7 +160,8 @@ class RobustGrasp(Controller):
     def _start_close(self, ctx: Context) -> None:
         self._enter(ctx, "slide")
         cf = float(self.p("contact_force"))
-        close_hand(ctx.robot.hand, self.grasp, float(self.p("close_speed")), 2.0 * cf, cf)
+        ctx.robot.hand.close(float(self.p("close_speed")), 2.0 * cf, stop_force=cf,
+                             shape=self.grasp)
 
     def _slide(self, ctx: Context) -> Status:
         """Eq. 2: keep light contact with the support while the fingers close: back off at
@@ -213,21 +177,19 @@ class RobustGrasp(Controller):
         else:
             v = 0.0
         self._move(ctx, np.array([0.0, 0.0, v]))
-        hand = robot.hand
-        done = hand.settled if hasattr(hand, "settled") else hand.is_still()
-        if self._in_phase(ctx) < 0.2 or not done:
+        if self._in_phase(ctx) < 0.2 or not robot.hand.settled():
             return Status.RUNNING if self._in_phase(ctx) < 8.0 else self.finish(
                 ctx, Status.FAILURE, "slide: the fingers never stopped")
         return self._evaluate_close(ctx)
 
     def _evaluate_close(self, ctx: Context) -> Status:
-        touching = contacts(ctx.robot, 0.5 * float(self.p("contact_force")))
-        spread = float(ctx.robot.hand.finger_positions()[0])
-        names = [n for n, t in zip(FINGERS, touching, strict=False) if t]
+        hand = ctx.robot.hand
+        touching = hand.finger_contacts(0.5 * float(self.p("contact_force")))
+        names = [n for n, t in zip(hand.finger_names, touching, strict=True) if t]
         if not any(touching):
             return self.finish(ctx, Status.FAILURE, "slide: the fingers closed on nothing")
         self.touch_y = self._contact_y(ctx, touching)
-        if opposed(touching, spread):
+        if hand.opposed(touching):
             self.note(ctx, f"slide: fingers stopped, contacts {names}; force adaptation")
             ctx.robot.hand.set_force(float(self.p("grip_force")))
             self._enter(ctx, "adapt")
@@ -237,9 +199,9 @@ class RobustGrasp(Controller):
     def _contact_y(self, ctx: Context, touching: list[bool]) -> float:
         """Mean tool-y of the touching pads (across the hand, normal to the opposition axis)."""
         robot = ctx.robot
-        pads = robot.tactile.links if robot.tactile is not None else []
         ys = [to_tool(robot, robot.link_pose(link)[0])[1]
-              for link, t in zip(pads, touching, strict=False) if t]
+              for link, t in zip(robot.hand.pad_links, touching, strict=True)
+              if t and link is not None]
         return float(np.clip(np.mean(ys), -0.04, 0.04)) if ys else 0.0
 
     def _finger_lost(self, ctx: Context, why: str) -> Status:
@@ -275,9 +237,9 @@ class RobustGrasp(Controller):
         self._move(ctx, np.zeros(3))
         if self._in_phase(ctx) < float(self.p("settle_time")):
             return Status.RUNNING
-        touching = contacts(ctx.robot, 0.5 * float(self.p("contact_force")))
-        spread = float(ctx.robot.hand.finger_positions()[0])
-        forces = np.round(ctx.robot.tactile.force_array(), 2).tolist() if ctx.robot.tactile else []
-        if opposed(touching, spread):
+        hand = ctx.robot.hand
+        touching = hand.finger_contacts(0.5 * float(self.p("contact_force")))
+        forces = np.round(hand.pad_forces(), 2).tolist()
+        if hand.opposed(touching):
             return self.finish(ctx, Status.SUCCESS, f"grasp stable, pad forces {forces} N")
         return self._finger_lost(ctx, f"grasp lost in force adaptation, pads {forces} N")

@@ -3,15 +3,13 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
-from mpc.sim.robot.hands import Hand
+from mpc.sim.robot.hands.base import Hand
+from mpc.sim.robot.interface import RobotModel
 from mpc.sim.world.world import pb
-
-if TYPE_CHECKING:
-    from mpc.sim.robot.robot import Robot
 
 PROXIMAL_ARM = 0.07     # m, proximal to distal joint (the pad force lever is 0.07 cos(qd) + 0.03)
 PAD_OFFSET = 0.03       # m, pad centre beyond the distal joint
@@ -22,7 +20,8 @@ HOLD_TORQUE = 5.0       # N m, distal joints holding their coupled angle
 
 
 class Finger:
-    """One finger: a proximal and a distal joint driven by one motor, a fingertip pad."""
+    """One finger: a proximal and a distal joint driven by one motor, a fingertip pad (its
+    index in the hand's finger order, -1 for none)."""
 
     def __init__(self, proximal: int, distal: int, dof: tuple[int, int], pad: int) -> None:
         self.proximal, self.distal, self.dof, self.pad = proximal, distal, dof, pad
@@ -33,6 +32,7 @@ class Finger:
         self.contact = False
         self.stall = 0.0
         self.sent: tuple[float, float] | None = None   # last squeeze command (q, force)
+        self.balances = 0              # fingers opposite, when alone on a side of the main grip
 
     def coupled(self, proximal: float) -> float:
         """Distal target for a proximal angle (linear between the start and the grasp shape)."""
@@ -42,45 +42,60 @@ class Finger:
 
 
 class ThreeFingerHand(Hand):
-    """Spread (F1 and F2 together), three two-joint fingers, tactile fingertip pads.
+    """A spread joint, two-joint fingers (proximal, distal) with tactile fingertip pads.
 
     `close()` mimics the Barrett firmware: each finger closes at `speed` until its pad feels
     `stop_force` (or it stalls, or reaches the grasp shape), then squeezes with `max_force` N at
     the pad (a torque limit on the proximal joint). The firmware runs as a World post-step hook.
+    Names come from the description: `spread: {joint, mirror}`, `fingers: {NAME: {joints:
+    [proximal, distal], pad}}`, `rubber_links` (palm and knuckles, high-friction like the pads).
     """
 
     kind = "three_finger"
 
-    def __init__(self, robot: Robot, description: Mapping[str, Any]) -> None:
+    def __init__(self, robot: RobotModel, description: Mapping[str, Any]) -> None:
         super().__init__(robot, description)
-        names = list(self.names)
-        self.spread = robot.joint_index("finger_spread_joint")
-        mirror = description.get("spread_mirror", "finger2_spread_joint")
-        self.spread_mirror = robot.joints.get(mirror, -1)
+        spread = description.get("spread") or {}
+        if "joint" not in spread:
+            raise ValueError(f"{robot.name}: a three-finger hand needs `spread: {{joint: ...}}`")
+        self.spread = robot.joint_index(spread["joint"])
+        mirror = spread.get("mirror")
+        self.spread_mirror = -1 if mirror is None else robot.joint_index(mirror)
         self.max_force = float(description.get("max_force", 20.0))
         self.max_speed = float(description.get("max_speed", 2.0))
-        tactile = (robot.description.get("sensors") or {}).get("tactile") or {}
-        pads = list(description.get("pads") or tactile.get("pads") or [])
-        self.pad_names = pads
-        self.fingers = [self._finger(names, k, pads) for k in (1, 2, 3)]
-        self.stop_force = float(description.get("stop_force", 0.3))
+        self.fingers = [self._finger(k, name) for k, name in enumerate(self.finger_names)]
+        self._mark_balancing()
         self.squeeze_force = 0.0
         self.speed = 1.0
         self.grasp_shape = "closed"
         rate = float(description.get("firmware_rate", 60.0))  # Hz
-        self.period = max(1, round(1.0 / (rate * robot.world.dt)))
-        self._dt = self.period * robot.world.dt
+        self.period = max(1, round(1.0 / (rate * robot.clock.dt)))
+        self._dt = self.period * robot.clock.dt
         self._set_friction(description)
         if "open" in self.shapes:
             self.command_shape("open")
-        robot.world.add_post_step(self.update)
+        robot.clock.add_post_step(self.update)
 
-    def _finger(self, names: list[str], k: int, pads: list[str]) -> Finger:
-        prox, dist = f"finger{k}_proximal_joint", f"finger{k}_distal_joint"
+    def _finger(self, k: int, name: str) -> Finger:
+        joints = self.finger_joints[name]
+        if len(joints) != 2:
+            raise ValueError(f"finger {name}: a three-finger hand's finger has two joints "
+                             "(proximal, distal)")
+        prox, dist = joints
         jp, jd = self.robot.joint_index(prox), self.robot.joint_index(dist)
-        dof = (names.index(prox), names.index(dist))
-        pad = pads.index(f"finger{k}_tip") if f"finger{k}_tip" in pads else -1
-        return Finger(jp, jd, dof, pad)
+        dof = (self.names.index(prox), self.names.index(dist))
+        return Finger(jp, jd, dof, -1 if self.pad_names[k] is None else k)
+
+    def _mark_balancing(self) -> None:
+        """A finger alone on one side of the main opposition (the first `opposition` group)
+        balances the fingers on the other side."""
+        if not self.opposition or len(self.opposition[0].sides) != 2:
+            return
+        by_name = dict(zip(self.finger_names, self.fingers, strict=True))
+        a, b = self.opposition[0].sides
+        for side, other in ((a, b), (b, a)):
+            if len(side) == 1:
+                by_name[side[0]].balances = len(other)
 
     def _set_friction(self, description: Mapping[str, Any]) -> None:
         """Rubber-covered fingers and palm: high friction, compliant contact (the wrist F/T then
@@ -89,9 +104,8 @@ class ThreeFingerHand(Hand):
         k = float(description.get("contact_stiffness", 1000.0))
         d = float(description.get("contact_damping", 20.0))
         links = [f.proximal for f in self.fingers] + [f.distal for f in self.fingers]
-        links += [self.robot.link_index(n) for n in self.pad_names]
-        links += [self.robot.link_index(n) for n in ("hand_base", "finger1_knuckle",
-                                                      "finger2_knuckle") if n in self.robot.links]
+        links += [link for link in self.pad_links if link is not None]
+        links += [self.robot.link_index(n) for n in description.get("rubber_links") or []]
         for link in links:
             self.client.changeDynamics(self.body, link, lateralFriction=mu,
                                        spinningFriction=0.01, frictionAnchor=True,
@@ -136,8 +150,12 @@ class ThreeFingerHand(Hand):
         self.client.setJointMotorControl2(self.body, int(joint), pb.POSITION_CONTROL,
                                           targetPosition=q, force=torque, maxVelocity=speed)
 
-    def close(self, speed: float, max_force: float, stop_force: float | None = None) -> None:
-        """Close every finger at `speed` (rad/s) to contact, then squeeze with `max_force` N."""
+    def close(self, speed: float, max_force: float, stop_force: float | None = None,
+              shape: str | None = None) -> None:
+        """Close every finger at `speed` (rad/s) towards the grasp `shape` (default: the
+        current grasp shape) until its pad feels `stop_force` N, then squeeze with `max_force`."""
+        if shape is not None:
+            self.grasp_shape = self.resolve_shape(shape)
         self.speed = min(abs(float(speed)), self.max_speed)
         self.squeeze_force = float(np.clip(max_force, 0.0, self.max_force))
         if stop_force is not None:
@@ -158,7 +176,7 @@ class ThreeFingerHand(Hand):
     def update(self) -> None:
         """One firmware tick (a World post-step hook, every `period` physics ticks): close,
         stop each finger at contact, squeeze."""
-        if not self.closed or self.robot.world.tick % self.period:
+        if not self.closed or self.robot.clock.tick % self.period:
             return
         closing = [f for f in self.fingers if f.mode == "closing"]
         squeezing = [f for f in self.fingers if f.mode == "squeeze"]
@@ -166,7 +184,7 @@ class ThreeFingerHand(Hand):
             return
         q = self.finger_positions()
         if closing:
-            forces, qd = self.pad_force_array(), self.finger_velocities()
+            forces, qd = self.pad_forces(), self.finger_velocities()
             for f in closing:
                 self._closing(f, q, qd, forces)
         for f in squeezing:
@@ -207,12 +225,13 @@ class ThreeFingerHand(Hand):
         self._position(f.distal, f.coupled(qp), HOLD_TORQUE)
 
     def force_weight(self, f: Finger) -> float:
-        """Share of `squeeze_force` a finger pushes with: F3 balances F1 and F2, which push
-        along directions turned by the spread angle s, so F3 carries 2 cos(s) (at least 0.3)."""
-        if f is not self.fingers[2]:
+        """Share of `squeeze_force` a finger pushes with. A finger alone on a side of the main
+        opposition (the first `opposition` group: F3 against F1 and F2) balances the n fingers
+        opposite, which push along directions turned by the spread angle s: it carries
+        n cos(s) (at least 0.3); every other finger 1."""
+        if not f.balances:
             return 1.0
-        spread = float(self.finger_positions()[0])
-        return max(2.0 * float(np.cos(spread)), 0.3)
+        return max(f.balances * float(np.cos(self.spread_angle())), 0.3)
 
     def _torque(self, f: Finger, q: np.ndarray) -> float:
         """Proximal torque that presses the pad with the finger's share of `squeeze_force` N."""
@@ -220,24 +239,12 @@ class ThreeFingerHand(Hand):
         return self.squeeze_force * self.force_weight(f) * lever
 
     # -- state -----------------------------------------------------------------------------
-    def pad_force_array(self) -> np.ndarray:
-        """Filtered pad normal forces in `pad_names` order (N)."""
-        tactile = self.robot.tactile
-        return np.zeros(len(self.pad_names)) if tactile is None else tactile.force_array()
-
-    def finger_contacts(self, min_force: float | None = None) -> list[bool]:
-        """Per finger (F1, F2, F3): does its pad feel at least `min_force` N."""
-        forces = self.pad_force_array()
-        level = self.stop_force if min_force is None else min_force
-        return [f.pad >= 0 and bool(forces[f.pad] >= level) for f in self.fingers]
-
     def finger_modes(self) -> list[str]:
         """Per finger firmware mode: shape, closing, squeeze or stopped."""
         return [f.mode for f in self.fingers]
 
-    @property
     def settled(self) -> bool:
-        """True once no finger is still closing."""
+        """True once no finger is still closing (each stopped at contact, stalled or closed)."""
         return all(f.mode != "closing" for f in self.fingers)
 
     def is_fully_closed(self, tolerance: float = 0.02) -> bool:

@@ -1,0 +1,107 @@
+"""The mpc modules import each other without cycles (function-level imports included)."""
+
+from __future__ import annotations
+
+import ast
+from collections.abc import Iterator
+from pathlib import Path
+
+import networkx as nx
+
+ROOT = Path(__file__).resolve().parent.parent
+PACKAGE = ROOT / "mpc"
+
+
+def module_name(path: Path) -> str:
+    """`mpc/sim/robot/robot.py` -> `mpc.sim.robot.robot`; a package's `__init__` is the package."""
+    parts = list(path.relative_to(ROOT).with_suffix("").parts)
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+def _type_checking(node: ast.If) -> bool:
+    test = node.test
+    return (isinstance(test, ast.Name) and test.id == "TYPE_CHECKING") or (
+        isinstance(test, ast.Attribute) and test.attr == "TYPE_CHECKING")
+
+
+def _imports(node: ast.AST) -> Iterator[ast.Import | ast.ImportFrom]:
+    """Every import statement under `node`, at any depth, except under `if TYPE_CHECKING:`."""
+    for child in ast.iter_child_nodes(node):
+        if isinstance(child, ast.If) and _type_checking(child):
+            for other in child.orelse:
+                yield from _imports_of(other)
+            continue
+        yield from _imports_of(child)
+
+
+def _imports_of(node: ast.AST) -> Iterator[ast.Import | ast.ImportFrom]:
+    if isinstance(node, ast.Import | ast.ImportFrom):
+        yield node
+    yield from _imports(node)
+
+
+def _resolve(node: ast.ImportFrom, module: str, is_package: bool) -> str:
+    if not node.level:
+        return node.module or ""
+    base = module.split(".") if is_package else module.split(".")[:-1]
+    base = base[: len(base) - (node.level - 1)]
+    return ".".join([*base, *([node.module] if node.module else [])])
+
+
+def targets(path: Path, modules: set[str]) -> set[str]:
+    """The mpc modules that the file imports (a `from pkg import name` of a submodule counts
+    as importing the submodule)."""
+    module, is_package = module_name(path), path.name == "__init__.py"
+    found: set[str] = set()
+    for node in _imports(ast.parse(path.read_text(), str(path))):
+        if isinstance(node, ast.Import):
+            names = [alias.name for alias in node.names]
+        else:
+            source = _resolve(node, module, is_package)
+            names = [f"{source}.{a.name}" if f"{source}.{a.name}" in modules else source
+                     for a in node.names]
+        found.update(_known(name, modules) for name in names)
+    found.discard("")
+    found.discard(module)
+    return found
+
+
+def _known(name: str, modules: set[str]) -> str:
+    """The longest prefix of `name` that is an mpc module ('' outside mpc)."""
+    parts = name.split(".")
+    for end in range(len(parts), 0, -1):
+        candidate = ".".join(parts[:end])
+        if candidate in modules:
+            return candidate
+    return ""
+
+
+def import_graph() -> nx.DiGraph:
+    """Module -> imported module, over every module under mpc/."""
+    files = sorted(PACKAGE.rglob("*.py"))
+    modules = {module_name(f) for f in files}
+    graph = nx.DiGraph()
+    graph.add_nodes_from(modules)
+    for f in files:
+        graph.add_edges_from((module_name(f), t) for t in targets(f, modules))
+    return graph
+
+
+def test_the_graph_sees_function_level_and_relative_imports() -> None:
+    graph = import_graph()
+    # robot.py imports make_hand at module level; the controller registry imports its
+    # implementations by name at run time (importlib), which no static graph sees
+    assert graph.has_edge("mpc.sim.robot.robot", "mpc.sim.robot.hands")
+    assert graph.number_of_edges() > graph.number_of_nodes()
+
+
+def test_no_import_cycles() -> None:
+    cycles = sorted(_rotated(c) for c in nx.simple_cycles(import_graph()))
+    assert not cycles, "import cycles:\n" + "\n".join(" -> ".join(c) for c in cycles)
+
+
+def _rotated(cycle: list[str]) -> list[str]:
+    """The cycle starting at its smallest module, closed (a -> b -> a)."""
+    k = cycle.index(min(cycle))
+    turned = cycle[k:] + cycle[:k]
+    return [*turned, turned[0]]
