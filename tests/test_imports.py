@@ -9,12 +9,11 @@ from pathlib import Path
 import networkx as nx
 
 ROOT = Path(__file__).resolve().parent.parent
-PACKAGE = ROOT / "mpc"
 
 
-def module_name(path: Path) -> str:
+def module_name(path: Path, root: Path) -> str:
     """`mpc/sim/robot/robot.py` -> `mpc.sim.robot.robot`; a package's `__init__` is the package."""
-    parts = list(path.relative_to(ROOT).with_suffix("").parts)
+    parts = list(path.relative_to(root).with_suffix("").parts)
     return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
 
 
@@ -48,10 +47,10 @@ def _resolve(node: ast.ImportFrom, module: str, is_package: bool) -> str:
     return ".".join([*base, *([node.module] if node.module else [])])
 
 
-def targets(path: Path, modules: set[str]) -> set[str]:
-    """The mpc modules that the file imports (a `from pkg import name` of a submodule counts
-    as importing the submodule)."""
-    module, is_package = module_name(path), path.name == "__init__.py"
+def targets(path: Path, root: Path, modules: set[str]) -> set[str]:
+    """The modules of `modules` that the file imports (a `from pkg import name` of a submodule
+    counts as importing the submodule)."""
+    module, is_package = module_name(path, root), path.name == "__init__.py"
     found: set[str] = set()
     for node in _imports(ast.parse(path.read_text(), str(path))):
         if isinstance(node, ast.Import):
@@ -76,23 +75,43 @@ def _known(name: str, modules: set[str]) -> str:
     return ""
 
 
-def import_graph() -> nx.DiGraph:
-    """Module -> imported module, over every module under mpc/."""
-    files = sorted(PACKAGE.rglob("*.py"))
-    modules = {module_name(f) for f in files}
+def import_graph(root: Path = ROOT, package: str = "mpc") -> nx.DiGraph:
+    """Module -> imported module, over every module of `package` (a folder under `root`)."""
+    files = sorted((root / package).rglob("*.py"))
+    modules = {module_name(f, root) for f in files}
     graph = nx.DiGraph()
     graph.add_nodes_from(modules)
     for f in files:
-        graph.add_edges_from((module_name(f), t) for t in targets(f, modules))
+        graph.add_edges_from((module_name(f, root), t) for t in targets(f, root, modules))
     return graph
 
 
-def test_the_graph_sees_function_level_and_relative_imports() -> None:
+def test_the_graph_sees_function_level_and_relative_imports(tmp_path: Path) -> None:
+    pkg = tmp_path / "pkg"
+    (pkg / "sub").mkdir(parents=True)
+    (pkg / "__init__.py").write_text("from pkg.sub import b\n")
+    (pkg / "a.py").write_text("from typing import TYPE_CHECKING\nif TYPE_CHECKING:\n"
+                              "    from pkg import c\nelse:\n    import pkg.d\n")
+    (pkg / "c.py").write_text("import os\n")
+    (pkg / "d.py").write_text("")
+    (pkg / "sub" / "__init__.py").write_text("")
+    (pkg / "sub" / "b.py").write_text("def f():\n    from .. import a\n    from . import e\n")
+    (pkg / "sub" / "e.py").write_text("from ..a import x\n")
+    graph = import_graph(tmp_path, "pkg")
+    assert set(graph.edges) == {("pkg", "pkg.sub.b"), ("pkg.sub.b", "pkg.a"),
+                                ("pkg.sub.b", "pkg.sub.e"), ("pkg.sub.e", "pkg.a"),
+                                ("pkg.a", "pkg.d")}
+    (pkg / "d.py").write_text("class D:\n    def m(self):\n        import pkg\n")
+    assert ["pkg", "pkg.sub.b", "pkg.a", "pkg.d", "pkg"] in [
+        _rotated(c) for c in nx.simple_cycles(import_graph(tmp_path, "pkg"))]
+
+
+def test_hands_and_sensors_do_not_depend_on_the_robot() -> None:
     graph = import_graph()
-    # robot.py imports make_hand at module level; the controller registry imports its
-    # implementations by name at run time (importlib), which no static graph sees
-    assert graph.has_edge("mpc.sim.robot.robot", "mpc.sim.robot.hands")
-    assert graph.number_of_edges() > graph.number_of_nodes()
+    for module in ("mpc.sim.robot.hands", "mpc.sim.robot.hands.base", "mpc.sim.robot.sensors"):
+        assert "mpc.sim.robot.robot" not in nx.descendants(graph, module), module
+    subclasses = {"mpc.sim.robot.hands.parallel", "mpc.sim.robot.hands.three_finger"}
+    assert not subclasses & nx.descendants(graph, "mpc.sim.robot.hands.base")
 
 
 def test_no_import_cycles() -> None:

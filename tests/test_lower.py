@@ -371,6 +371,23 @@ def test_description_cross_references() -> None:
     assert "'gripper'" in text and "'spherical'" in text
 
 
+def test_finger_cross_references() -> None:
+    data = yaml.safe_load((data_dir("embodiments") / "uji.yaml").read_text())
+    broken = copy.deepcopy(data)
+    broken["hand"]["fingers"]["F1"]["joints"][0] = "finger9_proximal_joint"
+    broken["hand"]["fingers"]["F2"]["pad"] = "finger2_knuckle"
+    broken["hand"]["spread"]["joint"] = "wrist_joint"
+    broken["hand"]["opposition"][0]["sides"][0] = ["F4"]
+    _, diags = parse_embodiment(yaml.safe_dump(broken).encode(), "u.yaml")
+    assert codes(diags) == ["MPC307"] * 4
+    text = " ".join(d.message for d in diags)
+    for name in ("finger9_proximal_joint", "finger2_knuckle", "wrist_joint", "'F4'"):
+        assert name in text
+    del broken["hand"]["fingers"]
+    _, diags = parse_embodiment(yaml.safe_dump(broken).encode(), "u.yaml")
+    assert codes(diags) == ["MPC307"] and "'fingers' is a required property" in diags[0].message
+
+
 def test_not_yaml() -> None:
     _, diags = parse_embodiment(b"name: [unclosed", "x.yaml")
     assert codes(diags) == ["MPC307"]

@@ -167,6 +167,31 @@ def _references(data: Mapping[str, Any]) -> Iterator[tuple[tuple[Any, ...], str]
         if closest not in shapes:
             yield ("hand", "fallbacks", lacking), (
                 f"fallback '{lacking}' -> '{closest}': the hand has no shape '{closest}'")
+    yield from _finger_references(hand, (data["sensors"].get("tactile") or {}).get("pads") or [])
+
+
+def _finger_references(hand: Mapping[str, Any],
+                       pads: list[str]) -> Iterator[tuple[tuple[Any, ...], str]]:
+    """Finger joints and the spread joint are hand joints, pads are tactile pads, and the
+    opposition groups name fingers."""
+    joints, fingers = set(hand["joints"]), hand["fingers"]
+    for name, finger in fingers.items():
+        for joint in finger["joints"]:
+            if joint not in joints:
+                yield ("hand", "fingers", name, "joints"), (
+                    f"finger '{name}': '{joint}' is not one of the hand's joints")
+        if "pad" in finger and finger["pad"] not in pads:
+            yield ("hand", "fingers", name, "pad"), (
+                f"finger '{name}': '{finger['pad']}' is not a tactile pad (sensors.tactile.pads)")
+    spread = (hand.get("spread") or {}).get("joint")
+    if spread is not None and spread not in joints:
+        yield ("hand", "spread", "joint"), f"spread joint '{spread}' is not one of the hand's joints"
+    for k, group in enumerate(hand.get("opposition") or []):
+        for side in group["sides"]:
+            for name in side:
+                if name not in fingers:
+                    yield ("hand", "opposition", k, "sides"), (
+                        f"opposition names the finger '{name}', which is not in hand.fingers")
 
 
 def _line_table(raw: bytes) -> dict[tuple[Any, ...], tuple[int, int]]:

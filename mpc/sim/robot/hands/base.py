@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import abc
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -36,7 +37,7 @@ class Opposition:
         return all(any(touching.get(f, False) for f in side) for side in self.sides)
 
 
-class Hand:
+class Hand(abc.ABC):
     """A hand: finger joints, named shapes, fingers with tactile pads, and every command and
     reading a controller may use. Units: joint positions m (prismatic) or rad (revolute),
     speeds m/s or rad/s, forces N at the finger pads.
@@ -86,6 +87,9 @@ class Hand:
         spread = (description.get("spread") or {}).get("joint")
         self._spread_col = None if spread is None else self.names.index(spread)
         self.opposition = [Opposition.from_data(o) for o in description.get("opposition") or []]
+        unknown = {f for o in self.opposition for side in o.sides for f in side} - set(fingers)
+        if unknown:
+            raise ValueError(f"hand.opposition names no finger {sorted(unknown)[0]!r}")
 
     # -- shapes ----------------------------------------------------------------------------
     def work_point(self) -> np.ndarray:
@@ -135,19 +139,20 @@ class Hand:
         """Open the hand fully (the `open` shape)."""
         self.command_shape("open", speed)
 
+    @abc.abstractmethod
     def close(self, speed: float, max_force: float, stop_force: float | None = None,
               shape: str | None = None) -> None:
         """Close towards the grasp `shape` (default: the hand's current grasp) at `speed`
         (m/s or rad/s): each finger stops where its pad feels `stop_force` N (default the
         description's `stop_force`), then squeezes with at most `max_force` N."""
-        raise NotImplementedError
 
+    @abc.abstractmethod
     def set_force(self, max_force: float) -> None:
         """Change the squeezing force (N per pad) of an ongoing close()."""
-        raise NotImplementedError
 
     def hold(self) -> None:
         """Keep squeezing (controllers with `hold` call it); by default the motors persist."""
+        return None
 
     # -- readings --------------------------------------------------------------------------
     def finger_positions(self) -> np.ndarray:
