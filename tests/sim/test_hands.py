@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 import yaml
 
+from mpc.lower.embodiment import DEFAULT_SHAPES
 from mpc.resources import data_dir
 from mpc.sim.robot.hands import HANDS, Hand, Opposition, ThreeFingerHand, make_hand
 from mpc.sim.robot.interface import Clock, RobotModel
@@ -41,6 +42,7 @@ def test_every_registered_hand_implements_the_whole_interface() -> None:
 def test_the_schema_knows_the_registered_kinds() -> None:
     schema = json.loads((data_dir("schemas") / "embodiment.schema.json").read_text())
     assert set(schema["$defs"]["hand"]["properties"]["kind"]["enum"]) == set(HANDS)
+    assert set(DEFAULT_SHAPES) == set(HANDS)
 
 
 def _before(touching: tuple[bool, ...], spread: float) -> bool:
