@@ -12,7 +12,7 @@ from typing import Any
 
 from mpc.asm.model import Asm, SpanTable
 from mpc.asm.source import MAX_BYTES, Source, admit
-from mpc.diagnostics import UNKNOWN_FORMAT, UNREADABLE, Diagnostic, Span
+from mpc.diagnostics import UNKNOWN_FORMAT, Diagnostic, Span
 
 XML_SUFFIXES = (".xml", ".asm")
 YAML_SUFFIXES = (".yaml", ".yml")
@@ -66,12 +66,14 @@ def read_bytes(raw: bytes, file: str, max_bytes: int = MAX_BYTES) -> tuple[Asm |
 
 
 def read_file(path: str | FsPath, max_bytes: int = MAX_BYTES) -> tuple[bytes | None, list[Diagnostic]]:
-    """The bytes of an ASM file (at most max_bytes + 1, so admit can refuse a larger one)."""
+    """The bytes of an ASM file (mpc.strictload's bounded read), or the diagnostics why not."""
+    from mpc.diagnostics import DiagnosticError
+    from mpc.strictload import read_bounded
+
     try:
-        with open(path, "rb") as fh:
-            return fh.read(max_bytes + 1), []
-    except OSError as err:
-        return None, [Diagnostic(UNREADABLE, f"cannot read the file: {err.strerror}", Span(str(path)))]
+        return read_bounded(path, max_bytes, "task file"), []
+    except DiagnosticError as err:
+        return None, list(err.diagnostics)
 
 
 def load(path: str | FsPath, max_bytes: int = MAX_BYTES) -> tuple[Asm | None, list[Diagnostic]]:
