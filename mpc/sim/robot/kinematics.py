@@ -39,11 +39,6 @@ def quat_multiply(a: Sequence[float], b: Sequence[float]) -> np.ndarray:
     return np.array(_qmul([float(v) for v in a], [float(v) for v in b]))
 
 
-def quat_conjugate(q: Sequence[float]) -> np.ndarray:
-    """The inverse of a unit quaternion."""
-    return np.array([-q[0], -q[1], -q[2], q[3]], dtype=float)
-
-
 def rotation_error(target: Sequence[float], current: Sequence[float]) -> np.ndarray:
     """Rotation vector (task frame, rad) that turns `current` into `target`."""
     cx, cy, cz, cw = (float(v) for v in current)
@@ -53,21 +48,6 @@ def rotation_error(target: Sequence[float], current: Sequence[float]) -> np.ndar
     s = math.sqrt(x * x + y * y + z * z)
     k = 2.0 if s < 1e-9 else 2.0 * math.atan2(s, w) / s
     return np.array([x * k, y * k, z * k])
-
-
-def quat_slerp(a: Sequence[float], b: Sequence[float], t: float) -> np.ndarray:
-    """Spherical interpolation from a (t = 0) to b (t = 1)."""
-    a = [float(v) for v in a]
-    b = [float(v) for v in b]
-    dot = sum(x * y for x, y in zip(a, b, strict=True))
-    if dot < 0:
-        b, dot = [-v for v in b], -dot
-    if dot > 0.9995:
-        q = np.array([x + t * (y - x) for x, y in zip(a, b, strict=True)])
-        return q / np.linalg.norm(q)
-    th = math.acos(dot)
-    sa, sb = math.sin((1 - t) * th) / math.sin(th), math.sin(t * th) / math.sin(th)
-    return np.array([sa * x + sb * y for x, y in zip(a, b, strict=True)])
 
 
 def _transform(pos: Sequence[float], orn: Sequence[float]) -> np.ndarray:

@@ -47,7 +47,6 @@ class ParallelHand(Hand):
             parentFramePosition=[0, 0, 0], childFramePosition=[0, 0, 0])
         self.client.changeConstraint(cid, gearRatio=-1, erp=0.1,
                                      maxForce=float(self.description.get("coupling_force", 50)))
-        self.coupling = cid
 
     def close(self, speed: float, max_force: float, stop_force: float | None = None,
               shape: str | None = None) -> None:
