@@ -29,7 +29,7 @@ from mpc.experiment.campaign import Progress, run_campaign
 from mpc.fileio import check_output_dir, write_atomic
 from mpc.lower import compile_asm
 from mpc.resources import data_dir
-from mpc.sim.execution.runner import DEFAULT_HARDWARE, Execution, run
+from mpc.sim.execution.runner import Execution, hardware_failure, run
 from mpc.sim.execution.trace import build as build_trace
 from mpc.sim.execution.trace import object_motion, pose_data
 from mpc.sim.execution.trace import write as write_trace
@@ -70,7 +70,7 @@ def same_world(robot: str, seed: int) -> list[dict[str, Any]]:
     steps = bundles(robot)
     scene, _ = scenes.resolve(steps[0][1]["asm"], None)
     desc = steps[0][1]["embodiment"]["description"]
-    hardware = (desc.get("events") or {}).get("hardware_failure") or DEFAULT_HARDWARE
+    hardware = hardware_failure(desc)
     traces = []
     with World(scenes.environment(scene), seed=seed) as world:
         bot = Robot(world, desc, base_dir=data_dir("embodiments"))

@@ -39,7 +39,7 @@ from mpc.experiment.plots import mean_std_chart
 from mpc.fileio import write_atomic
 from mpc.lower import compile_asm
 from mpc.lower.embodiment import description
-from mpc.sim.execution.runner import DEFAULT_HARDWARE, Execution
+from mpc.sim.execution.runner import Execution, hardware_failure
 from mpc.sim.execution.sequence import idle
 from mpc.sim.robot.robot import Robot
 from mpc.sim.world.world import World, pb
@@ -216,8 +216,7 @@ class Rig:
         self.world = build_world(rng, seed)
         self.desc = description("uji")
         self.robot = Robot(self.world, self.desc)
-        self.hardware = (self.desc.get("events") or {}).get("hardware_failure") or \
-            DEFAULT_HARDWARE
+        self.hardware = hardware_failure(self.desc)
         self.sim_budget = 90.0
         c, body = self.world.client, self.robot.id
         hand = range(self.robot.flange_link + 1, c.getNumJoints(body))  # links past the flange

@@ -452,6 +452,12 @@ def _world_scene(asm: Mapping[str, Any], scene: Any, noise: Any,
     return scenes.perturb(world_scene, levels, seed), source, levels
 
 
+def hardware_failure(description: Mapping[str, Any]) -> Mapping[str, Any]:
+    """The embodiment's hardware_failure detectors (DEFAULT_HARDWARE when it names none): what
+    `Execution(hardware=...)` watches in every state."""
+    return (description.get("events") or {}).get("hardware_failure") or DEFAULT_HARDWARE
+
+
 def _setup(world: World, data: Mapping[str, Any], world_scene: Mapping[str, Any],
            levels: Mapping[str, float], base: Path, **options: Any) -> Execution:
     """The robot, recorder and execution for `data` in `world`; RunError when they don't fit."""
@@ -466,7 +472,7 @@ def _setup(world: World, data: Mapping[str, Any], world_scene: Mapping[str, Any]
         recorder = Recorder(world, options["record"], camera)
     if options["gui"]:
         _gui_camera(world, camera)
-    hardware = (description.get("events") or {}).get("hardware_failure") or DEFAULT_HARDWARE
+    hardware = hardware_failure(description)
     execution = Execution(world, robot, data["fsm"], max_time=float(options["max_time"]),
                           injections=options["injections"], hardware=hardware,
                           recorder=recorder, gui=options["gui"])
