@@ -5,8 +5,9 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import re
 from functools import cache
-from pathlib import Path, PurePath
+from pathlib import PurePath
 from typing import TYPE_CHECKING, Any
 
 import jsonschema
@@ -74,24 +75,39 @@ def dumps(bundle: dict[str, Any]) -> str:
     return orjson.dumps(bundle, option=orjson.OPT_INDENT_2 | orjson.OPT_SORT_KEYS).decode() + "\n"
 
 
+# Content, not the suffix, tells a bundle: a JSON object whose first key is a quoted string other
+# than "statemachine" (mpc writes "asm" first). A YAML ASM in flow style (`{statemachine: ...}`,
+# even `{"statemachine": ...}`) is not a bundle.
+_FIRST_KEY = re.compile(rb'\A(?:\xef\xbb\xbf)?\s*\{\s*"([^"\\]{0,64})"')
+
+
+def looks_like_bundle(raw: bytes) -> bool:
+    """Whether `raw` should be read as a bundle (JSON) rather than as an ASM (XML or YAML)."""
+    first = _FIRST_KEY.match(raw)
+    return first is not None and first.group(1) != b"statemachine"
+
+
 def read(path: str | os.PathLike[str]) -> dict[str, Any]:
-    """Read and verify a bundle; raise BundleError saying what is wrong with it."""
-    try:
-        text = Path(path).read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as err:
-        raise BundleError(f"{path}: cannot read the bundle: {err}") from err
-    return loads(text, str(path))
+    """Read and verify a bundle: DiagnosticError when it cannot be read as strict JSON
+    (mpc.strictload: size limit, UTF-8, duplicate keys, depth, NaN), BundleError when it is not
+    an intact bundle of a version this mpc reads."""
+    from mpc.strictload import MAX_BUNDLE_BYTES, read_bounded
+
+    return parse(read_bounded(path, MAX_BUNDLE_BYTES, "bundle"), str(path))
+
+
+def parse(raw: bytes, name: str = "<bundle>") -> dict[str, Any]:
+    """Parse and verify bundle bytes (read once: a pipe cannot be read again); see `read`."""
+    from mpc.strictload import load_json
+
+    data = load_json(raw, name).data
+    verify(data, name)
+    return data
 
 
 def loads(text: str, name: str = "<bundle>") -> dict[str, Any]:
     """Parse and verify bundle text; see `read`."""
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as err:
-        raise BundleError(f"{name}: not valid JSON (truncated or corrupted?): {err.msg} at line "
-                          f"{err.lineno} column {err.colno}") from err
-    verify(data, name)
-    return data
+    return parse(text.encode("utf-8"), name)
 
 
 @cache

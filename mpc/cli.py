@@ -126,14 +126,14 @@ def validate(files: tuple[str, ...], strict: bool, fmt: str) -> None:
 
 
 def _front_end(file: str, fmt: str, collected: list[Any], *, err: bool = False,
-               only_if_invalid: bool = False) -> Any:
-    """Validate `file`; print its diagnostics (with `only_if_invalid`, only when it has errors);
-    return the model, or raise Failed when it has errors."""
-    from mpc.check import validate_file
+               only_if_invalid: bool = False, raw: bytes | None = None) -> Any:
+    """Validate `file` (or its bytes `raw`, already read); print its diagnostics (with
+    `only_if_invalid`, only when it has errors); return the model, or raise Failed when it has errors."""
+    from mpc.check import validate_bytes, validate_file
     from mpc.diagnostics import has_errors
 
     with _no_gc():
-        asm, diags = validate_file(file)
+        asm, diags = validate_file(file) if raw is None else validate_bytes(raw, file)
     if has_errors(diags) or not only_if_invalid:
         print_diagnostics(diags, fmt, json_out=collected, err=err)
     if has_errors(diags) or asm is None:
@@ -219,20 +219,45 @@ def explain(target: str, fmt: str) -> None:
 
 
 # --- render -------------------------------------------------------------------------------
-def _is_bundle(file: str) -> bool:
-    with open(file, "rb") as fh:
-        head = fh.read(4096).lstrip()
-    return head.startswith(b"{")
+def _refused(e: Any, fmt: str, collected: list[Any], *, err: bool = True) -> Failed:
+    """Print a DiagnosticError's diagnostics (JSON collected and flushed); the Failed to raise."""
+    print_diagnostics(list(e.diagnostics), fmt, json_out=collected, err=err)
+    _flush_json(fmt, collected, err=err)
+    return Failed()
 
 
-def _read_bundle(file: str) -> dict[str, Any]:
+def _read_input(file: str, fmt: str, collected: list[Any], *, err: bool = False) -> tuple[Any, bytes | None]:
+    """FILE read once (bounded: a pipe works, /dev/zero does not fill memory), told apart by its
+    content: (the verified bundle, None) or (None, the ASM's bytes). Failed when unusable."""
     from mpc import bundle as bundles
+    from mpc.diagnostics import DiagnosticError
+    from mpc.strictload import MAX_BUNDLE_BYTES, read_bounded
 
     try:
-        return bundles.read(file)
+        raw = read_bounded(file, MAX_BUNDLE_BYTES, "task or bundle")
+        if not bundles.looks_like_bundle(raw):
+            return None, raw
+        return bundles.parse(raw, file), None
+    except DiagnosticError as e:
+        raise _refused(e, fmt, collected, err=err) from e
     except bundles.BundleError as e:
         click.echo(f"error[MPC601]: {e}", err=True)
         raise Failed from e
+
+
+def _read_trace(file: str, fmt: str, collected: list[Any]) -> dict[str, Any]:
+    from mpc.diagnostics import UNKNOWN_FORMAT, Diagnostic, DiagnosticError, Span
+    from mpc.strictload import MAX_TRACE_BYTES, load_json, read_bounded
+
+    try:
+        trace = load_json(read_bounded(file, MAX_TRACE_BYTES, "trace"), file).data
+        if not isinstance(trace, dict) or not isinstance(trace.get("visited"), list):
+            hint = "give the JSON that `mpc run --trace FILE` wrote"
+            raise DiagnosticError(Diagnostic(UNKNOWN_FORMAT, "not a run trace (no \"visited\" list)",
+                                             Span(file), hint))
+    except DiagnosticError as e:
+        raise _refused(e, fmt, collected) from e
+    return trace
 
 
 @cli.command()
@@ -247,17 +272,10 @@ def render(file: str, output: str, trace_file: str | None, fmt: str) -> None:
     from mpc.render import RenderError, render_to_file
 
     collected: list[Any] = []
-    if _is_bundle(file):
-        data = _read_bundle(file)
-    else:
-        data = _front_end(file, fmt, collected, only_if_invalid=True).to_data()
-    trace = None
-    if trace_file:
-        try:
-            trace = json.loads(Path(trace_file).read_text(encoding="utf-8"))
-        except (OSError, ValueError) as e:
-            click.echo(f"{trace_file}: error: not a trace file: {e}", err=True)
-            raise Failed from e
+    data, raw = _read_input(file, fmt, collected)
+    if data is None:
+        data = _front_end(file, fmt, collected, only_if_invalid=True, raw=raw).to_data()
+    trace = _read_trace(trace_file, fmt, collected) if trace_file else None
     try:
         render_to_file(data, Path(output), trace=trace)
     except RenderError as e:
@@ -285,15 +303,15 @@ def run(file: str, target: str | None, seed: int, scene: str | None, max_time: f
         inject: tuple[str, ...], trace_out: str | None, record: str | None, gui: bool, fmt: str) -> None:
     """Execute a bundle (or an ASM with --target) in PyBullet with reactive controllers."""
     from mpc import bundle as bundles
+    from mpc.diagnostics import DiagnosticError
 
     collected: list[Any] = []
     try:
-        if _is_bundle(file):
-            bundle = _read_bundle(file)
-        elif target is None:
+        bundle, raw = _read_input(file, fmt, collected, err=True)
+        if bundle is None and target is None:
             raise click.UsageError("FILE is an ASM: name the robot with --target (or compile it first)")
-        else:
-            asm = _front_end(file, fmt, collected, err=True)
+        if bundle is None:
+            asm = _front_end(file, fmt, collected, err=True, raw=raw)
             bundle = _compile(asm, target, fmt, collected, err=True)
     except Failed as e:
         raise BadRunInput from e
@@ -306,6 +324,8 @@ def run(file: str, target: str | None, seed: int, scene: str | None, max_time: f
     except RunError as e:
         click.echo(f"error: {e}", err=True)
         raise BadRunInput from e
+    except DiagnosticError as e:  # a scene file that cannot be read
+        raise BadRunInput from _refused(e, fmt, collected)
     if trace_out:
         bundles.write_atomic(trace_out, json.dumps(trace, indent=2, sort_keys=True) + "\n")
     if fmt == "json":

@@ -110,8 +110,8 @@ def _refuse(code: Any, message: str, span: Span, hint: str | None = None) -> Dia
 
 
 def too_large(file: str, size: int | None, max_bytes: int, what: str) -> DiagnosticError:
-    size_text = f"{size:,} bytes" if size is not None else "more than that"
-    return _refuse(FILE_TOO_LARGE, f"the {what} is {size_text}, over the limit of {max_bytes:,} bytes "
+    size_text = f" is {size:,} bytes," if size is not None else " goes on"  # a pipe or device
+    return _refuse(FILE_TOO_LARGE, f"the {what}{size_text} over the limit of {max_bytes:,} bytes "
                    f"({_human(max_bytes)})", Span(file),
                    f"a {what} is at most {_human(max_bytes)}; check that this is the right file")
 

@@ -11,6 +11,7 @@ import pytest
 
 from mpc import bundle
 from mpc.asm.model import Asm, SpanTable
+from mpc.diagnostics import DiagnosticError
 from mpc.lower import compile_asm
 
 DATA = {
@@ -88,8 +89,9 @@ def test_truncated_bundle(tmp_path: Path) -> None:
     text = bundle.dumps(compiled())
     path = tmp_path / "b.json"
     path.write_text(text[: len(text) // 2])
-    with pytest.raises(bundle.BundleError, match="not valid JSON"):
+    with pytest.raises(DiagnosticError, match="not valid JSON") as info:
         bundle.read(path)
+    assert info.value.diagnostics[0].code.code == "MPC013"
 
 
 def test_unknown_major_version(tmp_path: Path) -> None:
@@ -119,13 +121,14 @@ def test_schema_invalid_bundle() -> None:
 
 @pytest.mark.parametrize("text", ["[]", "{}", '{"format": "mpc-bundle"}', "null"])
 def test_not_a_bundle(text: str) -> None:
-    with pytest.raises(bundle.BundleError):
+    with pytest.raises((bundle.BundleError, DiagnosticError)):
         bundle.loads(text)
 
 
 def test_unreadable(tmp_path: Path) -> None:
-    with pytest.raises(bundle.BundleError, match="cannot read"):
+    with pytest.raises(DiagnosticError, match="cannot read") as info:
         bundle.read(tmp_path / "missing.json")
+    assert info.value.diagnostics[0].code.code == "MPC007"
 
 
 def test_failed_write_leaves_the_old_bundle(

@@ -373,7 +373,7 @@ def test_description_cross_references() -> None:
 
 def test_not_yaml() -> None:
     _, diags = parse_embodiment(b"name: [unclosed", "x.yaml")
-    assert codes(diags) == ["MPC307"]
+    assert codes(diags) == ["MPC004"]
 
 
 # --- hooks, portability, determinism -----------------------------------------------------------

@@ -68,8 +68,14 @@ def load(path: str | FsPath, max_bytes: int = MAX_BYTES) -> tuple[Asm | None, li
 
 
 def source_line(file: str, line: int) -> str:
-    """The text of one line of a file (for printing diagnostics); empty when unavailable."""
+    """The text of one line of a file (for printing diagnostics); empty when unavailable, and for
+    what is not a regular file (a pipe cannot be read twice; /dev/zero has no lines)."""
+    import os
+    import stat
+
     try:
+        if not stat.S_ISREG(os.stat(file).st_mode):
+            return ""
         with open(file, "rb") as fh:
             raw = fh.read(MAX_BYTES)
     except OSError:

@@ -27,7 +27,17 @@ def validate_file(path: str | Path, strict: bool = False) -> tuple[Asm | None, l
     """Read and check one file: the model (None if unreadable) and all its diagnostics, sorted."""
     from mpc.asm import load
 
-    asm, diags = load(path)
+    return _checked(*load(path), strict)
+
+
+def validate_bytes(raw: bytes, file: str, strict: bool = False) -> tuple[Asm | None, list[Diagnostic]]:
+    """`validate_file` for bytes already read (a pipe can be read only once)."""
+    from mpc.asm import read_bytes
+
+    return _checked(*read_bytes(raw, file), strict)
+
+
+def _checked(asm: Asm | None, diags: list[Diagnostic], strict: bool) -> tuple[Asm | None, list[Diagnostic]]:
     if asm is not None:
         diags = diags + check_asm(asm)
     if strict:

@@ -9,11 +9,10 @@ from functools import cached_property
 from pathlib import Path
 from typing import Any
 
-import yaml
-
 from mpc import schema
-from mpc.diagnostics import BAD_EMBODIMENT, UNKNOWN_TARGET, Diagnostic, Span, did_you_mean
+from mpc.diagnostics import BAD_EMBODIMENT, UNKNOWN_TARGET, Diagnostic, DiagnosticError, Span, did_you_mean
 from mpc.resources import data_dir
+from mpc.strictload import MAX_DESCRIPTION_BYTES, SpanTable, load_yaml, read_bounded, too_large
 
 # Capabilities every embodiment has; the rest are the keys of its `sensors` section.
 BASE_CAPABILITIES = ("arm", "hand", "clock")
@@ -98,10 +97,17 @@ def load_embodiment(
     if path is None:
         return None, [_unknown(target, where)]
     try:
-        raw = path.read_bytes()
-    except OSError as err:
-        return None, [Diagnostic(UNKNOWN_TARGET, f"cannot read '{shown}': {err.strerror}", where)]
+        raw = read_bounded(path, MAX_DESCRIPTION_BYTES, "embodiment description")
+    except DiagnosticError as err:
+        return None, [_shown(d, str(path), shown) for d in err.diagnostics]
     return parse_embodiment(raw, shown)
+
+
+def _shown(d: Diagnostic, file: str, shown: str) -> Diagnostic:
+    """`d` with its file named as diagnostics show it (embodiments/NAME.yaml)."""
+    if d.span.file != file:
+        return d
+    return Diagnostic(d.code, d.message, Span(shown, d.span.line, d.span.col), d.hint, d.notes)
 
 
 def require(target: str) -> Embodiment:
@@ -115,11 +121,13 @@ def require(target: str) -> Embodiment:
 def parse_embodiment(raw: bytes, file: str) -> tuple[Embodiment | None, list[Diagnostic]]:
     """Validate description bytes: YAML, then the schema, then cross references."""
     try:
-        data = yaml.safe_load(raw.decode("utf-8"))
-    except (UnicodeDecodeError, yaml.YAMLError) as err:
-        return None, [Diagnostic(BAD_EMBODIMENT, f"not a readable YAML file: {err}", Span(file))]
-    lines = _line_table(raw)
-    diags = [_at(file, lines, path, msg) for path, msg in _problems(data)]
+        if len(raw) > MAX_DESCRIPTION_BYTES:
+            raise too_large(file, len(raw), MAX_DESCRIPTION_BYTES, "embodiment description")
+        loaded = load_yaml(raw, file)
+    except DiagnosticError as err:
+        return None, list(err.diagnostics)
+    data = loaded.data
+    diags = [_at(loaded.spans, path, msg) for path, msg in _problems(data)]
     if diags:
         return None, diags
     return Embodiment(data["name"], file, data, hashlib.sha256(raw).hexdigest()), []
@@ -169,33 +177,7 @@ def _references(data: Mapping[str, Any]) -> Iterator[tuple[tuple[Any, ...], str]
                 f"fallback '{lacking}' -> '{closest}': the hand has no shape '{closest}'")
 
 
-def _line_table(raw: bytes) -> dict[tuple[Any, ...], tuple[int, int]]:
-    """Line and column of every mapping key and sequence item, by JSON path."""
-    try:
-        root = yaml.compose(raw.decode("utf-8"))
-    except (UnicodeDecodeError, yaml.YAMLError):
-        return {}
-    table: dict[tuple[Any, ...], tuple[int, int]] = {}
-    stack: list[tuple[tuple[Any, ...], Any]] = [((), root)]
-    while stack:
-        path, node = stack.pop()
-        if node is None:
-            continue
-        table.setdefault(path, (node.start_mark.line + 1, node.start_mark.column + 1))
-        if isinstance(node, yaml.MappingNode):
-            for key, value in node.value:
-                table[(*path, key.value)] = (key.start_mark.line + 1, key.start_mark.column + 1)
-                stack.append(((*path, key.value), value))
-        elif isinstance(node, yaml.SequenceNode):
-            stack.extend(((*path, i), item) for i, item in enumerate(node.value))
-    return table
-
-
-def _at(file: str, lines: dict[tuple[Any, ...], tuple[int, int]], path: tuple[Any, ...],
-        message: str) -> Diagnostic:
-    while path and path not in lines:
-        path = path[:-1]
-    line, col = lines.get(path, (1, 1))
+def _at(spans: SpanTable, path: tuple[Any, ...], message: str) -> Diagnostic:
     where = "/".join(str(p) for p in path) or "the document"
     return Diagnostic(BAD_EMBODIMENT, f"invalid embodiment description at {where}: {message}",
-                      Span(file, line, col))
+                      spans.at(path), "see schemas/embodiment.schema.json and docs/DESIGN.md")

@@ -14,6 +14,7 @@ import yaml
 
 from mpc import bundle as bundle_io
 from mpc.asm import load
+from mpc.diagnostics import DiagnosticError
 from mpc.lower import compile_asm
 from mpc.resources import data_dir
 from mpc.sim.execution.controllers.base import Status
@@ -246,12 +247,14 @@ def test_bad_scenes_are_run_errors(tmp_path: Path, data: Any, message: str) -> N
     assert str(info.value).startswith("bad.yaml: ")
 
 
-def test_unreadable_scene_file_is_a_run_error(tmp_path: Path) -> None:
-    with pytest.raises(RunError, match="cannot read the scene file"):
+def test_unreadable_scene_file_is_a_coded_diagnostic(tmp_path: Path) -> None:
+    with pytest.raises(DiagnosticError, match="cannot read the scene file") as info:
         run(compiled("grasp_and_lift.xml", "panda"), scene=tmp_path / "missing.yaml")
+    assert info.value.diagnostics[0].code.code == "MPC007"
     (tmp_path / "bad.yaml").write_text("objects: [unclosed")
-    with pytest.raises(RunError, match="not a readable YAML file"):
+    with pytest.raises(DiagnosticError) as info:
         run(compiled("grasp_and_lift.xml", "panda"), scene=tmp_path / "bad.yaml")
+    assert info.value.diagnostics[0].code.code == "MPC004"
 
 
 # --- scenes and recording ---------------------------------------------------------------------

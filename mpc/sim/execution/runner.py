@@ -477,7 +477,8 @@ def run(bundle: dict[str, Any], *, seed: int = 0,
     bundle's ASM environment) and return its trace (mpc.sim.execution.trace). `inject`: FAULT@STATE[+s]
     items; `record`: a GIF path; `noise`: levels over the scene's (mpc.sim.world.scene);
     `embodiments_dir`: where the embodiment's model lives (default: the installed
-    embodiments). RunError for input that cannot be used; the library never prints."""
+    embodiments). RunError for input that cannot be used, DiagnosticError for a scene file that
+    cannot be read (mpc.strictload); the library never prints."""
     data = _verify_bundle(bundle)
     _check_options(seed, max_time, gui)
     injections = _injections(data["fsm"], inject)

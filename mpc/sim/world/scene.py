@@ -40,10 +40,10 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import yaml
 
 from mpc import schema
 from mpc.asm.defaults import environment_or_default
+from mpc.strictload import MAX_DESCRIPTION_BYTES, load_yaml, read_bounded
 
 MESH_ALIASES = {
     "mug": "objects/mug.urdf",
@@ -55,7 +55,7 @@ _RANDOM = re.compile(r"^random_urdfs/(\d{3})$")
 NOISE_KEYS = ("object_position", "object_yaw", "force", "torque", "tactile")
 DEFAULT_CAMERA: dict[str, Any] = {"distance": 1.2, "yaw": 140.0, "pitch": -30.0, "width": 320,
                                   "height": 240, "fps": 10.0}
-MAX_BYTES = 1 << 20
+MAX_BYTES = MAX_DESCRIPTION_BYTES  # the limit and its reason: mpc/strictload.py
 
 
 class SceneError(ValueError):
@@ -126,19 +126,10 @@ def _resolve_mesh(spec: Mapping[str, Any]) -> dict[str, Any]:
 
 
 def load(path: str | Path) -> dict[str, Any]:
-    """Read and validate a scene file."""
-    file = Path(path)
-    try:
-        raw = file.read_bytes()
-    except OSError as err:
-        raise SceneError(f"{path}: cannot read the scene file: {err.strerror}") from err
-    if len(raw) > MAX_BYTES:
-        raise SceneError(f"{path}: the scene file is larger than {MAX_BYTES} bytes")
-    try:
-        data = yaml.safe_load(raw.decode("utf-8"))
-    except (UnicodeDecodeError, yaml.YAMLError) as err:
-        raise SceneError(f"{path}: not a readable YAML file: {err}") from err
-    return validate(data, file.name)
+    """Read and validate a scene file. What cannot be read (too large, not UTF-8, not strict
+    YAML: mpc.strictload) raises DiagnosticError; what is not a valid scene, SceneError."""
+    raw = read_bounded(path, MAX_BYTES, "scene file")
+    return validate(load_yaml(raw, str(path)).data, Path(path).name)
 
 
 def resolve(asm_data: Mapping[str, Any],
