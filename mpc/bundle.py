@@ -10,7 +10,6 @@ from functools import cache
 from pathlib import PurePath
 from typing import TYPE_CHECKING, Any
 
-import jsonschema
 from referencing import Registry, Resource
 
 from mpc import __version__, schema
@@ -116,7 +115,7 @@ def _validator() -> Any:
     resources = [(s["$id"], Resource.from_contents(s))
                  for s in (schema.load(n) for n in ("asm", "embodiment", "bundle"))]
     root = schema.load("bundle")
-    cls = jsonschema.validators.validator_for(root)
+    cls = schema.validator_class(root)
     return cls(root, registry=Registry().with_resources(resources))
 
 

@@ -392,11 +392,15 @@ def experiment(name: str, trials: int | None, seed: int, workers: int | None, ou
                               "progress": _Progress(fmt == "text")}
     if trials is not None:
         kwargs["trials_per_condition"] = trials
+    from mpc.diagnostics import DiagnosticError
+
     try:
         summary = getattr(experiments, EXPERIMENTS[name])(out, **kwargs)
     except (CampaignError, ImportError) as e:
         click.echo(f"error: {e}", err=True)
         raise Failed from e
+    except DiagnosticError as e:  # a results.jsonl or campaign.json that cannot be read
+        raise _refused(e, fmt, []) from e
     if fmt == "json":
         click.echo(json.dumps(summary, indent=2, sort_keys=True))
     else:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 from functools import cache
 from typing import Any
 
@@ -18,11 +19,33 @@ def load(name: str) -> dict[str, Any]:
 
 @cache
 def validator(name: str) -> Any:
+    schema = load(name)
+    cls = validator_class(schema)
+    return cls(schema, format_checker=cls.FORMAT_CHECKER)
+
+
+def validator_class(schema: dict[str, Any]) -> Any:
+    """The jsonschema validator class for `schema`, with `pattern` read as ECMA-262 reads it.
+
+    Python's `$` also matches before a trailing newline, so `^[a-z]+$` took "go\\n" (and a state
+    "go\\n" beside "go"); here `$` is the end of the string, as in JSON Schema (and jsonschema-rs).
+    """
     import jsonschema
 
-    schema = load(name)
     cls = jsonschema.validators.validator_for(schema)
-    return cls(schema, format_checker=cls.FORMAT_CHECKER)
+    return jsonschema.validators.extend(cls, {"pattern": _pattern})
+
+
+def _pattern(validator: Any, pattern: str, instance: Any, _schema: Any) -> Any:
+    from jsonschema.exceptions import ValidationError
+
+    if validator.is_type(instance, "string") and not _ecma(pattern).search(instance):
+        yield ValidationError(f"{instance!r} does not match {pattern!r}")
+
+
+@cache
+def _ecma(pattern: str) -> re.Pattern[str]:
+    return re.compile(re.sub(r"(?<!\\)\$", r"\\Z", pattern))
 
 
 @cache

@@ -13,6 +13,7 @@ from mpc import schema
 from mpc.asm.model import Path, SpanTable
 from mpc.asm.source import Source
 from mpc.diagnostics import (
+    BAD_ENCODING,
     BAD_VALUE,
     FORBIDDEN,
     UNKNOWN_ELEMENT,
@@ -23,6 +24,15 @@ from mpc.diagnostics import (
 )
 
 _FORBIDDEN = re.compile(rb"<!(DOCTYPE|ENTITY)", re.IGNORECASE)
+# An encoding declaration other than UTF-8 would let lxml decode (UTF-7: `+ADw-!DOCTYPE`) what
+# the byte checks above never saw; mpc reads UTF-8 only.
+_DECLARED = re.compile(rb"""\A(?:\xef\xbb\xbf)?<\?xml[^>]*?\sencoding\s*=\s*["']([^"']*)["']""")
+# xs:decimal / xs:double lexical forms (ASCII digits only: Python's float() also takes `0_3` and
+# full-width digits, which the XSD refuses)
+_NUMBER = re.compile(r"[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?", re.ASCII)
+# comments, CDATA and processing instructions: masked before tags are looked for by offset, so a
+# `<state>` inside a comment does not shift the spans of the elements after it
+_OPAQUE = re.compile(rb"<!--.*?-->|<!\[CDATA\[.*?\]\]>|<\?.*?\?>", re.DOTALL)
 _TOP = ("state", "transition", "environment")
 
 
@@ -34,6 +44,9 @@ class _Reader:
         self.spans = SpanTable(source.file, source=source, refine=self.refine)
         self.diags: list[Diagnostic] = []
         self._cursors: dict[str, Any] = {}
+        raw = source.raw
+        opaque = b"<!" in raw or b"<?" in raw
+        self._tags = _OPAQUE.sub(lambda m: b" " * len(m.group()), raw) if opaque else raw
         self.data: dict[str, Any] = {"states": [], "transitions": []}
         # where each state and transition starts: 8 bytes an item, instead of a span-table entry
         self.items: dict[str, array[int]] = {"states": array("q"), "transitions": array("q")}
@@ -45,7 +58,7 @@ class _Reader:
         it = self._cursors.get(tag)
         if it is None:
             pattern = re.compile(rb"<" + re.escape(tag.encode()) + rb"(?=[\s/>])")
-            it = self._cursors[tag] = pattern.finditer(self.source.raw)
+            it = self._cursors[tag] = pattern.finditer(self._tags)
         match = next(it, None)
         return match.start() if match else 0
 
@@ -58,9 +71,9 @@ class _Reader:
         kind = schema.form(section, key)
         try:
             if kind == "number":
-                return _finite(float(text))
+                return _number(text)
             if kind == "numbers":
-                return [_finite(float(t)) for t in text.split()]
+                return [_number(t) for t in text.split()]
         except ValueError:
             return text  # the schema reports the wrong form at this span
         if kind == "words":
@@ -85,7 +98,7 @@ class _Reader:
         Only items (states, transitions) are recorded while reading, which keeps memory
         proportional to the model; finer spans are found in the text when a diagnostic asks.
         """
-        raw = self.source.raw
+        raw = self._tags  # comments masked
         if rest[:1] in (("states",), ("transitions",)) and len(rest) > 1 and isinstance(rest[1], int):
             offsets = self.items[rest[0]]
             if not 0 <= rest[1] < len(offsets):
@@ -180,7 +193,7 @@ class _Reader:
             event: dict[str, Any] = {"type": sys.intern(child.tag)}
             for name, text in child.attrib.items():
                 try:
-                    event[name] = _finite(float(text)) if name == "duration" else text
+                    event[name] = _number(text) if name == "duration" else text
                 except ValueError:
                     event[name] = text
             events.append(event)
@@ -219,7 +232,11 @@ def _children(el: Any) -> list[Any]:
     return [c for c in el if isinstance(c.tag, str)]  # skip comments and processing instructions
 
 
-def _finite(x: float) -> float:
+def _number(text: str) -> float:
+    """A finite number in XSD's lexical form; ValueError otherwise (the schema then reports it)."""
+    if not _NUMBER.fullmatch(text):
+        raise ValueError(f"not a number: {text!r}")
+    x = float(text)
     if not math.isfinite(x):
         raise ValueError("not finite")
     return x
@@ -234,6 +251,12 @@ def read_xml(source: Source) -> tuple[dict[str, Any] | None, SpanTable, list[Dia
     from lxml import etree
 
     reader = _Reader(source)
+    declared = _DECLARED.match(source.raw)
+    if declared and declared.group(1).lower() not in (b"utf-8", b"utf8"):
+        name = declared.group(1).decode("ascii", "replace")
+        msg = f"the file declares encoding '{name}': mpc reads UTF-8 only"
+        hint = 'save the file as UTF-8 and declare encoding="UTF-8" (or no encoding)'
+        return None, reader.spans, [Diagnostic(BAD_ENCODING, msg, source.span(declared.start(1)), hint)]
     forbidden = _FORBIDDEN.search(source.raw)
     if forbidden:
         msg = f"<!{forbidden.group(1).decode().upper()}> is not allowed: DTDs and entities are refused"
@@ -242,6 +265,7 @@ def read_xml(source: Source) -> tuple[dict[str, Any] | None, SpanTable, list[Dia
     events = etree.iterparse(
         io.BytesIO(source.raw), events=("start", "end"), resolve_entities=False, no_network=True,
         load_dtd=False, dtd_validation=False, huge_tree=False, remove_comments=True, remove_pis=True,
+        encoding="utf-8",
     )
     depth, ok = 0, True
     try:

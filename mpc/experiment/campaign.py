@@ -23,7 +23,9 @@ from typing import Any
 
 import numpy as np
 
+from mpc.diagnostics import Diagnostic, DiagnosticError, Span
 from mpc.fileio import write_atomic
+from mpc.strictload import MAX_CAMPAIGN_BYTES, MAX_DESCRIPTION_BYTES, load_json, read_bounded
 
 __all__ = [
     "BACKENDS",
@@ -85,16 +87,25 @@ def atomic_write(path: Path, data: str | bytes) -> None:
 def read_results(out: Path) -> dict[str, dict[str, Any]]:
     """The records of OUT/results.jsonl by key; a torn last line (a crash mid-write) is ignored.
 
-    A record is `{"key", "trial", "result", "wall"}`; `result` has `error` when the trial raised."""
+    A record is `{"key", "trial", "result", "wall"}`; `result` has `error` when the trial raised.
+    Any other line that is not strict JSON (mpc.strictload) raises DiagnosticError at its line."""
     path = Path(out) / RESULTS
     records: dict[str, dict[str, Any]] = {}
     if not path.exists():
         return records
-    for line in path.read_text(encoding="utf-8").splitlines():
-        try:
-            rec = json.loads(line)
-        except json.JSONDecodeError:
+    raw = read_bounded(path, MAX_CAMPAIGN_BYTES, "results file")
+    lines = raw.split(b"\n")
+    for number, line in enumerate(lines, start=1):
+        if not line.strip():
             continue
+        try:
+            rec = load_json(line, str(path)).data
+        except DiagnosticError as err:
+            if number == len(lines):
+                continue  # a last line with no newline is torn (a crash mid-write): it runs again
+            d = err.diagnostics[0]
+            raise DiagnosticError(Diagnostic(d.code, d.message, Span(str(path), number, d.span.col),
+                                             f"delete {path} to run the campaign again")) from None
         if isinstance(rec, dict) and "key" in rec and "result" in rec:
             records[rec["key"]] = rec
     return records
@@ -117,7 +128,9 @@ def _repair_tail(path: Path) -> None:
 def _check_meta(out: Path, meta: Mapping[str, Any]) -> None:
     path = out / META
     if path.exists():
-        old = json.loads(path.read_text(encoding="utf-8"))
+        old = load_json(read_bounded(path, MAX_DESCRIPTION_BYTES, "campaign file"), str(path)).data
+        if not isinstance(old, dict):
+            raise CampaignError(f"{path} is not a campaign file: use another --out")
         for field in ("experiment", "seed"):
             if old.get(field) != meta.get(field):
                 raise CampaignError(
