@@ -231,10 +231,13 @@ def _read_input(file: str, fmt: str, collected: list[Any], *, err: bool = False)
     content: (the verified bundle, None) or (None, the ASM's bytes). Failed when unusable."""
     from mpc import bundle as bundles
     from mpc.diagnostics import DiagnosticError
-    from mpc.strictload import MAX_BUNDLE_BYTES, read_bounded
+    from mpc.strictload import MAX_ASM_BYTES, MAX_BUNDLE_BYTES, read_bounded
+
+    def limit(head: bytes) -> int:
+        return MAX_BUNDLE_BYTES if bundles.looks_like_bundle(head) else MAX_ASM_BYTES
 
     try:
-        raw = read_bounded(file, MAX_BUNDLE_BYTES, "task or bundle")
+        raw = read_bounded(file, MAX_BUNDLE_BYTES, "task or bundle", limit)
         if not bundles.looks_like_bundle(raw):
             return None, raw
         return bundles.parse(raw, file), None

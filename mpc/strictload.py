@@ -17,6 +17,7 @@ import os
 import re
 import stat
 import sys
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -120,12 +121,14 @@ def _human(n: int) -> str:
     return f"{n / MiB:g} MiB" if n >= MiB else f"{n:,} bytes"
 
 
-def read_bounded(path: str | os.PathLike[str], max_bytes: int, what: str) -> bytes:
+def read_bounded(path: str | os.PathLike[str], max_bytes: int, what: str,
+                 limit_of: Callable[[bytes], int] | None = None) -> bytes:
     """The bytes of `path`, refused (DiagnosticError) when there are more than `max_bytes`.
 
     A regular file's size is checked before reading; a pipe or device (`<(cat b.json)`,
     `/dev/zero`) is read in chunks up to `max_bytes + 1`, so it is read once and never beyond
-    the limit. Directories and unreadable files are refused with MPC007.
+    the limit. `limit_of(first chunk)`, when given, lowers the limit by what the file turns out
+    to be. Directories and unreadable files are refused with MPC007.
     """
     file = os.fspath(path)
     file = file if isinstance(file, str) else file.decode("utf-8", "replace")
@@ -140,6 +143,10 @@ def read_bounded(path: str | os.PathLike[str], max_bytes: int, what: str) -> byt
                 chunk = fh.read(min(first if not chunks else _CHUNK, max_bytes + 1 - total))
                 if not chunk:
                     break
+                if not chunks and limit_of is not None:
+                    max_bytes = min(max_bytes, limit_of(chunk))
+                    if stat.S_ISREG(info.st_mode) and info.st_size > max_bytes:
+                        raise too_large(file, info.st_size, max_bytes, what)
                 chunks.append(chunk)
                 total += len(chunk)
     except IsADirectoryError:
