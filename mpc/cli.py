@@ -126,14 +126,14 @@ def validate(files: tuple[str, ...], strict: bool, fmt: str) -> None:
 
 
 def _front_end(file: str, fmt: str, collected: list[Any], *, err: bool = False,
-               only_if_invalid: bool = False) -> Any:
-    """Validate `file`; print its diagnostics (with `only_if_invalid`, only when it has errors);
-    return the model, or raise Failed when it has errors."""
-    from mpc.check import validate_file
+               only_if_invalid: bool = False, raw: bytes | None = None) -> Any:
+    """Validate `file` (or its bytes `raw`, already read); print its diagnostics (with
+    `only_if_invalid`, only when it has errors); return the model, or raise Failed when it has errors."""
+    from mpc.check import validate_bytes, validate_file
     from mpc.diagnostics import has_errors
 
     with _no_gc():
-        asm, diags = validate_file(file)
+        asm, diags = validate_file(file) if raw is None else validate_bytes(raw, file)
     if has_errors(diags) or not only_if_invalid:
         print_diagnostics(diags, fmt, json_out=collected, err=err)
     if has_errors(diags) or asm is None:
@@ -150,9 +150,7 @@ def _check_outputs(fmt: str, *checks: Any) -> None:
         for check in checks:
             check()
     except DiagnosticError as e:
-        collected: list[Any] = []
-        print_diagnostics(list(e.diagnostics), fmt, json_out=collected, err=True)
-        _flush_json(fmt, collected, err=True)
+        _refused(e, fmt, [])
         raise BadRunInput from e
 
 
@@ -238,20 +236,48 @@ def explain(target: str, fmt: str) -> None:
 
 
 # --- render -------------------------------------------------------------------------------
-def _is_bundle(file: str) -> bool:
-    with open(file, "rb") as fh:
-        head = fh.read(4096).lstrip()
-    return head.startswith(b"{")
+def _refused(e: Any, fmt: str, collected: list[Any], *, err: bool = True) -> Failed:
+    """Print a DiagnosticError's diagnostics (JSON collected and flushed); the Failed to raise."""
+    print_diagnostics(list(e.diagnostics), fmt, json_out=collected, err=err)
+    _flush_json(fmt, collected, err=err)
+    return Failed()
 
 
-def _read_bundle(file: str) -> dict[str, Any]:
+def _read_input(file: str, fmt: str, collected: list[Any], *, err: bool = False) -> tuple[Any, bytes | None]:
+    """FILE read once (bounded: a pipe works, /dev/zero does not fill memory), told apart by its
+    content: (the verified bundle, None) or (None, the ASM's bytes). Failed when unusable."""
     from mpc import bundle as bundles
+    from mpc.diagnostics import DiagnosticError
+    from mpc.strictload import MAX_ASM_BYTES, MAX_BUNDLE_BYTES, read_bounded
+
+    def limit(head: bytes) -> int:
+        return MAX_BUNDLE_BYTES if bundles.looks_like_bundle(head) else MAX_ASM_BYTES
 
     try:
-        return bundles.read(file)
+        raw = read_bounded(file, MAX_BUNDLE_BYTES, "task or bundle", limit)
+        if not bundles.looks_like_bundle(raw):
+            return None, raw
+        return bundles.parse(raw, file), None
+    except DiagnosticError as e:
+        raise _refused(e, fmt, collected, err=err) from e
     except bundles.BundleError as e:
         click.echo(f"error[MPC601]: {e}", err=True)
         raise Failed from e
+
+
+def _read_trace(file: str, fmt: str, collected: list[Any]) -> dict[str, Any]:
+    from mpc.diagnostics import UNKNOWN_FORMAT, Diagnostic, DiagnosticError, Span
+    from mpc.strictload import MAX_TRACE_BYTES, load_json, read_bounded
+
+    try:
+        trace = load_json(read_bounded(file, MAX_TRACE_BYTES, "trace"), file).data
+        if not isinstance(trace, dict) or not isinstance(trace.get("visited"), list):
+            hint = "give the JSON that `mpc run --trace FILE` wrote"
+            raise DiagnosticError(Diagnostic(UNKNOWN_FORMAT, "not a run trace (no \"visited\" list)",
+                                             Span(file), hint))
+    except DiagnosticError as e:
+        raise _refused(e, fmt, collected) from e
+    return trace
 
 
 @cli.command()
@@ -268,17 +294,10 @@ def render(file: str, output: str, trace_file: str | None, fmt: str) -> None:
 
     _check_outputs(fmt, lambda: check_output(output, suffixes=SUFFIXES, what="diagram"))
     collected: list[Any] = []
-    if _is_bundle(file):
-        data = _read_bundle(file)
-    else:
-        data = _front_end(file, fmt, collected, only_if_invalid=True).to_data()
-    trace = None
-    if trace_file:
-        try:
-            trace = json.loads(Path(trace_file).read_text(encoding="utf-8"))
-        except (OSError, ValueError) as e:
-            click.echo(f"{trace_file}: error: not a trace file: {e}", err=True)
-            raise Failed from e
+    data, raw = _read_input(file, fmt, collected)
+    if data is None:
+        data = _front_end(file, fmt, collected, only_if_invalid=True, raw=raw).to_data()
+    trace = _read_trace(trace_file, fmt, collected) if trace_file else None
     try:
         render_to_file(data, Path(output), trace=trace)
     except RenderError as e:
@@ -305,6 +324,7 @@ def render(file: str, output: str, trace_file: str | None, fmt: str) -> None:
 def run(file: str, target: str | None, seed: int, scene: str | None, max_time: float,
         inject: tuple[str, ...], trace_out: str | None, record: str | None, gui: bool, fmt: str) -> None:
     """Execute a bundle (or an ASM with --target) in PyBullet with reactive controllers."""
+    from mpc.diagnostics import DiagnosticError
     from mpc.fileio import check_output
     from mpc.sim.execution.runner import check_recording
 
@@ -312,12 +332,11 @@ def run(file: str, target: str | None, seed: int, scene: str | None, max_time: f
                    lambda: record is None or check_recording(record))
     collected: list[Any] = []
     try:
-        if _is_bundle(file):
-            bundle = _read_bundle(file)
-        elif target is None:
+        bundle, raw = _read_input(file, fmt, collected, err=True)
+        if bundle is None and target is None:
             raise click.UsageError("FILE is an ASM: name the robot with --target (or compile it first)")
-        else:
-            asm = _front_end(file, fmt, collected, err=True)
+        if bundle is None:
+            asm = _front_end(file, fmt, collected, err=True, raw=raw)
             bundle = _compile(asm, target, fmt, collected, err=True)
     except Failed as e:
         raise BadRunInput from e
@@ -331,6 +350,8 @@ def run(file: str, target: str | None, seed: int, scene: str | None, max_time: f
     except RunError as e:
         click.echo(f"error: {e}", err=True)
         raise BadRunInput from e
+    except DiagnosticError as e:  # a scene file that cannot be read
+        raise BadRunInput from _refused(e, fmt, collected)
     if trace_out:
         write_trace(trace_out, trace)
     if fmt == "json":
@@ -399,11 +420,15 @@ def experiment(name: str, trials: int | None, seed: int, workers: int | None, ou
                               "progress": _Progress(fmt == "text")}
     if trials is not None:
         kwargs["trials_per_condition"] = trials
+    from mpc.diagnostics import DiagnosticError
+
     try:
         summary = getattr(experiments, EXPERIMENTS[name])(out, **kwargs)
     except (CampaignError, ImportError) as e:
         click.echo(f"error: {e}", err=True)
         raise Failed from e
+    except DiagnosticError as e:  # a results.jsonl or campaign.json that cannot be read
+        raise _refused(e, fmt, []) from e
     if fmt == "json":
         click.echo(json.dumps(summary, indent=2, sort_keys=True))
     else:

@@ -387,7 +387,7 @@ def test_finger_cross_references() -> None:
 
 def test_not_yaml() -> None:
     _, diags = parse_embodiment(b"name: [unclosed", "x.yaml")
-    assert codes(diags) == ["MPC307"]
+    assert codes(diags) == ["MPC004"]
 
 
 # --- hooks, portability, determinism -----------------------------------------------------------

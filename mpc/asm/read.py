@@ -85,12 +85,16 @@ def load(path: str | FsPath, max_bytes: int = MAX_BYTES) -> tuple[Asm | None, li
 
 
 def source_line(file: str, line: int) -> str:
-    """The text of one line of a file (for printing diagnostics); empty when unavailable.
+    """The text of one line of a file (for printing diagnostics); empty when unavailable, and for
+    what is not a regular file (a pipe cannot be read twice; /dev/zero has no lines; a FIFO or a
+    device named in an output diagnostic must not be opened)."""
+    import stat
 
-    Only regular files are read (a diagnostic about a FIFO or a device must not block on it)."""
-    if line < 1 or not os.path.isfile(file):
+    if line < 1:
         return ""
     try:
+        if not stat.S_ISREG(os.stat(file).st_mode):
+            return ""
         with open(file, "rb") as fh:
             raw = fh.read(MAX_BYTES)
     except OSError:

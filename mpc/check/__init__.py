@@ -44,9 +44,17 @@ def validate_file(path: str | Path, strict: bool = False) -> tuple[Asm | None, l
     from mpc.asm.read import read_file
 
     raw, diags = read_file(path)
-    asm = None
-    if raw is not None:
-        asm, diags = check_bytes(raw, str(path))
+    if raw is None:
+        return _finish(None, diags, strict)
+    return validate_bytes(raw, str(path), strict)
+
+
+def validate_bytes(raw: bytes, file: str, strict: bool = False) -> tuple[Asm | None, list[Diagnostic]]:
+    """`validate_file` for bytes already read (a pipe can be read only once)."""
+    return _finish(*check_bytes(raw, file), strict)
+
+
+def _finish(asm: Asm | None, diags: list[Diagnostic], strict: bool) -> tuple[Asm | None, list[Diagnostic]]:
     if strict:
         diags = [
             Diagnostic(d.code, d.message, d.span, d.hint, d.notes, Severity.ERROR)

@@ -496,7 +496,8 @@ def run(bundle: dict[str, Any], *, seed: int = 0,
     `embodiments_dir`: where the embodiment's model lives (default: the installed
     embodiments); `on_world`: called with the world once it is built, before the robot (benches
     attach step hooks or World.log_physics here). RunError for input that cannot be used,
-    DiagnosticError for a recording path that cannot be written; the library never prints."""
+    DiagnosticError for a scene file that cannot be read (mpc.strictload) or a recording path
+    that cannot be written (mpc.fileio); the library never prints."""
     data = _verify_bundle(bundle)
     _check_options(seed, max_time, gui)
     if record is not None:
