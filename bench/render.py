@@ -14,8 +14,8 @@ from typing import Any
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
+from mpc.asm.vocabulary import PRIMITIVE, PRIMITIVES
 from mpc.render import render_to_file, to_dot, to_mermaid
-from mpc.render.graph import PRIMITIVES
 
 
 def synthetic_asm(n: int) -> dict[str, Any]:
@@ -25,9 +25,10 @@ def synthetic_asm(n: int) -> dict[str, Any]:
     for i in range(body):
         kind = PRIMITIVES[i % len(PRIMITIVES)]
         state: dict[str, Any] = {"name": f"s{i:04d}_{kind}", "type": kind}
-        if kind in ("move", "transport", "push", "place"):
+        spec = PRIMITIVE[kind]
+        if spec.arm_motion and "movement" in spec.parameters:
             state["movement"] = "guarded"
-        if kind in ("transport", "push", "slide"):
+        if "path" in spec.required:
             state["path"] = [{"position": [0.1 * (i % 5), 0.5, 0.2]}]
         states.append(state)
     states += [{"name": "success_end", "type": "success"}, {"name": "fail_end", "type": "failure"}]

@@ -8,7 +8,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from mpc.asm import read_bytes
-from mpc.asm.vocabulary import EVENTS, HAND_SHAPES, MOVEMENTS, STATE_TYPES
+from mpc.asm.vocabulary import EVENTS, HAND_SHAPES, MOVEMENTS, PRIMITIVE, STATE_TYPES
 from mpc.asm.write_xml import to_xml
 from mpc.asm.write_yaml import to_yaml
 from mpc.check import check_asm
@@ -22,11 +22,12 @@ coord = st.floats(-1, 1, allow_nan=False).map(lambda x: round(x, 3))
 def states(draw: st.DrawFn) -> dict:
     kind = draw(st.sampled_from(STATE_TYPES))
     state = {"name": draw(NAMES), "type": kind}
-    if kind in ("move", "transport", "push"):
+    required = PRIMITIVE[kind].required if kind in PRIMITIVE else ()
+    if "movement" in required:
         state["movement"] = draw(st.sampled_from(MOVEMENTS))
         if state["movement"] == "constrained":
             state["fixed_axes"] = ["x", "y"]
-    if kind in ("transport", "push", "slide") or (kind == "move" and draw(st.booleans())):
+    if "path" in required or (kind == "move" and draw(st.booleans())):
         state["path"] = [{"position": [draw(coord), draw(coord), draw(coord)]}]
     if kind not in ("success", "failure") and draw(st.booleans()):
         state["hand_shape"] = draw(st.sampled_from(HAND_SHAPES))

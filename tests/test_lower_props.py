@@ -10,7 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from mpc.asm.model import Asm, SpanTable
-from mpc.asm.vocabulary import EVENTS, HAND_SHAPES, MOVEMENTS, PRIMITIVES
+from mpc.asm.vocabulary import EVENTS, HAND_SHAPES, MOVEMENTS, PRIMITIVE, PRIMITIVES
 from mpc.diagnostics import has_errors
 from mpc.lower import list_embodiments, load_embodiment
 from mpc.lower.factory import Factory
@@ -29,11 +29,12 @@ def states(draw: st.DrawFn) -> list[dict[str, Any]]:
     for i in range(draw(st.integers(1, 7))):
         kind = draw(st.sampled_from(PRIMITIVES))
         state: dict[str, Any] = {"name": f"s{i}", "type": kind}
-        if kind in ("move", "transport", "push", "place"):
+        spec = PRIMITIVE[kind]
+        if spec.arm_motion and "movement" in spec.parameters:  # not grasp's approach movement
             state["movement"] = draw(st.sampled_from(MOVEMENTS))
             if state["movement"] == "constrained":
                 state["fixed_axes"] = ["x", "y"]
-        if kind in ("transport", "push", "slide") or (kind != "grasp" and draw(st.booleans())):
+        if "path" in spec.required or (kind != "grasp" and draw(st.booleans())):
             state["path"] = draw(st.lists(waypoint, min_size=1, max_size=3))
         if kind != "place" and draw(st.booleans()):
             state["hand_shape"] = draw(st.sampled_from(HAND_SHAPES))

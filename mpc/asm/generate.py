@@ -127,9 +127,8 @@ def _enumerations(values: Sequence[str], per_line: int, indent: str) -> str:
 
 
 def _simple_type(text: str, name: str, values: Sequence[str], per_line: int) -> str:
-    pattern = re.compile(
-        rf'(<xs:simpleType name="{name}">\n    <xs:restriction base="xs:string">\n)(.*?)(    </xs:restriction>)',
-        re.S)
+    pattern = re.compile(rf'(<xs:simpleType name="{name}">\n    <xs:restriction base="xs:string">\n)'
+                         r"(.*?)(    </xs:restriction>)", re.S)
     return _sub_once(pattern, lambda m: m[1] + _enumerations(values, per_line, " " * 6) + m[3], text)
 
 
@@ -140,8 +139,8 @@ def _inline_type(text: str, name: str, values: Sequence[str]) -> str:
 
 
 def _event_elements(text: str) -> str:
-    pattern = re.compile(r'(<xs:complexType name="transition">\n    <xs:choice minOccurs="1" maxOccurs="16">\n)'
-                         r'(.*?)(    </xs:choice>)', re.S)
+    pattern = re.compile(r'(<xs:complexType name="transition">\n    <xs:choice minOccurs="1" '
+                         r'maxOccurs="16">\n)(.*?)(    </xs:choice>)', re.S)
     lines = "".join(f'      <xs:element name="{e}" type="{e if e in v.EVENT_PARAMETERS else "empty"}"/>\n'
                     for e in v.EVENTS)
     return _sub_once(pattern, lambda m: m[1] + lines + m[3], text)

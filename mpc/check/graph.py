@@ -9,7 +9,7 @@ from typing import Any
 import networkx as nx
 
 from mpc.asm.model import Asm, Transition
-from mpc.asm.vocabulary import EVENTS, EXCLUSIVE, FAILURE_EXITS, STATE_TYPES, exclusive
+from mpc.asm.vocabulary import CARRYING, EVENTS, EXCLUSIVE, FAILURE_EXITS, STATE_TYPES, exclusive
 from mpc.diagnostics import (
     DEAD_END,
     DUPLICATE_STATE,
@@ -170,7 +170,7 @@ def ungrasped(asm: Asm, graph: Any) -> Iterator[Diagnostic]:
         return
     reached = reach(graph, [asm.initial], avoid=grasps)
     for s in asm.states:
-        if s.type in ("transport", "place", "release") and s.name in reached:
+        if s.type in CARRYING and s.name in reached:
             yield Diagnostic(UNGRASPED, f"{s.type} state '{s.name}' is reachable without a grasp before it",
                              s.span, hint="a transport carries an object: grasp it first, or use move")
 

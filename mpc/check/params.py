@@ -7,6 +7,7 @@ from collections.abc import Iterator
 from typing import Any
 
 from mpc.asm.model import Asm, State
+from mpc.asm.vocabulary import PRIMITIVE
 from mpc.diagnostics import (
     BAD_VALUE,
     DUPLICATE_OBJECT,
@@ -31,12 +32,8 @@ def constrained_axes(asm: Asm, state: State) -> Iterator[Diagnostic]:
 
 
 def _allowed(state: State) -> set[str]:
-    from mpc import schema
-
-    for branch in schema.load("asm")["$defs"]["state"]["allOf"]:
-        if branch["if"]["properties"]["type"]["const"] == state.type:
-            return set(branch["then"]["properties"])
-    return set()
+    spec = PRIMITIVE.get(state.type)
+    return set(spec.parameters) if spec else set()
 
 
 def force_range(asm: Asm, state: State) -> Iterator[Diagnostic]:

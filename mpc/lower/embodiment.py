@@ -12,19 +12,14 @@ from typing import Any
 import yaml
 
 from mpc import schema
+from mpc.asm import vocabulary
 from mpc.diagnostics import BAD_EMBODIMENT, UNKNOWN_TARGET, Diagnostic, Span, did_you_mean
 from mpc.resources import data_dir
 
 # Capabilities every embodiment has; the rest are the keys of its `sensors` section.
-BASE_CAPABILITIES = ("arm", "hand", "clock")
+BASE_CAPABILITIES = vocabulary.BASE_CAPABILITIES
 # The shapes a hand is assumed to have while its description lists no `hand.shapes`.
-DEFAULT_SHAPES = {
-    "parallel": ("open", "closed", "parallel_preshape", "parallel"),
-    "three_finger": (
-        "open", "closed", "cylindrical_preshape", "cylindrical", "spherical_preshape",
-        "spherical", "hook", "pinch_grasp_preshape", "pinch_grasp",
-    ),
-}
+DEFAULT_SHAPES = vocabulary.HAND_KINDS
 
 
 class EmbodimentError(Exception):

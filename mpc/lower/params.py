@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from mpc.asm.model import Environment, EnvObject, SpanTable, State, Waypoint
+from mpc.asm.vocabulary import PRIMITIVE
 from mpc.diagnostics import (
     FALLBACK,
     MISSING_PARAM,
@@ -148,7 +149,7 @@ def _waypoints(b: Build) -> list[dict[str, Any]]:
         return _path_waypoints(b)
     if b.state.type == "place":
         return _place_down_waypoint(b)
-    if b.state.type in ("move", "transport", "push"):
+    if getattr(PRIMITIVE.get(b.state.type), "stand_off", False):
         return _stand_off_waypoint(b)
     return []
 

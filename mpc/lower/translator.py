@@ -14,7 +14,7 @@ from typing import Any
 
 from mpc.asm.defaults import environment_or_default
 from mpc.asm.model import Asm, Environment, SpanTable, State
-from mpc.asm.vocabulary import ARM_MOTIONS
+from mpc.asm.vocabulary import ARM_MOTIONS, CARRYING
 from mpc.diagnostics import Diagnostic
 from mpc.lower.factory import Factory, MappedState, StateContext, span_data
 
@@ -127,7 +127,7 @@ def held_objects(asm: Asm, environment: Environment) -> dict[str, str]:
                     if by_name[nxt].type != "release":
                         frontier.append(nxt)
     return {name: next(iter(objs)) for name, objs in labels.items()
-            if len(objs) == 1 and by_name[name].type in ("transport", "place", "release")}
+            if len(objs) == 1 and by_name[name].type in CARRYING}
 
 
 # --- book-keeping: where the tool is when a state starts ---------------------------------------

@@ -6,14 +6,16 @@ both show the same nodes, labels, legend and trace highlighting.
 
 from __future__ import annotations
 
+import colorsys
+import hashlib
 import re
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, replace
 from pathlib import PurePath
 from typing import Any
 
-PRIMITIVES = ("move", "transport", "place", "push", "grasp", "release", "slide")
-TERMINALS = ("success", "failure")
+from mpc.asm.vocabulary import PRIMITIVES, STATE_TYPES, TERMINALS
+
 AND = " ∧ "
 OR = " ∨ "
 
@@ -32,7 +34,8 @@ class Style:
     rounded: bool = False
 
 
-STYLES: dict[str, Style] = {
+# The drawn styles; a primitive without one gets `fallback_style` (so a new one draws unedited).
+DRAWN: dict[str, Style] = {
     "move": Style("box", "#cfe2ff", "#3d6fb6", rounded=True),
     "transport": Style("box3d", "#ffe0b3", "#c07a12"),
     "place": Style("invhouse", "#e2d5f5", "#6f4ca8"),
@@ -42,8 +45,24 @@ STYLES: dict[str, Style] = {
     "slide": Style("parallelogram", "#e8d6bd", "#85653a"),
     "success": Style("doublecircle", "#8fdc8f", "#1e7b1e"),
     "failure": Style("doubleoctagon", "#f4a0a0", "#a31b1b"),
-    "unknown": Style("box", "#ffffff", "#777777"),
 }
+UNKNOWN = Style("box", "#ffffff", "#777777")
+FALLBACK_SHAPES = ("tab", "folder", "component", "septagon", "trapezium", "invtrapezium", "octagon")
+
+
+def _hex(h: float, lightness: float) -> str:
+    return "#" + "".join(f"{round(c * 255):02x}" for c in colorsys.hls_to_rgb(h, lightness, 0.6))
+
+
+def fallback_style(kind: str) -> Style:
+    """A style for a primitive without a drawn one: shape and hue from a hash of its name."""
+    digest = hashlib.sha256(kind.encode("utf-8")).digest()
+    hue = digest[1] / 256
+    return Style(FALLBACK_SHAPES[digest[0] % len(FALLBACK_SHAPES)], _hex(hue, 0.85), _hex(hue, 0.35))
+
+
+# One style per state type of the vocabulary, then "unknown" (a type that is not in it).
+STYLES: dict[str, Style] = {k: DRAWN.get(k) or fallback_style(k) for k in STATE_TYPES} | {"unknown": UNKNOWN}
 LEGEND_KINDS = (*PRIMITIVES, *TERMINALS)
 
 TAKEN = "#1a56b0"  # visited states and taken transitions

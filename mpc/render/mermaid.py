@@ -95,7 +95,7 @@ def _legend(traced: bool) -> list[str]:
 
 
 def _shape(kind: str, label: str) -> str:
-    opening, closing = SHAPES[kind]
+    opening, closing = SHAPES.get(kind, SHAPES["unknown"])
     return f'{opening}"{label}"{closing}'
 
 

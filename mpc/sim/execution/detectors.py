@@ -16,19 +16,14 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from mpc.asm import vocabulary
 from mpc.sim.execution.controllers.base import Status
 
 if TYPE_CHECKING:
     from mpc.sim.robot.robot import Robot
 
-# Abstract events that exclude each other (DESIGN.md): forcing one makes its partners not hold.
-EXCLUDES: dict[str, tuple[str, ...]] = {
-    "grasp_lost": ("grasp_stable",),
-    "grasp_stable": ("grasp_lost",),
-    "hardware_failure": ("success",),
-    "success": ("hardware_failure", "timeout"),
-    "timeout": ("success",),
-}
+# Abstract events that exclude each other (the vocabulary): forcing one makes its partners not hold.
+EXCLUDES = vocabulary.EXCLUDES
 
 
 @dataclass

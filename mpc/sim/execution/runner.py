@@ -40,7 +40,7 @@ import numpy as np
 from mpc import bundle as bundle_io
 from mpc.resources import data_dir
 from mpc.sim.execution.controllers.base import Context, Controller, Status, make_controller
-from mpc.sim.execution.detectors import Condition, Probe
+from mpc.sim.execution.detectors import EXCLUDES, Condition, Probe
 from mpc.sim.execution.trace import FORMAT, VERSION, pose_data, rounded, trace_text
 from mpc.sim.world import scene as scenes
 from mpc.sim.world.world import World, pb
@@ -48,7 +48,7 @@ from mpc.sim.world.world import World, pb
 __all__ = ["FAILURE_GRACE", "RunError", "parse_injection", "run", "trace_text"]
 
 INJECTABLE = ("hardware_failure", "grasp_lost")
-SUPPRESSES = {"grasp_lost": ("grasp_stable",), "hardware_failure": ("success",)}
+SUPPRESSES = {fault: EXCLUDES[fault] for fault in INJECTABLE}  # an injected event blocks these
 FAILURE_GRACE = 0.5  # s a failed controller waits for a transition
 EVAL_RATE = 60.0  # Hz: detectors are sampled at most this often (on controller ticks)
 MONITOR_RATE = 10.0  # Hz: the always-on hardware_failure check
