@@ -2,16 +2,22 @@
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
 from mpc.fileio import write_atomic
 from mpc.render import dot, mermaid
-from mpc.render.graph import RenderError, build_graph
+from mpc.render.graph import Graph, RenderError, build_graph
 
-BINARY_SUFFIXES = {".svg": "svg", ".png": "png", ".pdf": "pdf"}
-TEXT_SUFFIXES = (".dot", ".gv", ".mmd")
+BINARY_SUFFIXES = {".svg": "svg", ".png": "png", ".pdf": "pdf"}  # through graphviz's dot
+# The text back ends: suffix -> the function that writes a graph in that language.
+TEXT_FORMATS: dict[str, Callable[[Graph], str]] = {
+    ".dot": lambda graph: dot.digraph(graph).source,
+    ".gv": lambda graph: dot.digraph(graph).source,
+    ".mmd": mermaid.flowchart,
+}
+TEXT_SUFFIXES = tuple(TEXT_FORMATS)
 SUFFIXES = (*BINARY_SUFFIXES, *TEXT_SUFFIXES)
 
 __all__ = ["SUFFIXES", "RenderError", "render_bytes", "render_to_file"]
@@ -43,8 +49,7 @@ def render_bytes(
     graph = build_graph(data, trace)
     if suffix in BINARY_SUFFIXES:
         return dot.pipe(graph, BINARY_SUFFIXES[suffix])
-    text = mermaid.flowchart(graph) if suffix == ".mmd" else dot.digraph(graph).source
-    return text.encode("utf-8")
+    return TEXT_FORMATS[suffix](graph).encode("utf-8")
 
 
 def _write_atomic(out: Path, payload: bytes) -> None:
