@@ -114,10 +114,10 @@ def test_controller_registry_equals_the_vocabulary() -> None:
     assert all(CONTROLLERS[name].__module__.endswith(f".{name}") for name in v.CONTROLLERS)
 
 
-def test_factory_builds_every_controller_implementation() -> None:
+def test_factory_builders_are_for_controller_implementations() -> None:
     from mpc.lower.params import BUILDERS
 
-    assert sorted(BUILDERS) == sorted(v.CONTROLLERS)
+    assert set(BUILDERS) <= set(v.CONTROLLERS)  # the others get the generic builder
 
 
 def test_detector_registry_equals_the_vocabulary() -> None:
@@ -202,3 +202,23 @@ def test_extending_names_only_files_that_exist() -> None:
     assert paths, "EXTENDING.md names no files"
     missing = sorted(p for p in paths if "NAME" not in p and not (ROOT / p).exists())
     assert not missing, missing
+
+
+def test_an_implementation_without_a_builder_gets_the_generic_one(monkeypatch: pytest.MonkeyPatch) -> None:
+    from mpc.asm.model import Asm, SpanTable
+    from mpc.lower import compile_asm, params
+
+    monkeypatch.delitem(params.BUILDERS, "slide")  # as a new implementation would be
+    box = {"name": "box", "shape": "box", "size": [0.05, 0.05, 0.1], "position": [0.3, 0.5, 0.05]}
+    data = {"name": "t", "initial": "s", "environment": {"objects": [box]},
+            "states": [{"name": "s", "type": "slide", "velocity": 0.04, "hand_shape": "hook",
+                        "path": [{"position": [0.35, 0.5, 0.05]}]}, {"name": "ok", "type": "success"}],
+            "transitions": [{"origin": "s", "destination": "ok", "events": [{"type": "success"}]}]}
+    bun, diags = compile_asm(Asm.from_data(data, SpanTable("t.yaml")), "panda")
+    assert bun is not None, diags
+    got = bun["fsm"]["states"][0]["params"]
+    assert got["velocity"] == 0.04  # the ASM's parameter over the default 0.05
+    assert got["force_min"] == 2.0 and got["down_velocity"] == 0.02  # the defaults
+    assert got["hand_shape"] == "closed"  # panda's fallback for hook
+    assert [w["position"] for w in got["waypoints"]] == [[0.35, 0.5, 0.05]]
+    assert got["object"] == "box"

@@ -256,6 +256,17 @@ def slide(b: Build) -> dict[str, Any]:
     }
 
 
+def generic(b: Build) -> dict[str, Any]:
+    """An implementation without a builder of its own: its defaults, each overridden by the ASM
+    parameter of the same name; `hand_shape` with fallbacks; `waypoints` from the path."""
+    params = {key: b.get(key) for key in b.defaults}
+    if "hand_shape" in params:
+        params["hand_shape"] = hand_shape(b, b.defaults["hand_shape"])
+    if "path" in getattr(PRIMITIVE.get(b.state.type), "parameters", ()):
+        params["waypoints"] = _waypoints(b)
+    return params
+
+
 BUILDERS: dict[str, Callable[[Build], dict[str, Any]]] = {
     "transport": transport,
     "place": place,
@@ -269,7 +280,7 @@ BUILDERS: dict[str, Callable[[Build], dict[str, Any]]] = {
 
 def build(implementation: str, b: Build) -> dict[str, Any]:
     """The concrete parameters of `implementation` for the state in `b`, plus the object."""
-    params = BUILDERS[implementation](b)
+    params = BUILDERS.get(implementation, generic)(b)
     params["object"] = b.obj.name if b.obj else None
     params["object_pose_estimate"] = _pose_estimate(b.obj)
     return params
