@@ -14,6 +14,7 @@ import yaml
 from mpc import bundle
 from mpc.asm import load
 from mpc.asm.model import Asm, SpanTable
+from mpc.asm.vocabulary import PRIMITIVES
 from mpc.lower import (
     compile_asm,
     explain,
@@ -96,7 +97,9 @@ def test_embodiments_are_shipped() -> None:
                                                ("panda", PANDA)])
 def test_explain_follows_the_paper(target: str, table: dict[str, str | None]) -> None:
     info = explain(target)
-    assert {r["primitive"]: r["controller"] for r in info["primitives"]} == table
+    rows = {r["primitive"]: r["controller"] for r in info["primitives"]}
+    assert {p: rows[p] for p in table} == table  # the paper's primitives; later ones may follow
+    assert set(rows) <= set(PRIMITIVES)
     assert {r["event"] for r in info["events"]} == {
         "success", "grasp_stable", "grasp_lost", "timeout", "hardware_failure"}
     timeout = next(r for r in info["events"] if r["event"] == "timeout")
