@@ -12,6 +12,7 @@ from typing import Any
 
 import pytest
 
+from mpc.asm.vocabulary import STATE_TYPES
 from mpc.render import RenderError, render_to_file, to_dot, to_mermaid
 from mpc.render import dot as dot_module
 from mpc.render.graph import STYLES, build_graph
@@ -164,8 +165,7 @@ def test_initial_state_has_entry_arrow() -> None:
 def test_legend_has_every_kind() -> None:
     source = to_dot(grasp_and_lift())
     assert "subgraph cluster_legend" in source
-    for kind in ("move", "transport", "place", "push", "grasp", "release", "slide",
-                 "success", "failure"):  # fmt: skip
+    for kind in STATE_TYPES:  # every primitive of the vocabulary, then the terminals
         assert f"shape={STYLES[kind].shape}" in node_line(source, f"mpc_legend_{kind}")
 
 

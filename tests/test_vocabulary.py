@@ -200,7 +200,8 @@ def test_extending_names_only_files_that_exist() -> None:
     text = (ROOT / "docs/EXTENDING.md").read_text(encoding="utf-8")
     paths = set(re.findall(r"`((?:mpc|schemas|embodiments|tests|docs)/[A-Za-z0-9_./]+\.[a-z]+)`", text))
     assert paths, "EXTENDING.md names no files"
-    missing = sorted(p for p in paths if "NAME" not in p and not (ROOT / p).exists())
+    placeholder = re.compile(r"/[A-Z]+\.")  # controllers/NAME.py, hands/KIND.py
+    missing = sorted(p for p in paths if not placeholder.search(p) and not (ROOT / p).exists())
     assert not missing, missing
 
 
