@@ -209,7 +209,9 @@ def main(argv: Sequence[str]) -> int:
     stale = [name for name, (now, new) in texts.items() if now != new]
     for name in stale:
         if write:
-            (ROOT / name).write_text(texts[name][1], encoding="utf-8")
+            from mpc.fileio import write_atomic
+
+            write_atomic(ROOT / name, texts[name][1])
         sys.stderr.write(f"{'rewrote' if write else 'stale'}: {name}\n")
     return 0 if write or not stale else 1
 
