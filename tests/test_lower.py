@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import copy
 import math
 import shutil
 from pathlib import Path
@@ -14,6 +13,7 @@ import yaml
 from mpc import bundle
 from mpc.asm import load
 from mpc.asm.model import Asm, SpanTable
+from mpc.asm.vocabulary import PRIMITIVES
 from mpc.lower import (
     compile_asm,
     explain,
@@ -23,7 +23,7 @@ from mpc.lower import (
     portability,
     targets,
 )
-from mpc.lower.embodiment import EmbodimentError, parse_embodiment
+from mpc.lower.embodiment import EmbodimentError, description, parse_embodiment
 from mpc.lower.geometry import quat_from_euler_deg
 from mpc.lower.report import explain_text, portability_text, targets_text
 from mpc.lower.translator import TranslationError, check_rules
@@ -96,7 +96,9 @@ def test_embodiments_are_shipped() -> None:
                                                ("panda", PANDA)])
 def test_explain_follows_the_paper(target: str, table: dict[str, str | None]) -> None:
     info = explain(target)
-    assert {r["primitive"]: r["controller"] for r in info["primitives"]} == table
+    rows = {r["primitive"]: r["controller"] for r in info["primitives"]}
+    assert {p: rows[p] for p in table} == table  # the paper's primitives; later ones may follow
+    assert set(rows) <= set(PRIMITIVES)
     assert {r["event"] for r in info["events"]} == {
         "success", "grasp_stable", "grasp_lost", "timeout", "hardware_failure"}
     timeout = next(r for r in info["events"] if r["event"] == "timeout")
@@ -306,7 +308,7 @@ def test_waypoint_outside_workspace() -> None:
 
 
 def _edited(tmp_path: Path, name: str, edit: Any) -> str:
-    data = yaml.safe_load((data_dir("embodiments") / f"{name}.yaml").read_text())
+    data = description(name)
     edit(data)
     path = tmp_path / f"{name}_edited.yaml"
     path.write_text(yaml.safe_dump(data))
@@ -361,8 +363,7 @@ def test_invalid_description_points_at_the_line() -> None:
 
 
 def test_description_cross_references() -> None:
-    data = yaml.safe_load((data_dir("embodiments") / "melfa.yaml").read_text())
-    broken = copy.deepcopy(data)
+    broken = description("melfa")
     broken["primitives"]["grasp"]["controller"] = "gripper"
     broken["hand"]["fallbacks"]["hook"] = "spherical"
     _, diags = parse_embodiment(yaml.safe_dump(broken).encode(), "m.yaml")
@@ -371,9 +372,25 @@ def test_description_cross_references() -> None:
     assert "'gripper'" in text and "'spherical'" in text
 
 
+def test_finger_cross_references() -> None:
+    broken = description("uji")
+    broken["hand"]["fingers"]["F1"]["joints"][0] = "finger9_proximal_joint"
+    broken["hand"]["fingers"]["F2"]["pad"] = "finger2_knuckle"
+    broken["hand"]["spread"]["joint"] = "wrist_joint"
+    broken["hand"]["opposition"][0]["sides"][0] = ["F4"]
+    _, diags = parse_embodiment(yaml.safe_dump(broken).encode(), "u.yaml")
+    assert codes(diags) == ["MPC307"] * 4
+    text = " ".join(d.message for d in diags)
+    for name in ("finger9_proximal_joint", "finger2_knuckle", "wrist_joint", "'F4'"):
+        assert name in text
+    del broken["hand"]["fingers"]
+    _, diags = parse_embodiment(yaml.safe_dump(broken).encode(), "u.yaml")
+    assert codes(diags) == ["MPC307"] and "'fingers' is a required property" in diags[0].message
+
+
 def test_not_yaml() -> None:
     _, diags = parse_embodiment(b"name: [unclosed", "x.yaml")
-    assert codes(diags) == ["MPC307"]
+    assert codes(diags) == ["MPC004"]
 
 
 # --- hooks, portability, determinism -----------------------------------------------------------
