@@ -49,6 +49,7 @@ from mpc.sim.execution import trace as traces
 from mpc.sim.execution.controllers.base import Context, Controller, Status, make_controller
 from mpc.sim.execution.detectors import EXCLUDES, Condition, Probe
 from mpc.sim.execution.trace import pose_data, rounded, trace_text
+from mpc.sim.world import models
 from mpc.sim.world import scene as scenes
 from mpc.sim.world.world import World, pb
 
@@ -383,23 +384,13 @@ def _verify_bundle(data: Any) -> dict[str, Any]:
     return data
 
 
-def _model_path(description: Mapping[str, Any], base: Path) -> Path | None:
-    urdf = str(description["model"]["urdf"])
-    if urdf.startswith("pybullet_data:"):
-        return None
-    return (base / urdf).resolve()
-
-
 def _make_robot(world: World, description: Mapping[str, Any], base: Path) -> Any:
     from mpc.sim.robot.robot import Robot
 
     model = description["model"]
-    path = _model_path(description, base)
-    if path is not None and not path.is_file():
-        raise RunError(f"the model of embodiment '{description.get('name')}' is missing: "
-                       f"{path} (reinstall mpc, or pass the embodiments directory)")
+    path = models.resolve(str(model["urdf"]), base, f"embodiment '{description.get('name')}'")
     expected = model.get("sha256")
-    if expected and path is not None:
+    if expected:
         actual = hashlib.sha256(path.read_bytes()).hexdigest()
         if actual != expected:
             raise RunError(f"the model {path.name} of embodiment '{description.get('name')}' "

@@ -2,9 +2,6 @@
 
 from __future__ import annotations
 
-import hashlib
-import re
-import tempfile
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -20,43 +17,20 @@ from mpc.sim.robot.kinematics import (  # re-exported: controllers use them thro
     rotation_error,
 )
 from mpc.sim.robot.sensors import TactilePads, WristFT
-from mpc.sim.world.world import World, _quiet_stdout, pb, pybullet_data, quat_from_degrees
+from mpc.sim.world.world import World, _quiet_stdout, pb, quat_from_degrees
 
 __all__ = ["Robot", "quat_multiply", "quat_to_matrix", "resolve_urdf", "rotation_error"]
 
 Pose = tuple[np.ndarray, np.ndarray]
-_PACKAGE_RE = re.compile(r"package://([^/\"']+)/")
 
 
 def resolve_urdf(urdf: str, base_dir: Path) -> str:
-    """A loadable path for a model: `pybullet_data:NAME`, or a URDF relative to `base_dir`.
+    """A loadable path for a model: `pybullet_data:NAME`, or a URDF relative to `base_dir`,
+    inside the allowed model roots (mpc.sim.world.models: refused elsewhere); `package://`
+    meshes rewritten in a private, hash-checked cache."""
+    from mpc.sim.world import models
 
-    `package://NAME/...` mesh paths that do not exist beside the URDF are rewritten, in a cached
-    temporary copy, to absolute paths inside pybullet_data (pybullet's search path does not apply
-    to package:// URIs).
-    """
-    if urdf.startswith("pybullet_data:"):
-        return str(Path(pybullet_data.getDataPath()) / urdf.split(":", 1)[1])
-    path = (base_dir / urdf).resolve()
-    text = path.read_text()
-    data = Path(pybullet_data.getDataPath())
-
-    def _sub(m: re.Match[str]) -> str:
-        name = m.group(1)
-        if (path.parent / name).exists() or not (data / name).exists():
-            return m.group(0)
-        return f"{(data / name).as_posix()}/"
-
-    new = _PACKAGE_RE.sub(_sub, text)
-    if new == text:
-        return str(path)
-    digest = hashlib.sha256(new.encode()).hexdigest()[:16]
-    out = Path(tempfile.gettempdir()) / f"mpc-{path.stem}-{digest}.urdf"
-    if not out.exists():
-        from mpc.fileio import write_atomic
-
-        write_atomic(out, new)
-    return str(out)
+    return models.loadable(urdf, base_dir)
 
 
 class Robot:

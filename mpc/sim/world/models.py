@@ -1,0 +1,142 @@
+"""Simulation stage: where robot models may come from, and the private cache of rewritten URDFs.
+
+A description names its model as `pybullet_data:NAME` or as a path. A path is looked up in the
+description's own folder (for the shipped robots, the package's embodiments/), then in each
+directory of `MPC_MODEL_PATH` (os.pathsep separated); after symlinks are resolved the file must
+lie inside one of those roots or pybullet_data. Anything else (`/etc/passwd`, `../../x.urdf`)
+is refused: a bundle or description must not make mpc open arbitrary files.
+
+URDFs whose `package://` meshes live in pybullet_data are rewritten into a cache directory
+private to the user (`$XDG_CACHE_HOME/mpc` or `~/.cache/mpc`, mode 0700, refused when another
+user owns it or others can write it); a cached file is named by the sha256 of its content and
+that hash is checked before every use, so a planted or damaged file is replaced, never loaded.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import re
+import stat
+import tempfile
+from pathlib import Path
+
+from mpc.diagnostics import (
+    CACHE_UNSAFE,
+    MODEL_MISSING,
+    MODEL_OUTSIDE,
+    Code,
+    Diagnostic,
+    DiagnosticError,
+    Span,
+)
+
+ENV = "MPC_MODEL_PATH"
+PYBULLET_PREFIX = "pybullet_data:"
+_PACKAGE_RE = re.compile(r"package://([^/\"']+)/")
+_STEM_RE = re.compile(r"[^A-Za-z0-9_.-]")
+
+
+def pybullet_root() -> Path:
+    import pybullet_data
+
+    return Path(pybullet_data.getDataPath()).resolve()
+
+
+def search_path() -> list[Path]:
+    """The directories of MPC_MODEL_PATH, resolved (empty entries ignored)."""
+    return [Path(p).expanduser().resolve() for p in os.environ.get(ENV, "").split(os.pathsep) if p]
+
+
+def roots(base: Path) -> list[Path]:
+    """Where a model may lie: the description's folder, pybullet_data, MPC_MODEL_PATH."""
+    return [Path(base).resolve(), pybullet_root(), *search_path()]
+
+
+def _refuse(code: Code, message: str, where: str, hint: str) -> DiagnosticError:
+    return DiagnosticError(Diagnostic(code, message, Span(where), hint))
+
+
+def resolve(urdf: str, base: Path, where: str = "<embodiment>") -> Path:
+    """The model file `urdf` names, inside the allowed roots; DiagnosticError (MPC840, MPC841)."""
+    if urdf.startswith(PYBULLET_PREFIX):
+        candidates, allowed = [pybullet_root() / urdf[len(PYBULLET_PREFIX):]], [pybullet_root()]
+    else:
+        allowed = roots(base)
+        candidates = [Path(base) / urdf, *(d / urdf for d in search_path())]
+    for candidate in candidates:
+        real = candidate.resolve()
+        if not any(real.is_relative_to(r) for r in allowed):
+            raise _refuse(MODEL_OUTSIDE, f"the model '{urdf}' resolves to {real}, outside the "
+                          "embodiment's folder, pybullet_data and MPC_MODEL_PATH", where,
+                          f"put the model beside the description, or add its directory to {ENV}")
+        if real.is_file():
+            return real
+    raise _refuse(MODEL_MISSING, f"the model '{urdf}' does not exist (looked in "
+                  f"{', '.join(str(c.parent) for c in candidates)})", where,
+                  "check model.urdf in the description (relative to the description's folder)")
+
+
+def cache_dir() -> Path:
+    """The private cache directory, created 0700; DiagnosticError (MPC842) when it is not private."""
+    root = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
+    path = root / "mpc"
+    path.mkdir(mode=0o700, parents=True, exist_ok=True)
+    info = path.lstat()
+    problem = ("is a symbolic link" if stat.S_ISLNK(info.st_mode) else
+               "is not a directory" if not stat.S_ISDIR(info.st_mode) else
+               "belongs to another user" if info.st_uid != os.getuid() else
+               "can be written by others" if info.st_mode & 0o022 else "")
+    if problem:
+        raise _refuse(CACHE_UNSAFE, f"the model cache {path} {problem}", str(path),
+                      "remove it (mpc recreates it with mode 0700), or set XDG_CACHE_HOME "
+                      "to a directory of your own")
+    return path
+
+
+def cached(text: str, stem: str) -> Path:
+    """A file in the private cache holding exactly `text`, named by its sha256 and checked."""
+    data = text.encode("utf-8")
+    digest = hashlib.sha256(data).hexdigest()
+    directory = cache_dir()
+    out = directory / f"{_STEM_RE.sub('_', stem)[:64]}-{digest}.urdf"
+    if _holds(out, digest):
+        return out
+    fd, tmp = tempfile.mkstemp(dir=directory, prefix=".tmp-", suffix=".urdf")
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            fh.write(data)
+        os.replace(tmp, out)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return out
+
+
+def _holds(path: Path, digest: str) -> bool:
+    try:
+        if path.is_symlink() or not path.is_file():
+            return False
+        return hashlib.sha256(path.read_bytes()).hexdigest() == digest
+    except OSError:
+        return False
+
+
+def loadable(urdf: str, base: Path, where: str = "<embodiment>") -> str:
+    """A path pybullet can load for `urdf`: the resolved model, or its cached rewrite whose
+    `package://` meshes that do not exist beside it point into pybullet_data (pybullet's search
+    path does not apply to package:// URIs)."""
+    path = resolve(urdf, base, where)
+    if urdf.startswith(PYBULLET_PREFIX):
+        return str(path)
+    text = path.read_text(encoding="utf-8")
+    data = pybullet_root()
+
+    def _sub(m: re.Match[str]) -> str:
+        name = m.group(1)
+        if (path.parent / name).exists() or not (data / name).exists():
+            return m.group(0)
+        return f"{(data / name).as_posix()}/"
+
+    new = _PACKAGE_RE.sub(_sub, text)
+    return str(path) if new == text else str(cached(new, path.stem))
