@@ -3,6 +3,7 @@
 name: uji
 summary: Tombatossals right arm, 7-DOF PA10-7C, JR3 wrist F/T, three-finger hand with fingertip tactile pads
 model: {urdf: models/uji.urdf}
+lowering_hook: uji   # mpc/lower/hooks/uji.py: grasp controller and preshape by object (Sec. 6)
 task_frame: {base_position: [0.2, -0.05, 0.0], base_orientation: [0, 0, 90]}
 # reachable with the tool pointing down (checked by IK over a 7x8x6 grid of the box)
 workspace: {min: [-0.1, 0.4, 0.0], max: [0.5, 0.75, 0.45]}

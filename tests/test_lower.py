@@ -308,8 +308,11 @@ def test_waypoint_outside_workspace() -> None:
 
 
 def _edited(tmp_path: Path, name: str, edit: Any) -> str:
+    """A user's edited copy of a shipped description: a name of its own, its model beside it."""
     data = description(name)
+    data["name"] = f"{name}_edited"
     edit(data)
+    shutil.copytree(data_dir("embodiments") / "models", tmp_path / "models", dirs_exist_ok=True)
     path = tmp_path / f"{name}_edited.yaml"
     path.write_text(yaml.safe_dump(data))
     return str(path)

@@ -13,6 +13,7 @@ from typing import Any
 from mpc import schema
 from mpc.asm import vocabulary
 from mpc.diagnostics import BAD_EMBODIMENT, UNKNOWN_TARGET, Diagnostic, DiagnosticError, Span, did_you_mean
+from mpc.lower import embodiment_check
 from mpc.resources import data_dir
 from mpc.strictload import MAX_DESCRIPTION_BYTES, SpanTable, load_yaml, read_bounded, too_large
 
@@ -96,7 +97,7 @@ def load_embodiment(
         raw = read_bounded(path, MAX_DESCRIPTION_BYTES, "embodiment description")
     except DiagnosticError as err:
         return None, [_shown(d, str(path), shown) for d in err.diagnostics]
-    return parse_embodiment(raw, shown)
+    return parse_embodiment(raw, shown, path)
 
 
 def _shown(d: Diagnostic, file: str, shown: str) -> Diagnostic:
@@ -121,8 +122,10 @@ def description(target: str) -> dict[str, Any]:
     return copy.deepcopy(dict(require(target).data))
 
 
-def parse_embodiment(raw: bytes, file: str) -> tuple[Embodiment | None, list[Diagnostic]]:
-    """Validate description bytes: YAML, then the schema, then cross references."""
+def parse_embodiment(raw: bytes, file: str,
+                     source: Path | None = None) -> tuple[Embodiment | None, list[Diagnostic]]:
+    """Validate description bytes: YAML, then the schema, then cross references, then the
+    complete checks of mpc.lower.embodiment_check (`source`: the file the bytes came from)."""
     try:
         if len(raw) > MAX_DESCRIPTION_BYTES:
             raise too_large(file, len(raw), MAX_DESCRIPTION_BYTES, "embodiment description")
@@ -131,6 +134,10 @@ def parse_embodiment(raw: bytes, file: str) -> tuple[Embodiment | None, list[Dia
         return None, list(err.diagnostics)
     data = loaded.data
     diags = [_at(loaded.spans, path, msg) for path, msg in _problems(data)]
+    if not diags:
+        diags = [Diagnostic(code, f"embodiment description at {'/'.join(map(str, path))}: {msg}",
+                            loaded.spans.at(path), hint)
+                 for code, path, msg, hint in embodiment_check.problems(data, file, source)]
     if diags:
         return None, diags
     return Embodiment(data["name"], file, data, hashlib.sha256(raw).hexdigest()), []

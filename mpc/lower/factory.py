@@ -2,7 +2,8 @@
 
 The factory maps ONE abstract state or ONE abstract event at a time to a concrete controller or
 to concrete detectors, seeing also the ASM's environment. An optional hook module
-`mpc/lower/hooks/<embodiment>.py` may choose the controller or the hand shape.
+`mpc/lower/hooks/NAME.py`, named by the description's `lowering_hook: NAME`, may choose the
+controller or the hand shape.
 """
 
 from __future__ import annotations
@@ -80,7 +81,8 @@ class Factory:
 
     def __init__(self, embodiment: Embodiment, hook: ModuleType | None = None) -> None:
         self.embodiment = embodiment
-        self.hook = hook if hook is not None else load_hook(embodiment.name)
+        named = embodiment.data.get("lowering_hook")  # by key, never by the description's name
+        self.hook = hook if hook is not None else (load_hook(str(named)) if named else None)
 
     # --- states ---------------------------------------------------------------------------
 

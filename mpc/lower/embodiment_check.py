@@ -1,0 +1,114 @@
+"""Lowering: the checks of an embodiment description that its schema cannot express, run at
+compile time so a description that would fail in the runner does not compile: vector lengths
+against the joint lists, every controller default the factory reads, the lowering hook, the
+model's location, and a name that only the shipped description may carry."""
+
+from __future__ import annotations
+
+from collections.abc import Iterator, Mapping
+from functools import cache
+from pathlib import Path
+from typing import Any
+
+from mpc import schema
+from mpc.diagnostics import (
+    EMB_LENGTH,
+    EMB_MISSING_DEFAULT,
+    EMB_MODEL_PATH,
+    EMB_SHIPPED_NAME,
+    EMB_UNKNOWN_HOOK,
+    Code,
+    DiagnosticError,
+)
+from mpc.resources import data_dir
+
+# Concrete parameters the factory fills itself (from the ASM), never from the defaults.
+FILLED = frozenset({"waypoints", "target", "object", "object_pose_estimate"})
+
+Finding = tuple[Code, tuple[Any, ...], str, str]
+
+
+def problems(data: Mapping[str, Any], file: str, source: Path | None) -> Iterator[Finding]:
+    """Every finding of a schema-valid description shown as `file`, read from the path `source`
+    (None for bytes from elsewhere: models are then relative to `file`'s folder)."""
+    yield from _lengths(data)
+    yield from _defaults(data)
+    yield from _hook(data)
+    yield from _model(data, file, source.parent if source is not None else Path(file).parent)
+    yield from _shipped_name(data, source)
+
+
+def _length(path: tuple[Any, ...], values: Any, joints: list[str], what: str) -> Iterator[Finding]:
+    if values is not None and len(values) != len(joints):
+        yield EMB_LENGTH, path, (
+            f"{what} has {len(values)} values for {len(joints)} joints"), (
+            f"give one value per joint, in the order of {'/'.join(map(str, path[:1]))} joints")
+
+
+def _lengths(data: Mapping[str, Any]) -> Iterator[Finding]:
+    arm, hand = data["arm"], data["hand"]
+    yield from _length(("arm", "home"), arm.get("home"), arm["joints"], "arm.home")
+    yield from _length(("arm", "max_joint_velocity"), arm.get("max_joint_velocity"),
+                       arm["joints"], "arm.max_joint_velocity")
+    for shape, targets in (hand.get("shapes") or {}).items():
+        yield from _length(("hand", "shapes", shape), targets, hand["joints"],
+                           f"the hand shape '{shape}'")
+
+
+@cache
+def _required(implementation: str) -> frozenset[str]:
+    """The concrete parameters of `implementation` (schemas/bundle.schema.json) that come from
+    the catalogue's defaults."""
+    params = schema.load("bundle")["$defs"][f"params_{implementation}"]
+    return frozenset(params["required"]) - FILLED
+
+
+def _defaults(data: Mapping[str, Any]) -> Iterator[Finding]:
+    for name, entry in data["controllers"].items():
+        missing = sorted(_required(entry["implementation"]) - set(entry["defaults"]))
+        if missing:
+            yield EMB_MISSING_DEFAULT, ("controllers", name, "defaults"), (
+                f"controller '{name}' ({entry['implementation']}) has no default for "
+                f"{', '.join(missing)}"), (
+                "add them to its defaults (docs/DESIGN.md lists each implementation's parameters)")
+
+
+def _hook(data: Mapping[str, Any]) -> Iterator[Finding]:
+    from mpc.lower.factory import load_hook
+
+    name = data.get("lowering_hook")
+    if name is not None and load_hook(str(name)) is None:
+        yield EMB_UNKNOWN_HOOK, ("lowering_hook",), f"there is no lowering hook '{name}'", (
+            "name a module of mpc/lower/hooks/, or remove lowering_hook")
+
+
+def _model(data: Mapping[str, Any], file: str, base: Path) -> Iterator[Finding]:
+    from mpc.sim.world import models
+
+    urdf = str(data["model"]["urdf"])
+    try:
+        models.resolve(urdf, base, file)
+    except DiagnosticError as err:
+        d = err.diagnostics[0]
+        yield EMB_MODEL_PATH, ("model", "urdf"), d.message, d.hint or ""
+
+
+@cache
+def _shipped(name: str) -> Any:
+    from mpc.strictload import load_yaml
+
+    return load_yaml((data_dir("embodiments") / f"{name}.yaml").read_bytes(),
+                     f"embodiments/{name}.yaml").data
+
+
+def _shipped_name(data: Mapping[str, Any], source: Path | None) -> Iterator[Finding]:
+    name = data["name"]
+    shipped = data_dir("embodiments") / f"{name}.yaml"
+    if not shipped.is_file():
+        return
+    if (source is not None and source.resolve() == shipped.resolve()) or _shipped(name) == data:
+        return
+    yield EMB_SHIPPED_NAME, ("name",), (
+        f"'{name}' is the name of a shipped embodiment, but this description differs from "
+        f"embodiments/{name}.yaml"), (
+        "give your description a name of its own (bundles and traces name their target by it)")

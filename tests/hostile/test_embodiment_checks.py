@@ -1,0 +1,115 @@
+"""Input surface: embodiment descriptions, checked completely by `mpc compile` (not at run time)."""
+
+from __future__ import annotations
+
+import shutil
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import pytest
+import yaml
+
+from mpc.cli import main
+from mpc.lower.embodiment import description, load_embodiment
+from mpc.lower.factory import Factory
+from mpc.resources import data_dir
+
+ROOT = Path(__file__).resolve().parents[2]
+FIG2 = str(ROOT / "tasks" / "grasp_and_lift.xml")
+
+Edit = Callable[[dict[str, Any]], None]
+
+
+def _user_copy(tmp_path: Path, base: str, edit: Edit, name: str | None = None) -> Path:
+    data = description(base)
+    data["name"] = name or f"my_{base}"
+    edit(data)
+    shutil.copytree(data_dir("embodiments") / "models", tmp_path / "models", dirs_exist_ok=True)
+    path = tmp_path / f"{data['name']}.yaml"
+    path.write_text(yaml.safe_dump(data, sort_keys=False), encoding="utf-8")
+    return path
+
+
+def _compile(target: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> tuple[int, str]:
+    out = tmp_path / "b.json"
+    code = main(["compile", FIG2, "--target", str(target), "-o", str(out)])
+    captured = capsys.readouterr()
+    assert code != 0 or out.exists()
+    return code, captured.out + captured.err
+
+
+def _set(*path: Any, value: Any) -> Edit:
+    def edit(data: dict[str, Any]) -> None:
+        node = data
+        for key in path[:-1]:
+            node = node[key]
+        node[path[-1]] = value
+    return edit
+
+
+def _pop(*path: Any) -> Edit:
+    def edit(data: dict[str, Any]) -> None:
+        node = data
+        for key in path[:-1]:
+            node = node[key]
+        del node[path[-1]]
+    return edit
+
+
+CASES = [
+    ("negative max_force", "uji", _set("hand", "max_force", value=-5.0), "MPC307",
+     "hand/max_force"),
+    ("home too short", "melfa", _set("arm", "home", value=[0.0, 0.1]), "MPC310", "arm/home"),
+    ("velocity limits too long", "panda",
+     lambda d: d["arm"]["max_joint_velocity"].append(1.0), "MPC310", "arm/max_joint_velocity"),
+    ("hand shape too short", "melfa", _set("hand", "shapes", "open", value=[0.02]), "MPC310",
+     "hand/shapes/open"),
+    ("missing controller default", "melfa", _pop("controllers", "grasp", "defaults", "settle_time"),
+     "MPC311", "controllers/grasp/defaults"),
+    ("unknown hook", "melfa", _set("lowering_hook", value="nohook"), "MPC313", "lowering_hook"),
+    ("negative detector parameter", "melfa",
+     lambda d: d["events"]["grasp_stable"]["detectors"][0]["params"].update(min_force=-1.0),
+     "MPC307", "events/grasp_stable/detectors/0/params/min_force"),
+    ("negative default force", "uji", _set("controllers", "place", "defaults", "force_threshold",
+                                            value=-4.0), "MPC307",
+     "controllers/place/defaults/force_threshold"),
+]
+
+
+@pytest.mark.parametrize(("what", "base", "edit", "code", "where"), CASES, ids=[c[0] for c in CASES])
+def test_a_bad_description_does_not_compile(tmp_path: Path, capsys: pytest.CaptureFixture[str],
+                                            what: str, base: str, edit: Edit, code: str,
+                                            where: str) -> None:
+    target = _user_copy(tmp_path, base, edit)
+    status, text = _compile(target, tmp_path, capsys)
+    assert status == 1, text
+    assert f"error[{code}]" in text and where in text, text
+    assert f"{target}:" in text  # the description file, with the key's line
+    assert "Traceback" not in text and "internal error" not in text
+
+
+def test_the_unchanged_copy_compiles(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    status, text = _compile(_user_copy(tmp_path, "uji", lambda d: None), tmp_path, capsys)
+    assert status == 0, text
+
+
+def test_a_description_named_like_a_shipped_robot_with_other_content_is_refused(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    target = _user_copy(tmp_path, "melfa", _set("hand", "kind", value="three_finger"), name="uji")
+    status, text = _compile(target, tmp_path, capsys)
+    assert status == 1 and "error[MPC312]" in text and "embodiments/uji.yaml" in text, text
+
+
+def test_a_faithful_copy_of_a_shipped_description_keeps_its_name(tmp_path: Path) -> None:
+    target = _user_copy(tmp_path, "uji", lambda d: None, name="uji")
+    embodiment, diags = load_embodiment(str(target))
+    assert embodiment is not None and diags == []
+
+
+def test_the_hook_is_chosen_by_key_not_by_name(tmp_path: Path) -> None:
+    keyed, _ = load_embodiment(str(_user_copy(tmp_path, "uji", lambda d: None)))
+    plain, _ = load_embodiment(str(_user_copy(tmp_path, "uji", _pop("lowering_hook"), "plain")))
+    assert keyed is not None and plain is not None
+    assert Factory(keyed).hook is not None and Factory(keyed).hook.__name__ == "mpc.lower.hooks.uji"
+    assert Factory(plain).hook is None
