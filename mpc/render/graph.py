@@ -135,7 +135,12 @@ def data_kind(data: Any) -> str:
 def build_graph(data: Mapping[str, Any], trace: Mapping[str, Any] | None = None) -> Graph:
     """Build the graph description of an ASM or bundle dict, highlighted by `trace` if given."""
     graph = _bundle_graph(data) if data_kind(data) == "bundle" else _asm_graph(data)
-    return _apply_trace(graph, trace) if trace is not None else graph
+    if trace is None:
+        return graph
+    from mpc.render import trace_check
+
+    trace_check.check(data, trace)
+    return _apply_trace(graph, trace)
 
 
 # ---------------------------------------------------------------- ASM

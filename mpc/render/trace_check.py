@@ -1,0 +1,76 @@
+"""Render stage: a trace drawn over a bundle or an ASM must be a run of that bundle (its
+`bundle_sha256` is the bundle's `integrity`) and name only states the drawing has."""
+
+from __future__ import annotations
+
+from collections.abc import Iterator, Mapping
+from typing import Any
+
+from mpc.diagnostics import (
+    TRACE_MALFORMED,
+    TRACE_OTHER_BUNDLE,
+    TRACE_UNKNOWN_STATE,
+    Code,
+    Diagnostic,
+    DiagnosticError,
+    Span,
+)
+from mpc.render.graph import RenderError
+
+
+class TraceMismatch(RenderError, DiagnosticError):
+    """A trace that does not belong to the drawing. A RenderError as well, so callers catching
+    RenderError refuse it too; `str()` lists the diagnostics with their codes."""
+
+    def __str__(self) -> str:
+        return "\n".join(f"[{d.code.code}] {d.message}" + (f" (help: {d.hint})" if d.hint else "")
+                         for d in self.diagnostics)
+
+
+def check(data: Mapping[str, Any], trace: Any, where: str = "<trace>") -> None:
+    """Raise TraceMismatch unless `trace` can be drawn over `data` (a bundle or ASM dict)."""
+    diags = [Diagnostic(code, message, Span(where), hint)
+             for code, message, hint in _problems(data, trace)]
+    if diags:
+        raise TraceMismatch(diags)
+
+
+Finding = tuple[Code, str, str]
+
+
+def _problems(data: Mapping[str, Any], trace: Any) -> Iterator[Finding]:
+    if not isinstance(trace, Mapping) or not isinstance(trace.get("visited"), list) or \
+            not isinstance(trace.get("transitions", []), list):
+        yield TRACE_MALFORMED, "not a run trace (no \"visited\" list)", (
+            "give the JSON that `mpc run --trace FILE` wrote")
+        return
+    is_bundle = "fsm" in data
+    if is_bundle and trace.get("bundle_sha256") != data.get("integrity"):
+        yield TRACE_OTHER_BUNDLE, (
+            f"the trace is of the bundle {str(trace.get('bundle_sha256'))[:12]}..., not of this "
+            f"one ({str(data.get('integrity'))[:12]}...)"), (
+            "draw the trace over the bundle that was run, or run this bundle again")
+        return
+    states = _state_names(data)
+    for name in _named_states(trace):
+        if name not in states:
+            yield TRACE_UNKNOWN_STATE, f"the trace names the state '{name}', which the "\
+                f"{'bundle' if is_bundle else 'ASM'} lacks", (
+                "draw the trace over the task or bundle that was run")
+
+
+def _state_names(data: Mapping[str, Any]) -> set[str]:
+    if "fsm" in data:
+        states = data["fsm"].get("states") or []
+        return {str(s.get(k)) for s in states for k in ("name", "asm_state") if s.get(k)}
+    return {str(s.get("name")) for s in data.get("states") or []}
+
+
+def _named_states(trace: Mapping[str, Any]) -> list[str]:
+    """Every state the trace names, first occurrence first."""
+    names = [str(v) for v in trace["visited"]]
+    for t in trace.get("transitions") or []:
+        if isinstance(t, Mapping):
+            names += [str(t.get("origin")), str(t.get("destination"))]
+    names.append(str(trace.get("final_state", names[-1] if names else "")))
+    return [n for n in dict.fromkeys(names) if n]
