@@ -9,6 +9,7 @@ from typing import Any
 import numpy as np
 import yaml
 
+from mpc.lower.embodiment import controller_params
 from mpc.resources import data_dir
 from mpc.sim.execution.controllers.base import Context, Status, make_controller
 from mpc.sim.execution.sequence import run_sequence
@@ -32,8 +33,8 @@ def sequence(x: float = 0.2, y: float = 0.6, z: float = 0.07) -> list[tuple[str,
     common = {"object": "box", "object_pose_estimate": est}
     return [
         ("transport", {**common, "mode": "free", "hand_shape": "open", "max_velocity": 0.3,
-                       "waypoints": [{"position": [x, y, 0.20], "orientation": DOWN}]}),
-        ("transport", {**common, "mode": "guarded", "max_velocity": 0.08,
+                       "hold": False, "waypoints": [{"position": [x, y, 0.20], "orientation": DOWN}]}),
+        ("transport", {**common, "mode": "guarded", "max_velocity": 0.08, "hold": False,
                        "waypoints": [{"position": [x, y, z], "orientation": DOWN}]}),
         ("grasp", {**common, "hand_shape": "parallel", "grip_force": 10.0}),
         ("transport", {**common, "mode": "guarded", "hold": True, "max_velocity": 0.1,
@@ -43,8 +44,10 @@ def sequence(x: float = 0.2, y: float = 0.6, z: float = 0.07) -> list[tuple[str,
 
 def run(world: World, robot: Robot, steps: list[tuple[str, dict[str, Any]]],
         max_time: float = 10.0, log: list[str] | None = None) -> list[Status]:
-    """Run controllers one after another; each until it ends or `max_time` passes."""
-    return run_sequence(world, robot, steps, [] if log is None else log, max_time)
+    """Run (controller, overrides) steps one after another, with the robot's catalogue
+    parameters under the overrides; each until it ends or `max_time` passes."""
+    concrete = [(ctl, controller_params(robot.name, ctl, params)) for ctl, params in steps]
+    return run_sequence(world, robot, concrete, [] if log is None else log, max_time)
 
 
 def overhead(embodiment: str) -> tuple[float, float, int]:
@@ -65,17 +68,15 @@ def overhead(embodiment: str) -> tuple[float, float, int]:
 
     world._step = timed_step
     for impl, params in sequence():
-        ctl = make_controller(impl, params)
-        ctx = Context(robot=robot, params={}, time=world.time, dt=world.dt)
-        ctl.start(ctx)
+        ctl = make_controller(impl, controller_params(embodiment, impl, params))
+        ctx = Context(robot=robot, time=world.time, dt=world.dt)
         status = Status.RUNNING
         while status is Status.RUNNING:
             t0 = clk()
             ctx.time = world.time
-            status = ctl.step(ctx)
+            status = ctl.tick(ctx)
             world.step()
             ticks.append(clk() - t0)
-        ctl.stop(ctx)
     s, t = np.array(steps), np.array(ticks)
     keep = t < np.quantile(t, 0.98)
     return float(s[keep].mean()), float((t - s)[keep].mean()), len(t)

@@ -20,24 +20,32 @@ controllers:
     implementation: grasp
     requires: [arm, hand, tactile]
     defaults: {hand_shape: parallel, contact_force: 2.0, grip_force: 15.0, close_velocity: 0.05,
-               settle_time: 0.3}
+               settle_time: 0.3, timeout: 5.0, adapt_gain: 2.0, control_rate: 30}
   move:         # the common Cartesian controller, parametrised for motions without an object
     implementation: transport
     requires: [arm]
     defaults: {mode: free, fixed_axes: [], max_velocity: 0.25, max_angular_velocity: 1.0,
                max_acceleration: 1.0, force_threshold: null, position_tolerance: 0.005,
-               orientation_tolerance: 0.05, hand_shape: null, hold: false}
+               orientation_tolerance: 0.05, hand_shape: null, hold: false,
+               joint_speed_scale: 0.5, settle_timeout: 2.0, arrive_distance: 0.05, control_rate: 30}
   transport:    # the same controller holding the object, the tactile pads watching the grip
     implementation: transport
     requires: [arm, tactile]
     defaults: {mode: guarded, fixed_axes: [], max_velocity: 0.15, max_angular_velocity: 0.8,
                max_acceleration: 0.5, force_threshold: null, position_tolerance: 0.005,
-               orientation_tolerance: 0.05, hand_shape: null, hold: true}
+               orientation_tolerance: 0.05, hand_shape: null, hold: true,
+               joint_speed_scale: 0.5, settle_timeout: 2.0, arrive_distance: 0.05, control_rate: 30}
   release:      # no wrist F/T: open, then retreat without force control
     implementation: release
     requires: [arm, hand]
     defaults: {hand_shape: open, open_time: 1.0, retreat_velocity: 0.05, retreat_distance: 0.05,
-               force_threshold: null}
+               force_threshold: null, open_tolerance: 0.004, control_rate: 30}
+  place:        # Eq. 4 on the tactile load change (no wrist F/T). No primitive maps to it (Table 5
+                # places with `transport`); for hooks, experiments and tests of the controller
+    implementation: place
+    requires: [arm, tactile]
+    defaults: {velocity: 0.03, force_threshold: 3.0, max_distance: 0.30, direction: [0, 0, -1],
+               hold: true, stall_time: 0.25, control_rate: 30}
 primitives:     # Table 5
   grasp: {controller: grasp, other_parameters: Grasp preshape, parameters: [hand_shape, grip_force],
           requires: [arm, tactile]}

@@ -21,28 +21,31 @@ controllers:
     implementation: grasp
     requires: [arm, hand, tactile]
     defaults: {hand_shape: parallel, contact_force: 2.0, grip_force: 20.0, close_velocity: 0.05,
-               settle_time: 0.3}
+               settle_time: 0.3, timeout: 5.0, adapt_gain: 2.0, control_rate: 30}
   transport:      # move, push and transport, Eq. 3 with the wrist F/T
     implementation: transport
     requires: [arm]
     defaults: {mode: free, fixed_axes: [], max_velocity: 0.25, max_angular_velocity: 1.0,
                max_acceleration: 1.0, force_threshold: null, position_tolerance: 0.005,
-               orientation_tolerance: 0.05, hand_shape: null, hold: false}
+               orientation_tolerance: 0.05, hand_shape: null, hold: false,
+               joint_speed_scale: 0.5, settle_timeout: 2.0, arrive_distance: 0.05, control_rate: 30}
   place:
     implementation: place
     requires: [arm, wrist_ft]
     defaults: {velocity: 0.03, force_threshold: 4.0, max_distance: 0.30, direction: [0, 0, -1],
-               hold: true}
+               hold: true, stall_time: 0.25, control_rate: 30}
   slide:
     implementation: slide
     requires: [arm, wrist_ft]
     defaults: {force_min: 2.0, force_max: 8.0, velocity: 0.05, down_velocity: 0.02,
-               position_tolerance: 0.01, hand_shape: closed}
+               position_tolerance: 0.01, hand_shape: closed, max_press: 0.25, gain: 2.0,
+               accel: 0.5, debounce: 0.15, control_rate: 60,
+               preshape_min_s: 0.3, preshape_max_s: 2.5, preshape_still_speed: 0.02}
   release:
     implementation: release
     requires: [arm, hand]
     defaults: {hand_shape: open, open_time: 1.0, retreat_velocity: 0.03, retreat_distance: 0.08,
-               force_threshold: 2.0}
+               force_threshold: 2.0, open_tolerance: 0.004, control_rate: 30}
 primitives:
   grasp: {controller: grasp, other_parameters: Grasp preshape, parameters: [hand_shape, grip_force],
           requires: [arm, tactile]}

@@ -22,32 +22,42 @@ controllers:
     implementation: robust_grasp
     requires: [arm, hand, wrist_ft, tactile]
     defaults: {hand_shape: cylindrical, vx: 0.02, vz: 0.03, torque_threshold: 0.07,
-               fz_threshold: 2.0, contact_force: 1.0, grip_force: 10.0, max_approach: 0.30}
+               fz_threshold: 2.0, contact_force: 1.0, grip_force: 10.0, max_approach: 0.30,
+               close_speed: 0.8, settle_time: 0.5, max_retries: 2, retreat: 0.03, accel: 1.0,
+               correction_time: 0.3, max_reversals: 3, control_rate: 60,
+               preshape_min_s: 0.3, preshape_max_s: 2.5, preshape_still_speed: 0.02,
+               close_min_s: 0.2, close_timeout_s: 8.0}
   naive_grasp:    # Sec. 5.1's baseline: forward 10 cm or to contact, close, squeeze
     implementation: naive_grasp
     requires: [arm, hand, tactile]
-    defaults: {hand_shape: cylindrical, max_approach: 0.10, contact_force: 1.0, grip_force: 10.0}
+    defaults: {hand_shape: cylindrical, max_approach: 0.10, contact_force: 1.0, grip_force: 10.0,
+               velocity: 0.03, force_threshold: 2.0, close_speed: 0.8, settle_time: 0.5,
+               control_rate: 60, preshape_min_s: 0.3, preshape_max_s: 2.5, preshape_still_speed: 0.02,
+               close_min_s: 0.2, close_timeout_s: 8.0}
   transport:      # Sec. 4.2, Eq. 3: move, push and transport
     implementation: transport
     requires: [arm]
     defaults: {mode: free, fixed_axes: [], max_velocity: 0.25, max_angular_velocity: 1.0,
                max_acceleration: 1.0, force_threshold: null, position_tolerance: 0.005,
-               orientation_tolerance: 0.05, hand_shape: null, hold: false}
+               orientation_tolerance: 0.05, hand_shape: null, hold: false,
+               joint_speed_scale: 0.5, settle_timeout: 2.0, arrive_distance: 0.05, control_rate: 30}
   place:          # Sec. 4.3, Eq. 4
     implementation: place
     requires: [arm, wrist_ft]
     defaults: {velocity: 0.03, force_threshold: 4.0, max_distance: 0.30, direction: [0, 0, -1],
-               hold: true}
+               hold: true, stall_time: 0.25, control_rate: 30}
   slide:          # Sec. 4.5, Eq. 6
     implementation: slide
     requires: [arm, wrist_ft]
     defaults: {force_min: 6.0, force_max: 12.0, velocity: 0.05, down_velocity: 0.02,
-               position_tolerance: 0.01, hand_shape: hook}
+               position_tolerance: 0.01, hand_shape: hook, max_press: 0.25, gain: 2.0,
+               accel: 0.5, debounce: 0.15, control_rate: 60,
+               preshape_min_s: 0.3, preshape_max_s: 2.5, preshape_still_speed: 0.02}
   release:        # Sec. 4.4, Eq. 5
     implementation: release
     requires: [arm, hand]
     defaults: {hand_shape: open, open_time: 1.5, retreat_velocity: 0.03, retreat_distance: 0.08,
-               force_threshold: 2.0}
+               force_threshold: 2.0, open_tolerance: 0.004, control_rate: 30}
 primitives:       # Table 3
   grasp: {controller: robust_grasp, other_parameters: "Pregrasp size, grasp preshape",
           parameters: [hand_shape, grip_force, velocity], requires: [arm, wrist_ft, tactile]}

@@ -84,6 +84,21 @@ class Embodiment:
         return list(self.data["hand"]["joints"])
 
 
+def controller_params(target: str, controller: str,
+                      overrides: Mapping[str, Any] | None = None) -> dict[str, Any]:
+    """Parameters to run a controller directly (tests, experiments, tools): the catalogue
+    defaults of embodiment `target`'s controller `controller` (an entry name; else the first
+    entry with that implementation), `overrides` over them. Bundles get theirs from the factory,
+    which merges the same defaults with the state's parameters."""
+    catalogue = require(target).data["controllers"]
+    entry = catalogue.get(controller) or next(
+        (e for e in catalogue.values() if e["implementation"] == controller), None)
+    if entry is None:
+        raise KeyError(f"{target} has no controller {controller!r} (its catalogue has "
+                       f"{', '.join(catalogue)})")
+    return {**entry["defaults"], **dict(overrides or {})}
+
+
 def list_embodiments() -> list[str]:
     """The names of the shipped embodiments, sorted."""
     return sorted(p.stem for p in data_dir("embodiments").glob("*.yaml"))

@@ -267,8 +267,10 @@ BUILDERS: dict[str, Callable[[Build], dict[str, Any]]] = {
 
 
 def build(implementation: str, b: Build) -> dict[str, Any]:
-    """The concrete parameters of `implementation` for the state in `b`, plus the object."""
-    params = BUILDERS[implementation](b)
+    """The concrete parameters of `implementation` for the state in `b`: every catalogue default
+    (the controller reads nothing else), the builder's values from the state over them, and
+    the object."""
+    params = {**b.defaults, **BUILDERS[implementation](b)}
     params["object"] = b.obj.name if b.obj else None
     params["object_pose_estimate"] = _pose_estimate(b.obj)
     return params

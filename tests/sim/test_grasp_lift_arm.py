@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 import yaml
 
+from mpc.lower.embodiment import controller_params
 from mpc.resources import data_dir
 from mpc.sim.execution.controllers.base import Status
 from mpc.sim.execution.sequence import idle, run_sequence
@@ -32,8 +33,9 @@ def approach_and_grasp() -> list[tuple[str, dict[str, Any]]]:
     x, y, _ = BOX["position"]
     return [
         ("transport", {**common, "mode": "free", "hand_shape": "open", "max_velocity": 0.3,
+                       "hold": False,
                        "waypoints": [{"position": [x, y, 0.20], "orientation": DOWN}]}),
-        ("transport", {**common, "mode": "guarded", "max_velocity": 0.1,
+        ("transport", {**common, "mode": "guarded", "max_velocity": 0.1, "hold": False,
                        "waypoints": [{"position": [x, y, GRASP_Z], "orientation": None}]}),
         ("grasp", {**common, "hand_shape": "parallel", "grip_force": 10.0}),
     ]
@@ -46,7 +48,9 @@ def lift() -> tuple[str, dict[str, Any]]:
 
 def run(world: World, robot: Robot, steps: list[Any], log: list[str],
         max_time: float = 8.0) -> list[Status]:
-    return run_sequence(world, robot, steps, log, max_time)
+    """Run (controller, overrides) steps: the robot's catalogue parameters, overridden."""
+    concrete = [(ctl, controller_params(robot.name, ctl, params)) for ctl, params in steps]
+    return run_sequence(world, robot, concrete, log, max_time)
 
 
 def only_hand_constraints(world: World, robot: Robot) -> bool:
@@ -104,6 +108,7 @@ def test_guarded_move_stops_on_force_threshold() -> None:
     robot = Robot(world, description("panda"))
     log: list[str] = []
     down = ("transport", {"mode": "guarded", "max_velocity": 0.1, "force_threshold": 5.0,
+                          "hold": False,
                           "waypoints": [{"position": [0.2, 0.5, -0.05], "orientation": None}]})
     assert run(world, robot, [down], log) == [Status.FAILURE]
     assert "force" in log[-1]
@@ -118,6 +123,7 @@ def test_constrained_move_keeps_fixed_axes() -> None:
     turn = [0.0, 0.0, np.sin(0.25), np.cos(0.25)]  # 0.5 rad about task z
     target = np.array([0.25, 0.55, 0.25])
     move = ("transport", {"mode": "constrained", "fixed_axes": ["x", "y"], "max_velocity": 0.2,
+                          "hold": False,
                           "waypoints": [{"position": target.tolist(),
                                          "orientation": _compose(turn, q0)}]})
     log: list[str] = []

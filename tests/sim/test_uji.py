@@ -11,6 +11,7 @@ import yaml
 from mpc.asm.defaults import environment_or_default
 from mpc.asm.read import load
 from mpc.lower import compile_asm
+from mpc.lower.embodiment import controller_params
 from mpc.resources import data_dir
 from mpc.sim.execution.controllers.base import Status
 from mpc.sim.execution.sequence import idle, run_sequence
@@ -38,7 +39,9 @@ def rig(objects: list[dict[str, Any]]) -> tuple[World, Robot]:
 
 def run(world: World, robot: Robot, steps: list[Any], log: list[str],
         max_time: float = 20.0) -> list[Status]:
-    return run_sequence(world, robot, steps, log, max_time)
+    """Run (controller, overrides) steps: uji's catalogue parameters, overridden."""
+    concrete = [(ctl, controller_params("uji", ctl, params)) for ctl, params in steps]
+    return run_sequence(world, robot, concrete, log, max_time)
 
 
 def estimate() -> dict[str, Any]:

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 import yaml
 
+from mpc.lower.embodiment import controller_params
 from mpc.resources import data_dir
 from mpc.sim.execution.controllers.base import CONTROLLERS, Context, Status, make_controller
 from mpc.sim.robot.hands import ParallelHand, make_hand
@@ -169,15 +170,15 @@ def test_hand_shapes_and_pads(rig: Any) -> None:
 
 
 def test_controller_registry() -> None:
-    ctl = make_controller("transport", {"waypoints": []})
+    ctl = make_controller("transport", controller_params("melfa", "transport", {"waypoints": []}))
     assert "transport" in CONTROLLERS and ctl.name == "transport"
     with pytest.raises(KeyError):
         make_controller("no_such_controller", {})
     with World(seed=0) as world:
         robot = Robot(world, description("melfa"))
-        ctx = Context(robot=robot, params={}, time=world.time, dt=world.dt)
-        ctl.start(ctx)
-        assert ctl.step(ctx) is Status.SUCCESS  # nothing to do
+        ctx = Context(robot=robot, time=world.time, dt=world.dt)
+        assert ctl.tick(ctx) is Status.SUCCESS  # nothing to do
+        assert ctl.ended and ctl.tick(ctx) is Status.SUCCESS  # the final status
 
 
 def test_wrist_ft_compensates_the_hand_weight_as_it_turns() -> None:

@@ -4,10 +4,10 @@ The runner owns the loop and the clock (240 Hz). Each tick it senses and decides
 on evaluation ticks (the controller's own control ticks, at most EVAL_RATE Hz, so detectors
 and controller share that tick's sensor readings; and the tick after a controller ends) it
 samples every detector of every transition leaving the current state, and the first transition
-in file order whose abstract events ALL hold fires; then it steps the state's controller
-(`start` on entry, `step` until SUCCESS or FAILURE, `stop` once when it ends or the state is
-left) and the physics. Terminal states end the run with their outcome. The run also ends
-(outcome failure) when
+in file order whose abstract events ALL hold fires; then it ticks the state's controller
+(`Controller.tick`: `start` on the first tick, `update` on its control ticks until SUCCESS or
+FAILURE, `stop` once when it ends or the state is left) and steps the physics. Terminal states
+end the run with their outcome. The run also ends (outcome failure) when
 
 - a controller returned FAILURE and no transition fired within `FAILURE_GRACE` s;
 - `hardware_failure` holds (the embodiment's detectors: physics blow-up, a joint far past its
@@ -184,7 +184,7 @@ class Execution:
                 break
             if visit.status is Status.RUNNING:
                 visit.ctx.time = world.time
-                status = visit.controller.step(visit.ctx)
+                status = visit.controller.tick(visit.ctx)
                 if status is not Status.RUNNING:
                     self._controller_ended(visit, status)
             world.step()
@@ -194,11 +194,9 @@ class Execution:
                 self._pace()
 
     def _controller_ended(self, visit: Visit, status: Status) -> None:
-        """The controller returned SUCCESS or FAILURE: stop it once (the arm holds) and let
+        """The controller returned SUCCESS or FAILURE (and stopped itself: the arm holds); let
         the detectors see it on the next tick."""
-        assert visit.controller is not None and visit.ctx is not None
         visit.status, visit.ended = status, self.world.time
-        visit.controller.stop(visit.ctx)
         visit.next_eval = self.world.tick + 1
 
     def _evaluate(self, visit: Visit) -> None:
@@ -291,17 +289,16 @@ class Execution:
         for inj in [i for i in self.pending if i.state == state.get("asm_state", name)]:
             self.pending.remove(inj)
             visit.due.append((now + inj.delay, inj))
-        visit.controller = make_controller(str(state["implementation"]), state.get("params"))
-        visit.ctx = Context(robot=self.robot, params={}, time=now, dt=self.world.dt,
+        visit.controller = make_controller(str(state["implementation"]), state["params"])
+        visit.ctx = Context(robot=self.robot, time=now, dt=self.world.dt,
                             log=visit.record["notes"])
-        visit.controller.start(visit.ctx)
-        # Evaluate on the controller's own ticks (it samples the sensors then), at most at
-        # EVAL_RATE: a multiple of its period.
-        ctl_period = int(getattr(visit.controller, "period", 1)) or 1
+        # The controller starts on its first tick, in this physics tick. Evaluate on its control
+        # ticks (it samples the sensors then), at most at EVAL_RATE: a multiple of its period.
+        ctl_period = visit.controller.period_ticks(self.world.dt)
         visit.period = ctl_period * max(1, math.ceil(self.period / ctl_period))
         visit.next_eval = self.world.tick + visit.period
         if visit.due:
-            self._inject(visit)  # a delay of 0: before the first step
+            self._inject(visit)  # a delay of 0: before the first tick
 
     def _fire(self, tr: Mapping[str, Any]) -> None:
         now = self.world.time
@@ -317,9 +314,8 @@ class Execution:
         if visit is None or visit.record["left"] is not None:
             return
         if visit.controller is not None and visit.ctx is not None:
-            if visit.status is Status.RUNNING:
-                visit.ctx.time = self.world.time
-                visit.controller.stop(visit.ctx)
+            visit.ctx.time = self.world.time
+            visit.controller.end(visit.ctx)  # stops it unless it ended by itself
             visit.record["status"] = visit.status.value
         visit.record["left"] = rounded(self.world.time)
 

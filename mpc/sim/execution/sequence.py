@@ -1,6 +1,6 @@
 """Simulation stage: a fixed sequence of controllers, without an FSM (tests, experiments, tools).
 
-The runner's loop in miniature: each tick `controller.step(ctx)`, then `world.step()`; the next
+The runner's loop in miniature: each tick `controller.tick(ctx)`, then `world.step()`; the next
 controller starts when one succeeds, and the sequence stops at the first that does not.
 """
 
@@ -15,16 +15,15 @@ from mpc.sim.execution.controllers.base import Context, Status, make_controller
 def drive(world: Any, robot: Any, implementation: str, params: Mapping[str, Any], log: list[str],
           max_time: float = 20.0) -> Status:
     """Run one controller until it ends or `max_time` passes (then RUNNING is returned)."""
-    controller = make_controller(implementation, dict(params))
-    ctx = Context(robot=robot, params={}, time=world.time, dt=world.dt, log=log)
-    controller.start(ctx)
+    controller = make_controller(implementation, params)
+    ctx = Context(robot=robot, time=world.time, dt=world.dt, log=log)
     status, t_end = Status.RUNNING, world.time + max_time
     while status is Status.RUNNING and world.time < t_end:
         ctx.time = world.time
-        status = controller.step(ctx)
+        status = controller.tick(ctx)
         world.step()
     ctx.time = world.time
-    controller.stop(ctx)
+    controller.end(ctx)  # cut by max_time: stop it
     return status
 
 

@@ -1,4 +1,5 @@
-"""Simulation stage: the controller interface (start / step -> Status / stop) and its registry."""
+"""Simulation stage: the controller interface (the tick: start, update -> Status, stop) and its
+registry."""
 
 from __future__ import annotations
 
@@ -14,7 +15,7 @@ if TYPE_CHECKING:
 
 
 class Status(enum.Enum):
-    """What a controller's step reports."""
+    """What a controller's tick reports."""
 
     RUNNING = "running"
     SUCCESS = "success"
@@ -23,10 +24,9 @@ class Status(enum.Enum):
 
 @dataclass
 class Context:
-    """What a controller sees each tick: the robot (sensors and commands only), params, clock."""
+    """What a controller sees each tick: the robot (sensors and commands only) and the clock."""
 
     robot: Robot
-    params: dict[str, Any] = field(default_factory=dict)
     time: float = 0.0
     dt: float = 1.0 / 240.0
     log: list[str] = field(default_factory=list)
@@ -38,53 +38,83 @@ class Context:
 
 
 class Controller:
-    """One embodiment-specific primitive; the runner calls step() every physics tick.
+    """One embodiment-specific primitive. The caller (the runner) calls `tick` every physics
+    tick; `tick` is the template (py_trees' `Behaviour.tick`): the first tick calls `start`,
+    control ticks (every `period` physics ticks at the `control_rate` parameter, Hz) call
+    `update`, and when `update` returns SUCCESS or FAILURE the status is recorded and `stop`
+    runs once. Later ticks return that status. Subclasses implement `start` and `update` (and
+    `stop` when the arm should do more than hold still).
 
-    Parameters are the bundle's concrete params (DESIGN.md) over the class `defaults`; `start`
-    also merges `ctx.params` on top, so either way of passing them works.
+    Parameters come one way only: the constructor's mapping, the bundle's concrete params (the
+    factory merged the embodiment's catalogue defaults with the state's parameters; DESIGN.md).
+    There are no defaults in code: a parameter the mapping lacks is a KeyError.
     """
 
     name: ClassVar[str] = "controller"
-    defaults: ClassVar[dict[str, Any]] = {}
-    control_rate: ClassVar[float] = 30.0  # Hz; the `control_rate` param overrides it
 
-    def __init__(self, params: Mapping[str, Any] | None = None) -> None:
-        self.params: dict[str, Any] = {**self.defaults, **dict(params or {})}
+    def __init__(self, params: Mapping[str, Any]) -> None:
+        self.params: dict[str, Any] = dict(params)
+        self.status = Status.RUNNING
+        self.started = False
+        self.ended = False
         self.start_time = 0.0
-        self.status = Status.RUNNING
-
-    def p(self, key: str, default: Any = None) -> Any:
-        """A parameter, or `default` when absent or null."""
-        value = self.params.get(key)
-        return default if value is None else value
-
-    def start(self, ctx: Context) -> None:
-        """Begin the primitive (called once, before the first step)."""
-        if ctx.params and ctx.params is not self.params:
-            self.params = {**self.params, **ctx.params}
-        self.start_time = ctx.time
-        self.status = Status.RUNNING
-        rate = float(self.p("control_rate", self.control_rate))
-        self.period = max(1, round(1.0 / (rate * ctx.dt)))
-        self.control_dt = self.period * ctx.dt
         self._ticks = 0
 
-    def due(self, ctx: Context) -> bool:
-        """True on control ticks (every `period` physics ticks, the first call included).
+    def p(self, key: str) -> Any:
+        """The parameter `key` (None where the bundle says null)."""
+        try:
+            return self.params[key]
+        except KeyError:
+            raise KeyError(f"controller {self.name!r} needs the parameter {key!r}; the "
+                           "embodiment's controller catalogue must give it") from None
 
-        Commands persist in the motors between control ticks; skipping the others keeps the
-        controller's cost a fraction of stepSimulation's."""
+    def period_ticks(self, dt: float) -> int:
+        """Physics ticks per control tick at the `control_rate` parameter (Hz)."""
+        return max(1, round(1.0 / (float(self.p("control_rate")) * dt)))
+
+    # -- the tick (template method) ---------------------------------------------------------
+    def tick(self, ctx: Context) -> Status:
+        """Advance one physics tick; never steps the simulation."""
+        if not self.started:
+            self._begin(ctx)
+        if self.ended:
+            return self.status
         self._ticks += 1
-        return (self._ticks - 1) % self.period == 0
+        if (self._ticks - 1) % self.period:
+            return Status.RUNNING  # commands persist in the motors between control ticks
+        status = self.update(ctx)
+        if status is not Status.RUNNING:
+            self.status = status
+            self.end(ctx)
+        return status
 
-    def step(self, ctx: Context) -> Status:
-        """Advance one tick; never steps the simulation."""
+    def _begin(self, ctx: Context) -> None:
+        self.started = True
+        self.start_time = ctx.time
+        self.period = self.period_ticks(ctx.dt)
+        self.control_dt = self.period * ctx.dt
+        self.start(ctx)
+
+    def end(self, ctx: Context) -> None:
+        """Call `stop` once: when the status leaves RUNNING, or when the caller leaves the
+        state while the controller still runs."""
+        if not self.ended:
+            self.ended = True
+            self.stop(ctx)
+
+    # -- what subclasses implement -----------------------------------------------------------
+    def start(self, ctx: Context) -> None:
+        """Begin the primitive (the first tick, before the first update)."""
+
+    def update(self, ctx: Context) -> Status:
+        """One control tick: read the sensors, command the robot, report the status."""
         raise NotImplementedError
 
     def stop(self, ctx: Context) -> None:
         """End the primitive: by default the arm holds its position, the hand keeps its command."""
         ctx.robot.hold_position()
 
+    # -- helpers -----------------------------------------------------------------------------
     def elapsed(self, ctx: Context) -> float:
         """Seconds since start()."""
         return ctx.time - self.start_time
@@ -94,11 +124,29 @@ class Controller:
         ctx.log.append(f"{ctx.time:.3f} {self.name}: {message}")
 
     def finish(self, ctx: Context, status: Status, message: str | None = None) -> Status:
-        """Record the final status (and a note) and return it."""
+        """Note why the primitive ends (optional) and return the final status."""
         if message:
             self.note(ctx, message)
-        self.status = status
         return status
+
+    def preshape_settled(self, ctx: Context, since: float) -> bool:
+        """The preshape-settle rule: the hand has been shaping for more than `preshape_min_s`
+        and its finger joints move slower than `preshape_still_speed` (rad/s or m/s), or it has
+        been shaping for more than `preshape_max_s`."""
+        t = ctx.time - since
+        return ((t > float(self.p("preshape_min_s"))
+                 and ctx.hand.is_still(float(self.p("preshape_still_speed"))))
+                or t > float(self.p("preshape_max_s")))
+
+    def fingers_stopped(self, ctx: Context, since: float) -> bool:
+        """A closing hand is done: closing for at least `close_min_s` and no finger moves on."""
+        hand = ctx.hand
+        done = hand.settled if hasattr(hand, "settled") else hand.is_still()
+        return ctx.time - since >= float(self.p("close_min_s")) and bool(done)
+
+    def close_timed_out(self, ctx: Context, since: float) -> bool:
+        """The "fingers never stopped" limit: closing for `close_timeout_s` or more."""
+        return ctx.time - since >= float(self.p("close_timeout_s"))
 
 
 CONTROLLERS: dict[str, type[Controller]] = {}
@@ -115,7 +163,7 @@ def register(name: str) -> Callable[[type[Controller]], type[Controller]]:
     return _register
 
 
-def make_controller(implementation: str, params: Mapping[str, Any] | None = None) -> Controller:
+def make_controller(implementation: str, params: Mapping[str, Any]) -> Controller:
     """A controller instance; imports mpc.sim.execution.controllers.<implementation> on first use."""
     if implementation not in CONTROLLERS:
         try:

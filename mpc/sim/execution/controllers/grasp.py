@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from typing import Any, ClassVar
-
 import numpy as np
 
 from mpc.sim.execution.controllers.base import Context, Controller, Status, register
@@ -19,13 +17,7 @@ class Grasp(Controller):
     The arm holds its pose; the hand keeps squeezing after the controller ends.
     """
 
-    defaults: ClassVar[dict[str, Any]] = {
-        "hand_shape": "parallel", "contact_force": 0.5, "grip_force": 10.0,
-        "close_velocity": 0.03, "settle_time": 0.3, "timeout": 5.0, "adapt_gain": 2.0,
-    }
-
     def start(self, ctx: Context) -> None:
-        super().start(ctx)
         robot, hand = ctx.robot, ctx.hand
         robot.hold_position()
         if robot.tactile is None:
@@ -40,9 +32,7 @@ class Grasp(Controller):
         approach_force = max(3.0 * self.contact, 0.3 * self.grip)
         hand.close(float(self.p("close_velocity")), min(approach_force, hand.max_force))
 
-    def step(self, ctx: Context) -> Status:
-        if not self.due(ctx):
-            return Status.RUNNING
+    def update(self, ctx: Context) -> Status:
         forces = ctx.robot.tactile.force_array()
         if self.elapsed(ctx) > float(self.p("timeout")):
             return self.finish(ctx, Status.FAILURE, f"no stable grasp in {self.p('timeout')} s")

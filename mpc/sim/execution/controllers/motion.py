@@ -1,4 +1,5 @@
-"""Simulation stage: motion helpers shared by arm controllers (profiles, Cartesian servo)."""
+"""Simulation stage: motion helpers shared by arm controllers (profiles, ramps, Cartesian servo,
+twists in the task and tool frames)."""
 
 from __future__ import annotations
 
@@ -7,7 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from mpc.sim.robot.kinematics import rotation_error
+from mpc.sim.robot.kinematics import quat_to_matrix, rotation_error
 from mpc.sim.robot.robot import Robot
 
 AXES = {"x": 0, "y": 1, "z": 2}
@@ -136,3 +137,35 @@ def force_norm(robot: Robot) -> float:
     """Norm of the tared wrist force (0 without a wrist F/T)."""
     w = robot.wrist_wrench()
     return 0.0 if w is None else float(np.linalg.norm(w[:3]))
+
+
+class Ramp:
+    """Acceleration-limited linear velocity: a velocity step would shake the hand and the wrist
+    F/T would read its inertia (1.3 kg at 7 m/s^2 is 9 N) as a contact."""
+
+    def __init__(self, accel: float, dt: float) -> None:
+        self.dv = float(accel) * dt
+        self.v = np.zeros(3)
+
+    def __call__(self, target: np.ndarray) -> np.ndarray:
+        """The next command, at most `accel` m/s^2 away from the last one."""
+        self.v = self.v + np.clip(np.asarray(target, float) - self.v, -self.dv, self.dv)
+        return self.v
+
+
+def task_twist(robot: Robot, v_task: np.ndarray, hold_quat: np.ndarray, kr: float = 4.0) -> None:
+    """Command a task-frame linear velocity while servoing the orientation to `hold_quat`."""
+    _, quat = robot.tool_pose()
+    robot.set_tool_velocity(v_task, kr * rotation_error(hold_quat, quat))
+
+
+def tool_twist(robot: Robot, v_tool: np.ndarray, hold_quat: np.ndarray, kr: float = 4.0) -> None:
+    """Command a tool-frame linear velocity while servoing the orientation to `hold_quat`."""
+    _, quat = robot.tool_pose()
+    robot.set_tool_velocity(quat_to_matrix(quat) @ v_tool, kr * rotation_error(hold_quat, quat))
+
+
+def to_tool(robot: Robot, point: np.ndarray) -> np.ndarray:
+    """A task-frame point in tool coordinates."""
+    pos, quat = robot.tool_pose()
+    return quat_to_matrix(quat).T @ (np.asarray(point, float) - pos)

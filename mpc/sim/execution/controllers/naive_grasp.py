@@ -2,19 +2,11 @@
 
 from __future__ import annotations
 
-from typing import Any, ClassVar
-
 import numpy as np
 
 from mpc.sim.execution.controllers.base import Context, Controller, Status, register
-from mpc.sim.execution.controllers.robust_grasp import (
-    close_hand,
-    contacts,
-    grasp_shapes,
-    opposed,
-    to_tool,
-    tool_twist,
-)
+from mpc.sim.execution.controllers.motion import to_tool, tool_twist
+from mpc.sim.execution.controllers.robust_grasp import close_hand, contacts, grasp_shapes, opposed
 
 
 @register("naive_grasp")
@@ -23,15 +15,7 @@ class NaiveGrasp(Controller):
     `max_approach` or until a contact (wrist force or a pad), close stopping each finger at
     contact, raise the force slightly to `grip_force`; success if two opposing pads feel it."""
 
-    defaults: ClassVar[dict[str, Any]] = {
-        "hand_shape": "cylindrical", "max_approach": 0.10, "contact_force": 0.5,
-        "grip_force": 3.0, "velocity": 0.03, "force_threshold": 2.0, "close_speed": 0.8,
-        "settle_time": 0.5,
-    }
-    control_rate: ClassVar[float] = 60.0
-
     def start(self, ctx: Context) -> None:
-        super().start(ctx)
         robot = ctx.robot
         self.hold_quat = robot.tool_pose()[1].copy()
         self.origin = robot.tool_pose()[0].copy()
@@ -42,14 +26,12 @@ class NaiveGrasp(Controller):
     def _next(self, ctx: Context, phase: str) -> None:
         self.phase, self.phase_start = phase, ctx.time
 
-    def step(self, ctx: Context) -> Status:
-        if not self.due(ctx):
-            return Status.RUNNING
+    def update(self, ctx: Context) -> Status:
         t = ctx.time - self.phase_start
         robot = ctx.robot
         if self.phase == "preshape":
             robot.stop()
-            if (t > 0.3 and robot.hand.is_still(0.02)) or t > 2.5:
+            if self.preshape_settled(ctx, self.phase_start):
                 robot.tare()
                 self.origin = robot.tool_pose()[0].copy()
                 self._next(ctx, "approach")
@@ -58,12 +40,12 @@ class NaiveGrasp(Controller):
             return self._approach(ctx)
         robot.stop()
         if self.phase == "close":
-            hand = robot.hand
-            if t > 0.2 and (hand.settled if hasattr(hand, "settled") else hand.is_still()):
-                hand.set_force(float(self.p("grip_force")))
+            if self.fingers_stopped(ctx, self.phase_start):
+                robot.hand.set_force(float(self.p("grip_force")))
                 self._next(ctx, "squeeze")
-            return Status.RUNNING if t < 8.0 else self.finish(
-                ctx, Status.FAILURE, "the fingers never stopped")
+                return Status.RUNNING
+            return Status.RUNNING if not self.close_timed_out(ctx, self.phase_start) else \
+                self.finish(ctx, Status.FAILURE, "the fingers never stopped")
         if t < float(self.p("settle_time")):
             return Status.RUNNING
         return self._result(ctx)

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from typing import Any, ClassVar
-
 import numpy as np
 
 from mpc.sim.execution.controllers.base import Context, Controller, Status, register
@@ -23,13 +21,7 @@ class Place(Controller):
     FAILURE after `max_distance` without contact.
     """
 
-    defaults: ClassVar[dict[str, Any]] = {
-        "velocity": 0.03, "force_threshold": 1.0, "max_distance": 0.2,
-        "direction": [0.0, 0.0, -1.0], "hold": True, "stall_time": 0.25,
-    }
-
     def start(self, ctx: Context) -> None:
-        super().start(ctx)
         robot = ctx.robot
         robot.tare()
         d = np.asarray(self.p("direction"), dtype=float)
@@ -38,11 +30,9 @@ class Place(Controller):
         self.speed = float(self.p("velocity"))
         self.stalled_since: float | None = None
 
-    def step(self, ctx: Context) -> Status:
-        if not self.due(ctx):
-            return Status.RUNNING
+    def update(self, ctx: Context) -> Status:
         robot = ctx.robot
-        if self.p("hold", True):
+        if self.p("hold"):
             ctx.hand.hold()
         travelled = float((robot.tool_pose()[0] - self.p0) @ self.direction)
         contact = self._contact(ctx)

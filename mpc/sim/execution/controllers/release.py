@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from typing import Any, ClassVar
-
 import numpy as np
 
 from mpc.sim.execution.controllers.base import Context, Controller, Status, register
@@ -21,13 +19,7 @@ class Release(Controller):
     SUCCESS after the retreat; FAILURE if the fingers never reach the open shape.
     """
 
-    defaults: ClassVar[dict[str, Any]] = {
-        "hand_shape": "open", "open_time": 1.0, "retreat_velocity": 0.05,
-        "retreat_distance": 0.05, "force_threshold": 2.0, "open_tolerance": 0.004,
-    }
-
     def start(self, ctx: Context) -> None:
-        super().start(ctx)
         robot, hand = ctx.robot, ctx.hand
         # No tare here: the hand may still press the object onto the support, and Fz relative
         # to that load would never read the surface blocking the fingers (Eq. 5). The last
@@ -43,9 +35,7 @@ class Release(Controller):
         self.phase = "opening"
         robot.hold_position()
 
-    def step(self, ctx: Context) -> Status:
-        if not self.due(ctx):
-            return Status.RUNNING
+    def update(self, ctx: Context) -> Status:
         if self.phase == "opening":
             return self._opening(ctx)
         return self._retreat(ctx)
@@ -53,7 +43,8 @@ class Release(Controller):
     def _opening(self, ctx: Context) -> Status:
         robot, hand = ctx.robot, ctx.hand
         wrench = robot.wrist_wrench()
-        if wrench is not None and wrench[2] < -float(self.p("force_threshold")):
+        limit = self.p("force_threshold")  # null: no wrist F/T to feel the surface with
+        if wrench is not None and limit is not None and wrench[2] < -float(limit):
             self._move_back(ctx, float(self.p("retreat_velocity")))
         else:
             self._move_back(ctx, 0.0)

@@ -2,46 +2,15 @@
 
 from __future__ import annotations
 
-from typing import Any, ClassVar
+from typing import Any
 
 import numpy as np
 
 from mpc.sim.execution.controllers.base import Context, Controller, Status, register
-from mpc.sim.robot.robot import Robot, quat_to_matrix, rotation_error
+from mpc.sim.execution.controllers.motion import Ramp, to_tool, tool_twist
+from mpc.sim.robot.robot import Robot
 
 FINGERS = ("F1", "F2", "F3")
-
-
-class Ramp:
-    """Acceleration-limited linear velocity: a velocity step would shake the hand and the wrist
-    F/T would read its inertia (1.3 kg at 7 m/s^2 is 9 N) as a contact."""
-
-    def __init__(self, accel: float, dt: float) -> None:
-        self.dv = float(accel) * dt
-        self.v = np.zeros(3)
-
-    def __call__(self, target: np.ndarray) -> np.ndarray:
-        """The next command, at most `accel` m/s^2 away from the last one."""
-        self.v = self.v + np.clip(np.asarray(target, float) - self.v, -self.dv, self.dv)
-        return self.v
-
-
-def task_twist(robot: Robot, v_task: np.ndarray, hold_quat: np.ndarray, kr: float = 4.0) -> None:
-    """Command a task-frame linear velocity while servoing the orientation to `hold_quat`."""
-    _, quat = robot.tool_pose()
-    robot.set_tool_velocity(v_task, kr * rotation_error(hold_quat, quat))
-
-
-def tool_twist(robot: Robot, v_tool: np.ndarray, hold_quat: np.ndarray, kr: float = 4.0) -> None:
-    """Command a tool-frame linear velocity while servoing the orientation to `hold_quat`."""
-    _, quat = robot.tool_pose()
-    robot.set_tool_velocity(quat_to_matrix(quat) @ v_tool, kr * rotation_error(hold_quat, quat))
-
-
-def to_tool(robot: Robot, point: np.ndarray) -> np.ndarray:
-    """A task-frame point in tool coordinates."""
-    pos, quat = robot.tool_pose()
-    return quat_to_matrix(quat).T @ (np.asarray(point, float) - pos)
 
 
 def grasp_shapes(hand: Any, name: str) -> tuple[str, str]:
@@ -85,16 +54,7 @@ class RobustGrasp(Controller):
     finger (the hand closed but a finger missed) opens the hand, shifts towards the contacts and
     retries. Sensors only: wrist F/T (tool axes, external wrench), pads, joint encoders."""
 
-    defaults: ClassVar[dict[str, Any]] = {
-        "hand_shape": "cylindrical", "vx": 0.02, "vz": 0.03, "torque_threshold": 0.05,
-        "fz_threshold": 1.5, "contact_force": 0.5, "grip_force": 8.0, "max_approach": 0.30,
-        "close_speed": 0.8, "settle_time": 0.5, "max_retries": 2, "retreat": 0.03,
-        "accel": 1.0, "correction_time": 0.3, "max_reversals": 3,
-    }
-    control_rate: ClassVar[float] = 60.0
-
     def start(self, ctx: Context) -> None:
-        super().start(ctx)
         robot = ctx.robot
         self.hold_quat = robot.tool_pose()[1].copy()
         self.ramp = Ramp(float(self.p("accel")), self.control_dt)
@@ -120,9 +80,7 @@ class RobustGrasp(Controller):
     def _in_phase(self, ctx: Context) -> float:
         return ctx.time - self.phase_start
 
-    def step(self, ctx: Context) -> Status:
-        if not self.due(ctx):
-            return Status.RUNNING
+    def update(self, ctx: Context) -> Status:
         handler = getattr(self, f"_{self.phase}")
         status: Status = handler(ctx)
         return status
@@ -130,9 +88,7 @@ class RobustGrasp(Controller):
     # -- phases ----------------------------------------------------------------------------
     def _preshape(self, ctx: Context) -> Status:
         self._move(ctx, np.zeros(3))
-        hand = ctx.robot.hand
-        t = self._in_phase(ctx)
-        if (t > 0.3 and hand.is_still(0.02)) or t > 2.5:
+        if self.preshape_settled(ctx, self.phase_start):
             ctx.robot.tare()
             self._enter(ctx, "align")
         return Status.RUNNING
@@ -213,11 +169,9 @@ class RobustGrasp(Controller):
         else:
             v = 0.0
         self._move(ctx, np.array([0.0, 0.0, v]))
-        hand = robot.hand
-        done = hand.settled if hasattr(hand, "settled") else hand.is_still()
-        if self._in_phase(ctx) < 0.2 or not done:
-            return Status.RUNNING if self._in_phase(ctx) < 8.0 else self.finish(
-                ctx, Status.FAILURE, "slide: the fingers never stopped")
+        if not self.fingers_stopped(ctx, self.phase_start):
+            return Status.RUNNING if not self.close_timed_out(ctx, self.phase_start) else \
+                self.finish(ctx, Status.FAILURE, "slide: the fingers never stopped")
         return self._evaluate_close(ctx)
 
     def _evaluate_close(self, ctx: Context) -> Status:

@@ -2,12 +2,10 @@
 
 from __future__ import annotations
 
-from typing import Any, ClassVar
-
 import numpy as np
 
 from mpc.sim.execution.controllers.base import Context, Controller, Status, register
-from mpc.sim.execution.controllers.robust_grasp import Ramp, task_twist
+from mpc.sim.execution.controllers.motion import Ramp, task_twist
 
 
 @register("slide")
@@ -21,15 +19,7 @@ class Slide(Controller):
     The target is where the object should end; the hand aims at it plus the hand's offset from
     the planner's `object_pose_estimate` (none: the hand itself goes to the target)."""
 
-    defaults: ClassVar[dict[str, Any]] = {
-        "force_min": 4.0, "force_max": 10.0, "velocity": 0.04, "down_velocity": 0.02,
-        "position_tolerance": 0.005, "hand_shape": "hook", "max_press": 0.25, "gain": 2.0,
-        "accel": 0.5, "debounce": 0.15,
-    }
-    control_rate: ClassVar[float] = 60.0
-
     def start(self, ctx: Context) -> None:
-        super().start(ctx)
         robot = ctx.robot
         pos, self.hold_quat = robot.tool_pose()
         self.hold_quat = self.hold_quat.copy()
@@ -46,14 +36,11 @@ class Slide(Controller):
             robot.hand.command_shape(str(shape))
         self.phase, self.phase_start = "preshape", ctx.time
 
-    def step(self, ctx: Context) -> Status:
-        if not self.due(ctx):
-            return Status.RUNNING
+    def update(self, ctx: Context) -> Status:
         robot = ctx.robot
         if self.phase == "preshape":
             task_twist(robot, self.ramp(np.zeros(3)), self.hold_quat)
-            t = ctx.time - self.phase_start
-            if (t > 0.3 and robot.hand.is_still(0.02)) or t > 2.5:
+            if self.preshape_settled(ctx, self.phase_start):
                 robot.tare()
                 self.phase = "slide"
             return Status.RUNNING

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import Any, ClassVar
+from typing import Any
 
 import numpy as np
 
@@ -38,27 +38,18 @@ class Transport(Controller):
     Each waypoint ends with a short Cartesian settle until within the tolerances.
     """
 
-    defaults: ClassVar[dict[str, Any]] = {
-        "waypoints": [], "mode": "guarded", "fixed_axes": [], "max_velocity": 0.1,
-        "max_angular_velocity": 0.8, "max_acceleration": 0.5, "force_threshold": None,
-        "position_tolerance": 0.003, "orientation_tolerance": 0.03, "hand_shape": None,
-        "hold": False, "joint_speed_scale": 0.5, "settle_timeout": 2.0,
-        "force_stop_status": "failure", "arrive_distance": 0.05,
-    }
-
     def start(self, ctx: Context) -> None:
-        super().start(ctx)
         robot = ctx.robot
-        self.waypoints = list(self.p("waypoints", []))
-        self.mode = str(self.p("mode", "guarded"))
-        self.fixed_axes = list(self.p("fixed_axes", []))
+        self.waypoints = list(self.p("waypoints"))
+        self.mode = str(self.p("mode"))
+        self.fixed_axes = list(self.p("fixed_axes"))
         self.hold_quat = robot.tool_pose()[1].copy()
         self.index = -1
         self.unreachable = False
         self.force_limit = self.p("force_threshold")
         if self.force_limit is not None:
             robot.tare()  # the wrist F/T, or the pads' load reference without one
-        if not self.p("hold", False) and self.p("hand_shape"):
+        if not self.p("hold") and self.p("hand_shape"):
             ctx.hand.command_shape(self.p("hand_shape"))
         self._next_segment(ctx)
 
@@ -94,11 +85,9 @@ class Transport(Controller):
                                            v_max=v, w_max=w, a_max=a)
         return True
 
-    def step(self, ctx: Context) -> Status:
-        if not self.due(ctx):
-            return Status.RUNNING
+    def update(self, ctx: Context) -> Status:
         robot = ctx.robot
-        if self.p("hold", False):
+        if self.p("hold"):
             ctx.hand.hold()
         if self.unreachable or self.index >= len(self.waypoints):
             return self._done(ctx)
@@ -106,8 +95,7 @@ class Transport(Controller):
             robot.stop()
             arrived = (self.index == len(self.waypoints) - 1 and float(np.linalg.norm(
                 robot.tool_pose()[0] - self.target)) <= float(self.p("arrive_distance")))
-            status = (Status.SUCCESS if arrived or self.p("force_stop_status") == "success"
-                      else Status.FAILURE)
+            status = Status.SUCCESS if arrived else Status.FAILURE
             return self.finish(ctx, status, f"force {self._force(robot):.1f} N >= threshold"
                                + (" at the last waypoint" if arrived else ""))
         t = ctx.time - self.segment_start
