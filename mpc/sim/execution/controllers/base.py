@@ -140,9 +140,7 @@ class Controller:
 
     def fingers_stopped(self, ctx: Context, since: float) -> bool:
         """A closing hand is done: closing for at least `close_min_s` and no finger moves on."""
-        hand = ctx.hand
-        done = hand.settled if hasattr(hand, "settled") else hand.is_still()
-        return ctx.time - since >= float(self.p("close_min_s")) and bool(done)
+        return ctx.time - since >= float(self.p("close_min_s")) and ctx.hand.settled()
 
     def close_timed_out(self, ctx: Context, since: float) -> bool:
         """The "fingers never stopped" limit: closing for `close_timeout_s` or more."""

@@ -33,7 +33,7 @@ class Grasp(Controller):
         hand.close(float(self.p("close_velocity")), min(approach_force, hand.max_force))
 
     def update(self, ctx: Context) -> Status:
-        forces = ctx.robot.tactile.force_array()
+        forces = ctx.hand.pad_forces()
         if self.elapsed(ctx) > float(self.p("timeout")):
             return self.finish(ctx, Status.FAILURE, f"no stable grasp in {self.p('timeout')} s")
         if self.phase == "closing":
