@@ -159,6 +159,15 @@ def test_ending_a_running_controller_stops_it_once() -> None:
     assert controller.tick(ctx) is Status.RUNNING and controller.calls == ["start", 0]
 
 
+def test_a_start_before_the_first_tick_is_not_repeated() -> None:
+    ctx = Context(robot=FakeRobot())  # type: ignore[arg-type]
+    controller = Counting({"control_rate": 60.0})
+    controller.begin(ctx)  # the runner, on entering the state
+    assert controller.calls == ["start"] and controller.started
+    tick_until(controller, ctx, 5)
+    assert controller.calls == ["start", 0, 4]
+
+
 def test_a_missing_parameter_names_the_catalogue() -> None:
     with pytest.raises(KeyError, match="catalogue"):
         Counting({}).period_ticks(1.0 / 240.0)

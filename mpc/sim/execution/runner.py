@@ -292,8 +292,9 @@ class Execution:
         visit.controller = make_controller(str(state["implementation"]), state["params"])
         visit.ctx = Context(robot=self.robot, time=now, dt=self.world.dt,
                             log=visit.record["notes"])
-        # The controller starts on its first tick, in this physics tick. Evaluate on its control
-        # ticks (it samples the sensors then), at most at EVAL_RATE: a multiple of its period.
+        visit.controller.begin(visit.ctx)  # its start, before this tick's injections
+        # Evaluate on the controller's control ticks (it samples the sensors then), at most at
+        # EVAL_RATE: a multiple of its period.
         ctl_period = visit.controller.period_ticks(self.world.dt)
         visit.period = ctl_period * max(1, math.ceil(self.period / ctl_period))
         visit.next_eval = self.world.tick + visit.period

@@ -75,8 +75,7 @@ class Controller:
     # -- the tick (template method) ---------------------------------------------------------
     def tick(self, ctx: Context) -> Status:
         """Advance one physics tick; never steps the simulation."""
-        if not self.started:
-            self._begin(ctx)
+        self.begin(ctx)
         if self.ended:
             return self.status
         self._ticks += 1
@@ -88,7 +87,12 @@ class Controller:
             self.end(ctx)
         return status
 
-    def _begin(self, ctx: Context) -> None:
+    def begin(self, ctx: Context) -> None:
+        """Call `start` unless it ran: the first tick does; a caller may do it earlier in the
+        same physics tick (the runner, on entering the state, so that start's notes come
+        before the runner's own)."""
+        if self.started:
+            return
         self.started = True
         self.start_time = ctx.time
         self.period = self.period_ticks(ctx.dt)
