@@ -22,6 +22,7 @@ import yaml
 
 from mpc.experiment.campaign import Progress, atomic_write, run_campaign
 from mpc.experiment.plots import bar_chart
+from mpc.lower.embodiment import controller_params
 from mpc.resources import data_dir
 from mpc.sim.execution.controllers.base import Status
 from mpc.sim.execution.sequence import drive as run_one
@@ -80,11 +81,6 @@ def description(name: str) -> dict[str, Any]:
     """An embodiment description by name."""
     data: dict[str, Any] = yaml.safe_load((data_dir("embodiments") / f"{name}.yaml").read_text())
     return data
-
-
-def controller_defaults(desc: Mapping[str, Any], name: str) -> dict[str, Any]:
-    """The catalogue defaults of controller `name` in an embodiment description."""
-    return dict((desc.get("controllers") or {}).get(name, {}).get("defaults") or {})
 
 
 def bbox(world: Any, body: int) -> tuple[np.ndarray, np.ndarray]:
@@ -163,16 +159,15 @@ def grasp_trial(trial: Mapping[str, Any]) -> dict[str, Any]:
         log: list[str] = []
         estimate = {"position": centre.round(4).tolist(), "orientation": [0, 0, 0, 1]}
         impl = IMPLEMENTATION[controller]
-        params = {**controller_defaults(desc, impl), "object": name,
-                  "object_pose_estimate": estimate}
+        params = controller_params("uji", impl, {"object": name,
+                                                 "object_pose_estimate": estimate})
         grasp = drive(world, robot, impl, params, log)
         lift = None
         if grasp == "success":
             up = robot.tool_pose()[0] + np.array([0.0, 0.0, LIFT])
-            lift = drive(world, robot, "transport", {
-                **controller_defaults(desc, "transport"), "mode": "guarded", "hold": True,
-                "max_velocity": 0.15, "waypoints": [{"position": up.tolist(),
-                                                     "orientation": None}]}, log, max_time=10.0)
+            lift = drive(world, robot, "transport", controller_params("uji", "transport", {
+                "mode": "guarded", "hold": True, "max_velocity": 0.15,
+                "waypoints": [{"position": up.tolist(), "orientation": None}]}), log, max_time=10.0)
             idle(world, 1.0)
         dz = float(world.object_pose(name)[0][2]) - z0
         held = dz >= 0.05 and touching(world, robot, body)
