@@ -11,6 +11,7 @@ import pytest
 import yaml
 
 import mpc.sim.execution.controllers as package
+from mpc.asm.vocabulary import CONTROLLERS as IMPLEMENTATIONS
 from mpc.diagnostics import BAD_EMBODIMENT
 from mpc.lower.embodiment import controller_params, list_embodiments, parse_embodiment, require
 from mpc.resources import data_dir
@@ -18,7 +19,6 @@ from mpc.sim.execution.controllers.base import CONTROLLERS, Context, Controller,
 
 ROOT = Path(__file__).resolve().parents[1]
 SOURCES = Path(package.__file__).parent
-IMPLEMENTATIONS = ("transport", "place", "release", "grasp", "robust_grasp", "naive_grasp", "slide")
 ALWAYS = ("period_ticks",)  # base methods every controller runs (the tick)
 
 
