@@ -92,8 +92,6 @@ UNMAPPED_EVENT = _code("MPC308", "unmapped-event", E, "the target has no detecto
 # Embodiment descriptions, checked completely at compile time (MPC310-329)
 EMB_LENGTH = _code("MPC310", "embodiment-vector-length", E,
                    "a home, velocity or hand-shape vector of the wrong length for its joints")
-EMB_MISSING_DEFAULT = _code("MPC311", "embodiment-missing-default", E,
-                            "a controller default the factory needs is missing")
 EMB_SHIPPED_NAME = _code("MPC312", "embodiment-shipped-name", E,
                          "a description named like a shipped robot with other content")
 EMB_UNKNOWN_HOOK = _code("MPC313", "embodiment-unknown-hook", E, "lowering_hook names no hook module")

@@ -1,7 +1,8 @@
 """Lowering: the checks of an embodiment description that its schema cannot express, run at
 compile time so a description that would fail in the runner does not compile: vector lengths
-against the joint lists, every controller default the factory reads, the lowering hook, the
-model's location, and a name that only the shipped description may carry."""
+against the joint lists, the lowering hook, the model's location, and a name that only the
+shipped description may carry. (Every controller default the factory reads is required by the
+schema's params_NAME, the one list of them.)"""
 
 from __future__ import annotations
 
@@ -10,10 +11,8 @@ from functools import cache
 from pathlib import Path
 from typing import Any
 
-from mpc import schema
 from mpc.diagnostics import (
     EMB_LENGTH,
-    EMB_MISSING_DEFAULT,
     EMB_MODEL_PATH,
     EMB_SHIPPED_NAME,
     EMB_UNKNOWN_HOOK,
@@ -22,9 +21,6 @@ from mpc.diagnostics import (
 )
 from mpc.resources import data_dir
 
-# Concrete parameters the factory fills itself (from the ASM), never from the defaults.
-FILLED = frozenset({"waypoints", "target", "object", "object_pose_estimate"})
-
 Finding = tuple[Code, tuple[Any, ...], str, str]
 
 
@@ -32,7 +28,6 @@ def problems(data: Mapping[str, Any], file: str, source: Path | None) -> Iterato
     """Every finding of a schema-valid description shown as `file`, read from the path `source`
     (None for bytes from elsewhere: models are then relative to `file`'s folder)."""
     yield from _lengths(data)
-    yield from _defaults(data)
     yield from _hook(data)
     yield from _model(data, file, source.parent if source is not None else Path(file).parent)
     yield from _shipped_name(data, source)
@@ -53,24 +48,6 @@ def _lengths(data: Mapping[str, Any]) -> Iterator[Finding]:
     for shape, targets in (hand.get("shapes") or {}).items():
         yield from _length(("hand", "shapes", shape), targets, hand["joints"],
                            f"the hand shape '{shape}'")
-
-
-@cache
-def _required(implementation: str) -> frozenset[str]:
-    """The concrete parameters of `implementation` (schemas/bundle.schema.json) that come from
-    the catalogue's defaults."""
-    params = schema.load("bundle")["$defs"][f"params_{implementation}"]
-    return frozenset(params["required"]) - FILLED
-
-
-def _defaults(data: Mapping[str, Any]) -> Iterator[Finding]:
-    for name, entry in data["controllers"].items():
-        missing = sorted(_required(entry["implementation"]) - set(entry["defaults"]))
-        if missing:
-            yield EMB_MISSING_DEFAULT, ("controllers", name, "defaults"), (
-                f"controller '{name}' ({entry['implementation']}) has no default for "
-                f"{', '.join(missing)}"), (
-                "add them to its defaults (docs/DESIGN.md lists each implementation's parameters)")
 
 
 def _hook(data: Mapping[str, Any]) -> Iterator[Finding]:

@@ -66,7 +66,7 @@ CASES = [
     ("hand shape too short", "melfa", _set("hand", "shapes", "open", value=[0.02]), "MPC310",
      "hand/shapes/open"),
     ("missing controller default", "melfa", _pop("controllers", "grasp", "defaults", "settle_time"),
-     "MPC311", "controllers/grasp/defaults"),
+     "MPC307", "controllers/grasp/defaults: 'settle_time' is a required property"),
     ("unknown hook", "melfa", _set("lowering_hook", value="nohook"), "MPC313", "lowering_hook"),
     ("negative detector parameter", "melfa",
      lambda d: d["events"]["grasp_stable"]["detectors"][0]["params"].update(min_force=-1.0),
