@@ -532,8 +532,13 @@ def run(bundle: dict[str, Any], *, seed: int = 0,
         check_recording(record)
     injections = _injections(data["fsm"], inject)
     world_scene, source, levels = _world_scene(data["asm"], scene, noise, seed)
+    if record is not None:
+        from mpc.sim.world.record import check_limits
+
+        check_limits(scenes.camera_of(world_scene), float(max_time))
     base = Path(embodiments_dir) if embodiments_dir is not None else data_dir("embodiments")
     world = World(scenes.environment(world_scene), seed=seed, gui=gui)
+    execution: Execution | None = None
     try:
         if on_world is not None:
             on_world(world)
@@ -548,6 +553,10 @@ def run(bundle: dict[str, Any], *, seed: int = 0,
         wall = time.perf_counter() - wall0
         final = _object_poses(world, names)
         sim_time = world.time
+    except BaseException:
+        if execution is not None and execution.recorder is not None:
+            execution.recorder.discard()  # no partial recording is left behind
+        raise
     finally:
         world.close()
     if execution.recorder is not None:

@@ -3,21 +3,57 @@
 The tiny renderer needs no GPU or display and works in DIRECT mode with explicit view and
 projection matrices. Frames are taken every 1/fps simulated seconds, so a recording shows the
 run at real-time speed whatever the wall time; rendering never changes the physics.
+
+Frames are streamed: each one is captioned, quantized and appended to a temporary GIF beside
+the output as it is taken (Pillow's GIF header and frame encoders), so memory holds one frame
+whatever the run's length; `save` finishes the file and puts it in place by the output rule of
+mpc.fileio (atomic replace, or written through for a pipe or device). `check_limits` refuses,
+before the run, a frame larger than MAX_PIXELS or a run that could take more than MAX_FRAMES.
 """
 
 from __future__ import annotations
 
+import os
+import shutil
+import tempfile
 from collections.abc import Mapping
 from pathlib import Path
-from typing import Any
+from typing import IO, Any
 
 import numpy as np
 
+from mpc.diagnostics import (
+    RECORD_FRAME_TOO_LARGE,
+    RECORD_TOO_MANY_FRAMES,
+    Diagnostic,
+    DiagnosticError,
+    Span,
+)
 from mpc.sim.world.scene import DEFAULT_CAMERA
 from mpc.sim.world.world import World, pb
 
-MAX_FRAMES = 3000
+MAX_FRAMES = 3600  # a frame count the recording may reach: 6 min at 10 fps, 1 min at 60 fps
+MAX_PIXELS = 1920 * 1080  # pixels per frame
 SUFFIXES = (".gif",)  # what --record can write
+CAPTION_HEIGHT = 14  # px: the white band with the time and state
+
+
+def check_limits(camera: Mapping[str, Any], max_time: float, where: str = "--record") -> None:
+    """DiagnosticError (MPC860, MPC861) when recording `max_time` s with `camera` (the scene's
+    settings over DEFAULT_CAMERA) would exceed the frame size or count limits."""
+    cam = {**DEFAULT_CAMERA, **dict(camera)}
+    width, height, fps = int(cam["width"]), int(cam["height"]), float(cam["fps"])
+    if width * height > MAX_PIXELS:
+        raise DiagnosticError(Diagnostic(
+            RECORD_FRAME_TOO_LARGE, f"a {width} x {height} frame has {width * height:,} pixels; "
+            f"recordings are limited to {MAX_PIXELS:,} (1920 x 1080)", Span(where),
+            "lower camera.width and camera.height in the scene"))
+    frames = int(max_time * fps) + 1
+    if frames > MAX_FRAMES:
+        raise DiagnosticError(Diagnostic(
+            RECORD_TOO_MANY_FRAMES, f"recording up to {max_time:g} s at {fps:g} fps takes up to "
+            f"{frames:,} frames; recordings are limited to {MAX_FRAMES:,}", Span(where),
+            f"lower --max-time to {MAX_FRAMES / fps:g} s or less, or camera.fps in the scene"))
 
 
 class Recorder:
@@ -36,47 +72,83 @@ class Recorder:
             roll=0.0, upAxisIndex=2)
         self.projection = pb.computeProjectionMatrixFOV(
             fov=50.0, aspect=self.width / self.height, nearVal=0.05, farVal=5.0)
-        self.frames: list[Any] = []
-        self.captions: list[str] = []
+        self.frames = 0  # taken so far
         self.caption = ""
+        self._file: IO[bytes] | None = None
+        self._tmp: Path | None = None
 
     def due(self, tick: int) -> bool:
         """Whether a frame is taken at physics tick `tick`."""
-        return tick % self.period == 0 and len(self.frames) < MAX_FRAMES
+        return tick % self.period == 0 and self.frames < MAX_FRAMES
 
     def capture(self, caption: str | None = None) -> None:
         """Render one frame, captioned with the simulated time and `caption` (default: the
-        current state's name, which the runner keeps in `self.caption`)."""
-        from PIL import Image
+        current state's name, which the runner keeps in `self.caption`), and append it."""
+        from PIL import Image, ImageDraw
 
         _, _, rgba, _, _ = self.world.client.getCameraImage(
             self.width, self.height, viewMatrix=self.view, projectionMatrix=self.projection,
             renderer=pb.ER_TINY_RENDERER, shadow=0)
         pixels = np.reshape(np.asarray(rgba, dtype=np.uint8), (self.height, self.width, 4))
-        self.frames.append(Image.fromarray(pixels[:, :, :3], "RGB"))
+        image = Image.fromarray(pixels[:, :, :3], "RGB")
         label = self.caption if caption is None else caption
-        self.captions.append(f"{self.world.time:6.2f} s  {label}".rstrip())
+        text = f"{self.world.time:6.2f} s  {label}".rstrip()
+        if text:
+            draw = ImageDraw.Draw(image)
+            draw.rectangle([0, 0, self.width, CAPTION_HEIGHT], fill=(255, 255, 255))
+            draw.text((4, 2), text, fill=(0, 0, 0))
+        self._append(image.quantize(colors=128, method=Image.Quantize.MEDIANCUT, dither=0))
+        self.frames += 1
+
+    def _append(self, frame: Any) -> None:
+        from PIL import GifImagePlugin
+
+        duration = round(1000.0 / self.fps)
+        if self._file is None:
+            self._open()
+            assert self._file is not None
+            header, _ = GifImagePlugin.getheader(frame, info={"loop": 0, "duration": duration})
+            self._file.write(b"".join(header))
+        data = GifImagePlugin.getdata(frame, duration=duration, include_color_table=True)
+        self._file.write(b"".join(data))
+
+    def _open(self) -> None:
+        """The temporary GIF: beside the output (so `save` renames it into place), or in the
+        temporary directory for an output that is written through (a pipe or device)."""
+        from mpc.fileio import writes_through
+
+        here = None if writes_through(self.path) else Path(os.path.realpath(self.path)).parent
+        fd, tmp = tempfile.mkstemp(prefix=f".{self.path.name}.", suffix=".tmp", dir=here)
+        self._file, self._tmp = os.fdopen(fd, "wb"), Path(tmp)
 
     def save(self) -> Path:
-        """Write the GIF (one frame per 1/fps s, looping) by the output rule of mpc.fileio;
-        returns its path."""
-        import io
+        """Finish the GIF (one frame per 1/fps s, looping) and put it at its path by the output
+        rule of mpc.fileio; returns its path."""
+        from mpc.fileio import check_output, writes_through
 
-        from PIL import Image, ImageDraw
-
-        from mpc.fileio import write_atomic
-
-        if not self.frames:
+        if self.frames == 0:
             self.capture()
-        frames = []
-        for image, caption in zip(self.frames, self.captions, strict=True):
-            if caption:
-                draw = ImageDraw.Draw(image)
-                draw.rectangle([0, 0, self.width, 14], fill=(255, 255, 255))
-                draw.text((4, 2), caption, fill=(0, 0, 0))
-            frames.append(image.quantize(colors=128, method=Image.Quantize.MEDIANCUT, dither=0))
-        buf = io.BytesIO()
-        frames[0].save(buf, format="GIF", save_all=True, append_images=frames[1:],
-                       duration=round(1000.0 / self.fps), loop=0, optimize=False)
-        write_atomic(self.path, buf.getvalue())
+        assert self._file is not None and self._tmp is not None
+        try:
+            self._file.write(b";")  # the GIF trailer
+            self._file.flush()
+            os.fsync(self._file.fileno())
+            self._file.close()
+            check_output(self.path)
+            if writes_through(self.path):
+                with open(self._tmp, "rb") as src, open(self.path, "wb") as dst:
+                    shutil.copyfileobj(src, dst)
+            else:
+                self._tmp.chmod(0o644)
+                os.replace(self._tmp, os.path.realpath(self.path))
+        finally:
+            self.discard()
         return self.path
+
+    def discard(self) -> None:
+        """Remove the temporary GIF (a run that ended in an error writes no recording)."""
+        if self._file is not None and not self._file.closed:
+            self._file.close()
+        if self._tmp is not None:
+            self._tmp.unlink(missing_ok=True)
+        self._file, self._tmp = None, None

@@ -1,0 +1,77 @@
+"""Input surface: `--record` and the scene's camera. Frames are streamed to the file, and frame
+size and count are bounded before the run starts."""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import pytest
+import yaml
+
+from mpc.cli import main
+from mpc.diagnostics import DiagnosticError
+from mpc.sim.world import record
+from mpc.sim.world.world import World
+
+ROOT = Path(__file__).resolve().parents[2]
+FIG2 = str(ROOT / "tasks" / "grasp_and_lift.xml")
+
+
+def _scene(path: Path, **camera: float) -> Path:
+    path.write_text(yaml.safe_dump({"camera": camera}), encoding="utf-8")
+    return path
+
+
+def test_a_run_that_could_take_too_many_frames_is_refused_before_it_starts(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    scene = _scene(tmp_path / "s.yaml", fps=60)
+    out = tmp_path / "run.gif"
+    start = time.perf_counter()
+    code = main(["run", FIG2, "--target", "melfa", "--scene", str(scene), "--max-time", "120",
+                 "--record", str(out)])
+    err = capsys.readouterr().err
+    assert code == 2 and "error[MPC861]" in err and "7,201 frames" in err, err
+    assert "lower --max-time to 60 s or less" in err
+    assert not out.exists() and time.perf_counter() - start < 10
+
+
+def test_an_oversized_camera_is_refused_before_the_run(tmp_path: Path,
+                                                       capsys: pytest.CaptureFixture[str]) -> None:
+    scene = _scene(tmp_path / "s.yaml", width=3840, height=2160)
+    out = tmp_path / "run.gif"
+    code = main(["run", FIG2, "--target", "melfa", "--scene", str(scene), "--record", str(out)])
+    err = capsys.readouterr().err
+    assert code == 2 and "camera/width: 3840 is greater than the maximum of 1920" in err, err
+    assert not out.exists() and not list(tmp_path.glob(".run.gif.*"))
+
+
+def test_the_frame_limits_are_checked_for_any_camera() -> None:
+    with pytest.raises(DiagnosticError) as info:
+        record.check_limits({"width": 2000, "height": 1200}, 1.0)
+    assert info.value.diagnostics[0].code.code == "MPC860"
+    record.check_limits({"width": 1920, "height": 1080, "fps": 30}, 119.0)  # 3571 frames: fine
+
+
+def test_frames_are_streamed_to_the_file_not_held(tmp_path: Path) -> None:
+    world = World(None, seed=0)
+    try:
+        rec = record.Recorder(world, tmp_path / "run.gif", {"width": 64, "height": 48, "fps": 10})
+        sizes = []
+        for _ in range(3):
+            rec.capture("state")
+            assert rec._file is not None
+            rec._file.flush()
+            assert rec._tmp is not None
+            sizes.append(rec._tmp.stat().st_size)
+        assert sizes[0] < sizes[1] < sizes[2]  # each frame is on disk once taken
+        assert not any(isinstance(v, list) for v in vars(rec).values())  # no frame list
+        path = rec.save()
+    finally:
+        world.close()
+    from PIL import Image
+
+    with Image.open(path) as gif:
+        assert gif.size == (64, 48) and gif.n_frames == 3 and gif.info["loop"] == 0
+        assert gif.info["duration"] == 100
+    assert not list(tmp_path.glob(".run.gif.*"))  # the temporary file was renamed into place
