@@ -2,7 +2,7 @@
 
 tests/golden/bundles/<task file>.<target>.json is the bundle (absent when the compile fails);
 <task file>.<target>.diagnostics lists the lowering diagnostics. `pytest --update-golden`
-rewrites both (missing ones are written on first run), so reviewing the diff reviews a change.
+rewrites both (a missing one fails the test until then), so reviewing the diff reviews a change.
 """
 
 from __future__ import annotations
@@ -33,9 +33,10 @@ def check(path: Path, text: str | None, update: bool) -> None:
             path.unlink()
         assert not path.exists(), f"{path.name} is stale: the compile now fails"
         return
-    if update or not path.exists():
+    if update:
         GOLDEN.mkdir(parents=True, exist_ok=True)
         path.write_text(text, encoding="utf-8")
+    assert path.exists(), f"{path.name} is missing: run pytest --update-golden and review it"
     assert text == path.read_text(encoding="utf-8"), f"{path.name} differs (--update-golden?)"
 
 

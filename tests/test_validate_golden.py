@@ -24,7 +24,8 @@ def test_golden(case: Path, update_golden: bool) -> None:
         os.chdir(cwd)
     assert "Traceback" not in result.output
     expected = case.with_suffix(case.suffix + ".expected")
-    if update_golden or not expected.exists():
+    if update_golden:
         expected.write_text(result.output, encoding="utf-8")
+    assert expected.exists(), f"{expected.name} is missing: run pytest --update-golden and review it"
     assert result.output == expected.read_text(encoding="utf-8")
     assert result.exit_code == (1 if "invalid (" in result.output else 0)
