@@ -13,6 +13,16 @@ import jsonschema
 from referencing import Registry, Resource
 
 from mpc import __version__, schema
+from mpc.diagnostics import (
+    BAD_BUNDLE,
+    BUNDLE_SCHEMA,
+    BUNDLE_SYNTAX,
+    BUNDLE_UNREADABLE,
+    BUNDLE_VERSION,
+    NOT_A_BUNDLE,
+    DiagnosticError,
+    Span,
+)
 from mpc.fileio import write_atomic  # noqa: F401  (re-exported: bundles are written with it)
 
 if TYPE_CHECKING:
@@ -24,7 +34,7 @@ VERSION = "1.0"
 MAJOR = VERSION.split(".", maxsplit=1)[0]
 
 
-class BundleError(Exception):
+class BundleError(DiagnosticError):
     """A bundle that cannot be used: unreadable, not JSON, tampered with, or of another version."""
 
 
@@ -79,7 +89,9 @@ def read(path: str | os.PathLike[str]) -> dict[str, Any]:
     try:
         text = Path(path).read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as err:
-        raise BundleError(f"{path}: cannot read the bundle: {err}") from err
+        why = err.strerror if isinstance(err, OSError) else f"not UTF-8 ({err.reason})"
+        raise BundleError.of(BUNDLE_UNREADABLE, f"cannot read the bundle: {why}",
+                             Span.of_file(path)) from err
     return loads(text, str(path))
 
 
@@ -88,8 +100,9 @@ def loads(text: str, name: str = "<bundle>") -> dict[str, Any]:
     try:
         data = json.loads(text)
     except json.JSONDecodeError as err:
-        raise BundleError(f"{name}: not valid JSON (truncated or corrupted?): {err.msg} at line "
-                          f"{err.lineno} column {err.colno}") from err
+        raise BundleError.of(BUNDLE_SYNTAX, f"not valid JSON: {err.msg}",
+                             Span(name, err.lineno, err.colno),
+                             "the bundle is truncated or corrupted: recompile it") from err
     verify(data, name)
     return data
 
@@ -106,17 +119,19 @@ def _validator() -> Any:
 
 def verify(data: Any, name: str = "<bundle>") -> None:
     """Raise BundleError unless `data` is an intact bundle of a version this mpc reads."""
+    whole = Span.of_file(name)
     if not isinstance(data, dict) or data.get("format") != FORMAT:
-        raise BundleError(f"{name}: not an mpc bundle (no \"format\": \"{FORMAT}\")")
+        raise BundleError.of(NOT_A_BUNDLE, f"not an mpc bundle (no \"format\": \"{FORMAT}\")",
+                             whole, "compile a task with `mpc compile` to get a bundle")
     version = data.get("version")
     if not isinstance(version, str) or version.split(".", maxsplit=1)[0] != MAJOR:
-        raise BundleError(f"{name}: bundle version {version!r} is not supported; this mpc reads "
-                          f"version {MAJOR}.x (recompile the task with this mpc)")
+        raise BundleError.of(BUNDLE_VERSION, f"bundle version {version!r} is not supported; this "
+                             f"mpc reads version {MAJOR}.x", whole, "recompile the task with this mpc")
     if data.get("integrity") != integrity(data):
-        raise BundleError(f"{name}: integrity check failed: the bundle was modified or truncated "
-                          "after it was written (recompile it)")
+        raise BundleError.of(BAD_BUNDLE, "integrity check failed: the bundle was modified or "
+                             "truncated after it was written", whole, "recompile it")
     errors = sorted(_validator().iter_errors(data), key=lambda e: list(e.path))
     if errors:
         where = "/".join(str(p) for p in errors[0].absolute_path) or "the top level"
-        raise BundleError(f"{name}: does not match schemas/bundle.schema.json at {where}: "
-                          f"{errors[0].message}")
+        raise BundleError.of(BUNDLE_SCHEMA, f"does not match schemas/bundle.schema.json at {where}: "
+                             f"{errors[0].message}", whole, "recompile the task with this mpc")

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import functools
 import gc
 import json
 import sys
@@ -18,7 +19,7 @@ OK, FAILED, USAGE = 0, 1, 2
 
 
 class Failed(Exception):
-    """The input had errors or the run failed: exit 1 (the message was already printed)."""
+    """The input had errors or the run failed: exit 1 (the diagnostics were already reported)."""
 
 
 class BadRunInput(Failed):
@@ -26,10 +27,13 @@ class BadRunInput(Failed):
     caller can tell bad input from a run that failed (issue: 0 success, 1 failure, 2 bad input)."""
 
 
-format_option = click.option(
-    "--format", "fmt", type=click.Choice(["text", "json"]), default="text", show_default=True,
-    help="text for people, json for tools",
-)
+def _format_option(*names: str) -> Any:
+    return click.option("--format", "fmt", type=click.Choice(list(names)), default="text",
+                        show_default=True, help=f"{' / '.join(names)}: text for people, the rest for tools")
+
+
+format_option = _format_option("text", "json")
+sarif_format_option = _format_option("text", "json", "sarif")
 
 
 @click.group(context_settings={"help_option_names": ["-h", "--help"]})
@@ -39,45 +43,82 @@ def cli() -> None:
 
 
 # --- diagnostics output -------------------------------------------------------------------
-def _colour(text: str, level: str) -> str:
-    colours = {"error": "red", "warning": "yellow", "note": "cyan"}
-    return click.style(text, fg=colours.get(level), bold=True)
+class Reporter:
+    """The one path from diagnostics to the terminal in an invocation, through the formatter that
+    `--format` names. Text is printed as it comes (on stderr with `err`: stdout then carries a
+    result); json and sarif print one document on stdout when the command ends (`finish`).
+
+    `shape` "list": the output is the diagnostics (validate, compile); "result": the command has
+    a result of its own and its errors come as `{"diagnostics": [...]}` instead."""
+
+    def __init__(self, fmt: str, shape: str = "result", *, err: bool = False) -> None:
+        from mpc.formatters import FORMATTERS
+
+        self.formatter = FORMATTERS[fmt]()
+        self.fmt, self.shape, self.err = fmt, shape, err
+        self.collected: list[Any] = []
+
+    @property
+    def text(self) -> bool:
+        return self.formatter.streams
+
+    def report(self, diagnostics: Any) -> None:
+        if not diagnostics:
+            return
+        if self.text:
+            click.echo(self.formatter.batch(list(diagnostics)), err=self.err, nl=False)
+        else:
+            self.collected.extend(diagnostics)
+
+    def say(self, line: str) -> None:
+        """A line for people (a status, "wrote FILE"): text only."""
+        if self.text:
+            click.echo(line)
+
+    def result(self, data: Any, text: str, *, sort_keys: bool = False) -> None:
+        """The command's result: `text` for people, `data` as JSON for tools (not in sarif)."""
+        if self.text:
+            click.echo(text)
+        elif self.fmt == "json":
+            click.echo(json.dumps(data, indent=2, sort_keys=sort_keys))
+
+    def finish(self, *, failed: bool) -> None:
+        if self.text or (self.fmt == "json" and self.shape == "result" and not failed):
+            return
+        click.echo(self.formatter.document(self.collected, shape=self.shape))
 
 
-def format_diagnostic(d: Any, line_text: str) -> str:
-    level = d.level.value
-    where = f"{d.span.file}:{d.span.line}:{d.span.col}"
-    head = f"{where}: {_colour(f'{level}[{d.code.code}]', level)} {d.message}"
-    lines = [head]
-    if line_text:
-        gutter = " " * len(str(d.span.line))
-        caret_pad = "".join("\t" if ch == "\t" else " " for ch in line_text[: max(d.span.col - 1, 0)])
-        lines += [f"{gutter} |", f"{d.span.line} | {line_text}", f"{gutter} | {caret_pad}^"]
-    gutter = " " * len(str(d.span.line))
-    if d.hint:
-        lines.append(f"{gutter} = help: {d.hint}")
-    lines += [f"{gutter} = note: {n}" for n in d.notes]
-    return "\n".join(lines)
+class Reported(Exception):
+    """Errors that were reported already: the command ends as failed."""
 
 
-def print_diagnostics(diags: list[Any], fmt: str, *, json_out: list[Any] | None = None,
-                      err: bool = False) -> None:
-    """Text for people (on stderr when stdout carries other output); JSON objects collected for tools."""
-    if fmt == "json":
-        if json_out is not None:
-            json_out.extend(d.to_data() for d in diags)
-        return
-    if fmt == "quiet":
-        return
-    from mpc.asm.read import source_line
+def reporting(shape: str = "result", *, err: bool = False, bad_input: type[Failed] = Failed) -> Any:
+    """Run a command with a Reporter (its `fmt` option becomes `rep`): every DiagnosticError it
+    raises is reported through the formatter and ends it with `bad_input`; a command returns
+    FAILED to fail without errors to report (a run that ended in failure)."""
 
-    cache: dict[tuple[str, int], str] = {}
-    for d in diags:
-        key = (d.span.file, d.span.line)
-        if key not in cache:
-            cache[key] = source_line(*key)
-        click.echo(format_diagnostic(d, cache[key]), err=err)
-        click.echo(err=err)
+    def decorate(fn: Any) -> Any:
+        @functools.wraps(fn)
+        def command(*args: Any, fmt: str, **kwargs: Any) -> None:
+            from mpc.diagnostics import DiagnosticError
+
+            rep = Reporter(fmt, shape, err=err)
+            try:
+                status = fn(*args, rep=rep, **kwargs)
+            except DiagnosticError as e:
+                rep.report(e.diagnostics)
+                rep.finish(failed=True)
+                raise bad_input from e
+            except Reported as e:
+                rep.finish(failed=True)
+                raise bad_input from e
+            rep.finish(failed=False)
+            if status == FAILED:
+                raise Failed
+
+        return command
+
+    return decorate
 
 
 def _counts(diags: list[Any]) -> str:
@@ -103,58 +144,45 @@ def _no_gc() -> Iterator[None]:
 @cli.command()
 @click.argument("files", nargs=-1, required=True, type=click.Path(exists=True, dir_okay=False))
 @click.option("--strict", is_flag=True, help="treat warnings as errors")
-@format_option
-def validate(files: tuple[str, ...], strict: bool, fmt: str) -> None:
+@sarif_format_option
+@reporting("list")
+def validate(files: tuple[str, ...], strict: bool, rep: Reporter) -> int:
     """Check ASM files (XML or YAML): schema, graph and parameter checks."""
     from mpc.check import validate_file
     from mpc.diagnostics import has_errors
 
-    collected: list[Any] = []
     failed = False
     for file in files:
         with _no_gc():
             _, diags = validate_file(file, strict=strict)
         failed |= has_errors(diags)
-        print_diagnostics(diags, fmt, json_out=collected)
-        if fmt == "text":
-            status = "invalid" if has_errors(diags) else "ok"
-            click.echo(f"{file}: {status} ({_counts(diags)})")
-    if fmt == "json":
-        click.echo(json.dumps(collected, indent=2))
-    if failed:
-        raise Failed
+        rep.report(diags)
+        rep.say(f"{file}: {'invalid' if has_errors(diags) else 'ok'} ({_counts(diags)})")
+    return FAILED if failed else OK
 
 
-def _front_end(file: str, fmt: str, collected: list[Any], *, err: bool = False,
-               only_if_invalid: bool = False) -> Any:
-    """Validate `file`; print its diagnostics (with `only_if_invalid`, only when it has errors);
-    return the model, or raise Failed when it has errors."""
+def _front_end(file: str, rep: Reporter, *, only_if_invalid: bool = False) -> Any:
+    """Validate `file` and report its diagnostics (with `only_if_invalid`, only when it has
+    errors); the model, or Reported when it has errors."""
     from mpc.check import validate_file
     from mpc.diagnostics import has_errors
 
     with _no_gc():
         asm, diags = validate_file(file)
     if has_errors(diags) or not only_if_invalid:
-        print_diagnostics(diags, fmt, json_out=collected, err=err)
+        rep.report(diags)
     if has_errors(diags) or asm is None:
-        _flush_json(fmt, collected, err=err)
-        raise Failed
+        raise Reported
     return asm
 
 
-def _flush_json(fmt: str, collected: list[Any], *, err: bool = False) -> None:
-    if fmt == "json":
-        click.echo(json.dumps(collected, indent=2), err=err)
-
-
-def _compile(asm: Any, target: str, fmt: str, collected: list[Any], *, err: bool = False) -> dict[str, Any]:
+def _compile(asm: Any, target: str, rep: Reporter) -> dict[str, Any]:
     from mpc.lower import compile_asm
 
     bundle, diags = compile_asm(asm, target)
-    print_diagnostics(diags, fmt, json_out=collected, err=err)
+    rep.report(diags)
     if bundle is None:
-        _flush_json(fmt, collected, err=err)
-        raise Failed
+        raise Reported
     return bundle
 
 
@@ -165,57 +193,55 @@ def _compile(asm: Any, target: str, fmt: str, collected: list[Any], *, err: bool
               help="embodiment name (see `mpc targets`) or a description file")
 @click.option("--output", "-o", type=click.Path(dir_okay=False),
               help="default: ./<stem>.<target>.bundle.json")
-@format_option
-def compile_cmd(file: str, target: str, output: str | None, fmt: str) -> None:
+@sarif_format_option
+@reporting("list")
+def compile_cmd(file: str, target: str, output: str | None, rep: Reporter) -> None:
     """Lower an ASM through an embodiment description into an FSM bundle."""
     from mpc import bundle as bundles
 
-    collected: list[Any] = []
-    asm = _front_end(file, fmt, collected)
-    bundle = _compile(asm, target, fmt, collected)
+    asm = _front_end(file, rep)
+    bundle = _compile(asm, target, rep)
     out = Path(output) if output else Path(f"{Path(file).stem}.{bundle['target']}.bundle.json")
     bundles.write_atomic(out, bundles.dumps(bundle))
-    if fmt == "json":
-        _flush_json(fmt, collected)
-    else:
-        states, transitions = len(bundle["fsm"]["states"]), len(bundle["fsm"]["transitions"])
-        click.echo(f"wrote {out} ({bundle['target']}: {states} states, {transitions} transitions)")
+    states, transitions = len(bundle["fsm"]["states"]), len(bundle["fsm"]["transitions"])
+    rep.say(f"wrote {out} ({bundle['target']}: {states} states, {transitions} transitions)")
 
 
 # --- targets and explain ------------------------------------------------------------------
 @cli.command()
 @click.option("--task", type=click.Path(exists=True, dir_okay=False),
               help="tell for each target whether it compiles")
-@format_option
-def targets(task: str | None, fmt: str) -> None:
-    """The embodiments mpc can compile for; with --task, the task's portability matrix."""
+@sarif_format_option
+@reporting("result")
+def targets(task: str | None, rep: Reporter) -> None:
+    """The embodiments mpc can compile for; with --task, the task's portability matrix.
+
+    With --format sarif (needs --task) the output is the task's own diagnostics."""
     from mpc import lower
     from mpc.lower import report
 
     if task is None:
+        if rep.fmt == "sarif":
+            raise click.UsageError("--format sarif needs --task")
         rows = lower.targets()
-        click.echo(json.dumps(rows, indent=2) if fmt == "json" else report.targets_text(rows))
+        rep.result(rows, report.targets_text(rows))
         return
-    collected: list[Any] = []
-    asm = _front_end(task, "json" if fmt == "json" else "quiet", collected)
+    asm = _front_end(task, rep, only_if_invalid=rep.fmt != "sarif")
     rows = lower.portability(asm)
-    click.echo(json.dumps(rows, indent=2) if fmt == "json" else report.portability_text(rows))
+    rep.result(rows, report.portability_text(rows))
 
 
 @cli.command()
 @click.option("--target", "-t", required=True, help="embodiment name or description file")
 @format_option
-def explain(target: str, fmt: str) -> None:
+@reporting("result")
+def explain(target: str, rep: Reporter) -> None:
     """How an embodiment maps each abstract primitive and event (the paper's Tables 3 and 5)."""
     from mpc import lower
     from mpc.lower import report
 
-    try:
-        info = lower.explain(target)
-    except lower.EmbodimentError as e:
-        print_diagnostics(list(e.diagnostics), fmt if fmt == "text" else "text")
-        raise Failed from e
-    click.echo(json.dumps(info, indent=2) if fmt == "json" else report.explain_text(info))
+    info = lower.explain(target)
+    rep.result(info, report.explain_text(info))
 
 
 # --- render -------------------------------------------------------------------------------
@@ -225,14 +251,17 @@ def _is_bundle(file: str) -> bool:
     return head.startswith(b"{")
 
 
-def _read_bundle(file: str) -> dict[str, Any]:
-    from mpc import bundle as bundles
+def _read_trace(file: str) -> Any:
+    from mpc.diagnostics import BAD_TRACE, DiagnosticError, Span
 
     try:
-        return bundles.read(file)
-    except bundles.BundleError as e:
-        click.echo(f"error[MPC601]: {e}", err=True)
-        raise Failed from e
+        return json.loads(Path(file).read_text(encoding="utf-8"))
+    except json.JSONDecodeError as e:
+        raise DiagnosticError.of(BAD_TRACE, f"not a trace file: {e.msg}", Span(file, e.lineno, e.colno),
+                                 "give the file `mpc run --trace` wrote") from e
+    except (OSError, UnicodeDecodeError) as e:
+        raise DiagnosticError.of(BAD_TRACE, f"not a trace file: {e}", Span.of_file(file),
+                                 "give the file `mpc run --trace` wrote") from e
 
 
 @cli.command()
@@ -242,29 +271,17 @@ def _read_bundle(file: str) -> dict[str, Any]:
 @click.option("--trace", "trace_file", type=click.Path(exists=True, dir_okay=False),
               help="a run's trace (from `mpc run --trace`) to highlight")
 @format_option
-def render(file: str, output: str, trace_file: str | None, fmt: str) -> None:
+@reporting("result", err=True)
+def render(file: str, output: str, trace_file: str | None, rep: Reporter) -> None:
     """Draw an ASM, a bundle, or a run's path through them."""
-    from mpc.render import RenderError, render_to_file
+    from mpc import bundle as bundles
+    from mpc.render import render_to_file
 
-    collected: list[Any] = []
-    if _is_bundle(file):
-        data = _read_bundle(file)
-    else:
-        data = _front_end(file, fmt, collected, only_if_invalid=True).to_data()
-    trace = None
-    if trace_file:
-        try:
-            trace = json.loads(Path(trace_file).read_text(encoding="utf-8"))
-        except (OSError, ValueError) as e:
-            click.echo(f"{trace_file}: error: not a trace file: {e}", err=True)
-            raise Failed from e
-    try:
-        render_to_file(data, Path(output), trace=trace)
-    except RenderError as e:
-        click.echo(f"error: {e}", err=True)
-        raise Failed from e
-    if fmt == "text":
-        click.echo(f"wrote {output}")
+    is_bundle = _is_bundle(file)
+    data = bundles.read(file) if is_bundle else _front_end(file, rep, only_if_invalid=True).to_data()
+    trace = _read_trace(trace_file) if trace_file else None
+    render_to_file(data, Path(output), trace=trace)
+    rep.say(f"wrote {output}")
 
 
 # --- run ----------------------------------------------------------------------------------
@@ -281,42 +298,33 @@ def render(file: str, output: str, trace_file: str | None, fmt: str) -> None:
 @click.option("--record", type=click.Path(dir_okay=False), help="record the run as a GIF")
 @click.option("--gui", is_flag=True, help="open a PyBullet window")
 @format_option
+@reporting("result", err=True, bad_input=BadRunInput)
 def run(file: str, target: str | None, seed: int, scene: str | None, max_time: float,
-        inject: tuple[str, ...], trace_out: str | None, record: str | None, gui: bool, fmt: str) -> None:
+        inject: tuple[str, ...], trace_out: str | None, record: str | None, gui: bool,
+        rep: Reporter) -> int:
     """Execute a bundle (or an ASM with --target) in PyBullet with reactive controllers."""
     from mpc import bundle as bundles
+    from mpc.diagnostics import NEEDS_TARGET, DiagnosticError, Span
 
-    collected: list[Any] = []
-    try:
-        if _is_bundle(file):
-            bundle = _read_bundle(file)
-        elif target is None:
-            raise click.UsageError("FILE is an ASM: name the robot with --target (or compile it first)")
-        else:
-            asm = _front_end(file, fmt, collected, err=True)
-            bundle = _compile(asm, target, fmt, collected, err=True)
-    except Failed as e:
-        raise BadRunInput from e
-    from mpc.sim.runner import RunError, trace_text
+    if _is_bundle(file):
+        bundle = bundles.read(file)
+    elif target is None:
+        raise DiagnosticError.of(NEEDS_TARGET, "this is an ASM: name the robot to run it on",
+                                 Span.of_file(file), "add --target NAME, or compile it first")
+    else:
+        bundle = _compile(_front_end(file, rep), target, rep)
     from mpc.sim.runner import run as run_bundle
+    from mpc.sim.runner import trace_text
 
-    try:
-        trace = run_bundle(bundle, seed=seed, scene=scene, max_time=max_time, inject=inject,
-                           record=record, gui=gui)
-    except RunError as e:
-        click.echo(f"error: {e}", err=True)
-        raise BadRunInput from e
+    trace = run_bundle(bundle, seed=seed, scene=scene, max_time=max_time, inject=inject,
+                       record=record, gui=gui)
     if trace_out:
         bundles.write_atomic(trace_out, json.dumps(trace, indent=2, sort_keys=True) + "\n")
-    if fmt == "json":
-        click.echo(json.dumps(trace, indent=2, sort_keys=True))
-    else:
-        click.echo(trace_text(trace).rstrip("\n"))
-        for path, what in ((trace_out, "trace"), (record, "recording")):
-            if path:
-                click.echo(f"wrote {what} {path}")
-    if trace["outcome"] != "success":
-        raise Failed
+    rep.result(trace, trace_text(trace).rstrip("\n"), sort_keys=True)
+    for path, what in ((trace_out, "trace"), (record, "recording")):
+        if path:
+            rep.say(f"wrote {what} {path}")
+    return OK if trace["outcome"] == "success" else FAILED
 
 
 # --- experiment ---------------------------------------------------------------------------
@@ -358,36 +366,53 @@ class _Progress:
               show_default=True, help="ray needs `pip install mpc[ray]`")
 @click.option("--address", help="Ray cluster address (with --backend ray)")
 @format_option
+@reporting("result", err=True)
 def experiment(name: str, trials: int | None, seed: int, workers: int | None, out_dir: str | None,
-               backend: str, address: str | None, fmt: str) -> None:
+               backend: str, address: str | None, rep: Reporter) -> None:
     """Reproduce one of the paper's experiments in simulation: grasp (Sec. 5.1), empty-box
     (Sec. 5.2) or cross-embodiment (Sec. 5.3). Resumable: trials already in OUT/results.jsonl
     are not run again."""
     import mpc.experiment as experiments
-    from mpc.experiment.campaign import CampaignError
     from mpc.experiment.report import report
 
     out = Path(out_dir or f"out/experiment-{name}")
     kwargs: dict[str, Any] = {"seed": seed, "workers": workers, "backend": backend, "address": address,
-                              "progress": _Progress(fmt == "text")}
+                              "progress": _Progress(rep.text)}
     if trials is not None:
         kwargs["trials_per_condition"] = trials
-    try:
-        summary = getattr(experiments, EXPERIMENTS[name])(out, **kwargs)
-    except (CampaignError, ImportError) as e:
-        click.echo(f"error: {e}", err=True)
-        raise Failed from e
-    if fmt == "json":
-        click.echo(json.dumps(summary, indent=2, sort_keys=True))
-    else:
-        click.echo(report(name, summary).rstrip("\n"))
-        click.echo(f"results in {out}/ (results.jsonl, summary.json and plots)")
+    summary = getattr(experiments, EXPERIMENTS[name])(out, **kwargs)
+    rep.result(summary, report(name, summary).rstrip("\n"), sort_keys=True)
+    rep.say(f"results in {out}/ (results.jsonl, summary.json and plots)")
+
+
+LIST_COMMANDS = ("validate", "compile")  # their JSON output is the list of diagnostics
+
+
+def _usage_error(e: click.ClickException, argv: list[str]) -> None:
+    """A command line click refused: click's own text, or a coded diagnostic in the `--format`
+    asked for (so a tool reading JSON or SARIF gets JSON or SARIF for this error too)."""
+    fmt = next((a.split("=", 1)[1] for a in argv if a.startswith("--format=")), None)
+    if fmt is None and "--format" in argv[:-1]:
+        fmt = argv[argv.index("--format") + 1]
+    from mpc.formatters import FORMATTERS
+
+    if fmt not in FORMATTERS or fmt == "text":
+        e.show()
+        return
+    from mpc.diagnostics import NO_FILE, USAGE, Diagnostic
+
+    command = next((a for a in argv if not a.startswith("-")), "")
+    shape = "list" if command in LIST_COMMANDS else "result"
+    diagnostic = Diagnostic(USAGE, e.format_message(), NO_FILE, "see mpc COMMAND --help")
+    click.echo(FORMATTERS[fmt]().document([diagnostic], shape=shape))
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Run the CLI and map outcomes to exit codes in one place: 0 ok, 1 input errors, 2 usage."""
+    """Run the CLI and map outcomes to exit codes in one place: 0 ok, 1 input errors or a failed
+    run, 2 usage (and `mpc run`'s bad input)."""
+    args = list(sys.argv[1:] if argv is None else argv)
     try:
-        cli.main(args=argv, prog_name="mpc", standalone_mode=False)
+        cli.main(args=args, prog_name="mpc", standalone_mode=False)
     except BadRunInput:
         return USAGE
     except Failed:
@@ -398,7 +423,7 @@ def main(argv: list[str] | None = None) -> int:
         click.echo("aborted", err=True)
         return FAILED
     except click.ClickException as e:
-        e.show()
+        _usage_error(e, args)
         return USAGE if isinstance(e, click.UsageError) else FAILED
     except KeyboardInterrupt:
         click.echo("interrupted", err=True)

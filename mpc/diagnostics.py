@@ -4,18 +4,34 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from enum import StrEnum
+from typing import Self
 
 
 @dataclass(frozen=True, order=True, slots=True)
 class Span:
-    """A position in a source file: 1-based line and column."""
+    """A position in a source file: 1-based line and column.
+
+    Line and column 0 mean "the file as a whole" (`Span.of_file`: a failure with no position in
+    it, e.g. a bundle whose hash does not match); an empty file means "no file at all"
+    (`NO_FILE`: a bad option such as `--inject`)."""
 
     file: str
     line: int = 1
     col: int = 1
 
+    @classmethod
+    def of_file(cls, file: str | object) -> Span:
+        return cls(str(file), 0, 0)
+
+    @property
+    def has_position(self) -> bool:
+        return self.line > 0
+
     def to_data(self) -> dict[str, object]:
         return {"file": self.file, "line": self.line, "col": self.col}
+
+
+NO_FILE = Span("", 0, 0)
 
 
 class Severity(StrEnum):
@@ -84,11 +100,47 @@ FALLBACK = _code("MPC305", "hand-shape-fallback", N, "a hand shape replaced by t
 UNKNOWN_TARGET = _code("MPC306", "unknown-target", E, "no such embodiment")
 BAD_EMBODIMENT = _code("MPC307", "bad-embodiment", E, "the embodiment description is invalid")
 UNMAPPED_EVENT = _code("MPC308", "unmapped-event", E, "the target has no detector for an event")
+# Embodiment descriptions (MPC306, MPC307 above, MPC309-MPC311)
+EMBODIMENT_SYNTAX = _code("MPC309", "embodiment-syntax", E,
+                          "the embodiment description is not readable YAML")
+EMBODIMENT_REFERENCE = _code("MPC310", "embodiment-reference", E,
+                             "the description names a controller or hand shape it lacks")
 # Warnings (MPC5xx)
 NO_FAILURE_EXIT = _code("MPC501", "no-failure-exit", W, "a state without timeout/hardware_failure")
 UNGRASPED = _code("MPC502", "ungrasped-transport", W, "reachable without a grasp before it")
 # Bundles (MPC6xx)
 BAD_BUNDLE = _code("MPC601", "bad-bundle", E, "a bundle that fails its integrity check")
+BUNDLE_UNREADABLE = _code("MPC602", "bundle-unreadable", E, "the bundle file cannot be read as UTF-8")
+BUNDLE_SYNTAX = _code("MPC603", "bundle-syntax", E, "the bundle is not valid JSON")
+NOT_A_BUNDLE = _code("MPC604", "not-a-bundle", E, "JSON without \"format\": \"mpc-bundle\"")
+BUNDLE_VERSION = _code("MPC605", "bundle-version", E, "a bundle of a major version this mpc cannot read")
+BUNDLE_SCHEMA = _code("MPC606", "bundle-schema", E, "the bundle does not match schemas/bundle.schema.json")
+# Scenes (MPC7xx)
+SCENE_UNREADABLE = _code("MPC701", "scene-unreadable", E, "the scene file cannot be read")
+SCENE_TOO_LARGE = _code("MPC702", "scene-too-large", E, "the scene file is larger than 1 MiB")
+SCENE_SYNTAX = _code("MPC703", "scene-syntax", E, "the scene is not readable YAML")
+SCENE_SCHEMA = _code("MPC704", "scene-schema", E, "the scene does not match schemas/scene.schema.json")
+SCENE_IS_TASK = _code("MPC705", "scene-is-task", E, "a task (ASM) file given as a scene")
+SCENE_DUPLICATE = _code("MPC706", "duplicate-scene-name", E, "two scene objects or obstacles share a name")
+UNKNOWN_MESH = _code("MPC707", "unknown-mesh", E, "a mesh that is not a URDF in pybullet_data")
+BAD_NOISE = _code("MPC708", "bad-noise", E, "noise levels that are not known keys with numbers >= 0")
+# Runs (MPC8xx)
+BAD_INJECTION = _code("MPC801", "bad-injection", E, "an --inject that is not FAULT@STATE[+DELAY]")
+BAD_RUN_OPTION = _code("MPC802", "bad-run-option", E, "a seed or maximum time out of range")
+NO_DISPLAY = _code("MPC803", "no-display", E, "--gui without a display")
+ROBOT_MISMATCH = _code("MPC804", "robot-mismatch", E, "the bundle does not fit its robot or robot model")
+NEEDS_TARGET = _code("MPC805", "needs-target", E, "an ASM run without --target")
+# Rendering (MPC9xx) and campaigns (MPC95x)
+RENDER_FORMAT = _code("MPC901", "render-format", E, "an output suffix mpc cannot draw")
+GRAPHVIZ = _code("MPC902", "graphviz", E, "graphviz's dot is missing or failed")
+RENDER_WRITE = _code("MPC903", "render-write", E, "the diagram file cannot be written")
+NOT_DRAWABLE = _code("MPC904", "not-drawable", E, "data that is neither an ASM nor a bundle")
+BAD_TRACE = _code("MPC905", "bad-trace", E, "a --trace file that is not a run's trace")
+CAMPAIGN_KEYS = _code("MPC951", "duplicate-trial", E, "two trials of a campaign share a key")
+CAMPAIGN_MISMATCH = _code("MPC952", "campaign-mismatch", E, "OUT holds another campaign's results")
+BAD_BACKEND = _code("MPC953", "bad-backend", E, "a campaign backend that is unknown or not installed")
+# Usage (MPC99x)
+USAGE = _code("MPC990", "usage", E, "a command line mpc cannot parse (missing file, bad option)")
 
 
 @dataclass(frozen=True)
@@ -110,10 +162,12 @@ class Diagnostic:
         return (self.span.file, self.span.line, self.span.col, self.code.code, self.message)
 
     def to_data(self) -> dict[str, object]:
+        """The JSON form; file, line and column are null where the span has none."""
+        positioned = self.span.has_position
         return {
-            "file": self.span.file,
-            "line": self.span.line,
-            "column": self.span.col,
+            "file": self.span.file or None,
+            "line": self.span.line if positioned else None,
+            "column": self.span.col if positioned else None,
             "severity": self.level.value,
             "code": self.code.code,
             "name": self.code.name,
@@ -160,3 +214,8 @@ class DiagnosticError(Exception):
             raise ValueError("DiagnosticError needs at least one diagnostic")
         self.diagnostics: tuple[Diagnostic, ...] = diags
         super().__init__(diags[0].message)
+
+    @classmethod
+    def of(cls, code: Code, message: str, span: Span = NO_FILE, hint: str | None = None) -> Self:
+        """The error of one diagnostic."""
+        return cls(Diagnostic(code, message, span, hint))

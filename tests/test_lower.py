@@ -366,14 +366,15 @@ def test_description_cross_references() -> None:
     broken["primitives"]["grasp"]["controller"] = "gripper"
     broken["hand"]["fallbacks"]["hook"] = "spherical"
     _, diags = parse_embodiment(yaml.safe_dump(broken).encode(), "m.yaml")
-    assert codes(diags) == ["MPC307", "MPC307"]
+    assert codes(diags) == ["MPC310", "MPC310"]
     text = " ".join(d.message for d in diags)
     assert "'gripper'" in text and "'spherical'" in text
 
 
 def test_not_yaml() -> None:
     _, diags = parse_embodiment(b"name: [unclosed", "x.yaml")
-    assert codes(diags) == ["MPC307"]
+    assert codes(diags) == ["MPC309"]
+    assert (diags[0].span.line, diags[0].span.col) == (1, 16)  # where the YAML parser stopped
 
 
 # --- hooks, portability, determinism -----------------------------------------------------------

@@ -11,6 +11,7 @@ from mpc.asm.vocabulary import EVENTS, HAND_SHAPES, STATE_TYPES
 from mpc.diagnostics import (
     BAD_VALUE,
     MISSING_PARAM,
+    NO_STATES,
     SCHEMA,
     UNEXPECTED_PARAM,
     UNKNOWN_ELEMENT,
@@ -103,7 +104,10 @@ def _explain(error: Any, data: Any, spans: SpanTable) -> Iterator[Diagnostic]:
     path = tuple(error.absolute_path)
     where = _where(path)
     rule = error.validator
-    if rule == "additionalProperties":
+    if _no_states(error, path):
+        yield Diagnostic(NO_STATES, "the state machine has no states", spans.at(path),
+                         hint="add the states, at least one that ends in success or failure")
+    elif rule == "additionalProperties":
         yield from _extra_keys(error, data, path, where, spans)
     elif rule == "required":
         missing = error.message.split("'")[1] if "'" in error.message else "?"
@@ -131,6 +135,13 @@ def _explain(error: Any, data: Any, spans: SpanTable) -> Iterator[Diagnostic]:
         yield Diagnostic(BAD_VALUE, _value_message(error, path), spans.at(path))
     else:
         yield Diagnostic(SCHEMA, error.message, spans.at(path))
+
+
+def _no_states(error: Any, path: tuple[Any, ...]) -> bool:
+    """`states` absent, empty or null (`states:` with nothing under it)."""
+    if path == () and error.validator == "required":
+        return "'states'" in error.message
+    return path == ("states",) and (error.validator == "minItems" or error.instance is None)
 
 
 def _unknown(code: Any, what: str, value: Any, choices: tuple[str, ...], span: Any) -> Diagnostic:

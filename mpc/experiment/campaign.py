@@ -23,6 +23,7 @@ from typing import Any
 
 import numpy as np
 
+from mpc.diagnostics import BAD_BACKEND, CAMPAIGN_KEYS, CAMPAIGN_MISMATCH, DiagnosticError, Span
 from mpc.fileio import write_atomic
 
 __all__ = [
@@ -45,7 +46,7 @@ Progress = Callable[[int, int, float | None], None]
 KEY_FIELDS = ("experiment", "condition", "object", "index")
 
 
-class CampaignError(RuntimeError):
+class CampaignError(DiagnosticError):
     """The campaign cannot run as asked (bad backend, OUT belongs to another campaign)."""
 
 
@@ -69,7 +70,7 @@ def _prepare(trials: Iterable[Mapping[str, Any]], seed: int) -> list[dict[str, A
     for t in trials:
         key = key_of(t)
         if key in seen:
-            raise CampaignError(f"two trials have the key {key!r}")
+            raise CampaignError.of(CAMPAIGN_KEYS, f"two trials have the key {key!r}")
         seen.add(key)
         out.append({**t, "key": key, "seed": trial_seed(seed, key)})
     return out
@@ -120,9 +121,10 @@ def _check_meta(out: Path, meta: Mapping[str, Any]) -> None:
         old = json.loads(path.read_text(encoding="utf-8"))
         for field in ("experiment", "seed"):
             if old.get(field) != meta.get(field):
-                raise CampaignError(
-                    f"{out} holds a campaign with {field}={old.get(field)!r}, not "
-                    f"{meta.get(field)!r}: use another --out or delete {out / RESULTS}")
+                raise CampaignError.of(
+                    CAMPAIGN_MISMATCH, f"{out} holds a campaign with {field}={old.get(field)!r}, "
+                    f"not {meta.get(field)!r}", Span.of_file(path),
+                    f"use another --out or delete {out / RESULTS}")
     atomic_write(path, json.dumps(dict(meta), indent=2, sort_keys=True) + "\n")
 
 
@@ -174,7 +176,8 @@ def _backend_iter(backend: str, fn: TrialFn, todo: Sequence[dict[str, Any]],
     elif backend == "ray":
         yield from _ray_iter(fn, todo, workers, address)
     else:
-        raise CampaignError(f"unknown backend {backend!r}; choose one of {', '.join(BACKENDS)}")
+        raise CampaignError.of(BAD_BACKEND, f"unknown backend {backend!r}",
+                               hint=f"choose one of {', '.join(BACKENDS)}")
 
 
 def _process_iter(fn: TrialFn, todo: Sequence[dict[str, Any]],
@@ -201,7 +204,8 @@ def _ray_iter(fn: TrialFn, todo: Sequence[dict[str, Any]], workers: int | None,
     try:
         import ray
     except ImportError as exc:
-        raise CampaignError("the ray backend needs Ray: pip install 'mpc[ray]'") from exc
+        raise CampaignError.of(BAD_BACKEND, "the ray backend needs Ray",
+                               hint="pip install 'mpc[ray]'") from exc
     started = not ray.is_initialized()
     if started:
         ray.init(address=address, include_dashboard=False, log_to_driver=False,
@@ -241,7 +245,8 @@ def run_campaign(
     this run has finished). Errors inside a trial are recorded (`result.error`) and retried
     when the campaign is resumed; other records are kept."""
     if backend not in BACKENDS:
-        raise CampaignError(f"unknown backend {backend!r}; choose one of {', '.join(BACKENDS)}")
+        raise CampaignError.of(BAD_BACKEND, f"unknown backend {backend!r}",
+                               hint=f"choose one of {', '.join(BACKENDS)}")
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     prepared = _prepare(trials, seed)

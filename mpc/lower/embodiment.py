@@ -12,7 +12,18 @@ from typing import Any
 import yaml
 
 from mpc import schema
-from mpc.diagnostics import BAD_EMBODIMENT, UNKNOWN_TARGET, Diagnostic, Span, did_you_mean
+from mpc.diagnostics import (
+    BAD_EMBODIMENT,
+    EMBODIMENT_REFERENCE,
+    EMBODIMENT_SYNTAX,
+    NO_FILE,
+    UNKNOWN_TARGET,
+    Code,
+    Diagnostic,
+    DiagnosticError,
+    Span,
+    did_you_mean,
+)
 from mpc.resources import data_dir
 
 # Capabilities every embodiment has; the rest are the keys of its `sensors` section.
@@ -27,12 +38,8 @@ DEFAULT_SHAPES = {
 }
 
 
-class EmbodimentError(Exception):
+class EmbodimentError(DiagnosticError):
     """An embodiment that cannot be loaded; `diagnostics` says why."""
-
-    def __init__(self, diagnostics: list[Diagnostic]) -> None:
-        super().__init__("; ".join(d.message for d in diagnostics))
-        self.diagnostics = diagnostics
 
 
 @dataclass(frozen=True)
@@ -93,14 +100,15 @@ def load_embodiment(
     target: str, span: Span | None = None
 ) -> tuple[Embodiment | None, list[Diagnostic]]:
     """Load and validate the embodiment `target` (a shipped name or a path to a .yaml file)."""
-    where = span or Span("<target>")
+    where = span or NO_FILE
     path, shown = _locate(target)
     if path is None:
         return None, [_unknown(target, where)]
     try:
         raw = path.read_bytes()
     except OSError as err:
-        return None, [Diagnostic(UNKNOWN_TARGET, f"cannot read '{shown}': {err.strerror}", where)]
+        return None, [Diagnostic(UNKNOWN_TARGET, f"cannot read the description: {err.strerror}",
+                                 Span.of_file(shown))]
     return parse_embodiment(raw, shown)
 
 
@@ -116,10 +124,13 @@ def parse_embodiment(raw: bytes, file: str) -> tuple[Embodiment | None, list[Dia
     """Validate description bytes: YAML, then the schema, then cross references."""
     try:
         data = yaml.safe_load(raw.decode("utf-8"))
-    except (UnicodeDecodeError, yaml.YAMLError) as err:
-        return None, [Diagnostic(BAD_EMBODIMENT, f"not a readable YAML file: {err}", Span(file))]
-    lines = _line_table(raw)
-    diags = [_at(file, lines, path, msg) for path, msg in _problems(data)]
+    except UnicodeDecodeError as err:
+        return None, [Diagnostic(EMBODIMENT_SYNTAX, f"not UTF-8: {err.reason}", Span.of_file(file),
+                                 "save the file as UTF-8")]
+    except yaml.YAMLError as err:
+        return None, [_syntax(file, err)]
+    lines = line_table(raw)
+    diags = [_at(file, lines, path, code, msg) for path, code, msg in _problems(data)]
     if diags:
         return None, diags
     return Embodiment(data["name"], file, data, hashlib.sha256(raw).hexdigest()), []
@@ -140,12 +151,20 @@ def _unknown(target: str, span: Span) -> Diagnostic:
     return Diagnostic(UNKNOWN_TARGET, f"no embodiment '{target}'", span, hint)
 
 
-def _problems(data: Any) -> Iterator[tuple[tuple[Any, ...], str]]:
+def _syntax(file: str, err: yaml.YAMLError) -> Diagnostic:
+    mark = getattr(err, "problem_mark", None)
+    span = Span(file, mark.line + 1, mark.column + 1) if mark is not None else Span.of_file(file)
+    problem = getattr(err, "problem", None) or str(err)
+    return Diagnostic(EMBODIMENT_SYNTAX, f"not readable YAML: {problem}", span)
+
+
+def _problems(data: Any) -> Iterator[tuple[tuple[Any, ...], Code, str]]:
     errors = sorted(schema.validator("embodiment").iter_errors(data), key=lambda e: list(e.path))
     for error in errors:
-        yield tuple(error.absolute_path), error.message
+        yield tuple(error.absolute_path), BAD_EMBODIMENT, error.message
     if not errors:
-        yield from _references(data)
+        for path, message in _references(data):
+            yield path, EMBODIMENT_REFERENCE, message
 
 
 def _references(data: Mapping[str, Any]) -> Iterator[tuple[tuple[Any, ...], str]]:
@@ -169,7 +188,7 @@ def _references(data: Mapping[str, Any]) -> Iterator[tuple[tuple[Any, ...], str]
                 f"fallback '{lacking}' -> '{closest}': the hand has no shape '{closest}'")
 
 
-def _line_table(raw: bytes) -> dict[tuple[Any, ...], tuple[int, int]]:
+def line_table(raw: bytes) -> dict[tuple[Any, ...], tuple[int, int]]:
     """Line and column of every mapping key and sequence item, by JSON path."""
     try:
         root = yaml.compose(raw.decode("utf-8"))
@@ -192,10 +211,10 @@ def _line_table(raw: bytes) -> dict[tuple[Any, ...], tuple[int, int]]:
 
 
 def _at(file: str, lines: dict[tuple[Any, ...], tuple[int, int]], path: tuple[Any, ...],
-        message: str) -> Diagnostic:
+        code: Code, message: str) -> Diagnostic:
     while path and path not in lines:
         path = path[:-1]
     line, col = lines.get(path, (1, 1))
     where = "/".join(str(p) for p in path) or "the document"
-    return Diagnostic(BAD_EMBODIMENT, f"invalid embodiment description at {where}: {message}",
+    return Diagnostic(code, f"invalid embodiment description at {where}: {message}",
                       Span(file, line, col))

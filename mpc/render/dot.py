@@ -14,6 +14,7 @@ import shutil
 from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING, Any
 
+from mpc.diagnostics import GRAPHVIZ, RENDER_FORMAT
 from mpc.render.graph import (
     DIM_BORDER,
     DIM_FILL,
@@ -74,16 +75,17 @@ def pipe(graph: Graph, fmt: str) -> bytes:
     import graphviz
 
     if fmt not in FORMATS:
-        raise RenderError(f"unsupported output format '{fmt}'; use one of {', '.join(FORMATS)}")
+        raise RenderError.of(RENDER_FORMAT, f"unsupported output format '{fmt}'",
+                             hint=f"use one of {', '.join(FORMATS)}")
     if shutil.which("dot") is None:
-        raise RenderError(INSTALL_HINT)
+        raise RenderError.of(GRAPHVIZ, INSTALL_HINT)
     try:
         return digraph(graph).pipe(format=fmt)
     except graphviz.ExecutableNotFound as exc:
-        raise RenderError(INSTALL_HINT) from exc
+        raise RenderError.of(GRAPHVIZ, INSTALL_HINT) from exc
     except graphviz.CalledProcessError as exc:
         detail = (exc.stderr or b"").decode("utf-8", "replace").strip()
-        raise RenderError(f"graphviz 'dot' failed to render {fmt}: {detail}") from exc
+        raise RenderError.of(GRAPHVIZ, f"graphviz 'dot' failed to render {fmt}: {detail}") from exc
 
 
 # ---------------------------------------------------------------- attributes

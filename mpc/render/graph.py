@@ -12,14 +12,16 @@ from dataclasses import dataclass, replace
 from pathlib import PurePath
 from typing import Any
 
+from mpc.diagnostics import BAD_TRACE, NOT_DRAWABLE, DiagnosticError
+
 PRIMITIVES = ("move", "transport", "place", "push", "grasp", "release", "slide")
 TERMINALS = ("success", "failure")
 AND = " ∧ "
 OR = " ∨ "
 
 
-class RenderError(Exception):
-    """The data cannot be drawn, or the output cannot be produced (message says how to fix it)."""
+class RenderError(DiagnosticError):
+    """The data cannot be drawn, or the output cannot be produced (its diagnostic says how to fix it)."""
 
 
 @dataclass(frozen=True)
@@ -107,7 +109,7 @@ def data_kind(data: Any) -> str:
             return "bundle"
         if isinstance(data.get("states"), list):
             return "asm"
-    raise RenderError(
+    raise RenderError.of(NOT_DRAWABLE,
         "cannot draw this data: expected a canonical ASM (a mapping with 'states') "
         "or a bundle (a mapping with 'fsm')"
     )
@@ -375,7 +377,7 @@ def _node_ids(names: Iterable[str], taken: set[str] | None = None) -> dict[str, 
 
 def _apply_trace(graph: Graph, trace: Mapping[str, Any]) -> Graph:
     if not isinstance(trace, Mapping):
-        raise RenderError("cannot draw the trace: expected a mapping with 'visited'")
+        raise RenderError.of(BAD_TRACE, "cannot draw the trace: expected a mapping with 'visited'")
     names = {n.id: n.name for n in graph.nodes}
     visits = _visit_steps(trace)
     final = trace.get("final_state") or (list(trace.get("visited") or [])[-1:] or [None])[0]

@@ -6,6 +6,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
+from mpc.diagnostics import RENDER_FORMAT, RENDER_WRITE
 from mpc.fileio import write_atomic
 from mpc.render import dot, mermaid
 from mpc.render.graph import RenderError, build_graph
@@ -36,9 +37,9 @@ def render_bytes(
     """The file content for an output suffix (".svg", ".dot", ".mmd", ...)."""
     suffix = suffix.lower()
     if suffix not in SUFFIXES:
-        raise RenderError(
-            f"cannot tell the diagram format from suffix '{suffix or '(none)'}'; "
-            f"use one of {', '.join(SUFFIXES)}"
+        raise RenderError.of(RENDER_FORMAT,
+            f"cannot tell the diagram format from suffix '{suffix or '(none)'}'",
+            hint=f"use one of {', '.join(SUFFIXES)}",
         )
     graph = build_graph(data, trace)
     if suffix in BINARY_SUFFIXES:
@@ -50,8 +51,9 @@ def render_bytes(
 def _write_atomic(out: Path, payload: bytes) -> None:
     directory = out.parent if str(out.parent) else Path(".")
     if not directory.is_dir():
-        raise RenderError(f"cannot write '{out}': directory '{directory}' does not exist")
+        raise RenderError.of(RENDER_WRITE, f"cannot write '{out}': directory '{directory}' does "
+                             "not exist")
     try:
         write_atomic(out, payload)
     except OSError as exc:
-        raise RenderError(f"cannot write '{out}': {exc.strerror or exc}") from exc
+        raise RenderError.of(RENDER_WRITE, f"cannot write '{out}': {exc.strerror or exc}") from exc

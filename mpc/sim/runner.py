@@ -38,6 +38,7 @@ from typing import Any
 import numpy as np
 
 from mpc import bundle as bundle_io
+from mpc.diagnostics import BAD_INJECTION, BAD_RUN_OPTION, NO_DISPLAY, ROBOT_MISMATCH, DiagnosticError
 from mpc.resources import data_dir
 from mpc.sim import scene as scenes
 from mpc.sim.controllers.base import Context, Controller, Status, make_controller
@@ -58,8 +59,8 @@ DEFAULT_HARDWARE = {"combine": "any", "detectors": [
     {"implementation": "joint_limits", "params": {"margin": 0.05}}]}
 
 
-class RunError(Exception):
-    """Input the runner cannot use (a bad bundle, scene, injection or option); for users."""
+class RunError(DiagnosticError):
+    """Input the runner cannot use (a bad bundle, scene, injection or option): its diagnostics."""
 
 
 @dataclass(frozen=True)
@@ -81,27 +82,27 @@ def parse_injection(text: str | Injection, states: Iterable[str] = ()) -> Inject
     else:
         fault, sep, rest = str(text).strip().partition("@")
         if not sep or not rest:
-            raise RunError(f"--inject {text!r}: write FAULT@STATE or FAULT@STATE+DELAY, e.g. "
-                           "grasp_lost@lift_object+0.5")
+            raise RunError.of(BAD_INJECTION, f"--inject {text!r}: write FAULT@STATE or "
+                              "FAULT@STATE+DELAY", hint="e.g. grasp_lost@lift_object+0.5")
         state, plus, delay_text = rest.partition("+")
         try:
             delay = float(delay_text) if plus else 0.0
         except ValueError:
-            raise RunError(f"--inject {text!r}: the delay {delay_text!r} is not a number of "
-                           "seconds") from None
+            raise RunError.of(BAD_INJECTION, f"--inject {text!r}: the delay {delay_text!r} is "
+                              "not a number of seconds") from None
         if not math.isfinite(delay) or delay < 0:
-            raise RunError(f"--inject {text!r}: the delay must be >= 0 s")
+            raise RunError.of(BAD_INJECTION, f"--inject {text!r}: the delay must be >= 0 s")
         inj = Injection(fault.strip(), state.strip(), delay)
     if inj.fault not in INJECTABLE:
-        raise RunError(f"--inject {str(inj)!r}: cannot inject {inj.fault!r}; the faults are "
-                       f"{', '.join(INJECTABLE)}")
+        raise RunError.of(BAD_INJECTION, f"--inject {str(inj)!r}: cannot inject {inj.fault!r}",
+                          hint=f"the faults are {', '.join(INJECTABLE)}")
     names = list(states)
     if names and inj.state not in names:
         from mpc.diagnostics import did_you_mean
 
         hint = did_you_mean(inj.state, names) or f"the states are {', '.join(names)}"
-        raise RunError(f"--inject {str(inj)!r}: the task has no state {inj.state!r} to inject "
-                       f"into ({hint})")
+        raise RunError.of(BAD_INJECTION, f"--inject {str(inj)!r}: the task has no state "
+                          f"{inj.state!r} to inject into", hint=hint)
     return inj
 
 
@@ -354,7 +355,7 @@ def _verify_bundle(data: Any) -> dict[str, Any]:
     try:
         bundle_io.verify(data)
     except bundle_io.BundleError as err:
-        raise RunError(str(err)) from None
+        raise RunError(err.diagnostics) from None
     return data
 
 
@@ -371,20 +372,21 @@ def _make_robot(world: World, description: Mapping[str, Any], base: Path) -> Any
     model = description["model"]
     path = _model_path(description, base)
     if path is not None and not path.is_file():
-        raise RunError(f"the model of embodiment '{description.get('name')}' is missing: "
-                       f"{path} (reinstall mpc, or pass the embodiments directory)")
+        raise RunError.of(ROBOT_MISMATCH, f"the model of embodiment '{description.get('name')}' is "
+                          f"missing: {path}", hint="reinstall mpc, or pass the embodiments directory")
     expected = model.get("sha256")
     if expected and path is not None:
         actual = hashlib.sha256(path.read_bytes()).hexdigest()
         if actual != expected:
-            raise RunError(f"the model {path.name} of embodiment '{description.get('name')}' "
-                           f"differs from the one the bundle was compiled for (sha256 {actual[:12]}"
-                           f"... != {str(expected)[:12]}...); recompile the task")
+            raise RunError.of(ROBOT_MISMATCH, f"the model {path.name} of embodiment "
+                              f"'{description.get('name')}' differs from the one the bundle was "
+                              f"compiled for (sha256 {actual[:12]}... != {str(expected)[:12]}...)",
+                              hint="recompile the task")
     try:
         return Robot(world, description, base_dir=base)
     except (KeyError, ValueError, pb.error) as err:
-        raise RunError(f"cannot build the robot '{description.get('name')}' from the bundle: "
-                       f"{err.args[0] if err.args else err}") from None
+        raise RunError.of(ROBOT_MISMATCH, f"cannot build the robot '{description.get('name')}' from "
+                          f"the bundle: {err.args[0] if err.args else err}") from None
 
 
 def _add_noise(robot: Any, noise: Mapping[str, float]) -> None:
@@ -416,12 +418,13 @@ def _tracked(world: World, scene: Mapping[str, Any]) -> list[str]:
 def _check_options(seed: Any, max_time: Any, gui: bool) -> None:
     if gui and sys.platform.startswith("linux") and not (
             os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
-        raise RunError("--gui needs a display (no DISPLAY is set); run without --gui, or "
-                       "record a GIF with --record")
+        raise RunError.of(NO_DISPLAY, "--gui needs a display (no DISPLAY is set)",
+                          hint="run without --gui, or record a GIF with --record")
     if not isinstance(seed, int) or isinstance(seed, bool) or seed < 0:
-        raise RunError(f"the seed must be a whole number >= 0, not {seed!r}")
+        raise RunError.of(BAD_RUN_OPTION, f"the seed must be a whole number >= 0, not {seed!r}")
     if not isinstance(max_time, int | float) or not math.isfinite(max_time) or max_time <= 0:
-        raise RunError(f"the maximum time must be a positive number of seconds, not {max_time!r}")
+        raise RunError.of(BAD_RUN_OPTION, "the maximum time must be a positive number of seconds, "
+                          f"not {max_time!r}")
 
 
 def _injections(fsm: Mapping[str, Any],
@@ -438,7 +441,7 @@ def _world_scene(asm: Mapping[str, Any], scene: Any, noise: Any,
         world_scene, source = scenes.resolve(asm, scene)
         levels = scenes.noise_of(world_scene, noise)
     except scenes.SceneError as err:
-        raise RunError(str(err)) from None
+        raise RunError(err.diagnostics) from None
     return scenes.perturb(world_scene, levels, seed), source, levels
 
 
@@ -463,8 +466,8 @@ def _setup(world: World, data: Mapping[str, Any], world_scene: Mapping[str, Any]
     try:
         execution.check()
     except (KeyError, ValueError) as err:
-        raise RunError(f"the bundle does not fit its robot: "
-                       f"{err.args[0] if err.args else err}") from None
+        raise RunError.of(ROBOT_MISMATCH, "the bundle does not fit its robot: "
+                          f"{err.args[0] if err.args else err}") from None
     return execution
 
 

@@ -44,6 +44,21 @@ import yaml
 
 from mpc import schema
 from mpc.asm.defaults import environment_or_default
+from mpc.diagnostics import (
+    BAD_NOISE,
+    NO_FILE,
+    SCENE_DUPLICATE,
+    SCENE_IS_TASK,
+    SCENE_SCHEMA,
+    SCENE_SYNTAX,
+    SCENE_TOO_LARGE,
+    SCENE_UNREADABLE,
+    UNKNOWN_MESH,
+    Code,
+    Diagnostic,
+    DiagnosticError,
+    Span,
+)
 
 MESH_ALIASES = {
     "mug": "objects/mug.urdf",
@@ -58,8 +73,36 @@ DEFAULT_CAMERA: dict[str, Any] = {"distance": 1.2, "yaw": 140.0, "pitch": -30.0,
 MAX_BYTES = 1 << 20
 
 
-class SceneError(ValueError):
-    """A scene that cannot be used; the message says what is wrong and where."""
+class SceneError(DiagnosticError):
+    """A scene that cannot be used; its diagnostics say what is wrong and where."""
+
+
+class _Where:
+    """Spans in a scene: key paths to line and column when it came from a file, else none (the
+    message then names where the scene came from, e.g. "asm environment")."""
+
+    def __init__(self, name: str, raw: bytes | None = None) -> None:
+        from mpc.lower.embodiment import line_table
+
+        self.name, self.is_file = name, raw is not None
+        self.lines = line_table(raw) if raw is not None else {}
+
+    def span(self, path: tuple[Any, ...] = ()) -> Span:
+        if not self.is_file:
+            return NO_FILE
+        while path and path not in self.lines:
+            path = path[:-1]
+        line, col = self.lines.get(path, (0, 0))
+        return Span(self.name, line, col)
+
+    def diagnostic(self, code: Code, message: str, path: tuple[Any, ...] = (),
+                   hint: str | None = None) -> Diagnostic:
+        text = message if self.is_file else f"{self.name}: {message}"
+        return Diagnostic(code, text, self.span(path), hint)
+
+    def error(self, code: Code, message: str, path: tuple[Any, ...] = (),
+              hint: str | None = None) -> SceneError:
+        return SceneError(self.diagnostic(code, message, path, hint))
 
 
 def _data_path() -> Path:
@@ -75,11 +118,12 @@ def mesh_path(mesh: str) -> str:
     if match:
         name = f"random_urdfs/{match.group(1)}/{match.group(1)}.urdf"
     if ".." in Path(name).parts or Path(name).is_absolute():
-        raise SceneError(f"mesh {mesh!r}: give a path inside pybullet_data")
+        raise SceneError.of(UNKNOWN_MESH, f"mesh {mesh!r}: give a path inside pybullet_data")
     path = _data_path() / name
     if path.suffix != ".urdf" or not path.is_file():
-        raise SceneError(f"mesh {mesh!r}: no URDF {name!r} in pybullet_data (aliases: "
-                         f"{', '.join(MESH_ALIASES)}, random_urdfs/000 .. random_urdfs/999)")
+        raise SceneError.of(UNKNOWN_MESH, f"mesh {mesh!r}: no URDF {name!r} in pybullet_data",
+                            hint=f"the aliases are {', '.join(MESH_ALIASES)}, "
+                                 "random_urdfs/000 .. random_urdfs/999")
     return str(path)
 
 
@@ -88,57 +132,72 @@ def _validator() -> Any:
     return schema.validator("scene")
 
 
-def validate(data: Any, name: str = "<scene>") -> dict[str, Any]:
-    """The scene mapping if `data` is a valid scene; SceneError listing every problem."""
+def validate(data: Any, name: str = "<scene>", *, where: _Where | None = None) -> dict[str, Any]:
+    """The scene mapping if `data` is a valid scene; SceneError with a diagnostic per problem."""
+    where = where or _Where(name)
     if data is None:
         data = {}
     if not isinstance(data, Mapping):
-        raise SceneError(f"{name}: a scene is a mapping (surface, objects, obstacles, camera, "
-                         f"noise), not a {type(data).__name__}")
+        raise where.error(SCENE_SCHEMA, "a scene is a mapping (surface, objects, obstacles, camera, "
+                          f"noise), not a {type(data).__name__}")
     if "statemachine" in data:
-        raise SceneError(f"{name}: this is a task (ASM) file, not a scene; its environment is "
-                         "used anyway when you run the task without --scene")
+        raise where.error(SCENE_IS_TASK, "this is a task (ASM) file, not a scene",
+                          hint="run the task without --scene: its environment is used")
     errors = sorted(_validator().iter_errors(data), key=lambda e: [str(p) for p in e.path])
     if errors:
-        lines = [f"{name}: {'/'.join(str(p) for p in e.absolute_path) or 'top level'}: "
-                 f"{e.message}" for e in errors[:10]]
-        more = f"\n... and {len(errors) - 10} more" if len(errors) > 10 else ""
-        raise SceneError("\n".join(lines) + more + "\n(see schemas/scene.schema.json)")
-    names = [o["name"] for o in [*data.get("objects", []), *data.get("obstacles", [])]]
-    duplicates = sorted({n for n in names if names.count(n) > 1})
-    if duplicates:
-        raise SceneError(f"{name}: the name {duplicates[0]!r} is used twice; objects and "
-                         "obstacles need distinct names")
+        raise SceneError([where.diagnostic(
+            SCENE_SCHEMA, f"{'/'.join(str(p) for p in e.absolute_path) or 'top level'}: {e.message}",
+            tuple(e.absolute_path), "see schemas/scene.schema.json") for e in errors])
+    items = [(("objects", i), o) for i, o in enumerate(data.get("objects", []))]
+    items += [(("obstacles", i), o) for i, o in enumerate(data.get("obstacles", []))]
+    seen: set[str] = set()
+    for path, item in items:
+        if item["name"] in seen:
+            raise where.error(SCENE_DUPLICATE, f"the name {item['name']!r} is used twice",
+                              (*path, "name"), "objects and obstacles need distinct names")
+        seen.add(item["name"])
     out = dict(data)
-    try:
-        out["objects"] = [_resolve_mesh(o) for o in data.get("objects", [])]
-        out["obstacles"] = [_resolve_mesh(o) for o in data.get("obstacles", [])]
-    except SceneError as err:
-        raise SceneError(f"{name}: {err}") from None
+    out["objects"] = [_resolve_mesh(o, ("objects", i), where)
+                      for i, o in enumerate(data.get("objects", []))]
+    out["obstacles"] = [_resolve_mesh(o, ("obstacles", i), where)
+                        for i, o in enumerate(data.get("obstacles", []))]
     return out
 
 
-def _resolve_mesh(spec: Mapping[str, Any]) -> dict[str, Any]:
+def _resolve_mesh(spec: Mapping[str, Any], path: tuple[Any, ...], where: _Where) -> dict[str, Any]:
     out = dict(spec)
     if out.get("shape") == "mesh":
-        out["mesh"] = mesh_path(str(out["mesh"]))
+        try:
+            out["mesh"] = mesh_path(str(out["mesh"]))
+        except SceneError as err:
+            d = err.diagnostics[0]
+            raise where.error(d.code, f"{'/'.join(map(str, path))}/mesh: {d.message}",
+                              (*path, "mesh"), d.hint) from None
     return out
 
 
 def load(path: str | Path) -> dict[str, Any]:
     """Read and validate a scene file."""
-    file = Path(path)
+    file, whole = Path(path), Span.of_file(path)
     try:
         raw = file.read_bytes()
     except OSError as err:
-        raise SceneError(f"{path}: cannot read the scene file: {err.strerror}") from err
+        raise SceneError.of(SCENE_UNREADABLE, f"cannot read the scene file: {err.strerror}",
+                            whole) from err
     if len(raw) > MAX_BYTES:
-        raise SceneError(f"{path}: the scene file is larger than {MAX_BYTES} bytes")
+        raise SceneError.of(SCENE_TOO_LARGE, f"the scene file is larger than {MAX_BYTES:,} bytes",
+                            whole)
     try:
         data = yaml.safe_load(raw.decode("utf-8"))
-    except (UnicodeDecodeError, yaml.YAMLError) as err:
-        raise SceneError(f"{path}: not a readable YAML file: {err}") from err
-    return validate(data, file.name)
+    except UnicodeDecodeError as err:
+        raise SceneError.of(SCENE_SYNTAX, f"not a readable YAML file: not UTF-8 ({err.reason})",
+                            whole, "save the file as UTF-8") from err
+    except yaml.YAMLError as err:
+        mark = getattr(err, "problem_mark", None)
+        span = Span(str(path), mark.line + 1, mark.column + 1) if mark is not None else whole
+        problem = getattr(err, "problem", None) or str(err)
+        raise SceneError.of(SCENE_SYNTAX, f"not a readable YAML file: {problem}", span) from err
+    return validate(data, str(path), where=_Where(str(path), raw))
 
 
 def resolve(asm_data: Mapping[str, Any],
@@ -162,13 +221,14 @@ def noise_of(scene: Mapping[str, Any], override: Mapping[str, Any] | float | Non
     if override is None:
         return levels
     if not isinstance(override, Mapping):
-        raise SceneError(f"noise must be a mapping of {', '.join(NOISE_KEYS)}")
+        raise SceneError.of(BAD_NOISE, f"noise must be a mapping of {', '.join(NOISE_KEYS)}")
     unknown = sorted(set(override) - set(NOISE_KEYS))
     if unknown:
-        raise SceneError(f"unknown noise {unknown[0]!r}; the noise keys are {', '.join(NOISE_KEYS)}")
+        raise SceneError.of(BAD_NOISE, f"unknown noise {unknown[0]!r}",
+                            hint=f"the noise keys are {', '.join(NOISE_KEYS)}")
     for key, value in override.items():
         if not isinstance(value, int | float) or value < 0:
-            raise SceneError(f"noise {key} must be a number >= 0, not {value!r}")
+            raise SceneError.of(BAD_NOISE, f"noise {key} must be a number >= 0, not {value!r}")
         levels[key] = float(value)
     return levels
 

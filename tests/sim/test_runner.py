@@ -140,8 +140,10 @@ def test_injection_parses_state_and_delay() -> None:
 
 
 def test_unknown_injection_state_suggests_one() -> None:
-    with pytest.raises(RunError, match="did you mean"):
+    with pytest.raises(RunError, match="no state 'lift_objct'") as info:
         run(compiled("grasp_and_lift.xml", "panda"), inject=["grasp_lost@lift_objct"])
+    assert info.value.diagnostics[0].hint == "did you mean 'lift_object'?"
+    assert info.value.diagnostics[0].code.name == "bad-injection"
 
 
 # --- determinism and limits -------------------------------------------------------------------
@@ -243,7 +245,9 @@ def test_bad_scenes_are_run_errors(tmp_path: Path, data: Any, message: str) -> N
     path.write_text(yaml.safe_dump(data))
     with pytest.raises(RunError, match=message) as info:
         run(compiled("grasp_and_lift.xml", "panda"), scene=path)
-    assert str(info.value).startswith("bad.yaml: ")
+    span = info.value.diagnostics[0].span  # the scene file, at the key when there is one
+    assert span.file == str(path)
+    assert span.has_position
 
 
 def test_unreadable_scene_file_is_a_run_error(tmp_path: Path) -> None:
