@@ -186,6 +186,18 @@ def _compile(asm: Any, target: str, rep: Reporter) -> dict[str, Any]:
     return bundle
 
 
+def _write(out: Path, text: str) -> None:
+    """Write a bundle or trace whole or not at all; a DiagnosticError when that is impossible."""
+    from mpc.diagnostics import BUNDLE_WRITE, DiagnosticError, Span
+    from mpc.fileio import write_atomic
+
+    try:
+        write_atomic(out, text)
+    except OSError as e:
+        raise DiagnosticError.of(BUNDLE_WRITE, f"cannot write the file: {e.strerror or e}",
+                                 Span.of_file(out)) from e
+
+
 # --- compile ------------------------------------------------------------------------------
 @cli.command("compile")
 @click.argument("file", type=click.Path(exists=True, dir_okay=False))
@@ -202,7 +214,7 @@ def compile_cmd(file: str, target: str, output: str | None, rep: Reporter) -> No
     asm = _front_end(file, rep)
     bundle = _compile(asm, target, rep)
     out = Path(output) if output else Path(f"{Path(file).stem}.{bundle['target']}.bundle.json")
-    bundles.write_atomic(out, bundles.dumps(bundle))
+    _write(out, bundles.dumps(bundle))
     states, transitions = len(bundle["fsm"]["states"]), len(bundle["fsm"]["transitions"])
     rep.say(f"wrote {out} ({bundle['target']}: {states} states, {transitions} transitions)")
 
@@ -319,7 +331,7 @@ def run(file: str, target: str | None, seed: int, scene: str | None, max_time: f
     trace = run_bundle(bundle, seed=seed, scene=scene, max_time=max_time, inject=inject,
                        record=record, gui=gui)
     if trace_out:
-        bundles.write_atomic(trace_out, json.dumps(trace, indent=2, sort_keys=True) + "\n")
+        _write(Path(trace_out), json.dumps(trace, indent=2, sort_keys=True) + "\n")
     rep.result(trace, trace_text(trace).rstrip("\n"), sort_keys=True)
     for path, what in ((trace_out, "trace"), (record, "recording")):
         if path:

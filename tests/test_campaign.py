@@ -48,7 +48,7 @@ def test_keys_and_seeds_come_from_the_trial_not_the_order() -> None:
     assert trial_seed(0, "fake/a/obj/0") == trial_seed(0, "fake/a/obj/0")
     assert trial_seed(0, "fake/a/obj/0") != trial_seed(1, "fake/a/obj/0")
     assert trial_seed(0, "fake/a/obj/0") != trial_seed(0, "fake/a/obj/1")
-    with pytest.raises(CampaignError, match="two trials"):
+    with pytest.raises(ValueError, match="two trials"):
         run_campaign(Path("unused"), [t, t], fake_trial, backend="inline")
 
 
@@ -119,7 +119,7 @@ def test_another_campaign_in_the_same_out_is_refused(tmp_path: Path) -> None:
     run_campaign(tmp_path, trials(), fake_trial, seed=1, backend="inline")
     with pytest.raises(CampaignError, match="seed=1"):
         run_campaign(tmp_path, trials(), fake_trial, seed=2, backend="inline")
-    with pytest.raises(CampaignError, match="unknown backend"):
+    with pytest.raises(ValueError, match="unknown backend"):
         run_campaign(tmp_path, trials(), fake_trial, seed=1, backend="dask")
 
 

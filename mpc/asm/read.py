@@ -38,7 +38,7 @@ def parse(source: Source) -> tuple[dict[str, Any] | None, SpanTable, list[Diagno
         return read_yaml(source)
     hint = "name the file .xml or .yaml"
     return None, SpanTable(source.file), [Diagnostic(UNKNOWN_FORMAT, "empty or unknown format",
-                                                      Span(source.file), hint)]
+                                                      Span.of_file(source.file), hint)]
 
 
 def read_bytes(raw: bytes, file: str, max_bytes: int = MAX_BYTES) -> tuple[Asm | None, list[Diagnostic]]:
@@ -62,7 +62,7 @@ def load(path: str | FsPath, max_bytes: int = MAX_BYTES) -> tuple[Asm | None, li
         with open(path, "rb") as fh:
             raw = fh.read(max_bytes + 1)
     except OSError as err:
-        return None, [Diagnostic(UNREADABLE, f"cannot read the file: {err.strerror}", Span(file))]
+        return None, [Diagnostic(UNREADABLE, f"cannot read the file: {err.strerror}", Span.of_file(file))]
     return read_bytes(raw, file, max_bytes)
 
 

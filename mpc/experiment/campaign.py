@@ -23,7 +23,7 @@ from typing import Any
 
 import numpy as np
 
-from mpc.diagnostics import BAD_BACKEND, CAMPAIGN_KEYS, CAMPAIGN_MISMATCH, DiagnosticError, Span
+from mpc.diagnostics import CAMPAIGN_MISMATCH, USAGE, DiagnosticError, Span
 from mpc.fileio import write_atomic
 
 __all__ = [
@@ -47,7 +47,8 @@ KEY_FIELDS = ("experiment", "condition", "object", "index")
 
 
 class CampaignError(DiagnosticError):
-    """The campaign cannot run as asked (bad backend, OUT belongs to another campaign)."""
+    """The campaign cannot run as asked (Ray missing, OUT belongs to another campaign); a bad
+    trial list or backend name is a bug of the caller (ValueError)."""
 
 
 # -- keys and seeds ------------------------------------------------------------------------
@@ -70,7 +71,7 @@ def _prepare(trials: Iterable[Mapping[str, Any]], seed: int) -> list[dict[str, A
     for t in trials:
         key = key_of(t)
         if key in seen:
-            raise CampaignError.of(CAMPAIGN_KEYS, f"two trials have the key {key!r}")
+            raise ValueError(f"two trials have the key {key!r}")  # a bug in the experiment
         seen.add(key)
         out.append({**t, "key": key, "seed": trial_seed(seed, key)})
     return out
@@ -176,8 +177,7 @@ def _backend_iter(backend: str, fn: TrialFn, todo: Sequence[dict[str, Any]],
     elif backend == "ray":
         yield from _ray_iter(fn, todo, workers, address)
     else:
-        raise CampaignError.of(BAD_BACKEND, f"unknown backend {backend!r}",
-                               hint=f"choose one of {', '.join(BACKENDS)}")
+        raise ValueError(f"unknown backend {backend!r}; choose one of {', '.join(BACKENDS)}")
 
 
 def _process_iter(fn: TrialFn, todo: Sequence[dict[str, Any]],
@@ -204,7 +204,7 @@ def _ray_iter(fn: TrialFn, todo: Sequence[dict[str, Any]], workers: int | None,
     try:
         import ray
     except ImportError as exc:
-        raise CampaignError.of(BAD_BACKEND, "the ray backend needs Ray",
+        raise CampaignError.of(USAGE, "the ray backend needs Ray",
                                hint="pip install 'mpc[ray]'") from exc
     started = not ray.is_initialized()
     if started:
@@ -245,8 +245,7 @@ def run_campaign(
     this run has finished). Errors inside a trial are recorded (`result.error`) and retried
     when the campaign is resumed; other records are kept."""
     if backend not in BACKENDS:
-        raise CampaignError.of(BAD_BACKEND, f"unknown backend {backend!r}",
-                               hint=f"choose one of {', '.join(BACKENDS)}")
+        raise ValueError(f"unknown backend {backend!r}; choose one of {', '.join(BACKENDS)}")
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     prepared = _prepare(trials, seed)

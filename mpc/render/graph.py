@@ -12,7 +12,7 @@ from dataclasses import dataclass, replace
 from pathlib import PurePath
 from typing import Any
 
-from mpc.diagnostics import BAD_TRACE, NOT_DRAWABLE, DiagnosticError
+from mpc.diagnostics import BAD_TRACE, NOT_A_BUNDLE, DiagnosticError
 
 PRIMITIVES = ("move", "transport", "place", "push", "grasp", "release", "slide")
 TERMINALS = ("success", "failure")
@@ -109,7 +109,7 @@ def data_kind(data: Any) -> str:
             return "bundle"
         if isinstance(data.get("states"), list):
             return "asm"
-    raise RenderError.of(NOT_DRAWABLE,
+    raise RenderError.of(NOT_A_BUNDLE,
         "cannot draw this data: expected a canonical ASM (a mapping with 'states') "
         "or a bundle (a mapping with 'fsm')"
     )

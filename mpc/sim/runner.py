@@ -372,8 +372,9 @@ def _make_robot(world: World, description: Mapping[str, Any], base: Path) -> Any
     model = description["model"]
     path = _model_path(description, base)
     if path is not None and not path.is_file():
-        raise RunError.of(ROBOT_MISMATCH, f"the model of embodiment '{description.get('name')}' is "
-                          f"missing: {path}", hint="reinstall mpc, or pass the embodiments directory")
+        raise RunError.of(ROBOT_MISMATCH, f"the model {model['urdf']!r} of embodiment "
+                          f"'{description.get('name')}' is missing",
+                          hint="reinstall mpc, or pass the embodiments directory")
     expected = model.get("sha256")
     if expected and path is not None:
         actual = hashlib.sha256(path.read_bytes()).hexdigest()

@@ -45,7 +45,7 @@ import yaml
 from mpc import schema
 from mpc.asm.defaults import environment_or_default
 from mpc.diagnostics import (
-    BAD_NOISE,
+    BAD_RUN_OPTION,
     NO_FILE,
     SCENE_DUPLICATE,
     SCENE_IS_TASK,
@@ -221,14 +221,14 @@ def noise_of(scene: Mapping[str, Any], override: Mapping[str, Any] | float | Non
     if override is None:
         return levels
     if not isinstance(override, Mapping):
-        raise SceneError.of(BAD_NOISE, f"noise must be a mapping of {', '.join(NOISE_KEYS)}")
+        raise SceneError.of(BAD_RUN_OPTION, f"noise must be a mapping of {', '.join(NOISE_KEYS)}")
     unknown = sorted(set(override) - set(NOISE_KEYS))
     if unknown:
-        raise SceneError.of(BAD_NOISE, f"unknown noise {unknown[0]!r}",
+        raise SceneError.of(BAD_RUN_OPTION, f"unknown noise {unknown[0]!r}",
                             hint=f"the noise keys are {', '.join(NOISE_KEYS)}")
     for key, value in override.items():
         if not isinstance(value, int | float) or value < 0:
-            raise SceneError.of(BAD_NOISE, f"noise {key} must be a number >= 0, not {value!r}")
+            raise SceneError.of(BAD_RUN_OPTION, f"noise {key} must be a number >= 0, not {value!r}")
         levels[key] = float(value)
     return levels
 

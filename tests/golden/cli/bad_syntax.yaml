@@ -1,0 +1,2 @@
+name: melfa
+sensors: [unclosed

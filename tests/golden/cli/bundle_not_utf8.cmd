@@ -1,0 +1,1 @@
+mpc render latin1.bundle.json -o out.dot

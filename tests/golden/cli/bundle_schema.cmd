@@ -1,0 +1,1 @@
+mpc run schema.bundle.json

@@ -1,0 +1,1 @@
+mpc run tampered.bundle.json

@@ -1,0 +1,1 @@
+mpc run truncated.bundle.json --format json

@@ -1,0 +1,1 @@
+mpc run v2.bundle.json

@@ -1,0 +1,1 @@
+mpc compile task.xml --target robbie -o out.json

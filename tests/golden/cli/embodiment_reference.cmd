@@ -1,0 +1,1 @@
+mpc explain --target bad_reference.yaml --format json

@@ -1,0 +1,1 @@
+mpc explain --target bad_syntax.yaml

@@ -1,0 +1,1 @@
+mpc render other.json -o out.dot --format json

@@ -1,0 +1,1 @@
+mpc compile far.xml -t melfa -o out.json --format json

@@ -1,0 +1,3 @@
+# no graphviz on the PATH
+env PATH=
+mpc render task.xml -o out.svg

@@ -1,0 +1,1 @@
+mpc render task.xml -o nodir/out.dot

@@ -1,0 +1,1 @@
+mpc run good.bundle.json --inject grasp_lost@lift_objct

@@ -1,0 +1,1 @@
+mpc run task.xml

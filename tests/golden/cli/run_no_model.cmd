@@ -1,0 +1,1 @@
+mpc run no_model.bundle.json

@@ -1,0 +1,1 @@
+mpc run good.bundle.json --seed -1 --format json

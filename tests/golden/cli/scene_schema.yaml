@@ -1,0 +1,5 @@
+surface:
+  size: [1.0]
+objects:
+  - name: b
+    shape: box

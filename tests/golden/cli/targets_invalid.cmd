@@ -1,0 +1,2 @@
+# targets --task prints the diagnostics of an invalid ASM
+mpc targets --task invalid.xml

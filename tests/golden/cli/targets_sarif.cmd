@@ -1,0 +1,1 @@
+mpc targets --task invalid.xml --format sarif

@@ -1,0 +1,1 @@
+mpc validate invalid.xml task.xml --format sarif

@@ -1,0 +1,4 @@
+statemachine:
+  name: nothing_to_do
+  states: []
+  transitions: []

@@ -1,0 +1,4 @@
+<statemachine name="schema">
+  <state type="move"><movement>free</movement></state>
+  <state name="done" type="success"/>
+</statemachine>
