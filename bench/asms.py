@@ -21,3 +21,12 @@ def chain(n: int) -> dict[str, Any]:
         transitions.append({"origin": f"m{i}", "destination": "failed",
                             "events": [{"type": "timeout", "duration": 10.0}]})
     return {"name": f"chain{n}", "initial": "m0", "states": states, "transitions": transitions}
+
+
+def warning_chain(n: int) -> dict[str, Any]:
+    """`chain(n)` with the timeout kept on the first state only: every other move state draws
+    a warning (MPC501, no failure exit), so the file has n - 1 diagnostics to print."""
+    data = chain(n)
+    data["transitions"] = [t for t in data["transitions"]
+                           if t["destination"] != "failed" or t["origin"] == "m0"]
+    return {**data, "name": f"warnings{n}"}
