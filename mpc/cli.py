@@ -325,8 +325,8 @@ def run(file: str, target: str | None, seed: int, scene: str | None, max_time: f
                                  Span.of_file(file), "add --target NAME, or compile it first")
     else:
         bundle = _compile(_front_end(file, rep), target, rep)
-    from mpc.sim.runner import run as run_bundle
-    from mpc.sim.runner import trace_text
+    from mpc.sim.execution.runner import run as run_bundle
+    from mpc.sim.execution.runner import trace_text
 
     trace = run_bundle(bundle, seed=seed, scene=scene, max_time=max_time, inject=inject,
                        record=record, gui=gui)

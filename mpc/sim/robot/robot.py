@@ -12,8 +12,8 @@ from typing import Any
 import numpy as np
 
 from mpc.resources import data_dir
-from mpc.sim.hands import make_hand
-from mpc.sim.kinematics import (  # re-exported: controllers use them through robot
+from mpc.sim.robot.hands import make_hand
+from mpc.sim.robot.kinematics import (  # re-exported: controllers use them through robot
     Chain,
     quat_conjugate,
     quat_multiply,
@@ -21,8 +21,8 @@ from mpc.sim.kinematics import (  # re-exported: controllers use them through ro
     quat_to_matrix,
     rotation_error,
 )
-from mpc.sim.sensors import TactilePads, WristFT
-from mpc.sim.world import World, _quiet_stdout, pb, pybullet_data, quat_from_degrees
+from mpc.sim.robot.sensors import TactilePads, WristFT
+from mpc.sim.world.world import World, _quiet_stdout, pb, pybullet_data, quat_from_degrees
 
 __all__ = ["Robot", "quat_conjugate", "quat_multiply", "quat_slerp", "quat_to_matrix",
            "resolve_urdf", "rotation_error"]
@@ -65,6 +65,8 @@ def resolve_urdf(urdf: str, base_dir: Path) -> str:
 class Robot:
     """An arm + hand from an embodiment description, placed at its task-frame base pose.
 
+    Hands and sensors see it as a `RobotModel` (mpc.sim.robot.interface).
+
     Readings (joints, tool pose, wrist F/T, pads) are taken lazily, at most once per physics
     tick; commands go straight to pybullet's joint motors and persist until replaced.
     """
@@ -77,6 +79,7 @@ class Robot:
         seed: int | None = None,
     ) -> None:
         self.world = world
+        self.clock = world  # the clock hands and sensors see (RobotModel)
         self.client = world.fast  # the BulletClient's API, bound once per function
         self.description = description
         self.name = str(description.get("name", "robot"))

@@ -106,7 +106,7 @@ class _Where:
 
 
 def _data_path() -> Path:
-    from mpc.sim.world import pybullet_data
+    from mpc.sim.world.world import pybullet_data
 
     return Path(pybullet_data.getDataPath())
 
