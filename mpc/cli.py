@@ -264,16 +264,10 @@ def _is_bundle(file: str) -> bool:
 
 
 def _read_trace(file: str) -> Any:
-    from mpc.diagnostics import BAD_TRACE, DiagnosticError, Span
+    """A run's trace, read by the strict loader (a DiagnosticError when it cannot be)."""
+    from mpc.strictload import MAX_TRACE_BYTES, load_json, read_bounded
 
-    try:
-        return json.loads(Path(file).read_text(encoding="utf-8"))
-    except json.JSONDecodeError as e:
-        raise DiagnosticError.of(BAD_TRACE, f"not a trace file: {e.msg}", Span(file, e.lineno, e.colno),
-                                 "give the file `mpc run --trace` wrote") from e
-    except (OSError, UnicodeDecodeError) as e:
-        raise DiagnosticError.of(BAD_TRACE, f"not a trace file: {e}", Span.of_file(file),
-                                 "give the file `mpc run --trace` wrote") from e
+    return load_json(read_bounded(file, MAX_TRACE_BYTES, "trace file"), file).data
 
 
 @cli.command()

@@ -366,7 +366,7 @@ def test_description_cross_references() -> None:
     broken["primitives"]["grasp"]["controller"] = "gripper"
     broken["hand"]["fallbacks"]["hook"] = "spherical"
     _, diags = parse_embodiment(yaml.safe_dump(broken).encode(), "m.yaml")
-    assert codes(diags) == ["MPC310", "MPC310"]
+    assert codes(diags) == ["MPC309", "MPC309"]  # embodiment-reference
     text = " ".join(d.message for d in diags)
     assert "'gripper'" in text and "'spherical'" in text
 
@@ -379,7 +379,7 @@ def test_finger_cross_references() -> None:
     broken["hand"]["spread"]["joint"] = "wrist_joint"
     broken["hand"]["opposition"][0]["sides"][0] = ["F4"]
     _, diags = parse_embodiment(yaml.safe_dump(broken).encode(), "u.yaml")
-    assert codes(diags) == ["MPC307"] * 4
+    assert codes(diags) == ["MPC309"] * 4  # embodiment-reference
     text = " ".join(d.message for d in diags)
     for name in ("finger9_proximal_joint", "finger2_knuckle", "wrist_joint", "'F4'"):
         assert name in text
@@ -390,8 +390,8 @@ def test_finger_cross_references() -> None:
 
 def test_not_yaml() -> None:
     _, diags = parse_embodiment(b"name: [unclosed", "x.yaml")
-    assert codes(diags) == ["MPC309"]
-    assert (diags[0].span.line, diags[0].span.col) == (1, 16)  # where the YAML parser stopped
+    assert codes(diags) == ["MPC004"]  # the strict loader's yaml-syntax, as for every YAML file
+    assert diags[0].span.file == "x.yaml" and diags[0].span.has_position  # where the parser stopped
 
 
 # --- hooks, portability, determinism -----------------------------------------------------------

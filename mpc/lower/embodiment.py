@@ -9,13 +9,10 @@ from functools import cached_property
 from pathlib import Path
 from typing import Any
 
-import yaml
-
 from mpc import schema
 from mpc.diagnostics import (
     BAD_EMBODIMENT,
     EMBODIMENT_REFERENCE,
-    EMBODIMENT_SYNTAX,
     NO_FILE,
     UNKNOWN_TARGET,
     Code,
@@ -25,6 +22,7 @@ from mpc.diagnostics import (
     did_you_mean,
 )
 from mpc.resources import data_dir
+from mpc.strictload import MAX_DESCRIPTION_BYTES, SpanTable, load_yaml, read_bounded
 
 # Capabilities every embodiment has; the rest are the keys of its `sensors` section.
 BASE_CAPABILITIES = ("arm", "hand", "clock")
@@ -105,10 +103,9 @@ def load_embodiment(
     if path is None:
         return None, [_unknown(target, where)]
     try:
-        raw = path.read_bytes()
-    except OSError as err:
-        return None, [Diagnostic(UNKNOWN_TARGET, f"cannot read the description: {err.strerror}",
-                                 Span.of_file(shown))]
+        raw = read_bounded(path, MAX_DESCRIPTION_BYTES, "embodiment description")
+    except DiagnosticError as err:
+        return None, list(err.diagnostics)
     return parse_embodiment(raw, shown)
 
 
@@ -121,16 +118,14 @@ def require(target: str) -> Embodiment:
 
 
 def parse_embodiment(raw: bytes, file: str) -> tuple[Embodiment | None, list[Diagnostic]]:
-    """Validate description bytes: YAML, then the schema, then cross references."""
+    """Validate description bytes: strict YAML (mpc.strictload), then the schema, then cross
+    references; each problem at the key it concerns."""
     try:
-        data = yaml.safe_load(raw.decode("utf-8"))
-    except UnicodeDecodeError as err:
-        return None, [Diagnostic(EMBODIMENT_SYNTAX, f"not UTF-8: {err.reason}", Span.of_file(file),
-                                 "save the file as UTF-8")]
-    except yaml.YAMLError as err:
-        return None, [_syntax(file, err)]
-    lines = line_table(raw)
-    diags = [_at(file, lines, path, code, msg) for path, code, msg in _problems(data)]
+        loaded = load_yaml(raw, file)
+    except DiagnosticError as err:
+        return None, list(err.diagnostics)
+    data = loaded.data
+    diags = [_at(loaded.spans, path, code, msg) for path, code, msg in _problems(data)]
     if diags:
         return None, diags
     return Embodiment(data["name"], file, data, hashlib.sha256(raw).hexdigest()), []
@@ -149,13 +144,6 @@ def _unknown(target: str, span: Span) -> Diagnostic:
     names = list_embodiments()
     hint = did_you_mean(target, names) or f"the embodiments are {', '.join(names)}"
     return Diagnostic(UNKNOWN_TARGET, f"no embodiment '{target}'", span, hint)
-
-
-def _syntax(file: str, err: yaml.YAMLError) -> Diagnostic:
-    mark = getattr(err, "problem_mark", None)
-    span = Span(file, mark.line + 1, mark.column + 1) if mark is not None else Span.of_file(file)
-    problem = getattr(err, "problem", None) or str(err)
-    return Diagnostic(EMBODIMENT_SYNTAX, f"not readable YAML: {problem}", span)
 
 
 def _problems(data: Any) -> Iterator[tuple[tuple[Any, ...], Code, str]]:
@@ -213,33 +201,6 @@ def _finger_references(hand: Mapping[str, Any],
                         f"opposition names the finger '{name}', which is not in hand.fingers")
 
 
-def line_table(raw: bytes) -> dict[tuple[Any, ...], tuple[int, int]]:
-    """Line and column of every mapping key and sequence item, by JSON path."""
-    try:
-        root = yaml.compose(raw.decode("utf-8"))
-    except (UnicodeDecodeError, yaml.YAMLError):
-        return {}
-    table: dict[tuple[Any, ...], tuple[int, int]] = {}
-    stack: list[tuple[tuple[Any, ...], Any]] = [((), root)]
-    while stack:
-        path, node = stack.pop()
-        if node is None:
-            continue
-        table.setdefault(path, (node.start_mark.line + 1, node.start_mark.column + 1))
-        if isinstance(node, yaml.MappingNode):
-            for key, value in node.value:
-                table[(*path, key.value)] = (key.start_mark.line + 1, key.start_mark.column + 1)
-                stack.append(((*path, key.value), value))
-        elif isinstance(node, yaml.SequenceNode):
-            stack.extend(((*path, i), item) for i, item in enumerate(node.value))
-    return table
-
-
-def _at(file: str, lines: dict[tuple[Any, ...], tuple[int, int]], path: tuple[Any, ...],
-        code: Code, message: str) -> Diagnostic:
-    while path and path not in lines:
-        path = path[:-1]
-    line, col = lines.get(path, (1, 1))
+def _at(spans: SpanTable, path: tuple[Any, ...], code: Code, message: str) -> Diagnostic:
     where = "/".join(str(p) for p in path) or "the document"
-    return Diagnostic(code, f"invalid embodiment description at {where}: {message}",
-                      Span(file, line, col))
+    return Diagnostic(code, f"invalid embodiment description at {where}: {message}", spans.at(path))

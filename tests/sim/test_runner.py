@@ -254,8 +254,10 @@ def test_unreadable_scene_file_is_a_run_error(tmp_path: Path) -> None:
     with pytest.raises(RunError, match="cannot read the scene file"):
         run(compiled("grasp_and_lift.xml", "panda"), scene=tmp_path / "missing.yaml")
     (tmp_path / "bad.yaml").write_text("objects: [unclosed")
-    with pytest.raises(RunError, match="not a readable YAML file"):
+    with pytest.raises(RunError) as info:
         run(compiled("grasp_and_lift.xml", "panda"), scene=tmp_path / "bad.yaml")
+    assert info.value.diagnostics[0].code.name == "yaml-syntax"  # the strict loader's, at its mark
+    assert info.value.diagnostics[0].span.has_position
 
 
 # --- scenes and recording ---------------------------------------------------------------------

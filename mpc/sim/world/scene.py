@@ -40,7 +40,6 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import yaml
 
 from mpc import schema
 from mpc.asm.defaults import environment_or_default
@@ -50,15 +49,13 @@ from mpc.diagnostics import (
     SCENE_DUPLICATE,
     SCENE_IS_TASK,
     SCENE_SCHEMA,
-    SCENE_SYNTAX,
-    SCENE_TOO_LARGE,
-    SCENE_UNREADABLE,
     UNKNOWN_MESH,
     Code,
     Diagnostic,
     DiagnosticError,
     Span,
 )
+from mpc.strictload import MAX_DESCRIPTION_BYTES, SpanTable, load_yaml, read_bounded
 
 MESH_ALIASES = {
     "mug": "objects/mug.urdf",
@@ -70,7 +67,7 @@ _RANDOM = re.compile(r"^random_urdfs/(\d{3})$")
 NOISE_KEYS = ("object_position", "object_yaw", "force", "torque", "tactile")
 DEFAULT_CAMERA: dict[str, Any] = {"distance": 1.2, "yaw": 140.0, "pitch": -30.0, "width": 320,
                                   "height": 240, "fps": 10.0}
-MAX_BYTES = 1 << 20
+MAX_BYTES = MAX_DESCRIPTION_BYTES  # the limit and its reason: mpc/strictload.py
 
 
 class SceneError(DiagnosticError):
@@ -81,19 +78,11 @@ class _Where:
     """Spans in a scene: key paths to line and column when it came from a file, else none (the
     message then names where the scene came from, e.g. "asm environment")."""
 
-    def __init__(self, name: str, raw: bytes | None = None) -> None:
-        from mpc.lower.embodiment import line_table
-
-        self.name, self.is_file = name, raw is not None
-        self.lines = line_table(raw) if raw is not None else {}
+    def __init__(self, name: str, spans: SpanTable | None = None) -> None:
+        self.name, self.spans, self.is_file = name, spans, spans is not None
 
     def span(self, path: tuple[Any, ...] = ()) -> Span:
-        if not self.is_file:
-            return NO_FILE
-        while path and path not in self.lines:
-            path = path[:-1]
-        line, col = self.lines.get(path, (0, 0))
-        return Span(self.name, line, col)
+        return self.spans.at(path) if self.spans is not None else NO_FILE
 
     def diagnostic(self, code: Code, message: str, path: tuple[Any, ...] = (),
                    hint: str | None = None) -> Diagnostic:
@@ -178,26 +167,12 @@ def _resolve_mesh(spec: Mapping[str, Any], path: tuple[Any, ...], where: _Where)
 
 def load(path: str | Path) -> dict[str, Any]:
     """Read and validate a scene file."""
-    file, whole = Path(path), Span.of_file(path)
+    file = str(path)
     try:
-        raw = file.read_bytes()
-    except OSError as err:
-        raise SceneError.of(SCENE_UNREADABLE, f"cannot read the scene file: {err.strerror}",
-                            whole) from err
-    if len(raw) > MAX_BYTES:
-        raise SceneError.of(SCENE_TOO_LARGE, f"the scene file is larger than {MAX_BYTES:,} bytes",
-                            whole)
-    try:
-        data = yaml.safe_load(raw.decode("utf-8"))
-    except UnicodeDecodeError as err:
-        raise SceneError.of(SCENE_SYNTAX, f"not a readable YAML file: not UTF-8 ({err.reason})",
-                            whole, "save the file as UTF-8") from err
-    except yaml.YAMLError as err:
-        mark = getattr(err, "problem_mark", None)
-        span = Span(str(path), mark.line + 1, mark.column + 1) if mark is not None else whole
-        problem = getattr(err, "problem", None) or str(err)
-        raise SceneError.of(SCENE_SYNTAX, f"not a readable YAML file: {problem}", span) from err
-    return validate(data, str(path), where=_Where(str(path), raw))
+        loaded = load_yaml(read_bounded(file, MAX_BYTES, "scene file"), file)
+    except DiagnosticError as err:  # unreadable, too large, not UTF-8, not strict YAML
+        raise SceneError(err.diagnostics) from None
+    return validate(loaded.data, file, where=_Where(file, loaded.spans))
 
 
 def resolve(asm_data: Mapping[str, Any],

@@ -243,6 +243,19 @@ hand:
   joints:
   - finger_left_joint
   - finger_right_joint
+  fingers:
+    left:
+      joints:
+      - finger_left_joint
+      pad: pad_left
+    right:
+      joints:
+      - finger_right_joint
+      pad: pad_right
+  opposition:
+  - sides:
+    - - left
+    - - right
   shapes:
     open:
     - 0.034

@@ -226,6 +226,17 @@ hand:
   joints:
   - finger_left_joint
   - finger_right_joint
+  fingers:
+    left:
+      joints:
+      - finger_left_joint
+    right:
+      joints:
+      - finger_right_joint
+  opposition:
+  - sides:
+    - - left
+    - - right
   shapes:
     open:
     - 0.034

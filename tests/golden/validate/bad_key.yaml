@@ -1,0 +1,7 @@
+statemachine:
+  name: keys
+  ? [a, b]
+  : 1
+  states:
+    - {name: done, type: success}
+  transitions: []

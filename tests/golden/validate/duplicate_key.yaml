@@ -1,0 +1,6 @@
+statemachine:
+  name: twice
+  name: again
+  states:
+    - {name: done, type: success}
+  transitions: []
