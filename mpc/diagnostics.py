@@ -113,7 +113,7 @@ NO_FAILURE_EXIT = _code("MPC501", "no-failure-exit", W, "a state without timeout
 UNGRASPED = _code("MPC502", "ungrasped-transport", W, "reachable without a grasp before it")
 # Bundles (MPC6xx)
 BAD_BUNDLE = _code("MPC601", "bad-bundle", E, "a bundle that fails its integrity check")
-BUNDLE_UNREADABLE = _code("MPC602", "bundle-unreadable", E, "the bundle file cannot be read as UTF-8")
+BUNDLE_UNREADABLE = _code("MPC602", "bundle-unreadable", E, "the bundle file cannot be read, or is not UTF-8")
 BUNDLE_SYNTAX = _code("MPC603", "bundle-syntax", E, "the bundle is not valid JSON")
 NOT_A_BUNDLE = _code("MPC604", "not-a-bundle", E, "JSON without \"format\": \"mpc-bundle\"")
 BUNDLE_VERSION = _code("MPC605", "bundle-version", E, "a bundle of a major version this mpc cannot read")
