@@ -66,12 +66,3 @@ def load(path: str | FsPath, max_bytes: int = MAX_BYTES) -> tuple[Asm | None, li
         return None, list(err.diagnostics)
     return read_bytes(raw, str(path), max_bytes)
 
-
-def source_line(file: str, line: int) -> str:
-    """The text of one line of a file (for printing diagnostics); empty when unavailable."""
-    try:
-        with open(file, "rb") as fh:
-            raw = fh.read(MAX_BYTES)
-    except OSError:
-        return ""
-    return Source(file, raw).line_text(line)
