@@ -56,7 +56,11 @@ class Reporter:
 
         self.formatter = FORMATTERS[fmt]()
         self.fmt, self.shape, self.err = fmt, shape, err
+        self.piped = False  # stdout carries the output itself (-o /dev/stdout): all else on stderr
         self.collected: list[Any] = []
+
+    def pipe(self) -> None:
+        self.piped = self.err = True
 
     @property
     def text(self) -> bool:
@@ -73,7 +77,7 @@ class Reporter:
     def say(self, line: str) -> None:
         """A line for people (a status, "wrote FILE"): text only."""
         if self.text:
-            click.echo(line)
+            click.echo(line, err=self.piped)
 
     def result(self, data: Any, text: str, *, sort_keys: bool = False) -> None:
         """The command's result: `text` for people, `data` as JSON for tools (not in sarif)."""
@@ -85,11 +89,30 @@ class Reporter:
     def finish(self, *, failed: bool) -> None:
         if self.text or (self.fmt == "json" and self.shape == "result" and not failed):
             return
-        click.echo(self.formatter.document(self.collected, shape=self.shape))
+        click.echo(self.formatter.document(self.collected, shape=self.shape), err=self.piped)
 
 
 class Reported(Exception):
     """Errors that were reported already: the command ends as failed."""
+
+
+class Refused(Exception):
+    """Diagnostics of a check made before any work (an output path): exit 2 like a usage error."""
+
+    def __init__(self, diagnostics: Any) -> None:
+        super().__init__()
+        self.diagnostics = diagnostics
+
+
+def _check_outputs(*checks: Any) -> None:
+    """Run the library's output checks (mpc.fileio) before any work; Refused when one fails."""
+    from mpc.diagnostics import DiagnosticError
+
+    try:
+        for check in checks:
+            check()
+    except DiagnosticError as e:
+        raise Refused(e.diagnostics) from e
 
 
 def reporting(shape: str = "result", *, err: bool = False, bad_input: type[Failed] = Failed) -> Any:
@@ -105,10 +128,10 @@ def reporting(shape: str = "result", *, err: bool = False, bad_input: type[Faile
             rep = Reporter(fmt, shape, err=err)
             try:
                 status = fn(*args, rep=rep, **kwargs)
-            except DiagnosticError as e:
+            except (DiagnosticError, Refused) as e:
                 rep.report(e.diagnostics)
                 rep.finish(failed=True)
-                raise bad_input from e
+                raise (BadRunInput if isinstance(e, Refused) else bad_input) from e
             except Reported as e:
                 rep.finish(failed=True)
                 raise bad_input from e
@@ -161,14 +184,15 @@ def validate(files: tuple[str, ...], strict: bool, rep: Reporter) -> int:
     return FAILED if failed else OK
 
 
-def _front_end(file: str, rep: Reporter, *, only_if_invalid: bool = False) -> Any:
-    """Validate `file` and report its diagnostics (with `only_if_invalid`, only when it has
-    errors); the model, or Reported when it has errors."""
-    from mpc.check import validate_file
+def _front_end(file: str, rep: Reporter, *, only_if_invalid: bool = False,
+               raw: bytes | None = None) -> Any:
+    """Validate `file` (or its bytes `raw`, already read) and report its diagnostics (with
+    `only_if_invalid`, only when it has errors); the model, or Reported when it has errors."""
+    from mpc.check import validate_bytes, validate_file
     from mpc.diagnostics import has_errors
 
     with _no_gc():
-        asm, diags = validate_file(file)
+        asm, diags = validate_file(file) if raw is None else validate_bytes(raw, file)
     if has_errors(diags) or not only_if_invalid:
         rep.report(diags)
     if has_errors(diags) or asm is None:
@@ -186,18 +210,6 @@ def _compile(asm: Any, target: str, rep: Reporter) -> dict[str, Any]:
     return bundle
 
 
-def _write(out: Path, text: str) -> None:
-    """Write a bundle or trace whole or not at all; a DiagnosticError when that is impossible."""
-    from mpc.diagnostics import BUNDLE_WRITE, DiagnosticError, Span
-    from mpc.fileio import write_atomic
-
-    try:
-        write_atomic(out, text)
-    except OSError as e:
-        raise DiagnosticError.of(BUNDLE_WRITE, f"cannot write the file: {e.strerror or e}",
-                                 Span.of_file(out)) from e
-
-
 # --- compile ------------------------------------------------------------------------------
 @cli.command("compile")
 @click.argument("file", type=click.Path(exists=True, dir_okay=False))
@@ -210,11 +222,16 @@ def _write(out: Path, text: str) -> None:
 def compile_cmd(file: str, target: str, output: str | None, rep: Reporter) -> None:
     """Lower an ASM through an embodiment description into an FSM bundle."""
     from mpc import bundle as bundles
+    from mpc.fileio import check_output, writes_through
 
+    if output is not None:
+        _check_outputs(lambda: check_output(output, what="bundle"))
+        if writes_through(output):  # -o /dev/stdout: the bundle alone on stdout
+            rep.pipe()
     asm = _front_end(file, rep)
     bundle = _compile(asm, target, rep)
     out = Path(output) if output else Path(f"{Path(file).stem}.{bundle['target']}.bundle.json")
-    _write(out, bundles.dumps(bundle))
+    bundles.write(out, bundle)
     states, transitions = len(bundle["fsm"]["states"]), len(bundle["fsm"]["transitions"])
     rep.say(f"wrote {out} ({bundle['target']}: {states} states, {transitions} transitions)")
 
@@ -257,17 +274,31 @@ def explain(target: str, rep: Reporter) -> None:
 
 
 # --- render -------------------------------------------------------------------------------
-def _is_bundle(file: str) -> bool:
-    with open(file, "rb") as fh:
-        head = fh.read(4096).lstrip()
-    return head.startswith(b"{")
+def _read_input(file: str) -> tuple[Any, bytes | None]:
+    """FILE read once (bounded: a pipe works, /dev/zero does not fill memory), told apart by its
+    content: (the verified bundle, None) or (None, the ASM's bytes); DiagnosticError when unusable."""
+    from mpc import bundle as bundles
+    from mpc.strictload import MAX_ASM_BYTES, MAX_BUNDLE_BYTES, read_bounded
+
+    def limit(head: bytes) -> int:
+        return MAX_BUNDLE_BYTES if bundles.looks_like_bundle(head) else MAX_ASM_BYTES
+
+    raw = read_bounded(file, MAX_BUNDLE_BYTES, "task or bundle", limit)
+    if not bundles.looks_like_bundle(raw):
+        return None, raw
+    return bundles.parse(raw, file), None
 
 
-def _read_trace(file: str) -> Any:
-    """A run's trace, read by the strict loader (a DiagnosticError when it cannot be)."""
+def _read_trace(file: str) -> dict[str, Any]:
+    """A run's trace, read by the strict loader; DiagnosticError when it is not one."""
+    from mpc.diagnostics import BAD_TRACE, DiagnosticError, Span
     from mpc.strictload import MAX_TRACE_BYTES, load_json, read_bounded
 
-    return load_json(read_bounded(file, MAX_TRACE_BYTES, "trace file"), file).data
+    trace = load_json(read_bounded(file, MAX_TRACE_BYTES, "trace"), file).data
+    if not isinstance(trace, dict) or not isinstance(trace.get("visited"), list):
+        raise DiagnosticError.of(BAD_TRACE, "not a run trace (no \"visited\" list)", Span.of_file(file),
+                                 "give the JSON that `mpc run --trace FILE` wrote")
+    return trace
 
 
 @cli.command()
@@ -280,11 +311,13 @@ def _read_trace(file: str) -> Any:
 @reporting("result", err=True)
 def render(file: str, output: str, trace_file: str | None, rep: Reporter) -> None:
     """Draw an ASM, a bundle, or a run's path through them."""
-    from mpc import bundle as bundles
-    from mpc.render import render_to_file
+    from mpc.fileio import check_output
+    from mpc.render import SUFFIXES, render_to_file
 
-    is_bundle = _is_bundle(file)
-    data = bundles.read(file) if is_bundle else _front_end(file, rep, only_if_invalid=True).to_data()
+    _check_outputs(lambda: check_output(output, suffixes=SUFFIXES, what="diagram"))
+    data, raw = _read_input(file)
+    if data is None:
+        data = _front_end(file, rep, only_if_invalid=True, raw=raw).to_data()
     trace = _read_trace(trace_file) if trace_file else None
     render_to_file(data, Path(output), trace=trace)
     rep.say(f"wrote {output}")
@@ -309,23 +342,26 @@ def run(file: str, target: str | None, seed: int, scene: str | None, max_time: f
         inject: tuple[str, ...], trace_out: str | None, record: str | None, gui: bool,
         rep: Reporter) -> int:
     """Execute a bundle (or an ASM with --target) in PyBullet with reactive controllers."""
-    from mpc import bundle as bundles
     from mpc.diagnostics import NEEDS_TARGET, DiagnosticError, Span
+    from mpc.fileio import check_output
+    from mpc.sim.execution.runner import check_recording
 
-    if _is_bundle(file):
-        bundle = bundles.read(file)
-    elif target is None:
+    _check_outputs(lambda: trace_out is None or check_output(trace_out, what="trace"),
+                   lambda: record is None or check_recording(record))
+    bundle, raw = _read_input(file)
+    if bundle is None and target is None:
         raise DiagnosticError.of(NEEDS_TARGET, "this is an ASM: name the robot to run it on",
                                  Span.of_file(file), "add --target NAME, or compile it first")
-    else:
-        bundle = _compile(_front_end(file, rep), target, rep)
+    if bundle is None:
+        bundle = _compile(_front_end(file, rep, raw=raw), target, rep)
     from mpc.sim.execution.runner import run as run_bundle
     from mpc.sim.execution.runner import trace_text
+    from mpc.sim.execution.trace import write as write_trace
 
     trace = run_bundle(bundle, seed=seed, scene=scene, max_time=max_time, inject=inject,
                        record=record, gui=gui)
     if trace_out:
-        _write(Path(trace_out), json.dumps(trace, indent=2, sort_keys=True) + "\n")
+        write_trace(trace_out, trace)
     rep.result(trace, trace_text(trace).rstrip("\n"), sort_keys=True)
     for path, what in ((trace_out, "trace"), (record, "recording")):
         if path:
@@ -380,8 +416,10 @@ def experiment(name: str, trials: int | None, seed: int, workers: int | None, ou
     are not run again."""
     import mpc.experiment as experiments
     from mpc.experiment.report import report
+    from mpc.fileio import check_output_dir
 
     out = Path(out_dir or f"out/experiment-{name}")
+    _check_outputs(lambda: check_output_dir(out))
     kwargs: dict[str, Any] = {"seed": seed, "workers": workers, "backend": backend, "address": address,
                               "progress": _Progress(rep.text)}
     if trials is not None:

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import os
+import stat
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, ClassVar
@@ -98,11 +99,13 @@ class TextFormatter(ErrorFormatter):
         if file not in self._sources:
             from mpc.asm.source import MAX_BYTES, Source
 
-            try:
-                with open(file, "rb") as fh:
-                    self._sources[file] = Source(file, fh.read(MAX_BYTES))
+            self._sources[file] = None
+            try:  # only a regular file: a pipe cannot be read twice, a FIFO or device must not be opened
+                if stat.S_ISREG(os.stat(file).st_mode):
+                    with open(file, "rb") as fh:
+                        self._sources[file] = Source(file, fh.read(MAX_BYTES))
             except OSError:
-                self._sources[file] = None
+                pass
         return self._sources[file]
 
 

@@ -11,6 +11,8 @@ import pytest
 
 from mpc import bundle
 from mpc.asm.model import Asm, SpanTable
+from mpc.diagnostics import DiagnosticError
+from mpc.fileio import write_atomic
 from mpc.lower import compile_asm
 
 DATA = {
@@ -58,7 +60,7 @@ def test_bundle_header() -> None:
 def test_round_trip(tmp_path: Path) -> None:
     bun = compiled()
     path = tmp_path / "lift.melfa.json"
-    bundle.write_atomic(path, bundle.dumps(bun))
+    bundle.write(path, bun)
     assert bundle.read(path) == bun
     text = path.read_text()
     assert text.endswith("}\n") and text == bundle.dumps(json.loads(text))
@@ -88,8 +90,9 @@ def test_truncated_bundle(tmp_path: Path) -> None:
     text = bundle.dumps(compiled())
     path = tmp_path / "b.json"
     path.write_text(text[: len(text) // 2])
-    with pytest.raises(bundle.BundleError, match="not valid JSON"):
+    with pytest.raises(DiagnosticError, match="not valid JSON") as info:
         bundle.read(path)
+    assert info.value.diagnostics[0].code.code == "MPC013"
 
 
 def test_unknown_major_version(tmp_path: Path) -> None:
@@ -119,13 +122,14 @@ def test_schema_invalid_bundle() -> None:
 
 @pytest.mark.parametrize("text", ["[]", "{}", '{"format": "mpc-bundle"}', "null"])
 def test_not_a_bundle(text: str) -> None:
-    with pytest.raises(bundle.BundleError):
+    with pytest.raises((bundle.BundleError, DiagnosticError)):
         bundle.loads(text)
 
 
 def test_unreadable(tmp_path: Path) -> None:
-    with pytest.raises(bundle.BundleError, match="cannot read"):
+    with pytest.raises(DiagnosticError, match="cannot read") as info:
         bundle.read(tmp_path / "missing.json")
+    assert info.value.diagnostics[0].code.code == "MPC007"
 
 
 def test_failed_write_leaves_the_old_bundle(
@@ -139,7 +143,7 @@ def test_failed_write_leaves_the_old_bundle(
 
     monkeypatch.setattr(os, "replace", broken_replace)
     with pytest.raises(OSError, match="disk full"):
-        bundle.write_atomic(path, "new\n")
+        write_atomic(path, "new\n")
     assert path.read_text() == "old\n"
     assert list(tmp_path.iterdir()) == [path]
 

@@ -33,11 +33,14 @@ from typing import Any
 import numpy as np
 
 from mpc.asm.model import Asm, SpanTable
-from mpc.experiment.campaign import Progress, atomic_write, run_campaign
-from mpc.experiment.grasp import OBJECTS, description, idle
+from mpc.experiment.campaign import Progress, run_campaign
+from mpc.experiment.grasp import OBJECTS
 from mpc.experiment.plots import mean_std_chart
+from mpc.fileio import write_atomic
 from mpc.lower import compile_asm
-from mpc.sim.execution.runner import DEFAULT_HARDWARE, Execution
+from mpc.lower.embodiment import description
+from mpc.sim.execution.runner import Execution, hardware_failure
+from mpc.sim.execution.sequence import idle
 from mpc.sim.robot.robot import Robot
 from mpc.sim.world.world import World, pb
 
@@ -213,10 +216,8 @@ class Rig:
         self.world = build_world(rng, seed)
         self.desc = description("uji")
         self.robot = Robot(self.world, self.desc)
-        self.hardware = (self.desc.get("events") or {}).get("hardware_failure") or \
-            DEFAULT_HARDWARE
+        self.hardware = hardware_failure(self.desc)
         self.sim_budget = 90.0
-        self._bundles: dict[str, dict[str, Any]] = {}
         c, body = self.world.client, self.robot.id
         hand = range(self.robot.flange_link + 1, c.getNumJoints(body))  # links past the flange
         lowest = min(c.getAABB(body, k)[0][2] for k in hand)
@@ -459,7 +460,7 @@ def summarize(records: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
 
 def write_outputs(out: Path, summary: Mapping[str, Any]) -> None:
     """OUT/summary.json and Fig. 17 (mean +- std attempts per objects left) as PNG."""
-    atomic_write(out / "summary.json", json.dumps(summary, indent=2, sort_keys=True) + "\n")
+    write_atomic(out / "summary.json", json.dumps(summary, indent=2, sort_keys=True) + "\n")
     xs = list(range(N_OBJECTS, 0, -1))
     series = []
     for s in STRATEGIES:
@@ -469,7 +470,7 @@ def write_outputs(out: Path, summary: Mapping[str, Any]) -> None:
                            [_num(per[str(k)]["std"]) for k in xs]))
     png = mean_std_chart(xs, series, "Attempts to lift an object vs objects in the box "
                          "(cf. Fig. 17)", "objects remaining", "attempts")
-    atomic_write(out / "empty_box_attempts.png", png)
+    write_atomic(out / "empty_box_attempts.png", png)
 
 
 def _num(v: float | None) -> float:

@@ -18,13 +18,14 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import yaml
 
-from mpc.experiment.campaign import Progress, atomic_write, run_campaign
+from mpc.experiment.campaign import Progress, run_campaign
 from mpc.experiment.plots import bar_chart
-from mpc.resources import data_dir
+from mpc.fileio import write_atomic
+from mpc.lower.embodiment import description
 from mpc.sim.execution.controllers.base import Status
 from mpc.sim.execution.sequence import drive as run_one
+from mpc.sim.execution.sequence import idle
 from mpc.sim.robot.robot import Robot
 from mpc.sim.world.world import World, pb
 
@@ -68,18 +69,6 @@ def drive(world: Any, robot: Any, impl: str, params: Mapping[str, Any], log: lis
     """Run one controller until it ends or `max_time` passes; its status ('timeout' if cut)."""
     status = run_one(world, robot, impl, params, log, max_time)
     return "timeout" if status is Status.RUNNING else status.value
-
-
-def idle(world: Any, seconds: float) -> None:
-    """Step the world with no controller (the last commands persist)."""
-    for _ in range(round(seconds / world.dt)):
-        world.step()
-
-
-def description(name: str) -> dict[str, Any]:
-    """An embodiment description by name."""
-    data: dict[str, Any] = yaml.safe_load((data_dir("embodiments") / f"{name}.yaml").read_text())
-    return data
 
 
 def controller_defaults(desc: Mapping[str, Any], name: str) -> dict[str, Any]:
@@ -231,7 +220,7 @@ def summarize(records: Iterable[Mapping[str, Any]]) -> dict[str, Any]:
 
 def write_outputs(out: Path, summary: Mapping[str, Any]) -> list[Path]:
     """OUT/summary.json and one Fig. 12 bar chart per condition (PNG), written atomically."""
-    atomic_write(out / "summary.json", json.dumps(summary, indent=2, sort_keys=True) + "\n")
+    write_atomic(out / "summary.json", json.dumps(summary, indent=2, sort_keys=True) + "\n")
     paths = [out / "summary.json"]
     per = summary["per_object"]
     for cond in CONDITIONS:
@@ -239,7 +228,7 @@ def write_outputs(out: Path, summary: Mapping[str, Any]) -> list[Path]:
         path = out / f"grasp_{cond}.png"
         fig = "12" + "ab"[CONDITIONS.index(cond)]
         title = f"Grasp success per object, {cond} approach (cf. Fig. {fig})"
-        atomic_write(path, bar_chart(groups, list(CONTROLLERS), title, "success rate"))
+        write_atomic(path, bar_chart(groups, list(CONTROLLERS), title, "success rate"))
         paths.append(path)
     return paths
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import hashlib
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
@@ -10,6 +11,7 @@ from pathlib import Path
 from typing import Any
 
 from mpc import schema
+from mpc.asm import vocabulary
 from mpc.diagnostics import (
     BAD_EMBODIMENT,
     EMBODIMENT_REFERENCE,
@@ -22,18 +24,12 @@ from mpc.diagnostics import (
     did_you_mean,
 )
 from mpc.resources import data_dir
-from mpc.strictload import MAX_DESCRIPTION_BYTES, SpanTable, load_yaml, read_bounded
+from mpc.strictload import MAX_DESCRIPTION_BYTES, SpanTable, load_yaml, read_bounded, too_large
 
 # Capabilities every embodiment has; the rest are the keys of its `sensors` section.
-BASE_CAPABILITIES = ("arm", "hand", "clock")
+BASE_CAPABILITIES = vocabulary.BASE_CAPABILITIES
 # The shapes a hand is assumed to have while its description lists no `hand.shapes`.
-DEFAULT_SHAPES = {
-    "parallel": ("open", "closed", "parallel_preshape", "parallel"),
-    "three_finger": (
-        "open", "closed", "cylindrical_preshape", "cylindrical", "spherical_preshape",
-        "spherical", "hook", "pinch_grasp_preshape", "pinch_grasp",
-    ),
-}
+DEFAULT_SHAPES = vocabulary.HAND_KINDS
 
 
 class EmbodimentError(DiagnosticError):
@@ -105,8 +101,15 @@ def load_embodiment(
     try:
         raw = read_bounded(path, MAX_DESCRIPTION_BYTES, "embodiment description")
     except DiagnosticError as err:
-        return None, list(err.diagnostics)
+        return None, [_shown(d, str(path), shown) for d in err.diagnostics]
     return parse_embodiment(raw, shown)
+
+
+def _shown(d: Diagnostic, file: str, shown: str) -> Diagnostic:
+    """`d` with its file named as diagnostics show it (embodiments/NAME.yaml)."""
+    if d.span.file != file:
+        return d
+    return Diagnostic(d.code, d.message, Span(shown, d.span.line, d.span.col), d.hint, d.notes)
 
 
 def require(target: str) -> Embodiment:
@@ -117,10 +120,19 @@ def require(target: str) -> Embodiment:
     return embodiment
 
 
+def description(target: str) -> dict[str, Any]:
+    """The validated description of `target` as plain data (the YAML), a fresh copy the caller
+    may change; raises EmbodimentError when it cannot be loaded. Simulations, experiments and
+    tests load descriptions through this, never from the YAML files directly."""
+    return copy.deepcopy(dict(require(target).data))
+
+
 def parse_embodiment(raw: bytes, file: str) -> tuple[Embodiment | None, list[Diagnostic]]:
     """Validate description bytes: strict YAML (mpc.strictload), then the schema, then cross
     references; each problem at the key it concerns."""
     try:
+        if len(raw) > MAX_DESCRIPTION_BYTES:
+            raise too_large(file, len(raw), MAX_DESCRIPTION_BYTES, "embodiment description")
         loaded = load_yaml(raw, file)
     except DiagnosticError as err:
         return None, list(err.diagnostics)
@@ -203,4 +215,5 @@ def _finger_references(hand: Mapping[str, Any],
 
 def _at(spans: SpanTable, path: tuple[Any, ...], code: Code, message: str) -> Diagnostic:
     where = "/".join(str(p) for p in path) or "the document"
-    return Diagnostic(code, f"invalid embodiment description at {where}: {message}", spans.at(path))
+    return Diagnostic(code, f"invalid embodiment description at {where}: {message}", spans.at(path),
+                      "see schemas/embodiment.schema.json and docs/DESIGN.md")

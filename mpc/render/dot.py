@@ -14,7 +14,7 @@ import shutil
 from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING, Any
 
-from mpc.diagnostics import GRAPHVIZ, RENDER_FORMAT
+from mpc.diagnostics import GRAPHVIZ, OUTPUT_SUFFIX
 from mpc.render.graph import (
     DIM_BORDER,
     DIM_FILL,
@@ -75,7 +75,7 @@ def pipe(graph: Graph, fmt: str) -> bytes:
     import graphviz
 
     if fmt not in FORMATS:
-        raise RenderError.of(RENDER_FORMAT, f"unsupported output format '{fmt}'",
+        raise RenderError.of(OUTPUT_SUFFIX, f"unsupported output format '{fmt}'",
                              hint=f"use one of {', '.join(FORMATS)}")
     if shutil.which("dot") is None:
         raise RenderError.of(GRAPHVIZ, INSTALL_HINT)

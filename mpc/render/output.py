@@ -2,17 +2,23 @@
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
-from mpc.diagnostics import RENDER_FORMAT, RENDER_WRITE
-from mpc.fileio import write_atomic
+from mpc.diagnostics import OUTPUT_SUFFIX, OUTPUT_UNWRITABLE, Span
+from mpc.fileio import check_output, write_atomic
 from mpc.render import dot, mermaid
-from mpc.render.graph import RenderError, build_graph
+from mpc.render.graph import Graph, RenderError, build_graph
 
-BINARY_SUFFIXES = {".svg": "svg", ".png": "png", ".pdf": "pdf"}
-TEXT_SUFFIXES = (".dot", ".gv", ".mmd")
+BINARY_SUFFIXES = {".svg": "svg", ".png": "png", ".pdf": "pdf"}  # through graphviz's dot
+# The text back ends: suffix -> the function that writes a graph in that language.
+TEXT_FORMATS: dict[str, Callable[[Graph], str]] = {
+    ".dot": lambda graph: dot.digraph(graph).source,
+    ".gv": lambda graph: dot.digraph(graph).source,
+    ".mmd": mermaid.flowchart,
+}
+TEXT_SUFFIXES = tuple(TEXT_FORMATS)
 SUFFIXES = (*BINARY_SUFFIXES, *TEXT_SUFFIXES)
 
 __all__ = ["SUFFIXES", "RenderError", "render_bytes", "render_to_file"]
@@ -24,11 +30,17 @@ def render_to_file(
     """Draw an ASM or bundle dict (optionally a run trace over it) into `out`.
 
     .svg/.png/.pdf need the graphviz `dot` program; .dot/.gv and .mmd do not. The file is
-    replaced atomically: on any error an existing `out` is left untouched.
+    written by the output rule of mpc.fileio: on any error an existing `out` is left untouched.
+    Raises DiagnosticError (before drawing) for an output path that cannot be written or has a
+    suffix that is not a diagram format, RenderError for data that cannot be drawn.
     """
-    out = Path(out)
+    out = check_output(out, suffixes=SUFFIXES, what="diagram")
     payload = render_bytes(data, out.suffix, trace=trace)
-    _write_atomic(out, payload)
+    try:
+        write_atomic(out, payload)
+    except OSError as exc:
+        raise RenderError.of(OUTPUT_UNWRITABLE, f"cannot write '{out}': {exc.strerror or exc}",
+                             Span.of_file(out)) from exc
 
 
 def render_bytes(
@@ -37,23 +49,11 @@ def render_bytes(
     """The file content for an output suffix (".svg", ".dot", ".mmd", ...)."""
     suffix = suffix.lower()
     if suffix not in SUFFIXES:
-        raise RenderError.of(RENDER_FORMAT,
+        raise RenderError.of(OUTPUT_SUFFIX,
             f"cannot tell the diagram format from suffix '{suffix or '(none)'}'",
             hint=f"use one of {', '.join(SUFFIXES)}",
         )
     graph = build_graph(data, trace)
     if suffix in BINARY_SUFFIXES:
         return dot.pipe(graph, BINARY_SUFFIXES[suffix])
-    text = mermaid.flowchart(graph) if suffix == ".mmd" else dot.digraph(graph).source
-    return text.encode("utf-8")
-
-
-def _write_atomic(out: Path, payload: bytes) -> None:
-    directory = out.parent if str(out.parent) else Path(".")
-    if not directory.is_dir():
-        raise RenderError.of(RENDER_WRITE, f"cannot write '{out}': directory '{directory}' does "
-                             "not exist")
-    try:
-        write_atomic(out, payload)
-    except OSError as exc:
-        raise RenderError.of(RENDER_WRITE, f"cannot write '{out}': {exc.strerror or exc}") from exc
+    return TEXT_FORMATS[suffix](graph).encode("utf-8")

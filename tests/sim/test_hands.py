@@ -11,9 +11,8 @@ from typing import Any
 
 import numpy as np
 import pytest
-import yaml
 
-from mpc.lower.embodiment import DEFAULT_SHAPES
+from mpc.lower.embodiment import DEFAULT_SHAPES, description
 from mpc.resources import data_dir
 from mpc.sim.robot.hands import HANDS, Hand, Opposition, ThreeFingerHand, make_hand
 from mpc.sim.robot.interface import Clock, RobotModel
@@ -22,10 +21,6 @@ from mpc.sim.world.world import World
 
 ROOT = Path(__file__).resolve().parents[2]
 CONTROLLERS = ROOT / "mpc" / "sim" / "execution" / "controllers"
-
-
-def description(name: str) -> dict[str, Any]:
-    return yaml.safe_load((data_dir("embodiments") / f"{name}.yaml").read_text())
 
 
 def test_every_registered_hand_implements_the_whole_interface() -> None:

@@ -14,6 +14,7 @@ import yaml
 
 from mpc import bundle as bundle_io
 from mpc.asm import load
+from mpc.diagnostics import DiagnosticError
 from mpc.lower import compile_asm
 from mpc.resources import data_dir
 from mpc.sim.execution.controllers.base import Status
@@ -250,14 +251,15 @@ def test_bad_scenes_are_run_errors(tmp_path: Path, data: Any, message: str) -> N
     assert span.has_position
 
 
-def test_unreadable_scene_file_is_a_run_error(tmp_path: Path) -> None:
-    with pytest.raises(RunError, match="cannot read the scene file"):
+def test_unreadable_scene_file_is_a_coded_diagnostic(tmp_path: Path) -> None:
+    with pytest.raises(DiagnosticError, match="cannot read the scene file") as info:
         run(compiled("grasp_and_lift.xml", "panda"), scene=tmp_path / "missing.yaml")
+    assert info.value.diagnostics[0].code.code == "MPC007"
     (tmp_path / "bad.yaml").write_text("objects: [unclosed")
-    with pytest.raises(RunError) as info:
+    with pytest.raises(DiagnosticError) as info:
         run(compiled("grasp_and_lift.xml", "panda"), scene=tmp_path / "bad.yaml")
-    assert info.value.diagnostics[0].code.name == "yaml-syntax"  # the strict loader's, at its mark
-    assert info.value.diagnostics[0].span.has_position
+    assert info.value.diagnostics[0].code.code == "MPC004"
+    assert info.value.diagnostics[0].span.has_position  # the strict loader's, at its mark
 
 
 # --- scenes and recording ---------------------------------------------------------------------
@@ -422,3 +424,37 @@ def test_condition_combines_with_negate_and_can_be_forced() -> None:
 def test_unknown_detector_is_named() -> None:
     with pytest.raises(KeyError, match="no detector implementation 'sixth_sense'"):
         make_detector("sixth_sense", {}, FakeRobot())  # type: ignore[arg-type]
+
+
+# --- the world's public hooks (benches) ---------------------------------------------------------
+
+
+def test_a_logged_run_replays_to_the_same_physics() -> None:
+    from mpc.sim.robot.robot import Robot
+    from mpc.sim.world.world import World
+
+    bundle = compiled("grasp_and_lift.xml", "panda")
+    logs: list[Any] = []
+    ticks: list[int] = []
+
+    def instrument(world: World) -> None:
+        assert world.tick == 0
+        logs.append(world.log_physics())
+        world.add_pre_step(lambda: ticks.append(world.tick))
+
+    trace = run(bundle, on_world=instrument)
+    assert trace["outcome"] == "success"
+    [log] = logs
+    steps = [name for name, _, _ in log if name == "stepSimulation"]
+    assert len(steps) == len(ticks) == round(trace["sim_time_s"] * 240)
+    assert ticks == list(range(len(ticks)))
+    assert any(name == "setJointMotorControlArray" for name, _, _ in log)
+    env, _ = scenes.resolve(bundle["asm"], None)
+    with World(scenes.environment(env), seed=0) as fresh:
+        Robot(fresh, bundle["embodiment"]["description"], base_dir=data_dir("embodiments"))
+        for name, args, kwargs in log:
+            getattr(fresh.fast, name)(*args, **kwargs)
+        [(obj, poses)] = trace["objects"].items()
+        replayed = fresh.object_pose(obj)[0]
+    assert poses["final"]["position"][2] - poses["initial"]["position"][2] > 0.05  # lifted
+    assert np.allclose(replayed, poses["final"]["position"], atol=1e-5)

@@ -30,7 +30,7 @@ import math
 import os
 import sys
 import time
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -40,16 +40,17 @@ import numpy as np
 from mpc import bundle as bundle_io
 from mpc.diagnostics import BAD_INJECTION, BAD_RUN_OPTION, NO_DISPLAY, ROBOT_MISMATCH, DiagnosticError
 from mpc.resources import data_dir
+from mpc.sim.execution import trace as traces
 from mpc.sim.execution.controllers.base import Context, Controller, Status, make_controller
-from mpc.sim.execution.detectors import Condition, Probe
-from mpc.sim.execution.trace import FORMAT, VERSION, pose_data, rounded, trace_text
+from mpc.sim.execution.detectors import EXCLUDES, Condition, Probe
+from mpc.sim.execution.trace import pose_data, rounded, trace_text
 from mpc.sim.world import scene as scenes
 from mpc.sim.world.world import World, pb
 
 __all__ = ["FAILURE_GRACE", "RunError", "parse_injection", "run", "trace_text"]
 
 INJECTABLE = ("hardware_failure", "grasp_lost")
-SUPPRESSES = {"grasp_lost": ("grasp_stable",), "hardware_failure": ("success",)}
+SUPPRESSES = {fault: EXCLUDES[fault] for fault in INJECTABLE}  # an injected event blocks these
 FAILURE_GRACE = 0.5  # s a failed controller waits for a transition
 EVAL_RATE = 60.0  # Hz: detectors are sampled at most this often (on controller ticks)
 MONITOR_RATE = 10.0  # Hz: the always-on hardware_failure check
@@ -428,6 +429,15 @@ def _check_options(seed: Any, max_time: Any, gui: bool) -> None:
                           f"not {max_time!r}")
 
 
+def check_recording(path: str | Path) -> Path:
+    """The recording path when a GIF can be written there; DiagnosticError (an output code of
+    mpc.diagnostics) otherwise. `run` calls it before it builds the world."""
+    from mpc.fileio import check_output
+    from mpc.sim.world.record import SUFFIXES
+
+    return check_output(path, suffixes=SUFFIXES, what="recording")
+
+
 def _injections(fsm: Mapping[str, Any],
                 inject: str | Injection | Iterable[str | Injection]) -> list[Injection]:
     names = [s.get("asm_state", s["name"]) for s in fsm["states"] if not s["terminal"]]
@@ -446,6 +456,12 @@ def _world_scene(asm: Mapping[str, Any], scene: Any, noise: Any,
     return scenes.perturb(world_scene, levels, seed), source, levels
 
 
+def hardware_failure(description: Mapping[str, Any]) -> Mapping[str, Any]:
+    """The embodiment's hardware_failure detectors (DEFAULT_HARDWARE when it names none): what
+    `Execution(hardware=...)` watches in every state."""
+    return (description.get("events") or {}).get("hardware_failure") or DEFAULT_HARDWARE
+
+
 def _setup(world: World, data: Mapping[str, Any], world_scene: Mapping[str, Any],
            levels: Mapping[str, float], base: Path, **options: Any) -> Execution:
     """The robot, recorder and execution for `data` in `world`; RunError when they don't fit."""
@@ -460,7 +476,7 @@ def _setup(world: World, data: Mapping[str, Any], world_scene: Mapping[str, Any]
         recorder = Recorder(world, options["record"], camera)
     if options["gui"]:
         _gui_camera(world, camera)
-    hardware = (description.get("events") or {}).get("hardware_failure") or DEFAULT_HARDWARE
+    hardware = hardware_failure(description)
     execution = Execution(world, robot, data["fsm"], max_time=float(options["max_time"]),
                           injections=options["injections"], hardware=hardware,
                           recorder=recorder, gui=options["gui"])
@@ -476,19 +492,27 @@ def run(bundle: dict[str, Any], *, seed: int = 0,
         scene: str | Path | Mapping[str, Any] | None = None, max_time: float = 120.0,
         inject: str | Iterable[str | Injection] = (), record: str | Path | None = None,
         gui: bool = False, noise: Mapping[str, float] | None = None,
-        embodiments_dir: str | Path | None = None) -> dict[str, Any]:
+        embodiments_dir: str | Path | None = None,
+        on_world: Callable[[World], None] | None = None) -> dict[str, Any]:
     """Execute `bundle` in the world of `scene` (a scene file, a scene mapping, or None for the
     bundle's ASM environment) and return its trace (mpc.sim.execution.trace). `inject`: FAULT@STATE[+s]
     items; `record`: a GIF path; `noise`: levels over the scene's (mpc.sim.world.scene);
     `embodiments_dir`: where the embodiment's model lives (default: the installed
-    embodiments). RunError for input that cannot be used; the library never prints."""
+    embodiments); `on_world`: called with the world once it is built, before the robot (benches
+    attach step hooks or World.log_physics here). RunError for input that cannot be used,
+    DiagnosticError for a scene file that cannot be read (mpc.strictload) or a recording path
+    that cannot be written (mpc.fileio); the library never prints."""
     data = _verify_bundle(bundle)
     _check_options(seed, max_time, gui)
+    if record is not None:
+        check_recording(record)
     injections = _injections(data["fsm"], inject)
     world_scene, source, levels = _world_scene(data["asm"], scene, noise, seed)
     base = Path(embodiments_dir) if embodiments_dir is not None else data_dir("embodiments")
     world = World(scenes.environment(world_scene), seed=seed, gui=gui)
     try:
+        if on_world is not None:
+            on_world(world)
         execution = _setup(world, data, world_scene, levels, base, record=record, gui=gui,
                            max_time=max_time, injections=injections)
         names = _tracked(world, world_scene)
@@ -504,17 +528,6 @@ def run(bundle: dict[str, Any], *, seed: int = 0,
         world.close()
     if execution.recorder is not None:
         execution.recorder.save()
-    return {
-        "format": FORMAT, "version": VERSION,
-        "task": data["asm"].get("name") or Path(data["source"]["file"]).stem,
-        "target": data["target"], "bundle_sha256": data["integrity"], "seed": seed,
-        "scene": source, "noise": rounded(levels), "max_time_s": rounded(float(max_time)),
-        "outcome": execution.outcome, "final_state": execution.visits[-1]["state"],
-        "reason": execution.reason,
-        "visited": [v["asm_state"] for v in execution.visits],
-        "transitions": execution.transitions,
-        "states": execution.visits,
-        "injected": execution.injected,
-        "objects": {n: {"initial": initial[n], "final": final[n]} for n in names},
-        "sim_time_s": rounded(sim_time), "wall_time_s": round(wall, 3),
-    }
+    return traces.build(data, execution, seed=seed, scene=source, noise=levels, max_time=max_time,
+                        objects=traces.object_motion(initial, final, names), sim_time=sim_time,
+                        wall=wall)

@@ -166,12 +166,11 @@ def _resolve_mesh(spec: Mapping[str, Any], path: tuple[Any, ...], where: _Where)
 
 
 def load(path: str | Path) -> dict[str, Any]:
-    """Read and validate a scene file."""
+    """Read and validate a scene file. What cannot be read (too large, not UTF-8, not strict
+    YAML: mpc.strictload) raises its DiagnosticError; what is not a valid scene, SceneError with
+    the span of the key it concerns."""
     file = str(path)
-    try:
-        loaded = load_yaml(read_bounded(file, MAX_BYTES, "scene file"), file)
-    except DiagnosticError as err:  # unreadable, too large, not UTF-8, not strict YAML
-        raise SceneError(err.diagnostics) from None
+    loaded = load_yaml(read_bounded(file, MAX_BYTES, "scene file"), file)
     return validate(loaded.data, file, where=_Where(file, loaded.spans))
 
 
