@@ -129,6 +129,8 @@ def reporting(shape: str = "result", *, err: bool = False, bad_input: type[Faile
             try:
                 status = fn(*args, rep=rep, **kwargs)
             except (DiagnosticError, Refused) as e:
+                if isinstance(e, Refused):  # refused before any work: text on stderr
+                    rep.err = True
                 rep.report(e.diagnostics)
                 rep.finish(failed=True)
                 raise (BadRunInput if isinstance(e, Refused) else bad_input) from e
@@ -215,7 +217,7 @@ def _compile(asm: Any, target: str, rep: Reporter) -> dict[str, Any]:
 @click.argument("file", type=click.Path(exists=True, dir_okay=False))
 @click.option("--target", "-t", required=True,
               help="embodiment name (see `mpc targets`) or a description file")
-@click.option("--output", "-o", type=click.Path(dir_okay=False),
+@click.option("--output", "-o", type=click.Path(),
               help="default: ./<stem>.<target>.bundle.json")
 @sarif_format_option
 @reporting("list")
@@ -303,7 +305,7 @@ def _read_trace(file: str) -> dict[str, Any]:
 
 @cli.command()
 @click.argument("file", type=click.Path(exists=True, dir_okay=False))
-@click.option("--output", "-o", required=True, type=click.Path(dir_okay=False),
+@click.option("--output", "-o", required=True, type=click.Path(),
               help="the diagram: .svg, .png, .pdf (need graphviz's dot), .dot or .mmd")
 @click.option("--trace", "trace_file", type=click.Path(exists=True, dir_okay=False),
               help="a run's trace (from `mpc run --trace`) to highlight")
@@ -333,8 +335,8 @@ def render(file: str, output: str, trace_file: str | None, rep: Reporter) -> Non
               help="simulated seconds after which the run ends in failure")
 @click.option("--inject", multiple=True, metavar="FAULT@STATE",
               help="force hardware_failure or grasp_lost when STATE is entered (repeatable)")
-@click.option("--trace", "trace_out", type=click.Path(dir_okay=False), help="write the trace as JSON")
-@click.option("--record", type=click.Path(dir_okay=False), help="record the run as a GIF")
+@click.option("--trace", "trace_out", type=click.Path(), help="write the trace as JSON")
+@click.option("--record", type=click.Path(), help="record the run as a GIF")
 @click.option("--gui", is_flag=True, help="open a PyBullet window")
 @format_option
 @reporting("result", err=True, bad_input=BadRunInput)

@@ -40,15 +40,16 @@ def sarif_of(*argv: str) -> dict[str, Any]:
 
 SARIF_COMMANDS = [
     ("validate", *sorted(str(p) for p in GOLDEN.iterdir() if p.suffix in (".xml", ".yaml"))),
-    ("compile", str(ROOT / "tasks" / "slide.yaml"), "-t", "melfa", "-o", "/dev/null"),
+    ("compile", str(ROOT / "tasks" / "slide.yaml"), "-t", "melfa", "-o", "{tmp}/slide.melfa.json"),
     ("targets", "--task", str(BAD)),
 ]
 
 
 @pytest.mark.parametrize("argv", SARIF_COMMANDS, ids=[a[0] for a in SARIF_COMMANDS])
-def test_sarif_matches_the_2_1_0_schema(argv: tuple[str, ...], monkeypatch: pytest.MonkeyPatch) -> None:
+def test_sarif_matches_the_2_1_0_schema(argv: tuple[str, ...], monkeypatch: pytest.MonkeyPatch,
+                                        tmp_path: Path) -> None:
     monkeypatch.chdir(ROOT)
-    log = sarif_of(*argv)
+    log = sarif_of(*(a.format(tmp=tmp_path) for a in argv))
     jsonschema.Draft4Validator(SCHEMA, format_checker=jsonschema.FormatChecker()).validate(log)
     (run,) = log["runs"]
     rules = run["tool"]["driver"]["rules"]

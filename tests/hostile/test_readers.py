@@ -222,7 +222,7 @@ def test_dev_zero_as_a_trace(bundle: Path, tmp_path: Path) -> None:
         ('{"visited": ' + "[" * 100_000 + "]" * 100_000 + "}", "MPC009"),
         ('{"visited": [], "seed": ' + "9" * 10_000 + "}", "MPC012"),
         ('{"visited": [', "MPC013"),
-        ("[1, 2]", "MPC006"),
+        ("[1, 2]", "MPC902"),  # bad-trace
     ],
     ids=["duplicate-key", "nan", "depth-bomb", "huge-int", "syntax", "not-a-trace"],
 )
