@@ -60,6 +60,9 @@ controllers:
       grip_force: 15.0
       close_velocity: 0.05
       settle_time: 0.3
+      timeout: 5.0
+      adapt_gain: 2.0
+      control_rate: 30
   move:
     implementation: transport
     requires:
@@ -75,6 +78,10 @@ controllers:
       orientation_tolerance: 0.05
       hand_shape: null
       hold: false
+      joint_speed_scale: 0.5
+      settle_timeout: 2.0
+      arrive_distance: 0.05
+      control_rate: 30
   transport:
     implementation: transport
     requires:
@@ -91,6 +98,10 @@ controllers:
       orientation_tolerance: 0.05
       hand_shape: null
       hold: true
+      joint_speed_scale: 0.5
+      settle_timeout: 2.0
+      arrive_distance: 0.05
+      control_rate: 30
   release:
     implementation: release
     requires:
@@ -102,6 +113,24 @@ controllers:
       retreat_velocity: 0.05
       retreat_distance: 0.05
       force_threshold: null
+      open_tolerance: 0.004
+      control_rate: 30
+  place:
+    implementation: place
+    requires:
+    - arm
+    - tactile
+    defaults:
+      velocity: 0.03
+      force_threshold: 3.0
+      max_distance: 0.3
+      direction:
+      - 0
+      - 0
+      - -1
+      hold: true
+      stall_time: 0.25
+      control_rate: 30
 primitives:
   grasp:
     controller: grasp
