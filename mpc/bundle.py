@@ -6,13 +6,17 @@ import hashlib
 import json
 import os
 import re
-from functools import cache
 from pathlib import PurePath
 from typing import TYPE_CHECKING, Any
 
-from referencing import Registry, Resource
-
-from mpc import __version__, schema
+from mpc import __version__
+from mpc.diagnostics import (
+    BAD_BUNDLE,
+    BUNDLE_VERSION,
+    NOT_A_BUNDLE,
+    DiagnosticError,
+    Span,
+)
 
 if TYPE_CHECKING:
     from mpc.asm.model import Asm
@@ -23,7 +27,7 @@ VERSION = "1.0"
 MAJOR = VERSION.split(".", maxsplit=1)[0]
 
 
-class BundleError(Exception):
+class BundleError(DiagnosticError):
     """A bundle that cannot be used: unreadable, not JSON, tampered with, or of another version."""
 
 
@@ -108,37 +112,24 @@ def loads(text: str, name: str = "<bundle>") -> dict[str, Any]:
     return parse(text.encode("utf-8"), name)
 
 
-@cache
-def _validator() -> Any:
-    """The bundle schema's validator, its references to the ASM and embodiment schemas resolved."""
-    resources = [(s["$id"], Resource.from_contents(s))
-                 for s in (schema.load(n) for n in ("asm", "embodiment", "bundle"))]
-    root = schema.load("bundle")
-    cls = schema.validator_class(root)
-    return cls(root, registry=Registry().with_resources(resources))
-
-
-def schema_errors(data: Any) -> list[Any]:
-    """Every way `data` differs from schemas/bundle.schema.json (jsonschema errors, by path)."""
-    return sorted(_validator().iter_errors(data), key=lambda e: [str(p) for p in e.path])
-
-
 def verify(data: Any, name: str = "<bundle>") -> None:
     """Raise BundleError unless `data` is an intact bundle of a version this mpc reads."""
+    whole = Span.of_file(name)
     if not isinstance(data, dict) or data.get("format") != FORMAT:
-        raise BundleError(f"{name}: not an mpc bundle (no \"format\": \"{FORMAT}\")")
+        raise BundleError.of(NOT_A_BUNDLE, f"not an mpc bundle (no \"format\": \"{FORMAT}\")",
+                             whole, "compile a task with `mpc compile` to get a bundle")
     version = data.get("version")
     if not isinstance(version, str) or version.split(".", maxsplit=1)[0] != MAJOR:
-        raise BundleError(f"{name}: bundle version {version!r} is not supported; this mpc reads "
-                          f"version {MAJOR}.x (recompile the task with this mpc)")
+        raise BundleError.of(BUNDLE_VERSION, f"bundle version {version!r} is not supported; this "
+                             f"mpc reads version {MAJOR}.x", whole, "recompile the task with this mpc")
     if data.get("integrity") != integrity(data):
-        raise BundleError(f"{name}: integrity check failed: the bundle was modified or truncated "
-                          "after it was written (recompile it)")
-    errors = sorted(_validator().iter_errors(data), key=lambda e: list(e.path))
-    if errors:
-        where = "/".join(str(p) for p in errors[0].absolute_path) or "the top level"
-        raise BundleError(f"{name}: does not match schemas/bundle.schema.json at {where}: "
-                          f"{errors[0].message}")
+        raise BundleError.of(BAD_BUNDLE, "integrity check failed: the bundle was modified or "
+                             "truncated after it was written", whole, "recompile it")
+    from mpc import bundle_semantics  # the FSM's graph, then the schema's types and ranges
+
+    problems = bundle_semantics.problems(data, name)
+    if problems:
+        raise BundleError(problems)
 
 
 def write(path: str | os.PathLike[str], bundle: dict[str, Any]) -> None:

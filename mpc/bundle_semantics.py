@@ -1,17 +1,18 @@
-"""Bundles: re-verify what a bundle means before it runs (the FSM's graph, then the schema's
-types and ranges), so a re-sealed bundle that the compiler never produced is refused with coded
-diagnostics instead of failing inside the runner. Cheap: one pass over states and transitions."""
+"""Bundles: verify what a bundle means (the FSM's graph, then the schema's types and ranges)
+whenever one is read or run (mpc.bundle.verify), so a re-sealed bundle that the compiler never
+produced is refused with coded diagnostics instead of failing inside the runner or ending in
+success on a negative timeout. Cheap: one pass over states and transitions."""
 
 from __future__ import annotations
 
 import math
 from collections.abc import Iterator, Mapping
+from functools import cache
 from typing import Any
 
 from mpc.diagnostics import (
     BUNDLE_BAD_TIMEOUT,
     BUNDLE_DUPLICATE_STATE,
-    BUNDLE_MALFORMED,
     BUNDLE_NO_DETECTORS,
     BUNDLE_NO_EVENTS,
     BUNDLE_SCHEMA,
@@ -19,33 +20,44 @@ from mpc.diagnostics import (
     BUNDLE_UNKNOWN_STATE,
     Code,
     Diagnostic,
-    DiagnosticError,
     Span,
 )
 
 RECOMPILE = "recompile the task with `mpc compile` (a bundle is only ever written by the compiler)"
 
 
-def check(data: Any, name: str = "<bundle>") -> None:
-    """Raise DiagnosticError listing every semantic problem of the bundle `data`."""
-    diags = problems(data, name)
-    if diags:
-        raise DiagnosticError(diags)
-
-
 def problems(data: Any, name: str = "<bundle>") -> list[Diagnostic]:
-    """The FSM's graph problems; when there are none, the schema's (types and ranges)."""
+    """The FSM's graph problems (all of them); when there are none, the first way the bundle
+    differs from schemas/bundle.schema.json."""
     graph = [_diag(code, name, path, msg) for code, path, msg in _graph(data)]
     if graph:
         return graph
-    return [_diag(BUNDLE_SCHEMA, name, _path(e.absolute_path), e.message)
-            for e in _schema_errors(data)]
+    errors = _schema_errors(data)
+    if not errors:
+        return []
+    return [Diagnostic(BUNDLE_SCHEMA, f"does not match schemas/bundle.schema.json at "
+                       f"{_path(errors[0].absolute_path)}: {errors[0].message}",
+                       Span.of_file(name), "recompile the task with this mpc")]
+
+
+@cache
+def _validator() -> Any:
+    """The bundle schema's validator, its references to the ASM and embodiment schemas resolved."""
+    from referencing import Registry, Resource
+
+    from mpc import schema
+
+    resources = [(s["$id"], Resource.from_contents(s))
+                 for s in (schema.load(n) for n in ("asm", "embodiment", "bundle"))]
+    root = schema.load("bundle")
+    cls = schema.validator_class(root)
+    return cls(root, registry=Registry().with_resources(resources))
 
 
 def _schema_errors(data: Any) -> list[Any]:
-    from mpc import bundle
-
-    return bundle.schema_errors(data)
+    """Every way `data` differs from schemas/bundle.schema.json, by path."""
+    return sorted(_validator().iter_errors(data),
+                  key=lambda e: [(isinstance(p, str), p) for p in e.path])
 
 
 def _path(parts: Any) -> str:
@@ -53,7 +65,7 @@ def _path(parts: Any) -> str:
 
 
 def _diag(code: Code, name: str, path: str, message: str) -> Diagnostic:
-    return Diagnostic(code, f"bundle at {path}: {message}", Span(name), RECOMPILE)
+    return Diagnostic(code, f"bundle at {path}: {message}", Span.of_file(name), RECOMPILE)
 
 
 Finding = tuple[Code, str, str]
@@ -66,8 +78,7 @@ def _graph(data: Any) -> Iterator[Finding]:
     if not (isinstance(states, list) and isinstance(transitions, list)
             and all(isinstance(s, Mapping) for s in states)
             and all(isinstance(t, Mapping) for t in transitions)):
-        yield BUNDLE_MALFORMED, "fsm", "the FSM needs lists of states and transitions"
-        return
+        return  # not the shape of an FSM: the schema says where
     names = yield from _states(states)
     yield from _initial(fsm.get("initial"), names)
     for i, tr in enumerate(transitions):
@@ -127,18 +138,3 @@ def _timer(at: str, params: Any) -> Iterator[Finding]:
         yield BUNDLE_BAD_TIMEOUT, at, (
             f"the timeout's duration {duration!r} is not a positive number of seconds")
 
-
-def sealed(data: Any) -> bool:
-    """Whether `data` is an mpc bundle of a version this mpc reads whose integrity hash holds
-    (its content may still be wrong: a re-sealed bundle passes this)."""
-    from mpc import bundle
-
-    if not isinstance(data, Mapping) or data.get("format") != bundle.FORMAT:
-        return False
-    version = data.get("version")
-    if not isinstance(version, str) or version.split(".", maxsplit=1)[0] != bundle.MAJOR:
-        return False
-    try:
-        return data.get("integrity") == bundle.integrity(dict(data))
-    except (TypeError, ValueError):
-        return False

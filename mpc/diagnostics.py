@@ -4,18 +4,34 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from enum import StrEnum
+from typing import Self
 
 
 @dataclass(frozen=True, order=True, slots=True)
 class Span:
-    """A position in a source file: 1-based line and column."""
+    """A position in a source file: 1-based line and column.
+
+    Line and column 0 mean "the file as a whole" (`Span.of_file`: a failure with no position in
+    it, e.g. a bundle whose hash does not match); an empty file means "no file at all"
+    (`NO_FILE`: a bad option such as `--inject`)."""
 
     file: str
     line: int = 1
     col: int = 1
 
+    @classmethod
+    def of_file(cls, file: str | object) -> Span:
+        return cls(str(file), 0, 0)
+
+    @property
+    def has_position(self) -> bool:
+        return self.line > 0
+
     def to_data(self) -> dict[str, object]:
         return {"file": self.file, "line": self.line, "col": self.col}
+
+
+NO_FILE = Span("", 0, 0)
 
 
 class Severity(StrEnum):
@@ -89,6 +105,9 @@ FALLBACK = _code("MPC305", "hand-shape-fallback", N, "a hand shape replaced by t
 UNKNOWN_TARGET = _code("MPC306", "unknown-target", E, "no such embodiment")
 BAD_EMBODIMENT = _code("MPC307", "bad-embodiment", E, "the embodiment description is invalid")
 UNMAPPED_EVENT = _code("MPC308", "unmapped-event", E, "the target has no detector for an event")
+# Embodiment descriptions (MPC306, MPC307 above, MPC309; reading them: MPC0xx)
+EMBODIMENT_REFERENCE = _code("MPC309", "embodiment-reference", E,
+                             "the description names a controller or hand shape it lacks")
 # Embodiment descriptions, checked completely at compile time (MPC310-329)
 EMB_LENGTH = _code("MPC310", "embodiment-vector-length", E,
                    "a home, velocity or hand-shape vector of the wrong length for its joints")
@@ -109,8 +128,11 @@ NO_FAILURE_EXIT = _code("MPC501", "no-failure-exit", W, "a state without timeout
 UNGRASPED = _code("MPC502", "ungrasped-transport", W, "reachable without a grasp before it")
 # Bundles (MPC6xx)
 BAD_BUNDLE = _code("MPC601", "bad-bundle", E, "a bundle that fails its integrity check")
-# Bundle semantics, re-verified before every run (MPC620-639)
-BUNDLE_SCHEMA = _code("MPC620", "bundle-schema", E, "the bundle does not match its schema")
+# (reading a bundle, as every file: MPC0xx)
+NOT_A_BUNDLE = _code("MPC602", "not-a-bundle", E, "JSON without \"format\": \"mpc-bundle\"")
+BUNDLE_VERSION = _code("MPC603", "bundle-version", E, "a bundle of a major version this mpc cannot read")
+BUNDLE_SCHEMA = _code("MPC604", "bundle-schema", E, "the bundle does not match schemas/bundle.schema.json")
+# Bundle semantics, verified on every read and run (MPC620-639; the schema's: MPC604)
 BUNDLE_DUPLICATE_STATE = _code("MPC621", "bundle-duplicate-state", E, "two FSM states share a name")
 BUNDLE_UNKNOWN_STATE = _code("MPC622", "bundle-unknown-state", E,
                              "a transition or the initial state names a missing state")
@@ -119,7 +141,17 @@ BUNDLE_TERMINAL_INITIAL = _code("MPC623", "bundle-terminal-initial", E,
 BUNDLE_NO_EVENTS = _code("MPC624", "bundle-no-events", E, "a transition without events")
 BUNDLE_NO_DETECTORS = _code("MPC625", "bundle-no-detectors", E, "an event without detectors")
 BUNDLE_BAD_TIMEOUT = _code("MPC626", "bundle-bad-timeout", E, "a timer that is not positive")
-BUNDLE_MALFORMED = _code("MPC627", "bundle-malformed", E, "the FSM is not the shape bundles have")
+# Scenes (MPC7xx; reading them: MPC0xx)
+SCENE_SCHEMA = _code("MPC701", "scene-schema", E, "the scene does not match schemas/scene.schema.json")
+SCENE_IS_TASK = _code("MPC702", "scene-is-task", E, "a task (ASM) file given as a scene")
+SCENE_DUPLICATE = _code("MPC703", "duplicate-scene-name", E, "two scene objects or obstacles share a name")
+UNKNOWN_MESH = _code("MPC704", "unknown-mesh", E, "a mesh that is not a URDF in pybullet_data")
+# Runs (MPC8xx)
+BAD_INJECTION = _code("MPC801", "bad-injection", E, "an --inject that is not FAULT@STATE[+DELAY]")
+BAD_RUN_OPTION = _code("MPC802", "bad-run-option", E, "a seed, maximum time or noise level out of range")
+NO_DISPLAY = _code("MPC803", "no-display", E, "--gui without a display")
+ROBOT_MISMATCH = _code("MPC804", "robot-mismatch", E, "the bundle does not fit its robot or robot model")
+NEEDS_TARGET = _code("MPC805", "needs-target", E, "an ASM run without --target")
 # Runs: models and limits (MPC840-859)
 MODEL_OUTSIDE = _code("MPC840", "model-outside-roots", E,
                       "a model path outside the embodiment folder, pybullet_data and MPC_MODEL_PATH")
@@ -128,15 +160,17 @@ CACHE_UNSAFE = _code("MPC842", "cache-unsafe", E,
                      "the model cache directory is not private to this user")
 BAD_LIMIT = _code("MPC843", "bad-limit", E, "a run limit that is not a positive number")
 # Recording (MPC860-869)
-RECORD_FRAME_TOO_LARGE = _code("MPC860", "record-frame-too-large", E,
-                               "the camera's frame is larger than the recording limit")
 RECORD_TOO_MANY_FRAMES = _code("MPC861", "record-too-many-frames", E,
                                "the run could take more frames than the recording limit")
-# render --trace (MPC950-959)
-TRACE_OTHER_BUNDLE = _code("MPC950", "trace-other-bundle", E, "the trace is of another bundle")
-TRACE_UNKNOWN_STATE = _code("MPC951", "trace-unknown-state", E,
+# Rendering (MPC9xx) and campaigns (MPC95x)
+GRAPHVIZ = _code("MPC901", "graphviz", E, "graphviz's dot is missing or failed")
+BAD_TRACE = _code("MPC902", "bad-trace", E, "a --trace file that is not a run's trace")
+TRACE_OTHER_BUNDLE = _code("MPC903", "trace-other-bundle", E, "the trace is of another bundle")
+TRACE_UNKNOWN_STATE = _code("MPC904", "trace-unknown-state", E,
                             "the trace names a state the drawing lacks")
-TRACE_MALFORMED = _code("MPC952", "trace-malformed", E, "the trace is not a run trace")
+CAMPAIGN_MISMATCH = _code("MPC951", "campaign-mismatch", E, "OUT holds another campaign's results")
+# Usage (MPC99x)
+USAGE = _code("MPC990", "usage", E, "a command line mpc cannot carry out (missing file, bad option)")
 
 
 @dataclass(frozen=True)
@@ -158,10 +192,12 @@ class Diagnostic:
         return (self.span.file, self.span.line, self.span.col, self.code.code, self.message)
 
     def to_data(self) -> dict[str, object]:
+        """The JSON form; file, line and column are null where the span has none."""
+        positioned = self.span.has_position
         return {
-            "file": self.span.file,
-            "line": self.span.line,
-            "column": self.span.col,
+            "file": self.span.file or None,
+            "line": self.span.line if positioned else None,
+            "column": self.span.col if positioned else None,
             "severity": self.level.value,
             "code": self.code.code,
             "name": self.code.name,
@@ -208,3 +244,8 @@ class DiagnosticError(Exception):
             raise ValueError("DiagnosticError needs at least one diagnostic")
         self.diagnostics: tuple[Diagnostic, ...] = diags
         super().__init__(diags[0].message)
+
+    @classmethod
+    def of(cls, code: Code, message: str, span: Span = NO_FILE, hint: str | None = None) -> Self:
+        """The error of one diagnostic."""
+        return cls(Diagnostic(code, message, span, hint))

@@ -12,7 +12,17 @@ from typing import Any
 
 from mpc import schema
 from mpc.asm import vocabulary
-from mpc.diagnostics import BAD_EMBODIMENT, UNKNOWN_TARGET, Diagnostic, DiagnosticError, Span, did_you_mean
+from mpc.diagnostics import (
+    BAD_EMBODIMENT,
+    EMBODIMENT_REFERENCE,
+    NO_FILE,
+    UNKNOWN_TARGET,
+    Code,
+    Diagnostic,
+    DiagnosticError,
+    Span,
+    did_you_mean,
+)
 from mpc.lower import embodiment_check
 from mpc.resources import data_dir
 from mpc.strictload import MAX_DESCRIPTION_BYTES, SpanTable, load_yaml, read_bounded, too_large
@@ -23,12 +33,8 @@ BASE_CAPABILITIES = vocabulary.BASE_CAPABILITIES
 DEFAULT_SHAPES = vocabulary.HAND_KINDS
 
 
-class EmbodimentError(Exception):
+class EmbodimentError(DiagnosticError):
     """An embodiment that cannot be loaded; `diagnostics` says why."""
-
-    def __init__(self, diagnostics: list[Diagnostic]) -> None:
-        super().__init__("; ".join(d.message for d in diagnostics))
-        self.diagnostics = diagnostics
 
 
 @dataclass(frozen=True)
@@ -104,7 +110,7 @@ def load_embodiment(
     target: str, span: Span | None = None
 ) -> tuple[Embodiment | None, list[Diagnostic]]:
     """Load and validate the embodiment `target` (a shipped name or a path to a .yaml file)."""
-    where = span or Span("<target>")
+    where = span or NO_FILE
     path, shown = _locate(target)
     if path is None:
         return None, [_unknown(target, where)]
@@ -139,8 +145,9 @@ def description(target: str) -> dict[str, Any]:
 
 def parse_embodiment(raw: bytes, file: str,
                      source: Path | None = None) -> tuple[Embodiment | None, list[Diagnostic]]:
-    """Validate description bytes: YAML, then the schema, then cross references, then the
-    complete checks of mpc.lower.embodiment_check (`source`: the file the bytes came from)."""
+    """Validate description bytes: strict YAML (mpc.strictload), then the schema, then cross
+    references, then the complete checks of mpc.lower.embodiment_check; each problem at the key
+    it concerns (`source`: the file the bytes came from)."""
     try:
         if len(raw) > MAX_DESCRIPTION_BYTES:
             raise too_large(file, len(raw), MAX_DESCRIPTION_BYTES, "embodiment description")
@@ -148,7 +155,7 @@ def parse_embodiment(raw: bytes, file: str,
     except DiagnosticError as err:
         return None, list(err.diagnostics)
     data = loaded.data
-    diags = [_at(loaded.spans, path, msg) for path, msg in _problems(data)]
+    diags = [_at(loaded.spans, path, code, msg) for path, code, msg in _problems(data)]
     if not diags:
         diags = [Diagnostic(code, f"embodiment description at {'/'.join(map(str, path))}: {msg}",
                             loaded.spans.at(path), hint)
@@ -173,12 +180,13 @@ def _unknown(target: str, span: Span) -> Diagnostic:
     return Diagnostic(UNKNOWN_TARGET, f"no embodiment '{target}'", span, hint)
 
 
-def _problems(data: Any) -> Iterator[tuple[tuple[Any, ...], str]]:
+def _problems(data: Any) -> Iterator[tuple[tuple[Any, ...], Code, str]]:
     errors = sorted(schema.validator("embodiment").iter_errors(data), key=lambda e: list(e.path))
     for error in errors:
-        yield tuple(error.absolute_path), error.message
+        yield tuple(error.absolute_path), BAD_EMBODIMENT, error.message
     if not errors:
-        yield from _references(data)
+        for path, message in _references(data):
+            yield path, EMBODIMENT_REFERENCE, message
 
 
 def _references(data: Mapping[str, Any]) -> Iterator[tuple[tuple[Any, ...], str]]:
@@ -227,7 +235,7 @@ def _finger_references(hand: Mapping[str, Any],
                         f"opposition names the finger '{name}', which is not in hand.fingers")
 
 
-def _at(spans: SpanTable, path: tuple[Any, ...], message: str) -> Diagnostic:
+def _at(spans: SpanTable, path: tuple[Any, ...], code: Code, message: str) -> Diagnostic:
     where = "/".join(str(p) for p in path) or "the document"
-    return Diagnostic(BAD_EMBODIMENT, f"invalid embodiment description at {where}: {message}",
-                      spans.at(path), "see schemas/embodiment.schema.json and docs/DESIGN.md")
+    return Diagnostic(code, f"invalid embodiment description at {where}: {message}", spans.at(path),
+                      "see schemas/embodiment.schema.json and docs/DESIGN.md")

@@ -51,7 +51,7 @@ def _lengths(data: Mapping[str, Any]) -> Iterator[Finding]:
 
 
 def _hook(data: Mapping[str, Any]) -> Iterator[Finding]:
-    from mpc.lower.factory import load_hook
+    from mpc.lower.hooks import load_hook
 
     name = data.get("lowering_hook")
     if name is not None and load_hook(str(name)) is None:

@@ -8,8 +8,6 @@ controller or the hand shape.
 
 from __future__ import annotations
 
-import importlib
-import importlib.util
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from functools import lru_cache
@@ -28,6 +26,7 @@ from mpc.diagnostics import (
 )
 from mpc.lower import params as concrete
 from mpc.lower.embodiment import Embodiment
+from mpc.lower.hooks import load_hook
 
 SENSOR_NAMES = {
     "arm": "arm control",
@@ -66,14 +65,6 @@ def _basename(file: str) -> str:
 def span_data(span: Span) -> dict[str, Any]:
     """A span as bundles hold it: the file's basename only."""
     return {"file": _basename(span.file), "line": span.line, "col": span.col}
-
-
-def load_hook(name: str) -> ModuleType | None:
-    """The module mpc.lower.hooks.<name>, if there is one."""
-    module = f"mpc.lower.hooks.{name}"
-    if not name.isidentifier() or importlib.util.find_spec(module) is None:
-        return None
-    return importlib.import_module(module)
 
 
 class Factory:

@@ -7,32 +7,19 @@ from collections.abc import Iterator, Mapping
 from typing import Any
 
 from mpc.diagnostics import (
-    TRACE_MALFORMED,
+    BAD_TRACE,
     TRACE_OTHER_BUNDLE,
     TRACE_UNKNOWN_STATE,
     Code,
     Diagnostic,
-    DiagnosticError,
     Span,
 )
-from mpc.render.graph import RenderError
 
 
-class TraceMismatch(RenderError, DiagnosticError):
-    """A trace that does not belong to the drawing. A RenderError as well, so callers catching
-    RenderError refuse it too; `str()` lists the diagnostics with their codes."""
-
-    def __str__(self) -> str:
-        return "\n".join(f"[{d.code.code}] {d.message}" + (f" (help: {d.hint})" if d.hint else "")
-                         for d in self.diagnostics)
-
-
-def check(data: Mapping[str, Any], trace: Any, where: str = "<trace>") -> None:
-    """Raise TraceMismatch unless `trace` can be drawn over `data` (a bundle or ASM dict)."""
-    diags = [Diagnostic(code, message, Span(where), hint)
-             for code, message, hint in _problems(data, trace)]
-    if diags:
-        raise TraceMismatch(diags)
+def problems(data: Mapping[str, Any], trace: Any, where: str = "--trace") -> list[Diagnostic]:
+    """Why `trace` cannot be drawn over `data` (a bundle or ASM dict); empty when it can."""
+    return [Diagnostic(code, message, Span.of_file(where), hint)
+            for code, message, hint in _problems(data, trace)]
 
 
 Finding = tuple[Code, str, str]
@@ -41,7 +28,7 @@ Finding = tuple[Code, str, str]
 def _problems(data: Mapping[str, Any], trace: Any) -> Iterator[Finding]:
     if not isinstance(trace, Mapping) or not isinstance(trace.get("visited"), list) or \
             not isinstance(trace.get("transitions", []), list):
-        yield TRACE_MALFORMED, "not a run trace (no \"visited\" list)", (
+        yield BAD_TRACE, "not a run trace (no \"visited\" list)", (
             "give the JSON that `mpc run --trace FILE` wrote")
         return
     is_bundle = "fsm" in data

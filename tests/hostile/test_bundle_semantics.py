@@ -74,14 +74,11 @@ CASES = [
     (_terminal_initial, "MPC623", "fsm/initial"),
     (_no_detectors, "MPC625", "fsm/transitions/1/events/0/detectors"),
     (_timeout_into_success, "MPC626", "fsm/transitions/0/events/0/detectors/0/params/duration"),
-    (_param_out_of_range, "MPC620", "fsm/states/0/params/max_velocity"),
-    (_detector_param_out_of_range, "MPC620", "fsm/transitions/2/events/1/detectors/0/params/min_pads"),
+    (_param_out_of_range, "MPC604", "fsm/states/0/params/max_velocity"),
+    (_detector_param_out_of_range, "MPC604", "fsm/transitions/2/events/1/detectors/0/params/min_pads"),
     (_duplicate_state, "MPC621", "fsm/states/6/name"),
     (_no_events, "MPC624", "fsm/transitions/0/events"),
 ]
-
-
-SCHEMA_LEVEL = {"MPC620", "MPC625", "MPC626"}  # also refused by schemas/bundle.schema.json
 
 
 @pytest.mark.parametrize(("edit", "code", "where"), CASES, ids=[c[0].__name__ for c in CASES])
@@ -92,10 +89,8 @@ def test_a_resealed_bundle_is_refused_by_mpc_run(tmp_path: Path, capsys: pytest.
     assert main(["run", str(path), "--max-time", "1"]) == 2
     err = capsys.readouterr().err
     assert "Traceback" not in err and "internal error" not in err
-    if code in SCHEMA_LEVEL:  # reading a bundle file checks the schema first: MPC601, same path
-        assert "error[MPC601]" in err and f"schemas/bundle.schema.json at {where}:" in err, err
-    else:
-        assert f"[{code}]" in err and f"bundle at {where}:" in err and "recompile" in err, err
+    assert f"resealed.json: error[{code}]" in err and f" at {where}: " in err, err
+    assert "recompile" in err
 
 
 @pytest.mark.parametrize(("edit", "code", "where"), CASES, ids=[c[0].__name__ for c in CASES])
@@ -106,14 +101,22 @@ def test_the_library_raises_coded_diagnostics_for_in_memory_bundles(edit: Edit, 
     with pytest.raises(DiagnosticError) as info:
         run(_resealed(edit), max_time=1.0)
     assert info.value.diagnostics[0].code.code == code
-    assert where in info.value.diagnostics[0].message
+    assert f" at {where}: " in info.value.diagnostics[0].message
 
 
 def test_every_golden_bundle_passes_the_semantic_check() -> None:
     for path in sorted(GOLDEN.parent.glob("*.json")):
         data = json.loads(path.read_text(encoding="utf-8"))
-        assert bundle_semantics.sealed(data), path
-        assert bundle_semantics.problems(data) == [], path
+        assert bundle_semantics.problems(data, path.name) == [], path
+
+
+def test_all_graph_problems_are_reported_at_once() -> None:
+    def both(b: dict[str, Any]) -> None:
+        _missing_target(b)
+        _duplicate_state(b)
+
+    codes = [d.code.code for d in bundle_semantics.problems(_resealed(both))]
+    assert codes == ["MPC621", "MPC622"]
 
 
 def test_a_tampered_bundle_is_still_an_integrity_error(tmp_path: Path,

@@ -46,10 +46,10 @@ def test_an_oversized_camera_is_refused_before_the_run(tmp_path: Path,
     assert not out.exists() and not list(tmp_path.glob(".run.gif.*"))
 
 
-def test_the_frame_limits_are_checked_for_any_camera() -> None:
+def test_the_frame_count_limit_is_checked_for_any_camera() -> None:
     with pytest.raises(DiagnosticError) as info:
-        record.check_limits({"width": 2000, "height": 1200}, 1.0)
-    assert info.value.diagnostics[0].code.code == "MPC860"
+        record.check_limits({"fps": 30}, 120.0)  # 3601 frames
+    assert info.value.diagnostics[0].code.code == "MPC861"
     record.check_limits({"width": 1920, "height": 1080, "fps": 30}, 119.0)  # 3571 frames: fine
 
 

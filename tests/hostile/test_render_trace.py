@@ -38,7 +38,7 @@ def test_the_trace_draws_over_its_own_bundle_and_task(melfa_trace: Path, tmp_pat
 def test_a_trace_of_another_bundle_is_refused(melfa_trace: Path, tmp_path: Path,
                                               capsys: pytest.CaptureFixture[str]) -> None:
     code, text = _render(PANDA, melfa_trace, tmp_path / "c.dot", capsys)
-    assert code == 1 and "[MPC950]" in text and "the trace is of the bundle" in text, text
+    assert code == 1 and "[MPC903]" in text and "the trace is of the bundle" in text, text
     assert not (tmp_path / "c.dot").exists()
 
 
@@ -49,7 +49,7 @@ def test_a_trace_naming_states_the_bundle_lacks_is_refused(melfa_trace: Path, tm
     forged = tmp_path / "forged.json"
     forged.write_text(json.dumps(trace), encoding="utf-8")
     code, text = _render(MELFA, forged, tmp_path / "d.dot", capsys)
-    assert code == 1 and "[MPC951]" in text and "'teleport'" in text, text
+    assert code == 1 and "[MPC904]" in text and "'teleport'" in text, text
 
 
 def test_over_an_asm_only_state_names_are_checked(melfa_trace: Path, tmp_path: Path,
@@ -63,5 +63,5 @@ def test_over_an_asm_only_state_names_are_checked(melfa_trace: Path, tmp_path: P
                                  "events": ["success"], "time": 0.5})
     other.write_text(json.dumps(trace), encoding="utf-8")
     code, text = _render(FIG2, other, tmp_path / "f.dot", capsys)
-    assert code == 1 and "[MPC951]" in text and "'teleport', which the ASM lacks" in text, text
+    assert code == 1 and "[MPC904]" in text and "'teleport', which the ASM lacks" in text, text
     assert "Traceback" not in text and "internal error" not in text

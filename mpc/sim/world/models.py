@@ -14,6 +14,7 @@ that hash is checked before every use, so a planted or damaged file is replaced,
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import os
 import re
@@ -54,7 +55,7 @@ def roots(base: Path) -> list[Path]:
 
 
 def _refuse(code: Code, message: str, where: str, hint: str) -> DiagnosticError:
-    return DiagnosticError(Diagnostic(code, message, Span(where), hint))
+    return DiagnosticError(Diagnostic(code, message, Span.of_file(where), hint))
 
 
 def resolve(urdf: str, base: Path, where: str = "<embodiment>") -> Path:
@@ -72,8 +73,9 @@ def resolve(urdf: str, base: Path, where: str = "<embodiment>") -> Path:
                           f"put the model beside the description, or add its directory to {ENV}")
         if real.is_file():
             return real
-    raise _refuse(MODEL_MISSING, f"the model '{urdf}' does not exist (looked in "
-                  f"{', '.join(str(c.parent) for c in candidates)})", where,
+    looked = "in pybullet_data" if urdf.startswith(PYBULLET_PREFIX) else \
+        "beside the description or in MPC_MODEL_PATH"
+    raise _refuse(MODEL_MISSING, f"the model '{urdf}' does not exist ({looked})", where,
                   "check model.urdf in the description (relative to the description's folder)")
 
 
@@ -81,7 +83,8 @@ def cache_dir() -> Path:
     """The private cache directory, created 0700; DiagnosticError (MPC842) when it is not private."""
     root = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
     path = root / "mpc"
-    path.mkdir(mode=0o700, parents=True, exist_ok=True)
+    with contextlib.suppress(FileExistsError):  # a file or link there: refused below
+        path.mkdir(mode=0o700, parents=True)
     info = path.lstat()
     problem = ("is a symbolic link" if stat.S_ISLNK(info.st_mode) else
                "is not a directory" if not stat.S_ISDIR(info.st_mode) else

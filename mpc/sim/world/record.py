@@ -8,7 +8,8 @@ Frames are streamed: each one is captioned, quantized and appended to a temporar
 the output as it is taken (Pillow's GIF header and frame encoders), so memory holds one frame
 whatever the run's length; `save` finishes the file and puts it in place by the output rule of
 mpc.fileio (atomic replace, or written through for a pipe or device). `check_limits` refuses,
-before the run, a frame larger than MAX_PIXELS or a run that could take more than MAX_FRAMES.
+before the run, a run that could take more than MAX_FRAMES frames; the scene schema bounds a
+frame to 1920 x 1080.
 """
 
 from __future__ import annotations
@@ -23,7 +24,6 @@ from typing import IO, Any
 import numpy as np
 
 from mpc.diagnostics import (
-    RECORD_FRAME_TOO_LARGE,
     RECORD_TOO_MANY_FRAMES,
     Diagnostic,
     DiagnosticError,
@@ -33,26 +33,20 @@ from mpc.sim.world.scene import DEFAULT_CAMERA
 from mpc.sim.world.world import World, pb
 
 MAX_FRAMES = 3600  # a frame count the recording may reach: 6 min at 10 fps, 1 min at 60 fps
-MAX_PIXELS = 1920 * 1080  # pixels per frame
 SUFFIXES = (".gif",)  # what --record can write
 CAPTION_HEIGHT = 14  # px: the white band with the time and state
 
 
 def check_limits(camera: Mapping[str, Any], max_time: float, where: str = "--record") -> None:
-    """DiagnosticError (MPC860, MPC861) when recording `max_time` s with `camera` (the scene's
-    settings over DEFAULT_CAMERA) would exceed the frame size or count limits."""
-    cam = {**DEFAULT_CAMERA, **dict(camera)}
-    width, height, fps = int(cam["width"]), int(cam["height"]), float(cam["fps"])
-    if width * height > MAX_PIXELS:
-        raise DiagnosticError(Diagnostic(
-            RECORD_FRAME_TOO_LARGE, f"a {width} x {height} frame has {width * height:,} pixels; "
-            f"recordings are limited to {MAX_PIXELS:,} (1920 x 1080)", Span(where),
-            "lower camera.width and camera.height in the scene"))
+    """DiagnosticError (MPC861) when recording `max_time` s with `camera` (the scene's settings
+    over DEFAULT_CAMERA) could take more than MAX_FRAMES frames. (The frame size is bounded by
+    schemas/scene.schema.json: 1920 x 1080 at most.)"""
+    fps = float({**DEFAULT_CAMERA, **dict(camera)}["fps"])
     frames = int(max_time * fps) + 1
     if frames > MAX_FRAMES:
         raise DiagnosticError(Diagnostic(
             RECORD_TOO_MANY_FRAMES, f"recording up to {max_time:g} s at {fps:g} fps takes up to "
-            f"{frames:,} frames; recordings are limited to {MAX_FRAMES:,}", Span(where),
+            f"{frames:,} frames; recordings are limited to {MAX_FRAMES:,}", Span.of_file(where),
             f"lower --max-time to {MAX_FRAMES / fps:g} s or less, or camera.fps in the scene"))
 
 
