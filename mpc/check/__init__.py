@@ -12,7 +12,7 @@ from mpc.diagnostics import Diagnostic, Severity, finalize
 def check_asm(asm: Asm) -> list[Diagnostic]:
     """Graph and parameter diagnostics of a model (the schema is checked on its plain data:
     `check_bytes`)."""
-    from mpc.check import graph, params
+    from mpc.check import environment, graph, params
 
     g = graph.state_graph(asm)
     out: list[Diagnostic] = []
@@ -22,6 +22,7 @@ def check_asm(asm: Asm) -> list[Diagnostic]:
         for state_rule in params.STATE_RULES:
             out.extend(state_rule(asm, state))
     out.extend(params.environment_rules(asm))
+    out.extend(environment.mesh_rules(asm))
     return out
 
 

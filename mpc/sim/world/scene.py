@@ -95,9 +95,9 @@ class _Where:
 
 
 def _data_path() -> Path:
-    from mpc.sim.world.world import pybullet_data
+    from mpc.sim.world.models import pybullet_root  # pybullet_data only: validate needs no physics
 
-    return Path(pybullet_data.getDataPath())
+    return pybullet_root()
 
 
 def mesh_path(mesh: str) -> str:
@@ -109,6 +109,8 @@ def mesh_path(mesh: str) -> str:
     if ".." in Path(name).parts or Path(name).is_absolute():
         raise SceneError.of(UNKNOWN_MESH, f"mesh {mesh!r}: give a path inside pybullet_data")
     path = _data_path() / name
+    if not path.resolve().is_relative_to(_data_path()):  # a link out of pybullet_data
+        raise SceneError.of(UNKNOWN_MESH, f"mesh {mesh!r}: give a path inside pybullet_data")
     if path.suffix != ".urdf" or not path.is_file():
         raise SceneError.of(UNKNOWN_MESH, f"mesh {mesh!r}: no URDF {name!r} in pybullet_data",
                             hint=f"the aliases are {', '.join(MESH_ALIASES)}, "
