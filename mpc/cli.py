@@ -434,23 +434,48 @@ def experiment(name: str, trials: int | None, seed: int, workers: int | None, ou
 LIST_COMMANDS = ("validate", "compile")  # their JSON output is the list of diagnostics
 
 
-def _usage_error(e: click.ClickException, argv: list[str]) -> None:
-    """A command line click refused: click's own text, or a coded diagnostic in the `--format`
-    asked for (so a tool reading JSON or SARIF gets JSON or SARIF for this error too)."""
+def _requested_format(argv: list[str]) -> str | None:
+    """The `--format` of a command line click may not have parsed (None when not given)."""
     fmt = next((a.split("=", 1)[1] for a in argv if a.startswith("--format=")), None)
     if fmt is None and "--format" in argv[:-1]:
         fmt = argv[argv.index("--format") + 1]
+    return fmt
+
+
+def _report_outside(diagnostic: Any, argv: list[str]) -> bool:
+    """Report a diagnostic raised outside any command's Reporter (a refused command line, an
+    internal bug) in the `--format` asked for; False when that is text (the caller prints)."""
     from mpc.formatters import FORMATTERS
 
+    fmt = _requested_format(argv)
     if fmt not in FORMATTERS or fmt == "text":
-        e.show()
-        return
-    from mpc.diagnostics import NO_FILE, USAGE, Diagnostic
-
+        return False
     command = next((a for a in argv if not a.startswith("-")), "")
     shape = "list" if command in LIST_COMMANDS else "result"
-    diagnostic = Diagnostic(USAGE, e.format_message(), NO_FILE, "see mpc COMMAND --help")
     click.echo(FORMATTERS[fmt]().document([diagnostic], shape=shape))
+    return True
+
+
+def _usage_error(e: click.ClickException, argv: list[str]) -> None:
+    """A command line click refused: click's own text, or a coded diagnostic in the `--format`
+    asked for (so a tool reading JSON or SARIF gets JSON or SARIF for this error too)."""
+    from mpc.diagnostics import NO_FILE, USAGE, Diagnostic
+
+    if not _report_outside(Diagnostic(USAGE, e.format_message(), NO_FILE, "see mpc COMMAND --help"), argv):
+        e.show()
+
+
+def _internal_error(e: Exception, argv: list[str]) -> None:
+    """A bug in mpc: say so and where, never show a traceback; JSON/SARIF when asked for."""
+    import traceback
+
+    from mpc.diagnostics import INTERNAL, NO_FILE, Diagnostic
+
+    where = traceback.extract_tb(e.__traceback__)[-1]
+    message = f"internal error: {type(e).__name__}: {e} (at {Path(where.filename).name}:{where.lineno})"
+    hint = "please report it with the input file and the command line"
+    if not _report_outside(Diagnostic(INTERNAL, message, NO_FILE, hint), argv):
+        click.echo(f"mpc: {message}; {hint}", err=True)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -475,13 +500,7 @@ def main(argv: list[str] | None = None) -> int:
         click.echo("interrupted", err=True)
         return FAILED
     except Exception as e:  # an internal bug: say so, never show a traceback to the user
-        import traceback
-
-        where = traceback.extract_tb(e.__traceback__)[-1]
-        click.echo(
-            f"mpc: internal error: {type(e).__name__}: {e} (at {Path(where.filename).name}:{where.lineno}); "
-            "please report it with the input file", err=True,
-        )
+        _internal_error(e, args)
         return FAILED
     return OK
 

@@ -141,6 +141,7 @@ BAD_TRACE = _code("MPC902", "bad-trace", E, "a --trace file that is not a run's 
 CAMPAIGN_MISMATCH = _code("MPC951", "campaign-mismatch", E, "OUT holds another campaign's results")
 # Usage (MPC99x)
 USAGE = _code("MPC990", "usage", E, "a command line mpc cannot carry out (missing file, bad option)")
+INTERNAL = _code("MPC999", "internal-error", E, "a bug in mpc itself (never the input's fault)")
 
 
 @dataclass(frozen=True)

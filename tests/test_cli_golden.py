@@ -74,5 +74,6 @@ def test_every_code_is_produced() -> None:
     for path in GOLDEN.rglob("*"):
         if path.name.endswith((".expected", ".diagnostics")):
             produced |= set(EMITTED.findall(path.read_text(encoding="utf-8")))
-    missing = sorted(set(CODES) - produced)
+    # MPC999 is a bug in mpc, which no input may produce: tests/test_formatters.py provokes it
+    missing = sorted(set(CODES) - produced - {"MPC999"})
     assert not missing, f"codes no golden input produces: {', '.join(missing)}"

@@ -166,3 +166,36 @@ def test_text_reads_each_file_once(tmp_path: Path, monkeypatch: pytest.MonkeyPat
     assert opened.count(str(path)) == 1
     assert text.count("warning[MPC204]") == 20_000 and "20000 | <state name='s19999'/>" in text
     assert elapsed < 5  # linear: about 0.1 s here; re-reading the file per line took minutes
+
+
+def test_every_formatter_is_a_format_choice() -> None:
+    """docs/EXTENDING.md's recipe: a formatter in FORMATTERS is offered by `--format` of the
+    commands whose output is diagnostics, and nothing is offered that has no formatter."""
+    from mpc.cli import cli
+    from mpc.formatters import FORMATTERS
+
+    for name in ("validate", "compile", "targets"):
+        option = next(p for p in cli.commands[name].params if p.name == "fmt")
+        assert set(option.type.choices) == set(FORMATTERS), name
+
+
+@pytest.mark.parametrize("fmt", ["text", "json"])
+def test_internal_error_is_reported_in_the_format_asked_for(fmt: str, monkeypatch: pytest.MonkeyPatch,
+                                                             capsys: pytest.CaptureFixture[str]) -> None:
+    """A bug (here: a validator that raises) is MPC999 with no traceback, as JSON under --format json."""
+    import mpc.check
+    from mpc.cli import FAILED, main
+
+    def broken(*_args: object, **_kwargs: object) -> None:
+        raise ZeroDivisionError("boom")
+
+    monkeypatch.setattr(mpc.check, "validate_file", broken)
+    task = str(Path(__file__).parent.parent / "tasks" / "push.xml")
+    assert main(["validate", task, "--format", fmt]) == FAILED
+    out, err = capsys.readouterr()
+    assert "Traceback" not in out + err
+    if fmt == "json":
+        (diag,) = json.loads(out)
+        assert diag["code"] == "MPC999" and "ZeroDivisionError: boom" in diag["message"]
+    else:
+        assert "mpc: internal error: ZeroDivisionError: boom" in err
