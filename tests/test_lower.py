@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import copy
+import json
 import math
 import shutil
 from pathlib import Path
@@ -389,6 +390,39 @@ def test_finger_cross_references() -> None:
     del broken["hand"]["fingers"]
     _, diags = parse_embodiment(yaml.safe_dump(broken).encode(), "u.yaml")
     assert codes(diags) == ["MPC307"] and "'fingers' is a required property" in diags[0].message
+
+
+def test_unknown_keys_are_errors_with_a_hint() -> None:
+    raw = (data_dir("embodiments") / "panda.yaml").read_bytes()
+    bad = raw.replace(b"pad_friction: 1.5", b"pad_fricton: 1.5", 1)
+    bad = bad.replace(b"joint_encoders: {}", b"joint_encoders: {rate: 100}", 1)
+    embodiment, diags = parse_embodiment(bad, "panda.yaml")
+    assert embodiment is None and codes(diags) == ["MPC307", "MPC307"]
+    by_key = {d.message.split("'")[1]: d for d in diags}
+    typo = by_key["pad_fricton"]
+    assert typo.hint == "did you mean 'pad_friction'?"
+    assert bad.decode().splitlines()[typo.span.line - 1][typo.span.col - 1:].startswith("pad_fricton")
+    assert by_key["rate"].hint == "sensors/joint_encoders takes no keys"
+
+
+def test_every_object_in_the_embodiment_schema_is_closed() -> None:
+    schema = json.loads((data_dir("schemas") / "embodiment.schema.json").read_text())
+    open_ = {"controller/properties/defaults", "primitive/oneOf/1/properties/defaults",
+             "detector/properties/params"}  # checked per implementation (params_NAME) or open
+
+    def walk(node: Any, path: str) -> list[str]:
+        found = []
+        if isinstance(node, dict):
+            if node.get("type") == "object" and "additionalProperties" not in node:
+                found.append(path)
+            for k, v in node.items():
+                found += walk(v, f"{path}/{k}".lstrip("/"))
+        elif isinstance(node, list):
+            for k, v in enumerate(node):
+                found += walk(v, f"{path}/{k}")
+        return found
+
+    assert {p.removeprefix("$defs/") for p in walk(schema, "")} <= open_
 
 
 def test_not_yaml() -> None:

@@ -122,7 +122,7 @@ def parse_embodiment(raw: bytes, file: str) -> tuple[Embodiment | None, list[Dia
     except DiagnosticError as err:
         return None, list(err.diagnostics)
     data = loaded.data
-    diags = [_at(loaded.spans, path, msg) for path, msg in _problems(data)]
+    diags = [_at(loaded.spans, path, msg, hint) for path, msg, hint in _problems(data)]
     if diags:
         return None, diags
     return Embodiment(data["name"], file, data, hashlib.sha256(raw).hexdigest()), []
@@ -143,12 +143,30 @@ def _unknown(target: str, span: Span) -> Diagnostic:
     return Diagnostic(UNKNOWN_TARGET, f"no embodiment '{target}'", span, hint)
 
 
-def _problems(data: Any) -> Iterator[tuple[tuple[Any, ...], str]]:
+Problem = tuple[tuple[Any, ...], str, str | None]  # (path, message, hint or None)
+
+
+def _problems(data: Any) -> Iterator[Problem]:
     errors = sorted(schema.validator("embodiment").iter_errors(data), key=lambda e: list(e.path))
     for error in errors:
-        yield tuple(error.absolute_path), error.message
+        if error.validator == "additionalProperties" and "properties" in error.schema:
+            yield from _unknown_keys(error)
+        else:
+            yield tuple(error.absolute_path), error.message, None
     if not errors:
-        yield from _references(data)
+        for path, message in _references(data):
+            yield path, message, None
+
+
+def _unknown_keys(error: Any) -> Iterator[Problem]:
+    """A key the schema does not know (a typo such as `pad_fricton`), at the key, with the
+    closest known key or the list of known keys."""
+    known = sorted(error.schema["properties"])
+    where = "/".join(str(p) for p in error.absolute_path) or "the top level"
+    for key in sorted(set(error.instance) - set(known)):
+        listed = f"the keys of {where} are {', '.join(known)}" if known else f"{where} takes no keys"
+        hint = did_you_mean(str(key), known) or listed
+        yield (*error.absolute_path, key), f"unknown key '{key}' in {where}", hint
 
 
 def _references(data: Mapping[str, Any]) -> Iterator[tuple[tuple[Any, ...], str]]:
@@ -197,7 +215,7 @@ def _finger_references(hand: Mapping[str, Any],
                         f"opposition names the finger '{name}', which is not in hand.fingers")
 
 
-def _at(spans: SpanTable, path: tuple[Any, ...], message: str) -> Diagnostic:
+def _at(spans: SpanTable, path: tuple[Any, ...], message: str, hint: str | None) -> Diagnostic:
     where = "/".join(str(p) for p in path) or "the document"
     return Diagnostic(BAD_EMBODIMENT, f"invalid embodiment description at {where}: {message}",
-                      spans.at(path), "see schemas/embodiment.schema.json and docs/DESIGN.md")
+                      spans.at(path), hint or "see schemas/embodiment.schema.json and docs/DESIGN.md")
