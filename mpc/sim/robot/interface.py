@@ -45,6 +45,7 @@ class RobotModel(Protocol):
     clock: Clock
     joint_efforts: np.ndarray         # N or N m per DOF (URDF effort limits)
     joint_velocity_limits: np.ndarray  # m/s or rad/s per DOF (URDF velocity limits)
+    mimics: list[dict[str, Any]]      # the URDF's <mimic> joints: {joint, follows, ratio, offset}
 
     def joint_index(self, name: str) -> int:
         """Joint index by URDF name (KeyError if the model has none)."""

@@ -106,8 +106,11 @@ def rotation_vector(r_err: np.ndarray) -> np.ndarray:
 class Chain:
     """The serial chain from the robot base to one link, over the given arm joints."""
 
-    def __init__(self, client: Any, body: int, link: int, arm_joints: Sequence[int]) -> None:
+    def __init__(self, client: Any, body: int, link: int, arm_joints: Sequence[int],
+                 tool: tuple[Sequence[float], Sequence[float] | None] | None = None) -> None:
+        """`tool`: (xyz, quaternion or None) of the chain's end frame in the link frame."""
         self.arm = list(arm_joints)
+        self.tool = None if tool is None or tool[1] is None else _transform(tool[0], tool[1])
         path = []
         j = link
         while j >= 0:
@@ -149,6 +152,8 @@ class Chain:
                 t = t @ motion
             if k < last:
                 t = t @ inertial
+        if self.tool is not None:
+            t = t @ self.tool
         return t, axes
 
     def jacobian(self, q: Sequence[float]) -> tuple[np.ndarray, np.ndarray]:

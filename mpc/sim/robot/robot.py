@@ -22,6 +22,7 @@ from mpc.sim.robot.kinematics import (  # re-exported: controllers use them thro
     rotation_error,
 )
 from mpc.sim.robot.sensors import TactilePads, WristFT
+from mpc.sim.robot.urdf import mimic_joints
 from mpc.sim.world.world import World, _quiet_stdout, pb, pybullet_data, quat_from_degrees
 
 __all__ = ["Robot", "quat_conjugate", "quat_multiply", "quat_slerp", "quat_to_matrix",
@@ -62,6 +63,15 @@ def resolve_urdf(urdf: str, base_dir: Path) -> str:
     return str(out)
 
 
+def tool_frame(tool: str | Mapping[str, Any]) -> dict[str, Any]:
+    """The description's `arm.tool` (a link name, or `{link, xyz: m, rpy: degrees}`) as
+    `{link, xyz, rpy}`; `rpy` is None for a bare link (no offset to apply)."""
+    if isinstance(tool, str):
+        return {"link": tool, "xyz": [0.0, 0.0, 0.0], "rpy": None}
+    return {"link": tool["link"], "xyz": [float(v) for v in tool.get("xyz", (0, 0, 0))],
+            "rpy": [float(v) for v in tool.get("rpy", (0, 0, 0))]}
+
+
 class Robot:
     """An arm + hand from an embodiment description, placed at its task-frame base pose.
 
@@ -87,8 +97,11 @@ class Robot:
         self._index_joints()
         arm = description["arm"]
         self.arm = np.array([self.joint_index(n) for n in arm["joints"]])
-        self.tool_link = self.link_index(arm["tool"])
-        self.flange_link = self.link_index(arm.get("flange", arm["tool"]))
+        tool = tool_frame(arm["tool"])
+        self.tool_link = self.link_index(tool["link"])
+        self._tool_offset: tuple[list[float], list[float] | None] = (
+            tool["xyz"], None if tool["rpy"] is None else quat_from_degrees(tool["rpy"]))
+        self.flange_link = self.link_index(arm.get("flange", tool["link"]))
         self.home = np.array(arm.get("home", [0.0] * len(self.arm)), dtype=float)
         self.max_joint_velocity = np.array(
             arm.get("max_joint_velocity", self.joint_velocity_limits[self._arm_dof]), dtype=float)
@@ -110,9 +123,10 @@ class Robot:
         self._tick = -1
         self._pose_tick = -1
         self._pose: Pose = (np.zeros(3), np.array([0.0, 0.0, 0.0, 1.0]))
-        self._tool_local = self._local_position(self.tool_link)
+        self._tool_local = self._local_position(self.tool_link, self._tool_offset[0])
         self._base_rotation = quat_to_matrix(self.client.getBasePositionAndOrientation(self.id)[1])
-        self.chain = Chain(self.client, self.id, self.tool_link, self.arm.tolist())
+        self.chain = Chain(self.client, self.id, self.tool_link, self.arm.tolist(),
+                           tool=self._tool_offset)
         self.reset(self.home)
         rng = np.random.default_rng([world.seed if seed is None else seed, 7])
         sensors = description.get("sensors") or {}
@@ -132,6 +146,7 @@ class Robot:
         pos = list(tf.get("base_position", [0.0, 0.0, 0.0]))
         orn = quat_from_degrees(tf.get("base_orientation", [0, 0, 0]))
         flags = pb.URDF_USE_INERTIA_FROM_FILE if model.get("inertia_from_file") else 0
+        self.mimics = mimic_joints(urdf)
         with _quiet_stdout():
             return self.client.loadURDF(urdf, pos, orn, useFixedBase=True, flags=flags)
 
@@ -180,13 +195,15 @@ class Robot:
     def _arm_dof(self) -> np.ndarray:
         return self.dof(self.arm)
 
-    def _local_position(self, link: int) -> list[float]:
-        """Link frame origin expressed in the link's inertial frame (for calculateJacobian)."""
+    def _local_position(self, link: int, point: Sequence[float] = (0.0, 0.0, 0.0)) -> list[float]:
+        """A point of the link frame (m) expressed in the link's inertial frame (for
+        calculateJacobian)."""
         if link < 0:
-            return [0.0, 0.0, 0.0]
+            return [float(v) for v in point]
         st = self.client.getLinkState(self.id, link)
-        inv_p, _ = pb.invertTransform(st[2], st[3])
-        return list(inv_p)
+        inv_p, inv_q = pb.invertTransform(st[2], st[3])
+        local, _ = pb.multiplyTransforms(inv_p, inv_q, list(point), [0.0, 0.0, 0.0, 1.0])
+        return list(local)
 
     def reset(self, q: Sequence[float]) -> None:
         """Set the arm joints (setup only, never during a run) and hold them there."""
@@ -254,7 +271,10 @@ class Robot:
         """Tool frame position and quaternion [x, y, z, w] in the task frame."""
         if self._pose_tick != self.world.tick:
             st = self.client.getLinkState(self.id, self.tool_link, computeForwardKinematics=1)
-            self._pose = (np.array(st[4]), np.array(st[5]))
+            pos, orn = st[4], st[5]
+            if self._tool_offset[1] is not None:
+                pos, orn = pb.multiplyTransforms(pos, orn, *self._tool_offset)
+            self._pose = (np.array(pos), np.array(orn))
             self._pose_tick = self.world.tick
         return self._pose
 
@@ -262,7 +282,10 @@ class Robot:
         """Tool linear (m/s) and angular (rad/s) velocity in the task frame."""
         st = self.client.getLinkState(self.id, self.tool_link, computeLinkVelocity=1,
                                       computeForwardKinematics=1)
-        return np.array(st[6]), np.array(st[7])
+        v, w = np.array(st[6]), np.array(st[7])
+        if self._tool_offset[1] is not None:  # the tool point's velocity: v + w x r
+            v = v + np.cross(w, self.tool_pose()[0] - np.array(st[4]))
+        return v, w
 
     def link_pose(self, link: int) -> Pose:
         """World pose of a link frame."""

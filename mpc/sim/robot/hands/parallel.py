@@ -1,4 +1,5 @@
-"""Simulation stage: the two-jaw parallel gripper (Melfa's PG-70, the Panda's gripper)."""
+"""Simulation stage: grippers whose fingers close together to contact (the PG-70 and the
+Panda's two jaws, the WSG-50's four-joint linkage): any number of joints, described as data."""
 
 from __future__ import annotations
 
@@ -11,68 +12,180 @@ from mpc.sim.robot.hands.base import Hand
 from mpc.sim.robot.interface import RobotModel
 from mpc.sim.world.world import pb
 
+DEFAULT_LEVER = 0.05      # m, a revolute joint's lever when its finger has no pad to measure to
+
 
 class ParallelHand(Hand):
-    """A two-jaw parallel gripper: joint q = jaw opening per side, q grows as the jaws open.
+    """Fingers that close together until they meet the object, then squeeze with a force.
 
-    Both jaws are coupled by a JOINT_GEAR constraint between the two finger links (the PG-70's
-    single drive, the Panda's mimic joint): a constraint inside the hand, never to an object.
+    Everything comes from the `hand` description (docs/DESIGN.md):
+    - `actuated` (default: every joint) are the motors close() drives, each in the direction
+      from its `open` target to its `closed` target (the shapes say which way closes);
+    - `couplings` and the URDF's `<mimic>` joints are gear constraints between the two links
+      (a two-joint hand that declares none has its jaws geared together, q2 = q1);
+    - `loops` close linkages with point constraints between two links;
+    - joints neither actuated nor coupled hold their grasp shape's target;
+    - the force model: a revolute joint pushes with torque = pad force x lever (m, measured
+      from the joint axis to its finger's pad, or `levers`), a prismatic joint with the force.
     """
 
     kind = "parallel"
 
     def __init__(self, robot: RobotModel, description: Mapping[str, Any]) -> None:
         super().__init__(robot, description)
-        if len(self.joints) != 2:
-            raise ValueError("a parallel hand has exactly two finger joints")
+        if not len(self.joints):
+            raise ValueError(f"{robot.name}: the hand names no joints")
         self.squeeze_force = 0.0
-        self._close_speed = 0.0
-        self._couple()
-        pad_friction = description.get("pad_friction")
-        if pad_friction is not None:
-            for link in self.pad_links:
-                if link is not None:
-                    self.client.changeDynamics(self.body, link,
-                                               lateralFriction=float(pad_friction))
+        self._speed = 0.0
+        actuated = list(description.get("actuated") or self.names)
+        unknown = [n for n in actuated if n not in self.names]
+        if unknown:
+            raise ValueError(f"hand.actuated: {unknown[0]!r} is not in hand.joints")
+        self.actuated_cols = [self.names.index(n) for n in actuated]
+        self.direction = self._closing_directions()
+        self.couplings = [self._gear(c) for c in self._couplings(description)]
+        followers = {c["joint"] for c in self._couplings(description)}
+        self.held_cols = [k for k, n in enumerate(self.names)
+                          if n not in actuated and n not in followers]
+        self.loops = [self._loop(loop) for loop in description.get("loops") or []]
+        self.levers = self._levers(description.get("levers") or {})
+        self._set_pad_friction(description.get("pad_friction"))
         if "open" in self.shapes:
             for j, q in zip(self.joints, self.shapes["open"], strict=True):
                 self.client.resetJointState(self.body, int(j), float(q))
             robot.invalidate()
             self.command_shape("open")
 
-    def _couple(self) -> None:
-        a, b = (int(j) for j in self.joints)
+    # -- the description -------------------------------------------------------------------
+    def _closing_directions(self) -> np.ndarray:
+        """+1 or -1 per actuated joint: the sign of (closed - open) in the hand's shapes."""
+        if "open" not in self.shapes or "closed" not in self.shapes:
+            raise ValueError(f"{self.robot.name}: the hand needs `open` and `closed` shapes "
+                             "(they give each joint's closing direction)")
+        delta = self.shapes["closed"] - self.shapes["open"]
+        for k in self.actuated_cols:
+            if abs(delta[k]) < 1e-9:
+                raise ValueError(f"hand joint {self.names[k]!r}: its `open` and `closed` targets "
+                                 "are equal, so it has no closing direction")
+        return np.sign(delta[self.actuated_cols])
+
+    def _couplings(self, description: Mapping[str, Any]) -> list[dict[str, Any]]:
+        """Declared couplings, then the URDF's mimic joints among the hand's joints (declared
+        ones win); a two-joint hand with neither has its jaws geared: q2 = q1."""
+        declared = [dict(c) for c in description.get("couplings") or []]
+        mimics = [m for m in self.robot.mimics if m["joint"] in self.names]
+        if not description.get("follow_mimic", True):
+            mimics = []
+        seen = {c["joint"] for c in declared}
+        out = declared + [m for m in mimics if m["joint"] not in seen]
+        if "couplings" not in description and not out and len(self.names) == 2:
+            out = [{"joint": self.names[1], "follows": self.names[0], "ratio": 1.0}]
+        for c in out:
+            if float(c.get("offset", 0.0)) != 0.0:
+                raise ValueError(f"coupling of {c['joint']!r}: offsets are not supported yet")
+            if abs(float(c.get("ratio", 1.0))) < 1e-9:
+                raise ValueError(f"coupling of {c['joint']!r}: a ratio of 0 couples nothing")
+        return out
+
+    def _gear(self, coupling: Mapping[str, Any]) -> int:
+        """A gear constraint keeping q_joint = ratio * q_follows (pybullet's gear holds
+        qd_a + gearRatio qd_b = 0 between the followed link a and the coupled link b)."""
+        a = self.robot.joint_index(str(coupling["follows"]))
+        b = self.robot.joint_index(str(coupling["joint"]))
         cid = self.client.createConstraint(
             self.body, a, self.body, b, jointType=pb.JOINT_GEAR, jointAxis=[1, 0, 0],
             parentFramePosition=[0, 0, 0], childFramePosition=[0, 0, 0])
-        self.client.changeConstraint(cid, gearRatio=-1, erp=0.1,
+        self.client.changeConstraint(cid, gearRatio=-1.0 / float(coupling.get("ratio", 1.0)),
+                                     erp=0.1,
                                      maxForce=float(self.description.get("coupling_force", 50)))
-        self.coupling = cid
+        return int(cid)
 
+    def _loop(self, loop: Mapping[str, Any]) -> int:
+        """A point constraint joining `parent_xyz` of one link to `child_xyz` of another (link
+        frames, m; pybullet wants them in the links' inertial frames)."""
+        parent = self.robot.link_index(str(loop["parent"]))
+        child = self.robot.link_index(str(loop["child"]))
+        cid = self.client.createConstraint(
+            self.body, parent, self.body, child, jointType=pb.JOINT_POINT2POINT,
+            jointAxis=[0, 0, 0],
+            parentFramePosition=self._in_inertial(parent, loop.get("parent_xyz", (0, 0, 0))),
+            childFramePosition=self._in_inertial(child, loop.get("child_xyz", (0, 0, 0))))
+        self.client.changeConstraint(cid, maxForce=float(loop.get("max_force", 100.0)))
+        return int(cid)
+
+    def _in_inertial(self, link: int, point: Any) -> list[float]:
+        if link < 0:
+            return [float(v) for v in point]
+        st = self.client.getLinkState(self.body, link)
+        inv_p, inv_q = pb.invertTransform(st[2], st[3])
+        return list(pb.multiplyTransforms(inv_p, inv_q, [float(v) for v in point],
+                                          [0, 0, 0, 1])[0])
+
+    def _levers(self, declared: Mapping[str, float]) -> np.ndarray:
+        """m per actuated joint: 1 for a prismatic joint (its force is the pad force); for a
+        revolute one the declared lever, else the distance from its axis to its finger's pad."""
+        out = []
+        for k in self.actuated_cols:
+            name, joint = self.names[k], int(self.joints[k])
+            if self.client.getJointInfo(self.body, joint)[2] != pb.JOINT_REVOLUTE:
+                out.append(1.0)
+            elif name in declared:
+                out.append(float(declared[name]))
+            else:
+                out.append(self._measured_lever(name, joint))
+        return np.array(out)
+
+    def _measured_lever(self, name: str, joint: int) -> float:
+        pads = [self.pad_links[i] for i, f in enumerate(self.finger_names)
+                if name in self.finger_joints[f] and self.pad_links[i] is not None]
+        if not pads:
+            return DEFAULT_LEVER
+        st = self.client.getLinkState(self.body, joint, computeForwardKinematics=1)
+        origin, rot = np.array(st[4]), np.array(pb.getMatrixFromQuaternion(st[5])).reshape(3, 3)
+        axis = rot @ np.asarray(self.client.getJointInfo(self.body, joint)[13], float)
+        pad = np.array(self.client.getLinkState(self.body, int(pads[0]),
+                                                computeForwardKinematics=1)[0])
+        arm = pad - origin
+        return max(float(np.linalg.norm(arm - (arm @ axis) * axis)), 1e-3)
+
+    def _set_pad_friction(self, pad_friction: float | None) -> None:
+        if pad_friction is None:
+            return
+        for link in self.pad_links:
+            if link is not None:
+                self.client.changeDynamics(self.body, link, lateralFriction=float(pad_friction))
+
+    # -- commands --------------------------------------------------------------------------
     def close(self, speed: float, max_force: float, stop_force: float | None = None,
               shape: str | None = None) -> None:
-        """Close both jaws at `speed` (m/s); once blocked each pushes with `max_force` (N).
+        """Close the actuated joints at `speed` (m/s at the pads); once blocked each pushes its
+        pad with `max_force` (N) through its lever.
 
-        The coupled jaws stop at contact by themselves (velocity control saturating at the
-        force), so `stop_force` only sets the level `finger_contacts()` reports by default;
-        every grasp shape of a parallel gripper closes the jaws (`shape` is only checked)."""
-        if shape is not None:
-            self.resolve_shape(shape)
+        The fingers stop at contact by themselves (velocity control saturating at the force),
+        so `stop_force` only sets the level `finger_contacts()` reports by default; every grasp
+        shape closes the fingers (`shape` is only checked), held joints take its targets."""
+        target = self.shape_targets(shape if shape is not None else "closed")
         if stop_force is not None:
             self.stop_force = float(stop_force)
-        self._close_speed = min(abs(speed), self.max_speed)
+        self._speed = abs(float(speed))
+        for k in self.held_cols:
+            self.client.setJointMotorControl2(
+                self.body, int(self.joints[k]), pb.POSITION_CONTROL,
+                targetPosition=float(target[k]),
+                force=float(self.description.get("coupling_force", 50)))
         self.set_force(max_force)
         self.closed = True
         self.shape = None
 
     def set_force(self, max_force: float) -> None:
-        """Change the jaw force of an ongoing close (velocity control saturates at this force)."""
+        """Change the pad force of an ongoing close (velocity control saturates at it)."""
         self.squeeze_force = float(np.clip(max_force, 0.0, self.max_force))
-        n = len(self.joints)
+        rates = np.minimum(self._speed / self.levers, self.max_speed)
         self.client.setJointMotorControlArray(
-            self.body, self.joints.tolist(), pb.VELOCITY_CONTROL,
-            targetVelocities=[-self._close_speed] * n, forces=[self.squeeze_force] * n)
+            self.body, [int(self.joints[k]) for k in self.actuated_cols], pb.VELOCITY_CONTROL,
+            targetVelocities=(self.direction * rates).tolist(),
+            forces=(self.squeeze_force * self.levers).tolist())
 
     def width(self) -> float:
-        """Sum of both jaw openings (m)."""
+        """Sum of the jaw openings (m) of a prismatic gripper."""
         return float(np.sum(self.finger_positions()))
