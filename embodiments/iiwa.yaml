@@ -1,0 +1,110 @@
+# KUKA LBR iiwa 7 R800 (pybullet_data's kuka_iiwa/model.urdf) with the WSG-50 one-motor gripper
+# (pybullet_data's kuka_iiwa/kuka_with_gripper2.sdf), composed in models/iiwa_wsg50.urdf; a wrist
+# wrench sensor on the fixed joint between the arm and the gripper. Written by
+# `mpc embodiment init`-style steps by hand, then edited (docs/ADD_A_ROBOT.md, "The iiwa").
+name: iiwa
+summary: KUKA LBR iiwa 7-DOF arm, WSG-50 four-joint linkage gripper, wrist force-torque
+model: {urdf: models/iiwa_wsg50.urdf}
+task_frame: {base_position: [0.2, 0.0, 0.0], base_orientation: [0, 0, 90]}
+workspace: {min: [-0.5, 0.2, 0.0], max: [0.9, 0.9, 0.8]}
+arm:
+  joints: [lbr_iiwa_joint_1, lbr_iiwa_joint_2, lbr_iiwa_joint_3, lbr_iiwa_joint_4, lbr_iiwa_joint_5,
+           lbr_iiwa_joint_6, lbr_iiwa_joint_7]
+  flange: lbr_iiwa_link_7
+  tool: {link: wsg50_base_link, xyz: [0.0, 0.0215, 0.225]}   # between the fingertips (m)
+  home: [-0.25, 0.202, 0.296, -1.596, -0.06, 1.353, -1.517]   # tool down at (0.2, 0.45, 0.35), IK
+  max_joint_velocity: [1.71, 1.71, 1.75, 2.27, 2.44, 3.14, 3.14]   # rad/s (KUKA data sheet)
+sensors:
+  wrist_ft: {joint: gripper_to_arm}
+  tactile: {pads: [left_finger_tip, right_finger_tip]}
+  joint_encoders: {}
+# --- lowering: the controller catalogue, the mapping (Table 3 with a parallel gripper), detectors ---
+controllers:
+  grasp:          # parallel gripper: close to contact, tactile force adaptation
+    implementation: grasp
+    requires: [arm, hand, tactile]
+    defaults: {hand_shape: parallel, contact_force: 2.0, grip_force: 20.0, close_velocity: 0.05,
+               settle_time: 0.3}
+  transport:      # move, push and transport, Eq. 3 with the wrist F/T
+    implementation: transport
+    requires: [arm]
+    defaults: {mode: free, fixed_axes: [], max_velocity: 0.25, max_angular_velocity: 1.0,
+               max_acceleration: 1.0, force_threshold: null, position_tolerance: 0.005,
+               orientation_tolerance: 0.05, hand_shape: null, hold: false}
+  place:
+    implementation: place
+    requires: [arm, wrist_ft]
+    defaults: {velocity: 0.03, force_threshold: 4.0, max_distance: 0.30, direction: [0, 0, -1],
+               hold: true}
+  slide:
+    implementation: slide
+    requires: [arm, wrist_ft]
+    defaults: {force_min: 2.0, force_max: 8.0, velocity: 0.05, down_velocity: 0.02,
+               position_tolerance: 0.01, hand_shape: closed}
+  release:
+    implementation: release
+    requires: [arm, hand]
+    defaults: {hand_shape: open, open_time: 1.0, retreat_velocity: 0.03, retreat_distance: 0.08,
+               force_threshold: 2.0}
+primitives:
+  grasp: {controller: grasp, other_parameters: Grasp preshape, parameters: [hand_shape, grip_force],
+          requires: [arm, tactile]}
+  move: {controller: transport, other_parameters: Trajectory, parameters: [path, movement, distance],
+         requires: [arm], stand_off: {free: 0.12, guarded: 0.02, constrained: 0.12}}
+  push: {controller: transport, other_parameters: Trajectory, parameters: [path, movement],
+         requires: [arm], defaults: {mode: guarded, max_velocity: 0.05}}
+  transport: {controller: transport, other_parameters: "Trajectory, constraints",
+              parameters: [path, movement, fixed_axes, acceleration], requires: [arm],
+              defaults: {mode: guarded, max_velocity: 0.15, hold: true}}
+  place: {controller: place, other_parameters: Contact threshold, parameters: [force_threshold],
+          requires: [arm, wrist_ft]}
+  slide: {controller: slide, other_parameters: Slide force threshold, parameters: [path, force_range],
+          requires: [arm, wrist_ft]}
+  release: {controller: release, other_parameters: Hand position, parameters: [hand_shape, distance],
+            requires: [arm]}
+events:
+  success:
+    combine: all
+    detectors: [{implementation: controller_done, requires: [], params: {}}]
+  grasp_stable:
+    combine: all
+    detectors:
+      - {implementation: tactile_contact, requires: [tactile],
+         params: {min_force: 1.0, min_pads: 2, debounce: 0.1}}
+      - {implementation: finger_closure, requires: [joint_encoders], negate: true,
+         params: {closed: 0.95}}
+  grasp_lost:
+    combine: any
+    detectors:
+      - {implementation: tactile_release, requires: [tactile],
+         params: {max_force: 0.3, min_pads: 2, debounce: 0.1}}
+      - {implementation: finger_closure, requires: [joint_encoders], params: {closed: 0.95}}
+  timeout:
+    combine: all
+    detectors: [{implementation: timer, requires: [clock], params: {}}]
+  hardware_failure:
+    combine: any
+    detectors:
+      - {implementation: physics_fault, requires: [arm], params: {max_velocity: 20.0}}
+      - {implementation: joint_limits, requires: [joint_encoders], params: {margin: 0.05}}
+hand:
+  kind: parallel
+  fallbacks: {pinch_grasp_preshape: parallel_preshape, pinch_grasp: parallel,
+              cylindrical_preshape: parallel_preshape, cylindrical: parallel,
+              spherical_preshape: parallel_preshape, spherical: parallel,
+              hook: closed}   # slide presses on the object with the closed fingers
+  # two fingers on revolute joints at the gripper base, each with a revolute tip joint (rad)
+  joints: [base_left_finger_joint, left_base_tip_joint, base_right_finger_joint, right_base_tip_joint]
+  actuated: [base_left_finger_joint, base_right_finger_joint]   # the tips hold their shape's angle
+  couplings: [{joint: base_right_finger_joint, follows: base_left_finger_joint, ratio: -1}]
+  fingers:
+    left: {joints: [base_left_finger_joint, left_base_tip_joint], pad: left_finger_tip}
+    right: {joints: [base_right_finger_joint, right_base_tip_joint], pad: right_finger_tip}
+  opposition: [{sides: [[left], [right]]}]
+  # open: the fingertips 10 cm apart; closed: they touch
+  shapes: {open: [-0.3, 0.0, 0.3, 0.0], closed: [0.0, 0.0, 0.0, 0.0],
+           parallel_preshape: [-0.3, 0.0, 0.3, 0.0], parallel: [0.0, 0.0, 0.0, 0.0]}
+  levers: {base_left_finger_joint: 0.2, base_right_finger_joint: 0.2}   # m: joint to fingertip
+  max_force: 30.0       # N per fingertip
+  max_speed: 1.0        # rad/s per finger joint
+  pad_friction: 1.5     # assumption: rubber fingertips, as the Panda's
