@@ -12,7 +12,7 @@ arm:
            lbr_iiwa_joint_6, lbr_iiwa_joint_7]
   flange: lbr_iiwa_link_7
   tool: {link: wsg50_base_link, xyz: [0.0, 0.0215, 0.225]}   # between the fingertips (m)
-  home: [-0.25, 0.202, 0.296, -1.596, -0.06, 1.353, -1.517]   # tool down at (0.2, 0.45, 0.35), IK
+  home: [-0.247, 0.194, 0.292, -1.566, -0.057, 1.39, -1.52]   # tool down at (0.2, 0.45, 0.35), IK
   max_joint_velocity: [1.71, 1.71, 1.75, 2.27, 2.44, 3.14, 3.14]   # rad/s (KUKA data sheet)
 sensors:
   wrist_ft: {joint: gripper_to_arm}

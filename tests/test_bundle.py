@@ -12,7 +12,7 @@ import pytest
 from mpc import bundle
 from mpc.asm.model import Asm, SpanTable
 from mpc.diagnostics import DiagnosticError
-from mpc.lower import compile_asm
+from mpc.lower import compile_asm, list_embodiments
 
 DATA = {
     "name": "lift",
@@ -71,7 +71,7 @@ def test_dumps_is_byte_identical() -> None:
     assert "/some/where" not in bundle.dumps(compiled())
 
 
-@pytest.mark.parametrize("target", ["melfa", "uji", "panda"])
+@pytest.mark.parametrize("target", list_embodiments())
 def test_every_target_matches_the_schema(target: str) -> None:
     bundle.verify(json.loads(bundle.dumps(compiled(target))))
 

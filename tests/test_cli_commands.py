@@ -13,6 +13,8 @@ import pytest
 from click.testing import CliRunner
 
 from mpc.cli import cli, main
+from mpc.experiment.cross import cross_robots
+from mpc.lower import list_embodiments
 
 ROOT = Path(__file__).resolve().parent.parent
 TASKS = ROOT / "tasks"
@@ -67,7 +69,7 @@ def test_compile_json_diagnostics_and_usage_errors(tmp_path: Path) -> None:
 
 def test_targets_and_portability_matrix() -> None:
     code, text = run("targets")
-    assert code == 0 and all(name in text for name in ("melfa", "uji", "panda"))
+    assert code == 0 and all(name in text for name in list_embodiments())
     code, text = run("targets", "--task", str(TASKS / "slide.yaml"), "--format", "json")
     rows = {r["target"]: r for r in json.loads(text)}
     assert not rows["melfa"]["compiles"] and rows["uji"]["compiles"]
@@ -142,5 +144,5 @@ def test_experiment_cross_embodiment(tmp_path: Path) -> None:
     assert code == 0, text
     assert "| melfa |" in text and "| uji |" in text
     summary = json.loads((tmp_path / "summary.json").read_text())
-    assert set(summary["table"]) == {"melfa", "uji", "panda"}
-    assert len(list((tmp_path / "traces").glob("*.json"))) == 6
+    assert set(summary["table"]) == set(cross_robots()) == set(list_embodiments())
+    assert len(list((tmp_path / "traces").glob("*.json"))) == 2 * len(cross_robots())

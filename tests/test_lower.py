@@ -87,7 +87,7 @@ def every_primitive() -> list[dict[str, Any]]:
 
 
 def test_embodiments_are_shipped() -> None:
-    assert list_embodiments() == ["melfa", "panda", "uji"]
+    assert list_embodiments() == sorted(p.stem for p in data_dir("embodiments").glob("*.yaml"))
     for name in list_embodiments():
         embodiment, diags = load_embodiment(name)
         assert embodiment is not None, diags
@@ -131,7 +131,7 @@ def test_explain_unknown_target_raises() -> None:
 
 def test_targets_table() -> None:
     rows = targets()
-    assert [r["name"] for r in rows] == ["melfa", "panda", "uji"]
+    assert [r["name"] for r in rows] == list_embodiments()
     assert "slide" not in rows[0]["maps"]
     assert "melfa" in targets_text(rows)
 

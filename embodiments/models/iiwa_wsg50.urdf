@@ -303,7 +303,7 @@
     <parent link="wsg50_base_link"/><child link="left_finger"/>
     <origin xyz="0 0.024 0.045" rpy="0 -0.05 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-0.8" upper="0.1" effort="10" velocity="2"/>
+    <limit lower="-0.8" upper="0.0" effort="10" velocity="2"/>
   </joint>
   <link name="left_finger">
     <contact><lateral_friction value="0.8"/><spinning_friction value="0.1"/></contact>
@@ -337,7 +337,7 @@
     <parent link="wsg50_base_link"/><child link="right_finger"/>
     <origin xyz="0 0.024 0.045" rpy="0 0.05 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-0.1" upper="0.8" effort="10" velocity="2"/>
+    <limit lower="0.0" upper="0.8" effort="10" velocity="2"/>
   </joint>
   <link name="right_finger">
     <contact><lateral_friction value="0.8"/><spinning_friction value="0.1"/></contact>

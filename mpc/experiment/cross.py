@@ -26,7 +26,7 @@ import numpy as np
 
 from mpc.asm.read import load
 from mpc.experiment.campaign import Progress, atomic_write, run_campaign
-from mpc.lower import compile_asm
+from mpc.lower import compile_asm, list_embodiments
 from mpc.resources import data_dir
 from mpc.sim.execution.runner import DEFAULT_HARDWARE, Execution, run
 from mpc.sim.execution.trace import FORMAT, VERSION, pose_data, rounded
@@ -34,13 +34,24 @@ from mpc.sim.robot.robot import Robot
 from mpc.sim.world import scene as scenes
 from mpc.sim.world.world import World, pb
 
-__all__ = ["MODES", "ROBOTS", "STEPS", "cross_trial", "run_cross_embodiment", "summarize"]
+__all__ = ["MODES", "STEPS", "cross_robots", "cross_trial", "run_cross_embodiment", "summarize"]
 
 EXPERIMENT = "cross-embodiment"
-ROBOTS = ("melfa", "uji", "panda")
 STEPS = (("push", "push.xml"), ("pick_and_place", "pick_and_place_fig18.xml"))
 MODES = ("same-world", "handoff")
 MAX_TIME = 120.0  # s of simulated time per step
+
+
+def cross_robots() -> tuple[str, ...]:
+    """The embodiments (shipped and the user's) for which both steps compile."""
+    out = []
+    for name in list_embodiments():
+        try:
+            bundles(name)
+        except ValueError:
+            continue
+        out.append(name)
+    return tuple(out)
 
 
 def bundles(robot: str) -> list[tuple[str, dict[str, Any]]]:
@@ -147,7 +158,7 @@ def trials(repeats: int = 1, robots: Sequence[str] | None = None,
     if mode not in MODES:
         raise ValueError(f"unknown mode {mode!r}; choose {' or '.join(MODES)}")
     return [{"experiment": EXPERIMENT, "condition": mode, "object": r, "index": i}
-            for r in (robots or ROBOTS) for i in range(repeats)]
+            for r in (robots or cross_robots()) for i in range(repeats)]
 
 
 def summarize(records: Sequence[Mapping[str, Any]]) -> dict[str, Any]:

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 import yaml
 
+from mpc.lower import list_embodiments
 from mpc.resources import data_dir
 from mpc.sim.execution.controllers.base import Status
 from mpc.sim.execution.sequence import idle, run_sequence
@@ -19,7 +20,8 @@ BOX = {"name": "box", "shape": "box", "size": [0.05, 0.05, 0.10], "mass": 0.15,
 TABLE = {"position": [0.3, 0.5], "size": [1.0, 1.0], "height": 0.0}
 DOWN = [0.7071068, 0.7071068, 0.0, 0.0]  # tool z down, tool x along task +y
 GRASP_Z = 0.07  # tool height: the palm clears the 10 cm box top, the fingertips the table
-ARMS = ["melfa", "panda"]
+ARMS = [n for n in list_embodiments()  # the parallel-gripper arms
+        if yaml.safe_load((data_dir("embodiments") / f"{n}.yaml").read_text())["hand"]["kind"] == "parallel"]
 
 
 def description(name: str) -> dict[str, Any]:

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 import yaml
 
-from mpc.lower.embodiment import DEFAULT_SHAPES
+from mpc.lower.embodiment import DEFAULT_SHAPES, list_embodiments
 from mpc.resources import data_dir
 from mpc.sim.robot.hands import HANDS, Hand, Opposition, ThreeFingerHand, make_hand
 from mpc.sim.robot.interface import Clock, RobotModel
@@ -53,7 +53,7 @@ def _before(touching: tuple[bool, ...], spread: float) -> bool:
         touching[0] and touching[1] and spread > 1.2)
 
 
-@pytest.mark.parametrize("name", ["uji", "melfa", "panda"])
+@pytest.mark.parametrize("name", list_embodiments())
 def test_declared_opposition_matches_the_rule_it_replaces(name: str) -> None:
     hand = description(name)["hand"]
     groups = [Opposition.from_data(o) for o in hand["opposition"]]
@@ -68,7 +68,7 @@ def test_declared_opposition_matches_the_rule_it_replaces(name: str) -> None:
 def test_hands_name_no_urdf_names() -> None:
     """Joint, link and pad names come from the description: no hand module spells one."""
     names: set[str] = set()
-    for embodiment in ("uji", "melfa", "panda"):
+    for embodiment in list_embodiments():
         data = description(embodiment)
         hand = data["hand"]
         names |= set(hand["joints"]) | set(hand.get("rubber_links") or [])
@@ -100,7 +100,10 @@ def test_controllers_do_not_test_hands() -> None:
         assert not _hand_tests(ast.parse(path.read_text())), path.name
 
 
-@pytest.fixture(params=["melfa", "uji"])
+ONE_PER_KIND = {description(n)["hand"]["kind"]: n for n in reversed(list_embodiments())}
+
+
+@pytest.fixture(params=sorted(ONE_PER_KIND.values()))
 def robot(request: pytest.FixtureRequest) -> Any:
     world = World({"surface": {"position": [0.3, 0.5], "size": [1.0, 1.0], "height": 0.0},
                    "objects": []}, seed=1)

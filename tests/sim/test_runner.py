@@ -15,7 +15,7 @@ import yaml
 from mpc import bundle as bundle_io
 from mpc.asm import load
 from mpc.diagnostics import DiagnosticError
-from mpc.lower import compile_asm
+from mpc.lower import compile_asm, list_embodiments
 from mpc.resources import data_dir
 from mpc.sim.execution.controllers.base import Status
 from mpc.sim.execution.detectors import Condition, Probe, make_detector
@@ -55,7 +55,7 @@ def resealed(bundle: dict[str, Any]) -> dict[str, Any]:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("target", ["melfa", "panda", "uji"])
+@pytest.mark.parametrize("target", list_embodiments())
 def test_without_an_object_the_grasp_fails_into_the_failure_state(tmp_path: Path,
                                                                    target: str) -> None:
     trace = run(compiled("pick_and_place.xml", target), scene=empty_scene(tmp_path))
@@ -83,7 +83,8 @@ def test_a_failed_controller_without_a_transition_ends_the_run(tmp_path: Path) -
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("target", ["melfa", "panda"])
+@pytest.mark.parametrize("target", [n for n in list_embodiments() if yaml.safe_load(
+    (data_dir("embodiments") / f"{n}.yaml").read_text())["hand"]["kind"] == "parallel"])
 def test_grasp_lost_while_carrying_takes_the_recovery_path(target: str) -> None:
     trace = run(compiled("pick_and_place.xml", target), inject=["grasp_lost@carry_object+0.5"])
     visited = trace["visited"]
@@ -97,7 +98,7 @@ def test_grasp_lost_while_carrying_takes_the_recovery_path(target: str) -> None:
     assert injected["state"] == "carry_object"
     assert injected["time"] == pytest.approx(entered + 0.5, abs=0.05)
     assert trace["final_state"] in ("success_end", "fail_end")  # the retry ends somewhere
-    assert visited.count("approach") == 2  # injected once only
+    assert visited.count("approach") >= 2  # injected once ([injected] above); a retry may fail again
 
 
 def test_injected_hardware_failure_takes_the_hardware_failure_edge() -> None:

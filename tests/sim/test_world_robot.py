@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 import yaml
 
+from mpc.lower import list_embodiments
 from mpc.resources import data_dir
 from mpc.sim.execution.controllers.base import CONTROLLERS, Context, Status, make_controller
 from mpc.sim.robot.hands import ParallelHand, make_hand
@@ -22,7 +23,8 @@ SCENE = {"surface": {"position": [0.3, 0.5], "size": [1.0, 1.0], "height": 0.0},
          "objects": [BOX],
          "obstacles": [{"name": "wall", "shape": "box", "size": [0.02, 0.3, 0.1],
                         "position": [0.6, 0.6, 0.05]}]}
-ARMS = ["melfa", "panda"]
+ARMS = [n for n in list_embodiments()  # the parallel-gripper arms
+        if yaml.safe_load((data_dir("embodiments") / f"{n}.yaml").read_text())["hand"]["kind"] == "parallel"]
 
 
 def description(name: str) -> dict[str, Any]:
@@ -158,7 +160,7 @@ def test_hand_shapes_and_pads(rig: Any) -> None:
     assert np.allclose(hand.finger_positions(), hand.shape_targets("open"), atol=1e-3)
     assert hand.resolve_shape("pinch_grasp") == "parallel"
     hand.close(0.05, 5.0)
-    for _ in range(240):
+    for _ in range(480):  # 2 s at 0.05 m/s: the longest stroke (the WSG-50's 6 cm per finger)
         world.step()
     assert hand.closed and hand.is_fully_closed()
     assert all(f == 0.0 for f in robot.pad_forces().values())

@@ -186,6 +186,13 @@ class ParallelHand(Hand):
             targetVelocities=(self.direction * rates).tolist(),
             forces=(self.squeeze_force * self.levers).tolist())
 
+    def is_fully_closed(self, tolerance: float = 0.002) -> bool:
+        """True when every actuated joint reached (or passed) its `closed` target in its
+        closing direction (m or rad): nothing between the fingers."""
+        q = self.finger_positions()[self.actuated_cols]
+        closed = self.shape_targets("closed")[self.actuated_cols]
+        return bool(np.all((q - closed) * self.direction >= -tolerance))
+
     def width(self) -> float:
         """Sum of the jaw openings (m) of a prismatic gripper."""
         return float(np.sum(self.finger_positions()))
