@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import copy
 import json
 import math
 import shutil
@@ -25,7 +24,7 @@ from mpc.lower import (
     portability,
     targets,
 )
-from mpc.lower.embodiment import EmbodimentError, parse_embodiment
+from mpc.lower.embodiment import EmbodimentError, description, parse_embodiment
 from mpc.lower.geometry import quat_from_euler_deg
 from mpc.lower.report import explain_text, portability_text, targets_text
 from mpc.lower.translator import TranslationError, check_rules
@@ -132,11 +131,12 @@ def test_explain_unknown_target_raises() -> None:
 def test_targets_table() -> None:
     rows = targets()
     assert [r["name"] for r in rows] == list_embodiments()
-    assert "slide" not in rows[0]["maps"]
+    by_name = {r["name"]: r for r in rows}
+    assert "slide" not in by_name["melfa"]["maps"] and "slide" in by_name["uji"]["maps"]
     assert "melfa" in targets_text(rows)
 
 
-@pytest.mark.parametrize(("target", "table"), [("uji", TABLE_3), ("panda", PANDA)])
+@pytest.mark.parametrize(("target", "table"), [("uji", TABLE_3), ("panda", PANDA), ("iiwa", PANDA)])
 def test_every_primitive_maps(target: str, table: dict[str, str]) -> None:
     bun, diags = compile_asm(make_asm(every_primitive()), target)
     assert bun is not None, diags
@@ -310,7 +310,7 @@ def test_waypoint_outside_workspace() -> None:
 
 
 def _edited(tmp_path: Path, name: str, edit: Any) -> str:
-    data = yaml.safe_load((data_dir("embodiments") / f"{name}.yaml").read_text())
+    data = description(name)
     edit(data)
     path = tmp_path / f"{name}_edited.yaml"
     path.write_text(yaml.safe_dump(data))
@@ -365,8 +365,7 @@ def test_invalid_description_points_at_the_line() -> None:
 
 
 def test_description_cross_references() -> None:
-    data = yaml.safe_load((data_dir("embodiments") / "melfa.yaml").read_text())
-    broken = copy.deepcopy(data)
+    broken = description("melfa")
     broken["primitives"]["grasp"]["controller"] = "gripper"
     broken["hand"]["fallbacks"]["hook"] = "spherical"
     _, diags = parse_embodiment(yaml.safe_dump(broken).encode(), "m.yaml")
@@ -376,8 +375,7 @@ def test_description_cross_references() -> None:
 
 
 def test_finger_cross_references() -> None:
-    data = yaml.safe_load((data_dir("embodiments") / "uji.yaml").read_text())
-    broken = copy.deepcopy(data)
+    broken = description("uji")
     broken["hand"]["fingers"]["F1"]["joints"][0] = "finger9_proximal_joint"
     broken["hand"]["fingers"]["F2"]["pad"] = "finger2_knuckle"
     broken["hand"]["spread"]["joint"] = "wrist_joint"

@@ -6,10 +6,9 @@ from typing import Any
 
 import numpy as np
 import pytest
-import yaml
 
 from mpc.lower import list_embodiments
-from mpc.resources import data_dir
+from mpc.lower.embodiment import description
 from mpc.sim.execution.controllers.base import Status
 from mpc.sim.execution.sequence import idle, run_sequence
 from mpc.sim.robot.robot import Robot, quat_multiply
@@ -20,12 +19,7 @@ BOX = {"name": "box", "shape": "box", "size": [0.05, 0.05, 0.10], "mass": 0.15,
 TABLE = {"position": [0.3, 0.5], "size": [1.0, 1.0], "height": 0.0}
 DOWN = [0.7071068, 0.7071068, 0.0, 0.0]  # tool z down, tool x along task +y
 GRASP_Z = 0.07  # tool height: the palm clears the 10 cm box top, the fingertips the table
-ARMS = [n for n in list_embodiments()  # the parallel-gripper arms
-        if yaml.safe_load((data_dir("embodiments") / f"{n}.yaml").read_text())["hand"]["kind"] == "parallel"]
-
-
-def description(name: str) -> dict[str, Any]:
-    return yaml.safe_load((data_dir("embodiments") / f"{name}.yaml").read_text())
+ARMS = [n for n in list_embodiments() if description(n)["hand"]["kind"] == "parallel"]
 
 
 def approach_and_grasp() -> list[tuple[str, dict[str, Any]]]:

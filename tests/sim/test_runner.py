@@ -16,6 +16,7 @@ from mpc import bundle as bundle_io
 from mpc.asm import load
 from mpc.diagnostics import DiagnosticError
 from mpc.lower import compile_asm, list_embodiments
+from mpc.lower.embodiment import description
 from mpc.resources import data_dir
 from mpc.sim.execution.controllers.base import Status
 from mpc.sim.execution.detectors import Condition, Probe, make_detector
@@ -83,8 +84,8 @@ def test_a_failed_controller_without_a_transition_ends_the_run(tmp_path: Path) -
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("target", [n for n in list_embodiments() if yaml.safe_load(
-    (data_dir("embodiments") / f"{n}.yaml").read_text())["hand"]["kind"] == "parallel"])
+@pytest.mark.parametrize("target", [n for n in list_embodiments()
+                                    if description(n)["hand"]["kind"] == "parallel"])
 def test_grasp_lost_while_carrying_takes_the_recovery_path(target: str) -> None:
     trace = run(compiled("pick_and_place.xml", target), inject=["grasp_lost@carry_object+0.5"])
     visited = trace["visited"]
@@ -420,3 +421,37 @@ def test_condition_combines_with_negate_and_can_be_forced() -> None:
 def test_unknown_detector_is_named() -> None:
     with pytest.raises(KeyError, match="no detector implementation 'sixth_sense'"):
         make_detector("sixth_sense", {}, FakeRobot())  # type: ignore[arg-type]
+
+
+# --- the world's public hooks (benches) ---------------------------------------------------------
+
+
+def test_a_logged_run_replays_to_the_same_physics() -> None:
+    from mpc.sim.robot.robot import Robot
+    from mpc.sim.world.world import World
+
+    bundle = compiled("grasp_and_lift.xml", "panda")
+    logs: list[Any] = []
+    ticks: list[int] = []
+
+    def instrument(world: World) -> None:
+        assert world.tick == 0
+        logs.append(world.log_physics())
+        world.add_pre_step(lambda: ticks.append(world.tick))
+
+    trace = run(bundle, on_world=instrument)
+    assert trace["outcome"] == "success"
+    [log] = logs
+    steps = [name for name, _, _ in log if name == "stepSimulation"]
+    assert len(steps) == len(ticks) == round(trace["sim_time_s"] * 240)
+    assert ticks == list(range(len(ticks)))
+    assert any(name == "setJointMotorControlArray" for name, _, _ in log)
+    env, _ = scenes.resolve(bundle["asm"], None)
+    with World(scenes.environment(env), seed=0) as fresh:
+        Robot(fresh, bundle["embodiment"]["description"], base_dir=data_dir("embodiments"))
+        for name, args, kwargs in log:
+            getattr(fresh.fast, name)(*args, **kwargs)
+        [(obj, poses)] = trace["objects"].items()
+        replayed = fresh.object_pose(obj)[0]
+    assert poses["final"]["position"][2] - poses["initial"]["position"][2] > 0.05  # lifted
+    assert np.allclose(replayed, poses["final"]["position"], atol=1e-5)

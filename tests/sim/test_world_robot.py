@@ -8,10 +8,9 @@ from typing import Any
 
 import numpy as np
 import pytest
-import yaml
 
 from mpc.lower import list_embodiments
-from mpc.resources import data_dir
+from mpc.lower.embodiment import description
 from mpc.sim.execution.controllers.base import CONTROLLERS, Context, Status, make_controller
 from mpc.sim.robot.hands import ParallelHand, make_hand
 from mpc.sim.robot.robot import Robot, quat_to_matrix
@@ -23,12 +22,7 @@ SCENE = {"surface": {"position": [0.3, 0.5], "size": [1.0, 1.0], "height": 0.0},
          "objects": [BOX],
          "obstacles": [{"name": "wall", "shape": "box", "size": [0.02, 0.3, 0.1],
                         "position": [0.6, 0.6, 0.05]}]}
-ARMS = [n for n in list_embodiments()  # the parallel-gripper arms
-        if yaml.safe_load((data_dir("embodiments") / f"{n}.yaml").read_text())["hand"]["kind"] == "parallel"]
-
-
-def description(name: str) -> dict[str, Any]:
-    return yaml.safe_load((data_dir("embodiments") / f"{name}.yaml").read_text())
+ARMS = [n for n in list_embodiments() if description(n)["hand"]["kind"] == "parallel"]
 
 
 @pytest.fixture(params=ARMS)
