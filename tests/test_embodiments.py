@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import ast
+import json
+import re
 from pathlib import Path
 
 from mpc.lower import list_embodiments
@@ -36,3 +38,22 @@ def test_no_module_or_test_hard_codes_the_robots() -> None:
 def test_the_check_finds_a_hard_coded_list() -> None:
     tree = ast.parse("ROBOTS = ('a', 'b')\nfor t in ['c']: pass\n")
     assert _robot_lists(tree, set("abc")) == [1]
+
+
+def test_design_documents_every_key_of_the_embodiment_schema() -> None:
+    schema = json.loads((ROOT / "schemas" / "embodiment.schema.json").read_text())
+    text = (ROOT / "docs" / "DESIGN.md").read_text()
+    section = text[text.index("## Embodiment description"):text.index("## The bundle")]
+
+    def keys(node: object) -> set[str]:
+        if isinstance(node, dict):
+            found = set(node.get("properties") or {}) if isinstance(node.get("properties"), dict) else set()
+            return found.union(*(keys(v) for k, v in node.items() if k != "params_transport"))
+        if isinstance(node, list):
+            return set().union(*(keys(v) for v in node))
+        return set()
+
+    embodiment_keys = keys({k: v for k, v in schema.items() if k != "$defs"}) | keys(
+        {k: v for k, v in schema["$defs"].items() if not k.startswith("params_")})
+    missing = sorted(k for k in embodiment_keys if not re.search(rf"(?<![\w]){k}(?![\w])", section))
+    assert not missing
