@@ -369,7 +369,7 @@ def test_description_cross_references() -> None:
     broken["primitives"]["grasp"]["controller"] = "gripper"
     broken["hand"]["fallbacks"]["hook"] = "spherical"
     _, diags = parse_embodiment(yaml.safe_dump(broken).encode(), "m.yaml")
-    assert codes(diags) == ["MPC307", "MPC307"]
+    assert codes(diags) == ["MPC309", "MPC309"]  # embodiment-reference
     text = " ".join(d.message for d in diags)
     assert "'gripper'" in text and "'spherical'" in text
 
@@ -381,7 +381,7 @@ def test_finger_cross_references() -> None:
     broken["hand"]["spread"]["joint"] = "wrist_joint"
     broken["hand"]["opposition"][0]["sides"][0] = ["F4"]
     _, diags = parse_embodiment(yaml.safe_dump(broken).encode(), "u.yaml")
-    assert codes(diags) == ["MPC307"] * 4
+    assert codes(diags) == ["MPC309"] * 4  # embodiment-reference
     text = " ".join(d.message for d in diags)
     for name in ("finger9_proximal_joint", "finger2_knuckle", "wrist_joint", "'F4'"):
         assert name in text
@@ -425,7 +425,8 @@ def test_every_object_in_the_embodiment_schema_is_closed() -> None:
 
 def test_not_yaml() -> None:
     _, diags = parse_embodiment(b"name: [unclosed", "x.yaml")
-    assert codes(diags) == ["MPC004"]
+    assert codes(diags) == ["MPC004"]  # the strict loader's yaml-syntax, as for every YAML file
+    assert diags[0].span.file == "x.yaml" and diags[0].span.has_position  # where the parser stopped
 
 
 # --- hooks, portability, determinism -----------------------------------------------------------

@@ -6,6 +6,7 @@ from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
+from mpc.diagnostics import OUTPUT_SUFFIX, OUTPUT_UNWRITABLE, Span
 from mpc.fileio import check_output, write_atomic
 from mpc.render import dot, mermaid
 from mpc.render.graph import Graph, RenderError, build_graph
@@ -38,7 +39,8 @@ def render_to_file(
     try:
         write_atomic(out, payload)
     except OSError as exc:
-        raise RenderError(f"cannot write '{out}': {exc.strerror or exc}") from exc
+        raise RenderError.of(OUTPUT_UNWRITABLE, f"cannot write '{out}': {exc.strerror or exc}",
+                             Span.of_file(out)) from exc
 
 
 def render_bytes(
@@ -47,9 +49,9 @@ def render_bytes(
     """The file content for an output suffix (".svg", ".dot", ".mmd", ...)."""
     suffix = suffix.lower()
     if suffix not in SUFFIXES:
-        raise RenderError(
-            f"cannot tell the diagram format from suffix '{suffix or '(none)'}'; "
-            f"use one of {', '.join(SUFFIXES)}"
+        raise RenderError.of(OUTPUT_SUFFIX,
+            f"cannot tell the diagram format from suffix '{suffix or '(none)'}'",
+            hint=f"use one of {', '.join(SUFFIXES)}",
         )
     graph = build_graph(data, trace)
     if suffix in BINARY_SUFFIXES:
