@@ -9,6 +9,7 @@ from typing import Any
 import numpy as np
 import pytest
 
+from mpc.lower import list_embodiments
 from mpc.lower.embodiment import controller_params, description
 from mpc.sim.execution.controllers.base import CONTROLLERS, Context, Status, make_controller
 from mpc.sim.robot.hands import ParallelHand, make_hand
@@ -21,7 +22,7 @@ SCENE = {"surface": {"position": [0.3, 0.5], "size": [1.0, 1.0], "height": 0.0},
          "objects": [BOX],
          "obstacles": [{"name": "wall", "shape": "box", "size": [0.02, 0.3, 0.1],
                         "position": [0.6, 0.6, 0.05]}]}
-ARMS = ["melfa", "panda"]
+ARMS = [n for n in list_embodiments() if description(n)["hand"]["kind"] == "parallel"]
 
 
 @pytest.fixture(params=ARMS)
@@ -153,7 +154,7 @@ def test_hand_shapes_and_pads(rig: Any) -> None:
     assert np.allclose(hand.finger_positions(), hand.shape_targets("open"), atol=1e-3)
     assert hand.resolve_shape("pinch_grasp") == "parallel"
     hand.close(0.05, 5.0)
-    for _ in range(240):
+    for _ in range(480):  # 2 s at 0.05 m/s: the longest stroke (the WSG-50's 6 cm per finger)
         world.step()
     assert hand.closed and hand.is_fully_closed()
     assert all(f == 0.0 for f in robot.pad_forces().values())
