@@ -155,10 +155,9 @@ def parse_embodiment(raw: bytes, file: str,
     except DiagnosticError as err:
         return None, list(err.diagnostics)
     data = loaded.data
-    diags = [_at(loaded.spans, path, code, msg) for path, code, msg in _problems(data)]
+    diags = [_at(loaded.spans, path, code, msg, hint) for path, code, msg, hint in _problems(data)]
     if not diags:
-        diags = [Diagnostic(code, f"embodiment description at {'/'.join(map(str, path))}: {msg}",
-                            loaded.spans.at(path), hint)
+        diags = [_at(loaded.spans, path, code, msg, hint)
                  for code, path, msg, hint in embodiment_check.problems(data, file, source)]
     if diags:
         return None, diags
@@ -180,13 +179,30 @@ def _unknown(target: str, span: Span) -> Diagnostic:
     return Diagnostic(UNKNOWN_TARGET, f"no embodiment '{target}'", span, hint)
 
 
-def _problems(data: Any) -> Iterator[tuple[tuple[Any, ...], Code, str]]:
+Problem = tuple[tuple[Any, ...], Code, str, str | None]  # (path, code, message, hint or None)
+
+
+def _problems(data: Any) -> Iterator[Problem]:
     errors = sorted(schema.validator("embodiment").iter_errors(data), key=lambda e: list(e.path))
     for error in errors:
-        yield tuple(error.absolute_path), BAD_EMBODIMENT, error.message
+        if error.validator == "additionalProperties" and "properties" in error.schema:
+            yield from _unknown_keys(error)
+        else:
+            yield tuple(error.absolute_path), BAD_EMBODIMENT, error.message, None
     if not errors:
         for path, message in _references(data):
-            yield path, EMBODIMENT_REFERENCE, message
+            yield path, EMBODIMENT_REFERENCE, message, None
+
+
+def _unknown_keys(error: Any) -> Iterator[Problem]:
+    """A key the schema does not know (a typo such as `pad_fricton`), at the key, with the
+    closest known key or the list of known keys."""
+    known = sorted(error.schema["properties"])
+    where = "/".join(str(p) for p in error.absolute_path) or "the top level"
+    for key in sorted(set(error.instance) - set(known)):
+        listed = f"the keys of {where} are {', '.join(known)}" if known else f"{where} takes no keys"
+        hint = did_you_mean(str(key), known) or listed
+        yield (*error.absolute_path, key), BAD_EMBODIMENT, f"unknown key '{key}' in {where}", hint
 
 
 def _references(data: Mapping[str, Any]) -> Iterator[tuple[tuple[Any, ...], str]]:
@@ -235,7 +251,8 @@ def _finger_references(hand: Mapping[str, Any],
                         f"opposition names the finger '{name}', which is not in hand.fingers")
 
 
-def _at(spans: SpanTable, path: tuple[Any, ...], code: Code, message: str) -> Diagnostic:
+def _at(spans: SpanTable, path: tuple[Any, ...], code: Code, message: str,
+        hint: str | None) -> Diagnostic:
     where = "/".join(str(p) for p in path) or "the document"
     return Diagnostic(code, f"invalid embodiment description at {where}: {message}", spans.at(path),
-                      "see schemas/embodiment.schema.json and docs/DESIGN.md")
+                      hint or "see schemas/embodiment.schema.json and docs/DESIGN.md")

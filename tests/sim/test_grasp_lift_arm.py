@@ -7,6 +7,7 @@ from typing import Any
 import numpy as np
 import pytest
 
+from mpc.lower import list_embodiments
 from mpc.lower.embodiment import controller_params, description
 from mpc.sim.execution.controllers.base import Status
 from mpc.sim.execution.sequence import idle, run_sequence
@@ -18,7 +19,7 @@ BOX = {"name": "box", "shape": "box", "size": [0.05, 0.05, 0.10], "mass": 0.15,
 TABLE = {"position": [0.3, 0.5], "size": [1.0, 1.0], "height": 0.0}
 DOWN = [0.7071068, 0.7071068, 0.0, 0.0]  # tool z down, tool x along task +y
 GRASP_Z = 0.07  # tool height: the palm clears the 10 cm box top, the fingertips the table
-ARMS = ["melfa", "panda"]
+ARMS = [n for n in list_embodiments() if description(n)["hand"]["kind"] == "parallel"]
 
 
 def approach_and_grasp() -> list[tuple[str, dict[str, Any]]]:
