@@ -123,3 +123,14 @@ def test_the_shipped_panda_loads_through_the_private_cache(tmp_path: Path) -> No
     loadable = models.loadable("models/panda.urdf", ROOT / "embodiments")
     assert Path(loadable).parent == tmp_path / "cache" / "mpc"
     assert "package://franka_panda" not in Path(loadable).read_text(encoding="utf-8")
+
+
+def test_a_cache_that_cannot_be_created_is_a_diagnostic(tmp_path: Path,
+                                                        monkeypatch: pytest.MonkeyPatch) -> None:
+    blocker = tmp_path / "blocker"
+    blocker.write_text("a file, not a directory", encoding="utf-8")
+    monkeypatch.setenv("XDG_CACHE_HOME", str(blocker / "sub"))
+    with pytest.raises(DiagnosticError) as info:
+        models.cache_dir()
+    assert info.value.diagnostics[0].code.code == "MPC842"
+    assert "cannot create the model cache" in info.value.diagnostics[0].message

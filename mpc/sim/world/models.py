@@ -83,9 +83,13 @@ def cache_dir() -> Path:
     """The private cache directory, created 0700; DiagnosticError (MPC842) when it is not private."""
     root = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
     path = root / "mpc"
-    with contextlib.suppress(FileExistsError):  # a file or link there: refused below
-        path.mkdir(mode=0o700, parents=True)
-    info = path.lstat()
+    try:
+        with contextlib.suppress(FileExistsError):  # a file or link there: refused below
+            path.mkdir(mode=0o700, parents=True)
+        info = path.lstat()
+    except OSError as err:
+        raise _refuse(CACHE_UNSAFE, f"cannot create the model cache {path}: {err.strerror}",
+                      str(path), "set XDG_CACHE_HOME to a directory you can write") from None
     problem = ("is a symbolic link" if stat.S_ISLNK(info.st_mode) else
                "is not a directory" if not stat.S_ISDIR(info.st_mode) else
                "belongs to another user" if info.st_uid != os.getuid() else
