@@ -5,7 +5,6 @@ from __future__ import annotations
 import contextlib
 import functools
 import gc
-import json
 import sys
 from collections.abc import Iterator
 from pathlib import Path
@@ -84,7 +83,9 @@ class Reporter:
         if self.text:
             click.echo(text)
         elif self.fmt == "json":
-            click.echo(json.dumps(data, indent=2, sort_keys=sort_keys))
+            from mpc.fileio import json_text
+
+            click.echo(json_text(data, indent=2, sort_keys=sort_keys))
 
     def finish(self, *, failed: bool) -> None:
         if self.text or (self.fmt == "json" and self.shape == "result" and not failed):

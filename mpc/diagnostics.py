@@ -146,6 +146,8 @@ SCENE_SCHEMA = _code("MPC701", "scene-schema", E, "the scene does not match sche
 SCENE_IS_TASK = _code("MPC702", "scene-is-task", E, "a task (ASM) file given as a scene")
 SCENE_DUPLICATE = _code("MPC703", "duplicate-scene-name", E, "two scene objects or obstacles share a name")
 UNKNOWN_MESH = _code("MPC704", "unknown-mesh", E, "a mesh that is not a URDF in pybullet_data")
+SCENE_OVERLAP = _code("MPC705", "scene-interpenetration", E,
+                      "movable bodies that start inside each other (checked before the first tick)")
 # Runs (MPC8xx)
 BAD_INJECTION = _code("MPC801", "bad-injection", E, "an --inject that is not FAULT@STATE[+DELAY]")
 BAD_RUN_OPTION = _code("MPC802", "bad-run-option", E, "a seed, maximum time or noise level out of range")

@@ -9,11 +9,14 @@ cannot be written, as a coded diagnostic.
 
 from __future__ import annotations
 
+import json
+import math
 import os
 import stat
 import tempfile
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from pathlib import Path
+from typing import Any
 
 from mpc.diagnostics import (
     OUTPUT_EMPTY,
@@ -34,14 +37,38 @@ def write_atomic(path: str | os.PathLike[str], data: bytes | str) -> None:
 
     A replaced file keeps its permissions (a new one gets rw-r--r--); on any error the temporary
     file is removed and the target is untouched. Raises DiagnosticError for a path that cannot be
-    an output (check_output), OSError for a failure while writing.
+    an output (check_output) and for a failure while writing (a full disk, an I/O error: MPC404).
     """
     payload = data.encode("utf-8") if isinstance(data, str) else data
     check_output(path)
-    if writes_through(Path(path)):
-        _write_through(Path(path), payload)
-    else:
-        _replace(Path(os.path.realpath(path)), payload)
+    try:
+        if writes_through(Path(path)):
+            _write_through(Path(path), payload)
+        else:
+            _replace(Path(os.path.realpath(path)), payload)
+    except OSError as err:
+        raise _error(OUTPUT_UNWRITABLE, f"cannot write '{os.fspath(path)}': "
+                     f"{err.strerror or err}", os.fspath(path),
+                     "check the disk space and the path; an existing file there is unchanged") from err
+
+
+def finite(data: Any) -> Any:
+    """`data` with every NaN or infinite float (and numpy scalar or array) made JSON: a
+    non-finite number becomes null, so no output mpc writes holds `NaN`, which is not JSON."""
+    if isinstance(data, float):
+        return data if math.isfinite(data) else None
+    if type(data).__module__ == "numpy" and hasattr(data, "tolist"):  # numpy, not imported here
+        return finite(data.tolist())
+    if isinstance(data, Mapping):
+        return {k: finite(v) for k, v in data.items()}
+    if isinstance(data, list | tuple):
+        return [finite(v) for v in data]
+    return data
+
+
+def json_text(data: Any, **options: Any) -> str:
+    """`json.dumps(finite(data), allow_nan=False, **options)`: JSON for every output mpc writes."""
+    return json.dumps(finite(data), allow_nan=False, **options)
 
 
 def check_output(path: str | os.PathLike[str] | None, *, suffixes: Iterable[str] | None = None,

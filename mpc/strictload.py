@@ -11,6 +11,7 @@ and infinity. The loaders return plain data (dict, list, str, int, float, bool, 
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 import os
@@ -469,3 +470,37 @@ def load_json(raw: bytes, file: str, *, max_depth: int = MAX_DEPTH,
         pos = text.find(shown)
         raise DiagnosticError(_not_finite(_span_of(text, file, max(pos, 0)), shown)) from None
     return Loaded(data, spans)
+
+
+# --- data given in memory (the Python API) ------------------------------------------------------
+def plain_problems(data: Any, span: Callable[[Path], Span], *, max_depth: int = MAX_DEPTH,
+                   max_int_digits: int = MAX_INT_DIGITS) -> list[Diagnostic]:
+    """What the file readers would have refused in plain data that came from no file (a scene or
+    bundle mapping passed to the library): NaN and infinity, integers past `max_int_digits`
+    digits, nesting past `max_depth` (a mapping that contains itself), non-string keys.
+    `span(path)` places each finding; iterative, so no depth raises RecursionError."""
+    found: list[Diagnostic] = []
+    stack: list[tuple[Path, Any]] = [((), data)]
+    while stack and len(found) < 100:
+        path, value = stack.pop()
+        if len(path) > max_depth:
+            found.append(at_path(too_deep(span(path), max_depth), path))
+        elif isinstance(value, float) and not math.isfinite(value):
+            found.append(at_path(_not_finite(span(path), repr(value)), path))
+        elif isinstance(value, int) and not isinstance(value, bool) and \
+                value.bit_length() > 3.33 * max_int_digits:
+            found.append(at_path(_long_int(span(path), len(str(value)), max_int_digits), path))
+        elif isinstance(value, dict):
+            bad = [k for k in value if not isinstance(k, str)]
+            found.extend(at_path(Diagnostic(BAD_KEY, f"the key {k!r} is not a string", span(path),
+                                            "keys are names"), path) for k in bad[:1])
+            stack.extend(((*path, k), v) for k, v in value.items())
+        elif isinstance(value, list | tuple):
+            stack.extend(((*path, i), v) for i, v in enumerate(value))
+    return sorted(found, key=lambda d: d.sort_key())
+
+
+def at_path(diagnostic: Diagnostic, path: Path) -> Diagnostic:
+    """`diagnostic` with its message prefixed by the key path it concerns (data with no spans)."""
+    where = "/".join(str(p) for p in path) or "top level"
+    return dataclasses.replace(diagnostic, message=f"{where}: {diagnostic.message}")

@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import concurrent.futures as cf
 import hashlib
-import json
 import multiprocessing
 import os
 import time
@@ -24,7 +23,7 @@ from typing import Any
 import numpy as np
 
 from mpc.diagnostics import CAMPAIGN_MISMATCH, USAGE, Diagnostic, DiagnosticError, Span
-from mpc.fileio import check_output_dir, write_atomic
+from mpc.fileio import check_output_dir, finite, json_text, write_atomic
 from mpc.strictload import MAX_CAMPAIGN_BYTES, MAX_DESCRIPTION_BYTES, load_json, read_bounded
 
 __all__ = [
@@ -132,7 +131,7 @@ def _check_meta(out: Path, meta: Mapping[str, Any]) -> None:
                     CAMPAIGN_MISMATCH, f"{out} holds a campaign with {field}={old.get(field)!r}, "
                     f"not {meta.get(field)!r}", Span.of_file(path),
                     f"use another --out or delete {out / RESULTS}")
-    write_atomic(path, json.dumps(dict(meta), indent=2, sort_keys=True) + "\n")
+    write_atomic(path, json_text(dict(meta), indent=2, sort_keys=True) + "\n")
 
 
 class _Log:
@@ -143,7 +142,7 @@ class _Log:
         self.file = path.open("a", encoding="utf-8", buffering=1)
 
     def append(self, record: Mapping[str, Any]) -> None:
-        self.file.write(json.dumps(record, sort_keys=True, default=_jsonable) + "\n")
+        self.file.write(json_text(record, sort_keys=True, default=_jsonable) + "\n")
         self.file.flush()
         os.fsync(self.file.fileno())
 
@@ -266,7 +265,8 @@ def run_campaign(
             1, min(int(workers or os.cpu_count() or 1), len(todo)))
         log, t0, fresh = _Log(out / RESULTS), time.monotonic(), 0
         try:
-            for rec in _backend_iter(backend, fn, todo, n, address):
+            for raw in _backend_iter(backend, fn, todo, n, address):
+                rec = finite(raw)  # NaN -> null: what is kept is what a resumed campaign reads
                 log.append(rec)
                 records[rec["key"]] = rec
                 done, fresh = done + 1, fresh + 1

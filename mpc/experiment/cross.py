@@ -16,7 +16,6 @@ Each step's trace (the runner's trace format) is written to OUT/traces/ROBOT_STE
 
 from __future__ import annotations
 
-import json
 import time
 from collections.abc import Mapping, Sequence
 from pathlib import Path
@@ -26,7 +25,7 @@ import numpy as np
 
 from mpc.asm.read import load
 from mpc.experiment.campaign import Progress, run_campaign
-from mpc.fileio import check_output_dir, write_atomic
+from mpc.fileio import check_output_dir, json_text, write_atomic
 from mpc.lower import compile_asm, list_embodiments
 from mpc.resources import data_dir
 from mpc.sim.execution.runner import Execution, hardware_failure, run
@@ -233,6 +232,6 @@ def run_cross_embodiment(
             name = f"{res['robot']}_{step}" + (f"_{idx}" if trials_per_condition > 1 else "")
             write_trace(check_output_dir(out / "traces") / f"{name}.json", tr)
             _diagram(compiled[step], tr, out / "diagrams" / name)
-    write_atomic(out / "summary.json", json.dumps(summary, indent=2, sort_keys=True) + "\n")
+    write_atomic(out / "summary.json", json_text(summary, indent=2, sort_keys=True) + "\n")
     write_atomic(out / "table.md", markdown(summary))
     return summary

@@ -36,7 +36,7 @@ from mpc.asm.model import Asm, SpanTable
 from mpc.experiment.campaign import Progress, run_campaign
 from mpc.experiment.grasp import OBJECTS
 from mpc.experiment.plots import mean_std_chart
-from mpc.fileio import write_atomic
+from mpc.fileio import json_text, write_atomic
 from mpc.lower import compile_asm
 from mpc.lower.embodiment import description
 from mpc.sim.execution.runner import Execution, hardware_failure
@@ -460,7 +460,7 @@ def summarize(records: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
 
 def write_outputs(out: Path, summary: Mapping[str, Any]) -> None:
     """OUT/summary.json and Fig. 17 (mean +- std attempts per objects left) as PNG."""
-    write_atomic(out / "summary.json", json.dumps(summary, indent=2, sort_keys=True) + "\n")
+    write_atomic(out / "summary.json", json_text(summary, indent=2, sort_keys=True) + "\n")
     xs = list(range(N_OBJECTS, 0, -1))
     series = []
     for s in STRATEGIES:

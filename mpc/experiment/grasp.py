@@ -12,7 +12,6 @@ simulation has no constraints between them).
 
 from __future__ import annotations
 
-import json
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -21,7 +20,7 @@ import numpy as np
 
 from mpc.experiment.campaign import Progress, run_campaign
 from mpc.experiment.plots import bar_chart
-from mpc.fileio import write_atomic
+from mpc.fileio import json_text, write_atomic
 from mpc.lower.embodiment import controller_params, description
 from mpc.sim.execution.controllers.base import Status
 from mpc.sim.execution.sequence import drive as run_one
@@ -216,7 +215,7 @@ def summarize(records: Iterable[Mapping[str, Any]]) -> dict[str, Any]:
 
 def write_outputs(out: Path, summary: Mapping[str, Any]) -> list[Path]:
     """OUT/summary.json and one Fig. 12 bar chart per condition (PNG), written atomically."""
-    write_atomic(out / "summary.json", json.dumps(summary, indent=2, sort_keys=True) + "\n")
+    write_atomic(out / "summary.json", json_text(summary, indent=2, sort_keys=True) + "\n")
     paths = [out / "summary.json"]
     per = summary["per_object"]
     for cond in CONDITIONS:

@@ -48,6 +48,8 @@ from mpc.diagnostics import (
     BAD_RUN_OPTION,
     NO_DISPLAY,
     ROBOT_MISMATCH,
+    SCENE_OVERLAP,
+    Diagnostic,
     DiagnosticError,
 )
 from mpc.resources import data_dir
@@ -451,6 +453,19 @@ def _check_options(seed: Any, max_time: Any, gui: bool) -> None:
                           f"not {max_time!r}")
 
 
+def _check_overlaps(world: World, scene: Any, source: str) -> None:
+    """Refuse a world whose movable bodies start inside each other (mpc.sim.world.overlap)."""
+    from mpc.sim.world import overlap
+
+    found = overlap.interpenetrations(world)
+    if found:
+        message, notes = overlap.describe(found)
+        where = scenes.span_of_body(scene, found[0].first)
+        raise RunError(Diagnostic(SCENE_OVERLAP, message if where.file else f"{source}: {message}",
+                                  where, "move the bodies apart (a box's position is its centre; "
+                                  "stack bodies by their heights)", notes))
+
+
 def check_recording(path: str | Path) -> Path:
     """The recording path when a GIF can be written there; DiagnosticError (an output code of
     mpc.diagnostics) otherwise. `run` calls it before it builds the world."""
@@ -543,6 +558,7 @@ def run(bundle: dict[str, Any], *, seed: int = 0,
     world = World(scenes.environment(world_scene), seed=seed, gui=gui)
     execution: Execution | None = None
     try:
+        _check_overlaps(world, scene, source)
         if on_world is not None:
             on_world(world)
         execution = _setup(world, data, world_scene, levels, base, record=record, gui=gui,

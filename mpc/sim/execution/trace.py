@@ -11,7 +11,6 @@ is a function of bundle + scene + seed (floats rounded to 6 decimals).
 
 from __future__ import annotations
 
-import json
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any, Protocol
@@ -85,8 +84,11 @@ def object_motion(initial: Mapping[str, Any], final: Mapping[str, Any],
 
 
 def dumps(trace: Mapping[str, Any]) -> str:
-    """A trace's file text: JSON, keys sorted, 2-space indent, trailing newline."""
-    return json.dumps(trace, indent=2, sort_keys=True) + "\n"
+    """A trace's file text: JSON, keys sorted, 2-space indent, trailing newline; a non-finite
+    number (a pose after a physics blow-up) is null (mpc.fileio.finite)."""
+    from mpc.fileio import json_text
+
+    return json_text(trace, indent=2, sort_keys=True) + "\n"
 
 
 def write(path: str | Path, trace: Mapping[str, Any]) -> None:

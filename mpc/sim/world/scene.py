@@ -33,6 +33,7 @@ ASM is not a scene; a scene with only a surface (or nothing) is a table without 
 from __future__ import annotations
 
 import copy
+import math
 import re
 from collections.abc import Mapping
 from functools import cache
@@ -55,7 +56,13 @@ from mpc.diagnostics import (
     DiagnosticError,
     Span,
 )
-from mpc.strictload import MAX_DESCRIPTION_BYTES, SpanTable, load_yaml, read_bounded
+from mpc.strictload import (
+    MAX_DESCRIPTION_BYTES,
+    SpanTable,
+    load_yaml,
+    plain_problems,
+    read_bounded,
+)
 
 MESH_ALIASES = {
     "mug": "objects/mug.urdf",
@@ -131,6 +138,9 @@ def validate(data: Any, name: str = "<scene>", *, where: _Where | None = None) -
     if not isinstance(data, Mapping):
         raise where.error(SCENE_SCHEMA, "a scene is a mapping (surface, objects, obstacles, camera, "
                           f"noise), not a {type(data).__name__}")
+    problems = plain_problems(data, where.span)  # data from the Python API: NaN, depth
+    if problems:
+        raise SceneError([where.diagnostic(d.code, d.message, (), d.hint) for d in problems])
     if "statemachine" in data:
         raise where.error(SCENE_IS_TASK, "this is a task (ASM) file, not a scene",
                           hint="run the task without --scene: its environment is used")
@@ -165,6 +175,20 @@ def _resolve_mesh(spec: Mapping[str, Any], path: tuple[Any, ...], where: _Where)
             raise where.error(d.code, f"{'/'.join(map(str, path))}/mesh: {d.message}",
                               (*path, "mesh"), d.hint) from None
     return out
+
+
+def span_of_body(scene: str | Path | Mapping[str, Any] | None, name: str) -> Span:
+    """Where the object or obstacle `name` is written in the scene file `scene` (the file as a
+    whole when it cannot be found; no file for a scene that is a mapping or the ASM's)."""
+    if not isinstance(scene, str | Path):
+        return NO_FILE
+    loaded = load_yaml(read_bounded(str(scene), MAX_BYTES, "scene file"), str(scene))
+    data = loaded.data if isinstance(loaded.data, Mapping) else {}
+    for group in ("objects", "obstacles"):
+        for i, item in enumerate(data.get(group) or []):
+            if isinstance(item, Mapping) and item.get("name") == name:
+                return loaded.spans.at((group, i))
+    return Span.of_file(str(scene))
 
 
 def load(path: str | Path) -> dict[str, Any]:
@@ -203,7 +227,8 @@ def noise_of(scene: Mapping[str, Any], override: Mapping[str, Any] | float | Non
         raise SceneError.of(BAD_RUN_OPTION, f"unknown noise {unknown[0]!r}",
                             hint=f"the noise keys are {', '.join(NOISE_KEYS)}")
     for key, value in override.items():
-        if not isinstance(value, int | float) or value < 0:
+        if isinstance(value, bool) or not isinstance(value, int | float) \
+                or not math.isfinite(value) or value < 0:
             raise SceneError.of(BAD_RUN_OPTION, f"noise {key} must be a number >= 0, not {value!r}")
         levels[key] = float(value)
     return levels
