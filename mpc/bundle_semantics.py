@@ -23,6 +23,7 @@ from mpc.diagnostics import (
     Span,
 )
 
+MAX_WAYPOINTS = 1000  # the ASM schema's limit on a path, and the bundle schema's on waypoints
 RECOMPILE = "recompile the task with `mpc compile` (a bundle is only ever written by the compiler)"
 
 
@@ -32,11 +33,17 @@ def problems(data: Any, name: str = "<bundle>") -> list[Diagnostic]:
     graph = [_diag(code, name, path, msg) for code, path, msg in _graph(data)]
     if graph:
         return graph
+    from mpc import schema
+
+    long = _too_long(data)
+    if long is not None:  # before the schema: jsonschema would check every one of the items
+        return [Diagnostic(BUNDLE_SCHEMA, f"does not match schemas/bundle.schema.json at {long}",
+                           Span.of_file(name), "recompile the task with this mpc")]
     errors = _schema_errors(data)
     if not errors:
         return []
     return [Diagnostic(BUNDLE_SCHEMA, f"does not match schemas/bundle.schema.json at "
-                       f"{_path(errors[0].absolute_path)}: {errors[0].message}",
+                       f"{_path(errors[0].absolute_path)}: {schema.message(errors[0])}",
                        Span.of_file(name), "recompile the task with this mpc")]
 
 
@@ -58,6 +65,20 @@ def _schema_errors(data: Any) -> list[Any]:
     """Every way `data` differs from schemas/bundle.schema.json, by path."""
     return sorted(_validator().iter_errors(data),
                   key=lambda e: [(isinstance(p, str), p) for p in e.path])
+
+
+def _too_long(data: Any) -> str | None:
+    """Where a state's waypoint list is longer than the schema allows (the ASM's path limit),
+    with what is wrong: found in one pass, so a 200,000-waypoint bundle is refused at once."""
+    fsm = data.get("fsm") if isinstance(data, Mapping) else None
+    states = fsm.get("states") if isinstance(fsm, Mapping) else None
+    for i, state in enumerate(states if isinstance(states, list) else ()):
+        params = state.get("params") if isinstance(state, Mapping) else None
+        points = params.get("waypoints") if isinstance(params, Mapping) else None
+        if isinstance(points, list) and len(points) > MAX_WAYPOINTS:
+            return (f"fsm/states/{i}/params/waypoints: {len(points):,} waypoints, but at most "
+                    f"{MAX_WAYPOINTS:,} are allowed")
+    return None
 
 
 def _path(parts: Any) -> str:

@@ -105,6 +105,11 @@ class Refused(Exception):
         self.diagnostics = diagnostics
 
 
+def _file_target(target: str | None) -> str | None:
+    """`--target` when it names a description file (an input), else None."""
+    return target if target is not None and Path(target).is_file() else None
+
+
 def _check_outputs(*checks: Any) -> None:
     """Run the library's output checks (mpc.fileio) before any work; Refused when one fails."""
     from mpc.diagnostics import DiagnosticError
@@ -225,10 +230,11 @@ def _compile(asm: Any, target: str, rep: Reporter) -> dict[str, Any]:
 def compile_cmd(file: str, target: str, output: str | None, rep: Reporter) -> None:
     """Lower an ASM through an embodiment description into an FSM bundle."""
     from mpc import bundle as bundles
-    from mpc.fileio import check_output, writes_through
+    from mpc.fileio import check_distinct, check_output, writes_through
 
     if output is not None:
-        _check_outputs(lambda: check_output(output, what="bundle"))
+        _check_outputs(lambda: check_output(output, what="bundle"),
+                       lambda: check_distinct([(output, "bundle")], [file, _file_target(target)]))
         if writes_through(output):  # -o /dev/stdout: the bundle alone on stdout
             rep.pipe()
     asm = _front_end(file, rep)
@@ -314,10 +320,11 @@ def _read_trace(file: str) -> dict[str, Any]:
 @reporting("result", err=True)
 def render(file: str, output: str, trace_file: str | None, rep: Reporter) -> None:
     """Draw an ASM, a bundle, or a run's path through them."""
-    from mpc.fileio import check_output
+    from mpc.fileio import check_distinct, check_output
     from mpc.render import SUFFIXES, render_to_file
 
-    _check_outputs(lambda: check_output(output, suffixes=SUFFIXES, what="diagram"))
+    _check_outputs(lambda: check_output(output, suffixes=SUFFIXES, what="diagram"),
+                   lambda: check_distinct([(output, "diagram")], [file, trace_file]))
     data, raw = _read_input(file)
     if data is None:
         data = _front_end(file, rep, only_if_invalid=True, raw=raw).to_data()
@@ -348,17 +355,25 @@ def run(file: str, target: str | None, seed: int, scene: str | None, max_time: f
         gui: bool, rep: Reporter) -> int:
     """Execute a bundle (or an ASM with --target) in PyBullet with reactive controllers."""
     from mpc.diagnostics import NEEDS_TARGET, DiagnosticError, Span
-    from mpc.fileio import check_output
+    from mpc.fileio import check_distinct, check_output
     from mpc.sim.execution.runner import check_recording
 
     _check_outputs(lambda: trace_out is None or check_output(trace_out, what="trace"),
-                   lambda: record is None or check_recording(record))
+                   lambda: record is None or check_recording(record),
+                   lambda: check_distinct([(trace_out, "trace"), (record, "recording")],
+                                          [file, scene, _file_target(target)]))
     bundle, raw = _read_input(file)
     if bundle is None and target is None:
         raise DiagnosticError.of(NEEDS_TARGET, "this is an ASM: name the robot to run it on",
                                  Span.of_file(file), "add --target NAME, or compile it first")
     if bundle is None:
         bundle = _compile(_front_end(file, rep, raw=raw), target, rep)
+    elif target is not None and target != bundle.get("target"):
+        from mpc.diagnostics import ROBOT_MISMATCH
+
+        raise DiagnosticError.of(ROBOT_MISMATCH, f"this bundle was compiled for "
+                                 f"'{bundle.get('target')}', not for '{target}'", Span.of_file(file),
+                                 f"drop --target, or run the ASM with --target {target}")
     from mpc.sim.execution.runner import run as run_bundle
     from mpc.sim.execution.runner import trace_text
     from mpc.sim.execution.trace import write as write_trace

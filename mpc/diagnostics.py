@@ -123,6 +123,8 @@ OUTPUT_NO_DIRECTORY = _code("MPC403", "missing-output-directory", E, "the output
 OUTPUT_UNWRITABLE = _code("MPC404", "unwritable-output", E, "the output's directory cannot be written")
 OUTPUT_NOT_DIRECTORY = _code("MPC405", "output-under-file", E, "an output path under a file")
 OUTPUT_SUFFIX = _code("MPC406", "unsupported-output-suffix", E, "an output suffix mpc cannot write")
+OUTPUT_IS_INPUT = _code("MPC407", "output-is-input", E,
+                        "an output path that is one of the inputs, or another output of the command")
 # Warnings (MPC5xx)
 NO_FAILURE_EXIT = _code("MPC501", "no-failure-exit", W, "a state without timeout/hardware_failure")
 UNGRASPED = _code("MPC502", "ungrasped-transport", W, "reachable without a grasp before it")

@@ -21,6 +21,7 @@ from typing import Any
 from mpc.diagnostics import (
     OUTPUT_EMPTY,
     OUTPUT_IS_DIRECTORY,
+    OUTPUT_IS_INPUT,
     OUTPUT_NO_DIRECTORY,
     OUTPUT_NOT_DIRECTORY,
     OUTPUT_SUFFIX,
@@ -92,6 +93,26 @@ def check_output(path: str | os.PathLike[str] | None, *, suffixes: Iterable[str]
         return target
     _check_parent(Path(os.path.realpath(target)), text, what)
     return target
+
+
+def check_distinct(outputs: Iterable[tuple[str | os.PathLike[str] | None, str]],
+                   inputs: Iterable[str | os.PathLike[str] | None]) -> None:
+    """Refuse (MPC407) an output that would replace one of `inputs` (`mpc compile t.xml -o
+    t.xml` would destroy the task) or that two outputs share (`--trace x.gif --record x.gif`).
+    `outputs` are (path, what) pairs; streams (writes_through) are exempt, None is skipped."""
+    seen: dict[str, str] = {}
+    sources = [os.path.realpath(p) for p in inputs if p is not None and os.path.exists(p)]
+    for path, what in outputs:
+        if path is None or writes_through(path):
+            continue
+        real, text = os.path.realpath(path), os.fspath(path)
+        if real in sources:
+            raise _error(OUTPUT_IS_INPUT, f"the {what} '{text}' is an input of this command: "
+                         "writing it would destroy the input", text, f"choose another {what} path")
+        if real in seen:
+            raise _error(OUTPUT_IS_INPUT, f"the {what} '{text}' is also the {seen[real]}", text,
+                         "give each output its own path")
+        seen[real] = what
 
 
 def check_output_dir(path: str | os.PathLike[str] | None, *, what: str = "output directory") -> Path:

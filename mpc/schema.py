@@ -85,3 +85,19 @@ def form(section: str, key: str) -> str:
         items = _resolve(node.get("items", {}), root)
         return "numbers" if items.get("type") == "number" else "words"
     return "text"
+
+
+MAX_MESSAGE = 200  # characters of a schema error's message; jsonschema's repeat the whole value
+
+
+def message(error: Any) -> str:
+    """`error.message`, with the offending value cut short: jsonschema writes the value whole
+    ("[{...5000 objects...}] is too long"), which made one diagnostic 1.4 MB."""
+    text = str(error.message)
+    if len(text) <= MAX_MESSAGE:
+        return text
+    if error.validator in ("maxItems", "minItems") and isinstance(error.instance, list):
+        bound = "at most" if error.validator == "maxItems" else "at least"
+        return f"{len(error.instance):,} items, but {bound} {error.validator_value} are allowed"
+    shown = repr(error.instance)
+    return text.replace(shown, shown[:60] + "...", 1)[:MAX_MESSAGE]

@@ -134,7 +134,7 @@ def _explain(error: Any, data: Any, spans: SpanTable) -> Iterator[Diagnostic]:
     elif rule in _VALUE_RULES:
         yield Diagnostic(BAD_VALUE, _value_message(error, path), spans.at(path))
     else:
-        yield Diagnostic(SCHEMA, error.message, spans.at(path))
+        yield Diagnostic(SCHEMA, schema.message(error), spans.at(path))
 
 
 def _no_states(error: Any, path: tuple[Any, ...]) -> bool:

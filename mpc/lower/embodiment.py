@@ -188,7 +188,7 @@ def _problems(data: Any) -> Iterator[Problem]:
         if error.validator == "additionalProperties" and "properties" in error.schema:
             yield from _unknown_keys(error)
         else:
-            yield tuple(error.absolute_path), BAD_EMBODIMENT, error.message, None
+            yield tuple(error.absolute_path), BAD_EMBODIMENT, schema.message(error), None
     if not errors:
         for path, message in _references(data):
             yield path, EMBODIMENT_REFERENCE, message, None

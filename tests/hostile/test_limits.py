@@ -17,10 +17,14 @@ ROOT = Path(__file__).resolve().parents[2]
 FIG2 = str(ROOT / "tasks" / "grasp_and_lift.xml")
 
 
-def _crowded_scene(path: Path, boxes: int = 30) -> Path:
-    """The issue's reproduction: many boxes interpenetrating in one spot (slow contacts)."""
-    objects = [{"name": f"b{i}", "shape": "box", "size": [0.05, 0.05, 0.05], "mass": 0.1,
-                "position": [0.2 + 0.001 * (i % 7), 0.6, 0.03 + 0.001 * i]} for i in range(boxes)]
+def _crowded_scene(path: Path, side: int = 5, layers: int = 3) -> Path:
+    """A slow but admissible scene: 75 boxes piled in layers, each touching its neighbours
+    (boxes that start inside each other are refused, MPC705), so every tick solves hundreds of
+    contacts (about 0.2 s a tick)."""
+    pitch = 0.05
+    objects = [{"name": f"b{i}_{j}_{k}", "shape": "box", "size": [0.05, 0.05, 0.05], "mass": 0.1,
+                "position": [0.1 + pitch * i, 0.5 + pitch * j, 0.025 + pitch * k]}
+               for i in range(side) for j in range(side) for k in range(layers)]
     path.write_text(yaml.safe_dump({"objects": objects}), encoding="utf-8")
     return path
 

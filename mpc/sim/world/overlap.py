@@ -1,23 +1,27 @@
 """Simulation stage: the pre-run check that a scene's movable bodies do not start inside each other.
 
-Bodies that start deeply inside each other make one `stepSimulation` unboundedly slow: the
-solver builds one island of every overlapping pair and pushes them apart with large impulses
-(50 coincident 5 cm boxes: 4 physics ticks took 22.6 s on the CI-class machine; 200 made one
-tick take over a minute, which `--max-wall` cannot interrupt, since it is read between ticks).
-So `mpc run` refuses such a scene after the world is built and before its first tick.
+Bodies that start inside each other make one `stepSimulation` slow without bound: the solver
+builds one island of every overlapping pair and pushes them apart with large impulses, and
+`--max-wall` cannot interrupt a tick (it is read between ticks). Measured on the CI-class
+machine, the first tick of a pile of 200 boxes of 5 cm (5 x 5 x 8) takes 0.9 s when they just
+touch, 12 s when each overlaps its neighbours by 0.1 mm, 45 s at 1 mm, 42 s at 2 mm, and over a
+minute when they share one spot (the issue's 200 interpenetrating boxes). So `mpc run` refuses
+a world whose bodies overlap by more than PENETRATION_TOLERANCE after it is built and before
+its first tick (MPC705, naming the pairs).
 
-What is checked: every pair of bodies of which at least one is movable (objects and obstacles
-with a mass); static bodies (the table, static obstacles) may overlap each other and movable
-bodies, since Bullet never solves static-static pairs and pushes a movable body out of a static
-one cheaply (a mesh whose URDF origin is its centre, such as the duck at z = 0, starts 28 mm
-inside the table and pops out in one tick). Pairs are found from the bodies' AABBs
-(`getOverlappingObjects`), and their depth from `getClosestPoints` (negative distance).
+The tolerance, 1 mm, is the resolution a scene is written at: bodies meant to touch (a box's
+position is its centre, so stacked boxes sit at multiples of their height) overlap by less
+than that when their positions are rounded to the millimetre, so a deeper overlap is a mistake
+in the scene, not rounding. It bounds the first tick to what the 1 mm pile costs (about 45 s
+at the limits of 200 objects and 200 obstacles the scene schema allows); smaller overlaps are
+accepted.
 
-The tolerance, PENETRATION_TOLERANCE = 1 cm: measured on 50 boxes of 5 cm, the cost of the
-first ticks does not change with overlaps from 1 mm to 20 mm (0.30-0.38 s for 4 ticks) and
-explodes only when bodies nearly coincide (50 mm: 22.6 s); 1 cm stays well below that, and
-well above what a hand-written scene produces by rounding its positions to the millimetre or
-what resting contact leaves (under 1 mm).
+What is checked: every pair of bodies of which at least one is movable (objects, and obstacles
+with a mass). A movable body may start inside a static one (the table, a static obstacle):
+Bullet never solves static-static pairs and pushes a movable body out of a static one cheaply
+(a mesh whose URDF origin is its centre, such as the duck at z = 0, starts 28 mm inside the
+table and is out after one tick). Pairs are found from the bodies' AABBs
+(`getOverlappingObjects`), their depth from `getClosestPoints` (negative distance).
 """
 
 from __future__ import annotations
@@ -25,7 +29,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-PENETRATION_TOLERANCE = 0.01  # m; see the module docstring for how it was chosen
+PENETRATION_TOLERANCE = 0.001  # m; see the module docstring for how it was chosen
 MAX_REPORTED = 5  # pairs named in one diagnostic
 
 

@@ -147,7 +147,7 @@ def validate(data: Any, name: str = "<scene>", *, where: _Where | None = None) -
     errors = sorted(_validator().iter_errors(data), key=lambda e: [str(p) for p in e.path])
     if errors:
         raise SceneError([where.diagnostic(
-            SCENE_SCHEMA, f"{'/'.join(str(p) for p in e.absolute_path) or 'top level'}: {e.message}",
+            SCENE_SCHEMA, f"{'/'.join(str(p) for p in e.absolute_path) or 'top level'}: {schema.message(e)}",
             tuple(e.absolute_path), "see schemas/scene.schema.json") for e in errors])
     items = [(("objects", i), o) for i, o in enumerate(data.get("objects", []))]
     items += [(("obstacles", i), o) for i, o in enumerate(data.get("obstacles", []))]

@@ -173,7 +173,9 @@ class World:
         mass = 0.0 if static else float(spec.get("mass", 0.1))
         if spec.get("shape", "box") == "mesh":
             scale = float(spec.get("scale", 1.0))
-            body = c.loadURDF(spec["mesh"], pos, orn, globalScaling=scale, useFixedBase=static)
+            with _quiet_stdout():  # URDF warnings are printed from C; stdout may carry JSON
+                body = c.loadURDF(spec["mesh"], pos, orn, globalScaling=scale,
+                                  useFixedBase=static)
             if not static and "mass" in spec:
                 c.changeDynamics(body, -1, mass=mass)
         else:
