@@ -16,8 +16,8 @@ in the scene, not rounding. It bounds the first tick to what the 1 mm pile costs
 at the limits of 200 objects and 200 obstacles the scene schema allows); smaller overlaps are
 accepted.
 
-What is checked: every pair of bodies of which at least one is movable (objects, and obstacles
-with a mass). A movable body may start inside a static one (the table, a static obstacle):
+What is checked: every pair of movable bodies (objects, and obstacles with a mass). A movable
+body may start inside a static one (the table, a static obstacle):
 Bullet never solves static-static pairs and pushes a movable body out of a static one cheaply
 (a mesh whose URDF origin is its centre, such as the duck at z = 0, starts 28 mm inside the
 table and is out after one tick). Pairs are found from the bodies' AABBs
@@ -43,30 +43,23 @@ class Overlap:
 
 
 def interpenetrations(world: Any, tolerance: float = PENETRATION_TOLERANCE) -> list[Overlap]:
-    """The pairs of bodies in `world`, at least one movable, that overlap by more than
-    `tolerance` metres, deepest first (then by name, so the order is deterministic)."""
+    """The pairs of movable bodies in `world` that overlap by more than `tolerance` metres,
+    deepest first (then by name, so the order is deterministic)."""
     c = world.client
-    names = _bodies(world)
+    names = {body: name for name, body in {**world.obstacles, **world.objects}.items()}
     movable = {b for b in names if c.getDynamicsInfo(b, -1)[0] > 0}
     found: list[Overlap] = []
     for body in sorted(movable):
         lo, hi = c.getAABB(body)
         for other, _link in c.getOverlappingObjects(lo, hi) or ():
-            if other == body or other not in names or (other in movable and other < body):
-                continue  # each movable pair once; robot links are not scene bodies
+            if other not in movable or other <= body:
+                continue  # each movable pair once; static bodies and robot links are not checked
             depth = _depth(c, body, other)
             if depth > tolerance:
                 first, second = sorted((names[body], names[other]))
                 found.append(Overlap(first, second, depth))
     unique = {(o.first, o.second): o for o in found}
     return sorted(unique.values(), key=lambda o: (-o.depth, o.first, o.second))
-
-
-def _bodies(world: Any) -> dict[int, str]:
-    names = {body: name for name, body in {**world.obstacles, **world.objects}.items()}
-    if world.table_id is not None:
-        names[world.table_id] = "the table"
-    return names
 
 
 def _depth(c: Any, body: int, other: int) -> float:

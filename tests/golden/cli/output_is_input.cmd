@@ -1,0 +1,1 @@
+mpc compile task.xml -t melfa -o task.xml

@@ -1,0 +1,1 @@
+mpc run good.bundle.json --scene scene_overlap.yaml
