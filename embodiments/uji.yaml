@@ -1,5 +1,5 @@
 # UJI Tombatossals, right arm: Mitsubishi PA10-7C, JR3 wrist force-torque sensor, three-finger
-# (Barrett BH8-282-like) hand with fingertip tactile sensors. The paper's main platform (Sec. 4, Table 3).
+# Barrett BH8-282 hand with fingertip tactile sensors. The paper's main platform (Sec. 4, Table 3).
 name: uji
 summary: Tombatossals right arm, 7-DOF PA10-7C, JR3 wrist F/T, three-finger hand with fingertip tactile pads
 model: {urdf: models/uji.urdf}
@@ -120,17 +120,22 @@ hand:
     - {sides: [[F1], [F2]], min_spread: 1.2}
   rubber_links: [hand_base, finger1_knuckle, finger2_knuckle]   # covered like the fingers
   # joint targets (rad) in `joints` order: [spread, F1 proximal, F1 distal, F2 proximal, F2 distal,
-  # F3 proximal, F3 distal]. A grasp shape is where the fingers close to (each stops at contact);
-  # distal follows proximal linearly from the preshape to it. Spread 0: F1 and F2 oppose F3.
+  # F3 proximal, F3 distal]. The BH8-282's proximal zero lies in the palm plane (open: the hand
+  # flat, 0.31 m tip to tip); the preshapes hold the pads vertical (proximal 0.624 = 35.7 deg,
+  # distal 0.214 = 48/140 of it: 0.188 m between opposing pads), narrowed by a grasp's
+  # `pregrasp_size`. A grasp shape is where the fingers close to (each stops at contact); distal
+  # follows proximal linearly from the preshape to it. Spread 0: F1 and F2 oppose F3.
   shapes:
     open: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
-    closed: [0.0, 2.44, 0.84, 2.44, 0.84, 2.44, 0.84]
-    cylindrical_preshape: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
-    cylindrical: [0.0, 2.44, 0.84, 2.44, 0.84, 2.44, 0.84]
-    spherical_preshape: [1.047, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
-    spherical: [1.047, 2.44, 0.84, 2.44, 0.84, 2.44, 0.84]
-    pinch_grasp_preshape: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
-    pinch_grasp: [0.0, 1.6, 0.0, 1.6, 0.0, 1.6, 0.0]
+    closed: [0.0, 2.443, 0.838, 2.443, 0.838, 2.443, 0.838]
+    cylindrical_preshape: [0.0, 0.624, 0.214, 0.624, 0.214, 0.624, 0.214]
+    cylindrical: [0.0, 2.443, 0.838, 2.443, 0.838, 2.443, 0.838]
+    spherical_preshape: [1.047, 0.624, 0.214, 0.624, 0.214, 0.624, 0.214]
+    spherical: [1.047, 2.443, 0.838, 2.443, 0.838, 2.443, 0.838]
+    pinch_grasp_preshape: [0.0, 0.624, 0.214, 0.624, 0.214, 0.624, 0.214]
+    # the distal links keep the preshape's angle: the fingertips meet on the axis at 1.70
+    pinch_grasp: [0.0, 1.70, 0.214, 1.70, 0.214, 1.70, 0.214]
+    # proximal along the approach, distal bent 48 + 42 deg back across it (a J)
     hook: [0.0, 1.571, 0.838, 1.571, 0.838, 1.571, 0.838]
   pad_friction: 1.2       # fingers and pads (rubber); pybullet multiplies it with the object's
   max_force: 20.0         # N per fingertip (Barrett: 2 kg per finger)

@@ -1,12 +1,11 @@
 <?xml version="1.0"?>
-<!-- UJI Tombatossals right arm: Mitsubishi PA10-7C (7 DOF), JR3 wrist F/T, Barrett BH8-282-like hand.
+<!-- UJI Tombatossals right arm: Mitsubishi PA10-7C (7 DOF), JR3 wrist F/T, Barrett BH8-282 hand.
      Boxes and cylinders; offsets, limits and speeds from /work/shared/hardware.md (ARTE PA-10_7DOF,
      RobospectEU URDF, Barrett wiki). Assumptions (no public source): link radii and masses, the
      split of each offset between the roll and pitch joints, finger widths, the pad layout, the
-     tool point 0.10 m beyond the palm face. Zero configuration: the arm points straight up.
-     Fingers: 0.01 knuckle + 0.07 proximal + 0.05 distal beyond the palm face (0.085 above the
-     flange); pads 4 mm thick on the distal inner faces, 5 mm short of the tip so that the
-     fingertip end, not the pad, touches a support. -->
+     tool point 0.10 m beyond the palm face (the fingertips' plane with the pads vertical).
+     Zero configuration: the arm points straight up. Hand: the Barrett BH8-282's kinematics
+     (below); the palm face is 0.085 above the flange. -->
 <robot name="uji_pa10_barrett">
   <material name="grey"><color rgba="0.6 0.6 0.62 1"/></material>
   <material name="white"><color rgba="0.92 0.92 0.92 1"/></material>
@@ -127,18 +126,27 @@
     <origin xyz="0 0 0" rpy="0 0 0.000000"/>
   </joint>
   <link name="hand_base">
-    <inertial><origin xyz="0 0 0.0425"/><mass value="0.9"/><inertia ixx="1.022e-03" ixy="0" ixz="0" iyy="1.149e-03" iyz="0" izz="1.087e-03"/></inertial>
+    <inertial><origin xyz="0 0 0.0425"/><mass value="0.59"/><inertia ixx="6.699e-04" ixy="0" ixz="0" iyy="7.535e-04" iyz="0" izz="7.129e-04"/></inertial>
     <visual><origin xyz="0 0 0.01"/><geometry><cylinder radius="0.04" length="0.02"/></geometry><material name="dark"/></visual>
     <visual><origin xyz="0 0 0.0525"/><geometry><box size="0.09 0.08 0.065"/></geometry><material name="grey"/></visual>
     <collision><origin xyz="0 0 0.0425"/><geometry><box size="0.09 0.08 0.085"/></geometry></collision>
   </link>
-  <!-- Barrett-like hand: F3 fixed at +x, F1 and F2 at -x spread together (0..180 deg) about
-       pivots at y = +-0.025 (Aw 25 mm, A1 50 mm). finger2_spread_joint mirrors finger_spread_joint:
-       pybullet ignores <mimic>, ThreeFingerHand drives both. Distal joints are coupled to the
-       proximal ones by the hand controller (48/140). Tactile pads: fingertip inner faces. -->
+  <!-- Barrett BH8-282 (Barrett DH table, Robotnik bh282.urdf.xacro; /work/shared/hardware.md):
+       F3 fixed at +x, F1 and F2 at -x spread together (0..180 deg) about pivots at y = +-Aw
+       (25 mm), A1 = 50 mm from the pivot (F3: from the palm centre) to the proximal joint, which
+       sits 10 mm above the palm face. Proximal link A2 = 70 mm, 0..140 deg with zero in the palm
+       plane (finger pointing outwards; the joint origin's -90 deg pitch), closing towards the
+       approach axis. Distal link A3 = 50 mm with the fixed 42 deg bend (DH Phi3) in the distal
+       joint's origin, 0..48 deg, coupled to the proximal joint by the hand firmware (48/140).
+       With the pads vertical (proximal 35.7 deg, distal 12.3 deg) the pad faces are 0.188 m
+       apart; fully open the fingertips are 0.314 m apart (tests/sim/test_uji.py measures both).
+       finger2_spread_joint mirrors finger_spread_joint: pybullet ignores <mimic>, ThreeFingerHand
+       drives both. Masses are assumptions (no public per-link figure): proximal 0.08 kg, distal
+       0.05 kg, knuckle 0.03 kg; fingers 20-22 mm wide. Tactile pads: 4 mm thick on the distal
+       links' inner faces (+x of the distal frame), centred 30 mm beyond the distal joint. -->
   <joint name="finger_spread_joint" type="revolute">
     <parent link="hand_base"/><child link="finger1_knuckle"/>
-    <origin xyz="0 0.025 0.085" rpy="0 0 0.000000"/>
+    <origin xyz="0 0.025 0.085" rpy="0 0 0"/>
     <axis xyz="0 0 -1"/>
     <limit lower="0.0000" upper="3.1416" effort="5" velocity="2"/>
     <dynamics damping="0.01" friction="0"/>
@@ -150,31 +158,31 @@
   </link>
   <joint name="finger1_proximal_joint" type="revolute">
     <parent link="finger1_knuckle"/><child link="finger1_proximal"/>
-    <origin xyz="-0.05 0 0.01" rpy="0 0 0.000000"/>
+    <origin xyz="-0.05 0 0.01" rpy="0 -1.570796 0"/>
     <axis xyz="0 1 0"/>
     <limit lower="0.0000" upper="2.4435" effort="5" velocity="2"/>
     <dynamics damping="0.01" friction="0"/>
   </joint>
   <link name="finger1_proximal">
-    <inertial><origin xyz="0 0 0.035"/><mass value="0.06"/><inertia ixx="2.692e-05" ixy="0" ixz="0" iyy="2.650e-05" iyz="0" izz="4.420e-06"/></inertial>
+    <inertial><origin xyz="0 0 0.035"/><mass value="0.08"/><inertia ixx="3.589e-05" ixy="0" ixz="0" iyy="3.533e-05" iyz="0" izz="5.893e-06"/></inertial>
     <visual><origin xyz="0 0 0.035"/><geometry><box size="0.02 0.022 0.07"/></geometry><material name="grey"/></visual>
     <collision><origin xyz="0 0 0.035"/><geometry><box size="0.02 0.022 0.07"/></geometry></collision>
   </link>
   <joint name="finger1_distal_joint" type="revolute">
     <parent link="finger1_proximal"/><child link="finger1_distal"/>
-    <origin xyz="0 0 0.07" rpy="0 0 0.000000"/>
+    <origin xyz="0 0 0.07" rpy="0 0.7330 0"/>
     <axis xyz="0 1 0"/>
     <limit lower="0.0000" upper="0.8378" effort="5" velocity="2"/>
     <dynamics damping="0.01" friction="0"/>
   </joint>
   <link name="finger1_distal">
-    <inertial><origin xyz="0 0 0.025"/><mass value="0.04"/><inertia ixx="9.667e-06" ixy="0" ixz="0" iyy="9.413e-06" iyz="0" izz="2.413e-06"/></inertial>
+    <inertial><origin xyz="0 0 0.025"/><mass value="0.05"/><inertia ixx="1.208e-05" ixy="0" ixz="0" iyy="1.177e-05" iyz="0" izz="3.017e-06"/></inertial>
     <visual><origin xyz="0 0 0.025"/><geometry><box size="0.018 0.02 0.05"/></geometry><material name="grey"/></visual>
     <collision><origin xyz="0 0 0.025"/><geometry><box size="0.018 0.02 0.05"/></geometry></collision>
   </link>
   <joint name="finger1_tip_joint" type="fixed">
     <parent link="finger1_distal"/><child link="finger1_tip"/>
-    <origin xyz="0.011 0 0.03" rpy="0 0 0.000000"/>
+    <origin xyz="0.011 0 0.03" rpy="0 0 0"/>
   </joint>
   <link name="finger1_tip">
     <inertial><origin xyz="0 0 0"/><mass value="0.005"/><inertia ixx="5.100e-07" ixy="0" ixz="0" iyy="3.817e-07" iyz="0" izz="1.417e-07"/></inertial>
@@ -183,7 +191,7 @@
   </link>
   <joint name="finger2_spread_joint" type="revolute">
     <parent link="hand_base"/><child link="finger2_knuckle"/>
-    <origin xyz="0 -0.025 0.085" rpy="0 0 0.000000"/>
+    <origin xyz="0 -0.025 0.085" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="0.0000" upper="3.1416" effort="5" velocity="2"/>
     <dynamics damping="0.01" friction="0"/>
@@ -196,31 +204,31 @@
   </link>
   <joint name="finger2_proximal_joint" type="revolute">
     <parent link="finger2_knuckle"/><child link="finger2_proximal"/>
-    <origin xyz="-0.05 0 0.01" rpy="0 0 0.000000"/>
+    <origin xyz="-0.05 0 0.01" rpy="0 -1.570796 0"/>
     <axis xyz="0 1 0"/>
     <limit lower="0.0000" upper="2.4435" effort="5" velocity="2"/>
     <dynamics damping="0.01" friction="0"/>
   </joint>
   <link name="finger2_proximal">
-    <inertial><origin xyz="0 0 0.035"/><mass value="0.06"/><inertia ixx="2.692e-05" ixy="0" ixz="0" iyy="2.650e-05" iyz="0" izz="4.420e-06"/></inertial>
+    <inertial><origin xyz="0 0 0.035"/><mass value="0.08"/><inertia ixx="3.589e-05" ixy="0" ixz="0" iyy="3.533e-05" iyz="0" izz="5.893e-06"/></inertial>
     <visual><origin xyz="0 0 0.035"/><geometry><box size="0.02 0.022 0.07"/></geometry><material name="grey"/></visual>
     <collision><origin xyz="0 0 0.035"/><geometry><box size="0.02 0.022 0.07"/></geometry></collision>
   </link>
   <joint name="finger2_distal_joint" type="revolute">
     <parent link="finger2_proximal"/><child link="finger2_distal"/>
-    <origin xyz="0 0 0.07" rpy="0 0 0.000000"/>
+    <origin xyz="0 0 0.07" rpy="0 0.7330 0"/>
     <axis xyz="0 1 0"/>
     <limit lower="0.0000" upper="0.8378" effort="5" velocity="2"/>
     <dynamics damping="0.01" friction="0"/>
   </joint>
   <link name="finger2_distal">
-    <inertial><origin xyz="0 0 0.025"/><mass value="0.04"/><inertia ixx="9.667e-06" ixy="0" ixz="0" iyy="9.413e-06" iyz="0" izz="2.413e-06"/></inertial>
+    <inertial><origin xyz="0 0 0.025"/><mass value="0.05"/><inertia ixx="1.208e-05" ixy="0" ixz="0" iyy="1.177e-05" iyz="0" izz="3.017e-06"/></inertial>
     <visual><origin xyz="0 0 0.025"/><geometry><box size="0.018 0.02 0.05"/></geometry><material name="grey"/></visual>
     <collision><origin xyz="0 0 0.025"/><geometry><box size="0.018 0.02 0.05"/></geometry></collision>
   </link>
   <joint name="finger2_tip_joint" type="fixed">
     <parent link="finger2_distal"/><child link="finger2_tip"/>
-    <origin xyz="0.011 0 0.03" rpy="0 0 0.000000"/>
+    <origin xyz="0.011 0 0.03" rpy="0 0 0"/>
   </joint>
   <link name="finger2_tip">
     <inertial><origin xyz="0 0 0"/><mass value="0.005"/><inertia ixx="5.100e-07" ixy="0" ixz="0" iyy="3.817e-07" iyz="0" izz="1.417e-07"/></inertial>
@@ -229,38 +237,39 @@
   </link>
   <joint name="finger3_proximal_joint" type="revolute">
     <parent link="hand_base"/><child link="finger3_proximal"/>
-    <origin xyz="0.05 0 0.095" rpy="0 0 3.141593"/>
+    <origin xyz="0.05 0 0.095" rpy="0 -1.570796 3.141593"/>
     <axis xyz="0 1 0"/>
     <limit lower="0.0000" upper="2.4435" effort="5" velocity="2"/>
     <dynamics damping="0.01" friction="0"/>
   </joint>
   <link name="finger3_proximal">
-    <inertial><origin xyz="0 0 0.035"/><mass value="0.06"/><inertia ixx="2.692e-05" ixy="0" ixz="0" iyy="2.650e-05" iyz="0" izz="4.420e-06"/></inertial>
+    <inertial><origin xyz="0 0 0.035"/><mass value="0.08"/><inertia ixx="3.589e-05" ixy="0" ixz="0" iyy="3.533e-05" iyz="0" izz="5.893e-06"/></inertial>
     <visual><origin xyz="0 0 0.035"/><geometry><box size="0.02 0.022 0.07"/></geometry><material name="grey"/></visual>
     <collision><origin xyz="0 0 0.035"/><geometry><box size="0.02 0.022 0.07"/></geometry></collision>
   </link>
   <joint name="finger3_distal_joint" type="revolute">
     <parent link="finger3_proximal"/><child link="finger3_distal"/>
-    <origin xyz="0 0 0.07" rpy="0 0 0.000000"/>
+    <origin xyz="0 0 0.07" rpy="0 0.7330 0"/>
     <axis xyz="0 1 0"/>
     <limit lower="0.0000" upper="0.8378" effort="5" velocity="2"/>
     <dynamics damping="0.01" friction="0"/>
   </joint>
   <link name="finger3_distal">
-    <inertial><origin xyz="0 0 0.025"/><mass value="0.04"/><inertia ixx="9.667e-06" ixy="0" ixz="0" iyy="9.413e-06" iyz="0" izz="2.413e-06"/></inertial>
+    <inertial><origin xyz="0 0 0.025"/><mass value="0.05"/><inertia ixx="1.208e-05" ixy="0" ixz="0" iyy="1.177e-05" iyz="0" izz="3.017e-06"/></inertial>
     <visual><origin xyz="0 0 0.025"/><geometry><box size="0.018 0.02 0.05"/></geometry><material name="grey"/></visual>
     <collision><origin xyz="0 0 0.025"/><geometry><box size="0.018 0.02 0.05"/></geometry></collision>
   </link>
   <joint name="finger3_tip_joint" type="fixed">
     <parent link="finger3_distal"/><child link="finger3_tip"/>
-    <origin xyz="0.011 0 0.03" rpy="0 0 0.000000"/>
+    <origin xyz="0.011 0 0.03" rpy="0 0 0"/>
   </joint>
   <link name="finger3_tip">
     <inertial><origin xyz="0 0 0"/><mass value="0.005"/><inertia ixx="5.100e-07" ixy="0" ixz="0" iyy="3.817e-07" iyz="0" izz="1.417e-07"/></inertial>
     <visual><origin xyz="0 0 0"/><geometry><box size="0.004 0.018 0.03"/></geometry><material name="pad"/></visual>
     <collision><origin xyz="0 0 0"/><geometry><box size="0.004 0.018 0.03"/></geometry></collision>
   </link>
-  <!-- tool: grasp centre 0.10 m beyond the palm face, z out of the palm -->
+  <!-- tool: grasp centre 0.10 m beyond the palm face (where the fingertips are with the pads
+       vertical), z out of the palm -->
   <joint name="tool_joint" type="fixed">
     <parent link="hand_base"/><child link="tool"/>
     <origin xyz="0 0 0.185" rpy="0 0 0.000000"/>

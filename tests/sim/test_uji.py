@@ -81,11 +81,58 @@ def test_model_dimensions_limits_and_frames() -> None:
     assert limits["finger_spread_joint"] == pytest.approx((0, np.pi), abs=1e-3)
     assert limits["finger1_proximal_joint"] == pytest.approx((0, np.radians(140)), abs=1e-3)
     assert limits["finger3_distal_joint"] == pytest.approx((0, np.radians(48)), abs=1e-3)
-    tips = np.mean([robot.link_pose(robot.link_index(f"finger{k}_tip"))[0] for k in (1, 2, 3)],
-                   axis=0)
+    world.close()
+
+
+def set_fingers(robot: Robot, proximal: float, distal: float) -> None:
+    for k in (1, 2, 3):
+        robot.client.resetJointState(robot.id, robot.joint_index(f"finger{k}_proximal_joint"),
+                                     proximal)
+        robot.client.resetJointState(robot.id, robot.joint_index(f"finger{k}_distal_joint"), distal)
+    robot.invalidate()
+
+
+def finger_points(robot: Robot) -> tuple[list[np.ndarray], list[np.ndarray]]:
+    """Per finger: the pad face centre (2 mm inside the 4 mm pad along its +x) and the fingertip
+    (the distal link's far end, 50 mm along its z), from the loaded model's link poses."""
+    faces, tips = [], []
+    for k in (1, 2, 3):
+        pos, quat = robot.link_pose(robot.link_index(f"finger{k}_tip"))
+        faces.append(pos + quat_to_matrix(quat)[:, 0] * 0.002)
+        pos, quat = robot.link_pose(robot.link_index(f"finger{k}_distal"))
+        tips.append(pos + quat_to_matrix(quat)[:, 2] * 0.050)
+    return faces, tips
+
+
+def test_hand_is_a_barrett_bh8_282() -> None:
+    """The BH8-282's geometry (hardware.md): proximal zero in the palm plane, fully open about
+    30 cm tip to tip, with the pads vertical about 19 cm between opposing pads."""
+    world, robot = rig([])
+    robot.reset(robot.home)
     z_tool = quat_to_matrix(robot.tool_pose()[1])[:, 2]
     palm = robot.link_pose(robot.link_index("hand_base"))[0]
-    assert z_tool @ (tips - palm) > 0.15                  # tool z points out of the palm
+    set_fingers(robot, 0.0, 0.0)
+    faces, tips = finger_points(robot)
+    f12 = (tips[0] + tips[1]) / 2
+    assert np.linalg.norm(tips[2] - f12) == pytest.approx(0.30, abs=0.015)     # tip to tip
+    for k, tip in enumerate(tips, 1):   # proximal links in the palm plane, 10 mm above its face
+        knuckle = robot.link_pose(robot.link_index(f"finger{k}_distal"))[0]
+        assert z_tool @ (knuckle - palm) == pytest.approx(0.095, abs=1e-4)
+        assert z_tool @ (tip - knuckle) == pytest.approx(0.05 * np.sin(np.radians(42)), abs=1e-4)
+    vertical = np.radians(90 - 42) / (1 + 48 / 140)   # proximal + coupled distal + 42 deg bend
+    set_fingers(robot, vertical, vertical * 48 / 140)
+    faces, tips = finger_points(robot)
+    assert np.linalg.norm(faces[2] - (faces[0] + faces[1]) / 2) == pytest.approx(0.19, abs=0.01)
+    for k in (1, 2, 3):
+        normal = quat_to_matrix(robot.link_pose(robot.link_index(f"finger{k}_tip"))[1])[:, 0]
+        assert abs(normal @ z_tool) < 1e-3                                   # pads vertical
+    assert all(z_tool @ (tip - palm) > 0.15 for tip in tips)   # tool z points out of the palm
+    hand = [robot.link_index(n) for n in ("hand_base", "finger1_knuckle", "finger2_knuckle")]
+    hand += [robot.link_index(f"finger{k}_{part}") for k in (1, 2, 3)
+             for part in ("proximal", "distal", "tip")]
+    mass = sum(world.client.getDynamicsInfo(robot.id, link)[0] for link in hand)
+    palm_mass = world.client.getDynamicsInfo(robot.id, hand[0])[0]
+    assert palm_mass == pytest.approx(0.59) and 0.9 < mass < 1.3   # BH8-282: about 1.2 kg
     world.close()
 
 

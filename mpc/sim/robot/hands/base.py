@@ -70,6 +70,7 @@ class Hand(abc.ABC):
         points = description.get("work_points") or {}
         self.work_points = {k: np.asarray(v, float) for k, v in points.items()}
         self._read_fingers(description)
+        self._measure_openings()
 
     def _read_fingers(self, description: Mapping[str, Any]) -> None:
         fingers = description.get("fingers") or {}
@@ -90,6 +91,90 @@ class Hand(abc.ABC):
         unknown = {f for o in self.opposition for side in o.sides for f in side} - set(fingers)
         if unknown:
             raise ValueError(f"hand.opposition names no finger {sorted(unknown)[0]!r}")
+
+    # -- pregrasp size -----------------------------------------------------------------------
+    def _measure_openings(self, samples: int = 24) -> None:
+        """Tabulate, per preshape, the opening between opposing pads (m) along the fingers' path
+        open -> preshape -> grasp shape (s = 0, 1, 2), by setting the fingers in the loaded
+        model and reading the pads' link poses. Runs once, before the first physics step (the
+        finger states are restored); it is the hand's forward kinematics, not a measurement."""
+        self._openings: dict[str, tuple[np.ndarray, np.ndarray]] = {}
+        if not self.opposition or "open" not in self.shapes:
+            return
+        q0 = self.finger_positions().copy()
+        qd0 = self.finger_velocities().copy()
+        for pre in (n for n in self.shapes if n.endswith("_preshape")):
+            grasp = pre.removesuffix("_preshape")
+            if grasp not in self.shapes:
+                continue
+            s = np.linspace(0.0, 2.0, 2 * samples + 1)
+            widths = np.array([self._opening_at(self._path_targets(pre, grasp, x)) for x in s])
+            self._openings[pre] = (s, widths)
+        for j, q, qd in zip(self.joints, q0, qd0, strict=True):
+            self.client.resetJointState(self.body, int(j), float(q), float(qd))
+        self.robot.invalidate()
+
+    def _path_targets(self, pre: str, grasp: str, s: float) -> np.ndarray:
+        """Finger targets at s on open (0) -> preshape (1) -> grasp shape (2); the spread (if
+        any) stays the preshape's."""
+        a, b = (self.shapes["open"], self.shapes[pre]) if s <= 1.0 else \
+            (self.shapes[pre], self.shapes[grasp])
+        u = s if s <= 1.0 else s - 1.0
+        q = a + u * (b - a)
+        if self._spread_col is not None:
+            q[self._spread_col] = self.shapes[pre][self._spread_col]
+        return q
+
+    def _opening_at(self, q: np.ndarray) -> float:
+        for j, x in zip(self.joints, q, strict=True):
+            self.client.resetJointState(self.body, int(j), float(x))
+        self.robot.invalidate()
+        return self.pad_opening()
+
+    def pad_opening(self) -> float:
+        """Distance (m) between the pad faces on the two sides of the main opposition (the first
+        `opposition` group; each side's mean), in the palm plane (normal to the tool z axis)."""
+        by_name = dict(zip(self.finger_names, self.pad_links, strict=True))
+        sides = [[by_name[f] for f in side if by_name[f] is not None]
+                 for side in self.opposition[0].sides[:2]]
+        centres = [np.mean([self._pad_pose(link)[0] for link in side], axis=0) for side in sides]
+        faces = []
+        for side, centre, other in ((sides[0], centres[0], centres[1]),
+                                    (sides[1], centres[1], centres[0])):
+            faces.append(np.mean([self._pad_face(link, other) for link in side], axis=0))
+        z = np.reshape(self.client.getMatrixFromQuaternion(self.robot.tool_pose()[1]), (3, 3))[:, 2]
+        d = faces[1] - faces[0]
+        return float(np.linalg.norm(d - (d @ z) * z))
+
+    def _pad_pose(self, link: int) -> tuple[np.ndarray, np.ndarray]:
+        st = self.client.getLinkState(self.body, link, computeForwardKinematics=1)
+        return np.asarray(st[4]), np.reshape(self.client.getMatrixFromQuaternion(st[5]), (3, 3))
+
+    def _pad_face(self, link: int, towards: np.ndarray) -> np.ndarray:
+        """A box pad's face centre on the side towards `towards`; other pads: the link origin."""
+        shape = self.client.getCollisionShapeData(self.body, link)
+        if not shape or shape[0][2] != pb.GEOM_BOX:
+            return self._pad_pose(link)[0]
+        st = self.client.getLinkState(self.body, link, computeForwardKinematics=1)
+        rot = np.reshape(self.client.getMatrixFromQuaternion(st[1]), (3, 3))  # inertial frame
+        centre = np.asarray(st[0]) + rot @ np.asarray(shape[0][5])
+        k = int(np.argmin(shape[0][3]))
+        normal = rot[:, k] * (1.0 if rot[:, k] @ (towards - centre) >= 0 else -1.0)
+        return centre + normal * 0.5 * float(shape[0][3][k])
+
+    def preshape_targets(self, name: str, opening: float) -> np.ndarray:
+        """Targets of the preshape `name` whose opposing pads are `opening` m apart: the point
+        of the path open -> preshape -> grasp shape with that opening (clipped to the widths the
+        path reaches before the pads pass each other). ValueError for a shape with no table."""
+        concrete = self.resolve_shape(name)
+        if concrete not in self._openings:
+            raise ValueError(f"hand has no pregrasp sizes for shape {name!r}")
+        s, widths = self._openings[concrete]
+        n = 1
+        while n < len(widths) and widths[n] < widths[n - 1]:
+            n += 1                               # the part where the pads still approach
+        x = float(np.interp(opening, widths[:n][::-1], s[:n][::-1]))
+        return self._path_targets(concrete, concrete.removesuffix("_preshape"), x)
 
     # -- shapes ----------------------------------------------------------------------------
     def work_point(self) -> np.ndarray:
@@ -125,15 +210,30 @@ class Hand(abc.ABC):
                       max_force: float | None = None) -> None:
         """Drive the fingers to a named shape: position control at `speed` (m/s or rad/s,
         default and cap `max_speed`) with at most `max_force` (N, default the hand's)."""
-        target = self.shape_targets(name)
+        concrete = self.resolve_shape(name)
+        self._command_targets(concrete, self.shapes[concrete], speed, max_force)
+
+    def _command_targets(self, concrete: str, target: np.ndarray, speed: float | None = None,
+                         max_force: float | None = None) -> None:
+        """Drive the fingers to `target` (a form of the shape `concrete`) in position control."""
         speed = self.max_speed if speed is None else min(speed, self.max_speed)
         force = self.max_force if max_force is None else max_force
         for j, q in zip(self.joints, target, strict=True):
             self.client.setJointMotorControl2(
                 self.body, int(j), pb.POSITION_CONTROL, targetPosition=float(q),
                 force=force, maxVelocity=speed)
-        self.shape = self.resolve_shape(name)
+        self.shape = concrete
         self.closed = not (self.shape in OPEN_SHAPES or self.shape.endswith("_preshape"))
+
+    def command_preshape(self, name: str, opening: float | None = None,
+                         speed: float | None = None) -> None:
+        """Drive to the preshape `name` (a posture); with `opening` (m, Table 3's pregrasp size)
+        its fingers are set so that the opposing pads are that far apart (`preshape_targets`)."""
+        concrete = self.resolve_shape(name)
+        if opening is None:
+            self.command_shape(concrete, speed)
+            return
+        self._command_targets(concrete, self.preshape_targets(concrete, opening), speed)
 
     def open(self, speed: float | None = None) -> None:
         """Open the hand fully (the `open` shape)."""
