@@ -18,22 +18,42 @@ sensors:
   joint_encoders: {}
 # --- lowering: the controller catalogue, the mapping of Table 3, and the event detectors ---
 controllers:
+  # Thresholds from the hand's geometry and physics (docs/notes-uji.md has the derivation):
+  # hand 1.055 kg (palm 0.59), pads mu 1.2 x objects' 0.8 = 0.96 (pybullet multiplies), the
+  # pregrasp opening w = object width + 2 x 0.02 (0.08-0.14 m for the shipped objects).
   robust_grasp:   # Fig. 4: alignment (Eq. 1), sliding grasp (Eq. 2), force adaptation
     implementation: robust_grasp
     requires: [arm, hand, wrist_ft, tactile]
-    defaults: {hand_shape: cylindrical, vx: 0.02, vz: 0.03, torque_threshold: 0.07,
+    # fz_threshold 2 N: twice the hand's inertia at the ramp's 1 m/s^2 (1.06 N), well under
+    #   what moves a 0.1 kg object pressed from the top.
+    # torque_threshold 0.05 N m = fz_threshold x 0.025 m: a contact point over 2.5 cm off the
+    #   axis is off-centre; three fingertips landing on the table put it at most w/6 <= 2.3 cm
+    #   off, a fingertip on the object's top at w/2 >= 4 cm.
+    # retreat 0.03 m: clears the contact depth (3 cm/s x 0.1 s filter delay + 2 mm compliance)
+    #   ten times before the hand moves sideways.
+    # grip_force 10 N per pad: two opposing sides hold 2 x 0.96 x 10 / (9.81 + 1) = 1.8 kg at a
+    #   1 m/s^2 lift, F3's 2 x 10 N stays within the BH8-282's 20 N fingertip force.
+    # hold_fraction 0.5: stable when every side of the grip feels >= 5 N (Hand.holds): two sides
+    #   hold 2 x 0.96 x 5 / 10.81 = 0.89 kg (the shipped objects weigh <= 0.2 kg). A fingertip
+    #   pad's normal force is at least 1 / (1 + mu) = 0.51 of its finger's command (friction
+    #   along the face takes the rest), so a side under half a finger's command is a finger
+    #   missing or pressing with an unsensed part (F3 against one lone finger).
+    # max_corrections 3, max_retries 2: each costs about 3 s (3 cm back, <= w/2 sideways, 3 cm
+    #   forward at 3 cm/s), so the grasp ends within about 20 s.
+    defaults: {hand_shape: cylindrical, vx: 0.02, vz: 0.03, torque_threshold: 0.05,
                fz_threshold: 2.0, contact_force: 1.0, grip_force: 10.0, max_approach: 0.30,
                close_speed: 0.8, settle_time: 0.5, max_retries: 2, retreat: 0.03, accel: 1.0,
-               correction_time: 0.3, max_reversals: 3, control_rate: 60,
+               max_corrections: 3, hold_fraction: 0.5, control_rate: 60,
                preshape_min_s: 0.3, preshape_max_s: 2.5, preshape_still_speed: 0.02,
-               close_min_s: 0.2, close_timeout_s: 8.0}
+               close_min_s: 0.2, close_timeout_s: 8.0, pregrasp_size: null}
   naive_grasp:    # Sec. 5.1's baseline: forward 10 cm or to contact, close, squeeze
     implementation: naive_grasp
     requires: [arm, hand, tactile]
     defaults: {hand_shape: cylindrical, max_approach: 0.10, contact_force: 1.0, grip_force: 10.0,
                velocity: 0.03, force_threshold: 2.0, close_speed: 0.8, settle_time: 0.5,
-               control_rate: 60, preshape_min_s: 0.3, preshape_max_s: 2.5, preshape_still_speed: 0.02,
-               close_min_s: 0.2, close_timeout_s: 8.0}
+               hold_fraction: 0.5, control_rate: 60, preshape_min_s: 0.3, preshape_max_s: 2.5,
+               preshape_still_speed: 0.02, close_min_s: 0.2, close_timeout_s: 8.0,
+               pregrasp_size: null}
   transport:      # Sec. 4.2, Eq. 3: move, push and transport
     implementation: transport
     requires: [arm]
@@ -60,7 +80,8 @@ controllers:
                force_threshold: 2.0, open_tolerance: 0.004, control_rate: 30}
 primitives:       # Table 3
   grasp: {controller: robust_grasp, other_parameters: "Pregrasp size, grasp preshape",
-          parameters: [hand_shape, grip_force, velocity], requires: [arm, wrist_ft, tactile]}
+          parameters: [pregrasp_size, hand_shape, grip_force, velocity],
+          requires: [arm, wrist_ft, tactile]}
   move: {controller: transport, other_parameters: "-", parameters: [path, movement, distance],
          requires: [arm], stand_off: {free: 0.12, guarded: 0.02, constrained: 0.12}}
   push: {controller: transport, other_parameters: "-", parameters: [path, movement],

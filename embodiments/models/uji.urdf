@@ -143,7 +143,9 @@
        finger2_spread_joint mirrors finger_spread_joint: pybullet ignores <mimic>, ThreeFingerHand
        drives both. Masses are assumptions (no public per-link figure): proximal 0.08 kg, distal
        0.05 kg, knuckle 0.03 kg; fingers 20-22 mm wide. Tactile pads: 4 mm thick on the distal
-       links' inner faces (+x of the distal frame), centred 30 mm beyond the distal joint. -->
+       links' inner faces (+x of the distal frame), 12..48 mm beyond the distal joint: the
+       bent fingertip meets a small object with the pad's end, while the link's end, 2 mm
+       further, is what touches a support with the pads vertical. -->
   <joint name="finger_spread_joint" type="revolute">
     <parent link="hand_base"/><child link="finger1_knuckle"/>
     <origin xyz="0 0.025 0.085" rpy="0 0 0"/>
@@ -186,8 +188,8 @@
   </joint>
   <link name="finger1_tip">
     <inertial><origin xyz="0 0 0"/><mass value="0.005"/><inertia ixx="5.100e-07" ixy="0" ixz="0" iyy="3.817e-07" iyz="0" izz="1.417e-07"/></inertial>
-    <visual><origin xyz="0 0 0"/><geometry><box size="0.004 0.018 0.03"/></geometry><material name="pad"/></visual>
-    <collision><origin xyz="0 0 0"/><geometry><box size="0.004 0.018 0.03"/></geometry></collision>
+    <visual><origin xyz="0 0 0"/><geometry><box size="0.004 0.018 0.036"/></geometry><material name="pad"/></visual>
+    <collision><origin xyz="0 0 0"/><geometry><box size="0.004 0.018 0.036"/></geometry></collision>
   </link>
   <joint name="finger2_spread_joint" type="revolute">
     <parent link="hand_base"/><child link="finger2_knuckle"/>
@@ -232,8 +234,8 @@
   </joint>
   <link name="finger2_tip">
     <inertial><origin xyz="0 0 0"/><mass value="0.005"/><inertia ixx="5.100e-07" ixy="0" ixz="0" iyy="3.817e-07" iyz="0" izz="1.417e-07"/></inertial>
-    <visual><origin xyz="0 0 0"/><geometry><box size="0.004 0.018 0.03"/></geometry><material name="pad"/></visual>
-    <collision><origin xyz="0 0 0"/><geometry><box size="0.004 0.018 0.03"/></geometry></collision>
+    <visual><origin xyz="0 0 0"/><geometry><box size="0.004 0.018 0.036"/></geometry><material name="pad"/></visual>
+    <collision><origin xyz="0 0 0"/><geometry><box size="0.004 0.018 0.036"/></geometry></collision>
   </link>
   <joint name="finger3_proximal_joint" type="revolute">
     <parent link="hand_base"/><child link="finger3_proximal"/>
@@ -265,8 +267,8 @@
   </joint>
   <link name="finger3_tip">
     <inertial><origin xyz="0 0 0"/><mass value="0.005"/><inertia ixx="5.100e-07" ixy="0" ixz="0" iyy="3.817e-07" iyz="0" izz="1.417e-07"/></inertial>
-    <visual><origin xyz="0 0 0"/><geometry><box size="0.004 0.018 0.03"/></geometry><material name="pad"/></visual>
-    <collision><origin xyz="0 0 0"/><geometry><box size="0.004 0.018 0.03"/></geometry></collision>
+    <visual><origin xyz="0 0 0"/><geometry><box size="0.004 0.018 0.036"/></geometry><material name="pad"/></visual>
+    <collision><origin xyz="0 0 0"/><geometry><box size="0.004 0.018 0.036"/></geometry></collision>
   </link>
   <!-- tool: grasp centre 0.10 m beyond the palm face (where the fingertips are with the pads
        vertical), z out of the palm -->

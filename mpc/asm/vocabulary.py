@@ -32,7 +32,7 @@ class Primitive:
 # The state parameters (schemas/asm.schema.json `$defs/parameters` gives each its form).
 PARAMETERS = (
     "movement", "fixed_axes", "path", "distance", "hand_shape", "object", "velocity",
-    "acceleration", "force_threshold", "force_range", "grip_force",
+    "acceleration", "force_threshold", "force_range", "grip_force", "pregrasp_size",
 )
 _LIMITS = ("fixed_axes", "hand_shape", "object", "velocity", "acceleration", "force_threshold")
 
@@ -43,7 +43,8 @@ PRIMITIVE_SPECS = (
     Primitive("place", (), ("movement", "path", "fixed_axes", "hand_shape", "object", "velocity",
                             "force_threshold"), arm_motion=True, carries=True),
     Primitive("push", ("movement", "path"), _LIMITS, arm_motion=True, stand_off=True),
-    Primitive("grasp", (), ("movement", "hand_shape", "object", "velocity", "grip_force")),
+    Primitive("grasp", (), ("movement", "hand_shape", "object", "velocity", "grip_force",
+                            "pregrasp_size")),
     Primitive("release", (), ("hand_shape", "distance", "velocity", "force_threshold"),
               carries=True),
     Primitive("slide", ("path",), ("hand_shape", "object", "velocity", "force_range"),

@@ -23,6 +23,7 @@ from mpc.experiment.campaign import Progress, run_campaign
 from mpc.experiment.plots import bar_chart
 from mpc.fileio import write_atomic
 from mpc.lower.embodiment import controller_params, description
+from mpc.lower.params import PREGRASP_MARGIN
 from mpc.sim.execution.controllers.base import Status
 from mpc.sim.execution.sequence import drive as run_one
 from mpc.sim.execution.sequence import idle
@@ -149,8 +150,10 @@ def grasp_trial(trial: Mapping[str, Any]) -> dict[str, Any]:
         log: list[str] = []
         estimate = {"position": centre.round(4).tolist(), "orientation": [0, 0, 0, 1]}
         impl = IMPLEMENTATION[controller]
-        params = controller_params("uji", impl, {"object": name,
-                                                 "object_pose_estimate": estimate})
+        width = float(max(hi[0] - lo[0], hi[1] - lo[1]))   # the estimate's width across the hand
+        params = controller_params("uji", impl, {
+            "object": name, "object_pose_estimate": estimate,
+            "pregrasp_size": round(width + 2 * PREGRASP_MARGIN, 4)})
         grasp = drive(world, robot, impl, params, log)
         lift = None
         if grasp == "success":

@@ -21,6 +21,11 @@ from mpc.lower import geometry
 from mpc.lower.embodiment import Embodiment
 
 PLACE_PRESS = 0.01  # m: a place aims this far below resting contact, so the force stop fires
+# m per side: a grasp without `pregrasp_size` opens its preshape to the object's estimated width
+# plus this on each side: one finger width (the BH8-282's fingers are about 2 cm wide), so that a
+# centred hand's pads clear the object's faces by a finger and a pad landing on an edge is off by
+# less than a finger (what the robust grasp's alignment corrects).
+PREGRASP_MARGIN = 0.02
 PLACE_MARGIN = 0.05  # m: a place controller may travel this much past the expected contact
 
 
@@ -218,6 +223,28 @@ def grasp(b: Build) -> dict[str, Any]:
     }
 
 
+def object_width(obj: EnvObject | None) -> float | None:
+    """The object's largest horizontal extent (m) from its description; None for a mesh."""
+    size = None if obj is None else obj.data.get("size")
+    if obj is None or not size:
+        return None
+    if obj.shape == "box" and len(size) >= 2:
+        return float(max(size[0], size[1]))
+    if obj.shape in ("cylinder", "sphere"):
+        return 2.0 * float(size[0])
+    return None
+
+
+def pregrasp_size(b: Build) -> float | None:
+    """Table 3's pregrasp size: the ASM's, else the catalogue's, else the object's estimated width
+    plus PREGRASP_MARGIN a side (None, the preshape's own opening, when neither is known)."""
+    given = b.get("pregrasp_size")
+    if given is not None:
+        return float(given)
+    width = object_width(b.obj)
+    return None if width is None else round(min(width + 2 * PREGRASP_MARGIN, 1.0), 6)
+
+
 def robust_grasp(b: Build) -> dict[str, Any]:
     d = b.defaults
     return {
@@ -229,6 +256,7 @@ def robust_grasp(b: Build) -> dict[str, Any]:
         "contact_force": d["contact_force"],
         "grip_force": b.get("grip_force"),
         "max_approach": d["max_approach"],
+        "pregrasp_size": pregrasp_size(b),
     }
 
 
@@ -239,6 +267,7 @@ def naive_grasp(b: Build) -> dict[str, Any]:
         "max_approach": d["max_approach"],
         "contact_force": d["contact_force"],
         "grip_force": b.get("grip_force"),
+        "pregrasp_size": pregrasp_size(b),
     }
 
 

@@ -11,6 +11,7 @@ from mpc.asm.defaults import environment_or_default
 from mpc.asm.read import load
 from mpc.lower import compile_asm
 from mpc.lower.embodiment import controller_params, description
+from mpc.lower.params import PREGRASP_MARGIN
 from mpc.resources import data_dir
 from mpc.sim.execution.controllers.base import Status
 from mpc.sim.execution.sequence import idle, run_sequence
@@ -43,9 +44,12 @@ def run(world: World, robot: Robot, steps: list[Any], log: list[str],
     return run_sequence(world, robot, concrete, log, max_time)
 
 
+PREGRASP = 0.05 + 2 * PREGRASP_MARGIN   # the box's width plus the factory's margin a side
+
+
 def estimate() -> dict[str, Any]:
-    return {"object": "box", "object_pose_estimate": {"position": BOX["position"],
-                                                      "orientation": [0, 0, 0, 1]}}
+    return {"object": "box", "pregrasp_size": PREGRASP,
+            "object_pose_estimate": {"position": BOX["position"], "orientation": [0, 0, 0, 1]}}
 
 
 def approach(dx: float = 0.0, z: float = ABOVE, shape: str = "open") -> Step:

@@ -12,14 +12,17 @@ from mpc.sim.execution.controllers.motion import to_tool, tool_twist
 class NaiveGrasp(Controller):
     """The baseline the paper compares with: no corrections. Move forward (tool z) up to
     `max_approach` or until a contact (wrist force or a pad), close stopping each finger at
-    contact, raise the force slightly to `grip_force`; success if two opposing pads feel it."""
+    contact, raise the force to `grip_force`; success if every side of an opposition feels at
+    least `hold_fraction` of it (Hand.holds, the robust grasp's stability rule). The preshape
+    opens to `pregrasp_size` (m between opposing pads) when one is given."""
 
     def start(self, ctx: Context) -> None:
         robot = ctx.robot
         self.hold_quat = robot.tool_pose()[1].copy()
         self.origin = robot.tool_pose()[0].copy()
         self.preshape, self.grasp = robot.hand.grasp_shapes(str(self.p("hand_shape")))
-        robot.hand.command_shape(self.preshape)
+        size = self.p("pregrasp_size")
+        robot.hand.command_preshape(self.preshape, None if size is None else float(size))
         self.phase, self.phase_start = "preshape", ctx.time
 
     def _next(self, ctx: Context, phase: str) -> None:
@@ -68,7 +71,11 @@ class NaiveGrasp(Controller):
         return Status.RUNNING
 
     def _result(self, ctx: Context) -> Status:
-        touching = ctx.robot.hand.finger_contacts(0.5 * float(self.p("contact_force")))
-        if ctx.robot.hand.opposed(touching):
-            return self.finish(ctx, Status.SUCCESS, f"grasped, contacts {touching}")
-        return self.finish(ctx, Status.FAILURE, f"no opposing contacts {touching}")
+        hand = ctx.robot.hand
+        forces = hand.pad_forces()
+        level = float(self.p("hold_fraction")) * float(self.p("grip_force"))
+        shown = np.round(forces, 2).tolist()
+        if hand.holds(level):
+            return self.finish(ctx, Status.SUCCESS, f"grasped, pad forces {shown} N")
+        return self.finish(ctx, Status.FAILURE, f"a side of the grip under {level:.1f} N, "
+                                                f"pad forces {shown} N")

@@ -6,13 +6,20 @@ import numpy as np
 
 from mpc.sim.execution.controllers.base import Context, Controller, Status, register
 from mpc.sim.execution.controllers.motion import Ramp, to_tool, tool_twist
+from mpc.sim.robot.kinematics import quat_to_matrix
+
+ARRIVED = 0.002   # m: a repositioning waypoint counts as reached this close
 
 
 @register("robust_grasp")
 class RobustGrasp(Controller):
-    """Fig. 4. Phases: preshape, align (Eq. 1), slide (Eq. 2, fingers closing), adapt; a lost
-    finger (the hand closed but a finger missed) opens the hand, shifts towards the contacts and
-    retries. Sensors only: wrist F/T (tool axes, external wrench), pads, joint encoders."""
+    """Fig. 4. Phases: preshape (opened to `pregrasp_size`), align (Eq. 1: an off-centre contact,
+    located from the wrist torque, makes the hand back off and move over it), slide (Eq. 2,
+    fingers closing), adapt (force adaptation; stable only when every side of an opposition
+    feels `hold_fraction` of `grip_force`, Hand.holds). A lost finger opens the hand, backs off
+    and shifts it towards the detected contacts; a hand that closed on nothing after a contact reopens and
+    moves over the last contact the wrist sensor located. Sensors only: wrist F/T (tool axes,
+    external wrench about the sensor), pads, joint encoders (the pads' positions)."""
 
     def start(self, ctx: Context) -> None:
         robot = ctx.robot
@@ -21,24 +28,31 @@ class RobustGrasp(Controller):
         self.preshape, self.grasp = robot.hand.grasp_shapes(str(self.p("hand_shape")))
         self.retries = 0
         self.corrections = 0
+        self.last_contact: np.ndarray | None = None   # task frame, located by the wrist sensor
+        self.targets: list[np.ndarray] = []
+        # the tool point's distance beyond the wrist sensor along the approach (the hand's
+        # geometry: the sensor joint's child link is the hand)
+        sensor = robot.link_pose(robot.wrist_ft.joint)[0] if robot.wrist_ft else robot.tool_pose()[0]
+        self.lever = float(-to_tool(robot, sensor)[2])
         self._enter(ctx, "preshape")
-        robot.hand.command_shape(self.preshape)
-        self.note(ctx, f"preshape {self.preshape}, grasp {self.grasp}")
+        self._open(ctx)
+        size = self.p("pregrasp_size")
+        self.note(ctx, f"preshape {self.preshape}"
+                       f"{'' if size is None else f' opened to {float(size):.3f} m'}, "
+                       f"grasp {self.grasp}")
+
+    def _open(self, ctx: Context) -> None:
+        size = self.p("pregrasp_size")
+        ctx.robot.hand.command_preshape(self.preshape, None if size is None else float(size))
 
     def _enter(self, ctx: Context, phase: str) -> None:
         self.phase = phase
         self.phase_start = ctx.time
         self.phase_origin = ctx.robot.tool_pose()[0].copy()
         self.debounce = 0.0
-        self.align_sign = 0
-        self.correct_until = -1.0
-        self.reversals = 0
 
     def _move(self, ctx: Context, v_tool: np.ndarray) -> None:
         tool_twist(ctx.robot, self.ramp(v_tool), self.hold_quat)
-
-    def _in_phase(self, ctx: Context) -> float:
-        return ctx.time - self.phase_start
 
     def update(self, ctx: Context) -> Status:
         handler = getattr(self, f"_{self.phase}")
@@ -54,61 +68,97 @@ class RobustGrasp(Controller):
         return Status.RUNNING
 
     def _align(self, ctx: Context) -> Status:
-        """Eq. 1: forward until contact; an off-centre contact moves sideways and back.
-
-        Ty is compared at the contact-detection force (Ty * fz_threshold / |Fz|): the torque
-        threshold then bounds the estimated contact point, |x_c| = |Ty / Fz| <= T / Fz_t, so a
-        centred hand resting harder on the support does not read as off-centre. A correction
-        lasts at least `correction_time` (hysteresis against chattering on an edge)."""
+        """Eq. 1: forward until contact. The contact point follows from the wrist torque,
+        tau = r x F with F ~ (0, 0, Fz) during a slow approach: r_x = -Ty / Fz, r_y = Tx / Fz.
+        It is off-centre when |r| > torque_threshold / fz_threshold (the torque compared at the
+        contact-detection force, so a centred hand pressing harder does not read off-centre);
+        then the hand backs off along the approach and moves sideways by r before approaching
+        again, instead of pushing the object over while it corrects."""
         robot = ctx.robot
         w = robot.wrist_wrench()
         fz, fz_t = float(w[2]), float(self.p("fz_threshold"))
-        ty = float(w[4]) * fz_t / max(-fz, fz_t)
         touch = fz <= -fz_t or any(robot.hand.finger_contacts(float(self.p("contact_force"))))
-        vx, vz, thr = float(self.p("vx")), float(self.p("vz")), float(self.p("torque_threshold"))
-        if touch and abs(ty) > thr and self.reversals >= int(self.p("max_reversals")):
-            # the off-centre torque flips side as soon as a correction starts: contacts on both
-            # sides (a tilted hand's fingertips on the support, or an edge between the fingers),
-            # which Eq. 1 cannot centre; stop aligning and close (Eq. 2)
-            self.note(ctx, f"align: the contact flips side ({self.reversals} quick reversals, "
-                           f"{self.corrections} corrections): the support, not the object; closing")
-            self._start_close(ctx)
-            return Status.RUNNING
-        if touch and abs(ty) > thr:
-            self._correct(ctx, 1 if ty > 0 else -1, fz, float(w[4]))
-        if ctx.time < self.correct_until:
-            v = np.array([self.align_sign * vx, 0.0, -vz])
-        elif touch:
-            self.debounce += self.control_dt
-            v = np.zeros(3)
-            if self.debounce >= 0.05:
-                self.note(ctx, f"align: contact centred (Fz={fz:+.2f} N, Ty={w[4]:+.3f} N m), "
-                               f"{self.corrections} correction(s)")
-                self._start_close(ctx)
-                return Status.RUNNING
-        else:
-            self.debounce = 0.0
-            v = np.array([0.0, 0.0, vz])
         if self._advance(ctx) > float(self.p("max_approach")):
             return self.finish(ctx, Status.FAILURE, "align: no contact within max_approach")
-        self._move(ctx, v)
+        if not touch:
+            self.debounce = 0.0
+            self._move(ctx, np.array([0.0, 0.0, float(self.p("vz"))]))
+            return Status.RUNNING
+        r = self._contact_point(w)
+        self.last_contact = self._to_task(ctx, r)
+        torque = float(np.linalg.norm(r)) * fz_t   # |r x F| at the detection force
+        if torque > float(self.p("torque_threshold")):
+            return self._off_centre(ctx, r, fz, w)
+        self._move(ctx, np.zeros(3))
+        self.debounce += self.control_dt
+        if self.debounce >= 0.05:
+            self.note(ctx, f"align: contact centred (Fz={fz:+.2f} N, Tx={w[3]:+.3f}, "
+                           f"Ty={w[4]:+.3f} N m), {self.corrections} correction(s)")
+            self._start_close(ctx)
         return Status.RUNNING
 
-    def _correct(self, ctx: Context, sign: int, fz: float, ty: float) -> None:
-        """Start (or extend) Eq. 1's correction: Ty > T: v_x - v_z; Ty < -T: -v_x - v_z."""
-        if sign == -self.align_sign and ctx.time < self.correct_until:
-            self.reversals += 1  # reversed before the previous correction had run its course
-        if ctx.time >= self.correct_until or sign != self.align_sign:
-            self.corrections += 1
-            self.note(ctx, f"align: Ty={ty:+.3f} N m at Fz={fz:+.2f} N (contact at "
-                           f"x={-ty / min(fz, -1e-6):+.3f} m): off-centre, moving "
-                           f"{'+' if sign > 0 else '-'}x")
-        self.align_sign, self.debounce = sign, 0.0
-        self.correct_until = ctx.time + float(self.p("correction_time"))
+    def _contact_point(self, w: np.ndarray) -> np.ndarray:
+        """Tool-frame (x, y) of the contact from the wrist wrench: tau = r x F about the sensor,
+        with the contact taken in the tool's plane (r_z = `self.lever`, the fingertips' plane):
+        r_x = (r_z Fx - Ty) / Fz, r_y = (Tx + r_z Fy) / Fz. The fingertips' friction on a
+        support gives lateral forces whose torque over that lever is as large as the normal
+        force's. |Fz| is floored at fz_threshold; the result is kept within the fingers' reach
+        (half the pregrasp opening)."""
+        fz = min(float(w[2]), -float(self.p("fz_threshold")))
+        rz = self.lever
+        r = np.array([(rz * float(w[0]) - float(w[4])) / fz, (float(w[3]) + rz * float(w[1])) / fz])
+        reach = 0.5 * float(self.p("pregrasp_size") or 0.2)
+        n = float(np.linalg.norm(r))
+        return r if n <= reach else r * (reach / n)
+
+    def _to_task(self, ctx: Context, r: np.ndarray) -> np.ndarray:
+        pos, quat = ctx.robot.tool_pose()
+        return np.asarray(pos + quat_to_matrix(quat) @ np.array([r[0], r[1], 0.0]))
+
+    def _off_centre(self, ctx: Context, r: np.ndarray, fz: float, w: np.ndarray) -> Status:
+        if self.corrections >= int(self.p("max_corrections")):
+            # still off-centre after every correction: contacts on both sides or a tilted
+            # hand's fingertip on the support, which Eq. 1 cannot centre; close (Eq. 2)
+            self.note(ctx, f"align: still off-centre after {self.corrections} corrections "
+                           f"(contact at x={r[0]:+.3f}, y={r[1]:+.3f} m): the support, not the object; "
+                           "closing")
+            self._start_close(ctx)
+            return Status.RUNNING
+        self.corrections += 1
+        self.note(ctx, f"align: Tx={w[3]:+.3f}, Ty={w[4]:+.3f} N m at Fz={fz:+.2f} N: contact at "
+                       f"x={r[0]:+.3f}, y={r[1]:+.3f} m, off-centre; backing off, moving "
+                       f"{'+' if r[0] > 0 else '-'}x {r[0]:+.3f}, y {r[1]:+.3f} m")
+        self._reposition(ctx, r)
+        return Status.RUNNING
+
+    def _reposition(self, ctx: Context, shift: np.ndarray) -> None:
+        """Back off `retreat` along the approach, then move `shift` (tool x, y) sideways."""
+        back = -float(self.p("retreat"))
+        self.targets = [np.array([0.0, 0.0, back]), np.array([shift[0], shift[1], back])]
+        self._enter(ctx, "shift")
 
     def _advance(self, ctx: Context) -> float:
         """Distance moved along the approach (tool z) since the phase began."""
         return float(to_tool(ctx.robot, self.phase_origin)[2] * -1.0)
+
+    def _shift(self, ctx: Context) -> Status:
+        """Through the repositioning waypoints (tool offsets from where the phase began)."""
+        robot = ctx.robot
+        moved = to_tool(robot, self.phase_origin) * -1.0
+        err = self.targets[0] - moved
+        if np.linalg.norm(err) < ARRIVED:
+            self.targets.pop(0)
+            if not self.targets:
+                self._move(ctx, np.zeros(3))
+                robot.tare()
+                self._enter(ctx, "align")
+                return Status.RUNNING
+            err = self.targets[0] - moved
+        speed = max(float(self.p("vx")), float(self.p("vz")))
+        v = 4.0 * err
+        n = float(np.linalg.norm(v))
+        self._move(ctx, v if n <= speed else v * (speed / n))
+        return Status.RUNNING
 
     def _start_close(self, ctx: Context) -> None:
         self._enter(ctx, "slide")
@@ -140,59 +190,65 @@ class RobustGrasp(Controller):
         touching = hand.finger_contacts(0.5 * float(self.p("contact_force")))
         names = [n for n, t in zip(hand.finger_names, touching, strict=True) if t]
         if not any(touching):
-            return self.finish(ctx, Status.FAILURE, "slide: the fingers closed on nothing")
-        self.touch_y = self._contact_y(ctx, touching)
+            return self._closed_on_nothing(ctx)
         if hand.opposed(touching):
             self.note(ctx, f"slide: fingers stopped, contacts {names}; force adaptation")
-            ctx.robot.hand.set_force(float(self.p("grip_force")))
+            hand.set_force(float(self.p("grip_force")))
             self._enter(ctx, "adapt")
             return Status.RUNNING
-        return self._finger_lost(ctx, f"only {names} touch")
+        return self._finger_lost(ctx, f"only {names} touch", touching)
 
-    def _contact_y(self, ctx: Context, touching: list[bool]) -> float:
-        """Mean tool-y of the touching pads (across the hand, normal to the opposition axis)."""
-        robot = ctx.robot
-        ys = [to_tool(robot, robot.link_pose(link)[0])[1]
-              for link, t in zip(robot.hand.pad_links, touching, strict=True)
-              if t and link is not None]
-        return float(np.clip(np.mean(ys), -0.04, 0.04)) if ys else 0.0
-
-    def _finger_lost(self, ctx: Context, why: str) -> Status:
-        """Open, back off and shift across the hand towards the detected contacts."""
-        if self.retries >= int(self.p("max_retries")):
-            return self.finish(ctx, Status.FAILURE, f"finger lost ({why}), no retries left")
-        robot = ctx.robot
-        shift = self.touch_y
+    def _closed_on_nothing(self, ctx: Context) -> Status:
+        """Reopen and move over the last contact the wrist sensor located, unless it is already
+        under the hand (within the centred tolerance) or no retries are left."""
+        tolerance = float(self.p("torque_threshold")) / float(self.p("fz_threshold"))
+        offset = None if self.last_contact is None else to_tool(ctx.robot, self.last_contact)[:2]
+        if offset is None or float(np.linalg.norm(offset)) <= tolerance \
+                or self.retries >= int(self.p("max_retries")):
+            return self.finish(ctx, Status.FAILURE, "slide: the fingers closed on nothing")
         self.retries += 1
-        self.note(ctx, f"finger lost ({why}): open, back off, shift y {shift:+.3f} m "
+        self.note(ctx, f"slide: the fingers closed on nothing; reopen, move over the last "
+                       f"contact at x={offset[0]:+.3f}, y={offset[1]:+.3f} m "
                        f"(retry {self.retries})")
-        robot.hand.command_shape(self.preshape)
-        self.shift = np.array([0.0, shift, -float(self.p("retreat"))])
-        self._enter(ctx, "lost")
+        self._open(ctx)
+        self._reposition(ctx, offset)
         return Status.RUNNING
 
-    def _lost(self, ctx: Context) -> Status:
+    def _contact_xy(self, ctx: Context, touching: list[bool]) -> np.ndarray:
+        """Mean tool (x, y) of the touching pads (encoders and the hand's kinematics)."""
         robot = ctx.robot
-        moved = to_tool(robot, self.phase_origin) * -1.0
-        err = self.shift - moved
-        if np.linalg.norm(err) < 0.002 and self._in_phase(ctx) > 0.5:
-            robot.tare()
-            self._enter(ctx, "align")
-            return Status.RUNNING
-        speed = max(float(self.p("vx")), float(self.p("vz")))
-        v = 4.0 * err
-        n = float(np.linalg.norm(v))
-        self._move(ctx, v if n <= speed else v * (speed / n))
+        points = [to_tool(robot, robot.link_pose(link)[0])[:2]
+                  for link, t in zip(robot.hand.pad_links, touching, strict=True)
+                  if t and link is not None]
+        return np.mean(points, axis=0) if points else np.zeros(2)
+
+    def _finger_lost(self, ctx: Context, why: str, touching: list[bool]) -> Status:
+        """Open, back off and shift along both hand axes towards the detected contacts."""
+        if self.retries >= int(self.p("max_retries")):
+            return self.finish(ctx, Status.FAILURE, f"finger lost ({why}), no retries left")
+        shift = self._contact_xy(ctx, touching)
+        reach = 0.5 * float(self.p("pregrasp_size") or 0.2)
+        n = float(np.linalg.norm(shift))
+        shift = shift if n <= reach else shift * (reach / n)
+        self.retries += 1
+        self.note(ctx, f"finger lost ({why}): open, back off, shift x {shift[0]:+.3f}, "
+                       f"y {shift[1]:+.3f} m (retry {self.retries})")
+        self._open(ctx)
+        self._reposition(ctx, shift)
         return Status.RUNNING
 
     def _adapt(self, ctx: Context) -> Status:
-        """Force adaptation: squeeze harder, then check the object is still held."""
+        """Force adaptation: squeeze with grip_force, then check the grasp: stable only when
+        every side of an opposition feels at least hold_fraction of it (Hand.holds)."""
         self._move(ctx, np.zeros(3))
-        if self._in_phase(ctx) < float(self.p("settle_time")):
+        if ctx.time - self.phase_start < float(self.p("settle_time")):
             return Status.RUNNING
         hand = ctx.robot.hand
+        forces = hand.pad_forces()
+        level = float(self.p("hold_fraction")) * float(self.p("grip_force"))
+        shown = np.round(forces, 2).tolist()
+        if hand.holds(level):
+            return self.finish(ctx, Status.SUCCESS, f"grasp stable, pad forces {shown} N")
         touching = hand.finger_contacts(0.5 * float(self.p("contact_force")))
-        forces = np.round(hand.pad_forces(), 2).tolist()
-        if hand.opposed(touching):
-            return self.finish(ctx, Status.SUCCESS, f"grasp stable, pad forces {forces} N")
-        return self._finger_lost(ctx, f"grasp lost in force adaptation, pads {forces} N")
+        return self._finger_lost(ctx, f"a side of the grip under {level:.1f} N in force "
+                                      f"adaptation, pads {shown} N", touching)

@@ -36,6 +36,12 @@ class Opposition:
             return False
         return all(any(touching.get(f, False) for f in side) for side in self.sides)
 
+    def side_forces(self, forces: Mapping[str, float], spread: float) -> list[float]:
+        """Each side's total pad force (N); all zero while the spread rule does not hold."""
+        if self.min_spread is not None and not spread > self.min_spread:
+            return [0.0] * len(self.sides)
+        return [float(sum(forces.get(f, 0.0) for f in side)) for side in self.sides]
+
 
 class Hand(abc.ABC):
     """A hand: finger joints, named shapes, fingers with tactile pads, and every command and
@@ -138,10 +144,8 @@ class Hand(abc.ABC):
         sides = [[by_name[f] for f in side if by_name[f] is not None]
                  for side in self.opposition[0].sides[:2]]
         centres = [np.mean([self._pad_pose(link)[0] for link in side], axis=0) for side in sides]
-        faces = []
-        for side, centre, other in ((sides[0], centres[0], centres[1]),
-                                    (sides[1], centres[1], centres[0])):
-            faces.append(np.mean([self._pad_face(link, other) for link in side], axis=0))
+        faces = [np.mean([self._pad_face(link, other) for link in side], axis=0)
+                 for side, other in ((sides[0], centres[1]), (sides[1], centres[0]))]
         z = np.reshape(self.client.getMatrixFromQuaternion(self.robot.tool_pose()[1]), (3, 3))[:, 2]
         d = faces[1] - faces[0]
         return float(np.linalg.norm(d - (d @ z) * z))
@@ -287,6 +291,14 @@ class Hand(abc.ABC):
         by_name = dict(zip(self.finger_names, touching, strict=False))
         spread = self.spread_angle()
         return any(o.holds(by_name, spread) for o in self.opposition)
+
+    def holds(self, level: float) -> bool:
+        """Whether the pads grip: for some `opposition` group, every side's pads together feel
+        at least `level` N (pad_forces). A side pressing less than that cannot carry its share
+        of the object's weight by friction, or its finger pushes with an unsensed part."""
+        by_name = dict(zip(self.finger_names, self.pad_forces().tolist(), strict=True))
+        spread = self.spread_angle()
+        return any(min(o.side_forces(by_name, spread)) >= level for o in self.opposition)
 
     def settled(self) -> bool:
         """True once the fingers stopped closing (by default: they stopped moving)."""

@@ -11,7 +11,7 @@ from mpc.sim.robot.hands.base import Hand
 from mpc.sim.robot.interface import RobotModel
 from mpc.sim.world.world import pb
 
-MIN_LEVER = 0.01        # m, floor of the pad force lever (a pad facing along its own finger)
+MIN_LEVER = 0.01        # m, floor of the pad force lever (a pad level with its finger's axis)
 LEAD = 0.12             # rad, how far a closing finger's target may run ahead of the finger
 STALL_TIME = 0.25       # s, a blocked finger (no pad contact) stops after this long
 SHAPE_TORQUE = 5.0      # N m, finger motors while following a shape
@@ -32,8 +32,6 @@ class Finger:
         self.stall = 0.0
         self.sent: tuple[float, float] | None = None   # last squeeze command (q, force)
         self.balances = 0              # fingers opposite, when alone on a side of the main grip
-        self.proximal_axis = np.zeros(3)   # proximal joint axis, proximal link frame
-        self.pad_normal = 2                # the pad box's thinnest axis (its face normal)
 
     def coupled(self, proximal: float) -> float:
         """Distal target for a proximal angle (linear between the start and the grasp shape)."""
@@ -85,14 +83,7 @@ class ThreeFingerHand(Hand):
         prox, dist = joints
         jp, jd = self.robot.joint_index(prox), self.robot.joint_index(dist)
         dof = (self.names.index(prox), self.names.index(dist))
-        finger = Finger(jp, jd, dof, -1 if self.pad_names[k] is None else k)
-        finger.proximal_axis = np.asarray(self.client.getJointInfo(self.body, jp)[13], float)
-        link = self.pad_links[k]
-        if link is not None:
-            shape = self.client.getCollisionShapeData(self.body, link)
-            if shape and shape[0][2] == pb.GEOM_BOX:
-                finger.pad_normal = int(np.argmin(shape[0][3]))
-        return finger
+        return Finger(jp, jd, dof, -1 if self.pad_names[k] is None else k)
 
     def _mark_balancing(self) -> None:
         """A finger alone on one side of the main opposition (the first `opposition` group)
@@ -246,24 +237,22 @@ class ThreeFingerHand(Hand):
         return max(f.balances * float(np.cos(self.spread_angle())), 0.3)
 
     def _torque(self, f: Finger, q: np.ndarray) -> float:
-        """Proximal torque that presses the pad with the finger's share of `squeeze_force` N:
-        the force along the pad's normal times its lever about the proximal axis, both from the
-        model's current link poses (the distal joint is held, so the finger acts as one body)."""
+        """Proximal torque that presses the pad with the finger's share of `squeeze_force` N."""
         return self.squeeze_force * self.force_weight(f) * self.pad_lever(f)
 
     def pad_lever(self, f: Finger) -> float:
-        """|((p_pad - p_axis) x n) . a| (m): the lever of a normal pad force about the proximal
-        axis a (the finger's encoders give the pose, as the real hand's forward kinematics)."""
+        """The lever (m) of a grasp force on the pad about the proximal axis. Opposing pads push
+        along the opposition axis, in the palm plane (normal to the tool z axis) and normal to
+        the finger's joint axis, so the lever is the pad's distance from the proximal axis along
+        the approach: |(p_pad - p_axis) . z_tool|. The joint encoders give the pose (the hand's
+        forward kinematics); the distal joint is held, so the finger acts as one body."""
         if f.pad < 0 or self.pad_links[f.pad] is None:
             return MIN_LEVER
-        axis_state = self.client.getLinkState(self.body, f.proximal, computeForwardKinematics=1)
-        pad_state = self.client.getLinkState(self.body, int(self.pad_links[f.pad]),
-                                             computeForwardKinematics=1)
-        rot = np.reshape(self.client.getMatrixFromQuaternion(axis_state[5]), (3, 3))
-        axis = rot @ f.proximal_axis
-        normal = np.reshape(self.client.getMatrixFromQuaternion(pad_state[5]), (3, 3))[:, f.pad_normal]
-        r = np.asarray(pad_state[4]) - np.asarray(axis_state[4])
-        return max(abs(float(np.cross(r, normal) @ axis)), MIN_LEVER)
+        axis = self.client.getLinkState(self.body, f.proximal, computeForwardKinematics=1)[4]
+        pad = self.client.getLinkState(self.body, int(self.pad_links[f.pad]),
+                                       computeForwardKinematics=1)[4]
+        z = np.reshape(self.client.getMatrixFromQuaternion(self.robot.tool_pose()[1]), (3, 3))[:, 2]
+        return max(abs(float((np.asarray(pad) - np.asarray(axis)) @ z)), MIN_LEVER)
 
     # -- state -----------------------------------------------------------------------------
     def finger_modes(self) -> list[str]:
