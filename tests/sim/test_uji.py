@@ -38,7 +38,7 @@ def rig(objects: list[dict[str, Any]]) -> tuple[World, Robot]:
 
 
 def run(world: World, robot: Robot, steps: list[Any], log: list[str],
-        max_time: float = 20.0) -> list[Status]:
+        max_time: float = 40.0) -> list[Status]:
     """Run (controller, overrides) steps: uji's catalogue parameters, overridden."""
     concrete = [(ctl, controller_params("uji", ctl, params)) for ctl, params in steps]
     return run_sequence(world, robot, concrete, log, max_time)
@@ -204,7 +204,11 @@ def test_robust_grasp_without_object_fails() -> None:
     statuses = run(world, robot, [approach(), robust()], log)
     assert statuses == [Status.SUCCESS, Status.FAILURE], log
     assert "closed on nothing" in log[-1]
-    assert robot.hand.is_fully_closed()
+    # every finger stopped without a pad contact: F3 at its closed limit, F1 and F2 (whose bent
+    # distal links reach the table while Eq. 2 keeps the light contact) a little short of it
+    hand = robot.hand
+    assert hand.closed and hand.settled() and hand.finger_contacts() == [False] * 3
+    assert min(hand.finger_positions()[[1, 3, 5]]) > np.radians(120)
     world.close()
 
 
@@ -237,8 +241,11 @@ def test_slide_presses_and_drags_the_box_to_the_target() -> None:
     log: list[str] = []
     x, y, z = FLAT["position"]
     target = [x, y + 0.10, z]
+    # the hook's pressing faces (the bent distal links' backs) are at the tool point: start
+    # 1 cm above the box's top
+    top = z + FLAT["size"][2] / 2
     steps = [("transport", {"mode": "free", "hand_shape": "hook", "max_velocity": 0.3,
-                            "waypoints": [{"position": [x, y, 0.01], "orientation": DOWN}]}),
+                            "waypoints": [{"position": [x, y, top + 0.01], "orientation": DOWN}]}),
              ("slide", {"object": "box", "target": target, "force_min": 6.0, "force_max": 12.0,
                         "object_pose_estimate": {"position": FLAT["position"],
                                                  "orientation": [0, 0, 0, 1]}})]

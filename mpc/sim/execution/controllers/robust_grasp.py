@@ -9,6 +9,12 @@ from mpc.sim.execution.controllers.motion import Ramp, to_tool, tool_twist
 from mpc.sim.robot.kinematics import quat_to_matrix
 
 ARRIVED = 0.002   # m: a repositioning waypoint counts as reached this close
+# The alignment moves the hand by this fraction of the contact's offset from its axis. The
+# contact is a fingertip on the object's top, and the object extends to both sides of it: moving
+# by the whole offset puts the axis over the contact and the opposite fingertip onto the far
+# side of any object wider than the pregrasp margin (the correction then flips side); half of it
+# puts the contact midway between the axis and the finger that touched, inside the pads' span.
+CORRECTION_GAIN = 0.5
 
 
 @register("robust_grasp")
@@ -125,10 +131,11 @@ class RobustGrasp(Controller):
             self._start_close(ctx)
             return Status.RUNNING
         self.corrections += 1
+        shift = CORRECTION_GAIN * r
         self.note(ctx, f"align: Tx={w[3]:+.3f}, Ty={w[4]:+.3f} N m at Fz={fz:+.2f} N: contact at "
                        f"x={r[0]:+.3f}, y={r[1]:+.3f} m, off-centre; backing off, moving "
-                       f"{'+' if r[0] > 0 else '-'}x {r[0]:+.3f}, y {r[1]:+.3f} m")
-        self._reposition(ctx, r)
+                       f"{'+' if r[0] > 0 else '-'}x {shift[0]:+.3f}, y {shift[1]:+.3f} m")
+        self._reposition(ctx, shift)
         return Status.RUNNING
 
     def _reposition(self, ctx: Context, shift: np.ndarray) -> None:
