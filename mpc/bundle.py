@@ -13,6 +13,14 @@ from typing import TYPE_CHECKING, Any
 from referencing import Registry, Resource
 
 from mpc import __version__, schema
+from mpc.diagnostics import (
+    BAD_BUNDLE,
+    BUNDLE_SCHEMA,
+    BUNDLE_VERSION,
+    NOT_A_BUNDLE,
+    DiagnosticError,
+    Span,
+)
 
 if TYPE_CHECKING:
     from mpc.asm.model import Asm
@@ -23,7 +31,7 @@ VERSION = "1.0"
 MAJOR = VERSION.split(".", maxsplit=1)[0]
 
 
-class BundleError(Exception):
+class BundleError(DiagnosticError):
     """A bundle that cannot be used: unreadable, not JSON, tampered with, or of another version."""
 
 
@@ -120,20 +128,22 @@ def _validator() -> Any:
 
 def verify(data: Any, name: str = "<bundle>") -> None:
     """Raise BundleError unless `data` is an intact bundle of a version this mpc reads."""
+    whole = Span.of_file(name)
     if not isinstance(data, dict) or data.get("format") != FORMAT:
-        raise BundleError(f"{name}: not an mpc bundle (no \"format\": \"{FORMAT}\")")
+        raise BundleError.of(NOT_A_BUNDLE, f"not an mpc bundle (no \"format\": \"{FORMAT}\")",
+                             whole, "compile a task with `mpc compile` to get a bundle")
     version = data.get("version")
     if not isinstance(version, str) or version.split(".", maxsplit=1)[0] != MAJOR:
-        raise BundleError(f"{name}: bundle version {version!r} is not supported; this mpc reads "
-                          f"version {MAJOR}.x (recompile the task with this mpc)")
+        raise BundleError.of(BUNDLE_VERSION, f"bundle version {version!r} is not supported; this "
+                             f"mpc reads version {MAJOR}.x", whole, "recompile the task with this mpc")
     if data.get("integrity") != integrity(data):
-        raise BundleError(f"{name}: integrity check failed: the bundle was modified or truncated "
-                          "after it was written (recompile it)")
+        raise BundleError.of(BAD_BUNDLE, "integrity check failed: the bundle was modified or "
+                             "truncated after it was written", whole, "recompile it")
     errors = sorted(_validator().iter_errors(data), key=lambda e: list(e.path))
     if errors:
         where = "/".join(str(p) for p in errors[0].absolute_path) or "the top level"
-        raise BundleError(f"{name}: does not match schemas/bundle.schema.json at {where}: "
-                          f"{errors[0].message}")
+        raise BundleError.of(BUNDLE_SCHEMA, f"does not match schemas/bundle.schema.json at {where}: "
+                             f"{errors[0].message}", whole, "recompile the task with this mpc")
 
 
 def write(path: str | os.PathLike[str], bundle: dict[str, Any]) -> None:

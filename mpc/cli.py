@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import functools
 import gc
 import json
 import sys
@@ -18,7 +19,7 @@ OK, FAILED, USAGE = 0, 1, 2
 
 
 class Failed(Exception):
-    """The input had errors or the run failed: exit 1 (the message was already printed)."""
+    """The input had errors or the run failed: exit 1 (the diagnostics were already reported)."""
 
 
 class BadRunInput(Failed):
@@ -26,10 +27,13 @@ class BadRunInput(Failed):
     caller can tell bad input from a run that failed (issue: 0 success, 1 failure, 2 bad input)."""
 
 
-format_option = click.option(
-    "--format", "fmt", type=click.Choice(["text", "json"]), default="text", show_default=True,
-    help="text for people, json for tools",
-)
+def _format_option(*names: str) -> Any:
+    return click.option("--format", "fmt", type=click.Choice(list(names)), default="text",
+                        show_default=True, help=f"{' / '.join(names)}: text for people, the rest for tools")
+
+
+format_option = _format_option("text", "json")
+sarif_format_option = _format_option("text", "json", "sarif")
 
 
 @click.group(context_settings={"help_option_names": ["-h", "--help"]})
@@ -39,45 +43,107 @@ def cli() -> None:
 
 
 # --- diagnostics output -------------------------------------------------------------------
-def _colour(text: str, level: str) -> str:
-    colours = {"error": "red", "warning": "yellow", "note": "cyan"}
-    return click.style(text, fg=colours.get(level), bold=True)
+class Reporter:
+    """The one path from diagnostics to the terminal in an invocation, through the formatter that
+    `--format` names. Text is printed as it comes (on stderr with `err`: stdout then carries a
+    result); json and sarif print one document on stdout when the command ends (`finish`).
+
+    `shape` "list": the output is the diagnostics (validate, compile); "result": the command has
+    a result of its own and its errors come as `{"diagnostics": [...]}` instead."""
+
+    def __init__(self, fmt: str, shape: str = "result", *, err: bool = False) -> None:
+        from mpc.formatters import FORMATTERS
+
+        self.formatter = FORMATTERS[fmt]()
+        self.fmt, self.shape, self.err = fmt, shape, err
+        self.piped = False  # stdout carries the output itself (-o /dev/stdout): all else on stderr
+        self.collected: list[Any] = []
+
+    def pipe(self) -> None:
+        self.piped = self.err = True
+
+    @property
+    def text(self) -> bool:
+        return self.formatter.streams
+
+    def report(self, diagnostics: Any) -> None:
+        if not diagnostics:
+            return
+        if self.text:
+            click.echo(self.formatter.batch(list(diagnostics)), err=self.err, nl=False)
+        else:
+            self.collected.extend(diagnostics)
+
+    def say(self, line: str) -> None:
+        """A line for people (a status, "wrote FILE"): text only."""
+        if self.text:
+            click.echo(line, err=self.piped)
+
+    def result(self, data: Any, text: str, *, sort_keys: bool = False) -> None:
+        """The command's result: `text` for people, `data` as JSON for tools (not in sarif)."""
+        if self.text:
+            click.echo(text)
+        elif self.fmt == "json":
+            click.echo(json.dumps(data, indent=2, sort_keys=sort_keys))
+
+    def finish(self, *, failed: bool) -> None:
+        if self.text or (self.fmt == "json" and self.shape == "result" and not failed):
+            return
+        click.echo(self.formatter.document(self.collected, shape=self.shape), err=self.piped)
 
 
-def format_diagnostic(d: Any, line_text: str) -> str:
-    level = d.level.value
-    where = f"{d.span.file}:{d.span.line}:{d.span.col}"
-    head = f"{where}: {_colour(f'{level}[{d.code.code}]', level)} {d.message}"
-    lines = [head]
-    if line_text:
-        gutter = " " * len(str(d.span.line))
-        caret_pad = "".join("\t" if ch == "\t" else " " for ch in line_text[: max(d.span.col - 1, 0)])
-        lines += [f"{gutter} |", f"{d.span.line} | {line_text}", f"{gutter} | {caret_pad}^"]
-    gutter = " " * len(str(d.span.line))
-    if d.hint:
-        lines.append(f"{gutter} = help: {d.hint}")
-    lines += [f"{gutter} = note: {n}" for n in d.notes]
-    return "\n".join(lines)
+class Reported(Exception):
+    """Errors that were reported already: the command ends as failed."""
 
 
-def print_diagnostics(diags: list[Any], fmt: str, *, json_out: list[Any] | None = None,
-                      err: bool = False) -> None:
-    """Text for people (on stderr when stdout carries other output); JSON objects collected for tools."""
-    if fmt == "json":
-        if json_out is not None:
-            json_out.extend(d.to_data() for d in diags)
-        return
-    if fmt == "quiet":
-        return
-    from mpc.asm.read import source_line
+class Refused(Exception):
+    """Diagnostics of a check made before any work (an output path): exit 2 like a usage error."""
 
-    cache: dict[tuple[str, int], str] = {}
-    for d in diags:
-        key = (d.span.file, d.span.line)
-        if key not in cache:
-            cache[key] = source_line(*key)
-        click.echo(format_diagnostic(d, cache[key]), err=err)
-        click.echo(err=err)
+    def __init__(self, diagnostics: Any) -> None:
+        super().__init__()
+        self.diagnostics = diagnostics
+
+
+def _check_outputs(*checks: Any) -> None:
+    """Run the library's output checks (mpc.fileio) before any work; Refused when one fails."""
+    from mpc.diagnostics import DiagnosticError
+
+    try:
+        for check in checks:
+            check()
+    except DiagnosticError as e:
+        raise Refused(e.diagnostics) from e
+
+
+def reporting(shape: str = "result", *, err: bool = False, bad_input: type[Failed] = Failed) -> Any:
+    """Run a command with a Reporter (its `fmt` option becomes `rep`): every DiagnosticError it
+    raises is reported through the formatter and ends it with `bad_input`; a command returns
+    FAILED to fail without errors to report (a run that ended in failure)."""
+
+    def decorate(fn: Any) -> Any:
+        @functools.wraps(fn)
+        def command(*args: Any, fmt: str, **kwargs: Any) -> None:
+            from mpc.diagnostics import DiagnosticError
+
+            rep = Reporter(fmt, shape, err=err)
+            try:
+                status = fn(*args, rep=rep, **kwargs)
+            except (DiagnosticError, Refused) as e:
+                if isinstance(e, Refused):  # refused before any work: text on stderr
+                    rep.err = True
+                rep.report(e.diagnostics)
+                rep.finish(failed=True)
+                raise (BadRunInput if isinstance(e, Refused) else bad_input) from e
+            except Reported as e:
+                rep.finish(failed=True)
+                raise bad_input from e
+            rep.finish(failed=False)
+            if status == FAILED:
+                raise Failed
+
+        return command
+
+    return decorate
 
 
 def _counts(diags: list[Any]) -> str:
@@ -103,70 +169,46 @@ def _no_gc() -> Iterator[None]:
 @cli.command()
 @click.argument("files", nargs=-1, required=True, type=click.Path(exists=True, dir_okay=False))
 @click.option("--strict", is_flag=True, help="treat warnings as errors")
-@format_option
-def validate(files: tuple[str, ...], strict: bool, fmt: str) -> None:
+@sarif_format_option
+@reporting("list")
+def validate(files: tuple[str, ...], strict: bool, rep: Reporter) -> int:
     """Check ASM files (XML or YAML): schema, graph and parameter checks."""
     from mpc.check import validate_file
     from mpc.diagnostics import has_errors
 
-    collected: list[Any] = []
     failed = False
     for file in files:
         with _no_gc():
             _, diags = validate_file(file, strict=strict)
         failed |= has_errors(diags)
-        print_diagnostics(diags, fmt, json_out=collected)
-        if fmt == "text":
-            status = "invalid" if has_errors(diags) else "ok"
-            click.echo(f"{file}: {status} ({_counts(diags)})")
-    if fmt == "json":
-        click.echo(json.dumps(collected, indent=2))
-    if failed:
-        raise Failed
+        rep.report(diags)
+        rep.say(f"{file}: {'invalid' if has_errors(diags) else 'ok'} ({_counts(diags)})")
+    return FAILED if failed else OK
 
 
-def _front_end(file: str, fmt: str, collected: list[Any], *, err: bool = False,
-               only_if_invalid: bool = False, raw: bytes | None = None) -> Any:
-    """Validate `file` (or its bytes `raw`, already read); print its diagnostics (with
-    `only_if_invalid`, only when it has errors); return the model, or raise Failed when it has errors."""
+def _front_end(file: str, rep: Reporter, *, only_if_invalid: bool = False,
+               raw: bytes | None = None) -> Any:
+    """Validate `file` (or its bytes `raw`, already read) and report its diagnostics (with
+    `only_if_invalid`, only when it has errors); the model, or Reported when it has errors."""
     from mpc.check import validate_bytes, validate_file
     from mpc.diagnostics import has_errors
 
     with _no_gc():
         asm, diags = validate_file(file) if raw is None else validate_bytes(raw, file)
     if has_errors(diags) or not only_if_invalid:
-        print_diagnostics(diags, fmt, json_out=collected, err=err)
+        rep.report(diags)
     if has_errors(diags) or asm is None:
-        _flush_json(fmt, collected, err=err)
-        raise Failed
+        raise Reported
     return asm
 
 
-def _check_outputs(fmt: str, *checks: Any) -> None:
-    """Run the library's output checks (mpc.fileio) before any work; their diagnostics exit 2."""
-    from mpc.diagnostics import DiagnosticError
-
-    try:
-        for check in checks:
-            check()
-    except DiagnosticError as e:
-        _refused(e, fmt, [])
-        raise BadRunInput from e
-
-
-def _flush_json(fmt: str, collected: list[Any], *, err: bool = False) -> None:
-    if fmt == "json":
-        click.echo(json.dumps(collected, indent=2), err=err)
-
-
-def _compile(asm: Any, target: str, fmt: str, collected: list[Any], *, err: bool = False) -> dict[str, Any]:
+def _compile(asm: Any, target: str, rep: Reporter) -> dict[str, Any]:
     from mpc.lower import compile_asm
 
     bundle, diags = compile_asm(asm, target)
-    print_diagnostics(diags, fmt, json_out=collected, err=err)
+    rep.report(diags)
     if bundle is None:
-        _flush_json(fmt, collected, err=err)
-        raise Failed
+        raise Reported
     return bundle
 
 
@@ -175,136 +217,112 @@ def _compile(asm: Any, target: str, fmt: str, collected: list[Any], *, err: bool
 @click.argument("file", type=click.Path(exists=True, dir_okay=False))
 @click.option("--target", "-t", required=True,
               help="embodiment name (see `mpc targets`) or a description file")
-@click.option("--output", "-o", type=click.Path(dir_okay=False),
+@click.option("--output", "-o", type=click.Path(),
               help="default: ./<stem>.<target>.bundle.json")
-@format_option
-def compile_cmd(file: str, target: str, output: str | None, fmt: str) -> None:
+@sarif_format_option
+@reporting("list")
+def compile_cmd(file: str, target: str, output: str | None, rep: Reporter) -> None:
     """Lower an ASM through an embodiment description into an FSM bundle."""
     from mpc import bundle as bundles
     from mpc.fileio import check_output, writes_through
 
     if output is not None:
-        _check_outputs(fmt, lambda: check_output(output, what="bundle"))
-    piped = output is not None and writes_through(output)  # -o /dev/stdout: the bundle alone
-    collected: list[Any] = []
-    asm = _front_end(file, fmt, collected, err=piped)
-    bundle = _compile(asm, target, fmt, collected, err=piped)
+        _check_outputs(lambda: check_output(output, what="bundle"))
+        if writes_through(output):  # -o /dev/stdout: the bundle alone on stdout
+            rep.pipe()
+    asm = _front_end(file, rep)
+    bundle = _compile(asm, target, rep)
     out = Path(output) if output else Path(f"{Path(file).stem}.{bundle['target']}.bundle.json")
     bundles.write(out, bundle)
-    if fmt == "json":
-        _flush_json(fmt, collected, err=piped)
-    else:
-        states, transitions = len(bundle["fsm"]["states"]), len(bundle["fsm"]["transitions"])
-        click.echo(f"wrote {out} ({bundle['target']}: {states} states, {transitions} transitions)",
-                   err=piped)
+    states, transitions = len(bundle["fsm"]["states"]), len(bundle["fsm"]["transitions"])
+    rep.say(f"wrote {out} ({bundle['target']}: {states} states, {transitions} transitions)")
 
 
 # --- targets and explain ------------------------------------------------------------------
 @cli.command()
 @click.option("--task", type=click.Path(exists=True, dir_okay=False),
               help="tell for each target whether it compiles")
-@format_option
-def targets(task: str | None, fmt: str) -> None:
-    """The embodiments mpc can compile for; with --task, the task's portability matrix."""
+@sarif_format_option
+@reporting("result")
+def targets(task: str | None, rep: Reporter) -> None:
+    """The embodiments mpc can compile for; with --task, the task's portability matrix.
+
+    With --format sarif (needs --task) the output is the task's own diagnostics."""
     from mpc import lower
     from mpc.lower import report
 
     if task is None:
+        if rep.fmt == "sarif":
+            raise click.UsageError("--format sarif needs --task")
         rows = lower.targets()
-        click.echo(json.dumps(rows, indent=2) if fmt == "json" else report.targets_text(rows))
+        rep.result(rows, report.targets_text(rows))
         return
-    collected: list[Any] = []
-    asm = _front_end(task, "json" if fmt == "json" else "quiet", collected)
+    asm = _front_end(task, rep, only_if_invalid=rep.fmt != "sarif")
     rows = lower.portability(asm)
-    click.echo(json.dumps(rows, indent=2) if fmt == "json" else report.portability_text(rows))
+    rep.result(rows, report.portability_text(rows))
 
 
 @cli.command()
 @click.option("--target", "-t", required=True, help="embodiment name or description file")
 @format_option
-def explain(target: str, fmt: str) -> None:
+@reporting("result")
+def explain(target: str, rep: Reporter) -> None:
     """How an embodiment maps each abstract primitive and event (the paper's Tables 3 and 5)."""
     from mpc import lower
     from mpc.lower import report
 
-    try:
-        info = lower.explain(target)
-    except lower.EmbodimentError as e:
-        print_diagnostics(list(e.diagnostics), fmt if fmt == "text" else "text")
-        raise Failed from e
-    click.echo(json.dumps(info, indent=2) if fmt == "json" else report.explain_text(info))
+    info = lower.explain(target)
+    rep.result(info, report.explain_text(info))
 
 
 # --- render -------------------------------------------------------------------------------
-def _refused(e: Any, fmt: str, collected: list[Any], *, err: bool = True) -> Failed:
-    """Print a DiagnosticError's diagnostics (JSON collected and flushed); the Failed to raise."""
-    print_diagnostics(list(e.diagnostics), fmt, json_out=collected, err=err)
-    _flush_json(fmt, collected, err=err)
-    return Failed()
-
-
-def _read_input(file: str, fmt: str, collected: list[Any], *, err: bool = False) -> tuple[Any, bytes | None]:
+def _read_input(file: str) -> tuple[Any, bytes | None]:
     """FILE read once (bounded: a pipe works, /dev/zero does not fill memory), told apart by its
-    content: (the verified bundle, None) or (None, the ASM's bytes). Failed when unusable."""
+    content: (the verified bundle, None) or (None, the ASM's bytes); DiagnosticError when unusable."""
     from mpc import bundle as bundles
-    from mpc.diagnostics import DiagnosticError
     from mpc.strictload import MAX_ASM_BYTES, MAX_BUNDLE_BYTES, read_bounded
 
     def limit(head: bytes) -> int:
         return MAX_BUNDLE_BYTES if bundles.looks_like_bundle(head) else MAX_ASM_BYTES
 
-    try:
-        raw = read_bounded(file, MAX_BUNDLE_BYTES, "task or bundle", limit)
-        if not bundles.looks_like_bundle(raw):
-            return None, raw
-        return bundles.parse(raw, file), None
-    except DiagnosticError as e:
-        raise _refused(e, fmt, collected, err=err) from e
-    except bundles.BundleError as e:
-        click.echo(f"error[MPC601]: {e}", err=True)
-        raise Failed from e
+    raw = read_bounded(file, MAX_BUNDLE_BYTES, "task or bundle", limit)
+    if not bundles.looks_like_bundle(raw):
+        return None, raw
+    return bundles.parse(raw, file), None
 
 
-def _read_trace(file: str, fmt: str, collected: list[Any]) -> dict[str, Any]:
-    from mpc.diagnostics import UNKNOWN_FORMAT, Diagnostic, DiagnosticError, Span
+def _read_trace(file: str) -> dict[str, Any]:
+    """A run's trace, read by the strict loader; DiagnosticError when it is not one."""
+    from mpc.diagnostics import BAD_TRACE, DiagnosticError, Span
     from mpc.strictload import MAX_TRACE_BYTES, load_json, read_bounded
 
-    try:
-        trace = load_json(read_bounded(file, MAX_TRACE_BYTES, "trace"), file).data
-        if not isinstance(trace, dict) or not isinstance(trace.get("visited"), list):
-            hint = "give the JSON that `mpc run --trace FILE` wrote"
-            raise DiagnosticError(Diagnostic(UNKNOWN_FORMAT, "not a run trace (no \"visited\" list)",
-                                             Span(file), hint))
-    except DiagnosticError as e:
-        raise _refused(e, fmt, collected) from e
+    trace = load_json(read_bounded(file, MAX_TRACE_BYTES, "trace"), file).data
+    if not isinstance(trace, dict) or not isinstance(trace.get("visited"), list):
+        raise DiagnosticError.of(BAD_TRACE, "not a run trace (no \"visited\" list)", Span.of_file(file),
+                                 "give the JSON that `mpc run --trace FILE` wrote")
     return trace
 
 
 @cli.command()
 @click.argument("file", type=click.Path(exists=True, dir_okay=False))
-@click.option("--output", "-o", required=True, type=click.Path(dir_okay=False),
+@click.option("--output", "-o", required=True, type=click.Path(),
               help="the diagram: .svg, .png, .pdf (need graphviz's dot), .dot or .mmd")
 @click.option("--trace", "trace_file", type=click.Path(exists=True, dir_okay=False),
               help="a run's trace (from `mpc run --trace`) to highlight")
 @format_option
-def render(file: str, output: str, trace_file: str | None, fmt: str) -> None:
+@reporting("result", err=True)
+def render(file: str, output: str, trace_file: str | None, rep: Reporter) -> None:
     """Draw an ASM, a bundle, or a run's path through them."""
     from mpc.fileio import check_output
-    from mpc.render import SUFFIXES, RenderError, render_to_file
+    from mpc.render import SUFFIXES, render_to_file
 
-    _check_outputs(fmt, lambda: check_output(output, suffixes=SUFFIXES, what="diagram"))
-    collected: list[Any] = []
-    data, raw = _read_input(file, fmt, collected)
+    _check_outputs(lambda: check_output(output, suffixes=SUFFIXES, what="diagram"))
+    data, raw = _read_input(file)
     if data is None:
-        data = _front_end(file, fmt, collected, only_if_invalid=True, raw=raw).to_data()
-    trace = _read_trace(trace_file, fmt, collected) if trace_file else None
-    try:
-        render_to_file(data, Path(output), trace=trace)
-    except RenderError as e:
-        click.echo(f"error: {e}", err=True)
-        raise Failed from e
-    if fmt == "text":
-        click.echo(f"wrote {output}")
+        data = _front_end(file, rep, only_if_invalid=True, raw=raw).to_data()
+    trace = _read_trace(trace_file) if trace_file else None
+    render_to_file(data, Path(output), trace=trace)
+    rep.say(f"wrote {output}")
 
 
 # --- run ----------------------------------------------------------------------------------
@@ -317,52 +335,40 @@ def render(file: str, output: str, trace_file: str | None, fmt: str) -> None:
               help="simulated seconds after which the run ends in failure")
 @click.option("--inject", multiple=True, metavar="FAULT@STATE",
               help="force hardware_failure or grasp_lost when STATE is entered (repeatable)")
-@click.option("--trace", "trace_out", type=click.Path(dir_okay=False), help="write the trace as JSON")
-@click.option("--record", type=click.Path(dir_okay=False), help="record the run as a GIF")
+@click.option("--trace", "trace_out", type=click.Path(), help="write the trace as JSON")
+@click.option("--record", type=click.Path(), help="record the run as a GIF")
 @click.option("--gui", is_flag=True, help="open a PyBullet window")
 @format_option
+@reporting("result", err=True, bad_input=BadRunInput)
 def run(file: str, target: str | None, seed: int, scene: str | None, max_time: float,
-        inject: tuple[str, ...], trace_out: str | None, record: str | None, gui: bool, fmt: str) -> None:
+        inject: tuple[str, ...], trace_out: str | None, record: str | None, gui: bool,
+        rep: Reporter) -> int:
     """Execute a bundle (or an ASM with --target) in PyBullet with reactive controllers."""
-    from mpc.diagnostics import DiagnosticError
+    from mpc.diagnostics import NEEDS_TARGET, DiagnosticError, Span
     from mpc.fileio import check_output
     from mpc.sim.execution.runner import check_recording
 
-    _check_outputs(fmt, lambda: trace_out is None or check_output(trace_out, what="trace"),
+    _check_outputs(lambda: trace_out is None or check_output(trace_out, what="trace"),
                    lambda: record is None or check_recording(record))
-    collected: list[Any] = []
-    try:
-        bundle, raw = _read_input(file, fmt, collected, err=True)
-        if bundle is None and target is None:
-            raise click.UsageError("FILE is an ASM: name the robot with --target (or compile it first)")
-        if bundle is None:
-            asm = _front_end(file, fmt, collected, err=True, raw=raw)
-            bundle = _compile(asm, target, fmt, collected, err=True)
-    except Failed as e:
-        raise BadRunInput from e
-    from mpc.sim.execution.runner import RunError, trace_text
+    bundle, raw = _read_input(file)
+    if bundle is None and target is None:
+        raise DiagnosticError.of(NEEDS_TARGET, "this is an ASM: name the robot to run it on",
+                                 Span.of_file(file), "add --target NAME, or compile it first")
+    if bundle is None:
+        bundle = _compile(_front_end(file, rep, raw=raw), target, rep)
     from mpc.sim.execution.runner import run as run_bundle
+    from mpc.sim.execution.runner import trace_text
     from mpc.sim.execution.trace import write as write_trace
 
-    try:
-        trace = run_bundle(bundle, seed=seed, scene=scene, max_time=max_time, inject=inject,
-                           record=record, gui=gui)
-    except RunError as e:
-        click.echo(f"error: {e}", err=True)
-        raise BadRunInput from e
-    except DiagnosticError as e:  # a scene file that cannot be read
-        raise BadRunInput from _refused(e, fmt, collected)
+    trace = run_bundle(bundle, seed=seed, scene=scene, max_time=max_time, inject=inject,
+                       record=record, gui=gui)
     if trace_out:
         write_trace(trace_out, trace)
-    if fmt == "json":
-        click.echo(json.dumps(trace, indent=2, sort_keys=True))
-    else:
-        click.echo(trace_text(trace).rstrip("\n"))
-        for path, what in ((trace_out, "trace"), (record, "recording")):
-            if path:
-                click.echo(f"wrote {what} {path}")
-    if trace["outcome"] != "success":
-        raise Failed
+    rep.result(trace, trace_text(trace).rstrip("\n"), sort_keys=True)
+    for path, what in ((trace_out, "trace"), (record, "recording")):
+        if path:
+            rep.say(f"wrote {what} {path}")
+    return OK if trace["outcome"] == "success" else FAILED
 
 
 # --- experiment ---------------------------------------------------------------------------
@@ -404,42 +410,80 @@ class _Progress:
               show_default=True, help="ray needs `pip install mpc[ray]`")
 @click.option("--address", help="Ray cluster address (with --backend ray)")
 @format_option
+@reporting("result", err=True)
 def experiment(name: str, trials: int | None, seed: int, workers: int | None, out_dir: str | None,
-               backend: str, address: str | None, fmt: str) -> None:
+               backend: str, address: str | None, rep: Reporter) -> None:
     """Reproduce one of the paper's experiments in simulation: grasp (Sec. 5.1), empty-box
     (Sec. 5.2) or cross-embodiment (Sec. 5.3). Resumable: trials already in OUT/results.jsonl
     are not run again."""
     import mpc.experiment as experiments
-    from mpc.experiment.campaign import CampaignError
     from mpc.experiment.report import report
     from mpc.fileio import check_output_dir
 
     out = Path(out_dir or f"out/experiment-{name}")
-    _check_outputs(fmt, lambda: check_output_dir(out))
+    _check_outputs(lambda: check_output_dir(out))
     kwargs: dict[str, Any] = {"seed": seed, "workers": workers, "backend": backend, "address": address,
-                              "progress": _Progress(fmt == "text")}
+                              "progress": _Progress(rep.text)}
     if trials is not None:
         kwargs["trials_per_condition"] = trials
-    from mpc.diagnostics import DiagnosticError
+    summary = getattr(experiments, EXPERIMENTS[name])(out, **kwargs)
+    rep.result(summary, report(name, summary).rstrip("\n"), sort_keys=True)
+    rep.say(f"results in {out}/ (results.jsonl, summary.json and plots)")
 
-    try:
-        summary = getattr(experiments, EXPERIMENTS[name])(out, **kwargs)
-    except (CampaignError, ImportError) as e:
-        click.echo(f"error: {e}", err=True)
-        raise Failed from e
-    except DiagnosticError as e:  # a results.jsonl or campaign.json that cannot be read
-        raise _refused(e, fmt, []) from e
-    if fmt == "json":
-        click.echo(json.dumps(summary, indent=2, sort_keys=True))
-    else:
-        click.echo(report(name, summary).rstrip("\n"))
-        click.echo(f"results in {out}/ (results.jsonl, summary.json and plots)")
+
+LIST_COMMANDS = ("validate", "compile")  # their JSON output is the list of diagnostics
+
+
+def _requested_format(argv: list[str]) -> str | None:
+    """The `--format` of a command line click may not have parsed (None when not given)."""
+    fmt = next((a.split("=", 1)[1] for a in argv if a.startswith("--format=")), None)
+    if fmt is None and "--format" in argv[:-1]:
+        fmt = argv[argv.index("--format") + 1]
+    return fmt
+
+
+def _report_outside(diagnostic: Any, argv: list[str]) -> bool:
+    """Report a diagnostic raised outside any command's Reporter (a refused command line, an
+    internal bug) in the `--format` asked for; False when that is text (the caller prints)."""
+    from mpc.formatters import FORMATTERS
+
+    fmt = _requested_format(argv)
+    if fmt not in FORMATTERS or fmt == "text":
+        return False
+    command = next((a for a in argv if not a.startswith("-")), "")
+    shape = "list" if command in LIST_COMMANDS else "result"
+    click.echo(FORMATTERS[fmt]().document([diagnostic], shape=shape))
+    return True
+
+
+def _usage_error(e: click.ClickException, argv: list[str]) -> None:
+    """A command line click refused: click's own text, or a coded diagnostic in the `--format`
+    asked for (so a tool reading JSON or SARIF gets JSON or SARIF for this error too)."""
+    from mpc.diagnostics import NO_FILE, USAGE, Diagnostic
+
+    if not _report_outside(Diagnostic(USAGE, e.format_message(), NO_FILE, "see mpc COMMAND --help"), argv):
+        e.show()
+
+
+def _internal_error(e: Exception, argv: list[str]) -> None:
+    """A bug in mpc: say so and where, never show a traceback; JSON/SARIF when asked for."""
+    import traceback
+
+    from mpc.diagnostics import INTERNAL, NO_FILE, Diagnostic
+
+    where = traceback.extract_tb(e.__traceback__)[-1]
+    message = f"internal error: {type(e).__name__}: {e} (at {Path(where.filename).name}:{where.lineno})"
+    hint = "please report it with the input file and the command line"
+    if not _report_outside(Diagnostic(INTERNAL, message, NO_FILE, hint), argv):
+        click.echo(f"mpc: {message}; {hint}", err=True)
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Run the CLI and map outcomes to exit codes in one place: 0 ok, 1 input errors, 2 usage."""
+    """Run the CLI and map outcomes to exit codes in one place: 0 ok, 1 input errors or a failed
+    run, 2 usage (and `mpc run`'s bad input)."""
+    args = list(sys.argv[1:] if argv is None else argv)
     try:
-        cli.main(args=argv, prog_name="mpc", standalone_mode=False)
+        cli.main(args=args, prog_name="mpc", standalone_mode=False)
     except BadRunInput:
         return USAGE
     except Failed:
@@ -450,19 +494,13 @@ def main(argv: list[str] | None = None) -> int:
         click.echo("aborted", err=True)
         return FAILED
     except click.ClickException as e:
-        e.show()
+        _usage_error(e, args)
         return USAGE if isinstance(e, click.UsageError) else FAILED
     except KeyboardInterrupt:
         click.echo("interrupted", err=True)
         return FAILED
     except Exception as e:  # an internal bug: say so, never show a traceback to the user
-        import traceback
-
-        where = traceback.extract_tb(e.__traceback__)[-1]
-        click.echo(
-            f"mpc: internal error: {type(e).__name__}: {e} (at {Path(where.filename).name}:{where.lineno}); "
-            "please report it with the input file", err=True,
-        )
+        _internal_error(e, args)
         return FAILED
     return OK
 

@@ -23,7 +23,7 @@ from typing import Any
 
 import numpy as np
 
-from mpc.diagnostics import Diagnostic, DiagnosticError, Span
+from mpc.diagnostics import CAMPAIGN_MISMATCH, USAGE, Diagnostic, DiagnosticError, Span
 from mpc.fileio import check_output_dir, write_atomic
 from mpc.strictload import MAX_CAMPAIGN_BYTES, MAX_DESCRIPTION_BYTES, load_json, read_bounded
 
@@ -46,8 +46,9 @@ Progress = Callable[[int, int, float | None], None]
 KEY_FIELDS = ("experiment", "condition", "object", "index")
 
 
-class CampaignError(RuntimeError):
-    """The campaign cannot run as asked (bad backend, OUT belongs to another campaign)."""
+class CampaignError(DiagnosticError):
+    """The campaign cannot run as asked (Ray missing, OUT belongs to another campaign); a bad
+    trial list or backend name is a bug of the caller (ValueError)."""
 
 
 # -- keys and seeds ------------------------------------------------------------------------
@@ -70,7 +71,7 @@ def _prepare(trials: Iterable[Mapping[str, Any]], seed: int) -> list[dict[str, A
     for t in trials:
         key = key_of(t)
         if key in seen:
-            raise CampaignError(f"two trials have the key {key!r}")
+            raise ValueError(f"two trials have the key {key!r}")  # a bug in the experiment
         seen.add(key)
         out.append({**t, "key": key, "seed": trial_seed(seed, key)})
     return out
@@ -123,12 +124,14 @@ def _check_meta(out: Path, meta: Mapping[str, Any]) -> None:
     if path.exists():
         old = load_json(read_bounded(path, MAX_DESCRIPTION_BYTES, "campaign file"), str(path)).data
         if not isinstance(old, dict):
-            raise CampaignError(f"{path} is not a campaign file: use another --out")
+            raise CampaignError.of(CAMPAIGN_MISMATCH, "not a campaign file", Span.of_file(path),
+                                   "use another --out")
         for field in ("experiment", "seed"):
             if old.get(field) != meta.get(field):
-                raise CampaignError(
-                    f"{out} holds a campaign with {field}={old.get(field)!r}, not "
-                    f"{meta.get(field)!r}: use another --out or delete {out / RESULTS}")
+                raise CampaignError.of(
+                    CAMPAIGN_MISMATCH, f"{out} holds a campaign with {field}={old.get(field)!r}, "
+                    f"not {meta.get(field)!r}", Span.of_file(path),
+                    f"use another --out or delete {out / RESULTS}")
     write_atomic(path, json.dumps(dict(meta), indent=2, sort_keys=True) + "\n")
 
 
@@ -180,7 +183,7 @@ def _backend_iter(backend: str, fn: TrialFn, todo: Sequence[dict[str, Any]],
     elif backend == "ray":
         yield from _ray_iter(fn, todo, workers, address)
     else:
-        raise CampaignError(f"unknown backend {backend!r}; choose one of {', '.join(BACKENDS)}")
+        raise ValueError(f"unknown backend {backend!r}; choose one of {', '.join(BACKENDS)}")
 
 
 def _process_iter(fn: TrialFn, todo: Sequence[dict[str, Any]],
@@ -207,7 +210,8 @@ def _ray_iter(fn: TrialFn, todo: Sequence[dict[str, Any]], workers: int | None,
     try:
         import ray
     except ImportError as exc:
-        raise CampaignError("the ray backend needs Ray: pip install 'mpc[ray]'") from exc
+        raise CampaignError.of(USAGE, "the ray backend needs Ray",
+                               hint="pip install 'mpc[ray]'") from exc
     started = not ray.is_initialized()
     if started:
         ray.init(address=address, include_dashboard=False, log_to_driver=False,
@@ -247,7 +251,7 @@ def run_campaign(
     this run has finished). Errors inside a trial are recorded (`result.error`) and retried
     when the campaign is resumed; other records are kept."""
     if backend not in BACKENDS:
-        raise CampaignError(f"unknown backend {backend!r}; choose one of {', '.join(BACKENDS)}")
+        raise ValueError(f"unknown backend {backend!r}; choose one of {', '.join(BACKENDS)}")
     out = check_output_dir(out, what="campaign directory")
     prepared = _prepare(trials, seed)
     experiment = prepared[0].get("experiment") if prepared else None

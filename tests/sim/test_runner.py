@@ -15,7 +15,8 @@ import yaml
 from mpc import bundle as bundle_io
 from mpc.asm import load
 from mpc.diagnostics import DiagnosticError
-from mpc.lower import compile_asm
+from mpc.lower import compile_asm, list_embodiments
+from mpc.lower.embodiment import description
 from mpc.resources import data_dir
 from mpc.sim.execution.controllers.base import Status
 from mpc.sim.execution.detectors import Condition, Probe, make_detector
@@ -55,7 +56,7 @@ def resealed(bundle: dict[str, Any]) -> dict[str, Any]:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("target", ["melfa", "panda", "uji"])
+@pytest.mark.parametrize("target", list_embodiments())
 def test_without_an_object_the_grasp_fails_into_the_failure_state(tmp_path: Path,
                                                                    target: str) -> None:
     trace = run(compiled("pick_and_place.xml", target), scene=empty_scene(tmp_path))
@@ -83,7 +84,8 @@ def test_a_failed_controller_without_a_transition_ends_the_run(tmp_path: Path) -
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("target", ["melfa", "panda"])
+@pytest.mark.parametrize("target", [n for n in list_embodiments()
+                                    if description(n)["hand"]["kind"] == "parallel"])
 def test_grasp_lost_while_carrying_takes_the_recovery_path(target: str) -> None:
     trace = run(compiled("pick_and_place.xml", target), inject=["grasp_lost@carry_object+0.5"])
     visited = trace["visited"]
@@ -97,7 +99,7 @@ def test_grasp_lost_while_carrying_takes_the_recovery_path(target: str) -> None:
     assert injected["state"] == "carry_object"
     assert injected["time"] == pytest.approx(entered + 0.5, abs=0.05)
     assert trace["final_state"] in ("success_end", "fail_end")  # the retry ends somewhere
-    assert visited.count("approach") == 2  # injected once only
+    assert visited.count("approach") >= 2  # injected once ([injected] above); a retry may fail again
 
 
 def test_injected_hardware_failure_takes_the_hardware_failure_edge() -> None:
@@ -141,8 +143,10 @@ def test_injection_parses_state_and_delay() -> None:
 
 
 def test_unknown_injection_state_suggests_one() -> None:
-    with pytest.raises(RunError, match="did you mean"):
+    with pytest.raises(RunError, match="no state 'lift_objct'") as info:
         run(compiled("grasp_and_lift.xml", "panda"), inject=["grasp_lost@lift_objct"])
+    assert info.value.diagnostics[0].hint == "did you mean 'lift_object'?"
+    assert info.value.diagnostics[0].code.name == "bad-injection"
 
 
 # --- determinism and limits -------------------------------------------------------------------
@@ -244,7 +248,9 @@ def test_bad_scenes_are_run_errors(tmp_path: Path, data: Any, message: str) -> N
     path.write_text(yaml.safe_dump(data))
     with pytest.raises(RunError, match=message) as info:
         run(compiled("grasp_and_lift.xml", "panda"), scene=path)
-    assert str(info.value).startswith("bad.yaml: ")
+    span = info.value.diagnostics[0].span  # the scene file, at the key when there is one
+    assert span.file == str(path)
+    assert span.has_position
 
 
 def test_unreadable_scene_file_is_a_coded_diagnostic(tmp_path: Path) -> None:
@@ -255,6 +261,7 @@ def test_unreadable_scene_file_is_a_coded_diagnostic(tmp_path: Path) -> None:
     with pytest.raises(DiagnosticError) as info:
         run(compiled("grasp_and_lift.xml", "panda"), scene=tmp_path / "bad.yaml")
     assert info.value.diagnostics[0].code.code == "MPC004"
+    assert info.value.diagnostics[0].span.has_position  # the strict loader's, at its mark
 
 
 # --- scenes and recording ---------------------------------------------------------------------
