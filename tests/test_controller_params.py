@@ -97,7 +97,7 @@ def test_an_entry_without_a_parameter_its_controller_needs_is_refused() -> None:
 
 def test_controller_params_overrides_the_catalogue() -> None:
     params = controller_params("uji", "robust_grasp", {"grip_force": 3.0})
-    assert params["grip_force"] == 3.0 and params["torque_threshold"] == 0.07
+    assert params["grip_force"] == 3.0 and params["torque_threshold"] == 0.05
     assert controller_params("melfa", "transport")["hold"] is True      # the entry named so
     assert controller_params("panda", "slide")["hand_shape"] == "closed"
     with pytest.raises(KeyError, match="naive_grasp"):
