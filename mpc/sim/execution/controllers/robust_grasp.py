@@ -17,6 +17,31 @@ ARRIVED = 0.002   # m: a repositioning waypoint counts as reached this close
 CORRECTION_GAIN = 0.5
 
 
+def _within(v: np.ndarray, reach: float) -> np.ndarray:
+    n = float(np.linalg.norm(v))
+    return v if n <= reach else v * (reach / n)
+
+
+def contact_point(w: np.ndarray, lever: float, fz_min: float, reach: float) -> np.ndarray:
+    """Tool-frame (x, y) of a contact from the wrist wrench [F, T] (tool axes, torque about the
+    sensor): tau = r x F with the contact in the tool's plane, `lever` m beyond the sensor
+    (r_z, the fingertips' plane): r_x = (r_z Fx - Ty) / Fz, r_y = (Tx + r_z Fy) / Fz. The
+    fingertips' friction on a support gives lateral forces whose torque over that lever is as
+    large as the normal force's. |Fz| is floored at `fz_min`; the result is kept within `reach`
+    (the fingers' reach: half the pregrasp opening)."""
+    fz = min(float(w[2]), -fz_min)
+    r = np.array([(lever * float(w[0]) - float(w[4])) / fz, (float(w[3]) + lever * float(w[1])) / fz])
+    return _within(r, reach)
+
+
+def towards_contacts(points: list[np.ndarray | None], touching: list[bool],
+                     reach: float) -> np.ndarray:
+    """The finger-lost shift (tool x, y): to the mean of the touching pads, along both hand
+    axes, kept within `reach`; zero when no pad touches."""
+    chosen = [p for p, t in zip(points, touching, strict=True) if t and p is not None]
+    return _within(np.mean(chosen, axis=0), reach) if chosen else np.zeros(2)
+
+
 @register("robust_grasp")
 class RobustGrasp(Controller):
     """Fig. 4. Phases: preshape (opened to `pregrasp_size`), align (Eq. 1: an off-centre contact,
@@ -36,6 +61,8 @@ class RobustGrasp(Controller):
         self.corrections = 0
         self.last_contact: np.ndarray | None = None   # task frame, located by the wrist sensor
         self.targets: list[np.ndarray] = []
+        self.reopen = False
+        self.close_origin = robot.tool_pose()[0].copy()
         # the tool point's distance beyond the wrist sensor along the approach (the hand's
         # geometry: the sensor joint's child link is the hand)
         sensor = robot.link_pose(robot.wrist_ft.joint)[0] if robot.wrist_ft else robot.tool_pose()[0]
@@ -104,18 +131,8 @@ class RobustGrasp(Controller):
         return Status.RUNNING
 
     def _contact_point(self, w: np.ndarray) -> np.ndarray:
-        """Tool-frame (x, y) of the contact from the wrist wrench: tau = r x F about the sensor,
-        with the contact taken in the tool's plane (r_z = `self.lever`, the fingertips' plane):
-        r_x = (r_z Fx - Ty) / Fz, r_y = (Tx + r_z Fy) / Fz. The fingertips' friction on a
-        support gives lateral forces whose torque over that lever is as large as the normal
-        force's. |Fz| is floored at fz_threshold; the result is kept within the fingers' reach
-        (half the pregrasp opening)."""
-        fz = min(float(w[2]), -float(self.p("fz_threshold")))
-        rz = self.lever
-        r = np.array([(rz * float(w[0]) - float(w[4])) / fz, (float(w[3]) + rz * float(w[1])) / fz])
         reach = 0.5 * float(self.p("pregrasp_size") or 0.2)
-        n = float(np.linalg.norm(r))
-        return r if n <= reach else r * (reach / n)
+        return contact_point(w, self.lever, float(self.p("fz_threshold")), reach)
 
     def _to_task(self, ctx: Context, r: np.ndarray) -> np.ndarray:
         pos, quat = ctx.robot.tool_pose()
@@ -138,10 +155,15 @@ class RobustGrasp(Controller):
         self._reposition(ctx, shift)
         return Status.RUNNING
 
-    def _reposition(self, ctx: Context, shift: np.ndarray) -> None:
-        """Back off `retreat` along the approach, then move `shift` (tool x, y) sideways."""
+    def _reposition(self, ctx: Context, shift: np.ndarray, reopen: bool = False) -> None:
+        """Back off `retreat` along the approach, then move `shift` (tool x, y) sideways. After
+        a close (`reopen`) the back-off also undoes the Eq. 2 advance since the close began, and
+        the fingers reopen only then: they swing out beyond the palm as they open."""
         back = -float(self.p("retreat"))
+        if reopen:
+            back -= max(float(to_tool(ctx.robot, self.close_origin)[2]) * -1.0, 0.0)
         self.targets = [np.array([0.0, 0.0, back]), np.array([shift[0], shift[1], back])]
+        self.reopen = reopen
         self._enter(ctx, "shift")
 
     def _advance(self, ctx: Context) -> float:
@@ -155,6 +177,9 @@ class RobustGrasp(Controller):
         err = self.targets[0] - moved
         if np.linalg.norm(err) < ARRIVED:
             self.targets.pop(0)
+            if self.reopen:
+                self.reopen = False
+                self._open(ctx)
             if not self.targets:
                 self._move(ctx, np.zeros(3))
                 robot.tare()
@@ -169,6 +194,7 @@ class RobustGrasp(Controller):
 
     def _start_close(self, ctx: Context) -> None:
         self._enter(ctx, "slide")
+        self.close_origin = self.phase_origin
         cf = float(self.p("contact_force"))
         ctx.robot.hand.close(float(self.p("close_speed")), 2.0 * cf, stop_force=cf,
                              shape=self.grasp)
@@ -217,31 +243,26 @@ class RobustGrasp(Controller):
         self.note(ctx, f"slide: the fingers closed on nothing; reopen, move over the last "
                        f"contact at x={offset[0]:+.3f}, y={offset[1]:+.3f} m "
                        f"(retry {self.retries})")
-        self._open(ctx)
-        self._reposition(ctx, offset)
+        self._reposition(ctx, offset, reopen=True)
         return Status.RUNNING
 
     def _contact_xy(self, ctx: Context, touching: list[bool]) -> np.ndarray:
-        """Mean tool (x, y) of the touching pads (encoders and the hand's kinematics)."""
+        """Tool (x, y) of each pad (encoders and the hand's kinematics), None without a pad."""
         robot = ctx.robot
-        points = [to_tool(robot, robot.link_pose(link)[0])[:2]
-                  for link, t in zip(robot.hand.pad_links, touching, strict=True)
-                  if t and link is not None]
-        return np.mean(points, axis=0) if points else np.zeros(2)
+        points = [None if link is None else to_tool(robot, robot.link_pose(link)[0])[:2]
+                  for link in robot.hand.pad_links]
+        reach = 0.5 * float(self.p("pregrasp_size") or 0.2)
+        return towards_contacts(points, touching, reach)
 
     def _finger_lost(self, ctx: Context, why: str, touching: list[bool]) -> Status:
         """Open, back off and shift along both hand axes towards the detected contacts."""
         if self.retries >= int(self.p("max_retries")):
             return self.finish(ctx, Status.FAILURE, f"finger lost ({why}), no retries left")
         shift = self._contact_xy(ctx, touching)
-        reach = 0.5 * float(self.p("pregrasp_size") or 0.2)
-        n = float(np.linalg.norm(shift))
-        shift = shift if n <= reach else shift * (reach / n)
         self.retries += 1
         self.note(ctx, f"finger lost ({why}): open, back off, shift x {shift[0]:+.3f}, "
                        f"y {shift[1]:+.3f} m (retry {self.retries})")
-        self._open(ctx)
-        self._reposition(ctx, shift)
+        self._reposition(ctx, shift, reopen=True)
         return Status.RUNNING
 
     def _adapt(self, ctx: Context) -> Status:
