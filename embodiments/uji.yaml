@@ -38,12 +38,14 @@ controllers:
     #   pad's normal force is at least 1 / (1 + mu) = 0.51 of its finger's command (friction
     #   along the face takes the rest), so a side under half a finger's command is a finger
     #   missing or pressing with an unsensed part (F3 against one lone finger).
-    # max_corrections 3, max_retries 2: each costs about 3 s (3 cm back, <= w/2 sideways, 3 cm
-    #   forward at 3 cm/s), so the grasp ends within about 20 s.
+    # max_corrections 2, max_retries 1: a grasp ends within about 20 s (a campaign trial's
+    #   budget): 4 s to preshape and reach the object, 3.5 s a correction (3 cm back, <= w/4
+    #   sideways, 3 cm forward at 3 cm/s), 3 s to close and adapt, 5 s a retry (back off the
+    #   Eq. 2 advance too, reopen, approach): 4 + 2 x 3.5 + 3 + 5 = 19 s.
     defaults: {hand_shape: cylindrical, vx: 0.02, vz: 0.03, torque_threshold: 0.05,
                fz_threshold: 2.0, contact_force: 1.0, grip_force: 10.0, max_approach: 0.30,
-               close_speed: 0.8, settle_time: 0.5, max_retries: 2, retreat: 0.03, accel: 1.0,
-               max_corrections: 3, hold_fraction: 0.5, control_rate: 60,
+               close_speed: 0.8, settle_time: 0.5, max_retries: 1, retreat: 0.03, accel: 1.0,
+               max_corrections: 2, hold_fraction: 0.5, control_rate: 60,
                preshape_min_s: 0.3, preshape_max_s: 2.5, preshape_still_speed: 0.02,
                close_min_s: 0.2, close_timeout_s: 8.0, pregrasp_size: null}
   naive_grasp:    # Sec. 5.1's baseline: forward 10 cm or to contact, close, squeeze
@@ -124,8 +126,9 @@ hand:
   kind: three_finger
   fallbacks: {parallel_preshape: pinch_grasp_preshape, parallel: pinch_grasp}
   # where a shape meets what the arm moves against, in the tool frame (default: the tool point,
-  # the grasp centre 0.10 m beyond the palm): the closed fist pushes with its curled fingers
-  work_points: {closed: [0.0, 0.0, -0.08]}
+  # the grasp centre 0.10 m beyond the palm): the closed BH8-282 fist pushes with its curled
+  # fingers' backs, 3.7 cm behind it (measured on the model: tests/sim/test_bhand.py)
+  work_points: {closed: [0.0, 0.0, -0.037]}
   joints: [finger_spread_joint, finger1_proximal_joint, finger1_distal_joint,
            finger2_proximal_joint, finger2_distal_joint, finger3_proximal_joint, finger3_distal_joint]
   # the fingers in order, each with its joints (proximal, distal) and fingertip pad (a tactile pad)

@@ -219,7 +219,8 @@ class Rig:
         self.hardware = hardware_failure(self.desc)
         self.sim_budget = 90.0
         c, body = self.world.client, self.robot.id
-        hand = range(self.robot.flange_link + 1, c.getNumJoints(body))  # links past the flange
+        hand = [k for k in range(self.robot.flange_link + 1, c.getNumJoints(body))
+                if c.getCollisionShapeData(body, k)]   # links past the flange that can touch
         lowest = min(c.getAABB(body, k)[0][2] for k in hand)
         self.tip_below_tool = float(self.robot.tool_pose()[0][2] - lowest)
 

@@ -39,7 +39,10 @@ IMPLEMENTATION = {"naive": "naive_grasp", "robust": "robust_grasp"}
 CONDITIONS = ("nominal", "perturbed")
 PAPER = {"naive": 0.88, "robust": 0.99, "naive+error": 0.19, "robust+error": 0.59}
 PLACE = (0.2, 0.6)            # where the object stands (task frame, m)
-STANDOFF = 0.09               # tool above the highest point: fingertips clear it by >= 5 mm
+# tool above the highest point: the BH8-282's fingertips in a 5-14 cm pregrasp reach 1.3 cm
+# beyond the tool, a 15 deg tilt lowers a fingertip 5 cm off the axis by 1.3 cm more, and a
+# -5 cm position error leaves them >= 5 mm clear of the object: 0.013 + 0.013 + 0.05 + 0.005
+STANDOFF = 0.08
 POSITION_ERROR = 0.05         # m, uniform per axis (Sec. 5.1)
 ANGLE_ERROR = 15.0            # degrees, uniform about each axis
 LIFT = 0.15                   # m

@@ -136,3 +136,19 @@ def test_closing_on_nothing_after_a_contact_reopens_over_it() -> None:
     assert reopened and log[-1].endswith("closed on nothing"), log
     assert str(statuses[-1]) == "Status.FAILURE"
     world.close()
+
+
+def test_the_closed_fist_work_point_is_where_the_fist_is() -> None:
+    """`hand.work_points.closed` (the push's contact point) is the closed fist's farthest
+    point along the approach, measured on the model."""
+    world, robot = rig()
+    robot.hand.command_shape("closed")
+    idle(world, 3.0)
+    c = world.client
+    pos, quat = robot.tool_pose()
+    rot = quat_to_matrix(quat)
+    links = [k for k in range(robot.flange_link + 1, c.getNumJoints(robot.id))
+             if c.getCollisionShapeData(robot.id, k)]
+    far = max((rot.T @ (np.asarray(corner) - pos))[2] for k in links for corner in c.getAABB(robot.id, k))
+    assert robot.hand.work_point()[2] == pytest.approx(far, abs=0.004)
+    world.close()

@@ -9,7 +9,14 @@ import numpy as np
 import pytest
 
 from mpc.experiment.campaign import trial_seed
-from mpc.experiment.grasp import CONTROLLERS, grasp_trial, perturbation, pregrasp, run_grasp
+from mpc.experiment.grasp import (
+    CONTROLLERS,
+    STANDOFF,
+    grasp_trial,
+    perturbation,
+    pregrasp,
+    run_grasp,
+)
 
 
 @pytest.mark.parametrize("controller", CONTROLLERS)
@@ -29,7 +36,7 @@ def test_perturbation_is_bounded_and_tilts_the_top_grasp() -> None:
         d_pos, d_rpy = perturbation(rng, True)
         assert np.all(np.abs(d_pos) <= 0.05) and np.all(np.abs(d_rpy) <= 15.0)
     pos, quat = pregrasp(np.array([0.2, 0.6, 0.05]), 0.10, np.zeros(3), np.array([0, 0, 0.0]))
-    assert pos == pytest.approx([0.2, 0.6, 0.19]) and quat == pytest.approx([1, 0, 0, 0])
+    assert pos == pytest.approx([0.2, 0.6, 0.10 + STANDOFF]) and quat == pytest.approx([1, 0, 0, 0])
     assert perturbation(rng, False)[0].tolist() == [0.0, 0.0, 0.0]
 
 
@@ -66,7 +73,9 @@ def test_empty_box_attempts_compile_for_uji_and_vision_sees_every_object() -> No
         truth = np.array([rig.world.object_pose(n)[0][:2] for n in rig.world.objects])
         nearest = np.linalg.norm(centroids[:, None] - truth[None], axis=-1).min(axis=1)
         assert nearest.max() < 0.04                  # no cluster from the walls
-        assert rig.tip_below_tool == pytest.approx(0.03, abs=0.005)
+        # the BH8-282 open lies flat: its lowest part, the bent fingertips' backs, is about
+        # 5 cm behind the tool point (0.095 + 0.05 sin 42 deg + the link's edge, vs 0.185)
+        assert rig.tip_below_tool == pytest.approx(-0.048, abs=0.005)
     finally:
         rig.world.close()
 

@@ -14,6 +14,8 @@ from mpc.sim.world.world import pb
 MIN_LEVER = 0.01        # m, floor of the pad force lever (a pad level with its finger's axis)
 LEAD = 0.12             # rad, how far a closing finger's target may run ahead of the finger
 STALL_TIME = 0.25       # s, a blocked finger (no pad contact) stops after this long
+PROGRESS = 0.02         # rad: a closing finger that gains less in STALL_TIME is blocked (it is
+                        # commanded to gain close_speed x STALL_TIME, 0.2 rad at 0.8 rad/s)
 SHAPE_TORQUE = 5.0      # N m, finger motors while following a shape
 HOLD_TORQUE = 5.0       # N m, distal joints holding their coupled angle
 
@@ -29,9 +31,10 @@ class Finger:
         self.goal = np.zeros(2)        # joint targets of the closed grasp shape
         self.target = 0.0              # proximal target while closing
         self.contact = False
-        self.stall = 0.0
+        self.stall = 0.0               # s without progress while closing
+        self.progress = 0.0            # proximal angle where the last progress was seen
         self.sent: tuple[float, float] | None = None   # last squeeze command (q, force)
-        self.balances = 0              # fingers opposite, when alone on a side of the main grip
+        self.balances: list[Finger] = []   # fingers opposite, when alone on a side of the main grip
 
     def coupled(self, proximal: float) -> float:
         """Distal target for a proximal angle (linear between the start and the grasp shape)."""
@@ -94,7 +97,7 @@ class ThreeFingerHand(Hand):
         a, b = self.opposition[0].sides
         for side, other in ((a, b), (b, a)):
             if len(side) == 1:
-                by_name[side[0]].balances = len(other)
+                by_name[side[0]].balances = [by_name[n] for n in other]
 
     def _set_friction(self, description: Mapping[str, Any]) -> None:
         """Rubber-covered fingers and palm: high friction, compliant contact (the wrist F/T then
@@ -168,6 +171,7 @@ class ThreeFingerHand(Hand):
         for f in self.fingers:
             f.start, f.goal = q[list(f.dof)], np.asarray(goal)[list(f.dof)]
             f.target, f.mode, f.contact, f.stall = float(f.start[0]), "closing", False, 0.0
+            f.progress = float(f.start[0])
         self.closed = True
         self.shape = None
 
@@ -183,13 +187,18 @@ class ThreeFingerHand(Hand):
             return
         closing = [f for f in self.fingers if f.mode == "closing"]
         squeezing = [f for f in self.fingers if f.mode == "squeeze"]
+        stopped = [f for f in self.fingers if f.mode == "stopped" and f.pad >= 0]
         if not closing and not squeezing:
             return
         q = self.finger_positions()
+        forces = self.pad_forces()
         if closing:
-            forces, qd = self.pad_forces(), self.finger_velocities()
+            qd = self.finger_velocities()
             for f in closing:
                 self._closing(f, q, qd, forces)
+        for f in stopped:       # stopped short, then pressed by the object: it grips too
+            if float(forces[f.pad]) >= self.stop_force:
+                self._grip(f, q)
         for f in squeezing:
             self._squeeze(f, q)
 
@@ -200,8 +209,10 @@ class ThreeFingerHand(Hand):
             self._grip(f, q)
             return
         f.target = min(f.target + self.speed * self._dt, qp + LEAD, float(f.goal[0]))
-        blocked = abs(float(qd[f.dof[0]])) < 0.05 and f.target - qp > 0.5 * LEAD
-        f.stall = f.stall + self._dt if blocked else 0.0
+        if qp > f.progress + PROGRESS:       # it moved on: not blocked
+            f.progress, f.stall = qp, 0.0
+        else:                                # (a finger jittering on a support is blocked too)
+            f.stall += self._dt
         if f.stall > STALL_TIME and felt >= 0.3 * self.stop_force:
             self._grip(f, q)     # blocked by the object it (lightly) feels
             return
@@ -219,7 +230,7 @@ class ThreeFingerHand(Hand):
     def _squeeze(self, f: Finger, q: np.ndarray) -> None:
         """Push with the finger's torque; re-command only when the finger or the force moved."""
         qp = float(q[f.dof[0]])
-        key = (round(qp, 3), self.squeeze_force)
+        key = (round(qp, 3), self.squeeze_force * self.force_weight(f))
         if key == f.sent:
             return
         f.sent = key
@@ -229,12 +240,15 @@ class ThreeFingerHand(Hand):
 
     def force_weight(self, f: Finger) -> float:
         """Share of `squeeze_force` a finger pushes with. A finger alone on a side of the main
-        opposition (the first `opposition` group: F3 against F1 and F2) balances the n fingers
-        opposite, which push along directions turned by the spread angle s: it carries
-        n cos(s) (at least 0.3); every other finger 1."""
+        opposition (the first `opposition` group: F3 against F1 and F2) balances the fingers
+        opposite that squeeze (at least one), which push along directions turned by the spread
+        angle s: it carries n cos(s) (at least 0.3); every other finger 1. Counting only the
+        squeezing ones keeps F3 from overpowering a lone finger when the other one stopped
+        short (it would push the object over that finger)."""
         if not f.balances:
             return 1.0
-        return max(f.balances * float(np.cos(self.spread_angle())), 0.3)
+        n = max(sum(o.mode == "squeeze" for o in f.balances), 1)
+        return max(n * float(np.cos(self.spread_angle())), 0.3)
 
     def _torque(self, f: Finger, q: np.ndarray) -> float:
         """Proximal torque that presses the pad with the finger's share of `squeeze_force` N."""
