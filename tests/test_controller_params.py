@@ -13,8 +13,7 @@ import yaml
 import mpc.sim.execution.controllers as package
 from mpc.asm.vocabulary import CONTROLLERS as IMPLEMENTATIONS
 from mpc.diagnostics import BAD_EMBODIMENT
-from mpc.lower.embodiment import controller_params, list_embodiments, parse_embodiment, require
-from mpc.resources import data_dir
+from mpc.lower.embodiment import controller_params, description, list_embodiments, parse_embodiment, require
 from mpc.sim.execution.controllers.base import CONTROLLERS, Context, Controller, Status
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -87,7 +86,7 @@ def test_every_catalogue_entry_gives_every_parameter(target: str) -> None:
 
 
 def test_an_entry_without_a_parameter_its_controller_needs_is_refused() -> None:
-    data = yaml.safe_load((data_dir("embodiments") / "uji.yaml").read_text())
+    data = description("uji")
     del data["controllers"]["robust_grasp"]["defaults"]["close_timeout_s"]
     embodiment, diags = parse_embodiment(yaml.safe_dump(data).encode(), "uji.yaml")
     assert embodiment is None

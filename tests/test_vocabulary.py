@@ -12,19 +12,18 @@ import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import pytest
-import yaml
 
 from mpc import schema
 from mpc.asm import generate
 from mpc.asm import vocabulary as v
+from mpc.lower.embodiment import description
 
 ROOT = Path(__file__).resolve().parent.parent
 XS = "{http://www.w3.org/2001/XMLSchema}"
 
 
 def embodiments() -> dict[str, dict]:
-    return {p.stem: yaml.safe_load(p.read_text(encoding="utf-8"))
-            for p in sorted((ROOT / "embodiments").glob("*.yaml"))}
+    return {p.stem: description(p.stem) for p in sorted((ROOT / "embodiments").glob("*.yaml"))}
 
 
 # --- the generated copies ----------------------------------------------------------------------

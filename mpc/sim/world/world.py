@@ -12,7 +12,6 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import yaml
 
 
 @contextlib.contextmanager
@@ -76,7 +75,9 @@ def load_scene(scene: Mapping[str, Any] | str | Path | None) -> dict[str, Any]:
     if scene is None:
         return {}
     if isinstance(scene, str | Path):
-        scene = yaml.safe_load(Path(scene).read_text()) or {}
+        from mpc.sim.world.scene import load  # bounded, strict and validated: the one scene reader
+
+        scene = load(scene)
     data = dict(scene)
     for key in ("statemachine", "asm"):
         if key in data and isinstance(data[key], Mapping):

@@ -17,6 +17,7 @@ ROOT = HERE.parents[2]
 sys.path.insert(0, str(ROOT))
 
 from mpc import bundle  # noqa: E402
+from mpc.lower.embodiment import description  # noqa: E402
 
 
 def dump(name: str, data: object) -> None:
@@ -24,7 +25,7 @@ def dump(name: str, data: object) -> None:
 
 
 def main() -> None:
-    melfa = yaml.safe_load((ROOT / "embodiments" / "melfa.yaml").read_text(encoding="utf-8"))
+    melfa = description("melfa")
     weak = copy.deepcopy(melfa)  # no tactile pads (MPC302), no grasp_lost detector (MPC308)
     weak["name"] = "weak"
     del weak["sensors"]["tactile"]
