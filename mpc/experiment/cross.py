@@ -25,6 +25,7 @@ from typing import Any
 import numpy as np
 
 from mpc.asm.read import load
+from mpc.diagnostics import DiagnosticError, Severity
 from mpc.experiment.campaign import Progress, run_campaign
 from mpc.fileio import check_output_dir, write_atomic
 from mpc.lower import compile_asm, list_embodiments
@@ -63,11 +64,10 @@ def bundles(robot: str) -> list[tuple[str, dict[str, Any]]]:
     for step, file in STEPS:
         asm, diags = load(data_dir("tasks") / file)
         if asm is None:
-            raise ValueError(f"{file}: " + "; ".join(d.message for d in diags))
+            raise DiagnosticError(diags)
         bundle, diags = compile_asm(asm, robot)
         if bundle is None:
-            raise ValueError(f"{file} for {robot}: " + "; ".join(
-                f"{d.code} {d.message}" for d in diags))
+            raise DiagnosticError([d for d in diags if d.level is Severity.ERROR] or diags)
         out.append((step, bundle))
     return out
 

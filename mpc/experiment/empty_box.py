@@ -33,6 +33,7 @@ from typing import Any
 import numpy as np
 
 from mpc.asm.model import Asm, SpanTable
+from mpc.diagnostics import DiagnosticError, Severity
 from mpc.experiment.campaign import Progress, run_campaign
 from mpc.experiment.grasp import OBJECTS
 from mpc.experiment.plots import mean_std_chart
@@ -205,7 +206,7 @@ def compile_data(data: Mapping[str, Any], target: str = "uji") -> dict[str, Any]
     asm = Asm.from_data(dict(data), SpanTable(f"{data['name']}.yaml"))
     bundle, diags = compile_asm(asm, target, source=json.dumps(data, sort_keys=True).encode())
     if bundle is None:
-        raise ValueError("; ".join(f"{d.code}: {d.message}" for d in diags))
+        raise DiagnosticError([d for d in diags if d.level is Severity.ERROR] or diags)
     return bundle
 
 
