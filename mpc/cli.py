@@ -333,6 +333,8 @@ def render(file: str, output: str, trace_file: str | None, rep: Reporter) -> Non
 @click.option("--scene", type=click.Path(exists=True, dir_okay=False), help="a scene file (YAML)")
 @click.option("--max-time", type=click.FloatRange(min=0.1), default=120.0, show_default=True,
               help="simulated seconds after which the run ends in failure")
+@click.option("--max-wall", type=float, default=None,
+              help="wall-clock seconds after which the run ends in failure [default: 20 x --max-time]")
 @click.option("--inject", multiple=True, metavar="FAULT@STATE",
               help="force hardware_failure or grasp_lost when STATE is entered (repeatable)")
 @click.option("--trace", "trace_out", type=click.Path(), help="write the trace as JSON")
@@ -341,8 +343,8 @@ def render(file: str, output: str, trace_file: str | None, rep: Reporter) -> Non
 @format_option
 @reporting("result", err=True, bad_input=BadRunInput)
 def run(file: str, target: str | None, seed: int, scene: str | None, max_time: float,
-        inject: tuple[str, ...], trace_out: str | None, record: str | None, gui: bool,
-        rep: Reporter) -> int:
+        max_wall: float | None, inject: tuple[str, ...], trace_out: str | None, record: str | None,
+        gui: bool, rep: Reporter) -> int:
     """Execute a bundle (or an ASM with --target) in PyBullet with reactive controllers."""
     from mpc.diagnostics import NEEDS_TARGET, DiagnosticError, Span
     from mpc.fileio import check_output
@@ -361,7 +363,7 @@ def run(file: str, target: str | None, seed: int, scene: str | None, max_time: f
     from mpc.sim.execution.trace import write as write_trace
 
     trace = run_bundle(bundle, seed=seed, scene=scene, max_time=max_time, inject=inject,
-                       record=record, gui=gui)
+                       record=record, gui=gui, max_wall=max_wall)
     if trace_out:
         write_trace(trace_out, trace)
     rep.result(trace, trace_text(trace).rstrip("\n"), sort_keys=True)

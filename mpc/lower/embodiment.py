@@ -23,6 +23,7 @@ from mpc.diagnostics import (
     Span,
     did_you_mean,
 )
+from mpc.lower import embodiment_check
 from mpc.resources import data_dir
 from mpc.strictload import MAX_DESCRIPTION_BYTES, SpanTable, load_yaml, read_bounded, too_large
 
@@ -117,7 +118,7 @@ def load_embodiment(
         raw = read_bounded(path, MAX_DESCRIPTION_BYTES, "embodiment description")
     except DiagnosticError as err:
         return None, [_shown(d, str(path), shown) for d in err.diagnostics]
-    return parse_embodiment(raw, shown)
+    return parse_embodiment(raw, shown, path)
 
 
 def _shown(d: Diagnostic, file: str, shown: str) -> Diagnostic:
@@ -142,9 +143,11 @@ def description(target: str) -> dict[str, Any]:
     return copy.deepcopy(dict(require(target).data))
 
 
-def parse_embodiment(raw: bytes, file: str) -> tuple[Embodiment | None, list[Diagnostic]]:
+def parse_embodiment(raw: bytes, file: str,
+                     source: Path | None = None) -> tuple[Embodiment | None, list[Diagnostic]]:
     """Validate description bytes: strict YAML (mpc.strictload), then the schema, then cross
-    references; each problem at the key it concerns."""
+    references, then the complete checks of mpc.lower.embodiment_check; each problem at the key
+    it concerns (`source`: the file the bytes came from)."""
     try:
         if len(raw) > MAX_DESCRIPTION_BYTES:
             raise too_large(file, len(raw), MAX_DESCRIPTION_BYTES, "embodiment description")
@@ -153,6 +156,9 @@ def parse_embodiment(raw: bytes, file: str) -> tuple[Embodiment | None, list[Dia
         return None, list(err.diagnostics)
     data = loaded.data
     diags = [_at(loaded.spans, path, code, msg, hint) for path, code, msg, hint in _problems(data)]
+    if not diags:
+        diags = [_at(loaded.spans, path, code, msg, hint)
+                 for code, path, msg, hint in embodiment_check.problems(data, file, source)]
     if diags:
         return None, diags
     return Embodiment(data["name"], file, data, hashlib.sha256(raw).hexdigest()), []

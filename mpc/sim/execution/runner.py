@@ -13,14 +13,18 @@ end the run with their outcome. The run also ends (outcome failure) when
 - `hardware_failure` holds (the embodiment's detectors: physics blow-up, a joint far past its
   limit; a NaN or exploding object; or an injected fault) and no transition of the state
   handles it (checked at MONITOR_RATE whatever the state's transitions are);
-- the simulated time reaches `max_time` ("max time").
+- the simulated time reaches `max_time` ("max time");
+- the wall clock reaches `max_wall` ("wall-clock limit"; default WALL_FACTOR x max_time), read
+  every WALL_CHECK ticks: a scene that makes the physics slow (hundreds of interpenetrating
+  bodies) cannot hold a run, or a campaign worker, for much longer than it would simulate.
 
 `inject=["grasp_lost@carry_object+0.5"]` forces the abstract event FAULT (hardware_failure or
 grasp_lost) to hold from DELAY s (default 0) after STATE is first entered until it is left, and
 the event it excludes (grasp_stable, resp. success) not to hold. Each injection fires once.
 
-Same bundle + scene + seed give the same trace: nothing in the loop reads the wall clock (only
-`wall_time_s` and the GUI's real-time pacing do).
+Same bundle + scene + seed give the same trace: nothing in the loop reads the wall clock but
+`wall_time_s`, the GUI's real-time pacing and the wall-clock limit (which only ends a run that
+would otherwise have gone on).
 """
 
 from __future__ import annotations
@@ -38,12 +42,20 @@ from typing import Any
 import numpy as np
 
 from mpc import bundle as bundle_io
-from mpc.diagnostics import BAD_INJECTION, BAD_RUN_OPTION, NO_DISPLAY, ROBOT_MISMATCH, DiagnosticError
+from mpc.diagnostics import (
+    BAD_INJECTION,
+    BAD_LIMIT,
+    BAD_RUN_OPTION,
+    NO_DISPLAY,
+    ROBOT_MISMATCH,
+    DiagnosticError,
+)
 from mpc.resources import data_dir
 from mpc.sim.execution import trace as traces
 from mpc.sim.execution.controllers.base import Context, Controller, Status, make_controller
 from mpc.sim.execution.detectors import EXCLUDES, Condition, Probe
 from mpc.sim.execution.trace import pose_data, rounded, trace_text
+from mpc.sim.world import models
 from mpc.sim.world import scene as scenes
 from mpc.sim.world.world import World, pb
 
@@ -55,6 +67,8 @@ FAILURE_GRACE = 0.5  # s a failed controller waits for a transition
 EVAL_RATE = 60.0  # Hz: detectors are sampled at most this often (on controller ticks)
 MONITOR_RATE = 10.0  # Hz: the always-on hardware_failure check
 MAX_OBJECT_SPEED = 50.0  # m/s: an object faster than this means the physics blew up
+WALL_FACTOR = 20.0  # the default wall-clock limit, in multiples of the simulated max_time
+WALL_CHECK = 8  # ticks between wall-clock reads (a read costs < 0.1 µs; a tick at least 30 µs)
 DEFAULT_HARDWARE = {"combine": "any", "detectors": [
     {"implementation": "physics_fault", "params": {"max_velocity": 20.0}},
     {"implementation": "joint_limits", "params": {"margin": 0.05}}]}
@@ -128,7 +142,7 @@ class Execution:
     """The loop: one World, one Robot, one bundle's FSM."""
 
     def __init__(self, world: World, robot: Any, fsm: Mapping[str, Any], *,
-                 max_time: float, injections: Sequence[Injection],
+                 max_time: float, injections: Sequence[Injection], max_wall: float | None = None,
                  hardware: Mapping[str, Any], recorder: Any = None, gui: bool = False) -> None:
         self.world, self.robot = world, robot
         self.states = {s["name"]: s for s in fsm["states"]}
@@ -137,6 +151,7 @@ class Execution:
         for tr in fsm["transitions"]:
             self.leaving[tr["origin"]].append(tr)
         self.max_time = max_time
+        self.max_wall = WALL_FACTOR * max_time if max_wall is None else max_wall
         self.pending = list(injections)
         self.hardware = {"event": "hardware_failure", **hardware}
         self.recorder, self.gui = recorder, gui
@@ -194,6 +209,15 @@ class Execution:
                 self.recorder.capture()
             if self.gui:
                 self._pace()
+            if world.tick % WALL_CHECK == 0 and self._out_of_wall(visit):
+                break
+
+    def _out_of_wall(self, visit: Visit) -> bool:
+        if time.perf_counter() - self._wall0 < self.max_wall:
+            return False
+        self._end("failure", f"wall-clock limit ({self.max_wall:g} s) reached in state "
+                             f"'{visit.state['name']}' at {self.world.time:.2f} s simulated")
+        return True
 
     def _controller_ended(self, visit: Visit, status: Status) -> None:
         """The controller returned SUCCESS or FAILURE (and stopped itself: the arm holds); let
@@ -350,6 +374,8 @@ class Execution:
 
 
 def _verify_bundle(data: Any) -> dict[str, Any]:
+    """The bundle, intact and meaning what the compiler writes (mpc.bundle_semantics), also
+    one compiled in memory."""
     try:
         bundle_io.verify(data)
     except bundle_io.BundleError as err:
@@ -357,24 +383,13 @@ def _verify_bundle(data: Any) -> dict[str, Any]:
     return data
 
 
-def _model_path(description: Mapping[str, Any], base: Path) -> Path | None:
-    urdf = str(description["model"]["urdf"])
-    if urdf.startswith("pybullet_data:"):
-        return None
-    return (base / urdf).resolve()
-
-
 def _make_robot(world: World, description: Mapping[str, Any], base: Path) -> Any:
     from mpc.sim.robot.robot import Robot
 
     model = description["model"]
-    path = _model_path(description, base)
-    if path is not None and not path.is_file():
-        raise RunError.of(ROBOT_MISMATCH, f"the model {model['urdf']!r} of embodiment "
-                          f"'{description.get('name')}' is missing",
-                          hint="reinstall mpc, or pass the embodiments directory")
+    path = models.resolve(str(model["urdf"]), base, f"embodiment '{description.get('name')}'")
     expected = model.get("sha256")
-    if expected and path is not None:
+    if expected:
         actual = hashlib.sha256(path.read_bytes()).hexdigest()
         if actual != expected:
             raise RunError.of(ROBOT_MISMATCH, f"the model {path.name} of embodiment "
@@ -412,6 +427,16 @@ def _tracked(world: World, scene: Mapping[str, Any]) -> list[str]:
     """Objects, and obstacles with a mass (the ones that can move)."""
     movable = [o["name"] for o in scene.get("obstacles", []) if o.get("mass")]
     return [*world.objects, *movable]
+
+
+def _check_wall(max_wall: Any) -> None:
+    if max_wall is None:
+        return
+    if isinstance(max_wall, bool) or not isinstance(max_wall, int | float) or \
+            not math.isfinite(max_wall) or max_wall <= 0:
+        raise RunError.of(BAD_LIMIT, f"the wall-clock limit must be a positive number of "
+                          f"seconds, not {max_wall!r}", hint="pass e.g. --max-wall 60, or leave "
+                          f"it out for {WALL_FACTOR:g} x --max-time")
 
 
 def _check_options(seed: Any, max_time: Any, gui: bool) -> None:
@@ -476,6 +501,7 @@ def _setup(world: World, data: Mapping[str, Any], world_scene: Mapping[str, Any]
     hardware = hardware_failure(description)
     execution = Execution(world, robot, data["fsm"], max_time=float(options["max_time"]),
                           injections=options["injections"], hardware=hardware,
+                          max_wall=options["max_wall"],
                           recorder=recorder, gui=options["gui"])
     try:
         execution.check()
@@ -490,28 +516,37 @@ def run(bundle: dict[str, Any], *, seed: int = 0,
         inject: str | Iterable[str | Injection] = (), record: str | Path | None = None,
         gui: bool = False, noise: Mapping[str, float] | None = None,
         embodiments_dir: str | Path | None = None,
-        on_world: Callable[[World], None] | None = None) -> dict[str, Any]:
+        on_world: Callable[[World], None] | None = None,
+        max_wall: float | None = None) -> dict[str, Any]:
     """Execute `bundle` in the world of `scene` (a scene file, a scene mapping, or None for the
     bundle's ASM environment) and return its trace (mpc.sim.execution.trace). `inject`: FAULT@STATE[+s]
     items; `record`: a GIF path; `noise`: levels over the scene's (mpc.sim.world.scene);
     `embodiments_dir`: where the embodiment's model lives (default: the installed
     embodiments); `on_world`: called with the world once it is built, before the robot (benches
-    attach step hooks or World.log_physics here). RunError for input that cannot be used,
-    DiagnosticError for a scene file that cannot be read (mpc.strictload) or a recording path
-    that cannot be written (mpc.fileio); the library never prints."""
+    attach step hooks or World.log_physics here); `max_wall`: wall-clock seconds before the run
+    ends in failure (default WALL_FACTOR x max_time). RunError for input that cannot be used,
+    DiagnosticError for a bundle whose content the compiler never wrote (mpc.bundle_semantics),
+    a bad limit, a scene file that cannot be read (mpc.strictload) or a recording path that
+    cannot be written (mpc.fileio); the library never prints."""
     data = _verify_bundle(bundle)
     _check_options(seed, max_time, gui)
+    _check_wall(max_wall)
     if record is not None:
         check_recording(record)
     injections = _injections(data["fsm"], inject)
     world_scene, source, levels = _world_scene(data["asm"], scene, noise, seed)
+    if record is not None:
+        from mpc.sim.world.record import check_limits
+
+        check_limits(scenes.camera_of(world_scene), float(max_time))
     base = Path(embodiments_dir) if embodiments_dir is not None else data_dir("embodiments")
     world = World(scenes.environment(world_scene), seed=seed, gui=gui)
+    execution: Execution | None = None
     try:
         if on_world is not None:
             on_world(world)
         execution = _setup(world, data, world_scene, levels, base, record=record, gui=gui,
-                           max_time=max_time, injections=injections)
+                           max_time=max_time, injections=injections, max_wall=max_wall)
         names = _tracked(world, world_scene)
         initial = _object_poses(world, names)
         if execution.recorder is not None:
@@ -521,6 +556,10 @@ def run(bundle: dict[str, Any], *, seed: int = 0,
         wall = time.perf_counter() - wall0
         final = _object_poses(world, names)
         sim_time = world.time
+    except BaseException:
+        if execution is not None and execution.recorder is not None:
+            execution.recorder.discard()  # no partial recording is left behind
+        raise
     finally:
         world.close()
     if execution.recorder is not None:
