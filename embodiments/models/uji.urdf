@@ -143,7 +143,8 @@
        finger2_spread_joint mirrors finger_spread_joint: pybullet ignores <mimic>, ThreeFingerHand
        drives both. Masses are assumptions (no public per-link figure): proximal 0.08 kg, distal
        0.05 kg, knuckle 0.03 kg; fingers 20-22 mm wide. Tactile pads: 4 mm thick on the distal
-       links' inner faces (+x of the distal frame), 12..48 mm beyond the distal joint: the
+       links' inner faces (+x of the distal frame), 22 mm wide (1 mm over the link's sides, as
+       the sensor's cover wraps the fingertip), 12..48 mm beyond the distal joint: the
        bent fingertip meets a small object with the pad's end, while the link's end, 2 mm
        further, is what touches a support with the pads vertical. -->
   <joint name="finger_spread_joint" type="revolute">
@@ -188,8 +189,8 @@
   </joint>
   <link name="finger1_tip">
     <inertial><origin xyz="0 0 0"/><mass value="0.005"/><inertia ixx="5.100e-07" ixy="0" ixz="0" iyy="3.817e-07" iyz="0" izz="1.417e-07"/></inertial>
-    <visual><origin xyz="0 0 0"/><geometry><box size="0.004 0.018 0.036"/></geometry><material name="pad"/></visual>
-    <collision><origin xyz="0 0 0"/><geometry><box size="0.004 0.018 0.036"/></geometry></collision>
+    <visual><origin xyz="0 0 0"/><geometry><box size="0.004 0.022 0.036"/></geometry><material name="pad"/></visual>
+    <collision><origin xyz="0 0 0"/><geometry><box size="0.004 0.022 0.036"/></geometry></collision>
   </link>
   <joint name="finger2_spread_joint" type="revolute">
     <parent link="hand_base"/><child link="finger2_knuckle"/>
@@ -234,8 +235,8 @@
   </joint>
   <link name="finger2_tip">
     <inertial><origin xyz="0 0 0"/><mass value="0.005"/><inertia ixx="5.100e-07" ixy="0" ixz="0" iyy="3.817e-07" iyz="0" izz="1.417e-07"/></inertial>
-    <visual><origin xyz="0 0 0"/><geometry><box size="0.004 0.018 0.036"/></geometry><material name="pad"/></visual>
-    <collision><origin xyz="0 0 0"/><geometry><box size="0.004 0.018 0.036"/></geometry></collision>
+    <visual><origin xyz="0 0 0"/><geometry><box size="0.004 0.022 0.036"/></geometry><material name="pad"/></visual>
+    <collision><origin xyz="0 0 0"/><geometry><box size="0.004 0.022 0.036"/></geometry></collision>
   </link>
   <joint name="finger3_proximal_joint" type="revolute">
     <parent link="hand_base"/><child link="finger3_proximal"/>
@@ -267,8 +268,8 @@
   </joint>
   <link name="finger3_tip">
     <inertial><origin xyz="0 0 0"/><mass value="0.005"/><inertia ixx="5.100e-07" ixy="0" ixz="0" iyy="3.817e-07" iyz="0" izz="1.417e-07"/></inertial>
-    <visual><origin xyz="0 0 0"/><geometry><box size="0.004 0.018 0.036"/></geometry><material name="pad"/></visual>
-    <collision><origin xyz="0 0 0"/><geometry><box size="0.004 0.018 0.036"/></geometry></collision>
+    <visual><origin xyz="0 0 0"/><geometry><box size="0.004 0.022 0.036"/></geometry><material name="pad"/></visual>
+    <collision><origin xyz="0 0 0"/><geometry><box size="0.004 0.022 0.036"/></geometry></collision>
   </link>
   <!-- tool: grasp centre 0.10 m beyond the palm face (where the fingertips are with the pads
        vertical), z out of the palm -->

@@ -86,7 +86,11 @@ def test_one_vision_attempt_runs_the_compiled_fsm_in_the_box() -> None:
     result = empty_box_trial({"condition": "vision", "seed": 1, "attempt_cap": 1})
     assert result["total_attempts"] == 1 and result["attempts"]["5"] == 1
     (attempt,) = result["log"]
-    assert attempt["final_state"] in ("success_end", "fail_end")
+    # a terminal state, or the state whose controller failed (the runner ends a run whose failed
+    # controller fires no transition; the BH8-282's grasp in the box can fail)
+    assert attempt["final_state"] in ("success_end", "fail_end") or \
+        attempt["reason"].startswith(f"controller 'robust_grasp' failed in state "
+                                     f"'{attempt['final_state']}'"), attempt
     assert result["ended"] == "attempt cap" and result["left"] == 5 - len(attempt["removed"])
 
 
