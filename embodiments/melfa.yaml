@@ -27,14 +27,14 @@ controllers:
     defaults: {mode: free, fixed_axes: [], max_velocity: 0.25, max_angular_velocity: 1.0,
                max_acceleration: 1.0, force_threshold: null, position_tolerance: 0.005,
                orientation_tolerance: 0.05, hand_shape: null, hold: false,
-               joint_speed_scale: 0.5, settle_timeout: 2.0, arrive_distance: 0.05, control_rate: 30}
+               joint_speed_scale: 0.5, settle_timeout: 2.0, control_rate: 30}
   transport:    # the same controller holding the object, the tactile pads watching the grip
     implementation: transport
     requires: [arm, tactile]
     defaults: {mode: guarded, fixed_axes: [], max_velocity: 0.15, max_angular_velocity: 0.8,
                max_acceleration: 0.5, force_threshold: null, position_tolerance: 0.005,
                orientation_tolerance: 0.05, hand_shape: null, hold: true,
-               joint_speed_scale: 0.5, settle_timeout: 2.0, arrive_distance: 0.05, control_rate: 30}
+               joint_speed_scale: 0.5, settle_timeout: 2.0, control_rate: 30}
   release:      # no wrist F/T: open, then retreat without force control
     implementation: release
     requires: [arm, hand]
@@ -65,6 +65,9 @@ events:
   success:
     combine: all
     detectors: [{implementation: controller_done, requires: [], params: {}}]
+  failure:        # beyond Table 2: the primitive ended without success
+    combine: all
+    detectors: [{implementation: controller_failed, requires: [], params: {}}]
   grasp_stable:   # both pads feel the object and the jaws stopped before closing on nothing
     combine: all
     detectors:

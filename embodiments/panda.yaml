@@ -28,7 +28,7 @@ controllers:
     defaults: {mode: free, fixed_axes: [], max_velocity: 0.25, max_angular_velocity: 1.0,
                max_acceleration: 1.0, force_threshold: null, position_tolerance: 0.005,
                orientation_tolerance: 0.05, hand_shape: null, hold: false,
-               joint_speed_scale: 0.5, settle_timeout: 2.0, arrive_distance: 0.05, control_rate: 30}
+               joint_speed_scale: 0.5, settle_timeout: 2.0, control_rate: 30}
   place:
     implementation: place
     requires: [arm, wrist_ft]
@@ -66,6 +66,9 @@ events:
   success:
     combine: all
     detectors: [{implementation: controller_done, requires: [], params: {}}]
+  failure:        # beyond Table 2: the primitive ended without success
+    combine: all
+    detectors: [{implementation: controller_failed, requires: [], params: {}}]
   grasp_stable:
     combine: all
     detectors:

@@ -40,7 +40,7 @@ controllers:
     defaults: {mode: free, fixed_axes: [], max_velocity: 0.25, max_angular_velocity: 1.0,
                max_acceleration: 1.0, force_threshold: null, position_tolerance: 0.005,
                orientation_tolerance: 0.05, hand_shape: null, hold: false,
-               joint_speed_scale: 0.5, settle_timeout: 2.0, arrive_distance: 0.05, control_rate: 30}
+               joint_speed_scale: 0.5, settle_timeout: 2.0, control_rate: 30}
   place:          # Sec. 4.3, Eq. 4
     implementation: place
     requires: [arm, wrist_ft]
@@ -78,6 +78,9 @@ events:
   success:
     combine: all
     detectors: [{implementation: controller_done, requires: [], params: {}}]
+  failure:        # beyond Table 2: the primitive ended without success
+    combine: all
+    detectors: [{implementation: controller_failed, requires: [], params: {}}]
   grasp_stable:   # two or more fingertips feel the object and the fingers stopped on it
     combine: all
     detectors:

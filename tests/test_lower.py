@@ -13,7 +13,7 @@ import yaml
 from mpc import bundle
 from mpc.asm import load
 from mpc.asm.model import Asm, SpanTable
-from mpc.asm.vocabulary import PRIMITIVES
+from mpc.asm.vocabulary import EVENTS, PRIMITIVES
 from mpc.lower import (
     compile_asm,
     explain,
@@ -99,8 +99,9 @@ def test_explain_follows_the_paper(target: str, table: dict[str, str | None]) ->
     rows = {r["primitive"]: r["controller"] for r in info["primitives"]}
     assert {p: rows[p] for p in table} == table  # the paper's primitives; later ones may follow
     assert set(rows) <= set(PRIMITIVES)
-    assert {r["event"] for r in info["events"]} == {
-        "success", "grasp_stable", "grasp_lost", "timeout", "hardware_failure"}
+    events = {r["event"] for r in info["events"]}
+    assert {"success", "grasp_stable", "grasp_lost", "timeout", "hardware_failure"} <= events
+    assert events == set(EVENTS)  # Table 2 and the extension `failure`, on every robot
     timeout = next(r for r in info["events"] if r["event"] == "timeout")
     assert [d["implementation"] for d in timeout["detectors"]] == ["timer"]
     failure = next(r for r in info["events"] if r["event"] == "hardware_failure")

@@ -57,16 +57,20 @@ ARM_MOTIONS = tuple(p.name for p in PRIMITIVE_SPECS if p.arm_motion)
 CARRYING = tuple(p.name for p in PRIMITIVE_SPECS if p.carries)
 MOVEMENTS = ("free", "guarded", "constrained")
 
-EVENTS = ("success", "grasp_stable", "grasp_lost", "timeout", "hardware_failure")
+# Table 2's events, then `failure`, an extension beyond the paper: the primitive ended without
+# success (its controller returned FAILURE), so a task can branch on it without a timeout.
+EVENTS = ("success", "grasp_stable", "grasp_lost", "timeout", "hardware_failure", "failure")
 EVENT_PARAMETERS = {"timeout": ("duration",)}  # events that carry a value (the rest are empty)
 # Pairs of events that can never hold at the same time (the overlap check, the runner's
 # injections): a grasp is stable or lost; a timeout fires only while the primitive has not
-# succeeded; a primitive that failed in hardware does not succeed.
+# succeeded; a primitive that failed in hardware does not succeed; a primitive ends with success
+# or failure, never both.
 EXCLUSIVE = frozenset(
     {
         frozenset({"grasp_stable", "grasp_lost"}),
         frozenset({"success", "timeout"}),
         frozenset({"success", "hardware_failure"}),
+        frozenset({"success", "failure"}),
     }
 )
 # event -> the events it excludes, sorted
@@ -75,6 +79,10 @@ EXCLUDES: dict[str, tuple[str, ...]] = {
 }
 # Events that lead away from a state when things go wrong (MPC501).
 FAILURE_EXITS = ("timeout", "hardware_failure")
+# When transitions of one state hold at once, the one whose events include the earliest of these
+# fires (then file order): a hardware failure wins, then a primitive's failure, then the rest.
+# The overlap check (MPC110) does not refuse two transitions of different priority.
+PRIORITY = ("hardware_failure", "failure")
 
 HAND_SHAPES = (
     "open",
@@ -103,14 +111,20 @@ HAND_KINDS: dict[str, tuple[str, ...]] = {
 # builder in mpc/lower/params.py) and detector implementations (mpc/sim/execution/detectors.py).
 CONTROLLERS = ("transport", "place", "release", "grasp", "robust_grasp", "naive_grasp", "slide")
 DETECTORS = (
-    "controller_done", "timer", "tactile_contact", "tactile_release", "finger_closure",
-    "wrist_load", "physics_fault", "joint_limits",
+    "controller_done", "controller_failed", "timer", "tactile_contact", "tactile_release",
+    "finger_closure", "wrist_load", "physics_fault", "joint_limits",
 )
 # Capabilities a controller or detector `requires`: every embodiment has the base ones; the
 # sensors are the keys of its `sensors` section.
 BASE_CAPABILITIES = ("arm", "hand", "clock")
 SENSORS = ("wrist_ft", "tactile", "joint_encoders")
 CAPABILITIES = BASE_CAPABILITIES + SENSORS
+
+
+def priority(events: set[str] | frozenset[str]) -> int:
+    """The rank of a transition on `events` among those of its state that hold at once (lower
+    fires first): the index of the first PRIORITY event it has, else len(PRIORITY)."""
+    return next((k for k, e in enumerate(PRIORITY) if e in events), len(PRIORITY))
 
 
 def exclusive(a: set[str] | frozenset[str], b: set[str] | frozenset[str]) -> bool:

@@ -9,7 +9,15 @@ from typing import Any
 import networkx as nx
 
 from mpc.asm.model import Asm, Transition
-from mpc.asm.vocabulary import CARRYING, EVENTS, EXCLUSIVE, FAILURE_EXITS, STATE_TYPES, exclusive
+from mpc.asm.vocabulary import (
+    CARRYING,
+    EVENTS,
+    EXCLUSIVE,
+    FAILURE_EXITS,
+    STATE_TYPES,
+    exclusive,
+    priority,
+)
 from mpc.diagnostics import (
     DEAD_END,
     DUPLICATE_STATE,
@@ -121,6 +129,8 @@ def overlapping(asm: Asm, graph: Any) -> Iterator[Diagnostic]:
             for b in transitions[i + 1 :]:
                 if a.destination == b.destination or not (_known(a) and _known(b)):
                     continue
+                if priority(a.event_types) != priority(b.event_types):
+                    continue  # the runner fires the one of higher priority (vocabulary.PRIORITY)
                 if not exclusive(a.event_types, b.event_types):
                     yield _overlap(asm, a, b)
 
@@ -146,8 +156,30 @@ def _overlap(asm: Asm, a: Transition, b: Transition) -> Diagnostic:
     msg = (f"transitions from '{a.origin}' to '{first.destination}' on {show(first)} and to "
            f"'{second.destination}' on {show(second)} can be enabled at once")
     note = f"the other transition is at line {a.span.line}"
-    hint = "make them exclusive, e.g. add grasp_stable to one and grasp_lost to the other"
-    return Diagnostic(OVERLAP, msg, b.span, hint=hint, notes=(note,))
+    return Diagnostic(OVERLAP, msg, b.span, hint=_split_hint(first, second), notes=(note,))
+
+
+# Exclusive pairs in the order a hint tries them: the grasp pair first (it splits any two
+# transitions), then success against the events that exclude it.
+_SPLITS = sorted((tuple(sorted(p)) for p in EXCLUSIVE), key=lambda p: ("success" in p, p))
+
+
+def _split_hint(a: Transition, b: Transition) -> str:
+    """How to make `a` and `b` exclusive with the fewest added events, by a pair of exclusive
+    events one of which they already use, or how else to resolve them."""
+    ea, eb = set(a.event_types), set(b.event_types)
+    options = []
+    for x, y in (pair for pair in _SPLITS if set(pair) & (ea | eb)):
+        for (t, et), (u, eu), (p, q) in (((a, ea), (b, eb), (x, y)), ((a, ea), (b, eb), (y, x))):
+            adds = [(t, p)] * (p not in et) + [(u, q)] * (q not in eu)
+            if not exclusive(et | {p}, frozenset()) and not exclusive(eu | {q}, frozenset()):
+                options.append(adds)
+    if not options:
+        return ("send them to the same state, or merge them: a transition fires when all its "
+                "events hold")
+    adds = min(options, key=len)
+    said = " and ".join(f"{e} to the transition to '{t.destination}'" for t, e in adds)
+    return f"make them exclusive: add {said}"
 
 
 def failure_exits(asm: Asm, graph: Any) -> Iterator[Diagnostic]:
@@ -158,7 +190,8 @@ def failure_exits(asm: Asm, graph: Any) -> Iterator[Diagnostic]:
         if not events & set(FAILURE_EXITS):
             yield Diagnostic(NO_FAILURE_EXIT, f"state '{s.name}' has no timeout or hardware_failure way out",
                              s.span, hint="add a transition on a timeout (with a duration) or "
-                             "hardware_failure to a failure state")
+                             "hardware_failure to a failure state; one on failure also reacts "
+                             "at once when the primitive ends without success")
 
 
 def ungrasped(asm: Asm, graph: Any) -> Iterator[Diagnostic]:

@@ -11,6 +11,7 @@ from mpc.asm.vocabulary import PRIMITIVE
 from mpc.diagnostics import (
     FALLBACK,
     MISSING_PARAM,
+    MISSING_SENSOR,
     NO_FALLBACK,
     OUT_OF_WORKSPACE,
     UNMAPPED_PRIMITIVE,
@@ -18,7 +19,7 @@ from mpc.diagnostics import (
     Span,
 )
 from mpc.lower import geometry
-from mpc.lower.embodiment import Embodiment
+from mpc.lower.embodiment import Embodiment, EmbodimentError, list_embodiments, require
 
 PLACE_PRESS = 0.01  # m: a place aims this far below resting contact, so the force stop fires
 PLACE_MARGIN = 0.05  # m: a place controller may travel this much past the expected contact
@@ -163,6 +164,38 @@ def _last_target(b: Build) -> list[float] | None:
     return waypoints[-1]["position"]
 
 
+# --- what the state asks the robot to sense -------------------------------------------------
+
+
+def _force_threshold(b: Build, *, pads_feel_load: bool) -> Any:
+    """The state's force_threshold, after checking the robot can feel it (MPC302 if not): a
+    wrist F/T feels any contact; without one, only the load of an object held between tactile
+    pads (`pads_feel_load`: the transport controller's fallback, Eq. 3 on the pads)."""
+    asked = b.state.params.get("force_threshold")
+    caps = b.embodiment.capabilities
+    if asked is not None and "wrist_ft" not in caps and not (pads_feel_load and "tactile" in caps):
+        emb = b.embodiment.name
+        felt = "" if "tactile" not in caps or b.state.type == "release" else (
+            " (its tactile pads feel a force only through an object the hand holds)")
+        b.error(MISSING_SENSOR, f"{b.where} asks for a force_threshold of {asked:g} N, but {emb} "
+                f"has no wrist force-torque sensor to feel it{felt}",
+                b.state.param_span("force_threshold"),
+                f"{emb} has no wrist force sensor; remove force_threshold or compile for "
+                f"{_wrist_ft_targets()}")
+    return b.get("force_threshold")
+
+
+def _wrist_ft_targets() -> str:
+    names = []
+    for name in list_embodiments():
+        try:
+            if "wrist_ft" in require(name).capabilities:
+                names.append(name)
+        except EmbodimentError:
+            continue
+    return "/".join(names) or "a robot with a wrist force-torque sensor"
+
+
 # --- builders, one per implementation --------------------------------------------------------
 
 
@@ -175,7 +208,7 @@ def transport(b: Build) -> dict[str, Any]:
         "max_velocity": b.get("velocity", "max_velocity"),
         "max_angular_velocity": d["max_angular_velocity"],
         "max_acceleration": b.get("acceleration", "max_acceleration"),
-        "force_threshold": b.get("force_threshold"),
+        "force_threshold": _force_threshold(b, pads_feel_load=bool(d["hold"])),
         "position_tolerance": d["position_tolerance"],
         "orientation_tolerance": d["orientation_tolerance"],
         "hand_shape": hand_shape(b, d.get("hand_shape")),
@@ -204,7 +237,7 @@ def release(b: Build) -> dict[str, Any]:
         "open_time": b.defaults["open_time"],
         "retreat_velocity": b.get("velocity", "retreat_velocity"),
         "retreat_distance": b.get("distance", "retreat_distance"),
-        "force_threshold": b.get("force_threshold"),
+        "force_threshold": _force_threshold(b, pads_feel_load=False),
     }
 
 

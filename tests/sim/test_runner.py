@@ -19,7 +19,7 @@ from mpc.lower import compile_asm
 from mpc.resources import data_dir
 from mpc.sim.execution.controllers.base import Status
 from mpc.sim.execution.detectors import Condition, Probe, make_detector
-from mpc.sim.execution.runner import FAILURE_GRACE, RunError, parse_injection, run, trace_text
+from mpc.sim.execution.runner import RunError, parse_injection, run, trace_text
 from mpc.sim.execution.trace import without_wall_time
 from mpc.sim.world import scene as scenes
 
@@ -67,16 +67,18 @@ def test_without_an_object_the_grasp_fails_into_the_failure_state(tmp_path: Path
     assert trace["scene"] == "empty.yaml"
 
 
-def test_a_failed_controller_without_a_transition_ends_the_run(tmp_path: Path) -> None:
+def test_a_failed_state_with_only_success_transitions_ends_at_once(tmp_path: Path) -> None:
     trace = run(compiled("grasp_and_lift.xml", "melfa"), scene=empty_scene(tmp_path))
     assert trace["outcome"] == "failure"
     assert trace["final_state"] == "grasp_object"  # grasp_and_lift has no failure edge there
-    assert "controller 'grasp' failed in state 'grasp_object'" in trace["reason"]
-    assert "nothing grasped" in trace["reason"]
+    assert trace["reason"] == (
+        "controller 'grasp' failed in state 'grasp_object' (jaws closed fully: nothing "
+        "grasped) and no transition can fire any more: to 'lift_object' on {success, "
+        "grasp_stable}: the primitive failed")
     grasp = trace["states"][-1]
     assert grasp["status"] == "failure"
     failed_at = float(grasp["notes"][-1].split()[0])
-    assert trace["sim_time_s"] - failed_at == pytest.approx(FAILURE_GRACE, abs=0.05)
+    assert trace["sim_time_s"] - failed_at <= 2 / 240 + 1e-9  # the next evaluation tick
 
 
 # --- injected faults ------------------------------------------------------------------------

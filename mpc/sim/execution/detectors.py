@@ -86,6 +86,15 @@ class ControllerDone(Detector):
         return probe.status is Status.SUCCESS
 
 
+class ControllerFailed(Detector):
+    """`failure` (an extension beyond Table 2): the state's controller returned FAILURE."""
+
+    name = "controller_failed"
+
+    def holds(self, probe: Probe) -> bool:
+        return probe.status is Status.FAILURE
+
+
 class Timer(Detector):
     """`timeout`: time in state >= `duration`."""
 
@@ -255,7 +264,7 @@ class JointLimits(Detector):
 
 DETECTORS: dict[str, Callable[[Mapping[str, Any], Robot], Detector]] = {
     cls.name: cls
-    for cls in (ControllerDone, Timer, TactileContact, TactileRelease, FingerClosure,
+    for cls in (ControllerDone, ControllerFailed, Timer, TactileContact, TactileRelease, FingerClosure,
                 WristLoad, PhysicsFault, JointLimits)
 }
 

@@ -3,13 +3,18 @@
 The runner owns the loop and the clock (240 Hz). Each tick it senses and decides, then acts:
 on evaluation ticks (the controller's own control ticks, at most EVAL_RATE Hz, so detectors
 and controller share that tick's sensor readings; and the tick after a controller ends) it
-samples every detector of every transition leaving the current state, and the first transition
-in file order whose abstract events ALL hold fires; then it ticks the state's controller
+samples every detector of every transition leaving the current state, and of the transitions
+whose abstract events ALL hold the one of highest priority fires (`vocabulary.PRIORITY`: one on
+hardware_failure, then one on failure, then file order); then it ticks the state's controller
 (`Controller.tick`: `start` on the first tick, `update` on its control ticks until SUCCESS or
-FAILURE, `stop` once when it ends or the state is left) and steps the physics. Terminal states
-end the run with their outcome. The run also ends (outcome failure) when
+FAILURE, `stop` once when it ends or the state is left) and steps the physics. A controller
+that has ended leaves the decision to the ASM: the arm holds still and the transitions keep
+being evaluated. Terminal states end the run with their outcome. The run also ends (outcome
+failure) when
 
-- a controller returned FAILURE and no transition fired within `FAILURE_GRACE` s;
+- the controller has ended and no transition of the state can fire any more
+  (`mpc.sim.execution.ending` says which events still can: a timeout can, success cannot
+  after a failure, sensor events for their debounce after the end);
 - `hardware_failure` holds (the embodiment's detectors: physics blow-up, a joint far past its
   limit; a NaN or exploding object; or an injected fault) and no transition of the state
   handles it (checked at MONITOR_RATE whatever the state's transitions are);
@@ -38,7 +43,9 @@ from typing import Any
 import numpy as np
 
 from mpc import bundle as bundle_io
+from mpc.asm.vocabulary import priority
 from mpc.resources import data_dir
+from mpc.sim.execution import ending
 from mpc.sim.execution import trace as traces
 from mpc.sim.execution.controllers.base import Context, Controller, Status, make_controller
 from mpc.sim.execution.detectors import EXCLUDES, Condition, Probe
@@ -46,11 +53,10 @@ from mpc.sim.execution.trace import pose_data, rounded, trace_text
 from mpc.sim.world import scene as scenes
 from mpc.sim.world.world import World, pb
 
-__all__ = ["FAILURE_GRACE", "RunError", "parse_injection", "run", "trace_text"]
+__all__ = ["RunError", "parse_injection", "run", "trace_text"]
 
 INJECTABLE = ("hardware_failure", "grasp_lost")
 SUPPRESSES = {fault: EXCLUDES[fault] for fault in INJECTABLE}  # an injected event blocks these
-FAILURE_GRACE = 0.5  # s a failed controller waits for a transition
 EVAL_RATE = 60.0  # Hz: detectors are sampled at most this often (on controller ticks)
 MONITOR_RATE = 10.0  # Hz: the always-on hardware_failure check
 MAX_OBJECT_SPEED = 50.0  # m/s: an object faster than this means the physics blew up
@@ -205,13 +211,13 @@ class Execution:
         probe.time, probe.status = self.world.time, visit.status
         if visit.due:
             self._inject(visit)
-        fired = None
+        holding = []
         for tr, conditions in visit.conditions:
             results = [c.holds(probe) for c in conditions]  # sample all: debounce timers
-            if fired is None and all(results):
-                fired = tr
-        if fired is not None:
-            self._fire(fired)
+            if all(results):
+                holding.append(tr)
+        if holding:  # the highest priority wins, then file order (min keeps the first)
+            self._fire(min(holding, key=lambda tr: priority({e["event"] for e in tr["events"]})))
             return
         if self.monitor.forced or self.world.tick >= self.next_monitor:
             self.next_monitor = self.world.tick + self.monitor_period
@@ -221,12 +227,19 @@ class Execution:
                 self._end("failure", f"hardware failure in state '{visit.state['name']}': "
                                      f"{broken}")
                 return
-        if visit.status is Status.FAILURE and visit.ended is not None and \
-                self.world.time - visit.ended >= FAILURE_GRACE - 1e-9:
+        if visit.ended is not None:
+            self._unless_live(visit)
+
+    def _unless_live(self, visit: Visit) -> None:
+        """The controller has ended: end the run when no transition can fire any more."""
+        assert visit.ended is not None
+        due = {inj.fault for _, inj in visit.due}
+        reasons = ending.blocked(visit.conditions, visit.status, self.world.time - visit.ended,
+                                 due)
+        if reasons:
             notes = visit.record["notes"]
             why = notes[-1].split(": ", 1)[-1] if notes else "no reason given"
-            self._end("failure", f"controller '{visit.state['controller']}' failed in state "
-                                 f"'{visit.state['name']}' ({why}) and no transition fired")
+            self._end("failure", ending.reason(visit.state, visit.status, why, reasons))
 
     def _physics_broken(self) -> str:
         """A NaN or exploding object (ground truth: the simulator's own sanity check)."""

@@ -33,6 +33,9 @@ def waypoint_orientation(wp: Mapping[str, Any]) -> np.ndarray | None:
 class Transport(Controller):
     """Move the tool through waypoints; stop when the wrist force reaches the threshold (Eq. 3).
 
+    A force stop is SUCCESS wherever along the path it happens: the state asked to move until
+    contact (a place meets whatever is below the object, a push meets resistance).
+
     `free` moves in joint space to the IK solution of each waypoint, `guarded` tracks a straight
     Cartesian line, `constrained` also servos the `fixed_axes` rotations to the start orientation.
     Each waypoint ends with a short Cartesian settle until within the tolerances.
@@ -92,12 +95,11 @@ class Transport(Controller):
         if self.unreachable or self.index >= len(self.waypoints):
             return self._done(ctx)
         if self.force_limit is not None and self._force(robot) >= float(self.force_limit):
+            # the stop the state asked for (Eq. 3): contact, wherever along the path it comes
             robot.stop()
-            arrived = (self.index == len(self.waypoints) - 1 and float(np.linalg.norm(
-                robot.tool_pose()[0] - self.target)) <= float(self.p("arrive_distance")))
-            status = Status.SUCCESS if arrived else Status.FAILURE
-            return self.finish(ctx, status, f"force {self._force(robot):.1f} N >= threshold"
-                               + (" at the last waypoint" if arrived else ""))
+            short = float(np.linalg.norm(robot.tool_pose()[0] - self.target))
+            return self.finish(ctx, Status.SUCCESS, f"force {self._force(robot):.1f} N >= "
+                               f"threshold, {short * 1000:.0f} mm short of waypoint {self.index}")
         t = ctx.time - self.segment_start
         if not self.settling and t >= self.path.duration:
             self.settling = True
