@@ -135,6 +135,13 @@ def _timeout(s: float) -> dict[str, Any]:
     return {"type": "timeout", "duration": s}
 
 
+def _failed(states: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
+    """A primitive that fails ends the attempt at once (the `failure` event), instead of its
+    state waiting for its timeout with the arm still."""
+    return [_tr(s["name"], "fail_end", "failure") for s in states
+            if s["type"] not in ("success", "failure")]
+
+
 def _env(x: float, y: float, z: float) -> dict[str, Any]:
     """The planner's estimate: an object somewhere below the approach point, grasped from above."""
     return {"surface": SURFACE, "objects": [
@@ -172,6 +179,7 @@ def pick_asm(here: Sequence[float], x: float, y: float, drop: Sequence[float]) -
            _tr("transport", "release", "success", "grasp_stable"),
            _tr("transport", "fail_end", "grasp_lost"), _tr("transport", "fail_end", _timeout(15)),
            _tr("release", "success_end", "success"), _tr("release", "fail_end", _timeout(10))]
+    trs += _failed(states)
     return {"name": "empty_box_pick", "initial": "retract", "environment": _env(x, y, 0.03),
             "states": states, "transitions": trs}
 
@@ -184,6 +192,7 @@ def probe_asm(here: Sequence[float], x: float, y: float) -> dict[str, Any]:
     trs = [_tr("retract", "approach", "success"), _tr("retract", "fail_end", _timeout(10)),
            _tr("approach", "touch", "success"), _tr("approach", "fail_end", _timeout(15)),
            _tr("touch", "success_end", "success"), _tr("touch", "fail_end", _timeout(10))]
+    trs += _failed(states)
     return {"name": "empty_box_probe", "initial": "retract", "environment": _env(x, y, 0.03),
             "states": states, "transitions": trs}
 
@@ -196,6 +205,7 @@ def park_asm(here: Sequence[float]) -> dict[str, Any]:
               _state("success_end", "success"), _state("fail_end", "failure")]
     trs = [_tr("retract", "park", "success"), _tr("retract", "fail_end", _timeout(10)),
            _tr("park", "success_end", "success"), _tr("park", "fail_end", _timeout(15))]
+    trs += _failed(states)
     return {"name": "empty_box_park", "initial": "retract", "environment": _env(*PARK),
             "states": states, "transitions": trs}
 
