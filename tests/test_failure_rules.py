@@ -13,7 +13,8 @@ import yaml
 from mpc.asm import load
 from mpc.asm import vocabulary as v
 from mpc.check import validate_bytes
-from mpc.lower import compile_asm
+from mpc.lower import compile_asm, list_embodiments
+from mpc.lower.embodiment import require
 from mpc.sim.execution.controllers.base import Status
 from mpc.sim.execution.detectors import Condition, Detector
 from mpc.sim.execution.ending import blocked
@@ -31,6 +32,8 @@ def validate(transitions: list[tuple[str, list[Any]]]) -> list[Any]:
 
 
 TIMEOUT = {"timeout": {"duration": 5}}
+FEEL = {n: "wrist_ft" in require(n).capabilities for n in list_embodiments()}
+NO_WRIST_FT = [n for n, has in FEEL.items() if not has]  # melfa
 
 
 # --- the vocabulary ------------------------------------------------------------------------------
@@ -90,6 +93,7 @@ def one_state(state: dict[str, Any]) -> Any:
     return make_asm(states)
 
 
+@pytest.mark.parametrize("target", NO_WRIST_FT)
 @pytest.mark.parametrize("state", [
     {"name": "s", "type": "push", "movement": "guarded", "force_threshold": 5.0,
      "path": [{"position": [0.3, 0.6, 0.1]}]},
@@ -97,20 +101,23 @@ def one_state(state: dict[str, Any]) -> Any:
      "path": [{"position": [0.3, 0.6, 0.1]}]},
     {"name": "s", "type": "release", "force_threshold": 2.0},
 ])
-def test_a_force_threshold_melfa_cannot_feel_is_a_compile_error(state: dict[str, Any]) -> None:
+def test_a_force_threshold_the_robot_cannot_feel_is_a_compile_error(
+        target: str, state: dict[str, Any]) -> None:
     asm = one_state(state)
-    bundle, diags = compile_asm(asm, "melfa")
+    bundle, diags = compile_asm(asm, target)
     assert bundle is None
     [d] = [d for d in diags if d.code.code == "MPC302"]
     assert "force_threshold" in d.message and "no wrist force-torque sensor" in d.message
-    assert d.hint == ("melfa has no wrist force sensor; remove force_threshold or compile for "
-                      "panda/uji")
-    for target in ("panda", "uji"):
-        bundle, diags = compile_asm(asm, target)
+    others = "/".join(n for n, has in FEEL.items() if has)
+    assert d.hint == (f"{target} has no wrist force sensor; remove force_threshold or compile "
+                      f"for {others}")
+    for other in (n for n, has in FEEL.items() if has):
+        bundle, diags = compile_asm(asm, other)
         assert bundle is not None, diags
 
 
-def test_the_error_points_at_the_force_threshold(tmp_path: Path) -> None:
+@pytest.mark.parametrize("target", NO_WRIST_FT)
+def test_the_error_points_at_the_force_threshold(tmp_path: Path, target: str) -> None:
     task = tmp_path / "push.yaml"
     task.write_text("""statemachine:
   states:
@@ -127,19 +134,20 @@ def test_the_error_points_at_the_force_threshold(tmp_path: Path) -> None:
 """)
     asm, diags = load(task)
     assert asm is not None, diags
-    _, diags = compile_asm(asm, "melfa")
+    _, diags = compile_asm(asm, target)
     [d] = [d for d in diags if d.code.code == "MPC302"]
     assert (d.span.line, d.span.col) == (7, 7)
 
 
-def test_melfa_feels_a_force_through_the_object_it_holds() -> None:
+@pytest.mark.parametrize("target", NO_WRIST_FT)
+def test_without_a_wrist_ft_a_force_is_felt_through_the_held_object(target: str) -> None:
     """A transport or place holds the object between the tactile pads: their load change is the
     force Eq. 3 stops on (the Melfa's Table 5 place)."""
     for state in ({"name": "s", "type": "transport", "movement": "guarded", "force_threshold": 5.0,
                    "path": [{"position": [0.3, 0.6, 0.1]}]},
                   {"name": "s", "type": "place", "force_threshold": 5.0,
                    "path": [{"position": [0.3, 0.6, 0.1]}]}):
-        bundle, diags = compile_asm(one_state(state), "melfa")
+        bundle, diags = compile_asm(one_state(state), target)
         assert bundle is not None, diags
         assert bundle["fsm"]["states"][1]["params"]["force_threshold"] == 5.0
 

@@ -6,7 +6,6 @@ Reading does not check: the schema, graph and parameter checks are the check sta
 
 from __future__ import annotations
 
-import os
 from pathlib import Path as FsPath
 from typing import Any
 
@@ -43,7 +42,7 @@ def parse(source: Source) -> tuple[dict[str, Any] | None, SpanTable, list[Diagno
         return read_yaml(source)
     hint = "name the file .xml or .yaml"
     return None, SpanTable(source.file), [Diagnostic(UNKNOWN_FORMAT, "empty or unknown format",
-                                                      Span(source.file), hint)]
+                                                      Span.of_file(source.file), hint)]
 
 
 def parse_bytes(raw: bytes, file: str,
@@ -83,20 +82,3 @@ def load(path: str | FsPath, max_bytes: int = MAX_BYTES) -> tuple[Asm | None, li
         return None, diags
     return read_bytes(raw, str(path), max_bytes)
 
-
-def source_line(file: str, line: int) -> str:
-    """The text of one line of a file (for printing diagnostics); empty when unavailable, and for
-    what is not a regular file (a pipe cannot be read twice; /dev/zero has no lines; a FIFO or a
-    device named in an output diagnostic must not be opened)."""
-    import stat
-
-    if line < 1:
-        return ""
-    try:
-        if not stat.S_ISREG(os.stat(file).st_mode):
-            return ""
-        with open(file, "rb") as fh:
-            raw = fh.read(MAX_BYTES)
-    except OSError:
-        return ""
-    return Source(file, raw).line_text(line)

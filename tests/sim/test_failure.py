@@ -16,11 +16,13 @@ import yaml
 
 from mpc import bundle as bundle_io
 from mpc.asm import load
-from mpc.lower import compile_asm
+from mpc.lower import compile_asm, list_embodiments
+from mpc.lower.embodiment import require
 from mpc.sim.execution.runner import run
 
 TASKS = Path(__file__).parent / "tasks"
-ROBOTS = ("melfa", "panda", "uji")
+ROBOTS = list_embodiments()
+WRIST_FT = [n for n in ROBOTS if "wrist_ft" in require(n).capabilities]  # can push to contact
 TABLE = {"surface": {"position": [0.2, 0.55], "size": [1.0, 0.8], "height": 0.0}}
 
 
@@ -76,7 +78,7 @@ def test_a_failed_grasp_is_retried_through_the_asm(target: str, empty_table: Pat
 
 def test_a_hardware_failure_transition_alone_does_not_keep_a_failed_state_alive(
         empty_table: Path) -> None:
-    trace = run(compiled("grasp_or_hardware.yaml", "melfa"), scene=empty_table, max_time=60)
+    trace = run(compiled("grasp_or_hardware.yaml", ROBOTS[0]), scene=empty_table, max_time=60)
     assert (trace["outcome"], trace["final_state"]) == ("failure", "grasp")
     assert trace["reason"].endswith(
         "no transition can fire any more: to 'done' on {success, grasp_stable}: the primitive "
@@ -99,7 +101,7 @@ def test_place_onto_a_block_stops_on_it_and_succeeds(target: str) -> None:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("target", ["panda", "uji"])
+@pytest.mark.parametrize("target", WRIST_FT)
 def test_a_push_until_contact_succeeds_where_it_meets_resistance(target: str) -> None:
     """The path runs through the wall; the push stops when the blocker meets it: success."""
     trace = run(compiled("push_to_contact.yaml", target))
