@@ -105,8 +105,8 @@ def test_guarded_move_stops_on_force_threshold() -> None:
     down = ("transport", {"mode": "guarded", "max_velocity": 0.1, "force_threshold": 5.0,
                           "hold": False,
                           "waypoints": [{"position": [0.2, 0.5, -0.05], "orientation": None}]})
-    assert run(world, robot, [down], log) == [Status.FAILURE]
-    assert "force" in log[-1]
+    assert run(world, robot, [down], log) == [Status.SUCCESS]  # a force stop is success
+    assert "force" in log[-1] and "short of waypoint 0" in log[-1]
     assert robot.tool_pose()[0][2] > -0.01  # stopped at the table, not through it
     world.close()
 
