@@ -2,13 +2,12 @@
 
 The factory maps ONE abstract state or ONE abstract event at a time to a concrete controller or
 to concrete detectors, seeing also the ASM's environment. An optional hook module
-`mpc/lower/hooks/<embodiment>.py` may choose the controller or the hand shape.
+`mpc/lower/hooks/NAME.py`, named by the description's `lowering_hook: NAME`, may choose the
+controller or the hand shape.
 """
 
 from __future__ import annotations
 
-import importlib
-import importlib.util
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from functools import lru_cache
@@ -27,6 +26,7 @@ from mpc.diagnostics import (
 )
 from mpc.lower import params as concrete
 from mpc.lower.embodiment import Embodiment
+from mpc.lower.hooks import load_hook
 
 SENSOR_NAMES = {
     "arm": "arm control",
@@ -67,20 +67,13 @@ def span_data(span: Span) -> dict[str, Any]:
     return {"file": _basename(span.file), "line": span.line, "col": span.col}
 
 
-def load_hook(name: str) -> ModuleType | None:
-    """The module mpc.lower.hooks.<name>, if there is one."""
-    module = f"mpc.lower.hooks.{name}"
-    if not name.isidentifier() or importlib.util.find_spec(module) is None:
-        return None
-    return importlib.import_module(module)
-
-
 class Factory:
     """Maps abstract states and events to one embodiment's controllers and detectors."""
 
     def __init__(self, embodiment: Embodiment, hook: ModuleType | None = None) -> None:
         self.embodiment = embodiment
-        self.hook = hook if hook is not None else load_hook(embodiment.name)
+        named = embodiment.data.get("lowering_hook")  # by key, never by the description's name
+        self.hook = hook if hook is not None else (load_hook(str(named)) if named else None)
 
     # --- states ---------------------------------------------------------------------------
 
