@@ -88,6 +88,16 @@ def test_a_hardware_failure_transition_alone_does_not_keep_a_failed_state_alive(
     assert trace["sim_time_s"] - float(grasp["notes"][-1].split()[0]) <= 2 / 240 + 1e-9
 
 
+def test_an_injection_still_due_keeps_its_transition_alive(empty_table: Path) -> None:
+    """The grasp fails after about 0.7 s; the hardware failure injected at 3 s still comes."""
+    trace = run(compiled("grasp_or_hardware.yaml", ROBOTS[0]), scene=empty_table,
+                inject=["hardware_failure@grasp+3"])
+    assert edges(trace)[-1] == ("grasp", "broken", ["hardware_failure"])
+    grasp = stay(trace, "grasp")
+    assert grasp["status"] == "failure"
+    assert grasp["left"] - grasp["entered"] == pytest.approx(3.0, abs=0.02)
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("target", ROBOTS)
 def test_place_onto_a_block_stops_on_it_and_succeeds(target: str) -> None:

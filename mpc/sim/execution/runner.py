@@ -262,8 +262,8 @@ class Execution:
         reasons = ending.blocked(visit.conditions, visit.status, self.world.time - visit.ended,
                                  due)
         if reasons:
-            notes = visit.record["notes"]
-            why = notes[-1].split(": ", 1)[-1] if notes else "no reason given"
+            own = [n for n in visit.record["notes"] if " runner: " not in n]  # the controller's
+            why = own[-1].split(": ", 1)[-1] if own else "no reason given"
             self._end("failure", ending.reason(visit.state, visit.status, why, reasons))
 
     def _physics_broken(self) -> str:
