@@ -33,6 +33,7 @@ from typing import Any
 import numpy as np
 
 from mpc.asm.model import Asm, SpanTable
+from mpc.diagnostics import DiagnosticError, Severity
 from mpc.experiment.campaign import Progress, run_campaign
 from mpc.experiment.grasp import OBJECTS
 from mpc.experiment.plots import mean_std_chart
@@ -135,6 +136,13 @@ def _timeout(s: float) -> dict[str, Any]:
     return {"type": "timeout", "duration": s}
 
 
+def _failed(states: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
+    """A primitive that fails ends the attempt at once (the `failure` event), instead of its
+    state waiting for its timeout with the arm still."""
+    return [_tr(s["name"], "fail_end", "failure") for s in states
+            if s["type"] not in ("success", "failure")]
+
+
 def _env(x: float, y: float, z: float) -> dict[str, Any]:
     """The planner's estimate: an object somewhere below the approach point, grasped from above."""
     return {"surface": SURFACE, "objects": [
@@ -172,6 +180,7 @@ def pick_asm(here: Sequence[float], x: float, y: float, drop: Sequence[float]) -
            _tr("transport", "release", "success", "grasp_stable"),
            _tr("transport", "fail_end", "grasp_lost"), _tr("transport", "fail_end", _timeout(15)),
            _tr("release", "success_end", "success"), _tr("release", "fail_end", _timeout(10))]
+    trs += _failed(states)
     return {"name": "empty_box_pick", "initial": "retract", "environment": _env(x, y, 0.03),
             "states": states, "transitions": trs}
 
@@ -184,6 +193,7 @@ def probe_asm(here: Sequence[float], x: float, y: float) -> dict[str, Any]:
     trs = [_tr("retract", "approach", "success"), _tr("retract", "fail_end", _timeout(10)),
            _tr("approach", "touch", "success"), _tr("approach", "fail_end", _timeout(15)),
            _tr("touch", "success_end", "success"), _tr("touch", "fail_end", _timeout(10))]
+    trs += _failed(states)
     return {"name": "empty_box_probe", "initial": "retract", "environment": _env(x, y, 0.03),
             "states": states, "transitions": trs}
 
@@ -196,6 +206,7 @@ def park_asm(here: Sequence[float]) -> dict[str, Any]:
               _state("success_end", "success"), _state("fail_end", "failure")]
     trs = [_tr("retract", "park", "success"), _tr("retract", "fail_end", _timeout(10)),
            _tr("park", "success_end", "success"), _tr("park", "fail_end", _timeout(15))]
+    trs += _failed(states)
     return {"name": "empty_box_park", "initial": "retract", "environment": _env(*PARK),
             "states": states, "transitions": trs}
 
@@ -205,7 +216,7 @@ def compile_data(data: Mapping[str, Any], target: str = "uji") -> dict[str, Any]
     asm = Asm.from_data(dict(data), SpanTable(f"{data['name']}.yaml"))
     bundle, diags = compile_asm(asm, target, source=json.dumps(data, sort_keys=True).encode())
     if bundle is None:
-        raise ValueError("; ".join(f"{d.code}: {d.message}" for d in diags))
+        raise DiagnosticError([d for d in diags if d.level is Severity.ERROR] or diags)
     return bundle
 
 
@@ -219,7 +230,8 @@ class Rig:
         self.hardware = hardware_failure(self.desc)
         self.sim_budget = 90.0
         c, body = self.world.client, self.robot.id
-        hand = range(self.robot.flange_link + 1, c.getNumJoints(body))  # links past the flange
+        hand = [k for k in range(self.robot.flange_link + 1, c.getNumJoints(body))
+                if c.getCollisionShapeData(body, k)]   # links past the flange that can touch
         lowest = min(c.getAABB(body, k)[0][2] for k in hand)
         self.tip_below_tool = float(self.robot.tool_pose()[0][2] - lowest)
 
