@@ -38,7 +38,7 @@ def write_atomic(path: str | os.PathLike[str], data: bytes | str) -> None:
 
     A replaced file keeps its permissions (a new one gets rw-r--r--); on any error the temporary
     file is removed and the target is untouched. Raises DiagnosticError for a path that cannot be
-    an output (check_output) and for a failure while writing (a full disk, an I/O error: MPC404).
+    an output (check_output), WriteError (MPC404, also an OSError) for a failure while writing.
     """
     payload = data.encode("utf-8") if isinstance(data, str) else data
     check_output(path)
@@ -48,9 +48,15 @@ def write_atomic(path: str | os.PathLike[str], data: bytes | str) -> None:
         else:
             _replace(Path(os.path.realpath(path)), payload)
     except OSError as err:
-        raise _error(OUTPUT_UNWRITABLE, f"cannot write '{os.fspath(path)}': "
-                     f"{err.strerror or err}", os.fspath(path),
-                     "check the disk space and the path; an existing file there is unchanged") from err
+        text = os.fspath(path)
+        raise WriteError(Diagnostic(
+            OUTPUT_UNWRITABLE, f"cannot write '{text}': {err.strerror or err}", Span(text, 0, 0),
+            "check the disk space and the path; an existing file there is unchanged")) from err
+
+
+class WriteError(DiagnosticError, OSError):
+    """A failure while writing an output (a full disk, an I/O error): a coded diagnostic
+    (MPC404) for the CLI, and an OSError for callers that handle those."""
 
 
 def finite(data: Any) -> Any:

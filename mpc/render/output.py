@@ -7,7 +7,7 @@ from pathlib import Path
 from typing import Any
 
 from mpc.diagnostics import OUTPUT_SUFFIX, OUTPUT_UNWRITABLE, Span
-from mpc.fileio import check_output, write_atomic
+from mpc.fileio import WriteError, check_output, write_atomic
 from mpc.render import dot, mermaid
 from mpc.render.graph import Graph, RenderError, build_graph
 
@@ -38,6 +38,8 @@ def render_to_file(
     payload = render_bytes(data, out.suffix, trace=trace)
     try:
         write_atomic(out, payload)
+    except WriteError as exc:
+        raise RenderError(exc.diagnostics) from exc
     except OSError as exc:
         raise RenderError.of(OUTPUT_UNWRITABLE, f"cannot write '{out}': {exc.strerror or exc}",
                              Span.of_file(out)) from exc
