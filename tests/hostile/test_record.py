@@ -6,6 +6,7 @@ from __future__ import annotations
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 
@@ -75,3 +76,34 @@ def test_frames_are_streamed_to_the_file_not_held(tmp_path: Path) -> None:
         assert gif.size == (64, 48) and gif.n_frames == 3 and gif.info["loop"] == 0
         assert gif.info["duration"] == 100
     assert not list(tmp_path.glob(".run.gif.*"))  # the temporary file was renamed into place
+
+
+def test_each_frame_is_cropped_to_what_changed_and_decodes_whole(tmp_path: Path) -> None:
+    """Streaming once wrote every frame whole (grasp_and_lift on melfa: 221 KB against 165 KB
+    when Pillow saved the frames at the end); each frame is again cropped to its changes."""
+    from PIL import Image
+
+    world = World({"objects": [{"name": "b", "shape": "box", "size": [0.05, 0.05, 0.05],
+                                "position": [0.2, 0.6, 0.3]}]}, seed=0)
+    try:
+        rec = record.Recorder(world, tmp_path / "run.gif", {"width": 64, "height": 48, "fps": 10})
+        shown = []
+        for _ in range(3):
+            rec.capture("state")
+            shown.append(rec._previous.copy())
+            for _ in range(rec.period):  # the box falls between frames
+                world.step()
+        path = rec.save()
+    finally:
+        world.close()
+    with Image.open(path) as gif:
+        extents = []
+        for i in range(gif.n_frames):
+            gif.seek(i)
+            extents.append(gif.tile[0][1] if gif.tile else None)
+            assert gif.convert("RGB").size == (64, 48)
+            diff = np.abs(np.asarray(gif.convert("RGB"), dtype=int)
+                          - np.asarray(shown[i], dtype=int))
+            assert diff.mean() < 8  # the frame as shown: only quantisation differs
+    assert extents[0] == (0, 0, 64, 48)
+    assert all(e is not None and (e[2] - e[0]) * (e[3] - e[1]) < 64 * 48 for e in extents[1:])

@@ -70,6 +70,7 @@ class Recorder:
         self.caption = ""
         self._file: IO[bytes] | None = None
         self._tmp: Path | None = None
+        self._previous: Any = None  # the last frame (RGB): each frame is cropped to what changed
 
     def due(self, tick: int) -> bool:
         """Whether a frame is taken at physics tick `tick`."""
@@ -91,20 +92,29 @@ class Recorder:
             draw = ImageDraw.Draw(image)
             draw.rectangle([0, 0, self.width, CAPTION_HEIGHT], fill=(255, 255, 255))
             draw.text((4, 2), text, fill=(0, 0, 0))
-        self._append(image.quantize(colors=128, method=Image.Quantize.MEDIANCUT, dither=0))
+        self._append(image)
         self.frames += 1
 
-    def _append(self, frame: Any) -> None:
-        from PIL import GifImagePlugin
+    def _append(self, image: Any) -> None:
+        """Write `image` as the next frame, cropped to where it differs from the previous one
+        (as Pillow does when it saves a whole GIF): the rest of the previous frame stays."""
+        from PIL import GifImagePlugin, Image, ImageChops
 
         duration = round(1000.0 / self.fps)
+        box = (0, 0, self.width, self.height)
+        if self._previous is not None:
+            box = ImageChops.difference(image, self._previous).getbbox() or (0, 0, 1, 1)
+        frame = image.crop(box).quantize(colors=128, method=Image.Quantize.MEDIANCUT, dither=0)
         if self._file is None:
             self._open()
             assert self._file is not None
+            # the first frame is whole, so the header takes the screen size from it
             header, _ = GifImagePlugin.getheader(frame, info={"loop": 0, "duration": duration})
             self._file.write(b"".join(header))
-        data = GifImagePlugin.getdata(frame, duration=duration, include_color_table=True)
+        data = GifImagePlugin.getdata(frame, offset=box[:2], duration=duration,
+                                      include_color_table=True)
         self._file.write(b"".join(data))
+        self._previous = image
 
     def _open(self) -> None:
         """The temporary GIF: beside the output (so `save` renames it into place), or in the
