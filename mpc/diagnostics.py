@@ -173,6 +173,8 @@ TRACE_OTHER_BUNDLE = _code("MPC903", "trace-other-bundle", E, "the trace is of a
 TRACE_UNKNOWN_STATE = _code("MPC904", "trace-unknown-state", E,
                             "the trace names a state the drawing lacks")
 CAMPAIGN_MISMATCH = _code("MPC951", "campaign-mismatch", E, "OUT holds another campaign's results")
+BAD_RECORD = _code("MPC952", "bad-campaign-record", E,
+                   "a results.jsonl record of another shape, or made for another trial")
 # Usage (MPC99x)
 USAGE = _code("MPC990", "usage", E, "a command line mpc cannot carry out (missing file, bad option)")
 INTERNAL = _code("MPC999", "internal-error", E, "a bug in mpc itself (never the input's fault)")

@@ -22,7 +22,14 @@ from typing import Any
 
 import numpy as np
 
-from mpc.diagnostics import CAMPAIGN_MISMATCH, USAGE, Diagnostic, DiagnosticError, Span
+from mpc.diagnostics import (
+    BAD_RECORD,
+    CAMPAIGN_MISMATCH,
+    USAGE,
+    Diagnostic,
+    DiagnosticError,
+    Span,
+)
 from mpc.fileio import check_output_dir, finite, json_text, write_atomic
 from mpc.strictload import MAX_CAMPAIGN_BYTES, MAX_DESCRIPTION_BYTES, load_json, read_bounded
 
@@ -81,9 +88,15 @@ def read_results(out: Path) -> dict[str, dict[str, Any]]:
     """The records of OUT/results.jsonl by key; a torn last line (a crash mid-write) is ignored.
 
     A record is `{"key", "trial", "result", "wall"}`; `result` has `error` when the trial raised.
-    Any other line that is not strict JSON (mpc.strictload) raises DiagnosticError at its line."""
-    path = Path(out) / RESULTS
-    records: dict[str, dict[str, Any]] = {}
+    Any other line that is not strict JSON (mpc.strictload) raises DiagnosticError at its line,
+    and so does a record of another shape or whose trial has another key (MPC952)."""
+    return {key: rec for key, (_, rec) in _read_lines(Path(out)).items()}
+
+
+def _read_lines(out: Path) -> dict[str, tuple[int, dict[str, Any]]]:
+    """The records of OUT/results.jsonl by key, with their line numbers."""
+    path = out / RESULTS
+    records: dict[str, tuple[int, dict[str, Any]]] = {}
     if not path.exists():
         return records
     raw = read_bounded(path, MAX_CAMPAIGN_BYTES, "results file")
@@ -99,9 +112,41 @@ def read_results(out: Path) -> dict[str, dict[str, Any]]:
             d = err.diagnostics[0]
             raise DiagnosticError(Diagnostic(d.code, d.message, Span(str(path), number, d.span.col),
                                              f"delete {path} to run the campaign again")) from None
-        if isinstance(rec, dict) and "key" in rec and "result" in rec:
-            records[rec["key"]] = rec
+        problem = _record_problem(rec)
+        if problem is not None:
+            raise _bad_record(path, number, problem)
+        records[rec["key"]] = (number, rec)
     return records
+
+
+def _record_problem(rec: Any) -> str | None:
+    """What is wrong with the shape of a record, or None."""
+    if not isinstance(rec, dict) or not isinstance(rec.get("key"), str):
+        return "a record is an object {\"key\": \"...\", \"trial\": {...}, \"result\": {...}}"
+    if not isinstance(rec.get("trial"), dict) or not isinstance(rec.get("result"), dict):
+        return f"the record '{rec['key']}' needs a trial and a result that are objects"
+    if key_of(rec["trial"]) != rec["key"]:
+        return f"the record '{rec['key']}' holds the trial '{key_of(rec['trial'])}'"
+    return None
+
+
+def _bad_record(path: Path, line: int, problem: str) -> DiagnosticError:
+    return CampaignError(Diagnostic(BAD_RECORD, problem, Span(str(path), line, 1),
+                                    f"delete {path} (or the line) to run those trials again"))
+
+
+def _check_records(out: Path, prepared: Sequence[Mapping[str, Any]],
+                   stored: Mapping[str, tuple[int, dict[str, Any]]]) -> None:
+    """A stored record counts for a trial only if it was made for that very trial (the same
+    condition, object, seed...): one made for another is refused, never counted."""
+    for trial in map(finite, prepared):  # as JSON gives it back: tuples are lists
+        line, rec = stored.get(trial["key"], (0, None))
+        if rec is not None and rec["trial"] != trial:
+            diff = sorted(k for k in {*trial, *rec["trial"]} if trial.get(k) != rec["trial"].get(k))
+            field = diff[0]
+            raise _bad_record(out / RESULTS, line, f"the record '{trial['key']}' was made for "
+                              f"another trial ({field} {rec['trial'].get(field)!r}, not "
+                              f"{trial.get(field)!r})")
 
 
 def _repair_tail(path: Path) -> None:
@@ -255,7 +300,9 @@ def run_campaign(
     prepared = _prepare(trials, seed)
     experiment = prepared[0].get("experiment") if prepared else None
     _check_meta(out, {"experiment": experiment, "seed": int(seed), **dict(meta or {})})
-    records = {k: r for k, r in read_results(out).items() if "error" not in r["result"]}
+    stored = _read_lines(out)
+    _check_records(out, prepared, stored)
+    records = {k: r for k, (_, r) in stored.items() if "error" not in r["result"]}
     todo = [t for t in prepared if t["key"] not in records]
     total, done = len(prepared), len(prepared) - len(todo)
     if progress is not None:
