@@ -397,6 +397,11 @@ EXPERIMENTS = {
 }
 
 
+# Trials per condition: the grasp experiment runs 40 conditions, so 1,000 is 40,000 trials,
+# about 40 MB of results.jsonl (whose reader's limit is 256 MiB); 10**20 once ran out of memory.
+MAX_TRIALS = 1000
+
+
 class _Progress:
     """A progress bar with the time left, on stderr (stdout stays for the summary)."""
 
@@ -418,7 +423,7 @@ class _Progress:
 
 @cli.command()
 @click.argument("name", type=click.Choice(sorted(EXPERIMENTS)))
-@click.option("--trials", type=click.IntRange(min=1),
+@click.option("--trials", type=click.IntRange(min=1, max=MAX_TRIALS),
               help="trials per condition (default: the paper's: 10 per object, controller and condition; "
                    "10 runs per strategy; 1 per robot)")
 @click.option("--seed", type=int, default=0, show_default=True)
@@ -438,8 +443,10 @@ def experiment(name: str, trials: int | None, seed: int, workers: int | None, ou
     from mpc.experiment.report import report
     from mpc.fileio import check_output_dir
 
-    out = Path(out_dir or f"out/experiment-{name}")
-    _check_outputs(lambda: check_output_dir(out))
+    if address is not None and backend != "ray":
+        raise click.UsageError("--address needs --backend ray")
+    out = Path(out_dir if out_dir is not None else f"out/experiment-{name}")
+    _check_outputs(lambda: check_output_dir(out_dir if out_dir is not None else out))
     kwargs: dict[str, Any] = {"seed": seed, "workers": workers, "backend": backend, "address": address,
                               "progress": _Progress(rep.text)}
     if trials is not None:
