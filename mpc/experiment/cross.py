@@ -62,7 +62,7 @@ def bundles(robot: str) -> list[tuple[str, dict[str, Any]]]:
 
 
 def _poses(world: World) -> dict[str, dict[str, list[float]]]:
-    return {n: pose_data(world.object_pose(n)) for n in world.objects}
+    return {n: pose_data(world.object_pose(n)) for n in [*world.objects, *world.obstacles]}
 
 
 def same_world(robot: str, seed: int) -> list[dict[str, Any]]:
@@ -81,10 +81,12 @@ def same_world(robot: str, seed: int) -> list[dict[str, Any]]:
                             hardware=hardware)
             exe.execute()
             where = "asm environment" if k == 0 else "continued from the previous step"
-            motion = object_motion(initial, _poses(world), list(world.objects))
+            final = _poses(world)
+            motion = object_motion(initial, final, list(world.objects))
             traces.append(build_trace(bundle, exe, seed=seed, scene=where, noise={},
                                       max_time=MAX_TIME, objects=motion, sim_time=world.time,
-                                      wall=time.perf_counter() - wall0))
+                                      wall=time.perf_counter() - wall0,
+                                      obstacles=object_motion(initial, final, list(world.obstacles))))
             if exe.outcome != "success":
                 break
     return traces

@@ -509,13 +509,13 @@ def run(bundle: dict[str, Any], *, seed: int = 0,
         execution = _setup(world, data, world_scene, levels, base, record=record, gui=gui,
                            max_time=max_time, injections=injections)
         names = _tracked(world, world_scene)
-        initial = _object_poses(world, names)
+        initial = _object_poses(world, [*names, *world.obstacles])
         if execution.recorder is not None:
             execution.recorder.capture()
         wall0 = time.perf_counter()
         execution.execute()
         wall = time.perf_counter() - wall0
-        final = _object_poses(world, names)
+        final = _object_poses(world, [*names, *world.obstacles])
         sim_time = world.time
     finally:
         world.close()
@@ -523,4 +523,4 @@ def run(bundle: dict[str, Any], *, seed: int = 0,
         execution.recorder.save()
     return traces.build(data, execution, seed=seed, scene=source, noise=levels, max_time=max_time,
                         objects=traces.object_motion(initial, final, names), sim_time=sim_time,
-                        wall=wall)
+                        wall=wall, obstacles=traces.object_motion(initial, final, world.obstacles))

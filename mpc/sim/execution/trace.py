@@ -4,7 +4,9 @@ A trace (`runner.run`'s result) holds, in ASM vocabulary so a task planner can r
 `outcome` (success / failure), `final_state`, `reason`, `visited` (ASM states in order),
 `transitions` ([{index, origin, destination, events, time}]), `states` (one entry per visit:
 entered, left, controller, implementation, status, the controller's notes), `injected`,
-`objects` ({name: {initial, final}} ground-truth poses), `sim_time_s`, `wall_time_s`, `seed`,
+`objects` ({name: {initial, final}} ground-truth poses of the objects and of the obstacles that
+have a mass), `obstacles` (the same for every obstacle, static ones included: a user checks that
+a wall was not moved), `sim_time_s`, `wall_time_s`, `seed`,
 `bundle_sha256`, `target`, `task`, `scene`, `noise`, `max_time_s`. Everything but `wall_time_s`
 is a function of bundle + scene + seed (floats rounded to 6 decimals).
 """
@@ -57,11 +59,13 @@ class Executed(Protocol):
 
 def build(bundle: Mapping[str, Any], execution: Executed, *, seed: int, scene: str,
           noise: Mapping[str, float], max_time: float,
-          objects: Mapping[str, Mapping[str, Any]], sim_time: float, wall: float) -> dict[str, Any]:
+          objects: Mapping[str, Mapping[str, Any]], sim_time: float, wall: float,
+          obstacles: Mapping[str, Mapping[str, Any]] | None = None) -> dict[str, Any]:
     """The trace of `execution` (the one trace builder: `runner.run` and experiments use it).
 
-    `objects` maps each tracked object to its `{initial, final}` poses (pose_data); `scene` says
-    where the world came from; `wall` is the wall time of the execution in seconds."""
+    `objects` maps each tracked object to its `{initial, final}` poses (pose_data), `obstacles`
+    each obstacle (static ones too); `scene` says where the world came from; `wall` is the wall
+    time of the execution in seconds."""
     return {
         "format": FORMAT, "version": VERSION,
         "task": bundle["asm"].get("name") or Path(bundle["source"]["file"]).stem,
@@ -74,6 +78,7 @@ def build(bundle: Mapping[str, Any], execution: Executed, *, seed: int, scene: s
         "states": execution.visits,
         "injected": execution.injected,
         "objects": {n: dict(poses) for n, poses in objects.items()},
+        "obstacles": {n: dict(poses) for n, poses in (obstacles or {}).items()},
         "sim_time_s": rounded(sim_time), "wall_time_s": round(wall, 3),
     }
 
@@ -120,6 +125,15 @@ def _state_line(visit: Mapping[str, Any], after: Mapping[str, Any] | None, width
     return line
 
 
+def _motion_lines(kind: str, bodies: Mapping[str, Any]) -> list[str]:
+    lines = []
+    for name, poses in bodies.items():
+        p0, p1 = poses["initial"]["position"], poses["final"]["position"]
+        moved = float(np.linalg.norm(np.subtract(p1, p0)))
+        lines.append(f"{kind} {name}: {_vec(p0)} -> {_vec(p1)}, moved {moved:.3f} m")
+    return lines
+
+
 def trace_text(trace: Mapping[str, Any], *, notes: bool = True) -> str:
     """A run for people: each state entered with its time and the events that moved the run
     on to it, the controllers' notes (when `notes`), the outcome and the objects' motion."""
@@ -140,8 +154,6 @@ def trace_text(trace: Mapping[str, Any], *, notes: bool = True) -> str:
     sim, wall = float(trace.get("sim_time_s") or 0.0), float(trace.get("wall_time_s") or 0.0)
     rtf = f" ({sim / wall:.1f}x real time)" if wall > 0 else ""
     lines.append(f"simulated {sim:.2f} s in {wall:.2f} s{rtf}")
-    for name, poses in (trace.get("objects") or {}).items():
-        p0, p1 = poses["initial"]["position"], poses["final"]["position"]
-        moved = float(np.linalg.norm(np.subtract(p1, p0)))
-        lines.append(f"object {name}: {_vec(p0)} -> {_vec(p1)}, moved {moved:.3f} m")
+    lines.extend(_motion_lines("object", trace.get("objects") or {}))
+    lines.extend(_motion_lines("obstacle", trace.get("obstacles") or {}))
     return "\n".join(lines) + "\n"
