@@ -51,7 +51,8 @@ controllers:
     requires: [arm, wrist_ft]
     defaults: {force_min: 6.0, force_max: 12.0, velocity: 0.05, down_velocity: 0.02,
                position_tolerance: 0.01, hand_shape: hook, max_press: 0.25, gain: 2.0,
-               accel: 0.5, debounce: 0.15, control_rate: 60,
+               accel: 0.5, debounce: 0.15, control_rate: 60, mode: guarded,
+               contact_stiffness: 1000.0,   # N/m: the three-finger hand's pad compliance (hand.contact_stiffness, default 1000 N/m)
                preshape_min_s: 0.3, preshape_max_s: 2.5, preshape_still_speed: 0.02}
   release:        # Sec. 4.4, Eq. 5
     implementation: release

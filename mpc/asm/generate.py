@@ -91,6 +91,7 @@ def embodiment_schema(schema: Json) -> None:
     _set_enum(schema, f"{d}/controller/properties/implementation", v.CONTROLLERS)
     _set_enum(schema, f"{d}/detector/properties/implementation", v.DETECTORS)
     _set_enum(schema, f"{d}/params_transport/properties/mode", v.MOVEMENTS)
+    _set_enum(schema, f"{d}/params_slide/properties/mode", v.MOVEMENTS)
     schema[d]["controller"]["allOf"] = _params_rules(schema, "defaults")
 
 
@@ -105,6 +106,7 @@ def bundle_schema(schema: Json) -> None:
     _set_enum(schema, f"{d}/state/properties/implementation", v.CONTROLLERS)
     _set_enum(schema, f"{d}/state/then/properties/primitive", v.PRIMITIVES)
     _set_enum(schema, f"{d}/params_transport/properties/mode", v.MOVEMENTS)
+    _set_enum(schema, f"{d}/params_slide/properties/mode", v.MOVEMENTS)
     _hand_shape_enums(schema)
     schema[d]["state"]["then"]["allOf"] = _params_rules(schema, "params")
 

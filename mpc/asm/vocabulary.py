@@ -46,7 +46,8 @@ PRIMITIVE_SPECS = (
     Primitive("grasp", (), ("movement", "hand_shape", "object", "velocity", "grip_force")),
     Primitive("release", (), ("hand_shape", "distance", "velocity", "force_threshold"),
               carries=True),
-    Primitive("slide", ("path",), ("hand_shape", "object", "velocity", "force_range"),
+    Primitive("slide", ("path",), ("movement", "fixed_axes", "hand_shape", "object", "velocity",
+                                   "force_range"),
               arm_motion=True),
 )
 PRIMITIVE = {p.name: p for p in PRIMITIVE_SPECS}

@@ -247,6 +247,7 @@ def slide(b: Build) -> dict[str, Any]:
     force_range = b.state.params.get("force_range") or (d["force_min"], d["force_max"])
     return {
         "target": _last_target(b),
+        "mode": b.get("movement", "mode"),  # the hand's orientation is held whatever the mode
         "force_min": force_range[0],
         "force_max": force_range[1],
         "velocity": b.get("velocity"),

@@ -17,7 +17,16 @@ class Slide(Controller):
     applied force constant").
 
     The target is where the object should end; the hand aims at it plus the hand's offset from
-    the planner's `object_pose_estimate` (none: the hand itself goes to the target)."""
+    the planner's `object_pose_estimate` (none: the hand itself goes to the target). `mode` is the
+    ASM's motion type (Sec. 3): `guarded` and `constrained` keep the hand on the straight line
+    from where the slide starts to the goal (the cross-track error is servoed out), `free` heads
+    for the goal from wherever the hand is. The hand's orientation is held in every mode (so a
+    `constrained` slide keeps its `fixed_axes`, and every other axis too).
+
+    In contact the vertical speed is bounded by the contact's stiffness `contact_stiffness`
+    (N/m): moving at v for one control tick dt changes the force by k v dt, so v <= (F_max -
+    F_min) / (4 k dt) keeps a tick's change within a quarter of Eq. 6's band (a stiff contact,
+    the Panda's fingers, otherwise jumps across the band each tick and lets the object slip)."""
 
     def start(self, ctx: Context) -> None:
         robot = ctx.robot
@@ -28,6 +37,13 @@ class Slide(Controller):
         estimate = (self.p("object_pose_estimate") or {}).get("position")
         offset = np.zeros(2) if estimate is None else pos[:2] - np.asarray(estimate, float)[:2]
         self.goal = target + offset
+        self.line_start = pos[:2].copy()
+        span = self.goal - self.line_start
+        self.line_dir = span / max(float(np.linalg.norm(span)), 1e-9)
+        self.mode = str(self.p("mode"))
+        band = float(self.p("force_max")) - float(self.p("force_min"))
+        self.contact_speed = min(float(self.p("down_velocity")),
+                                 band / (4.0 * float(self.p("contact_stiffness")) * self.control_dt))
         self.pressing = False
         self.outside_since: float | None = None
         self.ramp = Ramp(float(self.p("accel")), self.control_dt)
@@ -59,7 +75,8 @@ class Slide(Controller):
         """Task-frame velocity of Eq. 6."""
         force = 0.0 if wrench is None else float(np.linalg.norm(wrench[:3]))
         fmin, fmax = float(self.p("force_min")), float(self.p("force_max"))
-        down = float(self.p("down_velocity"))
+        # free space: come down at down_velocity; touching (any force): the stiffness-bound speed
+        down = float(self.p("down_velocity")) if force < 0.25 * fmin else self.contact_speed
         engage = 0.5 * (fmin + fmax)   # the first press goes to mid-range, then Eq. 6 holds it
         outside = force <= fmin or force >= fmax
         # while sliding, a force out of range for less than `debounce` is contact chatter (a rigid
@@ -75,9 +92,23 @@ class Slide(Controller):
         if not self.pressing:
             self.pressing = True
             self.note(ctx, f"pressing with {force:.1f} N, sliding towards {self.goal.round(3)}")
-        v = float(self.p("gain")) * error
-        n, vmax = float(np.linalg.norm(v)), float(self.p("velocity"))
-        v = v if n <= vmax else v * (vmax / n)
+        v = self._horizontal(error)
         # in range: "keeping the applied force constant" (Sec. 4.5), a gentle pull to mid-range
         vz = float(np.clip(down * (force - engage) / (0.5 * (fmax - fmin)), -down, down))
         return np.array([v[0], v[1], vz])
+
+    def _horizontal(self, error: np.ndarray) -> np.ndarray:
+        """The horizontal velocity towards the goal, at most `velocity`. `free`: along the error;
+        otherwise the line's cross-track error first, the rest of the speed along the line."""
+        gain, vmax = float(self.p("gain")), float(self.p("velocity"))
+        if self.mode == "free":
+            return _clipped(gain * error, vmax)
+        along = float(error @ self.line_dir)
+        back = _clipped(gain * (error - along * self.line_dir), vmax)  # onto the line
+        room = float(np.sqrt(max(vmax**2 - float(back @ back), 0.0)))
+        return back + float(np.clip(gain * along, -room, room)) * self.line_dir
+
+
+def _clipped(v: np.ndarray, vmax: float) -> np.ndarray:
+    n = float(np.linalg.norm(v))
+    return v if n <= vmax else v * (vmax / n)
