@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import math
 import shutil
 from pathlib import Path
@@ -85,7 +86,7 @@ def every_primitive() -> list[dict[str, Any]]:
 
 
 def test_embodiments_are_shipped() -> None:
-    assert list_embodiments() == ["melfa", "panda", "uji"]
+    assert list_embodiments() == sorted(p.stem for p in data_dir("embodiments").glob("*.yaml"))
     for name in list_embodiments():
         embodiment, diags = load_embodiment(name)
         assert embodiment is not None, diags
@@ -129,12 +130,13 @@ def test_explain_unknown_target_raises() -> None:
 
 def test_targets_table() -> None:
     rows = targets()
-    assert [r["name"] for r in rows] == ["melfa", "panda", "uji"]
-    assert "slide" not in rows[0]["maps"]
+    assert [r["name"] for r in rows] == list_embodiments()
+    by_name = {r["name"]: r for r in rows}
+    assert "slide" not in by_name["melfa"]["maps"] and "slide" in by_name["uji"]["maps"]
     assert "melfa" in targets_text(rows)
 
 
-@pytest.mark.parametrize(("target", "table"), [("uji", TABLE_3), ("panda", PANDA)])
+@pytest.mark.parametrize(("target", "table"), [("uji", TABLE_3), ("panda", PANDA), ("iiwa", PANDA)])
 def test_every_primitive_maps(target: str, table: dict[str, str]) -> None:
     bun, diags = compile_asm(make_asm(every_primitive()), target)
     assert bun is not None, diags
@@ -367,7 +369,7 @@ def test_description_cross_references() -> None:
     broken["primitives"]["grasp"]["controller"] = "gripper"
     broken["hand"]["fallbacks"]["hook"] = "spherical"
     _, diags = parse_embodiment(yaml.safe_dump(broken).encode(), "m.yaml")
-    assert codes(diags) == ["MPC307", "MPC307"]
+    assert codes(diags) == ["MPC309", "MPC309"]  # embodiment-reference
     text = " ".join(d.message for d in diags)
     assert "'gripper'" in text and "'spherical'" in text
 
@@ -379,7 +381,7 @@ def test_finger_cross_references() -> None:
     broken["hand"]["spread"]["joint"] = "wrist_joint"
     broken["hand"]["opposition"][0]["sides"][0] = ["F4"]
     _, diags = parse_embodiment(yaml.safe_dump(broken).encode(), "u.yaml")
-    assert codes(diags) == ["MPC307"] * 4
+    assert codes(diags) == ["MPC309"] * 4  # embodiment-reference
     text = " ".join(d.message for d in diags)
     for name in ("finger9_proximal_joint", "finger2_knuckle", "wrist_joint", "'F4'"):
         assert name in text
@@ -388,9 +390,43 @@ def test_finger_cross_references() -> None:
     assert codes(diags) == ["MPC307"] and "'fingers' is a required property" in diags[0].message
 
 
+def test_unknown_keys_are_errors_with_a_hint() -> None:
+    raw = (data_dir("embodiments") / "panda.yaml").read_bytes()
+    bad = raw.replace(b"pad_friction: 1.5", b"pad_fricton: 1.5", 1)
+    bad = bad.replace(b"joint_encoders: {}", b"joint_encoders: {rate: 100}", 1)
+    embodiment, diags = parse_embodiment(bad, "panda.yaml")
+    assert embodiment is None and codes(diags) == ["MPC307", "MPC307"]
+    by_key = {d.message.split("'")[1]: d for d in diags}
+    typo = by_key["pad_fricton"]
+    assert typo.hint == "did you mean 'pad_friction'?"
+    assert bad.decode().splitlines()[typo.span.line - 1][typo.span.col - 1:].startswith("pad_fricton")
+    assert by_key["rate"].hint == "sensors/joint_encoders takes no keys"
+
+
+def test_every_object_in_the_embodiment_schema_is_closed() -> None:
+    schema = json.loads((data_dir("schemas") / "embodiment.schema.json").read_text())
+    open_ = {"controller/properties/defaults", "primitive/oneOf/1/properties/defaults",
+             "detector/properties/params"}  # checked per implementation (params_NAME) or open
+
+    def walk(node: Any, path: str) -> list[str]:
+        found = []
+        if isinstance(node, dict):
+            if node.get("type") == "object" and "additionalProperties" not in node:
+                found.append(path)
+            for k, v in node.items():
+                found += walk(v, f"{path}/{k}".lstrip("/"))
+        elif isinstance(node, list):
+            for k, v in enumerate(node):
+                found += walk(v, f"{path}/{k}")
+        return found
+
+    assert {p.removeprefix("$defs/") for p in walk(schema, "")} <= open_
+
+
 def test_not_yaml() -> None:
     _, diags = parse_embodiment(b"name: [unclosed", "x.yaml")
-    assert codes(diags) == ["MPC004"]
+    assert codes(diags) == ["MPC004"]  # the strict loader's yaml-syntax, as for every YAML file
+    assert diags[0].span.file == "x.yaml" and diags[0].span.has_position  # where the parser stopped
 
 
 # --- hooks, portability, determinism -----------------------------------------------------------

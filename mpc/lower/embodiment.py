@@ -12,7 +12,17 @@ from typing import Any
 
 from mpc import schema
 from mpc.asm import vocabulary
-from mpc.diagnostics import BAD_EMBODIMENT, UNKNOWN_TARGET, Diagnostic, DiagnosticError, Span, did_you_mean
+from mpc.diagnostics import (
+    BAD_EMBODIMENT,
+    EMBODIMENT_REFERENCE,
+    NO_FILE,
+    UNKNOWN_TARGET,
+    Code,
+    Diagnostic,
+    DiagnosticError,
+    Span,
+    did_you_mean,
+)
 from mpc.resources import data_dir
 from mpc.strictload import MAX_DESCRIPTION_BYTES, SpanTable, load_yaml, read_bounded, too_large
 
@@ -22,12 +32,8 @@ BASE_CAPABILITIES = vocabulary.BASE_CAPABILITIES
 DEFAULT_SHAPES = vocabulary.HAND_KINDS
 
 
-class EmbodimentError(Exception):
+class EmbodimentError(DiagnosticError):
     """An embodiment that cannot be loaded; `diagnostics` says why."""
-
-    def __init__(self, diagnostics: list[Diagnostic]) -> None:
-        super().__init__("; ".join(d.message for d in diagnostics))
-        self.diagnostics = diagnostics
 
 
 @dataclass(frozen=True)
@@ -103,7 +109,7 @@ def load_embodiment(
     target: str, span: Span | None = None
 ) -> tuple[Embodiment | None, list[Diagnostic]]:
     """Load and validate the embodiment `target` (a shipped name or a path to a .yaml file)."""
-    where = span or Span("<target>")
+    where = span or NO_FILE
     path, shown = _locate(target)
     if path is None:
         return None, [_unknown(target, where)]
@@ -137,7 +143,8 @@ def description(target: str) -> dict[str, Any]:
 
 
 def parse_embodiment(raw: bytes, file: str) -> tuple[Embodiment | None, list[Diagnostic]]:
-    """Validate description bytes: YAML, then the schema, then cross references."""
+    """Validate description bytes: strict YAML (mpc.strictload), then the schema, then cross
+    references; each problem at the key it concerns."""
     try:
         if len(raw) > MAX_DESCRIPTION_BYTES:
             raise too_large(file, len(raw), MAX_DESCRIPTION_BYTES, "embodiment description")
@@ -145,7 +152,7 @@ def parse_embodiment(raw: bytes, file: str) -> tuple[Embodiment | None, list[Dia
     except DiagnosticError as err:
         return None, list(err.diagnostics)
     data = loaded.data
-    diags = [_at(loaded.spans, path, msg) for path, msg in _problems(data)]
+    diags = [_at(loaded.spans, path, code, msg, hint) for path, code, msg, hint in _problems(data)]
     if diags:
         return None, diags
     return Embodiment(data["name"], file, data, hashlib.sha256(raw).hexdigest()), []
@@ -166,12 +173,30 @@ def _unknown(target: str, span: Span) -> Diagnostic:
     return Diagnostic(UNKNOWN_TARGET, f"no embodiment '{target}'", span, hint)
 
 
-def _problems(data: Any) -> Iterator[tuple[tuple[Any, ...], str]]:
+Problem = tuple[tuple[Any, ...], Code, str, str | None]  # (path, code, message, hint or None)
+
+
+def _problems(data: Any) -> Iterator[Problem]:
     errors = sorted(schema.validator("embodiment").iter_errors(data), key=lambda e: list(e.path))
     for error in errors:
-        yield tuple(error.absolute_path), error.message
+        if error.validator == "additionalProperties" and "properties" in error.schema:
+            yield from _unknown_keys(error)
+        else:
+            yield tuple(error.absolute_path), BAD_EMBODIMENT, error.message, None
     if not errors:
-        yield from _references(data)
+        for path, message in _references(data):
+            yield path, EMBODIMENT_REFERENCE, message, None
+
+
+def _unknown_keys(error: Any) -> Iterator[Problem]:
+    """A key the schema does not know (a typo such as `pad_fricton`), at the key, with the
+    closest known key or the list of known keys."""
+    known = sorted(error.schema["properties"])
+    where = "/".join(str(p) for p in error.absolute_path) or "the top level"
+    for key in sorted(set(error.instance) - set(known)):
+        listed = f"the keys of {where} are {', '.join(known)}" if known else f"{where} takes no keys"
+        hint = did_you_mean(str(key), known) or listed
+        yield (*error.absolute_path, key), BAD_EMBODIMENT, f"unknown key '{key}' in {where}", hint
 
 
 def _references(data: Mapping[str, Any]) -> Iterator[tuple[tuple[Any, ...], str]]:
@@ -220,7 +245,8 @@ def _finger_references(hand: Mapping[str, Any],
                         f"opposition names the finger '{name}', which is not in hand.fingers")
 
 
-def _at(spans: SpanTable, path: tuple[Any, ...], message: str) -> Diagnostic:
+def _at(spans: SpanTable, path: tuple[Any, ...], code: Code, message: str,
+        hint: str | None) -> Diagnostic:
     where = "/".join(str(p) for p in path) or "the document"
-    return Diagnostic(BAD_EMBODIMENT, f"invalid embodiment description at {where}: {message}",
-                      spans.at(path), "see schemas/embodiment.schema.json and docs/DESIGN.md")
+    return Diagnostic(code, f"invalid embodiment description at {where}: {message}", spans.at(path),
+                      hint or "see schemas/embodiment.schema.json and docs/DESIGN.md")

@@ -43,7 +43,19 @@ import numpy as np
 
 from mpc import schema
 from mpc.asm.defaults import environment_or_default
-from mpc.strictload import MAX_DESCRIPTION_BYTES, load_yaml, read_bounded
+from mpc.diagnostics import (
+    BAD_RUN_OPTION,
+    NO_FILE,
+    SCENE_DUPLICATE,
+    SCENE_IS_TASK,
+    SCENE_SCHEMA,
+    UNKNOWN_MESH,
+    Code,
+    Diagnostic,
+    DiagnosticError,
+    Span,
+)
+from mpc.strictload import MAX_DESCRIPTION_BYTES, SpanTable, load_yaml, read_bounded
 
 MESH_ALIASES = {
     "mug": "objects/mug.urdf",
@@ -58,8 +70,28 @@ DEFAULT_CAMERA: dict[str, Any] = {"distance": 1.2, "yaw": 140.0, "pitch": -30.0,
 MAX_BYTES = MAX_DESCRIPTION_BYTES  # the limit and its reason: mpc/strictload.py
 
 
-class SceneError(ValueError):
-    """A scene that cannot be used; the message says what is wrong and where."""
+class SceneError(DiagnosticError):
+    """A scene that cannot be used; its diagnostics say what is wrong and where."""
+
+
+class _Where:
+    """Spans in a scene: key paths to line and column when it came from a file, else none (the
+    message then names where the scene came from, e.g. "asm environment")."""
+
+    def __init__(self, name: str, spans: SpanTable | None = None) -> None:
+        self.name, self.spans, self.is_file = name, spans, spans is not None
+
+    def span(self, path: tuple[Any, ...] = ()) -> Span:
+        return self.spans.at(path) if self.spans is not None else NO_FILE
+
+    def diagnostic(self, code: Code, message: str, path: tuple[Any, ...] = (),
+                   hint: str | None = None) -> Diagnostic:
+        text = message if self.is_file else f"{self.name}: {message}"
+        return Diagnostic(code, text, self.span(path), hint)
+
+    def error(self, code: Code, message: str, path: tuple[Any, ...] = (),
+              hint: str | None = None) -> SceneError:
+        return SceneError(self.diagnostic(code, message, path, hint))
 
 
 def _data_path() -> Path:
@@ -75,11 +107,12 @@ def mesh_path(mesh: str) -> str:
     if match:
         name = f"random_urdfs/{match.group(1)}/{match.group(1)}.urdf"
     if ".." in Path(name).parts or Path(name).is_absolute():
-        raise SceneError(f"mesh {mesh!r}: give a path inside pybullet_data")
+        raise SceneError.of(UNKNOWN_MESH, f"mesh {mesh!r}: give a path inside pybullet_data")
     path = _data_path() / name
     if path.suffix != ".urdf" or not path.is_file():
-        raise SceneError(f"mesh {mesh!r}: no URDF {name!r} in pybullet_data (aliases: "
-                         f"{', '.join(MESH_ALIASES)}, random_urdfs/000 .. random_urdfs/999)")
+        raise SceneError.of(UNKNOWN_MESH, f"mesh {mesh!r}: no URDF {name!r} in pybullet_data",
+                            hint=f"the aliases are {', '.join(MESH_ALIASES)}, "
+                                 "random_urdfs/000 .. random_urdfs/999")
     return str(path)
 
 
@@ -88,48 +121,57 @@ def _validator() -> Any:
     return schema.validator("scene")
 
 
-def validate(data: Any, name: str = "<scene>") -> dict[str, Any]:
-    """The scene mapping if `data` is a valid scene; SceneError listing every problem."""
+def validate(data: Any, name: str = "<scene>", *, where: _Where | None = None) -> dict[str, Any]:
+    """The scene mapping if `data` is a valid scene; SceneError with a diagnostic per problem."""
+    where = where or _Where(name)
     if data is None:
         data = {}
     if not isinstance(data, Mapping):
-        raise SceneError(f"{name}: a scene is a mapping (surface, objects, obstacles, camera, "
-                         f"noise), not a {type(data).__name__}")
+        raise where.error(SCENE_SCHEMA, "a scene is a mapping (surface, objects, obstacles, camera, "
+                          f"noise), not a {type(data).__name__}")
     if "statemachine" in data:
-        raise SceneError(f"{name}: this is a task (ASM) file, not a scene; its environment is "
-                         "used anyway when you run the task without --scene")
+        raise where.error(SCENE_IS_TASK, "this is a task (ASM) file, not a scene",
+                          hint="run the task without --scene: its environment is used")
     errors = sorted(_validator().iter_errors(data), key=lambda e: [str(p) for p in e.path])
     if errors:
-        lines = [f"{name}: {'/'.join(str(p) for p in e.absolute_path) or 'top level'}: "
-                 f"{e.message}" for e in errors[:10]]
-        more = f"\n... and {len(errors) - 10} more" if len(errors) > 10 else ""
-        raise SceneError("\n".join(lines) + more + "\n(see schemas/scene.schema.json)")
-    names = [o["name"] for o in [*data.get("objects", []), *data.get("obstacles", [])]]
-    duplicates = sorted({n for n in names if names.count(n) > 1})
-    if duplicates:
-        raise SceneError(f"{name}: the name {duplicates[0]!r} is used twice; objects and "
-                         "obstacles need distinct names")
+        raise SceneError([where.diagnostic(
+            SCENE_SCHEMA, f"{'/'.join(str(p) for p in e.absolute_path) or 'top level'}: {e.message}",
+            tuple(e.absolute_path), "see schemas/scene.schema.json") for e in errors])
+    items = [(("objects", i), o) for i, o in enumerate(data.get("objects", []))]
+    items += [(("obstacles", i), o) for i, o in enumerate(data.get("obstacles", []))]
+    seen: set[str] = set()
+    for path, item in items:
+        if item["name"] in seen:
+            raise where.error(SCENE_DUPLICATE, f"the name {item['name']!r} is used twice",
+                              (*path, "name"), "objects and obstacles need distinct names")
+        seen.add(item["name"])
     out = dict(data)
-    try:
-        out["objects"] = [_resolve_mesh(o) for o in data.get("objects", [])]
-        out["obstacles"] = [_resolve_mesh(o) for o in data.get("obstacles", [])]
-    except SceneError as err:
-        raise SceneError(f"{name}: {err}") from None
+    out["objects"] = [_resolve_mesh(o, ("objects", i), where)
+                      for i, o in enumerate(data.get("objects", []))]
+    out["obstacles"] = [_resolve_mesh(o, ("obstacles", i), where)
+                        for i, o in enumerate(data.get("obstacles", []))]
     return out
 
 
-def _resolve_mesh(spec: Mapping[str, Any]) -> dict[str, Any]:
+def _resolve_mesh(spec: Mapping[str, Any], path: tuple[Any, ...], where: _Where) -> dict[str, Any]:
     out = dict(spec)
     if out.get("shape") == "mesh":
-        out["mesh"] = mesh_path(str(out["mesh"]))
+        try:
+            out["mesh"] = mesh_path(str(out["mesh"]))
+        except SceneError as err:
+            d = err.diagnostics[0]
+            raise where.error(d.code, f"{'/'.join(map(str, path))}/mesh: {d.message}",
+                              (*path, "mesh"), d.hint) from None
     return out
 
 
 def load(path: str | Path) -> dict[str, Any]:
     """Read and validate a scene file. What cannot be read (too large, not UTF-8, not strict
-    YAML: mpc.strictload) raises DiagnosticError; what is not a valid scene, SceneError."""
-    raw = read_bounded(path, MAX_BYTES, "scene file")
-    return validate(load_yaml(raw, str(path)).data, Path(path).name)
+    YAML: mpc.strictload) raises its DiagnosticError; what is not a valid scene, SceneError with
+    the span of the key it concerns."""
+    file = str(path)
+    loaded = load_yaml(read_bounded(file, MAX_BYTES, "scene file"), file)
+    return validate(loaded.data, file, where=_Where(file, loaded.spans))
 
 
 def resolve(asm_data: Mapping[str, Any],
@@ -153,13 +195,14 @@ def noise_of(scene: Mapping[str, Any], override: Mapping[str, Any] | float | Non
     if override is None:
         return levels
     if not isinstance(override, Mapping):
-        raise SceneError(f"noise must be a mapping of {', '.join(NOISE_KEYS)}")
+        raise SceneError.of(BAD_RUN_OPTION, f"noise must be a mapping of {', '.join(NOISE_KEYS)}")
     unknown = sorted(set(override) - set(NOISE_KEYS))
     if unknown:
-        raise SceneError(f"unknown noise {unknown[0]!r}; the noise keys are {', '.join(NOISE_KEYS)}")
+        raise SceneError.of(BAD_RUN_OPTION, f"unknown noise {unknown[0]!r}",
+                            hint=f"the noise keys are {', '.join(NOISE_KEYS)}")
     for key, value in override.items():
         if not isinstance(value, int | float) or value < 0:
-            raise SceneError(f"noise {key} must be a number >= 0, not {value!r}")
+            raise SceneError.of(BAD_RUN_OPTION, f"noise {key} must be a number >= 0, not {value!r}")
         levels[key] = float(value)
     return levels
 
