@@ -9,7 +9,7 @@ import pytest
 import yaml
 
 from mpc.asm.read import read_bytes
-from mpc.lower import compile_asm
+from mpc.lower import compile_asm, list_embodiments, load_embodiment
 from mpc.sim.execution.runner import run
 
 START = (0.2, 0.6, 0.015)
@@ -59,11 +59,21 @@ def compiled(direction: tuple[float, float], target: str, movement: str | None) 
     return bundle
 
 
+def sliders() -> list[str]:
+    """Every embodiment that maps the slide primitive."""
+    out = []
+    for name in list_embodiments():
+        embodiment, _ = load_embodiment(name)
+        if embodiment is not None and "slide" in embodiment.mapped_primitives:
+            out.append(name)
+    return out
+
+
 DIRECTIONS = {"+x": (1.0, 0.0), "-x": (-1.0, 0.0), "+y": (0.0, 1.0), "-y": (0.0, -1.0)}
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("target", ["uji", "panda"])
+@pytest.mark.parametrize("target", sliders())
 @pytest.mark.parametrize("name", list(DIRECTIONS))
 def test_slide_reaches_its_target_in_every_direction(target: str, name: str) -> None:
     direction = DIRECTIONS[name]
@@ -84,9 +94,9 @@ def test_slide_takes_the_motion_type(movement: str) -> None:
         data["statemachine"]["states"][1]["fixed_axes"] = ["x", "y"]
         asm, diags = load_data(data, "slide.yaml")
         assert asm is not None, diags
-        bundle, diags = compile_asm(asm, "uji")
+        bundle, diags = compile_asm(asm, sliders()[0])
     else:
-        bundle = compiled((1.0, 0.0), "uji", movement)
+        bundle = compiled((1.0, 0.0), sliders()[0], movement)
     assert bundle is not None
     slide = next(s for s in bundle["fsm"]["states"] if s["primitive"] == "slide")
     assert slide["params"]["mode"] == movement
