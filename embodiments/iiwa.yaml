@@ -94,6 +94,7 @@ events:
       - {implementation: joint_limits, requires: [joint_encoders], params: {margin: 0.05}}
 hand:
   kind: parallel
+  closing_axis: [1, 0, 0]   # tool frame: the fingers close along tool x (tests/sim/test_side_grasp.py checks the pads)
   fallbacks: {pinch_grasp_preshape: parallel_preshape, pinch_grasp: parallel,
               cylindrical_preshape: parallel_preshape, cylindrical: parallel,
               spherical_preshape: parallel_preshape, spherical: parallel,

@@ -108,6 +108,8 @@ UNMAPPED_EVENT = _code("MPC308", "unmapped-event", E, "the target has no detecto
 # Embodiment descriptions (MPC306, MPC307 above, MPC309; reading them: MPC0xx)
 EMBODIMENT_REFERENCE = _code("MPC309", "embodiment-reference", E,
                              "the description names a controller or hand shape it lacks")
+UNREACHABLE_APPROACH = _code("MPC310", "unreachable-approach", W,
+                             "an object's approach pose the arm cannot reach")
 # Outputs (MPC4xx): checked before any work is done
 OUTPUT_EMPTY = _code("MPC401", "empty-output-path", E, "an output path that is empty")
 OUTPUT_IS_DIRECTORY = _code("MPC402", "output-is-directory", E, "an output file path that is a directory")

@@ -46,6 +46,7 @@ class StateContext:
     spans: SpanTable
     entry: tuple[float, float, float] | None = None  # tool position on entry, when known
     held: str | None = None  # the object a grasp before this state took, when known
+    kinematic: bool = False  # the ASM describes objects: approach poses are checked by kinematics
 
 
 @dataclass
@@ -101,6 +102,7 @@ class Factory:
             self.embodiment, state, obj, ctx.environment, ctx.spans,
             {**controller["defaults"], **(entry.get("defaults") or {})},
             entry.get("stand_off") or {}, ctx.entry, self._hook("hand_shape", state, obj),
+            kinematic=ctx.kinematic,
         )
         out.params = concrete.build(controller["implementation"], build)
         out.diagnostics += build.diagnostics

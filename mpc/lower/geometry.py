@@ -97,3 +97,77 @@ def outside(position: Sequence[float], low: Sequence[float], high: Sequence[floa
 
 def vec(values: Sequence[float]) -> list[float]:
     return _round([float(v) for v in values])
+
+
+# --- the grasp frame: the hand's roll about the approach axis (docs/DESIGN.md, Frames) ---------
+
+TOP_APPROACH = 0.7  # |approach z| at or above this: a grasp from above (within about 45 degrees)
+TIE = 1e-3  # m: horizontal extents closer than this are equal (a square box, a cylinder)
+
+
+def _unit(v: Sequence[float]) -> Vec:
+    n = math.sqrt(sum(c * c for c in v))
+    return (v[0] / n, v[1] / n, v[2] / n)
+
+
+def _frame_quat(approach: Vec, closing: Vec, axis: Vec) -> list[float]:
+    """The tool orientation whose z axis is `approach` and whose tool-frame `axis` (the hand's
+    closing axis, in the tool's xy plane) lies along the task-frame `closing` direction."""
+    side = _cross(approach, closing)  # the task direction of the tool axis z x `axis`
+    tool_side = _cross((0.0, 0.0, 1.0), axis)
+    cols = []
+    for e in ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0)):  # R e = sum of images
+        a, b, c = _dot(e, axis), _dot(e, tool_side), e[2]
+        cols.append(tuple(a * closing[i] + b * side[i] + c * approach[i] for i in range(3)))
+    return _round(_matrix_quat((cols[0], cols[1], cols[2])))  # type: ignore[arg-type]
+
+
+def _closing_of(quat: Sequence[float], axis: Vec) -> Vec:
+    """The task-frame direction of the tool-frame `axis` for the orientation `quat`."""
+    x, y, z, w = quat
+    rot = ((1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)),
+           (2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)),
+           (2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)))
+    return (_dot(rot[0], axis), _dot(rot[1], axis), _dot(rot[2], axis))
+
+
+def grasp_orientations(approach: Sequence[float], yaw_deg: float,
+                       extents: tuple[float, float] | None,
+                       closing_axis: Sequence[float]) -> list[list[float]]:
+    """The tool orientations for approaching an object along `approach`, best first.
+
+    The roll about the approach axis puts the hand's closing axis (`closing_axis`, tool frame)
+    along the direction the object is to be grasped across:
+    - from above (|approach z| >= TOP_APPROACH): across the narrower of the object's horizontal
+      extents (`extents`: along its yaw axis and across it; None or equal: today's roll, the
+      tool x axis along the object's yaw axis, the one candidate);
+    - from the side or tilted: horizontally, across the approach (z x approach): a jaw below the
+      object would meet the surface it stands on.
+    The closing direction and its opposite give the same grasp with the wrist turned half a
+    turn: both are returned and the caller keeps the one nearer the arm's home posture."""
+    a = _norm(approach)
+    axis = _unit(closing_axis)
+    if abs(a[2]) >= TOP_APPROACH:
+        current = approach_quat(a, yaw_deg)
+        if extents is None or abs(extents[0] - extents[1]) <= TIE:
+            return [current]
+        along_yaw = _yaw_axis(yaw_deg)
+        across_yaw = _cross((0.0, 0.0, 1.0), along_yaw)
+        narrow = along_yaw if extents[0] < extents[1] else across_yaw
+        wanted = tuple(n - _dot(narrow, a) * c for n, c in zip(narrow, a, strict=True))
+        if abs(_dot(_unit(wanted), _closing_of(current, axis))) > 0.5:
+            return [current]  # today's roll already closes across the narrower extent
+        closing = _unit(wanted)
+    else:
+        closing = _unit(_cross((0.0, 0.0, 1.0), a))
+    flipped = (-closing[0], -closing[1], -closing[2])
+    return [_frame_quat(a, closing, axis), _frame_quat(a, flipped, axis)]
+
+
+def horizontal_extents(shape: str, size: Sequence[float]) -> tuple[float, float] | None:
+    """An object's extents along its yaw axis and across it (None when unknown: meshes)."""
+    if shape == "box" and len(size) >= 2:
+        return float(size[0]), float(size[1])
+    if shape in ("cylinder", "sphere") and size:
+        return 2.0 * float(size[0]), 2.0 * float(size[0])
+    return None

@@ -14,6 +14,7 @@ from mpc.diagnostics import (
     NO_FALLBACK,
     OUT_OF_WORKSPACE,
     UNMAPPED_PRIMITIVE,
+    UNREACHABLE_APPROACH,
     Diagnostic,
     Span,
 )
@@ -37,6 +38,7 @@ class Build:
     stand_off: Mapping[str, float]
     entry: tuple[float, float, float] | None
     hand_shape_hint: str | None = None
+    kinematic: bool = False  # the ASM describes its objects: check and choose approach poses (reach)
     diagnostics: list[Diagnostic] = field(default_factory=list)
     path: tuple[Waypoint, ...] = field(init=False)
 
@@ -128,8 +130,34 @@ def _stand_off_waypoint(b: Build) -> list[dict[str, Any]]:
         distance = b.stand_off.get(movement, 0.12)
     position = geometry.stand_off(obj.position, obj.approach, float(distance))
     _check_workspace(b, position, b.state.span)
-    return [{"position": position, "orientation": geometry.approach_quat(obj.approach,
-                                                                         obj.orientation[2])}]
+    return [{"position": position, "orientation": _approach_orientation(b, obj, position)}]
+
+
+def _approach_orientation(b: Build, obj: EnvObject, position: list[float]) -> list[float]:
+    """The tool orientation for approaching `obj` (geometry.grasp_orientations: the roll about
+    the approach axis), the wrist's half turn chosen at the grasp pose itself so that every
+    stand-off of the object agrees; MPC310 when the arm cannot reach the pose."""
+    axis = b.embodiment.data["hand"].get("closing_axis") or (0.0, 1.0, 0.0)
+    extents = geometry.horizontal_extents(obj.shape, obj.data.get("size") or ())
+    candidates = geometry.grasp_orientations(obj.approach, obj.orientation[2], extents, axis)
+    if not b.kinematic:
+        return candidates[0]
+    from mpc.lower import reach  # loads the robot model (PyBullet DIRECT), once per description
+
+    grasp_pose = geometry.vec(obj.position)
+    quat = reach.comfortable(b.embodiment, grasp_pose, candidates)
+    for where, pose in (("stand-off", position), ("grasp", grasp_pose)):
+        if not reach.reachable(b.embodiment, pose, quat):
+            at = ", ".join(f"{v:g}" for v in pose)
+            b.diagnostics.append(Diagnostic(
+                UNREACHABLE_APPROACH,
+                f"{b.embodiment.name} cannot reach the {where} pose of {b.where} at ({at}) with "
+                f"the tool along the approach ({', '.join(f'{v:g}' for v in obj.approach)}) of "
+                f"'{obj.name}'", b.state.span,
+                "move the object nearer the robot, or give it an approach the arm can take "
+                "(e.g. 0 0 -1 from above)"))
+            break
+    return quat
 
 
 def _place_down_waypoint(b: Build) -> list[dict[str, Any]]:

@@ -32,9 +32,11 @@ def translate(asm: Asm, factory: Factory) -> tuple[dict[str, Any], list[Diagnost
     entries = entry_positions(asm)
     environment = environment_of(asm)
     held = held_objects(asm, environment)
+    kinematic = bool((asm.data.get("environment") or {}).get("objects"))
     states = []
     for state in asm.states:
-        ctx = StateContext(environment, asm.spans, entries.get(state.name), held.get(state.name))
+        ctx = StateContext(environment, asm.spans, entries.get(state.name), held.get(state.name),
+                           kinematic)
         mapped = factory.map_state(state, ctx)
         diags += mapped.diagnostics
         states.append(_fsm_state(state, mapped))

@@ -26,6 +26,7 @@ from mpc.sim.world.world import World, _quiet_stdout, pb, pybullet_data, quat_fr
 __all__ = ["Robot", "quat_multiply", "quat_to_matrix", "resolve_urdf", "rotation_error"]
 
 Pose = tuple[np.ndarray, np.ndarray]
+IK_SEEDS = 12  # fixed postures IK retries from when the current one and home find no solution
 _PACKAGE_RE = re.compile(r"package://([^/\"']+)/")
 
 
@@ -111,6 +112,7 @@ class Robot:
             slice(int(cols[0]), int(cols[0]) + len(cols)) if contiguous else cols)
         self._vel_limits = self.max_joint_velocity.tolist()
         self._eye6 = np.eye(6)
+        self._ik_seeds: list[np.ndarray] | None = None
         self._zeros_all = [0.0] * len(self.movable)
         self._jac = np.zeros((6, len(self.movable)))
         self._inv_vel = 1.0 / self.max_joint_velocity
@@ -360,19 +362,33 @@ class Robot:
         """Arm joint positions putting the tool at the pose, or None if unreachable.
 
         Damped least squares on the numpy kinematic model, seeded from `seed` (default: the
-        current joints), retried from home; the solution closest to the seed wins."""
+        current joints), retried from home, half-way between, and then from IK_SEEDS fixed
+        postures spread over the joint ranges (the same ones every run: deterministic); the
+        solution closest to the seed wins. Local DLS from home alone misses poses that need
+        the wrist turned far from it (a side approach on the Melfa)."""
         rot = None if orientation is None else quat_to_matrix(orientation)
         lo, hi = self.lower[self._arm_dof], self.upper[self._arm_dof]
         start = self.joint_positions() if seed is None else np.asarray(seed, float)
         best: np.ndarray | None = None
-        for s0 in (start, self.home, 0.5 * (start + self.home)):
+        seeds = (start, self.home, 0.5 * (start + self.home), *self._spread_seeds(lo, hi))
+        for k, s0 in enumerate(seeds):
+            if k >= 3 and best is not None:
+                break  # the fixed postures only when neither start nor home found one
             q, err = self.chain.ik(position, rot, s0, lo, hi)
             if err <= tolerance and (
                     best is None or np.linalg.norm(q - start) < np.linalg.norm(best - start)):
                 best = q
-            if best is not None and s0 is start:
+            if best is not None and k == 0:
                 break
         return best
+
+    def _spread_seeds(self, lo: np.ndarray, hi: np.ndarray) -> list[np.ndarray]:
+        """IK_SEEDS postures from a fixed-seed RNG over the (finite part of the) joint ranges."""
+        if self._ik_seeds is None:
+            rng = np.random.default_rng(0)
+            low, high = np.maximum(lo, -np.pi), np.minimum(hi, np.pi)
+            self._ik_seeds = [rng.uniform(low, high) for _ in range(IK_SEEDS)]
+        return self._ik_seeds
 
     # -- sensors ---------------------------------------------------------------------------
     @property

@@ -1,0 +1,78 @@
+"""Lowering: the kinematic check of approach poses (MPC310) and the wrist's comfortable roll.
+
+The factory asks, for an object's grasp and stand-off poses, whether the arm can put its tool
+there and which of two rolls about the approach axis (the same grasp, the wrist half a turn
+apart) is nearer the arm's home posture. Answering needs the robot's kinematics, so a probe
+loads the embodiment's model in its own PyBullet DIRECT client, once per description and
+process (about 0.1 s), and only for ASMs that describe objects; solutions are cached per pose.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from functools import lru_cache
+from pathlib import Path
+
+from mpc.lower.embodiment import Embodiment
+from mpc.resources import data_dir
+
+
+class Probe:
+    """One embodiment's arm in a world of its own (no table, no objects)."""
+
+    def __init__(self, embodiment: Embodiment) -> None:
+        import numpy as np
+
+        from mpc.sim.robot.robot import Robot
+        from mpc.sim.world.world import World
+
+        self._np = np
+        self.world = World({}, seed=0)
+        shipped = embodiment.file == f"embodiments/{embodiment.name}.yaml"
+        base = data_dir("embodiments") if shipped else Path(embodiment.file).parent
+        self.robot = Robot(self.world, dict(embodiment.data), base_dir=base)
+
+    @lru_cache(maxsize=4096)  # noqa: B019 (the probe lives as long as the process, by design)
+    def motion(self, position: tuple[float, ...], quat: tuple[float, ...]) -> float | None:
+        """How far (rad, joint space) the arm moves from home to put its tool at the pose, or
+        None when its inverse kinematics finds no solution within the joint limits."""
+        q = self.robot.ik(position, quat, seed=self.robot.home)
+        if q is None:
+            return None
+        return float(self._np.linalg.norm(q - self.robot.home))
+
+
+_PROBES: dict[tuple[str, str, str], Probe | None] = {}
+
+
+def probe(embodiment: Embodiment) -> Probe | None:
+    """The cached probe of `embodiment` (one per description and process); None when its model
+    cannot be loaded (no kinematic check then: running the bundle reports the model)."""
+    key = (embodiment.name, embodiment.file, embodiment.sha256)
+    if key not in _PROBES:
+        from mpc.sim.world.world import pb
+
+        try:
+            _PROBES[key] = Probe(embodiment)
+        except (OSError, ValueError, KeyError, pb.error):  # a missing or unloadable model
+            _PROBES[key] = None
+    return _PROBES[key]
+
+
+def comfortable(embodiment: Embodiment, position: Sequence[float],
+                candidates: list[list[float]]) -> list[float]:
+    """Of the candidate orientations at `position`, the one the arm reaches with the least joint
+    motion from home (the wrist's comfortable half turn); the first when none is reachable."""
+    p = probe(embodiment)
+    if len(candidates) == 1 or p is None:
+        return candidates[0]
+    scored = [(p.motion(tuple(position), tuple(q)), k) for k, q in enumerate(candidates)]
+    reachable = [(m, k) for m, k in scored if m is not None]
+    return candidates[min(reachable)[1]] if reachable else candidates[0]
+
+
+def reachable(embodiment: Embodiment, position: Sequence[float], quat: Sequence[float]) -> bool:
+    """Whether the arm can put its tool at the pose (inverse kinematics within joint limits);
+    True when the model cannot be loaded (nothing to say)."""
+    p = probe(embodiment)
+    return p is None or p.motion(tuple(position), tuple(quat)) is not None
