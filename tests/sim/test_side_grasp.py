@@ -1,0 +1,122 @@
+"""Side approaches: the hand's declared closing axis, and a bottle grasped from the side and lifted.
+
+The roll about the approach axis (mpc.lower.geometry.grasp_orientations) puts the hand's
+`closing_axis` across the object; this file checks the declared axis against where each hand's
+pads really are, and runs side grasps (seeded, headless) where the arm reaches the pose.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import pytest
+import yaml
+
+from mpc.asm.read import read_bytes
+from mpc.lower import compile_asm, list_embodiments
+from mpc.lower.embodiment import description
+from mpc.sim.execution.runner import run
+from mpc.sim.robot.robot import Robot, quat_to_matrix
+from mpc.sim.world.world import World
+
+
+@pytest.mark.parametrize("target", list_embodiments())
+def test_the_closing_axis_joins_opposite_pads(target: str) -> None:
+    desc = description(target)
+    axis = np.asarray(desc["hand"].get("closing_axis", [0, 1, 0]), float)
+    with World({}, seed=0) as world:
+        robot = Robot(world, desc)
+        pos, quat = robot.tool_pose()
+        rot = quat_to_matrix(quat)
+        pads = [np.asarray(robot.client.getLinkState(robot.id, robot.link_index(p))[0]) - pos
+                for p in desc["sensors"]["tactile"]["pads"]]
+    across = [rot.T @ (a - b) for a in pads for b in pads]
+    widest = max(across, key=lambda v: float(np.linalg.norm(v[:2])))
+    assert abs(float(widest[:2] @ axis[:2])) / float(np.linalg.norm(widest[:2])) > 0.95, widest
+
+
+def side_task(position: list[float], lift: float) -> dict[str, Any]:
+    """A 3 cm radius, 15 cm bottle approached along +y (away from the robots' bases), lifted."""
+    return {"statemachine": {
+        "name": "side_bottle",
+        "environment": {
+            "surface": {"position": [0.2, 0.55], "size": [1.0, 0.8], "height": 0.0},
+            "objects": [{"name": "bottle", "shape": "cylinder", "size": [0.03, 0.15],
+                         "mass": 0.15, "position": position, "approach": [0, 1, 0]}]},
+        "states": [
+            {"name": "approach", "type": "move", "movement": "free", "hand_shape": "open"},
+            {"name": "preshape_hand", "type": "move", "movement": "guarded",
+             "hand_shape": "parallel_preshape"},
+            {"name": "grasp_object", "type": "grasp"},
+            {"name": "lift_object", "type": "transport", "movement": "guarded",
+             "path": [{"position": [position[0], position[1], position[2] + lift]}]},
+            {"name": "success_end", "type": "success"},
+            {"name": "fail_end", "type": "failure"}],
+        "transitions": [
+            {"origin": "approach", "destination": "preshape_hand", "events": ["success"]},
+            {"origin": "approach", "destination": "fail_end", "events": [{"timeout": {"duration": 15}}]},
+            {"origin": "preshape_hand", "destination": "grasp_object", "events": ["success"]},
+            {"origin": "preshape_hand", "destination": "fail_end",
+             "events": [{"timeout": {"duration": 15}}]},
+            {"origin": "grasp_object", "destination": "lift_object",
+             "events": ["success", "grasp_stable"]},
+            {"origin": "grasp_object", "destination": "fail_end",
+             "events": [{"timeout": {"duration": 20}}]},
+            {"origin": "lift_object", "destination": "fail_end", "events": ["grasp_lost"]},
+            {"origin": "lift_object", "destination": "success_end",
+             "events": ["success", "grasp_stable"]},
+            {"origin": "lift_object", "destination": "fail_end",
+             "events": [{"timeout": {"duration": 15}}]}]}}
+
+
+def compiled(target: str, position: list[float]) -> tuple[dict[str, Any], list[str]]:
+    asm, diags = read_bytes(yaml.safe_dump(side_task(position, 0.175)).encode(), "side.yaml")
+    assert asm is not None, diags
+    bundle, diags = compile_asm(asm, target)
+    assert bundle is not None, [d.message for d in diags]
+    return bundle, [d.code.code for d in diags]
+
+
+def tilt_deg(quat: list[float]) -> float:
+    x, y = quat[0], quat[1]
+    return float(np.degrees(np.arccos(np.clip(1 - 2 * (x * x + y * y), -1, 1))))
+
+
+def test_the_side_grasp_closes_horizontally_across_the_approach() -> None:
+    for target in list_embodiments():
+        bundle, _ = compiled(target, [0.0, 0.6, 0.075])
+        axis = np.asarray(bundle["embodiment"]["description"]["hand"].get("closing_axis", [0, 1, 0]))
+        rot = quat_to_matrix(bundle["fsm"]["states"][0]["params"]["waypoints"][0]["orientation"])
+        assert np.allclose(rot[:, 2], [0, 1, 0], atol=1e-6)  # the tool z along the approach
+        closing = rot @ axis
+        assert abs(closing[2]) < 1e-6 and abs(closing[1]) < 1e-6, (target, closing)  # along x
+
+
+# the three-finger hand's side grasp (the naive grasp, chosen by mpc/lower/hooks/uji.py) closes on
+# nothing and pushes the bottle away: not solved yet (a strict xfail, so a fix shows up)
+KNOWN = {"three_finger": "the three-finger hand's naive side grasp pushes the bottle away"}
+
+
+def side_cases() -> list[Any]:
+    out = []
+    for target in list_embodiments():
+        kind = description(target)["hand"]["kind"]
+        marks = [pytest.mark.slow]
+        if kind in KNOWN:
+            marks.append(pytest.mark.xfail(reason=KNOWN[kind], strict=True))
+        out.append(pytest.param(target, marks=marks, id=target))
+    return out
+
+
+@pytest.mark.parametrize("target", side_cases())
+def test_a_bottle_is_grasped_from_the_side_and_lifted_upright(target: str) -> None:
+    bundle, codes = compiled(target, [0.0, 0.6, 0.075])
+    if "MPC310" in codes:
+        pytest.skip(f"{target}'s arm cannot reach the side approach pose (MPC310)")
+    trace = run(bundle, seed=0)
+    assert trace["outcome"] == "success", trace["reason"]
+    bottle = trace["objects"]["bottle"]
+    p0, p1 = (np.array(bottle[k]["position"]) for k in ("initial", "final"))
+    assert p1[2] - p0[2] >= 0.15, (p0, p1)
+    assert tilt_deg(bottle["final"]["orientation"]) < 15
