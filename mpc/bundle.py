@@ -6,16 +6,12 @@ import hashlib
 import json
 import os
 import re
-from functools import cache
 from pathlib import PurePath
 from typing import TYPE_CHECKING, Any
 
-from referencing import Registry, Resource
-
-from mpc import __version__, schema
+from mpc import __version__
 from mpc.diagnostics import (
     BAD_BUNDLE,
-    BUNDLE_SCHEMA,
     BUNDLE_VERSION,
     NOT_A_BUNDLE,
     DiagnosticError,
@@ -116,16 +112,6 @@ def loads(text: str, name: str = "<bundle>") -> dict[str, Any]:
     return parse(text.encode("utf-8"), name)
 
 
-@cache
-def _validator() -> Any:
-    """The bundle schema's validator, its references to the ASM and embodiment schemas resolved."""
-    resources = [(s["$id"], Resource.from_contents(s))
-                 for s in (schema.load(n) for n in ("asm", "embodiment", "bundle"))]
-    root = schema.load("bundle")
-    cls = schema.validator_class(root)
-    return cls(root, registry=Registry().with_resources(resources))
-
-
 def verify(data: Any, name: str = "<bundle>") -> None:
     """Raise BundleError unless `data` is an intact bundle of a version this mpc reads."""
     whole = Span.of_file(name)
@@ -139,11 +125,11 @@ def verify(data: Any, name: str = "<bundle>") -> None:
     if data.get("integrity") != integrity(data):
         raise BundleError.of(BAD_BUNDLE, "integrity check failed: the bundle was modified or "
                              "truncated after it was written", whole, "recompile it")
-    errors = sorted(_validator().iter_errors(data), key=lambda e: list(e.path))
-    if errors:
-        where = "/".join(str(p) for p in errors[0].absolute_path) or "the top level"
-        raise BundleError.of(BUNDLE_SCHEMA, f"does not match schemas/bundle.schema.json at {where}: "
-                             f"{errors[0].message}", whole, "recompile the task with this mpc")
+    from mpc import bundle_semantics  # the FSM's graph, then the schema's types and ranges
+
+    problems = bundle_semantics.problems(data, name)
+    if problems:
+        raise BundleError(problems)
 
 
 def write(path: str | os.PathLike[str], bundle: dict[str, Any]) -> None:

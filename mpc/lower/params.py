@@ -136,7 +136,7 @@ def _stand_off_waypoint(b: Build) -> list[dict[str, Any]]:
 def _approach_orientation(b: Build, obj: EnvObject, position: list[float]) -> list[float]:
     """The tool orientation for approaching `obj` (geometry.grasp_orientations: the roll about
     the approach axis), the wrist's half turn chosen at the grasp pose itself so that every
-    stand-off of the object agrees; MPC310 when the arm cannot reach the pose."""
+    stand-off of the object agrees; MPC503 when the arm cannot reach the pose."""
     axis = b.embodiment.data["hand"].get("closing_axis") or (0.0, 1.0, 0.0)
     extents = geometry.horizontal_extents(obj.shape, obj.data.get("size") or ())
     candidates = geometry.grasp_orientations(obj.approach, obj.orientation[2], extents, axis)

@@ -1,4 +1,4 @@
-"""Lowering: the kinematic check of approach poses (MPC310) and the wrist's comfortable roll.
+"""Lowering: the kinematic check of approach poses (MPC503) and the wrist's comfortable roll.
 
 The factory asks, for an object's grasp and stand-off poses, whether the arm can put its tool
 there and which of two rolls about the approach axis (the same grasp, the wrist half a turn

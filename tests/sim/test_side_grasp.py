@@ -112,8 +112,8 @@ def side_cases() -> list[Any]:
 @pytest.mark.parametrize("target", side_cases())
 def test_a_bottle_is_grasped_from_the_side_and_lifted_upright(target: str) -> None:
     bundle, codes = compiled(target, [0.0, 0.6, 0.075])
-    if "MPC310" in codes:
-        pytest.skip(f"{target}'s arm cannot reach the side approach pose (MPC310)")
+    if "MPC503" in codes:
+        pytest.skip(f"{target}'s arm cannot reach the side approach pose (MPC503)")
     trace = run(bundle, seed=0)
     assert trace["outcome"] == "success", trace["reason"]
     bottle = trace["objects"]["bottle"]

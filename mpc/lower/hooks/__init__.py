@@ -1,7 +1,21 @@
-"""Lowering: optional per-embodiment factory hooks, `mpc/lower/hooks/<embodiment>.py`.
+"""Lowering: optional factory hooks, `mpc/lower/hooks/NAME.py`, named by `lowering_hook: NAME`.
 
 A hook module may define, each taking `(state, obj, embodiment)` and returning None to keep
 the description's choice:
   - `choose_controller(...) -> str | None`: a controller name from the catalogue;
   - `hand_shape(...) -> str | None`: the abstract hand shape when the state names none.
 """
+
+from __future__ import annotations
+
+import importlib
+import importlib.util
+from types import ModuleType
+
+
+def load_hook(name: str) -> ModuleType | None:
+    """The module mpc.lower.hooks.<name>, if there is one."""
+    module = f"mpc.lower.hooks.{name}"
+    if not name.isidentifier() or importlib.util.find_spec(module) is None:
+        return None
+    return importlib.import_module(module)

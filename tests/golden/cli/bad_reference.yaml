@@ -263,6 +263,10 @@ events:
         margin: 0.05
 hand:
   kind: parallel
+  closing_axis:
+  - 0
+  - 1
+  - 0
   fallbacks:
     pinch_grasp_preshape: parallel_preshape
     pinch_grasp: parallel

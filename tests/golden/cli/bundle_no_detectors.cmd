@@ -1,0 +1,2 @@
+# a re-sealed bundle with an event nothing detects
+mpc run sem_no_detectors.bundle.json

@@ -1,0 +1,2 @@
+# a re-sealed bundle with a transition that would fire at once
+mpc run sem_no_events.bundle.json

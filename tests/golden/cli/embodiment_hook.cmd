@@ -1,0 +1,1 @@
+mpc compile task.xml --target emb_hook.yaml -o out.json

@@ -1,0 +1,2 @@
+camera:
+  fps: 60
