@@ -95,6 +95,7 @@ events:
 hand:
   kind: parallel
   closing_axis: [1, 0, 0]   # tool frame: the fingers close along tool x (tests/sim/test_side_grasp.py checks the pads)
+  palm_depth: 0.103   # m, tool z: the palm's face behind the tool point (collision boxes; tests/sim/test_side_grasp.py)
   fallbacks: {pinch_grasp_preshape: parallel_preshape, pinch_grasp: parallel,
               cylindrical_preshape: parallel_preshape, cylindrical: parallel,
               spherical_preshape: parallel_preshape, spherical: parallel,

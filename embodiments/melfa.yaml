@@ -89,6 +89,7 @@ events:
 hand:
   kind: parallel
   closing_axis: [0, 1, 0]   # tool frame: the jaws close along tool y (tests/sim/test_side_grasp.py checks the pads)
+  palm_depth: 0.035   # m, tool z: the palm's face behind the tool point (collision boxes; tests/sim/test_side_grasp.py)
   fallbacks: {pinch_grasp_preshape: parallel_preshape, pinch_grasp: parallel,
               cylindrical_preshape: parallel_preshape, cylindrical: parallel,
               spherical_preshape: parallel_preshape, spherical: parallel}

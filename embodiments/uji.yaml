@@ -104,6 +104,7 @@ events:
 hand:
   kind: three_finger
   closing_axis: [1, 0, 0]   # tool frame: F3 opposes F1 and F2 along tool x (tests/sim/test_side_grasp.py checks the pads)
+  palm_depth: 0.10   # m, tool z: the palm's face behind the tool point (collision boxes; tests/sim/test_side_grasp.py)
   fallbacks: {parallel_preshape: pinch_grasp_preshape, parallel: pinch_grasp}
   # where a shape meets what the arm moves against, in the tool frame (default: the tool point,
   # the grasp centre 0.10 m beyond the palm): the closed fist pushes with its curled fingers

@@ -171,3 +171,18 @@ def horizontal_extents(shape: str, size: Sequence[float]) -> tuple[float, float]
     if shape in ("cylinder", "sphere") and size:
         return 2.0 * float(size[0]), 2.0 * float(size[0])
     return None
+
+
+def extent_along(shape: str, size: Sequence[float], yaw_deg: float,
+                 direction: Sequence[float]) -> float | None:
+    """Half the object's extent along `direction` (m), for an upright object of yaw `yaw_deg`
+    (box, cylinder, sphere); None when unknown (meshes)."""
+    d = _norm(direction)
+    if shape == "box" and len(size) >= 3:
+        u, v = _yaw_axis(yaw_deg), _cross((0.0, 0.0, 1.0), _yaw_axis(yaw_deg))
+        return 0.5 * (abs(_dot(d, u)) * size[0] + abs(_dot(d, v)) * size[1] + abs(d[2]) * size[2])
+    if shape == "cylinder" and len(size) >= 2:
+        return abs(d[2]) * 0.5 * float(size[1]) + math.sqrt(max(1.0 - d[2] * d[2], 0.0)) * size[0]
+    if shape == "sphere" and size:
+        return float(size[0])
+    return None

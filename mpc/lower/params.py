@@ -23,6 +23,8 @@ from mpc.lower.embodiment import Embodiment
 
 PLACE_PRESS = 0.01  # m: a place aims this far below resting contact, so the force stop fires
 PLACE_MARGIN = 0.05  # m: a place controller may travel this much past the expected contact
+PALM_CLEARANCE = 0.005  # m: the palm's gap to the object's near face at the deepest stand-off
+# (the arm's position tolerance, 5 mm, so a settled approach never presses the palm on it)
 
 
 @dataclass
@@ -128,9 +130,22 @@ def _stand_off_waypoint(b: Build) -> list[dict[str, Any]]:
     distance = b.state.params.get("distance")
     if distance is None:
         distance = b.stand_off.get(movement, 0.12)
-    position = geometry.stand_off(obj.position, obj.approach, float(distance))
+    position = geometry.stand_off(obj.position, obj.approach, _palm_clear(b, obj, float(distance)))
     _check_workspace(b, position, b.state.span)
     return [{"position": position, "orientation": _approach_orientation(b, obj, position)}]
+
+
+def _palm_clear(b: Build, obj: EnvObject, distance: float) -> float:
+    """`distance`, or more when the palm would reach the object: the tool point may come no
+    nearer the object's centre than the object's half extent along the approach less the hand's
+    `palm_depth` (palm face to tool point), plus PALM_CLEARANCE. A stand-off measured from the
+    centre alone let the Panda's palm press a 12 cm can into the table and tip it over."""
+    depth = b.embodiment.data["hand"].get("palm_depth")
+    half = geometry.extent_along(obj.shape, obj.data.get("size") or (), obj.orientation[2],
+                                 obj.approach)
+    if depth is None or half is None:
+        return distance
+    return round(max(distance, half - float(depth) + PALM_CLEARANCE), 9)
 
 
 def _approach_orientation(b: Build, obj: EnvObject, position: list[float]) -> list[float]:

@@ -120,3 +120,25 @@ def test_a_bottle_is_grasped_from_the_side_and_lifted_upright(target: str) -> No
     p0, p1 = (np.array(bottle[k]["position"]) for k in ("initial", "final"))
     assert p1[2] - p0[2] >= 0.15, (p0, p1)
     assert tilt_deg(bottle["final"]["orientation"]) < 15
+
+
+@pytest.mark.parametrize("target", list_embodiments())
+def test_the_palm_depth_is_where_the_model_has_its_palm(target: str) -> None:
+    """`hand.palm_depth`: the nearest collision box behind the tool point on the tool axis."""
+    desc = description(target)
+    with World({}, seed=0) as world:
+        robot = Robot(world, desc)
+        pos, quat = robot.tool_pose()
+        rot = quat_to_matrix(quat)
+        faces = []
+        for link in range(robot.client.getNumJoints(robot.id)):
+            if not robot.client.getCollisionShapeData(robot.id, link):
+                continue
+            lo, hi = robot.client.getAABB(robot.id, link)
+            corners = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1])
+                                for z in (lo[2], hi[2])])
+            local = (corners - pos) @ rot
+            low, high = local.min(0), local.max(0)
+            if np.all(low[:2] < 0.005) and np.all(high[:2] > -0.005) and high[2] < 0:
+                faces.append(-float(high[2]))
+    assert abs(min(faces) - float(desc["hand"]["palm_depth"])) < 0.005, min(faces)

@@ -266,6 +266,7 @@ hand:
   - 0
   - 1
   - 0
+  palm_depth: 0.035
   fallbacks:
     pinch_grasp_preshape: parallel_preshape
     pinch_grasp: parallel
