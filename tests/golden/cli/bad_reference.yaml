@@ -84,7 +84,6 @@ controllers:
       hold: false
       joint_speed_scale: 0.5
       settle_timeout: 2.0
-      arrive_distance: 0.05
       control_rate: 30
   transport:
     implementation: transport
@@ -104,7 +103,6 @@ controllers:
       hold: true
       joint_speed_scale: 0.5
       settle_timeout: 2.0
-      arrive_distance: 0.05
       control_rate: 30
   release:
     implementation: release
@@ -208,6 +206,12 @@ events:
     combine: all
     detectors:
     - implementation: controller_done
+      requires: []
+      params: {}
+  failure:
+    combine: all
+    detectors:
+    - implementation: controller_failed
       requires: []
       params: {}
   grasp_stable:
