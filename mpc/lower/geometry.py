@@ -105,6 +105,11 @@ TOP_APPROACH = 0.7  # |approach z| at or above this: a grasp from above (within 
 TIE = 1e-3  # m: horizontal extents closer than this are equal (a square box, a cylinder)
 
 
+def from_above(approach: Sequence[float]) -> bool:
+    """Whether `approach` is a grasp from above (|z| >= TOP_APPROACH)."""
+    return abs(_norm(approach)[2]) >= TOP_APPROACH
+
+
 def _unit(v: Sequence[float]) -> Vec:
     n = math.sqrt(sum(c * c for c in v))
     return (v[0] / n, v[1] / n, v[2] / n)
@@ -147,7 +152,7 @@ def grasp_orientations(approach: Sequence[float], yaw_deg: float,
     turn: both are returned and the caller keeps the one nearer the arm's home posture."""
     a = _norm(approach)
     axis = _unit(closing_axis)
-    if abs(a[2]) >= TOP_APPROACH:
+    if from_above(a):
         current = approach_quat(a, yaw_deg)
         if extents is None or abs(extents[0] - extents[1]) <= TIE:
             return [current]

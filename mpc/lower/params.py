@@ -156,7 +156,9 @@ def _approach_orientation(b: Build, obj: EnvObject, position: list[float]) -> li
     axis = b.embodiment.data["hand"].get("closing_axis") or (0.0, 1.0, 0.0)
     extents = geometry.horizontal_extents(obj.shape, obj.data.get("size") or ())
     candidates = geometry.grasp_orientations(obj.approach, obj.orientation[2], extents, axis)
-    if not b.kinematic:
+    if not b.kinematic or geometry.from_above(obj.approach):
+        # from above the workspace box is the reach (the descriptions' boxes are the tool-down
+        # reach), and a quarter-turned roll either way is as comfortable: no model to load
         return candidates[0]
     from mpc.lower import reach  # loads the robot model (PyBullet DIRECT), once per description
 
