@@ -93,20 +93,8 @@ def test_the_side_grasp_closes_horizontally_across_the_approach() -> None:
         assert abs(closing[2]) < 1e-6 and abs(closing[1]) < 1e-6, (target, closing)  # along x
 
 
-# the three-finger hand's side grasp (the naive grasp, chosen by mpc/lower/hooks/uji.py) closes on
-# nothing and pushes the bottle away: not solved yet (a strict xfail, so a fix shows up)
-KNOWN = {"three_finger": "the three-finger hand's naive side grasp pushes the bottle away"}
-
-
 def side_cases() -> list[Any]:
-    out = []
-    for target in list_embodiments():
-        kind = description(target)["hand"]["kind"]
-        marks = [pytest.mark.slow]
-        if kind in KNOWN:
-            marks.append(pytest.mark.xfail(reason=KNOWN[kind], strict=True))
-        out.append(pytest.param(target, marks=marks, id=target))
-    return out
+    return [pytest.param(t, marks=[pytest.mark.slow], id=t) for t in list_embodiments()]
 
 
 @pytest.mark.parametrize("target", side_cases())
