@@ -128,6 +128,8 @@ NO_FAILURE_EXIT = _code("MPC501", "no-failure-exit", W, "a state without timeout
 UNGRASPED = _code("MPC502", "ungrasped-transport", W, "reachable without a grasp before it")
 UNREACHABLE_APPROACH = _code("MPC503", "unreachable-approach", W,
                              "an object's approach pose the arm cannot reach")
+HOOK_CONTROLLER = _code("MPC504", "hook-controller", N,
+                        "a lowering hook chose another controller than the mapping table's")
 # Bundles (MPC6xx)
 BAD_BUNDLE = _code("MPC601", "bad-bundle", E, "a bundle that fails its integrity check")
 # (reading a bundle, as every file: MPC0xx)

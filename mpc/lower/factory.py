@@ -18,6 +18,7 @@ from typing import Any
 from mpc.asm.model import Environment, Event, SpanTable, State, Transition
 from mpc.diagnostics import (
     BAD_VALUE,
+    HOOK_CONTROLLER,
     MISSING_SENSOR,
     UNMAPPED_EVENT,
     UNMAPPED_PRIMITIVE,
@@ -90,6 +91,8 @@ class Factory:
         controller = self.embodiment.controller(name)
         sensors = sorted(set(entry["requires"]) | set(controller["requires"]))
         out = MappedState(name, controller["implementation"], None, sensors)
+        if name != entry["controller"]:
+            out.diagnostics.append(self._chosen(state, name, entry["controller"]))
         out.diagnostics += self._missing(sensors, f"{state.type} -> {name}", state.span)
         build = concrete.Build(
             self.embodiment, state, obj, ctx.environment, ctx.spans,
@@ -104,6 +107,15 @@ class Factory:
     def _hook(self, function: str, state: State, obj: Any) -> Any:
         fn = getattr(self.hook, function, None)
         return fn(state, obj, self.embodiment) if callable(fn) else None
+
+    def _chosen(self, state: State, name: str, table: str) -> Diagnostic:
+        hook = getattr(self.hook, "__name__", "the lowering hook")
+        why = (getattr(getattr(self.hook, "choose_controller", None), "__doc__", "") or "").strip()
+        return Diagnostic(
+            HOOK_CONTROLLER,
+            f"state '{state.name}' ({state.type}) runs '{name}' on {self.embodiment.name}, not the "
+            f"table's '{table}': {hook}.choose_controller chose it for this object",
+            state.span, " ".join(why.split()) or None)
 
     def _unmapped(self, state: State) -> Diagnostic:
         emb = self.embodiment
