@@ -74,7 +74,8 @@ controllers:
     requires: [arm, wrist_ft]
     defaults: {force_min: 6.0, force_max: 12.0, velocity: 0.05, down_velocity: 0.02,
                position_tolerance: 0.01, hand_shape: hook, max_press: 0.25, gain: 2.0,
-               accel: 0.5, debounce: 0.15, control_rate: 60,
+               accel: 0.5, debounce: 0.15, control_rate: 60, mode: guarded,
+               contact_stiffness: 1000.0,   # N/m: the three-finger hand's pad compliance (hand.contact_stiffness, default 1000 N/m)
                preshape_min_s: 0.3, preshape_max_s: 2.5, preshape_still_speed: 0.02}
   release:        # Sec. 4.4, Eq. 5
     implementation: release
@@ -128,6 +129,8 @@ events:
       - {implementation: joint_limits, requires: [joint_encoders], params: {margin: 0.05}}
 hand:
   kind: three_finger
+  closing_axis: [1, 0, 0]   # tool frame: F3 opposes F1 and F2 along tool x (tests/sim/test_side_grasp.py checks the pads)
+  palm_depth: 0.10   # m, tool z: the palm's face behind the tool point (collision boxes; tests/sim/test_side_grasp.py)
   fallbacks: {parallel_preshape: pinch_grasp_preshape, parallel: pinch_grasp}
   # where a shape meets what the arm moves against, in the tool frame (default: the tool point,
   # the grasp centre 0.10 m beyond the palm): the closed BH8-282 fist pushes with its curled

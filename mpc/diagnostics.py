@@ -128,6 +128,10 @@ OUTPUT_IS_INPUT = _code("MPC407", "output-is-input", E,
 # Warnings (MPC5xx)
 NO_FAILURE_EXIT = _code("MPC501", "no-failure-exit", W, "a state without timeout/hardware_failure")
 UNGRASPED = _code("MPC502", "ungrasped-transport", W, "reachable without a grasp before it")
+UNREACHABLE_APPROACH = _code("MPC503", "unreachable-approach", W,
+                             "an object's approach pose the arm cannot reach")
+HOOK_CONTROLLER = _code("MPC504", "hook-controller", N,
+                        "a lowering hook chose another controller than the mapping table's")
 # Bundles (MPC6xx)
 BAD_BUNDLE = _code("MPC601", "bad-bundle", E, "a bundle that fails its integrity check")
 # (reading a bundle, as every file: MPC0xx)

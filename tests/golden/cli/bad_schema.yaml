@@ -266,6 +266,11 @@ events:
         margin: 0.05
 hand:
   kind: parallel
+  closing_axis:
+  - 0
+  - 1
+  - 0
+  palm_depth: 0.035
   fallbacks:
     pinch_grasp_preshape: parallel_preshape
     pinch_grasp: parallel
