@@ -16,6 +16,7 @@ from mpc.diagnostics import (
     BUNDLE_NO_DETECTORS,
     BUNDLE_NO_EVENTS,
     BUNDLE_SCHEMA,
+    BUNDLE_TARGET,
     BUNDLE_TERMINAL_INITIAL,
     BUNDLE_UNKNOWN_STATE,
     Code,
@@ -30,7 +31,7 @@ RECOMPILE = "recompile the task with `mpc compile` (a bundle is only ever writte
 def problems(data: Any, name: str = "<bundle>") -> list[Diagnostic]:
     """The FSM's graph problems (all of them); when there are none, the first way the bundle
     differs from schemas/bundle.schema.json."""
-    graph = [_diag(code, name, path, msg) for code, path, msg in _graph(data)]
+    graph = [_diag(code, name, path, msg) for code, path, msg in (*_graph(data), *_target(data))]
     if graph:
         return graph
     from mpc import schema
@@ -90,6 +91,18 @@ def _diag(code: Code, name: str, path: str, message: str) -> Diagnostic:
 
 
 Finding = tuple[Code, str, str]
+
+
+def _target(data: Any) -> Iterator[Finding]:
+    """The target a bundle names (traces report it) is the embodiment it carries."""
+    emb = data.get("embodiment") if isinstance(data, Mapping) else None
+    desc = emb.get("description") if isinstance(emb, Mapping) else None
+    names = {"embodiment/name": emb.get("name") if isinstance(emb, Mapping) else None,
+             "embodiment/description/name": desc.get("name") if isinstance(desc, Mapping) else None}
+    for at, name in names.items():
+        if isinstance(name, str) and isinstance(data.get("target"), str) and name != data["target"]:
+            yield BUNDLE_TARGET, at, (f"the bundle names the target '{data['target']}' but "
+                                      f"carries the embodiment '{name}'")
 
 
 def _graph(data: Any) -> Iterator[Finding]:

@@ -147,6 +147,8 @@ BUNDLE_TERMINAL_INITIAL = _code("MPC623", "bundle-terminal-initial", E,
 BUNDLE_NO_EVENTS = _code("MPC624", "bundle-no-events", E, "a transition without events")
 BUNDLE_NO_DETECTORS = _code("MPC625", "bundle-no-detectors", E, "an event without detectors")
 BUNDLE_BAD_TIMEOUT = _code("MPC626", "bundle-bad-timeout", E, "a timer that is not positive")
+BUNDLE_TARGET = _code("MPC627", "bundle-target-mismatch", E,
+                      "the bundle's target is not the embodiment it carries")
 # Scenes (MPC7xx; reading them: MPC0xx)
 SCENE_SCHEMA = _code("MPC701", "scene-schema", E, "the scene does not match schemas/scene.schema.json")
 SCENE_IS_TASK = _code("MPC702", "scene-is-task", E, "a task (ASM) file given as a scene")

@@ -127,3 +127,23 @@ def test_a_tampered_bundle_is_still_an_integrity_error(tmp_path: Path,
     path.write_text(bundles.dumps(data), encoding="utf-8")
     assert main(["run", str(path)]) == 2
     assert "integrity check failed" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("field", ["target", "embodiment.name"])
+def test_a_bundle_whose_target_is_not_its_embodiment_is_refused(field: str) -> None:
+    """A re-sealed melfa bundle that says `target: uji` ran melfa and its trace said uji."""
+    from mpc import bundle as bundles
+    from mpc.asm import load
+    from mpc.lower import compile_asm
+
+    asm, _ = load(str(Path(__file__).resolve().parents[2] / "tasks" / "grasp_and_lift.xml"))
+    data, _ = compile_asm(asm, "melfa")
+    data = copy.deepcopy(data)
+    if field == "target":
+        data["target"] = "uji"
+    else:
+        data["embodiment"]["name"] = "uji"
+    data["integrity"] = bundles.integrity(data)
+    with pytest.raises(bundles.BundleError) as info:
+        bundles.verify(data)
+    assert {d.code.code for d in info.value.diagnostics} == {"MPC627"}

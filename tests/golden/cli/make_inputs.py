@@ -89,6 +89,7 @@ def trust_inputs(melfa: dict, good: dict) -> None:
     resealed("sem_no_detectors.bundle.json", good,
              lambda b: b[fsm]["transitions"][1]["events"][0].update(detectors=[]))  # MPC625
     resealed("sem_timeout.bundle.json", good, _timeout_into_success)  # MPC626
+    resealed("sem_target.bundle.json", good, lambda b: b.update(target="uji"))  # MPC627
     resealed("model_outside.bundle.json", good,
              lambda b: b["embodiment"]["description"]["model"].update(urdf="/etc/passwd"))  # MPC840
     resealed("model_sha.bundle.json", good,  # MPC804: the model is not the one compiled for
