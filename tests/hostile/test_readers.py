@@ -237,7 +237,7 @@ def test_a_bad_results_line_is_a_coded_diagnostic(tmp_path: Path) -> None:
     from mpc.diagnostics import DiagnosticError
     from mpc.experiment.campaign import read_results
 
-    good = json.dumps({"key": "a", "result": {}})
+    good = json.dumps({"key": "a", "trial": {"key": "a"}, "result": {}})  # a record: MPC952
     (tmp_path / "results.jsonl").write_text(f'{good}\n{{"key": "b", "key": "c", "result": {{}}}}\n'
                                             '{"key": "torn')
     with pytest.raises(DiagnosticError) as info:
