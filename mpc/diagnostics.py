@@ -108,6 +108,24 @@ UNMAPPED_EVENT = _code("MPC308", "unmapped-event", E, "the target has no detecto
 # Embodiment descriptions (MPC306, MPC307 above, MPC309; reading them: MPC0xx)
 EMBODIMENT_REFERENCE = _code("MPC309", "embodiment-reference", E,
                              "the description names a controller or hand shape it lacks")
+# Embodiment descriptions against their model (MPC330-349: `mpc embodiment init` and `check`;
+# the static part also at compile time)
+MODEL_LOAD = _code("MPC330", "model-load", E, "the robot model does not load (pybullet's own message)")
+UNKNOWN_MODEL_JOINT = _code("MPC331", "unknown-model-joint", E, "a joint the model does not have")
+UNKNOWN_MODEL_LINK = _code("MPC332", "unknown-model-link", E, "a link the model does not have")
+MODEL_JOINT_TYPE = _code("MPC333", "model-joint-type", E,
+                         "a joint of the wrong type (a fixed arm or hand joint, a movable F/T joint)")
+HOME_LIMITS = _code("MPC334", "home-outside-limits", E,
+                    "a home or hand-shape target outside the joint's limits")
+UNREACHABLE_WORKSPACE = _code("MPC335", "unreachable-workspace", E,
+                              "a workspace corner or centre IK cannot reach with a top-down tool")
+SIDE_UNREACHABLE = _code("MPC336", "side-unreachable", W,
+                         "a workspace corner or centre IK cannot reach with a side approach")
+NO_INERTIA = _code("MPC337", "no-inertia", W, "a link of the model without inertia")
+INIT_ARM = _code("MPC338", "init-no-arm", E, "init finds no arm chain before the hand")
+INIT_HAND = _code("MPC339", "init-hand", E,
+                  "init cannot describe the hand (no two fingers, or joints that do not move them)")
+INIT_WORKSPACE = _code("MPC340", "init-workspace", E, "init finds no reachable workspace or home")
 # Outputs (MPC4xx): checked before any work is done
 OUTPUT_EMPTY = _code("MPC401", "empty-output-path", E, "an output path that is empty")
 OUTPUT_IS_DIRECTORY = _code("MPC402", "output-is-directory", E, "an output file path that is a directory")

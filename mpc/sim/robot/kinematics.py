@@ -83,6 +83,16 @@ def rotation_vector(r_err: np.ndarray) -> np.ndarray:
     return angle * w / (2 * np.sin(angle))
 
 
+def _axis_error(current: np.ndarray, target: np.ndarray) -> np.ndarray:
+    """Rotation vector turning the unit axis `current` onto `target`."""
+    cross = np.cross(current, target)
+    s = float(np.linalg.norm(cross))
+    angle = float(np.arctan2(s, float(np.dot(current, target))))
+    if s < 1e-12:
+        return np.zeros(3) if angle < 1.0 else np.array([np.pi, 0.0, 0.0])
+    return cross * (angle / s)
+
+
 class Chain:
     """The serial chain from the robot base to one link, over the given arm joints."""
 
@@ -151,8 +161,9 @@ class Chain:
 
     def ik(self, position: Sequence[float], rotation: np.ndarray | None, seed: Sequence[float],
            lower: np.ndarray, upper: np.ndarray, *, iterations: int = 200,
-           tolerance: float = 1e-5) -> tuple[np.ndarray, float]:
-        """Damped least-squares IK from `seed`; returns (q, residual) with q within limits."""
+           tolerance: float = 1e-5, free_yaw: bool = False) -> tuple[np.ndarray, float]:
+        """Damped least-squares IK from `seed`; returns (q, residual) with q within limits.
+        With `free_yaw` only the z axis of `rotation` counts (any turn about it will do)."""
         q = np.clip(np.asarray(seed, float), lower, upper)
         target = np.asarray(position, float)
         err = np.inf
@@ -160,7 +171,9 @@ class Chain:
             t, jac = self.jacobian(q)
             e = np.zeros(6)
             e[:3] = target - t[:3, 3]
-            if rotation is not None:
+            if rotation is not None and free_yaw:
+                e[3:] = _axis_error(t[:3, 2], rotation[:, 2])
+            elif rotation is not None:
                 e[3:] = rotation_vector(rotation @ t[:3, :3].T)
             else:
                 jac = jac[:3]

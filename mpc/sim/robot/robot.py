@@ -21,7 +21,7 @@ from mpc.sim.robot.kinematics import (  # re-exported: controllers use them thro
 )
 from mpc.sim.robot.sensors import TactilePads, WristFT
 from mpc.sim.robot.urdf import mimic_joints
-from mpc.sim.world.world import World, _quiet_stdout, pb, pybullet_data, quat_from_degrees
+from mpc.sim.world.world import World, load_model, pb, pybullet_data, quat_from_degrees
 
 __all__ = ["Robot", "quat_multiply", "quat_to_matrix", "resolve_urdf", "rotation_error"]
 
@@ -144,8 +144,7 @@ class Robot:
         orn = quat_from_degrees(tf.get("base_orientation", [0, 0, 0]))
         flags = pb.URDF_USE_INERTIA_FROM_FILE if model.get("inertia_from_file") else 0
         self.mimics = mimic_joints(urdf)
-        with _quiet_stdout():
-            return self.client.loadURDF(urdf, pos, orn, useFixedBase=True, flags=flags)
+        return load_model(self.client, urdf, pos, orn, flags=flags)
 
     def _index_joints(self) -> None:
         c = self.client

@@ -6,6 +6,7 @@ import contextlib
 import ctypes
 import functools
 import os
+import re
 import sys
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from pathlib import Path
@@ -33,6 +34,60 @@ def _quiet_stdout(fds: tuple[int, ...] = (1,)) -> Iterator[None]:
             os.dup2(copy, fd)
             os.close(copy)
         os.close(devnull)
+
+
+@contextlib.contextmanager
+def captured_output(fds: tuple[int, ...] = (1, 2)) -> Iterator[list[str]]:
+    """Point file descriptors (default: stdout and stderr) at a temporary file; the yielded list
+    holds what was written there (pybullet prints its load errors from C) once the block ends."""
+    import tempfile
+
+    sys.stdout.flush()
+    sys.stderr.flush()
+    out: list[str] = []
+    saved = [os.dup(fd) for fd in fds]
+    with tempfile.TemporaryFile() as sink:
+        try:
+            for fd in fds:
+                os.dup2(sink.fileno(), fd)
+            yield out
+        finally:
+            with contextlib.suppress(Exception):
+                ctypes.CDLL(None).fflush(None)
+            for fd, copy in zip(fds, saved, strict=True):
+                os.dup2(copy, fd)
+                os.close(copy)
+            sink.seek(0)
+            out.append(sink.read(64 * 1024).decode("utf-8", "replace"))
+
+
+_B3_MARK = re.compile(r"b3(?:Warning|Error|Printf)\[[^\]]*\]:")
+_B3_NOISE = ("No inertial data", "pybullet build time", "argv[0]")
+
+
+def load_error(output: str) -> str:
+    """pybullet's own explanation of a failed load, from what it printed: its messages without
+    the source-file prefixes and without the inertia notices (at most five)."""
+    said: list[str] = []
+    for part in _B3_MARK.sub("\n", output).splitlines():
+        text = part.strip()
+        if text and not text.startswith(_B3_NOISE) and text not in said:
+            said.append(text)
+    return "; ".join(said[:5])
+
+
+def load_model(client: Any, urdf: str, position: Sequence[float] = (0.0, 0.0, 0.0),
+               orientation: Sequence[float] = (0.0, 0.0, 0.0, 1.0), flags: int = 0) -> int:
+    """Load a fixed-base model; pb.error carrying pybullet's own message when it fails."""
+    with captured_output() as output:
+        try:
+            return int(client.loadURDF(urdf, list(position), list(orientation),
+                                       useFixedBase=True, flags=flags))
+        except pb.error:
+            pass
+    said = load_error(output[0]) if output else ""
+    raise pb.error(f"pybullet cannot load {Path(urdf).name}"
+                   + (f": {said}" if said else " (it printed nothing)"))
 
 
 with _quiet_stdout((1, 2)):  # the "pybullet build time" banner (stdout or stderr by build)

@@ -1,0 +1,210 @@
+"""Lowering: `mpc embodiment init`, a complete starting description of a robot from its model,
+written as commented YAML (what was inferred and how); the mapping and the controller catalogue
+are those of the closest shipped robot."""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from mpc.diagnostics import (
+    INIT_ARM,
+    INIT_HAND,
+    INIT_WORKSPACE,
+    MODEL_LOAD,
+    UNKNOWN_MODEL_JOINT,
+    UNKNOWN_MODEL_LINK,
+    Code,
+    DiagnosticError,
+    Span,
+)
+from mpc.lower.embodiment import list_embodiments, require
+
+# InferError.what -> code
+_CODES: dict[str, Code] = {"arm": INIT_ARM, "hand": INIT_HAND, "fingers": INIT_HAND,
+                           "still": INIT_HAND, "workspace": INIT_WORKSPACE,
+                           "joint": UNKNOWN_MODEL_JOINT, "link": UNKNOWN_MODEL_LINK}
+
+
+def model_reference(urdf: Path, out_dir: Path) -> str:
+    """How the description names its model: `pybullet_data:PATH` for a model in pybullet_data
+    (it runs anywhere), else the path relative to the description's folder."""
+    import pybullet_data
+
+    data = Path(pybullet_data.getDataPath()).resolve()
+    real = urdf.resolve()
+    if real.is_relative_to(data):
+        return f"pybullet_data:{real.relative_to(data).as_posix()}"
+    return Path(os.path.relpath(real, out_dir.resolve())).as_posix()
+
+
+def closest_robot(kind: str, joints: int, sensors: set[str]) -> str:
+    """The shipped robot whose catalogue a new one starts from: same hand kind, every sensor
+    the new one has, then the nearest number of hand joints, then by name."""
+    scored = []
+    for name in list_embodiments():
+        data = require(name).data
+        have = set(data.get("sensors") or {})
+        if data["hand"]["kind"] != kind:
+            continue
+        scored.append((len(sensors - have), abs(len(data["hand"]["joints"]) - joints), name))
+    if not scored:
+        raise DiagnosticError.of(INIT_HAND, f"no shipped robot has a {kind} hand to copy a "
+                                 "catalogue from", hint="write controllers, primitives and "
+                                 "events by hand (docs/ADD_A_ROBOT.md)")
+    return min(scored)[2]
+
+
+def init_description(urdf: str | Path, name: str, out: str | Path, *, tool: str | None = None,
+                     hand: Sequence[str] | None = None) -> tuple[str, dict[str, Any]]:
+    """The YAML text of a starting description and the data it holds; DiagnosticError (with
+    pybullet's own message when the model does not load) for a model it cannot describe."""
+    from mpc.sim.robot.infer import InferError, infer
+    from mpc.sim.robot.robot import resolve_urdf
+    from mpc.sim.world.world import pb
+
+    path = Path(urdf)
+    where = Span.of_file(str(urdf))
+    if not path.is_file():
+        raise DiagnosticError.of(MODEL_LOAD, f"the model {urdf} does not exist", where,
+                                 "give the path of a URDF file")
+    try:
+        found = infer(resolve_urdf(str(path.resolve()), path.parent), tool=tool, hand=hand)
+    except pb.error as err:
+        raise DiagnosticError.of(MODEL_LOAD, str(err), where,
+                                 "fix the URDF so that pybullet loads it (mesh paths may be "
+                                 "relative to it or package://NAME/...)") from None
+    except (InferError, ValueError, KeyError) as err:
+        code = _CODES.get(getattr(err, "what", ""), INIT_HAND)
+        hint = getattr(err, "hint", None) or "write that part of the description by hand"
+        raise DiagnosticError.of(code, str(err.args[0] if err.args else err), where, hint) from None
+    sensors = {"tactile", "joint_encoders"} | ({"wrist_ft"} if found.wrist_ft else set())
+    source = closest_robot("parallel", len(found.hand.joints), sensors)
+    data = _description(found, name, model_reference(path, Path(out).parent), require(source).data)
+    return _yaml_text(data, found, source, path.name), data
+
+
+def _description(found: Any, name: str, model: str, source: Mapping[str, Any]) -> dict[str, Any]:
+    hand = found.hand
+    sensors: dict[str, Any] = {}
+    if found.wrist_ft:
+        sensors["wrist_ft"] = {"joint": found.wrist_ft}
+    sensors["tactile"] = {"pads": list(hand.pads)}
+    sensors["joint_encoders"] = {}
+    primitives = {k: (None if v and not set(v["requires"]) <= _capabilities(sensors) else v)
+                  for k, v in source["primitives"].items()}
+    return {
+        "name": name,
+        "summary": f"{name}: {len(found.arm)}-DOF arm, {len(hand.joints)}-joint parallel gripper"
+                   + (", wrist force-torque" if found.wrist_ft else ""),
+        "model": {"urdf": model},
+        "task_frame": {"base_position": found.base_position,
+                       "base_orientation": found.base_orientation},
+        "workspace": {"min": found.workspace[0], "max": found.workspace[1]},
+        "arm": {"joints": found.arm, "flange": found.flange, "tool": found.tool,
+                "home": found.home, "max_joint_velocity": found.max_joint_velocity},
+        "sensors": sensors,
+        "controllers": source["controllers"],
+        "primitives": primitives,
+        "events": source["events"],
+        "hand": _hand(hand, source["hand"]),
+    }
+
+
+def _capabilities(sensors: Mapping[str, Any]) -> set[str]:
+    from mpc.asm import vocabulary
+
+    return set(vocabulary.BASE_CAPABILITIES) | set(sensors)
+
+
+def _hand(hand: Any, source: Mapping[str, Any]) -> dict[str, Any]:
+    out: dict[str, Any] = {"kind": "parallel", "fallbacks": dict(source.get("fallbacks") or {}),
+                           "joints": list(hand.joints)}
+    if list(hand.actuated) != list(hand.joints):
+        out["actuated"] = list(hand.actuated)
+    if hand.couplings:
+        out["couplings"] = hand.couplings
+    out["fingers"] = hand.fingers
+    out["opposition"] = [{"sides": [["left"], ["right"]]}]
+    out["shapes"] = {"open": hand.open, "closed": hand.closed,
+                     "parallel_preshape": hand.open, "parallel": hand.closed}
+    out["max_force"] = round(hand.max_force, 3)
+    out["max_speed"] = round(hand.max_speed, 3)
+    if "pad_friction" in source:
+        out["pad_friction"] = source["pad_friction"]
+    return out
+
+
+class _Dumper(yaml.SafeDumper):
+    """Plain YAML: no anchors or aliases (mpc's reader refuses them, MPC005)."""
+
+    def ignore_aliases(self, data: Any) -> bool:
+        return True
+
+
+def _dump(data: Any) -> str:
+    return yaml.dump(data, Dumper=_Dumper, default_flow_style=None, sort_keys=False, width=100,
+                     allow_unicode=True)
+
+
+def _block(key: str, value: Any, comment: str | None = None) -> str:
+    import textwrap
+
+    lines = textwrap.wrap(comment, 98) if comment else []
+    text = _dump({key: value})
+    if not isinstance(value, Mapping | list):  # `name: x`, not `{name: x}`
+        text = f"{key}: {_dump(value).removesuffix(chr(10) + '...' + chr(10)).strip()}\n"
+    return "".join(f"# {line}\n" for line in lines) + text
+
+
+def _yaml_text(data: Mapping[str, Any], found: Any, source: str, model_name: str) -> str:
+    hand = found.hand
+    gap_open, gap_closed = hand.gap
+    parts = [
+        f"# {data['name']}: written by `mpc embodiment init {model_name}` from the model alone.\n"
+        "# Every value below was inferred; each comment says how. Check it with\n"
+        f"# `mpc embodiment check {data['name']}.yaml` and see docs/ADD_A_ROBOT.md.\n",
+        _block("name", data["name"]),
+        _block("summary", data["summary"]),
+        _block("model", data["model"], "the model: pybullet_data:PATH, or a path relative to "
+               "this file"),
+        _block("task_frame", data["task_frame"],
+               "the base at the near edge of the table, facing +y (like the shipped robots), "
+               f"moved nearer the task region for a short arm (top-down reach "
+               f"{found.notes['reach']} m)"),
+        _block("workspace", data["workspace"],
+               "the largest box around the task region whose centre and corners IK reaches "
+               "with the tool pointing down (m, task frame)"),
+        _block("arm", data["arm"],
+               "arm: the serial chain of movable joints from the base until the model branches "
+               "into fingers; flange = its last link; tool = that link plus the grasp centre "
+               f"between the fingertips, {1000 * 0.015:.0f} mm back from their ends (xyz m, rpy "
+               "degrees); home = IK with the tool pointing down above the workspace; "
+               "max_joint_velocity = the URDF's limits (use the data sheet's if those are "
+               "placeholders)"),
+        _block("sensors", data["sensors"],
+               ("wrist_ft: the fixed joint nearest the hand; " if found.wrist_ft else
+                "no fixed joint between the arm and the hand: no wrist F/T (add a fixed joint "
+                "to the URDF for one); ") + "tactile pads: the fingertip links"),
+        f"# --- lowering: copied from embodiments/{source}.yaml (the closest shipped robot: a "
+        "parallel gripper) ---\n",
+        _block("controllers", data["controllers"]),
+        _block("primitives", data["primitives"]),
+        _block("events", data["events"]),
+        _block("hand", data["hand"],
+               f"hand: the movable joints after the arm ({', '.join(hand.joints)}); each finger's "
+               "first joint and the URDF's <mimic> joints are driven (mimics geared to their "
+               "leaders)"
+               + (f", geared together ({', '.join(c['joint'] for c in hand.couplings)})"
+                  if hand.couplings else "")
+               + (f"; held at their shapes' targets: {', '.join(hand.held)}" if hand.held else "")
+               + "; closed = where the fingertips come nearest over each joint's travel, open "
+               f"= the far end of it (fingertips {gap_open:.3f} m apart open, {gap_closed:.3f} m "
+               "closed, between their centres); max_force and max_speed: the URDF's effort and "
+               "velocity of the drive joints"),
+    ]
+    return "".join(parts)

@@ -1,0 +1,367 @@
+"""Simulation stage: what a robot model says about its own description (`mpc embodiment init`):
+the arm chain, the hand and its fingertips, closing directions, the tool frame, the wrist F/T
+joint, a base placement, the workspace and home, each found on the model loaded alone."""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from mpc.sim.robot.probe import TOP_DOWN, Joint, Probe, Reach
+
+MIN_TRAVEL = 0.002        # m: a hand joint that changes the fingertip gap less does not close them
+TIP_MARGIN = 0.015        # m: the grasp centre lies this far back from the fingertips' ends
+TASK_CENTRE = (0.2, 0.575)  # m, task frame: the middle of the shipped tasks' objects and waypoints
+HOME_HEIGHT = 0.35        # m: home puts the tool this high above the table (the shipped robots')
+
+
+class InferError(ValueError):
+    """The model cannot be described automatically: `what` is the code's key, `hint` the fix."""
+
+    def __init__(self, what: str, message: str, hint: str) -> None:
+        super().__init__(message)
+        self.what, self.hint = what, hint
+
+
+@dataclass
+class Hand:
+    joints: list[str]
+    actuated: list[str]
+    pads: list[str]
+    fingers: dict[str, dict[str, Any]]
+    open: list[float]
+    closed: list[float]
+    couplings: list[dict[str, Any]] = field(default_factory=list)
+    mimic: list[str] = field(default_factory=list)
+    held: list[str] = field(default_factory=list)
+    max_force: float = 20.0
+    max_speed: float = 1.0
+    gap: tuple[float, float] = (0.0, 0.0)  # m between the pads: open, closed
+
+
+@dataclass
+class Inferred:
+    arm: list[str]
+    flange: str
+    hand: Hand
+    tool: dict[str, Any]
+    wrist_ft: str | None
+    base_position: list[float]
+    base_orientation: list[float]
+    workspace: tuple[list[float], list[float]]
+    home: list[float]
+    max_joint_velocity: list[float]
+    notes: dict[str, str] = field(default_factory=dict)
+
+
+# -- the arm ---------------------------------------------------------------------------------
+def _moves(probe: Probe, joint: Joint) -> bool:
+    return joint.movable or any(j.movable for j in probe.subtree(joint.index))
+
+
+def find_arm(probe: Probe, hand: Sequence[str] | None) -> tuple[list[str], int]:
+    """The arm's joints (base to wrist: the serial chain of movable joints until the tree
+    branches into fingers, or until the first of `hand`) and its last link."""
+    arm: list[str] = []
+    link, last = -1, -1
+    while True:
+        branches = [j for j in probe.children(link) if _moves(probe, j)]
+        if len(branches) != 1 or (hand and branches[0].name in hand):
+            break
+        joint = branches[0]
+        link = joint.index
+        if joint.movable:
+            arm.append(joint.name)
+            last = link
+    if len(arm) < 3:
+        raise InferError("arm", f"found {len(arm)} arm joints before the hand ({', '.join(arm) or 'none'})",
+                         "name the hand's joints with --hand J1,J2,... (the arm is what lies above them)")
+    return arm, last
+
+
+def hand_joints(probe: Probe, flange: int, given: Sequence[str] | None) -> list[str]:
+    if given:
+        unknown = [n for n in given if n not in probe.by_name or not probe.by_name[n].movable]
+        if unknown:
+            movable = [j.name for j in probe.joints if j.movable]
+            raise InferError("joint", f"--hand names '{unknown[0]}', which is not a movable joint "
+                             "of the model", f"the movable joints are {', '.join(movable)}")
+        return list(given)
+    names = [j.name for j in probe.subtree(flange) if j.movable]
+    if not names:
+        raise InferError("hand", "the model has no movable joint after the arm's last joint",
+                         "a robot needs a hand: add the gripper to the URDF, or name its joints "
+                         "with --hand")
+    return names
+
+
+# -- the fingertips --------------------------------------------------------------------------
+def _tips(probe: Probe, names: Sequence[str]) -> list[int]:
+    """Links moved by a hand joint with no moving link below them (the fingertip candidates)."""
+    moved: set[int] = set()
+    for name in names:
+        joint = probe.by_name[name]
+        moved |= {joint.index} | {j.index for j in probe.subtree(joint.index)}
+    return [k for k in sorted(moved)
+            if not any(j.index in moved and j.movable for j in probe.subtree(k))
+            and probe.joints[k].movable]
+
+
+def _branch(probe: Probe, link: int, flange: int) -> str:
+    """The first movable joint on the way from the flange down to `link`: its finger."""
+    return next((j.name for j in probe.path(link, flange) if j.movable), "")
+
+
+def choose_pads(probe: Probe, names: Sequence[str], flange: int) -> list[int]:
+    """The two fingertips: of the moving leaf links on different branches, the pair farthest
+    from the flange (a linkage's inner knuckles are leaves too, but shorter)."""
+    tips = _tips(probe, names)
+    origin = probe.frame(flange)[0]
+    reach = {k: float(np.linalg.norm(probe.centre(k) - origin)) for k in tips}
+    pairs = [(a, b) for a, b in itertools.combinations(tips, 2)
+             if _branch(probe, a, flange) != _branch(probe, b, flange)]
+    if not pairs:
+        raise InferError("hand", f"the hand joints ({', '.join(names)}) move {len(tips)} finger "
+                         "branch(es); a gripper needs two opposing fingers",
+                         "name the hand's joints with --hand, or write the hand by hand "
+                         "(docs/ADD_A_ROBOT.md)")
+    far = max(reach.values())
+    fingers = {_branch(probe, k, flange) for k in tips if reach[k] > 0.8 * far}
+    if len(fingers) > 2:
+        raise InferError("fingers", f"the hand has {len(fingers)} fingers; `mpc embodiment init` "
+                         "describes two-finger (parallel) grippers",
+                         "start from embodiments/uji.yaml (a three-finger hand) and edit it")
+    a, b = max(pairs, key=lambda p: reach[p[0]] + reach[p[1]])
+    return sorted((a, b))
+
+
+def pad_gap(probe: Probe, pads: Sequence[int]) -> float:
+    return float(np.linalg.norm(probe.centre(pads[0]) - probe.centre(pads[1])))
+
+
+# -- closing -----------------------------------------------------------------------------------
+def _rest(probe: Probe, names: Sequence[str]) -> dict[str, float]:
+    return {n: float(np.clip(0.0, *probe.by_name[n].range)) for n in names}
+
+
+def closing(probe: Probe, joint: str, rest: dict[str, float],
+            pads: Sequence[int]) -> tuple[float, float, float, float]:
+    """(open, closed, gap open, gap closed) of one actuated joint, the rest held at `rest`: the
+    closed target is where the fingertips come nearest (sampled over its travel), the open one
+    the end of the travel farthest from it."""
+    lo, hi = probe.by_name[joint].range
+    samples = np.linspace(lo, hi, 9)
+    gaps = []
+    for q in samples:
+        probe.set({**rest, joint: float(q)})
+        gaps.append(pad_gap(probe, pads))
+    k = int(np.argmin(gaps))
+    closed = float(samples[k])
+    far_end = 0 if abs(samples[0] - closed) > abs(samples[-1] - closed) else len(samples) - 1
+    return float(samples[far_end]), closed, float(gaps[far_end]), float(gaps[k])
+
+
+def infer_hand(probe: Probe, names: list[str], flange: int) -> Hand:
+    pads = choose_pads(probe, names, flange)
+    mimic = [m["joint"] for m in probe.mimics if m["joint"] in names and m["follows"] in names]
+    first = {_branch(probe, probe.by_name[n].index, flange) for n in names}
+    free = [n for n in names if n not in mimic]
+    actuated = [n for n in free if n in first] or free
+    held = [n for n in free if n not in actuated]
+    rest = _rest(probe, names)
+    opened, closed = dict(rest), dict(rest)
+    for joint in actuated:
+        q_open, q_closed, g_open, g_closed = closing(probe, joint, rest, pads)
+        if g_open - g_closed < MIN_TRAVEL:
+            raise InferError("still", f"the hand joint '{joint}' does not move the fingertips "
+                             f"({g_open - g_closed:.4f} m of travel)",
+                             "name the joints that close the fingers with --hand")
+        opened[joint], closed[joint] = q_open, q_closed
+    for m in probe.mimics:
+        if m["joint"] in names and m["follows"] in names:
+            for shape in (opened, closed):
+                shape[m["joint"]] = m["ratio"] * shape[m["follows"]] + m["offset"]
+    driven = [n for n in names if n not in held]  # mimic followers push too (geared)
+    hand = Hand(list(names), driven, [probe.joints[k].child for k in pads], {},
+                [round(opened[n], 4) for n in names], [round(closed[n], 4) for n in names],
+                mimic=mimic, held=held)
+    hand.couplings = _couplings(actuated, opened, closed, probe, mimic)
+    hand.fingers = _fingers(probe, names, pads, flange)
+    probe.set(opened)
+    gap_open = pad_gap(probe, pads)
+    probe.set(closed)
+    hand.gap = (gap_open, pad_gap(probe, pads))
+    drives = [probe.by_name[n] for n in actuated]
+    hand.max_force = float(min(j.effort for j in drives) or 20.0)
+    hand.max_speed = float(min(j.velocity for j in drives) or 1.0)
+    return hand
+
+
+def _couplings(actuated: list[str], opened: dict[str, float], closed: dict[str, float],
+               probe: Probe, mimic: list[str]) -> list[dict[str, Any]]:
+    """Actuated joints that no mimic ties together are geared to the first one, so the jaws
+    close together: ratio = the joint's travel over the first's."""
+    if len(actuated) < 2:
+        return []
+    lead = actuated[0]
+    travel = closed[lead] - opened[lead]
+    return [{"joint": n, "follows": lead,
+             "ratio": round((closed[n] - opened[n]) / travel, 4)} for n in actuated[1:]]
+
+
+def _fingers(probe: Probe, names: list[str], pads: list[int], flange: int) -> dict[str, dict[str, Any]]:
+    out = {}
+    for side, pad in zip(("left", "right"), pads, strict=True):
+        on_path = {j.name for j in probe.path(pad, flange)}
+        joints = [n for n in names if n in on_path]
+        out[side] = {"joints": joints, "pad": probe.joints[pad].child}
+    return out
+
+
+# -- frames ------------------------------------------------------------------------------------
+def _snap(rotation: np.ndarray, direction: np.ndarray) -> np.ndarray:
+    """The axis of `rotation` (signed) closest to `direction`, in that frame's coordinates."""
+    local = rotation.T @ direction
+    k = int(np.argmax(np.abs(local)))
+    axis = np.zeros(3)
+    axis[k] = np.sign(local[k]) or 1.0
+    return axis
+
+
+def rpy_degrees(r: np.ndarray) -> list[float]:
+    """Extrinsic XYZ roll, pitch, yaw (degrees) of a rotation matrix (pybullet's convention)."""
+    pitch = float(np.arcsin(-np.clip(r[2, 0], -1.0, 1.0)))
+    roll = float(np.arctan2(r[2, 1], r[2, 2]))
+    yaw = float(np.arctan2(r[1, 0], r[0, 0]))
+    return [_snap_angle(float(np.degrees(v))) for v in (roll, pitch, yaw)]
+
+
+def _snap_angle(degrees: float) -> float:
+    """An angle rounded to 0.001 degrees, or to the multiple of 15 degrees within 0.5 of it
+    (mesh boxes give 134.987 for a hand turned by 135)."""
+    nearest = 15.0 * round(degrees / 15.0)
+    return (nearest if abs(degrees - nearest) < 0.5 else round(degrees, 3)) + 0.0
+
+
+def tool_frame(probe: Probe, hand: Hand, flange: int) -> dict[str, Any]:
+    """The tool frame on the arm's last link: z along the flange axis nearest the approach (the
+    way to the fingertips), y along the line between them (square to z), the origin between
+    the fingertips, TIP_MARGIN back from their ends; measured half way between open and closed."""
+    names = hand.joints
+    probe.set({n: 0.5 * (o + c) for n, o, c in zip(names, hand.open, hand.closed, strict=True)})
+    pads = [probe.links[p] for p in hand.pads]
+    pos, rot = probe.frame(flange)
+    centres = [probe.centre(k) for k in pads]
+    mid = 0.5 * (centres[0] + centres[1])
+    z = _snap(rot, mid - pos)
+    across = rot.T @ (centres[1] - centres[0])
+    y = across - float(np.dot(across, z)) * z
+    y = y / np.linalg.norm(y) if np.linalg.norm(y) > 1e-9 else np.roll(z, 1)
+    z_world = rot @ z
+    ends = []
+    for k in pads:
+        lo, hi = probe.box(k)
+        ends.append(max(float(np.dot(c, z_world)) for c in itertools.product(*zip(lo, hi, strict=True))))
+    depth = min(ends) - TIP_MARGIN
+    point = mid + (depth - float(np.dot(mid, z_world))) * z_world
+    local = rot.T @ (point - pos)
+    frame = np.column_stack((np.cross(y, z), y, z))
+    return {"link": probe.joints[flange].child, "xyz": [round(float(v), 4) + 0.0 for v in local],
+            "rpy": rpy_degrees(frame)}
+
+
+def wrist_joint(probe: Probe, arm_last: int, hand: Hand) -> str | None:
+    """The fixed joint nearest the hand between the arm's last link and the fingers."""
+    pads = [probe.links[p] for p in hand.pads]
+    paths = [probe.path(k, arm_last) for k in pads]
+    shared = [a for a, b in zip(*paths, strict=False) if a.index == b.index]
+    fixed = [j for j in shared if not j.movable]
+    return fixed[-1].name if fixed else None
+
+
+# -- placement, workspace, home --------------------------------------------------------------
+def _reach(probe: Probe, arm: list[str], tool: dict[str, Any], base: np.ndarray) -> Reach:
+    return Reach(probe, probe.chain(tool["link"], arm, tool["xyz"], tool["rpy"]), arm, base)
+
+
+def top_down_reach(reach: Reach, base: np.ndarray, height: float = 0.15) -> float:
+    """How far in front of the base (m, along task +y) the tool reaches pointing down."""
+    best = 0.0
+    for r in np.arange(0.2, 1.6, 0.05):
+        if reach.solve(base + np.array([0.0, r, height - base[2]]), "top-down") is None:
+            break
+        best = float(r)
+    return best
+
+
+def workspace_box(reach: Reach, radius: float) -> tuple[list[float], list[float]]:
+    """The largest box (by bisection on its scale) around the task region, from the table to
+    0.4 m above it, whose centre and corners IK reaches with a top-down tool."""
+    centre = np.array([TASK_CENTRE[0], TASK_CENTRE[1], 0.2])
+    full = np.array([0.5 * radius, 0.35 * radius, 0.0])
+    z = np.array([0.0, 0.0, 0.2])
+    lo_s, hi_s = 0.0, 1.0
+    for _ in range(5):
+        s = 0.5 * (lo_s + hi_s)
+        if not reach.missed(centre - s * full - z, centre + s * full + z, first=True,
+                            names=("top-down",)):
+            lo_s = s
+        else:
+            hi_s = s
+    if lo_s == 0.0:
+        raise InferError("workspace", "no box around the task region is reachable with a "
+                         "top-down tool",
+                         "check the arm joints' limits, or write task_frame and workspace by hand")
+    return ([round(float(v), 3) + 0.0 for v in centre - lo_s * full - z],
+            [round(float(v), 3) + 0.0 for v in centre + lo_s * full + z])
+
+
+def place_base(probe: Probe, arm: list[str], tool: dict[str, Any]) -> tuple[np.ndarray, float]:
+    """The base on the table's near edge (x = the task centre's, facing +y like the shipped
+    robots), moved towards the task region when the arm is short; and its top-down reach."""
+    reach = _reach(probe, arm, tool, np.zeros(3))
+    radius = top_down_reach(reach, np.zeros(3))
+    if radius <= 0.0:
+        raise InferError("workspace", "the tool cannot point down anywhere in front of the base",
+                         "check the tool frame (--tool) and the arm joints' limits")
+    base = np.array([TASK_CENTRE[0], max(0.0, TASK_CENTRE[1] - 0.6 * radius), 0.0])
+    return base, radius
+
+
+def infer(urdf: str, *, tool: str | None = None, hand: Sequence[str] | None = None) -> Inferred:
+    """Everything `mpc embodiment init` writes, from the model alone (pb.error when it does not
+    load, InferError when it cannot be described)."""
+    with Probe(urdf, (0.0, 0.0, 0.0), (0.0, 0.0, 90.0)) as probe:
+        arm, last = find_arm(probe, hand)
+        names = hand_joints(probe, last, hand)
+        fingers = infer_hand(probe, names, last)
+        frame = tool_frame(probe, fingers, last)
+        if tool is not None:
+            frame = _named_tool(probe, tool, frame)
+        ft = wrist_joint(probe, last, fingers)
+        base, radius = place_base(probe, arm, frame)
+        probe.move_base(base, (0.0, 0.0, 90.0))
+        reach = _reach(probe, arm, frame, base)
+        low, high = workspace_box(reach, radius)
+        above = [TASK_CENTRE[0], 0.5 * (low[1] + high[1]), min(HOME_HEIGHT, high[2])]
+        home = probe.ik(reach.chain, arm, above, TOP_DOWN, reach.seeds)
+        if home is None:
+            raise InferError("workspace", "no home pose with the tool pointing down above the "
+                             "workspace", "write arm.home by hand")
+        speeds = [probe.by_name[n].velocity if probe.by_name[n].velocity > 0 else 2.0 for n in arm]
+    return Inferred(arm, probe.joints[last].child, fingers, frame, ft,
+                    [round(float(v), 3) + 0.0 for v in base], [0.0, 0.0, 90.0], (low, high),
+                    [round(float(v), 3) + 0.0 for v in home], speeds,
+                    notes={"reach": f"{radius:.2f}"})
+
+
+def _named_tool(probe: Probe, link: str, measured: dict[str, Any]) -> dict[str, Any]:
+    """--tool LINK: that link's frame as the tool frame (the grasp centre is the user's call)."""
+    if link not in probe.links:
+        raise InferError("link", f"--tool names '{link}', which is not a link of the model",
+                         f"the links are {', '.join(sorted(probe.links))}")
+    return {"link": link, "xyz": [0.0, 0.0, 0.0], "rpy": [0.0, 0.0, 0.0]}
