@@ -23,6 +23,7 @@ from mpc.diagnostics import (
     Span,
     did_you_mean,
 )
+from mpc.lower import model_check
 from mpc.resources import data_dir
 from mpc.strictload import MAX_DESCRIPTION_BYTES, SpanTable, load_yaml, read_bounded, too_large
 
@@ -117,7 +118,7 @@ def load_embodiment(
         raw = read_bounded(path, MAX_DESCRIPTION_BYTES, "embodiment description")
     except DiagnosticError as err:
         return None, [_shown(d, str(path), shown) for d in err.diagnostics]
-    return parse_embodiment(raw, shown)
+    return parse_embodiment(raw, shown, path)
 
 
 def _shown(d: Diagnostic, file: str, shown: str) -> Diagnostic:
@@ -142,9 +143,13 @@ def description(target: str) -> dict[str, Any]:
     return copy.deepcopy(dict(require(target).data))
 
 
-def parse_embodiment(raw: bytes, file: str) -> tuple[Embodiment | None, list[Diagnostic]]:
+def parse_embodiment(raw: bytes, file: str,
+                     source: Path | None = None) -> tuple[Embodiment | None, list[Diagnostic]]:
     """Validate description bytes: strict YAML (mpc.strictload), then the schema, then cross
-    references; each problem at the key it concerns."""
+    references, then (with `source`, the file the bytes came from) the names and limits
+    against the model (mpc.lower.model_check); each problem at the key it concerns. A user's
+    description (not a shipped one) gets its relative model path resolved here, at compile
+    time: `model.urdf` absolute and `model.sha256` its hash, so its bundles run from anywhere."""
     try:
         if len(raw) > MAX_DESCRIPTION_BYTES:
             raise too_large(file, len(raw), MAX_DESCRIPTION_BYTES, "embodiment description")
@@ -153,9 +158,29 @@ def parse_embodiment(raw: bytes, file: str) -> tuple[Embodiment | None, list[Dia
         return None, list(err.diagnostics)
     data = loaded.data
     diags = [_at(loaded.spans, path, code, msg, hint) for path, code, msg, hint in _problems(data)]
+    if not diags and source is not None:
+        diags = [_at(loaded.spans, path, code, msg, hint)
+                 for path, code, msg, hint in model_check.problems(data, source.parent)]
     if diags:
         return None, diags
+    if source is not None and not _shipped(source):
+        data = _with_model(data, source.parent)
     return Embodiment(data["name"], file, data, hashlib.sha256(raw).hexdigest()), []
+
+
+def _shipped(source: Path) -> bool:
+    return source.resolve().parent == data_dir("embodiments").resolve()
+
+
+def _with_model(data: dict[str, Any], base: Path) -> dict[str, Any]:
+    """A user's description with its model resolved: absolute path and SHA-256."""
+    urdf = str(data["model"]["urdf"])
+    if urdf.startswith("pybullet_data:"):
+        return data
+    path = model_check.model_path(data, base)
+    model = {**data["model"], "urdf": str(path)}
+    model.setdefault("sha256", hashlib.sha256(path.read_bytes()).hexdigest())
+    return {**data, "model": model}
 
 
 def _locate(target: str) -> tuple[Path | None, str]:

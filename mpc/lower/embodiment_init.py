@@ -132,6 +132,8 @@ def _hand(hand: Any, source: Mapping[str, Any]) -> dict[str, Any]:
     out["opposition"] = [{"sides": [["left"], ["right"]]}]
     out["shapes"] = {"open": hand.open, "closed": hand.closed,
                      "parallel_preshape": hand.open, "parallel": hand.closed}
+    if hand.levers:
+        out["levers"] = hand.levers
     out["max_force"] = round(hand.max_force, 3)
     out["max_speed"] = round(hand.max_speed, 3)
     if "pad_friction" in source:
@@ -182,7 +184,7 @@ def _yaml_text(data: Mapping[str, Any], found: Any, source: str, model_name: str
         _block("arm", data["arm"],
                "arm: the serial chain of movable joints from the base until the model branches "
                "into fingers; flange = its last link; tool = that link plus the grasp centre "
-               f"between the fingertips, {1000 * 0.015:.0f} mm back from their ends (xyz m, rpy "
+               "between the fingertips, 20 mm back from their ends (xyz m, rpy "
                "degrees); home = IK with the tool pointing down above the workspace; "
                "max_joint_velocity = the URDF's limits (use the data sheet's if those are "
                "placeholders)"),
@@ -204,7 +206,8 @@ def _yaml_text(data: Mapping[str, Any], found: Any, source: str, model_name: str
                + (f"; held at their shapes' targets: {', '.join(hand.held)}" if hand.held else "")
                + "; closed = where the fingertips come nearest over each joint's travel, open "
                f"= the far end of it (fingertips {gap_open:.3f} m apart open, {gap_closed:.3f} m "
-               "closed, between their centres); max_force and max_speed: the URDF's effort and "
-               "velocity of the drive joints"),
+               "closed, between their centres); levers (m): from each revolute drive's axis to "
+               "where its fingertip touches a 5 cm box; max_force (N per pad) and max_speed: the "
+               "URDF's effort (over the lever) and velocity of the drive joints"),
     ]
     return "".join(parts)

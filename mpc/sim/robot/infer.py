@@ -12,10 +12,14 @@ from typing import Any
 import numpy as np
 
 from mpc.sim.robot.probe import TOP_DOWN, Joint, Probe, Reach
+from mpc.sim.world.world import pb
 
 MIN_TRAVEL = 0.002        # m: a hand joint that changes the fingertip gap less does not close them
-TIP_MARGIN = 0.015        # m: the grasp centre lies this far back from the fingertips' ends
+TIP_MARGIN = 0.02         # m: the grasp centre lies this far back from the fingertips' ends
 TASK_CENTRE = (0.2, 0.575)  # m, task frame: the middle of the shipped tasks' objects and waypoints
+OPEN_GAP = 0.10          # m: open fingertips this much farther apart than closed (or fully open)
+GRASP_WIDTH = 0.05       # m: the object width the tool frame is measured at (the default box's)
+MAX_GRIP = 50.0          # N per pad: more than the shipped grasps ask for (grip_force 20 N)
 HOME_HEIGHT = 0.35        # m: home puts the tool this high above the table (the shipped robots')
 
 
@@ -40,6 +44,7 @@ class Hand:
     held: list[str] = field(default_factory=list)
     max_force: float = 20.0
     max_speed: float = 1.0
+    levers: dict[str, float] = field(default_factory=dict)
     gap: tuple[float, float] = (0.0, 0.0)  # m between the pads: open, closed
 
 
@@ -152,17 +157,19 @@ def closing(probe: Probe, joint: str, rest: dict[str, float],
             pads: Sequence[int]) -> tuple[float, float, float, float]:
     """(open, closed, gap open, gap closed) of one actuated joint, the rest held at `rest`: the
     closed target is where the fingertips come nearest (sampled over its travel), the open one
-    the end of the travel farthest from it."""
+    where they are OPEN_GAP farther apart, towards the far end of the travel (or that end)."""
     lo, hi = probe.by_name[joint].range
-    samples = np.linspace(lo, hi, 9)
+    samples = np.linspace(lo, hi, 17)
     gaps = []
     for q in samples:
         probe.set({**rest, joint: float(q)})
         gaps.append(pad_gap(probe, pads))
     k = int(np.argmin(gaps))
-    closed = float(samples[k])
-    far_end = 0 if abs(samples[0] - closed) > abs(samples[-1] - closed) else len(samples) - 1
-    return float(samples[far_end]), closed, float(gaps[far_end]), float(gaps[k])
+    step = -1 if abs(samples[0] - samples[k]) > abs(samples[-1] - samples[k]) else 1
+    far = 0 if step < 0 else len(samples) - 1
+    wanted = min(gaps[far], gaps[k] + OPEN_GAP)
+    o = next(i for i in range(k, far + step, step) if gaps[i] >= wanted - 1e-9)
+    return float(samples[o]), float(samples[k]), float(gaps[o]), float(gaps[k])
 
 
 def infer_hand(probe: Probe, names: list[str], flange: int) -> Hand:
@@ -196,9 +203,21 @@ def infer_hand(probe: Probe, names: list[str], flange: int) -> Hand:
     probe.set(closed)
     hand.gap = (gap_open, pad_gap(probe, pads))
     drives = [probe.by_name[n] for n in actuated]
-    hand.max_force = float(min(j.effort for j in drives) or 20.0)
     hand.max_speed = float(min(j.velocity for j in drives) or 1.0)
     return hand
+
+
+def _grip_limit(probe: Probe, hand: Hand) -> float:
+    """The force (N) each pad can press with: the drives' URDF effort, over the lever for a
+    revolute one, at most MAX_GRIP."""
+    forces = []
+    for name in hand.actuated:
+        if name in hand.mimic or name in hand.held:
+            continue
+        effort = probe.by_name[name].effort or 20.0
+        lever = hand.levers.get(name)
+        forces.append(effort / lever if lever else effort)
+    return round(min(float(min(forces)), MAX_GRIP), 1) if forces else 20.0
 
 
 def _couplings(actuated: list[str], opened: dict[str, float], closed: dict[str, float],
@@ -247,12 +266,28 @@ def _snap_angle(degrees: float) -> float:
     return (nearest if abs(degrees - nearest) < 0.5 else round(degrees, 3)) + 0.0
 
 
-def tool_frame(probe: Probe, hand: Hand, flange: int) -> dict[str, Any]:
-    """The tool frame on the arm's last link: z along the flange axis nearest the approach (the
+def _grasp_pose(probe: Probe, hand: Hand) -> None:
+    """Put the hand where its fingertips are GRASP_WIDTH farther apart than closed (on the way
+    from open to closed): where they hold the default box."""
+    names, pads = hand.joints, [probe.links[p] for p in hand.pads]
+    best: tuple[float, dict[str, float]] | None = None
+    for t in np.linspace(0.0, 1.0, 21):
+        q = {n: o + t * (c - o) for n, o, c in zip(names, hand.open, hand.closed, strict=True)}
+        probe.set(q)
+        miss = abs(pad_gap(probe, pads) - hand.gap[1] - GRASP_WIDTH)
+        if best is None or miss < best[0]:
+            best = (miss, q)
+    assert best is not None
+    probe.set(best[1])
+
+
+def tool_frame(probe: Probe, hand: Hand, flange: int) -> tuple[dict[str, Any], dict[str, float]]:
+    """The tool frame on the arm's last link and the finger joints' levers (m), measured with
+    the fingertips holding the default box: z along the flange axis nearest the approach (the
     way to the fingertips), y along the line between them (square to z), the origin between
-    the fingertips, TIP_MARGIN back from their ends; measured half way between open and closed."""
-    names = hand.joints
-    probe.set({n: 0.5 * (o + c) for n, o, c in zip(names, hand.open, hand.closed, strict=True)})
+    them, TIP_MARGIN back from their ends; a revolute drive's lever (not in a linkage of mimic
+    joints) from its axis to where its fingertip touches at that depth."""
+    _grasp_pose(probe, hand)
     pads = [probe.links[p] for p in hand.pads]
     pos, rot = probe.frame(flange)
     centres = [probe.centre(k) for k in pads]
@@ -270,8 +305,27 @@ def tool_frame(probe: Probe, hand: Hand, flange: int) -> dict[str, Any]:
     point = mid + (depth - float(np.dot(mid, z_world))) * z_world
     local = rot.T @ (point - pos)
     frame = np.column_stack((np.cross(y, z), y, z))
-    return {"link": probe.joints[flange].child, "xyz": [round(float(v), 4) + 0.0 for v in local],
-            "rpy": rpy_degrees(frame)}
+    touch = {p: c + (depth - float(np.dot(c, z_world))) * z_world
+             for p, c in zip(hand.pads, centres, strict=True)}
+    return ({"link": probe.joints[flange].child,
+             "xyz": [round(float(v), 4) + 0.0 for v in local], "rpy": rpy_degrees(frame)},
+            _levers(probe, hand, touch))
+
+
+def _levers(probe: Probe, hand: Hand, touch: dict[str, np.ndarray]) -> dict[str, float]:
+    out = {}
+    for finger in hand.fingers.values():
+        for name in finger["joints"]:
+            joint = probe.by_name[name]
+            linkage = any(n in hand.mimic for n in finger["joints"])
+            if name not in hand.actuated or name in hand.mimic or linkage \
+                    or joint.type != pb.JOINT_REVOLUTE:
+                continue  # a linkage's drive is no lever: mpc measures it
+            origin, rot = probe.frame(joint.index)
+            axis = rot @ np.asarray(probe.client.getJointInfo(probe.body, joint.index)[13], float)
+            arm = np.cross(touch[finger["pad"]] - origin, axis / np.linalg.norm(axis))
+            out[name] = round(float(np.linalg.norm(arm)), 4)
+    return out
 
 
 def wrist_joint(probe: Probe, arm_last: int, hand: Hand) -> str | None:
@@ -292,9 +346,10 @@ def top_down_reach(reach: Reach, base: np.ndarray, height: float = 0.15) -> floa
     """How far in front of the base (m, along task +y) the tool reaches pointing down."""
     best = 0.0
     for r in np.arange(0.2, 1.6, 0.05):
-        if reach.solve(base + np.array([0.0, r, height - base[2]]), "top-down") is None:
+        if reach.solve(base + np.array([0.0, r, height - base[2]]), "top-down") is not None:
+            best = float(r)
+        elif best > 0.0:  # the first miss beyond a reachable distance
             break
-        best = float(r)
     return best
 
 
@@ -328,7 +383,7 @@ def place_base(probe: Probe, arm: list[str], tool: dict[str, Any]) -> tuple[np.n
     if radius <= 0.0:
         raise InferError("workspace", "the tool cannot point down anywhere in front of the base",
                          "check the tool frame (--tool) and the arm joints' limits")
-    base = np.array([TASK_CENTRE[0], max(0.0, TASK_CENTRE[1] - 0.6 * radius), 0.0])
+    base = np.array([TASK_CENTRE[0], max(0.0, TASK_CENTRE[1] - 0.7 * radius), 0.0])
     return base, radius
 
 
@@ -339,7 +394,8 @@ def infer(urdf: str, *, tool: str | None = None, hand: Sequence[str] | None = No
         arm, last = find_arm(probe, hand)
         names = hand_joints(probe, last, hand)
         fingers = infer_hand(probe, names, last)
-        frame = tool_frame(probe, fingers, last)
+        frame, fingers.levers = tool_frame(probe, fingers, last)
+        fingers.max_force = _grip_limit(probe, fingers)
         if tool is not None:
             frame = _named_tool(probe, tool, frame)
         ft = wrist_joint(probe, last, fingers)

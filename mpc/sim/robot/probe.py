@@ -124,9 +124,13 @@ class Probe:
         return out[::-1]
 
     def move_base(self, position: Sequence[float], orientation: Sequence[float]) -> None:
-        """Put the base at a task-frame pose (m, degrees); chains made later start there."""
-        self.client.resetBasePositionAndOrientation(self.body, list(position),
-                                                    quat_from_degrees(orientation))
+        """Put the base link's frame at a task-frame pose (m, degrees); chains made later start
+        there. (pybullet places a base by its centre of mass: the link's inertial offset is
+        applied here, as loadURDF does.)"""
+        dyn = self.client.getDynamicsInfo(self.body, -1)
+        pos, orn = pb.multiplyTransforms(list(position), quat_from_degrees(orientation),
+                                         dyn[3], dyn[4])
+        self.client.resetBasePositionAndOrientation(self.body, pos, orn)
         self.base_position = np.asarray(position, float)
 
     def has_inertia(self, link: int) -> bool:

@@ -1,0 +1,130 @@
+"""Lowering: the static checks of an embodiment description against its model, read as XML
+(no pybullet): every joint and link it names exists and has the right type, and home lies
+within the arm's limits (hand shapes may press past a finger's stop). `mpc compile` runs them;
+`mpc embodiment check` adds the checks that need the model loaded (mpc.lower.embodiment_probe)."""
+
+from __future__ import annotations
+
+from collections.abc import Iterator, Mapping
+from pathlib import Path
+from typing import Any
+
+from mpc.diagnostics import (
+    HOME_LIMITS,
+    MODEL_JOINT_TYPE,
+    MODEL_LOAD,
+    UNKNOWN_MODEL_JOINT,
+    UNKNOWN_MODEL_LINK,
+    Code,
+    did_you_mean,
+)
+
+Finding = tuple[tuple[Any, ...], Code, str, str | None]  # (key path, code, message, hint)
+LIMIT_SLACK = 1e-6  # rad or m: a target on the limit is within it
+
+
+def model_path(data: Mapping[str, Any], base: Path) -> Path:
+    """The model file a description names (`pybullet_data:PATH` or relative to `base`)."""
+    urdf = str(data["model"]["urdf"])
+    if urdf.startswith("pybullet_data:"):
+        import pybullet_data
+
+        return Path(pybullet_data.getDataPath()) / urdf.split(":", 1)[1]
+    return (base / urdf).resolve()
+
+
+def problems(data: Mapping[str, Any], base: Path) -> Iterator[Finding]:
+    """Every static finding of a schema-valid description whose relative paths start at `base`."""
+    from mpc.sim.robot.urdf import Urdf, UrdfError
+
+    path = model_path(data, base)
+    if not path.is_file():
+        yield ("model", "urdf"), MODEL_LOAD, f"the model {data['model']['urdf']} does not exist", (
+            "model.urdf is relative to the description's folder, or pybullet_data:PATH")
+        return
+    if path.suffix.lower() != ".urdf":
+        return  # an SDF or MJCF: pybullet reads it, mpc's static reader does not
+    try:
+        urdf = Urdf(path)
+    except UrdfError as err:
+        yield ("model", "urdf"), MODEL_LOAD, str(err), "give a URDF file"
+        return
+    yield from _arm(data["arm"], urdf)
+    yield from _sensors(data.get("sensors") or {}, urdf)
+    yield from _hand(data["hand"], urdf)
+
+
+def _joint(path: tuple[Any, ...], name: str, urdf: Any, *, movable: bool | None) -> Iterator[Finding]:
+    joint = urdf.joints.get(name)
+    if joint is None:
+        names = list(urdf.movable if movable else urdf.joints)
+        yield path, UNKNOWN_MODEL_JOINT, f"the model has no joint '{name}'", (
+            did_you_mean(name, names) or f"its {'movable ' if movable else ''}joints are "
+            f"{', '.join(names)}")
+    elif movable is True and not joint.movable:
+        yield path, MODEL_JOINT_TYPE, f"'{name}' is a {joint.type} joint; it must move", (
+            f"the movable joints are {', '.join(urdf.movable)}")
+    elif movable is False and not joint.fixed:
+        fixed = [n for n, j in urdf.joints.items() if j.fixed]
+        yield path, MODEL_JOINT_TYPE, (f"'{name}' is a {joint.type} joint; the wrist F/T is read "
+                                       "on a fixed joint"), (
+            f"the fixed joints are {', '.join(fixed)}" if fixed else
+            "add a fixed joint between the flange and the hand to the URDF")
+
+
+def _link(path: tuple[Any, ...], name: str, urdf: Any) -> Iterator[Finding]:
+    if name not in urdf.links:
+        yield path, UNKNOWN_MODEL_LINK, f"the model has no link '{name}'", (
+            did_you_mean(name, urdf.links) or f"its links are {', '.join(urdf.links)}")
+
+
+def _tool_link(tool: Any) -> str:
+    return tool if isinstance(tool, str) else str(tool["link"])
+
+
+def _arm(arm: Mapping[str, Any], urdf: Any) -> Iterator[Finding]:
+    for k, name in enumerate(arm["joints"]):
+        yield from _joint(("arm", "joints", k), name, urdf, movable=True)
+    yield from _link(("arm", "flange"), arm["flange"], urdf)
+    tool = arm["tool"]
+    yield from _link(("arm", "tool") if isinstance(tool, str) else ("arm", "tool", "link"),
+                     _tool_link(tool), urdf)
+    yield from _limits(("arm", "home"), arm.get("home") or [], arm["joints"], urdf, "home")
+
+
+def _limits(path: tuple[Any, ...], values: list[Any], joints: list[str], urdf: Any,
+            what: str) -> Iterator[Finding]:
+    for k, (name, value) in enumerate(zip(joints, values, strict=False)):
+        joint = urdf.joints.get(name)
+        if joint is None or joint.type not in ("revolute", "prismatic") or joint.lower is None \
+                or joint.upper is None or joint.lower > joint.upper:
+            continue
+        if not joint.lower - LIMIT_SLACK <= float(value) <= joint.upper + LIMIT_SLACK:
+            yield (*path, k), HOME_LIMITS, (
+                f"{what}: {value} for '{name}' is outside its limits "
+                f"[{joint.lower}, {joint.upper}]"), "give a value within the URDF's limits"
+
+
+def _sensors(sensors: Mapping[str, Any], urdf: Any) -> Iterator[Finding]:
+    ft = sensors.get("wrist_ft")
+    if ft:
+        yield from _joint(("sensors", "wrist_ft", "joint"), ft["joint"], urdf, movable=False)
+    for k, pad in enumerate((sensors.get("tactile") or {}).get("pads") or []):
+        yield from _link(("sensors", "tactile", "pads", k), pad, urdf)
+
+
+def _hand(hand: Mapping[str, Any], urdf: Any) -> Iterator[Finding]:
+    for k, name in enumerate(hand["joints"]):
+        yield from _joint(("hand", "joints", k), name, urdf, movable=True)
+    for k, c in enumerate(hand.get("couplings") or []):
+        for key in ("joint", "follows"):
+            yield from _joint(("hand", "couplings", k, key), c[key], urdf, movable=True)
+    for k, loop in enumerate(hand.get("loops") or []):
+        for key in ("parent", "child"):
+            yield from _link(("hand", "loops", k, key), loop[key], urdf)
+    for k, link in enumerate(hand.get("rubber_links") or []):
+        yield from _link(("hand", "rubber_links", k), link, urdf)
+    spread = hand.get("spread") or {}
+    for key in ("joint", "mirror"):
+        if key in spread:
+            yield from _joint(("hand", "spread", key), spread[key], urdf, movable=True)
