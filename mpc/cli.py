@@ -36,6 +36,18 @@ format_option = _format_option("text", "json")
 sarif_format_option = _format_option("text", "json", "sarif")
 
 
+def _add_embodiments(ctx: click.Context, param: click.Parameter, value: tuple[str, ...]) -> None:
+    from mpc.lower.embodiment import add_embodiment_dirs
+
+    add_embodiment_dirs(value)
+
+
+embodiments_option = click.option(
+    "--embodiments", multiple=True, type=click.Path(exists=True, file_okay=False),
+    expose_value=False, callback=_add_embodiments, is_eager=True,
+    help="a folder of your robots' descriptions (repeatable; also MPC_EMBODIMENTS)")
+
+
 @click.group(context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(__version__, prog_name="mpc")
 def cli() -> None:
@@ -214,6 +226,7 @@ def _compile(asm: Any, target: str, rep: Reporter) -> dict[str, Any]:
 
 # --- compile ------------------------------------------------------------------------------
 @cli.command("compile")
+@embodiments_option
 @click.argument("file", type=click.Path(exists=True, dir_okay=False))
 @click.option("--target", "-t", required=True,
               help="embodiment name (see `mpc targets`) or a description file")
@@ -240,6 +253,7 @@ def compile_cmd(file: str, target: str, output: str | None, rep: Reporter) -> No
 
 # --- targets and explain ------------------------------------------------------------------
 @cli.command()
+@embodiments_option
 @click.option("--task", type=click.Path(exists=True, dir_okay=False),
               help="tell for each target whether it compiles")
 @sarif_format_option
@@ -263,6 +277,7 @@ def targets(task: str | None, rep: Reporter) -> None:
 
 
 @cli.command()
+@embodiments_option
 @click.option("--target", "-t", required=True, help="embodiment name or description file")
 @format_option
 @reporting("result")
@@ -327,6 +342,7 @@ def render(file: str, output: str, trace_file: str | None, rep: Reporter) -> Non
 
 # --- run ----------------------------------------------------------------------------------
 @cli.command()
+@embodiments_option
 @click.argument("file", type=click.Path(exists=True, dir_okay=False))
 @click.option("--target", "-t", help="compile FILE (an ASM) for this embodiment in memory")
 @click.option("--seed", type=int, default=0, show_default=True, help="seed of sensor noise and the scene")
@@ -399,6 +415,7 @@ class _Progress:
 
 
 @cli.command()
+@embodiments_option
 @click.argument("name", type=click.Choice(sorted(EXPERIMENTS)))
 @click.option("--trials", type=click.IntRange(min=1),
               help="trials per condition (default: the paper's: 10 per object, controller and condition; "
@@ -429,6 +446,51 @@ def experiment(name: str, trials: int | None, seed: int, workers: int | None, ou
     summary = getattr(experiments, EXPERIMENTS[name])(out, **kwargs)
     rep.result(summary, report(name, summary).rstrip("\n"), sort_keys=True)
     rep.say(f"results in {out}/ (results.jsonl, summary.json and plots)")
+
+
+# --- embodiment ---------------------------------------------------------------------------
+@cli.group()
+def embodiment() -> None:
+    """Describe a new robot from its URDF (init) and check a description against its model."""
+
+
+@embodiment.command("init")
+@click.argument("urdf", type=click.Path(dir_okay=False))
+@click.option("--name", required=True, help="the robot's name (the --target of compile and run)")
+@click.option("--output", "-o", required=True, type=click.Path(), help="the description, NAME.yaml")
+@click.option("--tool", help="the tool link (default: the arm's last link, at the fingertips)")
+@click.option("--hand", help="the hand's joints, comma-separated (default: those after the arm)")
+@format_option
+@reporting("result")
+def embodiment_init(urdf: str, name: str, output: str, tool: str | None, hand: str | None,
+                    rep: Reporter) -> None:
+    """Write a complete, runnable starting description of the robot in URDF."""
+    from mpc.fileio import check_output, write_atomic
+    from mpc.lower.embodiment_init import init_description
+
+    _check_outputs(lambda: check_output(output, what="description"))
+    joints = [j.strip() for j in hand.split(",") if j.strip()] if hand else None
+    text, data = init_description(urdf, name, output, tool=tool, hand=joints)
+    write_atomic(output, text)
+    rep.result({"output": output, "description": data},
+               f"wrote {output} ({name}: {len(data['arm']['joints'])} arm joints, "
+               f"{len(data['hand']['joints'])} hand joints); check it with "
+               f"`mpc embodiment check {output}`")
+
+
+@embodiment.command("check")
+@click.argument("file", type=click.Path(exists=True, dir_okay=False))
+@sarif_format_option
+@reporting("list")
+def embodiment_check(file: str, rep: Reporter) -> int:
+    """Check a description: the static checks of compile, then against its model in pybullet."""
+    from mpc.diagnostics import finalize, has_errors
+    from mpc.lower.embodiment_probe import check
+
+    diags = finalize(check(file))
+    rep.report(diags)
+    rep.say(f"{file}: {'invalid' if has_errors(diags) else 'ok'} ({_counts(diags)})")
+    return FAILED if has_errors(diags) else OK
 
 
 LIST_COMMANDS = ("validate", "compile")  # their JSON output is the list of diagnostics

@@ -311,6 +311,8 @@ def test_waypoint_outside_workspace() -> None:
 
 def _edited(tmp_path: Path, name: str, edit: Any) -> str:
     data = description(name)
+    # a user's description names its model relative to itself (here: the shipped model)
+    data["model"]["urdf"] = str(data_dir("embodiments") / data["model"]["urdf"])
     edit(data)
     path = tmp_path / f"{name}_edited.yaml"
     path.write_text(yaml.safe_dump(data))

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import copy
 import hashlib
+import os
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
 from functools import cached_property
@@ -101,9 +102,35 @@ def controller_params(target: str, controller: str,
     return {**entry["defaults"], **dict(overrides or {})}
 
 
+ENV = "MPC_EMBODIMENTS"  # more folders of descriptions, os.pathsep-separated
+
+
+def embodiment_dirs() -> list[Path]:
+    """Where descriptions are found, in order: the shipped folder, then each directory of
+    MPC_EMBODIMENTS (`--embodiments DIR` adds to it)."""
+    extra = [Path(p) for p in os.environ.get(ENV, "").split(os.pathsep) if p]
+    return [data_dir("embodiments"), *extra]
+
+
+def add_embodiment_dirs(dirs: list[str] | tuple[str, ...]) -> None:
+    """Search `dirs` too, before the MPC_EMBODIMENTS already set (in the environment, so the
+    worker processes of a campaign see them as well)."""
+    if dirs:
+        old = [p for p in os.environ.get(ENV, "").split(os.pathsep) if p]
+        os.environ[ENV] = os.pathsep.join([*dirs, *old])
+
+
+def _catalogue() -> dict[str, Path]:
+    found: dict[str, Path] = {}
+    for folder in embodiment_dirs():
+        for path in sorted(folder.glob("*.yaml")) if folder.is_dir() else []:
+            found.setdefault(path.stem, path)  # the shipped robot, or the first folder's, wins
+    return found
+
+
 def list_embodiments() -> list[str]:
-    """The names of the shipped embodiments, sorted."""
-    return sorted(p.stem for p in data_dir("embodiments").glob("*.yaml"))
+    """The names of the embodiments (shipped and in the user's folders), sorted."""
+    return sorted(_catalogue())
 
 
 def load_embodiment(
@@ -184,8 +211,10 @@ def _with_model(data: dict[str, Any], base: Path) -> dict[str, Any]:
 
 
 def _locate(target: str) -> tuple[Path | None, str]:
-    if target in list_embodiments():
-        return data_dir("embodiments") / f"{target}.yaml", f"embodiments/{target}.yaml"
+    found = _catalogue().get(target)
+    if found is not None:
+        shipped = found.parent == data_dir("embodiments")
+        return found, f"embodiments/{target}.yaml" if shipped else str(found)
     path = Path(target)
     if path.suffix in (".yaml", ".yml") and path.is_file():
         return path, target

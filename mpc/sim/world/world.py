@@ -86,6 +86,7 @@ def load_model(client: Any, urdf: str, position: Sequence[float] = (0.0, 0.0, 0.
         except pb.error:
             pass
     said = load_error(output[0]) if output else ""
+    said = said.replace(f"{Path(urdf).resolve().parent}{os.sep}", "")  # paths as in the URDF
     raise pb.error(f"pybullet cannot load {Path(urdf).name}"
                    + (f": {said}" if said else " (it printed nothing)"))
 

@@ -25,6 +25,9 @@ def dump(name: str, data: object) -> None:
 
 def main() -> None:
     melfa = yaml.safe_load((ROOT / "embodiments" / "melfa.yaml").read_text(encoding="utf-8"))
+    # a user's description names its model relative to itself: the copies below use this copy
+    (HERE / "models").mkdir(exist_ok=True)
+    shutil.copy(ROOT / "embodiments" / melfa["model"]["urdf"], HERE / melfa["model"]["urdf"])
     weak = copy.deepcopy(melfa)  # no tactile pads (MPC302), no grasp_lost detector (MPC308)
     weak["name"] = "weak"
     del weak["sensors"]["tactile"]
@@ -38,6 +41,11 @@ def main() -> None:
     bad = copy.deepcopy(melfa)  # MPC310
     bad["primitives"]["grasp"]["controller"] = "gripper"
     dump("bad_reference.yaml", bad)
+    panda = (ROOT / "embodiments" / "models" / "panda.urdf").read_text(encoding="utf-8")
+    start = panda.index("<inertial>", panda.index('<link name="panda_leftfinger">'))
+    end = panda.index("</inertial>", start) + len("</inertial>")
+    light = panda[:start] + panda[end:]  # MPC337: a finger without inertia
+    (HERE / "models" / "panda_light.urdf").write_text(light, encoding="utf-8")
     shutil.copy(ROOT / "tasks" / "grasp_and_lift.xml", HERE / "task.xml")
     shutil.copy(ROOT / "tasks" / "grasp_and_lift.yaml", HERE / "task.yaml")
     shutil.copy(ROOT / "tests" / "golden" / "validate" / "graph_errors.xml", HERE / "invalid.xml")
