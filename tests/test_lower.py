@@ -14,7 +14,7 @@ import yaml
 from mpc import bundle
 from mpc.asm import load
 from mpc.asm.model import Asm, SpanTable
-from mpc.asm.vocabulary import PRIMITIVES
+from mpc.asm.vocabulary import EVENTS, PRIMITIVES
 from mpc.lower import (
     compile_asm,
     explain,
@@ -100,8 +100,9 @@ def test_explain_follows_the_paper(target: str, table: dict[str, str | None]) ->
     rows = {r["primitive"]: r["controller"] for r in info["primitives"]}
     assert {p: rows[p] for p in table} == table  # the paper's primitives; later ones may follow
     assert set(rows) <= set(PRIMITIVES)
-    assert {r["event"] for r in info["events"]} == {
-        "success", "grasp_stable", "grasp_lost", "timeout", "hardware_failure"}
+    events = {r["event"] for r in info["events"]}
+    assert {"success", "grasp_stable", "grasp_lost", "timeout", "hardware_failure"} <= events
+    assert events == set(EVENTS)  # Table 2 and the extension `failure`, on every robot
     timeout = next(r for r in info["events"] if r["event"] == "timeout")
     assert [d["implementation"] for d in timeout["detectors"]] == ["timer"]
     failure = next(r for r in info["events"] if r["event"] == "hardware_failure")
@@ -310,10 +311,11 @@ def test_waypoint_outside_workspace() -> None:
 
 
 def _edited(tmp_path: Path, name: str, edit: Any) -> str:
+    """A user's edited copy of a shipped description: a name of its own, its model beside it."""
     data = description(name)
-    # a user's description names its model relative to itself (here: the shipped model)
-    data["model"]["urdf"] = str(data_dir("embodiments") / data["model"]["urdf"])
+    data["name"] = f"{name}_edited"
     edit(data)
+    shutil.copytree(data_dir("embodiments") / "models", tmp_path / "models", dirs_exist_ok=True)
     path = tmp_path / f"{name}_edited.yaml"
     path.write_text(yaml.safe_dump(data))
     return str(path)

@@ -24,7 +24,7 @@ from mpc.diagnostics import (
     Span,
     did_you_mean,
 )
-from mpc.lower import model_check
+from mpc.lower import embodiment_check, model_check
 from mpc.resources import data_dir
 from mpc.strictload import MAX_DESCRIPTION_BYTES, SpanTable, load_yaml, read_bounded, too_large
 
@@ -173,10 +173,11 @@ def description(target: str) -> dict[str, Any]:
 def parse_embodiment(raw: bytes, file: str,
                      source: Path | None = None) -> tuple[Embodiment | None, list[Diagnostic]]:
     """Validate description bytes: strict YAML (mpc.strictload), then the schema, then cross
-    references, then (with `source`, the file the bytes came from) the names and limits
-    against the model (mpc.lower.model_check); each problem at the key it concerns. A user's
-    description (not a shipped one) gets its relative model path resolved here, at compile
-    time: `model.urdf` absolute and `model.sha256` its hash, so its bundles run from anywhere."""
+    references, then the complete checks of mpc.lower.embodiment_check, then (with `source`,
+    the file the bytes came from) the names and limits against the model
+    (mpc.lower.model_check); each problem at the key it concerns. A user's description (not a
+    shipped one) gets its model path resolved here, at compile time: `model.urdf` absolute and
+    `model.sha256` its hash, so its bundles run from anywhere."""
     try:
         if len(raw) > MAX_DESCRIPTION_BYTES:
             raise too_large(file, len(raw), MAX_DESCRIPTION_BYTES, "embodiment description")
@@ -185,6 +186,9 @@ def parse_embodiment(raw: bytes, file: str,
         return None, list(err.diagnostics)
     data = loaded.data
     diags = [_at(loaded.spans, path, code, msg, hint) for path, code, msg, hint in _problems(data)]
+    if not diags:
+        diags = [_at(loaded.spans, path, code, msg, hint)
+                 for code, path, msg, hint in embodiment_check.problems(data, file, source)]
     if not diags and source is not None:
         diags = [_at(loaded.spans, path, code, msg, hint)
                  for path, code, msg, hint in model_check.problems(data, source.parent)]

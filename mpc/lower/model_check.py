@@ -25,12 +25,16 @@ LIMIT_SLACK = 1e-6  # rad or m: a target on the limit is within it
 
 def model_path(data: Mapping[str, Any], base: Path) -> Path:
     """The model file a description names (`pybullet_data:PATH` or relative to `base`)."""
-    urdf = str(data["model"]["urdf"])
-    if urdf.startswith("pybullet_data:"):
-        import pybullet_data
+    from mpc.diagnostics import DiagnosticError
+    from mpc.sim.world import models
 
-        return Path(pybullet_data.getDataPath()) / urdf.split(":", 1)[1]
-    return (base / urdf).resolve()
+    urdf = str(data["model"]["urdf"])
+    try:
+        return models.resolve(urdf, base)  # beside the description, pybullet_data, MPC_MODEL_PATH
+    except DiagnosticError:  # outside them (MPC314, reported by embodiment_check) or missing
+        if urdf.startswith(models.PYBULLET_PREFIX):
+            return models.pybullet_root() / urdf[len(models.PYBULLET_PREFIX):]
+        return (base / urdf).resolve()
 
 
 def problems(data: Mapping[str, Any], base: Path) -> Iterator[Finding]:

@@ -26,7 +26,7 @@ arm:
     link: panda_link7
     xyz: [0.0, 0.0, 0.2032]
     rpy: [0.0, 0.0, 135.0]
-  home: [0.016, 0.024, -0.016, 0.5, 0.0, -1.0, -2.357]
+  home: [0.016, 0.024, -0.016, -1.999, 0.0, -1.0, -2.357]
   max_joint_velocity: [2.175, 2.175, 2.175, 2.175, 2.61, 2.61, 2.61]
 # wrist_ft: the fixed joint nearest the hand; tactile pads: the fingertip links
 sensors:
@@ -57,7 +57,6 @@ controllers:
       hold: false
       joint_speed_scale: 0.5
       settle_timeout: 2.0
-      arrive_distance: 0.05
       control_rate: 30
   place:
     implementation: place
@@ -125,6 +124,12 @@ events:
     combine: all
     detectors:
     - implementation: controller_done
+      requires: []
+      params: {}
+  failure:
+    combine: all
+    detectors:
+    - implementation: controller_failed
       requires: []
       params: {}
   grasp_stable:

@@ -57,7 +57,6 @@ controllers:
       hold: false
       joint_speed_scale: 0.5
       settle_timeout: 2.0
-      arrive_distance: 0.05
       control_rate: 30
   place:
     implementation: place
@@ -125,6 +124,12 @@ events:
     combine: all
     detectors:
     - implementation: controller_done
+      requires: []
+      params: {}
+  failure:
+    combine: all
+    detectors:
+    - implementation: controller_failed
       requires: []
       params: {}
   grasp_stable:
