@@ -32,13 +32,19 @@ _CODES: dict[str, Code] = {"arm": INIT_ARM, "hand": INIT_HAND, "fingers": INIT_H
 
 def model_reference(urdf: Path, out_dir: Path) -> str:
     """How the description names its model: `pybullet_data:PATH` for a model in pybullet_data
-    (it runs anywhere), else the path relative to the description's folder."""
+    (it runs anywhere), relative to its MPC_MODEL_PATH folder for one there, else the path
+    relative to the description's folder (models outside it need MPC_MODEL_PATH: MPC314)."""
     import pybullet_data
+
+    from mpc.sim.world import models
 
     data = Path(pybullet_data.getDataPath()).resolve()
     real = urdf.resolve()
     if real.is_relative_to(data):
         return f"pybullet_data:{real.relative_to(data).as_posix()}"
+    for root in models.search_path():  # MPC_MODEL_PATH: relative to the folder holding it
+        if real.is_relative_to(root) and not real.is_relative_to(out_dir.resolve()):
+            return real.relative_to(root).as_posix()
     return Path(os.path.relpath(real, out_dir.resolve())).as_posix()
 
 
@@ -173,7 +179,8 @@ def _yaml_text(data: Mapping[str, Any], found: Any, source: str, model_name: str
         _block("name", data["name"]),
         _block("summary", data["summary"]),
         _block("model", data["model"], "the model: pybullet_data:PATH, or a path relative to "
-               "this file"),
+               "this file's folder or to a folder of MPC_MODEL_PATH (models elsewhere are "
+               "refused)"),
         _block("task_frame", data["task_frame"],
                "the base at the near edge of the table, facing +y (like the shipped robots), "
                f"moved nearer the task region for a short arm (top-down reach "
