@@ -1,0 +1,108 @@
+"""Bad input to `mpc embodiment init` and `check`: a URDF that does not load, names the model
+lacks, a hand whose joints do not move the fingertips, an unreachable workspace. Each is a coded
+diagnostic with a hint and exit 1, never an internal error (MPC999)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from mpc.cli import main
+
+GOLDEN = Path(__file__).resolve().parents[1] / "golden" / "cli"
+
+
+def _run(capsys: pytest.CaptureFixture[str], *args: object) -> tuple[int, list[dict[str, object]]]:
+    capsys.readouterr()
+    code = main([str(a) for a in args] + ["--format", "json"])
+    out = json.loads(capsys.readouterr().out)
+    return code, out["diagnostics"] if isinstance(out, dict) else out
+
+
+def _init(capsys: pytest.CaptureFixture[str], urdf: Path, tmp_path: Path) -> tuple[int, list[dict[str, object]]]:
+    return _run(capsys, "embodiment", "init", urdf, "--name", "x", "-o", tmp_path / "x.yaml")
+
+
+@pytest.mark.parametrize(("urdf", "code"), [
+    ("broken.urdf", "MPC330"), ("noarm.urdf", "MPC338"), ("one_finger.urdf", "MPC339"),
+    ("still_fingers.urdf", "MPC339"), ("tiny_arm.urdf", "MPC340")])
+def test_init_refuses_a_model_it_cannot_describe(urdf: str, code: str, tmp_path: Path,
+                                                 capsys: pytest.CaptureFixture[str]) -> None:
+    status, diags = _init(capsys, GOLDEN / urdf, tmp_path)
+    assert status == 1
+    assert [d["code"] for d in diags] == [code]
+    assert diags[0]["hint"]
+    assert not (tmp_path / "x.yaml").exists()
+
+
+def test_pybullets_own_message_is_shown(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    _, diags = _init(capsys, GOLDEN / "broken.urdf", tmp_path)
+    assert "cannot find 'meshes/missing.stl'" in str(diags[0]["message"])
+
+
+@pytest.mark.parametrize("text", ["", "not xml at all", "<robot name='r'><link name='a'/></robot>",
+                                  "<robot name='r'><joint name='j' type='revolute'/></robot>",
+                                  "<sdf version='1.6'/>", "\x00\xff" * 100])
+def test_init_of_garbage_is_a_diagnostic(text: str, tmp_path: Path,
+                                         capsys: pytest.CaptureFixture[str]) -> None:
+    urdf = tmp_path / "garbage.urdf"
+    urdf.write_bytes(text.encode("latin-1"))
+    status, diags = _init(capsys, urdf, tmp_path)
+    assert status == 1
+    assert diags and all(str(d["code"]).startswith("MPC3") for d in diags)
+
+
+def test_init_of_a_missing_file(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    status, diags = _init(capsys, tmp_path / "nowhere.urdf", tmp_path)
+    assert (status, [d["code"] for d in diags]) == (1, ["MPC330"])
+
+
+def test_init_names_a_tool_or_hand_the_model_lacks(tmp_path: Path,
+                                                   capsys: pytest.CaptureFixture[str]) -> None:
+    import pybullet_data
+
+    panda = Path(pybullet_data.getDataPath()) / "franka_panda" / "panda.urdf"
+    status, diags = _run(capsys, "embodiment", "init", panda, "--name", "x", "-o",
+                         tmp_path / "x.yaml", "--hand", "panda_finger_joint1,gripper")
+    assert (status, [d["code"] for d in diags]) == (1, ["MPC331"])
+    assert "panda_finger_joint2" in str(diags[0]["hint"])
+
+
+def test_check_reports_every_name_the_model_lacks(capsys: pytest.CaptureFixture[str]) -> None:
+    status, diags = _run(capsys, "embodiment", "check", GOLDEN / "names.yaml")
+    assert status == 1
+    assert sorted(d["code"] for d in diags) == ["MPC331", "MPC332", "MPC333", "MPC334"]
+    assert all(d["line"] for d in diags)  # each at its key in the YAML
+    hints = {d["code"]: d["hint"] for d in diags}
+    assert hints["MPC331"] == "did you mean 'panda_joint4'?"
+
+
+def test_compile_runs_the_static_checks_without_pybullet(tmp_path: Path,
+                                                         capsys: pytest.CaptureFixture[str]) -> None:
+    task = Path(__file__).resolve().parents[2] / "tasks" / "grasp_and_lift.xml"
+    status, diags = _run(capsys, "compile", task, "--target", GOLDEN / "names.yaml",
+                         "-o", tmp_path / "b.json")
+    assert status == 1
+    assert {"MPC331", "MPC332", "MPC333", "MPC334"} <= {d["code"] for d in diags}
+
+
+def test_check_reports_the_model(capsys: pytest.CaptureFixture[str]) -> None:
+    status, diags = _run(capsys, "embodiment", "check", GOLDEN / "reach.yaml")
+    assert status == 1
+    assert sorted(d["code"] for d in diags) == ["MPC335", "MPC336", "MPC337", "MPC339"]
+
+
+def test_compile_checks_the_model_without_loading_pybullet(tmp_path: Path) -> None:
+    import subprocess
+    import sys
+
+    root = Path(__file__).resolve().parents[2]
+    code = ("import sys; from mpc.cli import main; "
+            f"main(['compile', {str(root / 'tasks' / 'grasp_and_lift.xml')!r}, '--target', "
+            f"{str(GOLDEN / 'names.yaml')!r}, '-o', {str(tmp_path / 'b.json')!r}]); "
+            "print('pybullet' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=root,
+                         check=False).stdout
+    assert "MPC331" in out and out.splitlines()[-1] == "False"

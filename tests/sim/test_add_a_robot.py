@@ -1,0 +1,73 @@
+"""docs/ADD_A_ROBOT.md, followed literally: `mpc embodiment init` on a URDF, `mpc embodiment
+check`, `mpc compile`, `mpc run` of tasks/grasp_and_lift.xml, for pybullet_data's Panda and
+the iiwa's composed model; and a user's folder of robots (`--embodiments`, MPC_EMBODIMENTS)."""
+
+from __future__ import annotations
+
+import json
+import re
+from pathlib import Path
+
+import pybullet_data
+import pytest
+
+from mpc.cli import main
+from mpc.resources import data_dir
+
+ROOT = Path(__file__).resolve().parents[2]
+TASK = ROOT / "tasks" / "grasp_and_lift.xml"
+DOC = ROOT / "docs" / "ADD_A_ROBOT.md"
+MODELS = {"mypanda": Path(pybullet_data.getDataPath()) / "franka_panda" / "panda.urdf",
+          "myiiwa": data_dir("embodiments") / "models" / "iiwa_wsg50.urdf"}
+
+
+def _mpc(*args: str) -> int:
+    return main([str(a) for a in args])
+
+
+def test_the_doc_shows_these_commands() -> None:
+    text = DOC.read_text(encoding="utf-8")
+    for command in ("mpc embodiment init", "mpc embodiment check", "mpc compile", "mpc run",
+                    "--embodiments", "MPC_EMBODIMENTS", "MPC_MODEL_PATH"):
+        assert command in text, command
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", sorted(MODELS))
+def test_from_a_urdf_to_a_successful_run(name: str, tmp_path: Path,
+                                         monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]) -> None:
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setenv("MPC_MODEL_PATH", str(MODELS[name].parent))
+    assert _mpc("embodiment", "init", MODELS[name], "--name", name, "-o", f"{name}.yaml") == 0
+    text = (tmp_path / f"{name}.yaml").read_text(encoding="utf-8")
+    assert text.startswith(f"# {name}: written by `mpc embodiment init")
+    assert _mpc("embodiment", "check", f"{name}.yaml") == 0
+    assert _mpc("compile", TASK, "--target", f"{name}.yaml", "-o", "lift.json") == 0
+    capsys.readouterr()
+    other = tmp_path / "elsewhere"
+    other.mkdir()
+    monkeypatch.chdir(other)  # the bundle names its model by path and hash: it runs from here
+    assert _mpc("run", tmp_path / "lift.json", "--format", "json") == 0
+    trace = json.loads(capsys.readouterr().out)
+    assert trace["final_state"] == "success_end"
+    (motion,) = trace["objects"].values()
+    assert motion["final"]["position"][2] - motion["initial"]["position"][2] >= 0.10
+
+
+@pytest.mark.slow
+def test_a_folder_of_robots(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                            capsys: pytest.CaptureFixture[str]) -> None:
+    folder = tmp_path / "robots"
+    folder.mkdir()
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.delenv("MPC_EMBODIMENTS", raising=False)
+    assert _mpc("embodiment", "init", MODELS["mypanda"], "--name", "mypanda",
+                "-o", folder / "mypanda.yaml") == 0
+    capsys.readouterr()
+    assert _mpc("targets", "--task", TASK, "--embodiments", folder, "--format", "json") == 0
+    rows = {r["target"]: r for r in json.loads(capsys.readouterr().out)}
+    assert rows["mypanda"]["compiles"]
+    monkeypatch.setenv("MPC_EMBODIMENTS", str(folder))
+    assert _mpc("compile", TASK, "--target", "mypanda", "-o", "lift.json") == 0
+    assert _mpc("explain", "--target", "mypanda") == 0
+    assert re.search(r"mypanda", capsys.readouterr().out)
