@@ -21,7 +21,10 @@ def _run(capsys: pytest.CaptureFixture[str], *args: object) -> tuple[int, list[d
     return code, out["diagnostics"] if isinstance(out, dict) else out
 
 
-def _init(capsys: pytest.CaptureFixture[str], urdf: Path, tmp_path: Path) -> tuple[int, list[dict[str, object]]]:
+Result = tuple[int, list[dict[str, object]]]
+
+
+def _init(capsys: pytest.CaptureFixture[str], urdf: Path, tmp_path: Path) -> Result:
     return _run(capsys, "embodiment", "init", urdf, "--name", "x", "-o", tmp_path / "x.yaml")
 
 

@@ -34,8 +34,8 @@ def test_the_doc_shows_these_commands() -> None:
 
 @pytest.mark.slow
 @pytest.mark.parametrize("name", sorted(MODELS))
-def test_from_a_urdf_to_a_successful_run(name: str, tmp_path: Path,
-                                         monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]) -> None:
+def test_from_a_urdf_to_a_successful_run(name: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                                         capsys: pytest.CaptureFixture[str]) -> None:
     monkeypatch.chdir(tmp_path)
     monkeypatch.setenv("MPC_MODEL_PATH", str(MODELS[name].parent))
     assert _mpc("embodiment", "init", MODELS[name], "--name", name, "-o", f"{name}.yaml") == 0
