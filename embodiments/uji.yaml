@@ -1,5 +1,5 @@
 # UJI Tombatossals, right arm: Mitsubishi PA10-7C, JR3 wrist force-torque sensor, three-finger
-# (Barrett BH8-282-like) hand with fingertip tactile sensors. The paper's main platform (Sec. 4, Table 3).
+# Barrett BH8-282 hand with fingertip tactile sensors. The paper's main platform (Sec. 4, Table 3).
 name: uji
 summary: Tombatossals right arm, 7-DOF PA10-7C, JR3 wrist F/T, three-finger hand with fingertip tactile pads
 model: {urdf: models/uji.urdf}
@@ -19,22 +19,44 @@ sensors:
   joint_encoders: {}
 # --- lowering: the controller catalogue, the mapping of Table 3, and the event detectors ---
 controllers:
+  # Thresholds from the hand's geometry and physics (docs/notes-uji.md has the derivation):
+  # hand 1.055 kg (palm 0.59), pads mu 1.2 x objects' 0.8 = 0.96 (pybullet multiplies), the
+  # pregrasp opening w = object width + 2 x 0.02 (0.08-0.14 m for the shipped objects).
   robust_grasp:   # Fig. 4: alignment (Eq. 1), sliding grasp (Eq. 2), force adaptation
     implementation: robust_grasp
     requires: [arm, hand, wrist_ft, tactile]
-    defaults: {hand_shape: cylindrical, vx: 0.02, vz: 0.03, torque_threshold: 0.07,
+    # fz_threshold 2 N: twice the hand's inertia at the ramp's 1 m/s^2 (1.06 N), well under
+    #   what moves a 0.1 kg object pressed from the top.
+    # torque_threshold 0.05 N m = fz_threshold x 0.025 m: a contact point over 2.5 cm off the
+    #   axis is off-centre; three fingertips landing on the table put it at most w/6 <= 2.3 cm
+    #   off, a fingertip on the object's top at w/2 >= 4 cm.
+    # retreat 0.03 m: clears the contact depth (3 cm/s x 0.1 s filter delay + 2 mm compliance)
+    #   ten times before the hand moves sideways.
+    # grip_force 10 N per pad: two opposing sides hold 2 x 0.96 x 10 / (9.81 + 1) = 1.8 kg at a
+    #   1 m/s^2 lift, F3's 2 x 10 N stays within the BH8-282's 20 N fingertip force.
+    # hold_fraction 0.5: stable when every side of the grip feels >= 5 N (Hand.holds): two sides
+    #   hold 2 x 0.96 x 5 / 10.81 = 0.89 kg (the shipped objects weigh <= 0.2 kg). A fingertip
+    #   pad's normal force is at least 1 / (1 + mu) = 0.51 of its finger's command (friction
+    #   along the face takes the rest), so a side under half a finger's command is a finger
+    #   missing or pressing with an unsensed part (F3 against one lone finger).
+    # max_corrections 2, max_retries 1: a grasp ends within about 20 s (a campaign trial's
+    #   budget): 4 s to preshape and reach the object, 3.5 s a correction (3 cm back, <= w/4
+    #   sideways, 3 cm forward at 3 cm/s), 3 s to close and adapt, 5 s a retry (back off the
+    #   Eq. 2 advance too, reopen, approach): 4 + 2 x 3.5 + 3 + 5 = 19 s.
+    defaults: {hand_shape: cylindrical, vx: 0.02, vz: 0.03, torque_threshold: 0.05,
                fz_threshold: 2.0, contact_force: 1.0, grip_force: 10.0, max_approach: 0.30,
-               close_speed: 0.8, settle_time: 0.5, max_retries: 2, retreat: 0.03, accel: 1.0,
-               correction_time: 0.3, max_reversals: 3, control_rate: 60,
+               close_speed: 0.8, settle_time: 0.5, max_retries: 1, retreat: 0.03, accel: 1.0,
+               max_corrections: 2, hold_fraction: 0.5, control_rate: 60,
                preshape_min_s: 0.3, preshape_max_s: 2.5, preshape_still_speed: 0.02,
-               close_min_s: 0.2, close_timeout_s: 8.0}
+               close_min_s: 0.2, close_timeout_s: 8.0, pregrasp_size: null}
   naive_grasp:    # Sec. 5.1's baseline: forward 10 cm or to contact, close, squeeze
     implementation: naive_grasp
     requires: [arm, hand, tactile]
     defaults: {hand_shape: cylindrical, max_approach: 0.10, contact_force: 1.0, grip_force: 10.0,
                velocity: 0.03, force_threshold: 2.0, close_speed: 0.8, settle_time: 0.5,
-               control_rate: 60, preshape_min_s: 0.3, preshape_max_s: 2.5, preshape_still_speed: 0.02,
-               close_min_s: 0.2, close_timeout_s: 8.0}
+               hold_fraction: 0.5, control_rate: 60, preshape_min_s: 0.3, preshape_max_s: 2.5,
+               preshape_still_speed: 0.02, close_min_s: 0.2, close_timeout_s: 8.0,
+               pregrasp_size: null}
   transport:      # Sec. 4.2, Eq. 3: move, push and transport
     implementation: transport
     requires: [arm]
@@ -61,7 +83,8 @@ controllers:
                force_threshold: 2.0, open_tolerance: 0.004, control_rate: 30}
 primitives:       # Table 3
   grasp: {controller: robust_grasp, other_parameters: "Pregrasp size, grasp preshape",
-          parameters: [hand_shape, grip_force, velocity], requires: [arm, wrist_ft, tactile]}
+          parameters: [pregrasp_size, hand_shape, grip_force, velocity],
+          requires: [arm, wrist_ft, tactile]}
   move: {controller: transport, other_parameters: "-", parameters: [path, movement, distance],
          requires: [arm], stand_off: {free: 0.12, guarded: 0.02, constrained: 0.12}}
   push: {controller: transport, other_parameters: "-", parameters: [path, movement],
@@ -107,8 +130,9 @@ hand:
   kind: three_finger
   fallbacks: {parallel_preshape: pinch_grasp_preshape, parallel: pinch_grasp}
   # where a shape meets what the arm moves against, in the tool frame (default: the tool point,
-  # the grasp centre 0.10 m beyond the palm): the closed fist pushes with its curled fingers
-  work_points: {closed: [0.0, 0.0, -0.08]}
+  # the grasp centre 0.10 m beyond the palm): the closed BH8-282 fist pushes with its curled
+  # fingers' backs, 3.7 cm behind it (measured on the model: tests/sim/test_bhand.py)
+  work_points: {closed: [0.0, 0.0, -0.037]}
   joints: [finger_spread_joint, finger1_proximal_joint, finger1_distal_joint,
            finger2_proximal_joint, finger2_distal_joint, finger3_proximal_joint, finger3_distal_joint]
   # the fingers in order, each with its joints (proximal, distal) and fingertip pad (a tactile pad)
@@ -124,17 +148,22 @@ hand:
     - {sides: [[F1], [F2]], min_spread: 1.2}
   rubber_links: [hand_base, finger1_knuckle, finger2_knuckle]   # covered like the fingers
   # joint targets (rad) in `joints` order: [spread, F1 proximal, F1 distal, F2 proximal, F2 distal,
-  # F3 proximal, F3 distal]. A grasp shape is where the fingers close to (each stops at contact);
-  # distal follows proximal linearly from the preshape to it. Spread 0: F1 and F2 oppose F3.
+  # F3 proximal, F3 distal]. The BH8-282's proximal zero lies in the palm plane (open: the hand
+  # flat, 0.31 m tip to tip); the preshapes hold the pads vertical (proximal 0.624 = 35.7 deg,
+  # distal 0.214 = 48/140 of it: 0.188 m between opposing pads), narrowed by a grasp's
+  # `pregrasp_size`. A grasp shape is where the fingers close to (each stops at contact); distal
+  # follows proximal linearly from the preshape to it. Spread 0: F1 and F2 oppose F3.
   shapes:
     open: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
-    closed: [0.0, 2.44, 0.84, 2.44, 0.84, 2.44, 0.84]
-    cylindrical_preshape: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
-    cylindrical: [0.0, 2.44, 0.84, 2.44, 0.84, 2.44, 0.84]
-    spherical_preshape: [1.047, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
-    spherical: [1.047, 2.44, 0.84, 2.44, 0.84, 2.44, 0.84]
-    pinch_grasp_preshape: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
-    pinch_grasp: [0.0, 1.6, 0.0, 1.6, 0.0, 1.6, 0.0]
+    closed: [0.0, 2.443, 0.838, 2.443, 0.838, 2.443, 0.838]
+    cylindrical_preshape: [0.0, 0.624, 0.214, 0.624, 0.214, 0.624, 0.214]
+    cylindrical: [0.0, 2.443, 0.838, 2.443, 0.838, 2.443, 0.838]
+    spherical_preshape: [1.047, 0.624, 0.214, 0.624, 0.214, 0.624, 0.214]
+    spherical: [1.047, 2.443, 0.838, 2.443, 0.838, 2.443, 0.838]
+    pinch_grasp_preshape: [0.0, 0.624, 0.214, 0.624, 0.214, 0.624, 0.214]
+    # the distal links keep the preshape's angle: the fingertips meet on the axis at 1.70
+    pinch_grasp: [0.0, 1.70, 0.214, 1.70, 0.214, 1.70, 0.214]
+    # proximal along the approach, distal bent 48 + 42 deg back across it (a J)
     hook: [0.0, 1.571, 0.838, 1.571, 0.838, 1.571, 0.838]
   pad_friction: 1.2       # fingers and pads (rubber); pybullet multiplies it with the object's
   max_force: 20.0         # N per fingertip (Barrett: 2 kg per finger)

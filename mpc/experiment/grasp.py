@@ -23,6 +23,7 @@ from mpc.experiment.campaign import Progress, run_campaign
 from mpc.experiment.plots import bar_chart
 from mpc.fileio import write_atomic
 from mpc.lower.embodiment import controller_params, description
+from mpc.lower.params import PREGRASP_MARGIN
 from mpc.sim.execution.controllers.base import Status
 from mpc.sim.execution.sequence import drive as run_one
 from mpc.sim.execution.sequence import idle
@@ -38,7 +39,10 @@ IMPLEMENTATION = {"naive": "naive_grasp", "robust": "robust_grasp"}
 CONDITIONS = ("nominal", "perturbed")
 PAPER = {"naive": 0.88, "robust": 0.99, "naive+error": 0.19, "robust+error": 0.59}
 PLACE = (0.2, 0.6)            # where the object stands (task frame, m)
-STANDOFF = 0.09               # tool above the highest point: fingertips clear it by >= 5 mm
+# tool above the highest point: the BH8-282's fingertips in a 5-14 cm pregrasp reach 1.3 cm
+# beyond the tool, a 15 deg tilt lowers a fingertip 5 cm off the axis by 1.3 cm more, and a
+# -5 cm position error leaves them >= 5 mm clear of the object: 0.013 + 0.013 + 0.05 + 0.005
+STANDOFF = 0.08
 POSITION_ERROR = 0.05         # m, uniform per axis (Sec. 5.1)
 ANGLE_ERROR = 15.0            # degrees, uniform about each axis
 LIFT = 0.15                   # m
@@ -149,8 +153,10 @@ def grasp_trial(trial: Mapping[str, Any]) -> dict[str, Any]:
         log: list[str] = []
         estimate = {"position": centre.round(4).tolist(), "orientation": [0, 0, 0, 1]}
         impl = IMPLEMENTATION[controller]
-        params = controller_params("uji", impl, {"object": name,
-                                                 "object_pose_estimate": estimate})
+        width = float(max(hi[0] - lo[0], hi[1] - lo[1]))   # the estimate's width across the hand
+        params = controller_params("uji", impl, {
+            "object": name, "object_pose_estimate": estimate,
+            "pregrasp_size": round(width + 2 * PREGRASP_MARGIN, 4)})
         grasp = drive(world, robot, impl, params, log)
         lift = None
         if grasp == "success":
