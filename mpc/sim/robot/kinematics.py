@@ -161,12 +161,15 @@ class Chain:
 
     def ik(self, position: Sequence[float], rotation: np.ndarray | None, seed: Sequence[float],
            lower: np.ndarray, upper: np.ndarray, *, iterations: int = 200,
-           tolerance: float = 1e-5, free_yaw: bool = False) -> tuple[np.ndarray, float]:
+           tolerance: float = 1e-5, free_yaw: bool = False,
+           stall: int | None = None) -> tuple[np.ndarray, float]:
         """Damped least-squares IK from `seed`; returns (q, residual) with q within limits.
-        With `free_yaw` only the z axis of `rotation` counts (any turn about it will do)."""
+        With `free_yaw` only the z axis of `rotation` counts (any turn about it will do); with
+        `stall`, give up once the residual has not dropped by 1 % in that many iterations."""
         q = np.clip(np.asarray(seed, float), lower, upper)
         target = np.asarray(position, float)
-        err = np.inf
+        err = best = np.inf
+        since = 0
         for _ in range(iterations):
             t, jac = self.jacobian(q)
             e = np.zeros(6)
@@ -181,6 +184,13 @@ class Chain:
             err = float(np.linalg.norm(e))
             if err < tolerance:
                 break
+            if stall is not None:
+                if err < 0.99 * best:
+                    best, since = err, 0
+                else:
+                    since += 1
+                    if since >= stall:
+                        break
             lam = 0.05 if err > 0.05 else 0.01
             dq = jac.T @ np.linalg.solve(jac @ jac.T + lam**2 * np.eye(len(e)), e)
             step = np.max(np.abs(dq))

@@ -52,6 +52,7 @@ def rotation_from_axes(x: Sequence[float], z: Sequence[float]) -> np.ndarray:
 
 # Tool orientations (task frame): pointing down with x along +y (the shipped robots' home), and a
 # side approach along a horizontal direction with x pointing down.
+STALL = 15  # IK iterations without progress after which a seed is given up
 SEEDS = 4  # random IK seeds after the zero and middle poses (a seed is about 10 ms)
 TOP_DOWN = rotation_from_axes((0.0, 1.0, 0.0), (0.0, 0.0, -1.0))
 
@@ -186,7 +187,7 @@ class Probe:
         none does."""
         lo, hi = self.limits(arm)
         for seed in seeds:
-            q, err = chain.ik(position, rotation, seed, lo, hi, free_yaw=free_yaw)
+            q, err = chain.ik(position, rotation, seed, lo, hi, free_yaw=free_yaw, stall=STALL)
             if err <= tolerance:
                 return q
         return None

@@ -3,7 +3,8 @@
 # `mpc embodiment check mypanda.yaml` and see docs/ADD_A_ROBOT.md.
 name: reach
 summary: 'mypanda: 7-DOF arm, 2-joint parallel gripper, wrist force-torque'
-# the model: pybullet_data:PATH, or a path relative to this file
+# the model: pybullet_data:PATH, or a path relative to this file's folder or to a folder of
+# MPC_MODEL_PATH (models elsewhere are refused)
 model: {urdf: models/panda_light.urdf}
 # the base at the near edge of the table, facing +y (like the shipped robots), moved nearer the task
 # region for a short arm (top-down reach 0.80 m)
