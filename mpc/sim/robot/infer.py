@@ -196,7 +196,7 @@ def infer_hand(probe: Probe, names: list[str], flange: int) -> Hand:
     hand = Hand(list(names), driven, [probe.joints[k].child for k in pads], {},
                 [round(opened[n], 4) for n in names], [round(closed[n], 4) for n in names],
                 mimic=mimic, held=held)
-    hand.couplings = _couplings(actuated, opened, closed, probe, mimic)
+    hand.couplings = _couplings(actuated, opened, closed)
     hand.fingers = _fingers(probe, names, pads, flange)
     probe.set(opened)
     gap_open = pad_gap(probe, pads)
@@ -220,8 +220,8 @@ def _grip_limit(probe: Probe, hand: Hand) -> float:
     return round(min(float(min(forces)), MAX_GRIP), 1) if forces else 20.0
 
 
-def _couplings(actuated: list[str], opened: dict[str, float], closed: dict[str, float],
-               probe: Probe, mimic: list[str]) -> list[dict[str, Any]]:
+def _couplings(actuated: list[str], opened: dict[str, float],
+               closed: dict[str, float]) -> list[dict[str, Any]]:
     """Actuated joints that no mimic ties together are geared to the first one, so the jaws
     close together: ratio = the joint's travel over the first's."""
     if len(actuated) < 2:
