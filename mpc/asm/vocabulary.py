@@ -47,7 +47,8 @@ PRIMITIVE_SPECS = (
                             "pregrasp_size")),
     Primitive("release", (), ("hand_shape", "distance", "velocity", "force_threshold"),
               carries=True),
-    Primitive("slide", ("path",), ("hand_shape", "object", "velocity", "force_range"),
+    Primitive("slide", ("path",), ("movement", "fixed_axes", "hand_shape", "object", "velocity",
+                                   "force_range"),
               arm_motion=True),
 )
 PRIMITIVE = {p.name: p for p in PRIMITIVE_SPECS}

@@ -15,6 +15,7 @@ from mpc.diagnostics import (
     NO_FALLBACK,
     OUT_OF_WORKSPACE,
     UNMAPPED_PRIMITIVE,
+    UNREACHABLE_APPROACH,
     Diagnostic,
     Span,
 )
@@ -28,6 +29,8 @@ PLACE_PRESS = 0.01  # m: a place aims this far below resting contact, so the for
 # less than a finger (what the robust grasp's alignment corrects).
 PREGRASP_MARGIN = 0.02
 PLACE_MARGIN = 0.05  # m: a place controller may travel this much past the expected contact
+PALM_CLEARANCE = 0.005  # m: the palm's gap to the object's near face at the deepest stand-off
+# (the arm's position tolerance, 5 mm, so a settled approach never presses the palm on it)
 
 
 @dataclass
@@ -43,6 +46,7 @@ class Build:
     stand_off: Mapping[str, float]
     entry: tuple[float, float, float] | None
     hand_shape_hint: str | None = None
+    kinematic: bool = False  # the ASM describes its objects: check and choose approach poses (reach)
     diagnostics: list[Diagnostic] = field(default_factory=list)
     path: tuple[Waypoint, ...] = field(init=False)
 
@@ -132,10 +136,51 @@ def _stand_off_waypoint(b: Build) -> list[dict[str, Any]]:
     distance = b.state.params.get("distance")
     if distance is None:
         distance = b.stand_off.get(movement, 0.12)
-    position = geometry.stand_off(obj.position, obj.approach, float(distance))
+    position = geometry.stand_off(obj.position, obj.approach, _palm_clear(b, obj, float(distance)))
     _check_workspace(b, position, b.state.span)
-    return [{"position": position, "orientation": geometry.approach_quat(obj.approach,
-                                                                         obj.orientation[2])}]
+    return [{"position": position, "orientation": _approach_orientation(b, obj, position)}]
+
+
+def _palm_clear(b: Build, obj: EnvObject, distance: float) -> float:
+    """`distance`, or more when the palm would reach the object: the tool point may come no
+    nearer the object's centre than the object's half extent along the approach less the hand's
+    `palm_depth` (palm face to tool point), plus PALM_CLEARANCE. A stand-off measured from the
+    centre alone let the Panda's palm press a 12 cm can into the table and tip it over."""
+    depth = b.embodiment.data["hand"].get("palm_depth")
+    half = geometry.extent_along(obj.shape, obj.data.get("size") or (), obj.orientation[2],
+                                 obj.approach)
+    if depth is None or half is None:
+        return distance
+    return round(max(distance, half - float(depth) + PALM_CLEARANCE), 9)
+
+
+def _approach_orientation(b: Build, obj: EnvObject, position: list[float]) -> list[float]:
+    """The tool orientation for approaching `obj` (geometry.grasp_orientations: the roll about
+    the approach axis), the wrist's half turn chosen at the grasp pose itself so that every
+    stand-off of the object agrees; MPC503 when the arm cannot reach the pose."""
+    axis = b.embodiment.data["hand"].get("closing_axis") or (0.0, 1.0, 0.0)
+    extents = geometry.horizontal_extents(obj.shape, obj.data.get("size") or ())
+    candidates = geometry.grasp_orientations(obj.approach, obj.orientation[2], extents, axis)
+    if not b.kinematic or geometry.from_above(obj.approach):
+        # from above the workspace box is the reach (the descriptions' boxes are the tool-down
+        # reach), and a quarter-turned roll either way is as comfortable: no model to load
+        return candidates[0]
+    from mpc.lower import reach  # loads the robot model (PyBullet DIRECT), once per description
+
+    grasp_pose = geometry.vec(obj.position)
+    quat = reach.comfortable(b.embodiment, grasp_pose, candidates)
+    for where, pose in (("stand-off", position), ("grasp", grasp_pose)):
+        if not reach.reachable(b.embodiment, pose, quat):
+            at = ", ".join(f"{v:g}" for v in pose)
+            b.diagnostics.append(Diagnostic(
+                UNREACHABLE_APPROACH,
+                f"{b.embodiment.name} cannot reach the {where} pose of {b.where} at ({at}) with "
+                f"the tool along the approach ({', '.join(f'{v:g}' for v in obj.approach)}) of "
+                f"'{obj.name}'", b.state.span,
+                "move the object nearer the robot, or give it an approach the arm can take "
+                "(e.g. 0 0 -1 from above)"))
+            break
+    return quat
 
 
 def _place_down_waypoint(b: Build) -> list[dict[str, Any]]:
@@ -309,6 +354,7 @@ def slide(b: Build) -> dict[str, Any]:
     force_range = b.state.params.get("force_range") or (d["force_min"], d["force_max"])
     return {
         "target": _last_target(b),
+        "mode": b.get("movement", "mode"),  # the hand's orientation is held whatever the mode
         "force_min": force_range[0],
         "force_max": force_range[1],
         "velocity": b.get("velocity"),
