@@ -74,8 +74,8 @@ controllers:
     implementation: slide
     requires: [arm, wrist_ft]
     defaults: {force_min: 2.0, force_max: 8.0, velocity: 0.05, down_velocity: 0.02, position_tolerance: 0.01,
-      hand_shape: closed, max_press: 0.25, gain: 2.0, accel: 0.5, debounce: 0.15, control_rate: 60, preshape_min_s: 0.3,
-      preshape_max_s: 2.5, preshape_still_speed: 0.02}
+      hand_shape: closed, max_press: 0.25, gain: 2.0, accel: 0.5, debounce: 0.15, control_rate: 60, mode: guarded,
+      contact_stiffness: 30000.0, preshape_min_s: 0.3, preshape_max_s: 2.5, preshape_still_speed: 0.02}
   release:
     implementation: release
     requires: [arm, hand]
