@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import copy
 import hashlib
+import os
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
 from functools import cached_property
@@ -23,7 +24,7 @@ from mpc.diagnostics import (
     Span,
     did_you_mean,
 )
-from mpc.lower import embodiment_check
+from mpc.lower import embodiment_check, model_check
 from mpc.resources import data_dir
 from mpc.strictload import MAX_DESCRIPTION_BYTES, SpanTable, load_yaml, read_bounded, too_large
 
@@ -101,9 +102,35 @@ def controller_params(target: str, controller: str,
     return {**entry["defaults"], **dict(overrides or {})}
 
 
+ENV = "MPC_EMBODIMENTS"  # more folders of descriptions, os.pathsep-separated
+
+
+def embodiment_dirs() -> list[Path]:
+    """Where descriptions are found, in order: the shipped folder, then each directory of
+    MPC_EMBODIMENTS (`--embodiments DIR` adds to it)."""
+    extra = [Path(p) for p in os.environ.get(ENV, "").split(os.pathsep) if p]
+    return [data_dir("embodiments"), *extra]
+
+
+def add_embodiment_dirs(dirs: list[str] | tuple[str, ...]) -> None:
+    """Search `dirs` too, before the MPC_EMBODIMENTS already set (in the environment, so the
+    worker processes of a campaign see them as well)."""
+    if dirs:
+        old = [p for p in os.environ.get(ENV, "").split(os.pathsep) if p]
+        os.environ[ENV] = os.pathsep.join([*dirs, *old])
+
+
+def _catalogue() -> dict[str, Path]:
+    found: dict[str, Path] = {}
+    for folder in embodiment_dirs():
+        for path in sorted(folder.glob("*.yaml")) if folder.is_dir() else []:
+            found.setdefault(path.stem, path)  # the shipped robot, or the first folder's, wins
+    return found
+
+
 def list_embodiments() -> list[str]:
-    """The names of the shipped embodiments, sorted."""
-    return sorted(p.stem for p in data_dir("embodiments").glob("*.yaml"))
+    """The names of the embodiments (shipped and in the user's folders), sorted."""
+    return sorted(_catalogue())
 
 
 def load_embodiment(
@@ -146,8 +173,11 @@ def description(target: str) -> dict[str, Any]:
 def parse_embodiment(raw: bytes, file: str,
                      source: Path | None = None) -> tuple[Embodiment | None, list[Diagnostic]]:
     """Validate description bytes: strict YAML (mpc.strictload), then the schema, then cross
-    references, then the complete checks of mpc.lower.embodiment_check; each problem at the key
-    it concerns (`source`: the file the bytes came from)."""
+    references, then the complete checks of mpc.lower.embodiment_check, then (with `source`,
+    the file the bytes came from) the names and limits against the model
+    (mpc.lower.model_check); each problem at the key it concerns. A user's description (not a
+    shipped one) gets its model path resolved here, at compile time: `model.urdf` absolute and
+    `model.sha256` its hash, so its bundles run from anywhere."""
     try:
         if len(raw) > MAX_DESCRIPTION_BYTES:
             raise too_large(file, len(raw), MAX_DESCRIPTION_BYTES, "embodiment description")
@@ -159,14 +189,36 @@ def parse_embodiment(raw: bytes, file: str,
     if not diags:
         diags = [_at(loaded.spans, path, code, msg, hint)
                  for code, path, msg, hint in embodiment_check.problems(data, file, source)]
+    if not diags and source is not None:
+        diags = [_at(loaded.spans, path, code, msg, hint)
+                 for path, code, msg, hint in model_check.problems(data, source.parent)]
     if diags:
         return None, diags
+    if source is not None and not _shipped(source):
+        data = _with_model(data, source.parent)
     return Embodiment(data["name"], file, data, hashlib.sha256(raw).hexdigest()), []
 
 
+def _shipped(source: Path) -> bool:
+    return source.resolve().parent == data_dir("embodiments").resolve()
+
+
+def _with_model(data: dict[str, Any], base: Path) -> dict[str, Any]:
+    """A user's description with its model resolved: absolute path and SHA-256."""
+    urdf = str(data["model"]["urdf"])
+    if urdf.startswith("pybullet_data:"):
+        return data
+    path = model_check.model_path(data, base)
+    model = {**data["model"], "urdf": str(path)}
+    model.setdefault("sha256", hashlib.sha256(path.read_bytes()).hexdigest())
+    return {**data, "model": model}
+
+
 def _locate(target: str) -> tuple[Path | None, str]:
-    if target in list_embodiments():
-        return data_dir("embodiments") / f"{target}.yaml", f"embodiments/{target}.yaml"
+    found = _catalogue().get(target)
+    if found is not None:
+        shipped = found.parent == data_dir("embodiments")
+        return found, f"embodiments/{target}.yaml" if shipped else str(found)
     path = Path(target)
     if path.suffix in (".yaml", ".yml") and path.is_file():
         return path, target

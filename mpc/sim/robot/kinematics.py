@@ -83,6 +83,16 @@ def rotation_vector(r_err: np.ndarray) -> np.ndarray:
     return angle * w / (2 * np.sin(angle))
 
 
+def _axis_error(current: np.ndarray, target: np.ndarray) -> np.ndarray:
+    """Rotation vector turning the unit axis `current` onto `target`."""
+    cross = np.cross(current, target)
+    s = float(np.linalg.norm(cross))
+    angle = float(np.arctan2(s, float(np.dot(current, target))))
+    if s < 1e-12:
+        return np.zeros(3) if angle < 1.0 else np.array([np.pi, 0.0, 0.0])
+    return cross * (angle / s)
+
+
 class Chain:
     """The serial chain from the robot base to one link, over the given arm joints."""
 
@@ -151,16 +161,22 @@ class Chain:
 
     def ik(self, position: Sequence[float], rotation: np.ndarray | None, seed: Sequence[float],
            lower: np.ndarray, upper: np.ndarray, *, iterations: int = 200,
-           tolerance: float = 1e-5) -> tuple[np.ndarray, float]:
-        """Damped least-squares IK from `seed`; returns (q, residual) with q within limits."""
+           tolerance: float = 1e-5, free_yaw: bool = False,
+           stall: int | None = None) -> tuple[np.ndarray, float]:
+        """Damped least-squares IK from `seed`; returns (q, residual) with q within limits.
+        With `free_yaw` only the z axis of `rotation` counts (any turn about it will do); with
+        `stall`, give up once the residual has not dropped by 1 % in that many iterations."""
         q = np.clip(np.asarray(seed, float), lower, upper)
         target = np.asarray(position, float)
-        err = np.inf
+        err = best = np.inf
+        since = 0
         for _ in range(iterations):
             t, jac = self.jacobian(q)
             e = np.zeros(6)
             e[:3] = target - t[:3, 3]
-            if rotation is not None:
+            if rotation is not None and free_yaw:
+                e[3:] = _axis_error(t[:3, 2], rotation[:, 2])
+            elif rotation is not None:
                 e[3:] = rotation_vector(rotation @ t[:3, :3].T)
             else:
                 jac = jac[:3]
@@ -168,6 +184,13 @@ class Chain:
             err = float(np.linalg.norm(e))
             if err < tolerance:
                 break
+            if stall is not None:
+                if err < 0.99 * best:
+                    best, since = err, 0
+                else:
+                    since += 1
+                    if since >= stall:
+                        break
             lam = 0.05 if err > 0.05 else 0.01
             dq = jac.T @ np.linalg.solve(jac @ jac.T + lam**2 * np.eye(len(e)), e)
             step = np.max(np.abs(dq))

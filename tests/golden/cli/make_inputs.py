@@ -26,6 +26,9 @@ def dump(name: str, data: object) -> None:
 
 def main() -> None:
     melfa = description("melfa")
+    # a user's description names its model relative to itself: the copies below use this copy
+    (HERE / "models").mkdir(exist_ok=True)
+    shutil.copy(ROOT / "embodiments" / melfa["model"]["urdf"], HERE / melfa["model"]["urdf"])
     weak = copy.deepcopy(melfa)  # no tactile pads (MPC302), no grasp_lost detector (MPC308)
     weak["name"] = "weak"
     del weak["sensors"]["tactile"]
@@ -39,6 +42,12 @@ def main() -> None:
     bad = copy.deepcopy(melfa)  # MPC310
     bad["primitives"]["grasp"]["controller"] = "gripper"
     dump("bad_reference.yaml", bad)
+    panda = (ROOT / "embodiments" / "models" / "panda.urdf").read_text(encoding="utf-8")
+    start = panda.index("<inertial>", panda.index('<link name="panda_leftfinger">'))
+    end = panda.index("</inertial>", start) + len("</inertial>")
+    light = panda[:start] + panda[end:]  # MPC337: a finger without inertia
+    (HERE / "models" / "panda_light.urdf").write_text(light, encoding="utf-8")
+    _descriptions()
     shutil.copy(ROOT / "tasks" / "grasp_and_lift.xml", HERE / "task.xml")
     shutil.copy(ROOT / "tasks" / "grasp_and_lift.yaml", HERE / "task.yaml")
     shutil.copy(ROOT / "tests" / "golden" / "validate" / "graph_errors.xml", HERE / "invalid.xml")
@@ -114,6 +123,43 @@ def trust_inputs(melfa: dict, good: dict) -> None:
     dump("scene_fps60.yaml", {"camera": {"fps": 60}})  # MPC861 at --max-time 120
     (HERE / "cache_file").mkdir(exist_ok=True)  # XDG_CACHE_HOME whose mpc is a file: MPC842
     (HERE / "cache_file" / "mpc").write_text("not a directory\n", encoding="utf-8")
+
+
+def _edit(text: str, *pairs: tuple[str, str]) -> str:
+    for old, new in pairs:
+        assert old in text, old
+        text = text.replace(old, new, 1)
+    return text
+
+
+def _descriptions() -> None:
+    """names.yaml (MPC331-334) and reach.yaml (MPC335-337, MPC339): `mpc embodiment init` of
+    pybullet_data's Panda, then broken on purpose."""
+    import re
+
+    from mpc.lower.embodiment_init import init_description
+    from mpc.sim.world.world import pybullet_data
+
+    urdf = Path(pybullet_data.getDataPath()) / "franka_panda" / "panda.urdf"
+    text, data = init_description(urdf, "mypanda", HERE / "mypanda.yaml")
+    home = [str(v) for v in data["arm"]["home"]]
+    home[5] = "-1.0"  # panda_joint6: -0.0873 .. 3.8223
+    names = _edit(text, ("name: mypanda", "name: names"),
+                  ("panda_joint3, panda_joint4", "panda_joint3, panda_jiont4"),
+                  ("wrist_ft: {joint: panda_hand_joint}", "wrist_ft: {joint: panda_joint7}"),
+                  ("pads: [panda_leftfinger, panda_rightfinger]",
+                   "pads: [panda_leftfinger, panda_rightfingr]"),
+                  ("pad: panda_rightfinger", "pad: panda_rightfingr"))
+    names = re.sub(r"  home: \[[^\]]*\]", "  home: [" + ", ".join(home) + "]", names, count=1)
+    (HERE / "names.yaml").write_text(names, encoding="utf-8")
+    reach = _edit(text, ("name: mypanda", "name: reach"),
+                  ("model: {urdf: 'pybullet_data:franka_panda/panda.urdf'}",
+                   "model: {urdf: models/panda_light.urdf}"),
+                  ("wrist_ft: {joint: panda_hand_joint}", "wrist_ft: {joint: panda_ft_joint}"),
+                  ("closed: [0.0, 0.0]", "closed: [0.04, 0.04]"))
+    reach = re.sub(r"workspace:\n  min: \[[^\]]*\]\n  max: \[[^\]]*\]",
+                   "workspace:\n  min: [-0.5, 0.2, 0.0]\n  max: [0.9, 1.5, 0.8]", reach, count=1)
+    (HERE / "reach.yaml").write_text(reach, encoding="utf-8")
 
 
 if __name__ == "__main__":
