@@ -9,6 +9,7 @@ from __future__ import annotations
 import os
 import shutil
 import tempfile
+from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
@@ -36,3 +37,20 @@ def pytest_unconfigure(config: pytest.Config) -> None:
 @pytest.fixture
 def update_golden(request: pytest.FixtureRequest) -> bool:
     return bool(request.config.getoption("--update-golden"))
+
+
+_MPC_ENVIRONMENT = ("MPC_EMBODIMENTS", "MPC_MODEL_PATH", "XDG_CACHE_HOME")
+
+
+@pytest.fixture(autouse=True)
+def _restore_mpc_environment() -> Iterator[None]:
+    """Put mpc's environment variables back after every test: `--embodiments DIR` adds DIR to
+    MPC_EMBODIMENTS in the process, and an in-process `main([...])` call must not leave a test's
+    robots visible to the tests after it (they saw an extra target in their hints)."""
+    saved = {name: os.environ.get(name) for name in _MPC_ENVIRONMENT}
+    yield
+    for name, value in saved.items():
+        if value is None:
+            os.environ.pop(name, None)
+        else:
+            os.environ[name] = value
