@@ -16,3 +16,21 @@ def pytest_addoption(parser: pytest.Parser) -> None:
 @pytest.fixture
 def update_golden(request: pytest.FixtureRequest) -> bool:
     return bool(request.config.getoption("--update-golden"))
+
+
+# `--embodiments DIR` adds to MPC_EMBODIMENTS in the environment (so a campaign's worker processes
+# see it); a CLI test run in-process must not leave it behind for the next test on that worker.
+_SEARCH_PATHS = ("MPC_EMBODIMENTS", "MPC_MODEL_PATH")
+
+
+@pytest.fixture(autouse=True)
+def _restore_search_paths() -> object:
+    import os
+
+    saved = {k: os.environ.get(k) for k in _SEARCH_PATHS}
+    yield
+    for key, value in saved.items():
+        if value is None:
+            os.environ.pop(key, None)
+        else:
+            os.environ[key] = value
