@@ -9,7 +9,6 @@ from __future__ import annotations
 import os
 import shutil
 import tempfile
-from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
@@ -39,18 +38,19 @@ def update_golden(request: pytest.FixtureRequest) -> bool:
     return bool(request.config.getoption("--update-golden"))
 
 
-_MPC_ENVIRONMENT = ("MPC_EMBODIMENTS", "MPC_MODEL_PATH", "XDG_CACHE_HOME")
+# `--embodiments DIR` adds to MPC_EMBODIMENTS in the environment (so a campaign's worker processes
+# see it); a CLI test run in-process must not leave it behind for the next test on that worker.
+_SEARCH_PATHS = ("MPC_EMBODIMENTS", "MPC_MODEL_PATH")
 
 
 @pytest.fixture(autouse=True)
-def _restore_mpc_environment() -> Iterator[None]:
-    """Put mpc's environment variables back after every test: `--embodiments DIR` adds DIR to
-    MPC_EMBODIMENTS in the process, and an in-process `main([...])` call must not leave a test's
-    robots visible to the tests after it (they saw an extra target in their hints)."""
-    saved = {name: os.environ.get(name) for name in _MPC_ENVIRONMENT}
+def _restore_search_paths() -> object:
+    import os
+
+    saved = {k: os.environ.get(k) for k in _SEARCH_PATHS}
     yield
-    for name, value in saved.items():
+    for key, value in saved.items():
         if value is None:
-            os.environ.pop(name, None)
+            os.environ.pop(key, None)
         else:
-            os.environ[name] = value
+            os.environ[key] = value
