@@ -209,7 +209,7 @@ def _with_model(data: dict[str, Any], base: Path) -> dict[str, Any]:
     if urdf.startswith("pybullet_data:"):
         return data
     path = model_check.model_path(data, base)
-    model = {**data["model"], "urdf": str(path)}
+    model = {**data["model"], "urdf": str(path), "root": str(Path(base).resolve())}
     model.setdefault("sha256", hashlib.sha256(path.read_bytes()).hexdigest())
     return {**data, "model": model}
 

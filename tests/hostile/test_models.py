@@ -134,3 +134,42 @@ def test_a_cache_that_cannot_be_created_is_a_diagnostic(tmp_path: Path,
         models.cache_dir()
     assert info.value.diagnostics[0].code.code == "MPC842"
     assert "cannot create the model cache" in info.value.diagnostics[0].message
+
+
+def _user_robot(folder: Path) -> Path:
+    """panda's description and model copied into a user's folder, renamed."""
+    folder.mkdir()
+    text = (ROOT / "embodiments" / "panda.yaml").read_text(encoding="utf-8")
+    text = text.replace("name: panda", "name: mybot", 1)
+    text = text.replace("urdf: models/panda.urdf", "urdf: panda.urdf")
+    (folder / "mybot.yaml").write_text(text, encoding="utf-8")
+    (folder / "panda.urdf").write_bytes((ROOT / "embodiments" / "models" / "panda.urdf").read_bytes())
+    return folder / "mybot.yaml"
+
+
+def test_a_user_robots_bundle_runs_from_anywhere_while_its_description_is_unchanged(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    desc = _user_robot(tmp_path / "robots")
+    out = tmp_path / "b.json"
+    assert main(["compile", FIG2, "-t", str(desc), "-o", str(out)]) == 0
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    monkeypatch.chdir(elsewhere)
+    assert main(["run", str(out), "--max-time", "0.5"]) == 1  # loads and runs (max time: a failed run)
+    desc.write_text(desc.read_text(encoding="utf-8") + "# edited\n", encoding="utf-8")
+    assert main(["run", str(out), "--max-time", "0.5"]) == 2  # the folder no longer holds it
+
+
+def test_a_resealed_model_root_without_the_description_is_refused(tmp_path: Path) -> None:
+    desc = _user_robot(tmp_path / "robots")
+    out = tmp_path / "b.json"
+    assert main(["compile", FIG2, "-t", str(desc), "-o", str(out)]) == 0
+    data = json.loads(out.read_text(encoding="utf-8"))
+    planted = tmp_path / "planted"
+    planted.mkdir()
+    (planted / "panda.urdf").write_bytes((tmp_path / "robots" / "panda.urdf").read_bytes())
+    model = data["embodiment"]["description"]["model"]
+    model["urdf"], model["root"] = str(planted / "panda.urdf"), str(planted)
+    data["integrity"] = bundles.integrity(data)
+    out.write_text(json.dumps(data), encoding="utf-8")
+    assert main(["run", str(out), "--max-time", "0.5"]) == 2

@@ -67,6 +67,7 @@ from mpc.sim.execution.trace import pose_data, rounded, trace_text
 from mpc.sim.world import models
 from mpc.sim.world import scene as scenes
 from mpc.sim.world.world import World, pb
+from mpc.strictload import MAX_DESCRIPTION_BYTES
 
 __all__ = ["RunError", "parse_injection", "run", "trace_text"]
 
@@ -398,6 +399,27 @@ def _verify_bundle(data: Any) -> dict[str, Any]:
     return data
 
 
+def _model_root(data: Mapping[str, Any]) -> Path:
+    """Where the bundle's model may be loaded from besides pybullet_data and MPC_MODEL_PATH: the
+    folder of the user's description it was compiled from (`model.root`), but only while that
+    folder still holds that very description (a file whose SHA-256 is the bundle's embodiment
+    hash), so a re-sealed bundle cannot name a folder of its choosing; else the shipped folder."""
+    root = (data.get("embodiment") or {}).get("description", {}).get("model", {}).get("root")
+    digest = (data.get("embodiment") or {}).get("sha256")
+    if isinstance(root, str) and isinstance(digest, str) and _holds_description(Path(root), digest):
+        return Path(root)
+    return data_dir("embodiments")
+
+
+def _holds_description(folder: Path, digest: str) -> bool:
+    try:
+        candidates = sorted(folder.glob("*.yaml"))[:200] if folder.is_dir() else []
+        return any(p.is_file() and p.stat().st_size <= MAX_DESCRIPTION_BYTES
+                   and hashlib.sha256(p.read_bytes()).hexdigest() == digest for p in candidates)
+    except OSError:
+        return False
+
+
 def _make_robot(world: World, description: Mapping[str, Any], base: Path) -> Any:
     from mpc.sim.robot.robot import Robot
 
@@ -567,7 +589,7 @@ def run(bundle: dict[str, Any], *, seed: int = 0,
         from mpc.sim.world.record import check_limits
 
         check_limits(scenes.camera_of(world_scene), float(max_time))
-    base = Path(embodiments_dir) if embodiments_dir is not None else data_dir("embodiments")
+    base = Path(embodiments_dir) if embodiments_dir is not None else _model_root(data)
     world = World(scenes.environment(world_scene), seed=seed, gui=gui)
     execution: Execution | None = None
     try:
