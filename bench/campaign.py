@@ -19,7 +19,7 @@ from mpc.experiment.grasp import grasp_trial, trials
 
 def measure(workers: int, per_condition: int, objects: list[str]) -> tuple[int, float, int]:
     """(trials, wall seconds, successes) of one fresh campaign with `workers` processes."""
-    todo = trials(per_condition, objects)
+    todo = trials(per_condition, objects, readings=("nominal", "perturbed"))
     with tempfile.TemporaryDirectory() as tmp:
         t0 = time.perf_counter()
         records = run_campaign(Path(tmp), todo, grasp_trial, seed=0, workers=workers)

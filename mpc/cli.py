@@ -409,10 +409,17 @@ class _Progress:
 @click.option("--backend", type=click.Choice(["process", "ray", "inline"]), default="process",
               show_default=True, help="ray needs `pip install mpc[ray]`")
 @click.option("--address", help="Ray cluster address (with --backend ray)")
+@click.option("--objects", "object_file", type=click.Path(dir_okay=False),
+              help="grasp: the objects to grasp, a scene file (default: the ten shipped objects)")
+@click.option("--estimate", type=click.Choice(["bbox", "camera"]),
+              help="grasp: the planner's estimate of the object (default: bbox)")
+@click.option("--sweep-trials", type=click.IntRange(min=0),
+              help="grasp: trials per point of the error-magnitude sweep (default: 3; 0: no sweep)")
 @format_option
 @reporting("result", err=True)
 def experiment(name: str, trials: int | None, seed: int, workers: int | None, out_dir: str | None,
-               backend: str, address: str | None, rep: Reporter) -> None:
+               backend: str, address: str | None, object_file: str | None, estimate: str | None,
+               sweep_trials: int | None, rep: Reporter) -> None:
     """Reproduce one of the paper's experiments in simulation: grasp (Sec. 5.1), empty-box
     (Sec. 5.2) or cross-embodiment (Sec. 5.3). Resumable: trials already in OUT/results.jsonl
     are not run again."""
@@ -426,6 +433,11 @@ def experiment(name: str, trials: int | None, seed: int, workers: int | None, ou
                               "progress": _Progress(rep.text)}
     if trials is not None:
         kwargs["trials_per_condition"] = trials
+    grasp_only = {"object_file": object_file, "estimate": estimate, "sweep_trials": sweep_trials}
+    given = {k: v for k, v in grasp_only.items() if v is not None}
+    if given and name != "grasp":
+        raise click.UsageError("--objects, --estimate and --sweep-trials apply to grasp only")
+    kwargs.update(given)
     summary = getattr(experiments, EXPERIMENTS[name])(out, **kwargs)
     rep.result(summary, report(name, summary).rstrip("\n"), sort_keys=True)
     rep.say(f"results in {out}/ (results.jsonl, summary.json and plots)")

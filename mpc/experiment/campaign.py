@@ -126,7 +126,7 @@ def _check_meta(out: Path, meta: Mapping[str, Any]) -> None:
         if not isinstance(old, dict):
             raise CampaignError.of(CAMPAIGN_MISMATCH, "not a campaign file", Span.of_file(path),
                                    "use another --out")
-        for field in ("experiment", "seed"):
+        for field in ("experiment", "seed", "objects"):  # objects: a user's object set digest
             if old.get(field) != meta.get(field):
                 raise CampaignError.of(
                     CAMPAIGN_MISMATCH, f"{out} holds a campaign with {field}={old.get(field)!r}, "

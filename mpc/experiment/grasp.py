@@ -1,17 +1,23 @@
 """Experiment stage: Sec. 5.1, robust vs naive grasp on UJI over ten objects (Table 4, Fig. 12).
 
 One trial: an object on the table at a random yaw (and +-1 cm), the planner's estimate of it
-(the centroid and highest point of its bounding box, as the paper's point-cloud cluster), the
-hand put at the pre-grasp pose (a top grasp with fixed roll, the tool STANDOFF above the highest
-point), perturbed in the `perturbed` condition by a uniform error of up to 5 cm per axis and
-15 degrees about each axis (Fig. 11); then the grasp controller (naive_grasp or robust_grasp
-with UJI's catalogue defaults), a guarded lift of 15 cm holding the grip, one second of waiting.
-Success: the object rose at least 5 cm and touches the hand (held by contact alone: the
-simulation has no constraints between them).
+(`bbox`: the centroid and highest point of its exact bounding box; `camera`: the same read from
+a depth image's cluster, the vision pipeline of Sec. 5.2), the hand put at the pre-grasp pose (a
+top grasp with fixed roll, the tool STANDOFF above the estimated highest point), perturbed by a
+uniform error per axis and about each axis (Fig. 11) in the error conditions; then the grasp
+controller (naive_grasp or robust_grasp with UJI's catalogue defaults), a guarded lift of 15 cm
+holding the grip, one second of waiting. Success: the object rose at least 5 cm and touches the
+hand (held by contact alone: the simulation has no constraints between them).
+
+The paper's "5cm in each axis and 15 degrees around each axis" has two readings, both run:
+`perturbed` (up to 5 cm and 15 degrees either way) and `perturbed_half` (a 5 cm and 15 degree
+range: +-2.5 cm, +-7.5 degrees). The sweep runs error magnitudes between them and nominal
+(SWEEP_CM, with proportional angles: 3 degrees per cm).
 """
 
 from __future__ import annotations
 
+import hashlib
 import json
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from pathlib import Path
@@ -19,28 +25,36 @@ from typing import Any
 
 import numpy as np
 
+from mpc.diagnostics import SCENE_SCHEMA, Span
 from mpc.experiment.campaign import Progress, run_campaign
-from mpc.experiment.plots import bar_chart
+from mpc.experiment.plots import bar_chart, mean_std_chart
+from mpc.experiment.vision import DepthCamera, clusters
 from mpc.fileio import write_atomic
 from mpc.lower.embodiment import controller_params, description
 from mpc.sim.execution.controllers.base import Status
 from mpc.sim.execution.sequence import drive as run_one
 from mpc.sim.execution.sequence import idle
 from mpc.sim.robot.robot import Robot
+from mpc.sim.world.scene import SceneError
+from mpc.sim.world.scene import load as load_scene
 from mpc.sim.world.world import World, pb
 
-__all__ = ["CONDITIONS", "CONTROLLERS", "OBJECTS", "PAPER", "grasp_trial", "run_grasp",
-           "summarize", "trials"]
+__all__ = ["CONDITIONS", "CONTROLLERS", "ESTIMATES", "OBJECTS", "PAPER", "READINGS",
+           "SWEEP_CM", "grasp_trial", "load_objects", "run_grasp", "summarize", "trials"]
 
 EXPERIMENT = "grasp"
 CONTROLLERS = ("naive", "robust")
 IMPLEMENTATION = {"naive": "naive_grasp", "robust": "robust_grasp"}
-CONDITIONS = ("nominal", "perturbed")
+# The error conditions: (position bound m, angle bound degrees), uniform per axis (Sec. 5.1).
+READINGS = {"nominal": (0.0, 0.0), "perturbed": (0.05, 15.0), "perturbed_half": (0.025, 7.5)}
+CONDITIONS = tuple(READINGS)
+ESTIMATES = ("bbox", "camera")
+SWEEP_CM = (1.0, 2.0, 3.0, 4.0)  # between the readings' 0, 2.5 and 5 cm, which the plot adds
+DEG_PER_CM = 3.0                 # proportional angles: 15 degrees at 5 cm
 PAPER = {"naive": 0.88, "robust": 0.99, "naive+error": 0.19, "robust+error": 0.59}
 PLACE = (0.2, 0.6)            # where the object stands (task frame, m)
 STANDOFF = 0.09               # tool above the highest point: fingertips clear it by >= 5 mm
-POSITION_ERROR = 0.05         # m, uniform per axis (Sec. 5.1)
-ANGLE_ERROR = 15.0            # degrees, uniform about each axis
+POSITION_ERROR, ANGLE_ERROR = READINGS["perturbed"]
 LIFT = 0.15                   # m
 DOWN = (1.0, 0.0, 0.0, 0.0)   # tool z down, tool x along task +x (fixed roll)
 
@@ -84,13 +98,60 @@ def touching(world: Any, robot: Any, body: int) -> bool:
     return len(world.client.getContactPoints(robot.id, body)) > 0
 
 
+# -- the planner's estimate ----------------------------------------------------------------
+# A camera 0.7 m above the place, looking down: 0.51 m of table across 160 pixels (3.2 mm a
+# pixel), 2 mm depth noise (Ravens adds ~3 mm). Shot before the robot enters the world, as a
+# robot parked out of view; points more than 5 mm above the table (2.5 sigma of the noise) are
+# kept; the largest connected region is the object.
+CAMERA = DepthCamera([PLACE[0], PLACE[1], 0.7], [PLACE[0], PLACE[1], 0.0], size=160)
+ABOVE_TABLE = 0.005
+
+
+def bbox_estimate(world: Any, body: int) -> tuple[np.ndarray, float] | None:
+    """The exact bounding box's centre and highest point (the ideal point-cloud cluster)."""
+    lo, hi = bbox(world, body)
+    return 0.5 * (lo + hi), float(hi[2])
+
+
+def camera_estimate(world: Any, rng: np.random.Generator,
+                    camera: DepthCamera = CAMERA) -> tuple[np.ndarray, float] | None:
+    """Sec. 5.2's pipeline on one object: depth image -> points above the table -> the largest
+    cluster -> its bounding box: the centre (from the table up) and the top; None if none."""
+    points, _ = camera.shot(world.client, rng)
+    mask = points[..., 2] > ABOVE_TABLE
+    found = clusters(points, mask)
+    if not found:
+        return None
+    lo, hi = max(found, key=lambda c: len(c.points)).bounds()
+    centre = 0.5 * (lo + hi)
+    centre[2] = 0.5 * float(hi[2])  # the cluster sees the top; the object stands on the table
+    return centre, float(hi[2])
+
+
+ESTIMATORS = {"bbox": lambda world, body, rng: bbox_estimate(world, body),
+              "camera": lambda world, body, rng: camera_estimate(world, rng)}
+
+
 # -- one trial -----------------------------------------------------------------------------
-def perturbation(rng: np.random.Generator, perturbed: bool) -> tuple[np.ndarray, np.ndarray]:
-    """Position error (m) and rotation error (roll, pitch, yaw degrees), uniform (Fig. 11)."""
-    if not perturbed:
+def perturbation(rng: np.random.Generator,
+                 bounds: bool | tuple[float, float] = True) -> tuple[np.ndarray, np.ndarray]:
+    """Position error (m) and rotation error (roll, pitch, yaw degrees), uniform (Fig. 11)
+    within `bounds` = (m, degrees); True is the `perturbed` reading, False no error (and no
+    random draw)."""
+    if bounds is True:
+        bounds = READINGS["perturbed"]
+    if not bounds or bounds == (0.0, 0.0):
         return np.zeros(3), np.zeros(3)
-    return (rng.uniform(-POSITION_ERROR, POSITION_ERROR, 3),
-            rng.uniform(-ANGLE_ERROR, ANGLE_ERROR, 3))
+    dp, da = bounds
+    return rng.uniform(-dp, dp, 3), rng.uniform(-da, da, 3)
+
+
+def error_bounds(trial: Mapping[str, Any]) -> tuple[float, float]:
+    """The trial's error bounds (m, degrees): its sweep magnitude or its reading."""
+    if trial.get("magnitude_cm") is not None:
+        cm = float(trial["magnitude_cm"])
+        return cm / 100.0, DEG_PER_CM * cm
+    return READINGS[str(trial.get("reading") or _dims(trial)[1])]
 
 
 def pregrasp(centre: np.ndarray, top: float, d_pos: np.ndarray,
@@ -102,10 +163,12 @@ def pregrasp(centre: np.ndarray, top: float, d_pos: np.ndarray,
     return pos, np.asarray(quat)
 
 
-def place_object(name: str, rng: np.random.Generator) -> dict[str, Any]:
-    """The object's spec on the table at a random yaw and +-1 cm; dropped from 2 mm."""
-    spec = {"name": name, **OBJECTS[name]}
-    spec["orientation"] = [0.0, 0.0, float(rng.uniform(-180.0, 180.0))]
+def place_object(name: str, rng: np.random.Generator,
+                 spec: Mapping[str, Any] | None = None) -> dict[str, Any]:
+    """The object's spec on the table at a random yaw (its roll and pitch kept) and +-1 cm."""
+    spec = {"name": name, **(spec if spec is not None else OBJECTS[name])}
+    roll, pitch = list(spec.get("orientation") or [0.0, 0.0, 0.0])[:2]
+    spec["orientation"] = [float(roll), float(pitch), float(rng.uniform(-180.0, 180.0))]
     x, y = np.asarray(PLACE) + rng.uniform(-0.01, 0.01, 2)
     spec["position"] = [float(x), float(y), 0.3]
     return spec
@@ -122,91 +185,155 @@ def settle(world: Any, body: int, seconds: float = 0.5) -> None:
 
 def grasp_trial(trial: Mapping[str, Any]) -> dict[str, Any]:
     """One grasp-and-lift (see the module docstring); the trial's `seed` drives every random
-    choice. Returns success, the statuses, the lift height and the errors applied."""
+    choice. Returns success, the statuses, the lift height, the errors applied and the
+    estimate's error against the truth (evaluation only)."""
     rng = np.random.default_rng(int(trial["seed"]))
-    name, controller = str(trial["object"]), str(trial["controller"])
-    spec = place_object(name, rng)
-    d_pos, d_rpy = perturbation(rng, str(trial["condition"]).endswith("perturbed"))
+    name, controller = str(trial["object"]), _dims(trial)[0]
+    spec = place_object(name, rng, trial.get("spec"))
+    d_pos, d_rpy = perturbation(rng, error_bounds(trial))
+    estimate_kind = str(trial.get("estimate", "bbox"))
     desc = description("uji")
     with World({"surface": {"position": [0.3, 0.5], "size": [1.0, 1.0]}}, seed=int(trial["seed"])
                ) as world:
         body = world.add_body(spec)
         world.objects[name] = body
         settle(world, body)
-        lo, hi = bbox(world, body)
-        centre = 0.5 * (lo + hi)
-        z0 = float(world.object_pose(name)[0][2])
-        robot = Robot(world, desc)
-        pos, quat = pregrasp(centre, float(hi[2]), d_pos, d_rpy)
-        q = robot.ik(pos, quat)
         base = {"success": False, "error_position": d_pos.round(4).tolist(),
                 "error_rpy": d_rpy.round(2).tolist(), "yaw": spec["orientation"][2]}
-        if q is None:
-            return {**base, "grasp": "unreachable", "lift": None, "dz": 0.0, "note": "no IK"}
-        robot.reset(q)
-        robot.hand.command_shape("open")
-        idle(world, 0.3)
-        log: list[str] = []
-        estimate = {"position": centre.round(4).tolist(), "orientation": [0, 0, 0, 1]}
-        impl = IMPLEMENTATION[controller]
-        params = controller_params("uji", impl, {"object": name,
-                                                 "object_pose_estimate": estimate})
-        grasp = drive(world, robot, impl, params, log)
-        lift = None
-        if grasp == "success":
-            up = robot.tool_pose()[0] + np.array([0.0, 0.0, LIFT])
-            lift = drive(world, robot, "transport", controller_params("uji", "transport", {
-                "mode": "guarded", "hold": True, "max_velocity": 0.15,
-                "waypoints": [{"position": up.tolist(), "orientation": None}]}), log, max_time=10.0)
-            idle(world, 1.0)
-        dz = float(world.object_pose(name)[0][2]) - z0
-        held = dz >= 0.05 and touching(world, robot, body)
-        return {**base, "success": bool(held and grasp == "success"), "grasp": grasp,
-                "lift": lift, "dz": round(dz, 4), "sim_time": round(world.time, 3),
-                "note": log[-1] if log else ""}
+        seen = ESTIMATORS[estimate_kind](world, body, rng)
+        if seen is None:
+            return {**base, "grasp": "no estimate", "lift": None, "dz": 0.0,
+                    "note": "the camera saw no object"}
+        centre, top = seen
+        truth = bbox_estimate(world, body)[0]
+        base["estimate_error"] = round(float(np.linalg.norm((centre - truth)[:2])), 4)
+        z0 = float(world.object_pose(name)[0][2])
+        robot = Robot(world, desc)
+        return {**base, **_grasp_and_lift(world, robot, body, name, controller, centre, top,
+                                          d_pos, d_rpy, z0)}
+
+
+def _grasp_and_lift(world: Any, robot: Any, body: int, name: str, controller: str,
+                    centre: np.ndarray, top: float, d_pos: np.ndarray, d_rpy: np.ndarray,
+                    z0: float) -> dict[str, Any]:
+    pos, quat = pregrasp(centre, top, d_pos, d_rpy)
+    q = robot.ik(pos, quat)
+    if q is None:
+        return {"grasp": "unreachable", "lift": None, "dz": 0.0, "note": "no IK"}
+    robot.reset(q)
+    robot.hand.command_shape("open")
+    idle(world, 0.3)
+    log: list[str] = []
+    estimate = {"position": np.asarray(centre).round(4).tolist(), "orientation": [0, 0, 0, 1]}
+    impl = IMPLEMENTATION[controller]
+    params = controller_params("uji", impl, {"object": name, "object_pose_estimate": estimate})
+    grasp = drive(world, robot, impl, params, log)
+    lift = None
+    if grasp == "success":
+        up = robot.tool_pose()[0] + np.array([0.0, 0.0, LIFT])
+        lift = drive(world, robot, "transport", controller_params("uji", "transport", {
+            "mode": "guarded", "hold": True, "max_velocity": 0.15,
+            "waypoints": [{"position": up.tolist(), "orientation": None}]}), log, max_time=10.0)
+        idle(world, 1.0)
+    dz = float(world.object_pose(name)[0][2]) - z0
+    held = dz >= 0.05 and touching(world, robot, body)
+    return {"success": bool(held and grasp == "success"), "grasp": grasp, "lift": lift,
+            "dz": round(dz, 4), "sim_time": round(world.time, 3),
+            "note": log[-1] if log else ""}
+
+
+# -- a user's object set -------------------------------------------------------------------
+OBJECT_KEYS = ("shape", "size", "mass", "mesh", "scale", "orientation", "friction",
+               "spinning_friction", "rolling_friction", "color")
+
+
+def load_objects(path: str | Path) -> dict[str, dict[str, Any]]:
+    """The objects of a scene file (`schemas/scene.schema.json`), by name, as the campaign
+    places them (position ignored: each stands at PLACE). SceneError (MPC7xx, or the reader's
+    MPC0xx) when the file is no valid scene or holds no objects."""
+    scene = load_scene(path)
+    objects = {o["name"]: {k: o[k] for k in OBJECT_KEYS if k in o} for o in scene["objects"]}
+    if not objects:
+        raise SceneError.of(SCENE_SCHEMA, "the object set holds no objects",
+                            Span.of_file(Path(path)),
+                            "list the objects to grasp under `objects:` (the scene format)")
+    return objects
+
+
+def objects_digest(objects: Mapping[str, Any]) -> str:
+    """A digest of an object set: a campaign directory holds the results of one set only."""
+    text = json.dumps(objects, sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()
 
 
 # -- the campaign --------------------------------------------------------------------------
-def trials(trials_per_condition: int = 10,
-           objects: Sequence[str] | None = None) -> list[dict[str, Any]]:
-    """Every trial: object x controller x condition x index."""
-    names = list(objects or OBJECTS)
-    unknown = [n for n in names if n not in OBJECTS]
+def _condition_key(controller: str, condition: str, estimate: str) -> str:
+    """`robust-perturbed`; the camera estimate adds `-camera` (bbox keys are unchanged)."""
+    return f"{controller}-{condition}" + ("" if estimate == "bbox" else f"-{estimate}")
+
+
+def trials(trials_per_condition: int = 10, objects: Sequence[str] | None = None, *,
+           readings: Sequence[str] = CONDITIONS, sweep_trials: int = 0,
+           estimate: str = "bbox",
+           specs: Mapping[str, Mapping[str, Any]] | None = None) -> list[dict[str, Any]]:
+    """Every trial: object x controller x reading x index, then object x controller x sweep
+    magnitude x index (`sweep_trials` per point). `specs` is a user's object set (load_objects);
+    its objects travel in the trials. The key names every dimension: controller, reading or
+    magnitude, estimate."""
+    names = list(objects or (specs or OBJECTS))
+    known = specs if specs is not None else OBJECTS
+    unknown = [n for n in names if n not in known]
     if unknown:
-        raise ValueError(f"unknown object(s) {', '.join(unknown)}; known: {', '.join(OBJECTS)}")
-    return [{"experiment": EXPERIMENT, "condition": f"{ctl}-{cond}", "object": name, "index": i,
-             "controller": ctl}
-            for name in names for ctl in CONTROLLERS for cond in CONDITIONS
-            for i in range(trials_per_condition)]
+        raise ValueError(f"unknown object(s) {', '.join(unknown)}; known: {', '.join(known)}")
+    if estimate not in ESTIMATES:
+        raise ValueError(f"unknown estimate {estimate!r}; choose one of {', '.join(ESTIMATES)}")
+    extra = (lambda n: {"spec": dict(specs[n])}) if specs is not None else (lambda n: {})
+    out = [{"experiment": EXPERIMENT, "condition": _condition_key(ctl, cond, estimate),
+            "object": name, "index": i, "controller": ctl, "reading": cond,
+            "estimate": estimate, **extra(name)}
+           for name in names for ctl in CONTROLLERS for cond in readings
+           for i in range(trials_per_condition)]
+    out += [{"experiment": EXPERIMENT, "condition": _condition_key(ctl, f"sweep{cm:g}cm", estimate),
+             "object": name, "index": i, "controller": ctl, "magnitude_cm": cm,
+             "estimate": estimate, **extra(name)}
+            for name in names for ctl in CONTROLLERS for cm in SWEEP_CM
+            for i in range(sweep_trials)]
+    return out
 
 
-def _condition(rec: Mapping[str, Any]) -> tuple[str, str]:
-    ctl, cond = str(rec["trial"]["condition"]).split("-", 1)
-    return ctl, cond
+def _dims(trial: Mapping[str, Any]) -> tuple[str, str]:
+    """(controller, condition): the trial's fields, or its condition key (older records)."""
+    ctl, _, rest = str(trial["condition"]).partition("-")
+    ctl = str(trial.get("controller") or ctl)
+    if trial.get("magnitude_cm") is not None:
+        return ctl, f"sweep{float(trial['magnitude_cm']):g}cm"
+    return ctl, str(trial.get("reading") or rest.split("-")[0])
 
 
 def summarize(records: Iterable[Mapping[str, Any]]) -> dict[str, Any]:
-    """Success rates per controller and condition, counts per object, and the paper's Table 4."""
+    """Success rates per controller and reading, counts per object, the sweep (success against
+    error magnitude, the readings included as its 0, 2.5 and 5 cm points) and the paper's
+    Table 4."""
     counts: dict[str, dict[str, dict[str, list[int]]]] = {}
     errors = 0
     for rec in records:
-        ctl, cond = _condition(rec)
+        ctl, cond = _dims(rec["trial"])
         res = rec["result"]
         errors += "error" in res
         cell = counts.setdefault(rec["trial"]["object"], {}).setdefault(ctl, {}).setdefault(
             cond, [0, 0])
         cell[0] += bool(res.get("success"))
         cell[1] += 1
-    out: dict[str, Any] = {}
-    for ctl in CONTROLLERS:
-        out[ctl] = {}
-        for cond in CONDITIONS:
-            cells = [c[ctl][cond] for c in counts.values() if cond in c.get(ctl, {})]
-            n = sum(c[1] for c in cells)
-            out[ctl][cond] = round(sum(c[0] for c in cells) / n, 4) if n else None
+    totals = {(ctl, cond): [sum(per.get(ctl, {}).get(cond, [0, 0])[k] for per in counts.values())
+                            for k in (0, 1)]
+              for ctl in CONTROLLERS for cond in {c for p in counts.values() for b in p.values()
+                                                  for c in b}}
+    out: dict[str, Any] = {ctl: {cond: _ratio(*totals.get((ctl, cond), (0, 0)))
+                                 for cond in CONDITIONS} for ctl in CONTROLLERS}
+    out["sweep"] = _sweep(totals)
     out["per_object"] = {obj: {ctl: {cond: {"success": c[0], "trials": c[1]}
-                                     for cond, c in by.items()} for ctl, by in per.items()}
-                         for obj, per in counts.items()}
+                                     for cond, c in by.items() if cond in READINGS}
+                               for ctl, by in per.items()} for obj, per in counts.items()}
     out["trials"] = sum(c[1] for per in counts.values() for by in per.values()
                         for c in by.values())
     out["errors"] = errors
@@ -214,19 +341,59 @@ def summarize(records: Iterable[Mapping[str, Any]]) -> dict[str, Any]:
     return out
 
 
+def _ratio(ok: int, n: int) -> float | None:
+    return round(ok / n, 4) if n else None
+
+
+def _sweep(totals: Mapping[tuple[str, str], list[int]]) -> dict[str, list[dict[str, Any]]]:
+    """Per controller, the points of success against error magnitude that have trials."""
+    points = [(0.0, "nominal"), (2.5, "perturbed_half"), (5.0, "perturbed")]
+    points += [(cm, f"sweep{cm:g}cm") for cm in SWEEP_CM]
+    out: dict[str, list[dict[str, Any]]] = {}
+    for ctl in CONTROLLERS:
+        rows = []
+        for cm, cond in sorted(points):
+            ok, n = totals.get((ctl, cond), (0, 0))
+            if n:
+                rows.append({"magnitude_cm": cm, "angle_deg": DEG_PER_CM * cm, "success": ok,
+                             "trials": n, "rate": _ratio(ok, n)})
+        out[ctl] = rows
+    return out
+
+
 def write_outputs(out: Path, summary: Mapping[str, Any]) -> list[Path]:
-    """OUT/summary.json and one Fig. 12 bar chart per condition (PNG), written atomically."""
+    """OUT/summary.json, one Fig. 12 bar chart per reading and the sweep as a line chart (PNG),
+    written atomically."""
     write_atomic(out / "summary.json", json.dumps(summary, indent=2, sort_keys=True) + "\n")
     paths = [out / "summary.json"]
     per = summary["per_object"]
     for cond in CONDITIONS:
+        if not any(cond in by for p in per.values() for by in p.values()):
+            continue
         groups = [(obj, [_rate(per[obj], ctl, cond) for ctl in CONTROLLERS]) for obj in per]
         path = out / f"grasp_{cond}.png"
-        fig = "12" + "ab"[CONDITIONS.index(cond)]
-        title = f"Grasp success per object, {cond} approach (cf. Fig. {fig})"
+        bounds = READINGS[cond]
+        what = "nominal approach" if cond == "nominal" else (
+            f"error up to {bounds[0] * 100:g} cm, {bounds[1]:g} deg")
+        title = f"Grasp success per object, {what} (cf. Fig. 12)"
         write_atomic(path, bar_chart(groups, list(CONTROLLERS), title, "success rate"))
         paths.append(path)
+    sweep = summary.get("sweep") or {}
+    if any(len(rows) > 1 for rows in sweep.values()):
+        paths.append(_write_sweep(out, sweep))
     return paths
+
+
+def _write_sweep(out: Path, sweep: Mapping[str, Sequence[Mapping[str, Any]]]) -> Path:
+    xs = sorted({r["magnitude_cm"] for rows in sweep.values() for r in rows})
+    series = []
+    for ctl in CONTROLLERS:
+        by = {r["magnitude_cm"]: r["rate"] for r in sweep.get(ctl, [])}
+        series.append((ctl, [float(by.get(x, float("nan"))) for x in xs], [0.0] * len(xs)))
+    png = mean_std_chart(xs, series, f"Grasp success against error magnitude ({DEG_PER_CM:g} "
+                         "deg per cm)", "position error bound per axis (cm)", "success rate")
+    write_atomic(out / "grasp_sweep.png", png)
+    return out / "grasp_sweep.png"
 
 
 def _rate(per_obj: Mapping[str, Any], ctl: str, cond: str) -> float:
@@ -241,18 +408,30 @@ def run_grasp(
     seed: int = 0,
     workers: int | None = None,
     objects: Sequence[str] | None = None,
+    object_file: str | Path | None = None,
+    estimate: str = "bbox",
+    sweep_trials: int = 3,
     progress: Progress | None = None,
     backend: str = "process",
     address: str | None = None,
     trial_fn: Callable[[dict[str, Any]], dict[str, Any]] = grasp_trial,
 ) -> dict[str, Any]:
-    """Run (or resume) the Sec. 5.1 campaign into OUT; returns the summary (also summary.json)."""
+    """Run (or resume) the Sec. 5.1 campaign into OUT; returns the summary (also summary.json).
+
+    `object_file` is a user's object set in the scene format, checked before any trial starts
+    (SceneError); `estimate` is `bbox` or `camera`; `sweep_trials` trials per sweep point."""
     out = Path(out)
-    records = run_campaign(out, trials(trials_per_condition, objects), trial_fn, seed=seed,
-                           workers=workers, progress=progress, backend=backend,
-                           address=address)
+    specs = load_objects(object_file) if object_file is not None else None
+    todo = trials(trials_per_condition, objects, sweep_trials=sweep_trials, estimate=estimate,
+                  specs=specs)
+    meta = {"objects": objects_digest(specs)} if specs is not None else {}
+    records = run_campaign(out, todo, trial_fn, seed=seed, workers=workers, progress=progress,
+                           backend=backend, address=address, meta=meta)
     summary = summarize(records)
-    summary["seed"] = seed
-    summary["trials_per_condition"] = trials_per_condition
+    summary.update(seed=seed, trials_per_condition=trials_per_condition, estimate=estimate,
+                   sweep_trials=sweep_trials, readings={k: {"position_m": v[0], "angle_deg": v[1]}
+                                                        for k, v in READINGS.items()})
+    if object_file is not None:
+        summary["object_file"] = str(object_file)
     write_outputs(out, summary)
     return summary

@@ -7,6 +7,8 @@ from typing import Any
 
 PAPER_TABLE4 = {("naive", "nominal"): 0.88, ("robust", "nominal"): 0.99,
                 ("naive", "perturbed"): 0.19, ("robust", "perturbed"): 0.59}
+READING_LABELS = {"nominal": "", "perturbed": " + error (±5 cm, ±15°)",
+                  "perturbed_half": " + error (±2.5 cm, ±7.5°)"}
 
 
 def _table(headers: list[str], rows: list[list[str]]) -> str:
@@ -15,23 +17,54 @@ def _table(headers: list[str], rows: list[list[str]]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _readings(summary: Mapping[str, Any]) -> list[str]:
+    """The readings the campaign ran, in the table's order."""
+    ran = {k for o in summary["per_object"].values() for by in o.values() for k in by}
+    return [k for k in READING_LABELS if k in ran]
+
+
 def grasp(summary: Mapping[str, Any]) -> str:
-    """Table 4 (overall) and the per-object counts of Fig. 12."""
-    rows = []
+    """Table 4 (overall, per reading), the per-object counts of Fig. 12 and the sweep."""
+    readings, rows = _readings(summary), []
     for controller in ("naive", "robust"):
-        for condition, label in (("nominal", ""), ("perturbed", " + error")):
-            counts = [o[controller][condition] for o in summary["per_object"].values()]
+        for condition in readings:
+            counts = [o[controller][condition] for o in summary["per_object"].values()
+                      if condition in o.get(controller, {})]
             ok, n = sum(c["success"] for c in counts), sum(c["trials"] for c in counts)
-            rows.append([controller + label, str(ok), str(n - ok), f"{ok / n:.0%}" if n else "-",
-                         f"{PAPER_TABLE4[controller, condition]:.0%}"])
-    overall = _table(["controller", "stable grasps", "failures", "success (sim)", "success (paper)"], rows)
+            paper = PAPER_TABLE4.get((controller, condition))
+            rows.append([controller + READING_LABELS[condition], str(ok), str(n - ok),
+                         f"{ok / n:.0%}" if n else "-", f"{paper:.0%}" if paper else "-"])
+    overall = _table(["controller", "stable grasps", "failures", "success (sim)",
+                      "success (paper)"], rows)
     per = []
     for name, obj in summary["per_object"].items():
-        cells = [f"{obj[c][k]['success']}/{obj[c][k]['trials']}"
-                 for k in ("nominal", "perturbed") for c in ("naive", "robust")]
+        cells = [f"{obj[c][k]['success']}/{obj[c][k]['trials']}" if k in obj.get(c, {}) else "-"
+                 for k in readings for c in ("naive", "robust")]
         per.append([name, *cells])
-    objects = _table(["object", "naive", "robust", "naive + error", "robust + error"], per)
-    return "Table 4, simulated on uji:\n\n" + overall + "\nPer object (Fig. 12):\n\n" + objects
+    heads = [f"{c}{READING_LABELS[k].split(' (')[0]}{_short(k)}" for k in readings
+             for c in ("naive", "robust")]
+    objects = _table(["object", *heads], per)
+    estimate = summary.get("estimate", "bbox")
+    text = (f"Table 4, simulated on uji (estimate: {estimate}):\n\n" + overall
+            + "\nPer object (Fig. 12):\n\n" + objects)
+    return text + _sweep_table(summary.get("sweep") or {})
+
+
+def _short(reading: str) -> str:
+    return {"perturbed": " ±5", "perturbed_half": " ±2.5"}.get(reading, "")
+
+
+def _sweep_table(sweep: Mapping[str, Any]) -> str:
+    xs = sorted({r["magnitude_cm"] for rows in sweep.values() for r in rows})
+    if len(xs) < 2:
+        return ""
+    rows = []
+    for ctl, points in sweep.items():
+        by = {r["magnitude_cm"]: r for r in points}
+        rows.append([ctl, *[f"{by[x]['success']}/{by[x]['trials']}" if x in by else "-"
+                            for x in xs]])
+    head = ["controller", *[f"±{x:g} cm, ±{3 * x:g}°" for x in xs]]
+    return "\nSuccess against error magnitude:\n\n" + _table(head, rows)
 
 
 def empty_box(summary: Mapping[str, Any]) -> str:

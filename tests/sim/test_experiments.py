@@ -8,8 +8,19 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from mpc.experiment.campaign import trial_seed
-from mpc.experiment.grasp import CONTROLLERS, grasp_trial, perturbation, pregrasp, run_grasp
+from mpc.experiment.campaign import key_of, trial_seed
+from mpc.experiment.grasp import (
+    CONTROLLERS,
+    READINGS,
+    error_bounds,
+    grasp_trial,
+    load_objects,
+    perturbation,
+    pregrasp,
+    run_grasp,
+    trials,
+)
+from mpc.experiment.report import report
 
 
 @pytest.mark.parametrize("controller", CONTROLLERS)
@@ -38,14 +49,112 @@ def test_a_tiny_grasp_campaign_writes_summary_and_plots(tmp_path: Path) -> None:
         return {"success": trial["controller"] == "robust" or trial["index"] == 0}
 
     summary = run_grasp(tmp_path, trials_per_condition=2, objects=["box", "duck"],
-                        backend="inline", trial_fn=fake)
-    assert summary["naive"] == {"nominal": 0.5, "perturbed": 0.5}
-    assert summary["robust"] == {"nominal": 1.0, "perturbed": 1.0}
+                        backend="inline", trial_fn=fake, sweep_trials=1)
+    assert summary["naive"] == {"nominal": 0.5, "perturbed": 0.5, "perturbed_half": 0.5}
+    assert summary["robust"] == {"nominal": 1.0, "perturbed": 1.0, "perturbed_half": 1.0}
     assert summary["per_object"]["duck"]["naive"]["nominal"] == {"success": 1, "trials": 2}
     assert summary["paper"]["robust+error"] == 0.59
+    sweep = {r["magnitude_cm"]: r for r in summary["sweep"]["naive"]}
+    assert sorted(sweep) == [0.0, 1.0, 2.0, 2.5, 3.0, 4.0, 5.0]   # the readings are its points
+    assert sweep[2.5]["trials"] == 4 and sweep[3.0] == {
+        "magnitude_cm": 3.0, "angle_deg": 9.0, "success": 2, "trials": 2, "rate": 1.0}
+    assert summary["trials"] == 2 * 2 * 3 * 2 + 2 * 2 * 4 * 1
     assert json.loads((tmp_path / "summary.json").read_text()) == summary
-    for cond in ("nominal", "perturbed"):
-        assert (tmp_path / f"grasp_{cond}.png").read_bytes()[:4] == b"\x89PNG"
+    for name in ("nominal", "perturbed", "perturbed_half", "sweep"):
+        assert (tmp_path / f"grasp_{name}.png").read_bytes()[:4] == b"\x89PNG"
+    text = report("grasp", summary)
+    assert "| naive + error (±2.5 cm, ±7.5°) | 2 | 2 | 50% | - |" in text
+    assert "| naive | 2/4 | 2/2 | 2/2 | 2/4 | 2/2 | 2/2 | 2/4 |" in text
+
+
+def test_grasp_keys_name_every_condition_dimension(tmp_path: Path) -> None:
+    bbox = trials(1, ["box"], sweep_trials=1)
+    camera = trials(1, ["box"], sweep_trials=1, estimate="camera")
+    keys = {key_of(t) for t in bbox} | {key_of(t) for t in camera}
+    assert len(keys) == len(bbox) + len(camera)
+    assert "grasp/robust-perturbed/box/0" in keys                  # as before: same seeds
+    assert {"grasp/naive-perturbed_half-camera/box/0", "grasp/robust-sweep3cm/box/0"} <= keys
+    calls: list[str] = []
+
+    def fake(trial: dict) -> dict:
+        calls.append(trial["estimate"])
+        return {"success": trial["estimate"] == "camera"}
+
+    kwargs = {"trials_per_condition": 1, "objects": ["box"], "backend": "inline",
+              "trial_fn": fake, "sweep_trials": 0}
+    assert run_grasp(tmp_path, **kwargs)["robust"]["nominal"] == 0.0
+    camera_summary = run_grasp(tmp_path, estimate="camera", **kwargs)   # the same OUT
+    assert camera_summary["robust"]["nominal"] == 1.0 and camera_summary["trials"] == 6
+    assert calls == ["bbox"] * 6 + ["camera"] * 6
+
+
+def test_the_half_reading_and_the_sweep_bound_the_error() -> None:
+    rng = np.random.default_rng(2)
+    for _ in range(50):
+        d_pos, d_rpy = perturbation(rng, READINGS["perturbed_half"])
+        assert np.all(np.abs(d_pos) <= 0.025) and np.all(np.abs(d_rpy) <= 7.5)
+    sweep = next(t for t in trials(1, ["box"], sweep_trials=1) if t.get("magnitude_cm") == 2.0)
+    assert error_bounds(sweep) == (0.02, 6.0)
+
+
+@pytest.mark.parametrize(("text", "message"), [
+    ("objects:\n  - {name: x, shape: pyramid, size: [0.05]}\n", "objects/0/shape"),
+    ("surface: {height: 0.0}\n", "holds no objects"),
+    ("objects:\n  - {name: m, shape: mesh, mesh: nothing/here.urdf}\n", "MPC704"),
+])
+def test_a_bad_object_set_is_a_diagnostic_before_any_trial(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch, text: str, message: str) -> None:
+    from click.testing import CliRunner
+
+    from mpc.cli import cli
+
+    monkeypatch.setattr("mpc.experiment.grasp.run_campaign",
+                        lambda *a, **k: pytest.fail("a trial was started"))
+    (tmp_path / "objects.yaml").write_text(text)
+    result = CliRunner().invoke(cli, ["experiment", "grasp", "--objects",
+                                      str(tmp_path / "objects.yaml"), "--out",
+                                      str(tmp_path / "out")])
+    assert result.exit_code == 1 and message in result.output, result.output
+    assert "error[MPC70" in result.output
+    assert not (tmp_path / "out" / "results.jsonl").exists()
+
+
+def test_a_user_object_set_travels_in_the_trials(tmp_path: Path) -> None:
+    (tmp_path / "objects.yaml").write_text(
+        "objects:\n  - {name: can, shape: cylinder, size: [0.03, 0.1], mass: 0.2,"
+        " position: [9, 9, 9]}\n  - {name: ball, shape: sphere, size: [0.03]}\n")
+    specs = load_objects(tmp_path / "objects.yaml")
+    assert specs == {"can": {"shape": "cylinder", "size": [0.03, 0.1], "mass": 0.2},
+                     "ball": {"shape": "sphere", "size": [0.03]}}
+    todo = trials(1, specs=specs, sweep_trials=0)
+    assert {t["object"] for t in todo} == {"can", "ball"} and todo[0]["spec"] == specs["can"]
+    with pytest.raises(ValueError, match="unknown object"):
+        trials(1, ["box"], specs=specs)
+
+
+def test_the_camera_estimate_is_within_a_centimetre_of_the_box() -> None:
+    from mpc.experiment.grasp import bbox_estimate, camera_estimate, place_object, settle
+    from mpc.sim.world.world import World
+
+    rng = np.random.default_rng(4)
+    for name in ("box", "duck"):
+        spec = place_object(name, rng)
+        with World({"surface": {"position": [0.3, 0.5], "size": [1.0, 1.0]}}) as world:
+            body = world.add_body(spec)
+            settle(world, body)
+            (centre, top), (truth, true_top) = (camera_estimate(world, rng),
+                                                bbox_estimate(world, body))
+        assert np.linalg.norm(centre[:2] - truth[:2]) < 0.01, name
+        assert abs(top - true_top) < 0.01 and abs(centre[2] - truth[2]) < 0.02, name
+
+
+def test_a_camera_grasp_trial_is_seeded() -> None:
+    trial = {"experiment": "grasp", "condition": "robust-nominal-camera", "object": "box",
+             "index": 0, "controller": "robust", "reading": "nominal", "estimate": "camera",
+             "seed": trial_seed(0, "c")}
+    result = grasp_trial(trial)
+    assert result["estimate_error"] < 0.01 and result["success"], result
+    assert grasp_trial(trial) == result
 
 
 # -- Sec. 5.2: emptying a box ---------------------------------------------------------------
