@@ -7,6 +7,7 @@ from typing import Any
 
 PAPER_TABLE4 = {("naive", "nominal"): 0.88, ("robust", "nominal"): 0.99,
                 ("naive", "perturbed"): 0.19, ("robust", "perturbed"): 0.59}
+STRATEGY_ORDER = ("random", "explore", "vision", "vision_plus")
 READING_LABELS = {"nominal": "", "perturbed": " + error (±5 cm, ±15°)",
                   "perturbed_half": " + error (±2.5 cm, ±7.5°)"}
 
@@ -69,7 +70,7 @@ def _sweep_table(sweep: Mapping[str, Any]) -> str:
 
 def empty_box(summary: Mapping[str, Any]) -> str:
     """Runs that emptied the box and mean (std) attempts per object by objects left (Fig. 17)."""
-    strategies = [s for s in ("random", "explore", "vision") if s in summary]
+    strategies = [s for s in STRATEGY_ORDER if s in summary]
     lefts = sorted({int(k) for s in strategies for k in summary[s]["attempts_per_objects_left"]},
                    reverse=True)
     rows = []

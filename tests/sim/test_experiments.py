@@ -159,25 +159,80 @@ def test_a_camera_grasp_trial_is_seeded() -> None:
 
 # -- Sec. 5.2: emptying a box ---------------------------------------------------------------
 def test_empty_box_attempts_compile_for_uji_and_vision_sees_every_object() -> None:
-    from mpc.experiment import empty_box as eb
+    from mpc.experiment import box_rig as br
+    from mpc.experiment.box_strategies import Vision
 
-    pick = eb.compile_data(eb.pick_asm([0.2, 0.5, 0.35], 0.2, 0.6, eb.DROP))
+    pick = br.compile_data(br.pick_asm([0.2, 0.5, 0.35], 0.2, 0.6, br.DROP, yaw=30.0))
     assert [s["implementation"] for s in pick["fsm"]["states"]][:6] == [
         "transport", "transport", "robust_grasp", "transport", "transport", "release"]
-    probe = eb.compile_data(eb.probe_asm([0.2, 0.5, 0.35], 0.2, 0.6))
-    assert probe["fsm"]["states"][2]["implementation"] == "place"
-    rig = eb.Rig(np.random.default_rng(1), 1)
+    touch = br.compile_data(br.touch_asm(0.2, 0.6))
+    assert touch["fsm"]["states"][0]["implementation"] == "place"
+    slide = br.compile_data(br.slide_asm([0.2, 0.5, 0.35], 0.0, 0.6, 0.03, (0.06, 0.6)))
+    assert [s["implementation"] for s in slide["fsm"]["states"]][:3] == [
+        "transport", "transport", "slide"]
+    rig = br.Rig(np.random.default_rng(1), 1)
     try:
-        assert sorted(rig.remaining()) == sorted(eb.CONTENTS)
-        clusters = eb.Vision(np.random.default_rng(1)).clusters(rig)
+        assert sorted(rig.remaining()) == sorted(br.CONTENTS)
+        clusters = Vision(np.random.default_rng(1)).clusters(rig)
         assert 3 <= len(clusters) <= 5             # touching objects may merge into one
-        centroids = np.array([c.mean(axis=0)[:2] for c in clusters])
+        centroids = np.array([c.centroid[:2] for c in clusters])
         truth = np.array([rig.world.object_pose(n)[0][:2] for n in rig.world.objects])
         nearest = np.linalg.norm(centroids[:, None] - truth[None], axis=-1).min(axis=1)
         assert nearest.max() < 0.04                  # no cluster from the walls
         assert rig.tip_below_tool == pytest.approx(0.03, abs=0.005)
     finally:
         rig.world.close()
+
+
+def test_an_object_counts_as_removed_only_while_it_rests_outside_the_box() -> None:
+    from mpc.experiment import box_rig as br
+
+    rig = br.Rig(np.random.default_rng(1), 1)
+    try:
+        c, body = rig.world.client, rig.world.objects["box"]
+        inside, orn = c.getBasePositionAndOrientation(body)
+        c.resetBasePositionAndOrientation(body, [0.55, 0.3, 0.3], orn)   # outside, falling
+        rig.world.step()
+        assert "box" in rig.remaining(settle=0.0)                        # not resting yet
+        assert "box" not in rig.remaining()                              # landed outside
+        c.resetBasePositionAndOrientation(body, inside, orn)             # put back in
+        assert "box" in rig.remaining()
+        assert sorted(rig.remaining()) == sorted(br.CONTENTS)
+    finally:
+        rig.world.close()
+
+
+def test_the_contact_point_from_a_synthetic_wrench() -> None:
+    from mpc.experiment.box_strategies import contact_point
+
+    sensor = np.array([0.0, 0.0, -0.185])                 # F/T origin above the tool (tool z down)
+    for point in ([0.04, -0.02, 0.03], [-0.06, 0.01, 0.03]):
+        force = np.array([0.3, -0.2, -4.0])               # pushing the fingertip back up
+        torque = np.cross(np.array(point) - sensor, force)
+        assert contact_point([*force, *torque], sensor, 0.03) == pytest.approx(point, abs=1e-9)
+    assert contact_point([0.1, 0, 0.2, 0, 0, 0], sensor, 0.03) is None   # no force to speak of
+    sideways = contact_point([3.0, 0, 0, 0, 0.0, 0.3], sensor, 0.03)     # parallel to the plane
+    assert sideways == pytest.approx([0.0, -0.1, -0.185])
+
+
+def test_the_grasp_roll_closes_across_the_short_side_of_a_cluster() -> None:
+    from mpc.experiment.box_strategies import closing_yaw, wall_gap
+
+    rng = np.random.default_rng(0)
+    for angle in (0.0, 30.0, -60.0, 90.0):
+        a = np.radians(angle)
+        local = rng.uniform([-0.06, -0.015], [0.06, 0.015], (400, 2))   # 12 x 3 cm, lying
+        rot = np.array([[np.cos(a), -np.sin(a)], [np.sin(a), np.cos(a)]])
+        pts = np.c_[local @ rot.T + [0.2, 0.55], np.full(400, 0.03)]
+        yaw = closing_yaw(pts)
+        closing = np.array([np.cos(np.radians(yaw)), np.sin(np.radians(yaw))])
+        assert abs(closing @ rot[:, 0]) < 0.1, (angle, yaw)             # across the length
+        assert -90.0 < yaw <= 90.0
+    round_ = np.c_[rng.uniform(0.17, 0.23, (400, 2)), np.full(400, 0.03)]
+    assert closing_yaw(round_) == 0.0                                   # round: fixed roll
+    assert wall_gap([0.2, 0.55]) == (0.0, 0.0)
+    dx, dy = wall_gap([0.0, 0.69])                    # against the -x and +y walls
+    assert dx > 0.02 and dy < -0.01
 
 
 def test_one_vision_attempt_runs_the_compiled_fsm_in_the_box() -> None:

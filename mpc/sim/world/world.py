@@ -45,6 +45,15 @@ __all__ = ["DT", "BoundClient", "World", "pb", "pybullet_data"]
 DT = 1.0 / 240.0
 TABLE_THICKNESS = 0.05
 DEFAULT_FRICTION = 0.8
+# Rolling and spinning friction are lever arms (m): Bullet limits the rolling (spinning) torque
+# at a contact to coefficient x normal force, the coefficient combined as r_a mu_b + r_b mu_a
+# (btManifoldResult). Against the table (mu 0.8, no rolling friction of its own) 1 mm gives a
+# 0.8 mm lever, inside the textbook 0.5-1.5 mm for wood or hard plastic on wood; a lying 2.8 cm
+# cylinder rolled at 0.2 m/s then stops after ~0.14 m (with 0 it rolled off the table). The
+# spinning lever of a contact patch of radius a is (2/3) mu a: 1 mm for a ~2 mm patch, which a
+# sphere or a lying cylinder makes on a table.
+DEFAULT_ROLLING_FRICTION = 0.001
+DEFAULT_SPINNING_FRICTION = 0.001
 Pose = tuple[np.ndarray, np.ndarray]
 
 
@@ -183,8 +192,8 @@ class World:
             body,
             -1,
             lateralFriction=float(spec.get("friction", DEFAULT_FRICTION)),
-            spinningFriction=float(spec.get("spinning_friction", 0.001)),
-            rollingFriction=float(spec.get("rolling_friction", 0.0)),
+            spinningFriction=float(spec.get("spinning_friction", DEFAULT_SPINNING_FRICTION)),
+            rollingFriction=float(spec.get("rolling_friction", DEFAULT_ROLLING_FRICTION)),
             activationState=pb.ACTIVATION_STATE_DISABLE_SLEEPING,
         )
         return body

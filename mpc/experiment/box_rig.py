@@ -1,0 +1,310 @@
+"""Experiment stage: Sec. 5.2's rig: the box and its contents, the attempts as ASMs, the referee.
+
+The box is four static walls on the table holding five objects at random poses; an attempt is an
+ASM built as plain data (Fig. 14), compiled with `mpc.lower.compile_asm` for uji and executed by
+the runner's FSM loop (`mpc.sim.execution.runner.Execution`) in one World that lives through the
+whole run. The referee (`Rig.remaining`) reads the simulator's object poses: an object is removed
+when it rests outside the box; the strategies never see it (the paper's human observer).
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import numpy as np
+
+from mpc.asm.model import Asm, SpanTable
+from mpc.experiment.grasp import OBJECTS
+from mpc.lower import compile_asm
+from mpc.lower.embodiment import description
+from mpc.sim.execution.runner import Execution, hardware_failure
+from mpc.sim.execution.sequence import idle
+from mpc.sim.robot.robot import Robot
+from mpc.sim.world.world import World
+
+EXPERIMENT = "empty-box"
+STRATEGIES = ("random", "explore", "vision", "vision_plus")  # vision_plus: beyond the paper
+N_OBJECTS = 5
+ATTEMPT_CAP = 50
+INNER = ((-0.02, 0.45), (0.38, 0.70))     # box inside, task frame x, y (m)
+REACH = (0.065, 0.04)                      # the open hand's half extent in x, y: tool clear of walls
+WALL_HEIGHT, WALL = 0.06, 0.01
+BOTTOM = 0.0                               # box bottom height: the table
+APPROACH_Z, SAFE_Z = 0.15, 0.25            # tool heights: above objects, above everything
+DROP = (0.46, 0.47)                        # first drop point outside the box; then +y
+PARK = (0.46, 0.42, 0.30)                  # the arm out of the camera's view of the box
+DOWN_RPY = [180.0, 0.0, 0.0]               # tool z down, tool x along task x
+PROBE_FORCE = 3.0                          # N: the touch stops (3x the F/T noise floor, far
+                                           # below what tips a 0.1 kg object: ~0.5 N at its top)
+SLIDE_CLEARANCE = 0.06                     # m: the slide starts this far above the object top
+CONTENTS = ("box", "cylinder", "duck", "teddy", "blob")
+SURFACE = {"position": [0.2, 0.55], "size": [1.0, 0.9], "height": 0.0}
+WORKSPACE = ((-0.1, 0.4, 0.0), (0.5, 0.75, 0.45))  # uji's (embodiments/uji.yaml)
+
+
+# -- the scene -----------------------------------------------------------------------------
+def walls() -> list[dict[str, Any]]:
+    """Four static walls around INNER."""
+    (x0, y0), (x1, y1) = INNER
+    cx, cy, lx, ly = (x0 + x1) / 2, (y0 + y1) / 2, x1 - x0 + 2 * WALL, y1 - y0
+    z = WALL_HEIGHT / 2
+    return [
+        {"name": "wall_xm", "shape": "box", "size": [WALL, ly, WALL_HEIGHT],
+         "position": [x0 - WALL / 2, cy, z]},
+        {"name": "wall_xp", "shape": "box", "size": [WALL, ly, WALL_HEIGHT],
+         "position": [x1 + WALL / 2, cy, z]},
+        {"name": "wall_ym", "shape": "box", "size": [lx, WALL, WALL_HEIGHT],
+         "position": [cx, y0 - WALL / 2, z]},
+        {"name": "wall_yp", "shape": "box", "size": [lx, WALL, WALL_HEIGHT],
+         "position": [cx, y1 + WALL / 2, z]},
+    ]
+
+
+def random_contents(rng: np.random.Generator) -> list[dict[str, Any]]:
+    """Five objects at random poses with clearance to each other and the walls."""
+    (x0, y0), (x1, y1) = INNER
+    margin, spacing = 0.045, 0.075
+    for _ in range(1000):
+        xy = rng.uniform([x0 + margin, y0 + margin], [x1 - margin, y1 - margin], (N_OBJECTS, 2))
+        d = np.linalg.norm(xy[:, None] - xy[None], axis=-1) + np.eye(N_OBJECTS)
+        if d.min() >= spacing:
+            break
+    out = []
+    for name, (x, y) in zip(CONTENTS, xy, strict=True):
+        spec = {"name": name, **OBJECTS[name]}
+        lying = spec["shape"] in ("box", "cylinder") and bool(rng.random() < 0.5)
+        spec["orientation"] = [90.0 if lying else 0.0, 0.0, float(rng.uniform(-180, 180))]
+        spec["position"] = [float(x), float(y), 0.3]
+        out.append(spec)
+    return out
+
+
+# The referee's "at rest": slower than 1 cm/s and 0.1 rad/s (an object settling after a 18 cm
+# drop moves at ~1.9 m/s at impact and is below both within ~0.3 s), and touching no robot link.
+REST_SPEED, REST_SPIN = 0.01, 0.1
+
+
+def over_box(world: World, name: str) -> bool:
+    """Ground truth (referee only): the object's centre is over the box (held or not)."""
+    (x0, y0), (x1, y1) = INNER
+    p = world.object_pose(name)[0]
+    return bool(x0 <= p[0] <= x1 and y0 <= p[1] <= y1)
+
+
+def at_rest(world: World, name: str, robot: int | None = None) -> bool:
+    """Ground truth (referee only): the object is still, supported (touching something) and,
+    given the robot, not touching it (a held object does not rest)."""
+    body = world.objects[name]
+    v, w = world.client.getBaseVelocity(body)
+    if np.linalg.norm(v) > REST_SPEED or np.linalg.norm(w) > REST_SPIN:
+        return False
+    others = {c[2] for c in world.client.getContactPoints(body)}
+    return bool(others - {robot}) and robot not in others
+
+
+def removed(world: World, name: str, robot: int | None = None) -> bool:
+    """The referee: an object is removed when it rests outside the box."""
+    return not over_box(world, name) and at_rest(world, name, robot)
+
+
+def build_world(rng: np.random.Generator, seed: int) -> World:
+    """The table, the box and its contents, dropped in and settled."""
+    world = World({"surface": SURFACE, "obstacles": walls()}, seed=seed)
+    c = world.client
+    for spec in random_contents(rng):
+        body = world.add_body(spec)
+        world.objects[spec["name"]] = body
+        lo, _ = c.getAABB(body)
+        pos, orn = c.getBasePositionAndOrientation(body)
+        c.resetBasePositionAndOrientation(body, [pos[0], pos[1], pos[2] - lo[2] + 0.003], orn)
+    idle(world, 1.0)
+    return world
+
+
+# -- attempts as ASMs ----------------------------------------------------------------------
+def _state(name: str, kind: str, **params: Any) -> dict[str, Any]:
+    return {"name": name, "type": kind, **params}
+
+
+def _tr(origin: str, destination: str, *events: Any) -> dict[str, Any]:
+    return {"origin": origin, "destination": destination,
+            "events": [e if isinstance(e, dict) else {"type": e} for e in events]}
+
+
+def _timeout(s: float) -> dict[str, Any]:
+    return {"type": "timeout", "duration": s}
+
+
+def _env(x: float, y: float, z: float) -> dict[str, Any]:
+    """The planner's estimate: an object somewhere below the approach point, grasped from above."""
+    return {"surface": SURFACE, "objects": [
+        {"name": "estimate", "shape": "box", "size": [0.05, 0.05, 0.05], "mass": 0.1,
+         "position": [x, y, z], "orientation": [0, 0, 0], "approach": [0, 0, -1]}],
+        "obstacles": walls()}
+
+
+def down(yaw: float = 0.0) -> list[float]:
+    """A top grasp's roll, pitch, yaw: tool z down, tool x (the closing axis) at `yaw`."""
+    return [DOWN_RPY[0], DOWN_RPY[1], float(yaw)]
+
+
+def _moves(here: Sequence[float], x: float, y: float, yaw: float = 0.0, *,
+           z: float = APPROACH_Z, shape: str = "open") -> list[dict[str, Any]]:
+    (lx, ly, _), (hx, hy, _) = WORKSPACE  # straight up, kept inside the workspace
+    up = [float(np.clip(here[0], lx, hx)), float(np.clip(here[1], ly, hy)), SAFE_Z]
+    return [
+        _state("retract", "move", movement="guarded", hand_shape=shape,
+               path=[{"position": up}]),
+        _state("approach", "move", movement="free", hand_shape=shape,
+               path=[{"position": [x, y, z], "orientation": down(yaw)}]),
+    ]
+
+
+def pick_asm(here: Sequence[float], x: float, y: float, drop: Sequence[float],
+             yaw: float = 0.0) -> dict[str, Any]:
+    """Fig. 14 as ASM data: retract, approach over (x, y) (the hand's closing axis at `yaw`),
+    grasp, lift, transport out, release."""
+    states = [*_moves(here, x, y, yaw),
+              _state("grasp", "grasp", hand_shape="cylindrical", object="estimate"),
+              _state("lift", "transport", movement="guarded", path=[{"position": [x, y, SAFE_Z]}]),
+              _state("transport", "transport", movement="guarded",
+                     path=[{"position": [drop[0], drop[1], 0.18]}]),
+              _state("release", "release", distance=0.05),
+              _state("success_end", "success"), _state("fail_end", "failure")]
+    trs = [_tr("retract", "approach", "success"), _tr("retract", "fail_end", _timeout(10)),
+           _tr("approach", "grasp", "success"), _tr("approach", "fail_end", _timeout(15)),
+           _tr("grasp", "lift", "success", "grasp_stable"), _tr("grasp", "fail_end", "grasp_lost"),
+           _tr("grasp", "fail_end", _timeout(40)),
+           _tr("lift", "transport", "success", "grasp_stable"),
+           _tr("lift", "fail_end", "grasp_lost"), _tr("lift", "fail_end", _timeout(10)),
+           _tr("transport", "release", "success", "grasp_stable"),
+           _tr("transport", "fail_end", "grasp_lost"), _tr("transport", "fail_end", _timeout(15)),
+           _tr("release", "success_end", "success"), _tr("release", "fail_end", _timeout(10))]
+    return {"name": "empty_box_pick", "initial": "retract", "environment": _env(x, y, 0.03),
+            "states": states, "transitions": trs}
+
+
+def approach_asm(here: Sequence[float], x: float, y: float) -> dict[str, Any]:
+    """Blind exploration's move to a probe point: retract, approach over (x, y)."""
+    states = [*_moves(here, x, y), _state("success_end", "success"),
+              _state("fail_end", "failure")]
+    trs = [_tr("retract", "approach", "success"), _tr("retract", "fail_end", _timeout(10)),
+           _tr("approach", "success_end", "success"), _tr("approach", "fail_end", _timeout(15))]
+    return {"name": "empty_box_approach", "initial": "retract", "environment": _env(x, y, 0.03),
+            "states": states, "transitions": trs}
+
+
+def touch_asm(x: float, y: float) -> dict[str, Any]:
+    """Blind exploration's probe: move down until contact (a `place`: Eq. 4 stops at the wrist
+    force). Its own ASM, so the wrist wrench can be watched during the touch alone."""
+    states = [_state("touch", "place", movement="guarded", force_threshold=PROBE_FORCE),
+              _state("success_end", "success"), _state("fail_end", "failure")]
+    trs = [_tr("touch", "success_end", "success"), _tr("touch", "fail_end", _timeout(10))]
+    return {"name": "empty_box_touch", "initial": "touch", "environment": _env(x, y, 0.03),
+            "states": states, "transitions": trs}
+
+
+def slide_asm(here: Sequence[float], x: float, y: float, top: float,
+              target: Sequence[float]) -> dict[str, Any]:
+    """Beyond the paper: free an object lying against a wall by sliding it (Eq. 6): approach
+    over it with the hook hand, press on its top and drag it to `target`, lift."""
+    z = top + SLIDE_CLEARANCE
+    states = [*_moves(here, x, y, z=z, shape="hook"),
+              _state("slide", "slide", hand_shape="hook", object="estimate",
+                     path=[{"position": [target[0], target[1], top / 2]}],
+                     force_range=[6.0, 12.0], velocity=0.05),
+              _state("lift", "move", movement="guarded", path=[{"position": [
+                  target[0], target[1], APPROACH_Z]}]),
+              _state("success_end", "success"), _state("fail_end", "failure")]
+    trs = [_tr("retract", "approach", "success"), _tr("retract", "fail_end", _timeout(10)),
+           _tr("approach", "slide", "success"), _tr("approach", "fail_end", _timeout(15)),
+           _tr("slide", "lift", "success"), _tr("slide", "fail_end", _timeout(20)),
+           _tr("lift", "success_end", "success"), _tr("lift", "fail_end", _timeout(10))]
+    return {"name": "empty_box_slide", "initial": "retract", "environment": _env(x, y, top / 2),
+            "states": states, "transitions": trs}
+
+
+def park_asm(here: Sequence[float]) -> dict[str, Any]:
+    """Before a camera shot: retract and move the arm out of the camera's view of the box."""
+    states = [*_moves(here, PARK[0], PARK[1])[:1],
+              _state("park", "move", movement="free", hand_shape="open",
+                     path=[{"position": list(PARK), "orientation": DOWN_RPY}]),
+              _state("success_end", "success"), _state("fail_end", "failure")]
+    trs = [_tr("retract", "park", "success"), _tr("retract", "fail_end", _timeout(10)),
+           _tr("park", "success_end", "success"), _tr("park", "fail_end", _timeout(15))]
+    return {"name": "empty_box_park", "initial": "retract", "environment": _env(*PARK),
+            "states": states, "transitions": trs}
+
+
+def compile_data(data: Mapping[str, Any], target: str = "uji") -> dict[str, Any]:
+    """Compile ASM plain data for `target`; ValueError listing the errors if it does not."""
+    asm = Asm.from_data(dict(data), SpanTable(f"{data['name']}.yaml"))
+    bundle, diags = compile_asm(asm, target, source=json.dumps(data, sort_keys=True).encode())
+    if bundle is None:
+        raise ValueError("; ".join(f"{d.code}: {d.message}" for d in diags))
+    return bundle
+
+
+class Rig:
+    """One World and one UJI robot for a whole run; ASMs executed one after another in it."""
+
+    def __init__(self, rng: np.random.Generator, seed: int) -> None:
+        self.world = build_world(rng, seed)
+        self.desc = description("uji")
+        self.robot = Robot(self.world, self.desc)
+        self.hardware = hardware_failure(self.desc)
+        self.sim_budget = 90.0
+        c, body = self.world.client, self.robot.id
+        hand = range(self.robot.flange_link + 1, c.getNumJoints(body))  # links past the flange
+        lowest = min(c.getAABB(body, k)[0][2] for k in hand)
+        tool, orn = self.robot.tool_pose()
+        self.tip_below_tool = float(tool[2] - lowest)
+        sensor = self.robot.link_pose(self.robot.joint_index(self.desc["sensors"]["wrist_ft"][
+            "joint"]))[0]
+        rot = np.asarray(c.getMatrixFromQuaternion(orn)).reshape(3, 3)
+        self.sensor_in_tool = rot.T @ (sensor - tool)  # the F/T origin, tool axes (kinematics)
+        self.watching = False
+        self.peak: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+        self.world.add_post_step(self._watch)
+
+    def _watch(self) -> None:
+        """While watching: keep the wrist reading of largest force, with the tool pose then."""
+        if not self.watching:
+            return
+        wrench = self.robot.wrist_wrench()
+        if wrench is not None and (self.peak is None or
+                                   np.linalg.norm(wrench[:3]) > np.linalg.norm(self.peak[0][:3])):
+            pos, orn = self.robot.tool_pose()
+            self.peak = (np.array(wrench), np.array(pos), np.array(orn))
+
+    def execute(self, data: Mapping[str, Any], *, watch: bool = False) -> dict[str, Any]:
+        """Compile and run one ASM from where the world is now; a short trace of it. With
+        `watch`, `self.peak` is the wrist reading of largest force during it (or None)."""
+        bundle = compile_data(data)
+        run = Execution(self.world, self.robot, bundle["fsm"],
+                        max_time=self.world.time + self.sim_budget, injections=[],
+                        hardware=self.hardware)
+        self.watching, self.peak = watch, None
+        try:
+            run.execute()
+        finally:
+            self.watching = False
+        return {"outcome": run.outcome, "final_state": run.visits[-1]["state"],
+                "visited": [v["state"] for v in run.visits], "reason": run.reason,
+                "notes": [v["notes"][-1][:140] for v in run.visits if v["notes"]],
+                "tool": [round(float(v), 3) for v in self.here()]}
+
+    def here(self) -> np.ndarray:
+        return self.robot.tool_pose()[0]
+
+    def remaining(self, settle: float = 1.0) -> list[str]:
+        """The referee's count: the objects not resting outside the box, after letting the
+        world settle for up to `settle` s (a dropped object still falling is not yet removed)."""
+        names = list(self.world.objects)
+        for _ in range(round(settle / 0.1)):
+            if all(at_rest(self.world, n) for n in names):
+                break
+            idle(self.world, 0.1)
+        return [n for n in names if not removed(self.world, n, self.robot.id)]

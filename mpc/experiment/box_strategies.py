@@ -1,0 +1,244 @@
+"""Experiment stage: Sec. 5.2's approach-vector strategies for emptying the box (Fig. 16).
+
+Each strategy is called with the rig and returns the next Action (or None: it found nothing).
+They read the simulated sensors only (wrist F/T, proprioception, the depth camera) and the known
+box geometry; never an object's pose.
+
+- `random`: top grasps at uniformly random points inside the known box;
+- `explore`: blind exploration: probe points on a serpentine path over the box (Fig. 16a); at
+  each, move down until contact (a compiled `place`: Eq. 4 stops at the wrist force) and compare
+  the tool height there (proprioception) with the height at which the fingertips meet the
+  known box bottom: higher means an object. The contact point is estimated from the wrist
+  wrench (torque = r x F, Sec. 4.1.1) and the approach goes over it. The paper slides along the
+  bottom between probes; here the hand lifts and probes again;
+- `vision`: the arm parks out of view, a depth image from a camera above the box, the robot's
+  own pixels removed, points outside the known box bounds removed, the rest clustered; the
+  approach goes over the centroid of a random cluster with the fixed roll of a top grasp;
+- `vision_plus` (beyond the paper): vision, with the grasp roll from the cluster's principal
+  axis (the hand closes across its short side), and an object lying within a gripper width of a
+  wall slid towards the box centre first (Eq. 6's slide, pressing on its top).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from mpc.experiment.box_rig import (
+    BOTTOM,
+    INNER,
+    REACH,
+    WALL_HEIGHT,
+    Rig,
+    approach_asm,
+    park_asm,
+    touch_asm,
+)
+from mpc.experiment.vision import Cluster, DepthCamera, clusters, principal_axis
+
+__all__ = ["Action", "Explorer", "Vision", "VisionPlus", "box_camera", "closing_yaw",
+           "contact_point", "random_points", "reachable", "serpentine", "strategy", "wall_gap"]
+
+
+@dataclass(frozen=True)
+class Action:
+    """What to do next: `pick` over `point` with the closing axis at `yaw`, or `slide` the
+    object under `point` (its top at `top`) to `target`."""
+
+    kind: str
+    point: tuple[float, float]
+    yaw: float = 0.0
+    top: float = 0.0
+    target: tuple[float, float] | None = None
+    notes: dict[str, Any] = field(default_factory=dict)
+
+
+def reachable(point: Sequence[float]) -> tuple[float, float]:
+    """The point moved inside the region where the open hand clears the walls."""
+    (x0, y0), (x1, y1) = INNER
+    return (float(np.clip(point[0], x0 + REACH[0], x1 - REACH[0])),
+            float(np.clip(point[1], y0 + REACH[1], y1 - REACH[1])))
+
+
+# -- random ----------------------------------------------------------------------------------
+def random_points(rng: np.random.Generator) -> Callable[[Rig], Action | None]:
+    (x0, y0), (x1, y1) = INNER
+
+    def next_point(rig: Rig) -> Action | None:
+        del rig
+        x, y = rng.uniform([x0 + REACH[0], y0 + REACH[1]], [x1 - REACH[0], y1 - REACH[1]])
+        return Action("pick", (float(x), float(y)))
+
+    return next_point
+
+
+# -- blind exploration -------------------------------------------------------------------------
+def serpentine(step: float = 0.05) -> list[tuple[float, float]]:
+    """Probe points row by row, alternating direction (Fig. 16a)."""
+    (x0, y0), (x1, y1) = INNER
+    xs = np.linspace(x0 + REACH[0], x1 - REACH[0], int((x1 - x0 - 2 * REACH[0]) / step) + 1)
+    ys = np.linspace(y0 + REACH[1], y1 - REACH[1], int((y1 - y0 - 2 * REACH[1]) / step) + 1)
+    return [(float(x), float(y)) for k, y in enumerate(ys)
+            for x in (xs if k % 2 == 0 else xs[::-1])]
+
+
+def contact_point(wrench: Sequence[float], sensor: Sequence[float],
+                  plane_z: float) -> np.ndarray | None:
+    """Where a single external force acts on the hand, in tool axes, from a wrist wrench
+    (force in tool axes, torque about the sensor origin `sensor`, itself in tool axes).
+
+    The torque is r x F, so the force's line of action is sensor + (F x T)/|F|^2 + s F; the
+    contact is where it crosses the fingertips' plane z = `plane_z` (tool z points along the
+    approach), or its point nearest the sensor when the force is nearly parallel to that plane.
+    None when there is no force to speak of (under 0.5 N)."""
+    w = np.asarray(wrench, float)
+    f, t = w[:3], w[3:]
+    ff = float(f @ f)
+    if ff < 0.25:
+        return None
+    p = np.asarray(sensor, float) + np.cross(f, t) / ff
+    if abs(f[2]) > 0.5 * np.sqrt(ff):  # within 60 degrees of the approach axis
+        p = p + (plane_z - p[2]) / f[2] * f
+    return p
+
+
+class Explorer:
+    """Blind exploration: probe along the serpentine until a contact is above the bottom, then
+    approach over the contact point the wrist sensor located."""
+
+    def __init__(self) -> None:
+        self.points = serpentine()
+        self.i = 0
+        self.probes = 0
+        self.failed_here = 0
+
+    def __call__(self, rig: Rig) -> Action | None:
+        empty_run = 0
+        while empty_run < len(self.points) and self.probes < 400:
+            x, y = self.points[self.i]
+            rig.execute(approach_asm(rig.here(), x, y))
+            trace = rig.execute(touch_asm(x, y), watch=True)
+            self.probes += 1
+            height = float(rig.here()[2]) - rig.tip_below_tool - BOTTOM
+            if trace["outcome"] == "success" and height > 0.012 and self.failed_here < 2:
+                self.failed_here += 1
+                located = self.located(rig)
+                point = (x, y) if located is None else (float(located[0]), float(located[1]))
+                return Action("pick", point, notes={"probe": [x, y]})
+            self.i, self.failed_here = (self.i + 1) % len(self.points), 0
+            empty_run += 1
+        return None
+
+    @staticmethod
+    def located(rig: Rig) -> np.ndarray | None:
+        """The contact point (task frame) from the touch's peak wrist reading."""
+        if rig.peak is None:
+            return None
+        wrench, pos, orn = rig.peak
+        p = contact_point(wrench, rig.sensor_in_tool, rig.tip_below_tool)
+        if p is None:
+            return None
+        rot = np.asarray(rig.world.client.getMatrixFromQuaternion(orn)).reshape(3, 3)
+        return pos + rot @ p
+
+    def picked(self) -> None:
+        self.failed_here = 0
+
+
+# -- vision ----------------------------------------------------------------------------------
+def box_camera(size: int = 128) -> DepthCamera:
+    """0.9 m above the box centre, 40 degree field: 0.65 m across 128 pixels (5 mm a pixel)."""
+    (x0, y0), (x1, y1) = INNER
+    centre = [(x0 + x1) / 2, (y0 + y1) / 2, 0.0]
+    return DepthCamera([centre[0], centre[1], 0.9], centre, size=size)
+
+
+class Vision:
+    """A depth camera above the box; pass-through filter by the known box; clustering."""
+
+    def __init__(self, rng: np.random.Generator, size: int = 128) -> None:
+        self.rng, self.size = rng, size
+        self.camera = box_camera(size)
+
+    def clusters(self, rig: Rig) -> list[Cluster]:
+        pts, seg = self.camera.shot(rig.world.client, self.rng)
+        (x0, y0), (x1, y1) = INNER
+        m = 0.015  # the walls' inner faces and top edges (pixels ~5 mm, 2 mm depth noise)
+        x, y, z = pts[..., 0], pts[..., 1], pts[..., 2]
+        mask = ((seg != rig.robot.id) & (x > x0 + m) & (x < x1 - m) & (y > y0 + m)
+                & (y < y1 - m) & (z > BOTTOM + 0.008) & (z < WALL_HEIGHT + 0.12))
+        return clusters(pts, mask)
+
+    def look(self, rig: Rig) -> list[Cluster]:
+        rig.execute(park_asm(rig.here()))
+        return self.clusters(rig)
+
+    def __call__(self, rig: Rig) -> Action | None:
+        found = self.look(rig)
+        if not found:
+            return None
+        c = found[int(self.rng.integers(len(found)))].centroid
+        return Action("pick", (float(c[0]), float(c[1])))
+
+
+# The hand closes along its tool x (UJI's fingers: F3 against F1 and F2 across tool x). A
+# cluster at most 1.3 times as long as it is wide is taken as round: the fixed roll is kept.
+ROUND = 1.3
+
+
+def closing_yaw(points: np.ndarray) -> float:
+    """The top grasp's yaw (degrees, in (-90, 90]) that closes the hand across the cluster's
+    short side: the closing axis along the minor principal axis."""
+    angle, major, minor = principal_axis(points)
+    if major <= ROUND * max(minor, 1e-6):
+        return 0.0
+    yaw = angle + 90.0
+    return yaw - 180.0 if yaw > 90.0 else yaw
+
+
+def wall_gap(centroid: Sequence[float]) -> tuple[float, float]:
+    """How far (x, y, m) the centroid is from where the open hand clears the walls (positive:
+    move it that way towards the centre to make it graspable; 0: it is graspable)."""
+    (x0, y0), (x1, y1) = INNER
+    cx, cy = float(centroid[0]), float(centroid[1])
+    dx = max(0.0, x0 + REACH[0] - cx) - max(0.0, cx - (x1 - REACH[0]))
+    dy = max(0.0, y0 + REACH[1] - cy) - max(0.0, cy - (y1 - REACH[1]))
+    return dx, dy
+
+
+class VisionPlus(Vision):
+    """Beyond the paper: vision with the roll from the principal axis, and objects against a
+    wall (their centroid within a gripper width of it) slid towards the centre first."""
+
+    SLIDE_MARGIN = 0.02  # m past the clear line, so the next grasp is not at the wall again
+
+    def __init__(self, rng: np.random.Generator, size: int = 128) -> None:
+        super().__init__(rng, size)
+        self.slides = 0
+
+    def __call__(self, rig: Rig) -> Action | None:
+        found = self.look(rig)
+        if not found:
+            return None
+        cluster = found[int(self.rng.integers(len(found)))]
+        c = cluster.centroid
+        dx, dy = wall_gap(c)
+        if (dx or dy) and self.slides < 2 * len(rig.world.objects):
+            self.slides += 1
+            step = np.array([dx, dy]) + np.sign([dx, dy]) * self.SLIDE_MARGIN
+            top = float(cluster.bounds()[1][2])
+            return Action("slide", (float(c[0]), float(c[1])), top=top,
+                          target=(float(c[0] + step[0]), float(c[1] + step[1])))
+        return Action("pick", (float(c[0]), float(c[1])), yaw=closing_yaw(cluster.points))
+
+
+def strategy(name: str, rng: np.random.Generator) -> Callable[[Rig], Action | None]:
+    """The strategy called `name` (one of box_rig.STRATEGIES), seeded from `rng`."""
+    makers: dict[str, Callable[[], Callable[[Rig], Action | None]]] = {
+        "random": lambda: random_points(rng), "explore": Explorer,
+        "vision": lambda: Vision(rng), "vision_plus": lambda: VisionPlus(rng)}
+    return makers[name]()
+
