@@ -211,13 +211,17 @@ def wall_gap(centroid: Sequence[float]) -> tuple[float, float]:
 
 class VisionPlus(Vision):
     """Beyond the paper: vision with the roll from the principal axis, and objects against a
-    wall (their centroid within a gripper width of it) slid towards the centre first."""
+    wall (their centroid within a gripper width of it) slid towards the centre first. A pick
+    that removed nothing is remembered: the next pick at the same cluster (centroid within
+    SAME of it) turns the closing axis 90 degrees further, trying the other sides in turn."""
 
     SLIDE_MARGIN = 0.02  # m past the clear line, so the next grasp is not at the wall again
+    SAME = 0.02          # m: a centroid that moved less than this is the same object
 
     def __init__(self, rng: np.random.Generator, size: int = 128) -> None:
         super().__init__(rng, size)
         self.slides = 0
+        self.misses: list[tuple[float, float]] = []
 
     def __call__(self, rig: Rig) -> Action | None:
         found = self.look(rig)
@@ -232,7 +236,14 @@ class VisionPlus(Vision):
             top = float(cluster.bounds()[1][2])
             return Action("slide", (float(c[0]), float(c[1])), top=top,
                           target=(float(c[0] + step[0]), float(c[1] + step[1])))
-        return Action("pick", (float(c[0]), float(c[1])), yaw=closing_yaw(cluster.points))
+        turns = sum(np.hypot(c[0] - x, c[1] - y) < self.SAME for x, y in self.misses)
+        yaw = (closing_yaw(cluster.points) + 90.0 * turns + 90.0) % 180.0 - 90.0
+        return Action("pick", (float(c[0]), float(c[1])), yaw=yaw if yaw > -90.0 else 90.0)
+
+    def missed(self, action: Action) -> None:
+        """The last pick removed nothing."""
+        if action.kind == "pick":
+            self.misses.append(action.point)
 
 
 def strategy(name: str, rng: np.random.Generator) -> Callable[[Rig], Action | None]:

@@ -81,6 +81,8 @@ def empty_box_trial(trial: Mapping[str, Any]) -> dict[str, Any]:
                         "time": round(rig.world.time, 2)})
             if gone and hasattr(choose, "picked"):
                 choose.picked()
+            elif not gone and hasattr(choose, "missed"):
+                choose.missed(action)
             left = now
         total = sum(attempts.values())
         return {"strategy": name, "emptied": not left, "left": len(left),

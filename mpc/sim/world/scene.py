@@ -22,7 +22,9 @@ ASM's `environment` mapping plus a camera and noise; every key is optional::
 Shapes: `box` (size = full x, y, z extents), `cylinder` ([radius, height], axis z), `sphere`
 ([radius]), `mesh` (a URDF inside pybullet_data, e.g. `objects/mug.urdf`, or an alias: `mug`,
 `duck`, `teddy`, `soccerball`, `random_urdfs/NNN` for `random_urdfs/NNN/NNN.urdf`; optional
-`scale`). A box's position is its centre; a mesh's is its URDF origin. A file holding a whole
+`scale`). A box's position is its centre; a mesh's is its URDF origin. `friction` (lateral,
+default 0.8), `rolling_friction` and `spinning_friction` (lever arms in m, default 0.001: see
+mpc/sim/world/world.py) are optional. A file holding a whole
 ASM is not a scene; a scene with only a surface (or nothing) is a table without objects.
 
 `noise` (all default 0, drawn from the run's seed, so a seed gives the same world every time):
