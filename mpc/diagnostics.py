@@ -108,6 +108,14 @@ UNMAPPED_EVENT = _code("MPC308", "unmapped-event", E, "the target has no detecto
 # Embodiment descriptions (MPC306, MPC307 above, MPC309; reading them: MPC0xx)
 EMBODIMENT_REFERENCE = _code("MPC309", "embodiment-reference", E,
                              "the description names a controller or hand shape it lacks")
+# Embodiment descriptions, checked completely at compile time (MPC310-329)
+EMB_LENGTH = _code("MPC310", "embodiment-vector-length", E,
+                   "a home, velocity or hand-shape vector of the wrong length for its joints")
+EMB_SHIPPED_NAME = _code("MPC312", "embodiment-shipped-name", E,
+                         "a description named like a shipped robot with other content")
+EMB_UNKNOWN_HOOK = _code("MPC313", "embodiment-unknown-hook", E, "lowering_hook names no hook module")
+EMB_MODEL_PATH = _code("MPC314", "embodiment-model-path", E,
+                       "the model lies outside the allowed model directories")
 # Outputs (MPC4xx): checked before any work is done
 OUTPUT_EMPTY = _code("MPC401", "empty-output-path", E, "an output path that is empty")
 OUTPUT_IS_DIRECTORY = _code("MPC402", "output-is-directory", E, "an output file path that is a directory")
@@ -124,6 +132,15 @@ BAD_BUNDLE = _code("MPC601", "bad-bundle", E, "a bundle that fails its integrity
 NOT_A_BUNDLE = _code("MPC602", "not-a-bundle", E, "JSON without \"format\": \"mpc-bundle\"")
 BUNDLE_VERSION = _code("MPC603", "bundle-version", E, "a bundle of a major version this mpc cannot read")
 BUNDLE_SCHEMA = _code("MPC604", "bundle-schema", E, "the bundle does not match schemas/bundle.schema.json")
+# Bundle semantics, verified on every read and run (MPC620-639; the schema's: MPC604)
+BUNDLE_DUPLICATE_STATE = _code("MPC621", "bundle-duplicate-state", E, "two FSM states share a name")
+BUNDLE_UNKNOWN_STATE = _code("MPC622", "bundle-unknown-state", E,
+                             "a transition or the initial state names a missing state")
+BUNDLE_TERMINAL_INITIAL = _code("MPC623", "bundle-terminal-initial", E,
+                                "the initial state is terminal")
+BUNDLE_NO_EVENTS = _code("MPC624", "bundle-no-events", E, "a transition without events")
+BUNDLE_NO_DETECTORS = _code("MPC625", "bundle-no-detectors", E, "an event without detectors")
+BUNDLE_BAD_TIMEOUT = _code("MPC626", "bundle-bad-timeout", E, "a timer that is not positive")
 # Scenes (MPC7xx; reading them: MPC0xx)
 SCENE_SCHEMA = _code("MPC701", "scene-schema", E, "the scene does not match schemas/scene.schema.json")
 SCENE_IS_TASK = _code("MPC702", "scene-is-task", E, "a task (ASM) file given as a scene")
@@ -135,9 +152,22 @@ BAD_RUN_OPTION = _code("MPC802", "bad-run-option", E, "a seed, maximum time or n
 NO_DISPLAY = _code("MPC803", "no-display", E, "--gui without a display")
 ROBOT_MISMATCH = _code("MPC804", "robot-mismatch", E, "the bundle does not fit its robot or robot model")
 NEEDS_TARGET = _code("MPC805", "needs-target", E, "an ASM run without --target")
+# Runs: models and limits (MPC840-859)
+MODEL_OUTSIDE = _code("MPC840", "model-outside-roots", E,
+                      "a model path outside the embodiment folder, pybullet_data and MPC_MODEL_PATH")
+MODEL_MISSING = _code("MPC841", "model-missing", E, "the model file does not exist")
+CACHE_UNSAFE = _code("MPC842", "cache-unsafe", E,
+                     "the model cache directory is not private to this user")
+BAD_LIMIT = _code("MPC843", "bad-limit", E, "a run limit that is not a positive number")
+# Recording (MPC860-869)
+RECORD_TOO_MANY_FRAMES = _code("MPC861", "record-too-many-frames", E,
+                               "the run could take more frames than the recording limit")
 # Rendering (MPC9xx) and campaigns (MPC95x)
 GRAPHVIZ = _code("MPC901", "graphviz", E, "graphviz's dot is missing or failed")
 BAD_TRACE = _code("MPC902", "bad-trace", E, "a --trace file that is not a run's trace")
+TRACE_OTHER_BUNDLE = _code("MPC903", "trace-other-bundle", E, "the trace is of another bundle")
+TRACE_UNKNOWN_STATE = _code("MPC904", "trace-unknown-state", E,
+                            "the trace names a state the drawing lacks")
 CAMPAIGN_MISMATCH = _code("MPC951", "campaign-mismatch", E, "OUT holds another campaign's results")
 # Usage (MPC99x)
 USAGE = _code("MPC990", "usage", E, "a command line mpc cannot carry out (missing file, bad option)")
