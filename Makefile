@@ -56,7 +56,9 @@ bench: $(VENV)/.installed
 
 experiments: $(VENV)/.installed
 	$(MPC) experiment grasp
+	$(MPC) experiment grasp --estimate camera --out $(OUT)/experiment-grasp-camera
 	$(MPC) experiment empty-box
+	$(PY) bench/box_roll.py
 	$(MPC) experiment cross-embodiment
 
 clean:

@@ -109,11 +109,12 @@ def removed(world: World, name: str, robot: int | None = None) -> bool:
     return not over_box(world, name) and at_rest(world, name, robot)
 
 
-def build_world(rng: np.random.Generator, seed: int) -> World:
-    """The table, the box and its contents, dropped in and settled."""
+def build_world(rng: np.random.Generator, seed: int,
+                contents: Sequence[Mapping[str, Any]] | None = None) -> World:
+    """The table, the box and its contents (default: random_contents), dropped in, settled."""
     world = World({"surface": SURFACE, "obstacles": walls()}, seed=seed)
     c = world.client
-    for spec in random_contents(rng):
+    for spec in random_contents(rng) if contents is None else contents:
         body = world.add_body(spec)
         world.objects[spec["name"]] = body
         lo, _ = c.getAABB(body)
@@ -250,8 +251,9 @@ def compile_data(data: Mapping[str, Any], target: str = "uji") -> dict[str, Any]
 class Rig:
     """One World and one UJI robot for a whole run; ASMs executed one after another in it."""
 
-    def __init__(self, rng: np.random.Generator, seed: int) -> None:
-        self.world = build_world(rng, seed)
+    def __init__(self, rng: np.random.Generator, seed: int,
+                 contents: Sequence[Mapping[str, Any]] | None = None) -> None:
+        self.world = build_world(rng, seed, contents)
         self.desc = description("uji")
         self.robot = Robot(self.world, self.desc)
         self.hardware = hardware_failure(self.desc)

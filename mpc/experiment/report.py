@@ -76,9 +76,10 @@ def empty_box(summary: Mapping[str, Any]) -> str:
     rows = []
     for s in strategies:
         per = summary[s]["attempts_per_objects_left"]
-        cells = [f"{per[str(k)]['mean']:.1f} ± {per[str(k)]['std']:.1f}" if str(k) in per else "-"
-                 for k in lefts]
-        rows.append([s, f"{summary[s]['emptied']}/{summary[s]['runs']}", *cells])
+        cells = [f"{per[str(k)]['mean']:.1f} ± {per[str(k)]['std']:.1f}"
+                 if per.get(str(k), {}).get("mean") is not None else "-" for k in lefts]
+        label = f"{s} (beyond the paper)" if s == "vision_plus" else s
+        rows.append([label, f"{summary[s]['emptied']}/{summary[s]['runs']}", *cells])
     head = ["strategy", "emptied", *[f"{k} left" for k in lefts]]
     cap = summary.get("attempt_cap")
     return (f"Attempts per object, mean ± std over runs (Fig. 17); attempt cap {cap} per run:\n\n"

@@ -293,3 +293,24 @@ def test_robust_grasp_stops_aligning_on_the_support() -> None:
     result = grasp_trial(trial)
     assert result["grasp"] != "timeout", result
     assert "the support, not the object" in result["note"] or result["grasp"] == "success", result
+
+
+def test_the_grasp_options_apply_to_grasp_only(tmp_path: Path) -> None:
+    from click.testing import CliRunner
+
+    from mpc.cli import cli
+
+    result = CliRunner().invoke(cli, ["experiment", "empty-box", "--estimate", "camera",
+                                      "--out", str(tmp_path / "out")])
+    assert result.exit_code == 2 and "apply to grasp only" in result.output, result.output
+    assert not (tmp_path / "out" / "results.jsonl").exists()
+
+
+def test_the_box_report_labels_the_strategy_beyond_the_paper() -> None:
+    from mpc.experiment.empty_box import summarize
+
+    res = {"attempts": {"5": 1, "4": 0, "3": 0, "2": 0, "1": 0}, "left": 4, "emptied": False,
+           "total_attempts": 1, "ended": "attempt cap"}
+    text = report("empty-box", summarize([{"trial": {"condition": "vision_plus"},
+                                           "result": res}]))
+    assert "| vision_plus (beyond the paper) | 0/1 | 1.0 ± 0.0 | - | - | - | - |" in text
