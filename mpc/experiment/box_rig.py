@@ -16,6 +16,7 @@ from typing import Any
 import numpy as np
 
 from mpc.asm.model import Asm, SpanTable
+from mpc.diagnostics import DiagnosticError, Severity
 from mpc.experiment.grasp import OBJECTS
 from mpc.lower import compile_asm
 from mpc.lower.embodiment import description
@@ -138,6 +139,13 @@ def _timeout(s: float) -> dict[str, Any]:
     return {"type": "timeout", "duration": s}
 
 
+def _failed(states: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
+    """A primitive that fails ends the attempt at once (the `failure` event), instead of its
+    state waiting for its timeout with the arm still."""
+    return [_tr(s["name"], "fail_end", "failure") for s in states
+            if s["type"] not in ("success", "failure")]
+
+
 def _env(x: float, y: float, z: float) -> dict[str, Any]:
     """The planner's estimate: an object somewhere below the approach point, grasped from above."""
     return {"surface": SURFACE, "objects": [
@@ -183,6 +191,7 @@ def pick_asm(here: Sequence[float], x: float, y: float, drop: Sequence[float],
            _tr("transport", "release", "success", "grasp_stable"),
            _tr("transport", "fail_end", "grasp_lost"), _tr("transport", "fail_end", _timeout(15)),
            _tr("release", "success_end", "success"), _tr("release", "fail_end", _timeout(10))]
+    trs += _failed(states)
     return {"name": "empty_box_pick", "initial": "retract", "environment": _env(x, y, 0.03),
             "states": states, "transitions": trs}
 
@@ -193,6 +202,7 @@ def approach_asm(here: Sequence[float], x: float, y: float) -> dict[str, Any]:
               _state("fail_end", "failure")]
     trs = [_tr("retract", "approach", "success"), _tr("retract", "fail_end", _timeout(10)),
            _tr("approach", "success_end", "success"), _tr("approach", "fail_end", _timeout(15))]
+    trs += _failed(states)
     return {"name": "empty_box_approach", "initial": "retract", "environment": _env(x, y, 0.03),
             "states": states, "transitions": trs}
 
@@ -203,6 +213,7 @@ def touch_asm(x: float, y: float) -> dict[str, Any]:
     states = [_state("touch", "place", movement="guarded", force_threshold=PROBE_FORCE),
               _state("success_end", "success"), _state("fail_end", "failure")]
     trs = [_tr("touch", "success_end", "success"), _tr("touch", "fail_end", _timeout(10))]
+    trs += _failed(states)
     return {"name": "empty_box_touch", "initial": "touch", "environment": _env(x, y, 0.03),
             "states": states, "transitions": trs}
 
@@ -223,6 +234,7 @@ def slide_asm(here: Sequence[float], x: float, y: float, top: float,
            _tr("approach", "slide", "success"), _tr("approach", "fail_end", _timeout(15)),
            _tr("slide", "lift", "success"), _tr("slide", "fail_end", _timeout(20)),
            _tr("lift", "success_end", "success"), _tr("lift", "fail_end", _timeout(10))]
+    trs += _failed(states)
     return {"name": "empty_box_slide", "initial": "retract", "environment": _env(x, y, top / 2),
             "states": states, "transitions": trs}
 
@@ -235,6 +247,7 @@ def park_asm(here: Sequence[float]) -> dict[str, Any]:
               _state("success_end", "success"), _state("fail_end", "failure")]
     trs = [_tr("retract", "park", "success"), _tr("retract", "fail_end", _timeout(10)),
            _tr("park", "success_end", "success"), _tr("park", "fail_end", _timeout(15))]
+    trs += _failed(states)
     return {"name": "empty_box_park", "initial": "retract", "environment": _env(*PARK),
             "states": states, "transitions": trs}
 
@@ -244,7 +257,7 @@ def compile_data(data: Mapping[str, Any], target: str = "uji") -> dict[str, Any]
     asm = Asm.from_data(dict(data), SpanTable(f"{data['name']}.yaml"))
     bundle, diags = compile_asm(asm, target, source=json.dumps(data, sort_keys=True).encode())
     if bundle is None:
-        raise ValueError("; ".join(f"{d.code}: {d.message}" for d in diags))
+        raise DiagnosticError([d for d in diags if d.level is Severity.ERROR] or diags)
     return bundle
 
 
