@@ -319,7 +319,9 @@ def summarize(records: Iterable[Mapping[str, Any]]) -> dict[str, Any]:
     for rec in records:
         ctl, cond = _dims(rec["trial"])
         res = rec["result"]
-        errors += "error" in res
+        if "error" in res:  # a trial that raised is no grasp: counted apart, run again on resume
+            errors += 1
+            continue
         cell = counts.setdefault(rec["trial"]["object"], {}).setdefault(ctl, {}).setdefault(
             cond, [0, 0])
         cell[0] += bool(res.get("success"))
