@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from mpc.diagnostics import DiagnosticError
 from mpc.experiment.campaign import key_of, trial_seed
 from mpc.experiment.grasp import (
     CONTROLLERS,
@@ -130,6 +131,19 @@ def test_a_user_object_set_travels_in_the_trials(tmp_path: Path) -> None:
     assert {t["object"] for t in todo} == {"can", "ball"} and todo[0]["spec"] == specs["can"]
     with pytest.raises(ValueError, match="unknown object"):
         trials(1, ["box"], specs=specs)
+
+    def fake(trial: dict) -> dict:
+        return {"success": trial["spec"]["shape"] == "sphere"}
+
+    out = tmp_path / "out"
+    summary = run_grasp(out, trials_per_condition=1, object_file=tmp_path / "objects.yaml",
+                        backend="inline", trial_fn=fake, sweep_trials=0)
+    assert summary["robust"]["nominal"] == 0.5 and set(summary["per_object"]) == {"can", "ball"}
+    (tmp_path / "objects.yaml").write_text("objects:\n  - {name: can, shape: sphere, size: [0.03]}\n")
+    with pytest.raises(DiagnosticError) as excinfo:          # another set, the same OUT
+        run_grasp(out, trials_per_condition=1, object_file=tmp_path / "objects.yaml",
+                  backend="inline", trial_fn=fake, sweep_trials=0)
+    assert excinfo.value.diagnostics[0].code.code == "MPC951"
 
 
 def test_the_camera_estimate_is_within_a_centimetre_of_the_box() -> None:
