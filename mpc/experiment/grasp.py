@@ -31,6 +31,7 @@ from mpc.experiment.plots import bar_chart, mean_std_chart
 from mpc.experiment.vision import DepthCamera, clusters
 from mpc.fileio import write_atomic
 from mpc.lower.embodiment import controller_params, description
+from mpc.lower.params import PREGRASP_MARGIN
 from mpc.sim.execution.controllers.base import Status
 from mpc.sim.execution.sequence import drive as run_one
 from mpc.sim.execution.sequence import idle
@@ -53,7 +54,10 @@ SWEEP_CM = (1.0, 2.0, 3.0, 4.0)  # between the readings' 0, 2.5 and 5 cm, which 
 DEG_PER_CM = 3.0                 # proportional angles: 15 degrees at 5 cm
 PAPER = {"naive": 0.88, "robust": 0.99, "naive+error": 0.19, "robust+error": 0.59}
 PLACE = (0.2, 0.6)            # where the object stands (task frame, m)
-STANDOFF = 0.09               # tool above the highest point: fingertips clear it by >= 5 mm
+# tool above the highest point: the BH8-282's fingertips in a 5-14 cm pregrasp reach 1.3 cm
+# beyond the tool, a 15 deg tilt lowers a fingertip 5 cm off the axis by 1.3 cm more, and a
+# -5 cm position error leaves them >= 5 mm clear of the object: 0.013 + 0.013 + 0.05 + 0.005
+STANDOFF = 0.08
 POSITION_ERROR, ANGLE_ERROR = READINGS["perturbed"]
 LIFT = 0.15                   # m
 DOWN = (1.0, 0.0, 0.0, 0.0)   # tool z down, tool x along task +x (fixed roll)
@@ -107,14 +111,22 @@ CAMERA = DepthCamera([PLACE[0], PLACE[1], 0.7], [PLACE[0], PLACE[1], 0.0], size=
 ABOVE_TABLE = 0.005
 
 
-def bbox_estimate(world: Any, body: int) -> tuple[np.ndarray, float] | None:
-    """The exact bounding box's centre and highest point (the ideal point-cloud cluster)."""
+Estimate = tuple[np.ndarray, float, float]  # centre, highest point, width (m)
+
+
+def _width(lo: np.ndarray, hi: np.ndarray) -> float:
+    """The estimate's width across the hand: its larger horizontal extent."""
+    return float(max(hi[0] - lo[0], hi[1] - lo[1]))
+
+
+def bbox_estimate(world: Any, body: int) -> Estimate | None:
+    """The exact bounding box's centre, highest point and width (the ideal cluster)."""
     lo, hi = bbox(world, body)
-    return 0.5 * (lo + hi), float(hi[2])
+    return 0.5 * (lo + hi), float(hi[2]), _width(lo, hi)
 
 
 def camera_estimate(world: Any, rng: np.random.Generator,
-                    camera: DepthCamera = CAMERA) -> tuple[np.ndarray, float] | None:
+                    camera: DepthCamera = CAMERA) -> Estimate | None:
     """Sec. 5.2's pipeline on one object: depth image -> points above the table -> the largest
     cluster -> its bounding box: the centre (from the table up) and the top; None if none."""
     points, _ = camera.shot(world.client, rng)
@@ -125,7 +137,7 @@ def camera_estimate(world: Any, rng: np.random.Generator,
     lo, hi = max(found, key=lambda c: len(c.points)).bounds()
     centre = 0.5 * (lo + hi)
     centre[2] = 0.5 * float(hi[2])  # the cluster sees the top; the object stands on the table
-    return centre, float(hi[2])
+    return centre, float(hi[2]), _width(lo, hi)
 
 
 ESTIMATORS = {"bbox": lambda world, body, rng: bbox_estimate(world, body),
@@ -204,18 +216,19 @@ def grasp_trial(trial: Mapping[str, Any]) -> dict[str, Any]:
         if seen is None:
             return {**base, "grasp": "no estimate", "lift": None, "dz": 0.0,
                     "note": "the camera saw no object"}
-        centre, top = seen
+        centre, top, width = seen
         truth = bbox_estimate(world, body)[0]
         base["estimate_error"] = round(float(np.linalg.norm((centre - truth)[:2])), 4)
         z0 = float(world.object_pose(name)[0][2])
         robot = Robot(world, desc)
-        return {**base, **_grasp_and_lift(world, robot, body, name, controller, centre, top,
-                                          d_pos, d_rpy, z0)}
+        return {**base, **_grasp_and_lift(world, robot, body, name, controller,
+                                          (centre, top, width), d_pos, d_rpy, z0)}
 
 
 def _grasp_and_lift(world: Any, robot: Any, body: int, name: str, controller: str,
-                    centre: np.ndarray, top: float, d_pos: np.ndarray, d_rpy: np.ndarray,
+                    seen: Estimate, d_pos: np.ndarray, d_rpy: np.ndarray,
                     z0: float) -> dict[str, Any]:
+    centre, top, width = seen
     pos, quat = pregrasp(centre, top, d_pos, d_rpy)
     q = robot.ik(pos, quat)
     if q is None:
@@ -226,7 +239,9 @@ def _grasp_and_lift(world: Any, robot: Any, body: int, name: str, controller: st
     log: list[str] = []
     estimate = {"position": np.asarray(centre).round(4).tolist(), "orientation": [0, 0, 0, 1]}
     impl = IMPLEMENTATION[controller]
-    params = controller_params("uji", impl, {"object": name, "object_pose_estimate": estimate})
+    params = controller_params("uji", impl, {
+        "object": name, "object_pose_estimate": estimate,
+        "pregrasp_size": round(width + 2 * PREGRASP_MARGIN, 4)})
     grasp = drive(world, robot, impl, params, log)
     lift = None
     if grasp == "success":

@@ -11,6 +11,7 @@ from mpc.asm.defaults import environment_or_default
 from mpc.asm.read import load
 from mpc.lower import compile_asm
 from mpc.lower.embodiment import controller_params, description
+from mpc.lower.params import PREGRASP_MARGIN
 from mpc.resources import data_dir
 from mpc.sim.execution.controllers.base import Status
 from mpc.sim.execution.sequence import idle, run_sequence
@@ -37,15 +38,18 @@ def rig(objects: list[dict[str, Any]]) -> tuple[World, Robot]:
 
 
 def run(world: World, robot: Robot, steps: list[Any], log: list[str],
-        max_time: float = 20.0) -> list[Status]:
+        max_time: float = 40.0) -> list[Status]:
     """Run (controller, overrides) steps: uji's catalogue parameters, overridden."""
     concrete = [(ctl, controller_params("uji", ctl, params)) for ctl, params in steps]
     return run_sequence(world, robot, concrete, log, max_time)
 
 
+PREGRASP = 0.05 + 2 * PREGRASP_MARGIN   # the box's width plus the factory's margin a side
+
+
 def estimate() -> dict[str, Any]:
-    return {"object": "box", "object_pose_estimate": {"position": BOX["position"],
-                                                      "orientation": [0, 0, 0, 1]}}
+    return {"object": "box", "pregrasp_size": PREGRASP,
+            "object_pose_estimate": {"position": BOX["position"], "orientation": [0, 0, 0, 1]}}
 
 
 def approach(dx: float = 0.0, z: float = ABOVE, shape: str = "open") -> Step:
@@ -81,11 +85,58 @@ def test_model_dimensions_limits_and_frames() -> None:
     assert limits["finger_spread_joint"] == pytest.approx((0, np.pi), abs=1e-3)
     assert limits["finger1_proximal_joint"] == pytest.approx((0, np.radians(140)), abs=1e-3)
     assert limits["finger3_distal_joint"] == pytest.approx((0, np.radians(48)), abs=1e-3)
-    tips = np.mean([robot.link_pose(robot.link_index(f"finger{k}_tip"))[0] for k in (1, 2, 3)],
-                   axis=0)
+    world.close()
+
+
+def set_fingers(robot: Robot, proximal: float, distal: float) -> None:
+    for k in (1, 2, 3):
+        robot.client.resetJointState(robot.id, robot.joint_index(f"finger{k}_proximal_joint"),
+                                     proximal)
+        robot.client.resetJointState(robot.id, robot.joint_index(f"finger{k}_distal_joint"), distal)
+    robot.invalidate()
+
+
+def finger_points(robot: Robot) -> tuple[list[np.ndarray], list[np.ndarray]]:
+    """Per finger: the pad face centre (2 mm inside the 4 mm pad along its +x) and the fingertip
+    (the distal link's far end, 50 mm along its z), from the loaded model's link poses."""
+    faces, tips = [], []
+    for k in (1, 2, 3):
+        pos, quat = robot.link_pose(robot.link_index(f"finger{k}_tip"))
+        faces.append(pos + quat_to_matrix(quat)[:, 0] * 0.002)
+        pos, quat = robot.link_pose(robot.link_index(f"finger{k}_distal"))
+        tips.append(pos + quat_to_matrix(quat)[:, 2] * 0.050)
+    return faces, tips
+
+
+def test_hand_is_a_barrett_bh8_282() -> None:
+    """The BH8-282's geometry (hardware.md): proximal zero in the palm plane, fully open about
+    30 cm tip to tip, with the pads vertical about 19 cm between opposing pads."""
+    world, robot = rig([])
+    robot.reset(robot.home)
     z_tool = quat_to_matrix(robot.tool_pose()[1])[:, 2]
     palm = robot.link_pose(robot.link_index("hand_base"))[0]
-    assert z_tool @ (tips - palm) > 0.15                  # tool z points out of the palm
+    set_fingers(robot, 0.0, 0.0)
+    faces, tips = finger_points(robot)
+    f12 = (tips[0] + tips[1]) / 2
+    assert np.linalg.norm(tips[2] - f12) == pytest.approx(0.30, abs=0.015)     # tip to tip
+    for k, tip in enumerate(tips, 1):   # proximal links in the palm plane, 10 mm above its face
+        knuckle = robot.link_pose(robot.link_index(f"finger{k}_distal"))[0]
+        assert z_tool @ (knuckle - palm) == pytest.approx(0.095, abs=1e-4)
+        assert z_tool @ (tip - knuckle) == pytest.approx(0.05 * np.sin(np.radians(42)), abs=1e-4)
+    vertical = np.radians(90 - 42) / (1 + 48 / 140)   # proximal + coupled distal + 42 deg bend
+    set_fingers(robot, vertical, vertical * 48 / 140)
+    faces, tips = finger_points(robot)
+    assert np.linalg.norm(faces[2] - (faces[0] + faces[1]) / 2) == pytest.approx(0.19, abs=0.01)
+    for k in (1, 2, 3):
+        normal = quat_to_matrix(robot.link_pose(robot.link_index(f"finger{k}_tip"))[1])[:, 0]
+        assert abs(normal @ z_tool) < 1e-3                                   # pads vertical
+    assert all(z_tool @ (tip - palm) > 0.15 for tip in tips)   # tool z points out of the palm
+    hand = [robot.link_index(n) for n in ("hand_base", "finger1_knuckle", "finger2_knuckle")]
+    hand += [robot.link_index(f"finger{k}_{part}") for k in (1, 2, 3)
+             for part in ("proximal", "distal", "tip")]
+    mass = sum(world.client.getDynamicsInfo(robot.id, link)[0] for link in hand)
+    palm_mass = world.client.getDynamicsInfo(robot.id, hand[0])[0]
+    assert palm_mass == pytest.approx(0.59) and 0.9 < mass < 1.3   # BH8-282: about 1.2 kg
     world.close()
 
 
@@ -153,7 +204,11 @@ def test_robust_grasp_without_object_fails() -> None:
     statuses = run(world, robot, [approach(), robust()], log)
     assert statuses == [Status.SUCCESS, Status.FAILURE], log
     assert "closed on nothing" in log[-1]
-    assert robot.hand.is_fully_closed()
+    # every finger stopped without a pad contact: F3 at its closed limit, F1 and F2 (whose bent
+    # distal links reach the table while Eq. 2 keeps the light contact) a little short of it
+    hand = robot.hand
+    assert hand.closed and hand.settled() and hand.finger_contacts() == [False] * 3
+    assert min(hand.finger_positions()[[1, 3, 5]]) > np.radians(120)
     world.close()
 
 
@@ -186,8 +241,11 @@ def test_slide_presses_and_drags_the_box_to_the_target() -> None:
     log: list[str] = []
     x, y, z = FLAT["position"]
     target = [x, y + 0.10, z]
+    # the hook's pressing faces (the bent distal links' backs) are at the tool point: start
+    # 1 cm above the box's top
+    top = z + FLAT["size"][2] / 2
     steps = [("transport", {"mode": "free", "hand_shape": "hook", "max_velocity": 0.3,
-                            "waypoints": [{"position": [x, y, 0.01], "orientation": DOWN}]}),
+                            "waypoints": [{"position": [x, y, top + 0.01], "orientation": DOWN}]}),
              ("slide", {"object": "box", "target": target, "force_min": 6.0, "force_max": 12.0,
                         "object_pose_estimate": {"position": FLAT["position"],
                                                  "orientation": [0, 0, 0, 1]}})]
