@@ -16,6 +16,7 @@ from mpc.diagnostics import (
     BUNDLE_NO_DETECTORS,
     BUNDLE_NO_EVENTS,
     BUNDLE_SCHEMA,
+    BUNDLE_TARGET,
     BUNDLE_TERMINAL_INITIAL,
     BUNDLE_UNKNOWN_STATE,
     Code,
@@ -23,20 +24,27 @@ from mpc.diagnostics import (
     Span,
 )
 
+MAX_WAYPOINTS = 1000  # the ASM schema's limit on a path, and the bundle schema's on waypoints
 RECOMPILE = "recompile the task with `mpc compile` (a bundle is only ever written by the compiler)"
 
 
 def problems(data: Any, name: str = "<bundle>") -> list[Diagnostic]:
     """The FSM's graph problems (all of them); when there are none, the first way the bundle
     differs from schemas/bundle.schema.json."""
-    graph = [_diag(code, name, path, msg) for code, path, msg in _graph(data)]
+    graph = [_diag(code, name, path, msg) for code, path, msg in (*_graph(data), *_target(data))]
     if graph:
         return graph
+    from mpc import schema
+
+    long = _too_long(data)
+    if long is not None:  # before the schema: jsonschema would check every one of the items
+        return [Diagnostic(BUNDLE_SCHEMA, f"does not match schemas/bundle.schema.json at {long}",
+                           Span.of_file(name), "recompile the task with this mpc")]
     errors = _schema_errors(data)
     if not errors:
         return []
     return [Diagnostic(BUNDLE_SCHEMA, f"does not match schemas/bundle.schema.json at "
-                       f"{_path(errors[0].absolute_path)}: {errors[0].message}",
+                       f"{_path(errors[0].absolute_path)}: {schema.message(errors[0])}",
                        Span.of_file(name), "recompile the task with this mpc")]
 
 
@@ -60,6 +68,20 @@ def _schema_errors(data: Any) -> list[Any]:
                   key=lambda e: [(isinstance(p, str), p) for p in e.path])
 
 
+def _too_long(data: Any) -> str | None:
+    """Where a state's waypoint list is longer than the schema allows (the ASM's path limit),
+    with what is wrong: found in one pass, so a 200,000-waypoint bundle is refused at once."""
+    fsm = data.get("fsm") if isinstance(data, Mapping) else None
+    states = fsm.get("states") if isinstance(fsm, Mapping) else None
+    for i, state in enumerate(states if isinstance(states, list) else ()):
+        params = state.get("params") if isinstance(state, Mapping) else None
+        points = params.get("waypoints") if isinstance(params, Mapping) else None
+        if isinstance(points, list) and len(points) > MAX_WAYPOINTS:
+            return (f"fsm/states/{i}/params/waypoints: {len(points):,} waypoints, but at most "
+                    f"{MAX_WAYPOINTS:,} are allowed")
+    return None
+
+
 def _path(parts: Any) -> str:
     return "/".join(str(p) for p in parts) or "the top level"
 
@@ -69,6 +91,18 @@ def _diag(code: Code, name: str, path: str, message: str) -> Diagnostic:
 
 
 Finding = tuple[Code, str, str]
+
+
+def _target(data: Any) -> Iterator[Finding]:
+    """The target a bundle names (traces report it) is the embodiment it carries."""
+    emb = data.get("embodiment") if isinstance(data, Mapping) else None
+    desc = emb.get("description") if isinstance(emb, Mapping) else None
+    names = {"embodiment/name": emb.get("name") if isinstance(emb, Mapping) else None,
+             "embodiment/description/name": desc.get("name") if isinstance(desc, Mapping) else None}
+    for at, name in names.items():
+        if isinstance(name, str) and isinstance(data.get("target"), str) and name != data["target"]:
+            yield BUNDLE_TARGET, at, (f"the bundle names the target '{data['target']}' but "
+                                      f"carries the embodiment '{name}'")
 
 
 def _graph(data: Any) -> Iterator[Finding]:

@@ -5,7 +5,6 @@ from __future__ import annotations
 import contextlib
 import functools
 import gc
-import json
 import sys
 from collections.abc import Iterator
 from pathlib import Path
@@ -96,7 +95,9 @@ class Reporter:
         if self.text:
             click.echo(text)
         elif self.fmt == "json":
-            click.echo(json.dumps(data, indent=2, sort_keys=sort_keys))
+            from mpc.fileio import json_text
+
+            click.echo(json_text(data, indent=2, sort_keys=sort_keys))
 
     def finish(self, *, failed: bool) -> None:
         if self.text or (self.fmt == "json" and self.shape == "result" and not failed):
@@ -114,6 +115,11 @@ class Refused(Exception):
     def __init__(self, diagnostics: Any) -> None:
         super().__init__()
         self.diagnostics = diagnostics
+
+
+def _file_target(target: str | None) -> str | None:
+    """`--target` when it names a description file (an input), else None."""
+    return target if target is not None and Path(target).is_file() else None
 
 
 def _check_outputs(*checks: Any) -> None:
@@ -237,10 +243,11 @@ def _compile(asm: Any, target: str, rep: Reporter) -> dict[str, Any]:
 def compile_cmd(file: str, target: str, output: str | None, rep: Reporter) -> None:
     """Lower an ASM through an embodiment description into an FSM bundle."""
     from mpc import bundle as bundles
-    from mpc.fileio import check_output, writes_through
+    from mpc.fileio import check_distinct, check_output, writes_through
 
     if output is not None:
-        _check_outputs(lambda: check_output(output, what="bundle"))
+        _check_outputs(lambda: check_output(output, what="bundle"),
+                       lambda: check_distinct([(output, "bundle")], [file, _file_target(target)]))
         if writes_through(output):  # -o /dev/stdout: the bundle alone on stdout
             rep.pipe()
     asm = _front_end(file, rep)
@@ -328,10 +335,11 @@ def _read_trace(file: str) -> dict[str, Any]:
 @reporting("result", err=True)
 def render(file: str, output: str, trace_file: str | None, rep: Reporter) -> None:
     """Draw an ASM, a bundle, or a run's path through them."""
-    from mpc.fileio import check_output
+    from mpc.fileio import check_distinct, check_output
     from mpc.render import SUFFIXES, render_to_file
 
-    _check_outputs(lambda: check_output(output, suffixes=SUFFIXES, what="diagram"))
+    _check_outputs(lambda: check_output(output, suffixes=SUFFIXES, what="diagram"),
+                   lambda: check_distinct([(output, "diagram")], [file, trace_file]))
     data, raw = _read_input(file)
     if data is None:
         data = _front_end(file, rep, only_if_invalid=True, raw=raw).to_data()
@@ -363,17 +371,25 @@ def run(file: str, target: str | None, seed: int, scene: str | None, max_time: f
         gui: bool, rep: Reporter) -> int:
     """Execute a bundle (or an ASM with --target) in PyBullet with reactive controllers."""
     from mpc.diagnostics import NEEDS_TARGET, DiagnosticError, Span
-    from mpc.fileio import check_output
+    from mpc.fileio import check_distinct, check_output
     from mpc.sim.execution.runner import check_recording
 
     _check_outputs(lambda: trace_out is None or check_output(trace_out, what="trace"),
-                   lambda: record is None or check_recording(record))
+                   lambda: record is None or check_recording(record),
+                   lambda: check_distinct([(trace_out, "trace"), (record, "recording")],
+                                          [file, scene, _file_target(target)]))
     bundle, raw = _read_input(file)
     if bundle is None and target is None:
         raise DiagnosticError.of(NEEDS_TARGET, "this is an ASM: name the robot to run it on",
                                  Span.of_file(file), "add --target NAME, or compile it first")
     if bundle is None:
         bundle = _compile(_front_end(file, rep, raw=raw), target, rep)
+    elif target is not None and target != bundle.get("target"):
+        from mpc.diagnostics import ROBOT_MISMATCH
+
+        raise DiagnosticError.of(ROBOT_MISMATCH, f"this bundle was compiled for "
+                                 f"'{bundle.get('target')}', not for '{target}'", Span.of_file(file),
+                                 f"drop --target, or run the ASM with --target {target}")
     from mpc.sim.execution.runner import run as run_bundle
     from mpc.sim.execution.runner import trace_text
     from mpc.sim.execution.trace import write as write_trace
@@ -395,6 +411,11 @@ EXPERIMENTS = {
     "empty-box": "run_empty_box",  # Sec. 5.2: empty a box, three approach strategies (Fig. 17)
     "cross-embodiment": "run_cross_embodiment",  # Sec. 5.3: push, then pick and place (Figs. 18-19)
 }
+
+
+# Trials per condition: the grasp experiment runs 40 conditions, so 1,000 is 40,000 trials,
+# about 40 MB of results.jsonl (whose reader's limit is 256 MiB); 10**20 once ran out of memory.
+MAX_TRIALS = 1000
 
 
 class _Progress:
@@ -419,7 +440,7 @@ class _Progress:
 @cli.command()
 @embodiments_option
 @click.argument("name", type=click.Choice(sorted(EXPERIMENTS)))
-@click.option("--trials", type=click.IntRange(min=1),
+@click.option("--trials", type=click.IntRange(min=1, max=MAX_TRIALS),
               help="trials per condition (default: the paper's: 10 per object, controller and condition; "
                    "10 runs per strategy; 1 per robot)")
 @click.option("--seed", type=int, default=0, show_default=True)
@@ -446,8 +467,10 @@ def experiment(name: str, trials: int | None, seed: int, workers: int | None, ou
     from mpc.experiment.report import report
     from mpc.fileio import check_output_dir
 
-    out = Path(out_dir or f"out/experiment-{name}")
-    _check_outputs(lambda: check_output_dir(out))
+    if address is not None and backend != "ray":
+        raise click.UsageError("--address needs --backend ray")
+    out = Path(out_dir if out_dir is not None else f"out/experiment-{name}")
+    _check_outputs(lambda: check_output_dir(out_dir if out_dir is not None else out))
     kwargs: dict[str, Any] = {"seed": seed, "workers": workers, "backend": backend, "address": address,
                               "progress": _Progress(rep.text)}
     if trials is not None:

@@ -141,6 +141,8 @@ OUTPUT_NO_DIRECTORY = _code("MPC403", "missing-output-directory", E, "the output
 OUTPUT_UNWRITABLE = _code("MPC404", "unwritable-output", E, "the output's directory cannot be written")
 OUTPUT_NOT_DIRECTORY = _code("MPC405", "output-under-file", E, "an output path under a file")
 OUTPUT_SUFFIX = _code("MPC406", "unsupported-output-suffix", E, "an output suffix mpc cannot write")
+OUTPUT_IS_INPUT = _code("MPC407", "output-is-input", E,
+                        "an output path that is one of the inputs, or another output of the command")
 # Warnings (MPC5xx)
 NO_FAILURE_EXIT = _code("MPC501", "no-failure-exit", W, "a state without timeout/hardware_failure")
 UNGRASPED = _code("MPC502", "ungrasped-transport", W, "reachable without a grasp before it")
@@ -163,11 +165,15 @@ BUNDLE_TERMINAL_INITIAL = _code("MPC623", "bundle-terminal-initial", E,
 BUNDLE_NO_EVENTS = _code("MPC624", "bundle-no-events", E, "a transition without events")
 BUNDLE_NO_DETECTORS = _code("MPC625", "bundle-no-detectors", E, "an event without detectors")
 BUNDLE_BAD_TIMEOUT = _code("MPC626", "bundle-bad-timeout", E, "a timer that is not positive")
+BUNDLE_TARGET = _code("MPC627", "bundle-target-mismatch", E,
+                      "the bundle's target is not the embodiment it carries")
 # Scenes (MPC7xx; reading them: MPC0xx)
 SCENE_SCHEMA = _code("MPC701", "scene-schema", E, "the scene does not match schemas/scene.schema.json")
 SCENE_IS_TASK = _code("MPC702", "scene-is-task", E, "a task (ASM) file given as a scene")
 SCENE_DUPLICATE = _code("MPC703", "duplicate-scene-name", E, "two scene objects or obstacles share a name")
 UNKNOWN_MESH = _code("MPC704", "unknown-mesh", E, "a mesh that is not a URDF in pybullet_data")
+SCENE_OVERLAP = _code("MPC705", "scene-interpenetration", E,
+                      "movable bodies that start inside each other (checked before the first tick)")
 # Runs (MPC8xx)
 BAD_INJECTION = _code("MPC801", "bad-injection", E, "an --inject that is not FAULT@STATE[+DELAY]")
 BAD_RUN_OPTION = _code("MPC802", "bad-run-option", E, "a seed, maximum time or noise level out of range")
@@ -191,6 +197,8 @@ TRACE_OTHER_BUNDLE = _code("MPC903", "trace-other-bundle", E, "the trace is of a
 TRACE_UNKNOWN_STATE = _code("MPC904", "trace-unknown-state", E,
                             "the trace names a state the drawing lacks")
 CAMPAIGN_MISMATCH = _code("MPC951", "campaign-mismatch", E, "OUT holds another campaign's results")
+BAD_RECORD = _code("MPC952", "bad-campaign-record", E,
+                   "a results.jsonl record of another shape, or made for another trial")
 # Usage (MPC99x)
 USAGE = _code("MPC990", "usage", E, "a command line mpc cannot carry out (missing file, bad option)")
 INTERNAL = _code("MPC999", "internal-error", E, "a bug in mpc itself (never the input's fault)")

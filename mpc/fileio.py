@@ -9,15 +9,19 @@ cannot be written, as a coded diagnostic.
 
 from __future__ import annotations
 
+import json
+import math
 import os
 import stat
 import tempfile
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from pathlib import Path
+from typing import Any
 
 from mpc.diagnostics import (
     OUTPUT_EMPTY,
     OUTPUT_IS_DIRECTORY,
+    OUTPUT_IS_INPUT,
     OUTPUT_NO_DIRECTORY,
     OUTPUT_NOT_DIRECTORY,
     OUTPUT_SUFFIX,
@@ -34,14 +38,44 @@ def write_atomic(path: str | os.PathLike[str], data: bytes | str) -> None:
 
     A replaced file keeps its permissions (a new one gets rw-r--r--); on any error the temporary
     file is removed and the target is untouched. Raises DiagnosticError for a path that cannot be
-    an output (check_output), OSError for a failure while writing.
+    an output (check_output), WriteError (MPC404, also an OSError) for a failure while writing.
     """
     payload = data.encode("utf-8") if isinstance(data, str) else data
     check_output(path)
-    if writes_through(Path(path)):
-        _write_through(Path(path), payload)
-    else:
-        _replace(Path(os.path.realpath(path)), payload)
+    try:
+        if writes_through(Path(path)):
+            _write_through(Path(path), payload)
+        else:
+            _replace(Path(os.path.realpath(path)), payload)
+    except OSError as err:
+        text = os.fspath(path)
+        raise WriteError(Diagnostic(
+            OUTPUT_UNWRITABLE, f"cannot write '{text}': {err.strerror or err}", Span(text, 0, 0),
+            "check the disk space and the path; an existing file there is unchanged")) from err
+
+
+class WriteError(DiagnosticError, OSError):
+    """A failure while writing an output (a full disk, an I/O error): a coded diagnostic
+    (MPC404) for the CLI, and an OSError for callers that handle those."""
+
+
+def finite(data: Any) -> Any:
+    """`data` with every NaN or infinite float (and numpy scalar or array) made JSON: a
+    non-finite number becomes null, so no output mpc writes holds `NaN`, which is not JSON."""
+    if isinstance(data, float):
+        return data if math.isfinite(data) else None
+    if type(data).__module__ == "numpy" and hasattr(data, "tolist"):  # numpy, not imported here
+        return finite(data.tolist())
+    if isinstance(data, Mapping):
+        return {k: finite(v) for k, v in data.items()}
+    if isinstance(data, list | tuple):
+        return [finite(v) for v in data]
+    return data
+
+
+def json_text(data: Any, **options: Any) -> str:
+    """`json.dumps(finite(data), allow_nan=False, **options)`: JSON for every output mpc writes."""
+    return json.dumps(finite(data), allow_nan=False, **options)
 
 
 def check_output(path: str | os.PathLike[str] | None, *, suffixes: Iterable[str] | None = None,
@@ -65,6 +99,26 @@ def check_output(path: str | os.PathLike[str] | None, *, suffixes: Iterable[str]
         return target
     _check_parent(Path(os.path.realpath(target)), text, what)
     return target
+
+
+def check_distinct(outputs: Iterable[tuple[str | os.PathLike[str] | None, str]],
+                   inputs: Iterable[str | os.PathLike[str] | None]) -> None:
+    """Refuse (MPC407) an output that would replace one of `inputs` (`mpc compile t.xml -o
+    t.xml` would destroy the task) or that two outputs share (`--trace x.gif --record x.gif`).
+    `outputs` are (path, what) pairs; streams (writes_through) are exempt, None is skipped."""
+    seen: dict[str, str] = {}
+    sources = [os.path.realpath(p) for p in inputs if p is not None and os.path.exists(p)]
+    for path, what in outputs:
+        if path is None or writes_through(path):
+            continue
+        real, text = os.path.realpath(path), os.fspath(path)
+        if real in sources:
+            raise _error(OUTPUT_IS_INPUT, f"the {what} '{text}' is an input of this command: "
+                         "writing it would destroy the input", text, f"choose another {what} path")
+        if real in seen:
+            raise _error(OUTPUT_IS_INPUT, f"the {what} '{text}' is also the {seen[real]}", text,
+                         "give each output its own path")
+        seen[real] = what
 
 
 def check_output_dir(path: str | os.PathLike[str] | None, *, what: str = "output directory") -> Path:

@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import concurrent.futures as cf
 import hashlib
-import json
 import multiprocessing
 import os
 import time
@@ -23,8 +22,15 @@ from typing import Any
 
 import numpy as np
 
-from mpc.diagnostics import CAMPAIGN_MISMATCH, USAGE, Diagnostic, DiagnosticError, Span
-from mpc.fileio import check_output_dir, write_atomic
+from mpc.diagnostics import (
+    BAD_RECORD,
+    CAMPAIGN_MISMATCH,
+    USAGE,
+    Diagnostic,
+    DiagnosticError,
+    Span,
+)
+from mpc.fileio import check_output_dir, finite, json_text, write_atomic
 from mpc.strictload import MAX_CAMPAIGN_BYTES, MAX_DESCRIPTION_BYTES, load_json, read_bounded
 
 __all__ = [
@@ -82,9 +88,15 @@ def read_results(out: Path) -> dict[str, dict[str, Any]]:
     """The records of OUT/results.jsonl by key; a torn last line (a crash mid-write) is ignored.
 
     A record is `{"key", "trial", "result", "wall"}`; `result` has `error` when the trial raised.
-    Any other line that is not strict JSON (mpc.strictload) raises DiagnosticError at its line."""
-    path = Path(out) / RESULTS
-    records: dict[str, dict[str, Any]] = {}
+    Any other line that is not strict JSON (mpc.strictload) raises DiagnosticError at its line,
+    and so does a record of another shape or whose trial has another key (MPC952)."""
+    return {key: rec for key, (_, rec) in _read_lines(Path(out)).items()}
+
+
+def _read_lines(out: Path) -> dict[str, tuple[int, dict[str, Any]]]:
+    """The records of OUT/results.jsonl by key, with their line numbers."""
+    path = out / RESULTS
+    records: dict[str, tuple[int, dict[str, Any]]] = {}
     if not path.exists():
         return records
     raw = read_bounded(path, MAX_CAMPAIGN_BYTES, "results file")
@@ -100,9 +112,41 @@ def read_results(out: Path) -> dict[str, dict[str, Any]]:
             d = err.diagnostics[0]
             raise DiagnosticError(Diagnostic(d.code, d.message, Span(str(path), number, d.span.col),
                                              f"delete {path} to run the campaign again")) from None
-        if isinstance(rec, dict) and "key" in rec and "result" in rec:
-            records[rec["key"]] = rec
+        problem = _record_problem(rec)
+        if problem is not None:
+            raise _bad_record(path, number, problem)
+        records[rec["key"]] = (number, rec)
     return records
+
+
+def _record_problem(rec: Any) -> str | None:
+    """What is wrong with the shape of a record, or None."""
+    if not isinstance(rec, dict) or not isinstance(rec.get("key"), str):
+        return "a record is an object {\"key\": \"...\", \"trial\": {...}, \"result\": {...}}"
+    if not isinstance(rec.get("trial"), dict) or not isinstance(rec.get("result"), dict):
+        return f"the record '{rec['key']}' needs a trial and a result that are objects"
+    if key_of(rec["trial"]) != rec["key"]:
+        return f"the record '{rec['key']}' holds the trial '{key_of(rec['trial'])}'"
+    return None
+
+
+def _bad_record(path: Path, line: int, problem: str) -> DiagnosticError:
+    return CampaignError(Diagnostic(BAD_RECORD, problem, Span(str(path), line, 1),
+                                    f"delete {path} (or the line) to run those trials again"))
+
+
+def _check_records(out: Path, prepared: Sequence[Mapping[str, Any]],
+                   stored: Mapping[str, tuple[int, dict[str, Any]]]) -> None:
+    """A stored record counts for a trial only if it was made for that very trial (the same
+    condition, object, seed...): one made for another is refused, never counted."""
+    for trial in map(finite, prepared):  # as JSON gives it back: tuples are lists
+        line, rec = stored.get(trial["key"], (0, None))
+        if rec is not None and rec["trial"] != trial:
+            diff = sorted(k for k in {*trial, *rec["trial"]} if trial.get(k) != rec["trial"].get(k))
+            field = diff[0]
+            raise _bad_record(out / RESULTS, line, f"the record '{trial['key']}' was made for "
+                              f"another trial ({field} {rec['trial'].get(field)!r}, not "
+                              f"{trial.get(field)!r})")
 
 
 def _repair_tail(path: Path) -> None:
@@ -132,7 +176,7 @@ def _check_meta(out: Path, meta: Mapping[str, Any]) -> None:
                     CAMPAIGN_MISMATCH, f"{out} holds a campaign with {field}={old.get(field)!r}, "
                     f"not {meta.get(field)!r}", Span.of_file(path),
                     f"use another --out or delete {out / RESULTS}")
-    write_atomic(path, json.dumps(dict(meta), indent=2, sort_keys=True) + "\n")
+    write_atomic(path, json_text(dict(meta), indent=2, sort_keys=True) + "\n")
 
 
 class _Log:
@@ -143,7 +187,7 @@ class _Log:
         self.file = path.open("a", encoding="utf-8", buffering=1)
 
     def append(self, record: Mapping[str, Any]) -> None:
-        self.file.write(json.dumps(record, sort_keys=True, default=_jsonable) + "\n")
+        self.file.write(json_text(record, sort_keys=True, default=_jsonable) + "\n")
         self.file.flush()
         os.fsync(self.file.fileno())
 
@@ -256,7 +300,9 @@ def run_campaign(
     prepared = _prepare(trials, seed)
     experiment = prepared[0].get("experiment") if prepared else None
     _check_meta(out, {"experiment": experiment, "seed": int(seed), **dict(meta or {})})
-    records = {k: r for k, r in read_results(out).items() if "error" not in r["result"]}
+    stored = _read_lines(out)
+    _check_records(out, prepared, stored)
+    records = {k: r for k, (_, r) in stored.items() if "error" not in r["result"]}
     todo = [t for t in prepared if t["key"] not in records]
     total, done = len(prepared), len(prepared) - len(todo)
     if progress is not None:
@@ -266,7 +312,8 @@ def run_campaign(
             1, min(int(workers or os.cpu_count() or 1), len(todo)))
         log, t0, fresh = _Log(out / RESULTS), time.monotonic(), 0
         try:
-            for rec in _backend_iter(backend, fn, todo, n, address):
+            for raw in _backend_iter(backend, fn, todo, n, address):
+                rec = finite(raw)  # NaN -> null: what is kept is what a resumed campaign reads
                 log.append(rec)
                 records[rec["key"]] = rec
                 done, fresh = done + 1, fresh + 1

@@ -14,7 +14,6 @@ the strategies never see it.
 
 from __future__ import annotations
 
-import json
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -36,7 +35,7 @@ from mpc.experiment.box_rig import (
 from mpc.experiment.box_strategies import Action, reachable, strategy
 from mpc.experiment.campaign import Progress, run_campaign
 from mpc.experiment.plots import mean_std_chart
-from mpc.fileio import write_atomic
+from mpc.fileio import json_text, write_atomic
 
 __all__ = ["CONTENTS", "STRATEGIES", "Rig", "compile_data", "empty_box_trial", "run_empty_box",
            "summarize"]
@@ -138,7 +137,7 @@ def summarize(records: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
 
 def write_outputs(out: Path, summary: Mapping[str, Any]) -> None:
     """OUT/summary.json and Fig. 17 (mean +- std attempts per objects left) as PNG."""
-    write_atomic(out / "summary.json", json.dumps(summary, indent=2, sort_keys=True) + "\n")
+    write_atomic(out / "summary.json", json_text(summary, indent=2, sort_keys=True) + "\n")
     xs = list(range(N_OBJECTS, 0, -1))
     series = []
     for s in STRATEGIES:

@@ -29,7 +29,7 @@ from mpc.diagnostics import SCENE_SCHEMA, Span
 from mpc.experiment.campaign import Progress, run_campaign
 from mpc.experiment.plots import bar_chart, mean_std_chart
 from mpc.experiment.vision import DepthCamera, clusters
-from mpc.fileio import write_atomic
+from mpc.fileio import json_text, write_atomic
 from mpc.lower.embodiment import controller_params, description
 from mpc.lower.params import PREGRASP_MARGIN
 from mpc.sim.execution.controllers.base import Status
@@ -381,7 +381,7 @@ def _sweep(totals: Mapping[tuple[str, str], list[int]]) -> dict[str, list[dict[s
 def write_outputs(out: Path, summary: Mapping[str, Any]) -> list[Path]:
     """OUT/summary.json, one Fig. 12 bar chart per reading and the sweep as a line chart (PNG),
     written atomically."""
-    write_atomic(out / "summary.json", json.dumps(summary, indent=2, sort_keys=True) + "\n")
+    write_atomic(out / "summary.json", json_text(summary, indent=2, sort_keys=True) + "\n")
     paths = [out / "summary.json"]
     per = summary["per_object"]
     for cond in CONDITIONS:
