@@ -8,15 +8,21 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from mpc.experiment.campaign import trial_seed
+from mpc.diagnostics import DiagnosticError
+from mpc.experiment.campaign import key_of, trial_seed
 from mpc.experiment.grasp import (
     CONTROLLERS,
+    READINGS,
     STANDOFF,
+    error_bounds,
     grasp_trial,
+    load_objects,
     perturbation,
     pregrasp,
     run_grasp,
+    trials,
 )
+from mpc.experiment.report import report
 
 
 @pytest.mark.parametrize("controller", CONTROLLERS)
@@ -45,31 +51,146 @@ def test_a_tiny_grasp_campaign_writes_summary_and_plots(tmp_path: Path) -> None:
         return {"success": trial["controller"] == "robust" or trial["index"] == 0}
 
     summary = run_grasp(tmp_path, trials_per_condition=2, objects=["box", "duck"],
-                        backend="inline", trial_fn=fake)
-    assert summary["naive"] == {"nominal": 0.5, "perturbed": 0.5}
-    assert summary["robust"] == {"nominal": 1.0, "perturbed": 1.0}
+                        backend="inline", trial_fn=fake, sweep_trials=1)
+    assert summary["naive"] == {"nominal": 0.5, "perturbed": 0.5, "perturbed_half": 0.5}
+    assert summary["robust"] == {"nominal": 1.0, "perturbed": 1.0, "perturbed_half": 1.0}
     assert summary["per_object"]["duck"]["naive"]["nominal"] == {"success": 1, "trials": 2}
     assert summary["paper"]["robust+error"] == 0.59
+    sweep = {r["magnitude_cm"]: r for r in summary["sweep"]["naive"]}
+    assert sorted(sweep) == [0.0, 1.0, 2.0, 2.5, 3.0, 4.0, 5.0]   # the readings are its points
+    assert sweep[2.5]["trials"] == 4 and sweep[3.0] == {
+        "magnitude_cm": 3.0, "angle_deg": 9.0, "success": 2, "trials": 2, "rate": 1.0}
+    assert summary["trials"] == 2 * 2 * 3 * 2 + 2 * 2 * 4 * 1
     assert json.loads((tmp_path / "summary.json").read_text()) == summary
-    for cond in ("nominal", "perturbed"):
-        assert (tmp_path / f"grasp_{cond}.png").read_bytes()[:4] == b"\x89PNG"
+    for name in ("nominal", "perturbed", "perturbed_half", "sweep"):
+        assert (tmp_path / f"grasp_{name}.png").read_bytes()[:4] == b"\x89PNG"
+    text = report("grasp", summary)
+    assert "| naive + error (±2.5 cm, ±7.5°) | 2 | 2 | 50% | - |" in text
+    assert "| naive | 2/4 | 2/2 | 2/2 | 2/4 | 2/2 | 2/2 | 2/4 |" in text
+
+
+def test_grasp_keys_name_every_condition_dimension(tmp_path: Path) -> None:
+    bbox = trials(1, ["box"], sweep_trials=1)
+    camera = trials(1, ["box"], sweep_trials=1, estimate="camera")
+    keys = {key_of(t) for t in bbox} | {key_of(t) for t in camera}
+    assert len(keys) == len(bbox) + len(camera)
+    assert "grasp/robust-perturbed/box/0" in keys                  # as before: same seeds
+    assert {"grasp/naive-perturbed_half-camera/box/0", "grasp/robust-sweep3cm/box/0"} <= keys
+    calls: list[str] = []
+
+    def fake(trial: dict) -> dict:
+        calls.append(trial["estimate"])
+        return {"success": trial["estimate"] == "camera"}
+
+    kwargs = {"trials_per_condition": 1, "objects": ["box"], "backend": "inline",
+              "trial_fn": fake, "sweep_trials": 0}
+    assert run_grasp(tmp_path, **kwargs)["robust"]["nominal"] == 0.0
+    camera_summary = run_grasp(tmp_path, estimate="camera", **kwargs)   # the same OUT
+    assert camera_summary["robust"]["nominal"] == 1.0 and camera_summary["trials"] == 6
+    assert calls == ["bbox"] * 6 + ["camera"] * 6
+
+
+def test_the_half_reading_and_the_sweep_bound_the_error() -> None:
+    rng = np.random.default_rng(2)
+    for _ in range(50):
+        d_pos, d_rpy = perturbation(rng, READINGS["perturbed_half"])
+        assert np.all(np.abs(d_pos) <= 0.025) and np.all(np.abs(d_rpy) <= 7.5)
+    sweep = next(t for t in trials(1, ["box"], sweep_trials=1) if t.get("magnitude_cm") == 2.0)
+    assert error_bounds(sweep) == (0.02, 6.0)
+
+
+@pytest.mark.parametrize(("text", "message"), [
+    ("objects:\n  - {name: x, shape: pyramid, size: [0.05]}\n", "objects/0/shape"),
+    ("surface: {height: 0.0}\n", "holds no objects"),
+    ("objects:\n  - {name: m, shape: mesh, mesh: nothing/here.urdf}\n", "MPC704"),
+])
+def test_a_bad_object_set_is_a_diagnostic_before_any_trial(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch, text: str, message: str) -> None:
+    from click.testing import CliRunner
+
+    from mpc.cli import cli
+
+    monkeypatch.setattr("mpc.experiment.grasp.run_campaign",
+                        lambda *a, **k: pytest.fail("a trial was started"))
+    (tmp_path / "objects.yaml").write_text(text)
+    result = CliRunner().invoke(cli, ["experiment", "grasp", "--objects",
+                                      str(tmp_path / "objects.yaml"), "--out",
+                                      str(tmp_path / "out")])
+    assert result.exit_code == 1 and message in result.output, result.output
+    assert "error[MPC70" in result.output
+    assert not (tmp_path / "out" / "results.jsonl").exists()
+
+
+def test_a_user_object_set_travels_in_the_trials(tmp_path: Path) -> None:
+    (tmp_path / "objects.yaml").write_text(
+        "objects:\n  - {name: can, shape: cylinder, size: [0.03, 0.1], mass: 0.2,"
+        " position: [9, 9, 9]}\n  - {name: ball, shape: sphere, size: [0.03]}\n")
+    specs = load_objects(tmp_path / "objects.yaml")
+    assert specs == {"can": {"shape": "cylinder", "size": [0.03, 0.1], "mass": 0.2},
+                     "ball": {"shape": "sphere", "size": [0.03]}}
+    todo = trials(1, specs=specs, sweep_trials=0)
+    assert {t["object"] for t in todo} == {"can", "ball"} and todo[0]["spec"] == specs["can"]
+    with pytest.raises(ValueError, match="unknown object"):
+        trials(1, ["box"], specs=specs)
+
+    def fake(trial: dict) -> dict:
+        return {"success": trial["spec"]["shape"] == "sphere"}
+
+    out = tmp_path / "out"
+    summary = run_grasp(out, trials_per_condition=1, object_file=tmp_path / "objects.yaml",
+                        backend="inline", trial_fn=fake, sweep_trials=0)
+    assert summary["robust"]["nominal"] == 0.5 and set(summary["per_object"]) == {"can", "ball"}
+    (tmp_path / "objects.yaml").write_text("objects:\n  - {name: can, shape: sphere, size: [0.03]}\n")
+    with pytest.raises(DiagnosticError) as excinfo:          # another set, the same OUT
+        run_grasp(out, trials_per_condition=1, object_file=tmp_path / "objects.yaml",
+                  backend="inline", trial_fn=fake, sweep_trials=0)
+    assert excinfo.value.diagnostics[0].code.code == "MPC951"
+
+
+def test_the_camera_estimate_is_within_a_centimetre_of_the_box() -> None:
+    from mpc.experiment.grasp import bbox_estimate, camera_estimate, place_object, settle
+    from mpc.sim.world.world import World
+
+    rng = np.random.default_rng(4)
+    for name in ("box", "duck"):
+        spec = place_object(name, rng)
+        with World({"surface": {"position": [0.3, 0.5], "size": [1.0, 1.0]}}) as world:
+            body = world.add_body(spec)
+            settle(world, body)
+            (centre, top, _), (truth, true_top, _) = (camera_estimate(world, rng),
+                                                      bbox_estimate(world, body))
+        assert np.linalg.norm(centre[:2] - truth[:2]) < 0.01, name
+        assert abs(top - true_top) < 0.01 and abs(centre[2] - truth[2]) < 0.02, name
+
+
+def test_a_camera_grasp_trial_is_seeded() -> None:
+    trial = {"experiment": "grasp", "condition": "robust-nominal-camera", "object": "box",
+             "index": 0, "controller": "robust", "reading": "nominal", "estimate": "camera",
+             "seed": trial_seed(0, "c")}
+    result = grasp_trial(trial)
+    assert result["estimate_error"] < 0.01 and result["success"], result
+    assert grasp_trial(trial) == result
 
 
 # -- Sec. 5.2: emptying a box ---------------------------------------------------------------
 def test_empty_box_attempts_compile_for_uji_and_vision_sees_every_object() -> None:
-    from mpc.experiment import empty_box as eb
+    from mpc.experiment import box_rig as br
+    from mpc.experiment.box_strategies import Vision
 
-    pick = eb.compile_data(eb.pick_asm([0.2, 0.5, 0.35], 0.2, 0.6, eb.DROP))
+    pick = br.compile_data(br.pick_asm([0.2, 0.5, 0.35], 0.2, 0.6, br.DROP, yaw=30.0))
     assert [s["implementation"] for s in pick["fsm"]["states"]][:6] == [
         "transport", "transport", "robust_grasp", "transport", "transport", "release"]
-    probe = eb.compile_data(eb.probe_asm([0.2, 0.5, 0.35], 0.2, 0.6))
-    assert probe["fsm"]["states"][2]["implementation"] == "place"
-    rig = eb.Rig(np.random.default_rng(1), 1)
+    touch = br.compile_data(br.touch_asm(0.2, 0.6))
+    assert touch["fsm"]["states"][0]["implementation"] == "place"
+    slide = br.compile_data(br.slide_asm([0.2, 0.5, 0.35], 0.0, 0.6, 0.03, (0.06, 0.6)))
+    assert [s["implementation"] for s in slide["fsm"]["states"]][:3] == [
+        "transport", "transport", "slide"]
+    rig = br.Rig(np.random.default_rng(1), 1)
     try:
-        assert sorted(rig.remaining()) == sorted(eb.CONTENTS)
-        clusters = eb.Vision(np.random.default_rng(1)).clusters(rig)
+        assert sorted(rig.remaining()) == sorted(br.CONTENTS)
+        clusters = Vision(np.random.default_rng(1)).clusters(rig)
         assert 3 <= len(clusters) <= 5             # touching objects may merge into one
-        centroids = np.array([c.mean(axis=0)[:2] for c in clusters])
+        centroids = np.array([c.centroid[:2] for c in clusters])
         truth = np.array([rig.world.object_pose(n)[0][:2] for n in rig.world.objects])
         nearest = np.linalg.norm(centroids[:, None] - truth[None], axis=-1).min(axis=1)
         assert nearest.max() < 0.04                  # no cluster from the walls
@@ -78,6 +199,57 @@ def test_empty_box_attempts_compile_for_uji_and_vision_sees_every_object() -> No
         assert rig.tip_below_tool == pytest.approx(-0.048, abs=0.005)
     finally:
         rig.world.close()
+
+
+def test_an_object_counts_as_removed_only_while_it_rests_outside_the_box() -> None:
+    from mpc.experiment import box_rig as br
+
+    rig = br.Rig(np.random.default_rng(1), 1)
+    try:
+        c, body = rig.world.client, rig.world.objects["box"]
+        inside, orn = c.getBasePositionAndOrientation(body)
+        c.resetBasePositionAndOrientation(body, [0.55, 0.3, 0.3], orn)   # outside, falling
+        rig.world.step()
+        assert "box" in rig.remaining(settle=0.0)                        # not resting yet
+        assert "box" not in rig.remaining()                              # landed outside
+        c.resetBasePositionAndOrientation(body, inside, orn)             # put back in
+        assert "box" in rig.remaining()
+        assert sorted(rig.remaining()) == sorted(br.CONTENTS)
+    finally:
+        rig.world.close()
+
+
+def test_the_contact_point_from_a_synthetic_wrench() -> None:
+    from mpc.experiment.box_strategies import contact_point
+
+    sensor = np.array([0.0, 0.0, -0.185])                 # F/T origin above the tool (tool z down)
+    for point in ([0.04, -0.02, 0.03], [-0.06, 0.01, 0.03]):
+        force = np.array([0.3, -0.2, -4.0])               # pushing the fingertip back up
+        torque = np.cross(np.array(point) - sensor, force)
+        assert contact_point([*force, *torque], sensor, 0.03) == pytest.approx(point, abs=1e-9)
+    assert contact_point([0.1, 0, 0.2, 0, 0, 0], sensor, 0.03) is None   # no force to speak of
+    sideways = contact_point([3.0, 0, 0, 0, 0.0, 0.3], sensor, 0.03)     # parallel to the plane
+    assert sideways == pytest.approx([0.0, -0.1, -0.185])
+
+
+def test_the_grasp_roll_closes_across_the_short_side_of_a_cluster() -> None:
+    from mpc.experiment.box_strategies import closing_yaw, wall_gap
+
+    rng = np.random.default_rng(0)
+    for angle in (0.0, 30.0, -60.0, 90.0):
+        a = np.radians(angle)
+        local = rng.uniform([-0.06, -0.015], [0.06, 0.015], (400, 2))   # 12 x 3 cm, lying
+        rot = np.array([[np.cos(a), -np.sin(a)], [np.sin(a), np.cos(a)]])
+        pts = np.c_[local @ rot.T + [0.2, 0.55], np.full(400, 0.03)]
+        yaw = closing_yaw(pts)
+        closing = np.array([np.cos(np.radians(yaw)), np.sin(np.radians(yaw))])
+        assert abs(closing @ rot[:, 0]) < 0.1, (angle, yaw)             # across the length
+        assert -90.0 < yaw <= 90.0
+    round_ = np.c_[rng.uniform(0.17, 0.23, (400, 2)), np.full(400, 0.03)]
+    assert closing_yaw(round_) == 0.0                                   # round: fixed roll
+    assert wall_gap([0.2, 0.55]) == (0.0, 0.0)
+    dx, dy = wall_gap([0.0, 0.69])                    # against the -x and +y walls
+    assert dx > 0.02 and dy < -0.01
 
 
 def test_one_vision_attempt_runs_the_compiled_fsm_in_the_box() -> None:
@@ -142,3 +314,24 @@ def test_robust_grasp_stops_aligning_on_the_support() -> None:
     result = grasp_trial(trial)
     assert result["grasp"] != "timeout", result
     assert "the support, not the object" in result["note"] or result["grasp"] == "success", result
+
+
+def test_the_grasp_options_apply_to_grasp_only(tmp_path: Path) -> None:
+    from click.testing import CliRunner
+
+    from mpc.cli import cli
+
+    result = CliRunner().invoke(cli, ["experiment", "empty-box", "--estimate", "camera",
+                                      "--out", str(tmp_path / "out")])
+    assert result.exit_code == 2 and "apply to grasp only" in result.output, result.output
+    assert not (tmp_path / "out" / "results.jsonl").exists()
+
+
+def test_the_box_report_labels_the_strategy_beyond_the_paper() -> None:
+    from mpc.experiment.empty_box import summarize
+
+    res = {"attempts": {"5": 1, "4": 0, "3": 0, "2": 0, "1": 0}, "left": 4, "emptied": False,
+           "total_attempts": 1, "ended": "attempt cap"}
+    text = report("empty-box", summarize([{"trial": {"condition": "vision_plus"},
+                                           "result": res}]))
+    assert "| vision_plus (beyond the paper) | 0/1 | 1.0 ± 0.0 | - | - | - | - |" in text
