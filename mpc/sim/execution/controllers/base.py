@@ -9,6 +9,8 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, ClassVar
 
+import numpy as np
+
 if TYPE_CHECKING:
     from mpc.sim.robot.hands import Hand
     from mpc.sim.robot.robot import Robot
@@ -132,6 +134,14 @@ class Controller:
         if message:
             self.note(ctx, message)
         return status
+
+    def grip_holds(self, ctx: Context) -> tuple[bool, float, list[float]]:
+        """The stability rule of both grasps: every side of an opposition feels at least
+        `hold_fraction` x `grip_force` (Hand.holds). Returns (holds, that level in N, the pad
+        forces rounded for a note)."""
+        hand = ctx.robot.hand
+        level = float(self.p("hold_fraction")) * float(self.p("grip_force"))
+        return hand.holds(level), level, np.round(hand.pad_forces(), 2).tolist()
 
     def preshape_settled(self, ctx: Context, since: float) -> bool:
         """The preshape-settle rule: the hand has been shaping for more than `preshape_min_s`

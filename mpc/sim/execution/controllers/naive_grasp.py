@@ -71,11 +71,8 @@ class NaiveGrasp(Controller):
         return Status.RUNNING
 
     def _result(self, ctx: Context) -> Status:
-        hand = ctx.robot.hand
-        forces = hand.pad_forces()
-        level = float(self.p("hold_fraction")) * float(self.p("grip_force"))
-        shown = np.round(forces, 2).tolist()
-        if hand.holds(level):
+        holds, level, shown = self.grip_holds(ctx)
+        if holds:
             return self.finish(ctx, Status.SUCCESS, f"grasped, pad forces {shown} N")
         return self.finish(ctx, Status.FAILURE, f"a side of the grip under {level:.1f} N, "
                                                 f"pad forces {shown} N")

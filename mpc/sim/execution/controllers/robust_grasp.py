@@ -271,12 +271,9 @@ class RobustGrasp(Controller):
         self._move(ctx, np.zeros(3))
         if ctx.time - self.phase_start < float(self.p("settle_time")):
             return Status.RUNNING
-        hand = ctx.robot.hand
-        forces = hand.pad_forces()
-        level = float(self.p("hold_fraction")) * float(self.p("grip_force"))
-        shown = np.round(forces, 2).tolist()
-        if hand.holds(level):
+        holds, level, shown = self.grip_holds(ctx)
+        if holds:
             return self.finish(ctx, Status.SUCCESS, f"grasp stable, pad forces {shown} N")
-        touching = hand.finger_contacts(0.5 * float(self.p("contact_force")))
+        touching = ctx.robot.hand.finger_contacts(0.5 * float(self.p("contact_force")))
         return self._finger_lost(ctx, f"a side of the grip under {level:.1f} N in force "
                                       f"adaptation, pads {shown} N", touching)
