@@ -4,26 +4,21 @@ file reader has checked: the same refusals as for files (NaN, infinity, depth, h
 from __future__ import annotations
 
 import math
-from functools import cache
 from pathlib import Path
 from typing import Any
 
 import pytest
+from support import compiled
 
-from mpc.asm import load
 from mpc.diagnostics import DiagnosticError
-from mpc.lower import compile_asm
 from mpc.sim.execution.runner import run
 from mpc.sim.world import scene as scenes
 
 ROOT = Path(__file__).resolve().parents[2]
 
 
-@cache
 def _bundle() -> dict[str, Any]:
-    asm, _ = load(str(ROOT / "tasks" / "grasp_and_lift.xml"))
-    bundle, _ = compile_asm(asm, "melfa")
-    return bundle
+    return compiled("grasp_and_lift.xml", "melfa")
 
 
 def _box(**extra: Any) -> dict[str, Any]:

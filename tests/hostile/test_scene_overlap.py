@@ -4,17 +4,15 @@ world is built and before its first tick, since one such tick can outlast --max-
 from __future__ import annotations
 
 import time
-from functools import cache
 from pathlib import Path
 from typing import Any
 
 import pytest
 import yaml
+from support import compiled
 
-from mpc.asm import load
 from mpc.cli import main
 from mpc.diagnostics import DiagnosticError
-from mpc.lower import compile_asm
 from mpc.sim.execution.runner import run
 from mpc.sim.world import overlap
 from mpc.sim.world import scene as scenes
@@ -24,11 +22,8 @@ ROOT = Path(__file__).resolve().parents[2]
 FIG2 = str(ROOT / "tasks" / "grasp_and_lift.xml")
 
 
-@cache
 def _bundle() -> dict[str, Any]:
-    asm, _ = load(FIG2)
-    bundle, _ = compile_asm(asm, "melfa")
-    return bundle
+    return compiled("grasp_and_lift.xml", "melfa")
 
 
 def _box(name: str, x: float, z: float = 0.025, **extra: Any) -> dict[str, Any]:

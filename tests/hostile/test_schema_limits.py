@@ -6,27 +6,22 @@ from __future__ import annotations
 import copy
 import json
 import time
-from functools import cache
 from pathlib import Path
 from typing import Any
 
 import pytest
 import yaml
+from support import compiled
 
 from mpc import bundle as bundles
-from mpc.asm import load
 from mpc.cli import main
-from mpc.lower import compile_asm
 
 ROOT = Path(__file__).resolve().parents[2]
 FIG2 = str(ROOT / "tasks" / "grasp_and_lift.xml")
 
 
-@cache
 def _bundle() -> dict[str, Any]:
-    asm, _ = load(FIG2)
-    bundle, _ = compile_asm(asm, "melfa")
-    return bundle
+    return compiled("grasp_and_lift.xml", "melfa")
 
 
 def test_a_scene_with_5000_objects_gets_one_short_diagnostic(tmp_path: Path,

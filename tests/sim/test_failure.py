@@ -5,18 +5,15 @@ in tests/sim/tasks/."""
 
 from __future__ import annotations
 
-import json
-from functools import cache
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pytest
+import support
 import yaml
 
-from mpc import bundle as bundle_io
-from mpc.asm import load
-from mpc.lower import compile_asm, list_embodiments
+from mpc.lower import list_embodiments
 from mpc.lower.embodiment import require
 from mpc.sim.execution.runner import run
 
@@ -26,17 +23,8 @@ WRIST_FT = [n for n in ROBOTS if "wrist_ft" in require(n).capabilities]  # can p
 TABLE = {"surface": {"position": [0.2, 0.55], "size": [1.0, 0.8], "height": 0.0}}
 
 
-@cache
-def _compiled(task: str, target: str) -> str:
-    asm, diags = load(TASKS / task)
-    assert asm is not None, diags
-    bundle, diags = compile_asm(asm, target)
-    assert bundle is not None, diags
-    return bundle_io.dumps(bundle)
-
-
 def compiled(task: str, target: str) -> dict[str, Any]:
-    return json.loads(_compiled(task, target))
+    return support.compiled(TASKS / task, target)
 
 
 @pytest.fixture

@@ -4,18 +4,17 @@ detectors, and the RunError messages users see. Headless, seeded."""
 from __future__ import annotations
 
 import json
-from functools import cache
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pytest
 import yaml
+from support import compiled
 
 from mpc import bundle as bundle_io
-from mpc.asm import load
 from mpc.diagnostics import DiagnosticError
-from mpc.lower import compile_asm, list_embodiments
+from mpc.lower import list_embodiments
 from mpc.lower.embodiment import description
 from mpc.resources import data_dir
 from mpc.sim.execution.controllers.base import Status
@@ -27,18 +26,6 @@ from mpc.sim.world import scene as scenes
 TABLE = {"surface": {"position": [0.2, 0.55], "size": [1.0, 0.8], "height": 0.0}}
 
 
-@cache
-def _compiled(task: str, target: str) -> str:
-    asm, diags = load(data_dir("tasks") / task)
-    assert asm is not None, diags
-    bundle, diags = compile_asm(asm, target)
-    assert bundle is not None, diags
-    return bundle_io.dumps(bundle)
-
-
-def compiled(task: str, target: str) -> dict[str, Any]:
-    """A fresh copy of the task's bundle (tests may modify it)."""
-    return json.loads(_compiled(task, target))
 
 
 def empty_scene(tmp_path: Path) -> Path:
