@@ -7,6 +7,7 @@ from collections.abc import Iterator
 from typing import Any
 
 from mpc.asm.model import Asm, State
+from mpc.asm.read import kind_of
 from mpc.asm.vocabulary import PRIMITIVE
 from mpc.diagnostics import (
     BAD_VALUE,
@@ -58,8 +59,16 @@ def motion_target(asm: Asm, state: State) -> Iterator[Diagnostic]:
     if state.type in ("move", "push") and "path" not in state.params and not asm.environment.objects:
         msg = (f"{state.type} state '{state.name}' has no path and the ASM describes no object: it will "
                "move relative to the default scene's object")
-        hint = "give a <path>, or describe the object in <environment> to move relative to it"
-        yield Diagnostic(NO_TARGET, msg, state.span, hint=hint)
+        yield Diagnostic(NO_TARGET, msg, state.span, hint=_motion_target_hint(asm))
+
+
+def _motion_target_hint(asm: Asm) -> str:
+    """MPC204's hint in the syntax of the task's own file (XML elements or YAML keys)."""
+    source = asm.spans.source
+    if kind_of(asm.file, getattr(source, "raw", b"")) == "yaml":
+        return ("give a path (path: [{position: [x, y, z]}]), or describe the object under "
+                "environment: objects: to move relative to it")
+    return "give a <path>, or describe the object in <environment> to move relative to it"
 
 
 def _numbers(value: Any, n: int) -> bool:
