@@ -20,7 +20,11 @@ controllers:
     implementation: grasp
     requires: [arm, hand, tactile]
     defaults: {hand_shape: parallel, contact_force: 2.0, grip_force: 15.0, close_velocity: 0.05,
-               settle_time: 0.3, timeout: 5.0, adapt_gain: 2.0, control_rate: 30}
+               settle_time: 0.3, timeout: 5.0, adapt_gain: 2.0, control_rate: 30,
+               # the approach from a stand-off to the grasp point (controllers/grasp.py): at
+               # 0.05 m/s the tool goes 1.7 mm in one 30 Hz tick past first contact; 3 N is
+               # over the hand's inertia at the line's 0.2 m/s^2 and the filtered F/T noise
+               approach_velocity: 0.05, approach_force: 3.0}
   move:         # the common Cartesian controller, parametrised for motions without an object
     implementation: transport
     requires: [arm]

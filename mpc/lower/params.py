@@ -298,7 +298,20 @@ def grasp(b: Build) -> dict[str, Any]:
         "grip_force": b.get("grip_force"),
         "close_velocity": b.get("velocity", "close_velocity"),
         "settle_time": b.defaults["settle_time"],
+        "approach_to": grasp_point(b),
     }
+
+
+def grasp_point(b: Build) -> list[float] | None:
+    """Where the tool point closes on the state's object: where a guarded move to the object
+    would put it (the `move` primitive's guarded `stand_off`, deeper for a palm that would
+    touch: `_palm_clear`), the pose every shipped task grasps from; None without an object. A
+    parallel grasp entered from a farther stand-off first moves there (controllers/grasp.py)."""
+    if b.obj is None:
+        return None
+    move = b.embodiment.primitive("move") or {}
+    distance = float((move.get("stand_off") or {}).get("guarded", 0.0))
+    return geometry.stand_off(b.obj.position, b.obj.approach, _palm_clear(b, b.obj, distance))
 
 
 def object_width(obj: EnvObject | None) -> float | None:

@@ -12,6 +12,7 @@ from typing import Any
 
 import numpy as np
 import pytest
+import support
 
 from mpc.asm import load
 from mpc.lower import compile_asm, list_embodiments
@@ -124,3 +125,34 @@ def test_every_task_compiles_somewhere() -> None:
     for task in TASKS:
         assert any(bundle_for(task, e) is not None for e in list_embodiments()), task
     assert bundle_for("slide.yaml", "melfa") is None  # no wrist F/T: slide is not mapped
+
+
+# --- tasks a newcomer wrote from the README (tests/sim/tasks/), each with the goal they check ---
+
+USER_TASKS = Path(__file__).parent / "tasks"
+
+
+def lifted(name: str, dz: float = 0.10) -> Any:
+    def check(bundle: dict[str, Any], trace: dict[str, Any]) -> None:
+        p0, p1 = moved(trace, name)
+        assert p1[2] - p0[2] >= dz, (p0, p1)
+        assert tilt_deg(trace["objects"][name]["final"]["orientation"]) < 15
+    return check
+
+
+# task file -> (robots it runs on, its goal); the grasps of uji are not this file's concern
+USER_CASES: dict[str, tuple[tuple[str, ...], Any]] = {
+    # issue 12: a grasp entered from a stand-off closed on air on every parallel gripper
+    "grasp_from_standoff.yaml": (("melfa", "panda", "iiwa"), lifted("box")),
+}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("task", "target"), [
+    pytest.param(t, r, id=f"{Path(t).stem}-{r}") for t, (robots, _) in USER_CASES.items()
+    for r in robots])
+def test_user_task_meets_its_goal(task: str, target: str) -> None:
+    bundle = support.compiled(USER_TASKS / task, target)
+    trace = run(bundle, seed=0, max_time=60.0)
+    assert trace["outcome"] == "success", (trace["reason"], trace["visited"])
+    USER_CASES[task][1](bundle, trace)

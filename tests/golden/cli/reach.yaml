@@ -41,7 +41,7 @@ controllers:
     implementation: grasp
     requires: [arm, hand, tactile]
     defaults: {hand_shape: parallel, contact_force: 2.0, grip_force: 20.0, close_velocity: 0.05, settle_time: 0.3,
-      timeout: 5.0, adapt_gain: 2.0, control_rate: 30}
+      timeout: 5.0, adapt_gain: 2.0, control_rate: 30, approach_velocity: 0.05, approach_force: 3.0}
   transport:
     implementation: transport
     requires: [arm]

@@ -63,6 +63,8 @@ controllers:
       timeout: 5.0
       adapt_gain: 2.0
       control_rate: 30
+      approach_velocity: 0.05
+      approach_force: 3.0
   move:
     implementation: transport
     requires:
