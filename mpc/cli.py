@@ -54,6 +54,27 @@ def cli() -> None:
 
 
 # --- diagnostics output -------------------------------------------------------------------
+class Seed(click.ParamType):
+    """A whole number in ASCII digits (int() also takes other scripts' digits); the range is
+    the runner's and the campaigns' check (MPC802)."""
+
+    name = "integer"
+
+    def __init__(self, signed: bool = False) -> None:
+        self.signed = signed   # `mpc run` leaves a negative seed to the runner's MPC802
+
+    def convert(self, value: Any, param: click.Parameter | None, ctx: click.Context | None) -> int:
+        text = str(value)
+        digits = text[1:] if self.signed and text.startswith("-") else text
+        if not (digits.isascii() and digits.isdigit()) or int(digits) >= 2 ** 64:
+            self.fail(f"{value!r} is not a seed: give a whole number from 0 to {2 ** 64 - 1} "
+                      "in ASCII digits", param, ctx)
+        return int(text)
+
+
+SEED, RUN_SEED = Seed(), Seed(signed=True)
+
+
 class Reporter:
     """The one path from diagnostics to the terminal in an invocation, through the formatter that
     `--format` names. Text is printed as it comes (on stderr with `err`: stdout then carries a
@@ -353,7 +374,8 @@ def render(file: str, output: str, trace_file: str | None, rep: Reporter) -> Non
 @embodiments_option
 @click.argument("file", type=click.Path(exists=True, dir_okay=False))
 @click.option("--target", "-t", help="compile FILE (an ASM) for this embodiment in memory")
-@click.option("--seed", type=int, default=0, show_default=True, help="seed of sensor noise and the scene")
+@click.option("--seed", type=RUN_SEED, default=0, show_default=True,
+              help="seed of sensor noise and the scene")
 @click.option("--scene", type=click.Path(exists=True, dir_okay=False), help="a scene file (YAML)")
 @click.option("--max-time", type=click.FloatRange(min=0.1), default=120.0, show_default=True,
               help="simulated seconds after which the run ends in failure")
@@ -443,7 +465,7 @@ class _Progress:
 @click.option("--trials", type=click.IntRange(min=1, max=MAX_TRIALS),
               help="trials per condition (default: the paper's: 10 per object, controller and condition; "
                    "10 runs per strategy; 1 per robot)")
-@click.option("--seed", type=int, default=0, show_default=True)
+@click.option("--seed", type=SEED, default=0, show_default=True)
 @click.option("--workers", type=click.IntRange(min=1), help="worker processes (default: all cores)")
 @click.option("--out", "out_dir", type=click.Path(file_okay=False), help="default: out/experiment-NAME")
 @click.option("--backend", type=click.Choice(["process", "ray", "inline"]), default="process",

@@ -296,6 +296,8 @@ def run_campaign(
     when the campaign is resumed; other records are kept."""
     if backend not in BACKENDS:
         raise ValueError(f"unknown backend {backend!r}; choose one of {', '.join(BACKENDS)}")
+    if not isinstance(seed, int) or isinstance(seed, bool) or not 0 <= seed < 2 ** 64:
+        raise ValueError(f"the campaign seed must be a whole number from 0 to 2**64 - 1, not {seed!r}")
     out = check_output_dir(out, what="campaign directory")
     prepared = _prepare(trials, seed)
     experiment = prepared[0].get("experiment") if prepared else None

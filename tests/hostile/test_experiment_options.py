@@ -29,3 +29,18 @@ def test_an_empty_out_is_refused_not_replaced_by_the_default(
     assert main(["experiment", "grasp", "--out", "", "--trials", "1", "--backend", "inline"]) == 2
     assert "error[MPC401] the output directory path is empty" in capsys.readouterr().err
     assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize("seed", ["-3", "\u0661\u0662", "18446744073709551616", "1e3", ""])
+def test_a_seed_that_is_no_ascii_whole_number_in_range_is_a_usage_error(
+        seed: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["experiment", "grasp", "--seed", seed, "--out", str(tmp_path)]) == 2
+    assert "is not a seed" in capsys.readouterr().err
+    assert not list(tmp_path.iterdir())
+
+
+@pytest.mark.parametrize("seed", ["\u0661\u0662", "18446744073709551616"])
+def test_run_refuses_other_scripts_digits_and_oversized_seeds(
+        seed: str, capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["run", "tasks/grasp_and_lift.xml", "--target", "panda", "--seed", seed]) == 2
+    assert "is not a seed" in capsys.readouterr().err

@@ -481,8 +481,9 @@ def _check_options(seed: Any, max_time: Any, gui: bool) -> None:
             os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
         raise RunError.of(NO_DISPLAY, "--gui needs a display (no DISPLAY is set)",
                           hint="run without --gui, or record a GIF with --record")
-    if not isinstance(seed, int) or isinstance(seed, bool) or seed < 0:
-        raise RunError.of(BAD_RUN_OPTION, f"the seed must be a whole number >= 0, not {seed!r}")
+    if not isinstance(seed, int) or isinstance(seed, bool) or not 0 <= seed < 2 ** 64:
+        raise RunError.of(BAD_RUN_OPTION, f"the seed must be a whole number from 0 to "
+                                          f"{2 ** 64 - 1}, not {seed!r}")
     if not isinstance(max_time, int | float) or not math.isfinite(max_time) or max_time <= 0:
         raise RunError.of(BAD_RUN_OPTION, "the maximum time must be a positive number of seconds, "
                           f"not {max_time!r}")
