@@ -48,6 +48,7 @@ class StateContext:
     entry: tuple[float, float, float] | None = None  # tool position on entry, when known
     held: str | None = None  # the object a grasp before this state took, when known
     kinematic: bool = False  # the ASM describes objects: approach poses are checked by kinematics
+    held_shape: str | None = None  # the hand_shape of the grasp that took it ("": its default)
 
 
 @dataclass
@@ -98,7 +99,7 @@ class Factory:
             self.embodiment, state, obj, ctx.environment, ctx.spans,
             {**controller["defaults"], **(entry.get("defaults") or {})},
             entry.get("stand_off") or {}, ctx.entry, self._hook("hand_shape", state, obj),
-            kinematic=ctx.kinematic,
+            kinematic=ctx.kinematic, held_shape=ctx.held_shape,
         )
         out.params = concrete.build(controller["implementation"], build)
         out.diagnostics += build.diagnostics

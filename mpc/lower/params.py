@@ -47,6 +47,7 @@ class Build:
     entry: tuple[float, float, float] | None
     hand_shape_hint: str | None = None
     kinematic: bool = False  # the ASM describes its objects: check and choose approach poses (reach)
+    held_shape: str | None = None  # the hand_shape of the grasp that took the object ("": default)
     diagnostics: list[Diagnostic] = field(default_factory=list)
     path: tuple[Waypoint, ...] = field(init=False)
 
@@ -288,7 +289,27 @@ def release(b: Build) -> dict[str, Any]:
         "retreat_velocity": b.get("velocity", "retreat_velocity"),
         "retreat_distance": b.get("distance", "retreat_distance"),
         "force_threshold": _force_threshold(b, pads_feel_load=False),
+        "clear_opening": pregrasp_size(b),
+        "clear_preshape": _release_preshape(b),
     }
+
+
+def _release_preshape(b: Build) -> str | None:
+    """The concrete preshape of the grasp that took the released object (None when unknown or
+    the hand has none): a release opens back along it, only as far as `clear_opening`, and opens
+    fully after its retreat (controllers/release.py)."""
+    if b.held_shape is None:
+        return None
+    wanted = b.held_shape
+    if not wanted:  # the grasp kept its controller's default shape
+        mapped = b.embodiment.primitive("grasp") or {}
+        controller = b.embodiment.data["controllers"].get(mapped.get("controller"), {})
+        wanted = (controller.get("defaults") or {}).get("hand_shape") or ""
+    emb = b.embodiment
+    grasp = emb.fallbacks.get(wanted, wanted).removesuffix("_preshape")
+    pre = f"{grasp}_preshape"
+    pre = pre if pre in emb.shapes else emb.fallbacks.get(pre, "")
+    return pre if pre in emb.shapes else None
 
 
 def grasp(b: Build) -> dict[str, Any]:

@@ -10,6 +10,7 @@ builds the FSM, then asserts the translation rules:
 from __future__ import annotations
 
 from collections import deque
+from collections.abc import Callable
 from typing import Any
 
 from mpc.asm.defaults import environment_or_default
@@ -32,11 +33,12 @@ def translate(asm: Asm, factory: Factory) -> tuple[dict[str, Any], list[Diagnost
     entries = entry_positions(asm)
     environment = environment_of(asm)
     held = held_objects(asm, environment)
+    shapes = held_shapes(asm, environment)
     kinematic = bool((asm.data.get("environment") or {}).get("objects"))
     states = []
     for state in asm.states:
         ctx = StateContext(environment, asm.spans, entries.get(state.name), held.get(state.name),
-                           kinematic)
+                           kinematic, shapes.get(state.name))
         mapped = factory.map_state(state, ctx)
         diags += mapped.diagnostics
         states.append(_fsm_state(state, mapped))
@@ -109,6 +111,27 @@ def held_objects(asm: Asm, environment: Environment) -> dict[str, str]:
     Each grasp labels the states it reaches before the next grasp or release; a state reached
     from grasps of different objects is left unlabelled (the factory then uses its default).
     """
+    def label(grasp: State) -> str | None:
+        obj = environment.object(grasp.params.get("object"))
+        return None if obj is None else obj.name
+    return _grasp_labels(asm, label)
+
+
+def held_shapes(asm: Asm, environment: Environment) -> dict[str, str]:
+    """The hand shape (the ASM's `hand_shape`, as written) of the grasp that took the object a
+    transport, place or release carries, when every grasp before it (of a known object) asks
+    for the same one: a release opens back along that grasp's preshape."""
+    def label(grasp: State) -> str | None:
+        if environment.object(grasp.params.get("object")) is None:
+            return None
+        shape = grasp.params.get("hand_shape")
+        return shape if isinstance(shape, str) else ""  # "": the grasp controller's default
+    return _grasp_labels(asm, label)
+
+
+def _grasp_labels(asm: Asm, label: Callable[[State], str | None]) -> dict[str, str]:
+    """Per carrying state, the one label (`label` of a grasp, None: no label) of every grasp
+    that reaches it before the next grasp or release."""
     by_name = {s.name: s for s in asm.states}
     succs: dict[str, set[str]] = {name: set() for name in by_name}
     for t in asm.transitions:
@@ -116,8 +139,8 @@ def held_objects(asm: Asm, environment: Environment) -> dict[str, str]:
             succs[t.origin].add(t.destination)
     labels: dict[str, set[str]] = {}
     for grasp in (s for s in asm.states if s.type == "grasp"):
-        obj = environment.object(grasp.params.get("object"))
-        if obj is None:
+        value = label(grasp)
+        if value is None:
             continue
         seen, frontier = {grasp.name}, [grasp.name]
         while frontier:
@@ -125,11 +148,11 @@ def held_objects(asm: Asm, environment: Environment) -> dict[str, str]:
             for nxt in succs[node]:
                 if nxt not in seen and by_name[nxt].type != "grasp":
                     seen.add(nxt)
-                    labels.setdefault(nxt, set()).add(obj.name)
+                    labels.setdefault(nxt, set()).add(value)
                     if by_name[nxt].type != "release":
                         frontier.append(nxt)
-    return {name: next(iter(objs)) for name, objs in labels.items()
-            if len(objs) == 1 and by_name[name].type in CARRYING}
+    return {name: next(iter(values)) for name, values in labels.items()
+            if len(values) == 1 and by_name[name].type in CARRYING}
 
 
 # --- book-keeping: where the tool is when a state starts ---------------------------------------

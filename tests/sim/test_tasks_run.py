@@ -140,10 +140,33 @@ def lifted(name: str, dz: float = 0.10) -> Any:
     return check
 
 
-# task file -> (robots it runs on, its goal); the grasps of uji are not this file's concern
+def still(trace: dict[str, Any], name: str, tol: float = 0.005) -> None:
+    """An obstacle (static or movable) ends where it started."""
+    obstacle = trace["obstacles"][name]
+    p0, p1 = (np.array(obstacle[k]["position"]) for k in ("initial", "final"))
+    assert np.linalg.norm(p1 - p0) <= tol, (name, p0, p1)
+
+
+def put_at(name: str, xy: tuple[float, float], tol: float, obstacles: tuple[str, ...]) -> Any:
+    def check(bundle: dict[str, Any], trace: dict[str, Any]) -> None:
+        p0, p1 = moved(trace, name)
+        assert np.linalg.norm(p1[:2] - np.array(xy)) < tol, (p1, xy)
+        assert abs(p1[2] - p0[2]) < 0.01, (p0, p1)  # resting on the table
+        assert tilt_deg(trace["objects"][name]["final"]["orientation"]) < 10
+        for obstacle in obstacles:
+            still(trace, obstacle)
+    return check
+
+
+# task file -> (robots it runs on, its goal): the robots where it once failed
 USER_CASES: dict[str, tuple[tuple[str, ...], Any]] = {
     # issue 12: a grasp entered from a stand-off closed on air on every parallel gripper
     "grasp_from_standoff.yaml": (("melfa", "panda", "iiwa"), lifted("box")),
+    # the BH8-282 opened fully to release: its fingers met the bin's walls ("hand did not
+    # open"), and swept a fence 14 cm from the box over
+    "bin.xml": (("uji",), put_at("box", (0.05, 0.6), 0.08 - 0.025,
+                                 ("wall_n", "wall_s", "wall_e", "wall_w"))),
+    "over_obstacle.yaml": (("uji",), put_at("box", (0.04, 0.6), 0.03, ("fence",))),
 }
 
 

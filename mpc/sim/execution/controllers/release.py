@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from mpc.sim.execution.controllers.base import Context, Controller, Status, register
@@ -17,6 +19,13 @@ class Release(Controller):
     `retreat_velocity` whenever Fz < -force_threshold (fingers blocked by the surface, Eq. 5),
     else it holds still. Without a wrist F/T (the Melfa) it only opens, then retreats.
     SUCCESS after the retreat; FAILURE if the fingers never reach the open shape.
+
+    Opening to `open` next to walls or other objects: the fingers first open only back along
+    the grasp's preshape `clear_preshape` until the pads are `clear_opening` apart (the
+    object's estimated width plus a finger a side, the pregrasp size), which lets go of the
+    object without sweeping the fingers through what stands beside it (a bin's walls, a fence;
+    a hand fully open spans far more than the object); after the retreat the hand opens
+    fully. Without either parameter, or for another `hand_shape`, it opens to it at once.
     """
 
     def start(self, ctx: Context) -> None:
@@ -24,16 +33,38 @@ class Release(Controller):
         # No tare here: the hand may still press the object onto the support, and Fz relative
         # to that load would never read the surface blocking the fingers (Eq. 5). The last
         # tare (place's, in free air) is the reference.
-        target = hand.shape_targets(str(self.p("hand_shape")))
-        travel = float(np.max(np.abs(target - hand.finger_positions())))
         self.open_time = float(self.p("open_time"))
-        hand.command_shape(str(self.p("hand_shape")), speed=max(travel / self.open_time, 1e-3))
+        self.final_shape = str(self.p("hand_shape"))
+        self.clear = self._clear_targets(hand)
+        target = hand.shape_targets(self.final_shape) if self.clear is None else self.clear
+        travel = float(np.max(np.abs(target - hand.finger_positions())))
+        speed = max(travel / self.open_time, 1e-3)
+        if self.clear is None:
+            hand.command_shape(self.final_shape, speed=speed)
+        else:
+            hand.command_preshape(str(self.p("clear_preshape")),
+                                  opening=float(self.p("clear_opening")), speed=speed)
         self.target = target
         self.p0, self.q0 = (v.copy() for v in robot.tool_pose())
         self.back = -quat_to_matrix(self.q0)[:, 2]
         self.backed = 0.0
         self.phase = "opening"
         robot.hold_position()
+
+    def _clear_targets(self, hand: Any) -> np.ndarray | None:
+        """The finger targets that clear the object (`clear_preshape` at `clear_opening`), or
+        None: open to `hand_shape` at once (another shape than `open`, no estimate, no table,
+        or a clearance no nearer than the open hand's)."""
+        pre, opening = self.p("clear_preshape"), self.p("clear_opening")
+        if pre is None or opening is None or hand.resolve_shape(self.final_shape) != "open":
+            return None
+        try:
+            targets = np.asarray(hand.preshape_targets(str(pre), float(opening)), float)
+        except (KeyError, ValueError):
+            return None
+        if np.allclose(targets, hand.shape_targets("open"), atol=float(self.p("open_tolerance"))):
+            return None
+        return targets
 
     def update(self, ctx: Context) -> Status:
         if self.phase == "opening":
@@ -50,13 +81,23 @@ class Release(Controller):
             self._move_back(ctx, 0.0)
         opened = np.all(np.abs(hand.finger_positions() - self.target)
                         <= float(self.p("open_tolerance")))
-        if opened and self.elapsed(ctx) >= 0.5 * self.open_time:
+        # fingers stopped short of the shape (a wall beside them) with no pad on the object any
+        # more: the object is let go, which is what the release is for; retreat
+        blocked = hand.is_still() and not any(hand.finger_contacts())
+        if (opened or blocked) and self.elapsed(ctx) >= 0.5 * self.open_time:
             self.phase = "retreat"
-            self.note(ctx, "hand open")
+            self.note(ctx, self._opened_note(bool(opened)))
             return Status.RUNNING
         if self.elapsed(ctx) > 3.0 * self.open_time + 1.0:
             return self.finish(ctx, Status.FAILURE, "hand did not open")
         return Status.RUNNING
+
+    def _opened_note(self, opened: bool) -> str:
+        if not opened:
+            return "fingers stopped short of the shape, no pad touching: let go"
+        if self.clear is None:
+            return "hand open"
+        return f"hand open to {float(self.p('clear_opening')) * 1000:.0f} mm between the pads"
 
     def _move_back(self, ctx: Context, speed: float) -> None:
         """Hold the pose reached so far, moving along tool -z at `speed`."""
@@ -71,6 +112,9 @@ class Release(Controller):
             err = np.linalg.norm(ctx.robot.tool_pose()[0] - (self.p0 + self.back * distance))
             if err < 0.005:
                 ctx.robot.hold_position()
+                if self.clear is not None:  # clear of what stood beside the object: open fully
+                    ctx.hand.command_shape(self.final_shape)
+                    return self.finish(ctx, Status.SUCCESS, "retreated; opening fully")
                 return self.finish(ctx, Status.SUCCESS)
             self._move_back(ctx, 0.0)
             return Status.RUNNING
