@@ -4,6 +4,12 @@ from __future__ import annotations
 
 from typing import Any
 
+# An object's or surface's lateral friction and an object's mass (kg) when its description
+# gives none: the simulated world (mpc/sim/world/world.py) and the planner's estimates
+# (mpc/lower/params.py: the friction a slide must overcome) use the same values.
+DEFAULT_FRICTION = 0.8
+DEFAULT_MASS = 0.1
+
 # A table whose top is the task frame's z = 0, and a 5 x 5 x 10 cm box of 150 g where the
 # bundled tasks expect the target object, approached from the top.
 DEFAULT_ENVIRONMENT: dict[str, Any] = {

@@ -6,6 +6,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
+from mpc.asm.defaults import DEFAULT_FRICTION, DEFAULT_MASS
 from mpc.asm.model import Environment, EnvObject, SpanTable, State, Waypoint
 from mpc.asm.vocabulary import PRIMITIVE
 from mpc.diagnostics import (
@@ -28,6 +29,7 @@ PLACE_PRESS = 0.01  # m: a place aims this far below resting contact, so the for
 # centred hand's pads clear the object's faces by a finger and a pad landing on an edge is off by
 # less than a finger (what the robust grasp's alignment corrects).
 PREGRASP_MARGIN = 0.02
+GRAVITY = 9.81  # m/s^2, as the simulated world's
 PLACE_MARGIN = 0.05  # m: a place controller may travel this much past the expected contact
 PALM_CLEARANCE = 0.005  # m: the palm's gap to the object's near face at the deepest stand-off
 # (the arm's position tolerance, 5 mm, so a settled approach never presses the palm on it)
@@ -395,7 +397,35 @@ def slide(b: Build) -> dict[str, Any]:
         "down_velocity": d["down_velocity"],
         "position_tolerance": d["position_tolerance"],
         "hand_shape": hand_shape(b, d["hand_shape"]),
+        **_drag_estimate(b),
     }
+
+
+def _drag_estimate(b: Build) -> dict[str, Any]:
+    """What the planner knows of the slid object (controllers/slide.py checks that the hand
+    really drags it): `object_weight` (N, its mass), `drag_friction` (the Coulomb coefficient
+    between it and the surface: Bullet's combined friction, the product of the two, each
+    DEFAULT_FRICTION unless given) and `drop_limit` (m: half its height; a hand that sinks
+    this far below where it pressed on the object has slid off it). None without an object."""
+    obj = b.obj
+    if obj is None:
+        return {"object_weight": None, "drag_friction": None, "drop_limit": None}
+    surface = b.environment.surface or {}
+    mu: float | None = float(obj.data.get("friction", DEFAULT_FRICTION)) * float(
+        surface.get("friction", DEFAULT_FRICTION))
+    hand = b.embodiment.data["hand"]
+    if hand.get("couplings") or hand.get("loops"):
+        # fingers held by constraints between them (declared `couplings`, `loops`: the iiwa's
+        # mirrored WSG-50 fingers) carry a horizontal load on the closed hand partly through the
+        # constraint, and pybullet's joint reaction (the wrist F/T) leaves out constraint
+        # impulses: the iiwa reads 0.3 of a drag along its closing axis (1.0 across it) with the
+        # object moving with the hand. The F/T cannot tell a drag from a slip there: no check.
+        mu = None
+    half = geometry.extent_along(obj.shape, obj.data.get("size") or (), obj.orientation[2],
+                                 (0.0, 0.0, 1.0))
+    return {"object_weight": round(float(obj.data.get("mass", DEFAULT_MASS)) * GRAVITY, 6),
+            "drag_friction": None if mu is None else round(mu, 6),
+            "drop_limit": None if half is None else round(half, 6)}
 
 
 def generic(b: Build) -> dict[str, Any]:

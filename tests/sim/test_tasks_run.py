@@ -12,7 +12,6 @@ from typing import Any
 
 import numpy as np
 import pytest
-import support
 
 from mpc.asm import load
 from mpc.lower import compile_asm, list_embodiments
@@ -158,24 +157,60 @@ def put_at(name: str, xy: tuple[float, float], tol: float, obstacles: tuple[str,
     return check
 
 
-# task file -> (robots it runs on, its goal): the robots where it once failed
-USER_CASES: dict[str, tuple[tuple[str, ...], Any]] = {
+def slid_or_lost(name: str, dx: tuple[float, float], tol: float = 0.02) -> Any:
+    """A slide reaches its target with the object, or says it lost it (its failure event):
+    never "at target" with the object left behind (the hand's position alone said nothing)."""
+    def check(bundle: dict[str, Any], trace: dict[str, Any]) -> None:
+        p0, p1 = moved(trace, name)
+        target = p0[:2] + np.array(dx)
+        if trace["final_state"] == "lost":
+            slide = next(s for s in trace["states"] if s["primitive"] == "slide")
+            assert slide["status"] == "failure" and "lost the object" in slide["notes"][-1]
+            assert np.linalg.norm(p1[:2] - target) > tol, (p1, target)
+            return
+        assert trace["outcome"] == "success", (trace["reason"], trace["visited"])
+        assert np.linalg.norm(p1[:2] - target) < tol, (p1, target)
+        assert abs(p1[2] - p0[2]) < 0.01, (p0, p1)
+    return check
+
+
+# task file -> its goal, checked on every robot the task compiles for
+USER_CASES: dict[str, Any] = {
     # issue 12: a grasp entered from a stand-off closed on air on every parallel gripper
-    "grasp_from_standoff.yaml": (("melfa", "panda", "iiwa"), lifted("box")),
+    "grasp_from_standoff.yaml": lifted("box"),
     # the BH8-282 opened fully to release: its fingers met the bin's walls ("hand did not
     # open"), and swept a fence 14 cm from the box over
-    "bin.xml": (("uji",), put_at("box", (0.05, 0.6), 0.08 - 0.025,
-                                 ("wall_n", "wall_s", "wall_e", "wall_w"))),
-    "over_obstacle.yaml": (("uji",), put_at("box", (0.04, 0.6), 0.03, ("fence",))),
+    "bin.xml": put_at("box", (0.05, 0.6), 0.08 - 0.025, ("wall_n", "wall_s", "wall_e", "wall_w")),
+    "over_obstacle.yaml": put_at("box", (0.04, 0.6), 0.03, ("fence",)),
+    # issue 12 (a): a heavier slide slipped and still reported its target reached
+    "slide_heavy.yaml": slid_or_lost("slab", (0.15, 0.0)),
 }
+
+
+# (task, robot) cases that do not work yet: strict xfails, so fixing one shows up
+USER_KNOWN = {
+    ("slide_heavy.yaml", "iiwa"): "the closed WSG-50 slips over the 0.3 kg slab (it ends 3.5 cm "
+    "short) and the iiwa's wrist F/T cannot tell (its finger loads bypass the sensor through the "
+    "fingers' coupling constraint), so the slide still reports its target reached",
+}
+
+
+def user_bundle(task: str, target: str) -> dict[str, Any] | None:
+    asm, diags = load(USER_TASKS / task)
+    assert asm is not None, diags
+    return compile_asm(asm, target)[0]
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize(("task", "target"), [
-    pytest.param(t, r, id=f"{Path(t).stem}-{r}") for t, (robots, _) in USER_CASES.items()
-    for r in robots])
+    pytest.param(t, r, id=f"{Path(t).stem}-{r}", marks=[pytest.mark.xfail(
+        reason=USER_KNOWN[(t, r)], strict=True)] if (t, r) in USER_KNOWN else [])
+    for t in USER_CASES for r in list_embodiments()])
 def test_user_task_meets_its_goal(task: str, target: str) -> None:
-    bundle = support.compiled(USER_TASKS / task, target)
+    bundle = user_bundle(task, target)
+    if bundle is None:
+        pytest.skip(f"{task} does not compile for {target}")
     trace = run(bundle, seed=0, max_time=60.0)
-    assert trace["outcome"] == "success", (trace["reason"], trace["visited"])
-    USER_CASES[task][1](bundle, trace)
+    if Path(task).stem != "slide_heavy":
+        assert trace["outcome"] == "success", (trace["reason"], trace["visited"])
+    USER_CASES[task](bundle, trace)

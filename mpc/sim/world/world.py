@@ -14,6 +14,8 @@ from typing import Any
 
 import numpy as np
 
+from mpc.asm.defaults import DEFAULT_FRICTION, DEFAULT_MASS
+
 
 @contextlib.contextmanager
 def _quiet_stdout(fds: tuple[int, ...] = (1,)) -> Iterator[None]:
@@ -99,7 +101,6 @@ __all__ = ["DT", "BoundClient", "World", "pb", "pybullet_data"]
 
 DT = 1.0 / 240.0
 TABLE_THICKNESS = 0.05
-DEFAULT_FRICTION = 0.8
 # Rolling and spinning friction are lever arms (m): Bullet limits the rolling (spinning) torque
 # at a contact to coefficient x normal force, the coefficient combined as r_a mu_b + r_b mu_a
 # (btManifoldResult). Against the table (mu 0.8, no rolling friction of its own) 1 mm gives a
@@ -236,7 +237,7 @@ class World:
         c = self.client
         pos = [float(v) for v in spec.get("position", [0, 0, 0])]
         orn = quat_from_degrees(spec.get("orientation"))
-        mass = 0.0 if static else float(spec.get("mass", 0.1))
+        mass = 0.0 if static else float(spec.get("mass", DEFAULT_MASS))
         if spec.get("shape", "box") == "mesh":
             scale = float(spec.get("scale", 1.0))
             with _quiet_stdout():  # URDF warnings are printed from C; stdout may carry JSON

@@ -6,6 +6,15 @@ import numpy as np
 
 from mpc.sim.execution.controllers.base import Context, Controller, Status, register
 from mpc.sim.execution.controllers.motion import Ramp, task_twist
+from mpc.sim.robot.robot import quat_to_matrix
+
+# A hand that drags its object feels the object's Coulomb friction on the surface as the
+# wrist's horizontal force: drag_friction x (object_weight + the pressing force). Measured on
+# the four shipped slides of every robot, a dragged object gives 0.92-1.04 of it and one the
+# hand slips over 0.2-0.5 (the hand's own friction on it, which does not depend on the
+# weight). Below half of it the object is not being dragged: half leaves room for a friction
+# coefficient the ASM gives (or the 0.8 default) up to a factor of two too high.
+DRAG_FRACTION = 0.5
 
 
 @register("slide")
@@ -15,6 +24,14 @@ class Slide(Controller):
     The first press goes on to mid-range, and in range the height follows the force error to
     mid-range, so the friction margin does not sit at `force_min` (Sec. 4.5: "keeping the
     applied force constant").
+
+    The object must come along: while the hand slides at cruise speed (at least half of
+    `velocity`, past the ramp), the wrist's horizontal force must be at least DRAG_FRACTION of
+    the object's expected friction on the surface (`drag_friction` x (`object_weight` + the
+    pressing force)); less for longer than `debounce` means the hand slips over the object, and
+    a hand that sinks `drop_limit` below the height where it first pressed has slid off it:
+    both are FAILURE (the object is lost), never "at target" (the hand's position alone said
+    nothing about the object's).
 
     The target is where the object should end; the hand aims at it plus the hand's offset from
     the planner's `object_pose_estimate` (none: the hand itself goes to the target). `mode` is the
@@ -45,7 +62,11 @@ class Slide(Controller):
         self.contact_speed = min(float(self.p("down_velocity")),
                                  band / (4.0 * float(self.p("contact_stiffness")) * self.control_dt))
         self.pressing = False
+        self.contact_z: float | None = None
         self.outside_since: float | None = None
+        self.slip_since: float | None = None
+        self.cruise_since: float | None = None
+        self.drag = np.zeros(2)  # low-passed (horizontal force, the drag's friction), N
         self.ramp = Ramp(float(self.p("accel")), self.control_dt)
         shape = self.p("hand_shape")
         if shape:
@@ -63,13 +84,54 @@ class Slide(Controller):
         pos = robot.tool_pose()[0]
         error = self.goal - pos[:2]
         dist = float(np.linalg.norm(error))
+        lost = self._lost(ctx, pos)
+        if lost:
+            return self.finish(ctx, Status.FAILURE, f"lost the object: {lost}")
         if dist <= float(self.p("position_tolerance")):
-            return self.finish(ctx, Status.SUCCESS, f"slide: at target, error {dist:.4f} m")
+            return self.finish(ctx, Status.SUCCESS, f"at target, error {dist:.4f} m")
         if self.start_z - float(pos[2]) > float(self.p("max_press")):
-            return self.finish(ctx, Status.FAILURE, "slide: nothing under the hand")
-        v = self._eq6(ctx, robot.wrist_wrench(), error)
+            return self.finish(ctx, Status.FAILURE, "nothing under the hand")
+        wrench = robot.wrist_wrench()
+        v = self._eq6(ctx, wrench, error)
+        self._watch_drag(ctx, wrench, v)
         task_twist(robot, self.ramp(v), self.hold_quat)
         return Status.RUNNING
+
+    def _lost(self, ctx: Context, pos: np.ndarray) -> str | None:
+        """Why the hand no longer has the object under it, or None."""
+        drop = self.p("drop_limit")
+        if self.contact_z is not None and drop is not None and (
+                self.contact_z - float(pos[2]) > float(drop)):
+            return (f"the hand sank {(self.contact_z - float(pos[2])) * 1000:.0f} mm below where "
+                    "it pressed on it (slid off)")
+        if self.slip_since is not None and ctx.time - self.slip_since >= float(self.p("debounce")):
+            return (f"the hand slips over it (horizontal force {self.drag[0]:.1f} N, dragging it "
+                    f"takes {self.drag[1]:.1f} N)")
+        return None
+
+    def _watch_drag(self, ctx: Context, wrench: np.ndarray | None, v: np.ndarray) -> None:
+        """Eq. 6 moving horizontally at cruise speed: is the wrist's horizontal force the
+        object's friction on the surface (it comes along), or much less (the hand slips)?
+        Both forces are low-passed with the time constant `debounce` (a rigid finger's contact
+        chatters tick by tick), and judged after two of them at cruise (the friction builds
+        up as the hand starts)."""
+        weight, mu = self.p("object_weight"), self.p("drag_friction")
+        cruise = float(np.linalg.norm(self.ramp.v[:2])) >= 0.5 * float(self.p("velocity"))
+        if wrench is None or weight is None or mu is None or not self.pressing or not (
+                cruise and float(np.linalg.norm(v[:2])) > 0):
+            self.slip_since, self.cruise_since = None, None
+            return
+        force = quat_to_matrix(ctx.robot.tool_pose()[1]) @ np.asarray(wrench[:3], float)
+        sample = np.array([float(np.linalg.norm(force[:2])),
+                           float(mu) * (float(weight) + abs(float(force[2])))])
+        tau = float(self.p("debounce"))
+        if self.cruise_since is None:
+            self.cruise_since, self.drag = ctx.time, sample
+        self.drag = self.drag + (sample - self.drag) * min(self.control_dt / tau, 1.0)
+        if ctx.time - self.cruise_since < 2.0 * tau or self.drag[0] >= DRAG_FRACTION * self.drag[1]:
+            self.slip_since = None
+        elif self.slip_since is None:
+            self.slip_since = ctx.time
 
     def _eq6(self, ctx: Context, wrench: np.ndarray | None, error: np.ndarray) -> np.ndarray:
         """Task-frame velocity of Eq. 6."""
@@ -91,6 +153,7 @@ class Slide(Controller):
             return np.array([0.0, 0.0, -down if force <= fmin else down])
         if not self.pressing:
             self.pressing = True
+            self.contact_z = float(ctx.robot.tool_pose()[0][2])
             self.note(ctx, f"pressing with {force:.1f} N, sliding towards {self.goal.round(3)}")
         v = self._horizontal(error)
         # in range: "keeping the applied force constant" (Sec. 4.5), a gentle pull to mid-range
