@@ -139,9 +139,11 @@ def _stand_off_waypoint(b: Build) -> list[dict[str, Any]]:
     distance = b.state.params.get("distance")
     if distance is None:
         distance = b.stand_off.get(movement, 0.12)
-    position = geometry.stand_off(obj.position, obj.approach, _palm_clear(b, obj, float(distance)))
+    centre, quat = _grasp_pose(b, obj)
+    position = geometry.stand_off(centre, obj.approach, _palm_clear(b, obj, float(distance)))
     _check_workspace(b, position, b.state.span)
-    return [{"position": position, "orientation": _approach_orientation(b, obj, position)}]
+    _check_reach(b, obj, position, centre, quat)
+    return [{"position": position, "orientation": quat}]
 
 
 def _palm_clear(b: Build, obj: EnvObject, distance: float) -> float:
@@ -157,22 +159,56 @@ def _palm_clear(b: Build, obj: EnvObject, distance: float) -> float:
     return round(max(distance, half - float(depth) + PALM_CLEARANCE), 9)
 
 
-def _approach_orientation(b: Build, obj: EnvObject, position: list[float]) -> list[float]:
-    """The tool orientation for approaching `obj` (geometry.grasp_orientations: the roll about
-    the approach axis), the wrist's half turn chosen at the grasp pose itself so that every
-    stand-off of the object agrees; MPC503 when the arm cannot reach the pose."""
+def _grasp_pose(b: Build, obj: EnvObject) -> tuple[list[float], list[float]]:
+    """Where the tool point grasps `obj` and the tool orientation for approaching it
+    (geometry.grasp_orientations: the roll about the approach axis), the wrist's half turn
+    chosen at the grasp pose itself so that every stand-off of the object agrees. From the side
+    the grasp point is raised above the object's centre where the wrist or the hand would
+    otherwise reach into the surface (`_side_lift`)."""
     axis = b.embodiment.data["hand"].get("closing_axis") or (0.0, 1.0, 0.0)
     extents = geometry.horizontal_extents(obj.shape, obj.data.get("size") or ())
     candidates = geometry.grasp_orientations(obj.approach, obj.orientation[2], extents, axis)
+    centre = geometry.vec(obj.position)
     if not b.kinematic or geometry.from_above(obj.approach):
         # from above the workspace box is the reach (the descriptions' boxes are the tool-down
         # reach), and a quarter-turned roll either way is as comfortable: no model to load
-        return candidates[0]
+        return centre, candidates[0]
     from mpc.lower import reach  # loads the robot model (PyBullet DIRECT), once per description
 
-    grasp_pose = geometry.vec(obj.position)
-    quat = reach.comfortable(b.embodiment, grasp_pose, candidates)
-    for where, pose in (("stand-off", position), ("grasp", grasp_pose)):
+    quat = reach.comfortable(b.embodiment, centre, candidates)
+    centre[2] = round(centre[2] + _side_lift(b, obj, centre, quat), 9)
+    return centre, quat
+
+
+def _side_lift(b: Build, obj: EnvObject, centre: list[float], quat: list[float]) -> float:
+    """How far (m) to raise a side grasp above the object's centre so that the wrist and hand
+    clear the surface by PALM_CLEARANCE at the grasp pose and at the move's free stand-off
+    (reach.clearance: the arm's collision shapes at its IK solution), at most a quarter of the
+    object's height (the pads stay on its upper half). The iiwa's wrist link reached 1.5 cm
+    into the table at a 15 cm bottle's centre and its approach stopped there."""
+    from mpc.lower import reach
+
+    surface = float((b.environment.surface or {}).get("height", 0.0))
+    free = float(((b.embodiment.primitive("move") or {}).get("stand_off") or {}).get("free", 0.12))
+    poses = (centre, geometry.stand_off(centre, obj.approach, _palm_clear(b, obj, free)))
+    gaps = [g for g in (reach.clearance(b.embodiment, p, quat, surface) for p in poses)
+            if g is not None]
+    half = geometry.extent_along(obj.shape, obj.data.get("size") or (), obj.orientation[2],
+                                 (0.0, 0.0, 1.0))
+    if not gaps or half is None:
+        return 0.0
+    return max(0.0, min(PALM_CLEARANCE - min(gaps), 0.5 * half))
+
+
+def _check_reach(b: Build, obj: EnvObject, position: list[float], centre: list[float],
+                 quat: list[float]) -> None:
+    """MPC503 when the arm cannot reach the stand-off or the grasp pose of a side or tilted
+    approach (from above the workspace box is the reach check)."""
+    if not b.kinematic or geometry.from_above(obj.approach):
+        return
+    from mpc.lower import reach
+
+    for where, pose in (("stand-off", position), ("grasp", centre)):
         if not reach.reachable(b.embodiment, pose, quat):
             at = ", ".join(f"{v:g}" for v in pose)
             b.diagnostics.append(Diagnostic(
@@ -182,8 +218,7 @@ def _approach_orientation(b: Build, obj: EnvObject, position: list[float]) -> li
                 f"'{obj.name}'", b.state.span,
                 "move the object nearer the robot, or give it an approach the arm can take "
                 "(e.g. 0 0 -1 from above)"))
-            break
-    return quat
+            return
 
 
 def _place_down_waypoint(b: Build) -> list[dict[str, Any]]:
@@ -334,7 +369,8 @@ def grasp_point(b: Build) -> list[float] | None:
         return None
     move = b.embodiment.primitive("move") or {}
     distance = float((move.get("stand_off") or {}).get("guarded", 0.0))
-    return geometry.stand_off(b.obj.position, b.obj.approach, _palm_clear(b, b.obj, distance))
+    centre, _ = _grasp_pose(b, b.obj)
+    return geometry.stand_off(centre, b.obj.approach, _palm_clear(b, b.obj, distance))
 
 
 def object_width(obj: EnvObject | None) -> float | None:

@@ -24,13 +24,37 @@ class Probe:
         import numpy as np
 
         from mpc.sim.robot.robot import Robot
-        from mpc.sim.world.world import World
+        from mpc.sim.world.world import World, pb
 
         self._np = np
         self.world = World({}, seed=0)
         shipped = embodiment.file == f"embodiments/{embodiment.name}.yaml"
         base = data_dir("embodiments") if shipped else Path(embodiment.file).parent
         self.robot = Robot(self.world, dict(embodiment.data), base_dir=base)
+        c = self.world.client  # a floor whose top is z = 0, for `clearance` only
+        half = [10.0, 10.0, 0.05]
+        self.floor = c.createMultiBody(0.0, c.createCollisionShape(pb.GEOM_BOX, halfExtents=half),
+                                       -1, [0.0, 0.0, -half[2]])
+
+    @lru_cache(maxsize=4096)  # noqa: B019 (the probe lives as long as the process, by design)
+    def clearance(self, position: tuple[float, ...], quat: tuple[float, ...]) -> float | None:
+        """How far (m) the wrist and the hand (the links from the third-last arm joint on) stay
+        above a surface at z = 0 with the tool at the pose (negative: they would reach into
+        it), by their collision shapes; None when the inverse kinematics finds no solution."""
+        robot = self.robot
+        q = robot.ik(position, quat, seed=robot.home)
+        if q is None:
+            return None
+        c, body = robot.client, robot.id
+        links = [int(robot.arm[-3])]
+        for k in range(links[0] + 1, c.getNumJoints(body)):
+            if c.getJointInfo(body, k)[16] in links:
+                links.append(k)
+        robot.reset(q)
+        gaps = [float(cp[8]) for link in links
+                for cp in c.getClosestPoints(body, self.floor, SEARCH, linkIndexA=link)]
+        robot.reset(robot.home)
+        return min(gaps, default=SEARCH)
 
     @lru_cache(maxsize=4096)  # noqa: B019 (the probe lives as long as the process, by design)
     def motion(self, position: tuple[float, ...], quat: tuple[float, ...]) -> float | None:
@@ -42,6 +66,7 @@ class Probe:
         return float(self._np.linalg.norm(q - self.robot.home))
 
 
+SEARCH = 0.1  # m: clearances beyond this are not measured (reported as SEARCH)
 _PROBES: dict[tuple[str, str, str], Probe | None] = {}
 
 
@@ -76,3 +101,15 @@ def reachable(embodiment: Embodiment, position: Sequence[float], quat: Sequence[
     True when the model cannot be loaded (nothing to say)."""
     p = probe(embodiment)
     return p is None or p.motion(tuple(position), tuple(quat)) is not None
+
+
+def clearance(embodiment: Embodiment, position: Sequence[float], quat: Sequence[float],
+              surface: float = 0.0) -> float | None:
+    """How far (m) the wrist and hand stay above a surface at height `surface` with the tool at
+    the pose (Probe.clearance); None when the model cannot be loaded or the pose is out of
+    reach."""
+    p = probe(embodiment)
+    if p is None:
+        return None
+    at = (float(position[0]), float(position[1]), float(position[2]) - surface)
+    return p.clearance(at, tuple(quat))

@@ -184,6 +184,9 @@ USER_CASES: dict[str, Any] = {
     "over_obstacle.yaml": put_at("box", (0.04, 0.6), 0.03, ("fence",)),
     # issue 12 (a): a heavier slide slipped and still reported its target reached
     "slide_heavy.yaml": slid_or_lost("slab", (0.15, 0.0)),
+    # the iiwa's wrist link reached into the table at the bottle's centre height: the side
+    # grasp is raised until the arm clears the surface
+    "side_bottle_from_mx.xml": lifted("bottle"),
 }
 
 
@@ -195,10 +198,11 @@ USER_KNOWN = {
 }
 
 
-def user_bundle(task: str, target: str) -> dict[str, Any] | None:
+def user_bundle(task: str, target: str) -> tuple[dict[str, Any] | None, set[str]]:
     asm, diags = load(USER_TASKS / task)
     assert asm is not None, diags
-    return compile_asm(asm, target)[0]
+    bundle, diags = compile_asm(asm, target)
+    return bundle, {d.code.code for d in diags}
 
 
 @pytest.mark.slow
@@ -207,9 +211,11 @@ def user_bundle(task: str, target: str) -> dict[str, Any] | None:
         reason=USER_KNOWN[(t, r)], strict=True)] if (t, r) in USER_KNOWN else [])
     for t in USER_CASES for r in list_embodiments()])
 def test_user_task_meets_its_goal(task: str, target: str) -> None:
-    bundle = user_bundle(task, target)
+    bundle, codes = user_bundle(task, target)
     if bundle is None:
         pytest.skip(f"{task} does not compile for {target}")
+    if "MPC503" in codes:
+        pytest.skip(f"{target} cannot reach the approach, and the compiler says so (MPC503)")
     trace = run(bundle, seed=0, max_time=60.0)
     if Path(task).stem != "slide_heavy":
         assert trace["outcome"] == "success", (trace["reason"], trace["visited"])
