@@ -32,7 +32,8 @@ def approach_and_grasp() -> list[tuple[str, dict[str, Any]]]:
                        "waypoints": [{"position": [x, y, 0.20], "orientation": DOWN}]}),
         ("transport", {**common, "mode": "guarded", "max_velocity": 0.1, "hold": False,
                        "waypoints": [{"position": [x, y, GRASP_Z], "orientation": None}]}),
-        ("grasp", {**common, "hand_shape": "parallel", "grip_force": 10.0}),
+        # the tool is at its grasp point already: no approach (approach_to is the factory's)
+        ("grasp", {**common, "hand_shape": "parallel", "grip_force": 10.0, "approach_to": None}),
     ]
 
 
@@ -76,8 +77,10 @@ def test_grasp_lift_hold_place_release(rig: Any) -> None:
     assert all(f > 5.0 for f in robot.pad_forces().values())
     assert only_hand_constraints(world, robot)
 
+    release = {"open_time": 0.5,  # and the factory's clearance for a 5 cm box
+               "clear_opening": 0.09, "clear_preshape": "parallel_preshape"}
     statuses = run(world, robot, [("place", {"force_threshold": 2.0, "velocity": 0.04}),
-                                  ("release", {"open_time": 0.5})], log)
+                                  ("release", release)], log)
     assert statuses == [Status.SUCCESS] * 2, log
     assert any("place: support felt" in line for line in log)
     idle(world, 0.3)

@@ -248,7 +248,10 @@ def test_slide_presses_and_drags_the_box_to_the_target() -> None:
                             "waypoints": [{"position": [x, y, top + 0.01], "orientation": DOWN}]}),
              ("slide", {"object": "box", "target": target, "force_min": 6.0, "force_max": 12.0,
                         "object_pose_estimate": {"position": FLAT["position"],
-                                                 "orientation": [0, 0, 0, 1]}})]
+                                                 "orientation": [0, 0, 0, 1]},
+                        # the factory's estimate of the drag (mpc.lower.params._drag_estimate)
+                        "object_weight": FLAT["mass"] * 9.81, "drag_friction": 0.8 * 0.8,
+                        "drop_limit": FLAT["size"][2] / 2})]
     assert run(world, robot, steps, log) == [Status.SUCCESS] * 2, log
     assert any("pressing with" in line for line in log)
     pos, orn = world.object_pose("box")
