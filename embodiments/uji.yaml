@@ -54,7 +54,7 @@ controllers:
     requires: [arm, hand, tactile]
     defaults: {hand_shape: cylindrical, max_approach: 0.10, contact_force: 1.0, grip_force: 10.0,
                velocity: 0.03, force_threshold: 2.0, close_speed: 0.8, settle_time: 0.5,
-               hold_fraction: 0.5, control_rate: 60, preshape_min_s: 0.3, preshape_max_s: 2.5,
+               control_rate: 60, preshape_min_s: 0.3, preshape_max_s: 2.5,
                preshape_still_speed: 0.02, close_min_s: 0.2, close_timeout_s: 8.0,
                pregrasp_size: null}
   transport:      # Sec. 4.2, Eq. 3: move, push and transport

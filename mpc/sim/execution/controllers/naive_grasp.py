@@ -10,11 +10,13 @@ from mpc.sim.execution.controllers.motion import to_tool, tool_twist
 
 @register("naive_grasp")
 class NaiveGrasp(Controller):
-    """The baseline the paper compares with: no corrections. Move forward (tool z) up to
-    `max_approach` or until a contact (wrist force or a pad), close stopping each finger at
-    contact, raise the force to `grip_force`; success if every side of an opposition feels at
-    least `hold_fraction` of it (Hand.holds, the robust grasp's stability rule). The preshape
-    opens to `pregrasp_size` (m between opposing pads) when one is given."""
+    """The baseline the paper compares with: it "does not react to tactile and force data".
+    Move forward (tool z) up to `max_approach` or until a contact (wrist force or a pad), close
+    stopping each finger at contact, raise the force to `grip_force` and end: success once the
+    squeeze settled with any pad touching (the object is in the hand; whether the grip holds
+    is for what follows, a lift, to find out: no stability check, unlike the robust grasp),
+    failure when no pad touches (closed on nothing). The preshape opens to `pregrasp_size` (m
+    between opposing pads) when one is given."""
 
     def start(self, ctx: Context) -> None:
         robot = ctx.robot
@@ -63,16 +65,20 @@ class NaiveGrasp(Controller):
             self.note(ctx, f"approach: {'contact' if touch else 'max_approach'} after "
                            f"{travelled:.3f} m; closing")
             robot.stop()
+            # closing force 2 x the stop force, as the robust grasp's: a pad feels at least
+            # 1 / (1 + mu) ~ 0.5 of its finger's force (friction along the face takes the rest),
+            # so a finger closing with only the stop force may stall short of feeling it
             cf = float(self.p("contact_force"))
-            robot.hand.close(float(self.p("close_speed")), cf, stop_force=cf, shape=self.grasp)
+            robot.hand.close(float(self.p("close_speed")), 2.0 * cf, stop_force=cf,
+                             shape=self.grasp)
             self._next(ctx, "close")
             return Status.RUNNING
         tool_twist(robot, np.array([0.0, 0.0, float(self.p("velocity"))]), self.hold_quat)
         return Status.RUNNING
 
     def _result(self, ctx: Context) -> Status:
-        holds, level, shown = self.grip_holds(ctx)
-        if holds:
-            return self.finish(ctx, Status.SUCCESS, f"grasped, pad forces {shown} N")
-        return self.finish(ctx, Status.FAILURE, f"a side of the grip under {level:.1f} N, "
-                                                f"pad forces {shown} N")
+        hand = ctx.robot.hand
+        shown = np.round(hand.pad_forces(), 2).tolist()
+        if any(hand.finger_contacts(0.5 * float(self.p("contact_force")))):
+            return self.finish(ctx, Status.SUCCESS, f"closed and squeezed, pad forces {shown} N")
+        return self.finish(ctx, Status.FAILURE, f"closed on nothing, pad forces {shown} N")
