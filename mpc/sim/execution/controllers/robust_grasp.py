@@ -42,6 +42,30 @@ def towards_contacts(points: list[np.ndarray | None], touching: list[bool],
     return _within(np.mean(chosen, axis=0), reach) if chosen else np.zeros(2)
 
 
+def _cross2(a: np.ndarray, b: np.ndarray) -> float:
+    return float(a[0] * b[1] - a[1] * b[0])
+
+
+def _segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
+    ab = b - a
+    u = 0.0 if float(ab @ ab) < 1e-12 else float(np.clip((p - a) @ ab / (ab @ ab), 0.0, 1.0))
+    return float(np.linalg.norm(p - (a + u * ab)))
+
+
+def hull_distance(p: np.ndarray, points: list[np.ndarray]) -> float:
+    """Distance (m) from the 2-D point `p` to the convex hull of one to three 2-D points (0
+    inside the triangle); infinity for no point."""
+    if not points:
+        return float("inf")
+    if len(points) == 3:
+        a, b, c = points
+        signs = [_cross2(v - u, p - u) for u, v in ((a, b), (b, c), (c, a))]
+        if all(x >= 0 for x in signs) or all(x <= 0 for x in signs):
+            return 0.0
+    pairs = [(u, v) for i, u in enumerate(points) for v in points[i:]]
+    return min(_segment_distance(p, u, v) for u, v in pairs)
+
+
 @register("robust_grasp")
 class RobustGrasp(Controller):
     """Fig. 4. Phases: preshape (opened to `pregrasp_size`), align (Eq. 1: an off-centre contact,
@@ -118,10 +142,17 @@ class RobustGrasp(Controller):
             self._move(ctx, np.array([0.0, 0.0, float(self.p("vz"))]))
             return Status.RUNNING
         r = self._contact_point(w)
-        self.last_contact = self._to_task(ctx, r)
         torque = float(np.linalg.norm(r)) * fz_t   # |r x F| at the detection force
         if torque > float(self.p("torque_threshold")):
+            if self._on_support(ctx, r):
+                self.note(ctx, f"align: contact at x={r[0]:+.3f}, y={r[1]:+.3f} m among the "
+                               "fingertips below the object estimate's centre: the support; "
+                               f"closing (Eq. 2), {self.corrections} correction(s)")
+                self._start_close(ctx)
+                return Status.RUNNING
+            self.last_contact = self._to_task(ctx, r)
             return self._off_centre(ctx, r, fz, w)
+        self.last_contact = self._to_task(ctx, r)
         self._move(ctx, np.zeros(3))
         self.debounce += self.control_dt
         if self.debounce >= 0.05:
@@ -129,6 +160,25 @@ class RobustGrasp(Controller):
                            f"Ty={w[4]:+.3f} N m), {self.corrections} correction(s)")
             self._start_close(ctx)
         return Status.RUNNING
+
+    def _on_support(self, ctx: Context, r: np.ndarray) -> bool:
+        """Whether the contact located at `r` (tool x, y) is the support the object stands on,
+        not the object: it lies among the fingertips (within the centred tolerance,
+        torque_threshold / fz_threshold, of their convex hull) whose pads' far ends are below
+        the object estimate's centre height. Coming from above, the hand meets an object's
+        upper half first; a fingertip that reached below the object's centre without touching
+        it stands on what the object stands on, and fingertips on a flat support load the
+        wrist at their own (force-weighted) centroid: three on a table read as one contact
+        a third of the way from F1 and F2 to F3, off the axis, yet no correction of Eq. 1
+        moves the hand off it. Then the sliding grasp (Eq. 2) is what handles it (Fig. 6a)."""
+        estimate = self.p("object_pose_estimate") or {}
+        if estimate.get("position") is None:
+            return False
+        height = float(estimate["position"][2])
+        low = [to_tool(ctx.robot, tip)[:2] for tip in ctx.robot.hand.fingertips()
+               if tip is not None and float(tip[2]) < height]
+        tolerance = float(self.p("torque_threshold")) / float(self.p("fz_threshold"))
+        return hull_distance(np.asarray(r, float), low) <= tolerance
 
     def _contact_point(self, w: np.ndarray) -> np.ndarray:
         reach = 0.5 * float(self.p("pregrasp_size") or 0.2)

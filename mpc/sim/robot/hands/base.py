@@ -166,6 +166,33 @@ class Hand(abc.ABC):
         normal = rot[:, k] * (1.0 if rot[:, k] @ (towards - centre) >= 0 else -1.0)
         return centre + normal * 0.5 * float(shape[0][3][k])
 
+    def fingertips(self) -> list[np.ndarray | None]:
+        """Per finger, its point furthest along the approach (tool z): of the collision boxes of
+        the finger's last link (its last joint's child) and of its pad, the corner furthest
+        along z (a face's centre across an axis normal to z); another shape's link origin; None
+        for a finger without joints. The joint encoders and the hand's forward kinematics give
+        it, like `pad_opening`."""
+        z = np.reshape(self.client.getMatrixFromQuaternion(self.robot.tool_pose()[1]), (3, 3))[:, 2]
+        out: list[np.ndarray | None] = []
+        for name, pad in zip(self.finger_names, self.pad_links, strict=True):
+            joints = self.finger_joints[name]
+            links = ([self.robot.joint_index(joints[-1])] if joints else []) + \
+                ([] if pad is None else [pad])
+            points = [self._far_point(link, z) for link in links]
+            out.append(max(points, key=lambda q: float(q @ z)) if points else None)
+        return out
+
+    def _far_point(self, link: int, z: np.ndarray) -> np.ndarray:
+        shape = self.client.getCollisionShapeData(self.body, link)
+        if not shape or shape[0][2] != pb.GEOM_BOX:
+            return self._pad_pose(link)[0]
+        st = self.client.getLinkState(self.body, link, computeForwardKinematics=1)
+        rot = np.reshape(self.client.getMatrixFromQuaternion(st[1]), (3, 3))  # inertial frame
+        centre = np.asarray(st[0]) + rot @ np.asarray(shape[0][5])
+        along = rot.T @ z
+        side = np.where(np.abs(along) > 1e-3, np.sign(along), 0.0)
+        return centre + rot @ (0.5 * np.asarray(shape[0][3], float) * side)
+
     def preshape_targets(self, name: str, opening: float) -> np.ndarray:
         """Targets of the preshape `name` whose opposing pads are `opening` m apart: the point
         of the path open -> preshape -> grasp shape with that opening (clipped to the widths the
