@@ -144,9 +144,11 @@
        drives both. Masses are assumptions (no public per-link figure): proximal 0.08 kg, distal
        0.05 kg, knuckle 0.03 kg; fingers 20-22 mm wide. Tactile pads: 4 mm thick on the distal
        links' inner faces (+x of the distal frame), 22 mm wide (1 mm over the link's sides, as
-       the sensor's cover wraps the fingertip), 12..48 mm beyond the distal joint: the
-       bent fingertip meets a small object with the pad's end, while the link's end, 2 mm
-       further, is what touches a support with the pads vertical. -->
+       the sensor's cover wraps the fingertip), 12..49 mm beyond the distal joint: the link's
+       end, 1 mm further, is what touches a support met end-on, while a contact whose normal is
+       over atan(1 mm / 4 mm) = 14 deg off the finger's axis (a curled fingertip on a small
+       object) meets the pad's end, not the unsensed link (with 2 mm to spare, 27 deg, a curled
+       fingertip met the objects beside the pad). -->
   <joint name="finger_spread_joint" type="revolute">
     <parent link="hand_base"/><child link="finger1_knuckle"/>
     <origin xyz="0 0.025 0.085" rpy="0 0 0"/>
@@ -185,12 +187,12 @@
   </link>
   <joint name="finger1_tip_joint" type="fixed">
     <parent link="finger1_distal"/><child link="finger1_tip"/>
-    <origin xyz="0.011 0 0.03" rpy="0 0 0"/>
+    <origin xyz="0.011 0 0.0305" rpy="0 0 0"/>
   </joint>
   <link name="finger1_tip">
     <inertial><origin xyz="0 0 0"/><mass value="0.005"/><inertia ixx="5.100e-07" ixy="0" ixz="0" iyy="3.817e-07" iyz="0" izz="1.417e-07"/></inertial>
-    <visual><origin xyz="0 0 0"/><geometry><box size="0.004 0.022 0.036"/></geometry><material name="pad"/></visual>
-    <collision><origin xyz="0 0 0"/><geometry><box size="0.004 0.022 0.036"/></geometry></collision>
+    <visual><origin xyz="0 0 0"/><geometry><box size="0.004 0.022 0.037"/></geometry><material name="pad"/></visual>
+    <collision><origin xyz="0 0 0"/><geometry><box size="0.004 0.022 0.037"/></geometry></collision>
   </link>
   <joint name="finger2_spread_joint" type="revolute">
     <parent link="hand_base"/><child link="finger2_knuckle"/>
@@ -231,12 +233,12 @@
   </link>
   <joint name="finger2_tip_joint" type="fixed">
     <parent link="finger2_distal"/><child link="finger2_tip"/>
-    <origin xyz="0.011 0 0.03" rpy="0 0 0"/>
+    <origin xyz="0.011 0 0.0305" rpy="0 0 0"/>
   </joint>
   <link name="finger2_tip">
     <inertial><origin xyz="0 0 0"/><mass value="0.005"/><inertia ixx="5.100e-07" ixy="0" ixz="0" iyy="3.817e-07" iyz="0" izz="1.417e-07"/></inertial>
-    <visual><origin xyz="0 0 0"/><geometry><box size="0.004 0.022 0.036"/></geometry><material name="pad"/></visual>
-    <collision><origin xyz="0 0 0"/><geometry><box size="0.004 0.022 0.036"/></geometry></collision>
+    <visual><origin xyz="0 0 0"/><geometry><box size="0.004 0.022 0.037"/></geometry><material name="pad"/></visual>
+    <collision><origin xyz="0 0 0"/><geometry><box size="0.004 0.022 0.037"/></geometry></collision>
   </link>
   <joint name="finger3_proximal_joint" type="revolute">
     <parent link="hand_base"/><child link="finger3_proximal"/>
@@ -264,12 +266,12 @@
   </link>
   <joint name="finger3_tip_joint" type="fixed">
     <parent link="finger3_distal"/><child link="finger3_tip"/>
-    <origin xyz="0.011 0 0.03" rpy="0 0 0"/>
+    <origin xyz="0.011 0 0.0305" rpy="0 0 0"/>
   </joint>
   <link name="finger3_tip">
     <inertial><origin xyz="0 0 0"/><mass value="0.005"/><inertia ixx="5.100e-07" ixy="0" ixz="0" iyy="3.817e-07" iyz="0" izz="1.417e-07"/></inertial>
-    <visual><origin xyz="0 0 0"/><geometry><box size="0.004 0.022 0.036"/></geometry><material name="pad"/></visual>
-    <collision><origin xyz="0 0 0"/><geometry><box size="0.004 0.022 0.036"/></geometry></collision>
+    <visual><origin xyz="0 0 0"/><geometry><box size="0.004 0.022 0.037"/></geometry><material name="pad"/></visual>
+    <collision><origin xyz="0 0 0"/><geometry><box size="0.004 0.022 0.037"/></geometry></collision>
   </link>
   <!-- tool: grasp centre 0.10 m beyond the palm face (where the fingertips are with the pads
        vertical), z out of the palm -->

@@ -29,3 +29,19 @@ def test_fingertips_on_the_table_are_the_support_not_an_off_centre_object() -> N
     estimate's centre: the support, so the sliding grasp (Eq. 2) closes on the plate."""
     result = trial("plate", "robust", "nominal", 2938572495)
     assert result["success"], result
+
+
+def test_force_adaptation_raises_the_squeeze_when_a_side_feels_too_little() -> None:
+    """The teddy: a side's pads felt under 5 N at grip_force (the finger pressed partly with
+    its link beside the pad) and the grasp was given up as a lost finger; force adaptation now
+    raises the squeeze to the hand's maximum once and checks again."""
+    result = trial("teddy", "robust", "nominal", 1128563229)
+    assert result["success"], result
+
+
+def test_the_pad_reaches_the_fingertip_that_meets_a_small_object() -> None:
+    """The duck: the curled fingertips met it with the distal links' last 2 mm beyond the pads,
+    unsensed ("finger lost (only ['F3'] touch)"); the pads now reach 1 mm short of the end,
+    so a contact whose normal is over atan(1/4) = 14 degrees off the finger's axis is felt."""
+    result = trial("duck", "robust", "nominal", 345225998)
+    assert result["success"], result

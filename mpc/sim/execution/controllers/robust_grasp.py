@@ -277,6 +277,7 @@ class RobustGrasp(Controller):
         if hand.opposed(touching):
             self.note(ctx, f"slide: fingers stopped, contacts {names}; force adaptation")
             hand.set_force(float(self.p("grip_force")))
+            self.raised = False
             self._enter(ctx, "adapt")
             return Status.RUNNING
         return self._finger_lost(ctx, f"only {names} touch", touching)
@@ -316,14 +317,26 @@ class RobustGrasp(Controller):
         return Status.RUNNING
 
     def _adapt(self, ctx: Context) -> Status:
-        """Force adaptation: squeeze with grip_force, then check the grasp: stable only when
-        every side of an opposition feels at least hold_fraction of it (Hand.holds)."""
+        """Force adaptation (Sec. 4.1.3, "the force of the fingers is increased"): squeeze with
+        grip_force for settle_time; stable when every side of an opposition feels at least
+        hold_fraction of grip_force (Hand.holds). A side that feels less while its fingers
+        touch may press partly with an unsensed part (a link's end beside the pad): the
+        squeeze rises once to the hand's max_force, and the grasp is checked again after
+        another settle_time; still under, the finger is lost."""
         self._move(ctx, np.zeros(3))
         if ctx.time - self.phase_start < float(self.p("settle_time")):
             return Status.RUNNING
         holds, level, shown = self.grip_holds(ctx)
         if holds:
             return self.finish(ctx, Status.SUCCESS, f"grasp stable, pad forces {shown} N")
-        touching = ctx.robot.hand.finger_contacts(0.5 * float(self.p("contact_force")))
+        hand = ctx.robot.hand
+        touching = hand.finger_contacts(0.5 * float(self.p("contact_force")))
+        if not self.raised and hand.opposed(touching):
+            self.raised = True
+            self.note(ctx, f"force adaptation: a side of the grip under {level:.1f} N, pads "
+                           f"{shown} N; squeezing with {hand.max_force:.1f} N")
+            hand.set_force(hand.max_force)
+            self.phase_start = ctx.time
+            return Status.RUNNING
         return self._finger_lost(ctx, f"a side of the grip under {level:.1f} N in force "
                                       f"adaptation, pads {shown} N", touching)
