@@ -99,6 +99,11 @@ def test_finger_lost_shift_goes_towards_the_contacts_along_both_axes() -> None:
     assert np.linalg.norm(towards_contacts(points, [False, False, True], 0.02)) == \
         pytest.approx(0.02)                                    # within the fingers' reach
     assert towards_contacts(points, [False] * 3, 0.05) == pytest.approx([0.0, 0.0])
+    # with the closing axis (tool x) the fingers opposite swept to the axis: half along it
+    x = np.array([1.0, 0.0])
+    assert towards_contacts(points, [False, False, True], 0.05, x) == pytest.approx([0.015, 0.0])
+    assert towards_contacts(points, [True, False, False], 0.05, x) == \
+        pytest.approx([-0.015, 0.025])
 
 
 def test_a_grasp_is_stable_only_with_force_on_every_side(monkeypatch: pytest.MonkeyPatch) -> None:

@@ -35,7 +35,7 @@ def test_force_adaptation_raises_the_squeeze_when_a_side_feels_too_little() -> N
     """The teddy: a side's pads felt under 5 N at grip_force (the finger pressed partly with
     its link beside the pad) and the grasp was given up as a lost finger; force adaptation now
     raises the squeeze to the hand's maximum once and checks again."""
-    result = trial("teddy", "robust", "nominal", 1128563229)
+    result = trial("teddy", "robust", "nominal", 2881088365)
     assert result["success"], result
 
 

@@ -34,12 +34,21 @@ def contact_point(w: np.ndarray, lever: float, fz_min: float, reach: float) -> n
     return _within(r, reach)
 
 
-def towards_contacts(points: list[np.ndarray | None], touching: list[bool],
-                     reach: float) -> np.ndarray:
-    """The finger-lost shift (tool x, y): to the mean of the touching pads, along both hand
-    axes, kept within `reach`; zero when no pad touches."""
+def towards_contacts(points: list[np.ndarray | None], touching: list[bool], reach: float,
+                     closing: np.ndarray | None = None) -> np.ndarray:
+    """The finger-lost shift (tool x, y) towards the touching pads, along both hand axes, kept
+    within `reach`; zero when no pad touches. Along the closing axis (`closing`, a tool-frame
+    unit x, y; None: no axis is halved) the fingers opposite closed to the axis without
+    touching, so the object lies between the axis and the touching pads: half their mean
+    offset centres it (the full offset would put the far fingers beyond it). Across the closing
+    axis no finger swept: the whole offset."""
     chosen = [p for p, t in zip(points, touching, strict=True) if t and p is not None]
-    return _within(np.mean(chosen, axis=0), reach) if chosen else np.zeros(2)
+    if not chosen:
+        return np.zeros(2)
+    mean = np.mean(chosen, axis=0)
+    if closing is not None:
+        mean = mean - 0.5 * float(mean @ closing) * closing
+    return _within(mean, reach)
 
 
 def _cross2(a: np.ndarray, b: np.ndarray) -> float:
@@ -263,10 +272,32 @@ class RobustGrasp(Controller):
         else:
             v = 0.0
         self._move(ctx, np.array([0.0, 0.0, v]))
+        self._locate_while_closing(ctx, fz)
         if not self.fingers_stopped(ctx, self.phase_start):
             return Status.RUNNING if not self.close_timed_out(ctx, self.phase_start) else \
                 self.finish(ctx, Status.FAILURE, "slide: the fingers never stopped")
         return self._evaluate_close(ctx)
+
+    def _locate_while_closing(self, ctx: Context, fz: float) -> None:
+        """Remember where the closing fingers met something other than the support, for a
+        hand that closes on nothing: a pad feeling at least half the contact force (the
+        touching level) too lightly to stop its finger (Sec. 4.1.1: "the contact can also be
+        detected using tactile sensors"), or a wrist contact at the detection force that lies
+        off the axis and not among the fingertips on the support."""
+        hand = ctx.robot.hand
+        touching = hand.finger_contacts(0.5 * float(self.p("contact_force")))
+        pads = [ctx.robot.link_pose(link)[0] for link, t in zip(hand.pad_links, touching,
+                                                                 strict=True)
+                if t and link is not None]
+        if pads:
+            self.last_contact = np.mean(pads, axis=0)
+            return
+        if fz > -float(self.p("fz_threshold")):
+            return
+        r = self._contact_point(ctx.robot.wrist_wrench())
+        tolerance = float(self.p("torque_threshold")) / float(self.p("fz_threshold"))
+        if float(np.linalg.norm(r)) > tolerance and not self._on_support(ctx, r):
+            self.last_contact = self._to_task(ctx, r)
 
     def _evaluate_close(self, ctx: Context) -> Status:
         hand = ctx.robot.hand
@@ -303,7 +334,11 @@ class RobustGrasp(Controller):
         points = [None if link is None else to_tool(robot, robot.link_pose(link)[0])[:2]
                   for link in robot.hand.pad_links]
         reach = 0.5 * float(self.p("pregrasp_size") or 0.2)
-        return towards_contacts(points, touching, reach)
+        axis = robot.hand.description.get("closing_axis")
+        closing = None
+        if axis is not None and float(np.linalg.norm(np.asarray(axis, float)[:2])) > 0:
+            closing = np.asarray(axis, float)[:2] / float(np.linalg.norm(np.asarray(axis)[:2]))
+        return towards_contacts(points, touching, reach, closing)
 
     def _finger_lost(self, ctx: Context, why: str, touching: list[bool]) -> Status:
         """Open, back off and shift along both hand axes towards the detected contacts."""
