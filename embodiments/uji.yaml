@@ -39,6 +39,8 @@ controllers:
     #   pad's normal force is at least 1 / (1 + mu) = 0.51 of its finger's command (friction
     #   along the face takes the rest), so a side under half a finger's command is a finger
     #   missing or pressing with an unsensed part (F3 against one lone finger).
+    #   Force adaptation first raises the squeeze once to hand.max_force (20 N, the BH8-282's
+    #   fingertip force) and checks again: a finger may press partly with its link beside the pad.
     # max_corrections 2, max_retries 1: a grasp ends within about 20 s (a campaign trial's
     #   budget): 4 s to preshape and reach the object, 3.5 s a correction (3 cm back, <= w/4
     #   sideways, 3 cm forward at 3 cm/s), 3 s to close and adapt, 5 s a retry (back off the
