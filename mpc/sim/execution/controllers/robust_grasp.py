@@ -34,12 +34,45 @@ def contact_point(w: np.ndarray, lever: float, fz_min: float, reach: float) -> n
     return _within(r, reach)
 
 
-def towards_contacts(points: list[np.ndarray | None], touching: list[bool],
-                     reach: float) -> np.ndarray:
-    """The finger-lost shift (tool x, y): to the mean of the touching pads, along both hand
-    axes, kept within `reach`; zero when no pad touches."""
+def towards_contacts(points: list[np.ndarray | None], touching: list[bool], reach: float,
+                     closing: np.ndarray | None = None) -> np.ndarray:
+    """The finger-lost shift (tool x, y) towards the touching pads, along both hand axes, kept
+    within `reach`; zero when no pad touches. Along the closing axis (`closing`, a tool-frame
+    unit x, y; None: no axis is halved) the fingers opposite closed to the axis without
+    touching, so the object lies between the axis and the touching pads: half their mean
+    offset centres it (the full offset would put the far fingers beyond it). Across the closing
+    axis no finger swept: the whole offset."""
     chosen = [p for p, t in zip(points, touching, strict=True) if t and p is not None]
-    return _within(np.mean(chosen, axis=0), reach) if chosen else np.zeros(2)
+    if not chosen:
+        return np.zeros(2)
+    mean = np.mean(chosen, axis=0)
+    if closing is not None:
+        mean = mean - 0.5 * float(mean @ closing) * closing
+    return _within(mean, reach)
+
+
+def _cross2(a: np.ndarray, b: np.ndarray) -> float:
+    return float(a[0] * b[1] - a[1] * b[0])
+
+
+def _segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
+    ab = b - a
+    u = 0.0 if float(ab @ ab) < 1e-12 else float(np.clip((p - a) @ ab / (ab @ ab), 0.0, 1.0))
+    return float(np.linalg.norm(p - (a + u * ab)))
+
+
+def hull_distance(p: np.ndarray, points: list[np.ndarray]) -> float:
+    """Distance (m) from the 2-D point `p` to the convex hull of one to three 2-D points (0
+    inside the triangle); infinity for no point."""
+    if not points:
+        return float("inf")
+    if len(points) == 3:
+        a, b, c = points
+        signs = [_cross2(v - u, p - u) for u, v in ((a, b), (b, c), (c, a))]
+        if all(x >= 0 for x in signs) or all(x <= 0 for x in signs):
+            return 0.0
+    pairs = [(u, v) for i, u in enumerate(points) for v in points[i:]]
+    return min(_segment_distance(p, u, v) for u, v in pairs)
 
 
 @register("robust_grasp")
@@ -118,10 +151,17 @@ class RobustGrasp(Controller):
             self._move(ctx, np.array([0.0, 0.0, float(self.p("vz"))]))
             return Status.RUNNING
         r = self._contact_point(w)
-        self.last_contact = self._to_task(ctx, r)
         torque = float(np.linalg.norm(r)) * fz_t   # |r x F| at the detection force
         if torque > float(self.p("torque_threshold")):
+            if self._on_support(ctx, r):
+                self.note(ctx, f"align: contact at x={r[0]:+.3f}, y={r[1]:+.3f} m among the "
+                               "fingertips below the object estimate's centre: the support; "
+                               f"closing (Eq. 2), {self.corrections} correction(s)")
+                self._start_close(ctx)
+                return Status.RUNNING
+            self.last_contact = self._to_task(ctx, r)
             return self._off_centre(ctx, r, fz, w)
+        self.last_contact = self._to_task(ctx, r)
         self._move(ctx, np.zeros(3))
         self.debounce += self.control_dt
         if self.debounce >= 0.05:
@@ -129,6 +169,25 @@ class RobustGrasp(Controller):
                            f"Ty={w[4]:+.3f} N m), {self.corrections} correction(s)")
             self._start_close(ctx)
         return Status.RUNNING
+
+    def _on_support(self, ctx: Context, r: np.ndarray) -> bool:
+        """Whether the contact located at `r` (tool x, y) is the support the object stands on,
+        not the object: it lies among the fingertips (within the centred tolerance,
+        torque_threshold / fz_threshold, of their convex hull) whose pads' far ends are below
+        the object estimate's centre height. Coming from above, the hand meets an object's
+        upper half first; a fingertip that reached below the object's centre without touching
+        it stands on what the object stands on, and fingertips on a flat support load the
+        wrist at their own (force-weighted) centroid: three on a table read as one contact
+        a third of the way from F1 and F2 to F3, off the axis, yet no correction of Eq. 1
+        moves the hand off it. Then the sliding grasp (Eq. 2) is what handles it (Fig. 6a)."""
+        estimate = self.p("object_pose_estimate") or {}
+        if estimate.get("position") is None:
+            return False
+        height = float(estimate["position"][2])
+        low = [to_tool(ctx.robot, tip)[:2] for tip in ctx.robot.hand.fingertips()
+               if tip is not None and float(tip[2]) < height]
+        tolerance = float(self.p("torque_threshold")) / float(self.p("fz_threshold"))
+        return hull_distance(np.asarray(r, float), low) <= tolerance
 
     def _contact_point(self, w: np.ndarray) -> np.ndarray:
         reach = 0.5 * float(self.p("pregrasp_size") or 0.2)
@@ -213,10 +272,32 @@ class RobustGrasp(Controller):
         else:
             v = 0.0
         self._move(ctx, np.array([0.0, 0.0, v]))
+        self._locate_while_closing(ctx, fz)
         if not self.fingers_stopped(ctx, self.phase_start):
             return Status.RUNNING if not self.close_timed_out(ctx, self.phase_start) else \
                 self.finish(ctx, Status.FAILURE, "slide: the fingers never stopped")
         return self._evaluate_close(ctx)
+
+    def _locate_while_closing(self, ctx: Context, fz: float) -> None:
+        """Remember where the closing fingers met something other than the support, for a
+        hand that closes on nothing: a pad feeling at least half the contact force (the
+        touching level) too lightly to stop its finger (Sec. 4.1.1: "the contact can also be
+        detected using tactile sensors"), or a wrist contact at the detection force that lies
+        off the axis and not among the fingertips on the support."""
+        hand = ctx.robot.hand
+        touching = hand.finger_contacts(0.5 * float(self.p("contact_force")))
+        pads = [ctx.robot.link_pose(link)[0] for link, t in zip(hand.pad_links, touching,
+                                                                 strict=True)
+                if t and link is not None]
+        if pads:
+            self.last_contact = np.mean(pads, axis=0)
+            return
+        if fz > -float(self.p("fz_threshold")):
+            return
+        r = self._contact_point(ctx.robot.wrist_wrench())
+        tolerance = float(self.p("torque_threshold")) / float(self.p("fz_threshold"))
+        if float(np.linalg.norm(r)) > tolerance and not self._on_support(ctx, r):
+            self.last_contact = self._to_task(ctx, r)
 
     def _evaluate_close(self, ctx: Context) -> Status:
         hand = ctx.robot.hand
@@ -227,6 +308,7 @@ class RobustGrasp(Controller):
         if hand.opposed(touching):
             self.note(ctx, f"slide: fingers stopped, contacts {names}; force adaptation")
             hand.set_force(float(self.p("grip_force")))
+            self.raised = False
             self._enter(ctx, "adapt")
             return Status.RUNNING
         return self._finger_lost(ctx, f"only {names} touch", touching)
@@ -252,7 +334,11 @@ class RobustGrasp(Controller):
         points = [None if link is None else to_tool(robot, robot.link_pose(link)[0])[:2]
                   for link in robot.hand.pad_links]
         reach = 0.5 * float(self.p("pregrasp_size") or 0.2)
-        return towards_contacts(points, touching, reach)
+        axis = robot.hand.description.get("closing_axis")
+        closing = None
+        if axis is not None and float(np.linalg.norm(np.asarray(axis, float)[:2])) > 0:
+            closing = np.asarray(axis, float)[:2] / float(np.linalg.norm(np.asarray(axis)[:2]))
+        return towards_contacts(points, touching, reach, closing)
 
     def _finger_lost(self, ctx: Context, why: str, touching: list[bool]) -> Status:
         """Open, back off and shift along both hand axes towards the detected contacts."""
@@ -266,14 +352,26 @@ class RobustGrasp(Controller):
         return Status.RUNNING
 
     def _adapt(self, ctx: Context) -> Status:
-        """Force adaptation: squeeze with grip_force, then check the grasp: stable only when
-        every side of an opposition feels at least hold_fraction of it (Hand.holds)."""
+        """Force adaptation (Sec. 4.1.3, "the force of the fingers is increased"): squeeze with
+        grip_force for settle_time; stable when every side of an opposition feels at least
+        hold_fraction of grip_force (Hand.holds). A side that feels less while its fingers
+        touch may press partly with an unsensed part (a link's end beside the pad): the
+        squeeze rises once to the hand's max_force, and the grasp is checked again after
+        another settle_time; still under, the finger is lost."""
         self._move(ctx, np.zeros(3))
         if ctx.time - self.phase_start < float(self.p("settle_time")):
             return Status.RUNNING
         holds, level, shown = self.grip_holds(ctx)
         if holds:
             return self.finish(ctx, Status.SUCCESS, f"grasp stable, pad forces {shown} N")
-        touching = ctx.robot.hand.finger_contacts(0.5 * float(self.p("contact_force")))
+        hand = ctx.robot.hand
+        touching = hand.finger_contacts(0.5 * float(self.p("contact_force")))
+        if not self.raised and hand.opposed(touching):
+            self.raised = True
+            self.note(ctx, f"force adaptation: a side of the grip under {level:.1f} N, pads "
+                           f"{shown} N; squeezing with {hand.max_force:.1f} N")
+            hand.set_force(hand.max_force)
+            self.phase_start = ctx.time
+            return Status.RUNNING
         return self._finger_lost(ctx, f"a side of the grip under {level:.1f} N in force "
                                       f"adaptation, pads {shown} N", touching)

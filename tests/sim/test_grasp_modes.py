@@ -1,0 +1,47 @@
+"""Sec. 5.1 campaign trials, one per failure mode fixed in the grasp controllers: each seeded
+trial failed before its fix and lifts its object now (a few seconds each)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from mpc.experiment.grasp import grasp_trial
+
+
+def trial(obj: str, controller: str, reading: str, seed: int) -> dict[str, Any]:
+    return grasp_trial({"experiment": "grasp", "object": obj, "controller": controller,
+                        "reading": reading, "estimate": "bbox", "seed": seed, "index": 0,
+                        "condition": f"{controller}-{reading}"})
+
+
+def test_the_naive_grasp_leaves_the_judgement_to_the_lift() -> None:
+    """It failed on its own stability check ("a side of the grip under 5.0 N, pad forces
+    [0.0, 4.37, 5.91] N") before the lift; it closed with only the stop force, so F1 stalled
+    short of feeling it. Now it squeezes and the lift holds the box."""
+    result = trial("box", "naive", "nominal", 2310941373)
+    assert result["grasp"] == "success" and result["success"], result
+
+
+def test_fingertips_on_the_table_are_the_support_not_an_off_centre_object() -> None:
+    """The plate (1.5 cm): the fingertips reach the table before the palm meets its top; the
+    three of them read as one contact 2.7 cm off the axis, which Eq. 1 "corrected" twice, off
+    the plate, until the fingers closed on nothing. They lie among the fingertips below the
+    estimate's centre: the support, so the sliding grasp (Eq. 2) closes on the plate."""
+    result = trial("plate", "robust", "nominal", 2938572495)
+    assert result["success"], result
+
+
+def test_force_adaptation_raises_the_squeeze_when_a_side_feels_too_little() -> None:
+    """The teddy: a side's pads felt under 5 N at grip_force (the finger pressed partly with
+    its link beside the pad) and the grasp was given up as a lost finger; force adaptation now
+    raises the squeeze to the hand's maximum once and checks again."""
+    result = trial("teddy", "robust", "nominal", 2881088365)
+    assert result["success"], result
+
+
+def test_the_pad_reaches_the_fingertip_that_meets_a_small_object() -> None:
+    """The duck: the curled fingertips met it with the distal links' last 2 mm beyond the pads,
+    unsensed ("finger lost (only ['F3'] touch)"); the pads now reach 1 mm short of the end,
+    so a contact whose normal is over atan(1/4) = 14 degrees off the finger's axis is felt."""
+    result = trial("duck", "robust", "nominal", 345225998)
+    assert result["success"], result
