@@ -4,9 +4,11 @@ linkage loops, the lever force model, an actuated subset, and the tool frame as 
 from __future__ import annotations
 
 from collections.abc import Iterator
+from pathlib import Path
 from typing import Any
 
 import numpy as np
+import pybullet_data
 import pytest
 
 from mpc.lower.embodiment import description
@@ -117,3 +119,32 @@ def test_the_tool_frame_is_a_link_plus_an_offset(iiwa: Robot) -> None:
     fk, jac = iiwa.chain.jacobian(iiwa.joint_positions())
     assert fk[:3, 3] == pytest.approx(pos, abs=1e-5)      # the IK chain ends at the tool point
     assert iiwa.jacobian() == pytest.approx(jac, abs=1e-4)  # and so does pybullet's Jacobian
+
+
+def test_a_linkage_reaches_the_grip_force(tmp_path: Path) -> None:
+    """The xArm6's gripper (one drive, five <mimic> joints) as `mpc embodiment init` writes
+    it: each side's first joint drives with the lever through the linkage, the mimic joints
+    are passive, and the pads squeeze a fixed box with the commanded force (within 10 %)."""
+    from mpc.lower.embodiment_init import init_description
+
+    urdf = Path(pybullet_data.getDataPath()) / "xarm" / "xarm6_with_gripper.urdf"
+    text, data = init_description(urdf, "myxarm", tmp_path / "myxarm.yaml")
+    assert data["hand"]["actuated"] == ["drive_joint", "right_outer_knuckle_joint"]
+    (tmp_path / "myxarm.yaml").write_text(text, encoding="utf-8")
+    world = World({"surface": {"position": [0.3, 0.5], "size": [1.0, 1.0], "height": 0.0},
+                   "objects": []}, seed=0)
+    try:
+        robot = Robot(world, description(str(tmp_path / "myxarm.yaml")))
+        robot.reset(robot.ik([0.2, 0.575, 0.3], [1.0, 0.0, 0.0, 0.0]))
+        robot.hold_position()
+        world.add_body({"shape": "box", "size": [0.025, 0.02, 0.03],
+                        "position": [0.2, 0.575, 0.3]}, static=True)
+        hand = robot.hand
+        assert isinstance(hand, ParallelHand) and len(hand.passive_cols) == 4
+        hand.close(0.05, 20.0)
+        steps(robot, 1.5)
+        forces = hand.pad_forces()
+        assert np.all(forces > 5.0)                         # both pads touch
+        assert float(np.sum(forces)) == pytest.approx(40.0, rel=0.10)
+    finally:
+        world.close()

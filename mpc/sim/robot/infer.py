@@ -11,6 +11,7 @@ from typing import Any
 
 import numpy as np
 
+from mpc.sim.robot.hands.parallel import path_lever
 from mpc.sim.robot.probe import TOP_DOWN, Joint, Probe, Reach
 from mpc.sim.world.world import pb
 
@@ -175,13 +176,14 @@ def closing(probe: Probe, joint: str, rest: dict[str, float],
 def infer_hand(probe: Probe, names: list[str], flange: int) -> Hand:
     pads = choose_pads(probe, names, flange)
     mimic = [m["joint"] for m in probe.mimics if m["joint"] in names and m["follows"] in names]
-    first = {_branch(probe, probe.by_name[n].index, flange) for n in names}
+    fingers = _fingers(probe, names, pads, flange)
+    roots = {f["joints"][0] for f in fingers.values() if f["joints"]}
     free = [n for n in names if n not in mimic]
-    actuated = [n for n in free if n in first] or free
+    actuated = [n for n in names if n in roots] or free  # each finger's first joint drives
     held = [n for n in free if n not in actuated]
     rest = _rest(probe, names)
     opened, closed = dict(rest), dict(rest)
-    for joint in actuated:
+    for joint in (n for n in actuated if n not in mimic):
         q_open, q_closed, g_open, g_closed = closing(probe, joint, rest, pads)
         if g_open - g_closed < MIN_TRAVEL:
             raise InferError("still", f"the hand joint '{joint}' does not move the fingertips "
@@ -192,12 +194,10 @@ def infer_hand(probe: Probe, names: list[str], flange: int) -> Hand:
         if m["joint"] in names and m["follows"] in names:
             for shape in (opened, closed):
                 shape[m["joint"]] = m["ratio"] * shape[m["follows"]] + m["offset"]
-    driven = [n for n in names if n not in held]  # mimic followers push too (geared)
-    hand = Hand(list(names), driven, [probe.joints[k].child for k in pads], {},
+    hand = Hand(list(names), actuated, [probe.joints[k].child for k in pads], fingers,
                 [round(opened[n], 4) for n in names], [round(closed[n], 4) for n in names],
                 mimic=mimic, held=held)
-    hand.couplings = _couplings(actuated, opened, closed)
-    hand.fingers = _fingers(probe, names, pads, flange)
+    hand.couplings = _couplings([n for n in actuated if n not in mimic], opened, closed)
     probe.set(opened)
     gap_open = pad_gap(probe, pads)
     probe.set(closed)
@@ -266,19 +266,25 @@ def _snap_angle(degrees: float) -> float:
     return (nearest if abs(degrees - nearest) < 0.5 else round(degrees, 3)) + 0.0
 
 
-def _grasp_pose(probe: Probe, hand: Hand) -> None:
+def _grasp_pose(probe: Probe, hand: Hand) -> float:
     """Put the hand where its fingertips are GRASP_WIDTH farther apart than closed (on the way
     from open to closed): where they hold the default box."""
-    names, pads = hand.joints, [probe.links[p] for p in hand.pads]
-    best: tuple[float, dict[str, float]] | None = None
+    pads = [probe.links[p] for p in hand.pads]
+    best: tuple[float, float] | None = None
     for t in np.linspace(0.0, 1.0, 21):
-        q = {n: o + t * (c - o) for n, o, c in zip(names, hand.open, hand.closed, strict=True)}
-        probe.set(q)
+        _on_path(probe, hand, float(t))
         miss = abs(pad_gap(probe, pads) - hand.gap[1] - GRASP_WIDTH)
         if best is None or miss < best[0]:
-            best = (miss, q)
+            best = (miss, float(t))
     assert best is not None
-    probe.set(best[1])
+    _on_path(probe, hand, best[1])
+    return best[1]
+
+
+def _on_path(probe: Probe, hand: Hand, t: float) -> None:
+    """The hand at t on its open (0) -> closed (1) path."""
+    probe.set({n: o + t * (c - o) for n, o, c in zip(hand.joints, hand.open, hand.closed,
+                                                        strict=True)})
 
 
 def tool_frame(probe: Probe, hand: Hand, flange: int) -> tuple[dict[str, Any], dict[str, float]]:
@@ -287,7 +293,7 @@ def tool_frame(probe: Probe, hand: Hand, flange: int) -> tuple[dict[str, Any], d
     way to the fingertips), y along the line between them (square to z), the origin between
     them, TIP_MARGIN back from their ends; a revolute drive's lever (not in a linkage of mimic
     joints) from its axis to where its fingertip touches at that depth."""
-    _grasp_pose(probe, hand)
+    t = _grasp_pose(probe, hand)
     pads = [probe.links[p] for p in hand.pads]
     pos, rot = probe.frame(flange)
     centres = [probe.centre(k) for k in pads]
@@ -309,22 +315,36 @@ def tool_frame(probe: Probe, hand: Hand, flange: int) -> tuple[dict[str, Any], d
              for p, c in zip(hand.pads, centres, strict=True)}
     return ({"link": probe.joints[flange].child,
              "xyz": [round(float(v), 4) + 0.0 for v in local], "rpy": rpy_degrees(frame)},
-            _levers(probe, hand, touch))
+            _levers(probe, hand, touch, t))
 
 
-def _levers(probe: Probe, hand: Hand, touch: dict[str, np.ndarray]) -> dict[str, float]:
+def _levers(probe: Probe, hand: Hand, touch: dict[str, np.ndarray], t: float) -> dict[str, float]:
+    """Each revolute drive's lever through the linkage (hands.parallel.path_lever) at the
+    grasp pose t, to the points where the fingertips touch the default box."""
+    local = {}
+    for pad, point in touch.items():
+        pos, rot = probe.frame(probe.links[pad])
+        local[pad] = rot.T @ (point - pos)
+
+    def world(pad: str) -> np.ndarray:
+        pos, rot = probe.frame(probe.links[pad])
+        return pos + rot @ local[pad]
+
     out = {}
     for finger in hand.fingers.values():
+        other = next(p for p in hand.pads if p != finger["pad"])
         for name in finger["joints"]:
-            joint = probe.by_name[name]
-            linkage = any(n in hand.mimic for n in finger["joints"])
-            if name not in hand.actuated or name in hand.mimic or linkage \
-                    or joint.type != pb.JOINT_REVOLUTE:
-                continue  # a linkage's drive is no lever: mpc measures it
-            origin, rot = probe.frame(joint.index)
-            axis = rot @ np.asarray(probe.client.getJointInfo(probe.body, joint.index)[13], float)
-            arm = np.cross(touch[finger["pad"]] - origin, axis / np.linalg.norm(axis))
-            out[name] = round(float(np.linalg.norm(arm)), 4)
+            k = hand.joints.index(name)
+            if name not in hand.actuated or probe.by_name[name].type != pb.JOINT_REVOLUTE:
+                continue
+
+            def points(s: float, mine: str = finger["pad"],
+                       far: str = other) -> tuple[np.ndarray, np.ndarray]:
+                _on_path(probe, hand, s)
+                return world(mine), world(far)
+
+            out[name] = round(path_lever(points, t, hand.closed[k] - hand.open[k]), 4)
+    _on_path(probe, hand, t)
     return out
 
 

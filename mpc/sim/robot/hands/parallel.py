@@ -3,7 +3,7 @@ Panda's two jaws, the WSG-50's four-joint linkage): any number of joints, descri
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from typing import Any
 
 import numpy as np
@@ -13,6 +13,25 @@ from mpc.sim.robot.interface import RobotModel
 from mpc.sim.world.world import pb
 
 DEFAULT_LEVER = 0.05      # m, a revolute joint's lever when its finger has no pad to measure to
+LEVER_STEP = 0.02         # of the open -> closed path: the finite difference the lever is taken over
+
+PadPoints = Callable[[float], tuple[np.ndarray, np.ndarray]]
+
+
+def path_lever(points: PadPoints, s: float, travel: float, step: float = LEVER_STEP) -> float:
+    """The lever (m) of a joint through the hand's linkage: how fast its finger's pad closes on
+    the opposing pad per unit of the joint's speed, with the whole hand moving along its
+    open -> closed path (couplings and mimics keep it on that path; `travel` = the joint's
+    closed - open). `points(s)` is (this pad's point, the opposing pad's point) at s on the
+    path (0 open, 1 closed). By virtual work a torque of F x lever at the joint then pushes the
+    pad with F: for a finger on one revolute joint it is the distance from the axis to the
+    pad (square to the closing line), for a parallelogram linkage the crank's length."""
+    lo, hi = max(0.0, s - step), min(1.0, s + step)
+    (p0, o0), (p1, o1) = points(lo), points(hi)
+    towards = (o0 + o1) - (p0 + p1)
+    towards /= max(float(np.linalg.norm(towards)), 1e-9)
+    closing = float(np.dot(p1 - p0, towards)) / (hi - lo)
+    return max(abs(closing / travel), 1e-3)
 
 
 class ParallelHand(Hand):
@@ -24,9 +43,10 @@ class ParallelHand(Hand):
     - `couplings` and the URDF's `<mimic>` joints are gear constraints between the two links
       (a two-joint hand that declares none has its jaws geared together, q2 = q1);
     - `loops` close linkages with point constraints between two links;
-    - joints neither actuated nor coupled hold their grasp shape's target;
-    - the force model: a revolute joint pushes with torque = pad force x lever (m, measured
-      from the joint axis to its finger's pad, or `levers`), a prismatic joint with the force.
+    - joints neither actuated nor coupled hold their grasp shape's target; coupled joints that
+      are not actuated are passive (no motor: the gear constraints carry the drives' torque);
+    - the force model: a revolute joint pushes with torque = pad force x lever (m: `levers`,
+      else measured through the linkage, `path_lever`), a prismatic joint with the force.
     """
 
     kind = "parallel"
@@ -47,6 +67,8 @@ class ParallelHand(Hand):
         followers = {c["joint"] for c in self._couplings(description)}
         self.held_cols = [k for k, n in enumerate(self.names)
                           if n not in actuated and n not in followers]
+        self.passive_cols = [k for k, n in enumerate(self.names)
+                             if n in followers and n not in actuated]
         self.loops = [self._loop(loop) for loop in description.get("loops") or []]
         self.levers = self._levers(description.get("levers") or {})
         self._set_pad_friction(description.get("pad_friction"))
@@ -121,32 +143,53 @@ class ParallelHand(Hand):
         return list(pb.multiplyTransforms(inv_p, inv_q, [float(v) for v in point],
                                           [0, 0, 0, 1])[0])
 
+    def _free(self, cols: list[int]) -> None:
+        """Passive joints: pybullet's default velocity motor (target 0) switched off, so the
+        coupled joints move only as the gear constraints and contacts make them."""
+        for k in cols:
+            self.client.setJointMotorControl2(self.body, int(self.joints[k]), pb.VELOCITY_CONTROL,
+                                              targetVelocity=0.0, force=0.0)
+
     def _levers(self, declared: Mapping[str, float]) -> np.ndarray:
-        """m per actuated joint: 1 for a prismatic joint (its force is the pad force); for a
-        revolute one the declared lever, else the distance from its axis to its finger's pad."""
+        """m per actuated joint: the declared lever; else 1 for a prismatic joint (its force is
+        the pad force) and, for a revolute one, the lever through the linkage (`path_lever`)
+        halfway along the open -> closed path."""
         out = []
         for k in self.actuated_cols:
             name, joint = self.names[k], int(self.joints[k])
-            if self.client.getJointInfo(self.body, joint)[2] != pb.JOINT_REVOLUTE:
-                out.append(1.0)
-            elif name in declared:
+            if name in declared:
                 out.append(float(declared[name]))
+            elif self.client.getJointInfo(self.body, joint)[2] != pb.JOINT_REVOLUTE:
+                out.append(1.0)
             else:
-                out.append(self._measured_lever(name, joint))
+                out.append(self._measured_lever(k))
         return np.array(out)
 
-    def _measured_lever(self, name: str, joint: int) -> float:
-        pads = [self.pad_links[i] for i, f in enumerate(self.finger_names)
-                if name in self.finger_joints[f] and self.pad_links[i] is not None]
-        if not pads:
+    def _measured_lever(self, col: int) -> float:
+        name = self.names[col]
+        mine = [f for f in self.finger_names if name in self.finger_joints[f]]
+        pads = dict(zip(self.finger_names, self.pad_links, strict=True))
+        pad = next((pads[f] for f in mine if pads[f] is not None), None)
+        other = next((p for f, p in pads.items() if f not in mine and p is not None), None)
+        travel = float(self.shapes["closed"][col] - self.shapes["open"][col])
+        if pad is None or other is None:
             return DEFAULT_LEVER
-        st = self.client.getLinkState(self.body, joint, computeForwardKinematics=1)
-        origin, rot = np.array(st[4]), np.array(pb.getMatrixFromQuaternion(st[5])).reshape(3, 3)
-        axis = rot @ np.asarray(self.client.getJointInfo(self.body, joint)[13], float)
-        pad = np.array(self.client.getLinkState(self.body, int(pads[0]),
-                                                computeForwardKinematics=1)[0])
-        arm = pad - origin
-        return max(float(np.linalg.norm(arm - (arm @ axis) * axis)), 1e-3)
+        q0 = self.finger_positions().copy()
+
+        def points(s: float) -> tuple[np.ndarray, np.ndarray]:
+            q = self.shapes["open"] + s * (self.shapes["closed"] - self.shapes["open"])
+            for j, x in zip(self.joints, q, strict=True):
+                self.client.resetJointState(self.body, int(j), float(x))
+            a, b = (np.array(self.client.getLinkState(self.body, int(link),
+                                                      computeForwardKinematics=1)[0])
+                    for link in (pad, other))
+            return a, b
+
+        lever = path_lever(points, 0.5, travel)
+        for j, x in zip(self.joints, q0, strict=True):
+            self.client.resetJointState(self.body, int(j), float(x))
+        self.robot.invalidate()
+        return lever
 
     def _set_pad_friction(self, pad_friction: float | None) -> None:
         if pad_friction is None:
@@ -156,6 +199,13 @@ class ParallelHand(Hand):
                 self.client.changeDynamics(self.body, link, lateralFriction=float(pad_friction))
 
     # -- commands --------------------------------------------------------------------------
+    def _command_targets(self, concrete: str, target: np.ndarray, speed: float | None = None,
+                         max_force: float | None = None) -> None:
+        """A shape in position control for the actuated and held joints; the passive ones
+        follow through their couplings."""
+        super()._command_targets(concrete, target, speed, max_force)
+        self._free(self.passive_cols)
+
     def close(self, speed: float, max_force: float, stop_force: float | None = None,
               shape: str | None = None) -> None:
         """Close the actuated joints at `speed` (m/s at the pads); once blocked each pushes its
