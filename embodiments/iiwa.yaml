@@ -6,7 +6,7 @@ name: iiwa
 summary: KUKA LBR iiwa 7-DOF arm, WSG-50 four-joint linkage gripper, wrist force-torque
 model: {urdf: models/iiwa_wsg50.urdf}
 task_frame: {base_position: [0.2, 0.0, 0.0], base_orientation: [0, 0, 90]}
-workspace: {min: [-0.5, 0.2, 0.0], max: [0.9, 0.9, 0.8]}
+workspace: {min: [-0.1, 0.42, 0.0], max: [0.5, 0.72, 0.3]}   # m, task frame: where the tool reaches pointing down (`mpc embodiment check` solves IK at its centre and corners)
 arm:
   joints: [lbr_iiwa_joint_1, lbr_iiwa_joint_2, lbr_iiwa_joint_3, lbr_iiwa_joint_4, lbr_iiwa_joint_5,
            lbr_iiwa_joint_6, lbr_iiwa_joint_7]

@@ -4,7 +4,7 @@ name: melfa
 summary: Mitsubishi RV-3SB 6-DOF arm, WRT-102 / PG-70 parallel gripper with tactile jaws, no wrist F/T
 model: {urdf: models/melfa.urdf}
 task_frame: {base_position: [0.2, 0.15, 0.0], base_orientation: [0, 0, 90]}
-workspace: {min: [-0.3, 0.25, 0.0], max: [0.7, 0.85, 0.6]}
+workspace: {min: [0.0, 0.45, 0.0], max: [0.4, 0.66, 0.35]}   # m, task frame: where the tool reaches pointing down (`mpc embodiment check` solves IK at its centre and corners)
 arm:
   joints: [joint1, joint2, joint3, joint4, joint5, joint6]
   flange: flange

@@ -4,7 +4,7 @@ name: panda
 summary: Franka Panda 7-DOF arm, parallel gripper, wrist force-torque at the flange
 model: {urdf: models/panda.urdf}
 task_frame: {base_position: [0.2, 0.0, 0.0], base_orientation: [0, 0, 90]}
-workspace: {min: [-0.5, 0.2, 0.0], max: [0.9, 0.9, 0.8]}
+workspace: {min: [-0.1, 0.42, 0.0], max: [0.5, 0.72, 0.3]}   # m, task frame: where the tool reaches pointing down (`mpc embodiment check` solves IK at its centre and corners)
 arm:
   joints: [panda_joint1, panda_joint2, panda_joint3, panda_joint4, panda_joint5, panda_joint6, panda_joint7]
   flange: panda_link8

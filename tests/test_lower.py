@@ -307,7 +307,7 @@ def test_waypoint_outside_workspace() -> None:
     bun, diags = compile_asm(asm, "melfa")
     assert bun is None
     assert codes(diags) == ["MPC303"]
-    assert "waypoint 2" in diags[0].message and "x 2 > 0.7" in diags[0].message
+    assert "waypoint 2" in diags[0].message and "x 2 > 0.4" in diags[0].message
 
 
 def _edited(tmp_path: Path, name: str, edit: Any) -> str:

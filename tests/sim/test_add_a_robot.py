@@ -13,6 +13,7 @@ import pybullet_data
 import pytest
 
 from mpc.cli import main
+from mpc.lower.embodiment import list_embodiments
 from mpc.resources import data_dir
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -73,3 +74,15 @@ def test_a_folder_of_robots(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
     assert _mpc("compile", TASK, "--target", "mypanda", "-o", "lift.json") == 0
     assert _mpc("explain", "--target", "mypanda") == 0
     assert re.search(r"mypanda", capsys.readouterr().out)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", list_embodiments())
+def test_every_shipped_robot_checks_clean(name: str) -> None:
+    """`mpc embodiment check` finds no error in a shipped description: its workspace is where
+    the tool reaches pointing down (side-approach findings are warnings)."""
+    from mpc.diagnostics import Severity
+    from mpc.lower.embodiment_probe import check
+
+    found = check(str(data_dir("embodiments") / f"{name}.yaml"))
+    assert [d.message for d in found if d.level is Severity.ERROR] == []

@@ -373,26 +373,38 @@ def top_down_reach(reach: Reach, base: np.ndarray, height: float = 0.15) -> floa
     return best
 
 
+GROW_STEP = 0.05          # m: the workspace box grows by this much per face and try
+SEED_BOX = ((0.05, 0.05), (0.0, 0.2))  # m: half widths in x, y around TASK_CENTRE; z from, to
+
+
 def workspace_box(reach: Reach, radius: float) -> tuple[list[float], list[float]]:
-    """The largest box (by bisection on its scale) around the task region, from the table to
-    0.4 m above it, whose centre and corners IK reaches with a top-down tool."""
-    centre = np.array([TASK_CENTRE[0], TASK_CENTRE[1], 0.2])
-    full = np.array([0.5 * radius, 0.35 * radius, 0.0])
-    z = np.array([0.0, 0.0, 0.2])
-    lo_s, hi_s = 0.0, 1.0
-    for _ in range(5):
-        s = 0.5 * (lo_s + hi_s)
-        if not reach.missed(centre - s * full - z, centre + s * full + z, first=True,
-                            names=("top-down",)):
-            lo_s = s
-        else:
-            hi_s = s
-    if lo_s == 0.0:
+    """The box IK reaches with a top-down tool at its centre and corners, centred on the task
+    region: from a small box there (on the table, 0.2 m high), in turn its width, its depth
+    (both faces at once, so it stays centred) and its top grow by GROW_STEP while every corner
+    stays reached, until none can; at most as wide and deep as the arm's top-down reach
+    `radius` (m)."""
+    (hx, hy), (z0, z1) = SEED_BOX
+    box = [TASK_CENTRE[0] - hx, TASK_CENTRE[1] - hy, z0, TASK_CENTRE[0] + hx,
+           TASK_CENTRE[1] + hy, z1]
+    if reach.missed(box[:3], box[3:], first=True, names=("top-down",)):
         raise InferError("workspace", "no box around the task region is reachable with a "
                          "top-down tool",
                          "check the arm joints' limits, or write task_frame and workspace by hand")
-    return ([round(float(v), 3) + 0.0 for v in centre - lo_s * full - z],
-            [round(float(v), 3) + 0.0 for v in centre + lo_s * full + z])
+    moves = ({0: -1, 3: 1}, {5: 1}, {1: -1, 4: 1})  # face index (min xyz, max xyz) -> direction
+    growing = list(moves)
+    while growing:
+        for move in list(growing):
+            trial = list(box)
+            for k, sign in move.items():
+                trial[k] += sign * GROW_STEP
+            if trial[3] - trial[0] > radius or trial[4] - trial[1] > radius \
+                    or trial[1] < reach.base[1] or \
+                    reach.missed(trial[:3], trial[3:], first=True, names=("top-down",)):
+                growing.remove(move)
+            else:
+                box = trial
+    return ([round(float(v), 3) + 0.0 for v in box[:3]],
+            [round(float(v), 3) + 0.0 for v in box[3:]])
 
 
 def place_base(probe: Probe, arm: list[str], tool: dict[str, Any]) -> tuple[np.ndarray, float]:
