@@ -296,7 +296,9 @@ def targets(task: str | None, rep: Reporter) -> None:
     if task is None:
         if rep.fmt == "sarif":
             raise click.UsageError("--format sarif needs --task")
-        rows = lower.targets()
+        rows, skipped = lower.targets()
+        rep.err = True  # warnings on stderr: stdout carries the table (or the JSON rows)
+        rep.report(skipped)
         rep.result(rows, report.targets_text(rows))
         return
     asm = _front_end(task, rep, only_if_invalid=rep.fmt != "sarif")

@@ -130,7 +130,8 @@ def test_explain_unknown_target_raises() -> None:
 
 
 def test_targets_table() -> None:
-    rows = targets()
+    rows, skipped = targets()
+    assert skipped == [] and all(r["loads"] for r in rows)
     assert [r["name"] for r in rows] == list_embodiments()
     by_name = {r["name"]: r for r in rows}
     assert "slide" not in by_name["melfa"]["maps"] and "slide" in by_name["uji"]["maps"]

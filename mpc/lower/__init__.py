@@ -105,15 +105,24 @@ def _event_row(event: str, entry: Any) -> dict[str, Any]:
     }
 
 
-def targets() -> list[dict[str, Any]]:
-    """The shipped embodiments: name, summary and the primitives each maps."""
-    rows = []
+def targets() -> tuple[list[dict[str, Any]], list[Diagnostic]]:
+    """The embodiments (shipped and the user's): name, summary, the primitives each maps and
+    whether its description loads; and, as warnings at their file:line:col, the problems of
+    those that do not (a row with `loads` false and those warnings in `diagnostics`)."""
+    rows, skipped = [], []
     for name in list_embodiments():
-        embodiment, _ = load_embodiment(name)
+        embodiment, diags = load_embodiment(name)
         if embodiment is not None:
             rows.append({"name": name, "summary": embodiment.data.get("summary", ""),
-                         "maps": embodiment.mapped_primitives})
-    return rows
+                         "maps": embodiment.mapped_primitives, "loads": True, "diagnostics": []})
+            continue
+        warnings = finalize([Diagnostic(
+            d.code, f"{d.message} (embodiment '{name}' is left out: its description does not "
+            "load)", d.span, d.hint, d.notes, severity=Severity.WARNING) for d in diags])
+        rows.append({"name": name, "summary": "", "maps": [], "loads": False,
+                     "diagnostics": [d.to_data() for d in warnings]})
+        skipped.extend(warnings)
+    return rows, skipped
 
 
 def portability(asm: Asm, targets: list[str] | None = None) -> list[dict[str, Any]]:

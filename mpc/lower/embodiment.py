@@ -21,6 +21,7 @@ from mpc.diagnostics import (
     Code,
     Diagnostic,
     DiagnosticError,
+    Severity,
     Span,
     did_you_mean,
 )
@@ -185,12 +186,12 @@ def parse_embodiment(raw: bytes, file: str,
     except DiagnosticError as err:
         return None, list(err.diagnostics)
     data = loaded.data
-    diags = [_at(loaded.spans, path, code, msg, hint) for path, code, msg, hint in _problems(data)]
+    diags = [finding_at(loaded.spans, path, code, msg, hint) for path, code, msg, hint in _problems(data)]
     if not diags:
-        diags = [_at(loaded.spans, path, code, msg, hint)
+        diags = [finding_at(loaded.spans, path, code, msg, hint)
                  for code, path, msg, hint in embodiment_check.problems(data, file, source)]
     if not diags and source is not None:
-        diags = [_at(loaded.spans, path, code, msg, hint)
+        diags = [finding_at(loaded.spans, path, code, msg, hint)
                  for path, code, msg, hint in model_check.problems(data, source.parent)]
     if diags:
         return None, diags
@@ -303,8 +304,12 @@ def _finger_references(hand: Mapping[str, Any],
                         f"opposition names the finger '{name}', which is not in hand.fingers")
 
 
-def _at(spans: SpanTable, path: tuple[Any, ...], code: Code, message: str,
-        hint: str | None) -> Diagnostic:
+def finding_at(spans: SpanTable, path: tuple[Any, ...], code: Code, message: str,
+               hint: str | None) -> Diagnostic:
+    """A finding about the description's key `path` as a diagnostic at that key's file:line:col;
+    an error says the description is invalid there, a warning or note only names the key."""
     where = "/".join(str(p) for p in path) or "the document"
-    return Diagnostic(code, f"invalid embodiment description at {where}: {message}", spans.at(path),
+    lead = "invalid embodiment description at" if code.severity is Severity.ERROR \
+        else "embodiment description at"
+    return Diagnostic(code, f"{lead} {where}: {message}", spans.at(path),
                       hint or "see schemas/embodiment.schema.json and docs/DESIGN.md")

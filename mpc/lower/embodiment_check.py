@@ -12,6 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from mpc.diagnostics import (
+    BAD_EMBODIMENT,
     EMB_LENGTH,
     EMB_MODEL_PATH,
     EMB_SHIPPED_NAME,
@@ -27,10 +28,26 @@ Finding = tuple[Code, tuple[Any, ...], str, str]
 def problems(data: Mapping[str, Any], file: str, source: Path | None) -> Iterator[Finding]:
     """Every finding of a schema-valid description shown as `file`, read from the path `source`
     (None for bytes from elsewhere: models are then relative to `file`'s folder)."""
+    yield from _duplicates(data)
     yield from _lengths(data)
     yield from _hook(data)
     yield from _model(data, file, source.parent if source is not None else Path(file).parent)
     yield from _shipped_name(data, source)
+
+
+def _duplicates(data: Mapping[str, Any]) -> Iterator[Finding]:
+    """Each joint once: in arm.joints, in hand.joints, and not in both (a joint named twice
+    would be driven by two controllers, or give the arm's chain a wrong number of joints)."""
+    seen: dict[str, str] = {}
+    for part in ("arm", "hand"):
+        for k, name in enumerate(data[part]["joints"]):
+            if name in seen:
+                yield BAD_EMBODIMENT, (part, "joints", k), (
+                    f"{part}.joints names '{name}' again: it is already in {seen[name]}"), (
+                    "name each joint once: the arm's from the base to the wrist, the hand's after "
+                    "them")
+            else:
+                seen[name] = f"{part}.joints (item {k})"
 
 
 def _length(path: tuple[Any, ...], values: Any, joints: list[str], what: str) -> Iterator[Finding]:

@@ -17,7 +17,7 @@ from mpc.diagnostics import (
     UNREACHABLE_WORKSPACE,
     Diagnostic,
 )
-from mpc.lower.embodiment import _at, load_embodiment
+from mpc.lower.embodiment import finding_at, load_embodiment
 from mpc.lower.model_check import Finding, model_path
 from mpc.strictload import load_yaml
 
@@ -32,7 +32,7 @@ def check(file: str) -> list[Diagnostic]:
         return diags
     source = Path(file)
     spans = load_yaml(source.read_bytes(), embodiment.file).spans
-    return [_at(spans, path, code, msg, hint)
+    return [finding_at(spans, path, code, msg, hint)
             for path, code, msg, hint in model_findings(embodiment.data, source.parent)]
 
 

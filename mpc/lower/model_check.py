@@ -5,6 +5,7 @@ within the arm's limits (hand shapes may press past a finger's stop). `mpc compi
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterator, Mapping
 from pathlib import Path
 from typing import Any
@@ -21,6 +22,7 @@ from mpc.diagnostics import (
 
 Finding = tuple[tuple[Any, ...], Code, str, str | None]  # (key path, code, message, hint)
 LIMIT_SLACK = 1e-6  # rad or m: a target on the limit is within it
+UNLIMITED_TURN = 2.0 * math.pi  # rad: the range of a revolute joint without limits
 
 
 def model_path(data: Mapping[str, Any], base: Path) -> Path:
@@ -96,17 +98,32 @@ def _arm(arm: Mapping[str, Any], urdf: Any) -> Iterator[Finding]:
     yield from _limits(("arm", "home"), arm.get("home") or [], arm["joints"], urdf, "home")
 
 
+def _range(joint: Any) -> tuple[float, float, bool] | None:
+    """The values a joint's target may take: its URDF limits, or one turn either way for a
+    revolute joint without limits (a continuous one: beyond that the same posture is written
+    with a larger number, and a huge one loses the angle to rounding); (low, high, whether
+    those are the URDF's limits), None for other joints."""
+    limited = joint.lower is not None and joint.upper is not None and joint.lower <= joint.upper
+    if joint.type in ("revolute", "prismatic") and limited:
+        return joint.lower, joint.upper, True
+    if joint.type in ("revolute", "continuous"):
+        return -UNLIMITED_TURN, UNLIMITED_TURN, False
+    return None
+
+
 def _limits(path: tuple[Any, ...], values: list[Any], joints: list[str], urdf: Any,
             what: str) -> Iterator[Finding]:
     for k, (name, value) in enumerate(zip(joints, values, strict=False)):
         joint = urdf.joints.get(name)
-        if joint is None or joint.type not in ("revolute", "prismatic") or joint.lower is None \
-                or joint.upper is None or joint.lower > joint.upper:
+        span = None if joint is None else _range(joint)
+        if span is None:
             continue
-        if not joint.lower - LIMIT_SLACK <= float(value) <= joint.upper + LIMIT_SLACK:
+        if not span[0] - LIMIT_SLACK <= float(value) <= span[1] + LIMIT_SLACK:
+            limits = f"limits [{span[0]}, {span[1]}]" if span[2] else \
+                f"range [{-UNLIMITED_TURN:.4f}, {UNLIMITED_TURN:.4f}] (no limits: one turn either way)"
             yield (*path, k), HOME_LIMITS, (
-                f"{what}: {value} for '{name}' is outside its limits "
-                f"[{joint.lower}, {joint.upper}]"), "give a value within the URDF's limits"
+                f"{what}: {value} for '{name}' is outside its {limits}"), (
+                "give a value within the URDF's limits")
 
 
 def _sensors(sensors: Mapping[str, Any], urdf: Any) -> Iterator[Finding]:

@@ -59,9 +59,9 @@ def explain_text(info: dict[str, Any]) -> str:
 
 
 def targets_text(rows: Sequence[dict[str, Any]]) -> str:
-    """One line per embodiment: name, the primitives it maps, summary."""
+    """One line per embodiment whose description loads: name, the primitives it maps, summary."""
     return table(["target", "maps", "summary"],
-                 [[r["name"], _words(r["maps"]), r["summary"]] for r in rows])
+                 [[r["name"], _words(r["maps"]), r["summary"]] for r in rows if r["loads"]])
 
 
 def portability_text(rows: Sequence[dict[str, Any]]) -> str:

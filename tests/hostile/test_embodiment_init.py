@@ -109,3 +109,48 @@ def test_compile_checks_the_model_without_loading_pybullet(tmp_path: Path) -> No
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=root,
                          check=False).stdout
     assert "MPC331" in out and out.splitlines()[-1] == "False"
+
+
+def _edited_melfa(tmp_path: Path, edit: object, urdf_edit: object = None) -> Path:
+    """A user's copy of melfa.yaml (and its model beside it), changed by `edit`."""
+    import yaml
+
+    from mpc.lower.embodiment import description
+    from mpc.resources import data_dir
+
+    data = description("melfa")
+    data["name"] = "mymelfa"
+    edit(data)  # type: ignore[operator]
+    urdf = (data_dir("embodiments") / "models" / "melfa.urdf").read_text(encoding="utf-8")
+    (tmp_path / "models").mkdir()
+    (tmp_path / "models" / "melfa.urdf").write_text(
+        urdf_edit(urdf) if urdf_edit else urdf, encoding="utf-8")  # type: ignore[operator]
+    path = tmp_path / "mymelfa.yaml"
+    path.write_text(yaml.safe_dump(data, sort_keys=False), encoding="utf-8")
+    return path
+
+
+def test_a_joint_named_twice_is_an_error(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    def twice(data: dict) -> None:  # type: ignore[type-arg]
+        data["arm"]["joints"][1] = data["arm"]["joints"][0]
+        data["arm"]["joints"][3] = data["hand"]["joints"][0]
+
+    status, diags = _run(capsys, "embodiment", "check", _edited_melfa(tmp_path, twice))
+    assert status == 1
+    assert [(d["code"], d["line"] is not None) for d in diags] == [("MPC307", True)] * 2
+    assert "names 'joint1' again" in str(diags[0]["message"])
+    assert "finger_left_joint' again: it is already in arm.joints" in str(diags[1]["message"])
+
+
+def test_a_home_beyond_one_turn_of_a_joint_without_limits(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    def huge(data: dict) -> None:  # type: ignore[type-arg]
+        data["arm"]["home"][5] = 1e308
+
+    def continuous(urdf: str) -> str:
+        return urdf.replace('<joint name="joint6" type="revolute">',
+                            '<joint name="joint6" type="continuous">')
+
+    status, diags = _run(capsys, "embodiment", "check", _edited_melfa(tmp_path, huge, continuous))
+    assert (status, [d["code"] for d in diags]) == (1, ["MPC334"])
+    assert "no limits: one turn either way" in str(diags[0]["message"])

@@ -86,3 +86,17 @@ def test_every_shipped_robot_checks_clean(name: str) -> None:
 
     found = check(str(data_dir("embodiments") / f"{name}.yaml"))
     assert [d.message for d in found if d.level is Severity.ERROR] == []
+
+
+def test_targets_reports_a_description_that_does_not_load(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """A user's broken description is a warning at its file:line:col; the rest are listed."""
+    (tmp_path / "broken.yaml").write_text("name: broken\nworkspce: 1\n", encoding="utf-8")
+    assert _mpc("targets", "--embodiments", tmp_path) == 0
+    out, err = capsys.readouterr()
+    assert "broken.yaml:2:1: warning[MPC307]" in err and "did you mean 'workspace'?" in err
+    assert "panda" in out and "broken" not in out
+    assert _mpc("targets", "--embodiments", tmp_path, "--format", "json") == 0
+    rows = {r["name"]: r for r in json.loads(capsys.readouterr().out)}
+    assert rows["panda"]["loads"] and not rows["broken"]["loads"]
+    assert {d["severity"] for d in rows["broken"]["diagnostics"]} == {"warning"}

@@ -64,6 +64,31 @@ def test_the_declared_coupling_gears_the_fingers(iiwa: Robot) -> None:
     assert len(hand.couplings) == 1
 
 
+def test_a_coupling_with_an_offset(iiwa: Robot) -> None:
+    """q_joint = ratio * q_follows + offset (a URDF <mimic> may carry an offset): the coupled
+    finger stands `offset` farther with it than without (the same sag under gravity in both)."""
+    data = description("iiwa")["hand"]
+    left, right = (iiwa.joint_index(n) for n in ("base_left_finger_joint",
+                                                  "base_right_finger_joint"))
+    old = iiwa.hand.couplings
+    held = []
+    for offset in (0.0, 0.05):
+        for cid in old:
+            iiwa.client.removeConstraint(cid)
+        hand = make_hand(iiwa, {**data, "couplings": [
+            {"joint": "base_right_finger_joint", "follows": "base_left_finger_joint",
+             "ratio": -2.0, "offset": offset}]})
+        old = hand.couplings
+        iiwa.client.setJointMotorControl2(iiwa.id, right, pb.VELOCITY_CONTROL, force=0)
+        iiwa.client.setJointMotorControl2(iiwa.id, left, pb.POSITION_CONTROL,
+                                          targetPosition=-0.05, force=10)
+        steps(iiwa, 2.0)
+        held.append([iiwa.client.getJointState(iiwa.id, j)[0] for j in (left, right)])
+    assert held[0][0] == pytest.approx(-0.05, abs=0.002) == held[1][0]
+    assert held[0][1] == pytest.approx(0.1, abs=0.015)   # -2 x -0.05
+    assert held[1][1] - held[0][1] == pytest.approx(0.05, abs=0.003)
+
+
 def test_closing_meets_in_the_middle_and_reports_fully_closed(iiwa: Robot) -> None:
     hand = iiwa.hand
     hand.close(0.05, 5.0)

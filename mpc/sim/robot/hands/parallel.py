@@ -103,22 +103,23 @@ class ParallelHand(Hand):
         if "couplings" not in description and not out and len(self.names) == 2:
             out = [{"joint": self.names[1], "follows": self.names[0], "ratio": 1.0}]
         for c in out:
-            if float(c.get("offset", 0.0)) != 0.0:
-                raise ValueError(f"coupling of {c['joint']!r}: offsets are not supported yet")
             if abs(float(c.get("ratio", 1.0))) < 1e-9:
                 raise ValueError(f"coupling of {c['joint']!r}: a ratio of 0 couples nothing")
         return out
 
     def _gear(self, coupling: Mapping[str, Any]) -> int:
-        """A gear constraint keeping q_joint = ratio * q_follows (pybullet's gear holds
-        qd_a + gearRatio qd_b = 0 between the followed link a and the coupled link b)."""
+        """A gear constraint keeping q_joint = ratio * q_follows + offset (pybullet's gear holds
+        q_a + gearRatio q_b = relativePositionTarget between the followed joint a and the
+        coupled joint b: gearRatio = -1 / ratio, the target -offset / ratio)."""
         a = self.robot.joint_index(str(coupling["follows"]))
         b = self.robot.joint_index(str(coupling["joint"]))
         cid = self.client.createConstraint(
             self.body, a, self.body, b, jointType=pb.JOINT_GEAR, jointAxis=[1, 0, 0],
             parentFramePosition=[0, 0, 0], childFramePosition=[0, 0, 0])
-        self.client.changeConstraint(cid, gearRatio=-1.0 / float(coupling.get("ratio", 1.0)),
-                                     erp=0.1,
+        ratio = float(coupling.get("ratio", 1.0))
+        offset = float(coupling.get("offset", 0.0))
+        self.client.changeConstraint(cid, gearRatio=-1.0 / ratio,
+                                     relativePositionTarget=-offset / ratio, erp=0.1,
                                      maxForce=float(self.description.get("coupling_force", 50)))
         return int(cid)
 
