@@ -88,7 +88,7 @@ def init_description(urdf: str | Path, name: str, out: str | Path, *, tool: str 
         code = _CODES.get(getattr(err, "what", ""), INIT_HAND)
         hint = getattr(err, "hint", None) or "write that part of the description by hand"
         raise DiagnosticError.of(code, str(err.args[0] if err.args else err), where, hint) from None
-    sensors = {"tactile", "joint_encoders"} | ({"wrist_ft"} if found.wrist_ft else set())
+    sensors = {"tactile", "joint_encoders", "wrist_ft"}
     source = closest_robot("parallel", len(found.hand.joints), sensors)
     data = _description(found, name, model_reference(path, Path(out).parent), require(source).data)
     return _yaml_text(data, found, source, path.name), data
@@ -96,17 +96,15 @@ def init_description(urdf: str | Path, name: str, out: str | Path, *, tool: str 
 
 def _description(found: Any, name: str, model: str, source: Mapping[str, Any]) -> dict[str, Any]:
     hand = found.hand
-    sensors: dict[str, Any] = {}
-    if found.wrist_ft:
-        sensors["wrist_ft"] = {"joint": found.wrist_ft}
+    sensors: dict[str, Any] = {"wrist_ft": {"joint": found.wrist_ft}}
     sensors["tactile"] = {"pads": list(hand.pads)}
     sensors["joint_encoders"] = {}
     primitives = {k: (None if v and not set(v["requires"]) <= _capabilities(sensors) else v)
                   for k, v in source["primitives"].items()}
     return {
         "name": name,
-        "summary": f"{name}: {len(found.arm)}-DOF arm, {len(hand.joints)}-joint parallel gripper"
-                   + (", wrist force-torque" if found.wrist_ft else ""),
+        "summary": f"{name}: {len(found.arm)}-DOF arm, {len(hand.joints)}-joint parallel gripper, "
+                   "wrist force-torque",
         "model": {"urdf": model},
         "task_frame": {"base_position": found.base_position,
                        "base_orientation": found.base_orientation},
@@ -186,8 +184,9 @@ def _yaml_text(data: Mapping[str, Any], found: Any, source: str, model_name: str
                f"moved nearer the task region for a short arm (top-down reach "
                f"{found.notes['reach']} m)"),
         _block("workspace", data["workspace"],
-               "the largest box around the task region whose centre and corners IK reaches "
-               "with the tool pointing down (m, task frame)"),
+               "where the tool reaches pointing down (m, task frame): a box centred on the task "
+               "region, its width, top and depth grown in 5 cm steps while IK reaches its "
+               "centre and corners"),
         _block("arm", data["arm"],
                "arm: the serial chain of movable joints from the base until the model branches "
                "into fingers; flange = its last link; tool = that link plus the grasp centre "
@@ -196,9 +195,11 @@ def _yaml_text(data: Mapping[str, Any], found: Any, source: str, model_name: str
                "max_joint_velocity = the URDF's limits (use the data sheet's if those are "
                "placeholders)"),
         _block("sensors", data["sensors"],
-               ("wrist_ft: the fixed joint nearest the hand; " if found.wrist_ft else
-                "no fixed joint between the arm and the hand: no wrist F/T (add a fixed joint "
-                "to the URDF for one); ") + "tactile pads: the fingertip links"),
+               ("wrist_ft: the fixed joint nearest the hand; " if found.notes["ft"] == "fixed" else
+                "wrist_ft: the arm's last joint (the URDF has no fixed joint between the arm and "
+                "the hand): its reaction is the wrench between arm and hand, in tool axes, but "
+                "for the torque about that joint's axis, which its motor carries (add a fixed "
+                "joint to the URDF for all six axes); ") + "tactile pads: the fingertip links"),
         f"# --- lowering: copied from embodiments/{source}.yaml (the closest shipped robot: a "
         "parallel gripper) ---\n",
         _block("controllers", data["controllers"]),

@@ -56,7 +56,7 @@ def problems(data: Mapping[str, Any], base: Path) -> Iterator[Finding]:
         yield ("model", "urdf"), MODEL_LOAD, str(err), "give a URDF file"
         return
     yield from _arm(data["arm"], urdf)
-    yield from _sensors(data.get("sensors") or {}, urdf)
+    yield from _sensors(data.get("sensors") or {}, data["arm"], urdf)
     yield from _hand(data["hand"], urdf)
 
 
@@ -73,8 +73,9 @@ def _joint(path: tuple[Any, ...], name: str, urdf: Any, *, movable: bool | None)
     elif movable is False and not joint.fixed:
         fixed = [n for n, j in urdf.joints.items() if j.fixed]
         yield path, MODEL_JOINT_TYPE, (f"'{name}' is a {joint.type} joint; the wrist F/T is read "
-                                       "on a fixed joint"), (
+                                       "on a fixed joint, or on the arm's last joint"), (
             f"the fixed joints are {', '.join(fixed)}" if fixed else
+            "name the arm's last joint (its reaction is the wrench between arm and hand), or "
             "add a fixed joint between the flange and the hand to the URDF")
 
 
@@ -126,10 +127,12 @@ def _limits(path: tuple[Any, ...], values: list[Any], joints: list[str], urdf: A
                 "give a value within the URDF's limits")
 
 
-def _sensors(sensors: Mapping[str, Any], urdf: Any) -> Iterator[Finding]:
+def _sensors(sensors: Mapping[str, Any], arm: Mapping[str, Any], urdf: Any) -> Iterator[Finding]:
     ft = sensors.get("wrist_ft")
-    if ft:
-        yield from _joint(("sensors", "wrist_ft", "joint"), ft["joint"], urdf, movable=False)
+    if ft:  # a fixed joint, or the arm's last joint (a hand hung straight on the arm's last link)
+        last = ft["joint"] == arm["joints"][-1]
+        yield from _joint(("sensors", "wrist_ft", "joint"), ft["joint"], urdf,
+                          movable=None if last else False)
     for k, pad in enumerate((sensors.get("tactile") or {}).get("pads") or []):
         yield from _link(("sensors", "tactile", "pads", k), pad, urdf)
 

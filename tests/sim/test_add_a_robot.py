@@ -100,3 +100,59 @@ def test_targets_reports_a_description_that_does_not_load(
     rows = {r["name"]: r for r in json.loads(capsys.readouterr().out)}
     assert rows["panda"]["loads"] and not rows["broken"]["loads"]
     assert {d["severity"] for d in rows["broken"]["diagnostics"]} == {"warning"}
+
+
+def _fingers_on_the_arm(folder: Path) -> Path:
+    """The shipped Panda model with its fingers hung straight on panda_link7 (the palm's two
+    fixed joints composed into the finger joints' origins): no fixed joint between the arm
+    and the fingers."""
+    text = (data_dir("embodiments") / "models" / "panda.urdf").read_text(encoding="utf-8")
+    for finger in ("panda_leftfinger", "panda_rightfinger"):
+        text = text.replace(f'<parent link="panda_hand"/>\n    <child link="{finger}"/>\n'
+                            '    <origin rpy="0 0 0" xyz="0 0 0.0584"/>',
+                            f'<parent link="panda_link7"/>\n    <child link="{finger}"/>\n'
+                            '    <origin rpy="0 0 -0.785398163397" xyz="0 0 0.1654"/>')
+    assert text.count('<parent link="panda_link7"/>') == 3
+    path = folder / "panda_bare.urdf"
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+@pytest.mark.slow
+def test_a_wrist_ft_without_a_fixed_joint(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                                          capsys: pytest.CaptureFixture[str]) -> None:
+    """No fixed joint between arm and hand: init puts the F/T on the arm's last joint, check
+    accepts it, and it reads a push on a finger like the shipped Panda's fixed-joint F/T."""
+    from mpc.lower.embodiment import description
+    from mpc.sim.robot.robot import Robot
+    from mpc.sim.world.world import World, pb
+
+    urdf = _fingers_on_the_arm(tmp_path)
+    monkeypatch.chdir(tmp_path)
+    assert _mpc("embodiment", "init", urdf, "--name", "bare", "-o", "bare.yaml") == 0
+    assert "wrist_ft: the arm's last joint" in (tmp_path / "bare.yaml").read_text(encoding="utf-8")
+    assert _mpc("embodiment", "check", "bare.yaml") == 0
+    capsys.readouterr()
+    data = description(str(tmp_path / "bare.yaml"))
+    assert data["sensors"]["wrist_ft"] == {"joint": "panda_joint7"}
+    readings = []
+    for robot_data, folder in ((data, tmp_path), (description("panda"), None)):
+        with World({"objects": []}, seed=0) as world:
+            robot = Robot(world, robot_data, base_dir=folder)
+            robot.hold_position()
+            for _ in range(120):
+                world.step()
+            robot.tare()
+            pad = int(robot.hand.pad_links[0])  # type: ignore[arg-type]
+
+            def push(robot: Robot = robot, pad: int = pad) -> None:
+                at = robot.client.getLinkState(robot.id, pad)[0]
+                robot.client.applyExternalForce(robot.id, pad, [0.0, 0.0, -10.0], at,
+                                                pb.WORLD_FRAME)
+
+            world.add_pre_step(push)
+            for _ in range(240):
+                world.step()
+            readings.append(robot.wrist_wrench()[:3])
+    assert readings[0][2] == pytest.approx(10.0, abs=1.0)      # tool z points down
+    assert readings[0] == pytest.approx(readings[1], abs=0.5)

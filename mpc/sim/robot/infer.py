@@ -55,7 +55,7 @@ class Inferred:
     flange: str
     hand: Hand
     tool: dict[str, Any]
-    wrist_ft: str | None
+    wrist_ft: str
     base_position: list[float]
     base_orientation: list[float]
     workspace: tuple[list[float], list[float]]
@@ -348,13 +348,16 @@ def _levers(probe: Probe, hand: Hand, touch: dict[str, np.ndarray], t: float) ->
     return out
 
 
-def wrist_joint(probe: Probe, arm_last: int, hand: Hand) -> str | None:
-    """The fixed joint nearest the hand between the arm's last link and the fingers."""
+def wrist_joint(probe: Probe, arm_last: int, hand: Hand) -> tuple[str, bool]:
+    """The joint the wrist F/T reads, and whether it is fixed: the fixed joint nearest the hand
+    between the arm's last link and the fingers; without one (the fingers hang straight on the
+    arm's last link) the arm's last joint, whose reaction is the same wrench between arm and
+    hand but for the torque about its own axis, which its motor carries."""
     pads = [probe.links[p] for p in hand.pads]
     paths = [probe.path(k, arm_last) for k in pads]
     shared = [a for a, b in zip(*paths, strict=False) if a.index == b.index]
     fixed = [j for j in shared if not j.movable]
-    return fixed[-1].name if fixed else None
+    return (fixed[-1].name, True) if fixed else (probe.joints[arm_last].name, False)
 
 
 # -- placement, workspace, home --------------------------------------------------------------
@@ -430,7 +433,7 @@ def infer(urdf: str, *, tool: str | None = None, hand: Sequence[str] | None = No
         fingers.max_force = _grip_limit(probe, fingers)
         if tool is not None:
             frame = _named_tool(probe, tool, frame)
-        ft = wrist_joint(probe, last, fingers)
+        ft, ft_fixed = wrist_joint(probe, last, fingers)
         base, radius = place_base(probe, arm, frame)
         probe.move_base(base, (0.0, 0.0, 90.0))
         reach = _reach(probe, arm, frame, base)
@@ -444,7 +447,7 @@ def infer(urdf: str, *, tool: str | None = None, hand: Sequence[str] | None = No
     return Inferred(arm, probe.joints[last].child, fingers, frame, ft,
                     [round(float(v), 3) + 0.0 for v in base], [0.0, 0.0, 90.0], (low, high),
                     [round(float(v), 3) + 0.0 for v in home], speeds,
-                    notes={"reach": f"{radius:.2f}"})
+                    notes={"reach": f"{radius:.2f}", "ft": "fixed" if ft_fixed else "arm"})
 
 
 def _named_tool(probe: Probe, link: str, measured: dict[str, Any]) -> dict[str, Any]:

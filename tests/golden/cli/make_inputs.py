@@ -146,7 +146,7 @@ def _descriptions() -> None:
     home[5] = "-1.0"  # panda_joint6: -0.0873 .. 3.8223
     names = _edit(text, ("name: mypanda", "name: names"),
                   ("panda_joint3, panda_joint4", "panda_joint3, panda_jiont4"),
-                  ("wrist_ft: {joint: panda_hand_joint}", "wrist_ft: {joint: panda_joint7}"),
+                  ("wrist_ft: {joint: panda_hand_joint}", "wrist_ft: {joint: panda_joint6}"),
                   ("pads: [panda_leftfinger, panda_rightfinger]",
                    "pads: [panda_leftfinger, panda_rightfingr]"),
                   ("pad: panda_rightfinger", "pad: panda_rightfingr"))

@@ -31,7 +31,7 @@ arm:
   max_joint_velocity: [2.175, 2.175, 2.175, 2.175, 2.61, 2.61, 2.61]
 # wrist_ft: the fixed joint nearest the hand; tactile pads: the fingertip links
 sensors:
-  wrist_ft: {joint: panda_joint7}
+  wrist_ft: {joint: panda_joint6}
   tactile:
     pads: [panda_leftfinger, panda_rightfingr]
   joint_encoders: {}
