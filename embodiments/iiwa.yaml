@@ -1,19 +1,27 @@
 # KUKA LBR iiwa 7 R800 (pybullet_data's kuka_iiwa/model.urdf) with the WSG-50 one-motor gripper
 # (pybullet_data's kuka_iiwa/kuka_with_gripper2.sdf), composed in models/iiwa_wsg50.urdf; a wrist
 # wrench sensor on the fixed joint between the arm and the gripper. Written by
-# `mpc embodiment init`-style steps by hand, then edited (docs/ADD_A_ROBOT.md, "The iiwa").
+#   MPC_MODEL_PATH=embodiments/models mpc embodiment init embodiments/models/iiwa_wsg50.urdf \
+#       --name iiwa -o embodiments/iiwa.yaml
+# then edited: each `edit N` below says what init wrote and why it changed (docs/ADD_A_ROBOT.md,
+# "How iiwa.yaml was made"; tests/sim/test_add_a_robot.py checks that every other key is init's).
 name: iiwa
-summary: KUKA LBR iiwa 7-DOF arm, WSG-50 four-joint linkage gripper, wrist force-torque
+summary: KUKA LBR iiwa 7-DOF arm, WSG-50 four-joint linkage gripper, wrist force-torque   # edit 1: words
 model: {urdf: models/iiwa_wsg50.urdf}
-task_frame: {base_position: [0.2, 0.0, 0.0], base_orientation: [0, 0, 90]}
-workspace: {min: [-0.1, 0.42, 0.0], max: [0.5, 0.72, 0.3]}   # m, task frame: where the tool reaches pointing down (`mpc embodiment check` solves IK at its centre and corners)
+task_frame: {base_position: [0.2, 0.0, 0.0], base_orientation: [0, 0, 90]}   # edit 2: y 0 (init: 0.015), the Panda's place
+# m, task frame: where the tool reaches pointing down (`mpc embodiment check` solves IK at its
+# centre and corners). Edit 3: init's box (to y 0.725, z 0.35) checked from the edited base and tool
+workspace: {min: [-0.1, 0.42, 0.0], max: [0.5, 0.72, 0.3]}
 arm:
   joints: [lbr_iiwa_joint_1, lbr_iiwa_joint_2, lbr_iiwa_joint_3, lbr_iiwa_joint_4, lbr_iiwa_joint_5,
            lbr_iiwa_joint_6, lbr_iiwa_joint_7]
   flange: lbr_iiwa_link_7
+  # edit 4: init's tool is {link: lbr_iiwa_link_7, xyz: [-0.0001, 0.0218, 0.2591], rpy: [0, 0, -90]};
+  # here the same grasp centre 1 cm deeper (the finger bases had touched a box at init's depth),
+  # on the gripper's own link, closing along tool x (hand.closing_axis)
   tool: {link: wsg50_base_link, xyz: [0.0, 0.0215, 0.225]}   # between the fingertips (m)
-  home: [-0.247, 0.194, 0.292, -1.566, -0.057, 1.39, -1.52]   # tool down at (0.2, 0.45, 0.35), IK
-  max_joint_velocity: [1.71, 1.71, 1.75, 2.27, 2.44, 3.14, 3.14]   # rad/s (KUKA data sheet)
+  home: [-0.247, 0.194, 0.292, -1.566, -0.057, 1.39, -1.52]   # edit 5: IK for the edited tool, tool down at (0.2, 0.45, 0.35)
+  max_joint_velocity: [1.71, 1.71, 1.75, 2.27, 2.44, 3.14, 3.14]   # rad/s, edit 6: KUKA data sheet (the URDF's 10 are placeholders)
 sensors:
   wrist_ft: {joint: gripper_to_arm}
   tactile: {pads: [left_finger_tip, right_finger_tip]}
@@ -97,8 +105,8 @@ events:
       - {implementation: joint_limits, requires: [joint_encoders], params: {margin: 0.05}}
 hand:
   kind: parallel
-  closing_axis: [1, 0, 0]   # tool frame: the fingers close along tool x (tests/sim/test_side_grasp.py checks the pads)
-  palm_depth: 0.103   # m, tool z: the palm's face behind the tool point (collision boxes; tests/sim/test_side_grasp.py)
+  closing_axis: [1, 0, 0]   # edit 7 (init writes none: tool y): tool frame: the fingers close along tool x (tests/sim/test_side_grasp.py checks the pads)
+  palm_depth: 0.103   # edit 8 (init writes none): m, tool z: the palm's face behind the tool point (collision boxes; tests/sim/test_side_grasp.py)
   fallbacks: {pinch_grasp_preshape: parallel_preshape, pinch_grasp: parallel,
               cylindrical_preshape: parallel_preshape, cylindrical: parallel,
               spherical_preshape: parallel_preshape, spherical: parallel,
@@ -111,10 +119,12 @@ hand:
     left: {joints: [base_left_finger_joint, left_base_tip_joint], pad: left_finger_tip}
     right: {joints: [base_right_finger_joint, right_base_tip_joint], pad: right_finger_tip}
   opposition: [{sides: [[left], [right]]}]
-  # open: the fingertips 10 cm apart; closed: they touch
+  # open: the fingertips 10 cm apart; closed: they touch. Edit 9: init opens to -0.65 / 0.65 rad
   shapes: {open: [-0.3, 0.0, 0.3, 0.0], closed: [0.0, 0.0, 0.0, 0.0],
            parallel_preshape: [-0.3, 0.0, 0.3, 0.0], parallel: [0.0, 0.0, 0.0, 0.0]}
+  # edit 10: init measures levers of 0.170 m through the linkage, with which the pads press 89 %
+  # of the commanded force on a fixed 5 cm box; with 0.2 m (the fingertip's far end) 104 %
   levers: {base_left_finger_joint: 0.2, base_right_finger_joint: 0.2}   # m: joint to fingertip
-  max_force: 30.0       # N per fingertip
-  max_speed: 1.0        # rad/s per finger joint
+  max_force: 30.0       # N per fingertip; edit 11: init 50 (the URDF's effort over the lever, at most 50)
+  max_speed: 1.0        # rad/s per finger joint; edit 12: init 2 (the URDF's velocity)
   pad_friction: 1.5     # assumption: rubber fingertips, as the Panda's

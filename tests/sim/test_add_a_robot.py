@@ -156,3 +156,43 @@ def test_a_wrist_ft_without_a_fixed_joint(tmp_path: Path, monkeypatch: pytest.Mo
             readings.append(robot.wrist_wrench()[:3])
     assert readings[0][2] == pytest.approx(10.0, abs=1.0)      # tool z points down
     assert readings[0] == pytest.approx(readings[1], abs=0.5)
+
+
+# docs/ADD_A_ROBOT.md, "How iiwa.yaml was made": the keys edited after `mpc embodiment init`
+IIWA_EDITS = {("summary",), ("task_frame", "base_position"), ("workspace",), ("arm", "tool"),
+              ("arm", "home"), ("arm", "max_joint_velocity"), ("hand", "closing_axis"),
+              ("hand", "palm_depth"), ("hand", "shapes"), ("hand", "levers"),
+              ("hand", "max_force"), ("hand", "max_speed")}
+
+
+def _leaves(data: object, path: tuple[str, ...] = ()) -> dict[tuple[str, ...], object]:
+    if isinstance(data, dict):
+        out: dict[tuple[str, ...], object] = {}
+        for key, value in data.items():
+            out.update(_leaves(value, (*path, key)))
+        return out
+    return {path: data}
+
+
+def test_iiwa_yaml_is_init_plus_the_documented_edits(tmp_path: Path,
+                                                      monkeypatch: pytest.MonkeyPatch) -> None:
+    from mpc.lower.embodiment import description
+    from mpc.lower.embodiment_init import init_description
+
+    models = data_dir("embodiments") / "models"
+    monkeypatch.setenv("MPC_MODEL_PATH", str(models))
+    _, made = init_description(models / "iiwa_wsg50.urdf", "iiwa",
+                               data_dir("embodiments") / "iiwa.yaml")
+    shipped = description("iiwa")
+
+    def edited(path: tuple[str, ...]) -> bool:
+        return any(path[:len(e)] == e for e in IIWA_EDITS)
+
+    init, final = _leaves(made), _leaves(shipped)
+    assert {p for p in init if not edited(p)} == {p for p in final if not edited(p)}
+    differ = [p for p in init if not edited(p) and init[p] != final[p]]
+    assert differ == []
+    for edit in IIWA_EDITS:  # each is an edit: the shipped value is not init's
+        def under(leaves: dict[tuple[str, ...], object], e: tuple[str, ...] = edit) -> dict:  # type: ignore[type-arg]
+            return {p: v for p, v in leaves.items() if p[:len(e)] == e}
+        assert under(final) and under(init) != under(final), edit
