@@ -125,6 +125,6 @@ hand:
   # edit 10: init measures levers of 0.170 m through the linkage, with which the pads press 89 %
   # of the commanded force on a fixed 5 cm box; with 0.2 m (the fingertip's far end) 104 %
   levers: {base_left_finger_joint: 0.2, base_right_finger_joint: 0.2}   # m: joint to fingertip
-  max_force: 30.0       # N per fingertip; edit 11: init 50 (the URDF's effort over the lever, at most 50)
+  max_force: 30.0       # N per fingertip; edit 11: init 50 (URDF effort / lever, at most 50); 1.5 x grip_force
   max_speed: 1.0        # rad/s per finger joint; edit 12: init 2 (the URDF's velocity)
   pad_friction: 1.5     # assumption: rubber fingertips, as the Panda's
