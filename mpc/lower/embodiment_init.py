@@ -132,6 +132,8 @@ def _hand(hand: Any, source: Mapping[str, Any]) -> dict[str, Any]:
         out["actuated"] = list(hand.actuated)
     if hand.couplings:
         out["couplings"] = hand.couplings
+    if hand.loops:
+        out["loops"] = hand.loops
     out["fingers"] = hand.fingers
     out["opposition"] = [{"sides": [["left"], ["right"]]}]
     out["shapes"] = {"open": hand.open, "closed": hand.closed,
@@ -212,6 +214,9 @@ def _yaml_text(data: Mapping[str, Any], found: Any, source: str, model_name: str
                + (f", geared together ({', '.join(c['joint'] for c in hand.couplings)})"
                   if hand.couplings else "")
                + (f"; held at their shapes' targets: {', '.join(hand.held)}" if hand.held else "")
+               + ("; loops: the linkage's four-bar loops the URDF leaves open (a link without a "
+                  "pad and a finger link that keep a point in common over the travel), closed "
+                  "by point constraints" if hand.loops else "")
                + "; closed = where the fingertips come nearest over each joint's travel, open "
                f"= the far end of it (fingertips {gap_open:.3f} m apart open, {gap_closed:.3f} m "
                "closed, between their centres); levers (m): from each revolute drive's axis to "

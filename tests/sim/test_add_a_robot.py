@@ -196,3 +196,18 @@ def test_iiwa_yaml_is_init_plus_the_documented_edits(tmp_path: Path,
         def under(leaves: dict[tuple[str, ...], object], e: tuple[str, ...] = edit) -> dict:  # type: ignore[type-arg]
             return {p: v for p, v in leaves.items() if p[:len(e)] == e}
         assert under(final) and under(init) != under(final), edit
+
+
+@pytest.mark.slow
+def test_a_user_robot_in_the_cross_embodiment_experiment(tmp_path: Path,
+                                                         monkeypatch: pytest.MonkeyPatch) -> None:
+    """`mpc experiment cross-embodiment --embodiments DIR` takes an init-made xArm6: it pushes,
+    then picks, carries (the four-bar fingers hold the box sideways) and places."""
+    from mpc.experiment.cross import cross_robots, cross_trial
+
+    monkeypatch.setenv("MPC_EMBODIMENTS", str(tmp_path))
+    assert _mpc("embodiment", "init", MODELS["myxarm"], "--name", "myxarm",
+                "-o", tmp_path / "myxarm.yaml") == 0
+    assert "myxarm" in cross_robots()
+    result = cross_trial({"object": "myxarm", "condition": "same-world", "seed": 0})
+    assert [s["outcome"] for s in result["steps"]] == ["success", "success"], result["steps"]

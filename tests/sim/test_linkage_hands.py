@@ -148,13 +148,16 @@ def test_the_tool_frame_is_a_link_plus_an_offset(iiwa: Robot) -> None:
 
 def test_a_linkage_reaches_the_grip_force(tmp_path: Path) -> None:
     """The xArm6's gripper (one drive, five <mimic> joints) as `mpc embodiment init` writes
-    it: each side's first joint drives with the lever through the linkage, the mimic joints
-    are passive, and the pads squeeze a fixed box with the commanded force (within 10 %)."""
+    it: each side's first joint drives with the lever through the linkage, the other joints
+    are passive, each side's four-bar loop is closed by a point constraint, and the pads
+    squeeze a fixed box with the commanded force (within 10 %)."""
     from mpc.lower.embodiment_init import init_description
 
     urdf = Path(pybullet_data.getDataPath()) / "xarm" / "xarm6_with_gripper.urdf"
     text, data = init_description(urdf, "myxarm", tmp_path / "myxarm.yaml")
     assert data["hand"]["actuated"] == ["drive_joint", "right_outer_knuckle_joint"]
+    assert [(loop["parent"], loop["child"]) for loop in data["hand"]["loops"]] == [
+        ("left_inner_knuckle", "left_finger"), ("right_inner_knuckle", "right_finger")]
     (tmp_path / "myxarm.yaml").write_text(text, encoding="utf-8")
     world = World({"surface": {"position": [0.3, 0.5], "size": [1.0, 1.0], "height": 0.0},
                    "objects": []}, seed=0)
@@ -171,5 +174,7 @@ def test_a_linkage_reaches_the_grip_force(tmp_path: Path) -> None:
         forces = hand.pad_forces()
         assert np.all(forces > 5.0)                         # both pads touch
         assert float(np.sum(forces)) == pytest.approx(40.0, rel=0.10)
+        q = hand.finger_positions()  # the four-bars keep every joint at the drive's angle
+        assert np.ptp(q) < 0.01, q
     finally:
         world.close()

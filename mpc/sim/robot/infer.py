@@ -46,6 +46,7 @@ class Hand:
     max_force: float = 20.0
     max_speed: float = 1.0
     levers: dict[str, float] = field(default_factory=dict)
+    loops: list[dict[str, Any]] = field(default_factory=list)
     gap: tuple[float, float] = (0.0, 0.0)  # m between the pads: open, closed
 
 
@@ -198,6 +199,7 @@ def infer_hand(probe: Probe, names: list[str], flange: int) -> Hand:
                 [round(opened[n], 4) for n in names], [round(closed[n], 4) for n in names],
                 mimic=mimic, held=held)
     hand.couplings = _couplings([n for n in actuated if n not in mimic], opened, closed)
+    hand.loops = find_loops(probe, hand, flange)
     probe.set(opened)
     gap_open = pad_gap(probe, pads)
     probe.set(closed)
@@ -279,6 +281,53 @@ def _grasp_pose(probe: Probe, hand: Hand) -> float:
     assert best is not None
     _on_path(probe, hand, best[1])
     return best[1]
+
+
+LOOP_TOLERANCE = 1e-4     # m: a point pair that stays this close over the travel closes a loop
+LOOP_SAMPLES = 9          # configurations along the open -> closed path the loop is fitted on
+
+
+def find_loops(probe: Probe, hand: Hand, flange: int) -> list[dict[str, Any]]:
+    """The linkage's closed loops the URDF's tree leaves open: a moving link that carries no
+    pad (a parallel gripper's inner knuckle) and a finger link on another branch that keep a
+    point in common over the whole open -> closed path (the coupler joint of a four-bar); each
+    becomes a point constraint (`hand.loops`), so the finger is held by both bars as on the
+    real gripper, not by gears alone."""
+    pads = [probe.links[p] for p in hand.pads]
+    on_fingers = {j.index for k in pads for j in probe.path(k, flange)}
+    free = [k for k in _tips(probe, hand.joints) if k not in on_fingers]
+    out = []
+    for link in free:
+        above = {j.index for j in probe.path(link, flange)}  # its own joint's axis is shared
+        fits = [(_fit_loop(probe, hand, link, other), other) for other in sorted(on_fingers - above)
+                if _branch(probe, other, flange) != _branch(probe, link, flange)]
+        fits = [(f, other) for f, other in fits if f is not None]
+        if fits:
+            (a, b, _), other = min(fits, key=lambda x: x[0][2])
+            out.append({"parent": probe.joints[link].child, "child": probe.joints[other].child,
+                        "parent_xyz": [round(float(v), 5) + 0.0 for v in a],
+                        "child_xyz": [round(float(v), 5) + 0.0 for v in b]})
+    return out
+
+
+def _fit_loop(probe: Probe, hand: Hand, a: int, b: int) -> tuple[np.ndarray, np.ndarray, float] | None:
+    """Points p (in link a's frame) and r (in link b's) with R_a p + t_a = R_b r + t_b at every
+    sample of the path (linear least squares); None unless they stay within LOOP_TOLERANCE and
+    the two links turn against each other (links that move as one share every point)."""
+    rows, rhs, turns = [], [], []
+    for t in np.linspace(0.0, 1.0, LOOP_SAMPLES):
+        _on_path(probe, hand, float(t))
+        (pa, ra), (pb_, rb) = probe.frame(a), probe.frame(b)
+        rows.append(np.hstack([ra, -rb]))
+        rhs.append(pb_ - pa)
+        turns.append(ra.T @ rb)
+    matrix, target = np.vstack(rows), np.concatenate(rhs)
+    x = np.linalg.lstsq(matrix, target, rcond=None)[0]
+    miss = float(np.max(np.abs(matrix @ x - target)))
+    turned = max(float(np.linalg.norm(r - turns[0])) for r in turns)
+    if miss > LOOP_TOLERANCE or turned < 1e-2:
+        return None
+    return x[:3], x[3:], miss
 
 
 def _on_path(probe: Probe, hand: Hand, t: float) -> None:

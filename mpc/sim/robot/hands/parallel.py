@@ -63,13 +63,16 @@ class ParallelHand(Hand):
             raise ValueError(f"hand.actuated: {unknown[0]!r} is not in hand.joints")
         self.actuated_cols = [self.names.index(n) for n in actuated]
         self.direction = self._closing_directions()
-        self.couplings = [self._gear(c) for c in self._couplings(description)]
-        followers = {c["joint"] for c in self._couplings(description)}
+        loops = list(description.get("loops") or [])
+        in_loops = {n for loop in loops for n in self._loop_joints(loop)}
+        couplings = self._couplings(description, in_loops)
+        self.couplings = [self._gear(c) for c in couplings]
+        passive = {c["joint"] for c in couplings} | in_loops
         self.held_cols = [k for k, n in enumerate(self.names)
-                          if n not in actuated and n not in followers]
+                          if n not in actuated and n not in passive]
         self.passive_cols = [k for k, n in enumerate(self.names)
-                             if n in followers and n not in actuated]
-        self.loops = [self._loop(loop) for loop in description.get("loops") or []]
+                             if n in passive and n not in actuated]
+        self.loops = [self._loop(loop) for loop in loops]
         self.levers = self._levers(description.get("levers") or {})
         self._set_pad_friction(description.get("pad_friction"))
         if "open" in self.shapes:
@@ -91,11 +94,14 @@ class ParallelHand(Hand):
                                  "are equal, so it has no closing direction")
         return np.sign(delta[self.actuated_cols])
 
-    def _couplings(self, description: Mapping[str, Any]) -> list[dict[str, Any]]:
+    def _couplings(self, description: Mapping[str, Any],
+                   in_loops: set[str]) -> list[dict[str, Any]]:
         """Declared couplings, then the URDF's mimic joints among the hand's joints (declared
-        ones win); a two-joint hand with neither has its jaws geared: q2 = q1."""
+        ones win) but those a loop closes (the loop moves them, a gear too would fight it); a
+        two-joint hand with neither has its jaws geared: q2 = q1."""
         declared = [dict(c) for c in description.get("couplings") or []]
-        mimics = [m for m in self.robot.mimics if m["joint"] in self.names]
+        mimics = [m for m in self.robot.mimics if m["joint"] in self.names
+                  and m["joint"] not in in_loops]
         if not description.get("follow_mimic", True):
             mimics = []
         seen = {c["joint"] for c in declared}
@@ -122,6 +128,20 @@ class ParallelHand(Hand):
                                      relativePositionTarget=-offset / ratio, erp=0.1,
                                      maxForce=float(self.description.get("coupling_force", 50)))
         return int(cid)
+
+    def _loop_joints(self, loop: Mapping[str, Any]) -> list[str]:
+        """The hand's joints a loop closes: those on the tree's path between its two links."""
+        def up(link: int) -> list[int]:
+            out = []
+            while link >= 0:
+                out.append(link)
+                link = int(self.client.getJointInfo(self.body, link)[16])
+            return out
+
+        a = up(self.robot.link_index(str(loop["parent"])))
+        b = up(self.robot.link_index(str(loop["child"])))
+        path = set(a) ^ set(b)  # joint index = its child link's index
+        return [n for n, j in zip(self.names, self.joints, strict=True) if int(j) in path]
 
     def _loop(self, loop: Mapping[str, Any]) -> int:
         """A point constraint joining `parent_xyz` of one link to `child_xyz` of another (link
