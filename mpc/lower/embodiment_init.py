@@ -71,6 +71,7 @@ def init_description(urdf: str | Path, name: str, out: str | Path, *, tool: str 
     pybullet's own message when the model does not load) for a model it cannot describe."""
     from mpc.sim.robot.infer import InferError, infer
     from mpc.sim.robot.robot import resolve_urdf
+    from mpc.sim.robot.urdf import UrdfError
     from mpc.sim.world.world import pb
 
     path = Path(urdf)
@@ -78,12 +79,22 @@ def init_description(urdf: str | Path, name: str, out: str | Path, *, tool: str 
     if not path.is_file():
         raise DiagnosticError.of(MODEL_LOAD, f"the model {urdf} does not exist", where,
                                  "give the path of a URDF file")
+    if path.suffix.lower() in (".sdf", ".world", ".mjcf") or path.name.endswith(".xml"):
+        raise DiagnosticError.of(
+            MODEL_LOAD, f"{path.name} is not a URDF: `init` reads one URDF holding the arm and "
+            "the hand (an SDF or MJCF file may hold several bodies)", where,
+            "compose a URDF of the arm and the hand: embodiments/models/iiwa_wsg50.urdf is "
+            "kuka_iiwa/kuka_with_gripper2.sdf composed that way (docs/ADD_A_ROBOT.md, 1. The model)")
     try:
         found = infer(resolve_urdf(str(path.resolve()), path.parent), tool=tool, hand=hand)
     except pb.error as err:
         raise DiagnosticError.of(MODEL_LOAD, str(err), where,
                                  "fix the URDF so that pybullet loads it (mesh paths may be "
                                  "relative to it or package://NAME/...)") from None
+    except UrdfError as err:  # pybullet loaded it, mpc's strict XML reader does not
+        raise DiagnosticError.of(MODEL_LOAD, str(err), where,
+                                 "fix the file's XML (an <?xml version=\"1.0\"?> declaration, "
+                                 "one <robot> root)") from None
     except (InferError, ValueError, KeyError) as err:
         code = _CODES.get(getattr(err, "what", ""), INIT_HAND)
         hint = getattr(err, "hint", None) or "write that part of the description by hand"

@@ -154,3 +154,13 @@ def test_a_home_beyond_one_turn_of_a_joint_without_limits(
     status, diags = _run(capsys, "embodiment", "check", _edited_melfa(tmp_path, huge, continuous))
     assert (status, [d["code"] for d in diags]) == (1, ["MPC334"])
     assert "no limits: one turn either way" in str(diags[0]["message"])
+
+
+def test_init_of_an_sdf_says_how_to_compose_a_urdf(tmp_path: Path,
+                                                   capsys: pytest.CaptureFixture[str]) -> None:
+    import pybullet_data
+
+    sdf = Path(pybullet_data.getDataPath()) / "kuka_iiwa" / "kuka_with_gripper2.sdf"
+    status, diags = _init(capsys, sdf, tmp_path)
+    assert (status, [d["code"] for d in diags]) == (1, ["MPC330"])
+    assert "not a URDF" in str(diags[0]["message"]) and "iiwa_wsg50.urdf" in str(diags[0]["hint"])
