@@ -100,7 +100,7 @@ def init_description(urdf: str | Path, name: str, out: str | Path, *, tool: str 
         hint = getattr(err, "hint", None) or "write that part of the description by hand"
         raise DiagnosticError.of(code, str(err.args[0] if err.args else err), where, hint) from None
     sensors = {"tactile", "joint_encoders", "wrist_ft"}
-    source = closest_robot("parallel", len(found.hand.joints), sensors)
+    source = closest_robot(found.hand.kind, len(found.hand.joints), sensors)
     data = _description(found, name, model_reference(path, Path(out).parent), require(source).data)
     return _yaml_text(data, found, source, path.name), data
 
@@ -112,11 +112,13 @@ def _description(found: Any, name: str, model: str, source: Mapping[str, Any]) -
     sensors["joint_encoders"] = {}
     primitives = {k: (None if v and not set(v["requires"]) <= _capabilities(sensors) else v)
                   for k, v in source["primitives"].items()}
+    kind = "parallel gripper" if hand.kind == "parallel" else "three-finger hand"
+    hook = {"lowering_hook": source["lowering_hook"]} if "lowering_hook" in source else {}
     return {
         "name": name,
-        "summary": f"{name}: {len(found.arm)}-DOF arm, {len(hand.joints)}-joint parallel gripper, "
+        "summary": f"{name}: {len(found.arm)}-DOF arm, {len(hand.joints)}-joint {kind}, "
                    "wrist force-torque",
-        "model": {"urdf": model},
+        "model": {"urdf": model}, **hook,
         "task_frame": {"base_position": found.base_position,
                        "base_orientation": found.base_orientation},
         "workspace": {"min": found.workspace[0], "max": found.workspace[1]},
@@ -136,7 +138,22 @@ def _capabilities(sensors: Mapping[str, Any]) -> set[str]:
     return set(vocabulary.BASE_CAPABILITIES) | set(sensors)
 
 
+def _three_finger(hand: Any, source: Mapping[str, Any]) -> dict[str, Any]:
+    out: dict[str, Any] = {"kind": "three_finger", "closing_axis": [1, 0, 0],
+                           "fallbacks": dict(source.get("fallbacks") or {}),
+                           "joints": list(hand.joints), "fingers": hand.fingers,
+                           "spread": hand.spread, "opposition": hand.opposition,
+                           "shapes": hand.shapes}
+    for key in ("pad_friction", "max_force"):
+        if key in source:
+            out[key] = source[key]
+    out["max_speed"] = round(hand.max_speed, 3)
+    return out
+
+
 def _hand(hand: Any, source: Mapping[str, Any]) -> dict[str, Any]:
+    if hand.kind == "three_finger":
+        return _three_finger(hand, source)
     out: dict[str, Any] = {"kind": "parallel", "fallbacks": dict(source.get("fallbacks") or {}),
                            "joints": list(hand.joints)}
     if list(hand.actuated) != list(hand.joints):
@@ -180,9 +197,36 @@ def _block(key: str, value: Any, comment: str | None = None) -> str:
     return "".join(f"# {line}\n" for line in lines) + text
 
 
+def _hand_comment(hand: Any) -> str:
+    if hand.kind == "three_finger":
+        return (f"hand: the movable joints after the arm ({', '.join(hand.joints)}); fingers: "
+                "each branch's proximal and distal joints and its fingertip link, the two the "
+                "spread joint turns first (F1, F2), the one opposing them last (F3); open = "
+                "each curl joint's end of travel where its fingertip is farthest from the "
+                "approach axis, closed = the other end, the preshapes a quarter of the way "
+                "(a starting point: set them for your objects), spherical = the spread that "
+                "puts the fingertips 120 degrees apart; tool x points from F1 and F2 to F3 "
+                "(closing_axis)")
+    gap_open, gap_closed = hand.gap
+    return (f"hand: the movable joints after the arm ({', '.join(hand.joints)}); each finger's "
+            "first joint drives (actuated), the other coupled joints are passive: URDF <mimic> "
+            "joints geared to their leaders"
+            + (f", drives geared together ({', '.join(c['joint'] for c in hand.couplings)})"
+               if hand.couplings else "")
+            + ("; loops: the linkage's four-bar loops the URDF leaves open (a link without a "
+               "pad and a finger link that keep a point in common over the travel), closed by "
+               "point constraints" if hand.loops else "")
+            + (f"; held at their shapes' targets: {', '.join(hand.held)}" if hand.held else "")
+            + "; closed = where the fingertips come nearest over each drive's travel, open = "
+            f"10 cm wider or the far end of it (fingertips {gap_open:.3f} m apart open, "
+            f"{gap_closed:.3f} m closed, between their centres); levers (m): how fast each "
+            "revolute drive's fingertip closes per unit of its speed, through the linkage, "
+            "where it touches a 5 cm box; max_force (N per pad) and max_speed: the URDF's "
+            "effort (over the lever, at most 50 N) and velocity of the drive joints")
+
+
 def _yaml_text(data: Mapping[str, Any], found: Any, source: str, model_name: str) -> str:
     hand = found.hand
-    gap_open, gap_closed = hand.gap
     parts = [
         f"# {data['name']}: written by `mpc embodiment init {model_name}` from the model alone.\n"
         "# Every value below was inferred; each comment says how. Check it with\n"
@@ -192,6 +236,8 @@ def _yaml_text(data: Mapping[str, Any], found: Any, source: str, model_name: str
         _block("model", data["model"], "the model: pybullet_data:PATH, or a path relative to "
                "this file's folder or to a folder of MPC_MODEL_PATH (models elsewhere are "
                "refused)"),
+        *([_block("lowering_hook", data["lowering_hook"], f"copied from embodiments/{source}"
+                  ".yaml with its catalogue below")] if "lowering_hook" in data else []),
         _block("task_frame", data["task_frame"],
                "the base at the near edge of the table, facing +y (like the shipped robots), "
                f"moved nearer the task region for a short arm (top-down reach "
@@ -214,24 +260,10 @@ def _yaml_text(data: Mapping[str, Any], found: Any, source: str, model_name: str
                 "for the torque about that joint's axis, which its motor carries (add a fixed "
                 "joint to the URDF for all six axes); ") + "tactile pads: the fingertip links"),
         f"# --- lowering: copied from embodiments/{source}.yaml (the closest shipped robot: a "
-        "parallel gripper) ---\n",
+        f"{'parallel gripper' if hand.kind == 'parallel' else 'three-finger hand'}) ---\n",
         _block("controllers", data["controllers"]),
         _block("primitives", data["primitives"]),
         _block("events", data["events"]),
-        _block("hand", data["hand"],
-               f"hand: the movable joints after the arm ({', '.join(hand.joints)}); each finger's "
-               "first joint and the URDF's <mimic> joints are driven (mimics geared to their "
-               "leaders)"
-               + (f", geared together ({', '.join(c['joint'] for c in hand.couplings)})"
-                  if hand.couplings else "")
-               + (f"; held at their shapes' targets: {', '.join(hand.held)}" if hand.held else "")
-               + ("; loops: the linkage's four-bar loops the URDF leaves open (a link without a "
-                  "pad and a finger link that keep a point in common over the travel), closed "
-                  "by point constraints" if hand.loops else "")
-               + "; closed = where the fingertips come nearest over each joint's travel, open "
-               f"= the far end of it (fingertips {gap_open:.3f} m apart open, {gap_closed:.3f} m "
-               "closed, between their centres); levers (m): from each revolute drive's axis to "
-               "where its fingertip touches a 5 cm box; max_force (N per pad) and max_speed: the "
-               "URDF's effort (over the lever) and velocity of the drive joints"),
+        _block("hand", data["hand"], _hand_comment(hand)),
     ]
     return "".join(parts)

@@ -1,7 +1,7 @@
 """docs/ADD_A_ROBOT.md, followed literally: `mpc embodiment init` on a URDF, `mpc embodiment
 check`, `mpc compile`, `mpc run` of tasks/grasp_and_lift.xml, for pybullet_data's Panda and
-xArm6 (a six-joint linkage gripper) and the iiwa's composed model; and a user's folder of
-robots (`--embodiments`, MPC_EMBODIMENTS)."""
+xArm6 (a six-joint linkage gripper), the iiwa's composed model and the three-finger UJI
+hand's; and a user's folder of robots (`--embodiments`, MPC_EMBODIMENTS)."""
 
 from __future__ import annotations
 
@@ -21,7 +21,8 @@ TASK = ROOT / "tasks" / "grasp_and_lift.xml"
 DOC = ROOT / "docs" / "ADD_A_ROBOT.md"
 MODELS = {"mypanda": Path(pybullet_data.getDataPath()) / "franka_panda" / "panda.urdf",
           "myxarm": Path(pybullet_data.getDataPath()) / "xarm" / "xarm6_with_gripper.urdf",
-          "myiiwa": data_dir("embodiments") / "models" / "iiwa_wsg50.urdf"}
+          "myiiwa": data_dir("embodiments") / "models" / "iiwa_wsg50.urdf",
+          "myuji": data_dir("embodiments") / "models" / "uji.urdf"}  # a three-finger hand
 
 
 def _mpc(*args: str) -> int:

@@ -48,6 +48,7 @@ class Hand:
     levers: dict[str, float] = field(default_factory=dict)
     loops: list[dict[str, Any]] = field(default_factory=list)
     gap: tuple[float, float] = (0.0, 0.0)  # m between the pads: open, closed
+    kind: str = "parallel"
 
 
 @dataclass
@@ -397,14 +398,15 @@ def _levers(probe: Probe, hand: Hand, touch: dict[str, np.ndarray], t: float) ->
     return out
 
 
-def wrist_joint(probe: Probe, arm_last: int, hand: Hand) -> tuple[str, bool]:
+def wrist_joint(probe: Probe, arm_last: int, hand: Any) -> tuple[str, bool]:
     """The joint the wrist F/T reads, and whether it is fixed: the fixed joint nearest the hand
     between the arm's last link and the fingers; without one (the fingers hang straight on the
     arm's last link) the arm's last joint, whose reaction is the same wrench between arm and
     hand but for the torque about its own axis, which its motor carries."""
     pads = [probe.links[p] for p in hand.pads]
     paths = [probe.path(k, arm_last) for k in pads]
-    shared = [a for a, b in zip(*paths, strict=False) if a.index == b.index]
+    shared = [step[0] for step in zip(*paths, strict=False)
+              if all(j.index == step[0].index for j in step)]
     fixed = [j for j in shared if not j.movable]
     return (fixed[-1].name, True) if fixed else (probe.joints[arm_last].name, False)
 
@@ -477,9 +479,7 @@ def infer(urdf: str, *, tool: str | None = None, hand: Sequence[str] | None = No
     with Probe(urdf, (0.0, 0.0, 0.0), (0.0, 0.0, 90.0)) as probe:
         arm, last = find_arm(probe, hand)
         names = hand_joints(probe, last, hand)
-        fingers = infer_hand(probe, names, last)
-        frame, fingers.levers = tool_frame(probe, fingers, last)
-        fingers.max_force = _grip_limit(probe, fingers)
+        fingers, frame = _any_hand(probe, names, last)
         if tool is not None:
             frame = _named_tool(probe, tool, frame)
         ft, ft_fixed = wrist_joint(probe, last, fingers)
@@ -497,6 +497,26 @@ def infer(urdf: str, *, tool: str | None = None, hand: Sequence[str] | None = No
                     [round(float(v), 3) + 0.0 for v in base], [0.0, 0.0, 90.0], (low, high),
                     [round(float(v), 3) + 0.0 for v in home], speeds,
                     notes={"reach": f"{radius:.2f}", "ft": "fixed" if ft_fixed else "arm"})
+
+
+def _any_hand(probe: Probe, names: list[str], flange: int) -> tuple[Any, dict[str, Any]]:
+    """A parallel gripper's description and tool frame, or a three-finger hand's."""
+    from mpc.sim.robot import infer_three
+
+    try:
+        fingers: Any = infer_hand(probe, names, flange)
+    except InferError as err:
+        if err.what != "fingers":
+            raise
+        try:
+            fingers = infer_three.infer_three(probe, names, flange)
+        except infer_three.ThreeFingerError as three:
+            raise InferError("fingers", f"{err.args[0]}; {three.args[0]}", infer_three.HINT) \
+                from None
+        return fingers, infer_three.tool_frame(probe, fingers, flange)
+    frame, fingers.levers = tool_frame(probe, fingers, flange)
+    fingers.max_force = _grip_limit(probe, fingers)
+    return fingers, frame
 
 
 def _named_tool(probe: Probe, link: str, measured: dict[str, Any]) -> dict[str, Any]:
