@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 
 from mpc.sim.robot.hands.parallel import path_lever
-from mpc.sim.robot.probe import TOP_DOWN, Joint, Probe, Reach
+from mpc.sim.robot.probe import TOP_DOWN, Joint, Probe, Reach, rpy_degrees, snap_axis
 from mpc.sim.world.world import pb
 
 MIN_TRAVEL = 0.002        # m: a hand joint that changes the fingertip gap less does not close them
@@ -245,30 +245,6 @@ def _fingers(probe: Probe, names: list[str], pads: list[int], flange: int) -> di
 
 
 # -- frames ------------------------------------------------------------------------------------
-def _snap(rotation: np.ndarray, direction: np.ndarray) -> np.ndarray:
-    """The axis of `rotation` (signed) closest to `direction`, in that frame's coordinates."""
-    local = rotation.T @ direction
-    k = int(np.argmax(np.abs(local)))
-    axis = np.zeros(3)
-    axis[k] = np.sign(local[k]) or 1.0
-    return axis
-
-
-def rpy_degrees(r: np.ndarray) -> list[float]:
-    """Extrinsic XYZ roll, pitch, yaw (degrees) of a rotation matrix (pybullet's convention)."""
-    pitch = float(np.arcsin(-np.clip(r[2, 0], -1.0, 1.0)))
-    roll = float(np.arctan2(r[2, 1], r[2, 2]))
-    yaw = float(np.arctan2(r[1, 0], r[0, 0]))
-    return [_snap_angle(float(np.degrees(v))) for v in (roll, pitch, yaw)]
-
-
-def _snap_angle(degrees: float) -> float:
-    """An angle rounded to 0.001 degrees, or to the multiple of 15 degrees within 0.5 of it
-    (mesh boxes give 134.987 for a hand turned by 135)."""
-    nearest = 15.0 * round(degrees / 15.0)
-    return (nearest if abs(degrees - nearest) < 0.5 else round(degrees, 3)) + 0.0
-
-
 def _grasp_pose(probe: Probe, hand: Hand) -> float:
     """Put the hand where its fingertips are GRASP_WIDTH farther apart than closed (on the way
     from open to closed): where they hold the default box."""
@@ -348,7 +324,7 @@ def tool_frame(probe: Probe, hand: Hand, flange: int) -> tuple[dict[str, Any], d
     pos, rot = probe.frame(flange)
     centres = [probe.centre(k) for k in pads]
     mid = 0.5 * (centres[0] + centres[1])
-    z = _snap(rot, mid - pos)
+    z = snap_axis(rot, mid - pos)
     across = rot.T @ (centres[1] - centres[0])
     y = across - float(np.dot(across, z)) * z
     y = y / np.linalg.norm(y) if np.linalg.norm(y) > 1e-9 else np.roll(z, 1)

@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-from mpc.sim.robot.probe import Joint, Probe
+from mpc.sim.robot.probe import Joint, Probe, rpy_degrees, snap_axis
 
 PRESHAPE = 0.25  # of each curl joint's travel from open to closed: the starting preshape
 SPREAD_APART = 120.0  # degrees about the approach between neighbouring fingertips (spherical)
@@ -115,13 +115,11 @@ def _shapes(probe: Probe, hand: ThreeHand, flange: int) -> dict[str, list[float]
     """open: each curl joint at the end of its travel where its fingertip is farthest from the
     approach axis (flange to the fingertips' centre), closed: the other end; the preshapes
     PRESHAPE of the way; spherical: the spread that puts the fingertips SPREAD_APART apart."""
-    from mpc.sim.robot.infer import _snap
-
     rest = [float(np.clip(0.0, *probe.by_name[n].range)) for n in hand.joints]
     _set(probe, hand, rest)
     origin, rot = probe.frame(flange)
     centre = grasp_centre([probe.centre(probe.links[p]) for p in hand.pads])
-    axis = rot @ _snap(rot, centre - origin)  # the palm's axis: a flange axis
+    axis = rot @ snap_axis(rot, centre - origin)  # the palm's axis: a flange axis
     opened, closed = list(rest), list(rest)
     for k, name in enumerate(hand.joints):
         if name == hand.spread.get("joint"):
@@ -153,13 +151,11 @@ def tool_frame(probe: Probe, hand: ThreeHand, flange: int) -> dict[str, Any]:
     """The tool frame on the flange: z along the flange axis nearest the way to the fingertips,
     x from the spread fingers towards the opposing one (hand.closing_axis [1, 0, 0]), the
     origin at the grasp centre (grasp_centre) with the hand in its cylindrical preshape."""
-    from mpc.sim.robot.infer import _snap, rpy_degrees
-
     _set(probe, hand, hand.shapes["cylindrical_preshape"])
     pos, rot = probe.frame(flange)
     tips = [probe.centre(probe.links[p]) for p in hand.pads]
     centre = grasp_centre(tips)
-    z = _snap(rot, centre - pos)
+    z = snap_axis(rot, centre - pos)
     across = rot.T @ (tips[2] - 0.5 * (tips[0] + tips[1]))
     x = across - float(np.dot(across, z)) * z
     x = x / np.linalg.norm(x) if np.linalg.norm(x) > 1e-9 else np.roll(z, 1)

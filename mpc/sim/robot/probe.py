@@ -200,6 +200,30 @@ class Probe:
                 *(lo + (hi - lo) * rng.uniform(0.2, 0.8, len(arm)) for _ in range(SEEDS))]
 
 
+def snap_axis(rotation: np.ndarray, direction: np.ndarray) -> np.ndarray:
+    """The axis of `rotation` (signed) closest to `direction`, in that frame's coordinates."""
+    local = rotation.T @ direction
+    k = int(np.argmax(np.abs(local)))
+    axis = np.zeros(3)
+    axis[k] = np.sign(local[k]) or 1.0
+    return axis
+
+
+def rpy_degrees(r: np.ndarray) -> list[float]:
+    """Extrinsic XYZ roll, pitch, yaw (degrees) of a rotation matrix (pybullet's convention)."""
+    pitch = float(np.arcsin(-np.clip(r[2, 0], -1.0, 1.0)))
+    roll = float(np.arctan2(r[2, 1], r[2, 2]))
+    yaw = float(np.arctan2(r[1, 0], r[0, 0]))
+    return [_snap_angle(float(np.degrees(v))) for v in (roll, pitch, yaw)]
+
+
+def _snap_angle(degrees: float) -> float:
+    """An angle rounded to 0.001 degrees, or to the multiple of 15 degrees within 0.5 of it
+    (mesh boxes give 134.987 for a hand turned by 135)."""
+    nearest = 15.0 * round(degrees / 15.0)
+    return (nearest if abs(degrees - nearest) < 0.5 else round(degrees, 3)) + 0.0
+
+
 APPROACHES = ("top-down", "side")
 
 
