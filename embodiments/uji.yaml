@@ -39,6 +39,8 @@ controllers:
     #   pad's normal force is at least 1 / (1 + mu) = 0.51 of its finger's command (friction
     #   along the face takes the rest), so a side under half a finger's command is a finger
     #   missing or pressing with an unsensed part (F3 against one lone finger).
+    #   Force adaptation first raises the squeeze once to hand.max_force (20 N, the BH8-282's
+    #   fingertip force) and checks again: a finger may press partly with its link beside the pad.
     # max_corrections 2, max_retries 1: a grasp ends within about 20 s (a campaign trial's
     #   budget): 4 s to preshape and reach the object, 3.5 s a correction (3 cm back, <= w/4
     #   sideways, 3 cm forward at 3 cm/s), 3 s to close and adapt, 5 s a retry (back off the
@@ -54,7 +56,7 @@ controllers:
     requires: [arm, hand, tactile]
     defaults: {hand_shape: cylindrical, max_approach: 0.10, contact_force: 1.0, grip_force: 10.0,
                velocity: 0.03, force_threshold: 2.0, close_speed: 0.8, settle_time: 0.5,
-               hold_fraction: 0.5, control_rate: 60, preshape_min_s: 0.3, preshape_max_s: 2.5,
+               control_rate: 60, preshape_min_s: 0.3, preshape_max_s: 2.5,
                preshape_still_speed: 0.02, close_min_s: 0.2, close_timeout_s: 8.0,
                pregrasp_size: null}
   transport:      # Sec. 4.2, Eq. 3: move, push and transport
