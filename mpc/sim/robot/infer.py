@@ -317,8 +317,8 @@ def tool_frame(probe: Probe, hand: Hand, flange: int) -> tuple[dict[str, Any], d
     """The tool frame on the arm's last link and the finger joints' levers (m), measured with
     the fingertips holding the default box: z along the flange axis nearest the approach (the
     way to the fingertips), y along the line between them (square to z), the origin between
-    them, TIP_MARGIN back from their ends; a revolute drive's lever (not in a linkage of mimic
-    joints) from its axis to where its fingertip touches at that depth."""
+    them, TIP_MARGIN back from their ends; each revolute drive's lever through the linkage
+    (_levers) to where its fingertip touches at that depth."""
     t = _grasp_pose(probe, hand)
     pads = [probe.links[p] for p in hand.pads]
     pos, rot = probe.frame(flange)
