@@ -5,6 +5,7 @@ within the arm's limits (hand shapes may press past a finger's stop). `mpc compi
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterator, Mapping
 from pathlib import Path
 from typing import Any
@@ -21,6 +22,7 @@ from mpc.diagnostics import (
 
 Finding = tuple[tuple[Any, ...], Code, str, str | None]  # (key path, code, message, hint)
 LIMIT_SLACK = 1e-6  # rad or m: a target on the limit is within it
+UNLIMITED_TURN = 2.0 * math.pi  # rad: the range of a revolute joint without limits
 
 
 def model_path(data: Mapping[str, Any], base: Path) -> Path:
@@ -54,7 +56,7 @@ def problems(data: Mapping[str, Any], base: Path) -> Iterator[Finding]:
         yield ("model", "urdf"), MODEL_LOAD, str(err), "give a URDF file"
         return
     yield from _arm(data["arm"], urdf)
-    yield from _sensors(data.get("sensors") or {}, urdf)
+    yield from _sensors(data.get("sensors") or {}, data["arm"], urdf)
     yield from _hand(data["hand"], urdf)
 
 
@@ -71,8 +73,9 @@ def _joint(path: tuple[Any, ...], name: str, urdf: Any, *, movable: bool | None)
     elif movable is False and not joint.fixed:
         fixed = [n for n, j in urdf.joints.items() if j.fixed]
         yield path, MODEL_JOINT_TYPE, (f"'{name}' is a {joint.type} joint; the wrist F/T is read "
-                                       "on a fixed joint"), (
+                                       "on a fixed joint, or on the arm's last joint"), (
             f"the fixed joints are {', '.join(fixed)}" if fixed else
+            "name the arm's last joint (its reaction is the wrench between arm and hand), or "
             "add a fixed joint between the flange and the hand to the URDF")
 
 
@@ -96,23 +99,40 @@ def _arm(arm: Mapping[str, Any], urdf: Any) -> Iterator[Finding]:
     yield from _limits(("arm", "home"), arm.get("home") or [], arm["joints"], urdf, "home")
 
 
+def _range(joint: Any) -> tuple[float, float, bool] | None:
+    """The values a joint's target may take: its URDF limits, or one turn either way for a
+    revolute joint without limits (a continuous one: beyond that the same posture is written
+    with a larger number, and a huge one loses the angle to rounding); (low, high, whether
+    those are the URDF's limits), None for other joints."""
+    limited = joint.lower is not None and joint.upper is not None and joint.lower <= joint.upper
+    if joint.type in ("revolute", "prismatic") and limited:
+        return joint.lower, joint.upper, True
+    if joint.type in ("revolute", "continuous"):
+        return -UNLIMITED_TURN, UNLIMITED_TURN, False
+    return None
+
+
 def _limits(path: tuple[Any, ...], values: list[Any], joints: list[str], urdf: Any,
             what: str) -> Iterator[Finding]:
     for k, (name, value) in enumerate(zip(joints, values, strict=False)):
         joint = urdf.joints.get(name)
-        if joint is None or joint.type not in ("revolute", "prismatic") or joint.lower is None \
-                or joint.upper is None or joint.lower > joint.upper:
+        span = None if joint is None else _range(joint)
+        if span is None:
             continue
-        if not joint.lower - LIMIT_SLACK <= float(value) <= joint.upper + LIMIT_SLACK:
+        if not span[0] - LIMIT_SLACK <= float(value) <= span[1] + LIMIT_SLACK:
+            limits = f"limits [{span[0]}, {span[1]}]" if span[2] else \
+                f"range [{-UNLIMITED_TURN:.4f}, {UNLIMITED_TURN:.4f}] (no limits: one turn either way)"
             yield (*path, k), HOME_LIMITS, (
-                f"{what}: {value} for '{name}' is outside its limits "
-                f"[{joint.lower}, {joint.upper}]"), "give a value within the URDF's limits"
+                f"{what}: {value} for '{name}' is outside its {limits}"), (
+                "give a value within the URDF's limits")
 
 
-def _sensors(sensors: Mapping[str, Any], urdf: Any) -> Iterator[Finding]:
+def _sensors(sensors: Mapping[str, Any], arm: Mapping[str, Any], urdf: Any) -> Iterator[Finding]:
     ft = sensors.get("wrist_ft")
-    if ft:
-        yield from _joint(("sensors", "wrist_ft", "joint"), ft["joint"], urdf, movable=False)
+    if ft:  # a fixed joint, or the arm's last joint (a hand hung straight on the arm's last link)
+        last = ft["joint"] == arm["joints"][-1]
+        yield from _joint(("sensors", "wrist_ft", "joint"), ft["joint"], urdf,
+                          movable=None if last else False)
     for k, pad in enumerate((sensors.get("tactile") or {}).get("pads") or []):
         yield from _link(("sensors", "tactile", "pads", k), pad, urdf)
 

@@ -1,6 +1,7 @@
 """docs/ADD_A_ROBOT.md, followed literally: `mpc embodiment init` on a URDF, `mpc embodiment
 check`, `mpc compile`, `mpc run` of tasks/grasp_and_lift.xml, for pybullet_data's Panda and
-the iiwa's composed model; and a user's folder of robots (`--embodiments`, MPC_EMBODIMENTS)."""
+xArm6 (a six-joint linkage gripper), the iiwa's composed model and the three-finger UJI
+hand's; and a user's folder of robots (`--embodiments`, MPC_EMBODIMENTS)."""
 
 from __future__ import annotations
 
@@ -12,13 +13,16 @@ import pybullet_data
 import pytest
 
 from mpc.cli import main
+from mpc.lower.embodiment import list_embodiments
 from mpc.resources import data_dir
 
 ROOT = Path(__file__).resolve().parents[2]
 TASK = ROOT / "tasks" / "grasp_and_lift.xml"
 DOC = ROOT / "docs" / "ADD_A_ROBOT.md"
 MODELS = {"mypanda": Path(pybullet_data.getDataPath()) / "franka_panda" / "panda.urdf",
-          "myiiwa": data_dir("embodiments") / "models" / "iiwa_wsg50.urdf"}
+          "myxarm": Path(pybullet_data.getDataPath()) / "xarm" / "xarm6_with_gripper.urdf",
+          "myiiwa": data_dir("embodiments") / "models" / "iiwa_wsg50.urdf",
+          "myuji": data_dir("embodiments") / "models" / "uji.urdf"}  # a three-finger hand
 
 
 def _mpc(*args: str) -> int:
@@ -71,3 +75,140 @@ def test_a_folder_of_robots(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
     assert _mpc("compile", TASK, "--target", "mypanda", "-o", "lift.json") == 0
     assert _mpc("explain", "--target", "mypanda") == 0
     assert re.search(r"mypanda", capsys.readouterr().out)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", list_embodiments())
+def test_every_shipped_robot_checks_clean(name: str) -> None:
+    """`mpc embodiment check` finds no error in a shipped description: its workspace is where
+    the tool reaches pointing down (side-approach findings are warnings)."""
+    from mpc.diagnostics import Severity
+    from mpc.lower.embodiment_probe import check
+
+    found = check(str(data_dir("embodiments") / f"{name}.yaml"))
+    assert [d.message for d in found if d.level is Severity.ERROR] == []
+
+
+def test_targets_reports_a_description_that_does_not_load(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """A user's broken description is a warning at its file:line:col; the rest are listed."""
+    (tmp_path / "broken.yaml").write_text("name: broken\nworkspce: 1\n", encoding="utf-8")
+    assert _mpc("targets", "--embodiments", tmp_path) == 0
+    out, err = capsys.readouterr()
+    assert "broken.yaml:2:1: warning[MPC307]" in err and "did you mean 'workspace'?" in err
+    assert "panda" in out and "broken" not in out
+    assert _mpc("targets", "--embodiments", tmp_path, "--format", "json") == 0
+    rows = {r["name"]: r for r in json.loads(capsys.readouterr().out)}
+    assert rows["panda"]["loads"] and not rows["broken"]["loads"]
+    assert {d["severity"] for d in rows["broken"]["diagnostics"]} == {"warning"}
+
+
+def _fingers_on_the_arm(folder: Path) -> Path:
+    """The shipped Panda model with its fingers hung straight on panda_link7 (the palm's two
+    fixed joints composed into the finger joints' origins): no fixed joint between the arm
+    and the fingers."""
+    text = (data_dir("embodiments") / "models" / "panda.urdf").read_text(encoding="utf-8")
+    for finger in ("panda_leftfinger", "panda_rightfinger"):
+        text = text.replace(f'<parent link="panda_hand"/>\n    <child link="{finger}"/>\n'
+                            '    <origin rpy="0 0 0" xyz="0 0 0.0584"/>',
+                            f'<parent link="panda_link7"/>\n    <child link="{finger}"/>\n'
+                            '    <origin rpy="0 0 -0.785398163397" xyz="0 0 0.1654"/>')
+    assert text.count('<parent link="panda_link7"/>') == 3
+    path = folder / "panda_bare.urdf"
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+@pytest.mark.slow
+def test_a_wrist_ft_without_a_fixed_joint(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                                          capsys: pytest.CaptureFixture[str]) -> None:
+    """No fixed joint between arm and hand: init puts the F/T on the arm's last joint, check
+    accepts it, and it reads a push on a finger like the shipped Panda's fixed-joint F/T."""
+    from mpc.lower.embodiment import description
+    from mpc.sim.robot.robot import Robot
+    from mpc.sim.world.world import World, pb
+
+    urdf = _fingers_on_the_arm(tmp_path)
+    monkeypatch.chdir(tmp_path)
+    assert _mpc("embodiment", "init", urdf, "--name", "bare", "-o", "bare.yaml") == 0
+    assert "wrist_ft: the arm's last joint" in (tmp_path / "bare.yaml").read_text(encoding="utf-8")
+    assert _mpc("embodiment", "check", "bare.yaml") == 0
+    capsys.readouterr()
+    data = description(str(tmp_path / "bare.yaml"))
+    assert data["sensors"]["wrist_ft"] == {"joint": "panda_joint7"}
+    readings = []
+    for robot_data, folder in ((data, tmp_path), (description("panda"), None)):
+        with World({"objects": []}, seed=0) as world:
+            robot = Robot(world, robot_data, base_dir=folder)
+            robot.hold_position()
+            for _ in range(120):
+                world.step()
+            robot.tare()
+            pad = int(robot.hand.pad_links[0])  # type: ignore[arg-type]
+
+            def push(robot: Robot = robot, pad: int = pad) -> None:
+                at = robot.client.getLinkState(robot.id, pad)[0]
+                robot.client.applyExternalForce(robot.id, pad, [0.0, 0.0, -10.0], at,
+                                                pb.WORLD_FRAME)
+
+            world.add_pre_step(push)
+            for _ in range(240):
+                world.step()
+            readings.append(robot.wrist_wrench()[:3])
+    assert readings[0][2] == pytest.approx(10.0, abs=1.0)      # tool z points down
+    assert readings[0] == pytest.approx(readings[1], abs=0.5)
+
+
+# docs/ADD_A_ROBOT.md, "How iiwa.yaml was made": the keys edited after `mpc embodiment init`
+IIWA_EDITS = {("summary",), ("task_frame", "base_position"), ("workspace",), ("arm", "tool"),
+              ("arm", "home"), ("arm", "max_joint_velocity"), ("hand", "closing_axis"),
+              ("hand", "palm_depth"), ("hand", "shapes"), ("hand", "levers"),
+              ("hand", "max_force"), ("hand", "max_speed")}
+
+
+def _leaves(data: object, path: tuple[str, ...] = ()) -> dict[tuple[str, ...], object]:
+    if isinstance(data, dict):
+        out: dict[tuple[str, ...], object] = {}
+        for key, value in data.items():
+            out.update(_leaves(value, (*path, key)))
+        return out
+    return {path: data}
+
+
+def test_iiwa_yaml_is_init_plus_the_documented_edits(tmp_path: Path,
+                                                      monkeypatch: pytest.MonkeyPatch) -> None:
+    from mpc.lower.embodiment import description
+    from mpc.lower.embodiment_init import init_description
+
+    models = data_dir("embodiments") / "models"
+    monkeypatch.setenv("MPC_MODEL_PATH", str(models))
+    _, made = init_description(models / "iiwa_wsg50.urdf", "iiwa",
+                               data_dir("embodiments") / "iiwa.yaml")
+    shipped = description("iiwa")
+
+    def edited(path: tuple[str, ...]) -> bool:
+        return any(path[:len(e)] == e for e in IIWA_EDITS)
+
+    init, final = _leaves(made), _leaves(shipped)
+    assert {p for p in init if not edited(p)} == {p for p in final if not edited(p)}
+    differ = [p for p in init if not edited(p) and init[p] != final[p]]
+    assert differ == []
+    for edit in IIWA_EDITS:  # each is an edit: the shipped value is not init's
+        def under(leaves: dict[tuple[str, ...], object], e: tuple[str, ...] = edit) -> dict:  # type: ignore[type-arg]
+            return {p: v for p, v in leaves.items() if p[:len(e)] == e}
+        assert under(final) and under(init) != under(final), edit
+
+
+@pytest.mark.slow
+def test_a_user_robot_in_the_cross_embodiment_experiment(tmp_path: Path,
+                                                         monkeypatch: pytest.MonkeyPatch) -> None:
+    """`mpc experiment cross-embodiment --embodiments DIR` takes an init-made xArm6: it pushes,
+    then picks, carries (the four-bar fingers hold the box sideways) and places."""
+    from mpc.experiment.cross import cross_robots, cross_trial
+
+    monkeypatch.setenv("MPC_EMBODIMENTS", str(tmp_path))
+    assert _mpc("embodiment", "init", MODELS["myxarm"], "--name", "myxarm",
+                "-o", tmp_path / "myxarm.yaml") == 0
+    assert "myxarm" in cross_robots()
+    result = cross_trial({"object": "myxarm", "condition": "same-world", "seed": 0})
+    assert [s["outcome"] for s in result["steps"]] == ["success", "success"], result["steps"]

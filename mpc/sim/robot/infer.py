@@ -11,7 +11,8 @@ from typing import Any
 
 import numpy as np
 
-from mpc.sim.robot.probe import TOP_DOWN, Joint, Probe, Reach
+from mpc.sim.robot.hands.parallel import path_lever
+from mpc.sim.robot.probe import TOP_DOWN, Joint, Probe, Reach, rpy_degrees, snap_axis
 from mpc.sim.world.world import pb
 
 MIN_TRAVEL = 0.002        # m: a hand joint that changes the fingertip gap less does not close them
@@ -45,7 +46,9 @@ class Hand:
     max_force: float = 20.0
     max_speed: float = 1.0
     levers: dict[str, float] = field(default_factory=dict)
+    loops: list[dict[str, Any]] = field(default_factory=list)
     gap: tuple[float, float] = (0.0, 0.0)  # m between the pads: open, closed
+    kind: str = "parallel"
 
 
 @dataclass
@@ -54,7 +57,7 @@ class Inferred:
     flange: str
     hand: Hand
     tool: dict[str, Any]
-    wrist_ft: str | None
+    wrist_ft: str
     base_position: list[float]
     base_orientation: list[float]
     workspace: tuple[list[float], list[float]]
@@ -175,13 +178,14 @@ def closing(probe: Probe, joint: str, rest: dict[str, float],
 def infer_hand(probe: Probe, names: list[str], flange: int) -> Hand:
     pads = choose_pads(probe, names, flange)
     mimic = [m["joint"] for m in probe.mimics if m["joint"] in names and m["follows"] in names]
-    first = {_branch(probe, probe.by_name[n].index, flange) for n in names}
+    fingers = _fingers(probe, names, pads, flange)
+    roots = {f["joints"][0] for f in fingers.values() if f["joints"]}
     free = [n for n in names if n not in mimic]
-    actuated = [n for n in free if n in first] or free
+    actuated = [n for n in names if n in roots] or free  # each finger's first joint drives
     held = [n for n in free if n not in actuated]
     rest = _rest(probe, names)
     opened, closed = dict(rest), dict(rest)
-    for joint in actuated:
+    for joint in (n for n in actuated if n not in mimic):
         q_open, q_closed, g_open, g_closed = closing(probe, joint, rest, pads)
         if g_open - g_closed < MIN_TRAVEL:
             raise InferError("still", f"the hand joint '{joint}' does not move the fingertips "
@@ -192,12 +196,11 @@ def infer_hand(probe: Probe, names: list[str], flange: int) -> Hand:
         if m["joint"] in names and m["follows"] in names:
             for shape in (opened, closed):
                 shape[m["joint"]] = m["ratio"] * shape[m["follows"]] + m["offset"]
-    driven = [n for n in names if n not in held]  # mimic followers push too (geared)
-    hand = Hand(list(names), driven, [probe.joints[k].child for k in pads], {},
+    hand = Hand(list(names), actuated, [probe.joints[k].child for k in pads], fingers,
                 [round(opened[n], 4) for n in names], [round(closed[n], 4) for n in names],
                 mimic=mimic, held=held)
-    hand.couplings = _couplings(actuated, opened, closed)
-    hand.fingers = _fingers(probe, names, pads, flange)
+    hand.couplings = _couplings([n for n in actuated if n not in mimic], opened, closed)
+    hand.loops = find_loops(probe, hand, flange)
     probe.set(opened)
     gap_open = pad_gap(probe, pads)
     probe.set(closed)
@@ -242,57 +245,86 @@ def _fingers(probe: Probe, names: list[str], pads: list[int], flange: int) -> di
 
 
 # -- frames ------------------------------------------------------------------------------------
-def _snap(rotation: np.ndarray, direction: np.ndarray) -> np.ndarray:
-    """The axis of `rotation` (signed) closest to `direction`, in that frame's coordinates."""
-    local = rotation.T @ direction
-    k = int(np.argmax(np.abs(local)))
-    axis = np.zeros(3)
-    axis[k] = np.sign(local[k]) or 1.0
-    return axis
-
-
-def rpy_degrees(r: np.ndarray) -> list[float]:
-    """Extrinsic XYZ roll, pitch, yaw (degrees) of a rotation matrix (pybullet's convention)."""
-    pitch = float(np.arcsin(-np.clip(r[2, 0], -1.0, 1.0)))
-    roll = float(np.arctan2(r[2, 1], r[2, 2]))
-    yaw = float(np.arctan2(r[1, 0], r[0, 0]))
-    return [_snap_angle(float(np.degrees(v))) for v in (roll, pitch, yaw)]
-
-
-def _snap_angle(degrees: float) -> float:
-    """An angle rounded to 0.001 degrees, or to the multiple of 15 degrees within 0.5 of it
-    (mesh boxes give 134.987 for a hand turned by 135)."""
-    nearest = 15.0 * round(degrees / 15.0)
-    return (nearest if abs(degrees - nearest) < 0.5 else round(degrees, 3)) + 0.0
-
-
-def _grasp_pose(probe: Probe, hand: Hand) -> None:
+def _grasp_pose(probe: Probe, hand: Hand) -> float:
     """Put the hand where its fingertips are GRASP_WIDTH farther apart than closed (on the way
     from open to closed): where they hold the default box."""
-    names, pads = hand.joints, [probe.links[p] for p in hand.pads]
-    best: tuple[float, dict[str, float]] | None = None
+    pads = [probe.links[p] for p in hand.pads]
+    best: tuple[float, float] | None = None
     for t in np.linspace(0.0, 1.0, 21):
-        q = {n: o + t * (c - o) for n, o, c in zip(names, hand.open, hand.closed, strict=True)}
-        probe.set(q)
+        _on_path(probe, hand, float(t))
         miss = abs(pad_gap(probe, pads) - hand.gap[1] - GRASP_WIDTH)
         if best is None or miss < best[0]:
-            best = (miss, q)
+            best = (miss, float(t))
     assert best is not None
-    probe.set(best[1])
+    _on_path(probe, hand, best[1])
+    return best[1]
+
+
+LOOP_TOLERANCE = 1e-4     # m: a point pair that stays this close over the travel closes a loop
+LOOP_SAMPLES = 9          # configurations along the open -> closed path the loop is fitted on
+
+
+def find_loops(probe: Probe, hand: Hand, flange: int) -> list[dict[str, Any]]:
+    """The linkage's closed loops the URDF's tree leaves open: a moving link that carries no
+    pad (a parallel gripper's inner knuckle) and a finger link on another branch that keep a
+    point in common over the whole open -> closed path (the coupler joint of a four-bar); each
+    becomes a point constraint (`hand.loops`), so the finger is held by both bars as on the
+    real gripper, not by gears alone."""
+    pads = [probe.links[p] for p in hand.pads]
+    on_fingers = {j.index for k in pads for j in probe.path(k, flange)}
+    free = [k for k in _tips(probe, hand.joints) if k not in on_fingers]
+    out = []
+    for link in free:
+        above = {j.index for j in probe.path(link, flange)}  # its own joint's axis is shared
+        fits = [(_fit_loop(probe, hand, link, other), other) for other in sorted(on_fingers - above)
+                if _branch(probe, other, flange) != _branch(probe, link, flange)]
+        fits = [(f, other) for f, other in fits if f is not None]
+        if fits:
+            (a, b, _), other = min(fits, key=lambda x: x[0][2])
+            out.append({"parent": probe.joints[link].child, "child": probe.joints[other].child,
+                        "parent_xyz": [round(float(v), 5) + 0.0 for v in a],
+                        "child_xyz": [round(float(v), 5) + 0.0 for v in b]})
+    return out
+
+
+def _fit_loop(probe: Probe, hand: Hand, a: int, b: int) -> tuple[np.ndarray, np.ndarray, float] | None:
+    """Points p (in link a's frame) and r (in link b's) with R_a p + t_a = R_b r + t_b at every
+    sample of the path (linear least squares); None unless they stay within LOOP_TOLERANCE and
+    the two links turn against each other (links that move as one share every point)."""
+    rows, rhs, turns = [], [], []
+    for t in np.linspace(0.0, 1.0, LOOP_SAMPLES):
+        _on_path(probe, hand, float(t))
+        (pa, ra), (pb_, rb) = probe.frame(a), probe.frame(b)
+        rows.append(np.hstack([ra, -rb]))
+        rhs.append(pb_ - pa)
+        turns.append(ra.T @ rb)
+    matrix, target = np.vstack(rows), np.concatenate(rhs)
+    x = np.linalg.lstsq(matrix, target, rcond=None)[0]
+    miss = float(np.max(np.abs(matrix @ x - target)))
+    turned = max(float(np.linalg.norm(r - turns[0])) for r in turns)
+    if miss > LOOP_TOLERANCE or turned < 1e-2:
+        return None
+    return x[:3], x[3:], miss
+
+
+def _on_path(probe: Probe, hand: Hand, t: float) -> None:
+    """The hand at t on its open (0) -> closed (1) path."""
+    probe.set({n: o + t * (c - o) for n, o, c in zip(hand.joints, hand.open, hand.closed,
+                                                        strict=True)})
 
 
 def tool_frame(probe: Probe, hand: Hand, flange: int) -> tuple[dict[str, Any], dict[str, float]]:
     """The tool frame on the arm's last link and the finger joints' levers (m), measured with
     the fingertips holding the default box: z along the flange axis nearest the approach (the
     way to the fingertips), y along the line between them (square to z), the origin between
-    them, TIP_MARGIN back from their ends; a revolute drive's lever (not in a linkage of mimic
-    joints) from its axis to where its fingertip touches at that depth."""
-    _grasp_pose(probe, hand)
+    them, TIP_MARGIN back from their ends; each revolute drive's lever through the linkage
+    (_levers) to where its fingertip touches at that depth."""
+    t = _grasp_pose(probe, hand)
     pads = [probe.links[p] for p in hand.pads]
     pos, rot = probe.frame(flange)
     centres = [probe.centre(k) for k in pads]
     mid = 0.5 * (centres[0] + centres[1])
-    z = _snap(rot, mid - pos)
+    z = snap_axis(rot, mid - pos)
     across = rot.T @ (centres[1] - centres[0])
     y = across - float(np.dot(across, z)) * z
     y = y / np.linalg.norm(y) if np.linalg.norm(y) > 1e-9 else np.roll(z, 1)
@@ -309,32 +341,50 @@ def tool_frame(probe: Probe, hand: Hand, flange: int) -> tuple[dict[str, Any], d
              for p, c in zip(hand.pads, centres, strict=True)}
     return ({"link": probe.joints[flange].child,
              "xyz": [round(float(v), 4) + 0.0 for v in local], "rpy": rpy_degrees(frame)},
-            _levers(probe, hand, touch))
+            _levers(probe, hand, touch, t))
 
 
-def _levers(probe: Probe, hand: Hand, touch: dict[str, np.ndarray]) -> dict[str, float]:
+def _levers(probe: Probe, hand: Hand, touch: dict[str, np.ndarray], t: float) -> dict[str, float]:
+    """Each revolute drive's lever through the linkage (hands.parallel.path_lever) at the
+    grasp pose t, to the points where the fingertips touch the default box."""
+    local = {}
+    for pad, point in touch.items():
+        pos, rot = probe.frame(probe.links[pad])
+        local[pad] = rot.T @ (point - pos)
+
+    def world(pad: str) -> np.ndarray:
+        pos, rot = probe.frame(probe.links[pad])
+        return pos + rot @ local[pad]
+
     out = {}
     for finger in hand.fingers.values():
+        other = next(p for p in hand.pads if p != finger["pad"])
         for name in finger["joints"]:
-            joint = probe.by_name[name]
-            linkage = any(n in hand.mimic for n in finger["joints"])
-            if name not in hand.actuated or name in hand.mimic or linkage \
-                    or joint.type != pb.JOINT_REVOLUTE:
-                continue  # a linkage's drive is no lever: mpc measures it
-            origin, rot = probe.frame(joint.index)
-            axis = rot @ np.asarray(probe.client.getJointInfo(probe.body, joint.index)[13], float)
-            arm = np.cross(touch[finger["pad"]] - origin, axis / np.linalg.norm(axis))
-            out[name] = round(float(np.linalg.norm(arm)), 4)
+            k = hand.joints.index(name)
+            if name not in hand.actuated or probe.by_name[name].type != pb.JOINT_REVOLUTE:
+                continue
+
+            def points(s: float, mine: str = finger["pad"],
+                       far: str = other) -> tuple[np.ndarray, np.ndarray]:
+                _on_path(probe, hand, s)
+                return world(mine), world(far)
+
+            out[name] = round(path_lever(points, t, hand.closed[k] - hand.open[k]), 4)
+    _on_path(probe, hand, t)
     return out
 
 
-def wrist_joint(probe: Probe, arm_last: int, hand: Hand) -> str | None:
-    """The fixed joint nearest the hand between the arm's last link and the fingers."""
+def wrist_joint(probe: Probe, arm_last: int, hand: Any) -> tuple[str, bool]:
+    """The joint the wrist F/T reads, and whether it is fixed: the fixed joint nearest the hand
+    between the arm's last link and the fingers; without one (the fingers hang straight on the
+    arm's last link) the arm's last joint, whose reaction is the same wrench between arm and
+    hand but for the torque about its own axis, which its motor carries."""
     pads = [probe.links[p] for p in hand.pads]
     paths = [probe.path(k, arm_last) for k in pads]
-    shared = [a for a, b in zip(*paths, strict=False) if a.index == b.index]
+    shared = [step[0] for step in zip(*paths, strict=False)
+              if all(j.index == step[0].index for j in step)]
     fixed = [j for j in shared if not j.movable]
-    return fixed[-1].name if fixed else None
+    return (fixed[-1].name, True) if fixed else (probe.joints[arm_last].name, False)
 
 
 # -- placement, workspace, home --------------------------------------------------------------
@@ -353,26 +403,38 @@ def top_down_reach(reach: Reach, base: np.ndarray, height: float = 0.15) -> floa
     return best
 
 
+GROW_STEP = 0.05          # m: the workspace box grows by this much per face and try
+SEED_BOX = ((0.05, 0.05), (0.0, 0.2))  # m: half widths in x, y around TASK_CENTRE; z from, to
+
+
 def workspace_box(reach: Reach, radius: float) -> tuple[list[float], list[float]]:
-    """The largest box (by bisection on its scale) around the task region, from the table to
-    0.4 m above it, whose centre and corners IK reaches with a top-down tool."""
-    centre = np.array([TASK_CENTRE[0], TASK_CENTRE[1], 0.2])
-    full = np.array([0.5 * radius, 0.35 * radius, 0.0])
-    z = np.array([0.0, 0.0, 0.2])
-    lo_s, hi_s = 0.0, 1.0
-    for _ in range(5):
-        s = 0.5 * (lo_s + hi_s)
-        if not reach.missed(centre - s * full - z, centre + s * full + z, first=True,
-                            names=("top-down",)):
-            lo_s = s
-        else:
-            hi_s = s
-    if lo_s == 0.0:
+    """The box IK reaches with a top-down tool at its centre and corners, centred on the task
+    region: from a small box there (on the table, 0.2 m high), in turn its width, its depth
+    (both faces at once, so it stays centred) and its top grow by GROW_STEP while every corner
+    stays reached, until none can; at most as wide and deep as the arm's top-down reach
+    `radius` (m)."""
+    (hx, hy), (z0, z1) = SEED_BOX
+    box = [TASK_CENTRE[0] - hx, TASK_CENTRE[1] - hy, z0, TASK_CENTRE[0] + hx,
+           TASK_CENTRE[1] + hy, z1]
+    if reach.missed(box[:3], box[3:], first=True, names=("top-down",)):
         raise InferError("workspace", "no box around the task region is reachable with a "
                          "top-down tool",
                          "check the arm joints' limits, or write task_frame and workspace by hand")
-    return ([round(float(v), 3) + 0.0 for v in centre - lo_s * full - z],
-            [round(float(v), 3) + 0.0 for v in centre + lo_s * full + z])
+    moves = ({0: -1, 3: 1}, {5: 1}, {1: -1, 4: 1})  # face index (min xyz, max xyz) -> direction
+    growing = list(moves)
+    while growing:
+        for move in list(growing):
+            trial = list(box)
+            for k, sign in move.items():
+                trial[k] += sign * GROW_STEP
+            if trial[3] - trial[0] > radius or trial[4] - trial[1] > radius \
+                    or trial[1] < reach.base[1] or \
+                    reach.missed(trial[:3], trial[3:], first=True, names=("top-down",)):
+                growing.remove(move)
+            else:
+                box = trial
+    return ([round(float(v), 3) + 0.0 for v in box[:3]],
+            [round(float(v), 3) + 0.0 for v in box[3:]])
 
 
 def place_base(probe: Probe, arm: list[str], tool: dict[str, Any]) -> tuple[np.ndarray, float]:
@@ -393,12 +455,10 @@ def infer(urdf: str, *, tool: str | None = None, hand: Sequence[str] | None = No
     with Probe(urdf, (0.0, 0.0, 0.0), (0.0, 0.0, 90.0)) as probe:
         arm, last = find_arm(probe, hand)
         names = hand_joints(probe, last, hand)
-        fingers = infer_hand(probe, names, last)
-        frame, fingers.levers = tool_frame(probe, fingers, last)
-        fingers.max_force = _grip_limit(probe, fingers)
+        fingers, frame = _any_hand(probe, names, last)
         if tool is not None:
             frame = _named_tool(probe, tool, frame)
-        ft = wrist_joint(probe, last, fingers)
+        ft, ft_fixed = wrist_joint(probe, last, fingers)
         base, radius = place_base(probe, arm, frame)
         probe.move_base(base, (0.0, 0.0, 90.0))
         reach = _reach(probe, arm, frame, base)
@@ -412,7 +472,27 @@ def infer(urdf: str, *, tool: str | None = None, hand: Sequence[str] | None = No
     return Inferred(arm, probe.joints[last].child, fingers, frame, ft,
                     [round(float(v), 3) + 0.0 for v in base], [0.0, 0.0, 90.0], (low, high),
                     [round(float(v), 3) + 0.0 for v in home], speeds,
-                    notes={"reach": f"{radius:.2f}"})
+                    notes={"reach": f"{radius:.2f}", "ft": "fixed" if ft_fixed else "arm"})
+
+
+def _any_hand(probe: Probe, names: list[str], flange: int) -> tuple[Any, dict[str, Any]]:
+    """A parallel gripper's description and tool frame, or a three-finger hand's."""
+    from mpc.sim.robot import infer_three
+
+    try:
+        fingers: Any = infer_hand(probe, names, flange)
+    except InferError as err:
+        if err.what != "fingers":
+            raise
+        try:
+            fingers = infer_three.infer_three(probe, names, flange)
+        except infer_three.ThreeFingerError as three:
+            raise InferError("fingers", f"{err.args[0]}; {three.args[0]}", infer_three.HINT) \
+                from None
+        return fingers, infer_three.tool_frame(probe, fingers, flange)
+    frame, fingers.levers = tool_frame(probe, fingers, flange)
+    fingers.max_force = _grip_limit(probe, fingers)
+    return fingers, frame
 
 
 def _named_tool(probe: Probe, link: str, measured: dict[str, Any]) -> dict[str, Any]:
