@@ -234,6 +234,10 @@ def _process_iter(fn: TrialFn, todo: Sequence[dict[str, Any]],
                   workers: int) -> Iterator[dict[str, Any]]:
     methods = multiprocessing.get_all_start_methods()
     ctx = multiprocessing.get_context("forkserver" if "forkserver" in methods else "spawn")
+    if ctx.get_start_method() == "forkserver":
+        # the fork server imports the trial's module (numpy, pybullet, mpc: 0.2-0.4 s) once,
+        # before any worker is forked from it, instead of every worker importing it anew
+        ctx.set_forkserver_preload([m for m in (__name__, fn.__module__) if m != "__main__"])
     with cf.ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
         pending = {pool.submit(execute, fn, t) for t in todo}
         try:

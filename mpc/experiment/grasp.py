@@ -17,8 +17,11 @@ range: +-2.5 cm, +-7.5 degrees). The sweep runs error magnitudes between them an
 
 from __future__ import annotations
 
+import copy
+import functools
 import hashlib
 import json
+import os
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -30,6 +33,7 @@ from mpc.experiment.campaign import Progress, run_campaign
 from mpc.experiment.plots import bar_chart, mean_std_chart
 from mpc.experiment.vision import DepthCamera, clusters
 from mpc.fileio import json_text, write_atomic
+from mpc.lower.embodiment import ENV as EMBODIMENTS_ENV
 from mpc.lower.embodiment import controller_params, description
 from mpc.lower.params import PREGRASP_MARGIN
 from mpc.sim.execution.controllers.base import Status
@@ -79,6 +83,31 @@ OBJECTS: dict[str, dict[str, Any]] = {
 }
 
 Step = tuple[str, dict[str, Any]]
+ROBOT = "uji"
+
+
+# -- the robot, loaded once per worker process --------------------------------------------
+@functools.cache
+def _checked(target: str, implementation: str | None, dirs: str) -> dict[str, Any]:
+    """The validated description (implementation None) or a controller's catalogue defaults,
+    as found with MPC_EMBODIMENTS = `dirs`. Reading and checking a description (strict YAML,
+    the schema, the model) takes about 30 ms and a trial needed it three times (10% of its
+    time), so a worker process does it once per robot and controller for all its trials."""
+    if implementation is None:
+        return description(target)
+    return controller_params(target, implementation)
+
+
+def robot_description(target: str = ROBOT) -> dict[str, Any]:
+    """`description(target)`, checked once per process: a fresh copy the caller may change."""
+    return copy.deepcopy(_checked(target, None, os.environ.get(EMBODIMENTS_ENV, "")))
+
+
+def trial_params(implementation: str, overrides: Mapping[str, Any],
+                 target: str = ROBOT) -> dict[str, Any]:
+    """`controller_params(target, implementation, overrides)`, checked once per process."""
+    defaults = _checked(target, implementation, os.environ.get(EMBODIMENTS_ENV, ""))
+    return {**copy.deepcopy(defaults), **dict(overrides)}
 
 
 # -- driving controllers tick by tick (the runner's loop in miniature) ----------------------
@@ -204,7 +233,7 @@ def grasp_trial(trial: Mapping[str, Any]) -> dict[str, Any]:
     spec = place_object(name, rng, trial.get("spec"))
     d_pos, d_rpy = perturbation(rng, error_bounds(trial))
     estimate_kind = str(trial.get("estimate", "bbox"))
-    desc = description("uji")
+    desc = robot_description()
     with World({"surface": {"position": [0.3, 0.5], "size": [1.0, 1.0]}}, seed=int(trial["seed"])
                ) as world:
         body = world.add_body(spec)
@@ -239,14 +268,14 @@ def _grasp_and_lift(world: Any, robot: Any, body: int, name: str, controller: st
     log: list[str] = []
     estimate = {"position": np.asarray(centre).round(4).tolist(), "orientation": [0, 0, 0, 1]}
     impl = IMPLEMENTATION[controller]
-    params = controller_params("uji", impl, {
+    params = trial_params(impl, {
         "object": name, "object_pose_estimate": estimate,
         "pregrasp_size": round(width + 2 * PREGRASP_MARGIN, 4)})
     grasp = drive(world, robot, impl, params, log)
     lift = None
     if grasp == "success":
         up = robot.tool_pose()[0] + np.array([0.0, 0.0, LIFT])
-        lift = drive(world, robot, "transport", controller_params("uji", "transport", {
+        lift = drive(world, robot, "transport", trial_params("transport", {
             "mode": "guarded", "hold": True, "max_velocity": 0.15,
             "waypoints": [{"position": up.tolist(), "orientation": None}]}), log, max_time=10.0)
         idle(world, 1.0)
