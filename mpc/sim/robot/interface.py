@@ -42,6 +42,8 @@ class RobotModel(Protocol):
     client: Any                       # the BulletClient API
     id: int                           # the robot's pybullet body
     name: str
+    model_key: str                    # the loaded model and its placement: equal keys, equal
+                                      # kinematics (hands cache what they derive from it)
     clock: Clock
     joint_efforts: np.ndarray         # N or N m per DOF (URDF effort limits)
     joint_velocity_limits: np.ndarray  # m/s or rad/s per DOF (URDF velocity limits)

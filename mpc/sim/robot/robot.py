@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import hashlib
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -120,6 +121,9 @@ class Robot:
         orn = quat_from_degrees(tf.get("base_orientation", [0, 0, 0]))
         flags = pb.URDF_USE_INERTIA_FROM_FILE if model.get("inertia_from_file") else 0
         self.mimics = mimic_joints(urdf)
+        digest = hashlib.sha256(Path(urdf).read_bytes())
+        digest.update(repr((pos, orn, flags)).encode())
+        self.model_key = digest.hexdigest()
         return load_model(self.client, urdf, pos, orn, flags=flags)
 
     def _index_joints(self) -> None:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import abc
+import json
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -13,6 +14,10 @@ from mpc.sim.robot.interface import RobotModel
 from mpc.sim.world.world import pb
 
 OPEN_SHAPES = ("open",)
+Openings = dict[str, tuple[np.ndarray, np.ndarray]]
+# The pregrasp-size tables by (model, hand description, joint positions): a campaign worker
+# builds the same robot for every trial, and the table is its forward kinematics.
+_OPENINGS: dict[tuple[str, str, bytes], Openings] = {}
 
 
 @dataclass(frozen=True)
@@ -103,10 +108,19 @@ class Hand(abc.ABC):
         """Tabulate, per preshape, the opening between opposing pads (m) along the fingers' path
         open -> preshape -> grasp shape (s = 0, 1, 2), by setting the fingers in the loaded
         model and reading the pads' link poses. Runs once, before the first physics step (the
-        finger states are restored); it is the hand's forward kinematics, not a measurement."""
-        self._openings: dict[str, tuple[np.ndarray, np.ndarray]] = {}
+        finger states are restored); it is the hand's forward kinematics, not a measurement, so
+        a process computes it once per model, hand description and posture."""
+        self._openings: Openings = {}
         if not self.opposition or "open" not in self.shapes:
             return
+        key = (self.robot.model_key, json.dumps(self.description, sort_keys=True, default=str),
+               self.robot.q_all.tobytes())
+        if key not in _OPENINGS:
+            _OPENINGS[key] = self._tabulate_openings(samples)
+        self._openings = _OPENINGS[key]
+
+    def _tabulate_openings(self, samples: int) -> Openings:
+        openings: Openings = {}
         q0 = self.finger_positions().copy()
         qd0 = self.finger_velocities().copy()
         for pre in (n for n in self.shapes if n.endswith("_preshape")):
@@ -115,10 +129,13 @@ class Hand(abc.ABC):
                 continue
             s = np.linspace(0.0, 2.0, 2 * samples + 1)
             widths = np.array([self._opening_at(self._path_targets(pre, grasp, x)) for x in s])
-            self._openings[pre] = (s, widths)
+            s.setflags(write=False)       # shared by every hand built from the same key
+            widths.setflags(write=False)
+            openings[pre] = (s, widths)
         for j, q, qd in zip(self.joints, q0, qd0, strict=True):
             self.client.resetJointState(self.body, int(j), float(q), float(qd))
         self.robot.invalidate()
+        return openings
 
     def _path_targets(self, pre: str, grasp: str, s: float) -> np.ndarray:
         """Finger targets at s on open (0) -> preshape (1) -> grasp shape (2); the spread (if
