@@ -9,7 +9,8 @@ efficiency is throughput(n) / (n * throughput(1)). Other load on the machine low
 `--baseline TREE` (a checkout of the code to compare against, e.g. `git worktree add /tmp/base
 main`) measures before (TREE's mpc) and after (this tree's mpc) interleaved: for each repeat and
 worker count, one campaign of each in a fresh process, so both see the same load; the table
-gives both rates and their ratio (the median over the repeats).
+gives both rates and their ratio (the median over the repeats), and the CPU seconds a trial took
+(the campaign's process, fork server and workers: what other load on the machine changes least).
 """
 
 from __future__ import annotations
@@ -17,6 +18,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -41,8 +43,10 @@ def measure(workers: int, per_condition: int, objects: list[str]) -> tuple[int, 
 
 
 def measure_in(tree: Path, workers: int, per_condition: int, objects: list[str]
-               ) -> tuple[int, float, int]:
-    """`measure` in a fresh process whose `mpc` is the one in `tree` (imports and all)."""
+               ) -> tuple[int, float, int, float]:
+    """`measure` in a fresh process whose `mpc` is the one in `tree` (imports and all), and the
+    CPU seconds it took with its fork server and workers (what other load changes least)."""
+    cpu0 = _children_cpu()
     env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(tree), os.environ.get(
         "PYTHONPATH", "")]).rstrip(os.pathsep)}
     out = subprocess.run(
@@ -50,7 +54,12 @@ def measure_in(tree: Path, workers: int, per_condition: int, objects: list[str]
          str(per_condition), "--objects", ",".join(objects)],
         env=env, cwd=tree, check=True, capture_output=True, text=True).stdout
     count, wall, ok = json.loads(out.strip().splitlines()[-1])
-    return int(count), float(wall), int(ok)
+    return int(count), float(wall), int(ok), _children_cpu() - cpu0
+
+
+def _children_cpu() -> float:
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
 
 
 def table(workers: list[int], per_condition: int, objects: list[str]) -> list[str]:
@@ -70,20 +79,23 @@ def compare(baseline: Path, workers: list[int], per_condition: int, objects: lis
     """Before (`baseline`) and after (this tree), interleaved; medians over `repeat` rounds."""
     after = HERE.parent.parent
     rates: dict[tuple[str, int], list[float]] = {}
+    cpu: dict[tuple[str, int], list[float]] = {}
     ok: dict[tuple[str, int], int] = {}
     for _ in range(repeat):
         for n in workers:
             for side, tree in (("before", baseline), ("after", after)):
-                count, wall, good = measure_in(tree, n, per_condition, objects)
+                count, wall, good, seconds = measure_in(tree, n, per_condition, objects)
                 rates.setdefault((side, n), []).append(60.0 * count / wall)
+                cpu.setdefault((side, n), []).append(seconds / count)
                 ok[(side, n)] = good
     rows = ["| workers | before trials/min | after trials/min | after / before | "
-            "successes before, after |", "|---|---|---|---|---|"]
+            "CPU s a trial before, after | successes before, after |", "|---|---|---|---|---|---|"]
     for n in workers:
         b, a = (statistics.median(rates[(s, n)]) for s in ("before", "after"))
         ratios = [y / x for x, y in zip(rates[("before", n)], rates[("after", n)], strict=True)]
+        cb, ca = (statistics.median(cpu[(s, n)]) for s in ("before", "after"))
         rows.append(f"| {n} | {b:.1f} | {a:.1f} | {statistics.median(ratios):.2f} | "
-                    f"{ok[('before', n)]}, {ok[('after', n)]} |")
+                    f"{cb:.3f}, {ca:.3f} | {ok[('before', n)]}, {ok[('after', n)]} |")
     rows.append("")
     rows.append("rounds (trials/min, before / after): " + "; ".join(
         f"{n} workers: " + ", ".join(f"{x:.1f}/{y:.1f}" for x, y in zip(
