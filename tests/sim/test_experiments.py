@@ -335,3 +335,17 @@ def test_the_box_report_labels_the_strategy_beyond_the_paper() -> None:
     text = report("empty-box", summarize([{"trial": {"condition": "vision_plus"},
                                            "result": res}]))
     assert "| vision_plus (beyond the paper) | 0/1 | 1.0 ± 0.0 | - | - | - | - |" in text
+
+
+def test_a_worker_checks_the_robot_once_and_hands_out_fresh_copies() -> None:
+    from mpc.experiment.grasp import robot_description, trial_params
+    from mpc.lower.embodiment import controller_params, description
+
+    first = robot_description()
+    first["arm"]["home"][0] = 99.0
+    assert robot_description() == description("uji")
+    overrides = {"object": "box", "pregrasp_size": 0.09}
+    params = trial_params("robust_grasp", overrides)
+    assert params == controller_params("uji", "robust_grasp", overrides)
+    params["max_retries"] = 7
+    assert trial_params("robust_grasp", {}) == controller_params("uji", "robust_grasp")

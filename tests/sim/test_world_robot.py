@@ -206,3 +206,23 @@ def test_sensor_noise_is_seeded() -> None:
     assert _noisy_pads(4) == _noisy_pads(4)
     assert _noisy_pads(4) != _noisy_pads(5)
     assert any(f != 0.0 for f in _noisy_pads(4))
+
+
+def test_a_second_robot_reuses_the_pregrasp_table_the_first_computed() -> None:
+    """The table is the hand's forward kinematics: the cached one equals a fresh tabulation, and
+    building the second robot leaves its fingers where a fresh model has them."""
+    desc = description("uji")
+    tables = []
+    for _ in range(2):
+        with World(SCENE, seed=3) as world:
+            robot = Robot(world, desc)
+            fingers = robot.hand.finger_positions().copy()
+            fresh = robot.hand._tabulate_openings(24)
+            assert np.array_equal(robot.hand.finger_positions(), fingers)
+            tables.append(robot.hand._openings)
+            for name, (s, widths) in fresh.items():
+                assert np.array_equal(robot.hand._openings[name][0], s)
+                assert np.array_equal(robot.hand._openings[name][1], widths)
+    assert tables[0] is tables[1] and tables[0]
+    assert not next(iter(tables[0].values()))[1].flags.writeable
+
