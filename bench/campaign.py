@@ -18,7 +18,6 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import resource
 import statistics
 import subprocess
 import sys
@@ -42,24 +41,34 @@ def measure(workers: int, per_condition: int, objects: list[str]) -> tuple[int, 
     return len(records), wall, sum(bool(r["result"].get("success")) for r in records)
 
 
+def pool_cpu() -> float:
+    """CPU seconds of this process and of the campaign's workers, which the fork server forked
+    and reaped (Linux /proc; 0 for the workers elsewhere)."""
+    from multiprocessing import forkserver
+
+    own = time.process_time()
+    pid = getattr(forkserver._forkserver, "_forkserver_pid", None)
+    stat = Path(f"/proc/{pid}/stat")
+    if pid is None or not stat.exists():
+        return own
+    time.sleep(0.3)  # the server reaps its workers on SIGCHLD
+    fields = stat.read_text().rsplit(")", 1)[1].split()
+    ticks = sum(int(fields[k]) for k in (11, 12, 13, 14))  # utime stime cutime cstime
+    return own + ticks / os.sysconf("SC_CLK_TCK")
+
+
 def measure_in(tree: Path, workers: int, per_condition: int, objects: list[str]
                ) -> tuple[int, float, int, float]:
     """`measure` in a fresh process whose `mpc` is the one in `tree` (imports and all), and the
     CPU seconds it took with its fork server and workers (what other load changes least)."""
-    cpu0 = _children_cpu()
     env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(tree), os.environ.get(
         "PYTHONPATH", "")]).rstrip(os.pathsep)}
     out = subprocess.run(
         [sys.executable, str(HERE), "--one", str(workers), "--trials-per-condition",
          str(per_condition), "--objects", ",".join(objects)],
         env=env, cwd=tree, check=True, capture_output=True, text=True).stdout
-    count, wall, ok = json.loads(out.strip().splitlines()[-1])
-    return int(count), float(wall), int(ok), _children_cpu() - cpu0
-
-
-def _children_cpu() -> float:
-    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return usage.ru_utime + usage.ru_stime
+    count, wall, ok, cpu = json.loads(out.strip().splitlines()[-1])
+    return int(count), float(wall), int(ok), float(cpu)
 
 
 def table(workers: list[int], per_condition: int, objects: list[str]) -> list[str]:
@@ -114,7 +123,7 @@ def main() -> None:
     args = ap.parse_args()
     objects = args.objects.split(",")
     if args.one is not None:
-        print(json.dumps(measure(args.one, args.trials_per_condition, objects)))
+        print(json.dumps([*measure(args.one, args.trials_per_condition, objects), pool_cpu()]))
         return
     workers = [int(w) for w in args.workers.split(",")]
     if args.baseline is None:
