@@ -6,6 +6,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
+from mpc.asm.defaults import DEFAULT_FRICTION, DEFAULT_MASS
 from mpc.asm.model import Environment, EnvObject, SpanTable, State, Waypoint
 from mpc.asm.vocabulary import PRIMITIVE
 from mpc.diagnostics import (
@@ -28,6 +29,7 @@ PLACE_PRESS = 0.01  # m: a place aims this far below resting contact, so the for
 # centred hand's pads clear the object's faces by a finger and a pad landing on an edge is off by
 # less than a finger (what the robust grasp's alignment corrects).
 PREGRASP_MARGIN = 0.02
+GRAVITY = 9.81  # m/s^2, as the simulated world's
 PLACE_MARGIN = 0.05  # m: a place controller may travel this much past the expected contact
 PALM_CLEARANCE = 0.005  # m: the palm's gap to the object's near face at the deepest stand-off
 # (the arm's position tolerance, 5 mm, so a settled approach never presses the palm on it)
@@ -47,6 +49,7 @@ class Build:
     entry: tuple[float, float, float] | None
     hand_shape_hint: str | None = None
     kinematic: bool = False  # the ASM describes its objects: check and choose approach poses (reach)
+    held_shape: str | None = None  # the hand_shape of the grasp that took the object ("": default)
     diagnostics: list[Diagnostic] = field(default_factory=list)
     path: tuple[Waypoint, ...] = field(init=False)
 
@@ -136,9 +139,11 @@ def _stand_off_waypoint(b: Build) -> list[dict[str, Any]]:
     distance = b.state.params.get("distance")
     if distance is None:
         distance = b.stand_off.get(movement, 0.12)
-    position = geometry.stand_off(obj.position, obj.approach, _palm_clear(b, obj, float(distance)))
+    centre, quat = _grasp_pose(b, obj)
+    position = geometry.stand_off(centre, obj.approach, _palm_clear(b, obj, float(distance)))
     _check_workspace(b, position, b.state.span)
-    return [{"position": position, "orientation": _approach_orientation(b, obj, position)}]
+    _check_reach(b, obj, position, centre, quat)
+    return [{"position": position, "orientation": quat}]
 
 
 def _palm_clear(b: Build, obj: EnvObject, distance: float) -> float:
@@ -154,22 +159,56 @@ def _palm_clear(b: Build, obj: EnvObject, distance: float) -> float:
     return round(max(distance, half - float(depth) + PALM_CLEARANCE), 9)
 
 
-def _approach_orientation(b: Build, obj: EnvObject, position: list[float]) -> list[float]:
-    """The tool orientation for approaching `obj` (geometry.grasp_orientations: the roll about
-    the approach axis), the wrist's half turn chosen at the grasp pose itself so that every
-    stand-off of the object agrees; MPC503 when the arm cannot reach the pose."""
+def _grasp_pose(b: Build, obj: EnvObject) -> tuple[list[float], list[float]]:
+    """Where the tool point grasps `obj` and the tool orientation for approaching it
+    (geometry.grasp_orientations: the roll about the approach axis), the wrist's half turn
+    chosen at the grasp pose itself so that every stand-off of the object agrees. From the side
+    the grasp point is raised above the object's centre where the wrist or the hand would
+    otherwise reach into the surface (`_side_lift`)."""
     axis = b.embodiment.data["hand"].get("closing_axis") or (0.0, 1.0, 0.0)
     extents = geometry.horizontal_extents(obj.shape, obj.data.get("size") or ())
     candidates = geometry.grasp_orientations(obj.approach, obj.orientation[2], extents, axis)
+    centre = geometry.vec(obj.position)
     if not b.kinematic or geometry.from_above(obj.approach):
         # from above the workspace box is the reach (the descriptions' boxes are the tool-down
         # reach), and a quarter-turned roll either way is as comfortable: no model to load
-        return candidates[0]
+        return centre, candidates[0]
     from mpc.lower import reach  # loads the robot model (PyBullet DIRECT), once per description
 
-    grasp_pose = geometry.vec(obj.position)
-    quat = reach.comfortable(b.embodiment, grasp_pose, candidates)
-    for where, pose in (("stand-off", position), ("grasp", grasp_pose)):
+    quat = reach.comfortable(b.embodiment, centre, candidates)
+    centre[2] = round(centre[2] + _side_lift(b, obj, centre, quat), 9)
+    return centre, quat
+
+
+def _side_lift(b: Build, obj: EnvObject, centre: list[float], quat: list[float]) -> float:
+    """How far (m) to raise a side grasp above the object's centre so that the wrist and hand
+    clear the surface by PALM_CLEARANCE at the grasp pose and at the move's free stand-off
+    (reach.clearance: the arm's collision shapes at its IK solution), at most a quarter of the
+    object's height (the pads stay on its upper half). The iiwa's wrist link reached 1.5 cm
+    into the table at a 15 cm bottle's centre and its approach stopped there."""
+    from mpc.lower import reach
+
+    surface = float((b.environment.surface or {}).get("height", 0.0))
+    free = float(((b.embodiment.primitive("move") or {}).get("stand_off") or {}).get("free", 0.12))
+    poses = (centre, geometry.stand_off(centre, obj.approach, _palm_clear(b, obj, free)))
+    gaps = [g for g in (reach.clearance(b.embodiment, p, quat, surface) for p in poses)
+            if g is not None]
+    half = geometry.extent_along(obj.shape, obj.data.get("size") or (), obj.orientation[2],
+                                 (0.0, 0.0, 1.0))
+    if not gaps or half is None:
+        return 0.0
+    return max(0.0, min(PALM_CLEARANCE - min(gaps), 0.5 * half))
+
+
+def _check_reach(b: Build, obj: EnvObject, position: list[float], centre: list[float],
+                 quat: list[float]) -> None:
+    """MPC503 when the arm cannot reach the stand-off or the grasp pose of a side or tilted
+    approach (from above the workspace box is the reach check)."""
+    if not b.kinematic or geometry.from_above(obj.approach):
+        return
+    from mpc.lower import reach
+
+    for where, pose in (("stand-off", position), ("grasp", centre)):
         if not reach.reachable(b.embodiment, pose, quat):
             at = ", ".join(f"{v:g}" for v in pose)
             b.diagnostics.append(Diagnostic(
@@ -179,8 +218,7 @@ def _approach_orientation(b: Build, obj: EnvObject, position: list[float]) -> li
                 f"'{obj.name}'", b.state.span,
                 "move the object nearer the robot, or give it an approach the arm can take "
                 "(e.g. 0 0 -1 from above)"))
-            break
-    return quat
+            return
 
 
 def _place_down_waypoint(b: Build) -> list[dict[str, Any]]:
@@ -288,7 +326,27 @@ def release(b: Build) -> dict[str, Any]:
         "retreat_velocity": b.get("velocity", "retreat_velocity"),
         "retreat_distance": b.get("distance", "retreat_distance"),
         "force_threshold": _force_threshold(b, pads_feel_load=False),
+        "clear_opening": pregrasp_size(b),
+        "clear_preshape": _release_preshape(b),
     }
+
+
+def _release_preshape(b: Build) -> str | None:
+    """The concrete preshape of the grasp that took the released object (None when unknown or
+    the hand has none): a release opens back along it, only as far as `clear_opening`, and opens
+    fully after its retreat (controllers/release.py)."""
+    if b.held_shape is None:
+        return None
+    wanted = b.held_shape
+    if not wanted:  # the grasp kept its controller's default shape
+        mapped = b.embodiment.primitive("grasp") or {}
+        controller = b.embodiment.data["controllers"].get(mapped.get("controller"), {})
+        wanted = (controller.get("defaults") or {}).get("hand_shape") or ""
+    emb = b.embodiment
+    grasp = emb.fallbacks.get(wanted, wanted).removesuffix("_preshape")
+    pre = f"{grasp}_preshape"
+    pre = pre if pre in emb.shapes else emb.fallbacks.get(pre, "")
+    return pre if pre in emb.shapes else None
 
 
 def grasp(b: Build) -> dict[str, Any]:
@@ -298,7 +356,21 @@ def grasp(b: Build) -> dict[str, Any]:
         "grip_force": b.get("grip_force"),
         "close_velocity": b.get("velocity", "close_velocity"),
         "settle_time": b.defaults["settle_time"],
+        "approach_to": grasp_point(b),
     }
+
+
+def grasp_point(b: Build) -> list[float] | None:
+    """Where the tool point closes on the state's object: where a guarded move to the object
+    would put it (the `move` primitive's guarded `stand_off`, deeper for a palm that would
+    touch: `_palm_clear`), the pose every shipped task grasps from; None without an object. A
+    parallel grasp entered from a farther stand-off first moves there (controllers/grasp.py)."""
+    if b.obj is None:
+        return None
+    move = b.embodiment.primitive("move") or {}
+    distance = float((move.get("stand_off") or {}).get("guarded", 0.0))
+    centre, _ = _grasp_pose(b, b.obj)
+    return geometry.stand_off(centre, b.obj.approach, _palm_clear(b, b.obj, distance))
 
 
 def object_width(obj: EnvObject | None) -> float | None:
@@ -361,7 +433,35 @@ def slide(b: Build) -> dict[str, Any]:
         "down_velocity": d["down_velocity"],
         "position_tolerance": d["position_tolerance"],
         "hand_shape": hand_shape(b, d["hand_shape"]),
+        **_drag_estimate(b),
     }
+
+
+def _drag_estimate(b: Build) -> dict[str, Any]:
+    """What the planner knows of the slid object (controllers/slide.py checks that the hand
+    really drags it): `object_weight` (N, its mass), `drag_friction` (the Coulomb coefficient
+    between it and the surface: Bullet's combined friction, the product of the two, each
+    DEFAULT_FRICTION unless given) and `drop_limit` (m: half its height; a hand that sinks
+    this far below where it pressed on the object has slid off it). None without an object."""
+    obj = b.obj
+    if obj is None:
+        return {"object_weight": None, "drag_friction": None, "drop_limit": None}
+    surface = b.environment.surface or {}
+    mu: float | None = float(obj.data.get("friction", DEFAULT_FRICTION)) * float(
+        surface.get("friction", DEFAULT_FRICTION))
+    hand = b.embodiment.data["hand"]
+    if hand.get("couplings") or hand.get("loops"):
+        # fingers held by constraints between them (declared `couplings`, `loops`: the iiwa's
+        # mirrored WSG-50 fingers) carry a horizontal load on the closed hand partly through the
+        # constraint, and pybullet's joint reaction (the wrist F/T) leaves out constraint
+        # impulses: the iiwa reads 0.3 of a drag along its closing axis (1.0 across it) with the
+        # object moving with the hand. The F/T cannot tell a drag from a slip there: no check.
+        mu = None
+    half = geometry.extent_along(obj.shape, obj.data.get("size") or (), obj.orientation[2],
+                                 (0.0, 0.0, 1.0))
+    return {"object_weight": round(float(obj.data.get("mass", DEFAULT_MASS)) * GRAVITY, 6),
+            "drag_friction": None if mu is None else round(mu, 6),
+            "drop_limit": None if half is None else round(half, 6)}
 
 
 def generic(b: Build) -> dict[str, Any]:
