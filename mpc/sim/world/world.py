@@ -110,6 +110,11 @@ TABLE_THICKNESS = 0.05
 # sphere or a lying cylinder makes on a table.
 DEFAULT_ROLLING_FRICTION = 0.001
 DEFAULT_SPINNING_FRICTION = 0.001
+# The contact solver (sequential impulses, at most `solver_iterations` sweeps a step) stops
+# early once a sweep changed no constraint's velocity by more than sqrt(SOLVER_RESIDUAL) (Bullet
+# keeps a sweep's largest squared change): pybullet's default 1e-7, 0.3 mm/s, seldom met, so a
+# step runs all 50 sweeps. bench/solver.py measures other settings against it (README, Campaigns).
+SOLVER_RESIDUAL = 1e-7
 Pose = tuple[np.ndarray, np.ndarray]
 
 
@@ -206,6 +211,7 @@ class World:
         c.setPhysicsEngineParameter(
             fixedTimeStep=self.dt,
             numSolverIterations=solver_iterations,
+            solverResidualThreshold=SOLVER_RESIDUAL,
             numSubSteps=0,
             deterministicOverlappingPairs=1,
         )
