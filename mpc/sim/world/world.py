@@ -111,10 +111,15 @@ TABLE_THICKNESS = 0.05
 DEFAULT_ROLLING_FRICTION = 0.001
 DEFAULT_SPINNING_FRICTION = 0.001
 # The contact solver (sequential impulses, at most `solver_iterations` sweeps a step) stops
-# early once a sweep changed no constraint's velocity by more than sqrt(SOLVER_RESIDUAL) (Bullet
-# keeps a sweep's largest squared change): pybullet's default 1e-7, 0.3 mm/s, seldom met, so a
-# step runs all 50 sweeps. bench/solver.py measures other settings against it (README, Campaigns).
-SOLVER_RESIDUAL = 1e-7
+# early once a sweep changed no constraint's velocity by more than sqrt(SOLVER_RESIDUAL)
+# (Bullet keeps the largest squared change of a sweep): 3.2 mm/s (rad/s for a joint motor),
+# 13 um of motion over a 1/240 s step. pybullet's 1e-7 (0.3 mm/s) is seldom met, so every step
+# ran all 50 sweeps; now a settled step stops early and an impact still gets them all. One
+# step against 50 full sweeps from the same states of 16 grasp trials (bench/solver.py): the
+# fingertip pads' forces differ by at most 0.01 N (they read 0 below 0.05 N), the wrist force
+# by 0.02 N (99th percentile, 0.13 N at most; the detectors' thresholds are 2-4 N), joint
+# velocities by 0.02 rad/s and objects' by 4 mm/s at most: under what the sensors resolve.
+SOLVER_RESIDUAL = 1e-5
 Pose = tuple[np.ndarray, np.ndarray]
 
 
