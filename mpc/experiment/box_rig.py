@@ -29,13 +29,47 @@ EXPERIMENT = "empty-box"
 STRATEGIES = ("random", "explore", "vision", "vision_plus")  # vision_plus: beyond the paper
 N_OBJECTS = 5
 ATTEMPT_CAP = 50
-INNER = ((-0.02, 0.45), (0.38, 0.70))     # box inside, task frame x, y (m)
-REACH = (0.065, 0.04)                      # the open hand's half extent in x, y: tool clear of walls
+# The box inside, task frame ((x0, y0), (x1, y1)), m: 0.48 x 0.30. The earlier 0.40 x 0.25 box
+# was sized for a hand a third as wide; for the BH8-282 it left a 0.18 x 0.15 m region where a
+# top grasp clears the walls, too small for five objects SPACING apart. Now that region
+# (REACH inside every wall) is 0.24 x 0.20 m, and the tool stays inside uji's workspace.
+INNER = ((-0.10, 0.42), (0.38, 0.72))
 WALL_HEIGHT, WALL = 0.06, 0.01
 BOTTOM = 0.0                               # box bottom height: the table
+# -- the BH8-282 in the box (the hand model's forward kinematics, embodiments/models/uji.urdf;
+# tests/sim/test_experiments.py measures the same links' extents). Top grasps close along tool
+# x (F3 against F1 and F2); the hand is narrow across it: palm and knuckles +-0.04 m in tool y.
+# Fully open the hand lies flat, +-0.163 m in x: it never goes below the walls' tops like that.
+# A grasp opens its preshape to `pregrasp_size` (Table 3), opposing pads that far apart; the
+# fingers' outer faces are then +-(size / 2 + 0.040) m at 9 cm, +-0.102 m at 14 cm.
+PREGRASP = 0.09        # m, the blind strategies' opening: a 5 cm object + a finger (2 cm) a side
+PREGRASP_MAX = 0.14    # m, the widest the rig opens: a lying box's 10 cm length + 2 x 2 cm
+MARGIN = 0.01          # m past the fingers: the arm's 5 mm position tolerance, twice
+FINGER_OUT = 0.040     # m, the fingers' outer faces beyond the pads (0.032-0.042 at 6-14 cm)
+PALM_HALF = 0.040      # m, palm and knuckles across the closing axis
+
+
+def hand_reach(size: float = PREGRASP_MAX, yaw: float = 0.0) -> tuple[float, float]:
+    """The hand's half extent (m) in task x and y, opened to `size` with its closing axis at
+    `yaw` degrees, + MARGIN: a top grasp's tool point this far from a wall clears it."""
+    hx, hy = size / 2 + FINGER_OUT + MARGIN, PALM_HALF + MARGIN
+    c, s = abs(np.cos(np.radians(yaw))), abs(np.sin(np.radians(yaw)))
+    return float(c * hx + s * hy), float(s * hx + c * hy)
+
+
+REACH = hand_reach()   # (0.12, 0.05): every grasp the rig makes clears the walls from here in
+PROBE_SHAPE = "closed"  # blind exploration touches with the fist: +-0.056 x +-0.04 m, its
+#                         lowest point (the curled fingers' backs) 3.7 cm behind the tool point
+#                         (Rig.tip_below_tool)
+PROBE_REACH = (0.066, 0.05)   # the fist's half extent + MARGIN: where a probe clears the walls
 APPROACH_Z, SAFE_Z = 0.15, 0.25            # tool heights: above objects, above everything
-DROP = (0.46, 0.47)                        # first drop point outside the box; then +y
-PARK = (0.46, 0.42, 0.30)                  # the arm out of the camera's view of the box
+# Drops land outside the box, 0.11 m clear of its +x wall's outer face (x = 0.39; the drop x
+# is the workspace's edge): 0.06 m for the longest object's half length (the lying 12 cm
+# cylinder) and 0.05 m more for it tipping over as it lands; one drop point per object, 7 cm
+# apart along y (more than a lying box is wide).
+DROP = (0.50, 0.44)                        # first drop point outside the box; then +y
+DROP_STEP = 0.07
+PARK = (0.50, 0.40, 0.30)                  # the arm out of the camera's view of the box
 DOWN_RPY = [180.0, 0.0, 0.0]               # tool z down, tool x along task x
 PROBE_FORCE = 3.0                          # N: the touch stops (3x the F/T noise floor, far
                                            # below what tips a 0.1 kg object: ~0.5 N at its top)
@@ -63,14 +97,22 @@ def walls() -> list[dict[str, Any]]:
     ]
 
 
+# The paper's setup (Sec. 5.2): objects "fit inside the hand" and keep "some clearance" to the
+# sides of the box. Here the clearance is the hand's: every centre lies where a top grasp at the
+# fixed roll, opened to PREGRASP_MAX, clears the walls (REACH). Centres at least SPACING apart:
+# the lying cylinder's half length (0.06 m) + the next widest object's half width (0.03 m), so
+# no two objects start inside each other whatever their yaws.
+SPACING = 0.09
+
+
 def random_contents(rng: np.random.Generator) -> list[dict[str, Any]]:
     """Five objects at random poses with clearance to each other and the walls."""
     (x0, y0), (x1, y1) = INNER
-    margin, spacing = 0.045, 0.075
     for _ in range(1000):
-        xy = rng.uniform([x0 + margin, y0 + margin], [x1 - margin, y1 - margin], (N_OBJECTS, 2))
+        xy = rng.uniform([x0 + REACH[0], y0 + REACH[1]], [x1 - REACH[0], y1 - REACH[1]],
+                         (N_OBJECTS, 2))
         d = np.linalg.norm(xy[:, None] - xy[None], axis=-1) + np.eye(N_OBJECTS)
-        if d.min() >= spacing:
+        if d.min() >= SPACING:
             break
     out = []
     for name, (x, y) in zip(CONTENTS, xy, strict=True):
@@ -139,11 +181,20 @@ def _timeout(s: float) -> dict[str, Any]:
     return {"type": "timeout", "duration": s}
 
 
-def _failed(states: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
-    """A primitive that fails ends the attempt at once (the `failure` event), instead of its
-    state waiting for its timeout with the arm still."""
-    return [_tr(s["name"], "fail_end", "failure") for s in states
-            if s["type"] not in ("success", "failure")]
+def _failed(states: Sequence[Mapping[str, Any]], end: str = "fail_end") -> list[dict[str, Any]]:
+    """A primitive that fails ends the attempt at once (the `failure` event, to `end`), instead
+    of its state waiting for its timeout with the arm still."""
+    return [_tr(s["name"], end, "failure") for s in states
+            if s["type"] not in ("success", "failure") and s["name"] != end]
+
+
+def _let_go() -> tuple[dict[str, Any], list[dict[str, Any]]]:
+    """A failed pick opens the hand before it ends: whatever the fingers still hold (a grasp
+    that failed its lift, an object caught while closing) drops where the hand is, instead of
+    riding into the next attempt."""
+    state = _state("let_go", "release", distance=0.05)
+    return state, [_tr("let_go", "fail_end", "success"), _tr("let_go", "fail_end", _timeout(10)),
+                   _tr("let_go", "fail_end", "failure")]
 
 
 def _env(x: float, y: float, z: float) -> dict[str, Any]:
@@ -172,33 +223,39 @@ def _moves(here: Sequence[float], x: float, y: float, yaw: float = 0.0, *,
 
 
 def pick_asm(here: Sequence[float], x: float, y: float, drop: Sequence[float],
-             yaw: float = 0.0) -> dict[str, Any]:
+             yaw: float = 0.0, size: float = PREGRASP) -> dict[str, Any]:
     """Fig. 14 as ASM data: retract, approach over (x, y) (the hand's closing axis at `yaw`),
-    grasp, lift, transport out, release."""
+    grasp (the preshape opened to `size` m between opposing pads), lift, transport out, release."""
     states = [*_moves(here, x, y, yaw),
-              _state("grasp", "grasp", hand_shape="cylindrical", object="estimate"),
+              _state("grasp", "grasp", hand_shape="cylindrical", object="estimate",
+                     pregrasp_size=round(float(np.clip(size, 0.05, PREGRASP_MAX)), 4)),
               _state("lift", "transport", movement="guarded", path=[{"position": [x, y, SAFE_Z]}]),
               _state("transport", "transport", movement="guarded",
                      path=[{"position": [drop[0], drop[1], 0.18]}]),
               _state("release", "release", distance=0.05),
               _state("success_end", "success"), _state("fail_end", "failure")]
-    trs = [_tr("retract", "approach", "success"), _tr("retract", "fail_end", _timeout(10)),
-           _tr("approach", "grasp", "success"), _tr("approach", "fail_end", _timeout(15)),
-           _tr("grasp", "lift", "success", "grasp_stable"), _tr("grasp", "fail_end", "grasp_lost"),
-           _tr("grasp", "fail_end", _timeout(40)),
-           _tr("lift", "transport", "success", "grasp_stable"),
-           _tr("lift", "fail_end", "grasp_lost"), _tr("lift", "fail_end", _timeout(10)),
-           _tr("transport", "release", "success", "grasp_stable"),
-           _tr("transport", "fail_end", "grasp_lost"), _tr("transport", "fail_end", _timeout(15)),
-           _tr("release", "success_end", "success"), _tr("release", "fail_end", _timeout(10))]
-    trs += _failed(states)
+    let_go, trs = _let_go()
+    states.append(let_go)
+    trs += [_tr("retract", "approach", "success"), _tr("retract", "fail_end", _timeout(10)),
+            _tr("approach", "grasp", "success"), _tr("approach", "fail_end", _timeout(15)),
+            # no grasp_lost way out of the grasp: fingers closing on nothing are the robust
+            # grasp's cue to reopen and retry over the contact it located (Fig. 4), and it
+            # ends with `failure` itself when no retry is left
+            _tr("grasp", "lift", "success", "grasp_stable"), _tr("grasp", "let_go", _timeout(40)),
+            _tr("lift", "transport", "success", "grasp_stable"),
+            _tr("lift", "let_go", "grasp_lost"), _tr("lift", "let_go", _timeout(10)),
+            _tr("transport", "release", "success", "grasp_stable"),
+            _tr("transport", "let_go", "grasp_lost"), _tr("transport", "let_go", _timeout(15)),
+            _tr("release", "success_end", "success"), _tr("release", "fail_end", _timeout(10))]
+    trs += _failed(states[2:5], "let_go") + _failed([*states[:2], states[5]])
     return {"name": "empty_box_pick", "initial": "retract", "environment": _env(x, y, 0.03),
             "states": states, "transitions": trs}
 
 
 def approach_asm(here: Sequence[float], x: float, y: float) -> dict[str, Any]:
-    """Blind exploration's move to a probe point: retract, approach over (x, y)."""
-    states = [*_moves(here, x, y), _state("success_end", "success"),
+    """Blind exploration's move to a probe point: retract, approach over (x, y), the hand in
+    the probe's fist (PROBE_SHAPE)."""
+    states = [*_moves(here, x, y, shape=PROBE_SHAPE), _state("success_end", "success"),
               _state("fail_end", "failure")]
     trs = [_tr("retract", "approach", "success"), _tr("retract", "fail_end", _timeout(10)),
            _tr("approach", "success_end", "success"), _tr("approach", "fail_end", _timeout(15))]
@@ -272,11 +329,12 @@ class Rig:
         self.hardware = hardware_failure(self.desc)
         self.sim_budget = 90.0
         c, body = self.world.client, self.robot.id
-        hand = [k for k in range(self.robot.flange_link + 1, c.getNumJoints(body))
-                if c.getCollisionShapeData(body, k)]   # links past the flange that can touch
-        lowest = min(c.getAABB(body, k)[0][2] for k in hand)
+        self.hand_links = [k for k in range(self.robot.flange_link + 1, c.getNumJoints(body))
+                           if c.getCollisionShapeData(body, k)]   # past the flange: can touch
+        # the probe's contact plane: the fist's lowest point, as far along tool z (down) as
+        # tip_below_tool m (negative: behind the tool point)
+        self.tip_below_tool = self.lowest_in(PROBE_SHAPE)
         tool, orn = self.robot.tool_pose()
-        self.tip_below_tool = float(tool[2] - lowest)
         sensor = self.robot.link_pose(self.robot.joint_index(self.desc["sensors"]["wrist_ft"][
             "joint"]))[0]
         rot = np.asarray(c.getMatrixFromQuaternion(orn)).reshape(3, 3)
@@ -284,6 +342,22 @@ class Rig:
         self.watching = False
         self.peak: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
         self.world.add_post_step(self._watch)
+
+    def lowest_in(self, shape: str) -> float:
+        """How far (m, along the downward tool z) the hand's lowest point is from the tool point
+        with the fingers set to `shape` (the hand's forward kinematics: joints set, read and
+        restored before the first physics step, as Hand._measure_openings does)."""
+        c, body, hand = self.world.client, self.robot.id, self.robot.hand
+        saved = [c.getJointState(body, int(j))[:2] for j in hand.joints]
+        for j, q in zip(hand.joints, hand.shape_targets(shape), strict=True):
+            c.resetJointState(body, int(j), float(q))
+        self.robot.invalidate()
+        lowest = min(c.getAABB(body, k)[0][2] for k in self.hand_links)
+        below = float(self.robot.tool_pose()[0][2] - lowest)
+        for j, (q, qd) in zip(hand.joints, saved, strict=True):
+            c.resetJointState(body, int(j), float(q), float(qd))
+        self.robot.invalidate()
+        return below
 
     def _watch(self) -> None:
         """While watching: keep the wrist reading of largest force, with the tool pose then."""

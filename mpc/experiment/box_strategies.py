@@ -30,10 +30,14 @@ import numpy as np
 from mpc.experiment.box_rig import (
     BOTTOM,
     INNER,
-    REACH,
+    MARGIN,
+    PREGRASP,
+    PREGRASP_MAX,
+    PROBE_REACH,
     WALL_HEIGHT,
     Rig,
     approach_asm,
+    hand_reach,
     park_asm,
     touch_asm,
 )
@@ -46,41 +50,53 @@ __all__ = ["Action", "Explorer", "Vision", "VisionPlus", "box_camera", "closing_
 @dataclass(frozen=True)
 class Action:
     """What to do next: `pick` over `point` with the closing axis at `yaw`, or `slide` the
-    object under `point` (its top at `top`) to `target`."""
+    object under `point` (its top at `top`) to `target`. A pick opens the hand to `size` m
+    between opposing pads (Table 3's pregrasp size)."""
 
     kind: str
     point: tuple[float, float]
     yaw: float = 0.0
+    size: float = PREGRASP
     top: float = 0.0
     target: tuple[float, float] | None = None
     notes: dict[str, Any] = field(default_factory=dict)
 
 
-def reachable(point: Sequence[float]) -> tuple[float, float]:
-    """The point moved inside the region where the open hand clears the walls."""
+def reachable(point: Sequence[float], size: float = PREGRASP,
+              yaw: float = 0.0) -> tuple[float, float]:
+    """The point moved inside the region where the hand, opened to `size` with its closing
+    axis at `yaw`, clears the walls."""
     (x0, y0), (x1, y1) = INNER
-    return (float(np.clip(point[0], x0 + REACH[0], x1 - REACH[0])),
-            float(np.clip(point[1], y0 + REACH[1], y1 - REACH[1])))
+    rx, ry = hand_reach(size, yaw)
+    return (float(np.clip(point[0], x0 + rx, x1 - rx)),
+            float(np.clip(point[1], y0 + ry, y1 - ry)))
 
 
 # -- random ----------------------------------------------------------------------------------
 def random_points(rng: np.random.Generator) -> Callable[[Rig], Action | None]:
     (x0, y0), (x1, y1) = INNER
+    rx, ry = hand_reach(PREGRASP)
 
     def next_point(rig: Rig) -> Action | None:
         del rig
-        x, y = rng.uniform([x0 + REACH[0], y0 + REACH[1]], [x1 - REACH[0], y1 - REACH[1]])
+        x, y = rng.uniform([x0 + rx, y0 + ry], [x1 - rx, y1 - ry])
         return Action("pick", (float(x), float(y)))
 
     return next_point
 
 
 # -- blind exploration -------------------------------------------------------------------------
-def serpentine(step: float = 0.05) -> list[tuple[float, float]]:
-    """Probe points row by row, alternating direction (Fig. 16a)."""
+def serpentine() -> list[tuple[float, float]]:
+    """Probe points row by row, alternating direction (Fig. 16a), over the region where the
+    probe's fist clears the walls. Neighbouring probes are at most one fist footprint apart
+    (2 x (PROBE_REACH - MARGIN): 0.112 m in x, 0.08 m in y), so the footprints tile the box and
+    no object's top lies between two of them."""
     (x0, y0), (x1, y1) = INNER
-    xs = np.linspace(x0 + REACH[0], x1 - REACH[0], int((x1 - x0 - 2 * REACH[0]) / step) + 1)
-    ys = np.linspace(y0 + REACH[1], y1 - REACH[1], int((y1 - y0 - 2 * REACH[1]) / step) + 1)
+    axes = []
+    for lo, hi, reach in ((x0, x1, PROBE_REACH[0]), (y0, y1, PROBE_REACH[1])):
+        span, step = hi - lo - 2 * reach, 2 * (reach - MARGIN)
+        axes.append(np.linspace(lo + reach, hi - reach, int(np.ceil(span / step - 1e-9)) + 1))
+    xs, ys = axes
     return [(float(x), float(y)) for k, y in enumerate(ys)
             for x in (xs if k % 2 == 0 else xs[::-1])]
 
@@ -141,6 +157,9 @@ class Explorer:
         p = contact_point(wrench, rig.sensor_in_tool, rig.tip_below_tool)
         if p is None:
             return None
+        # the contact is on the fist's underside: within its footprint
+        half = np.array(PROBE_REACH) - MARGIN
+        p[:2] = np.clip(p[:2], -half, half)
         rot = np.asarray(rig.world.client.getMatrixFromQuaternion(orn)).reshape(3, 3)
         return pos + rot @ p
 
@@ -180,13 +199,27 @@ class Vision:
         found = self.look(rig)
         if not found:
             return None
-        c = found[int(self.rng.integers(len(found)))].centroid
-        return Action("pick", (float(c[0]), float(c[1])))
+        cluster = found[int(self.rng.integers(len(found)))]
+        c = cluster.centroid
+        return Action("pick", (float(c[0]), float(c[1])), size=opening(cluster.points, 0.0))
 
 
 # The hand closes along its tool x (UJI's fingers: F3 against F1 and F2 across tool x). A
 # cluster at most 1.3 times as long as it is wide is taken as round: the fixed roll is kept.
 ROUND = 1.3
+
+
+PREGRASP_MARGIN = 0.02   # m a side: a finger's width (mpc.lower.params.PREGRASP_MARGIN)
+
+
+def opening(points: np.ndarray, yaw: float) -> float:
+    """Table 3's pregrasp size for a cluster grasped with its closing axis at `yaw` degrees:
+    the points' extent along that axis (2nd to 98th percentile: 2 mm depth noise and edge
+    pixels) + a finger a side, within the rig's PREGRASP (5 cm objects) .. PREGRASP_MAX."""
+    axis = np.array([np.cos(np.radians(yaw)), np.sin(np.radians(yaw))])
+    along = np.asarray(points, float)[:, :2] @ axis
+    width = float(np.percentile(along, 98) - np.percentile(along, 2))
+    return float(np.clip(width + 2 * PREGRASP_MARGIN, PREGRASP, PREGRASP_MAX))
 
 
 def closing_yaw(points: np.ndarray) -> float:
@@ -199,13 +232,16 @@ def closing_yaw(points: np.ndarray) -> float:
     return yaw - 180.0 if yaw > 90.0 else yaw
 
 
-def wall_gap(centroid: Sequence[float]) -> tuple[float, float]:
-    """How far (x, y, m) the centroid is from where the open hand clears the walls (positive:
-    move it that way towards the centre to make it graspable; 0: it is graspable)."""
+def wall_gap(centroid: Sequence[float], size: float = PREGRASP,
+             yaw: float = 0.0) -> tuple[float, float]:
+    """How far (x, y, m) the centroid is from where the hand, opened to `size` with its closing
+    axis at `yaw`, clears the walls (positive: move it that way towards the centre to make it
+    graspable; 0: it is graspable)."""
     (x0, y0), (x1, y1) = INNER
+    rx, ry = hand_reach(size, yaw)
     cx, cy = float(centroid[0]), float(centroid[1])
-    dx = max(0.0, x0 + REACH[0] - cx) - max(0.0, cx - (x1 - REACH[0]))
-    dy = max(0.0, y0 + REACH[1] - cy) - max(0.0, cy - (y1 - REACH[1]))
+    dx = max(0.0, x0 + rx - cx) - max(0.0, cx - (x1 - rx))
+    dy = max(0.0, y0 + ry - cy) - max(0.0, cy - (y1 - ry))
     return dx, dy
 
 
@@ -229,16 +265,18 @@ class VisionPlus(Vision):
             return None
         cluster = found[int(self.rng.integers(len(found)))]
         c = cluster.centroid
-        dx, dy = wall_gap(c)
+        turns = sum(np.hypot(c[0] - x, c[1] - y) < self.SAME for x, y in self.misses)
+        yaw = (closing_yaw(cluster.points) + 90.0 * turns + 90.0) % 180.0 - 90.0
+        yaw = yaw if yaw > -90.0 else 90.0
+        size = opening(cluster.points, yaw)
+        dx, dy = wall_gap(c, size, yaw)
         if (dx or dy) and self.slides < 2 * len(rig.world.objects):
             self.slides += 1
             step = np.array([dx, dy]) + np.sign([dx, dy]) * self.SLIDE_MARGIN
             top = float(cluster.bounds()[1][2])
             return Action("slide", (float(c[0]), float(c[1])), top=top,
                           target=(float(c[0] + step[0]), float(c[1] + step[1])))
-        turns = sum(np.hypot(c[0] - x, c[1] - y) < self.SAME for x, y in self.misses)
-        yaw = (closing_yaw(cluster.points) + 90.0 * turns + 90.0) % 180.0 - 90.0
-        return Action("pick", (float(c[0]), float(c[1])), yaw=yaw if yaw > -90.0 else 90.0)
+        return Action("pick", (float(c[0]), float(c[1])), yaw=yaw, size=size)
 
     def missed(self, action: Action) -> None:
         """The last pick removed nothing."""

@@ -24,6 +24,7 @@ from mpc.experiment.box_rig import (
     ATTEMPT_CAP,
     CONTENTS,
     DROP,
+    DROP_STEP,
     EXPERIMENT,
     N_OBJECTS,
     STRATEGIES,
@@ -47,9 +48,9 @@ def attempt(rig: Rig, action: Action, removed: int) -> dict[str, Any]:
     if action.kind == "slide":
         assert action.target is not None
         return rig.execute(slide_asm(rig.here(), *action.point, action.top, action.target))
-    point = reachable(action.point)
-    drop = (DROP[0], DROP[1] + 0.05 * (removed % 6))
-    return rig.execute(pick_asm(rig.here(), point[0], point[1], drop, action.yaw))
+    point = reachable(action.point, action.size, action.yaw)
+    drop = (DROP[0], DROP[1] + DROP_STEP * (removed % N_OBJECTS))
+    return rig.execute(pick_asm(rig.here(), point[0], point[1], drop, action.yaw, action.size))
 
 
 def empty_box_trial(trial: Mapping[str, Any]) -> dict[str, Any]:
