@@ -105,15 +105,25 @@ def walls() -> list[dict[str, Any]]:
 SPACING = 0.09
 
 
+def _spaced_points(rng: np.random.Generator, n: int) -> np.ndarray:
+    """n points uniform in the REACH region, each at least SPACING from the others: placed one
+    by one (a rejected point is drawn again), starting over when one finds no room."""
+    (x0, y0), (x1, y1) = INNER
+    lo, hi = [x0 + REACH[0], y0 + REACH[1]], [x1 - REACH[0], y1 - REACH[1]]
+    for _ in range(100):
+        pts: list[np.ndarray] = []
+        for _ in range(200):
+            p = rng.uniform(lo, hi)
+            if all(np.linalg.norm(p - q) >= SPACING for q in pts):
+                pts.append(p)
+                if len(pts) == n:
+                    return np.array(pts)
+    raise RuntimeError(f"no room for {n} objects {SPACING} m apart in the box")
+
+
 def random_contents(rng: np.random.Generator) -> list[dict[str, Any]]:
     """Five objects at random poses with clearance to each other and the walls."""
-    (x0, y0), (x1, y1) = INNER
-    for _ in range(1000):
-        xy = rng.uniform([x0 + REACH[0], y0 + REACH[1]], [x1 - REACH[0], y1 - REACH[1]],
-                         (N_OBJECTS, 2))
-        d = np.linalg.norm(xy[:, None] - xy[None], axis=-1) + np.eye(N_OBJECTS)
-        if d.min() >= SPACING:
-            break
+    xy = _spaced_points(rng, N_OBJECTS)
     out = []
     for name, (x, y) in zip(CONTENTS, xy, strict=True):
         spec = {"name": name, **OBJECTS[name]}

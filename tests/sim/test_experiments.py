@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -194,11 +195,91 @@ def test_empty_box_attempts_compile_for_uji_and_vision_sees_every_object() -> No
         truth = np.array([rig.world.object_pose(n)[0][:2] for n in rig.world.objects])
         nearest = np.linalg.norm(centroids[:, None] - truth[None], axis=-1).min(axis=1)
         assert nearest.max() < 0.04                  # no cluster from the walls
-        # the BH8-282 open lies flat: its lowest part, the bent fingertips' backs, is about
-        # 5 cm behind the tool point (0.095 + 0.05 sin 42 deg + the link's edge, vs 0.185)
-        assert rig.tip_below_tool == pytest.approx(-0.048, abs=0.005)
+        # the probe's fist: its lowest part, the curled fingers' backs, 3.7 cm behind the tool
+        # point (uji's work point for the closed hand, measured in tests/sim/test_bhand.py)
+        assert rig.tip_below_tool == pytest.approx(-0.037, abs=0.004)
     finally:
         rig.world.close()
+
+
+def _hand_extent(rig: Any, q: np.ndarray) -> np.ndarray:
+    """The hand's half extent (m) in tool x, y with the fingers set to `q` (the model's links)."""
+    c, robot = rig.world.client, rig.robot
+    for j, x in zip(robot.hand.joints, q, strict=True):
+        c.resetJointState(robot.id, int(j), float(x))
+    robot.invalidate()
+    tool = robot.tool_pose()[0]
+    half = np.zeros(2)
+    for k in rig.hand_links:
+        lo, hi = c.getAABB(robot.id, k)
+        half = np.maximum(half, np.abs([lo[0] - tool[0], lo[1] - tool[1]]))
+        half = np.maximum(half, np.abs([hi[0] - tool[0], hi[1] - tool[1]]))
+    return half
+
+
+def test_the_box_rig_is_sized_from_the_bh8_282_model() -> None:
+    """The rig's reach (where a top grasp clears the walls) is the hand's measured half extent
+    plus the margin at every opening it uses, not more than a centimetre beyond; the probe's
+    fist clears them from PROBE_REACH; the probe grid tiles the box with fist footprints."""
+    from mpc.experiment import box_rig as br
+    from mpc.experiment.box_strategies import serpentine
+
+    rig = br.Rig(np.random.default_rng(0), 0, contents=[])
+    try:
+        hand = rig.robot.hand
+        for size in (br.PREGRASP, 0.12, br.PREGRASP_MAX):
+            half = _hand_extent(rig, hand.preshape_targets("cylindrical_preshape", size))
+            need = half + br.MARGIN
+            assert np.all(need <= np.array(br.hand_reach(size)) + 1e-3), (size, need)
+            assert np.all(np.array(br.hand_reach(size)) - need < 0.01), (size, need)
+        fist = _hand_extent(rig, hand.shape_targets(br.PROBE_SHAPE)) + br.MARGIN
+        assert np.all(fist <= np.array(br.PROBE_REACH) + 1e-3)
+    finally:
+        rig.world.close()
+    (x0, y0), (x1, y1) = br.INNER
+    pts = np.array(serpentine())
+    assert pts[:, 0].min() >= x0 + br.PROBE_REACH[0] - 1e-9
+    assert pts[:, 0].max() <= x1 - br.PROBE_REACH[0] + 1e-9
+    assert pts[:, 1].min() >= y0 + br.PROBE_REACH[1] - 1e-9
+    assert pts[:, 1].max() <= y1 - br.PROBE_REACH[1] + 1e-9
+    step = 2 * (np.array(br.PROBE_REACH) - br.MARGIN)
+    for axis in (0, 1):
+        gaps = np.diff(np.unique(pts[:, axis].round(6)))
+        assert gaps.max() <= step[axis] + 1e-9
+    assert br.DROP[0] - 0.06 > x1 + br.WALL       # a dropped object lands clear of the wall
+
+
+def test_the_contents_start_where_the_hand_can_grasp_them() -> None:
+    from mpc.experiment import box_rig as br
+
+    (x0, y0), (x1, y1) = br.INNER
+    for seed in range(20):
+        xy = np.array([o["position"][:2] for o in br.random_contents(np.random.default_rng(seed))])
+        assert np.all(xy >= [x0 + br.REACH[0], y0 + br.REACH[1]])
+        assert np.all(xy <= [x1 - br.REACH[0], y1 - br.REACH[1]])
+        d = np.linalg.norm(xy[:, None] - xy[None], axis=-1) + np.eye(len(xy))
+        assert d.min() >= br.SPACING
+
+
+def test_a_failed_pick_lets_go_before_it_ends() -> None:
+    """Whatever a failed grasp, lift or transport still holds is released first (it used to
+    ride into the next attempt), and the grasp keeps its own retry: no grasp_lost exit."""
+    from mpc.experiment import box_rig as br
+
+    data = br.pick_asm([0.2, 0.5, 0.35], 0.15, 0.57, br.DROP)
+    exits: dict[str, set[str]] = {}
+    for tr in data["transitions"]:
+        for e in tr["events"]:
+            exits.setdefault(tr["origin"], set()).add(f"{e['type']}->{tr['destination']}")
+    for state in ("grasp", "lift", "transport"):
+        assert "failure->let_go" in exits[state]
+        assert not any(x.endswith("->fail_end") for x in exits[state]), exits[state]
+    assert not any(x.startswith("grasp_lost") for x in exits["grasp"])
+    assert exits["let_go"] == {"success->fail_end", "timeout->fail_end", "failure->fail_end"}
+    states = {s["name"]: s for s in data["states"]}
+    assert states["let_go"]["type"] == "release"
+    assert states["grasp"]["pregrasp_size"] == br.PREGRASP
+    br.compile_data(data)
 
 
 def test_an_object_counts_as_removed_only_while_it_rests_outside_the_box() -> None:
@@ -247,9 +328,12 @@ def test_the_grasp_roll_closes_across_the_short_side_of_a_cluster() -> None:
         assert -90.0 < yaw <= 90.0
     round_ = np.c_[rng.uniform(0.17, 0.23, (400, 2)), np.full(400, 0.03)]
     assert closing_yaw(round_) == 0.0                                   # round: fixed roll
-    assert wall_gap([0.2, 0.55]) == (0.0, 0.0)
-    dx, dy = wall_gap([0.0, 0.69])                    # against the -x and +y walls
+    assert wall_gap([0.15, 0.57]) == (0.0, 0.0)
+    dx, dy = wall_gap([-0.08, 0.71])                  # against the -x and +y walls
     assert dx > 0.02 and dy < -0.01
+    # opened wider, or turned, the hand needs more room along its closing axis
+    assert wall_gap([-0.02, 0.57], 0.14)[0] > wall_gap([-0.02, 0.57])[0] > 0.0
+    assert wall_gap([0.15, 0.48], 0.09, 90.0)[1] > 0.0 == wall_gap([0.15, 0.48])[1]
 
 
 def test_one_vision_attempt_runs_the_compiled_fsm_in_the_box() -> None:
