@@ -58,6 +58,13 @@ def hand_reach(size: float = PREGRASP_MAX, yaw: float = 0.0) -> tuple[float, flo
 
 
 REACH = hand_reach()   # (0.12, 0.05): every grasp the rig makes clears the walls from here in
+# The pick's grasp: the BH8-282's fingertip grasp (uji's `pinch_grasp`: the distal links keep
+# the preshape's angle, the pads meet on the axis). The objects lie low in the box (2-6 cm
+# tall) and the palm stays 11.7 cm above the fingertips, so a power grasp (`cylindrical`,
+# wrapping the proximal links round the object under the palm) meets them with the fingers'
+# curling tips only; a centred pick of each object alone in the box (3 poses each) removed
+# 12 of 15 with the fingertip grasp, 4 of 15 with the power grasp.
+GRASP_SHAPE = "pinch_grasp"
 PROBE_SHAPE = "closed"  # blind exploration touches with the fist: +-0.056 x +-0.04 m, its
 #                         lowest point (the curled fingers' backs) 3.7 cm behind the tool point
 #                         (Rig.tip_below_tool)
@@ -157,8 +164,14 @@ def at_rest(world: World, name: str, robot: int | None = None) -> bool:
     return bool(others - {robot}) and robot not in others
 
 
+FLOOR = BOTTOM - 0.05   # m: an object this far below the table top fell off it (there is no
+#                         floor in the simulation: it would rest there, outside the box)
+
+
 def removed(world: World, name: str, robot: int | None = None) -> bool:
-    """The referee: an object is removed when it rests outside the box."""
+    """The referee: an object is removed when it rests outside the box (or fell off the table)."""
+    if world.object_pose(name)[0][2] < FLOOR:
+        return True
     return not over_box(world, name) and at_rest(world, name, robot)
 
 
@@ -235,13 +248,15 @@ def _moves(here: Sequence[float], x: float, y: float, yaw: float = 0.0, *,
 def pick_asm(here: Sequence[float], x: float, y: float, drop: Sequence[float],
              yaw: float = 0.0, size: float = PREGRASP) -> dict[str, Any]:
     """Fig. 14 as ASM data: retract, approach over (x, y) (the hand's closing axis at `yaw`),
-    grasp (the preshape opened to `size` m between opposing pads), lift, transport out, release."""
+    grasp (the preshape opened to `size` m between opposing pads), lift, transport out, place
+    on the table (Eq. 4: down to contact) and release."""
     states = [*_moves(here, x, y, yaw),
-              _state("grasp", "grasp", hand_shape="cylindrical", object="estimate",
+              _state("grasp", "grasp", hand_shape=GRASP_SHAPE, object="estimate",
                      pregrasp_size=round(float(np.clip(size, 0.05, PREGRASP_MAX)), 4)),
               _state("lift", "transport", movement="guarded", path=[{"position": [x, y, SAFE_Z]}]),
               _state("transport", "transport", movement="guarded",
                      path=[{"position": [drop[0], drop[1], 0.18]}]),
+              _state("place", "place"),
               _state("release", "release", distance=0.05),
               _state("success_end", "success"), _state("fail_end", "failure")]
     let_go, trs = _let_go()
@@ -254,10 +269,11 @@ def pick_asm(here: Sequence[float], x: float, y: float, drop: Sequence[float],
             _tr("grasp", "lift", "success", "grasp_stable"), _tr("grasp", "let_go", _timeout(40)),
             _tr("lift", "transport", "success", "grasp_stable"),
             _tr("lift", "let_go", "grasp_lost"), _tr("lift", "let_go", _timeout(10)),
-            _tr("transport", "release", "success", "grasp_stable"),
+            _tr("transport", "place", "success", "grasp_stable"),
             _tr("transport", "let_go", "grasp_lost"), _tr("transport", "let_go", _timeout(15)),
+            _tr("place", "release", "success"), _tr("place", "let_go", _timeout(10)),
             _tr("release", "success_end", "success"), _tr("release", "fail_end", _timeout(10))]
-    trs += _failed(states[2:5], "let_go") + _failed([*states[:2], states[5]])
+    trs += _failed(states[2:6], "let_go") + _failed([*states[:2], states[6]])
     return {"name": "empty_box_pick", "initial": "retract", "environment": _env(x, y, 0.03),
             "states": states, "transitions": trs}
 

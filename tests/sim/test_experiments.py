@@ -179,8 +179,8 @@ def test_empty_box_attempts_compile_for_uji_and_vision_sees_every_object() -> No
     from mpc.experiment.box_strategies import Vision
 
     pick = br.compile_data(br.pick_asm([0.2, 0.5, 0.35], 0.2, 0.6, br.DROP, yaw=30.0))
-    assert [s["implementation"] for s in pick["fsm"]["states"]][:6] == [
-        "transport", "transport", "robust_grasp", "transport", "transport", "release"]
+    assert [s["implementation"] for s in pick["fsm"]["states"]][:7] == [
+        "transport", "transport", "robust_grasp", "transport", "transport", "place", "release"]
     touch = br.compile_data(br.touch_asm(0.2, 0.6))
     assert touch["fsm"]["states"][0]["implementation"] == "place"
     slide = br.compile_data(br.slide_asm([0.2, 0.5, 0.35], 0.0, 0.6, 0.03, (0.06, 0.6)))
@@ -271,7 +271,7 @@ def test_a_failed_pick_lets_go_before_it_ends() -> None:
     for tr in data["transitions"]:
         for e in tr["events"]:
             exits.setdefault(tr["origin"], set()).add(f"{e['type']}->{tr['destination']}")
-    for state in ("grasp", "lift", "transport"):
+    for state in ("grasp", "lift", "transport", "place"):
         assert "failure->let_go" in exits[state]
         assert not any(x.endswith("->fail_end") for x in exits[state]), exits[state]
     assert not any(x.startswith("grasp_lost") for x in exits["grasp"])
@@ -293,7 +293,10 @@ def test_an_object_counts_as_removed_only_while_it_rests_outside_the_box() -> No
         rig.world.step()
         assert "box" in rig.remaining(settle=0.0)                        # not resting yet
         assert "box" not in rig.remaining()                              # landed outside
+        c.resetBasePositionAndOrientation(body, [0.2, 1.3, -0.5], orn)   # fell off the table
+        assert "box" not in rig.remaining(settle=0.0)                    # (falls for ever)
         c.resetBasePositionAndOrientation(body, inside, orn)             # put back in
+        c.resetBaseVelocity(body, [0, 0, 0], [0, 0, 0])
         assert "box" in rig.remaining()
         assert sorted(rig.remaining()) == sorted(br.CONTENTS)
     finally:
