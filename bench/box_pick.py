@@ -4,7 +4,7 @@
 
 Each of the rig's five objects alone in the box per seed (the box and the cylinder lying on odd
 seeds, a random yaw), picked once at the vision pipeline's cluster centroid with the fixed roll,
-the hand opened to the rig's blind PREGRASP, once per grasp shape, each in a fresh world of the
+the hand opened to the rig's blind PREGRASP (0.14 m), once per grasp shape, each in a fresh world of the
 same seed. Prints a markdown table of what was removed (the referee: resting outside the box).
 """
 

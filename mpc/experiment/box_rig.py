@@ -42,7 +42,11 @@ BOTTOM = 0.0                               # box bottom height: the table
 # Fully open the hand lies flat, +-0.163 m in x: it never goes below the walls' tops like that.
 # A grasp opens its preshape to `pregrasp_size` (Table 3), opposing pads that far apart; the
 # fingers' outer faces are then +-(size / 2 + 0.040) m at 9 cm, +-0.102 m at 14 cm.
-PREGRASP = 0.09        # m, the blind strategies' opening: a 5 cm object + a finger (2 cm) a side
+PREGRASP_MIN = 0.09    # m, the narrowest opening: a 5 cm object + a finger (2 cm) a side
+# m, the blind strategies' opening: they approach a 5 cm object up to its half width off its
+# centre (over a contact on its rim, or a random point beside it), so the pads clear it on
+# both sides with that offset: 0.05 + 2 x (0.02 + 0.025)
+PREGRASP = 0.14
 PREGRASP_MAX = 0.14    # m, the widest the rig opens: a lying box's 10 cm length + 2 x 2 cm
 MARGIN = 0.01          # m past the fingers: the arm's 5 mm position tolerance, twice
 FINGER_OUT = 0.040     # m, the fingers' outer faces beyond the pads (0.032-0.042 at 6-14 cm)
@@ -252,7 +256,7 @@ def pick_asm(here: Sequence[float], x: float, y: float, drop: Sequence[float],
     on the table (Eq. 4: down to contact) and release."""
     states = [*_moves(here, x, y, yaw),
               _state("grasp", "grasp", hand_shape=GRASP_SHAPE, object="estimate",
-                     pregrasp_size=round(float(np.clip(size, 0.05, PREGRASP_MAX)), 4)),
+                     pregrasp_size=round(float(np.clip(size, PREGRASP_MIN, PREGRASP_MAX)), 4)),
               _state("lift", "transport", movement="guarded", path=[{"position": [x, y, SAFE_Z]}]),
               _state("transport", "transport", movement="guarded",
                      path=[{"position": [drop[0], drop[1], 0.18]}]),
@@ -384,6 +388,20 @@ class Rig:
             c.resetJointState(body, int(j), float(q), float(qd))
         self.robot.invalidate()
         return below
+
+    def shape_hand(self, shape: str, tolerance: float = 0.03, timeout: float = 3.0) -> bool:
+        """Hold the arm still until the finger encoders read `shape` (within `tolerance` rad;
+        a closing finger stops 0.01 rad short of its goal) or `timeout` s passed: a move's
+        hand_shape only commands the fingers, and the BH8-282 closes its fist in about 2.5 s
+        (2.44 rad at the firmware's 1 rad/s), longer than a short move between two probes."""
+        hand = self.robot.hand
+        target = hand.shape_targets(shape)
+        self.robot.hold_position()
+        for _ in range(round(timeout / 0.05)):
+            if float(np.max(np.abs(hand.finger_positions() - target))) <= tolerance:
+                return True
+            idle(self.world, 0.05)
+        return False
 
     def _watch(self) -> None:
         """While watching: keep the wrist reading of largest force, with the tool pose then."""

@@ -33,7 +33,9 @@ from mpc.experiment.box_rig import (
     MARGIN,
     PREGRASP,
     PREGRASP_MAX,
+    PREGRASP_MIN,
     PROBE_REACH,
+    PROBE_SHAPE,
     WALL_HEIGHT,
     Rig,
     approach_asm,
@@ -136,6 +138,7 @@ class Explorer:
         while empty_run < len(self.points) and self.probes < 400:
             x, y = self.points[self.i]
             rig.execute(approach_asm(rig.here(), x, y))
+            rig.shape_hand(PROBE_SHAPE)   # the fist's lowest point is the one measured
             trace = rig.execute(touch_asm(x, y), watch=True)
             self.probes += 1
             height = float(rig.here()[2]) - rig.tip_below_tool - BOTTOM
@@ -215,11 +218,11 @@ PREGRASP_MARGIN = 0.02   # m a side: a finger's width (mpc.lower.params.PREGRASP
 def opening(points: np.ndarray, yaw: float) -> float:
     """Table 3's pregrasp size for a cluster grasped with its closing axis at `yaw` degrees:
     the points' extent along that axis (2nd to 98th percentile: 2 mm depth noise and edge
-    pixels) + a finger a side, within the rig's PREGRASP (5 cm objects) .. PREGRASP_MAX."""
+    pixels) + a finger a side, within the rig's PREGRASP_MIN (5 cm objects) .. PREGRASP_MAX."""
     axis = np.array([np.cos(np.radians(yaw)), np.sin(np.radians(yaw))])
     along = np.asarray(points, float)[:, :2] @ axis
     width = float(np.percentile(along, 98) - np.percentile(along, 2))
-    return float(np.clip(width + 2 * PREGRASP_MARGIN, PREGRASP, PREGRASP_MAX))
+    return float(np.clip(width + 2 * PREGRASP_MARGIN, PREGRASP_MIN, PREGRASP_MAX))
 
 
 def closing_yaw(points: np.ndarray) -> float:

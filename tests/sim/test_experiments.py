@@ -227,7 +227,7 @@ def test_the_box_rig_is_sized_from_the_bh8_282_model() -> None:
     rig = br.Rig(np.random.default_rng(0), 0, contents=[])
     try:
         hand = rig.robot.hand
-        for size in (br.PREGRASP, 0.12, br.PREGRASP_MAX):
+        for size in (br.PREGRASP_MIN, 0.12, br.PREGRASP_MAX):
             half = _hand_extent(rig, hand.preshape_targets("cylindrical_preshape", size))
             need = half + br.MARGIN
             assert np.all(need <= np.array(br.hand_reach(size)) + 1e-3), (size, need)
@@ -335,7 +335,7 @@ def test_the_grasp_roll_closes_across_the_short_side_of_a_cluster() -> None:
     dx, dy = wall_gap([-0.08, 0.71])                  # against the -x and +y walls
     assert dx > 0.02 and dy < -0.01
     # opened wider, or turned, the hand needs more room along its closing axis
-    assert wall_gap([-0.02, 0.57], 0.14)[0] > wall_gap([-0.02, 0.57])[0] > 0.0
+    assert wall_gap([-0.02, 0.57], 0.14)[0] > wall_gap([-0.02, 0.57], 0.09)[0] > 0.0
     assert wall_gap([0.15, 0.48], 0.09, 90.0)[1] > 0.0 == wall_gap([0.15, 0.48])[1]
 
 
