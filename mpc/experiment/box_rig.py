@@ -80,6 +80,10 @@ APPROACH_Z, SAFE_Z = 0.15, 0.25            # tool heights: above objects, above 
 # apart along y (more than a lying box is wide).
 DROP = (0.50, 0.44)                        # first drop point outside the box; then +y
 DROP_STEP = 0.07
+# The hand opens across the wall at the drop: its fingers swing out flat to 0.163 m from the
+# axis along the closing axis as they open, which at yaw 0 reached the wall's top (0.11 m away)
+# and jammed the release; along y they sweep over the table beside the box.
+DROP_YAW = 90.0
 PARK = (0.50, 0.40, 0.30)                  # the arm out of the camera's view of the box
 DOWN_RPY = [180.0, 0.0, 0.0]               # tool z down, tool x along task x
 PROBE_FORCE = 3.0                          # N: the touch stops (3x the F/T noise floor, far
@@ -259,7 +263,7 @@ def pick_asm(here: Sequence[float], x: float, y: float, drop: Sequence[float],
                      pregrasp_size=round(float(np.clip(size, PREGRASP_MIN, PREGRASP_MAX)), 4)),
               _state("lift", "transport", movement="guarded", path=[{"position": [x, y, SAFE_Z]}]),
               _state("transport", "transport", movement="guarded",
-                     path=[{"position": [drop[0], drop[1], 0.18]}]),
+                     path=[{"position": [drop[0], drop[1], 0.18], "orientation": down(DROP_YAW)}]),
               _state("place", "place"),
               _state("release", "release", distance=0.05),
               _state("success_end", "success"), _state("fail_end", "failure")]
