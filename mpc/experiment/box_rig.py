@@ -66,8 +66,8 @@ REACH = hand_reach()   # (0.12, 0.05): every grasp the rig makes clears the wall
 # the preshape's angle, the pads meet on the axis). The objects lie low in the box (2-6 cm
 # tall) and the palm stays 11.7 cm above the fingertips, so a power grasp (`cylindrical`,
 # wrapping the proximal links round the object under the palm) meets them with the fingers'
-# curling tips only; a centred pick of each object alone in the box (3 poses each) removed
-# 12 of 15 with the fingertip grasp, 4 of 15 with the power grasp.
+# curling tips only (bench/box_pick.py: each object alone in the box, 3 poses, picked at its
+# cluster's centroid, removed 14 of 15 with the fingertip grasp, 7 of 15 with the power grasp).
 GRASP_SHAPE = "pinch_grasp"
 PROBE_SHAPE = "closed"  # blind exploration touches with the fist: +-0.056 x +-0.04 m, its
 #                         lowest point (the curled fingers' backs) 3.7 cm behind the tool point
