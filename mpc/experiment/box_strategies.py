@@ -4,19 +4,25 @@ Each strategy is called with the rig and returns the next Action (or None: it fo
 They read the simulated sensors only (wrist F/T, proprioception, the depth camera) and the known
 box geometry; never an object's pose.
 
-- `random`: top grasps at uniformly random points inside the known box;
+- `random`: top grasps at uniformly random points inside the known box, each with a random roll
+  of ROLLS (the closing axis along task x or y), moved to where the hand at that roll clears
+  the walls;
 - `explore`: blind exploration: probe points on a serpentine path over the box (Fig. 16a); at
   each, move down until contact (a compiled `place`: Eq. 4 stops at the wrist force) and compare
   the tool height there (proprioception) with the height at which the fingertips meet the
   known box bottom: higher means an object. The contact point is estimated from the wrist
   wrench (torque = r x F, Sec. 4.1.1) and the approach goes over it. The paper slides along the
-  bottom between probes; here the hand lifts and probes again;
+  bottom between probes; here the hand lifts and probes again. Near a wall the grasp takes the
+  roll that fits there (closing along the wall); a sweep that found nothing is repeated once
+  over the grid's midpoints (half a fist footprint off) before the strategy gives up;
 - `vision`: the arm parks out of view, a depth image from a camera above the box, the robot's
   own pixels removed, points outside the known box bounds removed, the rest clustered; the
-  approach goes over the centroid of a random cluster with the fixed roll of a top grasp;
+  approach goes over the centroid of a random cluster from the top, with the fixed roll unless
+  the cluster lies where only the other roll of ROLLS clears the walls;
 - `vision_plus` (beyond the paper): vision, with the grasp roll from the cluster's principal
-  axis (the hand closes across its short side), and an object lying within a gripper width of a
-  wall slid towards the box centre first (Eq. 6's slide, pressing on its top).
+  axis (the hand closes across its short side; a round cluster takes the roll that fits by the
+  walls), and an object lying within a gripper width of a wall slid towards the box centre
+  first (Eq. 6's slide, pressing on its top).
 """
 
 from __future__ import annotations
@@ -45,8 +51,9 @@ from mpc.experiment.box_rig import (
 )
 from mpc.experiment.vision import Cluster, DepthCamera, clusters, principal_axis
 
-__all__ = ["Action", "Explorer", "Vision", "VisionPlus", "box_camera", "closing_yaw",
-           "contact_point", "random_points", "reachable", "serpentine", "strategy", "wall_gap"]
+__all__ = ["ROLLS", "Action", "Explorer", "Vision", "VisionPlus", "box_camera", "closing_yaw",
+           "contact_point", "fitting_yaw", "random_points", "reachable", "serpentine", "strategy",
+           "wall_gap"]
 
 
 @dataclass(frozen=True)
@@ -74,30 +81,56 @@ def reachable(point: Sequence[float], size: float = PREGRASP,
             float(np.clip(point[1], y0 + ry, y1 - ry)))
 
 
+# A top grasp's rolls the strategies choose from: the closing axis along task x (0, the fixed
+# roll) or along task y (90). The hand is a rectangle in the box's plane, 2 x (size / 2 +
+# FINGER_OUT) along its closing axis by 2 x PALM_HALF across it (hand_reach), so these two
+# rolls keep it closest to a wall: across one (0.12 m at 0.14 m opening) or along it (0.05 m);
+# at any other roll its corners reach further towards both walls.
+ROLLS = (0.0, 90.0)
+
+
+def fitting_yaw(point: Sequence[float], sizes: Sequence[float] = (PREGRASP, PREGRASP)) -> float:
+    """The roll of ROLLS (opened to `sizes[i]` at ROLLS[i]) that lets the tool closest to
+    `point`: where the hand clears the walls at both, the fixed roll (0); by a wall the closing
+    axis along the wall; in a corner the one moved least."""
+    shifts = [float(np.hypot(*np.subtract(reachable(point, size, yaw), point[:2])))
+              for yaw, size in zip(ROLLS, sizes, strict=True)]
+    return ROLLS[int(np.argmin(np.round(shifts, 6)))]   # ties: the first, the fixed roll
+
+
 # -- random ----------------------------------------------------------------------------------
 def random_points(rng: np.random.Generator) -> Callable[[Rig], Action | None]:
+    """Sec. 5.2's random blind strategy: a point uniform in the known box and a roll uniform
+    in ROLLS; the point moved to where the hand at that roll clears the walls, so a point over
+    an object against a wall comes as close to it as the hand can (with the closing axis along
+    that wall, half the time)."""
     (x0, y0), (x1, y1) = INNER
-    rx, ry = hand_reach(PREGRASP)
 
     def next_point(rig: Rig) -> Action | None:
         del rig
-        x, y = rng.uniform([x0 + rx, y0 + ry], [x1 - rx, y1 - ry])
-        return Action("pick", (float(x), float(y)))
+        yaw = ROLLS[int(rng.integers(len(ROLLS)))]
+        x, y = rng.uniform([x0, y0], [x1, y1])
+        return Action("pick", reachable((x, y), PREGRASP, yaw), yaw=yaw,
+                      notes={"drawn": [round(float(x), 4), round(float(y), 4)]})
 
     return next_point
 
 
 # -- blind exploration -------------------------------------------------------------------------
-def serpentine() -> list[tuple[float, float]]:
+def serpentine(offset: bool = False) -> list[tuple[float, float]]:
     """Probe points row by row, alternating direction (Fig. 16a), over the region where the
-    probe's fist clears the walls. Neighbouring probes are at most one fist footprint apart
+    probe's fist clears the walls: the outermost probes' footprints reach to MARGIN from every
+    wall, into the corners. Neighbouring probes are at most one fist footprint apart
     (2 x (PROBE_REACH - MARGIN): 0.112 m in x, 0.08 m in y), so the footprints tile the box and
-    no object's top lies between two of them."""
+    no object's top lies between two of them. With `offset`, the midpoints of that grid (half
+    a footprint off in x and y): a second sweep whose fists come down on the seams of the
+    first's, where an object the first one touched at an edge (and pushed aside) now lies."""
     (x0, y0), (x1, y1) = INNER
     axes = []
     for lo, hi, reach in ((x0, x1, PROBE_REACH[0]), (y0, y1, PROBE_REACH[1])):
         span, step = hi - lo - 2 * reach, 2 * (reach - MARGIN)
-        axes.append(np.linspace(lo + reach, hi - reach, int(np.ceil(span / step - 1e-9)) + 1))
+        axis = np.linspace(lo + reach, hi - reach, int(np.ceil(span / step - 1e-9)) + 1)
+        axes.append((axis[1:] + axis[:-1]) / 2 if offset and len(axis) > 1 else axis)
     xs, ys = axes
     return [(float(x), float(y)) for k, y in enumerate(ys)
             for x in (xs if k % 2 == 0 else xs[::-1])]
@@ -125,10 +158,12 @@ def contact_point(wrench: Sequence[float], sensor: Sequence[float],
 
 class Explorer:
     """Blind exploration: probe along the serpentine until a contact is above the bottom, then
-    approach over the contact point the wrist sensor located."""
+    approach over the contact point the wrist sensor located, with the roll that fits there.
+    It gives up after a sweep of the grid and one of its midpoints found nothing (the paper's
+    "after exploring the whole box without finding an object"; the attempt cap bounds it)."""
 
     def __init__(self) -> None:
-        self.points = serpentine()
+        self.points = serpentine() + serpentine(offset=True)
         self.i = 0
         self.probes = 0
         self.failed_here = 0
@@ -146,7 +181,7 @@ class Explorer:
                 self.failed_here += 1
                 located = self.located(rig)
                 point = (x, y) if located is None else (float(located[0]), float(located[1]))
-                return Action("pick", point, notes={"probe": [x, y]})
+                return Action("pick", point, yaw=fitting_yaw(point), notes={"probe": [x, y]})
             self.i, self.failed_here = (self.i + 1) % len(self.points), 0
             empty_run += 1
         return None
@@ -204,7 +239,10 @@ class Vision:
             return None
         cluster = found[int(self.rng.integers(len(found)))]
         c = cluster.centroid
-        return Action("pick", (float(c[0]), float(c[1])), size=opening(cluster.points, 0.0))
+        sizes = [opening(cluster.points, yaw) for yaw in ROLLS]
+        yaw = fitting_yaw(c, sizes)
+        return Action("pick", (float(c[0]), float(c[1])), yaw=yaw,
+                      size=sizes[ROLLS.index(yaw)])
 
 
 # The hand closes along its tool x (UJI's fingers: F3 against F1 and F2 across tool x). A
@@ -225,11 +263,18 @@ def opening(points: np.ndarray, yaw: float) -> float:
     return float(np.clip(width + 2 * PREGRASP_MARGIN, PREGRASP_MIN, PREGRASP_MAX))
 
 
+def is_round(points: np.ndarray) -> bool:
+    """At most ROUND times as long as it is wide (principal axes of the points)."""
+    _, major, minor = principal_axis(points)
+    return bool(major <= ROUND * max(minor, 1e-6))
+
+
 def closing_yaw(points: np.ndarray) -> float:
     """The top grasp's yaw (degrees, in (-90, 90]) that closes the hand across the cluster's
-    short side: the closing axis along the minor principal axis."""
-    angle, major, minor = principal_axis(points)
-    if major <= ROUND * max(minor, 1e-6):
+    short side: the closing axis along the minor principal axis (0, the fixed roll, for a
+    round cluster)."""
+    angle, _, _ = principal_axis(points)
+    if is_round(points):
         return 0.0
     yaw = angle + 90.0
     return yaw - 180.0 if yaw > 90.0 else yaw
@@ -269,7 +314,9 @@ class VisionPlus(Vision):
         cluster = found[int(self.rng.integers(len(found)))]
         c = cluster.centroid
         turns = sum(np.hypot(c[0] - x, c[1] - y) < self.SAME for x, y in self.misses)
-        yaw = (closing_yaw(cluster.points) + 90.0 * turns + 90.0) % 180.0 - 90.0
+        base = (fitting_yaw(c, [opening(cluster.points, r) for r in ROLLS])
+                if is_round(cluster.points) else closing_yaw(cluster.points))
+        yaw = (base + 90.0 * turns + 90.0) % 180.0 - 90.0
         yaw = yaw if yaw > -90.0 else 90.0
         size = opening(cluster.points, yaw)
         dx, dy = wall_gap(c, size, yaw)

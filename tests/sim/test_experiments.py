@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from types import SimpleNamespace
 from typing import Any
 
 import numpy as np
@@ -337,6 +338,87 @@ def test_the_grasp_roll_closes_across_the_short_side_of_a_cluster() -> None:
     # opened wider, or turned, the hand needs more room along its closing axis
     assert wall_gap([-0.02, 0.57], 0.14)[0] > wall_gap([-0.02, 0.57], 0.09)[0] > 0.0
     assert wall_gap([0.15, 0.48], 0.09, 90.0)[1] > 0.0 == wall_gap([0.15, 0.48])[1]
+
+
+# objects against the walls: a 5 cm object's centre 3 cm from the wall (its half width + 5 mm)
+_AGAINST = {"-x": (-0.07, 0.57), "+x": (0.35, 0.57), "-y": (0.14, 0.45), "+y": (0.14, 0.69)}
+
+
+def test_an_object_against_a_wall_gets_the_roll_closing_along_the_wall() -> None:
+    """Against an x wall the closing axis turns along y (90), against a y wall it stays along x
+    (0), and the clamp for that roll lets the tool over the object (within its 2.5 cm half
+    width); at the other roll the clamp keeps the tool off it. In the open: the fixed roll."""
+    from mpc.experiment.box_strategies import fitting_yaw, reachable
+
+    for wall, point in _AGAINST.items():
+        yaw = fitting_yaw(point)
+        assert yaw == (90.0 if "x" in wall else 0.0), wall
+        assert np.hypot(*np.subtract(reachable(point, yaw=yaw), point)) <= 0.025, wall
+        other = 90.0 - yaw
+        assert np.hypot(*np.subtract(reachable(point, yaw=other), point)) > 0.05, wall
+    assert fitting_yaw((0.14, 0.57)) == 0.0
+    # sized per roll: opened narrow along y, the y wall's object is reached turned too
+    assert fitting_yaw((0.14, 0.47), (0.14, 0.09)) == 0.0
+
+
+def test_random_picks_draw_both_rolls_and_reach_the_walls() -> None:
+    from mpc.experiment import box_rig as br
+    from mpc.experiment.box_strategies import ROLLS, random_points, reachable
+
+    pick = random_points(np.random.default_rng(0))
+    actions = [pick(None) for _ in range(400)]   # type: ignore[arg-type]
+    assert {a.yaw for a in actions} == set(ROLLS)
+    for a in actions:                             # every point clears the walls at its roll
+        assert reachable(a.point, a.size, a.yaw) == pytest.approx(a.point)
+    (x0, _), _ = br.INNER
+    # some picks are turned and as close to the -x wall as the hand at 90 degrees gets
+    turned = [a.point[0] for a in actions if a.yaw == 90.0]
+    assert min(turned) == pytest.approx(x0 + br.hand_reach(br.PREGRASP, 90.0)[0])
+    assert min(a.point[0] for a in actions if a.yaw == 0.0) > min(turned) + 0.05
+
+
+def test_exploration_sweeps_the_grid_then_its_midpoints() -> None:
+    from mpc.experiment import box_rig as br
+    from mpc.experiment.box_strategies import Explorer, serpentine
+
+    grid, mid = np.array(serpentine()), np.array(serpentine(offset=True))
+    assert Explorer().points == serpentine() + serpentine(offset=True)
+    for axis in (0, 1):
+        g, m = np.unique(grid[:, axis].round(6)), np.unique(mid[:, axis].round(6))
+        assert m == pytest.approx((g[1:] + g[:-1]) / 2)    # half a footprint off
+    (x0, y0), (x1, y1) = br.INNER
+    reach = np.array(br.PROBE_REACH)
+    # the first sweep's corner probes put the fist's footprint to MARGIN from both walls
+    corner = grid[np.argmin(grid.sum(axis=1))]
+    assert corner - (reach - br.MARGIN) == pytest.approx([x0 + br.MARGIN, y0 + br.MARGIN])
+    assert np.all(mid >= np.add([x0, y0], reach)) and np.all(mid <= np.subtract([x1, y1], reach))
+
+
+def test_vision_turns_the_hand_along_a_wall_a_cluster_lies_against() -> None:
+    from mpc.experiment.box_strategies import Vision, VisionPlus, opening, reachable, wall_gap
+    from mpc.experiment.vision import Cluster
+
+    rng = np.random.default_rng(0)
+    for wall, (cx, cy) in _AGAINST.items():
+        pts = np.c_[rng.uniform([cx - 0.025, cy - 0.025], [cx + 0.025, cy + 0.025], (300, 2)),
+                    rng.uniform(0.0, 0.05, 300)]                      # a round 5 cm object
+        seer = Vision(np.random.default_rng(0))
+        seer.look = lambda rig, pts=pts: [Cluster(pts)]               # type: ignore[method-assign]
+        action = seer(None)                                           # type: ignore[arg-type]
+        assert action is not None and action.kind == "pick", wall
+        assert action.yaw == (90.0 if "x" in wall else 0.0), wall
+        assert np.hypot(*np.subtract(reachable(action.point, action.size, action.yaw),
+                                     (cx, cy))) <= 0.025, wall        # the tool over it
+        # vision_plus slides it off the wall only as far as the hand needs at that roll
+        plus = VisionPlus(np.random.default_rng(0))
+        plus.look = seer.look                                         # type: ignore[method-assign]
+        slide = plus(SimpleNamespace(world=SimpleNamespace(objects=range(5))))  # type: ignore
+        assert slide is not None and slide.kind == "slide" and slide.target is not None
+        step = np.subtract(slide.target, pts[:, :2].mean(axis=0))
+        gap = np.abs(wall_gap(pts.mean(axis=0), slide_size := opening(pts, action.yaw),
+                              action.yaw))
+        assert np.abs(step) == pytest.approx(gap + (gap > 0) * plus.SLIDE_MARGIN), (wall, step)
+        assert max(gap) < 0.025 and slide_size == pytest.approx(action.size)
 
 
 def test_one_vision_attempt_runs_the_compiled_fsm_in_the_box() -> None:
