@@ -6,7 +6,7 @@ import numpy as np
 
 from mpc.sim.execution.controllers.base import Context, Controller, Status, register
 from mpc.sim.execution.controllers.motion import Ramp, to_tool, tool_twist
-from mpc.sim.robot.kinematics import quat_to_matrix
+from mpc.sim.robot.kinematics import quat_to_matrix, rotation_error
 
 ARRIVED = 0.002   # m: a repositioning waypoint counts as reached this close
 # The alignment moves the hand by this fraction of the contact's offset from its axis. The
@@ -15,6 +15,16 @@ ARRIVED = 0.002   # m: a repositioning waypoint counts as reached this close
 # side of any object wider than the pregrasp margin (the correction then flips side); half of it
 # puts the contact midway between the axis and the finger that touched, inside the pads' span.
 CORRECTION_GAIN = 0.5
+# m: a blocked fingertip this far above the support's height is on something else. The
+# fingertip's far point and the corner that touches differ by the distal link's 18 mm width
+# times sin 15 deg (the approach's tilt) = 4.7 mm, the pad's compliance at the 2 N closing
+# force (1000 N/m) adds 2 mm: 1 cm, under the thinnest shipped object (the 1.5 cm plate).
+SUPPORT_CLEARANCE = 0.01
+# rad: the most the hand turns about a fingertip on the support to bring the others down
+# (levelling). The BH8-282's fingertips span 0.18 m across the hand and its fingers are 0.12 m
+# long (A2 + A3): past atan(0.12 / 0.18) = 0.59 rad the palm's edge, not a fingertip, meets
+# the support first.
+LEVEL_MAX = 0.59
 
 
 def _within(v: np.ndarray, reach: float) -> np.ndarray:
@@ -93,6 +103,10 @@ class RobustGrasp(Controller):
         self.retries = 0
         self.corrections = 0
         self.last_contact: np.ndarray | None = None   # task frame, located by the wrist sensor
+        self.support_z: float | None = None   # task z of the support the fingertips met
+        self.support_contact: np.ndarray | None = None   # task frame, the support's contact
+        self.pad_felt = False                 # a pad felt the object during this close
+        self.levelled = False                 # the hand turned onto the support once
         self.targets: list[np.ndarray] = []
         self.reopen = False
         self.close_origin = robot.tool_pose()[0].copy()
@@ -150,14 +164,15 @@ class RobustGrasp(Controller):
             self.debounce = 0.0
             self._move(ctx, np.array([0.0, 0.0, float(self.p("vz"))]))
             return Status.RUNNING
-        r = self._contact_point(w)
+        r = self._contact_point(ctx, w)
         torque = float(np.linalg.norm(r)) * fz_t   # |r x F| at the detection force
         if torque > float(self.p("torque_threshold")):
             if self._on_support(ctx, r):
                 self.note(ctx, f"align: contact at x={r[0]:+.3f}, y={r[1]:+.3f} m among the "
-                               "fingertips below the object estimate's centre: the support; "
-                               f"closing (Eq. 2), {self.corrections} correction(s)")
-                self._start_close(ctx)
+                               "fingertips low enough to rest on the support: the support, "
+                               f"{self.corrections} correction(s)")
+                self._remember_support(ctx, r)
+                self._level_or_close(ctx, r)
                 return Status.RUNNING
             self.last_contact = self._to_task(ctx, r)
             return self._off_centre(ctx, r, fz, w)
@@ -170,6 +185,69 @@ class RobustGrasp(Controller):
             self._start_close(ctx)
         return Status.RUNNING
 
+    # -- levelling on the support ---------------------------------------------------------
+    def _level_or_close(self, ctx: Context, r: np.ndarray) -> None:
+        """A fingertip alone on the support off the axis (|r| over the centred tolerance) means
+        the hand meets the support tilted: the others pass above it, and a close sweeps over
+        any object lower than their height (a 15 deg tilt over the 0.18 m fingertip span is
+        4.7 cm). Once per grasp, turn the hand about that fingertip until the wrist reads the
+        contact centred (Eq. 1's condition, reached by turning instead of moving: the
+        fingertips share the load), then close (Eq. 2)."""
+        tolerance = float(self.p("torque_threshold")) / float(self.p("fz_threshold"))
+        tips = [t for t in ctx.robot.hand.fingertips() if t is not None]
+        if self.levelled or float(np.linalg.norm(r)) <= tolerance or len(tips) < 2:
+            self.note(ctx, "align: closing (Eq. 2)")
+            self._start_close(ctx)
+            return
+        self.levelled = True
+        robot = ctx.robot
+        rot = quat_to_matrix(robot.tool_pose()[1])
+        xy = [to_tool(robot, t)[:2] for t in tips]
+        k = int(np.argmin([float(np.linalg.norm(p - r)) for p in xy]))
+        self.pivot = np.asarray(tips[k], float)
+        u = np.asarray(r, float) / float(np.linalg.norm(r))
+        # about z x u the fingertips opposite the contact move forward (tool +z)
+        self.level_axis = rot @ np.array([-u[1], u[0], 0.0])
+        span = max(float(np.linalg.norm(p - xy[k])) for p in xy)
+        # the farthest fingertip moves at the approach speed vz
+        self.level_rate = float(self.p("vz")) / max(span, tolerance)
+        self.level_quat = robot.tool_pose()[1].copy()
+        self.spin = np.zeros(3)
+        self._enter(ctx, "level")
+        self.note(ctx, f"align: one fingertip on the support at x={r[0]:+.3f}, y={r[1]:+.3f} m "
+                       "(the hand meets it tilted); turning about it to level the fingertips")
+
+    def _level(self, ctx: Context) -> Status:
+        """Turn about the pivot fingertip at level_rate, keeping light contact along tool z
+        (between half and twice the detection force, as Eq. 2), until the contact reads
+        centred or LEVEL_MAX is turned; then hold that orientation and close (Eq. 2)."""
+        robot = ctx.robot
+        w = robot.wrist_wrench()
+        fz, thr = float(w[2]), float(self.p("fz_threshold"))
+        tolerance = float(self.p("torque_threshold")) / thr
+        turned = float(np.linalg.norm(rotation_error(self.level_quat, robot.tool_pose()[1])))
+        centred = fz <= -thr and float(np.linalg.norm(self._contact_point(ctx, w))) <= tolerance
+        if centred or turned >= LEVEL_MAX:
+            self.hold_quat = robot.tool_pose()[1].copy()
+            self.note(ctx, f"align: turned {np.degrees(turned):.1f} deg about the fingertip, "
+                           f"contact {'centred' if centred else 'still off the axis'}; "
+                           "closing (Eq. 2)")
+            self._move(ctx, np.zeros(3))
+            self._start_close(ctx)
+            return Status.RUNNING
+        vz = float(self.p("vz"))
+        along = -vz if fz <= -2.0 * thr else (vz if fz > -0.5 * thr else 0.0)
+        pos, quat = robot.tool_pose()
+        rot = quat_to_matrix(quat)
+        omega = self.level_rate * self.level_axis
+        step = float(self.p("accel")) * self.control_dt / max(float(self.p("vz")), 1e-6)
+        self.spin = self.spin + np.clip(omega - self.spin, -step * self.level_rate,
+                                        step * self.level_rate)
+        v_task = np.cross(self.spin, pos - self.pivot)
+        v_tool = self.ramp(rot.T @ v_task + np.array([0.0, 0.0, along]))
+        robot.set_tool_velocity(rot @ v_tool, self.spin)
+        return Status.RUNNING
+
     def _on_support(self, ctx: Context, r: np.ndarray) -> bool:
         """Whether the contact located at `r` (tool x, y) is the support the object stands on,
         not the object: it lies among the fingertips (within the centred tolerance,
@@ -179,18 +257,39 @@ class RobustGrasp(Controller):
         it stands on what the object stands on, and fingertips on a flat support load the
         wrist at their own (force-weighted) centroid: three on a table read as one contact
         a third of the way from F1 and F2 to F3, off the axis, yet no correction of Eq. 1
-        moves the hand off it. Then the sliding grasp (Eq. 2) is what handles it (Fig. 6a)."""
+        moves the hand off it. Then the sliding grasp (Eq. 2) is what handles it (Fig. 6a).
+        Once the fingertips met the support (a close began there), its height is known: a
+        fingertip more than SUPPORT_CLEARANCE above it is on the object, whatever the
+        estimate says (the estimate is off by the approach's error)."""
         estimate = self.p("object_pose_estimate") or {}
-        if estimate.get("position") is None:
+        if self.support_z is not None:
+            height = self.support_z + SUPPORT_CLEARANCE
+        elif estimate.get("position") is not None:
+            height = float(estimate["position"][2])
+        else:
             return False
-        height = float(estimate["position"][2])
         low = [to_tool(ctx.robot, tip)[:2] for tip in ctx.robot.hand.fingertips()
                if tip is not None and float(tip[2]) < height]
         tolerance = float(self.p("torque_threshold")) / float(self.p("fz_threshold"))
         return hull_distance(np.asarray(r, float), low) <= tolerance
 
-    def _contact_point(self, w: np.ndarray) -> np.ndarray:
-        reach = 0.5 * float(self.p("pregrasp_size") or 0.2)
+    def _remember_support(self, ctx: Context, r: np.ndarray) -> None:
+        """The support's height (task z): the lowest fingertip's, the one resting on it; and
+        where the wrist located it (`r`, tool x, y), for a close that then finds nothing."""
+        self.support_contact = self._to_task(ctx, r)
+        tips = [tip for tip in ctx.robot.hand.fingertips() if tip is not None]
+        if tips and self.support_z is None:
+            self.support_z = min(float(tip[2]) for tip in tips)
+
+    def _contact_point(self, ctx: Context, w: np.ndarray) -> np.ndarray:
+        """The contact from the wrist wrench, within the hand's reach: the fingertips' farthest
+        distance from the axis (encoders). Half the pregrasp opening is no bound: F1 and F2
+        sit 25 mm off the opposition axis and their links' ends reach beyond the pad faces,
+        so a contact there read 75 % of its distance off the axis."""
+        tips = [to_tool(ctx.robot, tip)[:2] for tip in ctx.robot.hand.fingertips()
+                if tip is not None]
+        reach = max((float(np.linalg.norm(t)) for t in tips),
+                    default=0.5 * float(self.p("pregrasp_size") or 0.2))
         return contact_point(w, self.lever, float(self.p("fz_threshold")), reach)
 
     def _to_task(self, ctx: Context, r: np.ndarray) -> np.ndarray:
@@ -202,9 +301,9 @@ class RobustGrasp(Controller):
             # still off-centre after every correction: contacts on both sides or a tilted
             # hand's fingertip on the support, which Eq. 1 cannot centre; close (Eq. 2)
             self.note(ctx, f"align: still off-centre after {self.corrections} corrections "
-                           f"(contact at x={r[0]:+.3f}, y={r[1]:+.3f} m): the support, not the object; "
-                           "closing")
-            self._start_close(ctx)
+                           f"(contact at x={r[0]:+.3f}, y={r[1]:+.3f} m): the support, not the object")
+            self._remember_support(ctx, r)
+            self._level_or_close(ctx, r)
             return Status.RUNNING
         self.corrections += 1
         shift = CORRECTION_GAIN * r
@@ -223,6 +322,7 @@ class RobustGrasp(Controller):
             back -= max(float(to_tool(ctx.robot, self.close_origin)[2]) * -1.0, 0.0)
         self.targets = [np.array([0.0, 0.0, back]), np.array([shift[0], shift[1], back])]
         self.reopen = reopen
+        self.support_contact = None       # the next approach locates its own
         self._enter(ctx, "shift")
 
     def _advance(self, ctx: Context) -> float:
@@ -254,6 +354,7 @@ class RobustGrasp(Controller):
     def _start_close(self, ctx: Context) -> None:
         self._enter(ctx, "slide")
         self.close_origin = self.phase_origin
+        self.pad_felt = False
         cf = float(self.p("contact_force"))
         ctx.robot.hand.close(float(self.p("close_speed")), 2.0 * cf, stop_force=cf,
                              shape=self.grasp)
@@ -291,10 +392,11 @@ class RobustGrasp(Controller):
                 if t and link is not None]
         if pads:
             self.last_contact = np.mean(pads, axis=0)
+            self.pad_felt = True
             return
         if fz > -float(self.p("fz_threshold")):
             return
-        r = self._contact_point(ctx.robot.wrist_wrench())
+        r = self._contact_point(ctx, ctx.robot.wrist_wrench())
         tolerance = float(self.p("torque_threshold")) / float(self.p("fz_threshold"))
         if float(np.linalg.norm(r)) > tolerance and not self._on_support(ctx, r):
             self.last_contact = self._to_task(ctx, r)
@@ -304,6 +406,7 @@ class RobustGrasp(Controller):
         touching = hand.finger_contacts(0.5 * float(self.p("contact_force")))
         names = [n for n, t in zip(hand.finger_names, touching, strict=True) if t]
         if not any(touching):
+            self._locate_blocked(ctx)
             return self._closed_on_nothing(ctx)
         if hand.opposed(touching):
             self.note(ctx, f"slide: fingers stopped, contacts {names}; force adaptation")
@@ -313,11 +416,38 @@ class RobustGrasp(Controller):
             return Status.RUNNING
         return self._finger_lost(ctx, f"only {names} touch", touching)
 
+    def _locate_blocked(self, ctx: Context) -> None:
+        """Fingers that stopped short of their grasp shape while no pad felt anything touch
+        something with an unsensed part of the link (the joint encoders are sensors too);
+        unless its fingertip rests on the support (at the support's height, within
+        SUPPORT_CLEARANCE) or reached the axis (its offset along the closing axis within the
+        centred tolerance: an empty finger stops there against the palm and the other
+        fingers, short of its grasp shape), that is the object: the last contact
+        is their fingertips' mean. A contact a pad felt during the close comes first."""
+        if self.pad_felt:
+            return
+        hand = ctx.robot.hand
+        floor = -np.inf if self.support_z is None else self.support_z + SUPPORT_CLEARANCE
+        tolerance = float(self.p("torque_threshold")) / float(self.p("fz_threshold"))
+        closing = self._closing_axis(ctx)
+        tips = [tip for tip, b in zip(hand.fingertips(), hand.blocked(), strict=True)
+                if b and tip is not None and float(tip[2]) > floor
+                and (closing is None or abs(float(to_tool(ctx.robot, tip)[:2] @ closing))
+                     > tolerance)]
+        if tips:
+            self.last_contact = np.mean(tips, axis=0)
+
     def _closed_on_nothing(self, ctx: Context) -> Status:
         """Reopen and move over the last contact the wrist sensor located, unless it is already
         under the hand (within the centred tolerance) or no retries are left."""
         tolerance = float(self.p("torque_threshold")) / float(self.p("fz_threshold"))
         offset = None if self.last_contact is None else to_tool(ctx.robot, self.last_contact)[:2]
+        if offset is None and self.support_contact is not None:
+            # nothing but the contact taken for the support: it may have been the object
+            # (a fingertip on it below the estimate's centre, which is off by the approach's
+            # error); move half-way over it, as Eq. 1's correction, and forget its height
+            offset = CORRECTION_GAIN * to_tool(ctx.robot, self.support_contact)[:2]
+            self.support_z = self.support_contact = None
         if offset is None or float(np.linalg.norm(offset)) <= tolerance \
                 or self.retries >= int(self.p("max_retries")):
             return self.finish(ctx, Status.FAILURE, "slide: the fingers closed on nothing")
@@ -334,11 +464,15 @@ class RobustGrasp(Controller):
         points = [None if link is None else to_tool(robot, robot.link_pose(link)[0])[:2]
                   for link in robot.hand.pad_links]
         reach = 0.5 * float(self.p("pregrasp_size") or 0.2)
-        axis = robot.hand.description.get("closing_axis")
-        closing = None
-        if axis is not None and float(np.linalg.norm(np.asarray(axis, float)[:2])) > 0:
-            closing = np.asarray(axis, float)[:2] / float(np.linalg.norm(np.asarray(axis)[:2]))
-        return towards_contacts(points, touching, reach, closing)
+        return towards_contacts(points, touching, reach, self._closing_axis(ctx))
+
+    @staticmethod
+    def _closing_axis(ctx: Context) -> np.ndarray | None:
+        """The hand's closing axis (`hand.closing_axis`) as a tool-frame unit (x, y), or None."""
+        axis = ctx.robot.hand.description.get("closing_axis")
+        if axis is None or float(np.linalg.norm(np.asarray(axis, float)[:2])) == 0:
+            return None
+        return np.asarray(axis, float)[:2] / float(np.linalg.norm(np.asarray(axis, float)[:2]))
 
     def _finger_lost(self, ctx: Context, why: str, touching: list[bool]) -> Status:
         """Open, back off and shift along both hand axes towards the detected contacts."""

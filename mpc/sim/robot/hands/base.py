@@ -327,6 +327,12 @@ class Hand(abc.ABC):
         spread = self.spread_angle()
         return any(min(o.side_forces(by_name, spread)) >= level for o in self.opposition)
 
+    def blocked(self) -> list[bool]:
+        """Per finger: did it stop short of its grasp shape while closing with its pad feeling
+        nothing (the joint encoders and the firmware's stall, not the pads: the finger touches
+        something with an unsensed part). By default a hand cannot tell: none."""
+        return [False] * len(self.finger_names)
+
     def settled(self) -> bool:
         """True once the fingers stopped closing (by default: they stopped moving)."""
         return self.is_still()

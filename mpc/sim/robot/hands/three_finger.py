@@ -18,6 +18,11 @@ PROGRESS = 0.02         # rad: a closing finger that gains less in STALL_TIME is
                         # commanded to gain close_speed x STALL_TIME, 0.2 rad at 0.8 rad/s)
 SHAPE_TORQUE = 5.0      # N m, finger motors while following a shape
 HOLD_TORQUE = 5.0       # N m, distal joints holding their coupled angle
+# rad: a stopped finger this far short of its grasp shape is blocked, not closed: over twice
+# what the firmware counts as reached (0.01 rad) plus a stall's allowance (PROGRESS, 0.02 rad:
+# a finger still gaining that much is not stalled), so a finger that reached its shape
+# and then settled back by its own compliance never reads as blocked
+BLOCKED = 2 * 0.01 + PROGRESS
 
 
 class Finger:
@@ -272,6 +277,13 @@ class ThreeFingerHand(Hand):
     def finger_modes(self) -> list[str]:
         """Per finger firmware mode: shape, closing, squeeze or stopped."""
         return [f.mode for f in self.fingers]
+
+    def blocked(self) -> list[bool]:
+        """Per finger: the firmware stopped it (stalled) over BLOCKED rad short of its grasp
+        shape's proximal angle, without its pad gripping (it touches with a link, not the pad)."""
+        q = self.finger_positions()
+        return [self.closed and f.mode == "stopped" and float(q[f.dof[0]]) < f.goal[0] - BLOCKED
+                for f in self.fingers]
 
     def settled(self) -> bool:
         """True once no finger is still closing (each stopped at contact, stalled or closed)."""
