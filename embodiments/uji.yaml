@@ -51,7 +51,7 @@ controllers:
     #   Eq. 2 advance too, reopen, approach): 4 + 2 x 3.5 + 3 + 5 = 19 s.
     defaults: {hand_shape: cylindrical, vx: 0.02, vz: 0.04, torque_threshold: 0.05,
                fz_threshold: 2.0, contact_force: 1.0, grip_force: 10.0, max_approach: 0.30,
-               close_speed: 0.8, settle_time: 0.5, max_retries: 1, retreat: 0.03, accel: 1.0,
+               close_speed: 0.8, settle_time: 0.5, max_retries: 2, retreat: 0.03, accel: 1.0,
                max_corrections: 2, hold_fraction: 0.5, control_rate: 60,
                preshape_min_s: 0.3, preshape_max_s: 2.5, preshape_still_speed: 0.02,
                close_min_s: 0.2, close_timeout_s: 8.0, pregrasp_size: null}

@@ -107,6 +107,7 @@ class RobustGrasp(Controller):
         self.support_contact: np.ndarray | None = None   # task frame, the support's contact
         self.pad_felt = False                 # a pad felt the object during this close
         self.levelled = False                 # the hand turned onto the support once
+        self.corrected: tuple[np.ndarray, np.ndarray] | None = None  # last Eq. 1 (r, shift)
         self.targets: list[np.ndarray] = []
         self.reopen = False
         self.close_origin = robot.tool_pose()[0].copy()
@@ -167,10 +168,11 @@ class RobustGrasp(Controller):
         r = self._contact_point(ctx, w)
         torque = float(np.linalg.norm(r)) * fz_t   # |r x F| at the detection force
         if torque > float(self.p("torque_threshold")):
-            if self._on_support(ctx, r):
+            if self._on_support(ctx, r) or self._moved_with_hand(r):
                 self.note(ctx, f"align: contact at x={r[0]:+.3f}, y={r[1]:+.3f} m among the "
-                               "fingertips low enough to rest on the support: the support, "
-                               f"{self.corrections} correction(s)")
+                               "fingertips low enough to rest on the support, or where it read "
+                               f"before the last correction: the support, {self.corrections} "
+                               "correction(s)")
                 self._remember_support(ctx, r)
                 self._level_or_close(ctx, r)
                 return Status.RUNNING
@@ -218,25 +220,27 @@ class RobustGrasp(Controller):
                        "(the hand meets it tilted); turning about it to level the fingertips")
 
     def _level(self, ctx: Context) -> Status:
-        """Turn about the pivot fingertip at level_rate, keeping light contact along tool z
-        (between half and twice the detection force, as Eq. 2), until the contact reads
-        centred or LEVEL_MAX is turned; then hold that orientation and close (Eq. 2)."""
+        """Turn about the pivot fingertip at level_rate, moving forward along tool z when the
+        contact is lost (under half the detection force, as Eq. 2), until the contact reads
+        centred, the wrist feels twice the detection force (turning about the pivot presses a
+        second contact: another fingertip met the support, or the object), or LEVEL_MAX is
+        turned; then hold that orientation and close (Eq. 2)."""
         robot = ctx.robot
         w = robot.wrist_wrench()
         fz, thr = float(w[2]), float(self.p("fz_threshold"))
         tolerance = float(self.p("torque_threshold")) / thr
         turned = float(np.linalg.norm(rotation_error(self.level_quat, robot.tool_pose()[1])))
         centred = fz <= -thr and float(np.linalg.norm(self._contact_point(ctx, w))) <= tolerance
-        if centred or turned >= LEVEL_MAX:
+        if centred or fz <= -2.0 * thr or turned >= LEVEL_MAX:
             self.hold_quat = robot.tool_pose()[1].copy()
             self.note(ctx, f"align: turned {np.degrees(turned):.1f} deg about the fingertip, "
-                           f"contact {'centred' if centred else 'still off the axis'}; "
+                           f"contact {self._level_end(centred, fz)}, Fz={fz:+.2f} N; "
                            "closing (Eq. 2)")
             self._move(ctx, np.zeros(3))
             self._start_close(ctx)
             return Status.RUNNING
         vz = float(self.p("vz"))
-        along = -vz if fz <= -2.0 * thr else (vz if fz > -0.5 * thr else 0.0)
+        along = vz if fz > -0.5 * thr else 0.0
         pos, quat = robot.tool_pose()
         rot = quat_to_matrix(quat)
         omega = self.level_rate * self.level_axis
@@ -247,6 +251,22 @@ class RobustGrasp(Controller):
         v_tool = self.ramp(rot.T @ v_task + np.array([0.0, 0.0, along]))
         robot.set_tool_velocity(rot @ v_tool, self.spin)
         return Status.RUNNING
+
+    def _moved_with_hand(self, r: np.ndarray) -> bool:
+        """Whether the contact after an Eq. 1 correction moved with the hand: a point of the
+        object stays where it was, so it reads `shift` nearer the axis (r_before - shift); a
+        fingertip meeting a plane (the support) reads where it read before, wherever the hand
+        is. Nearer the old reading than the expected one: the support."""
+        if self.corrected is None:
+            return False
+        before, shift = self.corrected
+        r = np.asarray(r, float)
+        return float(np.linalg.norm(r - before)) < float(np.linalg.norm(r - (before - shift)))
+
+    def _level_end(self, centred: bool, fz: float) -> str:
+        if centred:
+            return "centred"
+        return "pressed" if fz <= -2.0 * float(self.p("fz_threshold")) else "still off the axis"
 
     def _on_support(self, ctx: Context, r: np.ndarray) -> bool:
         """Whether the contact located at `r` (tool x, y) is the support the object stands on,
@@ -307,6 +327,7 @@ class RobustGrasp(Controller):
             return Status.RUNNING
         self.corrections += 1
         shift = CORRECTION_GAIN * r
+        self.corrected = (np.asarray(r, float).copy(), shift)
         self.note(ctx, f"align: Tx={w[3]:+.3f}, Ty={w[4]:+.3f} N m at Fz={fz:+.2f} N: contact at "
                        f"x={r[0]:+.3f}, y={r[1]:+.3f} m, off-centre; backing off, moving "
                        f"{'+' if r[0] > 0 else '-'}x {shift[0]:+.3f}, y {shift[1]:+.3f} m")
@@ -323,6 +344,8 @@ class RobustGrasp(Controller):
         self.targets = [np.array([0.0, 0.0, back]), np.array([shift[0], shift[1], back])]
         self.reopen = reopen
         self.support_contact = None       # the next approach locates its own
+        if reopen:
+            self.corrected = None         # a retry's shift is no Eq. 1 correction
         self._enter(ctx, "shift")
 
     def _advance(self, ctx: Context) -> float:
@@ -394,8 +417,8 @@ class RobustGrasp(Controller):
             self.last_contact = np.mean(pads, axis=0)
             self.pad_felt = True
             return
-        if fz > -float(self.p("fz_threshold")):
-            return
+        if fz > -float(self.p("fz_threshold")) or self.support_contact is not None:
+            return   # fingertips resting on the support: the wrist's contact is the support's
         r = self._contact_point(ctx, ctx.robot.wrist_wrench())
         tolerance = float(self.p("torque_threshold")) / float(self.p("fz_threshold"))
         if float(np.linalg.norm(r)) > tolerance and not self._on_support(ctx, r):
