@@ -45,10 +45,11 @@ controllers:
     #   missing or pressing with an unsensed part (F3 against one lone finger).
     #   Force adaptation first raises the squeeze once to hand.max_force (20 N, the BH8-282's
     #   fingertip force) and checks again: a finger may press partly with its link beside the pad.
-    # max_corrections 2, max_retries 1: a grasp ends within about 20 s (a campaign trial's
-    #   budget): 4 s to preshape and reach the object, 3.5 s a correction (3 cm back, <= w/4
-    #   sideways, 3 cm forward at 3 cm/s), 3 s to close and adapt, 5 s a retry (back off the
-    #   Eq. 2 advance too, reopen, approach): 4 + 2 x 3.5 + 3 + 5 = 19 s.
+    # max_corrections 2, max_retries 2: a grasp ends within about 20 s (a campaign trial's
+    #   budget): 3.7 s to preshape (0.8 s) and reach the object (<= 11.7 cm at 4 cm/s), 2.5 s a
+    #   correction (3 cm back, <= w/4 sideways, 3 cm forward at 4 cm/s), 2.5 s to close and
+    #   adapt, 4 s a retry (back off the Eq. 2 advance too, reopen, approach, close):
+    #   3.7 + 2 x 2.5 + 2.5 + 2 x 4 = 19.2 s.
     defaults: {hand_shape: cylindrical, vx: 0.02, vz: 0.04, torque_threshold: 0.05,
                fz_threshold: 2.0, contact_force: 1.0, grip_force: 10.0, max_approach: 0.30,
                close_speed: 0.8, settle_time: 0.5, max_retries: 2, retreat: 0.03, accel: 1.0,
