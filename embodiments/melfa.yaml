@@ -4,7 +4,7 @@ name: melfa
 summary: Mitsubishi RV-3SB 6-DOF arm, WRT-102 / PG-70 parallel gripper with tactile jaws, no wrist F/T
 model: {urdf: models/melfa.urdf}
 task_frame: {base_position: [0.2, 0.15, 0.0], base_orientation: [0, 0, 90]}
-workspace: {min: [-0.3, 0.25, 0.0], max: [0.7, 0.85, 0.6]}
+workspace: {min: [0.0, 0.45, 0.0], max: [0.4, 0.66, 0.35]}   # m, task frame: where the tool reaches pointing down (`mpc embodiment check` solves IK at its centre and corners)
 arm:
   joints: [joint1, joint2, joint3, joint4, joint5, joint6]
   flange: flange
@@ -20,7 +20,11 @@ controllers:
     implementation: grasp
     requires: [arm, hand, tactile]
     defaults: {hand_shape: parallel, contact_force: 2.0, grip_force: 15.0, close_velocity: 0.05,
-               settle_time: 0.3, timeout: 5.0, adapt_gain: 2.0, control_rate: 30}
+               settle_time: 0.3, timeout: 5.0, adapt_gain: 2.0, control_rate: 30,
+               # the approach from a stand-off to the grasp point (controllers/grasp.py): at
+               # 0.05 m/s the tool goes 1.7 mm in one 30 Hz tick past first contact; 3 N is
+               # over the hand's inertia at the line's 0.2 m/s^2 and the filtered F/T noise
+               approach_velocity: 0.05, approach_force: 3.0}
   move:         # the common Cartesian controller, parametrised for motions without an object
     implementation: transport
     requires: [arm]

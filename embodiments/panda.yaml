@@ -4,7 +4,7 @@ name: panda
 summary: Franka Panda 7-DOF arm, parallel gripper, wrist force-torque at the flange
 model: {urdf: models/panda.urdf}
 task_frame: {base_position: [0.2, 0.0, 0.0], base_orientation: [0, 0, 90]}
-workspace: {min: [-0.5, 0.2, 0.0], max: [0.9, 0.9, 0.8]}
+workspace: {min: [-0.1, 0.42, 0.0], max: [0.5, 0.72, 0.3]}   # m, task frame: where the tool reaches pointing down (`mpc embodiment check` solves IK at its centre and corners)
 arm:
   joints: [panda_joint1, panda_joint2, panda_joint3, panda_joint4, panda_joint5, panda_joint6, panda_joint7]
   flange: panda_link8
@@ -21,7 +21,11 @@ controllers:
     implementation: grasp
     requires: [arm, hand, tactile]
     defaults: {hand_shape: parallel, contact_force: 2.0, grip_force: 20.0, close_velocity: 0.05,
-               settle_time: 0.3, timeout: 5.0, adapt_gain: 2.0, control_rate: 30}
+               settle_time: 0.3, timeout: 5.0, adapt_gain: 2.0, control_rate: 30,
+               # the approach from a stand-off to the grasp point (controllers/grasp.py): at
+               # 0.05 m/s the tool goes 1.7 mm in one 30 Hz tick past first contact; 3 N is
+               # over the hand's inertia at the line's 0.2 m/s^2 and the filtered F/T noise
+               approach_velocity: 0.05, approach_force: 3.0}
   transport:      # move, push and transport, Eq. 3 with the wrist F/T
     implementation: transport
     requires: [arm]

@@ -130,7 +130,8 @@ def test_explain_unknown_target_raises() -> None:
 
 
 def test_targets_table() -> None:
-    rows = targets()
+    rows, skipped = targets()
+    assert skipped == [] and all(r["loads"] for r in rows)
     assert [r["name"] for r in rows] == list_embodiments()
     by_name = {r["name"]: r for r in rows}
     assert "slide" not in by_name["melfa"]["maps"] and "slide" in by_name["uji"]["maps"]
@@ -307,7 +308,7 @@ def test_waypoint_outside_workspace() -> None:
     bun, diags = compile_asm(asm, "melfa")
     assert bun is None
     assert codes(diags) == ["MPC303"]
-    assert "waypoint 2" in diags[0].message and "x 2 > 0.7" in diags[0].message
+    assert "waypoint 2" in diags[0].message and "x 2 > 0.4" in diags[0].message
 
 
 def _edited(tmp_path: Path, name: str, edit: Any) -> str:

@@ -4,9 +4,11 @@ linkage loops, the lever force model, an actuated subset, and the tool frame as 
 from __future__ import annotations
 
 from collections.abc import Iterator
+from pathlib import Path
 from typing import Any
 
 import numpy as np
+import pybullet_data
 import pytest
 
 from mpc.lower.embodiment import description
@@ -60,6 +62,31 @@ def test_the_declared_coupling_gears_the_fingers(iiwa: Robot) -> None:
     assert q[left] == pytest.approx(-0.1, abs=0.01)
     assert q[right] == pytest.approx(-q[left], abs=0.01)
     assert len(hand.couplings) == 1
+
+
+def test_a_coupling_with_an_offset(iiwa: Robot) -> None:
+    """q_joint = ratio * q_follows + offset (a URDF <mimic> may carry an offset): the coupled
+    finger stands `offset` farther with it than without (the same sag under gravity in both)."""
+    data = description("iiwa")["hand"]
+    left, right = (iiwa.joint_index(n) for n in ("base_left_finger_joint",
+                                                  "base_right_finger_joint"))
+    old = iiwa.hand.couplings
+    held = []
+    for offset in (0.0, 0.05):
+        for cid in old:
+            iiwa.client.removeConstraint(cid)
+        hand = make_hand(iiwa, {**data, "couplings": [
+            {"joint": "base_right_finger_joint", "follows": "base_left_finger_joint",
+             "ratio": -2.0, "offset": offset}]})
+        old = hand.couplings
+        iiwa.client.setJointMotorControl2(iiwa.id, right, pb.VELOCITY_CONTROL, force=0)
+        iiwa.client.setJointMotorControl2(iiwa.id, left, pb.POSITION_CONTROL,
+                                          targetPosition=-0.05, force=10)
+        steps(iiwa, 2.0)
+        held.append([iiwa.client.getJointState(iiwa.id, j)[0] for j in (left, right)])
+    assert held[0][0] == pytest.approx(-0.05, abs=0.002) == held[1][0]
+    assert held[0][1] == pytest.approx(0.1, abs=0.015)   # -2 x -0.05
+    assert held[1][1] - held[0][1] == pytest.approx(0.05, abs=0.003)
 
 
 def test_closing_meets_in_the_middle_and_reports_fully_closed(iiwa: Robot) -> None:
@@ -117,3 +144,37 @@ def test_the_tool_frame_is_a_link_plus_an_offset(iiwa: Robot) -> None:
     fk, jac = iiwa.chain.jacobian(iiwa.joint_positions())
     assert fk[:3, 3] == pytest.approx(pos, abs=1e-5)      # the IK chain ends at the tool point
     assert iiwa.jacobian() == pytest.approx(jac, abs=1e-4)  # and so does pybullet's Jacobian
+
+
+def test_a_linkage_reaches_the_grip_force(tmp_path: Path) -> None:
+    """The xArm6's gripper (one drive, five <mimic> joints) as `mpc embodiment init` writes
+    it: each side's first joint drives with the lever through the linkage, the other joints
+    are passive, each side's four-bar loop is closed by a point constraint, and the pads
+    squeeze a fixed box with the commanded force (within 10 %)."""
+    from mpc.lower.embodiment_init import init_description
+
+    urdf = Path(pybullet_data.getDataPath()) / "xarm" / "xarm6_with_gripper.urdf"
+    text, data = init_description(urdf, "myxarm", tmp_path / "myxarm.yaml")
+    assert data["hand"]["actuated"] == ["drive_joint", "right_outer_knuckle_joint"]
+    assert [(loop["parent"], loop["child"]) for loop in data["hand"]["loops"]] == [
+        ("left_inner_knuckle", "left_finger"), ("right_inner_knuckle", "right_finger")]
+    (tmp_path / "myxarm.yaml").write_text(text, encoding="utf-8")
+    world = World({"surface": {"position": [0.3, 0.5], "size": [1.0, 1.0], "height": 0.0},
+                   "objects": []}, seed=0)
+    try:
+        robot = Robot(world, description(str(tmp_path / "myxarm.yaml")))
+        robot.reset(robot.ik([0.2, 0.575, 0.3], [1.0, 0.0, 0.0, 0.0]))
+        robot.hold_position()
+        world.add_body({"shape": "box", "size": [0.025, 0.02, 0.03],
+                        "position": [0.2, 0.575, 0.3]}, static=True)
+        hand = robot.hand
+        assert isinstance(hand, ParallelHand) and len(hand.passive_cols) == 4
+        hand.close(0.05, 20.0)
+        steps(robot, 1.5)
+        forces = hand.pad_forces()
+        assert np.all(forces > 5.0)                         # both pads touch
+        assert float(np.sum(forces)) == pytest.approx(40.0, rel=0.10)
+        q = hand.finger_positions()  # the four-bars keep every joint at the drive's angle
+        assert np.ptp(q) < 0.01, q
+    finally:
+        world.close()

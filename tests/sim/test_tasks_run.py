@@ -124,3 +124,99 @@ def test_every_task_compiles_somewhere() -> None:
     for task in TASKS:
         assert any(bundle_for(task, e) is not None for e in list_embodiments()), task
     assert bundle_for("slide.yaml", "melfa") is None  # no wrist F/T: slide is not mapped
+
+
+# --- tasks a newcomer wrote from the README (tests/sim/tasks/), each with the goal they check ---
+
+USER_TASKS = Path(__file__).parent / "tasks"
+
+
+def lifted(name: str, dz: float = 0.10) -> Any:
+    def check(bundle: dict[str, Any], trace: dict[str, Any]) -> None:
+        p0, p1 = moved(trace, name)
+        assert p1[2] - p0[2] >= dz, (p0, p1)
+        assert tilt_deg(trace["objects"][name]["final"]["orientation"]) < 15
+    return check
+
+
+def still(trace: dict[str, Any], name: str, tol: float = 0.005) -> None:
+    """An obstacle (static or movable) ends where it started."""
+    obstacle = trace["obstacles"][name]
+    p0, p1 = (np.array(obstacle[k]["position"]) for k in ("initial", "final"))
+    assert np.linalg.norm(p1 - p0) <= tol, (name, p0, p1)
+
+
+def put_at(name: str, xy: tuple[float, float], tol: float, obstacles: tuple[str, ...]) -> Any:
+    def check(bundle: dict[str, Any], trace: dict[str, Any]) -> None:
+        p0, p1 = moved(trace, name)
+        assert np.linalg.norm(p1[:2] - np.array(xy)) < tol, (p1, xy)
+        assert abs(p1[2] - p0[2]) < 0.01, (p0, p1)  # resting on the table
+        assert tilt_deg(trace["objects"][name]["final"]["orientation"]) < 10
+        for obstacle in obstacles:
+            still(trace, obstacle)
+    return check
+
+
+def slid_or_lost(name: str, dx: tuple[float, float], tol: float = 0.02) -> Any:
+    """A slide reaches its target with the object, or says it lost it (its failure event):
+    never "at target" with the object left behind (the hand's position alone said nothing)."""
+    def check(bundle: dict[str, Any], trace: dict[str, Any]) -> None:
+        p0, p1 = moved(trace, name)
+        target = p0[:2] + np.array(dx)
+        if trace["final_state"] == "lost":
+            slide = next(s for s in trace["states"] if s["primitive"] == "slide")
+            assert slide["status"] == "failure" and "lost the object" in slide["notes"][-1]
+            assert np.linalg.norm(p1[:2] - target) > tol, (p1, target)
+            return
+        assert trace["outcome"] == "success", (trace["reason"], trace["visited"])
+        assert np.linalg.norm(p1[:2] - target) < tol, (p1, target)
+        assert abs(p1[2] - p0[2]) < 0.01, (p0, p1)
+    return check
+
+
+# task file -> its goal, checked on every robot the task compiles for
+USER_CASES: dict[str, Any] = {
+    # issue 12: a grasp entered from a stand-off closed on air on every parallel gripper
+    "grasp_from_standoff.yaml": lifted("box"),
+    # the BH8-282 opened fully to release: its fingers met the bin's walls ("hand did not
+    # open"), and swept a fence 14 cm from the box over
+    "bin.xml": put_at("box", (0.05, 0.6), 0.08 - 0.025, ("wall_n", "wall_s", "wall_e", "wall_w")),
+    "over_obstacle.yaml": put_at("box", (0.04, 0.6), 0.03, ("fence",)),
+    # issue 12 (a): a heavier slide slipped and still reported its target reached
+    "slide_heavy.yaml": slid_or_lost("slab", (0.15, 0.0)),
+    # the iiwa's wrist link reached into the table at the bottle's centre height: the side
+    # grasp is raised until the arm clears the surface
+    "side_bottle_from_mx.xml": lifted("bottle"),
+}
+
+
+# (task, robot) cases that do not work yet: strict xfails, so fixing one shows up
+USER_KNOWN = {
+    ("slide_heavy.yaml", "iiwa"): "the closed WSG-50 slips over the 0.3 kg slab (it ends 3.5 cm "
+    "short) and the iiwa's wrist F/T cannot tell (its finger loads bypass the sensor through the "
+    "fingers' coupling constraint), so the slide still reports its target reached",
+}
+
+
+def user_bundle(task: str, target: str) -> tuple[dict[str, Any] | None, set[str]]:
+    asm, diags = load(USER_TASKS / task)
+    assert asm is not None, diags
+    bundle, diags = compile_asm(asm, target)
+    return bundle, {d.code.code for d in diags}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("task", "target"), [
+    pytest.param(t, r, id=f"{Path(t).stem}-{r}", marks=[pytest.mark.xfail(
+        reason=USER_KNOWN[(t, r)], strict=True)] if (t, r) in USER_KNOWN else [])
+    for t in USER_CASES for r in list_embodiments()])
+def test_user_task_meets_its_goal(task: str, target: str) -> None:
+    bundle, codes = user_bundle(task, target)
+    if bundle is None:
+        pytest.skip(f"{task} does not compile for {target}")
+    if "MPC503" in codes:
+        pytest.skip(f"{target} cannot reach the approach, and the compiler says so (MPC503)")
+    trace = run(bundle, seed=0, max_time=60.0)
+    if Path(task).stem != "slide_heavy":
+        assert trace["outcome"] == "success", (trace["reason"], trace["visited"])
+    USER_CASES[task](bundle, trace)

@@ -14,6 +14,8 @@ from typing import Any
 
 import numpy as np
 
+from mpc.asm.defaults import DEFAULT_FRICTION, DEFAULT_MASS
+
 
 @contextlib.contextmanager
 def _quiet_stdout(fds: tuple[int, ...] = (1,)) -> Iterator[None]:
@@ -99,7 +101,6 @@ __all__ = ["DT", "BoundClient", "World", "pb", "pybullet_data"]
 
 DT = 1.0 / 240.0
 TABLE_THICKNESS = 0.05
-DEFAULT_FRICTION = 0.8
 # Rolling and spinning friction are lever arms (m): Bullet limits the rolling (spinning) torque
 # at a contact to coefficient x normal force, the coefficient combined as r_a mu_b + r_b mu_a
 # (btManifoldResult). Against the table (mu 0.8, no rolling friction of its own) 1 mm gives a
@@ -109,6 +110,16 @@ DEFAULT_FRICTION = 0.8
 # sphere or a lying cylinder makes on a table.
 DEFAULT_ROLLING_FRICTION = 0.001
 DEFAULT_SPINNING_FRICTION = 0.001
+# The contact solver (sequential impulses, at most `solver_iterations` sweeps a step) stops
+# early once a sweep changed no constraint's velocity by more than sqrt(SOLVER_RESIDUAL)
+# (Bullet keeps the largest squared change of a sweep): 3.2 mm/s (rad/s for a joint motor),
+# 13 um of motion over a 1/240 s step. pybullet's 1e-7 (0.3 mm/s) is seldom met, so every step
+# ran all 50 sweeps; now a settled step stops early and an impact still gets them all. One
+# step against 50 full sweeps from the same states of 16 grasp trials (bench/solver.py): the
+# fingertip pads' forces differ by at most 0.01 N (they read 0 below 0.05 N), the wrist force
+# by 0.02 N (99th percentile, 0.13 N at most; the detectors' thresholds are 2-4 N), joint
+# velocities by 0.02 rad/s and objects' by 4 mm/s at most: under what the sensors resolve.
+SOLVER_RESIDUAL = 1e-5
 Pose = tuple[np.ndarray, np.ndarray]
 
 
@@ -205,6 +216,7 @@ class World:
         c.setPhysicsEngineParameter(
             fixedTimeStep=self.dt,
             numSolverIterations=solver_iterations,
+            solverResidualThreshold=SOLVER_RESIDUAL,
             numSubSteps=0,
             deterministicOverlappingPairs=1,
         )
@@ -236,7 +248,7 @@ class World:
         c = self.client
         pos = [float(v) for v in spec.get("position", [0, 0, 0])]
         orn = quat_from_degrees(spec.get("orientation"))
-        mass = 0.0 if static else float(spec.get("mass", 0.1))
+        mass = 0.0 if static else float(spec.get("mass", DEFAULT_MASS))
         if spec.get("shape", "box") == "mesh":
             scale = float(spec.get("scale", 1.0))
             with _quiet_stdout():  # URDF warnings are printed from C; stdout may carry JSON
