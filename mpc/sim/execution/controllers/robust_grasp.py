@@ -196,16 +196,19 @@ class RobustGrasp(Controller):
         contact centred (Eq. 1's condition, reached by turning instead of moving: the
         fingertips share the load), then close (Eq. 2)."""
         tolerance = float(self.p("torque_threshold")) / float(self.p("fz_threshold"))
-        tips = [t for t in ctx.robot.hand.fingertips() if t is not None]
-        if self.levelled or float(np.linalg.norm(r)) <= tolerance or len(tips) < 2:
+        robot = ctx.robot
+        tips = [t for t in robot.hand.fingertips() if t is not None]
+        xy = [to_tool(robot, t)[:2] for t in tips]
+        k = int(np.argmin([float(np.linalg.norm(p - r)) for p in xy])) if xy else 0
+        alone = len(xy) >= 2 and float(np.linalg.norm(xy[k] - r)) <= tolerance
+        if self.levelled or float(np.linalg.norm(r)) <= tolerance or not alone:
+            # (several fingertips on the support read at their force-weighted centroid,
+            # away from every one of them: the hand already rests on it)
             self.note(ctx, "align: closing (Eq. 2)")
             self._start_close(ctx)
             return
         self.levelled = True
-        robot = ctx.robot
         rot = quat_to_matrix(robot.tool_pose()[1])
-        xy = [to_tool(robot, t)[:2] for t in tips]
-        k = int(np.argmin([float(np.linalg.norm(p - r)) for p in xy]))
         self.pivot = np.asarray(tips[k], float)
         u = np.asarray(r, float) / float(np.linalg.norm(r))
         # about z x u the fingertips opposite the contact move forward (tool +z)
