@@ -25,16 +25,18 @@ controllers:
   robust_grasp:   # Fig. 4: alignment (Eq. 1), sliding grasp (Eq. 2), force adaptation
     implementation: robust_grasp
     requires: [arm, hand, wrist_ft, tactile]
-    # vz 0.04 m/s: the approach stops within the pad's compliance at the detection force's
-    #   excess (2 mm at 1000 N/m for 2 N more than fz_threshold): the JR3's 15 Hz filter
-    #   (10.6 ms) and the 60 Hz control period (16.7 ms) delay the stop by 27 ms, the ramp's
-    #   1 m/s^2 stops in v^2 / 2: 0.027 v + v^2 / 2 <= 0.002 m gives v <= 0.042 m/s.
+    # vz 0.03 m/s: the approach stops before the contact force doubles on a compliant pad
+    #   (2 mm more at 1000 N/m for 2 N over fz_threshold): the JR3's 15 Hz filter (10.6 ms)
+    #   and the 60 Hz control period (16.7 ms) delay the stop by 27 ms, the ramp's 1 m/s^2
+    #   stops in v^2 / 2: 0.027 v + v^2 / 2 <= 0.002 m gives v <= 0.042 m/s, and a stiffer
+    #   contact (a mesh object's top against the palm) at 0.04 m/s already read 8 N before
+    #   the hand stood still: 0.03 m/s keeps a margin of 1.4.
     # fz_threshold 2 N: twice the hand's inertia at the ramp's 1 m/s^2 (1.06 N), well under
     #   what moves a 0.1 kg object pressed from the top.
     # torque_threshold 0.05 N m = fz_threshold x 0.025 m: a contact point over 2.5 cm off the
     #   axis is off-centre; three fingertips landing on the table put it at most w/6 <= 2.3 cm
     #   off, a fingertip on the object's top at w/2 >= 4 cm.
-    # retreat 0.03 m: clears the contact depth (4 cm/s x 0.027 s delay + 2 mm compliance = 3 mm)
+    # retreat 0.03 m: clears the contact depth (3 cm/s x 0.027 s delay + 2 mm compliance = 3 mm)
     #   ten times before the hand moves sideways.
     # grip_force 10 N per pad: two opposing sides hold 2 x 0.96 x 10 / (9.81 + 1) = 1.8 kg at a
     #   1 m/s^2 lift, F3's 2 x 10 N stays within the BH8-282's 20 N fingertip force.
@@ -45,12 +47,13 @@ controllers:
     #   missing or pressing with an unsensed part (F3 against one lone finger).
     #   Force adaptation first raises the squeeze once to hand.max_force (20 N, the BH8-282's
     #   fingertip force) and checks again: a finger may press partly with its link beside the pad.
-    # max_corrections 2, max_retries 2: a grasp ends within about 20 s (a campaign trial's
-    #   budget): 3.7 s to preshape (0.8 s) and reach the object (<= 11.7 cm at 4 cm/s), 2.5 s a
-    #   correction (3 cm back, <= w/4 sideways, 3 cm forward at 4 cm/s), 2.5 s to close and
-    #   adapt, 4 s a retry (back off the Eq. 2 advance too, reopen, approach, close):
-    #   3.7 + 2 x 2.5 + 2.5 + 2 x 4 = 19.2 s.
-    defaults: {hand_shape: cylindrical, vx: 0.02, vz: 0.04, torque_threshold: 0.05,
+    # max_corrections 2, max_retries 2: 4 s to preshape (0.8 s) and reach the object
+    #   (<= 11.7 cm at 3 cm/s), 3.5 s a correction (3 cm back, <= w/4 sideways, 3 cm forward),
+    #   3 s to close and adapt, 5 s a retry (back off the Eq. 2 advance too, reopen, approach,
+    #   close): a grasp with one correction and one retry ends in 15.5 s, within a campaign
+    #   trial's 20 s; the second retry fits only when no correction came first (the trial
+    #   ends at its cap otherwise, and counts as a failure).
+    defaults: {hand_shape: cylindrical, vx: 0.02, vz: 0.03, torque_threshold: 0.05,
                fz_threshold: 2.0, contact_force: 1.0, grip_force: 10.0, max_approach: 0.30,
                close_speed: 0.8, settle_time: 0.5, max_retries: 2, retreat: 0.03, accel: 1.0,
                max_corrections: 2, hold_fraction: 0.5, control_rate: 60,

@@ -43,7 +43,7 @@ def test_fingertips_on_the_table_are_the_support_not_an_off_centre_object(
 
     monkeypatch.setattr(grasp_module, "drive", logged)
     result = trial("plate", "robust", "nominal", 2938572495)
-    assert any("the support; closing" in n for n in notes), notes
+    assert any(": the support, " in n for n in notes), notes
     assert not any("off-centre; backing off" in n for n in notes), notes
     assert result["grasp"] == "success", result
 
@@ -61,4 +61,22 @@ def test_the_pad_reaches_the_fingertip_that_meets_a_small_object() -> None:
     unsensed ("finger lost (only ['F3'] touch)"); the pads now reach 1 mm short of the end,
     so a contact whose normal is over atan(1/4) = 14 degrees off the finger's axis is felt."""
     result = trial("duck", "robust", "nominal", 345225998)
+    assert result["success"], result
+
+
+def test_a_contact_that_moves_with_the_hand_is_the_support() -> None:
+    """The duck with +-5 cm, +-15 deg: F2's fingertip met the table beside it, above the
+    (perturbed) estimate's centre, so Eq. 1 "corrected" towards it twice and the close found
+    nothing. After one correction the contact read where it read before (a plane meets the
+    same fingertip wherever the hand is; a point of the object would read the shift nearer
+    the axis): the support, and the hand closes there (Eq. 2)."""
+    result = trial("duck", "robust", "perturbed", 2113983218)
+    assert result["success"], result
+
+
+def test_a_tilted_hand_turns_about_its_fingertip_on_the_support() -> None:
+    """The thin blob with +-5 cm, +-15 deg: one fingertip met the table, the others passed
+    over the blob 2-4 cm above it and the fingers closed on nothing. The hand now turns
+    about that fingertip until a second contact presses, then closes (Eq. 2) on the blob."""
+    result = trial("blob_thin", "robust", "perturbed", 1885938006)
     assert result["success"], result
