@@ -29,13 +29,62 @@ EXPERIMENT = "empty-box"
 STRATEGIES = ("random", "explore", "vision", "vision_plus")  # vision_plus: beyond the paper
 N_OBJECTS = 5
 ATTEMPT_CAP = 50
-INNER = ((-0.02, 0.45), (0.38, 0.70))     # box inside, task frame x, y (m)
-REACH = (0.065, 0.04)                      # the open hand's half extent in x, y: tool clear of walls
+# The box inside, task frame ((x0, y0), (x1, y1)), m: 0.48 x 0.30. The earlier 0.40 x 0.25 box
+# was sized for a hand a third as wide; for the BH8-282 it left a 0.18 x 0.15 m region where a
+# top grasp clears the walls, too small for five objects SPACING apart. Now that region
+# (REACH inside every wall) is 0.24 x 0.20 m, and the tool stays inside uji's workspace.
+INNER = ((-0.10, 0.42), (0.38, 0.72))
 WALL_HEIGHT, WALL = 0.06, 0.01
 BOTTOM = 0.0                               # box bottom height: the table
+# -- the BH8-282 in the box (the hand model's forward kinematics, embodiments/models/uji.urdf;
+# tests/sim/test_experiments.py measures the same links' extents). Top grasps close along tool
+# x (F3 against F1 and F2); the hand is narrow across it: palm and knuckles +-0.04 m in tool y.
+# Fully open the hand lies flat, +-0.163 m in x: it never goes below the walls' tops like that.
+# A grasp opens its preshape to `pregrasp_size` (Table 3), opposing pads that far apart; the
+# fingers' outer faces are then +-(size / 2 + 0.040) m at 9 cm, +-0.102 m at 14 cm.
+PREGRASP_MIN = 0.09    # m, the narrowest opening: a 5 cm object + a finger (2 cm) a side
+# m, the blind strategies' opening: they approach a 5 cm object up to its half width off its
+# centre (over a contact on its rim, or a random point beside it), so the pads clear it on
+# both sides with that offset: 0.05 + 2 x (0.02 + 0.025)
+PREGRASP = 0.14
+PREGRASP_MAX = 0.14    # m, the widest the rig opens: a lying box's 10 cm length + 2 x 2 cm
+MARGIN = 0.01          # m past the fingers: the arm's 5 mm position tolerance, twice
+FINGER_OUT = 0.040     # m, the fingers' outer faces beyond the pads (0.032-0.042 at 6-14 cm)
+PALM_HALF = 0.040      # m, palm and knuckles across the closing axis
+
+
+def hand_reach(size: float = PREGRASP_MAX, yaw: float = 0.0) -> tuple[float, float]:
+    """The hand's half extent (m) in task x and y, opened to `size` with its closing axis at
+    `yaw` degrees, + MARGIN: a top grasp's tool point this far from a wall clears it."""
+    hx, hy = size / 2 + FINGER_OUT + MARGIN, PALM_HALF + MARGIN
+    c, s = abs(np.cos(np.radians(yaw))), abs(np.sin(np.radians(yaw)))
+    return float(c * hx + s * hy), float(s * hx + c * hy)
+
+
+REACH = hand_reach()   # (0.12, 0.05): every grasp the rig makes clears the walls from here in
+# The pick's grasp: the BH8-282's fingertip grasp (uji's `pinch_grasp`: the distal links keep
+# the preshape's angle, the pads meet on the axis). The objects lie low in the box (2-6 cm
+# tall) and the palm stays 11.7 cm above the fingertips, so a power grasp (`cylindrical`,
+# wrapping the proximal links round the object under the palm) meets them with the fingers'
+# curling tips only (bench/box_pick.py: each object alone in the box, 3 poses, picked at its
+# cluster's centroid, removed 14 of 15 with the fingertip grasp, 7 of 15 with the power grasp).
+GRASP_SHAPE = "pinch_grasp"
+PROBE_SHAPE = "closed"  # blind exploration touches with the fist: +-0.056 x +-0.04 m, its
+#                         lowest point (the curled fingers' backs) 3.7 cm behind the tool point
+#                         (Rig.tip_below_tool)
+PROBE_REACH = (0.066, 0.05)   # the fist's half extent + MARGIN: where a probe clears the walls
 APPROACH_Z, SAFE_Z = 0.15, 0.25            # tool heights: above objects, above everything
-DROP = (0.46, 0.47)                        # first drop point outside the box; then +y
-PARK = (0.46, 0.42, 0.30)                  # the arm out of the camera's view of the box
+# Drops land outside the box, 0.11 m clear of its +x wall's outer face (x = 0.39; the drop x
+# is the workspace's edge): 0.06 m for the longest object's half length (the lying 12 cm
+# cylinder) and 0.05 m more for it tipping over as it lands; one drop point per object, 7 cm
+# apart along y (more than a lying box is wide).
+DROP = (0.50, 0.44)                        # first drop point outside the box; then +y
+DROP_STEP = 0.07
+# The hand opens across the wall at the drop: its fingers swing out flat to 0.163 m from the
+# axis along the closing axis as they open, which at yaw 0 reached the wall's top (0.11 m away)
+# and jammed the release; along y they sweep over the table beside the box.
+DROP_YAW = 90.0
+PARK = (0.50, 0.40, 0.30)                  # the arm out of the camera's view of the box
 DOWN_RPY = [180.0, 0.0, 0.0]               # tool z down, tool x along task x
 PROBE_FORCE = 3.0                          # N: the touch stops (3x the F/T noise floor, far
                                            # below what tips a 0.1 kg object: ~0.5 N at its top)
@@ -63,15 +112,33 @@ def walls() -> list[dict[str, Any]]:
     ]
 
 
+# The paper's setup (Sec. 5.2): objects "fit inside the hand" and keep "some clearance" to the
+# sides of the box. Here the clearance is the hand's: every centre lies where a top grasp at the
+# fixed roll, opened to PREGRASP_MAX, clears the walls (REACH). Centres at least SPACING apart:
+# the lying cylinder's half length (0.06 m) + the next widest object's half width (0.03 m), so
+# no two objects start inside each other whatever their yaws.
+SPACING = 0.09
+
+
+def _spaced_points(rng: np.random.Generator, n: int) -> np.ndarray:
+    """n points uniform in the REACH region, each at least SPACING from the others: placed one
+    by one (a rejected point is drawn again), starting over when one finds no room."""
+    (x0, y0), (x1, y1) = INNER
+    lo, hi = [x0 + REACH[0], y0 + REACH[1]], [x1 - REACH[0], y1 - REACH[1]]
+    for _ in range(100):
+        pts: list[np.ndarray] = []
+        for _ in range(200):
+            p = rng.uniform(lo, hi)
+            if all(np.linalg.norm(p - q) >= SPACING for q in pts):
+                pts.append(p)
+                if len(pts) == n:
+                    return np.array(pts)
+    raise RuntimeError(f"no room for {n} objects {SPACING} m apart in the box")
+
+
 def random_contents(rng: np.random.Generator) -> list[dict[str, Any]]:
     """Five objects at random poses with clearance to each other and the walls."""
-    (x0, y0), (x1, y1) = INNER
-    margin, spacing = 0.045, 0.075
-    for _ in range(1000):
-        xy = rng.uniform([x0 + margin, y0 + margin], [x1 - margin, y1 - margin], (N_OBJECTS, 2))
-        d = np.linalg.norm(xy[:, None] - xy[None], axis=-1) + np.eye(N_OBJECTS)
-        if d.min() >= spacing:
-            break
+    xy = _spaced_points(rng, N_OBJECTS)
     out = []
     for name, (x, y) in zip(CONTENTS, xy, strict=True):
         spec = {"name": name, **OBJECTS[name]}
@@ -105,8 +172,14 @@ def at_rest(world: World, name: str, robot: int | None = None) -> bool:
     return bool(others - {robot}) and robot not in others
 
 
+FLOOR = BOTTOM - 0.05   # m: an object this far below the table top fell off it (there is no
+#                         floor in the simulation: it would rest there, outside the box)
+
+
 def removed(world: World, name: str, robot: int | None = None) -> bool:
-    """The referee: an object is removed when it rests outside the box."""
+    """The referee: an object is removed when it rests outside the box (or fell off the table)."""
+    if world.object_pose(name)[0][2] < FLOOR:
+        return True
     return not over_box(world, name) and at_rest(world, name, robot)
 
 
@@ -139,11 +212,20 @@ def _timeout(s: float) -> dict[str, Any]:
     return {"type": "timeout", "duration": s}
 
 
-def _failed(states: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
-    """A primitive that fails ends the attempt at once (the `failure` event), instead of its
-    state waiting for its timeout with the arm still."""
-    return [_tr(s["name"], "fail_end", "failure") for s in states
-            if s["type"] not in ("success", "failure")]
+def _failed(states: Sequence[Mapping[str, Any]], end: str = "fail_end") -> list[dict[str, Any]]:
+    """A primitive that fails ends the attempt at once (the `failure` event, to `end`), instead
+    of its state waiting for its timeout with the arm still."""
+    return [_tr(s["name"], end, "failure") for s in states
+            if s["type"] not in ("success", "failure") and s["name"] != end]
+
+
+def _let_go() -> tuple[dict[str, Any], list[dict[str, Any]]]:
+    """A failed pick opens the hand before it ends: whatever the fingers still hold (a grasp
+    that failed its lift, an object caught while closing) drops where the hand is, instead of
+    riding into the next attempt."""
+    state = _state("let_go", "release", distance=0.05)
+    return state, [_tr("let_go", "fail_end", "success"), _tr("let_go", "fail_end", _timeout(10)),
+                   _tr("let_go", "fail_end", "failure")]
 
 
 def _env(x: float, y: float, z: float) -> dict[str, Any]:
@@ -172,33 +254,42 @@ def _moves(here: Sequence[float], x: float, y: float, yaw: float = 0.0, *,
 
 
 def pick_asm(here: Sequence[float], x: float, y: float, drop: Sequence[float],
-             yaw: float = 0.0) -> dict[str, Any]:
+             yaw: float = 0.0, size: float = PREGRASP) -> dict[str, Any]:
     """Fig. 14 as ASM data: retract, approach over (x, y) (the hand's closing axis at `yaw`),
-    grasp, lift, transport out, release."""
+    grasp (the preshape opened to `size` m between opposing pads), lift, transport out, place
+    on the table (Eq. 4: down to contact) and release."""
     states = [*_moves(here, x, y, yaw),
-              _state("grasp", "grasp", hand_shape="cylindrical", object="estimate"),
+              _state("grasp", "grasp", hand_shape=GRASP_SHAPE, object="estimate",
+                     pregrasp_size=round(float(np.clip(size, PREGRASP_MIN, PREGRASP_MAX)), 4)),
               _state("lift", "transport", movement="guarded", path=[{"position": [x, y, SAFE_Z]}]),
               _state("transport", "transport", movement="guarded",
-                     path=[{"position": [drop[0], drop[1], 0.18]}]),
+                     path=[{"position": [drop[0], drop[1], 0.18], "orientation": down(DROP_YAW)}]),
+              _state("place", "place"),
               _state("release", "release", distance=0.05),
               _state("success_end", "success"), _state("fail_end", "failure")]
-    trs = [_tr("retract", "approach", "success"), _tr("retract", "fail_end", _timeout(10)),
-           _tr("approach", "grasp", "success"), _tr("approach", "fail_end", _timeout(15)),
-           _tr("grasp", "lift", "success", "grasp_stable"), _tr("grasp", "fail_end", "grasp_lost"),
-           _tr("grasp", "fail_end", _timeout(40)),
-           _tr("lift", "transport", "success", "grasp_stable"),
-           _tr("lift", "fail_end", "grasp_lost"), _tr("lift", "fail_end", _timeout(10)),
-           _tr("transport", "release", "success", "grasp_stable"),
-           _tr("transport", "fail_end", "grasp_lost"), _tr("transport", "fail_end", _timeout(15)),
-           _tr("release", "success_end", "success"), _tr("release", "fail_end", _timeout(10))]
-    trs += _failed(states)
+    let_go, trs = _let_go()
+    states.append(let_go)
+    trs += [_tr("retract", "approach", "success"), _tr("retract", "fail_end", _timeout(10)),
+            _tr("approach", "grasp", "success"), _tr("approach", "fail_end", _timeout(15)),
+            # no grasp_lost way out of the grasp: fingers closing on nothing are the robust
+            # grasp's cue to reopen and retry over the contact it located (Fig. 4), and it
+            # ends with `failure` itself when no retry is left
+            _tr("grasp", "lift", "success", "grasp_stable"), _tr("grasp", "let_go", _timeout(40)),
+            _tr("lift", "transport", "success", "grasp_stable"),
+            _tr("lift", "let_go", "grasp_lost"), _tr("lift", "let_go", _timeout(10)),
+            _tr("transport", "place", "success", "grasp_stable"),
+            _tr("transport", "let_go", "grasp_lost"), _tr("transport", "let_go", _timeout(15)),
+            _tr("place", "release", "success"), _tr("place", "let_go", _timeout(10)),
+            _tr("release", "success_end", "success"), _tr("release", "fail_end", _timeout(10))]
+    trs += _failed(states[2:6], "let_go") + _failed([*states[:2], states[6]])
     return {"name": "empty_box_pick", "initial": "retract", "environment": _env(x, y, 0.03),
             "states": states, "transitions": trs}
 
 
 def approach_asm(here: Sequence[float], x: float, y: float) -> dict[str, Any]:
-    """Blind exploration's move to a probe point: retract, approach over (x, y)."""
-    states = [*_moves(here, x, y), _state("success_end", "success"),
+    """Blind exploration's move to a probe point: retract, approach over (x, y), the hand in
+    the probe's fist (PROBE_SHAPE)."""
+    states = [*_moves(here, x, y, shape=PROBE_SHAPE), _state("success_end", "success"),
               _state("fail_end", "failure")]
     trs = [_tr("retract", "approach", "success"), _tr("retract", "fail_end", _timeout(10)),
            _tr("approach", "success_end", "success"), _tr("approach", "fail_end", _timeout(15))]
@@ -272,11 +363,12 @@ class Rig:
         self.hardware = hardware_failure(self.desc)
         self.sim_budget = 90.0
         c, body = self.world.client, self.robot.id
-        hand = [k for k in range(self.robot.flange_link + 1, c.getNumJoints(body))
-                if c.getCollisionShapeData(body, k)]   # links past the flange that can touch
-        lowest = min(c.getAABB(body, k)[0][2] for k in hand)
+        self.hand_links = [k for k in range(self.robot.flange_link + 1, c.getNumJoints(body))
+                           if c.getCollisionShapeData(body, k)]   # past the flange: can touch
+        # the probe's contact plane: the fist's lowest point, as far along tool z (down) as
+        # tip_below_tool m (negative: behind the tool point)
+        self.tip_below_tool = self.lowest_in(PROBE_SHAPE)
         tool, orn = self.robot.tool_pose()
-        self.tip_below_tool = float(tool[2] - lowest)
         sensor = self.robot.link_pose(self.robot.joint_index(self.desc["sensors"]["wrist_ft"][
             "joint"]))[0]
         rot = np.asarray(c.getMatrixFromQuaternion(orn)).reshape(3, 3)
@@ -284,6 +376,36 @@ class Rig:
         self.watching = False
         self.peak: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
         self.world.add_post_step(self._watch)
+
+    def lowest_in(self, shape: str) -> float:
+        """How far (m, along the downward tool z) the hand's lowest point is from the tool point
+        with the fingers set to `shape` (the hand's forward kinematics: joints set, read and
+        restored before the first physics step, as Hand._measure_openings does)."""
+        c, body, hand = self.world.client, self.robot.id, self.robot.hand
+        saved = [c.getJointState(body, int(j))[:2] for j in hand.joints]
+        for j, q in zip(hand.joints, hand.shape_targets(shape), strict=True):
+            c.resetJointState(body, int(j), float(q))
+        self.robot.invalidate()
+        lowest = min(c.getAABB(body, k)[0][2] for k in self.hand_links)
+        below = float(self.robot.tool_pose()[0][2] - lowest)
+        for j, (q, qd) in zip(hand.joints, saved, strict=True):
+            c.resetJointState(body, int(j), float(q), float(qd))
+        self.robot.invalidate()
+        return below
+
+    def shape_hand(self, shape: str, tolerance: float = 0.03, timeout: float = 3.0) -> bool:
+        """Hold the arm still until the finger encoders read `shape` (within `tolerance` rad;
+        a closing finger stops 0.01 rad short of its goal) or `timeout` s passed: a move's
+        hand_shape only commands the fingers, and the BH8-282 closes its fist in about 2.5 s
+        (2.44 rad at the firmware's 1 rad/s), longer than a short move between two probes."""
+        hand = self.robot.hand
+        target = hand.shape_targets(shape)
+        self.robot.hold_position()
+        for _ in range(round(timeout / 0.05)):
+            if float(np.max(np.abs(hand.finger_positions() - target))) <= tolerance:
+                return True
+            idle(self.world, 0.05)
+        return False
 
     def _watch(self) -> None:
         """While watching: keep the wrist reading of largest force, with the tool pose then."""
