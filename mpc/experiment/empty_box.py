@@ -68,6 +68,9 @@ def empty_box_trial(trial: Mapping[str, Any]) -> dict[str, Any]:
         while left and sum(attempts.values()) < cap:
             action = choose(rig)
             if action is None:
+                # the referee again, now the strategy's last look moved the arm away: an object
+                # the hand still touched at the drop (counted as not resting) may rest outside
+                left = rig.remaining()
                 break
             attempts[str(len(left))] += 1
             trace = attempt(rig, action, N_OBJECTS - len(left))
