@@ -33,7 +33,10 @@ def measure(workers: int, per_condition: int, objects: list[str]) -> tuple[int, 
     from mpc.experiment.campaign import run_campaign
     from mpc.experiment.grasp import grasp_trial, trials
 
-    todo = trials(per_condition, objects, readings=("nominal", "perturbed"))
+    try:
+        todo = trials(per_condition, objects, readings=("nominal", "perturbed"))
+    except TypeError:  # a tree from before the readings (its conditions: these two)
+        todo = trials(per_condition, objects)
     with tempfile.TemporaryDirectory() as tmp:
         t0 = time.perf_counter()
         records = run_campaign(Path(tmp), todo, grasp_trial, seed=0, workers=workers)
