@@ -28,3 +28,50 @@ def compiled(task: str | Path, target: str) -> dict[str, Any]:
     name of a shipped task in tasks/. Compiled once per process."""
     path = Path(task) if Path(task).is_absolute() else data_dir("tasks") / task
     return json.loads(_compiled(str(path), target))
+
+
+class Pusher:
+    """A known push on a robot link through a real contact: a small flat plate (friction 2)
+    touching the link where the line of `force` (world, N) through `point` (world, m) enters it,
+    its face across the line, pressed with that force each tick (its own weight compensated).
+    The plate is thinner (3 mm to its face) than a fingertip's radius, so it rocks back onto
+    the line rather than tipping off a curved tip. `slider`: a frictionless plate on a slider
+    along the line (a prismatic constraint to the world), for a push square onto a face it
+    would otherwise slip off (a 50 g plate pressed with 10 N leaves the bare Panda's finger
+    within a few ticks); it carries only the push's normal part. The wrist F/T reads the loads that reach the
+    hand through contacts, as a real hand's do (mpc.sim.robot.sensors.WristFT): a test that
+    wants a known load on the hand applies it this way, not with applyExternalForce."""
+
+    HALF = (0.008, 0.008, 0.003)   # m: the plate's half extents, thin along the push
+    MASS = 0.05                    # kg
+
+    def __init__(self, world: Any, body: int, link: int, point: Any, force: Any,
+                 reach: float = 0.15, slider: bool = False) -> None:
+        """`reach` (m): how far back along the line from `point` the plate may start."""
+        import numpy as np
+
+        c = world.client
+        self.world, self.force = world, np.asarray(force, float)
+        unit = self.force / np.linalg.norm(self.force)
+        start = np.asarray(point, float) - reach * unit
+        hit = c.rayTestBatch([start.tolist()], [np.asarray(point, float).tolist()])[0]
+        assert hit[0] == body and hit[1] == link, f"the push's line meets {hit[:2]} first"
+        centre = np.asarray(hit[3]) - (self.HALF[2] + 1e-4) * unit
+        axis = np.cross([0.0, 0.0, 1.0], unit)
+        angle = float(np.arccos(np.clip(unit[2], -1.0, 1.0)))
+        if np.linalg.norm(axis) < 1e-9:
+            axis = np.array([1.0, 0.0, 0.0])
+        quat = c.getQuaternionFromAxisAngle((axis / np.linalg.norm(axis)).tolist(), angle)
+        shape = c.createCollisionShape(c.GEOM_BOX, halfExtents=list(self.HALF))
+        self.id = c.createMultiBody(self.MASS, shape, -1, centre.tolist(), quat)
+        c.changeDynamics(self.id, -1, lateralFriction=0.0 if slider else 2.0)
+        if slider:
+            c.createConstraint(self.id, -1, -1, -1, c.JOINT_PRISMATIC, [0.0, 0.0, 1.0],
+                               [0.0, 0.0, 0.0], centre.tolist(), childFrameOrientation=quat)
+        world.add_pre_step(self.push)
+
+    def push(self) -> None:
+        c = self.world.client
+        at = c.getBasePositionAndOrientation(self.id)[0]
+        weight = [0.0, 0.0, 9.81 * self.MASS]
+        c.applyExternalForce(self.id, -1, (self.force + weight).tolist(), at, c.WORLD_FRAME)

@@ -441,26 +441,23 @@ def _drag_estimate(b: Build) -> dict[str, Any]:
     """What the planner knows of the slid object (controllers/slide.py checks that the hand
     really drags it): `object_weight` (N, its mass), `drag_friction` (the Coulomb coefficient
     between it and the surface: Bullet's combined friction, the product of the two, each
-    DEFAULT_FRICTION unless given) and `drop_limit` (m: half its height; a hand that sinks
-    this far below where it pressed on the object has slid off it). None without an object."""
+    DEFAULT_FRICTION unless given), `grip_friction` (between the hand's pads and the object:
+    `hand.pad_friction` x the object's; None where the description gives no pad friction) and
+    `drop_limit` (m: half its height; a hand that sinks this far below where it pressed on the
+    object has slid off it). None without an object."""
     obj = b.obj
     if obj is None:
-        return {"object_weight": None, "drag_friction": None, "drop_limit": None}
+        return {"object_weight": None, "drag_friction": None, "grip_friction": None,
+                "drop_limit": None}
     surface = b.environment.surface or {}
-    mu: float | None = float(obj.data.get("friction", DEFAULT_FRICTION)) * float(
-        surface.get("friction", DEFAULT_FRICTION))
-    hand = b.embodiment.data["hand"]
-    if hand.get("couplings") or hand.get("loops"):
-        # fingers held by constraints between them (declared `couplings`, `loops`: the iiwa's
-        # mirrored WSG-50 fingers) carry a horizontal load on the closed hand partly through the
-        # constraint, and pybullet's joint reaction (the wrist F/T) leaves out constraint
-        # impulses: the iiwa reads 0.3 of a drag along its closing axis (1.0 across it) with the
-        # object moving with the hand. The F/T cannot tell a drag from a slip there: no check.
-        mu = None
+    own = float(obj.data.get("friction", DEFAULT_FRICTION))
+    mu = own * float(surface.get("friction", DEFAULT_FRICTION))
+    pad = b.embodiment.data["hand"].get("pad_friction")
     half = geometry.extent_along(obj.shape, obj.data.get("size") or (), obj.orientation[2],
                                  (0.0, 0.0, 1.0))
     return {"object_weight": round(float(obj.data.get("mass", DEFAULT_MASS)) * GRAVITY, 6),
-            "drag_friction": None if mu is None else round(mu, 6),
+            "drag_friction": round(mu, 6),
+            "grip_friction": None if pad is None else round(own * float(pad), 6),
             "drop_limit": None if half is None else round(half, 6)}
 
 

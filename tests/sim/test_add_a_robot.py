@@ -9,8 +9,10 @@ import json
 import re
 from pathlib import Path
 
+import numpy as np
 import pybullet_data
 import pytest
+from support import Pusher
 
 from mpc.cli import main
 from mpc.lower.embodiment import list_embodiments
@@ -125,8 +127,8 @@ def test_a_wrist_ft_without_a_fixed_joint(tmp_path: Path, monkeypatch: pytest.Mo
     """No fixed joint between arm and hand: init puts the F/T on the arm's last joint, check
     accepts it, and it reads a push on a finger like the shipped Panda's fixed-joint F/T."""
     from mpc.lower.embodiment import description
-    from mpc.sim.robot.robot import Robot
-    from mpc.sim.world.world import World, pb
+    from mpc.sim.robot.robot import Robot, quat_to_matrix
+    from mpc.sim.world.world import World
 
     urdf = _fingers_on_the_arm(tmp_path)
     monkeypatch.chdir(tmp_path)
@@ -144,18 +146,23 @@ def test_a_wrist_ft_without_a_fixed_joint(tmp_path: Path, monkeypatch: pytest.Mo
             for _ in range(120):
                 world.step()
             robot.tare()
-            pad = int(robot.hand.pad_links[0])  # type: ignore[arg-type]
-
-            def push(robot: Robot = robot, pad: int = pad) -> None:
-                at = robot.client.getLinkState(robot.id, pad)[0]
-                robot.client.applyExternalForce(robot.id, pad, [0.0, 0.0, -10.0], at,
-                                                pb.WORLD_FRAME)
-
-            world.add_pre_step(push)
+            # 10 N on the inner face of the open finger on tool +y, pressed outwards from
+            # between the fingers (a contact can only push)
+            tool, quat = robot.tool_pose()
+            rot = quat_to_matrix(quat)
+            pad = max((int(p) for p in robot.hand.pad_links if p is not None),
+                      key=lambda p, r=robot: float((rot.T @ (np.array(
+                          r.client.getLinkState(r.id, p)[0]) - tool))[1]))
+            face = np.array(robot.client.getLinkState(robot.id, pad)[0])
+            face[2] = tool[2]
+            out = (face - tool) / np.linalg.norm(face - tool)
+            Pusher(world, robot.id, pad, face, 10.0 * out, reach=float(np.linalg.norm(face - tool)),
+                   slider=True)
             for _ in range(240):
                 world.step()
             readings.append(robot.wrist_wrench()[:3])
-    assert readings[0][2] == pytest.approx(10.0, abs=1.0)      # tool z points down
+            expected = rot.T @ (10.0 * out)
+            assert readings[-1] == pytest.approx(expected, abs=1.0)
     assert readings[0] == pytest.approx(readings[1], abs=0.5)
 
 

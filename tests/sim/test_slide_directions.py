@@ -100,3 +100,25 @@ def test_slide_takes_the_motion_type(movement: str) -> None:
     assert bundle is not None
     slide = next(s for s in bundle["fsm"]["states"] if s["primitive"] == "slide")
     assert slide["params"]["mode"] == movement
+
+
+def test_a_slide_the_hand_cannot_drag_fails_at_once() -> None:
+    """A 2 kg book: dragging it (Coulomb) takes a press F with pad_friction x 0.4 x F above the
+    table's 0.8 x 0.4 x (19.6 N + F), over 22 N on every slider's pads (1.5 or 1.2), above the
+    force range's 12 N: the slide fails before it presses, saying why, instead of sliding over
+    the book to "at target"."""
+    data = slide_task((1.0, 0.0), None)
+    machine = data["statemachine"]
+    machine["environment"]["objects"][0]["mass"] = 2.0
+    machine["transitions"].insert(3, {"origin": "slide_object", "destination": "fail_end",
+                                      "events": ["failure"]})
+    asm, diags = load_data(data, "slide.yaml")
+    assert asm is not None, diags
+    bundle, diags = compile_asm(asm, sliders()[0])
+    assert bundle is not None, [d.message for d in diags]
+    trace = run(bundle, seed=0)
+    assert trace["final_state"] == "fail_end"
+    slide = next(s for s in trace["states"] if s["primitive"] == "slide")
+    assert "cannot slide the object: dragging it takes a press over" in slide["notes"][-1]
+    book = trace["objects"]["book"]
+    assert np.allclose(book["initial"]["position"], book["final"]["position"], atol=2e-3)

@@ -174,6 +174,16 @@ def slid_or_lost(name: str, dx: tuple[float, float], tol: float = 0.02) -> Any:
     return check
 
 
+def slid(name: str, dx: tuple[float, float], tol: float = 0.02) -> Any:
+    """A slide that must arrive: the object within `tol` of where it should end, on the table."""
+    def check(bundle: dict[str, Any], trace: dict[str, Any]) -> None:
+        p0, p1 = moved(trace, name)
+        assert trace["outcome"] == "success", (trace["reason"], trace["visited"])
+        assert np.linalg.norm(p1[:2] - (p0[:2] + np.array(dx))) < tol, (p0, p1)
+        assert abs(p1[2] - p0[2]) < 0.01, (p0, p1)
+    return check
+
+
 # task file -> its goal, checked on every robot the task compiles for
 USER_CASES: dict[str, Any] = {
     # issue 12: a grasp entered from a stand-off closed on air on every parallel gripper
@@ -184,6 +194,8 @@ USER_CASES: dict[str, Any] = {
     "over_obstacle.yaml": put_at("box", (0.04, 0.6), 0.03, ("fence",)),
     # issue 12 (a): a heavier slide slipped and still reported its target reached
     "slide_heavy.yaml": slid_or_lost("slab", (0.15, 0.0)),
+    # the fingers chattered on the slab and it crept behind the hand, 2.8-5 cm short
+    "slide_heavy_default_friction.yaml": slid("slab", (0.15, 0.0)),
     # the iiwa's wrist link reached into the table at the bottle's centre height: the side
     # grasp is raised until the arm clears the surface
     "side_bottle_from_mx.xml": lifted("bottle"),
@@ -191,11 +203,7 @@ USER_CASES: dict[str, Any] = {
 
 
 # (task, robot) cases that do not work yet: strict xfails, so fixing one shows up
-USER_KNOWN = {
-    ("slide_heavy.yaml", "iiwa"): "the closed WSG-50 slips over the 0.3 kg slab (it ends 3.5 cm "
-    "short) and the iiwa's wrist F/T cannot tell (its finger loads bypass the sensor through the "
-    "fingers' coupling constraint), so the slide still reports its target reached",
-}
+USER_KNOWN: dict[tuple[str, str], str] = {}
 
 
 def user_bundle(task: str, target: str) -> tuple[dict[str, Any] | None, set[str]]:
@@ -217,6 +225,6 @@ def test_user_task_meets_its_goal(task: str, target: str) -> None:
     if "MPC503" in codes:
         pytest.skip(f"{target} cannot reach the approach, and the compiler says so (MPC503)")
     trace = run(bundle, seed=0, max_time=60.0)
-    if Path(task).stem != "slide_heavy":
+    if Path(task).stem != "slide_heavy":  # slid_or_lost: a reported loss is a goal too
         assert trace["outcome"] == "success", (trace["reason"], trace["visited"])
     USER_CASES[task](bundle, trace)

@@ -251,6 +251,7 @@ def test_slide_presses_and_drags_the_box_to_the_target() -> None:
                                                  "orientation": [0, 0, 0, 1]},
                         # the factory's estimate of the drag (mpc.lower.params._drag_estimate)
                         "object_weight": FLAT["mass"] * 9.81, "drag_friction": 0.8 * 0.8,
+                        "grip_friction": 1.2 * 0.8,  # uji's pad_friction x the box's
                         "drop_limit": FLAT["size"][2] / 2})]
     assert run(world, robot, steps, log) == [Status.SUCCESS] * 2, log
     assert any("pressing with" in line for line in log)

@@ -8,6 +8,7 @@ from typing import Any
 
 import numpy as np
 import pytest
+from support import Pusher
 
 from mpc.lower import list_embodiments
 from mpc.lower.embodiment import controller_params, description
@@ -136,11 +137,11 @@ def test_wrist_ft_reads_an_external_force_in_tool_axes() -> None:
         robot = Robot(world, description("panda"))
         for _ in range(60):
             world.step()
+        robot.hold_position()
         robot.tare()
         hand = robot.joint_index("panda_ft_joint")
+        Pusher(world, robot.id, hand, world.client.getLinkState(robot.id, hand)[0], [0, 5.0, 0])
         for _ in range(120):
-            pos = world.client.getLinkState(robot.id, hand)[0]
-            world.client.applyExternalForce(robot.id, hand, [0, 5.0, 0], pos, pb.WORLD_FRAME)
             world.step()
         wrench = robot.wrist_wrench()
         rot = quat_to_matrix(robot.tool_pose()[1])

@@ -52,6 +52,20 @@ def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
                      a[0] * b[1] - a[1] * b[0]])
 
 
+def contact_force_on_a(pt: Sequence[Any]) -> np.ndarray:
+    """The force (world, N) one point of `getContactPoints(bodyA=...)` puts on body A.
+
+    pybullet turns the normal (field 7) towards the asked-for body A, but reports the lateral
+    friction directions (11, 13) and forces (10, 12) as the contact manifold holds them, with
+    dir2 = dir1 x the manifold's normal; the friction force on A is -(f1 dir1 + f2 dir2) when A
+    is the manifold's first body (dir1 x normal = dir2) and +(...) when it is the second.
+    (Checked against the wrist joint's reaction on the Panda and uji, whose manifolds have the
+    hand first and second: the means of the two agree within 0.1 N only with this sign.)"""
+    n, d1, d2 = np.asarray(pt[7]), np.asarray(pt[11]), np.asarray(pt[13])
+    side = -1.0 if float(_cross(d1, n) @ d2) > 0 else 1.0
+    return float(pt[9]) * n + side * (float(pt[10]) * d1 + float(pt[12]) * d2)
+
+
 class Sampled:
     """A sensor read lazily: at most once per physics tick, filtered over the ticks between."""
 
@@ -74,10 +88,27 @@ class Sampled:
 class WristFT(Sampled):
     """A 6-axis wrist force-torque sensor on a fixed joint between flange and hand.
 
-    Reads pybullet's joint reaction (the parent's support wrench on the hand, in the hand's
-    inertial frame, moment about the hand's centre of mass), removes the weight of everything
-    below the sensor, and reports the **external wrench on the hand**: force in tool axes, torque
-    about the sensor origin in tool axes. `tare()` zeroes the rest (e.g. a held object's weight).
+    Reports the **external wrench on the hand** (everything below the sensor joint): force in
+    tool axes, torque about the sensor origin in tool axes; `tare()` zeroes the rest (e.g. a
+    held object's weight). Two models of one quantity, picked by the hand:
+
+    - pybullet's joint reaction of the sensor joint (`enableJointForceTorqueSensor`: the
+      parent's support wrench on the hand, in the hand's inertial frame, moment about its
+      centre of mass), less the weight of everything below the sensor. It includes the hand's
+      inertia, but Bullet leaves the impulses of joint-space constraints out of it, and a gear
+      between finger joints (`couplings`, a URDF `<mimic>`) is one: on the iiwa's WSG-50,
+      whose fingers are mirrored by a gear, the reaction read 0.99 N of a 2.95 N drag along the
+      closing axis (a slide along +x: the means over 756 ticks against the sum of the hand's
+      contact forces); with the gear removed the two agree (3.14 and 3.16 N).
+    - where a gear constraint holds a joint of the hand, the sum of the contact wrenches on the
+      hand's links (from every other body, the arm's links above the sensor too): by Newton-
+      Euler the wrench the arm transmits less the hand's weight and inertia (contacts are the
+      only loads on a hand in a run). The inertial load is left out: it is under 1.5 N at the
+      controllers' 0.5-1 m/s^2 (below the 2-4 N force thresholds) and tared out at rest; the
+      links' velocities differenced between readings jump with every contact impulse, too
+      noisy to add it (on uji's teddy grasp 1.3 N off the reaction at the 99th percentile).
+      On the Panda (a gear between its fingers, both also driven) the two models' means
+      agree within 0.1 N in a slide along x and along y.
     """
 
     def __init__(self, robot: RobotModel, joint: int, rng: np.random.Generator, *,
@@ -87,9 +118,9 @@ class WristFT(Sampled):
         self.joint = joint
         self.rng = rng
         self.noise = np.array([noise_force] * 3 + [noise_torque] * 3)
-        c, body = robot.client, robot.id
-        c.enableJointForceTorqueSensor(body, joint, True)
+        robot.client.enableJointForceTorqueSensor(robot.id, joint, True)
         self._setup_frames()
+        self.from_contacts: bool | None = None   # decided at the first reading (_geared)
         self.filter = LowPass(6, cutoff_hz, robot.clock.dt)
         self.bias = np.zeros(6)
         self.raw = np.zeros(6)
@@ -109,21 +140,31 @@ class WristFT(Sampled):
     def _setup_frames(self) -> None:
         c, body, j = self.robot.client, self.robot.id, self.joint
         st = c.getLinkState(body, j, computeForwardKinematics=1)
-        s_pos, s_orn = np.array(st[4]), st[5]
-        r_s = _matrix(s_orn)
+        s_pos, r_s = np.array(st[4]), _matrix(st[5])
         self.r_inertial = _matrix(st[3])          # inertial axes in sensor axes
         self.c_hand = np.array(st[2])             # hand COM in the sensor frame
-        below = self._descendants(j)
-        masses, coms = [], []
-        for link in below:
-            masses.append(c.getDynamicsInfo(body, link)[0])
-            coms.append(r_s.T @ (np.array(c.getLinkState(body, link)[0]) - s_pos))
+        self.links = self._descendants(j)
+        self.link_set = set(self.links)
+        masses = [c.getDynamicsInfo(body, link)[0] for link in self.links]
+        coms = [r_s.T @ (np.array(c.getLinkState(body, link)[0]) - s_pos) for link in self.links]
         self.mass = float(sum(masses))
         self.weight = self.mass * GRAVITY
         weights = np.array(masses) / self.mass if self.mass > 0 else np.zeros(len(masses))
         self.c_total = weights @ np.array(coms)
         _, t_orn = self.robot.tool_pose()
         self.r_tool_sensor = _matrix(t_orn).T @ r_s  # sensor axes -> tool axes
+
+    def _geared(self) -> bool:
+        """Whether a gear constraint holds a joint below the sensor (the hand is built after
+        the sensor, so this is asked at the first reading)."""
+        c, body = self.robot.client, self.robot.id
+        for k in range(c.getNumConstraints()):
+            info = c.getConstraintInfo(c.getConstraintUniqueId(k))
+            if info[4] == pb.JOINT_GEAR and (
+                    (info[0] == body and info[1] in self.link_set)
+                    or (info[2] == body and info[3] in self.link_set)):
+                return True
+        return False
 
     def _descendants(self, joint: int) -> list[int]:
         c, body = self.robot.client, self.robot.id
@@ -134,7 +175,17 @@ class WristFT(Sampled):
         return out
 
     def sample(self, k: int) -> None:
-        """Read the joint reaction, remove the hand's weight, express it in tool axes, filter."""
+        """Read the external wrench on the hand (in tool axes), add noise, filter."""
+        if self.from_contacts is None:
+            self.from_contacts = self._geared()
+        raw = self._contact_wrench() if self.from_contacts else self._reaction_wrench()
+        if self.noise.any():
+            raw = raw + self.rng.normal(0.0, self.noise)
+        self.raw = raw
+        self._value = self.filter(raw, k)
+
+    def _reaction_wrench(self) -> np.ndarray:
+        """The joint reaction less the hand's weight, in tool axes."""
         reaction = self.robot.reaction()
         f_s = self.r_inertial @ np.asarray(reaction[:3])
         m_s = self.r_inertial @ np.asarray(reaction[3:]) + _cross(self.c_hand, f_s)
@@ -144,11 +195,21 @@ class WristFT(Sampled):
         f_ext = -f_s - g_s
         m_ext = -m_s - _cross(self.c_total, g_s)
         rt = self.r_tool_sensor
-        raw = np.concatenate([rt @ f_ext, rt @ m_ext])
-        if self.noise.any():
-            raw = raw + self.rng.normal(0.0, self.noise)
-        self.raw = raw
-        self._value = self.filter(raw, k)
+        return np.concatenate([rt @ f_ext, rt @ m_ext])
+
+    def _contact_wrench(self) -> np.ndarray:
+        """The sum of the contact wrenches on the hand's links, in tool axes."""
+        c, body = self.robot.client, self.robot.id
+        origin = np.array(c.getLinkState(body, self.joint, computeForwardKinematics=1)[4])
+        force, torque = np.zeros(3), np.zeros(3)
+        for pt in c.getContactPoints(bodyA=body):
+            if pt[3] not in self.link_set or (pt[2] == body and pt[4] in self.link_set):
+                continue  # a contact of the arm above the sensor, or between two hand links
+            f = contact_force_on_a(pt)
+            force += f
+            torque += _cross(np.asarray(pt[5]) - origin, f)
+        r_tool = _matrix(self.robot.tool_pose()[1]).T
+        return np.concatenate([r_tool @ force, r_tool @ torque])
 
     def tare(self) -> None:
         """Zero the current (filtered) reading."""
@@ -198,17 +259,13 @@ class TactilePads(Sampled):
         """Read the contacts of every pad and filter the sums."""
         c, body = self.robot.client, self.robot.id
         normal = np.zeros(len(self.links))
-        lx = ly = lz = 0.0
+        load = np.zeros(3)
         for k_pad, link in enumerate(self.links):
             total = 0.0
             for pt in c.getContactPoints(bodyA=body, linkIndexA=link):
-                fn, n, f1, d1, f2, d2 = pt[9], pt[7], pt[10], pt[11], pt[12], pt[13]
-                total += fn
-                lx += fn * n[0] + f1 * d1[0] + f2 * d2[0]
-                ly += fn * n[1] + f1 * d1[1] + f2 * d2[1]
-                lz += fn * n[2] + f1 * d1[2] + f2 * d2[2]
+                total += pt[9]
+                load += contact_force_on_a(pt)
             normal[k_pad] = total
-        load = np.array([lx, ly, lz])
         if self.noise > 0:
             normal = normal + self.rng.normal(0.0, self.noise, len(normal))
         self._forces = self.filter(normal, k)

@@ -16,6 +16,23 @@ from mpc.sim.robot.robot import quat_to_matrix
 # coefficient the ASM gives (or the 0.8 default) up to a factor of two too high.
 DRAG_FRACTION = 0.5
 
+# The press that drags the object rather than slipping over it (Coulomb): the hand's friction on
+# the object's top, grip_friction x F, must exceed the surface's, drag_friction x (weight + F),
+# so F > drag_friction x weight / (grip_friction - drag_friction). The slide presses at least
+# PRESS_MARGIN times that: with the iiwa's 0.6 against 0.32 on a 0.3 kg slab the hand's friction
+# is then 1.3 times what dragging takes, room for the force's ripple within Eq. 6's band.
+PRESS_MARGIN = 2.0
+
+# In contact the force follows the commanded vertical speed within a control tick (the arm's
+# motors hold the hand, and the contact answers a speed with a force), so the in-range law is a
+# loop of gain k_true / (2 k) (k: the `contact_stiffness` it assumes). Above 1 the vertical
+# command flips sign every control tick and the force swings across the band (the iiwa's rigid
+# fingertips at the assumed 30000 N/m: 3.5 N of ripple on a 9 N press, the slab creeping 77% of
+# the hand's travel). CHATTER_TICKS flips in a row, each off mid-range by more than
+# CHATTER_BAND of the band (well above the sensor noise), double the assumed stiffness.
+CHATTER_TICKS = 3
+CHATTER_BAND = 0.1
+
 
 @register("slide")
 class Slide(Controller):
@@ -58,9 +75,10 @@ class Slide(Controller):
         span = self.goal - self.line_start
         self.line_dir = span / max(float(np.linalg.norm(span)), 1e-9)
         self.mode = str(self.p("mode"))
-        band = float(self.p("force_max")) - float(self.p("force_min"))
-        self.contact_speed = min(float(self.p("down_velocity")),
-                                 band / (4.0 * float(self.p("contact_stiffness")) * self.control_dt))
+        self.stiffness = float(self.p("contact_stiffness"))
+        self.contact_speed = self._contact_speed()
+        self.flips: list[float] = []   # the force's offsets from mid-range, in range, latest last
+        self.engage, self.cannot = self._press()
         self.pressing = False
         self.contact_z: float | None = None
         self.outside_since: float | None = None
@@ -73,8 +91,32 @@ class Slide(Controller):
             robot.hand.command_shape(str(shape))
         self.phase, self.phase_start = "preshape", ctx.time
 
+    def _contact_speed(self) -> float:
+        band = float(self.p("force_max")) - float(self.p("force_min"))
+        return min(float(self.p("down_velocity")), band / (4.0 * self.stiffness * self.control_dt))
+
+    def _press(self) -> tuple[float, str | None]:
+        """The force Eq. 6 holds (mid-range, or PRESS_MARGIN x the press that drags the object
+        when that is more, up to `force_max`), and why the band cannot drag it (or None)."""
+        fmin, fmax = float(self.p("force_min")), float(self.p("force_max"))
+        mid = 0.5 * (fmin + fmax)
+        weight, mu, grip = (self.p("object_weight"), self.p("drag_friction"),
+                            self.p("grip_friction"))
+        if weight is None or mu is None or grip is None:
+            return mid, None
+        if float(grip) <= float(mu):
+            return mid, (f"the hand's friction on it ({float(grip):.2f}) is not above the "
+                         f"surface's ({float(mu):.2f}): no press drags it")
+        need = float(mu) * float(weight) / (float(grip) - float(mu))
+        if need >= fmax:
+            return mid, (f"dragging it takes a press over {need:.1f} N, above the force range's "
+                         f"{fmax:.1f} N")
+        return float(np.clip(PRESS_MARGIN * need, mid, fmax - 0.25 * (fmax - fmin))), None
+
     def update(self, ctx: Context) -> Status:
         robot = ctx.robot
+        if self.cannot:
+            return self.finish(ctx, Status.FAILURE, f"cannot slide the object: {self.cannot}")
         if self.phase == "preshape":
             task_twist(robot, self.ramp(np.zeros(3)), self.hold_quat)
             if self.preshape_settled(ctx, self.phase_start):
@@ -139,7 +181,7 @@ class Slide(Controller):
         fmin, fmax = float(self.p("force_min")), float(self.p("force_max"))
         # free space: come down at down_velocity; touching (any force): the stiffness-bound speed
         down = float(self.p("down_velocity")) if force < 0.25 * fmin else self.contact_speed
-        engage = 0.5 * (fmin + fmax)   # the first press goes to mid-range, then Eq. 6 holds it
+        engage = self.engage   # the first press goes there (_press), then Eq. 6 holds it
         outside = force <= fmin or force >= fmax
         # while sliding, a force out of range for less than `debounce` is contact chatter (a rigid
         # finger on the object reads spikes every few ticks): keep sliding and let the in-range
@@ -156,9 +198,26 @@ class Slide(Controller):
             self.contact_z = float(ctx.robot.tool_pose()[0][2])
             self.note(ctx, f"pressing with {force:.1f} N, sliding towards {self.goal.round(3)}")
         v = self._horizontal(error)
-        # in range: "keeping the applied force constant" (Sec. 4.5), a gentle pull to mid-range
+        self._watch_chatter(ctx, force - engage, fmax - fmin)  # in range, or a short excursion
+        down = self.contact_speed
+        # in range: "keeping the applied force constant" (Sec. 4.5), a gentle pull to the press
         vz = float(np.clip(down * (force - engage) / (0.5 * (fmax - fmin)), -down, down))
         return np.array([v[0], v[1], vz])
+
+    def _watch_chatter(self, ctx: Context, offset: float, band: float) -> None:
+        """Double the assumed contact stiffness when the in-range force flips about the press
+        every control tick (CHATTER_TICKS)."""
+        if abs(offset) < CHATTER_BAND * band:
+            self.flips = []
+            return
+        self.flips = [*self.flips[-CHATTER_TICKS:], offset]
+        flipping = len(self.flips) > CHATTER_TICKS and all(
+            a * b < 0 for a, b in zip(self.flips, self.flips[1:], strict=False))
+        if flipping:
+            self.stiffness *= 2.0
+            self.contact_speed = self._contact_speed()
+            self.flips = []
+            self.note(ctx, f"the force chatters: contact stiffness taken as {self.stiffness:.0f} N/m")
 
     def _horizontal(self, error: np.ndarray) -> np.ndarray:
         """The horizontal velocity towards the goal, at most `velocity`. `free`: along the error;
