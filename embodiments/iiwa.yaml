@@ -56,7 +56,9 @@ controllers:
                position_tolerance: 0.01, hand_shape: closed, max_press: 0.25, gain: 2.0,
                accel: 0.5, debounce: 0.15, control_rate: 60, mode: guarded,
                contact_stiffness: 30000.0,   # N/m: assumption: the URDF's fingertips are rigid
-                                             # contacts; taken as stiff as the Panda's fingers
+                                             # contacts; taken as stiff as the Panda's fingers (the
+                                             # slide doubles it when the force chatters: 60000 on
+                                             # a 0.3 kg slab, tests/sim/tasks/slide_heavy*.yaml)
                preshape_min_s: 0.3, preshape_max_s: 2.5, preshape_still_speed: 0.02}
   release:
     implementation: release
