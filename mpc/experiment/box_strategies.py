@@ -233,11 +233,15 @@ class Vision:
         rig.execute(park_asm(rig.here()))
         return self.clusters(rig)
 
-    def __call__(self, rig: Rig) -> Action | None:
+    def random_cluster(self, rig: Rig) -> Cluster | None:
+        """One of the clusters the camera sees now, at random; None when it sees none."""
         found = self.look(rig)
-        if not found:
+        return found[int(self.rng.integers(len(found)))] if found else None
+
+    def __call__(self, rig: Rig) -> Action | None:
+        cluster = self.random_cluster(rig)
+        if cluster is None:
             return None
-        cluster = found[int(self.rng.integers(len(found)))]
         c = cluster.centroid
         sizes = [opening(cluster.points, yaw) for yaw in ROLLS]
         yaw = fitting_yaw(c, sizes)
@@ -308,10 +312,9 @@ class VisionPlus(Vision):
         self.misses: list[tuple[float, float]] = []
 
     def __call__(self, rig: Rig) -> Action | None:
-        found = self.look(rig)
-        if not found:
+        cluster = self.random_cluster(rig)
+        if cluster is None:
             return None
-        cluster = found[int(self.rng.integers(len(found)))]
         c = cluster.centroid
         turns = sum(np.hypot(c[0] - x, c[1] - y) < self.SAME for x, y in self.misses)
         base = (fitting_yaw(c, [opening(cluster.points, r) for r in ROLLS])

@@ -173,15 +173,22 @@ class Hand(abc.ABC):
 
     def _pad_face(self, link: int, towards: np.ndarray) -> np.ndarray:
         """A box pad's face centre on the side towards `towards`; other pads: the link origin."""
+        box = self._box(link)
+        if box is None:
+            return self._pad_pose(link)[0]
+        centre, rot, size = box
+        k = int(np.argmin(size))
+        normal = rot[:, k] * (1.0 if rot[:, k] @ (towards - centre) >= 0 else -1.0)
+        return centre + normal * 0.5 * float(size[k])
+
+    def _box(self, link: int) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+        """A link's box collision shape: centre, axes (columns) and full size; None otherwise."""
         shape = self.client.getCollisionShapeData(self.body, link)
         if not shape or shape[0][2] != pb.GEOM_BOX:
-            return self._pad_pose(link)[0]
+            return None
         st = self.client.getLinkState(self.body, link, computeForwardKinematics=1)
         rot = np.reshape(self.client.getMatrixFromQuaternion(st[1]), (3, 3))  # inertial frame
-        centre = np.asarray(st[0]) + rot @ np.asarray(shape[0][5])
-        k = int(np.argmin(shape[0][3]))
-        normal = rot[:, k] * (1.0 if rot[:, k] @ (towards - centre) >= 0 else -1.0)
-        return centre + normal * 0.5 * float(shape[0][3][k])
+        return np.asarray(st[0]) + rot @ np.asarray(shape[0][5]), rot, np.asarray(shape[0][3], float)
 
     def fingertips(self) -> list[np.ndarray | None]:
         """Per finger, its point furthest along the approach (tool z): of the collision boxes of
@@ -200,15 +207,13 @@ class Hand(abc.ABC):
         return out
 
     def _far_point(self, link: int, z: np.ndarray) -> np.ndarray:
-        shape = self.client.getCollisionShapeData(self.body, link)
-        if not shape or shape[0][2] != pb.GEOM_BOX:
+        box = self._box(link)
+        if box is None:
             return self._pad_pose(link)[0]
-        st = self.client.getLinkState(self.body, link, computeForwardKinematics=1)
-        rot = np.reshape(self.client.getMatrixFromQuaternion(st[1]), (3, 3))  # inertial frame
-        centre = np.asarray(st[0]) + rot @ np.asarray(shape[0][5])
+        centre, rot, size = box
         along = rot.T @ z
         side = np.where(np.abs(along) > 1e-3, np.sign(along), 0.0)
-        return centre + rot @ (0.5 * np.asarray(shape[0][3], float) * side)
+        return centre + rot @ (0.5 * size * side)
 
     def preshape_targets(self, name: str, opening: float) -> np.ndarray:
         """Targets of the preshape `name` whose opposing pads are `opening` m apart: the point
