@@ -43,7 +43,8 @@ controllers:
     implementation: release
     requires: [arm, hand]
     defaults: {hand_shape: open, open_time: 1.0, retreat_velocity: 0.05, retreat_distance: 0.05,
-               force_threshold: null, open_tolerance: 0.004, control_rate: 30}
+               force_threshold: null, open_tolerance: 0.004, control_rate: 30,
+               jammed_shape: null}   # nothing beside a jaw to wedge an object
   place:        # Eq. 4 on the tactile load change (no wrist F/T). No primitive maps to it (Table 5
                 # places with `transport`); for hooks, experiments and tests of the controller
     implementation: place

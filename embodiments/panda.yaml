@@ -50,7 +50,8 @@ controllers:
     implementation: release
     requires: [arm, hand]
     defaults: {hand_shape: open, open_time: 1.0, retreat_velocity: 0.03, retreat_distance: 0.08,
-               force_threshold: 2.0, open_tolerance: 0.004, control_rate: 30}
+               force_threshold: 2.0, open_tolerance: 0.004, control_rate: 30,
+               jammed_shape: null}   # nothing beside a jaw to wedge an object
 primitives:
   grasp: {controller: grasp, other_parameters: Grasp preshape, parameters: [hand_shape, grip_force],
           requires: [arm, tactile]}

@@ -91,7 +91,13 @@ controllers:
     implementation: release
     requires: [arm, hand]
     defaults: {hand_shape: open, open_time: 1.5, retreat_velocity: 0.03, retreat_distance: 0.08,
-               force_threshold: 2.0, open_tolerance: 0.004, control_rate: 30}
+               force_threshold: 2.0, open_tolerance: 0.004, control_rate: 30,
+               # an object wedged between F1 and F2 (side by side at spread 0, 2.8 cm apart:
+               # knuckles 0.05 m apart, fingers 2.2 cm wide) stays in the hand opened flat;
+               # the spherical preshape turns them 60 deg apart, knuckles 0.05 + 2 x 0.05 x
+               # sin 60 = 0.137 m apart: 11.5 cm between them, more than any object the hand
+               # takes lies across them (uji.urdf: spread axes +-0.025 m, knuckles 0.05 beyond)
+               jammed_shape: spherical_preshape}
 primitives:       # Table 3
   grasp: {controller: robust_grasp, other_parameters: "Pregrasp size, grasp preshape",
           parameters: [pregrasp_size, hand_shape, grip_force, velocity],

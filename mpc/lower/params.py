@@ -328,6 +328,7 @@ def release(b: Build) -> dict[str, Any]:
         "force_threshold": _force_threshold(b, pads_feel_load=False),
         "clear_opening": pregrasp_size(b),
         "clear_preshape": _release_preshape(b),
+        "jammed_shape": b.defaults["jammed_shape"],
     }
 
 

@@ -118,6 +118,7 @@ controllers:
       force_threshold: null
       open_tolerance: 0.004
       control_rate: 30
+      jammed_shape: null
   place:
     implementation: place
     requires:

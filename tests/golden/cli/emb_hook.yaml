@@ -14,13 +14,13 @@ task_frame:
   - 90
 workspace:
   min:
-  - -0.3
-  - 0.25
+  - 0.0
+  - 0.45
   - 0.0
   max:
-  - 0.7
-  - 0.85
-  - 0.6
+  - 0.4
+  - 0.66
+  - 0.35
 arm:
   joints:
   - joint1
@@ -119,6 +119,7 @@ controllers:
       force_threshold: null
       open_tolerance: 0.004
       control_rate: 30
+      jammed_shape: null
   place:
     implementation: place
     requires:

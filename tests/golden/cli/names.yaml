@@ -11,11 +11,11 @@ model: {urdf: 'pybullet_data:franka_panda/panda.urdf'}
 task_frame:
   base_position: [0.2, 0.015, 0.0]
   base_orientation: [0.0, 0.0, 90.0]
-# the largest box around the task region whose centre and corners IK reaches with the tool pointing
-# down (m, task frame)
+# where the tool reaches pointing down (m, task frame): a box centred on the task region, its width,
+# top and depth grown in 5 cm steps while IK reaches its centre and corners
 workspace:
-  min: [-0.025, 0.417, 0.0]
-  max: [0.425, 0.732, 0.4]
+  min: [-0.05, 0.425, 0.0]
+  max: [0.45, 0.725, 0.4]
 # arm: the serial chain of movable joints from the base until the model branches into fingers;
 # flange = its last link; tool = that link plus the grasp centre between the fingertips, 20 mm back
 # from their ends (xyz m, rpy degrees); home = IK with the tool pointing down above the workspace;
@@ -27,7 +27,7 @@ arm:
     link: panda_link7
     xyz: [0.0, 0.0, 0.2032]
     rpy: [0.0, 0.0, 135.0]
-  home: [0.016, 0.024, -0.016, -1.999, 0.0, -1.0, -2.357]
+  home: [0.015, 0.026, -0.015, -1.997, 0.0, -1.0, -2.357]
   max_joint_velocity: [2.175, 2.175, 2.175, 2.175, 2.61, 2.61, 2.61]
 # wrist_ft: the fixed joint nearest the hand; tactile pads: the fingertip links
 sensors:
@@ -80,7 +80,7 @@ controllers:
     implementation: release
     requires: [arm, hand]
     defaults: {hand_shape: open, open_time: 1.0, retreat_velocity: 0.03, retreat_distance: 0.08, force_threshold: 2.0,
-      open_tolerance: 0.004, control_rate: 30}
+      open_tolerance: 0.004, control_rate: 30, jammed_shape: null}
 primitives:
   grasp:
     controller: grasp
@@ -168,11 +168,12 @@ events:
       requires: [joint_encoders]
       params: {margin: 0.05}
 # hand: the movable joints after the arm (panda_finger_joint1, panda_finger_joint2); each finger's
-# first joint and the URDF's <mimic> joints are driven (mimics geared to their leaders); closed =
-# where the fingertips come nearest over each joint's travel, open = the far end of it (fingertips
-# 0.106 m apart open, 0.026 m closed, between their centres); levers (m): from each revolute drive's
-# axis to where its fingertip touches a 5 cm box; max_force (N per pad) and max_speed: the URDF's
-# effort (over the lever) and velocity of the drive joints
+# first joint drives (actuated), the other coupled joints are passive: URDF <mimic> joints geared to
+# their leaders; closed = where the fingertips come nearest over each drive's travel, open = 10 cm
+# wider or the far end of it (fingertips 0.106 m apart open, 0.026 m closed, between their centres);
+# levers (m): how fast each revolute drive's fingertip closes per unit of its speed, through the
+# linkage, where it touches a 5 cm box; max_force (N per pad) and max_speed: the URDF's effort (over
+# the lever, at most 50 N) and velocity of the drive joints
 hand:
   kind: parallel
   fallbacks: {pinch_grasp_preshape: parallel_preshape, pinch_grasp: parallel, cylindrical_preshape: parallel_preshape,

@@ -10,6 +10,10 @@ from mpc.sim.execution.controllers.base import Context, Controller, Status, regi
 from mpc.sim.execution.controllers.motion import servo_twist
 from mpc.sim.robot.robot import quat_to_matrix
 
+# m a side: how far the pads open past the object they hold, a finger's width; the same margin
+# the pregrasp size adds to an estimated width (mpc.lower.params.PREGRASP_MARGIN; a test checks)
+FINGER_CLEARANCE = 0.02
+
 
 @register("release")
 class Release(Controller):
@@ -25,7 +29,15 @@ class Release(Controller):
     object's estimated width plus a finger a side, the pregrasp size), which lets go of the
     object without sweeping the fingers through what stands beside it (a bin's walls, a fence;
     a hand fully open spans far more than the object); after the retreat the hand opens
-    fully. Without either parameter, or for another `hand_shape`, it opens to it at once.
+    fully. Without either parameter, or for another `hand_shape`, it opens to it at once. A
+    release never closes a finger: when the clearance would (the object is wider than its
+    estimate), the pads open to FINGER_CLEARANCE a side past where they are instead.
+
+    Fingers at their targets (or stopped) with a pad still feeling the object, while the wrist
+    feels no surface below them, have not let go: the object is wedged between fingers on one side (the
+    BH8-282's F1 and F2, 2.8 cm apart side by side). The hand then opens to `jammed_shape`
+    (uji: its spread turns F1 and F2 apart), as a real hand's motors open against nothing but
+    the object; null: no such shape (a parallel gripper has nothing beside a jaw).
     """
 
     def start(self, ctx: Context) -> None:
@@ -42,9 +54,10 @@ class Release(Controller):
         if self.clear is None:
             hand.command_shape(self.final_shape, speed=speed)
         else:
-            hand.command_preshape(str(self.p("clear_preshape")),
-                                  opening=float(self.p("clear_opening")), speed=speed)
+            hand.command_preshape(str(self.p("clear_preshape")), opening=self.opening,
+                                  speed=speed)
         self.target = target
+        self.jammed = False
         self.p0, self.q0 = (v.copy() for v in robot.tool_pose())
         self.back = -quat_to_matrix(self.q0)[:, 2]
         self.backed = 0.0
@@ -58,11 +71,19 @@ class Release(Controller):
         pre, opening = self.p("clear_preshape"), self.p("clear_opening")
         if pre is None or opening is None or hand.resolve_shape(self.final_shape) != "open":
             return None
+        tolerance, open_q = float(self.p("open_tolerance")), hand.shape_targets("open")
         try:
-            targets = np.asarray(hand.preshape_targets(str(pre), float(opening)), float)
+            self.opening = float(opening)
+            targets = np.asarray(hand.preshape_targets(str(pre), self.opening), float)
+            if np.any(np.abs(targets - open_q) > np.abs(hand.finger_positions() - open_q)
+                      + tolerance):
+                # that would close a finger (the object is wider than its estimate): the pads
+                # as far apart as they are (its width as they measure it) + a finger a side
+                self.opening = hand.pad_opening() + 2 * FINGER_CLEARANCE
+                targets = np.asarray(hand.preshape_targets(str(pre), self.opening), float)
         except (KeyError, ValueError):
             return None
-        if np.allclose(targets, hand.shape_targets("open"), atol=float(self.p("open_tolerance"))):
+        if np.allclose(targets, open_q, atol=tolerance):
             return None
         return targets
 
@@ -75,16 +96,19 @@ class Release(Controller):
         robot, hand = ctx.robot, ctx.hand
         wrench = robot.wrist_wrench()
         limit = self.p("force_threshold")  # null: no wrist F/T to feel the surface with
-        if wrench is not None and limit is not None and wrench[2] < -float(limit):
-            self._move_back(ctx, float(self.p("retreat_velocity")))
-        else:
-            self._move_back(ctx, 0.0)
+        surface = wrench is not None and limit is not None and wrench[2] < -float(limit)
+        self._move_back(ctx, float(self.p("retreat_velocity")) if surface else 0.0)
         opened = np.all(np.abs(hand.finger_positions() - self.target)
                         <= float(self.p("open_tolerance")))
         # fingers stopped short of the shape (a wall beside them) with no pad on the object any
         # more: the object is let go, which is what the release is for; retreat
-        blocked = hand.is_still() and not any(hand.finger_contacts())
-        if (opened or blocked) and self.elapsed(ctx) >= 0.5 * self.open_time:
+        still, touching = hand.is_still(), any(hand.finger_contacts())
+        blocked = still and not touching
+        due = self.elapsed(ctx) >= 0.5 * self.open_time
+        if (opened or still) and touching and not surface and not self.jammed and due:
+            self._open_jammed(ctx)   # the fingers got where they go, the object is still felt
+            return Status.RUNNING
+        if (opened or blocked) and due:
             self.phase = "retreat"
             self.note(ctx, self._opened_note(bool(opened)))
             return Status.RUNNING
@@ -92,12 +116,22 @@ class Release(Controller):
             return self.finish(ctx, Status.FAILURE, "hand did not open")
         return Status.RUNNING
 
+    def _open_jammed(self, ctx: Context) -> None:
+        """The fingers stopped on the object (a pad still feels it): open to `jammed_shape`."""
+        self.jammed = True
+        shape = self.p("jammed_shape")
+        if shape is None:
+            return
+        ctx.hand.command_shape(str(shape))
+        self.target = ctx.hand.shape_targets(str(shape))
+        self.note(ctx, f"fingers stopped with a pad on the object: opening to {shape}")
+
     def _opened_note(self, opened: bool) -> str:
         if not opened:
             return "fingers stopped short of the shape, no pad touching: let go"
         if self.clear is None:
             return "hand open"
-        return f"hand open to {float(self.p('clear_opening')) * 1000:.0f} mm between the pads"
+        return f"hand open to {self.opening * 1000:.0f} mm between the pads"
 
     def _move_back(self, ctx: Context, speed: float) -> None:
         """Hold the pose reached so far, moving along tool -z at `speed`."""
@@ -112,7 +146,7 @@ class Release(Controller):
             err = np.linalg.norm(ctx.robot.tool_pose()[0] - (self.p0 + self.back * distance))
             if err < 0.005:
                 ctx.robot.hold_position()
-                if self.clear is not None:  # clear of what stood beside the object: open fully
+                if self.clear is not None or self.jammed:  # clear of what stood beside: open fully
                     ctx.hand.command_shape(self.final_shape)
                     return self.finish(ctx, Status.SUCCESS, "retreated; opening fully")
                 return self.finish(ctx, Status.SUCCESS)
