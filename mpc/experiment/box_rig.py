@@ -330,6 +330,26 @@ def slide_asm(here: Sequence[float], x: float, y: float, top: float,
             "states": states, "transitions": trs}
 
 
+def drop_asm(here: Sequence[float], drop: Sequence[float]) -> dict[str, Any]:
+    """What the hand still holds (its pads or encoders say so) taken out of the box: retract,
+    carry to `drop` outside it, place on the table (Eq. 4) and release (Eq. 5). The hand keeps
+    its shape on the way (the moves name none)."""
+    states = [_state("retract", "move", movement="guarded", path=[{"position": [
+                  *np.clip(here[:2], WORKSPACE[0][:2], WORKSPACE[1][:2]).tolist(), SAFE_Z]}]),
+              _state("carry", "move", movement="free", path=[
+                  {"position": [drop[0], drop[1], 0.18], "orientation": down(DROP_YAW)}]),
+              _state("place", "place"), _state("release", "release", distance=0.05),
+              _state("success_end", "success"), _state("fail_end", "failure")]
+    trs = [_tr("retract", "carry", "success"), _tr("retract", "fail_end", _timeout(10)),
+           _tr("carry", "place", "success"), _tr("carry", "fail_end", _timeout(15)),
+           _tr("place", "release", "success"), _tr("place", "release", _timeout(10)),
+           _tr("release", "success_end", "success"), _tr("release", "fail_end", _timeout(10))]
+    trs += _failed([states[0], states[1], states[3]])
+    trs.append(_tr("place", "release", "failure"))   # whatever stopped it: let go there
+    return {"name": "empty_box_drop", "initial": "retract",
+            "environment": _env(drop[0], drop[1], 0.03), "states": states, "transitions": trs}
+
+
 def park_asm(here: Sequence[float]) -> dict[str, Any]:
     """Before a camera shot: retract and move the arm out of the camera's view of the box."""
     states = [*_moves(here, PARK[0], PARK[1])[:1],
@@ -433,6 +453,14 @@ class Rig:
                 "visited": [v["state"] for v in run.visits], "reason": run.reason,
                 "notes": [v["notes"][-1][:140] for v in run.visits if v["notes"]],
                 "tool": [round(float(v), 3) for v in self.here()]}
+
+    def holding(self) -> bool:
+        """Whether the hand still holds something, by its own sensors: a pad feels a contact
+        (`stop_force`), or the hand was told to open and its encoders do not get there."""
+        hand = self.robot.hand
+        if any(hand.finger_contacts()):
+            return True
+        return hand.shape == "open" and not self.shape_hand("open")
 
     def here(self) -> np.ndarray:
         return self.robot.tool_pose()[0]

@@ -30,6 +30,7 @@ from mpc.experiment.box_rig import (
     STRATEGIES,
     Rig,
     compile_data,
+    drop_asm,
     pick_asm,
     slide_asm,
 )
@@ -49,8 +50,34 @@ def attempt(rig: Rig, action: Action, removed: int) -> dict[str, Any]:
         assert action.target is not None
         return rig.execute(slide_asm(rig.here(), *action.point, action.top, action.target))
     point = reachable(action.point, action.size, action.yaw)
-    drop = (DROP[0], DROP[1] + DROP_STEP * (removed % N_OBJECTS))
-    return rig.execute(pick_asm(rig.here(), point[0], point[1], drop, action.yaw, action.size))
+    return rig.execute(pick_asm(rig.here(), point[0], point[1], drop_point(removed), action.yaw,
+                                action.size))
+
+
+def drop_point(removed: int) -> tuple[float, float]:
+    """Where the next object goes on the table outside the box: one point per object."""
+    return DROP[0], DROP[1] + DROP_STEP * (removed % N_OBJECTS)
+
+
+def let_go(rig: Rig, removed: int) -> dict[str, Any] | None:
+    """Before a run ends because the strategy found nothing: if the hand's own sensors say it
+    still holds something (a release that could not let go), carry it out and release it
+    there; the trace, or None when the hand is empty."""
+    if not rig.holding():
+        return None
+    return rig.execute(drop_asm(rig.here(), drop_point(removed)))
+
+
+def entry(rig: Rig, action: Action, left: Sequence[str], now: Sequence[str],
+          trace: Mapping[str, Any]) -> dict[str, Any]:
+    """One line of a run's log: what was done, what it removed and what fell back in."""
+    gone, back = sorted(set(left) - set(now)), sorted(set(now) - set(left))
+    return {"action": action.kind, "point": [round(v, 4) for v in action.point],
+            "yaw": round(action.yaw, 1), "left": len(left),
+            "outcome": trace["outcome"], "final_state": trace["final_state"],
+            "removed": gone, "back_in": back, "reason": trace["reason"][:120],
+            "notes": trace["notes"], "tool": trace["tool"], **action.notes,
+            "time": round(rig.world.time, 2)}
 
 
 def empty_box_trial(trial: Mapping[str, Any]) -> dict[str, Any]:
@@ -64,10 +91,17 @@ def empty_box_trial(trial: Mapping[str, Any]) -> dict[str, Any]:
         choose: Any = strategy(name, rng)
         attempts = {str(k): 0 for k in range(N_OBJECTS, 0, -1)}
         log: list[dict[str, Any]] = []
-        left = rig.remaining()
+        left, drops = rig.remaining(), 0
         while left and sum(attempts.values()) < cap:
             action = choose(rig)
             if action is None:
+                trace = let_go(rig, N_OBJECTS - len(left)) if drops < N_OBJECTS else None
+                if trace is not None:   # not an attempt: the end of the last one
+                    drops += 1
+                    now = rig.remaining()
+                    log.append(entry(rig, Action("drop", tuple(DROP)), left, now, trace))
+                    left = now
+                    continue
                 # the referee again, now the strategy's last look moved the arm away: an object
                 # the hand still touched at the drop (counted as not resting) may rest outside
                 left = rig.remaining()
@@ -75,13 +109,8 @@ def empty_box_trial(trial: Mapping[str, Any]) -> dict[str, Any]:
             attempts[str(len(left))] += 1
             trace = attempt(rig, action, N_OBJECTS - len(left))
             now = rig.remaining()
-            gone, back = sorted(set(left) - set(now)), sorted(set(now) - set(left))
-            log.append({"action": action.kind, "point": [round(v, 4) for v in action.point],
-                        "yaw": round(action.yaw, 1), "left": len(left),
-                        "outcome": trace["outcome"], "final_state": trace["final_state"],
-                        "removed": gone, "back_in": back, "reason": trace["reason"][:120],
-                        "notes": trace["notes"], "tool": trace["tool"], **action.notes,
-                        "time": round(rig.world.time, 2)})
+            gone = set(left) - set(now)
+            log.append(entry(rig, action, left, now, trace))
             if gone and hasattr(choose, "picked"):
                 choose.picked()
             elif not gone and hasattr(choose, "missed"):

@@ -283,6 +283,34 @@ def test_a_failed_pick_lets_go_before_it_ends() -> None:
     br.compile_data(data)
 
 
+def test_a_run_does_not_end_while_the_hand_still_holds_something() -> None:
+    """The hand's own sensors (pads, encoders) tell it still holds an object: it is carried
+    out, placed and released before the strategy's 'found nothing' ends the run."""
+    from mpc.experiment import box_rig as br
+    from mpc.experiment.empty_box import let_go
+
+    cube = {"name": "box", "shape": "box", "size": [0.05, 0.05, 0.05], "mass": 0.1,
+            "position": [0.14, 0.57, 0.025], "orientation": [0, 0, 0]}
+    rig = br.Rig(np.random.default_rng(0), 0, contents=[cube])
+    try:
+        assert not rig.holding() and let_go(rig, 0) is None
+        pick = br.pick_asm(rig.here(), 0.14, 0.57, br.DROP)   # up to the lift only
+        keep = {"retract", "approach", "grasp", "lift", "success_end", "fail_end", "let_go"}
+        pick["states"] = [s for s in pick["states"] if s["name"] in keep]
+        pick["transitions"] = [
+            {**t, "destination": "success_end" if t["origin"] == "lift" and
+             t["destination"] == "transport" else t["destination"]}
+            for t in pick["transitions"] if t["origin"] in keep and t["destination"] in keep
+            | {"transport"}]
+        assert rig.execute(pick)["outcome"] == "success"
+        assert rig.remaining() == ["box"] and rig.holding()
+        trace = let_go(rig, 0)
+        assert trace is not None and trace["outcome"] == "success", trace
+        assert rig.remaining() == [] and not rig.holding()
+    finally:
+        rig.world.close()
+
+
 def test_an_object_counts_as_removed_only_while_it_rests_outside_the_box() -> None:
     from mpc.experiment import box_rig as br
 
@@ -371,10 +399,15 @@ def test_random_picks_draw_both_rolls_and_reach_the_walls() -> None:
     for a in actions:                             # every point clears the walls at its roll
         assert reachable(a.point, a.size, a.yaw) == pytest.approx(a.point)
     (x0, _), _ = br.INNER
-    # some picks are turned and as close to the -x wall as the hand at 90 degrees gets
-    turned = [a.point[0] for a in actions if a.yaw == 90.0]
-    assert min(turned) == pytest.approx(x0 + br.hand_reach(br.PREGRASP, 90.0)[0])
-    assert min(a.point[0] for a in actions if a.yaw == 0.0) > min(turned) + 0.05
+    # some picks are turned and within a centimetre of where the hand at 90 degrees gets
+    # closest to the -x wall; the points are uniform over where the hand clears the walls
+    turned = np.array([a.point for a in actions if a.yaw == 90.0])
+    assert min(turned[:, 0]) == pytest.approx(x0 + br.hand_reach(br.PREGRASP, 90.0)[0], abs=0.01)
+    assert min(a.point[0] for a in actions if a.yaw == 0.0) > min(turned[:, 0]) + 0.05
+    ry = br.hand_reach(br.PREGRASP, 90.0)[1]
+    (_, y0), (_, y1) = br.INNER
+    on_edges = np.isclose(turned[:, 1], y0 + ry) | np.isclose(turned[:, 1], y1 - ry)
+    assert not on_edges.any()      # none piled on the region's edges (moving them there did)
 
 
 def test_exploration_sweeps_the_grid_then_its_midpoints() -> None:
