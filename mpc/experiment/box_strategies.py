@@ -5,8 +5,8 @@ They read the simulated sensors only (wrist F/T, proprioception, the depth camer
 box geometry; never an object's pose.
 
 - `random`: top grasps at uniformly random points inside the known box, each with a random roll
-  of ROLLS (the closing axis along task x or y), drawn over the part of the box where the hand
-  at that roll clears the walls;
+  of ROLLS (the closing axis along task x or y), moved to where the hand at that roll clears
+  the walls;
 - `explore`: blind exploration: probe points on a serpentine path over the box (Fig. 16a); at
   each, move down until contact (a compiled `place`: Eq. 4 stops at the wrist force) and compare
   the tool height there (proprioception) with the height at which the fingertips meet the
@@ -100,22 +100,18 @@ def fitting_yaw(point: Sequence[float], sizes: Sequence[float] = (PREGRASP, PREG
 
 # -- random ----------------------------------------------------------------------------------
 def random_points(rng: np.random.Generator) -> Callable[[Rig], Action | None]:
-    """Sec. 5.2's random blind strategy: top-grasp approach vectors uniform at random in the
-    known box: a roll uniform in ROLLS, then a point uniform over the part of the box where
-    the hand at that roll clears the walls (a top grasp anywhere else would meet a wall). An
-    object against a wall is reached from that region's edge, by the hand's footprint (its
-    fingers 0.11 m out along the closing axis, the palm 0.04 m across) and the robust grasp's
-    corrections towards what it touches. Drawing over the whole box and moving the point into
-    that region, as before, put a quarter to four fifths of the draws on its edges (at 90
-    degrees the region is 6 cm across a 30 cm box) and left its inside a third as often."""
+    """Sec. 5.2's random blind strategy: a point uniform in the known box and a roll uniform
+    in ROLLS; the point moved to where the hand at that roll clears the walls, so a point over
+    an object against a wall comes as close to it as the hand can (with the closing axis along
+    that wall, half the time)."""
     (x0, y0), (x1, y1) = INNER
 
     def next_point(rig: Rig) -> Action | None:
         del rig
         yaw = ROLLS[int(rng.integers(len(ROLLS)))]
-        rx, ry = hand_reach(PREGRASP, yaw)
-        x, y = rng.uniform([x0 + rx, y0 + ry], [x1 - rx, y1 - ry])
-        return Action("pick", (float(x), float(y)), yaw=yaw)
+        x, y = rng.uniform([x0, y0], [x1, y1])
+        return Action("pick", reachable((x, y), PREGRASP, yaw), yaw=yaw,
+                      notes={"drawn": [round(float(x), 4), round(float(y), 4)]})
 
     return next_point
 
