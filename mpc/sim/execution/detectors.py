@@ -122,7 +122,7 @@ class _Pads(Debounced):
 
     def pads_at(self, level: float) -> int:
         """How many of the watched pads feel at least `level` N."""
-        forces = self.robot.tactile.force_array().tolist()  # 2-3 pads: plain floats are faster
+        forces = self.robot.tactile.force_list()  # 2-3 pads: plain floats are faster
         return sum(forces[i] >= level for i in self.index)
 
 
@@ -186,7 +186,8 @@ class FingerClosure(Detector):
         if not len(self.cols):
             return 0.0
         q = self.robot.hand.finger_positions()[self.cols]
-        return float(np.mean((q - self.q_open) / self.span))
+        # np.mean's own arithmetic (add.reduce, then / count) without its Python wrapper
+        return float(np.add.reduce((q - self.q_open) / self.span, axis=None)) / len(self.cols)
 
     def holds(self, probe: Probe) -> bool:
         return bool(self.robot.hand.closed) and self.fraction() >= self.closed

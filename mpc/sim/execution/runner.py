@@ -204,12 +204,13 @@ class Execution:
                     break
                 visit = self.visit
                 assert visit.controller is not None and visit.ctx is not None
-            if world.time >= self.max_time - 1e-9:
+            now = world.time
+            if now >= self.max_time - 1e-9:
                 self._end("failure", f"max time ({self.max_time:g} s) reached in state "
                                      f"'{visit.state['name']}'")
                 break
             if visit.status is Status.RUNNING:
-                visit.ctx.time = world.time
+                visit.ctx.time = now
                 status = visit.controller.tick(visit.ctx)
                 if status is not Status.RUNNING:
                     self._controller_ended(visit, status)

@@ -79,6 +79,14 @@ class RobotModel(Protocol):
         """The wrist sensor joint's reaction wrench of the last step (raw pybullet order)."""
         ...
 
+    def contacts(self) -> tuple[Any, ...]:
+        """The last step's contact points with the robot as body A (getContactPoints)."""
+        ...
+
+    def contacts_by_link(self) -> dict[int, list[Any]]:
+        """`contacts` by the robot's link index, each in pybullet's order."""
+        ...
+
     def tool_pose(self) -> Pose:
         """Tool frame position and quaternion [x, y, z, w] in the task frame."""
         ...

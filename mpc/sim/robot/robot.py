@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import hashlib
+import math
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -90,12 +91,16 @@ class Robot:
         self._ik_seeds: list[np.ndarray] | None = None
         self._zeros_all = [0.0] * len(self.movable)
         self._jac = np.zeros((6, len(self.movable)))
-        self._inv_vel = 1.0 / self.max_joint_velocity
+        self._inv_vel_list = (1.0 / self.max_joint_velocity).tolist()
+        self._eye_arm = np.eye(len(self.arm))
         self.dls_damping = 0.02
         self.dls_max_age = 24  # ticks (0.1 s): the Jacobian changes little in that time
         self._dls: tuple[int, np.ndarray, np.ndarray | None] | None = None
         self._tick = -1
         self._pose_tick = -1
+        self._contacts_tick = -1
+        self._contacts: tuple[Any, ...] = ()
+        self._by_link: dict[int, list[Any]] = {}
         self._pose: Pose = (np.zeros(3), np.array([0.0, 0.0, 0.0, 1.0]))
         self._tool_local = self._local_position(self.tool_link, self._tool_offset[0])
         self._base_rotation = quat_to_matrix(self.client.getBasePositionAndOrientation(self.id)[1])
@@ -192,6 +197,7 @@ class Robot:
         """Forget cached readings (after resetJointState during setup)."""
         self._tick = -1
         self._pose_tick = -1
+        self._contacts_tick = -1
         self._dls = None
 
     def _read_joints(self) -> None:
@@ -199,8 +205,8 @@ class Robot:
         n = len(self.movable)
         if len(states) > n:
             self._reaction = states[-1][2]
-        q, qd, _, _ = zip(*states[:n], strict=True)
-        self._q, self._qd = np.array(q), np.array(qd)
+        self._q = np.array([st[0] for st in states[:n]])
+        self._qd = np.array([st[1] for st in states[:n]])
         self._tick = self.world.tick
 
     def _fresh(self) -> None:
@@ -247,6 +253,25 @@ class Robot:
         if self._tool_offset[1] is not None:  # the tool point's velocity: v + w x r
             v = v + np.cross(w, self.tool_pose()[0] - np.array(st[4]))
         return v, w
+
+    def contacts(self) -> tuple[Any, ...]:
+        """Every contact point of the last physics step with the robot as body A
+        (`getContactPoints(bodyA=robot)`: pybullet's tuples), read once per step and shared by
+        the pads, the wrist sensor and the hand. Contacts change only in a step, so a reading
+        is kept until the world's tick moves on (or `invalidate`)."""
+        if self._contacts_tick != self.world.tick:
+            self._contacts = self.client.getContactPoints(bodyA=self.id)
+            self._by_link = {}
+            for pt in self._contacts:
+                self._by_link.setdefault(pt[3], []).append(pt)
+            self._contacts_tick = self.world.tick
+        return self._contacts
+
+    def contacts_by_link(self) -> dict[int, list[Any]]:
+        """`contacts` by the robot's link (field 3), each in pybullet's order: what
+        `getContactPoints(bodyA=robot, linkIndexA=link)` answers, from one query a step."""
+        self.contacts()
+        return self._by_link
 
     def link_pose(self, link: int) -> Pose:
         """World pose of a link frame."""
@@ -295,10 +320,12 @@ class Robot:
         qd = pinv @ np.concatenate((v_lin, w_ang))
         if null is not None and nullspace_gain > 0:
             qd += null @ (nullspace_gain * (self.home - self.joint_positions()))
-        scale = float((np.abs(qd) * self._inv_vel).max())
-        if scale > 1.0:
-            qd = qd / scale
-        self._command_velocities(qd)
+        values = qd.tolist()  # plain floats: the same products and quotients, no numpy calls
+        scale = max([abs(v) * inv for v, inv in zip(values, self._inv_vel_list, strict=True)])
+        if scale > 1.0 and not any(map(math.isnan, values)):  # numpy's max is NaN with a NaN
+            values = [v / scale for v in values]
+            qd = np.array(values)
+        self._command_velocity_list(values)
         return qd
 
     def _damped_pinv(self) -> tuple[np.ndarray, np.ndarray | None]:
@@ -308,7 +335,7 @@ class Robot:
         jac = self.jacobian()
         jjt = jac @ jac.T + (self.dls_damping**2) * self._eye6
         pinv = np.linalg.solve(jjt, jac).T
-        null = np.eye(len(self.arm)) - pinv @ jac if len(self.arm) > 6 else None
+        null = self._eye_arm - pinv @ jac if len(self.arm) > 6 else None
         self._dls = (tick, pinv, null)
         return pinv, null
 
@@ -321,10 +348,10 @@ class Robot:
                               for v, lim in zip(values, self._vel_limits, strict=True)],
             forces=self._arm_force_list)
 
-    def _command_velocities(self, qd: np.ndarray) -> None:
+    def _command_velocity_list(self, qd: list[float]) -> None:
         self.client.setJointMotorControlArray(
             self.id, self._arm_list, pb.VELOCITY_CONTROL,
-            targetVelocities=qd.tolist(), forces=self._arm_force_list)
+            targetVelocities=qd, forces=self._arm_force_list)
 
     def stop(self) -> None:
         """Stop the arm: zero joint velocities (Eq. 3-5's v = 0)."""

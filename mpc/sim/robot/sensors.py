@@ -52,6 +52,9 @@ def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
                      a[0] * b[1] - a[1] * b[0]])
 
 
+Vec3 = tuple[float, float, float]
+
+
 def contact_force_on_a(pt: Sequence[Any]) -> np.ndarray:
     """The force (world, N) one point of `getContactPoints(bodyA=...)` puts on body A.
 
@@ -61,9 +64,18 @@ def contact_force_on_a(pt: Sequence[Any]) -> np.ndarray:
     is the manifold's first body (dir1 x normal = dir2) and +(...) when it is the second.
     (Checked against the wrist joint's reaction on the Panda and uji, whose manifolds have the
     hand first and second: the means of the two agree within 0.1 N only with this sign.)"""
-    n, d1, d2 = np.asarray(pt[7]), np.asarray(pt[11]), np.asarray(pt[13])
-    side = -1.0 if float(_cross(d1, n) @ d2) > 0 else 1.0
-    return float(pt[9]) * n + side * (float(pt[10]) * d1 + float(pt[12]) * d2)
+    return np.array(_force_on_a(pt))
+
+
+def _force_on_a(pt: Sequence[Any]) -> Vec3:
+    """`contact_force_on_a` in plain floats (the sensors sum many points a tick: numpy costs
+    microseconds per 3-vector); the same operations in the same order, so the same bits."""
+    (nx, ny, nz), (ax, ay, az), (bx, by, bz) = pt[7], pt[11], pt[13]
+    dot = (ay * nz - az * ny) * bx + (az * nx - ax * nz) * by + (ax * ny - ay * nx) * bz
+    side = -1.0 if dot > 0 else 1.0  # |dot| = 1: dir2 = +-(dir1 x normal)
+    fn, f1, f2 = float(pt[9]), float(pt[10]), float(pt[12])
+    return (fn * nx + side * (f1 * ax + f2 * bx), fn * ny + side * (f1 * ay + f2 * by),
+            fn * nz + side * (f1 * az + f2 * bz))
 
 
 class Sampled:
@@ -200,16 +212,19 @@ class WristFT(Sampled):
     def _contact_wrench(self) -> np.ndarray:
         """The sum of the contact wrenches on the hand's links, in tool axes."""
         c, body = self.robot.client, self.robot.id
-        origin = np.array(c.getLinkState(body, self.joint, computeForwardKinematics=1)[4])
-        force, torque = np.zeros(3), np.zeros(3)
-        for pt in c.getContactPoints(bodyA=body):
-            if pt[3] not in self.link_set or (pt[2] == body and pt[4] in self.link_set):
+        ox, oy, oz = c.getLinkState(body, self.joint, computeForwardKinematics=1)[4]
+        fx = fy = fz = tx = ty = tz = 0.0
+        links = self.link_set
+        for pt in self.robot.contacts():
+            if pt[3] not in links or (pt[2] == body and pt[4] in links):
                 continue  # a contact of the arm above the sensor, or between two hand links
-            f = contact_force_on_a(pt)
-            force += f
-            torque += _cross(np.asarray(pt[5]) - origin, f)
+            x, y, z = _force_on_a(pt)
+            px, py, pz = pt[5]
+            rx, ry, rz = px - ox, py - oy, pz - oz
+            fx, fy, fz = fx + x, fy + y, fz + z
+            tx, ty, tz = tx + (ry * z - rz * y), ty + (rz * x - rx * z), tz + (rx * y - ry * x)
         r_tool = _matrix(self.robot.tool_pose()[1]).T
-        return np.concatenate([r_tool @ force, r_tool @ torque])
+        return np.concatenate([r_tool @ np.array((fx, fy, fz)), r_tool @ np.array((tx, ty, tz))])
 
     def tare(self) -> None:
         """Zero the current (filtered) reading."""
@@ -225,8 +240,9 @@ class WristFT(Sampled):
 class TactilePads(Sampled):
     """Tactile pads: per-pad summed contact normal force, plus the pads' total 3-D load.
 
-    A pad reads every contact on its link (getContactPoints with linkIndexA); points inside the
-    contact margin carry 0 N, so readings below `threshold` are reported as 0.
+    A pad reads every contact on its link (the robot's contact points of the step, by link:
+    `contacts_by_link`); points inside the contact margin carry 0 N, so readings below
+    `threshold` are reported as 0.
     """
 
     def __init__(self, robot: RobotModel, pads: Sequence[str], rng: np.random.Generator, *,
@@ -241,6 +257,8 @@ class TactilePads(Sampled):
         self.filter = LowPass(len(self.links), cutoff_hz, dt)
         self.load_filter = LowPass(3, cutoff_hz, dt)
         self._forces = np.zeros(len(self.links))
+        self._felt = [0.0] * len(self.links)      # thresholded: what forces() reports
+        self._by_name = dict(zip(self.names, self._felt, strict=True))
         self._load = np.zeros(3)
         self.load_bias = np.zeros(3)
 
@@ -257,30 +275,37 @@ class TactilePads(Sampled):
 
     def sample(self, k: int) -> None:
         """Read the contacts of every pad and filter the sums."""
-        c, body = self.robot.client, self.robot.id
+        by_link = self.robot.contacts_by_link()
         normal = np.zeros(len(self.links))
-        load = np.zeros(3)
+        lx = ly = lz = 0.0
         for k_pad, link in enumerate(self.links):
             total = 0.0
-            for pt in c.getContactPoints(bodyA=body, linkIndexA=link):
+            for pt in by_link.get(link, ()):
                 total += pt[9]
-                load += contact_force_on_a(pt)
+                x, y, z = _force_on_a(pt)
+                lx, ly, lz = lx + x, ly + y, lz + z
             normal[k_pad] = total
         if self.noise > 0:
             normal = normal + self.rng.normal(0.0, self.noise, len(normal))
         self._forces = self.filter(normal, k)
-        self._load = self.load_filter(load, k)
+        self._load = self.load_filter(np.array((lx, ly, lz)), k)
+        self._felt = [float(f) if f >= self.threshold else 0.0 for f in self._forces.tolist()]
+        self._by_name = dict(zip(self.names, self._felt, strict=True))
 
     def forces(self) -> dict[str, float]:
         """Filtered normal force (N) per pad; values under the threshold read 0."""
         self._sample_if_stale()
-        return {n: (float(f) if f >= self.threshold else 0.0)
-                for n, f in zip(self.names, self._forces, strict=True)}
+        return dict(self._by_name)
+
+    def force_list(self) -> list[float]:
+        """`force_array` as plain floats (a new list: the caller may keep it)."""
+        self._sample_if_stale()
+        return list(self._felt)
 
     def force_array(self) -> np.ndarray:
         """Filtered normal forces in pad order (thresholded)."""
         self._sample_if_stale()
-        return np.where(self._forces >= self.threshold, self._forces, 0.0)
+        return np.array(self._felt)
 
     def load(self) -> np.ndarray:
         """Filtered total contact force on the pads (normal + friction, world frame, N)."""

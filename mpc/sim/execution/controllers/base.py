@@ -77,7 +77,8 @@ class Controller:
     # -- the tick (template method) ---------------------------------------------------------
     def tick(self, ctx: Context) -> Status:
         """Advance one physics tick; never steps the simulation."""
-        self.begin(ctx)
+        if not self.started:
+            self.begin(ctx)
         if self.ended:
             return self.status
         self._ticks += 1
