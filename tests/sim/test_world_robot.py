@@ -227,3 +227,27 @@ def test_a_second_robot_reuses_the_pregrasp_table_the_first_computed() -> None:
     assert tables[0] is tables[1] and tables[0]
     assert not next(iter(tables[0].values()))[1].flags.writeable
 
+
+
+def test_contacts_are_read_once_a_step_and_a_new_contact_is_seen_after_the_step() -> None:
+    """Robot.contacts caches the step's contact points (shared by the pads and the wrist
+    sensor): an object put on a pad is not felt until the physics steps, then it is, and the
+    points by link are what pybullet's per-link query answers, in its order."""
+    with World(SCENE, seed=0) as world:
+        robot = Robot(world, description("panda"))
+        for _ in range(10):
+            world.step()
+        pad = robot.tactile.links[0]
+        before = robot.contacts()
+        assert robot.contacts() is before and pad not in robot.contacts_by_link()
+        centre = robot.link_pose(pad)[0]
+        world.add_body({"name": "pebble", "shape": "box", "size": [0.01, 0.01, 0.01],
+                        "mass": 0.02, "position": centre.tolist()})
+        assert robot.contacts() is before  # no step yet: pybullet has not looked either
+        world.step()
+        on_pad = robot.contacts_by_link().get(pad, [])
+        assert on_pad and on_pad == list(world.client.getContactPoints(robot.id, -1, pad))
+        world.step()  # a new point carries its first impulse from the next step's solver
+        assert robot.tactile.forces()[robot.tactile.names[0]] > 0.0
+        for link, points in robot.contacts_by_link().items():
+            assert points == list(world.client.getContactPoints(bodyA=robot.id, linkIndexA=link))

@@ -83,14 +83,25 @@ def rotation_vector(r_err: np.ndarray) -> np.ndarray:
     return angle * w / (2 * np.sin(angle))
 
 
+def cross3(a: np.ndarray, b: np.ndarray) -> list[float]:
+    """a x b of two 3-vectors as plain floats: np.cross's own products and differences
+    (a1 b2 - a2 b1, ...), so the same bits, without its ~5 us of array handling."""
+    a0, a1, a2 = a.tolist()
+    b0, b1, b2 = b.tolist()
+    return [a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0]
+
+
 def _axis_error(current: np.ndarray, target: np.ndarray) -> np.ndarray:
     """Rotation vector turning the unit axis `current` onto `target`."""
-    cross = np.cross(current, target)
+    cross = np.array(cross3(current, target))
     s = float(np.linalg.norm(cross))
     angle = float(np.arctan2(s, float(np.dot(current, target))))
     if s < 1e-12:
         return np.zeros(3) if angle < 1.0 else np.array([np.pi, 0.0, 0.0])
     return cross * (angle / s)
+
+
+_EYE = {3: np.eye(3), 6: np.eye(6)}  # the IK's damping terms (position only, full pose)
 
 
 class Chain:
@@ -155,7 +166,7 @@ class Chain:
             if self._types[i] == pb.JOINT_PRISMATIC:
                 jac[:3, i] = axis
             else:
-                jac[:3, i] = np.cross(axis, p - origin)
+                jac[:3, i] = cross3(axis, p - origin)
                 jac[3:, i] = axis
         return t, jac
 
@@ -192,7 +203,7 @@ class Chain:
                     if since >= stall:
                         break
             lam = 0.05 if err > 0.05 else 0.01
-            dq = jac.T @ np.linalg.solve(jac @ jac.T + lam**2 * np.eye(len(e)), e)
+            dq = jac.T @ np.linalg.solve(jac @ jac.T + lam**2 * _EYE[len(e)], e)
             step = np.max(np.abs(dq))
             if step > 0.3:
                 dq *= 0.3 / step

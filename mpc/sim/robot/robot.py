@@ -14,6 +14,7 @@ from mpc.resources import data_dir
 from mpc.sim.robot.hands import make_hand
 from mpc.sim.robot.kinematics import (  # re-exported: controllers use them through robot
     Chain,
+    cross3,
     quat_multiply,
     quat_to_matrix,
     rotation_error,
@@ -251,7 +252,7 @@ class Robot:
                                       computeForwardKinematics=1)
         v, w = np.array(st[6]), np.array(st[7])
         if self._tool_offset[1] is not None:  # the tool point's velocity: v + w x r
-            v = v + np.cross(w, self.tool_pose()[0] - np.array(st[4]))
+            v = v + np.array(cross3(w, self.tool_pose()[0] - np.array(st[4])))
         return v, w
 
     def contacts(self) -> tuple[Any, ...]:
