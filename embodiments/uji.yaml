@@ -47,6 +47,12 @@ controllers:
     #   missing or pressing with an unsensed part (F3 against one lone finger).
     #   Force adaptation first raises the squeeze once to hand.max_force (20 N, the BH8-282's
     #   fingertip force) and checks again: a finger may press partly with its link beside the pad.
+    # stability also needs the pads' force vectors (tool frame) to squeeze across the hand with
+    #   hold_fraction x grip_force along the axis between the sides (Hand.squeezes): a pad
+    #   that presses a flat object's top reads along the approach and adds nothing.
+    # regrasp_shape pinch_grasp: a grasp whose pads press but do not squeeze across reopens and
+    #   closes again with the distal links at the preshape's angle (the pads stay facing each
+    #   other over the close instead of curling over a flat object's top); it takes a retry.
     # max_corrections 2, max_retries 2: 4 s to preshape (0.8 s) and reach the object
     #   (<= 11.7 cm at 3 cm/s), 3.5 s a correction (3 cm back, <= w/4 sideways, 3 cm forward),
     #   3 s to close and adapt, 5 s a retry (back off the Eq. 2 advance too, reopen, approach,
@@ -58,7 +64,8 @@ controllers:
                close_speed: 0.8, settle_time: 0.5, max_retries: 2, retreat: 0.03, accel: 1.0,
                max_corrections: 2, hold_fraction: 0.5, control_rate: 60,
                preshape_min_s: 0.3, preshape_max_s: 2.5, preshape_still_speed: 0.02,
-               close_min_s: 0.2, close_timeout_s: 8.0, pregrasp_size: null}
+               close_min_s: 0.2, close_timeout_s: 8.0, pregrasp_size: null,
+               regrasp_shape: pinch_grasp}
   naive_grasp:    # Sec. 5.1's baseline: forward 10 cm or to contact, close, squeeze
     implementation: naive_grasp
     requires: [arm, hand, tactile]

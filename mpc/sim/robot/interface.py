@@ -86,3 +86,7 @@ class RobotModel(Protocol):
     def pad_forces(self) -> dict[str, float]:
         """Filtered normal force (N) on each tactile pad, by link name ({} without pads)."""
         ...
+
+    def pad_force_vectors(self) -> dict[str, np.ndarray]:
+        """The same forces as vectors (world frame, N, the force on the pad), by link name."""
+        ...

@@ -387,3 +387,7 @@ class Robot:
     def pad_forces(self) -> dict[str, float]:
         """Filtered normal force (N) on each tactile pad, by link name."""
         return {} if self.tactile is None else self.tactile.forces()
+
+    def pad_force_vectors(self) -> dict[str, np.ndarray]:
+        """Filtered normal force (world frame, N) on each tactile pad, by link name."""
+        return {} if self.tactile is None else self.tactile.vectors()

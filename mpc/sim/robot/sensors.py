@@ -223,10 +223,15 @@ class WristFT(Sampled):
 
 
 class TactilePads(Sampled):
-    """Tactile pads: per-pad summed contact normal force, plus the pads' total 3-D load.
+    """Tactile pads: per-pad summed contact normal force, its direction, plus the pads' total
+    3-D load.
 
     A pad reads every contact on its link (getContactPoints with linkIndexA); points inside the
-    contact margin carry 0 N, so readings below `threshold` are reported as 0.
+    contact margin carry 0 N, so readings below `threshold` are reported as 0. A pad also reads
+    the sum of its normal forces as a vector (world frame, the force on the pad): a tactile
+    array knows which of its cells are pressed and the pad's surface normal there, so a press
+    on the pad's end (a fingertip resting on an object's top) reads along the finger, not
+    across the grasp.
     """
 
     def __init__(self, robot: RobotModel, pads: Sequence[str], rng: np.random.Generator, *,
@@ -240,7 +245,9 @@ class TactilePads(Sampled):
         dt = robot.clock.dt
         self.filter = LowPass(len(self.links), cutoff_hz, dt)
         self.load_filter = LowPass(3, cutoff_hz, dt)
+        self.vector_filter = LowPass(3 * len(self.links), cutoff_hz, dt)
         self._forces = np.zeros(len(self.links))
+        self._vectors = np.zeros((len(self.links), 3))
         self._load = np.zeros(3)
         self.load_bias = np.zeros(3)
 
@@ -259,16 +266,19 @@ class TactilePads(Sampled):
         """Read the contacts of every pad and filter the sums."""
         c, body = self.robot.client, self.robot.id
         normal = np.zeros(len(self.links))
+        vectors = np.zeros((len(self.links), 3))
         load = np.zeros(3)
         for k_pad, link in enumerate(self.links):
             total = 0.0
             for pt in c.getContactPoints(bodyA=body, linkIndexA=link):
                 total += pt[9]
+                vectors[k_pad] += pt[9] * np.asarray(pt[7])
                 load += contact_force_on_a(pt)
             normal[k_pad] = total
         if self.noise > 0:
             normal = normal + self.rng.normal(0.0, self.noise, len(normal))
         self._forces = self.filter(normal, k)
+        self._vectors = self.vector_filter(vectors.ravel(), k).reshape(-1, 3)
         self._load = self.load_filter(load, k)
 
     def forces(self) -> dict[str, float]:
@@ -281,6 +291,13 @@ class TactilePads(Sampled):
         """Filtered normal forces in pad order (thresholded)."""
         self._sample_if_stale()
         return np.where(self._forces >= self.threshold, self._forces, 0.0)
+
+    def vectors(self) -> dict[str, np.ndarray]:
+        """Filtered normal force per pad as a vector (world frame, N, the force on the pad);
+        zero where the pad's `forces()` reads 0."""
+        self._sample_if_stale()
+        return {n: (v.copy() if f >= self.threshold else np.zeros(3))
+                for n, f, v in zip(self.names, self._forces, self._vectors, strict=True)}
 
     def load(self) -> np.ndarray:
         """Filtered total contact force on the pads (normal + friction, world frame, N)."""

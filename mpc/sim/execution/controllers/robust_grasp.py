@@ -514,17 +514,25 @@ class RobustGrasp(Controller):
     def _adapt(self, ctx: Context) -> Status:
         """Force adaptation (Sec. 4.1.3, "the force of the fingers is increased"): squeeze with
         grip_force for settle_time; stable when every side of an opposition feels at least
-        hold_fraction of grip_force (Hand.holds). A side that feels less while its fingers
-        touch may press partly with an unsensed part (a link's end beside the pad): the
-        squeeze rises once to the hand's max_force, and the grasp is checked again after
-        another settle_time; still under, the finger is lost."""
+        hold_fraction of grip_force (Hand.holds) and squeezes the object across the hand with
+        that much too (Hand.squeezes: the pads' force vectors along the axis between the
+        sides). A side that feels less while its fingers touch may press partly with an
+        unsensed part (a link's end beside the pad): the squeeze rises once to the hand's
+        max_force, and the grasp is checked again after another settle_time; still under, the
+        finger is lost. Pads that press hard enough but not across the hand rest on the
+        object's top (a flat object pinched under them by the links' ends, which squeeze it
+        out in the lift) or on the support: a re-grasp (`_not_across`)."""
         self._move(ctx, np.zeros(3))
         if ctx.time - self.phase_start < float(self.p("settle_time")):
             return Status.RUNNING
         holds, level, shown = self.grip_holds(ctx)
-        if holds:
-            return self.finish(ctx, Status.SUCCESS, f"grasp stable, pad forces {shown} N")
         hand = ctx.robot.hand
+        across = max(hand.squeezes(), default=0.0)
+        if holds and across >= level:
+            return self.finish(ctx, Status.SUCCESS, f"grasp stable, pad forces {shown} N, "
+                                                    f"squeezing {across:.1f} N across the hand")
+        if holds:
+            return self._not_across(ctx, level, shown, across)
         touching = hand.finger_contacts(0.5 * float(self.p("contact_force")))
         if not self.raised and hand.opposed(touching):
             self.raised = True
@@ -535,3 +543,24 @@ class RobustGrasp(Controller):
             return Status.RUNNING
         return self._finger_lost(ctx, f"a side of the grip under {level:.1f} N in force "
                                       f"adaptation, pads {shown} N", touching)
+
+    def _not_across(self, ctx: Context, level: float, shown: list[float],
+                    across: float) -> Status:
+        """The pads press but squeeze under `level` across the hand: reopen, back off and close
+        again where the hand is with `regrasp_shape` (the pinch: the distal links keep the
+        preshape's angle, so the fingertips close along the support with the pads facing each
+        other instead of curling over a flat object's top); no retry left, or already in that
+        shape: the grasp fails."""
+        why = (f"pads {shown} N squeeze {across:.1f} N across the hand, under {level:.1f} N "
+               "(they press the object's top or the support)")
+        shape = self.p("regrasp_shape")
+        concrete = None if shape is None else ctx.robot.hand.resolve_shape(str(shape))
+        if concrete is None or concrete == self.grasp \
+                or self.retries >= int(self.p("max_retries")):
+            return self.finish(ctx, Status.FAILURE, f"grasp not stable: {why}")
+        self.retries += 1
+        self.grasp = concrete
+        self.note(ctx, f"grasp not stable: {why}; reopen, back off, close again with "
+                       f"{concrete} (retry {self.retries})")
+        self._reposition(ctx, np.zeros(2), reopen=True)
+        return Status.RUNNING

@@ -18,6 +18,11 @@ from mpc.sim.execution.controllers.motion import (
 from mpc.sim.robot.robot import quat_to_matrix
 from mpc.sim.world.world import quat_from_degrees
 
+# s: a held grip whose pads feel nothing on a side this long is lost. The grasp_lost event's
+# tactile debounce (0.1 s in the catalogues): over ten time constants of the pads' 20 Hz
+# low-pass (8 ms), so a sliding contact's one-tick dropouts (Bullet #2963) do not count.
+LOST_TIME = 0.1
+
 
 def waypoint_orientation(wp: Mapping[str, Any]) -> np.ndarray | None:
     """A waypoint's quaternion [x, y, z, w] (3 numbers are read as roll, pitch, yaw degrees)."""
@@ -39,6 +44,10 @@ class Transport(Controller):
     `free` moves in joint space to the IK solution of each waypoint, `guarded` tracks a straight
     Cartesian line, `constrained` also servos the `fixed_axes` rotations to the start orientation.
     Each waypoint ends with a short Cartesian settle until within the tolerances.
+
+    With `hold`, a hand whose pads grip at the start (an opposition with a pad reading on every
+    side) must keep gripping: pads that feel nothing on a side for LOST_TIME end the motion
+    with FAILURE ("grasp lost"), the object slipped out or was squeezed out.
     """
 
     def start(self, ctx: Context) -> None:
@@ -54,7 +63,22 @@ class Transport(Controller):
             robot.tare()  # the wrist F/T, or the pads' load reference without one
         if not self.p("hold") and self.p("hand_shape"):
             ctx.hand.command_shape(self.p("hand_shape"))
+        self.gripping = bool(self.p("hold")) and self._grips(ctx)
+        self.lost_for = 0.0
         self._next_segment(ctx)
+
+    @staticmethod
+    def _grips(ctx: Context) -> bool:
+        """Whether the hand's pads oppose: some pad on every side of an opposition reads."""
+        hand = ctx.hand
+        return hand is not None and hand.opposed([float(f) > 0 for f in hand.pad_forces()])
+
+    def _grip_lost(self, ctx: Context) -> bool:
+        """A grip held at the start that felt nothing on a side for LOST_TIME."""
+        if not self.gripping:
+            return False
+        self.lost_for = 0.0 if self._grips(ctx) else self.lost_for + self.control_dt
+        return self.lost_for >= LOST_TIME
 
     def _next_segment(self, ctx: Context) -> bool:
         """Plan the motion to the next waypoint; False when there is none or it is unreachable."""
@@ -92,6 +116,10 @@ class Transport(Controller):
         robot = ctx.robot
         if self.p("hold"):
             ctx.hand.hold()
+        if self._grip_lost(ctx):
+            robot.stop()
+            return self.finish(ctx, Status.FAILURE, "grasp lost: the pads feel nothing on a "
+                                                    "side of the grip")
         if self.unreachable or self.index >= len(self.waypoints):
             return self._done(ctx)
         if self.force_limit is not None and self._force(robot) >= float(self.force_limit):

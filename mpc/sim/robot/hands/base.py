@@ -349,6 +349,47 @@ class Hand(abc.ABC):
         spread = self.spread_angle()
         return any(min(o.side_forces(by_name, spread)) >= level for o in self.opposition)
 
+    def pad_vectors(self) -> list[np.ndarray]:
+        """Per finger, its pad's normal force as a vector in the tool frame (N, the force on the
+        pad; zero without a pad or under the sensor's threshold)."""
+        vectors = self.robot.pad_force_vectors()
+        rot = np.reshape(self.client.getMatrixFromQuaternion(self.robot.tool_pose()[1]), (3, 3))
+        return [np.zeros(3) if p is None or p not in vectors else rot.T @ vectors[p]
+                for p in self.pad_names]
+
+    def squeezes(self) -> list[float]:
+        """Per `opposition` group, the force (N) with which it squeezes across the hand: for
+        each side, its pads' force vectors summed, along the axis from that side's pads to the
+        other side's (in the palm plane, normal to tool z; an object between them pushes each
+        side away from the other); the group's squeeze is its weakest side's. A pad that
+        presses an object's top (or the support) pushes along the approach, not across: it
+        adds nothing. 0 for a group whose spread rule does not hold."""
+        by_name = dict(zip(self.finger_names, zip(self.pad_links, self.pad_vectors(),
+                                                  strict=True), strict=True))
+        spread, every = self.spread_angle(), dict.fromkeys(by_name, True)
+        return [self._opposition_squeeze(o, by_name) if o.holds(every, spread) else 0.0
+                for o in self.opposition]
+
+    def _opposition_squeeze(self, o: Opposition,
+                            by_name: Mapping[str, tuple[int | None, np.ndarray]]) -> float:
+        if len(o.sides) != 2:
+            return 0.0
+        centres, forces = [], []
+        for side in o.sides:
+            links = [by_name[f][0] for f in side if by_name[f][0] is not None]
+            if not links:
+                return 0.0
+            centres.append(np.mean([self.robot.link_pose(int(k))[0] for k in links], axis=0))
+            forces.append(np.sum([by_name[f][1] for f in side], axis=0))
+        rot = np.reshape(self.client.getMatrixFromQuaternion(self.robot.tool_pose()[1]), (3, 3))
+        axis = rot.T @ (centres[1] - centres[0])
+        axis[2] = 0.0
+        n = float(np.linalg.norm(axis))
+        if n < 1e-9:
+            return 0.0
+        axis /= n
+        return min(-float(forces[0] @ axis), float(forces[1] @ axis))
+
     def blocked(self) -> list[bool]:
         """Per finger: did it stop short of its grasp shape while closing with its pad feeling
         nothing (the joint encoders and the firmware's stall, not the pads: the finger touches
