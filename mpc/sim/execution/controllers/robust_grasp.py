@@ -4,9 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from mpc.asm.defaults import DEFAULT_FRICTION
 from mpc.sim.execution.controllers.base import Context, Controller, Status, register
 from mpc.sim.execution.controllers.motion import Ramp, to_tool, tool_twist
-from mpc.sim.robot.kinematics import quat_to_matrix, rotation_error
+from mpc.sim.robot.kinematics import quat_multiply, quat_to_matrix, rotation_error
 
 ARRIVED = 0.002   # m: a repositioning waypoint counts as reached this close
 # The alignment moves the hand by this fraction of the contact's offset from its axis. The
@@ -25,6 +26,15 @@ SUPPORT_CLEARANCE = 0.01
 # long (A2 + A3): past atan(0.12 / 0.18) = 0.59 rad the palm's edge, not a fingertip, meets
 # the support first.
 LEVEL_MAX = 0.59
+# rad: a re-grasp after a grasp whose pads did not squeeze across the hand turns the hand this
+# far about the approach, so that the fingers close across the object's other horizontal
+# extent (a box's faces are a quarter turn apart). The BH8-282's fingertips reach a support
+# curled by the angle their closing width asks (about 40 deg at 6 cm): the narrower a flat
+# object is across the closing axis, the higher the pads' ends rise over its top.
+REGRASP_TURN = 0.5 * np.pi
+# rad: the hand's orientation counts as reached this close (0.03 rad tilts a fingertip 0.12 m
+# from the wrist by 3.6 mm, within the 1 cm SUPPORT_CLEARANCE)
+TURNED = 0.03
 
 
 def _within(v: np.ndarray, reach: float) -> np.ndarray:
@@ -337,15 +347,18 @@ class RobustGrasp(Controller):
         self._reposition(ctx, shift)
         return Status.RUNNING
 
-    def _reposition(self, ctx: Context, shift: np.ndarray, reopen: bool = False) -> None:
+    def _reposition(self, ctx: Context, shift: np.ndarray, reopen: bool = False,
+                    turn: float = 0.0) -> None:
         """Back off `retreat` along the approach, then move `shift` (tool x, y) sideways. After
         a close (`reopen`) the back-off also undoes the Eq. 2 advance since the close began, and
-        the fingers reopen only then: they swing out beyond the palm as they open."""
+        the fingers reopen only then: they swing out beyond the palm as they open. `turn`
+        (rad) turns the hand about the approach (tool z) once backed off and reopened."""
         back = -float(self.p("retreat"))
         if reopen:
             back -= max(float(to_tool(ctx.robot, self.close_origin)[2]) * -1.0, 0.0)
         self.targets = [np.array([0.0, 0.0, back]), np.array([shift[0], shift[1], back])]
         self.reopen = reopen
+        self.turn = turn
         self.support_contact = None       # the next approach locates its own
         if reopen:
             self.corrected = None         # a retry's shift is no Eq. 1 correction
@@ -365,6 +378,13 @@ class RobustGrasp(Controller):
             if self.reopen:
                 self.reopen = False
                 self._open(ctx)
+            if self.turn:
+                half = 0.5 * self.turn
+                self.hold_quat = quat_multiply(self.hold_quat,
+                                               [0.0, 0.0, np.sin(half), np.cos(half)])
+                self.turn = 0.0
+            if not self.targets and not self._turned(ctx):
+                self.targets = [moved.copy()]   # hold here while the hand turns
             if not self.targets:
                 self._move(ctx, np.zeros(3))
                 robot.tare()
@@ -376,6 +396,19 @@ class RobustGrasp(Controller):
         n = float(np.linalg.norm(v))
         self._move(ctx, v if n <= speed else v * (speed / n))
         return Status.RUNNING
+
+    @staticmethod
+    def _grip_friction(ctx: Context) -> float:
+        """The pads' friction coefficient on the object: the hand's `pad_friction` times the
+        object's (DEFAULT_FRICTION, what the world and the lowering assume when the ASM gives
+        none; pybullet multiplies the two). Friction on both sides of the grip, 2 x this x the
+        squeeze, must hold what the pads push out of the hand."""
+        return float(ctx.robot.hand.description.get("pad_friction", 1.0)) * DEFAULT_FRICTION
+
+    def _turned(self, ctx: Context) -> bool:
+        """Whether the hand's orientation is within TURNED of the one it holds."""
+        error = rotation_error(self.hold_quat, ctx.robot.tool_pose()[1])
+        return float(np.linalg.norm(error)) <= TURNED
 
     def _start_close(self, ctx: Context) -> None:
         self._enter(ctx, "slide")
@@ -514,25 +547,25 @@ class RobustGrasp(Controller):
     def _adapt(self, ctx: Context) -> Status:
         """Force adaptation (Sec. 4.1.3, "the force of the fingers is increased"): squeeze with
         grip_force for settle_time; stable when every side of an opposition feels at least
-        hold_fraction of grip_force (Hand.holds) and squeezes the object across the hand with
-        that much too (Hand.squeezes: the pads' force vectors along the axis between the
-        sides). A side that feels less while its fingers touch may press partly with an
-        unsensed part (a link's end beside the pad): the squeeze rises once to the hand's
-        max_force, and the grasp is checked again after another settle_time; still under, the
-        finger is lost. Pads that press hard enough but not across the hand rest on the
-        object's top (a flat object pinched under them by the links' ends, which squeeze it
-        out in the lift) or on the support: a re-grasp (`_not_across`)."""
+        hold_fraction of grip_force (Hand.holds) and the pads do not push the object out of
+        the hand (along the approach) harder than friction holds it (`_pushes_out`). A side
+        that feels less while its fingers touch may press partly with an unsensed part (a
+        link's end beside the pad): the squeeze rises once to the hand's max_force, and the
+        grasp is checked again after another settle_time; still under, the finger is lost.
+        Pads that push the object out rest on its top (a flat object pinched under them by
+        the links' ends, which squeeze it out in the lift): a re-grasp (`_not_across`)."""
         self._move(ctx, np.zeros(3))
         if ctx.time - self.phase_start < float(self.p("settle_time")):
             return Status.RUNNING
         holds, level, shown = self.grip_holds(ctx)
         hand = ctx.robot.hand
-        across = max(hand.squeezes(), default=0.0)
-        if holds and across >= level:
+        pushes_out = self._pushes_out(ctx)
+        if holds and pushes_out is None:
+            across = max(hand.squeezes(), default=0.0)
             return self.finish(ctx, Status.SUCCESS, f"grasp stable, pad forces {shown} N, "
                                                     f"squeezing {across:.1f} N across the hand")
         if holds:
-            return self._not_across(ctx, level, shown, across)
+            return self._not_across(ctx, f"pads {shown} N {pushes_out}")
         touching = hand.finger_contacts(0.5 * float(self.p("contact_force")))
         if not self.raised and hand.opposed(touching):
             self.raised = True
@@ -544,23 +577,39 @@ class RobustGrasp(Controller):
         return self._finger_lost(ctx, f"a side of the grip under {level:.1f} N in force "
                                       f"adaptation, pads {shown} N", touching)
 
-    def _not_across(self, ctx: Context, level: float, shown: list[float],
-                    across: float) -> Status:
-        """The pads press but squeeze under `level` across the hand: reopen, back off and close
-        again where the hand is with `regrasp_shape` (the pinch: the distal links keep the
-        preshape's angle, so the fingertips close along the support with the pads facing each
-        other instead of curling over a flat object's top); no retry left, or already in that
-        shape: the grasp fails."""
-        why = (f"pads {shown} N squeeze {across:.1f} N across the hand, under {level:.1f} N "
-               "(they press the object's top or the support)")
+    def _pushes_out(self, ctx: Context) -> str | None:
+        """Why the pads push the object out of the hand, or None. Their force vectors (tool
+        frame) summed along the approach (tool +z, the force on a pad being the object's push
+        back) against the friction that holds the object: on both sides of the grip, the
+        weaker side's pad force times the pads' friction on the object (`_grip_friction`).
+        Pads curled over a flat object's top push it out of the fingertips in the lift (a
+        grasp whose pads felt [11.1, 8.0, 6.9] N pushed 15.8 N out, where friction held 13.3
+        N, and lost the plate at the top of the lift)."""
+        hand = ctx.robot.hand
+        out = max(-float(np.sum(hand.pad_vectors(), axis=0)[2]), 0.0)
+        by_name = dict(zip(hand.finger_names, hand.pad_forces().tolist(), strict=True))
+        weakest = max((min(o.side_forces(by_name, hand.spread_angle()))
+                       for o in hand.opposition), default=0.0)
+        friction = 2.0 * self._grip_friction(ctx) * weakest
+        if out <= friction:
+            return None
+        across = max(hand.squeezes(), default=0.0)
+        return (f"push {out:.1f} N out of the hand, friction holds {friction:.1f} N "
+                f"({across:.1f} N across the hand): they press the object's top")
+
+    def _not_across(self, ctx: Context, why: str) -> Status:
+        """The pads press but do not squeeze the object across the hand: reopen, back off,
+        turn the hand REGRASP_TURN about the approach and close again with `regrasp_shape` (the
+        pinch: the distal links keep the preshape's angle, so the pads stay facing each other
+        over the close instead of curling over a flat object's top); no retry left, or no
+        `regrasp_shape`: the grasp fails."""
         shape = self.p("regrasp_shape")
-        concrete = None if shape is None else ctx.robot.hand.resolve_shape(str(shape))
-        if concrete is None or concrete == self.grasp \
-                or self.retries >= int(self.p("max_retries")):
+        if shape is None or self.retries >= int(self.p("max_retries")):
             return self.finish(ctx, Status.FAILURE, f"grasp not stable: {why}")
         self.retries += 1
-        self.grasp = concrete
-        self.note(ctx, f"grasp not stable: {why}; reopen, back off, close again with "
-                       f"{concrete} (retry {self.retries})")
-        self._reposition(ctx, np.zeros(2), reopen=True)
+        self.grasp = ctx.robot.hand.resolve_shape(str(shape))
+        self.note(ctx, f"grasp not stable: {why}; reopen, back off, turn "
+                       f"{np.degrees(REGRASP_TURN):.0f} deg about the approach, close again "
+                       f"with {self.grasp} (retry {self.retries})")
+        self._reposition(ctx, np.zeros(2), reopen=True, turn=REGRASP_TURN)
         return Status.RUNNING

@@ -18,7 +18,7 @@ from mpc.sim.execution.controllers.motion import (
 from mpc.sim.robot.robot import quat_to_matrix
 from mpc.sim.world.world import quat_from_degrees
 
-# s: a held grip whose pads feel nothing on a side this long is lost. The grasp_lost event's
+# s: a held grip whose pads all feel nothing this long is lost. The grasp_lost event's
 # tactile debounce (0.1 s in the catalogues): over ten time constants of the pads' 20 Hz
 # low-pass (8 ms), so a sliding contact's one-tick dropouts (Bullet #2963) do not count.
 LOST_TIME = 0.1
@@ -46,8 +46,9 @@ class Transport(Controller):
     Each waypoint ends with a short Cartesian settle until within the tolerances.
 
     With `hold`, a hand whose pads grip at the start (an opposition with a pad reading on every
-    side) must keep gripping: pads that feel nothing on a side for LOST_TIME end the motion
-    with FAILURE ("grasp lost"), the object slipped out or was squeezed out.
+    side) must keep feeling the object: pads that all feel nothing for LOST_TIME end the motion
+    with FAILURE ("grasp lost": the object slipped or was squeezed out). One side alone may
+    still carry it with the links beside its pads, so a side going quiet is no loss.
     """
 
     def start(self, ctx: Context) -> None:
@@ -74,10 +75,11 @@ class Transport(Controller):
         return hand is not None and hand.opposed([float(f) > 0 for f in hand.pad_forces()])
 
     def _grip_lost(self, ctx: Context) -> bool:
-        """A grip held at the start that felt nothing on a side for LOST_TIME."""
+        """A grip held at the start whose pads all felt nothing for LOST_TIME."""
         if not self.gripping:
             return False
-        self.lost_for = 0.0 if self._grips(ctx) else self.lost_for + self.control_dt
+        felt = any(float(f) > 0 for f in ctx.hand.pad_forces())
+        self.lost_for = 0.0 if felt else self.lost_for + self.control_dt
         return self.lost_for >= LOST_TIME
 
     def _next_segment(self, ctx: Context) -> bool:
@@ -118,8 +120,7 @@ class Transport(Controller):
             ctx.hand.hold()
         if self._grip_lost(ctx):
             robot.stop()
-            return self.finish(ctx, Status.FAILURE, "grasp lost: the pads feel nothing on a "
-                                                    "side of the grip")
+            return self.finish(ctx, Status.FAILURE, "grasp lost: the pads feel nothing")
         if self.unreachable or self.index >= len(self.waypoints):
             return self._done(ctx)
         if self.force_limit is not None and self._force(robot) >= float(self.force_limit):

@@ -358,10 +358,11 @@ class Hand(abc.ABC):
                 for p in self.pad_names]
 
     def squeezes(self) -> list[float]:
-        """Per `opposition` group, the force (N) with which it squeezes across the hand: for
-        each side, its pads' force vectors summed, along the axis from that side's pads to the
-        other side's (in the palm plane, normal to tool z; an object between them pushes each
-        side away from the other); the group's squeeze is its weakest side's. A pad that
+        """Per `opposition` group, the force (N) with which it squeezes across the hand: each
+        side's pads' force vectors summed, taken along the direction in the palm plane (normal
+        to tool z) in which the two sums oppose (their difference), which must point from the
+        side's pressed pads to the other side's (an object between them pushes each side away
+        from the other); the group's squeeze is its weaker side's. A pad that
         presses an object's top (or the support) pushes along the approach, not across: it
         adds nothing. 0 for a group whose spread rule does not hold."""
         by_name = dict(zip(self.finger_names, zip(self.pad_links, self.pad_vectors(),
@@ -376,17 +377,21 @@ class Hand(abc.ABC):
             return 0.0
         centres, forces = [], []
         for side in o.sides:
-            links = [by_name[f][0] for f in side if by_name[f][0] is not None]
-            if not links:
+            felt = [(by_name[f][0], by_name[f][1]) for f in side
+                    if by_name[f][0] is not None and float(np.linalg.norm(by_name[f][1])) > 0]
+            if not felt:
                 return 0.0
-            centres.append(np.mean([self.robot.link_pose(int(k))[0] for k in links], axis=0))
-            forces.append(np.sum([by_name[f][1] for f in side], axis=0))
+            weights = np.array([float(np.linalg.norm(v)) for _, v in felt])
+            points = np.array([self.robot.link_pose(int(k))[0] for k, _ in felt])
+            centres.append(weights @ points / float(weights.sum()))
+            forces.append(np.sum([v for _, v in felt], axis=0))
         rot = np.reshape(self.client.getMatrixFromQuaternion(self.robot.tool_pose()[1]), (3, 3))
-        axis = rot.T @ (centres[1] - centres[0])
-        axis[2] = 0.0
+        apart = rot.T @ (centres[1] - centres[0])
+        axis = forces[1] - forces[0]      # the direction the two sides' forces oppose along
+        apart[2] = axis[2] = 0.0
         n = float(np.linalg.norm(axis))
-        if n < 1e-9:
-            return 0.0
+        if n < 1e-9 or float(axis @ apart) <= 0:
+            return 0.0                     # no opposition, or the sides pushed together
         axis /= n
         return min(-float(forces[0] @ axis), float(forces[1] @ axis))
 
