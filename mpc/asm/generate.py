@@ -37,11 +37,13 @@ def _set_enum(schema: Json, pointer: str, values: Sequence[Any]) -> None:
 
 
 def _hand_shape_enums(schema: Json) -> None:
-    """Every `hand_shape` property with an enumeration lists the vocabulary's shapes."""
+    """Every `hand_shape` (and `regrasp_shape`) property with an enumeration lists the
+    vocabulary's shapes."""
     for name, node in schema["$defs"].items():
-        prop = node.get("properties", {}).get("hand_shape") if name.startswith("params_") else None
-        if prop and "enum" in prop:
-            _set_enum(schema, f"$defs/{name}/properties/hand_shape", v.HAND_SHAPES)
+        for key in ("hand_shape", "regrasp_shape"):
+            prop = node.get("properties", {}).get(key) if name.startswith("params_") else None
+            if prop and "enum" in prop:
+                _set_enum(schema, f"$defs/{name}/properties/{key}", v.HAND_SHAPES)
 
 
 def _if_type(key: str, value: str, then: Json, *, required: bool = True) -> Json:

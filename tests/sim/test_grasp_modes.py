@@ -80,3 +80,40 @@ def test_a_tilted_hand_turns_about_its_fingertip_on_the_support() -> None:
     about that fingertip until a second contact presses, then closes (Eq. 2) on the blob."""
     result = trial("blob_thin", "robust", "perturbed", 1885938006)
     assert result["success"], result
+
+
+def logged_trial(monkeypatch: pytest.MonkeyPatch, obj: str, reading: str,
+                 seed: int) -> tuple[dict[str, Any], list[str]]:
+    """A robust trial and the notes of its controllers (the grasp's and the lift's)."""
+    notes: list[str] = []
+    drive = grasp_module.drive
+
+    def logged(*args: Any, **kwargs: Any) -> str:
+        status = drive(*args, **kwargs)
+        notes.extend(args[4])
+        return status
+
+    monkeypatch.setattr(grasp_module, "drive", logged)
+    return trial(obj, "robust", reading, seed), notes
+
+
+def test_pads_that_push_a_flat_object_out_of_the_hand_are_no_stable_grasp(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    """The plate: the grasp read "stable, pad forces [11.05, 8.0, 6.94] N" and the lift lost
+    the plate at its top. F3's and F1's pads pressed the plate's top (force vectors along
+    the approach: 15.8 N out of the hand, where friction at the weaker side holds 13.3 N)
+    while the distal links' ends pinched its edges. Now that is no stable grasp: the hand
+    re-grasps, turned a quarter turn, with the pinch."""
+    result, notes = logged_trial(monkeypatch, "plate", "nominal", 1921851198)
+    assert not any("grasp stable" in n for n in notes[:6]), notes
+    assert any("out of the hand" in n and "turn 90 deg" in n for n in notes), notes
+    assert not (result["grasp"] == "success" and not result["success"]), result
+
+
+def test_a_lift_whose_pads_feel_nothing_fails(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The thin blob: the grasp held [0.9, 18.08, 8.29] N, the blob slipped out at the start
+    of the lift, and the lift (transport, hold) reported success with nothing held (dz 0).
+    Its hold check now ends it with "grasp lost" once every pad has felt nothing for 0.1 s."""
+    result, notes = logged_trial(monkeypatch, "blob_thin", "nominal", 3978970327)
+    assert result["grasp"] == "success" and result["lift"] == "failure", result
+    assert any("transport: grasp lost" in n for n in notes), notes
