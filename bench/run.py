@@ -6,7 +6,11 @@ no detectors), measured interleaved in one process (run, bare, run, bare, ...) s
 affects both alike; the median of the per-pair ratios is that overhead. Physics with the hand
 grasping and the joints moving costs 2-3x the idle physics of the bare baseline, so a second
 figure times stepSimulation inside the run itself (CPU time): it separates the runner's and
-the controllers' own cost (sensors, detectors, loop) from the physics.
+the controllers' own cost (sensors, detectors, loop) from the physics. The fair baseline is
+the run's own physics replayed (every step and motor command, logged, in a fresh world), timed
+in wall-clock and in this thread's CPU time (`run / replay, CPU`: the run from its first step
+to its last against the replay; time-slicing by other load on a shared machine counts in
+neither, so it moves less with that load).
 
     .venv/bin/python bench/run.py [--repeat 5] [--task grasp_and_lift.xml] [EMBODIMENT ...]
 """
@@ -51,10 +55,14 @@ class StepTimer:
         self.last = time.thread_time()
         self.physics += self.last - self.started
 
+    def span(self) -> float:
+        """CPU time from the first step to the last (the run's loop, as this thread ran it)."""
+        assert self.first is not None and self.last is not None
+        return self.last - self.first
+
     def split(self) -> float:
         """CPU time from the first step to the last over the CPU time inside the steps."""
-        assert self.first is not None and self.last is not None
-        return (self.last - self.first) / self.physics
+        return self.span() / self.physics
 
 
 def run_in(instrument: Callable[[World], T], bundle: dict[str, Any]) -> tuple[dict[str, Any], T]:
@@ -70,21 +78,21 @@ def record(bundle: dict[str, Any]) -> tuple[dict[str, Any], list[PhysicsCall]]:
     return run_in(World.log_physics, bundle)
 
 
-def replay(bundle: dict[str, Any], log: list[Any]) -> tuple[float, Any]:
-    """Wall time of the logged steps and commands in a fresh world (same scene, same robot);
-    also the target object's final position, to show the replay is the same physics."""
+def replay(bundle: dict[str, Any], log: list[Any]) -> tuple[float, float, Any]:
+    """Wall and CPU time of the logged steps and commands in a fresh world (same scene, same
+    robot); also the target object's final position, to show the replay is the same physics."""
     env, _ = scene.resolve(bundle["asm"], None)
     world = World(scene.environment(env), seed=0)
     Robot(world, bundle["embodiment"]["description"], base_dir=data_dir("embodiments"))
     calls = [(getattr(world.fast, name), args, kwargs) for name, args, kwargs in log]
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.thread_time()
     for fn, args, kwargs in calls:
         fn(*args, **kwargs)
-    wall = time.perf_counter() - t0
+    wall, cpu = time.perf_counter() - t0, time.thread_time() - c0
     name = next(iter(world.objects), None)
     final = world.object_pose(name)[0] if name else None
     world.close()
-    return wall, final
+    return wall, cpu, final
 
 
 def compiled(task: str, target: str) -> dict[str, Any]:
@@ -120,18 +128,19 @@ def measure(target: str, task: str, repeat: int) -> dict[str, Any]:
     bundle = compiled(task, target)
     first = runner.run(bundle)  # warm-up: imports, caches, URDF rewrites
     ticks = round(first["sim_time_s"] * 240)
-    runs, bares, ratios, replays, replay_ratios = [], [], [], [], []
+    runs, bares, ratios, replays, replay_ratios, cpu_ratios = [], [], [], [], [], []
     _, log = record(bundle)
     same = None
     for _ in range(repeat):
-        trace = runner.run(bundle)
+        trace, timer = run_in(StepTimer, bundle)
         b = bare(bundle, ticks)
-        r, final = replay(bundle, log)
+        r, r_cpu, final = replay(bundle, log)
         runs.append(float(trace["wall_time_s"]))
         bares.append(b)
         replays.append(r)
         ratios.append(runs[-1] / b)
         replay_ratios.append(runs[-1] / r)
+        cpu_ratios.append(timer.span() / r_cpu)
         obj = next(iter(trace["objects"].values()))["final"]["position"]
         same = final is not None and max(abs(a - b) for a, b in zip(obj, final, strict=True)) < 1e-3
     splits = [in_run_split(bundle) for _ in range(repeat)]
@@ -139,6 +148,7 @@ def measure(target: str, task: str, repeat: int) -> dict[str, Any]:
             "sim": first["sim_time_s"], "run": statistics.median(runs),
             "bare": statistics.median(bares), "ratio": statistics.median(ratios),
             "replay": statistics.median(replays), "replay_ratio": statistics.median(replay_ratios),
+            "cpu_ratio": statistics.median(cpu_ratios),
             "same": same, "in_run": statistics.median(splits)}
 
 
@@ -151,16 +161,20 @@ def main() -> None:
     rows = [measure(t, args.task, args.repeat) for t in args.targets or list_embodiments()]
     print(f"{args.task}, {args.repeat} interleaved pairs, medians\n")
     print("| embodiment | outcome | ticks | sim (s) | run (s) | replayed physics (s) | "
-          "run / replay | idle steps (s) | run / idle | in-run split | real-time factor |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+          "run / replay | run / replay, CPU | idle steps (s) | run / idle | in-run split | "
+          "real-time factor |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         same = "" if r["same"] else " (replay diverged)"
         print(f"| {r['target']} | {r['outcome']} | {r['ticks']} | {r['sim']:.2f} | "
               f"{r['run']:.3f} | {r['replay']:.3f} | **{r['replay_ratio']:.3f}x**{same} | "
+              f"{r['cpu_ratio']:.3f}x | "
               f"{r['bare']:.3f} | {r['ratio']:.2f}x | {r['in_run']:.3f}x | {r['sim'] / r['run']:.1f}x |")
     print("\nrun / replay: the run's wall time over replaying its own physics (every step and "
           "motor command, logged) in a fresh world: the runner's, controllers', sensors' and "
-          "detectors' cost.\nrun / idle: over as many stepSimulation calls with the robot idle "
+          "detectors' cost. CPU: the same ratio in this thread's CPU time (from the run's first "
+          "step to its last; other load on the machine changes it less).\n"
+          "run / idle: over as many stepSimulation calls with the robot idle "
           "(no contacts, cheaper physics). in-run split: the loop's CPU time over its own "
           "stepSimulation CPU time.")
 

@@ -64,6 +64,7 @@ class Debounced(Detector):
 
     def start(self, probe: Probe) -> None:
         self.since: float | None = None
+        self._debounce = float(self.params.get("debounce", 0.0)) - 1e-9
 
     def raw(self, probe: Probe) -> bool:
         raise NotImplementedError
@@ -74,7 +75,7 @@ class Debounced(Detector):
             return False
         if self.since is None:
             self.since = probe.time
-        return probe.time - self.since >= float(self.params.get("debounce", 0.0)) - 1e-9
+        return probe.time - self.since >= self._debounce
 
 
 class ControllerDone(Detector):
@@ -105,7 +106,10 @@ class Timer(Detector):
 
 
 class _Pads(Debounced):
-    """Shared by the tactile detectors: the forces of the pads named in `pads`."""
+    """Shared by the tactile detectors: the forces of the pads named in `pads`, compared with
+    the parameter `level_key` (N; `level_default` where the bundle gives none)."""
+
+    level_key, level_default = "min_force", 0.5
 
     def __init__(self, params: Mapping[str, Any], robot: Robot) -> None:
         super().__init__(params, robot)
@@ -119,6 +123,7 @@ class _Pads(Debounced):
                              f"(pads: {', '.join(tactile.names)})")
         self.index = [tactile.names.index(n) for n in names]
         self.min_pads = int(params.get("min_pads", len(names)))
+        self.level = float(params.get(self.level_key, self.level_default))  # N
 
     def pads_at(self, level: float) -> int:
         """How many of the watched pads feel at least `level` N."""
@@ -130,9 +135,10 @@ class TactileContact(_Pads):
     """`grasp_stable`: at least `min_pads` pads feel `min_force` for `debounce` s."""
 
     name = "tactile_contact"
+    level_key, level_default = "min_force", 0.5
 
     def raw(self, probe: Probe) -> bool:
-        return self.pads_at(float(self.params.get("min_force", 0.5))) >= self.min_pads
+        return self.pads_at(self.level) >= self.min_pads
 
 
 class TactileRelease(_Pads):
@@ -144,6 +150,7 @@ class TactileRelease(_Pads):
     nothing (an empty close is finger_closure's to detect)."""
 
     name = "tactile_release"
+    level_key, level_default = "max_force", 0.3
 
     def start(self, probe: Probe) -> None:
         super().start(probe)
@@ -153,7 +160,7 @@ class TactileRelease(_Pads):
         if not self.robot.hand.closed:
             self.held = False
             return False
-        touching = self.pads_at(float(self.params.get("max_force", 0.3))) >= self.min_pads
+        touching = self.pads_at(self.level) >= self.min_pads
         if touching:
             self.held = True
             return False

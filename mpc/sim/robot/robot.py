@@ -217,13 +217,15 @@ class Robot:
     @property
     def q_all(self) -> np.ndarray:
         """Positions of every movable joint (this tick)."""
-        self._fresh()
+        if self._tick != self.world.tick:
+            self._read_joints()
         return self._q
 
     @property
     def qd_all(self) -> np.ndarray:
         """Velocities of every movable joint (this tick)."""
-        self._fresh()
+        if self._tick != self.world.tick:
+            self._read_joints()
         return self._qd
 
     def reaction(self) -> tuple[float, ...]:

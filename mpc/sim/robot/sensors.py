@@ -138,6 +138,16 @@ class WristFT(Sampled):
         self.raw = np.zeros(6)
         self._value = np.zeros(6)
 
+    @property
+    def noise(self) -> np.ndarray:
+        """Standard deviations of the reading's noise [N x 3, N m x 3] (0: none)."""
+        return self._noise
+
+    @noise.setter
+    def noise(self, value: Any) -> None:
+        self._noise = np.asarray(value, dtype=float)
+        self._noisy = bool(self._noise.any())
+
     @classmethod
     def from_description(cls, robot: RobotModel, spec: Mapping[str, Any] | None,
                          rng: np.random.Generator) -> WristFT | None:
@@ -191,7 +201,7 @@ class WristFT(Sampled):
         if self.from_contacts is None:
             self.from_contacts = self._geared()
         raw = self._contact_wrench() if self.from_contacts else self._reaction_wrench()
-        if self.noise.any():
+        if self._noisy:
             raw = raw + self.rng.normal(0.0, self.noise)
         self.raw = raw
         self._value = self.filter(raw, k)
