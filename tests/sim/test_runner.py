@@ -314,6 +314,9 @@ class FakeTactile:
     def force_array(self) -> np.ndarray:
         return self.forces
 
+    def force_list(self) -> list[float]:  # TactilePads' plain-float reading, as detectors use it
+        return self.forces.tolist()
+
 
 class FakeHand:
     def __init__(self) -> None:
