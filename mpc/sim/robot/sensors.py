@@ -248,11 +248,15 @@ class WristFT(Sampled):
 
 
 class TactilePads(Sampled):
-    """Tactile pads: per-pad summed contact normal force, plus the pads' total 3-D load.
+    """Tactile pads: per-pad summed contact normal force, its direction, plus the pads' total
+    3-D load.
 
     A pad reads every contact on its link (the robot's contact points of the step, by link:
     `contacts_by_link`); points inside the contact margin carry 0 N, so readings below
-    `threshold` are reported as 0.
+    `threshold` are reported as 0. A pad also reads the sum of its normal forces as a vector
+    (world frame, the force on the pad): a tactile array knows which of its cells are pressed
+    and the pad's surface normal there, so a press on the pad's end (a fingertip resting on an
+    object's top) reads along the finger, not across the grasp.
     """
 
     def __init__(self, robot: RobotModel, pads: Sequence[str], rng: np.random.Generator, *,
@@ -266,9 +270,11 @@ class TactilePads(Sampled):
         dt = robot.clock.dt
         self.filter = LowPass(len(self.links), cutoff_hz, dt)
         self.load_filter = LowPass(3, cutoff_hz, dt)
+        self.vector_filter = LowPass(3 * len(self.links), cutoff_hz, dt)
         self._forces = np.zeros(len(self.links))
         self._felt = [0.0] * len(self.links)      # thresholded: what forces() reports
         self._by_name = dict(zip(self.names, self._felt, strict=True))
+        self._vectors = np.zeros((len(self.links), 3))
         self._load = np.zeros(3)
         self.load_bias = np.zeros(3)
 
@@ -288,17 +294,23 @@ class TactilePads(Sampled):
         by_link = self.robot.contacts_by_link()
         normal = np.zeros(len(self.links))
         lx = ly = lz = 0.0
+        vectors = np.zeros((len(self.links), 3))
         for k_pad, link in enumerate(self.links):
             total = 0.0
             for pt in by_link.get(link, ()):
                 total += pt[9]
                 x, y, z = _force_on_a(pt)
                 lx, ly, lz = lx + x, ly + y, lz + z
+                n = pt[7]
+                vectors[k_pad, 0] += pt[9] * n[0]
+                vectors[k_pad, 1] += pt[9] * n[1]
+                vectors[k_pad, 2] += pt[9] * n[2]
             normal[k_pad] = total
         if self.noise > 0:
             normal = normal + self.rng.normal(0.0, self.noise, len(normal))
         self._forces = self.filter(normal, k)
         self._load = self.load_filter(np.array((lx, ly, lz)), k)
+        self._vectors = self.vector_filter(vectors.ravel(), k).reshape(-1, 3)
         self._felt = [float(f) if f >= self.threshold else 0.0 for f in self._forces.tolist()]
         self._by_name = dict(zip(self.names, self._felt, strict=True))
 
@@ -316,6 +328,13 @@ class TactilePads(Sampled):
         """Filtered normal forces in pad order (thresholded)."""
         self._sample_if_stale()
         return np.array(self._felt)
+
+    def vectors(self) -> dict[str, np.ndarray]:
+        """Filtered normal force per pad as a vector (world frame, N, the force on the pad);
+        zero where the pad's `forces()` reads 0."""
+        self._sample_if_stale()
+        return {n: (v.copy() if f >= self.threshold else np.zeros(3))
+                for n, f, v in zip(self.names, self._forces, self._vectors, strict=True)}
 
     def load(self) -> np.ndarray:
         """Filtered total contact force on the pads (normal + friction, world frame, N)."""
