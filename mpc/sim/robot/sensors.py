@@ -296,16 +296,15 @@ class TactilePads(Sampled):
         lx = ly = lz = 0.0
         vectors = np.zeros((len(self.links), 3))
         for k_pad, link in enumerate(self.links):
-            total = 0.0
+            total = vx = vy = vz = 0.0
             for pt in by_link.get(link, ()):
-                total += pt[9]
+                f, (nx, ny, nz) = pt[9], pt[7]
+                total += f
                 x, y, z = _force_on_a(pt)
                 lx, ly, lz = lx + x, ly + y, lz + z
-                n = pt[7]
-                vectors[k_pad, 0] += pt[9] * n[0]
-                vectors[k_pad, 1] += pt[9] * n[1]
-                vectors[k_pad, 2] += pt[9] * n[2]
+                vx, vy, vz = vx + f * nx, vy + f * ny, vz + f * nz
             normal[k_pad] = total
+            vectors[k_pad] = (vx, vy, vz)
         if self.noise > 0:
             normal = normal + self.rng.normal(0.0, self.noise, len(normal))
         self._forces = self.filter(normal, k)
