@@ -150,6 +150,10 @@ UNREACHABLE_APPROACH = _code("MPC503", "unreachable-approach", W,
                              "an object's approach pose the arm cannot reach")
 HOOK_CONTROLLER = _code("MPC504", "hook-controller", N,
                         "a lowering hook chose another controller than the mapping table's")
+JAWS_BLOCKED = _code("MPC505", "jaws-blocked", W,
+                     "no roll about the approach keeps the open hand clear of a known obstacle")
+ROLL_FOR_CLEARANCE = _code("MPC506", "roll-for-clearance", N,
+                           "the compiler turned the open hand about the approach to clear an obstacle")
 # Bundles (MPC6xx)
 BAD_BUNDLE = _code("MPC601", "bad-bundle", E, "a bundle that fails its integrity check")
 # (reading a bundle, as every file: MPC0xx)

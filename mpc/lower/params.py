@@ -109,7 +109,24 @@ def _path_waypoints(b: Build) -> list[dict[str, Any]]:
         orientation = None if w.orientation is None else geometry.quat_from_euler_deg(w.orientation)
         out.append({"position": geometry.vec(w.position), "orientation": orientation})
         _check_workspace(b, w.position, b.spans.at(("states", b.state.index, "path", k)), k + 1)
+    if out and out[-1]["orientation"] is None and b.obj is not None:
+        out[-1]["orientation"] = _clear_waypoint(b, b.obj, out[-1]["position"])
     return out
+
+
+def _clear_waypoint(b: Build, obj: EnvObject, position: list[float]) -> list[float] | None:
+    """An orientation for a path's last waypoint that has none, where the hand is open and a
+    roll about the object's approach would meet a known solid (jaws.pick); the hand sweeps
+    there along the approach from the state's entry, when known."""
+    from mpc.lower import jaws
+
+    if not b.kinematic or not (b.environment.obstacles or len(b.environment.objects) > 1):
+        return None
+    a = geometry._norm(obj.approach)
+    sweep = 0.0 if b.entry is None else max(
+        0.0, sum((p - e) * c for p, e, c in zip(position, b.entry, a, strict=True)))
+    base, _ = _grasp_orientation(b, obj, position)
+    return jaws.pick(b, obj, position, base, sweep, waypoint=True)
 
 
 def _check_workspace(b: Build, position: Any, span: Span, number: int | None = None) -> None:
@@ -164,20 +181,36 @@ def _grasp_pose(b: Build, obj: EnvObject) -> tuple[list[float], list[float]]:
     (geometry.grasp_orientations: the roll about the approach axis), the wrist's half turn
     chosen at the grasp pose itself so that every stand-off of the object agrees. From the side
     the grasp point is raised above the object's centre where the wrist or the hand would
-    otherwise reach into the surface (`_side_lift`)."""
+    otherwise reach into the surface (`_side_lift`). Where the ASM describes other solids, the
+    roll is the one whose open hand clears them (jaws.pick)."""
+    centre = geometry.vec(obj.position)
+    quat, side = _grasp_orientation(b, obj, centre)
+    if b.kinematic and (b.environment.obstacles or len(b.environment.objects) > 1):
+        from mpc.lower import jaws
+
+        free = float(((b.embodiment.primitive("move") or {}).get("stand_off") or {}).get(
+            "free", 0.12))
+        quat = jaws.pick(b, obj, centre, quat, _palm_clear(b, obj, free)) or quat
+    if side:
+        centre[2] = round(centre[2] + _side_lift(b, obj, centre, quat), 9)
+    return centre, quat
+
+
+def _grasp_orientation(b: Build, obj: EnvObject,
+                       centre: list[float]) -> tuple[list[float], bool]:
+    """The default tool orientation for grasping `obj` at `centre` (geometry.grasp_orientations,
+    the wrist's comfortable half turn for side grasps) and whether it is a side or tilted grasp
+    (the kinematic checks look at those)."""
     axis = b.embodiment.data["hand"].get("closing_axis") or (0.0, 1.0, 0.0)
     extents = geometry.horizontal_extents(obj.shape, obj.data.get("size") or ())
     candidates = geometry.grasp_orientations(obj.approach, obj.orientation[2], extents, axis)
-    centre = geometry.vec(obj.position)
     if not b.kinematic or geometry.from_above(obj.approach):
         # from above the workspace box is the reach (the descriptions' boxes are the tool-down
         # reach), and a quarter-turned roll either way is as comfortable: no model to load
-        return centre, candidates[0]
+        return candidates[0], False
     from mpc.lower import reach  # loads the robot model (PyBullet DIRECT), once per description
 
-    quat = reach.comfortable(b.embodiment, centre, candidates)
-    centre[2] = round(centre[2] + _side_lift(b, obj, centre, quat), 9)
-    return centre, quat
+    return reach.comfortable(b.embodiment, centre, candidates), True
 
 
 def _side_lift(b: Build, obj: EnvObject, centre: list[float], quat: list[float]) -> float:

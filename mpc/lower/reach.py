@@ -66,6 +66,39 @@ class Probe:
         return float(self._np.linalg.norm(q - self.robot.home))
 
 
+    @lru_cache(maxsize=64)  # noqa: B019 (the probe lives as long as the process, by design)
+    def hand_boxes(self, shape: str) -> tuple[tuple[tuple[float, ...], tuple[float, ...]], ...]:
+        """The hand's links (those after the last arm joint) in the hand shape `shape`, each as
+        its axis-aligned bounding box (low, high) in the tool frame (m): the arm's base is moved
+        so that the tool frame is the world frame, pybullet's AABBs read there (they include
+        the collision margin), then everything is put back. Empty for a shape the hand lacks."""
+        from mpc.sim.world.world import pb
+
+        robot = self.robot
+        c, body, hand = robot.client, robot.id, robot.hand
+        try:
+            targets = hand.shape_targets(shape)
+        except KeyError:
+            return ()
+        before = [c.getJointState(body, int(j))[0] for j in hand.joints]
+        self._set_fingers(hand.joints, targets)
+        pos, orn = robot.tool_pose()
+        base = c.getBasePositionAndOrientation(body)
+        c.resetBasePositionAndOrientation(body, *pb.multiplyTransforms(
+            *pb.invertTransform(pos, orn), *base))
+        links = [k for k in range(c.getNumJoints(body)) if k > int(robot.arm[-1])]
+        boxes = tuple(tuple(tuple(round(v, 6) for v in corner) for corner in c.getAABB(body, k))
+                      for k in links)
+        c.resetBasePositionAndOrientation(body, *base)
+        self._set_fingers(hand.joints, before)
+        return boxes  # type: ignore[return-value]
+
+    def _set_fingers(self, joints: Sequence[int], values: Sequence[float]) -> None:
+        for j, v in zip(joints, values, strict=True):
+            self.robot.client.resetJointState(self.robot.id, int(j), float(v))
+        self.robot.invalidate()
+
+
 SEARCH = 0.1  # m: clearances beyond this are not measured (reported as SEARCH)
 _PROBES: dict[tuple[str, str, str], Probe | None] = {}
 
@@ -101,6 +134,14 @@ def reachable(embodiment: Embodiment, position: Sequence[float], quat: Sequence[
     True when the model cannot be loaded (nothing to say)."""
     p = probe(embodiment)
     return p is None or p.motion(tuple(position), tuple(quat)) is not None
+
+
+def hand_boxes(embodiment: Embodiment,
+               shape: str) -> tuple[tuple[tuple[float, ...], tuple[float, ...]], ...]:
+    """The hand's links in `shape` as tool-frame boxes (Probe.hand_boxes); empty when the model
+    cannot be loaded or the hand lacks the shape."""
+    p = probe(embodiment)
+    return () if p is None else p.hand_boxes(shape)
 
 
 def clearance(embodiment: Embodiment, position: Sequence[float], quat: Sequence[float],

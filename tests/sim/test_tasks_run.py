@@ -139,6 +139,16 @@ def lifted(name: str, dz: float = 0.10) -> Any:
     return check
 
 
+def pushed_then_lifted(name: str, wall: str) -> Any:
+    """The object pushed up to `wall`, then lifted 10 cm, the wall not moved."""
+    def check(bundle: dict[str, Any], trace: dict[str, Any]) -> None:
+        lifted(name)(bundle, trace)
+        p0, p1 = moved(trace, name)
+        assert p1[0] - p0[0] > 0.1, (p0, p1)
+        still(trace, wall)
+    return check
+
+
 def still(trace: dict[str, Any], name: str, tol: float = 0.005) -> None:
     """An obstacle (static or movable) ends where it started."""
     obstacle = trace["obstacles"][name]
@@ -199,11 +209,19 @@ USER_CASES: dict[str, Any] = {
     # the iiwa's wrist link reached into the table at the bottle's centre height: the side
     # grasp is raised until the arm clears the surface
     "side_bottle_from_mx.xml": lifted("bottle"),
+    # the box pushed against a wall: the open jaws came down on the wall (a waypoint without an
+    # orientation kept the hand's roll); the compiler now turns them clear (MPC506)
+    "push_then_grasp.yaml": pushed_then_lifted("box", "wall"),
 }
 
 
 # (task, robot) cases that do not work yet: strict xfails, so fixing one shows up
-USER_KNOWN: dict[tuple[str, str], str] = {}
+USER_KNOWN: dict[tuple[str, str], str] = {
+    ("push_then_grasp.yaml", "iiwa"): "the jaws clear the wall and grip; the lift stops 5.2 mm "
+    "short of its waypoint (5 mm tolerance) with no contact but the pads, and the box slips out",
+    ("push_then_grasp.yaml", "uji"): "the fingers clear the wall and the robust grasp is stable; "
+    "the box, pressed against the wall, is lost in the first second of the lift",
+}
 
 
 def user_bundle(task: str, target: str) -> tuple[dict[str, Any] | None, set[str]]:

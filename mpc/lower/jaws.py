@@ -1,0 +1,271 @@
+"""Lowering: the open hand's roll about the approach axis, chosen to clear known obstacles.
+
+A hand that comes down open beside a wall lands a jaw (a finger) on it when its roll about the
+approach axis points the opening at the wall. The ASM describes its obstacles and objects, and
+the robot model gives the open hand's shape, so the factory scores each roll a grasp allows by
+the clearance (m) between the hand's links, swept along the approach from the stand-off to the
+grasp pose, and every known solid other than the grasped object; it keeps the default roll when
+that clears, else takes the roll that keeps the most clearance (note MPC506), and warns when no
+roll clears (MPC505). docs/DESIGN.md, Frames, describes the rule.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+from mpc.asm.model import Environment, EnvObject
+from mpc.diagnostics import JAWS_BLOCKED, ROLL_FOR_CLEARANCE, Diagnostic
+from mpc.lower import geometry
+
+if TYPE_CHECKING:
+    from mpc.lower.params import Build
+
+RESOLUTION = 0.005  # m: spacing of the points sampled in each hand box (the clearance's error)
+TOUCH = 0.005  # m: a clearance under the arm's position tolerance (5 mm) may touch: "blocked"
+MARGIN = TOUCH + RESOLUTION  # m: a roll whose clearance is at least this clears for certain
+TIE = 0.001  # m: clearances this close are equal (a half-turned roll of a symmetric hand)
+STEP = 15  # degrees between the candidate rolls of a round object (cylinder, sphere, mesh)
+
+
+@dataclass(frozen=True)
+class Solid:
+    """A known body the hand must not meet: a box, cylinder (z axis) or sphere in the task frame."""
+
+    name: str
+    shape: str
+    centre: tuple[float, float, float]
+    rotation: tuple[tuple[float, ...], ...]  # rows: task frame -> the solid's frame is R^T
+    size: tuple[float, ...]
+
+
+def solids(env: Environment, skip: str | None, surface: bool) -> list[Solid]:
+    """The environment's obstacles and objects except `skip` (the grasped object; meshes are
+    left out: no extents), and the supporting surface as a slab when `surface` (side grasps)."""
+    out = []
+    for o in (*env.obstacles, *env.objects):
+        size = tuple(float(v) for v in (o.data.get("size") or ()))
+        if o.name == skip or o.shape not in ("box", "cylinder", "sphere") or not size:
+            continue
+        out.append(Solid(o.name, o.shape, o.position, _matrix(
+            geometry.quat_from_euler_deg(o.orientation)), size))
+    top = env.surface
+    if surface and top is not None:
+        (x, y), (sx, sy) = top.get("position", (0.0, 0.0)), top.get("size", (2.0, 2.0))
+        h = float(top.get("height", 0.0))
+        out.append(Solid("the surface", "box", (float(x), float(y), h - 0.05),
+                         ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0)),
+                         (float(sx), float(sy), 0.1)))
+    return out
+
+
+def _matrix(q: Sequence[float]) -> tuple[tuple[float, ...], ...]:
+    x, y, z, w = q
+    return ((1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)),
+            (2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)),
+            (2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)))
+
+
+def _points(boxes: Sequence[tuple[Sequence[float], Sequence[float]]], sweep: float) -> Any:
+    """Points (tool frame, N x 3) filling each hand box extended by `sweep` against the
+    approach (tool -z: where the hand was on its way down), RESOLUTION apart."""
+    import numpy as np
+
+    chunks = []
+    for low, high in boxes:
+        lo = np.array(low, float) - (0.0, 0.0, max(sweep, 0.0))
+        hi = np.array(high, float)
+        axes = [np.linspace(a, b, max(2, math.ceil((b - a) / RESOLUTION) + 1))
+                for a, b in zip(lo, hi, strict=True)]
+        chunks.append(np.stack(np.meshgrid(*axes, indexing="ij"), -1).reshape(-1, 3))
+    return np.concatenate(chunks) if chunks else np.zeros((0, 3))
+
+
+def _distance(points: Any, solid: Solid) -> Any:
+    """Signed distance (m) from each task-frame point to the solid (negative inside)."""
+    import numpy as np
+
+    local = (points - np.array(solid.centre)) @ np.array(solid.rotation)
+    if solid.shape == "sphere":
+        return np.linalg.norm(local, axis=1) - solid.size[0]
+    if solid.shape == "cylinder":
+        half = np.array([solid.size[0], 0.5 * solid.size[1]])
+        q = np.abs(np.stack([np.hypot(local[:, 0], local[:, 1]), local[:, 2]], 1)) - half
+    else:
+        q = np.abs(local) - 0.5 * np.array(solid.size[:3])
+    outside = np.linalg.norm(np.maximum(q, 0.0), axis=1)
+    return outside + np.minimum(q.max(axis=1), 0.0)
+
+
+def clearance(points: Any, position: Sequence[float], quat: Sequence[float],
+              bodies: Sequence[Solid]) -> tuple[float, str | None]:
+    """The smallest distance (m) between the hand (tool-frame `points`) at the pose and any of
+    `bodies`, and the nearest body's name (inf, None without bodies)."""
+    import numpy as np
+
+    if not bodies or len(points) == 0:
+        return math.inf, None
+    world = points @ np.array(_matrix(quat)).T + np.array(position, float)
+    gaps = [(float(_distance(world, s).min()), s.name) for s in bodies]
+    return min(gaps)
+
+
+def rolls(quat: Sequence[float], approach: Sequence[float], obj: EnvObject) -> list[list[float]]:
+    """The candidate tool orientations: `quat` turned about the approach axis by the rolls a
+    grasp of `obj` allows, `quat` first. A box is grasped across a face: quarter turns (only
+    half turns from above when its horizontal extents differ: across the narrower one, as
+    geometry.grasp_orientations chose); a round object at any roll (STEP degrees apart)."""
+    extents = geometry.horizontal_extents(obj.shape, obj.data.get("size") or ())
+    top = geometry.from_above(approach)
+    if obj.shape == "box":
+        square = extents is not None and abs(extents[0] - extents[1]) <= geometry.TIE
+        angles = [0, 90, 180, 270] if square or not top else [0, 180]
+    elif top:
+        angles = list(range(0, 360, STEP))
+    else:
+        angles = [0, 90, 180, 270]
+    return [_turned(quat, approach, a) for a in angles]
+
+
+def _turned(quat: Sequence[float], axis: Sequence[float], degrees: float) -> list[float]:
+    """`quat` rotated by `degrees` about the task-frame `axis`."""
+    if degrees == 0:
+        return list(quat)
+    ux, uy, uz = geometry._norm(axis)
+    h = math.radians(degrees) / 2.0
+    s = math.sin(h)
+    a = (ux * s, uy * s, uz * s, math.cos(h))
+    b = quat
+    q = (a[3] * b[0] + a[0] * b[3] + a[1] * b[2] - a[2] * b[1],
+         a[3] * b[1] - a[0] * b[2] + a[1] * b[3] + a[2] * b[0],
+         a[3] * b[2] + a[0] * b[1] - a[1] * b[0] + a[2] * b[3],
+         a[3] * b[3] - a[0] * b[0] - a[1] * b[1] - a[2] * b[2])
+    if q[3] < 0:
+        q = (-q[0], -q[1], -q[2], -q[3])
+    return geometry._round(q)
+
+
+@dataclass(frozen=True)
+class Choice:
+    """The roll chosen for one pose: its orientation and clearance (m), and the default's."""
+
+    quat: list[float]
+    gap: float
+    nearest: str | None
+    default_gap: float
+    worst_gap: float
+
+    @property
+    def changed(self) -> bool:
+        return self.gap > self.default_gap and self.default_gap < MARGIN
+
+    @property
+    def blocked(self) -> bool:
+        return self.gap < TOUCH
+
+
+def choose(boxes: Sequence[tuple[Sequence[float], Sequence[float]]], sweep: float,
+           position: Sequence[float], candidates: Sequence[Sequence[float]],
+           bodies: Sequence[Solid],
+           comfort: Callable[[list[list[float]]], list[float]] | None = None) -> Choice | None:
+    """Score each candidate orientation (the first is the default) by the clearance of the
+    hand swept by `sweep` m to `position`; the default while it clears by MARGIN, else the
+    best: of those within TIE of the most clearance, the one `comfort` picks (the arm's least
+    motion from home), else the first. None with nothing to score (no hand boxes or no
+    solids)."""
+    if not boxes or not bodies or not candidates:
+        return None
+    points = _points(boxes, sweep)
+    candidates = [list(q) for q in candidates]
+    scored = [clearance(points, position, q, bodies) for q in candidates]
+    gap0, near0 = scored[0]
+    worst = min(g for g, _ in scored)
+    if gap0 >= MARGIN:
+        return Choice(list(candidates[0]), gap0, near0, gap0, worst)
+    top = max(g for g, _ in scored)
+    equal = [k for k, (g, _) in enumerate(scored) if g >= top - TIE]
+    best = equal[0] if comfort is None else candidates.index(
+        comfort([list(candidates[k]) for k in equal]))
+    gap, near = scored[best]
+    return Choice(list(candidates[best]), gap, near, gap0, worst)
+
+
+# --- the factory's use: one state's open hand at one pose ------------------------------------
+
+
+def open_shape(b: Build) -> str | None:
+    """The concrete shape the hand is open in during the state: a grasp's preshape (the hand
+    arrives in it), a state's own `hand_shape` when it is `open` or a preshape, `open` for an
+    object-relative move that names none (the hand may be open); None for a closed hand."""
+    emb = b.embodiment
+    name = b.state.params.get("hand_shape") or b.hand_shape_hint or b.defaults.get("hand_shape")
+    if b.state.type == "grasp":
+        pre = f"{str(name or 'open').removesuffix('_preshape')}_preshape"
+        return _resolve(emb, pre) or "open"
+    if name is None:
+        return "open" if not b.path else None
+    concrete = _resolve(emb, str(name))
+    return concrete if concrete and (concrete == "open" or concrete.endswith("_preshape")) else None
+
+
+def _resolve(emb: Any, name: str) -> str | None:
+    seen: set[str] = set()
+    while name not in emb.shapes:
+        if name in seen or name not in emb.fallbacks:
+            return None
+        seen.add(name)
+        name = emb.fallbacks[name]
+    return name
+
+
+def pick(b: Build, obj: EnvObject, position: Sequence[float], quat: list[float],
+         sweep: float, *, waypoint: bool = False) -> list[float] | None:
+    """The orientation for the open hand at `position` (the default `quat`, or the roll that
+    clears known solids better), with its note or warning added to the state's diagnostics.
+    For a path's waypoint (`waypoint`) None unless some roll would meet a solid (the hand then
+    keeps its current orientation, as documented)."""
+    from mpc.lower import reach
+
+    shape = open_shape(b)
+    if shape is None or not b.kinematic:
+        return None if waypoint else quat
+    bodies = solids(b.environment, obj.name, surface=not geometry.from_above(obj.approach))
+    choice = choose(reach.hand_boxes(b.embodiment, shape), sweep, position,
+                    rolls(quat, obj.approach, obj), bodies,
+                    lambda qs: reach.comfortable(b.embodiment, position, qs))
+    if choice is None or (waypoint and choice.worst_gap >= MARGIN):
+        return None if waypoint else quat
+    _report(b, shape, position, choice, waypoint)
+    return choice.quat if (choice.changed or waypoint) and not choice.blocked else (
+        None if waypoint else quat)
+
+
+def _gap_text(gap: float) -> str:
+    mm = round(abs(gap) * 1000)
+    return f"reaches {mm} mm into" if gap < 0 else f"comes within {mm} mm of"
+
+
+def _report(b: Build, shape: str, position: Sequence[float], choice: Choice,
+            waypoint: bool) -> None:
+    at = ", ".join(f"{v:g}" for v in position)
+    if choice.blocked:
+        b.diagnostics.append(Diagnostic(
+            JAWS_BLOCKED, f"in {b.where} the hand, open in '{shape}' at ({at}), "
+            f"{_gap_text(choice.gap)} '{choice.nearest}' at every roll about the approach: it "
+            "would land on it", b.state.span,
+            f"move the grasp farther from '{choice.nearest}', give the state a smaller "
+            "pregrasp_size or a narrower preshape, or push the object away from it first"))
+    elif waypoint:
+        b.diagnostics.append(Diagnostic(
+            ROLL_FOR_CLEARANCE, f"{b.where}: its waypoint at ({at}) has no orientation and the "
+            f"hand, open in '{shape}', could meet '{choice.nearest}' there: it takes the roll "
+            f"about the approach that clears it by {choice.gap * 1000:.0f} mm", b.state.span,
+            "give the waypoint an orientation to choose the roll yourself"))
+    elif choice.changed:
+        b.diagnostics.append(Diagnostic(
+            ROLL_FOR_CLEARANCE, f"{b.where}: the hand, open in '{shape}' at ({at}), is turned "
+            f"about the approach so that it clears '{choice.nearest}' by "
+            f"{choice.gap * 1000:.0f} mm (the default roll: {choice.default_gap * 1000:.0f} mm)",
+            b.state.span, "give the object an orientation (yaw) to choose the roll yourself"))
