@@ -309,6 +309,21 @@ def test_waypoint_outside_workspace() -> None:
     assert bun is None
     assert codes(diags) == ["MPC303"]
     assert "waypoint 2" in diags[0].message and "x 2 > 0.4" in diags[0].message
+    # where it is, the bounds, and how to fix it: the nearest point inside
+    assert "at (2, 0.5, 0.2)" in diags[0].message and "[0, 0.45, 0] .. [0.4, 0.66, 0.35]" in (
+        diags[0].message)
+    assert "(0.4, 0.5, 0.2)" in (diags[0].hint or "") and "mpc targets" in (diags[0].hint or "")
+
+
+def test_a_stand_off_outside_the_workspace_says_what_it_is_computed_from() -> None:
+    far = {**BOX, "position": [0.2, 0.7, 0.05]}
+    asm = make_asm([{"name": "near", "type": "move", "movement": "free", "distance": 0.15}],
+                   objects=[far])
+    _, diags = compile_asm(asm, "melfa")
+    assert codes(diags) == ["MPC303"]
+    assert "the target of state 'near'" in diags[0].message and "y 0.7 > 0.66" in diags[0].message
+    assert "shorten `distance`" in (diags[0].hint or "") and "(0.2, 0.66, 0.2)" in (
+        diags[0].hint or "")
 
 
 def _edited(tmp_path: Path, name: str, edit: Any) -> str:

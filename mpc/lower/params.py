@@ -130,14 +130,35 @@ def _clear_waypoint(b: Build, obj: EnvObject, position: list[float]) -> list[flo
 
 
 def _check_workspace(b: Build, position: Any, span: Span, number: int | None = None) -> None:
+    """MPC303 when `position` (waypoint `number` of the path, else the state's computed target)
+    lies outside the embodiment's workspace: which point, where, the bounds, and how to fix it
+    (the nearest point inside; for a computed target, what it is computed from)."""
     low, high = b.embodiment.workspace
     why = geometry.outside(position, low, high)
-    if why:
-        what = f"waypoint {number}" if number else "the target"
-        at = ", ".join(f"{v:g}" for v in position)
-        b.error(OUT_OF_WORKSPACE, f"{what} of {b.where} at ({at}) is outside {b.embodiment.name}'s "
-                f"workspace: {'; '.join(why)}", span,
-                f"the workspace is {list(low)} .. {list(high)} (task frame, m)")
+    if not why:
+        return
+    what = f"waypoint {number}" if number else "the target"
+    at = ", ".join(f"{v:g}" for v in position)
+    bounds = f"[{_join(low)}] .. [{_join(high)}]"
+    inside = [round(min(max(float(v), lo), hi), 6) for v, lo, hi in zip(position, low, high,
+                                                                       strict=True)]
+    fix = (f"move waypoint {number} inside, e.g. to the nearest point ({_join(inside)})"
+           if number else _target_fix(b, inside))
+    b.error(OUT_OF_WORKSPACE, f"{what} of {b.where} at ({at}) is outside {b.embodiment.name}'s "
+            f"workspace {bounds} (task frame, m): {'; '.join(why)}", span,
+            f"{fix}; `mpc targets --task FILE` lists the robots that can run the task")
+
+
+def _join(values: Any) -> str:
+    return ", ".join(f"{float(v):g}" for v in values)
+
+
+def _target_fix(b: Build, inside: list[float]) -> str:
+    if b.state.type == "place":
+        return "the place goes down from where the state is entered: give it a path inside"
+    obj = b.obj.name if b.obj else "the object"
+    return (f"the target is '{obj}' less the state's `distance` along its approach: move the "
+            f"object (the nearest point inside is ({_join(inside)})) or shorten `distance`")
 
 
 def _rest_height(b: Build) -> float:

@@ -17,7 +17,7 @@ statemachine:
     - {name: carry, type: transport, movement: guarded, path: [{position: [0.04, 0.6, 0.3]}], velocity: 0.2}
     - {name: put_down, type: place, movement: guarded, velocity: 0.05, force_threshold: 4}
     - {name: let_go, type: release, hand_shape: open, distance: 0.08}
-    - {name: retreat, type: move, movement: guarded, path: [{position: [0.04, 0.6, 0.35]}]}
+    - {name: retreat, type: move, movement: guarded, path: [{position: [0.04, 0.6, 0.3]}]}
     - {name: success_end, type: success}
     - {name: fail_end, type: failure}
   transitions:
