@@ -23,8 +23,15 @@ if TYPE_CHECKING:
     from mpc.lower.embodiment import Embodiment
 
 FORMAT = "mpc-bundle"
-VERSION = "1.0"
-MAJOR = VERSION.split(".", maxsplit=1)[0]
+# The bundle format's version, MAJOR.MINOR (docs/DESIGN.md, "Bundle versions"): the major changes
+# with the structure (a key renamed, removed or given another meaning), the minor with content a
+# reader of this mpc needs that older bundles lack (1.1: controller parameters the factory now
+# writes and the controllers require). This mpc reads its major at its minor or newer (a newer
+# minor only adds; what this mpc cannot use, the schema check refuses, MPC604); an older minor
+# is refused with "recompile", another major as not supported.
+VERSION = "1.1"
+MAJOR, MINOR = (int(v) for v in VERSION.split("."))
+_VERSION = re.compile(r"\A([0-9]{1,6})\.([0-9]{1,6})\Z")
 
 
 class BundleError(DiagnosticError):
@@ -118,10 +125,7 @@ def verify(data: Any, name: str = "<bundle>") -> None:
     if not isinstance(data, dict) or data.get("format") != FORMAT:
         raise BundleError.of(NOT_A_BUNDLE, f"not an mpc bundle (no \"format\": \"{FORMAT}\")",
                              whole, "compile a task with `mpc compile` to get a bundle")
-    version = data.get("version")
-    if not isinstance(version, str) or version.split(".", maxsplit=1)[0] != MAJOR:
-        raise BundleError.of(BUNDLE_VERSION, f"bundle version {version!r} is not supported; this "
-                             f"mpc reads version {MAJOR}.x", whole, "recompile the task with this mpc")
+    _check_version(data.get("version"), whole)
     if data.get("integrity") != integrity(data):
         raise BundleError.of(BAD_BUNDLE, "integrity check failed: the bundle was modified or "
                              "truncated after it was written", whole, "recompile it")
@@ -130,6 +134,24 @@ def verify(data: Any, name: str = "<bundle>") -> None:
     problems = bundle_semantics.problems(data, name)
     if problems:
         raise BundleError(problems)
+
+
+def _check_version(version: Any, whole: Span) -> None:
+    """BundleError (MPC603) unless `version` is this mpc's major at its minor or newer: an
+    older minor was compiled by an older mpc and lacks what this one needs (recompile it);
+    another major is a format this mpc does not know."""
+    found = _VERSION.match(version) if isinstance(version, str) else None
+    if found and int(found.group(1)) == MAJOR and int(found.group(2)) >= MINOR:
+        return
+    if found and int(found.group(1)) == MAJOR and int(found.group(2)) < MINOR:
+        raise BundleError.of(BUNDLE_VERSION, f"compiled by an older mpc (format {version}); "
+                             "recompile the task with `mpc compile`", whole,
+                             f"this mpc runs format {VERSION}: `mpc compile TASK --target NAME "
+                             "-o BUNDLE` writes one")
+    raise BundleError.of(BUNDLE_VERSION, f"bundle format {version!r} is not supported; this mpc "
+                         f"reads format {MAJOR}.x from {VERSION} on", whole,
+                         "recompile the task with this mpc (`mpc compile`), or use the mpc that "
+                         "compiled it")
 
 
 def write(path: str | os.PathLike[str], bundle: dict[str, Any]) -> None:

@@ -158,7 +158,8 @@ ROLL_FOR_CLEARANCE = _code("MPC506", "roll-for-clearance", N,
 BAD_BUNDLE = _code("MPC601", "bad-bundle", E, "a bundle that fails its integrity check")
 # (reading a bundle, as every file: MPC0xx)
 NOT_A_BUNDLE = _code("MPC602", "not-a-bundle", E, "JSON without \"format\": \"mpc-bundle\"")
-BUNDLE_VERSION = _code("MPC603", "bundle-version", E, "a bundle of a major version this mpc cannot read")
+BUNDLE_VERSION = _code("MPC603", "bundle-version", E,
+                       "a bundle of another format version than this mpc's (older: recompile it)")
 BUNDLE_SCHEMA = _code("MPC604", "bundle-schema", E, "the bundle does not match schemas/bundle.schema.json")
 # Bundle semantics, verified on every read and run (MPC620-639; the schema's: MPC604)
 BUNDLE_DUPLICATE_STATE = _code("MPC621", "bundle-duplicate-state", E, "two FSM states share a name")

@@ -47,7 +47,7 @@ def compiled(target: str = "melfa", file: str = "/some/where/lift.yaml") -> dict
 
 def test_bundle_header() -> None:
     bun = compiled()
-    assert bun["format"] == "mpc-bundle" and bun["version"] == "1.0"
+    assert bun["format"] == "mpc-bundle" and bun["version"] == "1.1"
     assert bun["compiler"].startswith("mpc ")
     assert bun["target"] == "melfa" and bun["embodiment"]["name"] == "melfa"
     assert bun["source"]["file"] == "lift.yaml"  # basename only
@@ -101,8 +101,27 @@ def test_unknown_major_version(tmp_path: Path) -> None:
     bun["integrity"] = bundle.integrity(bun)
     path = tmp_path / "b.json"
     path.write_text(bundle.dumps(bun))
-    with pytest.raises(bundle.BundleError, match=r"version '2.0' is not supported"):
+    with pytest.raises(bundle.BundleError, match=r"format '2.0' is not supported"):
         bundle.read(path)
+
+
+def test_older_minor_version_is_refused_with_recompile() -> None:
+    bun = compiled()
+    bun["version"] = "1.0"  # before the controller parameters 1.1 requires
+    bun["integrity"] = bundle.integrity(bun)
+    with pytest.raises(bundle.BundleError) as info:
+        bundle.verify(bun)
+    (diag,) = info.value.diagnostics
+    assert diag.code.code == "MPC603"
+    assert diag.message == "compiled by an older mpc (format 1.0); recompile the task with `mpc compile`"
+
+
+@pytest.mark.parametrize("version", ["1", "1.x", "01.1.1", "", 1.1])
+def test_malformed_versions_are_refused(version: Any) -> None:
+    bun = compiled()
+    bun["version"] = version
+    with pytest.raises(bundle.BundleError, match="is not supported"):
+        bundle.verify(bun)
 
 
 def test_newer_minor_version_is_read() -> None:

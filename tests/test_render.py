@@ -75,7 +75,7 @@ def bundle(target: str = "melfa") -> dict[str, Any]:
                     for e in t["events"]]}
         for i, t in enumerate(asm["transitions"])
     ]  # fmt: skip
-    return {"format": "mpc-bundle", "version": "1.0", "target": target,
+    return {"format": "mpc-bundle", "version": "1.1", "target": target,
             "source": {"file": "grasp_and_lift.xml"}, "asm": asm,
             "fsm": {"initial": "approach", "states": states, "transitions": transitions}}  # fmt: skip
 

@@ -62,7 +62,7 @@ def main() -> None:
     missing["integrity"] = bundle.integrity(missing)
     (HERE / "no_model.bundle.json").write_text(bundle.dumps(missing), encoding="utf-8")
     trust_inputs(melfa, good)
-    small = {"format": "mpc-bundle", "version": "1.0"}  # MPC606: intact, but not a bundle's shape
+    small = {"format": "mpc-bundle", "version": bundle.VERSION}  # MPC606: intact, but not a bundle's shape
     small["integrity"] = bundle.integrity(small)
     (HERE / "schema.bundle.json").write_text(json.dumps(small) + "\n", encoding="utf-8")
 
