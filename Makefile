@@ -22,10 +22,14 @@ $(VENV)/.installed-test: $(VENV)/.installed
 demo: $(VENV)/.installed
 	@mkdir -p $(OUT)
 	@echo "== 1. validate every bundled task"
+	@echo "   (tasks/grasp_and_lift.xml and .yaml are the paper's Fig. 2 verbatim: they describe no object"
+	@echo "   and give no state a timeout, so mpc warns, as it should: MPC204 'moves relative to the default"
+	@echo "   scene's object' and MPC501 'no timeout or hardware_failure way out'. These warnings are expected;"
+	@echo "   the other tasks, e.g. tasks/pick_and_place.xml, validate without any.)"
 	$(MPC) validate tasks/*.xml tasks/*.yaml
 	@echo "== 2. where can each task run? (the portability matrix)"
 	@for t in tasks/*.xml tasks/*.yaml; do echo "-- $$t"; $(MPC) targets --task $$t; done
-	@echo "== 3. compile grasp-and-lift (the paper's Fig. 2) for two robots"
+	@echo "== 3. compile grasp-and-lift (the paper's Fig. 2) for two robots (its MPC204/MPC501 warnings are expected, see 1.)"
 	$(MPC) compile tasks/grasp_and_lift.xml --target melfa -o $(OUT)/grasp_and_lift.melfa.bundle.json
 	$(MPC) compile tasks/grasp_and_lift.xml --target uji -o $(OUT)/grasp_and_lift.uji.bundle.json
 	@echo "== 4. run both bundles in PyBullet (headless)"

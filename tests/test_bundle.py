@@ -177,3 +177,23 @@ def test_dumps_matches_the_standard_library_byte_for_byte() -> None:
         data = json.loads(path.read_text(encoding="utf-8"))
         expected = json.dumps(data, sort_keys=True, indent=2, ensure_ascii=False, allow_nan=False) + "\n"
         assert bundle.dumps(data) == expected, path.name
+
+
+def test_every_parameter_a_controller_requires_is_in_the_bundle_schema() -> None:
+    """A parameter the embodiment schema requires of an implementation (the factory writes it
+    into every bundle) must be one the bundle schema allows: uji's `regrasp_shape` was added to
+    the one and not the other, and every uji bundle read from a file was refused (MPC604)."""
+    root = Path(bundle.__file__).resolve().parents[1] / "schemas"
+    emb = json.loads((root / "embodiment.schema.json").read_text(encoding="utf-8"))["$defs"]
+    bun = json.loads((root / "bundle.schema.json").read_text(encoding="utf-8"))["$defs"]
+    for name, node in emb.items():
+        if name.startswith("params_") and name in bun:
+            missing = set(node.get("required", [])) - set(bun[name]["properties"])
+            assert not missing, (name, sorted(missing))
+
+
+@pytest.mark.parametrize("target", list_embodiments())
+def test_a_compiled_bundle_is_read_back(target: str, tmp_path: Path) -> None:
+    path = tmp_path / "b.json"
+    bundle.write(path, compiled(target))
+    bundle.read(path)  # the schema check, as `mpc run` does it
