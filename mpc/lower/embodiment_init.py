@@ -156,6 +156,8 @@ def _hand(hand: Any, source: Mapping[str, Any]) -> dict[str, Any]:
         return _three_finger(hand, source)
     out: dict[str, Any] = {"kind": "parallel", "fallbacks": dict(source.get("fallbacks") or {}),
                            "joints": list(hand.joints)}
+    if getattr(hand, "palm_depth", None) is not None:
+        out["palm_depth"] = hand.palm_depth
     if list(hand.actuated) != list(hand.joints):
         out["actuated"] = list(hand.actuated)
     if hand.couplings:

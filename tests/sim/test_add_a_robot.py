@@ -219,3 +219,19 @@ def test_a_user_robot_in_the_cross_embodiment_experiment(tmp_path: Path,
     assert "myxarm" in cross_robots()
     result = cross_trial({"object": "myxarm", "condition": "same-world", "seed": 0})
     assert [s["outcome"] for s in result["steps"]] == ["success", "success"], result["steps"]
+
+
+@pytest.mark.parametrize("name", ["mypanda", "myxarm"])
+def test_init_writes_a_parallel_grippers_palm_depth(name: str, tmp_path: Path,
+                                                     monkeypatch: pytest.MonkeyPatch) -> None:
+    """The palm's face behind the tool point (stand-offs keep it off the object): from the
+    model, between the tool point and the flange, and deeper than the fingertips' 2 cm margin
+    (the tool point lies 2 cm back from their ends, the palm behind it)."""
+    from mpc.lower.embodiment_init import init_description
+
+    monkeypatch.setenv("MPC_MODEL_PATH", str(MODELS[name].parent))
+    text, made = init_description(MODELS[name], name, tmp_path / f"{name}.yaml")
+    depth = made["hand"]["palm_depth"]
+    flange = float(np.linalg.norm(made["arm"]["tool"]["xyz"]))
+    assert 0.02 < depth < flange, (depth, flange)
+    assert f"palm_depth: {depth}" in text

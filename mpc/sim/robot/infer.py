@@ -16,6 +16,8 @@ from mpc.sim.robot.probe import TOP_DOWN, Joint, Probe, Reach, rpy_degrees, snap
 from mpc.sim.world.world import pb
 
 MIN_TRAVEL = 0.002        # m: a hand joint that changes the fingertip gap less does not close them
+PALM_STEP = 0.001  # m: palm_depth's resolution (the slab's thickness and step)
+PALM_REACH = 0.3  # m: how far behind the tool point palm_depth looks
 TIP_MARGIN = 0.02         # m: the grasp centre lies this far back from the fingertips' ends
 TASK_CENTRE = (0.2, 0.575)  # m, task frame: the middle of the shipped tasks' objects and waypoints
 OPEN_GAP = 0.10          # m: open fingertips this much farther apart than closed (or fully open)
@@ -49,6 +51,7 @@ class Hand:
     loops: list[dict[str, Any]] = field(default_factory=list)
     gap: tuple[float, float] = (0.0, 0.0)  # m between the pads: open, closed
     kind: str = "parallel"
+    palm_depth: float | None = None  # m along tool z from the palm's face to the tool point
 
 
 @dataclass
@@ -339,9 +342,46 @@ def tool_frame(probe: Probe, hand: Hand, flange: int) -> tuple[dict[str, Any], d
     frame = np.column_stack((np.cross(y, z), y, z))
     touch = {p: c + (depth - float(np.dot(c, z_world))) * z_world
              for p, c in zip(hand.pads, centres, strict=True)}
+    hand.palm_depth = palm_depth(probe, hand, flange, point, rot @ frame)
     return ({"link": probe.joints[flange].child,
              "xyz": [round(float(v), 4) + 0.0 for v in local], "rpy": rpy_degrees(frame)},
             _levers(probe, hand, touch, t))
+
+
+def palm_depth(probe: Probe, hand: Hand, flange: int, point: np.ndarray,
+               rotation: np.ndarray) -> float | None:
+    """How far (m) the palm's face lies behind the tool point along the approach (tool z), as
+    a grasped object's top meets it: a thin square slab, as wide as the space between the jaws
+    (less PALM_STEP a side; a jaw: a link whose bounding box spans the tool point's height on
+    one side of it), is moved from the tool point against the approach in
+    PALM_STEP steps until it touches a collision shape of any link from the arm's last one on
+    but the jaws beside it (pybullet's closest points, the fingers holding the default box). The tool
+    frame (`point`, `rotation`: world) is made the world frame for it (the model's base is
+    moved there and back). None when nothing is met within PALM_REACH."""
+    c, body = probe.client, probe.body
+    base = c.getBasePositionAndOrientation(body)
+    tool_q = pb.getQuaternionFromEuler(np.radians(rpy_degrees(rotation)).tolist())
+    c.resetBasePositionAndOrientation(body, *pb.multiplyTransforms(
+        *pb.invertTransform(point.tolist(), tool_q), *base))
+    links = {flange, *(j.index for j in probe.subtree(flange))}
+    boxes = {k: c.getAABB(body, k) for k in links}
+    # the jaws: links beside the tool point (their boxes span its height, off the centre line)
+    jaws = {k for k, (lo, hi) in boxes.items() if lo[2] < 0 < hi[2] and (lo[1] > 0 or hi[1] < 0)}
+    hand_links = links - jaws - {probe.links[p] for p in hand.pads}
+    inner = [lo[1] if lo[1] > 0 else -hi[1] for k, (lo, hi) in boxes.items() if k in jaws]
+    half = min(inner, default=0.0) - PALM_STEP
+    depth = None
+    if half > PALM_STEP:
+        shape = c.createCollisionShape(pb.GEOM_BOX, halfExtents=[half, half, 0.5 * PALM_STEP])
+        slab = c.createMultiBody(0.0, shape, -1, [0.0, 0.0, 0.0])
+        for step in range(1, round(PALM_REACH / PALM_STEP) + 1):
+            c.resetBasePositionAndOrientation(slab, [0.0, 0.0, -step * PALM_STEP], [0, 0, 0, 1])
+            if any(cp[4] in hand_links for cp in c.getClosestPoints(slab, body, 0.0)):
+                depth = round((step - 0.5) * PALM_STEP, 4)  # the slab's top face
+                break
+        c.removeBody(slab)
+    c.resetBasePositionAndOrientation(body, *base)
+    return depth
 
 
 def _levers(probe: Probe, hand: Hand, touch: dict[str, np.ndarray], t: float) -> dict[str, float]:
