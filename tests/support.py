@@ -75,3 +75,61 @@ class Pusher:
         at = c.getBasePositionAndOrientation(self.id)[0]
         weight = [0.0, 0.0, 9.81 * self.MASS]
         c.applyExternalForce(self.id, -1, (self.force + weight).tolist(), at, c.WORLD_FRAME)
+
+
+def grasp_and_carry(name: str, obj: dict[str, Any], path: list[list[float]], *,
+                    carry: str = "carry", carry_timeout: float = 20) -> dict[str, Any]:
+    """A task (YAML data) that approaches `obj` (an environment object) with the hand open,
+    preshapes, grasps it and carries it along `path` in a state named `carry`; every state has
+    a timeout to fail_end, the carry also grasp_lost (tests/sim/test_can_carry.py and
+    test_side_grasp.py)."""
+    fail = "fail_end"
+
+    def timeout(seconds: float) -> list[dict[str, Any]]:
+        return [{"timeout": {"duration": seconds}}]
+
+    return {"statemachine": {
+        "name": name,
+        "environment": {
+            "surface": {"position": [0.2, 0.55], "size": [1.0, 0.8], "height": 0.0},
+            "objects": [obj]},
+        "states": [
+            {"name": "approach", "type": "move", "movement": "free", "hand_shape": "open"},
+            {"name": "preshape_hand", "type": "move", "movement": "guarded",
+             "hand_shape": "parallel_preshape"},
+            {"name": "grasp_object", "type": "grasp"},
+            {"name": carry, "type": "transport", "movement": "guarded",
+             "path": [{"position": p} for p in path]},
+            {"name": "success_end", "type": "success"},
+            {"name": fail, "type": "failure"}],
+        "transitions": [
+            {"origin": "approach", "destination": "preshape_hand", "events": ["success"]},
+            {"origin": "approach", "destination": fail, "events": timeout(15)},
+            {"origin": "preshape_hand", "destination": "grasp_object", "events": ["success"]},
+            {"origin": "preshape_hand", "destination": fail, "events": timeout(15)},
+            {"origin": "grasp_object", "destination": carry, "events": ["success", "grasp_stable"]},
+            {"origin": "grasp_object", "destination": fail, "events": timeout(20)},
+            {"origin": carry, "destination": fail, "events": ["grasp_lost"]},
+            {"origin": carry, "destination": "success_end", "events": ["success", "grasp_stable"]},
+            {"origin": carry, "destination": fail, "events": timeout(carry_timeout)}]}}
+
+
+def compile_data(task: dict[str, Any], target: str, file: str) -> tuple[dict[str, Any], list[Any]]:
+    """The bundle of task data (as a YAML file named `file` would give it) and its diagnostics."""
+    import yaml
+
+    from mpc.asm.read import read_bytes
+
+    asm, diags = read_bytes(yaml.safe_dump(task).encode(), file)
+    assert asm is not None, diags
+    bundle, diags = compile_asm(asm, target)
+    assert bundle is not None, [d.message for d in diags]
+    return bundle, diags
+
+
+def tilt_deg(quat: list[float]) -> float:
+    """How far (degrees) a body's z axis is tilted from the vertical, for quaternion [x, y, z, w]."""
+    import numpy as np
+
+    x, y = quat[0], quat[1]
+    return float(np.degrees(np.arccos(np.clip(1 - 2 * (x * x + y * y), -1, 1))))

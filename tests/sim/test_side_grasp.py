@@ -11,10 +11,9 @@ from typing import Any
 
 import numpy as np
 import pytest
-import yaml
+from support import compile_data, grasp_and_carry, tilt_deg
 
-from mpc.asm.read import read_bytes
-from mpc.lower import compile_asm, list_embodiments
+from mpc.lower import list_embodiments
 from mpc.lower.embodiment import description
 from mpc.sim.execution.runner import run
 from mpc.sim.robot.robot import Robot, quat_to_matrix
@@ -38,49 +37,15 @@ def test_the_closing_axis_joins_opposite_pads(target: str) -> None:
 
 def side_task(position: list[float], lift: float) -> dict[str, Any]:
     """A 3 cm radius, 15 cm bottle approached along +y (away from the robots' bases), lifted."""
-    return {"statemachine": {
-        "name": "side_bottle",
-        "environment": {
-            "surface": {"position": [0.2, 0.55], "size": [1.0, 0.8], "height": 0.0},
-            "objects": [{"name": "bottle", "shape": "cylinder", "size": [0.03, 0.15],
-                         "mass": 0.15, "position": position, "approach": [0, 1, 0]}]},
-        "states": [
-            {"name": "approach", "type": "move", "movement": "free", "hand_shape": "open"},
-            {"name": "preshape_hand", "type": "move", "movement": "guarded",
-             "hand_shape": "parallel_preshape"},
-            {"name": "grasp_object", "type": "grasp"},
-            {"name": "lift_object", "type": "transport", "movement": "guarded",
-             "path": [{"position": [position[0], position[1], position[2] + lift]}]},
-            {"name": "success_end", "type": "success"},
-            {"name": "fail_end", "type": "failure"}],
-        "transitions": [
-            {"origin": "approach", "destination": "preshape_hand", "events": ["success"]},
-            {"origin": "approach", "destination": "fail_end", "events": [{"timeout": {"duration": 15}}]},
-            {"origin": "preshape_hand", "destination": "grasp_object", "events": ["success"]},
-            {"origin": "preshape_hand", "destination": "fail_end",
-             "events": [{"timeout": {"duration": 15}}]},
-            {"origin": "grasp_object", "destination": "lift_object",
-             "events": ["success", "grasp_stable"]},
-            {"origin": "grasp_object", "destination": "fail_end",
-             "events": [{"timeout": {"duration": 20}}]},
-            {"origin": "lift_object", "destination": "fail_end", "events": ["grasp_lost"]},
-            {"origin": "lift_object", "destination": "success_end",
-             "events": ["success", "grasp_stable"]},
-            {"origin": "lift_object", "destination": "fail_end",
-             "events": [{"timeout": {"duration": 15}}]}]}}
+    return grasp_and_carry(
+        "side_bottle", {"name": "bottle", "shape": "cylinder", "size": [0.03, 0.15],
+                        "mass": 0.15, "position": position, "approach": [0, 1, 0]},
+        [[position[0], position[1], position[2] + lift]], carry="lift_object", carry_timeout=15)
 
 
 def compiled(target: str, position: list[float]) -> tuple[dict[str, Any], list[str]]:
-    asm, diags = read_bytes(yaml.safe_dump(side_task(position, 0.175)).encode(), "side.yaml")
-    assert asm is not None, diags
-    bundle, diags = compile_asm(asm, target)
-    assert bundle is not None, [d.message for d in diags]
+    bundle, diags = compile_data(side_task(position, 0.175), target, "side.yaml")
     return bundle, [d.code.code for d in diags]
-
-
-def tilt_deg(quat: list[float]) -> float:
-    x, y = quat[0], quat[1]
-    return float(np.degrees(np.arccos(np.clip(1 - 2 * (x * x + y * y), -1, 1))))
 
 
 def test_the_side_grasp_closes_horizontally_across_the_approach() -> None:
