@@ -47,7 +47,7 @@ def compiled(target: str = "melfa", file: str = "/some/where/lift.yaml") -> dict
 
 def test_bundle_header() -> None:
     bun = compiled()
-    assert bun["format"] == "mpc-bundle" and bun["version"] == "1.0"
+    assert bun["format"] == "mpc-bundle" and bun["version"] == "1.1"
     assert bun["compiler"].startswith("mpc ")
     assert bun["target"] == "melfa" and bun["embodiment"]["name"] == "melfa"
     assert bun["source"]["file"] == "lift.yaml"  # basename only
@@ -101,8 +101,27 @@ def test_unknown_major_version(tmp_path: Path) -> None:
     bun["integrity"] = bundle.integrity(bun)
     path = tmp_path / "b.json"
     path.write_text(bundle.dumps(bun))
-    with pytest.raises(bundle.BundleError, match=r"version '2.0' is not supported"):
+    with pytest.raises(bundle.BundleError, match=r"format '2.0' is not supported"):
         bundle.read(path)
+
+
+def test_older_minor_version_is_refused_with_recompile() -> None:
+    bun = compiled()
+    bun["version"] = "1.0"  # before the controller parameters 1.1 requires
+    bun["integrity"] = bundle.integrity(bun)
+    with pytest.raises(bundle.BundleError) as info:
+        bundle.verify(bun)
+    (diag,) = info.value.diagnostics
+    assert diag.code.code == "MPC603"
+    assert diag.message == "compiled by an older mpc (format 1.0); recompile the task with `mpc compile`"
+
+
+@pytest.mark.parametrize("version", ["1", "1.x", "01.1.1", "", 1.1])
+def test_malformed_versions_are_refused(version: Any) -> None:
+    bun = compiled()
+    bun["version"] = version
+    with pytest.raises(bundle.BundleError, match="is not supported"):
+        bundle.verify(bun)
 
 
 def test_newer_minor_version_is_read() -> None:
@@ -158,3 +177,23 @@ def test_dumps_matches_the_standard_library_byte_for_byte() -> None:
         data = json.loads(path.read_text(encoding="utf-8"))
         expected = json.dumps(data, sort_keys=True, indent=2, ensure_ascii=False, allow_nan=False) + "\n"
         assert bundle.dumps(data) == expected, path.name
+
+
+def test_every_parameter_a_controller_requires_is_in_the_bundle_schema() -> None:
+    """A parameter the embodiment schema requires of an implementation (the factory writes it
+    into every bundle) must be one the bundle schema allows: uji's `regrasp_shape` was added to
+    the one and not the other, and every uji bundle read from a file was refused (MPC604)."""
+    root = Path(bundle.__file__).resolve().parents[1] / "schemas"
+    emb = json.loads((root / "embodiment.schema.json").read_text(encoding="utf-8"))["$defs"]
+    bun = json.loads((root / "bundle.schema.json").read_text(encoding="utf-8"))["$defs"]
+    for name, node in emb.items():
+        if name.startswith("params_") and name in bun:
+            missing = set(node.get("required", [])) - set(bun[name]["properties"])
+            assert not missing, (name, sorted(missing))
+
+
+@pytest.mark.parametrize("target", list_embodiments())
+def test_a_compiled_bundle_is_read_back(target: str, tmp_path: Path) -> None:
+    path = tmp_path / "b.json"
+    bundle.write(path, compiled(target))
+    bundle.read(path)  # the schema check, as `mpc run` does it

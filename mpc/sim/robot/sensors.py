@@ -138,6 +138,16 @@ class WristFT(Sampled):
         self.raw = np.zeros(6)
         self._value = np.zeros(6)
 
+    @property
+    def noise(self) -> np.ndarray:
+        """Standard deviations of the reading's noise [N x 3, N m x 3] (0: none)."""
+        return self._noise
+
+    @noise.setter
+    def noise(self, value: Any) -> None:
+        self._noise = np.asarray(value, dtype=float)
+        self._noisy = bool(self._noise.any())
+
     @classmethod
     def from_description(cls, robot: RobotModel, spec: Mapping[str, Any] | None,
                          rng: np.random.Generator) -> WristFT | None:
@@ -191,7 +201,7 @@ class WristFT(Sampled):
         if self.from_contacts is None:
             self.from_contacts = self._geared()
         raw = self._contact_wrench() if self.from_contacts else self._reaction_wrench()
-        if self.noise.any():
+        if self._noisy:
             raw = raw + self.rng.normal(0.0, self.noise)
         self.raw = raw
         self._value = self.filter(raw, k)
@@ -286,16 +296,15 @@ class TactilePads(Sampled):
         lx = ly = lz = 0.0
         vectors = np.zeros((len(self.links), 3))
         for k_pad, link in enumerate(self.links):
-            total = 0.0
+            total = vx = vy = vz = 0.0
             for pt in by_link.get(link, ()):
-                total += pt[9]
+                f, (nx, ny, nz) = pt[9], pt[7]
+                total += f
                 x, y, z = _force_on_a(pt)
                 lx, ly, lz = lx + x, ly + y, lz + z
-                n = pt[7]
-                vectors[k_pad, 0] += pt[9] * n[0]
-                vectors[k_pad, 1] += pt[9] * n[1]
-                vectors[k_pad, 2] += pt[9] * n[2]
+                vx, vy, vz = vx + f * nx, vy + f * ny, vz + f * nz
             normal[k_pad] = total
+            vectors[k_pad] = (vx, vy, vz)
         if self.noise > 0:
             normal = normal + self.rng.normal(0.0, self.noise, len(normal))
         self._forces = self.filter(normal, k)

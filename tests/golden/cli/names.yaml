@@ -179,6 +179,7 @@ hand:
   fallbacks: {pinch_grasp_preshape: parallel_preshape, pinch_grasp: parallel, cylindrical_preshape: parallel_preshape,
     cylindrical: parallel, spherical_preshape: parallel_preshape, spherical: parallel, hook: closed}
   joints: [panda_finger_joint1, panda_finger_joint2]
+  palm_depth: 0.0285
   fingers:
     left:
       joints: [panda_finger_joint1]
