@@ -4,7 +4,6 @@ simulated time, whatever the scene makes the physics cost."""
 from __future__ import annotations
 
 import json
-import time
 from pathlib import Path
 
 import pytest
@@ -33,16 +32,16 @@ def test_max_wall_ends_a_slow_run_with_the_wall_clock_reason(tmp_path: Path,
                                                              capsys: pytest.CaptureFixture[str]) -> None:
     scene = _crowded_scene(tmp_path / "crowded.yaml")
     trace = tmp_path / "trace.json"
-    start = time.perf_counter()
     code = main(["run", FIG2, "--target", "panda", "--scene", str(scene), "--max-time", "60",
                  "--max-wall", "1", "--trace", str(trace)])
-    elapsed = time.perf_counter() - start
     assert code == 1, capsys.readouterr()
     data = json.loads(trace.read_text(encoding="utf-8"))
     assert data["outcome"] == "failure"
     assert data["reason"].startswith("wall-clock limit (1 s) reached"), data["reason"]
     assert data["sim_time_s"] < 60
-    assert elapsed < 10  # setup plus 1 s of stepping and one check period (unbounded: ~20 s)
+    # The run's own wall clock (from its first step, not the setup, which a loaded machine
+    # stretches): 1 s of stepping and one check period (unbounded: ~20 s).
+    assert data["wall_time_s"] < 3, data["wall_time_s"]
 
 
 def test_the_default_wall_limit_is_wall_factor_times_max_time(monkeypatch: pytest.MonkeyPatch) -> None:
