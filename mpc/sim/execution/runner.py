@@ -20,7 +20,7 @@ failure) when
   handles it (checked at MONITOR_RATE whatever the state's transitions are);
 - the simulated time reaches `max_time` ("max time");
 - the wall clock reaches `max_wall` ("wall-clock limit"; default WALL_FACTOR x max_time), read
-  every WALL_CHECK ticks: a scene that makes the physics slow (hundreds of interpenetrating
+  every tick: a scene that makes the physics slow (hundreds of interpenetrating
   bodies) cannot hold a run, or a campaign worker, for much longer than it would simulate.
 
 `inject=["grasp_lost@carry_object+0.5"]` forces the abstract event FAULT (hardware_failure or
@@ -77,7 +77,6 @@ EVAL_RATE = 60.0  # Hz: detectors are sampled at most this often (on controller 
 MONITOR_RATE = 10.0  # Hz: the always-on hardware_failure check
 MAX_OBJECT_SPEED = 50.0  # m/s: an object faster than this means the physics blew up
 WALL_FACTOR = 20.0  # the default wall-clock limit, in multiples of the simulated max_time
-WALL_CHECK = 8  # ticks between wall-clock reads (a read costs < 0.1 µs; a tick at least 30 µs)
 DEFAULT_HARDWARE = {"combine": "any", "detectors": [
     {"implementation": "physics_fault", "params": {"max_velocity": 20.0}},
     {"implementation": "joint_limits", "params": {"margin": 0.05}}]}
@@ -219,7 +218,9 @@ class Execution:
                 self.recorder.capture()
             if self.gui:
                 self._pace()
-            if world.tick % WALL_CHECK == 0 and self._out_of_wall(visit):
+            # The wall clock every tick: a read costs < 0.1 µs, a tick at least 30 µs, and a
+            # crowded scene's tick 0.2-0.6 s (reading every 8th overshot a 1 s limit by seconds).
+            if self._out_of_wall(visit):
                 break
 
     def _out_of_wall(self, visit: Visit) -> bool:
