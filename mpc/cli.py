@@ -440,6 +440,7 @@ EXPERIMENTS = {
 # Trials per condition: the grasp experiment runs 40 conditions, so 1,000 is 40,000 trials,
 # about 40 MB of results.jsonl (whose reader's limit is 256 MiB); 10**20 once ran out of memory.
 MAX_TRIALS = 1000
+MAX_ATTEMPTS = 10_000  # empty-box: a run's attempt cap (a run of 10,000 is about 4 h of one core)
 
 
 class _Progress:
@@ -479,11 +480,13 @@ class _Progress:
               help="grasp: the planner's estimate of the object (default: bbox)")
 @click.option("--sweep-trials", type=click.IntRange(min=0),
               help="grasp: trials per point of the error-magnitude sweep (default: 3; 0: no sweep)")
+@click.option("--attempt-cap", type=click.IntRange(min=1, max=MAX_ATTEMPTS),
+              help="empty-box: attempts (grasps tried) after which a run stops unemptied (default: 50)")
 @format_option
 @reporting("result", err=True)
 def experiment(name: str, trials: int | None, seed: int, workers: int | None, out_dir: str | None,
                backend: str, address: str | None, object_file: str | None, estimate: str | None,
-               sweep_trials: int | None, rep: Reporter) -> None:
+               sweep_trials: int | None, attempt_cap: int | None, rep: Reporter) -> None:
     """Reproduce one of the paper's experiments in simulation: grasp (Sec. 5.1), empty-box
     (Sec. 5.2) or cross-embodiment (Sec. 5.3). Resumable: trials already in OUT/results.jsonl
     are not run again."""
@@ -493,17 +496,21 @@ def experiment(name: str, trials: int | None, seed: int, workers: int | None, ou
 
     if address is not None and backend != "ray":
         raise click.UsageError("--address needs --backend ray")
+    if attempt_cap is not None and name != "empty-box":
+        raise click.UsageError("--attempt-cap applies to empty-box only")
+    grasp_only = {"object_file": object_file, "estimate": estimate, "sweep_trials": sweep_trials}
+    given = {k: v for k, v in grasp_only.items() if v is not None}
+    if given and name != "grasp":
+        raise click.UsageError("--objects, --estimate and --sweep-trials apply to grasp only")
     out = Path(out_dir if out_dir is not None else f"out/experiment-{name}")
     _check_outputs(lambda: check_output_dir(out_dir if out_dir is not None else out))
     kwargs: dict[str, Any] = {"seed": seed, "workers": workers, "backend": backend, "address": address,
                               "progress": _Progress(rep.text)}
     if trials is not None:
         kwargs["trials_per_condition"] = trials
-    grasp_only = {"object_file": object_file, "estimate": estimate, "sweep_trials": sweep_trials}
-    given = {k: v for k, v in grasp_only.items() if v is not None}
-    if given and name != "grasp":
-        raise click.UsageError("--objects, --estimate and --sweep-trials apply to grasp only")
     kwargs.update(given)
+    if attempt_cap is not None:
+        kwargs["attempt_cap"] = attempt_cap
     summary = getattr(experiments, EXPERIMENTS[name])(out, **kwargs)
     rep.result(summary, report(name, summary).rstrip("\n"), sort_keys=True)
     rep.say(f"results in {out}/ (results.jsonl, summary.json and plots)")

@@ -124,6 +124,26 @@ def test_another_campaign_in_the_same_out_is_refused(tmp_path: Path) -> None:
         run_campaign(tmp_path, trials(), fake_trial, seed=1, backend="dask")
 
 
+def test_a_campaign_resumed_with_another_attempt_cap_is_refused(tmp_path: Path) -> None:
+    run_campaign(tmp_path, trials(), fake_trial, seed=1, backend="inline", meta={"attempt_cap": 50})
+    run_campaign(tmp_path, trials(), fake_trial, seed=1, backend="inline", meta={"attempt_cap": 50})
+    with pytest.raises(CampaignError, match="attempt_cap=50, not 200"):
+        run_campaign(tmp_path, trials(), fake_trial, seed=1, backend="inline",
+                     meta={"attempt_cap": 200})
+    # a campaign file from before the cap was recorded resumes under the cap asked for
+    meta = tmp_path / campaign.META
+    meta.write_text(json.dumps({"experiment": "fake", "seed": 1}), encoding="utf-8")
+    run_campaign(tmp_path, trials(), fake_trial, seed=1, backend="inline", meta={"attempt_cap": 50})
+
+
+def test_attempt_cap_is_an_empty_box_option(capsys: pytest.CaptureFixture[str]) -> None:
+    from mpc.cli import main
+
+    assert main(["experiment", "grasp", "--attempt-cap", "5", "--out", "/nonexistent/x"]) == 2
+    assert "--attempt-cap applies to empty-box only" in capsys.readouterr().err
+    assert main(["experiment", "empty-box", "--attempt-cap", "0"]) == 2
+
+
 def test_atomic_write_leaves_no_temporary_files(tmp_path: Path) -> None:
     write_atomic(tmp_path / "summary.json", "{}\n")
     write_atomic(tmp_path / "summary.json", '{"a": 1}\n')

@@ -170,8 +170,11 @@ def _check_meta(out: Path, meta: Mapping[str, Any]) -> None:
         if not isinstance(old, dict):
             raise CampaignError.of(CAMPAIGN_MISMATCH, "not a campaign file", Span.of_file(path),
                                    "use another --out")
-        for field in ("experiment", "seed", "objects"):  # objects: a user's object set digest
-            if old.get(field) != meta.get(field):
+        # objects: a user's object set digest; attempt_cap: empty-box's bound on a run (a
+        # campaign file written before the cap was recorded is taken as this one's)
+        default = {"attempt_cap": meta.get("attempt_cap")}
+        for field in ("experiment", "seed", "objects", "attempt_cap"):
+            if old.get(field, default.get(field)) != meta.get(field):
                 raise CampaignError.of(
                     CAMPAIGN_MISMATCH, f"{out} holds a campaign with {field}={old.get(field)!r}, "
                     f"not {meta.get(field)!r}", Span.of_file(path),

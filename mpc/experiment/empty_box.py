@@ -204,7 +204,7 @@ def run_empty_box(
     out = Path(out)
     records = run_campaign(out, trials(trials_per_condition, strategies, attempt_cap),
                            empty_box_trial, seed=seed, workers=workers, progress=progress,
-                           backend=backend, address=address)
+                           backend=backend, address=address, meta={"attempt_cap": attempt_cap})
     summary = summarize(records)
     summary.update(seed=seed, runs_per_strategy=trials_per_condition, attempt_cap=attempt_cap)
     write_outputs(out, summary)
