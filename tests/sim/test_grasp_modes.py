@@ -33,16 +33,7 @@ def test_fingertips_on_the_table_are_the_support_not_an_off_centre_object(
     estimate's centre: the support, so the sliding grasp (Eq. 2) closes on the plate. (What
     is checked is the grasp, not the lift: whether a two-finger pinch of a 1.5 cm plate then
     survives the lift is another failure mode.)"""
-    notes: list[str] = []
-    drive = grasp_module.drive
-
-    def logged(*args: Any, **kwargs: Any) -> str:
-        status = drive(*args, **kwargs)
-        notes.extend(args[4])
-        return status
-
-    monkeypatch.setattr(grasp_module, "drive", logged)
-    result = trial("plate", "robust", "nominal", 2938572495)
+    result, notes = logged_trial(monkeypatch, "plate", "nominal", 2938572495)
     assert any(": the support, " in n for n in notes), notes
     assert not any("off-centre; backing off" in n for n in notes), notes
     assert result["grasp"] == "success", result
