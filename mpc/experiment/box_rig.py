@@ -26,7 +26,8 @@ from mpc.sim.robot.robot import Robot
 from mpc.sim.world.world import World
 
 EXPERIMENT = "empty-box"
-STRATEGIES = ("random", "explore", "vision", "vision_plus")  # vision_plus: beyond the paper
+STRATEGIES = ("random", "explore", "vision", "vision_plus", "random_plus")
+BEYOND_PAPER = ("vision_plus", "random_plus")   # the paper's three, then these
 N_OBJECTS = 5
 ATTEMPT_CAP = 50
 # The box inside, task frame ((x0, y0), (x1, y1)), m: 0.48 x 0.30. The earlier 0.40 x 0.25 box
@@ -122,6 +123,25 @@ DOWN_RPY = [180.0, 0.0, 0.0]               # tool z down, tool x along task x
 PROBE_FORCE = 3.0                          # N: the touch stops (3x the F/T noise floor, far
                                            # below what tips a 0.1 kg object: ~0.5 N at its top)
 SLIDE_CLEARANCE = 0.06                     # m: the slide starts this far above the object top
+# m: the top a blind slide assumes: the tallest object the box holds stands no higher than its
+# walls (the objects lie 2-6 cm tall), so a slide that starts SLIDE_CLEARANCE above this clears
+# every object and wall, and Eq. 6's press moves down onto whatever is there
+BLIND_TOP = WALL_HEIGHT
+# N: a pad feels an object when its force across the approach (normal to tool z) is at least
+# the robust grasp's touching level, half uji's contact_force (1 N): the force along tool z is
+# the fingertips' ends on the support (RobustGrasp._felt_off_support)
+FEEL_FORCE = 0.5
+# m: a pad this close to the tool axis along the closing axis (tool x) has closed onto the other
+# fingers' pads, not an object: the pinch grasp's pads meet on the axis, each within half its
+# distal link's 18 mm width of it, plus the pads' 2 mm compliance at the 2 N closing force and
+# the arm's 5 mm position tolerance: 9 + 2 + 5 = 16 mm
+PAD_AT_AXIS = 0.016
+# physics steps between two looks at the pads while feeling: 4 steps at 240 Hz is 60 Hz, the
+# pads' 20 Hz low-pass (sensors.TactilePads) changes little in that time
+FEEL_EVERY = 4
+# m: where a felt object's centre lies from the pad that felt it, against the pad's force: half
+# the smallest object the blind opening is sized for (5 cm, PREGRASP)
+FELT_HALF = 0.025
 CONTENTS = ("box", "cylinder", "duck", "teddy", "blob")
 SURFACE = {"position": [0.2, 0.55], "size": [1.0, 0.9], "height": 0.0}
 WORKSPACE = ((-0.1, 0.4, 0.0), (0.5, 0.75, 0.45))  # uji's (embodiments/uji.yaml)
@@ -429,7 +449,10 @@ class Rig:
         self.watching = False
         self.peak: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
         self.first: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+        self.feeling = False
+        self.felt: tuple[np.ndarray, np.ndarray] | None = None
         self.world.add_post_step(self._watch)
+        self.world.add_post_step(self._feel)
 
     def lowest_in(self, shape: str) -> float:
         """How far (m, along the downward tool z) the hand's lowest point is from the tool point
@@ -479,19 +502,46 @@ class Rig:
             self.peak = reading if peak else self.peak
             self.first = reading if first else self.first
 
-    def execute(self, data: Mapping[str, Any], *, watch: bool = False) -> dict[str, Any]:
+    def _feel(self) -> None:
+        """While feeling (every FEEL_EVERY physics steps): the last pad contact with an object,
+        by the tactile pads and the hand's forward kinematics only: a pad whose force across the
+        approach is at least FEEL_FORCE, more than PAD_AT_AXIS off the tool axis along the
+        closing axis (not pressed on the other pads). Kept as `self.felt`: the pad's point
+        (task frame) and the unit direction (x, y) of the force on it (away from the object)."""
+        if not self.feeling or self.world.tick % FEEL_EVERY:
+            return
+        vectors = self.robot.pad_force_vectors()
+        _, orn = self.robot.tool_pose()
+        rot = np.asarray(self.world.client.getMatrixFromQuaternion(orn)).reshape(3, 3)
+        tool = self.robot.tool_pose()[0]
+        for name, link in zip(self.robot.hand.pad_names, self.robot.hand.pad_links, strict=True):
+            if name is None or link is None or name not in vectors:
+                continue
+            v = vectors[name]
+            across = v - (v @ rot[:, 2]) * rot[:, 2]
+            if float(np.linalg.norm(across)) < FEEL_FORCE:
+                continue
+            point = self.robot.link_pose(link)[0]
+            if abs(float((point - tool) @ rot[:, 0])) <= PAD_AT_AXIS:
+                continue
+            self.felt = (np.array(point), across[:2] / float(np.linalg.norm(across[:2])))
+
+    def execute(self, data: Mapping[str, Any], *, watch: bool = False,
+                feel: bool = False) -> dict[str, Any]:
         """Compile and run one ASM from where the world is now; a short trace of it. With
         `watch`, `self.peak` is the wrist reading of largest force during it and `self.first`
-        the first of PROBE_FORCE or more, each with the tool pose then (or None)."""
+        the first of PROBE_FORCE or more, each with the tool pose then (or None). With `feel`,
+        `self.felt` is the last pad contact with an object during it (`_feel`), or None."""
         bundle = compile_data(data)
         run = Execution(self.world, self.robot, bundle["fsm"],
                         max_time=self.world.time + self.sim_budget, injections=[],
                         hardware=self.hardware)
         self.watching, self.peak, self.first = watch, None, None
+        self.feeling, self.felt = feel, None
         try:
             run.execute()
         finally:
-            self.watching = False
+            self.watching = self.feeling = False
         return {"outcome": run.outcome, "final_state": run.visits[-1]["state"],
                 "visited": [v["state"] for v in run.visits], "reason": run.reason,
                 "notes": [v["notes"][-1][:140] for v in run.visits if v["notes"]],

@@ -23,7 +23,11 @@ box geometry; never an object's pose.
 - `vision_plus` (beyond the paper): vision, with the grasp roll from the cluster's principal
   axis (the hand closes across its short side; a round cluster takes the roll that fits by the
   walls), and an object lying within a gripper width of a wall slid towards the box centre
-  first (Eq. 6's slide, pressing on its top).
+  first (Eq. 6's slide, pressing on its top);
+- `random_plus` (beyond the paper): random, and a pick that removed nothing but whose pads felt
+  an object (`Rig.felt`: the tactile pads and the hand's kinematics, never the object's pose)
+  is followed by a pick over it, or, where the hand cannot reach it by a wall, by a slide of it
+  towards the box centre and a pick where it was slid to (`Feeler`).
 """
 
 from __future__ import annotations
@@ -35,7 +39,9 @@ from typing import Any
 import numpy as np
 
 from mpc.experiment.box_rig import (
+    BLIND_TOP,
     BOTTOM,
+    FELT_HALF,
     INNER,
     MARGIN,
     OBJECT_ABOVE,
@@ -55,7 +61,7 @@ from mpc.experiment.box_rig import (
 )
 from mpc.experiment.vision import Cluster, DepthCamera, clusters, principal_axis
 
-__all__ = ["ROLLS", "Action", "Explorer", "Vision", "VisionPlus", "box_camera", "closing_yaw",
+__all__ = ["ROLLS", "Action", "Explorer", "Feeler", "Vision", "VisionPlus", "box_camera", "closing_yaw",
            "contact_point", "fitting_yaw", "random_points", "reachable", "serpentine", "strategy",
            "sweeps", "wall_gap"]
 
@@ -64,7 +70,8 @@ __all__ = ["ROLLS", "Action", "Explorer", "Vision", "VisionPlus", "box_camera", 
 class Action:
     """What to do next: `pick` over `point` with the closing axis at `yaw`, or `slide` the
     object under `point` (its top at `top`) to `target`. A pick opens the hand to `size` m
-    between opposing pads (Table 3's pregrasp size)."""
+    between opposing pads (Table 3's pregrasp size); with `feel` the rig records the last pad
+    contact with an object during it."""
 
     kind: str
     point: tuple[float, float]
@@ -73,6 +80,7 @@ class Action:
     top: float = 0.0
     target: tuple[float, float] | None = None
     notes: dict[str, Any] = field(default_factory=dict)
+    feel: bool = False   # the rig records what the pads feel during it (Rig.felt)
 
 
 def reachable(point: Sequence[float], size: float = PREGRASP,
@@ -368,10 +376,101 @@ class VisionPlus(Vision):
             self.misses.append(action.point)
 
 
+# -- beyond the paper: a blind strategy that follows what its pads felt ----------------------
+class Feeler:
+    """Beyond the paper: a blind strategy (`blind`, e.g. random_points) whose picks feel
+    (`Action.feel`: the rig records the last pad contact with an object, `Rig.felt`). After a
+    pick that removed nothing but felt something with a pad inside the box (a pad over a
+    wall's top touched the wall or something leaning over it), the object's centre is taken
+    FELT_HALF beyond the pad, against the pad's force, and the next action goes for it: a pick
+    over it with the roll that fits there when the hand at that roll comes within FELT_HALF of
+    it (the blind opening's tolerance, PREGRASP), else a slide of it (Eq. 6) towards the box
+    centre, to SLIDE_MARGIN past where the hand clears the walls, then a pick there. A pick
+    that follows a failed one within SAME of it turns the closing axis to the other roll when
+    that one reaches it too; one that felt nothing in the box is tried once more that way.
+    At most FOLLOW such actions in a row (an object no pick holds is
+    left to the blind picks) and 2 slides per object. Each slide counts as an attempt."""
+
+    FOLLOW = 3
+    SLIDE_MARGIN = VisionPlus.SLIDE_MARGIN
+    SAME = VisionPlus.SAME
+
+    def __init__(self, blind: Callable[[Rig], Action | None]) -> None:
+        self.blind = blind
+        self.slides = 0
+        self.follows = 0
+        self.missed_last = False
+        self.aim: tuple[float, float] | None = None   # where the last slide took an object
+        self.last: Action | None = None               # the last action
+
+    def __call__(self, rig: Rig) -> Action | None:
+        action = self.follow(rig) if self.missed_last and self.follows < self.FOLLOW else None
+        self.missed_last = False
+        if action is None:
+            self.follows, self.aim = 0, None
+            action = self.blind(rig)
+        else:
+            self.follows += 1
+        if action is not None and action.kind == "pick":
+            action = Action(action.kind, action.point, action.yaw, action.size, action.top,
+                            action.target, action.notes, feel=True)
+        self.last = action
+        return action
+
+    def follow(self, rig: Rig) -> Action | None:
+        """The action after one that removed nothing: a pick where the last slide took the
+        object, or one after what the last pick's pads felt, or, after a pick that followed a
+        touch and felt nothing, that pick again; None when none of these."""
+        if self.aim is not None:
+            point, self.aim = self.aim, None
+            return self.pick(point, {"after": "slide"})
+        last = self.last
+        if last is None or last.kind != "pick":
+            return None
+        (x0, y0), (x1, y1) = INNER
+        pad, away = rig.felt if rig.felt is not None else (None, None)
+        if pad is None or away is None or not (x0 < pad[0] < x1 and y0 < pad[1] < y1):
+            # nothing felt in the box: a pick that followed a touch tries that point once more
+            # (at the other roll where it reaches), else back to the blind picks
+            followed = "felt" in last.notes or "after" in last.notes
+            return self.pick(last.point, {"again": True}) if followed else None
+        c = (float(np.clip(pad[0] - FELT_HALF * away[0], x0, x1)),
+             float(np.clip(pad[1] - FELT_HALF * away[1], y0, y1)))
+        notes = {"felt": [round(float(v), 4) for v in pad[:3]]}
+        dx, dy = wall_gap(c, PREGRASP, fitting_yaw(c))
+        if float(np.hypot(dx, dy)) <= FELT_HALF or self.slides >= 2 * len(rig.world.objects):
+            return self.pick(c, notes)
+        self.slides += 1
+        step = np.array([dx, dy]) + np.sign([dx, dy]) * self.SLIDE_MARGIN
+        self.aim = (float(c[0] + step[0]), float(c[1] + step[1]))
+        return Action("slide", c, top=BLIND_TOP, target=self.aim, notes=notes)
+
+    def pick(self, point: tuple[float, float], notes: dict[str, Any]) -> Action:
+        """A pick over `point`: the roll that fits there, or the other one after a failed pick
+        within SAME of it at that roll, where the other one reaches within FELT_HALF."""
+        yaw = fitting_yaw(point)
+        last = self.last
+        if last is not None and last.kind == "pick" and last.yaw == yaw and \
+                float(np.hypot(*np.subtract(last.point, point))) < self.SAME:
+            other = ROLLS[1 - ROLLS.index(yaw)]
+            if float(np.hypot(*wall_gap(point, PREGRASP, other))) <= FELT_HALF:
+                yaw = other
+        return Action("pick", point, yaw=yaw, notes=notes)
+
+    def missed(self, action: Action) -> None:
+        """The last action removed nothing."""
+        del action
+        self.missed_last = True
+
+    def picked(self) -> None:
+        self.aim, self.follows = None, 0
+
+
 def strategy(name: str, rng: np.random.Generator) -> Callable[[Rig], Action | None]:
     """The strategy called `name` (one of box_rig.STRATEGIES), seeded from `rng`."""
     makers: dict[str, Callable[[], Callable[[Rig], Action | None]]] = {
         "random": lambda: random_points(rng), "explore": Explorer,
-        "vision": lambda: Vision(rng), "vision_plus": lambda: VisionPlus(rng)}
+        "vision": lambda: Vision(rng), "vision_plus": lambda: VisionPlus(rng),
+        "random_plus": lambda: Feeler(random_points(rng))}
     return makers[name]()
 

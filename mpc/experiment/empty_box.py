@@ -4,8 +4,10 @@ One run: a box (four static walls on the table) holding five objects at random p
 `mpc.experiment.box_rig`); attempts until the box is empty or ATTEMPT_CAP attempts, each an ASM
 compiled for uji and executed by the runner in one World that lives through the whole run. The
 approach-vector strategies (`mpc.experiment.box_strategies`): random, blind exploration and
-vision as the paper's, and vision_plus beyond it (the grasp roll from the cluster's principal
-axis, objects against a wall slid free first; a slide counts as an attempt).
+vision as the paper's, and beyond it vision_plus (the grasp roll from the cluster's principal
+axis, objects against a wall slid free first) and random_plus (random, following up what a
+missed pick's pads felt: a pick there, or a slide off the wall first); a slide counts as an
+attempt.
 
 Attempts are counted per number of objects still in the box (Fig. 17). The referee is the
 simulator (the paper's human observer): an object is removed when it rests outside the box;
@@ -52,7 +54,7 @@ def attempt(rig: Rig, action: Action, removed: int) -> dict[str, Any]:
         return rig.execute(slide_asm(rig.here(), *action.point, action.top, action.target))
     point = reachable(action.point, action.size, action.yaw)
     return rig.execute(pick_asm(rig.here(), point[0], point[1], drop_point(removed), action.yaw,
-                                action.size))
+                                action.size), feel=action.feel)
 
 
 def drop_point(removed: int) -> tuple[float, float]:

@@ -7,7 +7,10 @@ from typing import Any
 
 PAPER_TABLE4 = {("naive", "nominal"): 0.88, ("robust", "nominal"): 0.99,
                 ("naive", "perturbed"): 0.19, ("robust", "perturbed"): 0.59}
-STRATEGY_ORDER = ("random", "explore", "vision", "vision_plus")
+# box_rig.STRATEGIES and its BEYOND_PAPER (not imported: that pulls in the simulator;
+# tests/sim/test_experiments.py checks they agree)
+STRATEGY_ORDER = ("random", "explore", "vision", "vision_plus", "random_plus")
+BEYOND_PAPER = ("vision_plus", "random_plus")
 READING_LABELS = {"nominal": "", "perturbed": " + error (±5 cm, ±15°)",
                   "perturbed_half": " + error (±2.5 cm, ±7.5°)"}
 
@@ -78,7 +81,7 @@ def empty_box(summary: Mapping[str, Any]) -> str:
         per = summary[s]["attempts_per_objects_left"]
         cells = [f"{per[str(k)]['mean']:.1f} ± {per[str(k)]['std']:.1f}"
                  if per.get(str(k), {}).get("mean") is not None else "-" for k in lefts]
-        label = f"{s} (beyond the paper)" if s == "vision_plus" else s
+        label = f"{s} (beyond the paper)" if s in BEYOND_PAPER else s
         rows.append([label, f"{summary[s]['emptied']}/{summary[s]['runs']}", *cells])
     head = ["strategy", "emptied", *[f"{k} left" for k in lefts]]
     cap = summary.get("attempt_cap")

@@ -627,6 +627,9 @@ def test_the_box_report_labels_the_strategy_beyond_the_paper() -> None:
     text = report("empty-box", summarize([{"trial": {"condition": "vision_plus"},
                                            "result": res}]))
     assert "| vision_plus (beyond the paper) | 0/1 | 1.0 ± 0.0 | - | - | - | - |" in text
+    from mpc.experiment import box_rig
+    from mpc.experiment import report as rep
+    assert rep.STRATEGY_ORDER == box_rig.STRATEGIES and rep.BEYOND_PAPER == box_rig.BEYOND_PAPER
 
 
 def test_a_worker_checks_the_robot_once_and_hands_out_fresh_copies() -> None:
