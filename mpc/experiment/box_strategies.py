@@ -382,7 +382,8 @@ class Feeler:
     (`Action.feel`: the rig records the last pad contact with an object, `Rig.felt`). After a
     pick that removed nothing but felt something with a pad inside the box (a pad over a
     wall's top touched the wall or something leaning over it), the object's centre is taken
-    FELT_HALF beyond the pad, against the pad's force, and the next action goes for it: a pick
+    FELT_HALF beyond the pad, against the pad's force; inside the box (beyond a wall's face
+    the pad felt the wall) the next action goes for it: a pick
     over it with the roll that fits there when the hand at that roll comes within FELT_HALF of
     it (the blind opening's tolerance, PREGRASP), else a slide of it (Eq. 6) towards the box
     centre, to SLIDE_MARGIN past where the hand clears the walls, then a pick there. A pick
@@ -434,8 +435,9 @@ class Feeler:
             # (at the other roll where it reaches), else back to the blind picks
             followed = "felt" in last.notes or "after" in last.notes
             return self.pick(last.point, {"again": True}) if followed else None
-        c = (float(np.clip(pad[0] - FELT_HALF * away[0], x0, x1)),
-             float(np.clip(pad[1] - FELT_HALF * away[1], y0, y1)))
+        c = (float(pad[0] - FELT_HALF * away[0]), float(pad[1] - FELT_HALF * away[1]))
+        if not (x0 < c[0] < x1 and y0 < c[1] < y1):
+            return None          # a centre beyond a wall's face: the pad felt the wall
         notes = {"felt": [round(float(v), 4) for v in pad[:3]]}
         dx, dy = wall_gap(c, PREGRASP, fitting_yaw(c))
         if float(np.hypot(dx, dy)) <= FELT_HALF or self.slides >= 2 * len(rig.world.objects):

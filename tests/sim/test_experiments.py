@@ -517,6 +517,90 @@ def test_a_random_pick_at_the_wall_clamp_removes_a_teddy_leaning_on_the_wall() -
         rig.world.close()
 
 
+def _felt_after_a_pick(pad: tuple[float, float, float], away: tuple[float, float]) -> Any:
+    """A Feeler whose last pick removed nothing and whose pads felt an object at `pad`, the
+    force on the pad pointing `away`; and a stand-in rig that reports that touch."""
+    from mpc.experiment.box_strategies import Action, Feeler
+
+    feeler = Feeler(lambda rig: Action("pick", (0.14, 0.57), notes={"blind": True}))
+    feeler.last = Action("pick", (0.14, 0.60), yaw=90.0, feel=True)
+    feeler.missed(feeler.last)
+    rig = SimpleNamespace(felt=(np.array(pad), np.array(away)),
+                          world=SimpleNamespace(objects=range(5)))
+    return feeler, rig
+
+
+def test_random_plus_follows_what_a_missed_pick_felt() -> None:
+    """Beyond the paper (random_plus): the next action after a missed pick goes for the object
+    its pads felt, FELT_HALF beyond the pad against the pad's force: a pick over it in the
+    open, a slide towards the centre by a wall (then a pick where it went), and nothing but
+    the blind picks for a pad over a wall's top."""
+    from mpc.experiment.box_rig import FELT_HALF, INNER
+    from mpc.experiment.box_strategies import fitting_yaw, reachable, wall_gap
+
+    feeler, rig = _felt_after_a_pick((0.14, 0.53, 0.03), (0.0, 1.0))   # in the open
+    action = feeler(rig)
+    assert action.kind == "pick" and action.feel and "felt" in action.notes
+    assert action.point == pytest.approx((0.14, 0.53 - FELT_HALF))
+    feeler, rig = _felt_after_a_pick((0.14, 0.70, 0.03), (0.0, -1.0))  # the +y wall's face
+    assert feeler(rig).notes == {"blind": True}                        # beyond the wall's face
+    feeler, rig = _felt_after_a_pick((0.14, 0.73, 0.08), (0.0, 1.0))   # over the +y wall's top
+    assert feeler(rig).notes == {"blind": True}
+    feeler, rig = _felt_after_a_pick((0.30, 0.71, 0.05), (0.0, 1.0))   # by the +y wall, +x corner
+    slide = feeler(rig)
+    c = (0.30, 0.71 - FELT_HALF)
+    assert slide.kind == "slide" and slide.point == pytest.approx(c) and feeler.slides == 1
+    assert slide.target is not None and INNER[0][1] < slide.target[1] < c[1]
+    assert slide.target[0] < c[0]                                       # off the +x wall too
+    yaw = fitting_yaw(c)
+    assert wall_gap(slide.target, 0.14, yaw) == (0.0, 0.0)              # graspable there
+    feeler.missed(slide)
+    pick = feeler(rig)
+    assert pick.kind == "pick" and pick.point == slide.target and pick.notes == {"after": "slide"}
+    assert reachable(pick.point, pick.size, pick.yaw) == pytest.approx(pick.point)
+    feeler.missed(pick)
+    rig.felt = None                                  # felt nothing: once more there, then blind
+    again = feeler(rig)
+    assert again.kind == "pick" and again.point == pick.point and again.notes == {"again": True}
+    feeler.missed(again)
+    assert feeler(rig).notes == {"blind": True}      # FOLLOW (3) in a row
+
+
+def test_random_plus_slides_a_cylinder_it_felt_against_a_wall_off_it() -> None:
+    """The last object of random run 9 (seed 0, 10 runs): a cylinder lying against the +y wall.
+    A random pick there (closing along the wall) touches it with F3 only and removes nothing;
+    random_plus takes the touch its pads felt (never the referee's pose) for an object out of
+    the hand's reach by the wall and slides it off the wall, where the hand can centre on it."""
+    from mpc.experiment import box_rig as br
+    from mpc.experiment.box_strategies import Action, Feeler, random_points, wall_gap
+    from mpc.experiment.empty_box import attempt
+    from mpc.sim.execution.sequence import idle
+
+    rig = br.Rig(np.random.default_rng(0), 0, contents=[])
+    try:
+        spec = {"name": "cylinder", **br.OBJECTS["cylinder"], "position": [0.3195, 0.6826, 0.03],
+                "orientation": [-90.0, -31.7, 89.0]}
+        rig.world.objects["cylinder"] = rig.world.add_body(spec)
+        idle(rig.world, 1.0)
+        before = rig.world.object_pose("cylinder")[0]
+        assert wall_gap(before, 0.14, 0.0)[1] < -0.01    # out of the hand's reach by the wall
+        feeler = Feeler(random_points(np.random.default_rng(0)))
+        feeler.last = pick = Action("pick", (0.2015, 0.67), feel=True)
+        trace = attempt(rig, pick, 0)
+        assert trace["final_state"] == "fail_end" and rig.remaining() == ["cylinder"]
+        assert rig.felt is not None                      # the pads felt it
+        feeler.missed(pick)
+        slide = feeler(rig)
+        assert slide is not None and slide.kind == "slide" and slide.target is not None
+        assert np.hypot(*np.subtract(slide.point, before[:2])) < 0.03   # where it lies
+        attempt(rig, slide, 0)
+        after = rig.world.object_pose("cylinder")[0]
+        assert after[1] < before[1] - 0.01                             # off the wall
+        assert np.hypot(*np.subtract(after[:2], slide.target)) < 0.03  # where it was slid to
+    finally:
+        rig.world.close()
+
+
 def test_vision_turns_the_hand_along_a_wall_a_cluster_lies_against() -> None:
     from mpc.experiment.box_strategies import Vision, VisionPlus, opening, reachable, wall_gap
     from mpc.experiment.vision import Cluster
