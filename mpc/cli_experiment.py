@@ -27,6 +27,7 @@ from mpc.cli_support import (
 EXPERIMENTS = {
     "grasp": "run_grasp",  # Sec. 5.1: robust vs naive grasp on uji (Table 4, Fig. 12)
     "empty-box": "run_empty_box",  # Sec. 5.2: empty a box, three approach strategies (Fig. 17)
+    #                                and two beyond the paper (vision_plus, random_plus)
     "cross-embodiment": "run_cross_embodiment",  # Sec. 5.3: push, then pick and place (Figs. 18-19)
 }
 
