@@ -207,6 +207,12 @@ def random_contents(rng: np.random.Generator) -> list[dict[str, Any]]:
 REST_SPEED, REST_SPIN = 0.01, 0.1
 
 
+def inside(point: Sequence[float]) -> bool:
+    """Whether a point (task frame, m) lies inside the box's walls (INNER)."""
+    (x0, y0), (x1, y1) = INNER
+    return bool(x0 < point[0] < x1 and y0 < point[1] < y1)
+
+
 def over_box(world: World, name: str) -> bool:
     """Ground truth (referee only): the object's centre is over the box (held or not)."""
     (x0, y0), (x1, y1) = INNER
@@ -503,11 +509,13 @@ class Rig:
             self.first = reading if first else self.first
 
     def _feel(self) -> None:
-        """While feeling (every FEEL_EVERY physics steps): the last pad contact with an object,
-        by the tactile pads and the hand's forward kinematics only: a pad whose force across the
-        approach is at least FEEL_FORCE, more than PAD_AT_AXIS off the tool axis along the
-        closing axis (not pressed on the other pads). Kept as `self.felt`: the pad's point
-        (task frame) and the unit direction (x, y) of the force on it (away from the object)."""
+        """While feeling (every FEEL_EVERY physics steps): the last pad contact with an object
+        in the box, by the tactile pads and the hand's forward kinematics only: a pad inside
+        the box's walls (one over a wall's top or outside touches the wall, or an object in
+        the hand on its way out) whose force across the approach is at least FEEL_FORCE, more
+        than PAD_AT_AXIS off the tool axis along the closing axis (not pressed on the other
+        pads). Kept as `self.felt`: the pad's point (task frame) and the unit direction (x, y)
+        of the force on it (away from the object)."""
         if not self.feeling or self.world.tick % FEEL_EVERY:
             return
         vectors = self.robot.pad_force_vectors()
@@ -522,7 +530,7 @@ class Rig:
             if float(np.linalg.norm(across)) < FEEL_FORCE:
                 continue
             point = self.robot.link_pose(link)[0]
-            if abs(float((point - tool) @ rot[:, 0])) <= PAD_AT_AXIS:
+            if abs(float((point - tool) @ rot[:, 0])) <= PAD_AT_AXIS or not inside(point):
                 continue
             self.felt = (np.array(point), across[:2] / float(np.linalg.norm(across[:2])))
 

@@ -54,6 +54,7 @@ from mpc.experiment.box_rig import (
     Rig,
     approach_asm,
     hand_reach,
+    inside,
     park_asm,
     probe_rise,
     probe_sense,
@@ -379,18 +380,17 @@ class VisionPlus(Vision):
 # -- beyond the paper: a blind strategy that follows what its pads felt ----------------------
 class Feeler:
     """Beyond the paper: a blind strategy (`blind`, e.g. random_points) whose picks feel
-    (`Action.feel`: the rig records the last pad contact with an object, `Rig.felt`). After a
-    pick that removed nothing but felt something with a pad inside the box (a pad over a
-    wall's top touched the wall or something leaning over it), the object's centre is taken
-    FELT_HALF beyond the pad, against the pad's force; inside the box (beyond a wall's face
-    the pad felt the wall) the next action goes for it: a pick
-    over it with the roll that fits there when the hand at that roll comes within FELT_HALF of
-    it (the blind opening's tolerance, PREGRASP), else a slide of it (Eq. 6) towards the box
-    centre, to SLIDE_MARGIN past where the hand clears the walls, then a pick there. A pick
-    that follows a failed one within SAME of it turns the closing axis to the other roll when
-    that one reaches it too; one that felt nothing in the box is tried once more that way.
-    At most FOLLOW such actions in a row (an object no pick holds is
-    left to the blind picks) and 2 slides per object. Each slide counts as an attempt."""
+    (`Action.feel`: the rig records the last pad contact with an object inside the box,
+    `Rig.felt`). After a pick that removed nothing but felt something, the object's centre is
+    taken FELT_HALF beyond the pad, against the pad's force; inside the box (beyond a wall's
+    face the pad felt the wall) the next action goes for it: a pick over it with the roll
+    that fits there when the hand at that roll comes within FELT_HALF of it (the blind
+    opening's tolerance, PREGRASP), else a slide of it (Eq. 6) towards the box centre, to
+    SLIDE_MARGIN past where the hand clears the walls, then a pick there. A pick that follows
+    a failed one within SAME of it turns the closing axis to the other roll when that one
+    reaches it too; one that felt nothing is tried once more that way. At most FOLLOW such
+    actions in a row (an object no pick holds is left to the blind picks) and 2 slides per
+    object. Each slide counts as an attempt."""
 
     FOLLOW = 3
     SLIDE_MARGIN = VisionPlus.SLIDE_MARGIN
@@ -428,15 +428,14 @@ class Feeler:
         last = self.last
         if last is None or last.kind != "pick":
             return None
-        (x0, y0), (x1, y1) = INNER
         pad, away = rig.felt if rig.felt is not None else (None, None)
-        if pad is None or away is None or not (x0 < pad[0] < x1 and y0 < pad[1] < y1):
+        if pad is None or away is None:
             # nothing felt in the box: a pick that followed a touch tries that point once more
             # (at the other roll where it reaches), else back to the blind picks
             followed = "felt" in last.notes or "after" in last.notes
             return self.pick(last.point, {"again": True}) if followed else None
         c = (float(pad[0] - FELT_HALF * away[0]), float(pad[1] - FELT_HALF * away[1]))
-        if not (x0 < c[0] < x1 and y0 < c[1] < y1):
+        if not inside(c):
             return None          # a centre beyond a wall's face: the pad felt the wall
         notes = {"felt": [round(float(v), 4) for v in pad[:3]]}
         dx, dy = wall_gap(c, PREGRASP, fitting_yaw(c))
