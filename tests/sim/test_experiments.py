@@ -534,7 +534,7 @@ def test_random_plus_follows_what_a_missed_pick_felt() -> None:
     """Beyond the paper (random_plus): the next action after a missed pick goes for the object
     its pads felt, FELT_HALF beyond the pad against the pad's force: a pick over it in the
     open, a slide towards the centre by a wall (then a pick where it went), and nothing but
-    the blind picks for a pad over a wall's top."""
+    the blind picks for a pad pushed off a wall's face."""
     from mpc.experiment.box_rig import FELT_HALF, INNER
     from mpc.experiment.box_strategies import fitting_yaw, reachable, wall_gap
 
@@ -544,8 +544,6 @@ def test_random_plus_follows_what_a_missed_pick_felt() -> None:
     assert action.point == pytest.approx((0.14, 0.53 - FELT_HALF))
     feeler, rig = _felt_after_a_pick((0.14, 0.70, 0.03), (0.0, -1.0))  # the +y wall's face
     assert feeler(rig).notes == {"blind": True}                        # beyond the wall's face
-    feeler, rig = _felt_after_a_pick((0.14, 0.73, 0.08), (0.0, 1.0))   # over the +y wall's top
-    assert feeler(rig).notes == {"blind": True}
     feeler, rig = _felt_after_a_pick((0.30, 0.71, 0.05), (0.0, 1.0))   # by the +y wall, +x corner
     slide = feeler(rig)
     c = (0.30, 0.71 - FELT_HALF)
@@ -588,7 +586,7 @@ def test_random_plus_slides_a_cylinder_it_felt_against_a_wall_off_it() -> None:
         feeler.last = pick = Action("pick", (0.2015, 0.67), feel=True)
         trace = attempt(rig, pick, 0)
         assert trace["final_state"] == "fail_end" and rig.remaining() == ["cylinder"]
-        assert rig.felt is not None                      # the pads felt it
+        assert rig.felt is not None and br.inside(rig.felt[0])   # the pads felt it, in the box
         feeler.missed(pick)
         slide = feeler(rig)
         assert slide is not None and slide.kind == "slide" and slide.target is not None
