@@ -512,7 +512,9 @@ class Rig:
         """While feeling (every FEEL_EVERY physics steps): the last pad contact with an object
         in the box, by the tactile pads and the hand's forward kinematics only: a pad inside
         the box's walls (one over a wall's top or outside touches the wall, or an object in
-        the hand on its way out) whose force across the approach is at least FEEL_FORCE, more
+        the hand on its way out) and below APPROACH_Z (the height the picks come down from,
+        above every object in the box: a pad higher up touches an object in the hand as it
+        lifts, not one lying in the box) whose force across the approach is at least FEEL_FORCE, more
         than PAD_AT_AXIS off the tool axis along the closing axis (not pressed on the other
         pads). Kept as `self.felt`: the pad's point (task frame) and the unit direction (x, y)
         of the force on it (away from the object)."""
@@ -530,7 +532,8 @@ class Rig:
             if float(np.linalg.norm(across)) < FEEL_FORCE:
                 continue
             point = self.robot.link_pose(link)[0]
-            if abs(float((point - tool) @ rot[:, 0])) <= PAD_AT_AXIS or not inside(point):
+            if abs(float((point - tool) @ rot[:, 0])) <= PAD_AT_AXIS or not inside(point) \
+                    or point[2] > APPROACH_Z:
                 continue
             self.felt = (np.array(point), across[:2] / float(np.linalg.norm(across[:2])))
 
