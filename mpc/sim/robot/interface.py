@@ -91,6 +91,18 @@ class RobotModel(Protocol):
         """Tool frame position and quaternion [x, y, z, w] in the task frame."""
         ...
 
+    def tool_rotation(self) -> np.ndarray:
+        """The tool frame's axes as a 3x3 matrix (columns, task frame; read-only), this tick."""
+        ...
+
+    def link_state(self, link: int) -> tuple[Any, ...]:
+        """`getLinkState(link, computeForwardKinematics=1)` of this tick."""
+        ...
+
+    def link_states(self, links: Sequence[int]) -> list[tuple[Any, ...]]:
+        """`link_state` of several links (one forward-kinematics pass)."""
+        ...
+
     def pad_forces(self) -> dict[str, float]:
         """Filtered normal force (N) on each tactile pad, by link name ({} without pads)."""
         ...

@@ -96,13 +96,7 @@ class Robot:
         self._eye_arm = np.eye(len(self.arm))
         self.dls_damping = 0.02
         self.dls_max_age = 24  # ticks (0.1 s): the Jacobian changes little in that time
-        self._dls: tuple[int, np.ndarray, np.ndarray | None] | None = None
-        self._tick = -1
-        self._pose_tick = -1
-        self._contacts_tick = -1
-        self._contacts: tuple[Any, ...] = ()
-        self._by_link: dict[int, list[Any]] = {}
-        self._pose: Pose = (np.zeros(3), np.array([0.0, 0.0, 0.0, 1.0]))
+        self._init_readings()
         self._tool_local = self._local_position(self.tool_link, self._tool_offset[0])
         self._base_rotation = quat_to_matrix(self.client.getBasePositionAndOrientation(self.id)[1])
         self.chain = Chain(self.client, self.id, self.tool_link, self.arm.tolist(),
@@ -154,7 +148,8 @@ class Robot:
         self._read_list = list(movable)
         self._reaction: tuple[float, ...] = (0.0,) * 6
         self._q = np.zeros(len(movable))
-        self._qd = np.zeros(len(movable))
+        self._qd: np.ndarray | None = np.zeros(len(movable))
+        self._states: tuple[Any, ...] = ()
 
     def joint_index(self, name: str) -> int:
         """Joint index by URDF name."""
@@ -194,11 +189,26 @@ class Robot:
         self.set_joint_targets(np.asarray(q, dtype=float))
 
     # -- state -----------------------------------------------------------------------------
+    def _init_readings(self) -> None:
+        """The readings kept for one tick (joints, tool pose and axes, link states, contacts)
+        and the damped pseudo-inverse, none taken yet."""
+        self._dls: tuple[int, np.ndarray, np.ndarray | None] | None = None
+        self._tick = -1
+        self._pose_tick = -1
+        self._contacts_tick = -1
+        self._links_tick = -1
+        self._link_states: dict[int, tuple[Any, ...]] = {}
+        self._rotation: np.ndarray | None = None
+        self._contacts: tuple[Any, ...] = ()
+        self._by_link: dict[int, list[Any]] = {}
+        self._pose: Pose = (np.zeros(3), np.array([0.0, 0.0, 0.0, 1.0]))
+
     def invalidate(self) -> None:
         """Forget cached readings (after resetJointState during setup)."""
         self._tick = -1
         self._pose_tick = -1
         self._contacts_tick = -1
+        self._links_tick = -1
         self._dls = None
 
     def _read_joints(self) -> None:
@@ -206,8 +216,9 @@ class Robot:
         n = len(self.movable)
         if len(states) > n:
             self._reaction = states[-1][2]
+        self._states = states
         self._q = np.array([st[0] for st in states[:n]])
-        self._qd = np.array([st[1] for st in states[:n]])
+        self._qd = None  # built when asked: most ticks read positions only
         self._tick = self.world.tick
 
     def _fresh(self) -> None:
@@ -226,6 +237,8 @@ class Robot:
         """Velocities of every movable joint (this tick)."""
         if self._tick != self.world.tick:
             self._read_joints()
+        if self._qd is None:
+            self._qd = np.array([st[1] for st in self._states[:len(self.movable)]])
         return self._qd
 
     def reaction(self) -> tuple[float, ...]:
@@ -240,13 +253,53 @@ class Robot:
     def tool_pose(self) -> Pose:
         """Tool frame position and quaternion [x, y, z, w] in the task frame."""
         if self._pose_tick != self.world.tick:
-            st = self.client.getLinkState(self.id, self.tool_link, computeForwardKinematics=1)
+            st = self.link_state(self.tool_link)
             pos, orn = st[4], st[5]
             if self._tool_offset[1] is not None:
                 pos, orn = pb.multiplyTransforms(pos, orn, *self._tool_offset)
             self._pose = (np.array(pos), np.array(orn))
+            self._rotation = None
             self._pose_tick = self.world.tick
         return self._pose
+
+    def tool_rotation(self) -> np.ndarray:
+        """The tool frame's axes (columns, task frame): pybullet's matrix of the `tool_pose`
+        quaternion, computed once a tick for the sensors and the hand (read-only)."""
+        orn = self.tool_pose()[1]
+        if self._rotation is None:
+            rot = np.reshape(self.client.getMatrixFromQuaternion(orn), (3, 3))
+            rot.flags.writeable = False
+            self._rotation = rot
+        return self._rotation
+
+    def link_state(self, link: int) -> tuple[Any, ...]:
+        """`getLinkState(link, computeForwardKinematics=1)` of this tick, kept until the tick
+        moves on (or `invalidate`): the joint encoders and the forward kinematics give it, and
+        they change only in a step."""
+        if self._links_tick != self.world.tick:
+            self._link_states = {}
+            self._links_tick = self.world.tick
+        st = self._link_states.get(link)
+        if st is None:
+            st = self._link_states[link] = self.client.getLinkState(
+                self.id, link, computeForwardKinematics=1)
+        return st
+
+    def link_states(self, links: Sequence[int]) -> list[tuple[Any, ...]]:
+        """`link_state` of several links; those not read this tick in one getLinkStates call
+        (one forward-kinematics pass instead of one per link; the same numbers, bit for bit)."""
+        if self._links_tick != self.world.tick:
+            self._link_states = {}
+            self._links_tick = self.world.tick
+        cache = self._link_states
+        missing = [link for link in dict.fromkeys(links) if link not in cache]
+        if len(missing) > 1:
+            read = self.client.getLinkStates(self.id, missing, computeForwardKinematics=1)
+            cache.update(zip(missing, read, strict=True))
+        elif missing:
+            cache[missing[0]] = self.client.getLinkState(
+                self.id, missing[0], computeForwardKinematics=1)
+        return [cache[link] for link in links]
 
     def tool_velocity(self) -> tuple[np.ndarray, np.ndarray]:
         """Tool linear (m/s) and angular (rad/s) velocity in the task frame."""

@@ -47,9 +47,10 @@ class LowPass:
 
 
 def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """3-vector cross product (np.cross is slow for single vectors)."""
-    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
-                     a[0] * b[1] - a[1] * b[0]])
+    """3-vector cross product (np.cross is slow for single vectors), in plain floats (numpy's
+    scalars cost ~0.1 us an operation; float64 products and differences are the same bits)."""
+    (ax, ay, az), (bx, by, bz) = a.tolist(), b.tolist()
+    return np.array([ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx])
 
 
 Vec3 = tuple[float, float, float]
@@ -211,8 +212,7 @@ class WristFT(Sampled):
         reaction = self.robot.reaction()
         f_s = self.r_inertial @ np.asarray(reaction[:3])
         m_s = self.r_inertial @ np.asarray(reaction[3:]) + _cross(self.c_hand, f_s)
-        _, t_orn = self.robot.tool_pose()
-        r_s = _matrix(t_orn) @ self.r_tool_sensor
+        r_s = self.robot.tool_rotation() @ self.r_tool_sensor
         g_s = r_s.T @ self.weight
         f_ext = -f_s - g_s
         m_ext = -m_s - _cross(self.c_total, g_s)
@@ -221,8 +221,8 @@ class WristFT(Sampled):
 
     def _contact_wrench(self) -> np.ndarray:
         """The sum of the contact wrenches on the hand's links, in tool axes."""
-        c, body = self.robot.client, self.robot.id
-        ox, oy, oz = c.getLinkState(body, self.joint, computeForwardKinematics=1)[4]
+        body = self.robot.id
+        ox, oy, oz = self.robot.link_state(self.joint)[4]
         fx = fy = fz = tx = ty = tz = 0.0
         links = self.link_set
         for pt in self.robot.contacts():
@@ -233,7 +233,7 @@ class WristFT(Sampled):
             rx, ry, rz = px - ox, py - oy, pz - oz
             fx, fy, fz = fx + x, fy + y, fz + z
             tx, ty, tz = tx + (ry * z - rz * y), ty + (rz * x - rx * z), tz + (rx * y - ry * x)
-        r_tool = _matrix(self.robot.tool_pose()[1]).T
+        r_tool = self.robot.tool_rotation().T
         return np.concatenate([r_tool @ np.array((fx, fy, fz)), r_tool @ np.array((tx, ty, tz))])
 
     def tare(self) -> None:
@@ -292,10 +292,10 @@ class TactilePads(Sampled):
     def sample(self, k: int) -> None:
         """Read the contacts of every pad and filter the sums."""
         by_link = self.robot.contacts_by_link()
-        normal = np.zeros(len(self.links))
+        totals: list[float] = []
         lx = ly = lz = 0.0
-        vectors = np.zeros((len(self.links), 3))
-        for k_pad, link in enumerate(self.links):
+        flat: list[float] = []   # the pads' vectors, row after row (plain floats: see _force_on_a)
+        for link in self.links:
             total = vx = vy = vz = 0.0
             for pt in by_link.get(link, ()):
                 f, (nx, ny, nz) = pt[9], pt[7]
@@ -303,13 +303,14 @@ class TactilePads(Sampled):
                 x, y, z = _force_on_a(pt)
                 lx, ly, lz = lx + x, ly + y, lz + z
                 vx, vy, vz = vx + f * nx, vy + f * ny, vz + f * nz
-            normal[k_pad] = total
-            vectors[k_pad] = (vx, vy, vz)
+            totals.append(total)
+            flat += (vx, vy, vz)
+        normal = np.array(totals, dtype=float)
         if self.noise > 0:
             normal = normal + self.rng.normal(0.0, self.noise, len(normal))
         self._forces = self.filter(normal, k)
         self._load = self.load_filter(np.array((lx, ly, lz)), k)
-        self._vectors = self.vector_filter(vectors.ravel(), k).reshape(-1, 3)
+        self._vectors = self.vector_filter(np.array(flat, dtype=float), k).reshape(-1, 3)
         self._felt = [float(f) if f >= self.threshold else 0.0 for f in self._forces.tolist()]
         self._by_name = dict(zip(self.names, self._felt, strict=True))
 

@@ -78,6 +78,7 @@ class Hand(abc.ABC):
         self.stop_force = float(description.get("stop_force", 0.3))
         self.closed = False
         self.shape: str | None = None
+        self._collision: dict[int, Any] = {}  # getCollisionShapeData by link (constant)
         points = description.get("work_points") or {}
         self.work_points = {k: np.asarray(v, float) for k, v in points.items()}
         self._read_fingers(description)
@@ -163,12 +164,12 @@ class Hand(abc.ABC):
         centres = [np.mean([self._pad_pose(link)[0] for link in side], axis=0) for side in sides]
         faces = [np.mean([self._pad_face(link, other) for link in side], axis=0)
                  for side, other in ((sides[0], centres[1]), (sides[1], centres[0]))]
-        z = np.reshape(self.client.getMatrixFromQuaternion(self.robot.tool_pose()[1]), (3, 3))[:, 2]
+        z = self.robot.tool_rotation()[:, 2]
         d = faces[1] - faces[0]
         return float(np.linalg.norm(d - (d @ z) * z))
 
     def _pad_pose(self, link: int) -> tuple[np.ndarray, np.ndarray]:
-        st = self.client.getLinkState(self.body, link, computeForwardKinematics=1)
+        st = self.robot.link_state(link)
         return np.asarray(st[4]), np.reshape(self.client.getMatrixFromQuaternion(st[5]), (3, 3))
 
     def _pad_face(self, link: int, towards: np.ndarray) -> np.ndarray:
@@ -183,10 +184,12 @@ class Hand(abc.ABC):
 
     def _box(self, link: int) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
         """A link's box collision shape: centre, axes (columns) and full size; None otherwise."""
-        shape = self.client.getCollisionShapeData(self.body, link)
+        shape = self._collision.get(link)
+        if shape is None:  # a link's collision shapes do not change while the body exists
+            shape = self._collision[link] = self.client.getCollisionShapeData(self.body, link)
         if not shape or shape[0][2] != pb.GEOM_BOX:
             return None
-        st = self.client.getLinkState(self.body, link, computeForwardKinematics=1)
+        st = self.robot.link_state(link)
         rot = np.reshape(self.client.getMatrixFromQuaternion(st[1]), (3, 3))  # inertial frame
         return np.asarray(st[0]) + rot @ np.asarray(shape[0][5]), rot, np.asarray(shape[0][3], float)
 
@@ -196,7 +199,7 @@ class Hand(abc.ABC):
         along z (a face's centre across an axis normal to z); another shape's link origin; None
         for a finger without joints. The joint encoders and the hand's forward kinematics give
         it, like `pad_opening`."""
-        z = np.reshape(self.client.getMatrixFromQuaternion(self.robot.tool_pose()[1]), (3, 3))[:, 2]
+        z = self.robot.tool_rotation()[:, 2]
         out: list[np.ndarray | None] = []
         for name, pad in zip(self.finger_names, self.pad_links, strict=True):
             joints = self.finger_joints[name]
@@ -353,7 +356,7 @@ class Hand(abc.ABC):
         """Per finger, its pad's normal force as a vector in the tool frame (N, the force on the
         pad; zero without a pad or under the sensor's threshold)."""
         vectors = self.robot.pad_force_vectors()
-        rot = np.reshape(self.client.getMatrixFromQuaternion(self.robot.tool_pose()[1]), (3, 3))
+        rot = self.robot.tool_rotation()
         return [np.zeros(3) if p is None or p not in vectors else rot.T @ vectors[p]
                 for p in self.pad_names]
 
@@ -385,7 +388,7 @@ class Hand(abc.ABC):
             points = np.array([self.robot.link_pose(int(k))[0] for k, _ in felt])
             centres.append(weights @ points / float(weights.sum()))
             forces.append(np.sum([v for _, v in felt], axis=0))
-        rot = np.reshape(self.client.getMatrixFromQuaternion(self.robot.tool_pose()[1]), (3, 3))
+        rot = self.robot.tool_rotation()
         apart = rot.T @ (centres[1] - centres[0])
         axis = forces[1] - forces[0]      # the direction the two sides' forces oppose along
         apart[2] = axis[2] = 0.0

@@ -71,6 +71,9 @@ class ThreeFingerHand(Hand):
         self.max_force = float(description.get("max_force", 20.0))
         self.max_speed = float(description.get("max_speed", 2.0))
         self.fingers = [self._finger(k, name) for k, name in enumerate(self.finger_names)]
+        self._lever_links = [link for f in self.fingers if f.pad >= 0
+                             and self.pad_links[f.pad] is not None
+                             for link in (f.proximal, int(self.pad_links[f.pad]))]
         self._mark_balancing()
         self.squeeze_force = 0.0
         self.speed = 1.0
@@ -276,10 +279,12 @@ class ThreeFingerHand(Hand):
         forward kinematics); the distal joint is held, so the finger acts as one body."""
         if f.pad < 0 or self.pad_links[f.pad] is None:
             return MIN_LEVER
-        axis = self.client.getLinkState(self.body, f.proximal, computeForwardKinematics=1)[4]
-        pad = self.client.getLinkState(self.body, int(self.pad_links[f.pad]),
-                                       computeForwardKinematics=1)[4]
-        z = np.reshape(self.client.getMatrixFromQuaternion(self.robot.tool_pose()[1]), (3, 3))[:, 2]
+        # every finger's proximal link and pad in one forward-kinematics pass (the firmware
+        # asks for each finger's lever in the same tick)
+        self.robot.link_states(self._lever_links)
+        axis = self.robot.link_state(f.proximal)[4]
+        pad = self.robot.link_state(int(self.pad_links[f.pad]))[4]
+        z = self.robot.tool_rotation()[:, 2]
         return max(abs(float((np.asarray(pad) - np.asarray(axis)) @ z)), MIN_LEVER)
 
     # -- state -----------------------------------------------------------------------------
