@@ -90,6 +90,11 @@ class ParallelHand(Hand):
                              if n in passive and n not in actuated]
         self.loops = [self._loop(loop) for loop in loops]
         self.levers = self._levers(description.get("levers") or {})
+        # the per-tick drive's constants as plain lists (`_drive`, `_centring`)
+        self._actuated_joints = [int(self.joints[k]) for k in self.actuated_cols]
+        self._actuated_dof = [int(self.dof[k]) for k in self.actuated_cols]
+        self._direction_list = [float(d) for d in self.direction]
+        self._lever_list = [float(v) for v in self.levers]
         self._set_pad_friction(description.get("pad_friction"))
         if "open" in self.shapes:
             for j, q in zip(self.joints, self.shapes["open"], strict=True):
@@ -296,16 +301,21 @@ class ParallelHand(Hand):
         self.squeeze_force = float(np.clip(max_force, 0.0, self.max_force))
         self._drive(self._centring())
 
-    def _drive(self, share: np.ndarray) -> None:
+    def _drive(self, share: list[float]) -> None:
         """The actuated joints close at the set speed; each saturates at the set force through
-        its lever, times its `share` (1 but while released gears are kept by `_centring`)."""
-        rates = np.minimum(self._speed / self.levers, self.max_speed)
-        self.client.setJointMotorControlArray(
-            self.body, [int(self.joints[k]) for k in self.actuated_cols], pb.VELOCITY_CONTROL,
-            targetVelocities=(self.direction * rates).tolist(),
-            forces=(self.squeeze_force * self.levers * share).tolist())
+        its lever, times its `share` (1 but while released gears are kept by `_centring`).
 
-    def _centring(self) -> np.ndarray:
+        In plain floats (it runs every physics tick while the hand squeezes): the products and
+        quotients numpy made, in its order, so the same commands to the bit."""
+        speed, top, force = self._speed, self.max_speed, self.squeeze_force
+        self.client.setJointMotorControlArray(
+            self.body, self._actuated_joints, pb.VELOCITY_CONTROL,
+            targetVelocities=[d * min(speed / lever, top)
+                              for d, lever in zip(self._direction_list, self._lever_list,
+                                                  strict=True)],
+            forces=[force * lever * g for lever, g in zip(self._lever_list, share, strict=True)])
+
+    def _centring(self) -> list[float]:
         """Each actuated joint's share of the set force while the gears between them are
         released: a jaw pair whose coupled joint is off its geared position by e has the
         object (and the jaws) displaced x = -e x direction x lever / 2 towards that jaw (m, at
@@ -314,14 +324,15 @@ class ParallelHand(Hand):
         (8000 N/m at 20 N) that keeps the object where the gear would, instead of letting it
         float between two force-limited jaws (a box slid 13.5 mm along the Panda's jaws in a
         lift with the gear released and no centring)."""
-        share = np.ones(len(self.actuated_cols))
+        share = [1.0] * len(self.actuated_cols)
         if self._gears_engaged or not self._pairs:
             return share
-        q = self.finger_positions()[self.actuated_cols]
+        q_all = self.robot.q_all
+        q = [float(q_all[k]) for k in self._actuated_dof]
         for lead, follow, ratio, offset in self._pairs:
             e = q[follow] - (ratio * q[lead] + offset)
-            x = -e * self.direction[follow] * self.levers[follow] / 2.0
-            g = float(np.clip(x / CENTRE_SPAN, -1.0, 1.0))
+            x = -e * self._direction_list[follow] * self._lever_list[follow] / 2.0
+            g = min(max(x / CENTRE_SPAN, -1.0), 1.0)
             share[follow] += g
             share[lead] -= g
         return share
