@@ -92,7 +92,6 @@ class ParallelHand(Hand):
         self.levers = self._levers(description.get("levers") or {})
         # the per-tick drive's constants as plain lists (`_drive`, `_centring`)
         self._actuated_joints = [int(self.joints[k]) for k in self.actuated_cols]
-        self._actuated_dof = [int(self.dof[k]) for k in self.actuated_cols]
         self._direction_list = [float(d) for d in self.direction]
         self._lever_list = [float(v) for v in self.levers]
         self._set_pad_friction(description.get("pad_friction"))
@@ -327,8 +326,9 @@ class ParallelHand(Hand):
         share = [1.0] * len(self.actuated_cols)
         if self._gears_engaged or not self._pairs:
             return share
-        q_all = self.robot.q_all
-        q = [float(q_all[k]) for k in self._actuated_dof]
+        # the encoders of the actuated joints alone: this runs right after each step, before
+        # anything else reads the joints (a full reading costs 4x as much)
+        q = [st[0] for st in self.client.getJointStates(self.body, self._actuated_joints)]
         for lead, follow, ratio, offset in self._pairs:
             e = q[follow] - (ratio * q[lead] + offset)
             x = -e * self._direction_list[follow] * self._lever_list[follow] / 2.0
