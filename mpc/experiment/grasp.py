@@ -249,7 +249,8 @@ def grasp_trial(trial: Mapping[str, Any]) -> dict[str, Any]:
         truth = bbox_estimate(world, body)[0]
         base["estimate_error"] = round(float(np.linalg.norm((centre - truth)[:2])), 4)
         z0 = float(world.object_pose(name)[0][2])
-        robot = Robot(world, desc)
+        # nothing renders the robot (the camera shot is taken before it enters the world)
+        robot = Robot(world, desc, visuals=False)
         return {**base, **_grasp_and_lift(world, robot, body, name, controller,
                                           (centre, top, width), d_pos, d_rpy, z0)}
 

@@ -54,6 +54,9 @@ class Robot:
 
     Readings (joints, tool pose, wrist F/T, pads) are taken lazily, at most once per physics
     tick; commands go straight to pybullet's joint motors and persist until replaced.
+    `visuals=False` loads the model without its visual shapes (pybullet's
+    URDF_IGNORE_VISUAL_SHAPES: 5 of the 8.5 ms uji's model takes to load), for a world that
+    never renders the robot; collisions, masses and inertias are the same.
     """
 
     def __init__(
@@ -62,8 +65,10 @@ class Robot:
         description: Mapping[str, Any],
         base_dir: str | Path | None = None,
         seed: int | None = None,
+        visuals: bool = True,
     ) -> None:
         self.world = world
+        self._visuals = visuals
         self.clock = world  # the clock hands and sensors see (RobotModel)
         self.client = world.fast  # the BulletClient's API, bound once per function
         self.description = description
@@ -124,6 +129,8 @@ class Robot:
         digest = hashlib.sha256(Path(urdf).read_bytes())
         digest.update(repr((pos, orn, flags)).encode())
         self.model_key = digest.hexdigest()
+        if not self._visuals:  # no effect on collisions, masses or inertias (the same key)
+            flags |= pb.URDF_IGNORE_VISUAL_SHAPES
         return load_model(self.client, urdf, pos, orn, flags=flags)
 
     def _index_joints(self) -> None:
