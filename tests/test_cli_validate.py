@@ -69,3 +69,34 @@ def test_usage_errors_exit_2(tmp_path: Path) -> None:
 def test_main_returns_1_for_invalid_input() -> None:
     assert main(["validate", BAD]) == 1
     assert main(["validate", FIG2]) == 0
+
+
+def _one_object(obj: str) -> str:
+    return (f'<statemachine><environment><object name="o">{obj}<position>0.2 0.6 0.03</position>'
+            '</object></environment><state name="g" type="grasp"/><state name="s" type="success"/>'
+            '<transition origin="g" destination="s"><success/></transition>'
+            '<transition origin="g" destination="s"><timeout duration="5"/></transition>'
+            '</statemachine>')
+
+
+def test_a_mesh_needs_no_size_and_a_box_without_one_is_named(tmp_path: Path) -> None:
+    """A mesh's URDF gives its geometry (the README lists no size for it): a duck without
+    `size` validates, in XML and YAML. A box without one is MPC010 naming the object and the
+    form its shape takes (it said "environment is missing 'size'")."""
+    duck = tmp_path / "duck.xml"
+    duck.write_text(_one_object("<shape>mesh</shape><mesh>duck_vhacd.urdf</mesh><scale>0.6</scale>"))
+    assert run("validate", str(duck)) == (0, f"{duck}: ok (no problems)\n")
+    yml = tmp_path / "duck.yaml"
+    yml.write_text("statemachine:\n  environment:\n    objects:\n"
+                   "      - {name: o, shape: mesh, mesh: duck_vhacd.urdf, position: [0.2, 0.6, 0.03]}\n"
+                   "  states: [{name: g, type: grasp}, {name: s, type: success}]\n"
+                   "  transitions: [{origin: g, destination: s, events: [success]},\n"
+                   "                {origin: g, destination: s, events: [{timeout: {duration: 5}}]}]\n")
+    assert run("validate", str(yml))[0] == 0
+    box = tmp_path / "box.xml"
+    box.write_text(_one_object("<shape>cylinder</shape>"))
+    code, out = run("validate", "--format", "json", str(box))
+    [d] = json.loads(out)
+    assert (code, d["code"], d["line"]) == (1, "MPC010", 1)
+    assert d["message"] == "object 'o' of shape 'cylinder' is missing 'size'"
+    assert d["hint"] == "add size: radius height (m)"

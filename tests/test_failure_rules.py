@@ -199,3 +199,21 @@ def test_an_injection_still_due_keeps_its_event_alive_and_a_blocked_one_is_dead(
     assert blocked([(tr, [success])], Status.SUCCESS, 0.0) == [
         "to 'next' on {success}: success is blocked by the injected fault"]
     assert blocked([], Status.FAILURE, 0.0) == ["it has no transitions"]
+
+
+def test_grasp_lost_in_a_grasp_state_waits_for_the_grasp_to_end() -> None:
+    """A grasp that is still closing, searching or retrying has lost nothing: grasp_lost (the
+    fingers closed on nothing) holds there only once the controller has ended, when its
+    FAILURE holds too and `failure` wins by priority; elsewhere it holds at once."""
+    from mpc.sim.execution.detectors import Probe
+
+    lost = Condition("grasp_lost", "any", [(Fixed(True), False)])
+    probe = Probe(None)  # type: ignore[arg-type]
+    assert lost.holds(probe)  # a transport's grasp_lost: at once
+    lost.after_end = True  # what the runner sets in a grasp primitive's state
+    assert not lost.holds(probe)
+    probe.status = Status.FAILURE
+    assert lost.holds(probe)
+    lost.forced, probe.status = True, Status.RUNNING
+    assert lost.holds(probe)  # an injected grasp_lost is not held back
+    assert v.priority({"failure"}) < v.priority({"grasp_lost"})

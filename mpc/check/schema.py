@@ -118,6 +118,8 @@ def _explain(error: Any, data: Any, spans: SpanTable) -> Iterator[Diagnostic]:
         elif where == "event":
             yield Diagnostic(BAD_VALUE, f"the timeout event needs a {missing}", spans.at(path),
                              hint='write <timeout duration="5"/> (seconds)')
+        elif missing == "size" and len(path) == 3 and path[1] in ("objects", "obstacles"):
+            yield _missing_size(data, path, spans)
         else:
             yield Diagnostic(SCHEMA, f"{where} is missing '{missing}'", spans.at(path))
     elif rule == "enum" and path[-1:] == ("type",) and where == "state":
@@ -135,6 +137,23 @@ def _explain(error: Any, data: Any, spans: SpanTable) -> Iterator[Diagnostic]:
         yield Diagnostic(BAD_VALUE, _value_message(error, path), spans.at(path))
     else:
         yield Diagnostic(SCHEMA, schema.message(error), spans.at(path))
+
+
+_SIZE_FORMS = {"box": "size: x y z extents (m)", "cylinder": "size: radius height (m)",
+               "sphere": "size: radius (m)"}
+
+
+def _missing_size(data: Any, path: tuple[Any, ...], spans: SpanTable) -> Diagnostic:
+    """An object or obstacle without `size`: say which one, and the form its shape takes (a mesh
+    needs none: its URDF gives the geometry)."""
+    try:
+        item = data["environment"][path[1]][path[2]]
+        name, shape = item.get("name", "?"), item.get("shape", "?")
+    except (KeyError, IndexError, TypeError, AttributeError):
+        name, shape = "?", "?"
+    kind = "object" if path[1] == "objects" else "obstacle"
+    return Diagnostic(SCHEMA, f"{kind} {name!r} of shape {shape!r} is missing 'size'", spans.at(path),
+                      hint=f"add {_SIZE_FORMS.get(str(shape), 'its size')}")
 
 
 def _no_states(error: Any, path: tuple[Any, ...]) -> bool:

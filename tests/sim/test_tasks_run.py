@@ -194,6 +194,16 @@ def slid(name: str, dx: tuple[float, float], tol: float = 0.02) -> Any:
     return check
 
 
+def branched_then_lifted(name: str, state: str, to: str) -> Any:
+    """`state` (a grasp that closes on nothing) leaves by `failure` to `to`, then `name` is
+    lifted: the first strategy's failure leads to the second, not to its grasp_lost exit."""
+    def check(bundle: dict[str, Any], trace: dict[str, Any]) -> None:
+        [left] = [t for t in trace["transitions"] if t["origin"] == state]
+        assert (left["destination"], left["events"]) == (to, ["failure"]), left
+        lifted(name)(bundle, trace)
+    return check
+
+
 # task file -> its goal, checked on every robot the task compiles for
 USER_CASES: dict[str, Any] = {
     # issue 12: a grasp entered from a stand-off closed on air on every parallel gripper
@@ -215,6 +225,10 @@ USER_CASES: dict[str, Any] = {
     # hand releases it while squeezing); on uji F3 closed on the wall's far face and the wall
     # held the box until the lift dragged it out (the roll check follows the closing fingers)
     "push_then_grasp.yaml": pushed_then_lifted("box", "wall"),
+    # grasp_lost (the fingers closed on nothing) fired while the blind grasp was still closing
+    # and took its grasp_lost exit before the grasp could report `failure`; on uji it also cut
+    # the robust grasp's own retries short
+    "failure_branch.xml": branched_then_lifted("box", "blind_grasp", "approach"),
 }
 
 

@@ -294,6 +294,9 @@ class Condition:
         self.detectors = list(detectors)
         self.forced = False
         self.suppressed = False
+        # holds only once the state's controller has ended (its detectors are still sampled,
+        # so their debounce timers run): the runner sets it for grasp_lost in a grasp's state
+        self.after_end = False
 
     @classmethod
     def from_bundle(cls, data: Mapping[str, Any], robot: Robot) -> Condition:
@@ -312,7 +315,7 @@ class Condition:
         values = [det.holds(probe) != negate for det, negate in self.detectors]
         if self.forced:
             return True
-        if self.suppressed:
+        if self.suppressed or (self.after_end and probe.status is Status.RUNNING):
             return False
         return all(values) if self.combine == "all" else any(values)
 

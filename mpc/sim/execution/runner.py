@@ -320,6 +320,14 @@ class Execution:
         self.probe.entered, self.probe.time, self.probe.status = now, now, Status.RUNNING
         visit.conditions = [(tr, [Condition.from_bundle(e, self.robot) for e in tr["events"]])
                             for tr in self.leaving[name]]
+        if state.get("primitive") == "grasp":
+            # A grasp that has not ended has lost nothing: fingers closing on nothing, or a
+            # grip the pads felt and then lost, are the grasp's own cues (it re-closes, searches
+            # or retries, Fig. 4) until it ends; then they are grasp_lost, and its FAILURE
+            # (`failure`) holds with them, which takes priority (DESIGN.md, "Runner notes").
+            for _, conditions in visit.conditions:
+                for c in conditions:
+                    c.after_end = c.event == "grasp_lost"
         for _, conditions in visit.conditions:
             for c in conditions:
                 c.start(self.probe)
