@@ -239,6 +239,25 @@ def test_place_after_a_transport_puts_the_object_down() -> None:
     assert fsm_state(uji, "put")["params"]["max_distance"] == pytest.approx(0.2)
 
 
+def test_an_object_picked_from_a_shelf_is_put_down_on_the_table() -> None:
+    """The place reaches down to where the object rests on the table, from its size: its start
+    height (on a 10 cm shelf) had stopped the place's travel at the shelf's height ("no support
+    within max_distance"), and the Melfa's down waypoint in the air."""
+    shelf_box = {"name": "box", "shape": "box", "size": [0.04, 0.04, 0.06],
+                 "position": [0.3, 0.62, 0.13]}
+    asm = make_asm([
+        {"name": "carry", "type": "transport", "movement": "guarded",
+         "path": [{"position": [0.08, 0.55, 0.25]}]},
+        {"name": "put", "type": "place"},
+    ], objects=[shelf_box])
+    melfa, _ = compile_asm(asm, "melfa")
+    assert melfa is not None
+    assert fsm_state(melfa, "put")["params"]["waypoints"][0]["position"] == [0.08, 0.55, 0.02]
+    uji, _ = compile_asm(asm, "uji")
+    assert uji is not None  # 0.25 - 0.03 + PLACE_MARGIN
+    assert fsm_state(uji, "put")["params"]["max_distance"] == pytest.approx(0.27)
+
+
 def test_place_with_unknown_start_fails_on_melfa() -> None:
     asm = make_asm([{"name": "a", "type": "move", "movement": "free"},
                     {"name": "put", "type": "place"}])

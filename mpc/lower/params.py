@@ -184,11 +184,22 @@ def _target_fix(b: Build, inside: list[float]) -> str:
 
 
 def _rest_height(b: Build) -> float:
-    """Tool height at which the state's object, held at its centre, touches the surface."""
+    """Tool height at which the state's object, held at its centre, touches the surface.
+
+    The object's centre stands half its height above what it rests on: from its shape and size
+    (a box, cylinder or sphere), so an object picked from a shelf or a block is put down on the
+    table (its height above the surface where it started would stop the place's travel at the
+    shelf's height: "no support within max_distance"); for a mesh, whose size the ASM does
+    not give, its start height above the surface. Whatever is higher under the place point (a
+    block, another object) meets the object sooner and stops the place there."""
     surface = float((b.environment.surface or {}).get("height", 0.0))
     if b.obj is None:
         return surface + 0.02
-    return surface + max(b.obj.position[2] - surface, 0.0)
+    half = geometry.extent_along(b.obj.shape, b.obj.data.get("size") or (), b.obj.orientation[2],
+                                 (0.0, 0.0, 1.0))
+    if half is None or any(b.obj.orientation[:2]):  # a mesh, or an object lying tilted
+        half = b.obj.position[2] - surface
+    return surface + max(half, 0.0)
 
 
 def _stand_off_waypoint(b: Build) -> list[dict[str, Any]]:

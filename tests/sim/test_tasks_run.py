@@ -156,11 +156,14 @@ def still(trace: dict[str, Any], name: str, tol: float = 0.005) -> None:
     assert np.linalg.norm(p1 - p0) <= tol, (name, p0, p1)
 
 
-def put_at(name: str, xy: tuple[float, float], tol: float, obstacles: tuple[str, ...]) -> Any:
+def put_at(name: str, xy: tuple[float, float], tol: float, obstacles: tuple[str, ...],
+           z: float | None = None) -> Any:
+    """`name` put down within `tol` of `xy`, upright, at its start height (or its centre at
+    `z`: put down on another support), the obstacles not moved."""
     def check(bundle: dict[str, Any], trace: dict[str, Any]) -> None:
         p0, p1 = moved(trace, name)
         assert np.linalg.norm(p1[:2] - np.array(xy)) < tol, (p1, xy)
-        assert abs(p1[2] - p0[2]) < 0.01, (p0, p1)  # resting on the table
+        assert abs(p1[2] - (p0[2] if z is None else z)) < 0.01, (p0, p1)  # resting
         assert tilt_deg(trace["objects"][name]["final"]["orientation"]) < 10
         for obstacle in obstacles:
             still(trace, obstacle)
@@ -229,6 +232,9 @@ USER_CASES: dict[str, Any] = {
     # and took its grasp_lost exit before the grasp could report `failure`; on uji it also cut
     # the robust grasp's own retries short
     "failure_branch.xml": branched_then_lifted("box", "blind_grasp", "approach"),
+    # the place expected the table where the box had started, on the shelf's top: its travel
+    # ended 3 cm above the table ("no support within max_distance")
+    "shelf_to_table.xml": put_at("box", (0.08, 0.55), 0.03, ("shelf",), z=0.03),
 }
 
 
