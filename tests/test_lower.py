@@ -546,3 +546,18 @@ def test_check_rules_catches_a_broken_fsm() -> None:
     ):
         with pytest.raises(TranslationError):
             check_rules(asm, broken)
+
+
+def test_a_grip_force_the_hand_cannot_press_is_a_compile_error() -> None:
+    """The parallel grasp settles once its pads read within 15 % of grip_force, and the hand's
+    motors saturate at hand.max_force: 40 N on the Panda (20 N) failed at run time after 5 s
+    ("no stable grasp"); now MPC203 at the parameter, with the most the hand presses."""
+    asm = make_asm([{"name": "g", "type": "grasp", "grip_force": 40.0}])
+    panda, diags = compile_asm(asm, "panda")
+    assert panda is None
+    [d] = [d for d in diags if d.code.code == "MPC203"]
+    assert "at most 20 N a finger (hand.max_force)" in d.message and "grip_force at most 20" in d.hint
+    melfa, diags = compile_asm(asm, "melfa")  # 100 N
+    assert melfa is not None and "MPC203" not in codes(diags)
+    ok, _ = compile_asm(make_asm([{"name": "g", "type": "grasp", "grip_force": 20.0}]), "panda")
+    assert ok is not None

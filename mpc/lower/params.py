@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
@@ -10,6 +11,7 @@ from mpc.asm.defaults import DEFAULT_FRICTION, DEFAULT_MASS
 from mpc.asm.model import Environment, EnvObject, SpanTable, State, Waypoint
 from mpc.asm.vocabulary import PRIMITIVE
 from mpc.diagnostics import (
+    BAD_VALUE,
     FALLBACK,
     MISSING_PARAM,
     MISSING_SENSOR,
@@ -347,11 +349,28 @@ def _release_preshape(b: Build) -> str | None:
     return pre if pre in emb.shapes else None
 
 
+def _grip_force(b: Build) -> Any:
+    """The state's grip_force, after checking the hand can press it (MPC203 if not): the
+    parallel grasp succeeds once the pads read within 15 % of it, and the hand's motors
+    saturate at `hand.max_force` per finger, so a grip above that never settles ("no stable
+    grasp in 5 s" at run time)."""
+    asked = b.state.params.get("grip_force")
+    most = float(b.embodiment.data["hand"].get("max_force", math.inf))
+    if asked is not None and float(asked) > most:
+        emb = b.embodiment.name
+        b.error(BAD_VALUE, f"{b.where} asks for a grip_force of {float(asked):g} N, but {emb}'s "
+                f"hand presses at most {most:g} N a finger (hand.max_force)",
+                b.state.param_span("grip_force"),
+                f"give grip_force at most {most:g} N (friction on both pads holds about 2 x "
+                "grip x the pads' friction), or compile for a robot with a stronger hand")
+    return b.get("grip_force")
+
+
 def grasp(b: Build) -> dict[str, Any]:
     return {
         "hand_shape": hand_shape(b, b.defaults["hand_shape"]),
         "contact_force": b.defaults["contact_force"],
-        "grip_force": b.get("grip_force"),
+        "grip_force": _grip_force(b),
         "close_velocity": b.get("velocity", "close_velocity"),
         "settle_time": b.defaults["settle_time"],
         "approach_to": grasp_point(b),
