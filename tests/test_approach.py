@@ -67,3 +67,18 @@ def test_a_waypoint_outside_the_box_that_the_arm_reaches_is_accepted() -> None:
     beyond = BOTTLE.format(approach="[0, 0, -1]", extra="", lift="[0.2, 0.6, 1.5]")
     bundle, diags = compiled(beyond, "panda")
     assert bundle is None and "MPC303" in {d.code.code for d in diags}
+
+
+def test_a_side_grasp_whose_hand_would_reach_into_the_table_is_mpc503() -> None:
+    """The iiwa reaching a 12 cm can from +x: its IK solves, but the WSG-50 and wrist reach
+    2-3 cm into the table even with the grasp raised the most (a quarter of the can's height),
+    and the approach stopped 23.6 mm short at run time without a word. Now MPC503 says so and
+    names the approaches that reach and clear the table."""
+    can = BOTTLE.replace("size: [0.03, 0.15]", "size: [0.025, 0.12]").replace(
+        "0.6, 0.075]", "0.6, 0.06]")
+    _, diags = compiled(can.format(approach="[-1, 0, 0]", extra="", lift="[0.2, 0.6, 0.2]"), "iiwa")
+    [d] = [d for d in diags if d.code.code == "MPC503"]
+    assert "mm into the surface" in d.message and "(0.2, 0.6, 0.09)" in d.message
+    assert "0 0 -1 (from above)" in d.hint and "-1 0 0" not in d.hint.split("there:")[1]
+    _, diags = compiled(can.format(approach="[-1, 0, 0]", extra="", lift="[0.2, 0.6, 0.2]"), "panda")
+    assert "MPC503" not in {d.code.code for d in diags}  # the Panda's hand clears it

@@ -6,6 +6,7 @@ and the kinematic check of side and tilted approaches (MPC503) with the approach
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
 from mpc.asm.model import EnvObject
@@ -144,6 +145,7 @@ def check_reach(b: Build, obj: EnvObject, position: list[float], centre: list[fl
         return
     from mpc.lower import reach
 
+    along = ", ".join(f"{v:g}" for v in obj.approach)
     for where, pose in (("grasp", centre), ("stand-off", position)):
         if reach.reachable(b.embodiment, pose, quat):
             continue
@@ -154,9 +156,28 @@ def check_reach(b: Build, obj: EnvObject, position: list[float], centre: list[fl
         b.diagnostics.append(Diagnostic(
             UNREACHABLE_APPROACH,
             f"{b.embodiment.name} cannot reach the {where} pose of {b.where} at ({at}) with "
-            f"the tool along the approach ({', '.join(f'{v:g}' for v in obj.approach)}) of "
-            f"'{obj.name}'", b.state.span, hint))
+            f"the tool along the approach ({along}) of '{obj.name}'", b.state.span, hint))
         return
+    gap = surface_gap(b, (centre, position), quat)
+    if gap is not None and gap < 0.0:
+        at = ", ".join(f"{v:g}" for v in centre)
+        b.diagnostics.append(Diagnostic(
+            UNREACHABLE_APPROACH,
+            f"{b.embodiment.name}'s wrist or hand would reach {-gap * 1000:.0f} mm into the "
+            f"surface along the approach ({along}) of '{obj.name}' in {b.where}, with the grasp "
+            f"at ({at}), raised the most a side grasp is (a quarter of the object's height)",
+            b.state.span, _reach_hint(b, obj)))
+
+
+def surface_gap(b: Build, poses: Sequence[Sequence[float]], quat: Sequence[float]) -> float | None:
+    """The least clearance (m) of the arm's wrist and hand above the surface over `poses` with
+    the tool at `quat` (reach.clearance; negative: into it), None when the model gives none."""
+    from mpc.lower import reach
+
+    surface = float((b.environment.surface or {}).get("height", 0.0))
+    gaps = [g for g in (reach.clearance(b.embodiment, p, quat, surface) for p in poses)
+            if g is not None]
+    return min(gaps) if gaps else None
 
 
 SIDES = ((1.0, 0.0, 0.0), (-1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, -1.0, 0.0))
@@ -178,9 +199,11 @@ def reaching_approaches(b: Build, obj: EnvObject) -> list[tuple[float, float, fl
     for a in SIDES:
         other = replace(obj, data={**obj.data, "approach": list(a)})
         quat, _ = grasp_orientation(b, other, centre)
-        d = reachable_stand_off(b, other, centre, quat, free)
-        stand = geometry.stand_off(centre, a, palm_clear(b, other, d))
-        if all(reach.reachable(b.embodiment, p, quat) for p in (centre, stand)):
+        at = [*centre[:2], round(centre[2] + side_lift(b, other, centre, quat), 9)]
+        d = reachable_stand_off(b, other, at, quat, free)
+        stand = geometry.stand_off(at, a, palm_clear(b, other, d))
+        if all(reach.reachable(b.embodiment, p, quat) for p in (at, stand)) and (
+                surface_gap(b, (at, stand), quat) or 0.0) >= 0.0:
             out.append(a)
     low, high = b.embodiment.workspace
     if not geometry.outside(centre, low, high):
