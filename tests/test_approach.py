@@ -82,3 +82,33 @@ def test_a_side_grasp_whose_hand_would_reach_into_the_table_is_mpc503() -> None:
     assert "0 0 -1 (from above)" in d.hint and "-1 0 0" not in d.hint.split("there:")[1]
     _, diags = compiled(can.format(approach="[-1, 0, 0]", extra="", lift="[0.2, 0.6, 0.2]"), "panda")
     assert "MPC503" not in {d.code.code for d in diags}  # the Panda's hand clears it
+
+
+def test_a_small_objects_close_stand_off_puts_the_fingertips_past_its_top() -> None:
+    """At the 2 cm guarded stand-off a 2 cm cube lay below the Panda's pads (its fingertips
+    reach 11 mm past the tool point) and the jaws closed on nothing: the close stand-off now
+    puts the tips 1.5 cm past the cube's top, 5 mm above the table at the lowest. A 10 cm box
+    keeps the 2 cm stand-off."""
+    cube = BOTTLE.replace("shape: cylinder, size: [0.03, 0.15]", "shape: box, size: [0.02, 0.02, 0.02]"
+                          ).replace("0.6, 0.075]", "0.6, 0.01]").replace(
+        "hand_shape: open, object: bottle{extra}",
+        "hand_shape: open, object: bottle{extra}}}\n"
+        "    - {{name: pre, type: move, movement: guarded, object: bottle")
+    cube = cube.replace("destination: grasp_it", "destination: pre").replace(
+        "    - {{origin: grasp_it, destination: lift",
+        "    - {{origin: pre, destination: grasp_it, events: [success]}}\n"
+        "    - {{origin: pre, destination: fail_end, events: [{{timeout: {{duration: 9}}}}]}}\n"
+        "    - {{origin: grasp_it, destination: lift", 1)
+    bundle, diags = compiled(cube.format(approach="[0, 0, -1]", extra="", lift="[0.2, 0.6, 0.2]"),
+                             "panda")
+    assert bundle is not None, diags
+    states = {s["name"]: s["params"] for s in bundle["fsm"]["states"]}
+    z = states["pre"]["waypoints"][0]["position"][2]
+    assert states["grasp_it"]["approach_to"][2] == z
+    tips = z - 0.0112  # the Panda's open fingertips below its tool point
+    assert 0.005 - 1e-3 <= tips <= 0.02 - 0.015 + 1e-3, z
+    tall = cube.replace("size: [0.02, 0.02, 0.02]", "size: [0.05, 0.05, 0.10]").replace(
+        "0.6, 0.01]", "0.6, 0.05]")
+    bundle, _ = compiled(tall.format(approach="[0, 0, -1]", extra="", lift="[0.2, 0.6, 0.2]"), "panda")
+    assert bundle is not None
+    assert bundle["fsm"]["states"][1]["params"]["waypoints"][0]["position"][2] == 0.07

@@ -17,6 +17,10 @@ if TYPE_CHECKING:
     from mpc.lower.params import Build
 
 PALM_CLEARANCE = 0.005  # m: the palm's gap to the object's near face at the deepest stand-off
+# m: how far past an object's near face a closing hand's fingertips reach at least (the
+# object's centre when that is nearer): a pad about 2 cm tall around the Panda's tool point
+# closes on 1.5 cm of the object's side with its lower part (tips_in)
+PAD_REACH = 0.015
 # (the arm's position tolerance, 5 mm, so a settled approach never presses the palm on it)
 # m: a shortened side stand-off (`reachable_stand_off`) is searched this far apart, and keeps
 # the open hand this far from the object: 2 cm, four times the arms' 5 mm position tolerance,
@@ -77,6 +81,36 @@ def palm_clear(b: Build, obj: EnvObject, distance: float) -> float:
     if depth is None or half is None:
         return distance
     return round(max(distance, half - float(depth) + PALM_CLEARANCE), 9)
+
+
+def tips_in(b: Build, obj: EnvObject, distance: float) -> float:
+    """A close stand-off (`distance` from the object's centre along its approach: the guarded
+    one the grasp closes at), shortened so the open hand's fingertips reach past the object's
+    near face by PAD_REACH or to its centre, whichever is nearer, where they stay
+    PALM_CLEARANCE clear of the surface (from above). The tips' reach beyond the tool point
+    is the model's (the open hand's link boxes in the tool frame, `reach.hand_boxes`: Panda
+    11 mm, iiwa 3 mm, uji 2 mm, Melfa 25 mm): at the 2 cm stand-off a 2 cm cube lay below the
+    Panda's and the iiwa's pads and they closed on nothing or on its edge. Never farther than
+    `distance`; unchanged without the model (an ASM that describes no objects) or a size."""
+    half = geometry.extent_along(obj.shape, obj.data.get("size") or (), obj.orientation[2],
+                                 obj.approach)
+    if not b.kinematic or half is None:
+        return distance
+    from mpc.lower import reach
+
+    boxes = reach.hand_boxes(b.embodiment, "open")
+    if not boxes:
+        return distance
+    tip = max(high[2] for _, high in boxes)
+    deepest = half + tip - min(half, PAD_REACH)
+    if geometry.from_above(obj.approach):  # past the centre, down to the surface's clearance
+        deepest = half + tip - PAD_REACH
+        surface = float((b.environment.surface or {}).get("height", 0.0))
+        # tool height = centre + d |a_z|; the tips are `tip` below it along the approach
+        a_z = abs(float(obj.approach[2]))
+        floor = (surface + PALM_CLEARANCE + tip * a_z - float(obj.position[2])) / a_z
+        deepest = max(deepest, floor)
+    return round(min(distance, deepest), 9)
 
 
 def grasp_pose(b: Build, obj: EnvObject) -> tuple[list[float], list[float]]:

@@ -28,6 +28,7 @@ from mpc.lower.approach import (
     grasp_pose,
     palm_clear,
     reachable_stand_off,
+    tips_in,
 )
 from mpc.lower.embodiment import Embodiment, EmbodimentError, list_embodiments, require
 
@@ -214,6 +215,8 @@ def _stand_off_waypoint(b: Build) -> list[dict[str, Any]]:
     if distance is None:
         distance = reachable_stand_off(b, obj, centre, quat,
                                         float(b.stand_off.get(movement, 0.12)))
+        if movement == "guarded":  # the close stand-off a grasp closes at
+            distance = tips_in(b, obj, distance)
     position = geometry.stand_off(centre, obj.approach, palm_clear(b, obj, float(distance)))
     _check_workspace(b, position, b.state.span)
     check_reach(b, obj, position, centre, quat)
@@ -385,7 +388,7 @@ def grasp_point(b: Build) -> list[float] | None:
     if b.obj is None:
         return None
     move = b.embodiment.primitive("move") or {}
-    distance = float((move.get("stand_off") or {}).get("guarded", 0.0))
+    distance = tips_in(b, b.obj, float((move.get("stand_off") or {}).get("guarded", 0.0)))
     centre, _ = grasp_pose(b, b.obj)
     return geometry.stand_off(centre, b.obj.approach, palm_clear(b, b.obj, distance))
 

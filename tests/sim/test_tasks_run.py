@@ -235,6 +235,8 @@ USER_CASES: dict[str, Any] = {
     # the place expected the table where the box had started, on the shelf's top: its travel
     # ended 3 cm above the table ("no support within max_distance")
     "shelf_to_table.xml": put_at("box", (0.08, 0.55), 0.03, ("shelf",), z=0.03),
+    # at the 2 cm guarded stand-off the cube lay below the Panda's pads: they closed on nothing
+    "small_cube.yaml": lifted("dice"),
 }
 
 
@@ -243,6 +245,10 @@ USER_KNOWN: dict[tuple[str, str], str] = {
     ("push_then_grasp.yaml", "uji"): "F3 no longer closes on the wall's far face (the roll check "
     "follows the closing fingers) and the box is lifted 18 cm, but tilted 23 degrees in the hand: "
     "at the only roll whose fingers close on the box, F1 and F2 land on the wall's top (MPC505)",
+    ("small_cube.yaml", "iiwa"): "the WSG-50 grips the cube (pads 13 N, grip 21 N) with its "
+    "fingertips at the cube's lower half, and loses it 0.2 s into the lift",
+    ("small_cube.yaml", "uji"): "the robust grasp's first close pushes the cube out of the hand "
+    "(pads 49, 40, 12 N), the re-grasp holds it on F2 and F3 only and loses it in the lift",
 }
 
 
