@@ -46,3 +46,41 @@ def test_the_wrist_follows_its_command_while_the_jaws_squeeze(target: str) -> No
         assert all(c.getConstraintInfo(g)[10] > 0.0 for g in hand.driven_gears)  # in step again
     finally:
         world.close()
+
+
+def one_motor(target: str) -> dict:
+    """`target`'s description with only the first jaw's drive actuated: the second follows it
+    through its gear (a declared coupling, the URDF's mimic, or the two-joint default)."""
+    d = description(target)
+    hand = dict(d["hand"])
+    first = (hand.get("actuated") or hand["joints"])[0]
+    hand["actuated"] = [first]
+    return {**d, "hand": hand}
+
+
+@pytest.mark.parametrize("target", GEARED)
+def test_a_jaw_that_only_follows_through_a_gear_does_not_stall_the_wrist(target: str) -> None:
+    """One motor driving both jaws (the second not in hand.actuated): the gear stayed engaged
+    while squeezing and stalled the wrist as before. It is released too, the follower pushing
+    its pad with the set force while it is, and both jaws close."""
+    world = World({}, seed=0)
+    try:
+        robot = Robot(world, one_motor(target))
+        hand = robot.hand
+        assert len(hand.actuated_cols) == 1 and len(hand.squeeze_cols) == 2
+        q0 = hand.finger_positions()[hand.squeeze_cols]
+        hand.close(0.05, 10.0)
+        for _ in range(120):
+            world.step()
+        c = robot.client
+        assert hand.driven_gears
+        assert all(c.getConstraintInfo(g)[10] == 0.0 for g in hand.driven_gears)  # released
+        moved = (hand.finger_positions()[hand.squeeze_cols] - q0) * hand.squeeze_direction
+        assert np.all(moved > 0.3 * np.abs(q0 - hand.shape_targets("closed")[hand.squeeze_cols]))
+        for joint in range(len(robot.arm) - 3, len(robot.arm)):  # the wrist
+            qd = turn(robot, joint)
+            assert qd[joint] == pytest.approx(-COMMAND, rel=0.1), (joint, qd)
+        hand.command_shape("open")
+        assert all(c.getConstraintInfo(g)[10] > 0.0 for g in hand.driven_gears)  # in step again
+    finally:
+        world.close()

@@ -73,11 +73,24 @@ class ParallelHand(Hand):
         in_loops = {n for loop in loops for n in self._loop_joints(loop)}
         couplings = self._couplings(description, in_loops)
         self.couplings = [self._gear(c) for c in couplings]
-        # gears whose coupled joint has a motor of its own: released while squeezing (below)
+        # The joints that push their pads while the hand squeezes: the actuated ones, and a jaw
+        # that only follows an actuated one through a gear (one motor driving both jaws) when
+        # its shapes give it a closing direction of its own. Such a follower is passive while
+        # the hand moves to a shape (the gear drives it) and, with the gear released for a
+        # squeeze, pushes with the set force like a motor of its own: the force the gear would
+        # carry to it (`_engage_gears`: the engaged gear stalled the arm).
+        delta = self.shapes["closed"] - self.shapes["open"]
+        followers = [str(c["joint"]) for c in couplings
+                     if c["follows"] in actuated and c["joint"] not in actuated
+                     and abs(delta[self.names.index(str(c["joint"]))]) > 1e-9]
+        squeezing = actuated + list(dict.fromkeys(followers))
+        self.squeeze_cols = [self.names.index(n) for n in squeezing]
+        self.squeeze_direction = np.sign(delta[self.squeeze_cols])
+        # gears between two joints that push while squeezing: released then (below)
         driven = [(cid, c) for cid, c in zip(self.couplings, couplings, strict=True)
-                  if c["joint"] in actuated and c["follows"] in actuated]
+                  if c["joint"] in squeezing and c["follows"] in squeezing]
         self.driven_gears = [cid for cid, _ in driven]
-        self._pairs = [(actuated.index(str(c["follows"])), actuated.index(str(c["joint"])),
+        self._pairs = [(squeezing.index(str(c["follows"])), squeezing.index(str(c["joint"])),
                         float(c.get("ratio", 1.0)), float(c.get("offset", 0.0)))
                        for _, c in driven]
         self._gears_engaged = True
@@ -90,6 +103,8 @@ class ParallelHand(Hand):
                              if n in passive and n not in actuated]
         self.loops = [self._loop(loop) for loop in loops]
         self.levers = self._levers(description.get("levers") or {})
+        self.squeeze_levers = np.concatenate([self.levers, self._levers(
+            description.get("levers") or {}, self.squeeze_cols[len(self.actuated_cols):])])
         self._set_pad_friction(description.get("pad_friction"))
         if "open" in self.shapes:
             for j, q in zip(self.joints, self.shapes["open"], strict=True):
@@ -192,12 +207,12 @@ class ParallelHand(Hand):
             self.client.setJointMotorControl2(self.body, int(self.joints[k]), pb.VELOCITY_CONTROL,
                                               targetVelocity=0.0, force=0.0)
 
-    def _levers(self, declared: Mapping[str, float]) -> np.ndarray:
-        """m per actuated joint: the declared lever; else 1 for a prismatic joint (its force is
-        the pad force) and, for a revolute one, the lever through the linkage (`path_lever`)
-        halfway along the open -> closed path."""
+    def _levers(self, declared: Mapping[str, float], cols: list[int] | None = None) -> np.ndarray:
+        """m per actuated joint (or per joint of `cols`): the declared lever; else 1 for a
+        prismatic joint (its force is the pad force) and, for a revolute one, the lever through
+        the linkage (`path_lever`) halfway along the open -> closed path."""
         out = []
-        for k in self.actuated_cols:
+        for k in self.actuated_cols if cols is None else cols:
             name, joint = self.names[k], int(self.joints[k])
             if name in declared:
                 out.append(float(declared[name]))
@@ -297,13 +312,17 @@ class ParallelHand(Hand):
         self._drive(self._centring())
 
     def _drive(self, share: np.ndarray) -> None:
-        """The actuated joints close at the set speed; each saturates at the set force through
-        its lever, times its `share` (1 but while released gears are kept by `_centring`)."""
-        rates = np.minimum(self._speed / self.levers, self.max_speed)
+        """The joints that squeeze (the actuated ones; with the gears released also a jaw that
+        follows one through a gear) close at the set speed; each saturates at the set force
+        through its lever, times its `share` (1 but while released gears are kept by
+        `_centring`)."""
+        n = len(self.squeeze_cols) if not self._gears_engaged else len(self.actuated_cols)
+        levers = self.squeeze_levers[:n]
+        rates = np.minimum(self._speed / levers, self.max_speed)
         self.client.setJointMotorControlArray(
-            self.body, [int(self.joints[k]) for k in self.actuated_cols], pb.VELOCITY_CONTROL,
-            targetVelocities=(self.direction * rates).tolist(),
-            forces=(self.squeeze_force * self.levers * share).tolist())
+            self.body, [int(self.joints[k]) for k in self.squeeze_cols[:n]], pb.VELOCITY_CONTROL,
+            targetVelocities=(self.squeeze_direction[:n] * rates).tolist(),
+            forces=(self.squeeze_force * levers * share[:n]).tolist())
 
     def _centring(self) -> np.ndarray:
         """Each actuated joint's share of the set force while the gears between them are
@@ -314,13 +333,13 @@ class ParallelHand(Hand):
         (8000 N/m at 20 N) that keeps the object where the gear would, instead of letting it
         float between two force-limited jaws (a box slid 13.5 mm along the Panda's jaws in a
         lift with the gear released and no centring)."""
-        share = np.ones(len(self.actuated_cols))
+        share = np.ones(len(self.squeeze_cols))
         if self._gears_engaged or not self._pairs:
             return share
-        q = self.finger_positions()[self.actuated_cols]
+        q = self.finger_positions()[self.squeeze_cols]
         for lead, follow, ratio, offset in self._pairs:
             e = q[follow] - (ratio * q[lead] + offset)
-            x = -e * self.direction[follow] * self.levers[follow] / 2.0
+            x = -e * self.squeeze_direction[follow] * self.squeeze_levers[follow] / 2.0
             g = float(np.clip(x / CENTRE_SPAN, -1.0, 1.0))
             share[follow] += g
             share[lead] -= g
