@@ -156,11 +156,14 @@ def still(trace: dict[str, Any], name: str, tol: float = 0.005) -> None:
     assert np.linalg.norm(p1 - p0) <= tol, (name, p0, p1)
 
 
-def put_at(name: str, xy: tuple[float, float], tol: float, obstacles: tuple[str, ...]) -> Any:
+def put_at(name: str, xy: tuple[float, float], tol: float, obstacles: tuple[str, ...],
+           z: float | None = None) -> Any:
+    """`name` put down within `tol` of `xy`, upright, at its start height (or its centre at
+    `z`: put down on another support), the obstacles not moved."""
     def check(bundle: dict[str, Any], trace: dict[str, Any]) -> None:
         p0, p1 = moved(trace, name)
         assert np.linalg.norm(p1[:2] - np.array(xy)) < tol, (p1, xy)
-        assert abs(p1[2] - p0[2]) < 0.01, (p0, p1)  # resting on the table
+        assert abs(p1[2] - (p0[2] if z is None else z)) < 0.01, (p0, p1)  # resting
         assert tilt_deg(trace["objects"][name]["final"]["orientation"]) < 10
         for obstacle in obstacles:
             still(trace, obstacle)
@@ -194,6 +197,16 @@ def slid(name: str, dx: tuple[float, float], tol: float = 0.02) -> Any:
     return check
 
 
+def branched_then_lifted(name: str, state: str, to: str) -> Any:
+    """`state` (a grasp that closes on nothing) leaves by `failure` to `to`, then `name` is
+    lifted: the first strategy's failure leads to the second, not to its grasp_lost exit."""
+    def check(bundle: dict[str, Any], trace: dict[str, Any]) -> None:
+        [left] = [t for t in trace["transitions"] if t["origin"] == state]
+        assert (left["destination"], left["events"]) == (to, ["failure"]), left
+        lifted(name)(bundle, trace)
+    return check
+
+
 # task file -> its goal, checked on every robot the task compiles for
 USER_CASES: dict[str, Any] = {
     # issue 12: a grasp entered from a stand-off closed on air on every parallel gripper
@@ -215,6 +228,15 @@ USER_CASES: dict[str, Any] = {
     # hand releases it while squeezing); on uji F3 closed on the wall's far face and the wall
     # held the box until the lift dragged it out (the roll check follows the closing fingers)
     "push_then_grasp.yaml": pushed_then_lifted("box", "wall"),
+    # grasp_lost (the fingers closed on nothing) fired while the blind grasp was still closing
+    # and took its grasp_lost exit before the grasp could report `failure`; on uji it also cut
+    # the robust grasp's own retries short
+    "failure_branch.xml": branched_then_lifted("box", "blind_grasp", "approach"),
+    # the place expected the table where the box had started, on the shelf's top: its travel
+    # ended 3 cm above the table ("no support within max_distance")
+    "shelf_to_table.xml": put_at("box", (0.08, 0.55), 0.03, ("shelf",), z=0.03),
+    # at the 2 cm guarded stand-off the cube lay below the Panda's pads: they closed on nothing
+    "small_cube.yaml": lifted("dice"),
 }
 
 
@@ -223,6 +245,10 @@ USER_KNOWN: dict[tuple[str, str], str] = {
     ("push_then_grasp.yaml", "uji"): "F3 no longer closes on the wall's far face (the roll check "
     "follows the closing fingers) and the box is lifted 18 cm, but tilted 23 degrees in the hand: "
     "at the only roll whose fingers close on the box, F1 and F2 land on the wall's top (MPC505)",
+    ("small_cube.yaml", "iiwa"): "the WSG-50 grips the cube (pads 13 N, grip 21 N) with its "
+    "fingertips at the cube's lower half, and loses it 0.2 s into the lift",
+    ("small_cube.yaml", "uji"): "the robust grasp's first close pushes the cube out of the hand "
+    "(pads 49, 40, 12 N), the re-grasp holds it on F2 and F3 only and loses it in the lift",
 }
 
 

@@ -73,11 +73,24 @@ class ParallelHand(Hand):
         in_loops = {n for loop in loops for n in self._loop_joints(loop)}
         couplings = self._couplings(description, in_loops)
         self.couplings = [self._gear(c) for c in couplings]
-        # gears whose coupled joint has a motor of its own: released while squeezing (below)
+        # The joints that push their pads while the hand squeezes: the actuated ones, and a jaw
+        # that only follows an actuated one through a gear (one motor driving both jaws) when
+        # its shapes give it a closing direction of its own. Such a follower is passive while
+        # the hand moves to a shape (the gear drives it) and, with the gear released for a
+        # squeeze, pushes with the set force like a motor of its own: the force the gear would
+        # carry to it (`_engage_gears`: the engaged gear stalled the arm).
+        delta = self.shapes["closed"] - self.shapes["open"]
+        followers = [str(c["joint"]) for c in couplings
+                     if c["follows"] in actuated and c["joint"] not in actuated
+                     and abs(delta[self.names.index(str(c["joint"]))]) > 1e-9]
+        squeezing = actuated + list(dict.fromkeys(followers))
+        self.squeeze_cols = [self.names.index(n) for n in squeezing]
+        self.squeeze_direction = np.sign(delta[self.squeeze_cols])
+        # gears between two joints that push while squeezing: released then (below)
         driven = [(cid, c) for cid, c in zip(self.couplings, couplings, strict=True)
-                  if c["joint"] in actuated and c["follows"] in actuated]
+                  if c["joint"] in squeezing and c["follows"] in squeezing]
         self.driven_gears = [cid for cid, _ in driven]
-        self._pairs = [(actuated.index(str(c["follows"])), actuated.index(str(c["joint"])),
+        self._pairs = [(squeezing.index(str(c["follows"])), squeezing.index(str(c["joint"])),
                         float(c.get("ratio", 1.0)), float(c.get("offset", 0.0)))
                        for _, c in driven]
         self._gears_engaged = True
@@ -90,10 +103,12 @@ class ParallelHand(Hand):
                              if n in passive and n not in actuated]
         self.loops = [self._loop(loop) for loop in loops]
         self.levers = self._levers(description.get("levers") or {})
+        self.squeeze_levers = np.concatenate([self.levers, self._levers(
+            description.get("levers") or {}, self.squeeze_cols[len(self.actuated_cols):])])
         # the per-tick drive's constants as plain lists (`_drive`, `_centring`)
-        self._actuated_joints = [int(self.joints[k]) for k in self.actuated_cols]
-        self._direction_list = [float(d) for d in self.direction]
-        self._lever_list = [float(v) for v in self.levers]
+        self._squeeze_joints = [int(self.joints[k]) for k in self.squeeze_cols]
+        self._squeeze_direction_list = [float(d) for d in self.squeeze_direction]
+        self._squeeze_lever_list = [float(v) for v in self.squeeze_levers]
         self._set_pad_friction(description.get("pad_friction"))
         if "open" in self.shapes:
             for j, q in zip(self.joints, self.shapes["open"], strict=True):
@@ -196,12 +211,12 @@ class ParallelHand(Hand):
             self.client.setJointMotorControl2(self.body, int(self.joints[k]), pb.VELOCITY_CONTROL,
                                               targetVelocity=0.0, force=0.0)
 
-    def _levers(self, declared: Mapping[str, float]) -> np.ndarray:
-        """m per actuated joint: the declared lever; else 1 for a prismatic joint (its force is
-        the pad force) and, for a revolute one, the lever through the linkage (`path_lever`)
-        halfway along the open -> closed path."""
+    def _levers(self, declared: Mapping[str, float], cols: list[int] | None = None) -> np.ndarray:
+        """m per actuated joint (or per joint of `cols`): the declared lever; else 1 for a
+        prismatic joint (its force is the pad force) and, for a revolute one, the lever through
+        the linkage (`path_lever`) halfway along the open -> closed path."""
         out = []
-        for k in self.actuated_cols:
+        for k in self.actuated_cols if cols is None else cols:
             name, joint = self.names[k], int(self.joints[k])
             if name in declared:
                 out.append(float(declared[name]))
@@ -301,18 +316,22 @@ class ParallelHand(Hand):
         self._drive(self._centring())
 
     def _drive(self, share: list[float]) -> None:
-        """The actuated joints close at the set speed; each saturates at the set force through
-        its lever, times its `share` (1 but while released gears are kept by `_centring`).
+        """The joints that squeeze (the actuated ones; with the gears released also a jaw that
+        follows one through a gear) close at the set speed; each saturates at the set force
+        through its lever, times its `share` (1 but while released gears are kept by
+        `_centring`).
 
         In plain floats (it runs every physics tick while the hand squeezes): the products and
         quotients numpy made, in its order, so the same commands to the bit."""
+        n = len(self._squeeze_joints) if not self._gears_engaged else len(self.actuated_cols)
         speed, top, force = self._speed, self.max_speed, self.squeeze_force
+        levers = self._squeeze_lever_list[:n]
         self.client.setJointMotorControlArray(
-            self.body, self._actuated_joints, pb.VELOCITY_CONTROL,
+            self.body, self._squeeze_joints[:n], pb.VELOCITY_CONTROL,
             targetVelocities=[d * min(speed / lever, top)
-                              for d, lever in zip(self._direction_list, self._lever_list,
+                              for d, lever in zip(self._squeeze_direction_list[:n], levers,
                                                   strict=True)],
-            forces=[force * lever * g for lever, g in zip(self._lever_list, share, strict=True)])
+            forces=[force * lever * g for lever, g in zip(levers, share[:n], strict=True)])
 
     def _centring(self) -> list[float]:
         """Each actuated joint's share of the set force while the gears between them are
@@ -323,15 +342,15 @@ class ParallelHand(Hand):
         (8000 N/m at 20 N) that keeps the object where the gear would, instead of letting it
         float between two force-limited jaws (a box slid 13.5 mm along the Panda's jaws in a
         lift with the gear released and no centring)."""
-        share = [1.0] * len(self.actuated_cols)
+        share = [1.0] * len(self._squeeze_joints)
         if self._gears_engaged or not self._pairs:
             return share
-        # the encoders of the actuated joints alone: this runs right after each step, before
+        # the encoders of the squeezing joints alone: this runs right after each step, before
         # anything else reads the joints (a full reading costs 4x as much)
-        q = [st[0] for st in self.client.getJointStates(self.body, self._actuated_joints)]
+        q = [st[0] for st in self.client.getJointStates(self.body, self._squeeze_joints)]
         for lead, follow, ratio, offset in self._pairs:
             e = q[follow] - (ratio * q[lead] + offset)
-            x = -e * self._direction_list[follow] * self._lever_list[follow] / 2.0
+            x = -e * self._squeeze_direction_list[follow] * self._squeeze_lever_list[follow] / 2.0
             g = min(max(x / CENTRE_SPAN, -1.0), 1.0)
             share[follow] += g
             share[lead] -= g
