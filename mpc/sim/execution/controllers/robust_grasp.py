@@ -346,7 +346,7 @@ class RobustGrasp(RobustApproach):
         if holds:
             return self._not_across(ctx, f"pads {shown} N {pushes_out}")
         touching = self._touching(ctx)
-        if not self.raised and hand.opposed(touching):
+        if not self.raised and hand.opposed(touching) and self._raise_can_hold(ctx, level):
             self.raised = True
             self.note(ctx, f"force adaptation: a side of the grip under {level:.1f} N, pads "
                            f"{shown} N; squeezing with {hand.max_force:.1f} N")
@@ -355,6 +355,22 @@ class RobustGrasp(RobustApproach):
             return Status.RUNNING
         return self._finger_lost(ctx, f"a side of the grip under {level:.1f} N in force "
                                       f"adaptation, pads {shown} N", touching)
+
+    def _raise_can_hold(self, ctx: Context, level: float) -> bool:
+        """Beyond the paper: whether raising the squeeze from grip_force to the hand's
+        max_force can bring every side of an opposition to the hold `level`. A finger's pad
+        force grows with its command (the same contact, a stiffer push), so a side reading F
+        at grip_force reads about F x max_force / grip_force after the raise: a side under
+        level x grip_force / max_force (5 x 10 / 20 = 2.5 N on the BH8-282) stays under the
+        hold level however its finger presses. Such a side touches with an unsensed part of
+        its link or not at all (pads [0, 0, 0] N), and doubling the push of a link's side on
+        a tall object tips it over (boxes and thin boxes under the +-5 cm error fell while
+        squeezed at 20 N with no pad feeling them); the finger is lost at once instead."""
+        hand = ctx.robot.hand
+        grip = float(self.p("grip_force"))
+        if hand.max_force <= grip:
+            return False
+        return hand.holds(level * grip / hand.max_force)
 
     def _pushes_out(self, ctx: Context) -> str | None:
         """Why the pads push the object out of the hand, or None. Their force vectors (tool
