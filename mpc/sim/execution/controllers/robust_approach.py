@@ -391,14 +391,24 @@ class RobustApproach(Controller):
         return Status.RUNNING
 
     def _reposition(self, ctx: Context, shift: np.ndarray, reopen: bool = False,
-                    turn: float = 0.0) -> None:
+                    turn: float = 0.0, clear: bool = False) -> None:
         """Back off `retreat` along the approach, then move `shift` (tool x, y) sideways. After
         a close (`reopen`) the back-off also undoes the Eq. 2 advance since the close began, and
         the fingers reopen only then: they swing out beyond the palm as they open. `turn`
-        (rad) turns the hand about the approach (tool z) once backed off and reopened."""
+        (rad) turns the hand about the approach (tool z) once backed off and reopened.
+        `clear` (beyond the paper): the object stands beside the fingers, not under the palm
+        (a close that lost a finger or met nothing): back off at least to the height the
+        grasp's first approach started from (`approach_start`, the pre-grasp pose, clear of
+        the object by the planner's standoff) before moving sideways or turning. From the
+        Eq. 2 height the fingers, swinging open and then moving over the object, swept
+        into its side: tall boxes, thin boxes and cylinders under the +-5 cm error were
+        knocked over there, and no later close found them standing."""
         back = -float(self.p("retreat"))
         if reopen:
             back -= max(float(to_tool(ctx.robot, self.close_origin)[2]) * -1.0, 0.0)
+        self.retrace = clear
+        if clear:
+            back = min(back, float(to_tool(ctx.robot, self.approach_start)[2]))
         self.targets = [np.array([0.0, 0.0, back]), np.array([shift[0], shift[1], back])]
         self.reopen = reopen
         self.turn = turn
@@ -439,8 +449,13 @@ class RobustApproach(Controller):
         # |err| (v^2 / (2 x accel / 2) = |err|; the other half is margin for the arm's lag);
         # the former proportional law (4 |err|) took 0.7 s over a waypoint's last 3 cm
         n = float(np.linalg.norm(err))
-        speed = min(max(float(self.p("vx")), float(self.p("vz"))),
-                    float(np.sqrt(float(self.p("accel")) * n)))
+        cap = max(float(self.p("vx")), float(self.p("vz")))
+        if self.retrace and len(self.targets) == 2:
+            # a `clear` back-off retraces the column the hand came down along the approach
+            # (nothing met there on the way down): no contact to stop for, only the ramp
+            # limits it (sqrt(accel |err|), 0.33 m/s at 11 cm); at vz it took 1.8 s for 11 cm
+            cap = np.inf
+        speed = min(cap, float(np.sqrt(float(self.p("accel")) * n)))
         self._move(ctx, err * (speed / max(n, 1e-9)))
         return Status.RUNNING
 

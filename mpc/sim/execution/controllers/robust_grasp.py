@@ -105,7 +105,9 @@ class RobustGrasp(RobustApproach):
         self.corrected: tuple[np.ndarray, np.ndarray, float | None] | None = None
         self.targets: list[np.ndarray] = []
         self.reopen = False
+        self.retrace = False
         self.close_origin = robot.tool_pose()[0].copy()
+        self.approach_start = robot.tool_pose()[0].copy()   # the pre-grasp pose (`_reposition`)
         # the tool point's distance beyond the wrist sensor along the approach (the hand's
         # geometry: the sensor joint's child link is the hand)
         sensor = robot.link_pose(robot.wrist_ft.joint)[0] if robot.wrist_ft else robot.tool_pose()[0]
@@ -264,7 +266,7 @@ class RobustGrasp(RobustApproach):
         self.note(ctx, f"slide: the fingers closed on nothing; reopen, move over the last "
                        f"contact at x={offset[0]:+.3f}, y={offset[1]:+.3f} m "
                        f"(retry {self.retries})")
-        self._reposition(ctx, offset, reopen=True)
+        self._reposition(ctx, offset, reopen=True, clear=True)
         return Status.RUNNING
 
     def _search_across(self, ctx: Context) -> Status:
@@ -282,7 +284,7 @@ class RobustGrasp(RobustApproach):
                        f"the axis; reopen, back off, turn {np.degrees(SEARCH_TURN):.0f} deg "
                        f"about the approach and close across the first close's strip "
                        f"(retry {self.retries})")
-        self._reposition(ctx, np.zeros(2), reopen=True, turn=SEARCH_TURN)
+        self._reposition(ctx, np.zeros(2), reopen=True, turn=SEARCH_TURN, clear=True)
         return Status.RUNNING
 
     def _touching(self, ctx: Context) -> list[bool]:
@@ -322,7 +324,7 @@ class RobustGrasp(RobustApproach):
         self.retries += 1
         self.note(ctx, f"finger lost ({why}): open, back off, shift x {shift[0]:+.3f}, "
                        f"y {shift[1]:+.3f} m (retry {self.retries})")
-        self._reposition(ctx, shift, reopen=True)
+        self._reposition(ctx, shift, reopen=True, clear=True)
         return Status.RUNNING
 
     def _adapt(self, ctx: Context) -> Status:
