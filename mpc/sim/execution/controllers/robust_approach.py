@@ -232,10 +232,14 @@ class RobustApproach(Controller):
             float(self.p("slide_vz")) / float(self.p("accel")) + FILTER_SETTLE
         centred = steady and fz <= -thr and \
             float(np.linalg.norm(self._contact_point(ctx, w))) <= tolerance
-        if centred or (steady and fz <= -2.0 * thr) or turned >= LEVEL_MAX:
-            tips = [t for t in robot.hand.fingertips() if t is not None]
+        # beyond the paper: the turn brings the other fingertips down past the pivot only when
+        # the pivot rests on something raised above the support (`_raised`); judged every
+        # tick, not only once the turn ends: a thin box's top took a 34 deg, 3 s turn
+        tips = [t for t in robot.hand.fingertips() if t is not None]
+        raised = self._raised(tips, self.pivot_k)
+        if centred or (steady and fz <= -2.0 * thr) or turned >= LEVEL_MAX or raised:
             pos = robot.tool_pose()[0]
-            if self._raised(tips, self.pivot_k):
+            if raised:
                 # the others went down past the pivot: it rests on something raised above
                 # the support, the object (its top taken for the support), not on the support
                 self.hold_quat = self.level_quat.copy()
@@ -406,7 +410,6 @@ class RobustApproach(Controller):
         back = -float(self.p("retreat"))
         if reopen:
             back -= max(float(to_tool(ctx.robot, self.close_origin)[2]) * -1.0, 0.0)
-        self.retrace = clear
         if clear:
             back = min(back, float(to_tool(ctx.robot, self.approach_start)[2]))
         self.targets = [np.array([0.0, 0.0, back]), np.array([shift[0], shift[1], back])]
@@ -450,10 +453,11 @@ class RobustApproach(Controller):
         # the former proportional law (4 |err|) took 0.7 s over a waypoint's last 3 cm
         n = float(np.linalg.norm(err))
         cap = max(float(self.p("vx")), float(self.p("vz")))
-        if self.retrace and len(self.targets) == 2:
-            # a `clear` back-off retraces the column the hand came down along the approach
-            # (nothing met there on the way down): no contact to stop for, only the ramp
-            # limits it (sqrt(accel |err|), 0.33 m/s at 11 cm); at vz it took 1.8 s for 11 cm
+        if len(self.targets) == 2:
+            # the back-off (the first waypoint, straight back along the approach) retraces the
+            # column the hand came down (nothing met there on the way down): no contact to
+            # stop for, only the ramp limits it (sqrt(accel |err|): 0.17 m/s for the 3 cm
+            # `retreat`, 0.33 m/s for an 11 cm `clear`; at vz the 11 cm took 1.8 s)
             cap = np.inf
         speed = min(cap, float(np.sqrt(float(self.p("accel")) * n)))
         self._move(ctx, err * (speed / max(n, 1e-9)))

@@ -105,7 +105,6 @@ class RobustGrasp(RobustApproach):
         self.corrected: tuple[np.ndarray, np.ndarray, float | None] | None = None
         self.targets: list[np.ndarray] = []
         self.reopen = False
-        self.retrace = False
         self.close_origin = robot.tool_pose()[0].copy()
         self.approach_start = robot.tool_pose()[0].copy()   # the pre-grasp pose (`_reposition`)
         # the tool point's distance beyond the wrist sensor along the approach (the hand's
@@ -263,9 +262,9 @@ class RobustGrasp(RobustApproach):
             return self.finish(ctx, Status.FAILURE, "slide: the fingers closed on nothing")
         self.retries += 1
         self.last_contact = None          # used: the next close locates its own
-        self.note(ctx, f"slide: the fingers closed on nothing; reopen, move over the last "
-                       f"contact at x={offset[0]:+.3f}, y={offset[1]:+.3f} m "
-                       f"(retry {self.retries})")
+        self.note(ctx, f"slide: the fingers closed on nothing; back off to the pre-grasp "
+                       f"height, reopen, move over the last contact at x={offset[0]:+.3f}, "
+                       f"y={offset[1]:+.3f} m (retry {self.retries})")
         self._reposition(ctx, offset, reopen=True, clear=True)
         return Status.RUNNING
 
@@ -281,7 +280,8 @@ class RobustGrasp(RobustApproach):
         self.searched = True
         self.retries += 1
         self.note(ctx, f"slide: the fingers closed on nothing and no contact was located off "
-                       f"the axis; reopen, back off, turn {np.degrees(SEARCH_TURN):.0f} deg "
+                       f"the axis; back off to the pre-grasp height, reopen, turn "
+                       f"{np.degrees(SEARCH_TURN):.0f} deg "
                        f"about the approach and close across the first close's strip "
                        f"(retry {self.retries})")
         self._reposition(ctx, np.zeros(2), reopen=True, turn=SEARCH_TURN, clear=True)
@@ -322,8 +322,8 @@ class RobustGrasp(RobustApproach):
             return self.finish(ctx, Status.FAILURE, f"finger lost ({why}), no retries left")
         shift = self._contact_xy(ctx, touching)
         self.retries += 1
-        self.note(ctx, f"finger lost ({why}): open, back off, shift x {shift[0]:+.3f}, "
-                       f"y {shift[1]:+.3f} m (retry {self.retries})")
+        self.note(ctx, f"finger lost ({why}): back off to the pre-grasp height, open, shift "
+                       f"x {shift[0]:+.3f}, y {shift[1]:+.3f} m (retry {self.retries})")
         self._reposition(ctx, shift, reopen=True, clear=True)
         return Status.RUNNING
 
