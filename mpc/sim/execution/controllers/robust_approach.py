@@ -410,6 +410,7 @@ class RobustApproach(Controller):
         back = -float(self.p("retreat"))
         if reopen:
             back -= max(float(to_tool(ctx.robot, self.close_origin)[2]) * -1.0, 0.0)
+        self.cleared = clear
         if clear:
             back = min(back, float(to_tool(ctx.robot, self.approach_start)[2]))
         self.targets = [np.array([0.0, 0.0, back]), np.array([shift[0], shift[1], back])]
@@ -453,11 +454,13 @@ class RobustApproach(Controller):
         # the former proportional law (4 |err|) took 0.7 s over a waypoint's last 3 cm
         n = float(np.linalg.norm(err))
         cap = max(float(self.p("vx")), float(self.p("vz")))
-        if len(self.targets) == 2:
+        if len(self.targets) == 2 or self.cleared:
             # the back-off (the first waypoint, straight back along the approach) retraces the
             # column the hand came down (nothing met there on the way down): no contact to
             # stop for, only the ramp limits it (sqrt(accel |err|): 0.17 m/s for the 3 cm
-            # `retreat`, 0.33 m/s for an 11 cm `clear`; at vz the 11 cm took 1.8 s)
+            # `retreat`, 0.33 m/s for an 11 cm `clear`; at vz the 11 cm took 1.8 s). So does
+            # the sideways move at the pre-grasp height after a `clear` back-off: that height
+            # is above the object's top, wherever the hand is over it
             cap = np.inf
         speed = min(cap, float(np.sqrt(float(self.p("accel")) * n)))
         self._move(ctx, err * (speed / max(n, 1e-9)))

@@ -105,6 +105,7 @@ class RobustGrasp(RobustApproach):
         self.corrected: tuple[np.ndarray, np.ndarray, float | None] | None = None
         self.targets: list[np.ndarray] = []
         self.reopen = False
+        self.cleared = False                  # the last back-off reached the pre-grasp height
         self.close_origin = robot.tool_pose()[0].copy()
         self.approach_start = robot.tool_pose()[0].copy()   # the pre-grasp pose (`_reposition`)
         # the tool point's distance beyond the wrist sensor along the approach (the hand's
