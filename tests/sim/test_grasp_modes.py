@@ -71,12 +71,57 @@ def test_a_contact_that_moves_with_the_hand_is_the_support(
         grasp[1], notes
 
 
-def test_a_tilted_hand_turns_about_its_fingertip_on_the_support() -> None:
+def test_a_tilted_hand_turns_about_its_fingertip_on_the_support(
+        monkeypatch: pytest.MonkeyPatch) -> None:
     """The thin blob with +-5 cm, +-15 deg: one fingertip met the table, the others passed
     over the blob 2-4 cm above it and the fingers closed on nothing. The hand now turns
-    about that fingertip until a second contact presses, then closes (Eq. 2) on the blob."""
-    result = trial("blob_thin", "robust", "perturbed", 1885938006)
+    about that fingertip until a second contact presses, then closes (Eq. 2) on the blob.
+    (Campaign seed 0's blob_thin trial 2: the trial this test first used no longer levels
+    since the retries changed.)"""
+    result, notes = logged_trial(monkeypatch, "blob_thin", "perturbed", 3441243266)
+    grasp = [n for n in notes if "robust_grasp: align" in n]
+    assert "turning about it to level the fingertips" in grasp[1], notes
+    assert "about the fingertip, contact centred" in grasp[2], notes
     assert result["success"], result
+
+
+def test_the_levelling_ends_once_the_pivot_stands_above_another_fingertip(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    """The thin box with +-5 cm, +-15 deg (campaign seed 0's trial 5): a fingertip on its top,
+    taken for the support, was the pivot of a levelling turn that went on to 34 deg (3 s)
+    before the turn's end found the others below it. The pivot is judged every tick now:
+    the turn ends at 13 deg (1.1 s), the pivot on the object, and Eq. 1 corrects over it."""
+    _, notes = logged_trial(monkeypatch, "thin_box", "perturbed", 760159103)
+    ended = [n for n in notes if "is after turning" in n]
+    assert ended, notes
+    angle = float(ended[0].split("after turning ")[1].split(" deg")[0])
+    assert angle < 20.0, ended[0]
+
+
+def test_a_retry_beside_the_object_backs_off_to_the_pregrasp_height(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    """The box with +-5 cm, +-15 deg (campaign seed 0's trial 6): the close lost a finger, F1
+    alone pressing the box's side; the retry backed off 3 cm from the Eq. 2 height, reopened
+    and moved 4.8 cm across the hand into the box's side, which fell over (no later close
+    found it). The retry now backs off to the pre-grasp height before it reopens and moves,
+    and the next close lifts the box."""
+    result, notes = logged_trial(monkeypatch, "box", "perturbed", 3314348056)
+    assert any("finger lost (only ['F1'] touch): back off to the pre-grasp height" in n
+               for n in notes), notes
+    assert result["success"], result
+
+
+def test_force_adaptation_does_not_raise_a_squeeze_that_cannot_hold(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    """The box with +-5 cm, +-15 deg (campaign seed 0's trial 5): F1 and F3 stopped on it with
+    no pad feeling anything at 10 N (pads [0.0, 0.0, 0.0] N), force adaptation raised the
+    squeeze to 20 N and the links' push tipped the box 27 deg, then over. A side under
+    5 x 10 / 20 = 2.5 N cannot reach the 5 N hold level at 20 N: the finger is lost at once."""
+    _, notes = logged_trial(monkeypatch, "box", "perturbed", 528351220)
+    lost = [i for i, n in enumerate(notes)
+            if "finger lost (a side of the grip under 5.0 N in force adaptation" in n]
+    assert lost, notes
+    assert not any("squeezing with 20.0 N" in n for n in notes[:lost[0]]), notes
 
 
 def logged_trial(monkeypatch: pytest.MonkeyPatch, obj: str, reading: str, seed: int,
