@@ -76,7 +76,11 @@ controllers:
     #   (<= 11.7 cm at vz), 1.5 s a correction (3 cm back, <= w/4 sideways, 3 cm forward at
     #   vz), 3 s to close and adapt, 4.5 s a retry (back off the Eq. 2 advance too, reopen,
     #   approach, close): one correction and two retries end in 16.3 s, within a campaign
-    #   trial's 20 s; the third retry fits only without a correction.
+    #   trial's 20 s; the third retry fits only without a correction. A retry after a lost
+    #   finger or a close on nothing backs off to the pre-grasp height instead (the object
+    #   stands beside the fingers, robust_approach._reposition(clear=True)): up to 20 cm at the
+    #   ramp's speed, 1.1 s, then down again at vz, 2.5 s for 15 cm: 5-6 s a retry, so after
+    #   one correction about two retries fit in 20 s.
     defaults: {hand_shape: cylindrical, vx: 0.02, vz: 0.06, slide_vz: 0.03, brake_accel: 3.8,
                torque_threshold: 0.05,
                fz_threshold: 2.0, contact_force: 1.0, grip_force: 10.0, max_approach: 0.30,
