@@ -114,9 +114,10 @@ def test_a_retry_beside_the_object_backs_off_to_the_pregrasp_height(
 def test_force_adaptation_does_not_raise_a_squeeze_that_cannot_hold(
         monkeypatch: pytest.MonkeyPatch) -> None:
     """The box with +-5 cm, +-15 deg (campaign seed 0's trial 5): F1 and F3 stopped on it with
-    no pad feeling anything at 10 N (pads [0.0, 0.0, 0.0] N), force adaptation raised the
-    squeeze to 20 N and the links' push tipped the box 27 deg, then over. A side under
-    5 x 10 / 20 = 2.5 N cannot reach the 5 N hold level at 20 N: the finger is lost at once."""
+    no pad feeling anything at 10 N (pads [0.0, 0.0, 0.0] N), and force adaptation raised the
+    squeeze to 20 N for another 0.5 s, a push no pad felt (a thin box tipped from 27 to 77 deg
+    so). A side under 5 x 10 / 20 = 2.5 N cannot reach the 5 N hold level at 20 N: the finger
+    is lost at once."""
     _, notes = logged_trial(monkeypatch, "box", "perturbed", 528351220)
     lost = [i for i, n in enumerate(notes)
             if "finger lost (a side of the grip under 5.0 N in force adaptation" in n]

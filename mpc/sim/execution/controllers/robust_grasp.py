@@ -366,9 +366,9 @@ class RobustGrasp(RobustApproach):
         at grip_force reads about F x max_force / grip_force after the raise: a side under
         level x grip_force / max_force (5 x 10 / 20 = 2.5 N on the BH8-282) stays under the
         hold level however its finger presses. Such a side touches with an unsensed part of
-        its link or not at all (pads [0, 0, 0] N), and doubling the push of a link's side on
-        a tall object tips it over (boxes and thin boxes under the +-5 cm error fell while
-        squeezed at 20 N with no pad feeling them); the finger is lost at once instead."""
+        its link or not at all (pads [0, 0, 0] N): the raise only pushes harder where no pad
+        feels it (a thin box under the +-5 cm error tipped from 27 to 77 deg in the 0.5 s
+        squeezed at 20 N) and spends another settle_time; the finger is lost at once."""
         hand = ctx.robot.hand
         grip = float(self.p("grip_force"))
         if hand.max_force <= grip:
