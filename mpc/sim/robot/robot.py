@@ -54,6 +54,9 @@ class Robot:
 
     Readings (joints, tool pose, wrist F/T, pads) are taken lazily, at most once per physics
     tick; commands go straight to pybullet's joint motors and persist until replaced.
+    `visuals=False` loads the model without its visual shapes (pybullet's
+    URDF_IGNORE_VISUAL_SHAPES: 5 of the 8.5 ms uji's model takes to load), for a world that
+    never renders the robot; collisions, masses and inertias are the same.
     """
 
     def __init__(
@@ -62,8 +65,10 @@ class Robot:
         description: Mapping[str, Any],
         base_dir: str | Path | None = None,
         seed: int | None = None,
+        visuals: bool = True,
     ) -> None:
         self.world = world
+        self._visuals = visuals
         self.clock = world  # the clock hands and sensors see (RobotModel)
         self.client = world.fast  # the BulletClient's API, bound once per function
         self.description = description
@@ -96,13 +101,7 @@ class Robot:
         self._eye_arm = np.eye(len(self.arm))
         self.dls_damping = 0.02
         self.dls_max_age = 24  # ticks (0.1 s): the Jacobian changes little in that time
-        self._dls: tuple[int, np.ndarray, np.ndarray | None] | None = None
-        self._tick = -1
-        self._pose_tick = -1
-        self._contacts_tick = -1
-        self._contacts: tuple[Any, ...] = ()
-        self._by_link: dict[int, list[Any]] = {}
-        self._pose: Pose = (np.zeros(3), np.array([0.0, 0.0, 0.0, 1.0]))
+        self._init_readings()
         self._tool_local = self._local_position(self.tool_link, self._tool_offset[0])
         self._base_rotation = quat_to_matrix(self.client.getBasePositionAndOrientation(self.id)[1])
         self.chain = Chain(self.client, self.id, self.tool_link, self.arm.tolist(),
@@ -130,6 +129,8 @@ class Robot:
         digest = hashlib.sha256(Path(urdf).read_bytes())
         digest.update(repr((pos, orn, flags)).encode())
         self.model_key = digest.hexdigest()
+        if not self._visuals:  # no effect on collisions, masses or inertias (the same key)
+            flags |= pb.URDF_IGNORE_VISUAL_SHAPES
         return load_model(self.client, urdf, pos, orn, flags=flags)
 
     def _index_joints(self) -> None:
@@ -154,7 +155,8 @@ class Robot:
         self._read_list = list(movable)
         self._reaction: tuple[float, ...] = (0.0,) * 6
         self._q = np.zeros(len(movable))
-        self._qd = np.zeros(len(movable))
+        self._qd: np.ndarray | None = np.zeros(len(movable))
+        self._states: tuple[Any, ...] = ()
 
     def joint_index(self, name: str) -> int:
         """Joint index by URDF name."""
@@ -194,11 +196,26 @@ class Robot:
         self.set_joint_targets(np.asarray(q, dtype=float))
 
     # -- state -----------------------------------------------------------------------------
+    def _init_readings(self) -> None:
+        """The readings kept for one tick (joints, tool pose and axes, link states, contacts)
+        and the damped pseudo-inverse, none taken yet."""
+        self._dls: tuple[int, np.ndarray, np.ndarray | None] | None = None
+        self._tick = -1
+        self._pose_tick = -1
+        self._contacts_tick = -1
+        self._links_tick = -1
+        self._link_states: dict[int, tuple[Any, ...]] = {}
+        self._rotation: np.ndarray | None = None
+        self._contacts: tuple[Any, ...] = ()
+        self._by_link: dict[int, list[Any]] = {}
+        self._pose: Pose = (np.zeros(3), np.array([0.0, 0.0, 0.0, 1.0]))
+
     def invalidate(self) -> None:
         """Forget cached readings (after resetJointState during setup)."""
         self._tick = -1
         self._pose_tick = -1
         self._contacts_tick = -1
+        self._links_tick = -1
         self._dls = None
 
     def _read_joints(self) -> None:
@@ -206,8 +223,9 @@ class Robot:
         n = len(self.movable)
         if len(states) > n:
             self._reaction = states[-1][2]
+        self._states = states
         self._q = np.array([st[0] for st in states[:n]])
-        self._qd = np.array([st[1] for st in states[:n]])
+        self._qd = None  # built when asked: most ticks read positions only
         self._tick = self.world.tick
 
     def _fresh(self) -> None:
@@ -226,6 +244,8 @@ class Robot:
         """Velocities of every movable joint (this tick)."""
         if self._tick != self.world.tick:
             self._read_joints()
+        if self._qd is None:
+            self._qd = np.array([st[1] for st in self._states[:len(self.movable)]])
         return self._qd
 
     def reaction(self) -> tuple[float, ...]:
@@ -240,13 +260,53 @@ class Robot:
     def tool_pose(self) -> Pose:
         """Tool frame position and quaternion [x, y, z, w] in the task frame."""
         if self._pose_tick != self.world.tick:
-            st = self.client.getLinkState(self.id, self.tool_link, computeForwardKinematics=1)
+            st = self.link_state(self.tool_link)
             pos, orn = st[4], st[5]
             if self._tool_offset[1] is not None:
                 pos, orn = pb.multiplyTransforms(pos, orn, *self._tool_offset)
             self._pose = (np.array(pos), np.array(orn))
+            self._rotation = None
             self._pose_tick = self.world.tick
         return self._pose
+
+    def tool_rotation(self) -> np.ndarray:
+        """The tool frame's axes (columns, task frame): pybullet's matrix of the `tool_pose`
+        quaternion, computed once a tick for the sensors and the hand (read-only)."""
+        orn = self.tool_pose()[1]
+        if self._rotation is None:
+            rot = np.reshape(self.client.getMatrixFromQuaternion(orn), (3, 3))
+            rot.flags.writeable = False
+            self._rotation = rot
+        return self._rotation
+
+    def link_state(self, link: int) -> tuple[Any, ...]:
+        """`getLinkState(link, computeForwardKinematics=1)` of this tick, kept until the tick
+        moves on (or `invalidate`): the joint encoders and the forward kinematics give it, and
+        they change only in a step."""
+        if self._links_tick != self.world.tick:
+            self._link_states = {}
+            self._links_tick = self.world.tick
+        st = self._link_states.get(link)
+        if st is None:
+            st = self._link_states[link] = self.client.getLinkState(
+                self.id, link, computeForwardKinematics=1)
+        return st
+
+    def link_states(self, links: Sequence[int]) -> list[tuple[Any, ...]]:
+        """`link_state` of several links; those not read this tick in one getLinkStates call
+        (one forward-kinematics pass instead of one per link; the same numbers, bit for bit)."""
+        if self._links_tick != self.world.tick:
+            self._link_states = {}
+            self._links_tick = self.world.tick
+        cache = self._link_states
+        missing = [link for link in dict.fromkeys(links) if link not in cache]
+        if len(missing) > 1:
+            read = self.client.getLinkStates(self.id, missing, computeForwardKinematics=1)
+            cache.update(zip(missing, read, strict=True))
+        elif missing:
+            cache[missing[0]] = self.client.getLinkState(
+                self.id, missing[0], computeForwardKinematics=1)
+        return [cache[link] for link in links]
 
     def tool_velocity(self) -> tuple[np.ndarray, np.ndarray]:
         """Tool linear (m/s) and angular (rad/s) velocity in the task frame."""
