@@ -212,10 +212,12 @@ def test_the_finger_lost_shift_aims_at_the_object_beyond_the_pad(
 
 def test_a_close_on_nothing_with_nothing_located_searches_across_the_closing_axis(
         monkeypatch: pytest.MonkeyPatch) -> None:
-    """The box with +-5 cm, +-15 deg: a close found nothing and no contact lay off the axis;
-    instead of failing (or moving half-way over the contact taken for the support), the hand
-    turns a quarter turn about the approach and closes again across the first close's strip."""
-    _, notes = logged_trial(monkeypatch, "box", "perturbed", 528351220)
+    """A close found nothing and no contact lay off the axis; instead of failing (or moving
+    half-way over the contact taken for the support), the hand turns a quarter turn about the
+    approach and closes again across the first close's strip. (The thin box with +-5 cm,
+    +-15 deg, campaign seed 0's trial 1: the box trial this test used loses a finger first
+    since force adaptation gives up a side that no raise can bring to the hold level.)"""
+    _, notes = logged_trial(monkeypatch, "thin_box", "perturbed", 2513444990)
     assert any("turn 90 deg about the approach and close across" in n for n in notes), notes
 
 
