@@ -253,48 +253,6 @@ def test_contacts_are_read_once_a_step_and_a_new_contact_is_seen_after_the_step(
             assert points == list(world.client.getContactPoints(bodyA=robot.id, linkIndexA=link))
 
 
-def _pile_and_reach(world: World) -> np.ndarray:
-    """A contact-rich second of physics: three objects dropped in a pile while the Panda's arm
-    moves down beside them; the objects' poses and the arm's joints at the end."""
-    robot = Robot(world, description("panda"))
-    for k, (shape, size) in enumerate((("box", [0.05, 0.05, 0.05]), ("cylinder", [0.03, 0.06]),
-                                       ("sphere", [0.03]))):
-        world.objects[shape] = world.add_body({"name": shape, "shape": shape, "size": size,
-                                               "mass": 0.1, "position": [0.2, 0.6, 0.05 + 0.06 * k]})
-    for _ in range(240):
-        robot.set_tool_velocity([0.0, 0.05, -0.05], [0.0, 0.0, 0.0])
-        world.step()
-    poses = [np.concatenate(world.object_pose(n)) for n in world.objects]
-    return np.concatenate([*poses, robot.joint_positions()])
-
-
-def test_a_closed_worlds_client_serves_the_next_world_as_a_new_one(
-        monkeypatch: pytest.MonkeyPatch) -> None:
-    """World.close empties its client (resetSimulation) for the next World of the process: a
-    world on a reused client, after one that changed the engine's settings and left bodies and
-    constraints, steps exactly as a world on a new client."""
-    import mpc.sim.world.world as world_module
-
-    monkeypatch.setattr(world_module, "_SPARE", [])
-    monkeypatch.setattr(world_module, "SPARE_CLIENTS", 0)   # every world on a new client
-    with World(SCENE, seed=2) as world:
-        fresh = _pile_and_reach(world)
-    monkeypatch.setattr(world_module, "SPARE_CLIENTS", 1)
-    first = World(SCENE, seed=5)
-    used = first.client
-    first.client.setPhysicsEngineParameter(numSolverIterations=3, solverResidualThreshold=1e-2)
-    first.client.createConstraint(first.objects["box"], -1, -1, -1, pb.JOINT_FIXED, [0, 0, 0],
-                                  [0, 0, 0], [0, 0, 0])
-    _pile_and_reach(first)
-    first.close()
-    first.close()  # a second close neither spares the client twice nor fails
-    assert len(world_module._SPARE) == 1 and world_module._SPARE[0] is used
-    with World(SCENE, seed=2) as again:
-        assert again.client is used and not world_module._SPARE
-        reused = _pile_and_reach(again)
-    assert np.array_equal(reused, fresh)
-
-
 def test_link_states_are_read_once_a_tick_in_one_pass() -> None:
     """Robot.link_state(s) keep this tick's forward kinematics: the numbers of pybullet's own
     per-link query, bit for bit; a step or `invalidate` (after a reset) reads them anew."""

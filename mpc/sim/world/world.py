@@ -163,26 +163,6 @@ def load_scene(scene: Mapping[str, Any] | str | Path | None) -> dict[str, Any]:
     return data
 
 
-# Connecting a DIRECT client builds a physics server (7-15 ms, a few percent of a grasp
-# trial); a closed world's client is emptied instead and the next World of the process takes
-# it. resetSimulation deletes the dynamics world and builds a new one with pybullet's defaults
-# (bodies, constraints, shapes and solver settings gone, body ids from 0 again); World sets
-# every engine parameter it uses (_configure), so a world on a reused client is the same
-# world, step for step (tests/sim/test_world.py compares the two).
-SPARE_CLIENTS = 2
-_SPARE: list[Any] = []
-
-
-def _connect(gui: bool) -> Any:
-    """A spare emptied DIRECT client of this process if there is one, else a new client."""
-    while not gui and _SPARE:
-        client = _SPARE.pop()
-        if pb.isConnected(physicsClientId=client._client):
-            return client
-    with _quiet_stdout():
-        return BulletClient(connection_mode=pb.GUI if gui else pb.DIRECT)
-
-
 PhysicsCall = tuple[str, tuple[Any, ...], dict[str, Any]]
 # The calls that change the simulation (World.log_physics): motor commands, dynamics, resets.
 PHYSICS_COMMANDS = ("setJointMotorControl2", "setJointMotorControlArray", "changeDynamics",
@@ -207,9 +187,8 @@ class World:
         gui: bool = False,
         solver_iterations: int = 50,
     ) -> None:
-        self.gui = gui
-        self._closed = False
-        self.client = _connect(gui)
+        with _quiet_stdout():
+            self.client = BulletClient(connection_mode=pb.GUI if gui else pb.DIRECT)
         self.fast = BoundClient(self.client._client)
         self._step = self.fast.stepSimulation
         self.seed = seed
@@ -348,17 +327,9 @@ class World:
         return np.array(pos), np.array(orn)
 
     def close(self) -> None:
-        """Release the physics client: emptied (resetSimulation) and kept for the next World
-        of this process (up to SPARE_CLIENTS), else disconnected. The world is unusable after."""
-        if self._closed:
-            return
-        self._closed = True
+        """Disconnect the physics client."""
         with contextlib.suppress(Exception):
-            if not self.gui and len(_SPARE) < SPARE_CLIENTS:
-                self.client.resetSimulation()
-                _SPARE.append(self.client)
-            else:
-                self.client.disconnect()
+            self.client.disconnect()
 
     def __enter__(self) -> World:
         return self
