@@ -45,9 +45,11 @@ def test_a_resealed_bundle_with_200000_waypoints_is_refused_at_once(
     data["integrity"] = bundles.integrity(data)
     path = tmp_path / "long.json"
     path.write_text(json.dumps(data), encoding="utf-8")
-    start = time.perf_counter()
+    # CPU time, not wall time: the bound is about the work done, and a loaded machine (the
+    # suite under -n 2 beside a campaign) stretched the wall clock to 29 s
+    start = time.process_time()
     assert main(["render", str(path), "-o", str(tmp_path / "x.dot")]) == 1
-    assert time.perf_counter() - start < 20  # the schema alone took minutes
+    assert time.process_time() - start < 20  # the schema alone took minutes
     err = capsys.readouterr().err
     assert "error[MPC604] does not match schemas/bundle.schema.json at fsm/states/0/params/" \
            "waypoints: 200,000 waypoints, but at most 1,000 are allowed" in err, err
