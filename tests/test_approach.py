@@ -112,3 +112,19 @@ def test_a_small_objects_close_stand_off_puts_the_fingertips_past_its_top() -> N
     bundle, _ = compiled(tall.format(approach="[0, 0, -1]", extra="", lift="[0.2, 0.6, 0.2]"), "panda")
     assert bundle is not None
     assert bundle["fsm"]["states"][1]["params"]["waypoints"][0]["position"][2] == 0.07
+
+
+def test_a_tilted_approach_from_above_is_checked_on_the_arm() -> None:
+    """45 degrees from above counts as a grasp from above for the roll, and had no kinematic
+    check: the iiwa found no IK solution and the Panda's hand reached 8 mm into the table, both
+    at run time only. Both are MPC503 now; uji's hand clears the table there."""
+    cube = BOTTLE.replace("shape: cylinder, size: [0.03, 0.15]",
+                          "shape: box, size: [0.045, 0.045, 0.045]").replace(
+        "0.6, 0.075]", "0.6, 0.0225]")
+    text = cube.format(approach="[0, 0.7071, -0.7071]", extra="", lift="[0.2, 0.6, 0.2]")
+    messages = {r: [d.message for d in compiled(text, r)[1] if d.code.code == "MPC503"]
+                for r in ("iiwa", "panda", "uji")}
+    assert messages["iiwa"] and "cannot reach the grasp pose" in messages["iiwa"][0]
+    assert messages["panda"] and "mm into the surface" in messages["panda"][0]
+    assert "raised" not in messages["panda"][0]  # no side grasp's raise from above
+    assert messages["uji"] == []

@@ -144,6 +144,7 @@ def grasp_orientation(b: Build, obj: EnvObject,
     if not b.kinematic or geometry.from_above(obj.approach):
         # from above the workspace box is the reach (the descriptions' boxes are the tool-down
         # reach), and a quarter-turned roll either way is as comfortable: no model to load
+        # (a tilted approach from above is still checked: check_reach)
         return candidates[0], False
     from mpc.lower import reach  # loads the robot model (PyBullet DIRECT), once per description
 
@@ -175,7 +176,9 @@ def check_reach(b: Build, obj: EnvObject, position: list[float], centre: list[fl
     """MPC503 when the arm cannot reach the grasp pose or the stand-off of a side or tilted
     approach (from above the workspace box is the reach check): the grasp pose first (no
     stand-off helps then), and the help names the approaches that do reach the object."""
-    if not b.kinematic or geometry.from_above(obj.approach):
+    # a tilted approach from above too: at 45 degrees the iiwa found no IK solution and the
+    # Panda's hand reached 8 mm into the table, both silently, at run time
+    if not b.kinematic or geometry.vertical(obj.approach):
         return
     from mpc.lower import reach
 
@@ -192,15 +195,24 @@ def check_reach(b: Build, obj: EnvObject, position: list[float], centre: list[fl
             f"{b.embodiment.name} cannot reach the {where} pose of {b.where} at ({at}) with "
             f"the tool along the approach ({along}) of '{obj.name}'", b.state.span, hint))
         return
-    gap = surface_gap(b, (centre, position), quat)
+    gap = surface_gap(b, (close_pose(b, obj, centre), position), quat)
     if gap is not None and gap < 0.0:
         at = ", ".join(f"{v:g}" for v in centre)
         b.diagnostics.append(Diagnostic(
             UNREACHABLE_APPROACH,
             f"{b.embodiment.name}'s wrist or hand would reach {-gap * 1000:.0f} mm into the "
             f"surface along the approach ({along}) of '{obj.name}' in {b.where}, with the grasp "
-            f"at ({at}), raised the most a side grasp is (a quarter of the object's height)",
+            f"at ({at})" + ("" if geometry.from_above(obj.approach) else
+                            ", raised the most a side grasp is (a quarter of the object's height)"),
             b.state.span, _reach_hint(b, obj)))
+
+
+def close_pose(b: Build, obj: EnvObject, centre: list[float]) -> list[float]:
+    """The deepest the tool goes towards the grasp point `centre` along the approach: the
+    close (`guarded`) stand-off a grasp closes at (`tips_in`, `palm_clear`)."""
+    move = b.embodiment.primitive("move") or {}
+    guarded = float((move.get("stand_off") or {}).get("guarded", 0.0))
+    return geometry.stand_off(centre, obj.approach, palm_clear(b, obj, tips_in(b, obj, guarded)))
 
 
 def surface_gap(b: Build, poses: Sequence[Sequence[float]], quat: Sequence[float]) -> float | None:
@@ -237,7 +249,7 @@ def reaching_approaches(b: Build, obj: EnvObject) -> list[tuple[float, float, fl
         d = reachable_stand_off(b, other, at, quat, free)
         stand = geometry.stand_off(at, a, palm_clear(b, other, d))
         if all(reach.reachable(b.embodiment, p, quat) for p in (at, stand)) and (
-                surface_gap(b, (at, stand), quat) or 0.0) >= 0.0:
+                surface_gap(b, (close_pose(b, other, at), stand), quat) or 0.0) >= 0.0:
             out.append(a)
     low, high = b.embodiment.workspace
     if not geometry.outside(centre, low, high):

@@ -102,12 +102,20 @@ def vec(values: Sequence[float]) -> list[float]:
 # --- the grasp frame: the hand's roll about the approach axis (docs/DESIGN.md, Frames) ---------
 
 TOP_APPROACH = 0.7  # |approach z| at or above this: a grasp from above (within about 45 degrees)
+VERTICAL = 0.999  # |a_z| of a vertical approach (cos 2.6 degrees)
 TIE = 1e-3  # m: horizontal extents closer than this are equal (a square box, a cylinder)
 
 
 def from_above(approach: Sequence[float]) -> bool:
     """Whether `approach` is a grasp from above (|z| >= TOP_APPROACH)."""
     return abs(_norm(approach)[2]) >= TOP_APPROACH
+
+
+def vertical(approach: Sequence[float]) -> bool:
+    """Whether `approach` is straight down or up (within about 2.6 degrees): the tool-down
+    reach the workspace boxes describe. Any other approach, tilted from above included, needs
+    the arm's kinematics to know it reaches and clears the surface."""
+    return abs(_norm(approach)[2]) >= VERTICAL
 
 
 def _unit(v: Sequence[float]) -> Vec:
