@@ -128,3 +128,20 @@ def test_a_tilted_approach_from_above_is_checked_on_the_arm() -> None:
     assert messages["panda"] and "mm into the surface" in messages["panda"][0]
     assert "raised" not in messages["panda"][0]  # no side grasp's raise from above
     assert messages["uji"] == []
+
+
+def test_a_mesh_is_planned_as_its_models_bounding_box() -> None:
+    """pybullet_data's duck at scale 0.6 lies 2.6 cm along +y of its URDF's origin: the grasps
+    aimed at the origin and the parallel grippers closed beside it. The factory plans with the
+    box around the model where the ASM puts it (the scene keeps the mesh)."""
+    duck = BOTTLE.replace("shape: cylinder, size: [0.03, 0.15]",
+                          "shape: mesh, mesh: duck_vhacd.urdf, scale: 0.6").replace(
+        "0.6, 0.075]", "0.574, 0.0205]")
+    bundle, diags = compiled(duck.format(approach="[0, 0, -1]", extra="", lift="[0.2, 0.6, 0.2]"),
+                             "panda")
+    assert bundle is not None, diags
+    grasp = next(s for s in bundle["fsm"]["states"] if s["name"] == "grasp_it")["params"]
+    x, y, _ = grasp["object_pose_estimate"]["position"]
+    assert abs(x - 0.196) < 0.002 and abs(y - 0.6) < 0.002, (x, y)
+    assert grasp["approach_to"][:2] == [x, y]
+    assert bundle["asm"]["environment"]["objects"][0]["position"] == [0.2, 0.574, 0.0205]

@@ -158,3 +158,35 @@ def clearance(embodiment: Embodiment, position: Sequence[float], quat: Sequence[
         return None
     at = (float(position[0]), float(position[1]), float(position[2]) - surface)
     return p.clearance(at, tuple(quat))
+
+
+@lru_cache(maxsize=256)
+def mesh_box(mesh: str, scale: float, position: tuple[float, ...],
+             orientation: tuple[float, ...]) -> tuple[list[float], list[float]] | None:
+    """The axis-aligned bounding box of a mesh object (a pybullet_data URDF) placed as the ASM
+    places it, as (centre, extents) in m: what the planner knows of the object from its model.
+    A mesh's geometry need not sit on its URDF's origin (pybullet_data's duck at scale 0.6
+    lies 2.6 cm along +y of it). None when the model does not load."""
+    from mpc.sim.world.scene import SceneError, mesh_path
+    from mpc.sim.world.world import _quiet_stdout, pb, quat_from_degrees
+
+    try:
+        path = mesh_path(mesh)
+    except SceneError:
+        return None
+    client = pb.connect(pb.DIRECT)
+    try:
+        with _quiet_stdout():  # URDF warnings are printed from C
+            body = pb.loadURDF(path, list(position), quat_from_degrees(list(orientation)),
+                               globalScaling=scale, physicsClientId=client)
+        low, high = pb.getAABB(body, physicsClientId=client)
+        for link in range(pb.getNumJoints(body, physicsClientId=client)):
+            lo, hi = pb.getAABB(body, link, physicsClientId=client)
+            low = [min(a, b) for a, b in zip(low, lo, strict=True)]
+            high = [max(a, b) for a, b in zip(high, hi, strict=True)]
+    except pb.error:
+        return None
+    finally:
+        pb.disconnect(client)
+    centre = [round((a + b) / 2, 4) for a, b in zip(low, high, strict=True)]
+    return centre, [round(b - a, 4) for a, b in zip(low, high, strict=True)]

@@ -14,7 +14,7 @@ from collections.abc import Callable
 from typing import Any
 
 from mpc.asm.defaults import environment_or_default
-from mpc.asm.model import Asm, Environment, SpanTable, State
+from mpc.asm.model import Asm, Environment, EnvObject, SpanTable, State
 from mpc.asm.vocabulary import ARM_MOTIONS, CARRYING
 from mpc.diagnostics import Diagnostic
 from mpc.lower.factory import Factory, MappedState, StateContext, span_data
@@ -31,10 +31,12 @@ def translate(asm: Asm, factory: Factory) -> tuple[dict[str, Any], list[Diagnost
     """The embodiment-specific FSM of `asm` and every diagnostic the factory raised."""
     diags: list[Diagnostic] = []
     entries = entry_positions(asm)
+    kinematic = bool((asm.data.get("environment") or {}).get("objects"))
     environment = environment_of(asm)
+    if kinematic:
+        environment = boxed_meshes(environment)
     held = held_objects(asm, environment)
     shapes = held_shapes(asm, environment)
-    kinematic = bool((asm.data.get("environment") or {}).get("objects"))
     states = []
     for state in asm.states:
         ctx = StateContext(environment, asm.spans, entries.get(state.name), held.get(state.name),
@@ -54,6 +56,34 @@ def translate(asm: Asm, factory: Factory) -> tuple[dict[str, Any], list[Diagnost
     fsm = {"initial": asm.initial, "states": states, "transitions": transitions}
     check_rules(asm, fsm)
     return fsm, diags
+
+
+def boxed_meshes(environment: Environment) -> Environment:
+    """The environment the factory plans with: a mesh object or obstacle is known by the
+    bounding box of its model where the ASM puts it (`reach.mesh_box`: centre, extents, yaw 0),
+    a box to every planning rule (stand-offs, pregrasp size, jaw and reach checks), since its
+    geometry need not sit on its URDF's origin (the duck's lies 2.6 cm off it, and the
+    parallel grippers closed beside it). The scene a run builds keeps the ASM's own mesh."""
+    if not any(o.shape == "mesh" for o in (*environment.objects, *environment.obstacles)):
+        return environment
+    from dataclasses import replace
+
+    from mpc.lower import reach
+
+    def boxed(obj: EnvObject) -> EnvObject:
+        if obj.shape != "mesh":
+            return obj
+        box = reach.mesh_box(str(obj.data.get("mesh")), float(obj.data.get("scale", 1.0)),
+                             tuple(obj.position), tuple(obj.orientation))
+        if box is None:
+            return obj
+        centre, size = box
+        data = {**obj.data, "shape": "box", "size": size, "position": centre,
+                "orientation": [0.0, 0.0, 0.0]}
+        return replace(obj, shape="box", data=data)
+
+    return replace(environment, objects=tuple(boxed(o) for o in environment.objects),
+                   obstacles=tuple(boxed(o) for o in environment.obstacles))
 
 
 def environment_of(asm: Asm) -> Environment:
