@@ -237,6 +237,9 @@ USER_CASES: dict[str, Any] = {
     "shelf_to_table.xml": put_at("box", (0.08, 0.55), 0.03, ("shelf",), z=0.03),
     # at the 2 cm guarded stand-off the cube lay below the Panda's pads: they closed on nothing
     "small_cube.yaml": lifted("dice"),
+    # the grasps aimed at the duck's URDF origin, 2.6 cm off its geometry: the parallel
+    # grippers closed beside it (a mesh is now planned as its model's bounding box)
+    "duck.xml": lifted("duck"),
 }
 
 
@@ -247,6 +250,7 @@ USER_KNOWN: dict[tuple[str, str], str] = {
     "at the only roll whose fingers close on the box, F1 and F2 land on the wall's top (MPC505)",
     ("small_cube.yaml", "iiwa"): "the WSG-50 grips the cube (pads 13 N, grip 21 N) with its "
     "fingertips at the cube's lower half, and loses it 0.2 s into the lift",
+    ("duck.xml", "iiwa"): "lifted 12 cm, but tilted 16 degrees in the WSG-50's fingertips",
     ("small_cube.yaml", "uji"): "the robust grasp's first close pushes the cube out of the hand "
     "(pads 49, 40, 12 N), the re-grasp holds it on F2 and F3 only and loses it in the lift",
 }
