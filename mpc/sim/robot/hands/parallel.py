@@ -105,6 +105,10 @@ class ParallelHand(Hand):
         self.levers = self._levers(description.get("levers") or {})
         self.squeeze_levers = np.concatenate([self.levers, self._levers(
             description.get("levers") or {}, self.squeeze_cols[len(self.actuated_cols):])])
+        # the per-tick drive's constants as plain lists (`_drive`, `_centring`)
+        self._squeeze_joints = [int(self.joints[k]) for k in self.squeeze_cols]
+        self._squeeze_direction_list = [float(d) for d in self.squeeze_direction]
+        self._squeeze_lever_list = [float(v) for v in self.squeeze_levers]
         self._set_pad_friction(description.get("pad_friction"))
         if "open" in self.shapes:
             for j, q in zip(self.joints, self.shapes["open"], strict=True):
@@ -311,20 +315,25 @@ class ParallelHand(Hand):
         self.squeeze_force = float(np.clip(max_force, 0.0, self.max_force))
         self._drive(self._centring())
 
-    def _drive(self, share: np.ndarray) -> None:
+    def _drive(self, share: list[float]) -> None:
         """The joints that squeeze (the actuated ones; with the gears released also a jaw that
         follows one through a gear) close at the set speed; each saturates at the set force
         through its lever, times its `share` (1 but while released gears are kept by
-        `_centring`)."""
-        n = len(self.squeeze_cols) if not self._gears_engaged else len(self.actuated_cols)
-        levers = self.squeeze_levers[:n]
-        rates = np.minimum(self._speed / levers, self.max_speed)
-        self.client.setJointMotorControlArray(
-            self.body, [int(self.joints[k]) for k in self.squeeze_cols[:n]], pb.VELOCITY_CONTROL,
-            targetVelocities=(self.squeeze_direction[:n] * rates).tolist(),
-            forces=(self.squeeze_force * levers * share[:n]).tolist())
+        `_centring`).
 
-    def _centring(self) -> np.ndarray:
+        In plain floats (it runs every physics tick while the hand squeezes): the products and
+        quotients numpy made, in its order, so the same commands to the bit."""
+        n = len(self._squeeze_joints) if not self._gears_engaged else len(self.actuated_cols)
+        speed, top, force = self._speed, self.max_speed, self.squeeze_force
+        levers = self._squeeze_lever_list[:n]
+        self.client.setJointMotorControlArray(
+            self.body, self._squeeze_joints[:n], pb.VELOCITY_CONTROL,
+            targetVelocities=[d * min(speed / lever, top)
+                              for d, lever in zip(self._squeeze_direction_list[:n], levers,
+                                                  strict=True)],
+            forces=[force * lever * g for lever, g in zip(levers, share[:n], strict=True)])
+
+    def _centring(self) -> list[float]:
         """Each actuated joint's share of the set force while the gears between them are
         released: a jaw pair whose coupled joint is off its geared position by e has the
         object (and the jaws) displaced x = -e x direction x lever / 2 towards that jaw (m, at
@@ -333,14 +342,16 @@ class ParallelHand(Hand):
         (8000 N/m at 20 N) that keeps the object where the gear would, instead of letting it
         float between two force-limited jaws (a box slid 13.5 mm along the Panda's jaws in a
         lift with the gear released and no centring)."""
-        share = np.ones(len(self.squeeze_cols))
+        share = [1.0] * len(self._squeeze_joints)
         if self._gears_engaged or not self._pairs:
             return share
-        q = self.finger_positions()[self.squeeze_cols]
+        # the encoders of the squeezing joints alone: this runs right after each step, before
+        # anything else reads the joints (a full reading costs 4x as much)
+        q = [st[0] for st in self.client.getJointStates(self.body, self._squeeze_joints)]
         for lead, follow, ratio, offset in self._pairs:
             e = q[follow] - (ratio * q[lead] + offset)
-            x = -e * self.squeeze_direction[follow] * self.squeeze_levers[follow] / 2.0
-            g = float(np.clip(x / CENTRE_SPAN, -1.0, 1.0))
+            x = -e * self._squeeze_direction_list[follow] * self._squeeze_lever_list[follow] / 2.0
+            g = min(max(x / CENTRE_SPAN, -1.0), 1.0)
             share[follow] += g
             share[lead] -= g
         return share
