@@ -122,12 +122,14 @@ def test_a_tilted_approach_from_above_is_checked_on_the_arm() -> None:
                           "shape: box, size: [0.045, 0.045, 0.045]").replace(
         "0.6, 0.075]", "0.6, 0.0225]")
     text = cube.format(approach="[0, 0.7071, -0.7071]", extra="", lift="[0.2, 0.6, 0.2]")
-    messages = {r: [d.message for d in compiled(text, r)[1] if d.code.code == "MPC503"]
-                for r in ("iiwa", "panda", "uji")}
-    assert messages["iiwa"] and "cannot reach the grasp pose" in messages["iiwa"][0]
-    assert messages["panda"] and "mm into the surface" in messages["panda"][0]
-    assert "raised" not in messages["panda"][0]  # no side grasp's raise from above
-    assert messages["uji"] == []
+    def mpc503(target: str) -> list[str]:
+        return [d.message for d in compiled(text, target)[1] if d.code.code == "MPC503"]
+
+    iiwa, panda = mpc503("iiwa"), mpc503("panda")
+    assert iiwa and "cannot reach the grasp pose" in iiwa[0]
+    assert panda and "mm into the surface" in panda[0]
+    assert "raised" not in panda[0]  # no side grasp's raise from above
+    assert mpc503("uji") == []
 
 
 def test_a_mesh_is_planned_as_its_models_bounding_box() -> None:
