@@ -232,10 +232,14 @@ class RobustApproach(Controller):
             float(self.p("slide_vz")) / float(self.p("accel")) + FILTER_SETTLE
         centred = steady and fz <= -thr and \
             float(np.linalg.norm(self._contact_point(ctx, w))) <= tolerance
-        if centred or (steady and fz <= -2.0 * thr) or turned >= LEVEL_MAX:
-            tips = [t for t in robot.hand.fingertips() if t is not None]
+        # beyond the paper: the turn brings the other fingertips down past the pivot only when
+        # the pivot rests on something raised above the support (`_raised`); judged every
+        # tick, not only once the turn ends: a thin box's top took a 34 deg, 3 s turn
+        tips = [t for t in robot.hand.fingertips() if t is not None]
+        raised = self._raised(tips, self.pivot_k)
+        if centred or (steady and fz <= -2.0 * thr) or turned >= LEVEL_MAX or raised:
             pos = robot.tool_pose()[0]
-            if self._raised(tips, self.pivot_k):
+            if raised:
                 # the others went down past the pivot: it rests on something raised above
                 # the support, the object (its top taken for the support), not on the support
                 self.hold_quat = self.level_quat.copy()
@@ -391,14 +395,24 @@ class RobustApproach(Controller):
         return Status.RUNNING
 
     def _reposition(self, ctx: Context, shift: np.ndarray, reopen: bool = False,
-                    turn: float = 0.0) -> None:
+                    turn: float = 0.0, clear: bool = False) -> None:
         """Back off `retreat` along the approach, then move `shift` (tool x, y) sideways. After
         a close (`reopen`) the back-off also undoes the Eq. 2 advance since the close began, and
         the fingers reopen only then: they swing out beyond the palm as they open. `turn`
-        (rad) turns the hand about the approach (tool z) once backed off and reopened."""
+        (rad) turns the hand about the approach (tool z) once backed off and reopened.
+        `clear` (beyond the paper): the object stands beside the fingers, not under the palm
+        (a close that lost a finger or met nothing): back off at least to the height the
+        grasp's first approach started from (`approach_start`, the pre-grasp pose, clear of
+        the object by the planner's standoff) before moving sideways or turning. From the
+        Eq. 2 height the fingers, swinging open and then moving over the object, swept
+        into its side: tall boxes, thin boxes and cylinders under the +-5 cm error were
+        knocked over there, and no later close found them standing."""
         back = -float(self.p("retreat"))
         if reopen:
             back -= max(float(to_tool(ctx.robot, self.close_origin)[2]) * -1.0, 0.0)
+        self.cleared = clear
+        if clear:
+            back = min(back, float(to_tool(ctx.robot, self.approach_start)[2]))
         self.targets = [np.array([0.0, 0.0, back]), np.array([shift[0], shift[1], back])]
         self.reopen = reopen
         self.turn = turn
@@ -439,8 +453,16 @@ class RobustApproach(Controller):
         # |err| (v^2 / (2 x accel / 2) = |err|; the other half is margin for the arm's lag);
         # the former proportional law (4 |err|) took 0.7 s over a waypoint's last 3 cm
         n = float(np.linalg.norm(err))
-        speed = min(max(float(self.p("vx")), float(self.p("vz"))),
-                    float(np.sqrt(float(self.p("accel")) * n)))
+        cap = max(float(self.p("vx")), float(self.p("vz")))
+        if len(self.targets) == 2 or self.cleared:
+            # the back-off (the first waypoint, straight back along the approach) retraces the
+            # column the hand came down (nothing met there on the way down): no contact to
+            # stop for, only the ramp limits it (sqrt(accel |err|): 0.17 m/s for the 3 cm
+            # `retreat`, 0.33 m/s for an 11 cm `clear`; at vz the 11 cm took 1.8 s). So does
+            # the sideways move at the pre-grasp height after a `clear` back-off: that height
+            # is above the object's top, wherever the hand is over it
+            cap = np.inf
+        speed = min(cap, float(np.sqrt(float(self.p("accel")) * n)))
         self._move(ctx, err * (speed / max(n, 1e-9)))
         return Status.RUNNING
 

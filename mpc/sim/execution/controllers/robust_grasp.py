@@ -105,7 +105,9 @@ class RobustGrasp(RobustApproach):
         self.corrected: tuple[np.ndarray, np.ndarray, float | None] | None = None
         self.targets: list[np.ndarray] = []
         self.reopen = False
+        self.cleared = False                  # the last back-off reached the pre-grasp height
         self.close_origin = robot.tool_pose()[0].copy()
+        self.approach_start = robot.tool_pose()[0].copy()   # the pre-grasp pose (`_reposition`)
         # the tool point's distance beyond the wrist sensor along the approach (the hand's
         # geometry: the sensor joint's child link is the hand)
         sensor = robot.link_pose(robot.wrist_ft.joint)[0] if robot.wrist_ft else robot.tool_pose()[0]
@@ -261,10 +263,10 @@ class RobustGrasp(RobustApproach):
             return self.finish(ctx, Status.FAILURE, "slide: the fingers closed on nothing")
         self.retries += 1
         self.last_contact = None          # used: the next close locates its own
-        self.note(ctx, f"slide: the fingers closed on nothing; reopen, move over the last "
-                       f"contact at x={offset[0]:+.3f}, y={offset[1]:+.3f} m "
-                       f"(retry {self.retries})")
-        self._reposition(ctx, offset, reopen=True)
+        self.note(ctx, f"slide: the fingers closed on nothing; back off to the pre-grasp "
+                       f"height, reopen, move over the last contact at x={offset[0]:+.3f}, "
+                       f"y={offset[1]:+.3f} m (retry {self.retries})")
+        self._reposition(ctx, offset, reopen=True, clear=True)
         return Status.RUNNING
 
     def _search_across(self, ctx: Context) -> Status:
@@ -279,10 +281,11 @@ class RobustGrasp(RobustApproach):
         self.searched = True
         self.retries += 1
         self.note(ctx, f"slide: the fingers closed on nothing and no contact was located off "
-                       f"the axis; reopen, back off, turn {np.degrees(SEARCH_TURN):.0f} deg "
+                       f"the axis; back off to the pre-grasp height, reopen, turn "
+                       f"{np.degrees(SEARCH_TURN):.0f} deg "
                        f"about the approach and close across the first close's strip "
                        f"(retry {self.retries})")
-        self._reposition(ctx, np.zeros(2), reopen=True, turn=SEARCH_TURN)
+        self._reposition(ctx, np.zeros(2), reopen=True, turn=SEARCH_TURN, clear=True)
         return Status.RUNNING
 
     def _touching(self, ctx: Context) -> list[bool]:
@@ -320,9 +323,9 @@ class RobustGrasp(RobustApproach):
             return self.finish(ctx, Status.FAILURE, f"finger lost ({why}), no retries left")
         shift = self._contact_xy(ctx, touching)
         self.retries += 1
-        self.note(ctx, f"finger lost ({why}): open, back off, shift x {shift[0]:+.3f}, "
-                       f"y {shift[1]:+.3f} m (retry {self.retries})")
-        self._reposition(ctx, shift, reopen=True)
+        self.note(ctx, f"finger lost ({why}): back off to the pre-grasp height, open, shift "
+                       f"x {shift[0]:+.3f}, y {shift[1]:+.3f} m (retry {self.retries})")
+        self._reposition(ctx, shift, reopen=True, clear=True)
         return Status.RUNNING
 
     def _adapt(self, ctx: Context) -> Status:
@@ -346,7 +349,7 @@ class RobustGrasp(RobustApproach):
         if holds:
             return self._not_across(ctx, f"pads {shown} N {pushes_out}")
         touching = self._touching(ctx)
-        if not self.raised and hand.opposed(touching):
+        if not self.raised and hand.opposed(touching) and self._raise_can_hold(ctx, level):
             self.raised = True
             self.note(ctx, f"force adaptation: a side of the grip under {level:.1f} N, pads "
                            f"{shown} N; squeezing with {hand.max_force:.1f} N")
@@ -355,6 +358,22 @@ class RobustGrasp(RobustApproach):
             return Status.RUNNING
         return self._finger_lost(ctx, f"a side of the grip under {level:.1f} N in force "
                                       f"adaptation, pads {shown} N", touching)
+
+    def _raise_can_hold(self, ctx: Context, level: float) -> bool:
+        """Beyond the paper: whether raising the squeeze from grip_force to the hand's
+        max_force can bring every side of an opposition to the hold `level`. A finger's pad
+        force grows with its command (the same contact, a stiffer push), so a side reading F
+        at grip_force reads about F x max_force / grip_force after the raise: a side under
+        level x grip_force / max_force (5 x 10 / 20 = 2.5 N on the BH8-282) stays under the
+        hold level however its finger presses. Such a side touches with an unsensed part of
+        its link or not at all (pads [0, 0, 0] N): the raise only pushes harder where no pad
+        feels it (a thin box under the +-5 cm error tipped from 27 to 77 deg in the 0.5 s
+        squeezed at 20 N) and spends another settle_time; the finger is lost at once."""
+        hand = ctx.robot.hand
+        grip = float(self.p("grip_force"))
+        if hand.max_force <= grip:
+            return False
+        return hand.holds(level * grip / hand.max_force)
 
     def _pushes_out(self, ctx: Context) -> str | None:
         """Why the pads push the object out of the hand, or None. Their force vectors (tool
