@@ -567,8 +567,10 @@ def test_random_plus_follows_what_a_missed_pick_felt() -> None:
 def test_random_plus_slides_a_cylinder_it_felt_against_a_wall_off_it() -> None:
     """The last object of random run 9 (seed 0, 10 runs): a cylinder lying against the +y wall.
     A random pick there (closing along the wall) touches it with F3 only and removes nothing;
-    random_plus takes the touch its pads felt (never the referee's pose) for an object out of
-    the hand's reach by the wall and slides it off the wall, where the hand can centre on it."""
+    random_plus goes for the object where its pads felt it (never the referee's pose): a pick
+    where the hand reaches within FELT_HALF of it, else a slide off the wall, to where the
+    hand can centre on it (which of the two depends on where the grasp's retries left the
+    touch: on 11fe073's grasp a slide, on 3de2f86's a pick)."""
     from mpc.experiment import box_rig as br
     from mpc.experiment.box_strategies import Action, Feeler, random_points, wall_gap
     from mpc.experiment.empty_box import attempt
@@ -588,13 +590,18 @@ def test_random_plus_slides_a_cylinder_it_felt_against_a_wall_off_it() -> None:
         assert trace["final_state"] == "fail_end" and rig.remaining() == ["cylinder"]
         assert rig.felt is not None and br.inside(rig.felt[0])   # the pads felt it, in the box
         feeler.missed(pick)
-        slide = feeler(rig)
-        assert slide is not None and slide.kind == "slide" and slide.target is not None
-        assert np.hypot(*np.subtract(slide.point, before[:2])) < 0.03   # where it lies
-        attempt(rig, slide, 0)
+        follow = feeler(rig)
+        assert follow is not None and "felt" in follow.notes
+        lo, hi = rig.world.client.getAABB(rig.world.objects["cylinder"])
+        assert all(lo[k] - 0.01 <= follow.point[k] <= hi[k] + 0.01 for k in (0, 1))  # over it
+        attempt(rig, follow, 0)
+        if follow.kind == "pick":       # the felt centre within the hand's reach at that roll
+            assert np.hypot(*wall_gap(follow.point, 0.14, follow.yaw)) <= br.FELT_HALF
+            return
+        assert follow.target is not None
         after = rig.world.object_pose("cylinder")[0]
-        assert after[1] < before[1] - 0.01                             # off the wall
-        assert np.hypot(*np.subtract(after[:2], slide.target)) < 0.03  # where it was slid to
+        assert after[1] < before[1] - 0.01                              # off the wall
+        assert np.hypot(*np.subtract(after[:2], follow.target)) < 0.03  # where it was slid to
     finally:
         rig.world.close()
 
