@@ -286,10 +286,32 @@ class RobustGrasp(RobustApproach):
         return Status.RUNNING
 
     def _touching(self, ctx: Context) -> list[bool]:
-        """Per finger: its pad feels half the contact force, or it grips (Hand.gripping)."""
+        """Per finger: its pad feels half the contact force from something other than the
+        support (`_on_the_support`), or it grips (Hand.gripping)."""
         hand = ctx.robot.hand
-        return [t or g for t, g in zip(hand.finger_contacts(0.5 * float(self.p("contact_force"))),
-                                       hand.gripping(), strict=True)]
+        felt = hand.finger_contacts(0.5 * float(self.p("contact_force")))
+        support = self._on_the_support(ctx)
+        return [(t and not s) or g for t, s, g in zip(felt, support, hand.gripping(),
+                                                      strict=True)]
+
+    def _on_the_support(self, ctx: Context) -> list[bool]:
+        """Per finger: its pad feels only the support its fingertip rests on. The pads wrap the
+        fingertips' ends, so a fingertip closed onto the support reads the support's push
+        along the approach (tool z); a pad pushed across the hand by less than the touching
+        level (half the contact force: the level `_felt_off_support` and the firmware's stop
+        read across the hand) whose fingertip is within SUPPORT_CLEARANCE of the support's
+        height (known once a close began there) squeezes nothing. A thin blob knocked over by
+        a re-grasp: the pinch closed onto the table, every pad read 0.4-0.7 N straight along
+        the approach with the fingertips at the table's height, and the close counted as
+        three touching fingers that felt too little (a lost finger, shifted by zero, three
+        times) instead of a close on nothing, which searches. Unknown support: none."""
+        hand = ctx.robot.hand
+        if self.support_z is None:
+            return [False] * len(hand.finger_names)
+        level = 0.5 * float(self.p("contact_force"))
+        floor = self.support_z + SUPPORT_CLEARANCE
+        return [float(np.hypot(v[0], v[1])) < level and tip is not None and float(tip[2]) <= floor
+                for v, tip in zip(hand.pad_vectors(), hand.fingertips(), strict=True)]
 
     def _contact_xy(self, ctx: Context, touching: list[bool]) -> np.ndarray:
         """The finger-lost shift (tool x, y) towards the object the touching pads felt
@@ -366,15 +388,23 @@ class RobustGrasp(RobustApproach):
         and its friction along the approach reaches mu N cos t (Coulomb), so the whole normal
         force would count a pad pressing the object's top as holding it. Pads curled over a
         flat object's top push it out of the fingertips in the lift (pads [0.39, 6.65, 9.65]
-        N squeezing 0.0 N across the hand read stable and lost the plate in the lift)."""
+        N squeezing 0.0 N across the hand read stable and lost the plate in the lift).
+        The friction must hold the push with the grip's own margin (`hold_fraction`, the
+        factor 2 `grip_holds` keeps on a side's force and `_presses_edge` on one pad's tilt):
+        the lift adds the object's weight and its acceleration to the push, which the pads
+        do not read (their normal forces). A plate under three pads tilted 32-39 deg out of
+        the palm plane (4.7, 4.4, 7.5 N) pushed 9.8 N out against 11.4 N of friction, passed,
+        and slid out in the 15 cm lift."""
         hand = ctx.robot.hand
         out = max(-float(np.sum(hand.pad_vectors(), axis=0)[2]), 0.0)
         across = max(hand.squeezes(), default=0.0)
         friction = 2.0 * self._grip_friction(ctx) * across
-        if out <= friction:
+        margin = float(self.p("hold_fraction"))
+        if out <= margin * friction:
             return None
         return (f"push {out:.1f} N out of the hand, friction holds {friction:.1f} N "
-                f"({across:.1f} N across the hand): they press the object's top")
+                f"({across:.1f} N across the hand; {margin:g} of it with the grip's margin): "
+                f"they press the object's top")
 
     def _presses_edge(self, ctx: Context) -> str | None:
         """Why a pad presses the object's rim off the support, or None. A pad that presses (the
