@@ -121,8 +121,9 @@ def test_the_test_lift_judges_the_grip_off_the_support(monkeypatch: pytest.Monke
     the table, whose reaction added to their forces, and it slipped out in the lift. The grasp
     now lifts it 1.5 cm and judges it there (here every pad read 0.0 N once off the table),
     re-grasps a quarter turn round, and the lift holds. (The trial that showed it, seed
-    184603765, passes its test lift since the approach runs at 6 cm/s; this one, campaign
-    seed 0's plate index 5, fails it first.)"""
+    184603765, passes its test lift since the approach runs at 6 cm/s, and the push-out
+    rule's margin now stops it at the table; this one, campaign seed 0's plate index 5,
+    fails the test lift first.)"""
     result, notes = logged_trial(monkeypatch, "plate", "nominal", 2174614079)
     assert any("grasp not stable: test lift" in n for n in notes), notes
     assert any("after a test lift" in n for n in notes), notes
@@ -191,4 +192,33 @@ def test_a_pad_pressing_the_objects_rim_is_no_stable_grasp(
     result, notes = logged_trial(monkeypatch, "plate", "nominal", 2715649353)
     assert any("F1's pad tilted 27 deg" in n and "presses the object's rim" in n
                and "turn 90 deg" in n for n in notes), notes
+    assert result["success"], result
+
+
+def test_pads_that_push_out_harder_than_the_grips_margin_are_no_stable_grasp(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    """The plate (campaign seed 0's nominal index 4, at a -11 deg yaw): every pad tilted 32-39
+    deg out of the palm plane over the plate's edges; the test lift read pads [4.73, 4.38,
+    7.46] N pushing 9.8 N out of the hand against 11.4 N of friction, which passed, and the
+    plate slid out in the 15 cm lift. The push must now stay within hold_fraction of the
+    friction (the grip's margin): here 10.7 N against 11.6 N at the table fails it, and the
+    hand re-grasps a quarter turn round with the pinch, which holds."""
+    result, notes = logged_trial(monkeypatch, "plate", "nominal", 184603765)
+    assert any("out of the hand" in n and "with the grip's margin" in n and "turn 90 deg" in n
+               for n in notes), notes
+    assert result["success"], result
+
+
+def test_a_close_onto_the_support_is_a_close_on_nothing(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    """The thin blob (campaign seed 0's nominal index 7): the quarter-turn re-grasp knocked it
+    over and the pinch closed onto the table; every pad read 0.4-0.7 N straight along the
+    approach with the fingertips at the table's height, counted as three touching fingers
+    that felt too little, and the grasp gave up as a lost finger shifted by zero three times.
+    Pads that feel only the support they rest on touch nothing: the close is a close on
+    nothing, the hand searches across the closing axis, finds the blob and lifts it."""
+    result, notes = logged_trial(monkeypatch, "blob_thin", "nominal", 2551769538)
+    pinch = next(i for i, n in enumerate(notes) if "with pinch_grasp" in n)
+    assert "closed on nothing and no contact was located" in notes[pinch + 3], notes
+    assert not any("finger lost" in n for n in notes), notes
     assert result["success"], result
