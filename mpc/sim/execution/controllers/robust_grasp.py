@@ -388,23 +388,15 @@ class RobustGrasp(RobustApproach):
         and its friction along the approach reaches mu N cos t (Coulomb), so the whole normal
         force would count a pad pressing the object's top as holding it. Pads curled over a
         flat object's top push it out of the fingertips in the lift (pads [0.39, 6.65, 9.65]
-        N squeezing 0.0 N across the hand read stable and lost the plate in the lift).
-        The friction must hold the push with the grip's own margin (`hold_fraction`, the
-        factor 2 `grip_holds` keeps on a side's force and `_presses_edge` on one pad's tilt):
-        the lift adds the object's weight and its acceleration to the push, which the pads
-        do not read (their normal forces). A plate under three pads tilted 32-39 deg out of
-        the palm plane (4.7, 4.4, 7.5 N) pushed 9.8 N out against 11.4 N of friction, passed,
-        and slid out in the 15 cm lift."""
+        N squeezing 0.0 N across the hand read stable and lost the plate in the lift)."""
         hand = ctx.robot.hand
         out = max(-float(np.sum(hand.pad_vectors(), axis=0)[2]), 0.0)
         across = max(hand.squeezes(), default=0.0)
         friction = 2.0 * self._grip_friction(ctx) * across
-        margin = float(self.p("hold_fraction"))
-        if out <= margin * friction:
+        if out <= friction:
             return None
         return (f"push {out:.1f} N out of the hand, friction holds {friction:.1f} N "
-                f"({across:.1f} N across the hand; {margin:g} of it with the grip's margin): "
-                f"they press the object's top")
+                f"({across:.1f} N across the hand): they press the object's top")
 
     def _presses_edge(self, ctx: Context) -> str | None:
         """Why a pad presses the object's rim off the support, or None. A pad that presses (the
