@@ -415,12 +415,8 @@ class RobustGrasp(RobustApproach):
         The summed push-out rule (`_pushes_out`) misses one pad's push that the others'
         squeeze outweighs."""
         hand = ctx.robot.hand
-        level = 0.5 * float(self.p("contact_force"))
-        limit = float(np.arctan(float(self.p("hold_fraction")) * self._grip_friction(ctx)))
-        tilt = {}
-        for name, v in zip(hand.finger_names, hand.pad_vectors(), strict=True):
-            if float(np.linalg.norm(v)) >= level:   # out of the plane towards the palm: -z
-                tilt[name] = float(np.arctan2(-float(v[2]), float(np.hypot(v[0], v[1]))))
+        limit = self._tilt_limit(ctx)
+        tilt = self._pad_tilts(ctx)
         for side in (side for o in hand.opposition for side in o.sides):
             pressed = [f for f in side if f in tilt]
             rim = [f for f in pressed if tilt[f] > limit]
@@ -431,6 +427,42 @@ class RobustGrasp(RobustApproach):
                         f"{face[0]}'s {np.degrees(tilt[face[0]]):.0f} deg: "
                         f"{rim[0]} presses the object's rim")
         return None
+
+    def _tilt_limit(self, ctx: Context) -> float:
+        """rad: t_max = atan(hold_fraction x mu), the tilt out of the palm plane up to which a
+        pad's own friction holds its own push out of the hand with the grip's margin
+        (`_presses_edge`)."""
+        return float(np.arctan(float(self.p("hold_fraction")) * self._grip_friction(ctx)))
+
+    def _pad_tilts(self, ctx: Context) -> dict[str, float]:
+        """rad, per finger whose pad presses (the touching level, half the contact force):
+        its normal force's tilt out of the palm plane towards the palm (tool -z: the pad
+        pushes the object out of the hand; negative: into it)."""
+        level = 0.5 * float(self.p("contact_force"))
+        hand = ctx.robot.hand
+        return {name: float(np.arctan2(-float(v[2]), float(np.hypot(v[0], v[1]))))
+                for name, v in zip(hand.finger_names, hand.pad_vectors(), strict=True)
+                if float(np.linalg.norm(v)) >= level}
+
+    def _slides_out(self, ctx: Context) -> str | None:
+        """Why the object slides out between the pads, or None: every pad that presses is
+        tilted past t_max (`_tilt_limit`), so none holds its own push out of the hand with
+        the grip's margin, and no flat pad beside them (`_presses_edge`) or less tilted one
+        on a curved surface takes it up (the teddy held with one pad at 5-24 deg beside
+        others at 32-38). The pads sit on a flat object's edges (a 1.5 cm plate: F1, F2,
+        F3 at 39, 32, 37 deg, 4.7-7.5 N; the summed push, 9.8 N, passed the push-out rule
+        against 11.4 N of friction, and the plate crept out of the fingertips in the 15 cm
+        lift). Needs pads pressing on every side of an `opposition` group."""
+        hand = ctx.robot.hand
+        limit = self._tilt_limit(ctx)
+        tilt = self._pad_tilts(ctx)
+        opposed = any(all(any(f in tilt for f in side) for side in o.sides)
+                      for o in hand.opposition)
+        if not opposed or min(tilt.values()) <= limit:
+            return None
+        shown = ", ".join(f"{f} {np.degrees(t):.0f}" for f, t in tilt.items())
+        return (f"every pad tilted past {np.degrees(limit):.0f} deg out of the palm plane "
+                f"({shown} deg): none holds its own push out of the hand")
 
     def _not_across(self, ctx: Context, why: str) -> Status:
         """The pads press but do not squeeze the object across the hand: reopen, back off,
@@ -492,7 +524,7 @@ class RobustGrasp(RobustApproach):
         pushes_out = self._pushes_out(ctx)
         if pushes_out is not None:
             return self._not_across(ctx, f"{lifted}: pads {shown} N {pushes_out}")
-        edge = self._presses_edge(ctx)
+        edge = self._presses_edge(ctx) or self._slides_out(ctx)
         if edge is not None:
             return self._not_across(ctx, f"{lifted}: pads {shown} N {edge}")
         across = max(robot.hand.squeezes(), default=0.0)
