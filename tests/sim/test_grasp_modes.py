@@ -121,9 +121,9 @@ def test_the_test_lift_judges_the_grip_off_the_support(monkeypatch: pytest.Monke
     the table, whose reaction added to their forces, and it slipped out in the lift. The grasp
     now lifts it 1.5 cm and judges it there (here every pad read 0.0 N once off the table),
     re-grasps a quarter turn round, and the lift holds. (The trial that showed it, seed
-    184603765, passes its test lift since the approach runs at 6 cm/s, and the push-out
-    rule's margin now stops it at the table; this one, campaign seed 0's plate index 5,
-    fails the test lift first.)"""
+    184603765, passes that rule since the approach runs at 6 cm/s and fails another, every
+    pad tilted over the plate's edges; this one, campaign seed 0's plate index 5, fails it
+    first.)"""
     result, notes = logged_trial(monkeypatch, "plate", "nominal", 2174614079)
     assert any("grasp not stable: test lift" in n for n in notes), notes
     assert any("after a test lift" in n for n in notes), notes
@@ -195,17 +195,17 @@ def test_a_pad_pressing_the_objects_rim_is_no_stable_grasp(
     assert result["success"], result
 
 
-def test_pads_that_push_out_harder_than_the_grips_margin_are_no_stable_grasp(
+def test_pads_all_tilted_over_a_flat_objects_edges_are_no_stable_grasp(
         monkeypatch: pytest.MonkeyPatch) -> None:
     """The plate (campaign seed 0's nominal index 4, at a -11 deg yaw): every pad tilted 32-39
     deg out of the palm plane over the plate's edges; the test lift read pads [4.73, 4.38,
     7.46] N pushing 9.8 N out of the hand against 11.4 N of friction, which passed, and the
-    plate slid out in the 15 cm lift. The push must now stay within hold_fraction of the
-    friction (the grip's margin): here 10.7 N against 11.6 N at the table fails it, and the
-    hand re-grasps a quarter turn round with the pinch, which holds."""
+    plate crept out of the fingertips in the 15 cm lift. No pad's friction held its own push
+    with the grip's margin (atan(hold_fraction x mu) = 26 deg): now that is no stable grasp,
+    and the hand re-grasps a quarter turn round with the pinch, which holds."""
     result, notes = logged_trial(monkeypatch, "plate", "nominal", 184603765)
-    assert any("out of the hand" in n and "with the grip's margin" in n and "turn 90 deg" in n
-               for n in notes), notes
+    assert any("every pad tilted past 26 deg" in n and "F1 39, F2 32, F3 37 deg" in n
+               and "turn 90 deg" in n for n in notes), notes
     assert result["success"], result
 
 
