@@ -452,13 +452,19 @@ class RobustGrasp(RobustApproach):
         others at 32-38). The pads sit on a flat object's edges (a 1.5 cm plate: F1, F2,
         F3 at 39, 32, 37 deg, 4.7-7.5 N; the summed push, 9.8 N, passed the push-out rule
         against 11.4 N of friction, and the plate crept out of the fingertips in the 15 cm
-        lift). Needs pads pressing on every side of an `opposition` group."""
+        lift). Needs pads pressing on every side of an `opposition` group, and every pad of
+        a side with several (F1 and F2, 5 cm apart across the closing axis) pressing: both
+        tilted alike past t_max read a rim running under both, a flat object's edge. A
+        single pad a side tilted so was a teddy's limb held in the lift (F2 27-28 deg, F3
+        26-34 deg: two of ten at +-5 cm refused, campaign seed 0): that scope is a choice
+        checked on the campaign, not a derivation."""
         hand = ctx.robot.hand
         limit = self._tilt_limit(ctx)
         tilt = self._pad_tilts(ctx)
-        opposed = any(all(any(f in tilt for f in side) for side in o.sides)
-                      for o in hand.opposition)
-        if not opposed or min(tilt.values()) <= limit:
+        edge = any(all(any(f in tilt for f in side) for side in o.sides)
+                   and any(len(side) > 1 and all(f in tilt for f in side) for side in o.sides)
+                   for o in hand.opposition)
+        if not edge or min(tilt.values()) <= limit:
             return None
         shown = ", ".join(f"{f} {np.degrees(t):.0f}" for f, t in tilt.items())
         return (f"every pad tilted past {np.degrees(limit):.0f} deg out of the palm plane "
