@@ -239,6 +239,25 @@ def test_place_after_a_transport_puts_the_object_down() -> None:
     assert fsm_state(uji, "put")["params"]["max_distance"] == pytest.approx(0.2)
 
 
+def test_an_object_picked_from_a_shelf_is_put_down_on_the_table() -> None:
+    """The place reaches down to where the object rests on the table, from its size: its start
+    height (on a 10 cm shelf) had stopped the place's travel at the shelf's height ("no support
+    within max_distance"), and the Melfa's down waypoint in the air."""
+    shelf_box = {"name": "box", "shape": "box", "size": [0.04, 0.04, 0.06],
+                 "position": [0.3, 0.62, 0.13]}
+    asm = make_asm([
+        {"name": "carry", "type": "transport", "movement": "guarded",
+         "path": [{"position": [0.08, 0.55, 0.25]}]},
+        {"name": "put", "type": "place"},
+    ], objects=[shelf_box])
+    melfa, _ = compile_asm(asm, "melfa")
+    assert melfa is not None
+    assert fsm_state(melfa, "put")["params"]["waypoints"][0]["position"] == [0.08, 0.55, 0.02]
+    uji, _ = compile_asm(asm, "uji")
+    assert uji is not None  # 0.25 - 0.03 + PLACE_MARGIN
+    assert fsm_state(uji, "put")["params"]["max_distance"] == pytest.approx(0.27)
+
+
 def test_place_with_unknown_start_fails_on_melfa() -> None:
     asm = make_asm([{"name": "a", "type": "move", "movement": "free"},
                     {"name": "put", "type": "place"}])
@@ -527,3 +546,18 @@ def test_check_rules_catches_a_broken_fsm() -> None:
     ):
         with pytest.raises(TranslationError):
             check_rules(asm, broken)
+
+
+def test_a_grip_force_the_hand_cannot_press_is_a_compile_error() -> None:
+    """The parallel grasp settles once its pads read within 15 % of grip_force, and the hand's
+    motors saturate at hand.max_force: 40 N on the Panda (20 N) failed at run time after 5 s
+    ("no stable grasp"); now MPC203 at the parameter, with the most the hand presses."""
+    asm = make_asm([{"name": "g", "type": "grasp", "grip_force": 40.0}])
+    panda, diags = compile_asm(asm, "panda")
+    assert panda is None
+    [d] = [d for d in diags if d.code.code == "MPC203"]
+    assert "at most 20 N a finger (hand.max_force)" in d.message and "grip_force at most 20" in d.hint
+    melfa, diags = compile_asm(asm, "melfa")  # 100 N
+    assert melfa is not None and "MPC203" not in codes(diags)
+    ok, _ = compile_asm(make_asm([{"name": "g", "type": "grasp", "grip_force": 20.0}]), "panda")
+    assert ok is not None

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
@@ -10,6 +11,7 @@ from mpc.asm.defaults import DEFAULT_FRICTION, DEFAULT_MASS
 from mpc.asm.model import Environment, EnvObject, SpanTable, State, Waypoint
 from mpc.asm.vocabulary import PRIMITIVE
 from mpc.diagnostics import (
+    BAD_VALUE,
     FALLBACK,
     MISSING_PARAM,
     MISSING_SENSOR,
@@ -26,6 +28,7 @@ from mpc.lower.approach import (
     grasp_pose,
     palm_clear,
     reachable_stand_off,
+    tips_in,
 )
 from mpc.lower.embodiment import Embodiment, EmbodimentError, list_embodiments, require
 
@@ -184,11 +187,22 @@ def _target_fix(b: Build, inside: list[float]) -> str:
 
 
 def _rest_height(b: Build) -> float:
-    """Tool height at which the state's object, held at its centre, touches the surface."""
+    """Tool height at which the state's object, held at its centre, touches the surface.
+
+    The object's centre stands half its height above what it rests on: from its shape and size
+    (a box, cylinder or sphere), so an object picked from a shelf or a block is put down on the
+    table (its height above the surface where it started would stop the place's travel at the
+    shelf's height: "no support within max_distance"); for a mesh, whose size the ASM does
+    not give, its start height above the surface. Whatever is higher under the place point (a
+    block, another object) meets the object sooner and stops the place there."""
     surface = float((b.environment.surface or {}).get("height", 0.0))
     if b.obj is None:
         return surface + 0.02
-    return surface + max(b.obj.position[2] - surface, 0.0)
+    half = geometry.extent_along(b.obj.shape, b.obj.data.get("size") or (), b.obj.orientation[2],
+                                 (0.0, 0.0, 1.0))
+    if half is None or any(b.obj.orientation[:2]):  # a mesh, or an object lying tilted
+        half = b.obj.position[2] - surface
+    return surface + max(half, 0.0)
 
 
 def _stand_off_waypoint(b: Build) -> list[dict[str, Any]]:
@@ -201,6 +215,8 @@ def _stand_off_waypoint(b: Build) -> list[dict[str, Any]]:
     if distance is None:
         distance = reachable_stand_off(b, obj, centre, quat,
                                         float(b.stand_off.get(movement, 0.12)))
+        if movement == "guarded":  # the close stand-off a grasp closes at
+            distance = tips_in(b, obj, distance)
     position = geometry.stand_off(centre, obj.approach, palm_clear(b, obj, float(distance)))
     _check_workspace(b, position, b.state.span)
     check_reach(b, obj, position, centre, quat)
@@ -336,11 +352,28 @@ def _release_preshape(b: Build) -> str | None:
     return pre if pre in emb.shapes else None
 
 
+def _grip_force(b: Build) -> Any:
+    """The state's grip_force, after checking the hand can press it (MPC203 if not): the
+    parallel grasp succeeds once the pads read within 15 % of it, and the hand's motors
+    saturate at `hand.max_force` per finger, so a grip above that never settles ("no stable
+    grasp in 5 s" at run time)."""
+    asked = b.state.params.get("grip_force")
+    most = float(b.embodiment.data["hand"].get("max_force", math.inf))
+    if asked is not None and float(asked) > most:
+        emb = b.embodiment.name
+        b.error(BAD_VALUE, f"{b.where} asks for a grip_force of {float(asked):g} N, but {emb}'s "
+                f"hand presses at most {most:g} N a finger (hand.max_force)",
+                b.state.param_span("grip_force"),
+                f"give grip_force at most {most:g} N (friction on both pads holds about 2 x "
+                "grip x the pads' friction), or compile for a robot with a stronger hand")
+    return b.get("grip_force")
+
+
 def grasp(b: Build) -> dict[str, Any]:
     return {
         "hand_shape": hand_shape(b, b.defaults["hand_shape"]),
         "contact_force": b.defaults["contact_force"],
-        "grip_force": b.get("grip_force"),
+        "grip_force": _grip_force(b),
         "close_velocity": b.get("velocity", "close_velocity"),
         "settle_time": b.defaults["settle_time"],
         "approach_to": grasp_point(b),
@@ -355,7 +388,7 @@ def grasp_point(b: Build) -> list[float] | None:
     if b.obj is None:
         return None
     move = b.embodiment.primitive("move") or {}
-    distance = float((move.get("stand_off") or {}).get("guarded", 0.0))
+    distance = tips_in(b, b.obj, float((move.get("stand_off") or {}).get("guarded", 0.0)))
     centre, _ = grasp_pose(b, b.obj)
     return geometry.stand_off(centre, b.obj.approach, palm_clear(b, b.obj, distance))
 
