@@ -112,3 +112,38 @@ def test_a_small_objects_close_stand_off_puts_the_fingertips_past_its_top() -> N
     bundle, _ = compiled(tall.format(approach="[0, 0, -1]", extra="", lift="[0.2, 0.6, 0.2]"), "panda")
     assert bundle is not None
     assert bundle["fsm"]["states"][1]["params"]["waypoints"][0]["position"][2] == 0.07
+
+
+def test_a_tilted_approach_from_above_is_checked_on_the_arm() -> None:
+    """45 degrees from above counts as a grasp from above for the roll, and had no kinematic
+    check: the iiwa found no IK solution and the Panda's hand reached 8 mm into the table, both
+    at run time only. Both are MPC503 now; uji's hand clears the table there."""
+    cube = BOTTLE.replace("shape: cylinder, size: [0.03, 0.15]",
+                          "shape: box, size: [0.045, 0.045, 0.045]").replace(
+        "0.6, 0.075]", "0.6, 0.0225]")
+    text = cube.format(approach="[0, 0.7071, -0.7071]", extra="", lift="[0.2, 0.6, 0.2]")
+    def mpc503(target: str) -> list[str]:
+        return [d.message for d in compiled(text, target)[1] if d.code.code == "MPC503"]
+
+    iiwa, panda = mpc503("iiwa"), mpc503("panda")
+    assert iiwa and "cannot reach the grasp pose" in iiwa[0]
+    assert panda and "mm into the surface" in panda[0]
+    assert "raised" not in panda[0]  # no side grasp's raise from above
+    assert mpc503("uji") == []
+
+
+def test_a_mesh_is_planned_as_its_models_bounding_box() -> None:
+    """pybullet_data's duck at scale 0.6 lies 2.6 cm along +y of its URDF's origin: the grasps
+    aimed at the origin and the parallel grippers closed beside it. The factory plans with the
+    box around the model where the ASM puts it (the scene keeps the mesh)."""
+    duck = BOTTLE.replace("shape: cylinder, size: [0.03, 0.15]",
+                          "shape: mesh, mesh: duck_vhacd.urdf, scale: 0.6").replace(
+        "0.6, 0.075]", "0.574, 0.0205]")
+    bundle, diags = compiled(duck.format(approach="[0, 0, -1]", extra="", lift="[0.2, 0.6, 0.2]"),
+                             "panda")
+    assert bundle is not None, diags
+    grasp = next(s for s in bundle["fsm"]["states"] if s["name"] == "grasp_it")["params"]
+    x, y, _ = grasp["object_pose_estimate"]["position"]
+    assert abs(x - 0.196) < 0.002 and abs(y - 0.6) < 0.002, (x, y)
+    assert grasp["approach_to"][:2] == [x, y]
+    assert bundle["asm"]["environment"]["objects"][0]["position"] == [0.2, 0.574, 0.0205]
