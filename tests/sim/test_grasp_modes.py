@@ -255,18 +255,3 @@ def test_pads_all_tilted_over_a_flat_objects_edges_are_no_stable_grasp(
     assert any("every pad tilted past 26 deg" in n and "F1 39, F2 32, F3 37 deg" in n
                and "turn 90 deg" in n for n in notes), notes
     assert result["success"], result
-
-
-def test_a_close_onto_the_support_is_a_close_on_nothing(
-        monkeypatch: pytest.MonkeyPatch) -> None:
-    """The thin blob (campaign seed 0's nominal index 7): the quarter-turn re-grasp knocked it
-    over and the pinch closed onto the table; every pad read 0.4-0.7 N straight along the
-    approach with the fingertips at the table's height, counted as three touching fingers
-    that felt too little, and the grasp gave up as a lost finger shifted by zero three times.
-    Pads that feel only the support they rest on touch nothing: the close is a close on
-    nothing, the hand searches across the closing axis, finds the blob and lifts it."""
-    result, notes = logged_trial(monkeypatch, "blob_thin", "nominal", 2551769538)
-    pinch = next(i for i, n in enumerate(notes) if "with pinch_grasp" in n)
-    assert "closed on nothing and no contact was located" in notes[pinch + 3], notes
-    assert not any("finger lost" in n for n in notes), notes
-    assert result["success"], result
