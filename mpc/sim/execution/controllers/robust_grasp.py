@@ -289,10 +289,32 @@ class RobustGrasp(RobustApproach):
         return Status.RUNNING
 
     def _touching(self, ctx: Context) -> list[bool]:
-        """Per finger: its pad feels half the contact force, or it grips (Hand.gripping)."""
+        """Per finger: its pad feels half the contact force from something other than the
+        support (`_on_the_support`), or it grips (Hand.gripping)."""
         hand = ctx.robot.hand
-        return [t or g for t, g in zip(hand.finger_contacts(0.5 * float(self.p("contact_force"))),
-                                       hand.gripping(), strict=True)]
+        felt = hand.finger_contacts(0.5 * float(self.p("contact_force")))
+        support = self._on_the_support(ctx)
+        return [(t and not s) or g for t, s, g in zip(felt, support, hand.gripping(),
+                                                      strict=True)]
+
+    def _on_the_support(self, ctx: Context) -> list[bool]:
+        """Per finger: its pad feels only the support its fingertip rests on. The pads wrap the
+        fingertips' ends, so a fingertip closed onto the support reads the support's push
+        along the approach (tool z); a pad pushed across the hand by less than the touching
+        level (half the contact force: the level `_felt_off_support` and the firmware's stop
+        read across the hand) whose fingertip is within SUPPORT_CLEARANCE of the support's
+        height (known once a close began there) squeezes nothing. A thin blob knocked over by
+        a re-grasp: the pinch closed onto the table, every pad read 0.4-0.7 N straight along
+        the approach with the fingertips at the table's height, and the close counted as
+        three touching fingers that felt too little (a lost finger, shifted by zero, three
+        times) instead of a close on nothing, which searches. Unknown support: none."""
+        hand = ctx.robot.hand
+        if self.support_z is None:
+            return [False] * len(hand.finger_names)
+        level = 0.5 * float(self.p("contact_force"))
+        floor = self.support_z + SUPPORT_CLEARANCE
+        return [float(np.hypot(v[0], v[1])) < level and tip is not None and float(tip[2]) <= floor
+                for v, tip in zip(hand.pad_vectors(), hand.fingertips(), strict=True)]
 
     def _contact_xy(self, ctx: Context, touching: list[bool]) -> np.ndarray:
         """The finger-lost shift (tool x, y) towards the object the touching pads felt
@@ -412,12 +434,8 @@ class RobustGrasp(RobustApproach):
         The summed push-out rule (`_pushes_out`) misses one pad's push that the others'
         squeeze outweighs."""
         hand = ctx.robot.hand
-        level = 0.5 * float(self.p("contact_force"))
-        limit = float(np.arctan(float(self.p("hold_fraction")) * self._grip_friction(ctx)))
-        tilt = {}
-        for name, v in zip(hand.finger_names, hand.pad_vectors(), strict=True):
-            if float(np.linalg.norm(v)) >= level:   # out of the plane towards the palm: -z
-                tilt[name] = float(np.arctan2(-float(v[2]), float(np.hypot(v[0], v[1]))))
+        limit = self._tilt_limit(ctx)
+        tilt = self._pad_tilts(ctx)
         for side in (side for o in hand.opposition for side in o.sides):
             pressed = [f for f in side if f in tilt]
             rim = [f for f in pressed if tilt[f] > limit]
@@ -428,6 +446,48 @@ class RobustGrasp(RobustApproach):
                         f"{face[0]}'s {np.degrees(tilt[face[0]]):.0f} deg: "
                         f"{rim[0]} presses the object's rim")
         return None
+
+    def _tilt_limit(self, ctx: Context) -> float:
+        """rad: t_max = atan(hold_fraction x mu), the tilt out of the palm plane up to which a
+        pad's own friction holds its own push out of the hand with the grip's margin
+        (`_presses_edge`)."""
+        return float(np.arctan(float(self.p("hold_fraction")) * self._grip_friction(ctx)))
+
+    def _pad_tilts(self, ctx: Context) -> dict[str, float]:
+        """rad, per finger whose pad presses (the touching level, half the contact force):
+        its normal force's tilt out of the palm plane towards the palm (tool -z: the pad
+        pushes the object out of the hand; negative: into it)."""
+        level = 0.5 * float(self.p("contact_force"))
+        hand = ctx.robot.hand
+        return {name: float(np.arctan2(-float(v[2]), float(np.hypot(v[0], v[1]))))
+                for name, v in zip(hand.finger_names, hand.pad_vectors(), strict=True)
+                if float(np.linalg.norm(v)) >= level}
+
+    def _slides_out(self, ctx: Context) -> str | None:
+        """Why the object slides out between the pads, or None: every pad that presses is
+        tilted past t_max (`_tilt_limit`), so none holds its own push out of the hand with
+        the grip's margin, and no flat pad beside them (`_presses_edge`) or less tilted one
+        on a curved surface takes it up (the teddy held with one pad at 5-24 deg beside
+        others at 32-38). The pads sit on a flat object's edges (a 1.5 cm plate: F1, F2,
+        F3 at 39, 32, 37 deg, 4.7-7.5 N; the summed push, 9.8 N, passed the push-out rule
+        against 11.4 N of friction, and the plate crept out of the fingertips in the 15 cm
+        lift). Needs pads pressing on every side of an `opposition` group, and every pad of
+        a side with several (F1 and F2, 5 cm apart across the closing axis) pressing: both
+        tilted alike past t_max read a rim running under both, a flat object's edge. A
+        single pad a side tilted so was a teddy's limb held in the lift (F2 27-28 deg, F3
+        26-34 deg: two of ten at +-5 cm refused, campaign seed 0): that scope is a choice
+        checked on the campaign, not a derivation."""
+        hand = ctx.robot.hand
+        limit = self._tilt_limit(ctx)
+        tilt = self._pad_tilts(ctx)
+        edge = any(all(any(f in tilt for f in side) for side in o.sides)
+                   and any(len(side) > 1 and all(f in tilt for f in side) for side in o.sides)
+                   for o in hand.opposition)
+        if not edge or min(tilt.values()) <= limit:
+            return None
+        shown = ", ".join(f"{f} {np.degrees(t):.0f}" for f, t in tilt.items())
+        return (f"every pad tilted past {np.degrees(limit):.0f} deg out of the palm plane "
+                f"({shown} deg): none holds its own push out of the hand")
 
     def _not_across(self, ctx: Context, why: str) -> Status:
         """The pads press but do not squeeze the object across the hand: reopen, back off,
@@ -489,7 +549,7 @@ class RobustGrasp(RobustApproach):
         pushes_out = self._pushes_out(ctx)
         if pushes_out is not None:
             return self._not_across(ctx, f"{lifted}: pads {shown} N {pushes_out}")
-        edge = self._presses_edge(ctx)
+        edge = self._presses_edge(ctx) or self._slides_out(ctx)
         if edge is not None:
             return self._not_across(ctx, f"{lifted}: pads {shown} N {edge}")
         across = max(robot.hand.squeezes(), default=0.0)
