@@ -289,32 +289,14 @@ class RobustGrasp(RobustApproach):
         return Status.RUNNING
 
     def _touching(self, ctx: Context) -> list[bool]:
-        """Per finger: its pad feels half the contact force from something other than the
-        support (`_on_the_support`), or it grips (Hand.gripping)."""
+        """Per finger: its pad feels half the contact force, or it grips (Hand.gripping).
+        (Tried and dropped: a pad feeling under half the contact force across the hand with
+        its fingertip at the support's height taken for the support: a thin blob's side
+        pressed by F1 at the table's height read so, and the hand searched 8 s longer instead
+        of shifting to it; the nominal trial that motivated it lifts without it.)"""
         hand = ctx.robot.hand
-        felt = hand.finger_contacts(0.5 * float(self.p("contact_force")))
-        support = self._on_the_support(ctx)
-        return [(t and not s) or g for t, s, g in zip(felt, support, hand.gripping(),
-                                                      strict=True)]
-
-    def _on_the_support(self, ctx: Context) -> list[bool]:
-        """Per finger: its pad feels only the support its fingertip rests on. The pads wrap the
-        fingertips' ends, so a fingertip closed onto the support reads the support's push
-        along the approach (tool z); a pad pushed across the hand by less than the touching
-        level (half the contact force: the level `_felt_off_support` and the firmware's stop
-        read across the hand) whose fingertip is within SUPPORT_CLEARANCE of the support's
-        height (known once a close began there) squeezes nothing. A thin blob knocked over by
-        a re-grasp: the pinch closed onto the table, every pad read 0.4-0.7 N straight along
-        the approach with the fingertips at the table's height, and the close counted as
-        three touching fingers that felt too little (a lost finger, shifted by zero, three
-        times) instead of a close on nothing, which searches. Unknown support: none."""
-        hand = ctx.robot.hand
-        if self.support_z is None:
-            return [False] * len(hand.finger_names)
-        level = 0.5 * float(self.p("contact_force"))
-        floor = self.support_z + SUPPORT_CLEARANCE
-        return [float(np.hypot(v[0], v[1])) < level and tip is not None and float(tip[2]) <= floor
-                for v, tip in zip(hand.pad_vectors(), hand.fingertips(), strict=True)]
+        return [t or g for t, g in zip(hand.finger_contacts(0.5 * float(self.p("contact_force"))),
+                                       hand.gripping(), strict=True)]
 
     def _contact_xy(self, ctx: Context, touching: list[bool]) -> np.ndarray:
         """The finger-lost shift (tool x, y) towards the object the touching pads felt
