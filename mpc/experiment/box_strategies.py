@@ -389,8 +389,9 @@ class Feeler:
     SLIDE_MARGIN past where the hand clears the walls, then a pick there. A pick that follows
     a failed one within SAME of it turns the closing axis to the other roll when that one
     reaches it too; one that felt nothing is tried once more that way. At most FOLLOW such
-    actions in a row (an object no pick holds is left to the blind picks) and 2 slides per
-    object. Each slide counts as an attempt."""
+    actions in a row (an object no pick holds is left to the blind picks) and, in a run,
+    twice as many slides as the world's objects (then a felt object by a wall is picked where
+    it is). Each slide counts as an attempt."""
 
     FOLLOW = 3
     SLIDE_MARGIN = VisionPlus.SLIDE_MARGIN
@@ -464,6 +465,7 @@ class Feeler:
         self.missed_last = True
 
     def picked(self) -> None:
+        """The last action removed an object: nothing left to follow."""
         self.aim, self.follows = None, 0
 
 
