@@ -79,9 +79,9 @@ def _one_object(obj: str) -> str:
             '</statemachine>')
 
 
-def test_a_mesh_needs_no_size_and_a_box_without_one_is_named(tmp_path: Path) -> None:
+def test_a_mesh_needs_no_size_and_a_cylinder_without_one_is_named(tmp_path: Path) -> None:
     """A mesh's URDF gives its geometry (the README lists no size for it): a duck without
-    `size` validates, in XML and YAML. A box without one is MPC010 naming the object and the
+    `size` validates, in XML and YAML. A cylinder without one is MPC010 naming the object and the
     form its shape takes (it said "environment is missing 'size'")."""
     duck = tmp_path / "duck.xml"
     duck.write_text(_one_object("<shape>mesh</shape><mesh>duck_vhacd.urdf</mesh><scale>0.6</scale>"))
@@ -93,9 +93,9 @@ def test_a_mesh_needs_no_size_and_a_box_without_one_is_named(tmp_path: Path) -> 
                    "  transitions: [{origin: g, destination: s, events: [success]},\n"
                    "                {origin: g, destination: s, events: [{timeout: {duration: 5}}]}]\n")
     assert run("validate", str(yml))[0] == 0
-    box = tmp_path / "box.xml"
-    box.write_text(_one_object("<shape>cylinder</shape>"))
-    code, out = run("validate", "--format", "json", str(box))
+    cylinder = tmp_path / "cylinder.xml"
+    cylinder.write_text(_one_object("<shape>cylinder</shape>"))
+    code, out = run("validate", "--format", "json", str(cylinder))
     [d] = json.loads(out)
     assert (code, d["code"], d["line"]) == (1, "MPC010", 1)
     assert d["message"] == "object 'o' of shape 'cylinder' is missing 'size'"

@@ -27,23 +27,34 @@ def turn(robot: Robot, joint: int, ticks: int = 60) -> np.ndarray:
     return np.array([s[1] for s in robot.client.getJointStates(robot.id, robot.arm.tolist())])
 
 
+def squeeze_on_nothing(robot: Robot) -> None:
+    """Close the hand on nothing (the jaws meet and squeeze each other) for 0.5 s: every gear
+    between squeezing joints is released."""
+    robot.hand.close(0.05, 10.0)
+    for _ in range(120):
+        robot.world.step()
+    gears = robot.hand.driven_gears
+    assert gears
+    assert all(robot.client.getConstraintInfo(g)[10] == 0.0 for g in gears)  # released
+
+
+def the_wrist_follows_then_the_gears_engage(robot: Robot) -> None:
+    """Each wrist joint reaches its command while the hand squeezes; opening the hand puts
+    the gears in step again."""
+    for joint in range(len(robot.arm) - 3, len(robot.arm)):  # the wrist
+        qd = turn(robot, joint)
+        assert qd[joint] == pytest.approx(-COMMAND, rel=0.1), (joint, qd)
+    robot.hand.command_shape("open")
+    assert all(robot.client.getConstraintInfo(g)[10] > 0.0 for g in robot.hand.driven_gears)
+
+
 @pytest.mark.parametrize("target", GEARED)
 def test_the_wrist_follows_its_command_while_the_jaws_squeeze(target: str) -> None:
     world = World({}, seed=0)
     try:
         robot = Robot(world, description(target))
-        hand = robot.hand
-        hand.close(0.05, 10.0)  # closes on nothing: the jaws meet and squeeze each other
-        for _ in range(120):
-            world.step()
-        c = robot.client
-        assert hand.driven_gears
-        assert all(c.getConstraintInfo(g)[10] == 0.0 for g in hand.driven_gears)  # released
-        for joint in range(len(robot.arm) - 3, len(robot.arm)):  # the wrist
-            qd = turn(robot, joint)
-            assert qd[joint] == pytest.approx(-COMMAND, rel=0.1), (joint, qd)
-        hand.command_shape("open")
-        assert all(c.getConstraintInfo(g)[10] > 0.0 for g in hand.driven_gears)  # in step again
+        squeeze_on_nothing(robot)
+        the_wrist_follows_then_the_gears_engage(robot)
     finally:
         world.close()
 
@@ -69,18 +80,9 @@ def test_a_jaw_that_only_follows_through_a_gear_does_not_stall_the_wrist(target:
         hand = robot.hand
         assert len(hand.actuated_cols) == 1 and len(hand.squeeze_cols) == 2
         q0 = hand.finger_positions()[hand.squeeze_cols]
-        hand.close(0.05, 10.0)
-        for _ in range(120):
-            world.step()
-        c = robot.client
-        assert hand.driven_gears
-        assert all(c.getConstraintInfo(g)[10] == 0.0 for g in hand.driven_gears)  # released
+        squeeze_on_nothing(robot)
         moved = (hand.finger_positions()[hand.squeeze_cols] - q0) * hand.squeeze_direction
         assert np.all(moved > 0.3 * np.abs(q0 - hand.shape_targets("closed")[hand.squeeze_cols]))
-        for joint in range(len(robot.arm) - 3, len(robot.arm)):  # the wrist
-            qd = turn(robot, joint)
-            assert qd[joint] == pytest.approx(-COMMAND, rel=0.1), (joint, qd)
-        hand.command_shape("open")
-        assert all(c.getConstraintInfo(g)[10] > 0.0 for g in hand.driven_gears)  # in step again
+        the_wrist_follows_then_the_gears_engage(robot)
     finally:
         world.close()
