@@ -192,9 +192,11 @@ def _rest_height(b: Build) -> float:
     The object's centre stands half its height above what it rests on: from its shape and size
     (a box, cylinder or sphere), so an object picked from a shelf or a block is put down on the
     table (its height above the surface where it started would stop the place's travel at the
-    shelf's height: "no support within max_distance"); for a mesh, whose size the ASM does
-    not give, its start height above the surface. Whatever is higher under the place point (a
-    block, another object) meets the object sooner and stops the place there."""
+    shelf's height: "no support within max_distance"); a mesh is planned as its model's
+    bounding box (`translator.boxed_meshes`), so that box's half height; a mesh whose model
+    does not load, or an object lying tilted, its start height above the surface. Whatever is
+    higher under the place point (a block, another object) meets the object sooner and stops
+    the place there."""
     surface = float((b.environment.surface or {}).get("height", 0.0))
     if b.obj is None:
         return surface + 0.02
