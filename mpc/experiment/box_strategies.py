@@ -44,6 +44,7 @@ from mpc.experiment.box_rig import (
     FELT_HALF,
     INNER,
     MARGIN,
+    N_OBJECTS,
     OBJECT_ABOVE,
     PREGRASP,
     PREGRASP_MAX,
@@ -363,7 +364,7 @@ class VisionPlus(Vision):
         yaw = yaw if yaw > -90.0 else 90.0
         size = opening(cluster.points, yaw)
         dx, dy = wall_gap(c, size, yaw)
-        if (dx or dy) and self.slides < 2 * len(rig.world.objects):
+        if (dx or dy) and self.slides < 2 * N_OBJECTS:
             self.slides += 1
             step = np.array([dx, dy]) + np.sign([dx, dy]) * self.SLIDE_MARGIN
             top = float(cluster.bounds()[1][2])
@@ -390,8 +391,8 @@ class Feeler:
     a failed one within SAME of it turns the closing axis to the other roll when that one
     reaches it too; one that felt nothing is tried once more that way. At most FOLLOW such
     actions in a row (an object no pick holds is left to the blind picks) and, in a run,
-    twice as many slides as the world's objects (then a felt object by a wall is picked where
-    it is). Each slide counts as an attempt."""
+    twice as many slides as the box's objects (N_OBJECTS, the rig's count; then a felt object
+    by a wall is picked where it is). Each slide counts as an attempt."""
 
     FOLLOW = 3
     SLIDE_MARGIN = VisionPlus.SLIDE_MARGIN
@@ -440,7 +441,7 @@ class Feeler:
             return None          # a centre beyond a wall's face: the pad felt the wall
         notes = {"felt": [round(float(v), 4) for v in pad[:3]]}
         dx, dy = wall_gap(c, PREGRASP, fitting_yaw(c))
-        if float(np.hypot(dx, dy)) <= FELT_HALF or self.slides >= 2 * len(rig.world.objects):
+        if float(np.hypot(dx, dy)) <= FELT_HALF or self.slides >= 2 * N_OBJECTS:
             return self.pick(c, notes)
         self.slides += 1
         step = np.array([dx, dy]) + np.sign([dx, dy]) * self.SLIDE_MARGIN

@@ -358,7 +358,8 @@ def _grip_force(b: Build) -> Any:
     """The state's grip_force, after checking the hand can press it (MPC203 if not): the
     parallel grasp succeeds once the pads read within 15 % of it, and the hand's motors
     saturate at `hand.max_force` per finger, so a grip above that never settles ("no stable
-    grasp in 5 s" at run time)."""
+    grasp in 5 s" at run time); the three-finger grasps (robust and naive) squeeze at most
+    `hand.max_force` a fingertip too (force adaptation raises the squeeze to it, no further)."""
     asked = b.state.params.get("grip_force")
     most = float(b.embodiment.data["hand"].get("max_force", math.inf))
     if asked is not None and float(asked) > most:
@@ -426,7 +427,7 @@ def robust_grasp(b: Build) -> dict[str, Any]:
         "torque_threshold": d["torque_threshold"],
         "fz_threshold": d["fz_threshold"],
         "contact_force": d["contact_force"],
-        "grip_force": b.get("grip_force"),
+        "grip_force": _grip_force(b),
         "max_approach": d["max_approach"],
         "pregrasp_size": pregrasp_size(b),
     }
@@ -438,7 +439,7 @@ def naive_grasp(b: Build) -> dict[str, Any]:
         "hand_shape": hand_shape(b, d["hand_shape"]),
         "max_approach": d["max_approach"],
         "contact_force": d["contact_force"],
-        "grip_force": b.get("grip_force"),
+        "grip_force": _grip_force(b),
         "pregrasp_size": pregrasp_size(b),
     }
 
