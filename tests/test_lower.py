@@ -563,7 +563,7 @@ def test_a_grip_force_the_hand_cannot_press_is_a_compile_error() -> None:
     assert ok is not None
     # uji's robust grasp squeezes at most hand.max_force (20 N) a fingertip too
     uji, diags = compile_asm(asm, "uji")
-    assert uji is None and "at most 20 N a finger" in [
-        d for d in diags if d.code.code == "MPC203"][0].message
+    [d] = [d for d in diags if d.code.code == "MPC203"]
+    assert uji is None and "at most 20 N a finger" in d.message
     ok, _ = compile_asm(make_asm([{"name": "g", "type": "grasp", "grip_force": 20.0}]), "uji")
     assert ok is not None
