@@ -521,9 +521,7 @@ class Rig:
         if not self.feeling or self.world.tick % FEEL_EVERY:
             return
         vectors = self.robot.pad_force_vectors()
-        _, orn = self.robot.tool_pose()
-        rot = np.asarray(self.world.client.getMatrixFromQuaternion(orn)).reshape(3, 3)
-        tool = self.robot.tool_pose()[0]
+        tool, rot = self.robot.tool_pose()[0], self.robot.tool_rotation()
         for name, link in zip(self.robot.hand.pad_names, self.robot.hand.pad_links, strict=True):
             if name is None or link is None or name not in vectors:
                 continue

@@ -102,9 +102,9 @@ class ParallelHand(Hand):
         self.passive_cols = [k for k, n in enumerate(self.names)
                              if n in passive and n not in actuated]
         self.loops = [self._loop(loop) for loop in loops]
-        self.levers = self._levers(description.get("levers") or {})
-        self.squeeze_levers = np.concatenate([self.levers, self._levers(
-            description.get("levers") or {}, self.squeeze_cols[len(self.actuated_cols):])])
+        # m per squeezing joint, the actuated ones first (`levers`: theirs)
+        self.squeeze_levers = self._levers(description.get("levers") or {}, self.squeeze_cols)
+        self.levers = self.squeeze_levers[:len(self.actuated_cols)]
         # the per-tick drive's constants as plain lists (`_drive`, `_centring`)
         self._squeeze_joints = [int(self.joints[k]) for k in self.squeeze_cols]
         self._squeeze_direction_list = [float(d) for d in self.squeeze_direction]
