@@ -179,6 +179,9 @@ SCENE_DUPLICATE = _code("MPC703", "duplicate-scene-name", E, "two scene objects 
 UNKNOWN_MESH = _code("MPC704", "unknown-mesh", E, "a mesh that is not a URDF in pybullet_data")
 SCENE_OVERLAP = _code("MPC705", "scene-interpenetration", E,
                       "movable bodies that start inside each other (checked before the first tick)")
+UNGRASPABLE_OBJECT = _code("MPC706", "ungraspable-object", E,
+                           "an object of a grasp campaign's set that no trial can grasp "
+                           "(too wide for the hand, too heavy to hold, out of the arm's reach)")
 # Runs (MPC8xx)
 BAD_INJECTION = _code("MPC801", "bad-injection", E, "an --inject that is not FAULT@STATE[+DELAY]")
 BAD_RUN_OPTION = _code("MPC802", "bad-run-option", E, "a seed, maximum time or noise level out of range")

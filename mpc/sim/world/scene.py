@@ -35,6 +35,7 @@ ASM is not a scene; a scene with only a surface (or nothing) is a table without 
 from __future__ import annotations
 
 import copy
+import difflib
 import math
 import re
 from collections.abc import Mapping
@@ -139,18 +140,18 @@ def validate(data: Any, name: str = "<scene>", *, where: _Where | None = None) -
         data = {}
     if not isinstance(data, Mapping):
         raise where.error(SCENE_SCHEMA, "a scene is a mapping (surface, objects, obstacles, camera, "
-                          f"noise), not a {type(data).__name__}")
+                          f"noise), not a {type(data).__name__}",
+                          hint="put the objects under a key: `objects: [{name: box, shape: box, "
+                               "size: [0.05, 0.05, 0.1], mass: 0.15}]` (docs/SCENES.md)")
     problems = plain_problems(data, where.span)  # data from the Python API: NaN, depth
     if problems:
         raise SceneError([where.diagnostic(d.code, d.message, (), d.hint) for d in problems])
     if "statemachine" in data:
         raise where.error(SCENE_IS_TASK, "this is a task (ASM) file, not a scene",
                           hint="run the task without --scene: its environment is used")
-    errors = sorted(_validator().iter_errors(data), key=lambda e: [str(p) for p in e.path])
+    errors = list(_validator().iter_errors(data))
     if errors:
-        raise SceneError([where.diagnostic(
-            SCENE_SCHEMA, f"{'/'.join(str(p) for p in e.absolute_path) or 'top level'}: {schema.message(e)}",
-            tuple(e.absolute_path), "see schemas/scene.schema.json") for e in errors])
+        raise SceneError(_schema_diagnostics(errors, where))
     items = [(("objects", i), o) for i, o in enumerate(data.get("objects", []))]
     items += [(("obstacles", i), o) for i, o in enumerate(data.get("obstacles", []))]
     seen: set[str] = set()
@@ -165,6 +166,106 @@ def validate(data: Any, name: str = "<scene>", *, where: _Where | None = None) -
     out["obstacles"] = [_resolve_mesh(o, ("obstacles", i), where)
                         for i, o in enumerate(data.get("obstacles", []))]
     return out
+
+
+# What a user needs to fix a value the schema refuses: its unit and its meaning (the keys of
+# schemas/scene.schema.json; the same table is in docs/SCENES.md).
+UNITS: dict[str, str] = {
+    "size": "metres (box: [x, y, z] full extents; cylinder: [radius, height]; sphere: [radius])",
+    "position": "metres, in the task frame (z up from the table)", "height": "metres",
+    "mass": "kilograms", "scale": "a factor on the mesh's URDF size",
+    "friction": "a coefficient (pybullet multiplies it with the other body's)",
+    "rolling_friction": "metres (a lever arm)", "spinning_friction": "metres (a lever arm)",
+    "orientation": "degrees (roll, pitch, yaw)", "approach": "a unit vector",
+    "color": "RGBA, each 0..1", "distance": "metres", "yaw": "degrees", "pitch": "degrees",
+    "target": "metres, in the task frame", "width": "pixels", "fps": "frames per second",
+    "object_position": "metres (standard deviation)", "object_yaw": "degrees (standard deviation)",
+    "force": "newtons (standard deviation)", "torque": "newton metres (standard deviation)",
+    "tactile": "newtons (standard deviation)",
+}
+_BOUNDS = ("minimum", "maximum", "exclusiveMinimum", "exclusiveMaximum")
+SHAPE_FORMS = "box: size [x, y, z]; cylinder: size [radius, height]; sphere: size [radius]; " \
+              "mesh: mesh NAME (a pybullet_data URDF or an alias), no size"
+
+
+def _unit_key(path: tuple[Any, ...]) -> str | None:
+    """The key whose unit applies at `path` (the last string key: `size` for objects/0/size/1)."""
+    return next((str(k) for k in reversed(path) if isinstance(k, str)), None)
+
+
+def _number_like(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
+
+
+def _schema_hint(e: Any, path: tuple[Any, ...]) -> tuple[Code, str, str]:
+    """(code, message, hint) for one schema error: a hint that says how to fix it (the unit,
+    the allowed keys, the form a shape takes) instead of pointing at the schema."""
+    where = "/".join(str(p) for p in path) or "top level"
+    message = f"{where}: {schema.message(e)}"
+    key = _unit_key(path)
+    unit = UNITS.get(key or "")
+    kind, value = e.validator, e.instance
+    if path[:1] == ("surface",) and kind != "additionalProperties":
+        return (SCENE_SCHEMA, message, "the surface is `position: [x, y]` (its centre) and "
+                "`size: [x, y]` in metres, `height` in metres (its top), `friction` a coefficient")
+    if key == "mesh" and kind in ("pattern", "not"):
+        return (UNKNOWN_MESH, f"{where}: {str(value)[:80]!r} is not a path inside pybullet_data",
+                "give a URDF inside pybullet_data (e.g. objects/mug.urdf) or an alias: "
+                f"{', '.join(MESH_ALIASES)}, random_urdfs/000 .. random_urdfs/999; "
+                "no absolute path, no '..'")
+    if kind == "type" and isinstance(value, str):
+        if value.strip().lower().lstrip("+-.") in ("nan", "inf", "infinity"):
+            return SCENE_SCHEMA, message, "NaN and infinity are refused: write a finite number"
+        if _number_like(value):
+            return (SCENE_SCHEMA, message, f"YAML reads {value} as text (an exponent needs a dot: "
+                    f"{float(value):.1e}); write it as a plain number" + (f" in {unit}" if unit else ""))
+        return SCENE_SCHEMA, message, "write a number" + (f" in {unit}" if unit else "")
+    if kind in _BOUNDS:
+        lo = (f"more than {e.schema['exclusiveMinimum']}" if "exclusiveMinimum" in e.schema else
+              f"at least {e.schema['minimum']}" if "minimum" in e.schema else None)
+        hi = (f"less than {e.schema['exclusiveMaximum']}" if "exclusiveMaximum" in e.schema else
+              f"at most {e.schema['maximum']}" if "maximum" in e.schema else None)
+        span = " and ".join(b for b in (lo, hi) if b)
+        hint = f"{key} is in {unit}: {span}" if unit else f"give a value {span}"
+        if key in ("size", "mass", "position") and isinstance(value, int | float) and value > 5:
+            hint += " (a 5 cm box is size 0.05; 150 g is mass 0.15)"
+        return SCENE_SCHEMA, message, hint
+    if kind == "additionalProperties":
+        allowed = sorted(e.schema.get("properties") or {})
+        unknown = sorted(set(value) - set(allowed)) if isinstance(value, Mapping) else []
+        close = difflib.get_close_matches(str(unknown[0]), allowed, n=1) if unknown else []
+        hint = (f"did you mean {close[0]!r}? " if close else "") + f"the keys here are {', '.join(allowed)}"
+        return SCENE_SCHEMA, message, hint
+    if kind in ("minItems", "maxItems", "required") and (key == "size" or "size" in str(e.message)
+                                                          or "mesh" in str(e.message)):
+        return SCENE_SCHEMA, message, SHAPE_FORMS
+    if kind == "enum" and key == "shape":
+        close = difflib.get_close_matches(str(value), ["box", "cylinder", "sphere", "mesh"], n=1)
+        return SCENE_SCHEMA, message, (f"did you mean {close[0]!r}? " if close else "") + SHAPE_FORMS
+    if kind in ("minItems", "maxItems") and unit:
+        return SCENE_SCHEMA, message, f"{key} is in {unit}"
+    if kind == "pattern" and key == "name":
+        return SCENE_SCHEMA, message, "a name starts with a letter or _ and holds letters, " \
+                                      "digits, _, . and - (at most 128 characters)"
+    if kind == "type" and unit:
+        return SCENE_SCHEMA, message, f"{key} is in {unit}"
+    return SCENE_SCHEMA, message, "see schemas/scene.schema.json and docs/SCENES.md"
+
+
+def _schema_diagnostics(errors: list[Any], where: _Where) -> list[Diagnostic]:
+    """One diagnostic per key the schema refuses (a mesh path refused by two patterns is one
+    problem), sorted by where it is written."""
+    out: dict[tuple[Any, ...], Diagnostic] = {}
+    for e in errors:
+        path = tuple(e.absolute_path)
+        code, message, hint = _schema_hint(e, path)
+        ident = (path, code.code) if code is UNKNOWN_MESH else (path, message)
+        out.setdefault(ident, where.diagnostic(code, message, path, hint))
+    return sorted(out.values(), key=lambda d: (d.span.line, d.span.col, d.message))
 
 
 def _resolve_mesh(spec: Mapping[str, Any], path: tuple[Any, ...], where: _Where) -> dict[str, Any]:

@@ -1,0 +1,151 @@
+"""A user's object set for `mpc experiment grasp --objects FILE.yaml`: checked before any trial.
+
+The file is read and validated as a scene (`mpc.sim.world.scene.load`: MPC0xx, MPC701-704),
+must hold at least one object (MPC701 at its `objects:` key), and each object must be one the
+campaign's robot can grasp at all (MPC706 at the object), judged on the robot and hand model the
+trials use (the campaign robot, `mpc.experiment.grasp.ROBOT`, loaded once in a DIRECT client):
+
+- pybullet loads it (a mesh URDF that fails to load would fail every trial);
+- the nominal pre-grasp pose above it (the tool `STANDOFF` above its highest point, as it
+  stands on the table with its roll and pitch) has an inverse-kinematics solution: the trials
+  place it at `PLACE`, so an unreachable one fails every trial as "unreachable";
+- it fits between the pads: at the yaw where its bounding box is narrowest across the hand
+  (yaws sampled every 5 degrees; the trials draw the yaw at random), its width plus
+  `PREGRASP_MARGIN` a side is at most the widest opening between the hand's opposing pads
+  (the hand's `open` shape, from which every preshape narrows: the hand's forward kinematics);
+- its weight can be held: m g at most the friction the pads can give squeezing with every
+  finger at `hand.max_force`, `len(fingers) x max_force x pad_friction x friction` (Coulomb;
+  pybullet multiplies the two bodies' friction coefficients).
+
+Each bound is what no controller can get past (the limit of the hand or arm), so an object it
+refuses would fail every trial; an object it accepts may still be hard to grasp.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from mpc.diagnostics import SCENE_SCHEMA, UNGRASPABLE_OBJECT, UNKNOWN_MESH, Diagnostic, Span
+from mpc.sim.world.scene import MAX_BYTES, SceneError, _Where, validate
+from mpc.strictload import SpanTable, load_yaml, read_bounded
+
+GRAVITY = 9.81          # m/s^2
+YAW_STEP_DEG = 5.0      # the narrowest width across the hand, sampled
+PARKED = 2.0            # m: the checked bodies sit this far from the robot and each other
+
+
+def check_object_set(path: str | Path) -> dict[str, dict[str, Any]]:
+    """The validated scene's objects by name, or SceneError with every problem found."""
+    file = str(path)
+    loaded = load_yaml(read_bounded(file, MAX_BYTES, "scene file"), file)
+    where = _Where(file, loaded.spans)
+    scene = validate(loaded.data, file, where=where)
+    objects = scene.get("objects") or []
+    if not objects:
+        raw = loaded.data if isinstance(loaded.data, Mapping) else {}
+        span = where.span(("objects",)) if "objects" in raw else Span.of_file(file)
+        raise SceneError(Diagnostic(SCENE_SCHEMA, "the object set holds no objects", span,
+                                    "list the objects to grasp under `objects:` (the scene "
+                                    "format, docs/SCENES.md), e.g. `objects: [{name: box, shape: "
+                                    "box, size: [0.05, 0.05, 0.1], mass: 0.15}]`"))
+    problems = usability(objects, loaded.spans)
+    if problems:
+        raise SceneError(problems)
+    return {o["name"]: o for o in objects}
+
+
+def _friction(spec: Mapping[str, Any]) -> float:
+    from mpc.asm.defaults import DEFAULT_FRICTION
+
+    return float(spec.get("friction", DEFAULT_FRICTION))
+
+
+def usability(objects: list[dict[str, Any]], spans: SpanTable) -> list[Diagnostic]:
+    """MPC706 (or MPC704 for a mesh pybullet cannot load) for each object no trial can grasp."""
+    from mpc.experiment.grasp import PLACE, ROBOT, STANDOFF, bbox, pregrasp, robot_description
+    from mpc.lower.params import PREGRASP_MARGIN
+    from mpc.sim.robot.robot import Robot
+    from mpc.sim.world.world import World
+
+    desc = robot_description()
+    hand = desc["hand"]
+    out: list[Diagnostic] = []
+    with World({"surface": {"position": [0.3, 0.5], "size": [1.0, 1.0]}}, seed=0) as world:
+        robot = Robot(world, desc, visuals=False)
+        widest = _widest_opening(world, robot)
+        grip = len(hand["fingers"]) * float(hand["max_force"]) * float(hand.get("pad_friction", 1.0))
+        for i, spec in enumerate(objects):
+            span = spans.at(("objects", i))
+            name = spec["name"]
+            try:
+                body = world.add_body({**spec, "position": [PARKED * (i + 1), PARKED, 1.0]})
+            except Exception as err:  # pybullet's own error: the message says why
+                out.append(Diagnostic(UNKNOWN_MESH, f"object {name!r}: pybullet cannot load "
+                                      f"it: {err}", span, "give a URDF pybullet loads"))
+                continue
+            narrow, height = _narrowest(world, body, bbox)
+            opening = narrow + 2 * PREGRASP_MARGIN
+            if opening > widest + 1e-4:
+                out.append(Diagnostic(UNGRASPABLE_OBJECT, (
+                    f"object {name!r} is {narrow * 100:.1f} cm across at its narrowest, too wide "
+                    f"for {ROBOT}'s hand: opened to {opening * 100:.1f} cm (it + "
+                    f"{PREGRASP_MARGIN * 100:.0f} cm a side) against the pads' widest "
+                    f"{widest * 100:.1f} cm"), span,
+                    "sizes are in metres (a 5 cm box is size 0.05); give an object at most "
+                    f"{(widest - 2 * PREGRASP_MARGIN) * 100:.1f} cm across one way"))
+            weight = float(spec.get("mass", 0.1)) * GRAVITY
+            hold = grip * _friction(spec)
+            if weight > hold:
+                out.append(Diagnostic(UNGRASPABLE_OBJECT, (
+                    f"object {name!r} weighs {weight:.1f} N ({spec.get('mass', 0.1)} kg), more "
+                    f"than {ROBOT}'s pads can hold by friction: {hold:.1f} N ("
+                    f"{len(hand['fingers'])} fingers x {hand['max_force']} N x pad friction "
+                    f"{hand.get('pad_friction', 1.0)} x friction {_friction(spec)})"), span,
+                    "masses are in kilograms (150 g is mass 0.15); give a lighter object or a "
+                    "higher friction"))
+            top = height  # standing on the table (z = 0) at PLACE
+            pos, quat = pregrasp(np.array([PLACE[0], PLACE[1], top / 2]), top, np.zeros(3),
+                                 np.zeros(3))
+            if robot.ik(pos, quat) is None:
+                out.append(Diagnostic(UNGRASPABLE_OBJECT, (
+                    f"object {name!r} stands {height * 100:.1f} cm tall: {ROBOT}'s arm cannot "
+                    f"reach the pre-grasp pose {STANDOFF * 100:.0f} cm above it at "
+                    f"({PLACE[0]}, {PLACE[1]}, {pos[2]:.2f}) m"), span,
+                    "sizes are in metres (a 10 cm tall box is 0.10); give a shorter object"))
+    return out
+
+
+def _widest_opening(world: Any, robot: Any) -> float:
+    """The opposing pads' distance (m) with the hand in its `open` shape (forward kinematics;
+    the finger joints are restored)."""
+    hand, c = robot.hand, world.client
+    saved = [c.getJointState(robot.id, int(j))[:2] for j in hand.joints]
+    for j, q in zip(hand.joints, hand.shapes["open"], strict=True):
+        c.resetJointState(robot.id, int(j), float(q))
+    robot.invalidate()
+    widest = float(hand.pad_opening())
+    for j, (q, qd) in zip(hand.joints, saved, strict=True):
+        c.resetJointState(robot.id, int(j), float(q), float(qd))
+    robot.invalidate()
+    return widest
+
+
+def _narrowest(world: Any, body: int, bbox: Any) -> tuple[float, float]:
+    """The smallest, over yaw, of the bounding box's larger horizontal extent (the width the
+    campaign opens the hand to), and the height (m), keeping the body's roll and pitch."""
+    c = world.client
+    pos, orn = c.getBasePositionAndOrientation(body)
+    narrow, height = math.inf, 0.0
+    for k in range(int(180 / YAW_STEP_DEG)):
+        turn = c.getQuaternionFromEuler([0.0, 0.0, math.radians(k * YAW_STEP_DEG)])
+        _, q = c.multiplyTransforms([0, 0, 0], turn, [0, 0, 0], orn)
+        c.resetBasePositionAndOrientation(body, pos, q)
+        lo, hi = bbox(world, body)
+        narrow = min(narrow, float(max(hi[0] - lo[0], hi[1] - lo[1])))
+        height = float(hi[2] - lo[2])
+    return narrow, height
