@@ -134,7 +134,8 @@ def _explain(error: Any, data: Any, spans: SpanTable) -> Iterator[Diagnostic]:
         msg = f"'{_name(path)}' must be numbers separated by spaces (got {_short(error.instance)})"
         yield Diagnostic(BAD_VALUE, msg, spans.at(path))
     elif rule in _VALUE_RULES:
-        yield Diagnostic(BAD_VALUE, _value_message(error, path), spans.at(path))
+        yield Diagnostic(BAD_VALUE, _value_message(error, path), spans.at(path),
+                         hint=_value_hint(error, path))
     else:
         yield Diagnostic(SCHEMA, schema.message(error), spans.at(path))
 
@@ -192,6 +193,38 @@ def _value_message(error: Any, path: tuple[Any, ...]) -> str:
         "const": f"{limit!r}",
     }
     return f"'{name}' must be {words[rule]} (got {_short(got)})"
+
+
+# The unit of each ASM key a range applies to (README, "The ASM format"), for the hint of a
+# value out of range: a size written in millimetres is told the metre form.
+_UNITS = {
+    "size": "in metres (box: x y z extents; cylinder: radius height; sphere: radius)",
+    "position": "in metres, in the task frame (z up from the surface)", "height": "in metres",
+    "mass": "in kilograms", "friction": "a coefficient", "scale": "a factor on the mesh's size",
+    "orientation": "in degrees (roll pitch yaw)", "approach": "a unit vector (0 0 -1: from above)",
+    "distance": "in metres", "velocity": "in m/s", "acceleration": "in m/s^2",
+    "force_threshold": "in newtons", "force_range": "in newtons (F_min F_max)", "grip_force": "in newtons",
+    "pregrasp_size": "in metres", "duration": "in seconds",
+}
+_METRIC = {"size": "a 5 cm box is 0.05 0.05 0.05", "position": "50 cm is 0.5",
+           "mass": "150 g is 0.15", "distance": "15 cm is 0.15", "pregrasp_size": "8 cm is 0.08",
+           "height": "10 cm is 0.1"}
+_BOUND_RULES = ("minimum", "maximum", "exclusiveMinimum", "exclusiveMaximum")
+
+
+def _value_hint(error: Any, path: tuple[Any, ...]) -> str | None:
+    """How to fix a value out of range or of the wrong form: the key's unit, and for a large
+    length or mass the metric form (millimetres and grams are the usual slip)."""
+    name = _name(path)
+    unit = _UNITS.get(name)
+    if unit is None:
+        return None
+    hint = f"{name} is {unit}"
+    got = error.instance
+    if error.validator in _BOUND_RULES and name in _METRIC and isinstance(got, int | float) \
+            and abs(got) > 5:
+        hint += f" ({_METRIC[name]})"
+    return hint
 
 
 def _short(value: Any) -> str:
