@@ -97,12 +97,12 @@ def experiment(name: str, trials: int | None, seed: int, workers: int | None, ou
     given = {k: v for k, v in grasp_only.items() if v is not None}
     if given and name != "grasp":
         raise click.UsageError("--objects, --estimate and --sweep-trials apply to grasp only")
-    out = Path(out_dir if out_dir is not None else f"out/experiment-{name}")
-    _check_outputs(lambda: check_output_dir(out_dir if out_dir is not None else out))
-    if object_file is not None:  # before any trial: a set no trial can use is a diagnostic
+    if object_file is not None:  # before OUT is made and any trial: a set no trial can use
         from mpc.experiment.object_set import check_object_set
 
         check_object_set(object_file)
+    out = Path(out_dir if out_dir is not None else f"out/experiment-{name}")
+    _check_outputs(lambda: check_output_dir(out_dir if out_dir is not None else out))
     kwargs: dict[str, Any] = {"seed": seed, "workers": workers, "backend": backend, "address": address,
                               "progress": _Progress(rep.text)}
     if trials is not None:

@@ -111,3 +111,11 @@ def test_the_campaign_refuses_it_before_any_trial_and_keeps_the_old_outputs(
     assert "Traceback" not in err.getvalue() + out.getvalue()
     assert sorted(p.name for p in Path("camp").iterdir()) == ["summary.json"]
     assert Path("camp/summary.json").read_text(encoding="utf-8") == '{"old": 1}\n'
+
+
+def test_a_refused_set_creates_no_output_directory(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.chdir(tmp_path)
+    Path("set.yaml").write_text(BAD["wide"][0], encoding="utf-8")
+    with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
+        code = main(["experiment", "grasp", "--objects", "set.yaml", "--out", "new/camp"])
+    assert code == 1 and not Path("new").exists()
