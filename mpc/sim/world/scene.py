@@ -23,11 +23,9 @@ Shapes: `box` (size = full x, y, z extents), `cylinder` ([radius, height], axis 
 ([radius]), `mesh` (a URDF inside pybullet_data, e.g. `objects/mug.urdf`, or an alias: `mug`,
 `duck`, `teddy`, `soccerball`, `random_urdfs/NNN` for `random_urdfs/NNN/NNN.urdf`; optional
 `scale`). A box's position is its centre; a mesh's is its URDF origin. `friction` (lateral,
-default 0.8), `rolling_friction` (the body's own rolling lever arm in m: default 0 for an
-object, 0.001 for a static obstacle; the table carries 0.001, which a contact combines with the
-object's friction: 0.8 mm for the default 0.8) and `spinning_friction` (lever arm in m, default
-0.001) are optional; the reasoning is beside the defaults in mpc/sim/world/world.py. A file
-holding a whole ASM is not a scene; a scene with only a surface (or nothing) is a table without objects.
+default 0.8), `rolling_friction` and `spinning_friction` (lever arms in m, default 0.001: see
+mpc/sim/world/world.py) are optional. A file holding a whole
+ASM is not a scene; a scene with only a surface (or nothing) is a table without objects.
 
 `noise` (all default 0, drawn from the run's seed, so a seed gives the same world every time):
 `object_position` (m, standard deviation of each object's x and y), `object_yaw` (deg),

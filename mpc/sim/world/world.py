@@ -103,24 +103,12 @@ DT = 1.0 / 240.0
 TABLE_THICKNESS = 0.05
 # Rolling and spinning friction are lever arms (m): Bullet limits the rolling (spinning) torque
 # at a contact to coefficient x normal force, the coefficient combined as r_a mu_b + r_b mu_a
-# (btManifoldResult), and adds one spinning row and two rolling rows to a contact point whose
-# combined coefficient is > 0 (btMultiBodyConstraintSolver::convertMultiBodyContact).
-# Rolling resistance is a property of the support an object rolls on: the table and the static
-# obstacles (a box's floor and walls) carry SUPPORT_ROLLING_FRICTION, an object none of its own
-# (DEFAULT_ROLLING_FRICTION, unless its spec sets `rolling_friction`). Against an object of the
-# default mu 0.8 the 1 mm gives a 0.8 mm lever, inside the textbook 0.5-1.5 mm for wood or hard
-# plastic on wood; a lying 2.8 cm cylinder rolled at 0.2 m/s then stops after ~0.14 m (with 0
-# it rolled off the table). The hand's fingers carry none either, so a held object's contacts
-# with the pads get no rolling rows: in a grasp of two or more pads a rotation about a tangent
-# axis at one pad moves the object against the others, which their normal and lateral friction
-# rows resist with lever arms of centimetres (mu N x >= 2.5 cm), against the rolling row's
-# 1.2 mm x N (an object's 1 mm on the pads' mu 1.2: under 5% of it). Those rows cost a third of
-# a step with the object in the hand (0.48 against 0.35 ms, bench/phases.py) and changed no
-# grasp's outcome (README, Campaigns). The spinning lever of a contact patch of radius a is
-# (2/3) mu a: 1 mm for a ~2 mm patch, which a sphere or a lying cylinder makes on a table; it
-# stays on the objects (about the normal between two opposed pads nothing else resists a turn).
-SUPPORT_ROLLING_FRICTION = 0.001
-DEFAULT_ROLLING_FRICTION = 0.0
+# (btManifoldResult). Against the table (mu 0.8, no rolling friction of its own) 1 mm gives a
+# 0.8 mm lever, inside the textbook 0.5-1.5 mm for wood or hard plastic on wood; a lying 2.8 cm
+# cylinder rolled at 0.2 m/s then stops after ~0.14 m (with 0 it rolled off the table). The
+# spinning lever of a contact patch of radius a is (2/3) mu a: 1 mm for a ~2 mm patch, which a
+# sphere or a lying cylinder makes on a table.
+DEFAULT_ROLLING_FRICTION = 0.001
 DEFAULT_SPINNING_FRICTION = 0.001
 # The contact solver (sequential impulses, at most `solver_iterations` sweeps a step) stops
 # early once a sweep changed no constraint's velocity by more than sqrt(SOLVER_RESIDUAL)
@@ -252,8 +240,7 @@ class World:
         vis = c.createVisualShape(pb.GEOM_BOX, halfExtents=half, rgbaColor=[0.6, 0.45, 0.3, 1])
         body = c.createMultiBody(0.0, col, vis, [pos[0], pos[1], height - half[2]])
         friction = float(surface.get("friction", DEFAULT_FRICTION))
-        c.changeDynamics(body, -1, lateralFriction=friction,
-                         rollingFriction=SUPPORT_ROLLING_FRICTION)
+        c.changeDynamics(body, -1, lateralFriction=friction)
         return body
 
     def add_body(self, spec: Mapping[str, Any], static: bool = False) -> int:
@@ -277,8 +264,7 @@ class World:
             -1,
             lateralFriction=float(spec.get("friction", DEFAULT_FRICTION)),
             spinningFriction=float(spec.get("spinning_friction", DEFAULT_SPINNING_FRICTION)),
-            rollingFriction=float(spec.get("rolling_friction", SUPPORT_ROLLING_FRICTION if static
-                                           else DEFAULT_ROLLING_FRICTION)),
+            rollingFriction=float(spec.get("rolling_friction", DEFAULT_ROLLING_FRICTION)),
             activationState=pb.ACTIVATION_STATE_DISABLE_SLEEPING,
         )
         return body
