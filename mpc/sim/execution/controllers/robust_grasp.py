@@ -399,7 +399,7 @@ class RobustGrasp(RobustApproach):
         return (f"push {out:.1f} N out of the hand, friction holds {friction:.1f} N "
                 f"({across:.1f} N across the hand): they press the object's top")
 
-    def _presses_edge(self, ctx: Context) -> str | None:
+    def _presses_edge(self, ctx: Context, tilt: dict[str, float], limit: float) -> str | None:
         """Why a pad presses the object's rim off the support, or None. A pad that presses (the
         touching level, half the contact force) with its normal force tilted by t out of the
         palm plane towards the palm pushes the object out of the hand at its own contact by
@@ -414,10 +414,9 @@ class RobustGrasp(RobustApproach):
         that end alone out and the object turns about the other pads (plates at a 35-55 deg
         yaw: F1 26-27 deg, F2 within 4 deg; they pitched 5-15 deg in the 15 cm lift and fell).
         The summed push-out rule (`_pushes_out`) misses one pad's push that the others'
-        squeeze outweighs."""
+        squeeze outweighs. `tilt` (`_pad_tilts`) and `limit` (`_tilt_limit`) are read once by
+        the caller for this rule and `_slides_out`."""
         hand = ctx.robot.hand
-        limit = self._tilt_limit(ctx)
-        tilt = self._pad_tilts(ctx)
         for side in (side for o in hand.opposition for side in o.sides):
             pressed = [f for f in side if f in tilt]
             rim = [f for f in pressed if tilt[f] > limit]
@@ -445,7 +444,7 @@ class RobustGrasp(RobustApproach):
                 for name, v in zip(hand.finger_names, hand.pad_vectors(), strict=True)
                 if float(np.linalg.norm(v)) >= level}
 
-    def _slides_out(self, ctx: Context) -> str | None:
+    def _slides_out(self, ctx: Context, tilt: dict[str, float], limit: float) -> str | None:
         """Why the object slides out between the pads, or None: every pad that presses is
         tilted past t_max (`_tilt_limit`), so none holds its own push out of the hand with
         the grip's margin, and no flat pad beside them (`_presses_edge`) or less tilted one
@@ -458,10 +457,8 @@ class RobustGrasp(RobustApproach):
         tilted alike past t_max read a rim running under both, a flat object's edge. A
         single pad a side tilted so was a teddy's limb held in the lift (F2 27-28 deg, F3
         26-34 deg: two of ten at +-5 cm refused, campaign seed 0): that scope is a choice
-        checked on the campaign, not a derivation."""
+        checked on the campaign, not a derivation. `tilt` and `limit` as `_presses_edge`."""
         hand = ctx.robot.hand
-        limit = self._tilt_limit(ctx)
-        tilt = self._pad_tilts(ctx)
         edge = any(all(any(f in tilt for f in side) for side in o.sides)
                    and any(len(side) > 1 and all(f in tilt for f in side) for side in o.sides)
                    for o in hand.opposition)
@@ -531,7 +528,8 @@ class RobustGrasp(RobustApproach):
         pushes_out = self._pushes_out(ctx)
         if pushes_out is not None:
             return self._not_across(ctx, f"{lifted}: pads {shown} N {pushes_out}")
-        edge = self._presses_edge(ctx) or self._slides_out(ctx)
+        tilt, limit = self._pad_tilts(ctx), self._tilt_limit(ctx)   # read once for both rules
+        edge = self._presses_edge(ctx, tilt, limit) or self._slides_out(ctx, tilt, limit)
         if edge is not None:
             return self._not_across(ctx, f"{lifted}: pads {shown} N {edge}")
         across = max(robot.hand.squeezes(), default=0.0)
