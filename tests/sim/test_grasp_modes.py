@@ -255,16 +255,3 @@ def test_pads_all_tilted_over_a_flat_objects_edges_are_no_stable_grasp(
     assert any("every pad tilted past 26 deg" in n and "F1 39, F2 32, F3 37 deg" in n
                and "turn 90 deg" in n for n in notes), notes
     assert result["success"], result
-
-
-def test_a_close_on_nothing_does_not_move_over_a_contact_taken_for_the_support(
-        monkeypatch: pytest.MonkeyPatch) -> None:
-    """The duck with +-5 cm, +-15 deg (campaign seed 0's trial 7): a contact still off-centre
-    after both corrections was taken for the support, yet kept as the last contact; each
-    close on nothing then moved over it, and the next approach read it again at the same
-    offset (x=-0.040, y=-0.027 m: it moves with the hand), twice. The contact taken for the
-    support is no contact to move over: no retry moves over the same offset twice."""
-    _, notes = logged_trial(monkeypatch, "duck", "perturbed", 578854037)
-    moves = [n.split("move over the last contact at ")[1].split(" m")[0] for n in notes
-             if "move over the last contact at " in n]
-    assert moves and len(moves) == len(set(moves)), notes

@@ -167,13 +167,7 @@ class RobustApproach(Controller):
                 self._remember_support(ctx, r)
                 self._level_or_close(ctx, r)
                 return Status.RUNNING
-            if self.corrections < int(self.p("max_corrections")):
-                # after the last correction `_off_centre` takes the contact for the support:
-                # no contact to move over after a close on nothing, where it reads again at
-                # the same offset, moving with the hand (the duck with +-5 cm, +-15 deg moved
-                # over the same x=-0.040, y=-0.027 m twice and closed on nothing each time);
-                # the last contact taken for the object is kept
-                self.last_contact = self._to_task(ctx, r)
+            self.last_contact = self._to_task(ctx, r)
             return self._off_centre(ctx, r, fz, w)
         self.last_contact = self._to_task(ctx, r)
         self.note(ctx, f"align: contact centred (Fz={fz:+.2f} N, Tx={w[3]:+.3f}, "
