@@ -567,3 +567,28 @@ def test_a_grip_force_the_hand_cannot_press_is_a_compile_error() -> None:
     assert uji is None and "at most 20 N a finger" in d.message
     ok, _ = compile_asm(make_asm([{"name": "g", "type": "grasp", "grip_force": 20.0}]), "uji")
     assert ok is not None
+
+
+def test_portability_shows_warnings_as_warnings() -> None:
+    """A target that compiles with a warning says so (a newcomer's side grasp of a 5 x 5 x 16 cm
+    box showed "yes" on melfa and iiwa while `mpc compile` warned MPC503 and the run failed)."""
+    tall = {**BOX, "size": [0.05, 0.05, 0.16], "position": [0.2, 0.6, 0.08], "approach": [0, 1, 0]}
+    asm = make_asm([{"name": "a", "type": "move", "movement": "free", "hand_shape": "open",
+                     "distance": 0.1}, {"name": "g", "type": "grasp"}], objects=[tall])
+    rows = portability(asm, ["melfa"])
+    assert rows[0]["compiles"] and rows[0]["warnings"] >= 1
+    assert rows[0]["warning_reasons"][0].startswith("MPC503")
+    line = portability_text(rows).splitlines()[2]
+    assert "yes, 1 warning" in line and "warning MPC503" in line
+
+
+def test_portability_text_orders_errors_warnings_notes() -> None:
+    row = {"target": "t", "compiles": True, "errors": 0, "warnings": 2, "notes": 1, "reasons": [],
+           "warning_reasons": ["MPC503 a", "MPC505 b"]}
+    text = portability_text([row, {**row, "target": "u", "compiles": False, "reasons": ["MPC301 c"]},
+                             {**row, "target": "v", "warnings": 0, "warning_reasons": []}])
+    t, u, v = text.splitlines()[2:]
+    assert t.split() == ["t", "yes,", "2", "warnings", "warning", "MPC503", "a", "(+1", "more);",
+                         "1", "note(s)"]
+    assert u.split()[:4] == ["u", "no", "MPC301", "c;"]
+    assert v.split() == ["v", "yes", "1", "note(s)"]

@@ -133,12 +133,15 @@ def portability(asm: Asm, targets: list[str] | None = None) -> list[dict[str, An
         if embodiment is not None:
             _, diags = lower(asm, embodiment)
         errors = [d for d in diags if d.level is Severity.ERROR]
+        warnings = [d for d in diags if d.level is Severity.WARNING]
         rows.append({
             "target": target,
             "compiles": not errors,
             "errors": len(errors),
+            "warnings": len(warnings),
             "notes": sum(d.level is Severity.NOTE for d in diags),
             "reasons": [f"{d.code.code} {d.message}" for d in errors],
+            "warning_reasons": [f"{d.code.code} {d.message}" for d in warnings],
             "diagnostics": [d.to_data() for d in diags],
         })
     return rows

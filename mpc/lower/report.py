@@ -65,10 +65,23 @@ def targets_text(rows: Sequence[dict[str, Any]]) -> str:
 
 
 def portability_text(rows: Sequence[dict[str, Any]]) -> str:
-    """One line per embodiment: compiles or not, and the first reason when not."""
+    """One line per embodiment: compiles or not (and with how many warnings), and the first
+    error, else the first warning (a task that compiles with a warning may still fail when
+    run: MPC503 is a pose the arm cannot reach), else how many notes."""
     body = []
     for r in rows:
-        why = r["reasons"][0] if r["reasons"] else (f"{r['notes']} note(s)" if r["notes"] else "")
-        more = f" (+{len(r['reasons']) - 1} more)" if len(r["reasons"]) > 1 else ""
-        body.append([r["target"], "yes" if r["compiles"] else "no", why + more])
+        errors, warnings = r["reasons"], r.get("warning_reasons") or []
+        shown = errors or warnings
+        why = (("" if errors else "warning ") + shown[0]) if shown else ""
+        if len(shown) > 1:
+            why += f" (+{len(shown) - 1} more)"
+        if r["notes"]:
+            why += ("; " if why else "") + f"{r['notes']} note(s)"
+        if not r["compiles"]:
+            verdict = "no"
+        elif warnings:
+            verdict = f"yes, {len(warnings)} warning{'s' if len(warnings) > 1 else ''}"
+        else:
+            verdict = "yes"
+        body.append([r["target"], verdict, why])
     return table(["target", "compiles", "why"], body)
