@@ -21,6 +21,7 @@ from mpc.diagnostics import (
     BAD_RUN_OPTION,
     NO_DISPLAY,
     ROBOT_MISMATCH,
+    SCENE_MISSING_OBJECT,
     SCENE_OVERLAP,
     Diagnostic,
     DiagnosticError,
@@ -139,6 +140,27 @@ def check_overlaps(world: World, scene: Any, source: str) -> None:
         raise RunError(Diagnostic(SCENE_OVERLAP, message if where.file else f"{source}: {message}",
                                   where, "move the bodies apart (a box's position is its centre; "
                                   "stack bodies by their heights)", notes))
+
+
+def check_scene_objects(data: Mapping[str, Any], world_scene: Mapping[str, Any], scene: Any,
+                        source: str) -> None:
+    """Refuse a scene (`--scene`, or a mapping) that lacks an object the task describes and one
+    of its states acts on: the bundle plans with the task's description, so the run would
+    grasp, push or carry at a pose where nothing is (MPC707, before the world is built)."""
+    if scene is None:
+        return  # the bundle's own environment: every such object is in it (MPC111)
+    missing, have = scenes.missing_objects(data["asm"], data["fsm"]["states"], world_scene)
+    if not missing:
+        return
+    listed = ", ".join(repr(n) for n in missing)
+    there = ", ".join(repr(n) for n in have) if have else "no object"
+    message = (f"the scene has no object {listed}, which the task's states act on; "
+               f"the scene holds {there}")
+    where = scenes.span_of_key(scene, ("objects",))
+    raise RunError(Diagnostic(
+        SCENE_MISSING_OBJECT, message if where.file else f"{source}: {message}", where,
+        f"name the scene's object {missing[0]!r} (under `objects:`, where the task says it is), "
+        "or compile the task against the objects the scene holds"))
 
 
 def check_recording(path: str | Path) -> Path:

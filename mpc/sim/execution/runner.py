@@ -57,6 +57,7 @@ from mpc.sim.execution.run_setup import (
     check_options,
     check_overlaps,
     check_recording,
+    check_scene_objects,
     check_wall,
     gui_camera,
     make_robot,
@@ -467,6 +468,7 @@ def run(bundle: dict[str, Any], *, seed: int = 0,
         check_recording(record)
     injections = _injections(data["fsm"], inject)
     world_scene, source, levels = resolve_scene(data["asm"], scene, noise, seed)
+    check_scene_objects(data, world_scene, scene, source)
     if record is not None:
         from mpc.sim.world.record import check_limits
 

@@ -294,6 +294,27 @@ def span_of_body(scene: str | Path | Mapping[str, Any] | None, name: str) -> Spa
     return Span.of_file(str(scene))
 
 
+def span_of_key(scene: str | Path | Mapping[str, Any] | None, path: tuple[Any, ...]) -> Span:
+    """Where the key at `path` (e.g. ("objects",)) is written in the scene file `scene`, else the
+    file's first line; no file for a scene that is a mapping or the ASM's."""
+    if not isinstance(scene, str | Path):
+        return NO_FILE
+    loaded = load_yaml(read_bounded(str(scene), MAX_BYTES, "scene file"), str(scene))
+    data = loaded.data if isinstance(loaded.data, Mapping) else {}
+    return loaded.spans.at(path if path and path[0] in data else ())
+
+
+def missing_objects(asm_data: Mapping[str, Any], states: list[Mapping[str, Any]],
+                    scene: Mapping[str, Any]) -> tuple[list[str], list[str]]:
+    """(the objects the task describes and its states act on (a state's `object`) that
+    `scene` lacks, sorted; the scene's object names). A task that describes no object (the
+    paper's Fig. 2) names none: its moves go relative to where the default box is."""
+    described = {o.get("name") for o in (asm_data.get("environment") or {}).get("objects") or []}
+    wanted = {p.get("object") for p in (s.get("params") or {} for s in states)} & described
+    have = [str(o["name"]) for o in scene.get("objects") or []]
+    return sorted(str(n) for n in wanted if n not in have), have
+
+
 def load(path: str | Path) -> dict[str, Any]:
     """Read and validate a scene file. What cannot be read (too large, not UTF-8, not strict
     YAML: mpc.strictload) raises its DiagnosticError; what is not a valid scene, SceneError with
