@@ -69,13 +69,56 @@ def test_bodies_just_touching_or_within_the_tolerance_are_accepted() -> None:
         [("a", "b", 0.002)]
 
 
-def test_movable_bodies_inside_static_ones_are_accepted() -> None:
-    """The table and static obstacles push a movable body out cheaply: a duck at z = 0 starts
-    28 mm inside the table; static walls may cross at a corner."""
-    scene = {"objects": [{"name": "duck", "shape": "mesh", "mesh": "duck",
-                          "position": [0.3, 0.6, 0.0]}],
-             "obstacles": [_box("wall", 0.3, z=0.0), _box("wall2", 0.31, z=0.0)]}
-    assert _overlaps(scene) == []
+def test_movable_bodies_a_little_inside_static_ones_are_accepted() -> None:
+    """Within overlap.STATIC_TOLERANCE (7.3 mm) of the table or a static obstacle the push-out
+    leaves a body standing; static walls may cross at a corner."""
+    scene = {"objects": [_box("a", 0.3, z=0.025 - 0.007)],
+             "obstacles": [_box("wall", 0.4, z=0.0), _box("wall2", 0.41, z=0.0),
+                           _box("shelf", 0.2, z=0.025)],
+             }
+    scene["objects"].append({**_box("b", 0.2, z=0.075 - 0.005)})  # on the shelf, 5 mm in
+    with World(scenes.environment(scenes.validate(scene))) as world:
+        assert overlap.interpenetrations(world) == [] and overlap.inside_static(world) == []
+
+
+def test_a_movable_body_deep_inside_a_static_one_is_refused() -> None:
+    """The duck at z = 0 starts 28 mm inside the table (it hops 13 mm when pushed out); a box
+    15 mm inside a static wall."""
+    scene = {"objects": [{"name": "duck", "shape": "mesh", "mesh": "duck", "position": [0.3, 0.6, 0.0]},
+                         _box("a", 0.5 - 0.015 + 0.05, z=0.025)],
+             "obstacles": [_box("wall", 0.5, z=0.025)]}
+    with World(scenes.environment(scenes.validate(scene))) as world:
+        found = overlap.inside_static(world)
+    assert [(o.first, o.second, round(o.depth, 3)) for o in found] == \
+        [("duck", overlap.TABLE, 0.028), ("a", "wall", 0.015)]
+
+
+def test_a_box_with_no_position_in_centimetres_is_refused_at_its_line(tmp_path: Path) -> None:
+    """A 4 m box with no position stands at the origin, 2 m inside the table: it ended the run
+    with "moves faster than 50 m/s"; now MPC705 before the first tick, saying why."""
+    path = tmp_path / "cm.yaml"
+    path.write_text("objects:\n  - {name: target, shape: box, size: [4, 4, 4], mass: 0.15}\n")
+    with pytest.raises(DiagnosticError) as info:
+        run(_bundle(), scene=path, max_time=1.0)
+    (d,) = info.value.diagnostics
+    assert d.code.code == "MPC705" and (d.span.line, d.span.col) == (2, 5)
+    assert d.message.startswith("'target' starts 2000 mm inside the table"), d.message
+    assert d.hint and "no `position`" in d.hint and "metres" in d.hint
+
+
+def test_the_static_tolerance_follows_bullets_push_out_speed() -> None:
+    """RECOVERY_RATE is what Bullet does: a box 5 mm inside the table leaves it at 19.2/s x
+    5 mm (so STATIC_TOLERANCE, derived from it, is the depth whose hop is 1 mm)."""
+    depth = 0.005
+    with World(scenes.environment(scenes.validate({"objects": [_box("a", 0.3, z=0.025 - depth)]}))) as w:
+        body = w.objects["a"]
+        top = 0.0
+        for _ in range(24):
+            w.client.stepSimulation()
+            top = max(top, abs(w.client.getBaseVelocity(body)[0][2]))
+    assert top == pytest.approx(overlap.RECOVERY_RATE * depth, rel=0.05)
+    hop = (overlap.RECOVERY_RATE * overlap.STATIC_TOLERANCE) ** 2 / (2 * overlap.GRAVITY)
+    assert hop == pytest.approx(overlap.PENETRATION_TOLERANCE)
 
 
 def test_a_movable_obstacle_counts_as_movable() -> None:

@@ -129,17 +129,36 @@ def check_options(seed: Any, max_time: Any, gui: bool) -> None:
                           f"not {max_time!r}")
 
 
-def check_overlaps(world: World, scene: Any, source: str) -> None:
-    """Refuse a world whose movable bodies start inside each other (mpc.sim.world.overlap)."""
+def check_overlaps(world: World, scene: Any, source: str,
+                   world_scene: Mapping[str, Any] | None = None) -> None:
+    """Refuse a world whose movable bodies start inside each other, or inside a static body
+    deeper than the push-out leaves them standing (mpc.sim.world.overlap)."""
     from mpc.sim.world import overlap
 
+    diags = []
     found = overlap.interpenetrations(world)
     if found:
         message, notes = overlap.describe(found)
         where = scenes.span_of_body(scene, found[0].first)
-        raise RunError(Diagnostic(SCENE_OVERLAP, message if where.file else f"{source}: {message}",
-                                  where, "move the bodies apart (a box's position is its centre; "
-                                  "stack bodies by their heights)", notes))
+        diags.append(Diagnostic(SCENE_OVERLAP, message if where.file else f"{source}: {message}",
+                                where, "move the bodies apart (a box's position is its centre; "
+                                "stack bodies by their heights)", notes))
+    inside = overlap.inside_static(world)
+    if inside:
+        message, notes = overlap.describe_static(inside)
+        name = inside[0].first
+        where = scenes.span_of_body(scene, name)
+        spec = next((o for group in ("objects", "obstacles")
+                     for o in (world_scene or {}).get(group) or [] if o.get("name") == name), {})
+        unplaced = f"'{name}' has no `position`, so it stands at the origin; " \
+            if world_scene is not None and "position" not in spec else ""
+        diags.append(Diagnostic(SCENE_OVERLAP, message if where.file else f"{source}: {message}",
+                                where, f"{unplaced}give '{name}' a position that stands it on the "
+                                "surface (a box of height h: z = the surface's height + h / 2; a "
+                                "mesh: see its URDF origin); positions and sizes are in metres",
+                                notes))
+    if diags:
+        raise RunError(diags)
 
 
 def check_scene_objects(data: Mapping[str, Any], world_scene: Mapping[str, Any], scene: Any,

@@ -477,7 +477,7 @@ def run(bundle: dict[str, Any], *, seed: int = 0,
     world = World(scenes.environment(world_scene), seed=seed, gui=gui)
     execution: Execution | None = None
     try:
-        check_overlaps(world, scene, source)
+        check_overlaps(world, scene, source, world_scene)
         if on_world is not None:
             on_world(world)
         execution = _setup(world, data, world_scene, levels, base, record=record, gui=gui,
