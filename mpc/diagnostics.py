@@ -96,6 +96,10 @@ MISSING_PARAM = _code("MPC201", "missing-parameter", E, "a required parameter is
 UNEXPECTED_PARAM = _code("MPC202", "unexpected-parameter", E, "a parameter the primitive lacks")
 BAD_VALUE = _code("MPC203", "bad-value", E, "a value out of range or of the wrong form")
 NO_TARGET = _code("MPC204", "no-motion-target", W, "an arm motion has neither path nor object")
+BELOW_SURFACE = _code("MPC205", "object-below-surface", E,
+                      "an object that starts below the surface it stands on")
+APPROACH_FROM_BELOW = _code("MPC206", "approach-from-below", E,
+                            "an approach that brings the hand up from under the object")
 # Lowering (MPC3xx)
 UNMAPPED_PRIMITIVE = _code("MPC301", "unmapped-primitive", E, "the target has no controller for it")
 MISSING_SENSOR = _code("MPC302", "missing-sensor", E, "the target lacks a sensor it needs")

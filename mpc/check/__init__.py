@@ -23,6 +23,7 @@ def check_asm(asm: Asm) -> list[Diagnostic]:
             out.extend(state_rule(asm, state))
     out.extend(params.environment_rules(asm))
     out.extend(environment.mesh_rules(asm))
+    out.extend(environment.surface_rules(asm))
     return out
 
 

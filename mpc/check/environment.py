@@ -1,12 +1,32 @@
 """Checks: environment meshes resolve inside pybullet_data, by the scene's own resolver, so
-`mpc validate` refuses what `mpc run` would (an absolute or `../` path, a link out)."""
+`mpc validate` refuses what `mpc run` would (an absolute or `../` path, a link out); objects
+that start below the surface, and approaches that bring the hand up from under an object."""
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+import math
+from collections.abc import Iterator, Mapping, Sequence
 
-from mpc.asm.model import Asm
-from mpc.diagnostics import Diagnostic, DiagnosticError
+from mpc.asm.model import Asm, EnvObject
+from mpc.diagnostics import (
+    APPROACH_FROM_BELOW,
+    BELOW_SURFACE,
+    Diagnostic,
+    DiagnosticError,
+    Severity,
+)
+
+# m: how far below the surface an object's underside may start. The run's own bound (MPC705,
+# mpc/sim/world/overlap.py): deeper, Bullet's push-out throws the object higher than the 1 mm
+# a scene is written at. Kept here as the number (7.3 mm) so `validate` loads no physics.
+SINK_TOLERANCE = 0.0073
+# |a_z| at or above which an approach is from above or below (within about 45 degrees of
+# vertical): the compiler's own bound (mpc.lower.geometry.TOP_APPROACH)
+UPRIGHT = 0.7
+# m: an object whose underside is this near the surface stands on it (a scene rounds its
+# positions to the millimetre; the run accepts SINK_TOLERANCE inside it)
+ON_SURFACE = 0.01
+DEFAULT_SURFACE_HEIGHT = 0.0  # the default scene's table top (mpc/asm/defaults.py)
 
 
 def mesh_rules(asm: Asm) -> Iterator[Diagnostic]:
@@ -27,3 +47,65 @@ def _mesh(asm: Asm, at: tuple[str, int], name: str, mesh: str) -> Iterator[Diagn
         d = err.diagnostics[0]
         yield Diagnostic(d.code, f"{at[0][:-1]} '{name}': {d.message}",
                          asm.spans.at(("environment", *at, "mesh")), d.hint)
+
+
+def _half_height(obj: EnvObject) -> float | None:
+    """Half the object's vertical extent (m) at its orientation; None for a mesh (its geometry
+    may sit anywhere about its URDF origin) or a malformed size (the schema says so)."""
+    size = obj.data.get("size")
+    if not isinstance(size, Sequence) or not all(
+            isinstance(v, int | float) and not isinstance(v, bool) for v in size):
+        return None
+    roll, pitch = (math.radians(a) for a in obj.orientation[:2])
+    # the body's axes' z components (the third row of Rz(yaw) Ry(pitch) Rx(roll))
+    zx, zy, zz = -math.sin(pitch), math.cos(pitch) * math.sin(roll), math.cos(pitch) * math.cos(roll)
+    if obj.shape == "box" and len(size) == 3:
+        return 0.5 * (abs(zx) * size[0] + abs(zy) * size[1] + abs(zz) * size[2])
+    if obj.shape == "cylinder" and len(size) == 2:
+        return abs(zz) * size[1] / 2 + size[0] * math.sqrt(max(0.0, 1.0 - zz * zz))
+    if obj.shape == "sphere" and len(size) == 1:
+        return float(size[0])
+    return None
+
+
+def surface_rules(asm: Asm) -> Iterator[Diagnostic]:
+    """MPC205 for an object whose underside starts more than SINK_TOLERANCE below the surface
+    (z up from the surface: the task frame); MPC206 for an approach within 45 degrees of
+    straight up (the hand moves along `approach`, so it comes up from under the object). Errors
+    where the task decides: it describes its surface (the run builds it) and the object stands
+    on it (or starts below it); warnings where the scene decides: no surface in the task (the
+    table is the default scene's, top at 0, or the `--scene`'s), or an object above the
+    surface (what it stands on is the scene's)."""
+    surface = asm.environment.surface
+    own = isinstance(surface, Mapping)  # the run builds it, at height 0 unless it says
+    given = surface.get("height", DEFAULT_SURFACE_HEIGHT) if isinstance(surface, Mapping) else None
+    height = float(given) if isinstance(given, int | float) and not isinstance(given, bool) \
+        else DEFAULT_SURFACE_HEIGHT
+    level = Severity.ERROR if own else Severity.WARNING
+    which = f"the surface (its top at z = {height:g} m)" if own else \
+        f"the default scene's table (its top at z = {height:g} m)"
+    for i, obj in enumerate(asm.environment.objects):
+        half = _half_height(obj)
+        bottom = obj.position[2] - (half or 0.0)
+        if half is not None and bottom < height - SINK_TOLERANCE:
+            yield Diagnostic(
+                BELOW_SURFACE, f"object '{obj.name}' starts {(height - bottom) * 1000:.0f} mm "
+                f"below {which}: its centre is at z = {obj.position[2]:g} m",
+                asm.spans.at(("environment", "objects", i, "position")),
+                f"positions are in the task frame, z up from the surface: z = "
+                f"{height + half:g} stands '{obj.name}' on it (its centre, half its height up)",
+                severity=level)
+            continue
+        a = obj.approach
+        norm = math.sqrt(sum(c * c for c in a))
+        on_surface = half is not None and bottom <= height + ON_SURFACE
+        if norm > 0 and a[2] / norm >= UPRIGHT:
+            through = f"through {which} it stands on" if on_surface else \
+                "through whatever it stands on (an obstacle or object of the scene)"
+            yield Diagnostic(
+                APPROACH_FROM_BELOW, f"the approach ({', '.join(f'{v:g}' for v in a)}) of "
+                f"'{obj.name}' brings the hand up from under it, {through}",
+                asm.spans.at(("environment", "objects", i, "approach")),
+                "the approach is the direction the hand moves: 0 0 -1 comes down from above, "
+                "0 1 0 from the side (from -y)",
+                severity=level if on_surface else Severity.WARNING)

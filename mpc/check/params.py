@@ -89,5 +89,5 @@ def environment_rules(asm: Asm) -> Iterator[Diagnostic]:
         approach = obj.data.get("approach")
         if _numbers(approach, 3) and math.hypot(*approach) < 1e-6:
             yield Diagnostic(BAD_VALUE, f"approach direction of '{obj.name}' is the zero vector",
-                             asm.spans.at(("environment", "objects", 0, "approach")),
+                             asm.spans.at((*obj.where, "approach")),
                              hint="give a unit vector, e.g. 0 0 -1 for a top grasp")
