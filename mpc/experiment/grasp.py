@@ -28,7 +28,6 @@ from typing import Any
 
 import numpy as np
 
-from mpc.diagnostics import SCENE_SCHEMA, Span
 from mpc.experiment.campaign import Progress, run_campaign
 from mpc.experiment.plots import bar_chart, mean_std_chart
 from mpc.experiment.vision import DepthCamera, clusters
@@ -40,8 +39,6 @@ from mpc.sim.execution.controllers.base import Status
 from mpc.sim.execution.sequence import drive as run_one
 from mpc.sim.execution.sequence import idle
 from mpc.sim.robot.robot import Robot
-from mpc.sim.world.scene import SceneError
-from mpc.sim.world.scene import load as load_scene
 from mpc.sim.world.world import World, pb
 
 __all__ = ["CONDITIONS", "CONTROLLERS", "ESTIMATES", "OBJECTS", "PAPER", "READINGS",
@@ -299,15 +296,14 @@ OBJECT_KEYS = ("shape", "size", "mass", "mesh", "scale", "orientation", "frictio
 
 def load_objects(path: str | Path) -> dict[str, dict[str, Any]]:
     """The objects of a scene file (`schemas/scene.schema.json`), by name, as the campaign
-    places them (position ignored: each stands at PLACE). SceneError (MPC7xx, or the reader's
-    MPC0xx) when the file is no valid scene or holds no objects."""
-    scene = load_scene(path)
-    objects = {o["name"]: {k: o[k] for k in OBJECT_KEYS if k in o} for o in scene["objects"]}
-    if not objects:
-        raise SceneError.of(SCENE_SCHEMA, "the object set holds no objects",
-                            Span.of_file(Path(path)),
-                            "list the objects to grasp under `objects:` (the scene format)")
-    return objects
+    places them (position ignored: each stands at PLACE), once the set passes the check the
+    CLI runs (`mpc.experiment.object_set.check_object_set`: a valid scene, at least one object,
+    each one the campaign's robot can grasp at all). SceneError (MPC7xx, or the reader's
+    MPC0xx) otherwise, whether the set comes from the CLI or the library (`run_grasp`)."""
+    from mpc.experiment.object_set import check_object_set
+
+    checked = check_object_set(path)
+    return {name: {k: o[k] for k in OBJECT_KEYS if k in o} for name, o in checked.items()}
 
 
 def objects_digest(objects: Mapping[str, Any]) -> str:

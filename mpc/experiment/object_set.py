@@ -23,6 +23,8 @@ refuses would fail every trial; an object it accepts may still be hard to grasp.
 
 from __future__ import annotations
 
+import copy
+import hashlib
 import math
 from collections.abc import Mapping
 from pathlib import Path
@@ -39,10 +41,23 @@ YAW_STEP_DEG = 5.0      # the narrowest width across the hand, sampled
 PARKED = 2.0            # m: the checked bodies sit this far from the robot and each other
 
 
+# the sets already checked in this process, by file and content: the CLI checks a set before it
+# makes OUT, and run_grasp (the library's one loader, grasp.load_objects) again, at no cost then
+_CHECKED: dict[tuple[str, str], dict[str, dict[str, Any]]] = {}
+
+
 def check_object_set(path: str | Path) -> dict[str, dict[str, Any]]:
     """The validated scene's objects by name, or SceneError with every problem found."""
     file = str(path)
-    loaded = load_yaml(read_bounded(file, MAX_BYTES, "scene file"), file)
+    raw = read_bounded(file, MAX_BYTES, "scene file")
+    key = (file, hashlib.sha256(raw).hexdigest())
+    if key not in _CHECKED:
+        _CHECKED[key] = _check(file, raw)
+    return copy.deepcopy(_CHECKED[key])
+
+
+def _check(file: str, raw: bytes) -> dict[str, dict[str, Any]]:
+    loaded = load_yaml(raw, file)
     where = _Where(file, loaded.spans)
     scene = validate(loaded.data, file, where=where)
     objects = scene.get("objects") or []

@@ -119,3 +119,22 @@ def test_a_refused_set_creates_no_output_directory(tmp_path: Path, monkeypatch: 
     with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
         code = main(["experiment", "grasp", "--objects", "set.yaml", "--out", "new/camp"])
     assert code == 1 and not Path("new").exists()
+
+
+def test_the_library_checks_the_set_as_the_cli_does(tmp_path: Path) -> None:
+    """`run_grasp(object_file=...)` (the Python API) ran a set the CLI refuses (an object too
+    wide for the hand, MPC706) trial after trial; the check now lives in the one loader both
+    use (`grasp.load_objects`) and raises before OUT is touched or a trial starts."""
+    from mpc.experiment.grasp import load_objects, run_grasp
+
+    path = tmp_path / "wide.yaml"
+    path.write_text(BAD["centimetres"][0])
+    for call in (lambda: load_objects(path),
+                 lambda: run_grasp(tmp_path / "out", object_file=path, backend="inline",
+                                   trial_fn=lambda t: pytest.fail("a trial was started"))):
+        with pytest.raises(SceneError) as info:
+            call()
+        found = info.value.diagnostics
+        assert {d.code.code for d in found} == {"MPC706"} and "too wide" in found[0].message
+        assert {(d.span.file, d.span.line) for d in found} == {(str(path), 2)}
+    assert not (tmp_path / "out").exists()
