@@ -580,6 +580,25 @@ def test_portability_shows_warnings_as_warnings() -> None:
     assert rows[0]["warning_reasons"][0].startswith("MPC503")
     line = portability_text(rows).splitlines()[2]
     assert "yes, 1 warning" in line and "warning MPC503" in line
+    # the initial state, whose only other exit is a timeout to a failure state: certain failure
+    assert "the run fails at t = 0" in rows[0]["warning_reasons"][0]
+
+
+def test_an_unreachable_start_with_a_second_strategy_is_not_called_certain_failure() -> None:
+    tall = {**BOX, "size": [0.05, 0.05, 0.16], "position": [0.2, 0.6, 0.08], "approach": [0, 1, 0]}
+    states = [{"name": "a", "type": "move", "movement": "free", "hand_shape": "open",
+               "distance": 0.1},
+              {"name": "top", "type": "move", "movement": "free",
+               "path": [{"position": [0.2, 0.6, 0.3]}]}]
+    transitions = [{"origin": "a", "destination": "ok", "events": [{"type": "success"}]},
+                   {"origin": "a", "destination": "top", "events": [{"type": "failure"}]},
+                   {"origin": "top", "destination": "ok", "events": [{"type": "success"}]},
+                   {"origin": "top", "destination": "ko",
+                    "events": [{"type": "timeout", "duration": 5.0}]}]
+    asm = make_asm(states, transitions, objects=[tall])
+    (row,) = portability(asm, ["melfa"])
+    assert row["warning_reasons"][0].startswith("MPC503")
+    assert "fails at t = 0" not in row["warning_reasons"][0]
 
 
 def test_portability_text_orders_errors_warnings_notes() -> None:

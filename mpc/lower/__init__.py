@@ -35,8 +35,46 @@ __all__ = [
 def lower(asm: Asm, embodiment: Embodiment) -> tuple[dict[str, Any] | None, list[Diagnostic]]:
     """The FSM of `asm` for `embodiment` (None when the mapping fails) and the diagnostics."""
     fsm, diags = translate(asm, Factory(embodiment))
+    if fsm is not None:
+        diags = _failing_start(asm, embodiment, fsm, diags)
     diags = finalize(diags)
     return (None if has_errors(diags) else fsm), diags
+
+
+def _failing_start(asm: Asm, embodiment: Embodiment, fsm: dict[str, Any],
+                   diags: list[Diagnostic]) -> list[Diagnostic]:
+    """An MPC503 on the initial state says so when the run must fail at t = 0: the arm starts
+    at home, so the inverse kinematics the run solves for the state's first waypoint (from
+    home, as `reach` does) is the compiler's, and it finds no solution; and no exit of the
+    state leads anywhere but a failure state without the state's success (a `failure` or
+    `timeout` exit to a second strategy leaves it as it is: the ASM can react). It stays a
+    warning (`--strict` makes it an error): the bundle is still written, to be run and seen
+    failing, and a target with a warning shows as such in `mpc targets --task`."""
+    from mpc.diagnostics import UNREACHABLE_APPROACH
+
+    start = next((s for s in asm.states if s.name == asm.initial), None)
+    flagged = [d for d in diags if d.code is UNREACHABLE_APPROACH and start is not None
+               and d.span == start.span]
+    state = next((s for s in fsm["states"] if s["name"] == fsm.get("initial")), None)
+    if not flagged or state is None:
+        return diags
+    waypoints = (state.get("params") or {}).get("waypoints") or []
+    from mpc.lower import reach
+
+    if not waypoints or reach.reachable(embodiment, waypoints[0]["position"],
+                                        waypoints[0]["orientation"]):
+        return diags
+    kind = {s["name"]: s.get("terminal") for s in fsm["states"]}
+    exits = [t for t in fsm["transitions"] if t["origin"] == state["name"]]
+    if any(kind.get(t["destination"]) != "failure"
+           and not any(e["event"] == "success" for e in t["events"]) for t in exits):
+        return diags
+    at = ", ".join(f"{v:g}" for v in waypoints[0]["position"])
+    certain = {id(d) for d in flagged}
+    return [Diagnostic(d.code, f"{d.message}; it is the initial state, whose first waypoint ({at}) "
+                       "the arm cannot reach from home, and its exits other than success lead "
+                       "to failure states: the run fails at t = 0", d.span, d.hint, d.notes,
+                       d.severity) if id(d) in certain else d for d in diags]
 
 
 def compile_asm(asm: Asm, target: str,
