@@ -98,9 +98,9 @@ def experiment(name: str, trials: int | None, seed: int, workers: int | None, ou
     if given and name != "grasp":
         raise click.UsageError("--objects, --estimate and --sweep-trials apply to grasp only")
     if object_file is not None:  # before OUT is made and any trial: a set no trial can use
-        from mpc.experiment.object_set import check_object_set
+        from mpc.experiment.grasp import load_objects  # the check run_grasp runs, once
 
-        check_object_set(object_file)
+        load_objects(object_file)
     out = Path(out_dir if out_dir is not None else f"out/experiment-{name}")
     _check_outputs(lambda: check_output_dir(out_dir if out_dir is not None else out))
     kwargs: dict[str, Any] = {"seed": seed, "workers": workers, "backend": backend, "address": address,

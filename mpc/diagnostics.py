@@ -187,7 +187,7 @@ UNGRASPABLE_OBJECT = _code("MPC706", "ungraspable-object", E,
                            "an object of a grasp campaign's set that no trial can grasp "
                            "(too wide for the hand, too heavy to hold, out of the arm's reach)")
 SCENE_MISSING_OBJECT = _code("MPC707", "scene-missing-object", E,
-                             "a --scene without an object the task's states act on")
+                             "a --scene with objects, but not one the task's states act on")
 # Runs (MPC8xx)
 BAD_INJECTION = _code("MPC801", "bad-injection", E, "an --inject that is not FAULT@STATE[+DELAY]")
 BAD_RUN_OPTION = _code("MPC802", "bad-run-option", E, "a seed, maximum time or noise level out of range")

@@ -302,8 +302,15 @@ def load_objects(path: str | Path) -> dict[str, dict[str, Any]]:
     MPC0xx) otherwise, whether the set comes from the CLI or the library (`run_grasp`)."""
     from mpc.experiment.object_set import check_object_set
 
-    checked = check_object_set(path)
+    checked = check_object_set(path, object_rig())
     return {name: {k: o[k] for k in OBJECT_KEYS if k in o} for name, o in checked.items()}
+
+
+def object_rig() -> Any:
+    """The campaign's rig as the object-set check sees it (mpc.experiment.object_set.Rig)."""
+    from mpc.experiment.object_set import Rig
+
+    return Rig(PLACE, ROBOT, STANDOFF, bbox, pregrasp, robot_description)
 
 
 def objects_digest(objects: Mapping[str, Any]) -> str:

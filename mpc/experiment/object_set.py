@@ -3,7 +3,8 @@
 The file is read and validated as a scene (`mpc.sim.world.scene.load`: MPC0xx, MPC701-704),
 must hold at least one object (MPC701 at its `objects:` key), and each object must be one the
 campaign's robot can grasp at all (MPC706 at the object), judged on the robot and hand model the
-trials use (the campaign robot, `mpc.experiment.grasp.ROBOT`, loaded once in a DIRECT client):
+trials use (the campaign robot, `mpc.experiment.grasp.ROBOT`, loaded once in a DIRECT client;
+the campaign hands its rig over as a `Rig`, so this module does not import the campaign's):
 
 - pybullet loads it (a mesh URDF that fails to load would fail every trial);
 - the nominal pre-grasp pose above it (the tool `STANDOFF` above its highest point, as it
@@ -26,9 +27,9 @@ from __future__ import annotations
 import copy
 import hashlib
 import math
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -41,22 +42,35 @@ YAW_STEP_DEG = 5.0      # the narrowest width across the hand, sampled
 PARKED = 2.0            # m: the checked bodies sit this far from the robot and each other
 
 
+class Rig(NamedTuple):
+    """What the checks need of the grasp campaign (mpc.experiment.grasp.object_rig): where a
+    trial stands the object, its robot, the pre-grasp stand-off and pose, the bounding box."""
+
+    place: Any            # (x, y) m: where every trial stands the object
+    robot: str            # the campaign robot's name
+    standoff: float       # m: the pre-grasp pose's height above the object's top
+    bbox: Callable[..., Any]
+    pregrasp: Callable[..., Any]
+    description: Callable[[], dict[str, Any]]
+
+
 # the sets already checked in this process, by file and content: the CLI checks a set before it
 # makes OUT, and run_grasp (the library's one loader, grasp.load_objects) again, at no cost then
 _CHECKED: dict[tuple[str, str], dict[str, dict[str, Any]]] = {}
 
 
-def check_object_set(path: str | Path) -> dict[str, dict[str, Any]]:
-    """The validated scene's objects by name, or SceneError with every problem found."""
+def check_object_set(path: str | Path, rig: Rig) -> dict[str, dict[str, Any]]:
+    """The validated scene's objects by name, or SceneError with every problem found (the
+    campaign's loader, mpc.experiment.grasp.load_objects, passes its rig)."""
     file = str(path)
     raw = read_bounded(file, MAX_BYTES, "scene file")
     key = (file, hashlib.sha256(raw).hexdigest())
     if key not in _CHECKED:
-        _CHECKED[key] = _check(file, raw)
+        _CHECKED[key] = _check(file, raw, rig)
     return copy.deepcopy(_CHECKED[key])
 
 
-def _check(file: str, raw: bytes) -> dict[str, dict[str, Any]]:
+def _check(file: str, raw: bytes, rig: Rig) -> dict[str, dict[str, Any]]:
     loaded = load_yaml(raw, file)
     where = _Where(file, loaded.spans)
     scene = validate(loaded.data, file, where=where)
@@ -68,7 +82,7 @@ def _check(file: str, raw: bytes) -> dict[str, dict[str, Any]]:
                                     "list the objects to grasp under `objects:` (the scene "
                                     "format, docs/SCENES.md), e.g. `objects: [{name: box, shape: "
                                     "box, size: [0.05, 0.05, 0.1], mass: 0.15}]`"))
-    problems = usability(objects, loaded.spans)
+    problems = usability(objects, loaded.spans, rig)
     if problems:
         raise SceneError(problems)
     return {o["name"]: o for o in objects}
@@ -80,9 +94,10 @@ def _friction(spec: Mapping[str, Any]) -> float:
     return float(spec.get("friction", DEFAULT_FRICTION))
 
 
-def usability(objects: list[dict[str, Any]], spans: SpanTable) -> list[Diagnostic]:
+def usability(objects: list[dict[str, Any]], spans: SpanTable, rig: Rig) -> list[Diagnostic]:
     """MPC706 (or MPC704 for a mesh pybullet cannot load) for each object no trial can grasp."""
-    from mpc.experiment.grasp import PLACE, ROBOT, STANDOFF, bbox, pregrasp, robot_description
+    PLACE, ROBOT, STANDOFF = rig.place, rig.robot, rig.standoff
+    bbox, pregrasp, robot_description = rig.bbox, rig.pregrasp, rig.description
     from mpc.lower.params import PREGRASP_MARGIN
     from mpc.sim.robot.robot import Robot
     from mpc.sim.world.world import World

@@ -12,8 +12,7 @@ import pytest
 
 from mpc.cli import main
 from mpc.diagnostics import DiagnosticError
-from mpc.experiment.grasp import OBJECTS
-from mpc.experiment.object_set import check_object_set
+from mpc.experiment.grasp import OBJECTS, load_objects
 from mpc.sim.world.scene import SceneError
 
 BOX = "{name: box, shape: box, size: [0.05, 0.05, 0.1], mass: 0.15"
@@ -63,7 +62,7 @@ def test_a_bad_object_set_is_a_diagnostic_with_a_position_and_a_hint(tmp_path: P
     path = tmp_path / "set.yaml"
     path.write_text(text, encoding="utf-8")
     with pytest.raises(DiagnosticError) as info:
-        check_object_set(path)
+        load_objects(path)
     first = info.value.diagnostics[0]
     assert first.code.code == code, info.value.diagnostics
     assert (first.span.file, first.span.line) == (str(path), line) and first.span.col > 0
@@ -79,7 +78,7 @@ def test_the_shipped_objects_and_a_heavy_a_tiny_and_a_mesh_object_are_accepted(t
               "  - {name: blob12, shape: mesh, mesh: random_urdfs/012, mass: 0.1}"]
     path = tmp_path / "set.yaml"
     path.write_text("objects:\n" + "\n".join(lines) + "\n", encoding="utf-8")
-    assert set(check_object_set(path)) == {*OBJECTS, "brick", "dice", "blob12"}
+    assert set(load_objects(path)) == {*OBJECTS, "brick", "dice", "blob12"}
 
 
 def test_the_weight_bound_is_the_hands_friction_limit(tmp_path: Path) -> None:
@@ -90,9 +89,9 @@ def test_the_weight_bound_is_the_hands_friction_limit(tmp_path: Path) -> None:
                         encoding="utf-8")
         if refused:
             with pytest.raises(SceneError, match=r"57\.6 N"):
-                check_object_set(path)
+                load_objects(path)
         else:
-            check_object_set(path)
+            load_objects(path)
 
 
 @pytest.mark.parametrize("case", ["centimetres", "unknown_key", "yaml_bomb", "escaping_mesh"])
@@ -125,7 +124,7 @@ def test_the_library_checks_the_set_as_the_cli_does(tmp_path: Path) -> None:
     """`run_grasp(object_file=...)` (the Python API) ran a set the CLI refuses (an object too
     wide for the hand, MPC706) trial after trial; the check now lives in the one loader both
     use (`grasp.load_objects`) and raises before OUT is touched or a trial starts."""
-    from mpc.experiment.grasp import load_objects, run_grasp
+    from mpc.experiment.grasp import run_grasp
 
     path = tmp_path / "wide.yaml"
     path.write_text(BAD["centimetres"][0])

@@ -34,16 +34,17 @@ def test_a_scene_file_without_the_tasks_object_is_refused_at_its_objects(tmp_pat
     assert "'box'" in d.message and "'crate'" in d.message and d.hint and "'box'" in d.hint
 
 
-def test_a_scene_mapping_without_any_object_names_its_source() -> None:
+def test_a_scene_mapping_without_the_object_names_its_source() -> None:
     with pytest.raises(RunError) as info:
-        run(_bundle(), scene={"surface": {"height": 0.0}}, max_time=1.0)
+        run(_bundle(), scene={"objects": [_crate()]}, max_time=1.0)
     (d,) = info.value.diagnostics
     assert d.code.code == "MPC707" and d.message.startswith("<scene>: ")
-    assert "holds no object" in d.message
+    assert "holds 'crate'" in d.message
 
 
-def test_a_scene_with_the_tasks_object_passes_and_figure_2_names_none() -> None:
+def test_a_scene_with_the_tasks_object_or_none_at_all_passes_and_figure_2_names_none() -> None:
     bundle = _bundle()
     check_scene_objects(bundle, {"objects": [{**_crate(), "name": "box"}]}, {}, "<scene>")
+    check_scene_objects(bundle, {"objects": []}, {}, "<scene>")  # a table without objects
     fig2 = compiled("grasp_and_lift.xml", "panda")  # no environment: moves relative to the default box
     check_scene_objects(fig2, {"objects": [_crate()]}, {}, "<scene>")

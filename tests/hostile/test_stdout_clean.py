@@ -16,7 +16,8 @@ ROOT = Path(__file__).resolve().parents[2]
 
 def test_urdf_warnings_of_a_scene_mesh_do_not_corrupt_json_on_stdout(tmp_path: Path) -> None:
     scene = tmp_path / "humanoid.yaml"  # pybullet_data's humanoid warns about every joint
-    scene.write_text("objects:\n  - {name: h, shape: mesh, mesh: humanoid/humanoid.urdf, "
+    # named `blocker`, the object push.xml pushes (a scene without it is MPC707)
+    scene.write_text("objects:\n  - {name: blocker, shape: mesh, mesh: humanoid/humanoid.urdf, "
                      "position: [0.2, 0.6, 0.5], scale: 0.1}\n", encoding="utf-8")
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
     done = subprocess.run([sys.executable, "-m", "mpc", "run", str(ROOT / "tasks" / "push.xml"),

@@ -163,16 +163,18 @@ def check_overlaps(world: World, scene: Any, source: str,
 
 def check_scene_objects(data: Mapping[str, Any], world_scene: Mapping[str, Any], scene: Any,
                         source: str) -> None:
-    """Refuse a scene (`--scene`, or a mapping) that lacks an object the task describes and one
-    of its states acts on: the bundle plans with the task's description, so the run would
-    grasp, push or carry at a pose where nothing is (MPC707, before the world is built)."""
+    """Refuse a scene (`--scene`, or a mapping) that holds objects but not one the task
+    describes and one of its states acts on: the bundle plans with the task's description, so
+    the run would grasp, push or carry at a pose where nothing is (MPC707, before the world is
+    built). A scene with no object at all is a table without objects (docs/SCENES.md), given
+    on purpose: every grasp closes on nothing (how the failure paths are exercised)."""
     if scene is None:
         return  # the bundle's own environment: every such object is in it (MPC111)
     missing, have = scenes.missing_objects(data["asm"], data["fsm"]["states"], world_scene)
-    if not missing:
+    if not missing or not have:
         return
     listed = ", ".join(repr(n) for n in missing)
-    there = ", ".join(repr(n) for n in have) if have else "no object"
+    there = ", ".join(repr(n) for n in have)
     message = (f"the scene has no object {listed}, which the task's states act on; "
                f"the scene holds {there}")
     where = scenes.span_of_key(scene, ("objects",))
