@@ -76,7 +76,8 @@ class _Progress:
 @click.option("--sweep-trials", type=click.IntRange(min=0),
               help="grasp: trials per point of the error-magnitude sweep (default: 3; 0: no sweep)")
 @click.option("--attempt-cap", type=click.IntRange(min=1, max=MAX_ATTEMPTS),
-              help="empty-box: attempts (grasps tried) after which a run stops unemptied (default: 50)")
+              help="empty-box: attempts (grasps tried) after which a run stops unemptied (default: 274, "
+                   "derived from the paper's spread: README)")
 @format_option
 @reporting("result", err=True)
 def experiment(name: str, trials: int | None, seed: int, workers: int | None, out_dir: str | None,

@@ -29,7 +29,42 @@ EXPERIMENT = "empty-box"
 STRATEGIES = ("random", "explore", "vision", "vision_plus", "random_plus")
 BEYOND_PAPER = ("vision_plus", "random_plus")   # the paper's three, then these
 N_OBJECTS = 5
-ATTEMPT_CAP = 50
+# The attempt cap: a run that reaches it stops with objects left and is reported as stopped by
+# the cap (`ended: "attempt cap"`), not emptied. It comes from the paper, not from our runs.
+# Sec. 5.2 states no cap ("ending the whole process is decided by a human observer"); what it
+# reports of blind random is its spread with one object left: a std of PAPER_RANDOM_STD_1_LEFT
+# attempts (Fig. 17). Blind random picks are independent uniform draws, each catching a given
+# object with the same probability p (its share of the box the hand covers), so the attempts on
+# the last object are geometric, std sqrt(1 - p) / p: 39.32 gives p = 0.0251 (a mean of 39.8),
+# and with k objects left a pick catches one of them with probability 1 - (1 - p)^k. Under that
+# model 83% of the paper's random runs took more than the 50 attempts this rig used to stop at
+# (it cut runs the paper counts as emptied). The cap is where such a run has emptied the box
+# with probability CAP_QUANTILE = 0.995, so that the paper's 10 random runs all fit under it
+# with probability 0.995^10 = 95%: 274 attempts (paper_attempt_cap). A run emptied under a
+# smaller cap is the same run under a larger one (its seed comes from its key, not the cap).
+PAPER_RANDOM_STD_1_LEFT = 39.32
+CAP_QUANTILE = 0.995
+
+
+def paper_attempt_cap(std: float = PAPER_RANDOM_STD_1_LEFT, quantile: float = CAP_QUANTILE,
+                      objects: int = N_OBJECTS) -> int:
+    """The attempts within which a blind random run of `objects` objects empties the box with
+    probability `quantile`, its per-object catch probability p from the std of the geometric
+    attempts on the last object (sqrt(1 - p) / p = `std`); see ATTEMPT_CAP."""
+    p = (np.sqrt(1.0 + 4.0 * std * std) - 1.0) / (2.0 * std * std)
+    n = int(np.ceil(20.0 * objects / p))   # far past the quantile: the tail beyond is < 1e-9
+    total = np.zeros(n)
+    total[0] = 1.0                         # the pmf of the attempts so far: none
+    tries = np.arange(1, n)
+    for k in range(1, objects + 1):        # k objects left: a geometric number of attempts
+        q = 1.0 - (1.0 - p) ** k
+        step = np.zeros(n)
+        step[1:] = q * (1.0 - q) ** (tries - 1)
+        total = np.convolve(total, step)[:n]
+    return int(np.searchsorted(np.cumsum(total), quantile))
+
+
+ATTEMPT_CAP = paper_attempt_cap()   # 274
 # The box inside, task frame ((x0, y0), (x1, y1)), m: 0.48 x 0.30. The earlier 0.40 x 0.25 box
 # was sized for a hand a third as wide; for the BH8-282 it left a 0.18 x 0.15 m region where a
 # top grasp clears the walls, too small for five objects SPACING apart. Now that region

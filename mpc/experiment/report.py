@@ -82,10 +82,14 @@ def empty_box(summary: Mapping[str, Any]) -> str:
         cells = [f"{per[str(k)]['mean']:.1f} ± {per[str(k)]['std']:.1f}"
                  if per.get(str(k), {}).get("mean") is not None else "-" for k in lefts]
         label = f"{s} (beyond the paper)" if s in BEYOND_PAPER else s
-        rows.append([label, f"{summary[s]['emptied']}/{summary[s]['runs']}", *cells])
-    head = ["strategy", "emptied", *[f"{k} left" for k in lefts]]
+        # a run the cap stopped has objects left: not emptied, counted apart from one the
+        # strategy ended ("strategy found nothing")
+        capped = summary[s].get("ended", {}).get("attempt cap", 0)
+        rows.append([label, f"{summary[s]['emptied']}/{summary[s]['runs']}", str(capped), *cells])
+    head = ["strategy", "emptied", "stopped by cap", *[f"{k} left" for k in lefts]]
     cap = summary.get("attempt_cap")
-    return (f"Attempts per object, mean ± std over runs (Fig. 17); attempt cap {cap} per run:\n\n"
+    return (f"Attempts per object, mean ± std over runs (Fig. 17); attempt cap {cap} per run (a run "
+            "it stops is not emptied):\n\n"
             + _table(head, rows) + "\nThe paper: every strategy emptied the box 10/10; vision needs "
             "the fewest attempts.\n")
 

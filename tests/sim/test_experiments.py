@@ -717,7 +717,8 @@ def test_the_box_report_labels_the_strategy_beyond_the_paper() -> None:
            "total_attempts": 1, "ended": "attempt cap"}
     text = report("empty-box", summarize([{"trial": {"condition": "vision_plus"},
                                            "result": res}]))
-    assert "| vision_plus (beyond the paper) | 0/1 | 1.0 ± 0.0 | - | - | - | - |" in text
+    assert "| vision_plus (beyond the paper) | 0/1 | 1 | 1.0 ± 0.0 | - | - | - | - |" in text
+    assert "a run it stops is not emptied" in text
     from mpc.experiment import box_rig
     from mpc.experiment import report as rep
     assert rep.STRATEGY_ORDER == box_rig.STRATEGIES and rep.BEYOND_PAPER == box_rig.BEYOND_PAPER
