@@ -10,7 +10,7 @@ when it rests outside the box; the strategies never see it (the paper's human ob
 from __future__ import annotations
 
 import json
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -162,15 +162,21 @@ SLIDE_CLEARANCE = 0.06                     # m: the slide starts this far above 
 # walls (the objects lie 2-6 cm tall), so a slide that starts SLIDE_CLEARANCE above this clears
 # every object and wall, and Eq. 6's press moves down onto whatever is there
 BLIND_TOP = WALL_HEIGHT
-# N: a pad feels an object when its force across the approach (normal to tool z) is at least
-# the robust grasp's touching level, half uji's contact_force (1 N): the force along tool z is
-# the fingertips' ends on the support (RobustGrasp._felt_off_support)
-FEEL_FORCE = 0.5
-# m: a pad this close to the tool axis along the closing axis (tool x) has closed onto the other
-# fingers' pads, not an object: the pinch grasp's pads meet on the axis, each within half its
-# distal link's 18 mm width of it, plus the pads' 2 mm compliance at the 2 N closing force and
-# the arm's 5 mm position tolerance: 9 + 2 + 5 = 16 mm
-PAD_AT_AXIS = 0.016
+# A pad feels an object when its force across the approach (normal to tool z) is at least the
+# robust grasp's touching level, half the embodiment's `contact_force` (uji.yaml's robust_grasp
+# defaults: 1 N, so 0.5 N; Rig.feel_force reads it): the force along tool z is the fingertips'
+# ends on the support (RobustGrasp._felt_off_support).
+FEEL_SHARE = 0.5
+# rad: a closing finger the firmware counts as at its grasp shape is this far short of it
+# (three_finger.BLOCKED's "reached")
+REACHED = 0.01
+# A pad this close to the tool axis along the closing axis (tool x) has closed onto nothing, not
+# an object: Rig.pad_at_axis, from the hand model's forward kinematics: the pads' origins (the
+# point `_feel` reads) with the fingers at the grasp shape (GRASP_SHAPE) less REACHED on each
+# proximal joint, furthest off the axis (the pinch grasp: 9 mm for the BH8-282, F3 passing
+# between F1 and F2, which are 2.8 cm apart, so closed on nothing no pad presses another:
+# under 0.002 N across in a pick in the empty box), plus the arm's position tolerance (the
+# transport controller's `position_tolerance`, 5 mm): 14.7 mm.
 # physics steps between two looks at the pads while feeling: 4 steps at 240 Hz is 60 Hz, the
 # pads' 20 Hz low-pass (sensors.TactilePads) changes little in that time
 FEEL_EVERY = 4
@@ -482,6 +488,10 @@ class Rig:
         # the probe's contact plane: the fist's lowest point, as far along tool z (down) as
         # tip_below_tool m (negative: behind the tool point)
         self.tip_below_tool = self.lowest_in(PROBE_SHAPE)
+        defaults = self.desc["controllers"]
+        self.feel_force = FEEL_SHARE * float(defaults["robust_grasp"]["defaults"]["contact_force"])
+        self.pad_at_axis = self.closed_pad_offset() + float(
+            defaults["transport"]["defaults"]["position_tolerance"])
         tool, orn = self.robot.tool_pose()
         sensor = self.robot.link_pose(self.robot.joint_index(self.desc["sensors"]["wrist_ft"][
             "joint"]))[0]
@@ -495,21 +505,50 @@ class Rig:
         self.world.add_post_step(self._watch)
         self.world.add_post_step(self._feel)
 
-    def lowest_in(self, shape: str) -> float:
-        """How far (m, along the downward tool z) the hand's lowest point is from the tool point
-        with the fingers set to `shape` (the hand's forward kinematics: joints set, read and
-        restored before the first physics step, as Hand._measure_openings does)."""
+    def _posed(self, q: Sequence[float], measure: Callable[[], float]) -> float:
+        """`measure()` with the fingers set to joint targets `q` (the hand's forward kinematics:
+        joints set, read and restored before the first physics step, as
+        Hand._measure_openings does)."""
         c, body, hand = self.world.client, self.robot.id, self.robot.hand
         saved = [c.getJointState(body, int(j))[:2] for j in hand.joints]
-        for j, q in zip(hand.joints, hand.shape_targets(shape), strict=True):
-            c.resetJointState(body, int(j), float(q))
+        for j, v in zip(hand.joints, q, strict=True):
+            c.resetJointState(body, int(j), float(v))
         self.robot.invalidate()
-        lowest = min(c.getAABB(body, k)[0][2] for k in self.hand_links)
-        below = float(self.robot.tool_pose()[0][2] - lowest)
-        for j, (q, qd) in zip(hand.joints, saved, strict=True):
-            c.resetJointState(body, int(j), float(q), float(qd))
-        self.robot.invalidate()
-        return below
+        try:
+            return measure()
+        finally:
+            for j, (v, vd) in zip(hand.joints, saved, strict=True):
+                c.resetJointState(body, int(j), float(v), float(vd))
+            self.robot.invalidate()
+
+    def lowest_in(self, shape: str) -> float:
+        """How far (m, along the downward tool z) the hand's lowest point is from the tool point
+        with the fingers set to `shape`."""
+        c, body = self.world.client, self.robot.id
+
+        def below() -> float:
+            lowest = min(c.getAABB(body, k)[0][2] for k in self.hand_links)
+            return float(self.robot.tool_pose()[0][2] - lowest)
+
+        return self._posed(self.robot.hand.shape_targets(shape), below)
+
+    def closed_pad_offset(self) -> float:
+        """How far (m) off the tool axis along the closing axis (tool x) the pads' origins are,
+        furthest, with the fingers at GRASP_SHAPE less REACHED on each proximal joint: where a
+        grasp that closed on nothing leaves them (the comment at REACHED)."""
+        hand = self.robot.hand
+        q = np.array(hand.shape_targets(GRASP_SHAPE), float)
+        proximal = {int(f.proximal) for f in hand.fingers}
+        for i, j in enumerate(hand.joints):
+            if int(j) in proximal:
+                q[i] -= REACHED * np.sign(q[i])
+
+        def offset() -> float:
+            tool, rot = self.robot.tool_pose()[0], self.robot.tool_rotation()
+            return max(abs(float((self.robot.link_pose(int(link))[0] - tool) @ rot[:, 0]))
+                       for link in hand.pad_links if link is not None)
+
+        return self._posed(q, offset)
 
     def shape_hand(self, shape: str, tolerance: float = 0.03, timeout: float = 3.0) -> bool:
         """Hold the arm still until the finger encoders read `shape` (within `tolerance` rad;
@@ -549,10 +588,10 @@ class Rig:
         the box's walls (one over a wall's top or outside touches the wall, or an object in
         the hand on its way out) and below APPROACH_Z (the height the picks come down from,
         above every object in the box: a pad higher up touches an object in the hand as it
-        lifts, not one lying in the box) whose force across the approach is at least FEEL_FORCE, more
-        than PAD_AT_AXIS off the tool axis along the closing axis (not pressed on the other
-        pads). Kept as `self.felt`: the pad's point (task frame) and the unit direction (x, y)
-        of the force on it (away from the object)."""
+        lifts, not one lying in the box) whose force across the approach is at least
+        `feel_force`, more than `pad_at_axis` off the tool axis along the closing axis (not
+        closed on nothing). Kept as `self.felt`: the pad's point (task frame) and the unit
+        direction (x, y) of the force on it (away from the object)."""
         if not self.feeling or self.world.tick % FEEL_EVERY:
             return
         vectors = self.robot.pad_force_vectors()
@@ -562,10 +601,10 @@ class Rig:
                 continue
             v = vectors[name]
             across = v - (v @ rot[:, 2]) * rot[:, 2]
-            if float(np.linalg.norm(across)) < FEEL_FORCE:
+            if float(np.linalg.norm(across)) < self.feel_force:
                 continue
             point = self.robot.link_pose(link)[0]
-            if abs(float((point - tool) @ rot[:, 0])) <= PAD_AT_AXIS or not inside(point) \
+            if abs(float((point - tool) @ rot[:, 0])) <= self.pad_at_axis or not inside(point) \
                     or point[2] > APPROACH_Z:
                 continue
             self.felt = (np.array(point), across[:2] / float(np.linalg.norm(across[:2])))

@@ -391,10 +391,19 @@ class Feeler:
     a failed one within SAME of it turns the closing axis to the other roll when that one
     reaches it too; one that felt nothing is tried once more that way. At most FOLLOW such
     actions in a row (an object no pick holds is left to the blind picks) and, in a run,
-    twice as many slides as the box's objects (N_OBJECTS, the rig's count; then a felt object
-    by a wall is picked where it is). Each slide counts as an attempt."""
+    SLIDES_PER_OBJECT (2) slides per object the box held (N_OBJECTS, the rig's count; then a
+    felt object by a wall is picked where it is): both choices, see below. Each slide counts
+    as an attempt."""
 
+    # Choices, not derived (beyond the paper, which has no follow-up): FOLLOW, the most
+    # follow-up actions in a row after one felt touch, is enough for the sequence the follow-up
+    # is built from (a pick over the felt centre or a slide, then a pick where the slide took
+    # it, then that pick once more at the other roll) and keeps a touch that no pick holds from
+    # crowding out the blind picks; SLIDES_PER_OBJECT, the run's slide budget per object the
+    # box held, bounds the slides a run spends on an object it cannot free (2 x N_OBJECTS = 10
+    # in a run). Neither was tuned to a campaign's results.
     FOLLOW = 3
+    SLIDES_PER_OBJECT = 2
     SLIDE_MARGIN = VisionPlus.SLIDE_MARGIN
     SAME = VisionPlus.SAME
 
@@ -441,7 +450,7 @@ class Feeler:
             return None          # a centre beyond a wall's face: the pad felt the wall
         notes = {"felt": [round(float(v), 4) for v in pad[:3]]}
         dx, dy = wall_gap(c, PREGRASP, fitting_yaw(c))
-        if float(np.hypot(dx, dy)) <= FELT_HALF or self.slides >= 2 * N_OBJECTS:
+        if float(np.hypot(dx, dy)) <= FELT_HALF or self.slides >= self.SLIDES_PER_OBJECT * N_OBJECTS:
             return self.pick(c, notes)
         self.slides += 1
         step = np.array([dx, dy]) + np.sign([dx, dy]) * self.SLIDE_MARGIN

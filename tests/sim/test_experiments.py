@@ -235,6 +235,13 @@ def test_the_box_rig_is_sized_from_the_bh8_282_model() -> None:
             assert np.all(np.array(br.hand_reach(size)) - need < 0.01), (size, need)
         fist = _hand_extent(rig, hand.shape_targets(br.PROBE_SHAPE)) + br.MARGIN
         assert np.all(fist <= np.array(br.PROBE_REACH) + 1e-3)
+        # the feel thresholds come from the embodiment and the model: half the robust grasp's
+        # contact_force; the pinch grasp's closed pads (9-10 mm off the axis) + the transport's
+        # 5 mm tolerance, short of a pad on the smallest object (FELT_HALF off the axis)
+        ctl = rig.desc["controllers"]
+        assert rig.feel_force == 0.5 * ctl["robust_grasp"]["defaults"]["contact_force"]
+        tolerance = ctl["transport"]["defaults"]["position_tolerance"]
+        assert 0.008 < rig.pad_at_axis - tolerance < 0.011 and rig.pad_at_axis < br.FELT_HALF
     finally:
         rig.world.close()
     (x0, y0), (x1, y1) = br.INNER
@@ -570,7 +577,8 @@ def test_random_plus_slides_a_cylinder_it_felt_against_a_wall_off_it() -> None:
     random_plus goes for the object where its pads felt it (never the referee's pose): a pick
     where the hand reaches within FELT_HALF of it, else a slide off the wall, to where the
     hand can centre on it (which of the two depends on where the grasp's retries left the
-    touch: on 11fe073's grasp a slide, on 3de2f86's a pick)."""
+    touch: on 11fe073's grasp a slide, on 3de2f86's a pick; the slide branch runs for certain in
+    test_random_plus_slides_a_box_it_felt_in_a_corner_out_of_it)."""
     from mpc.experiment import box_rig as br
     from mpc.experiment.box_strategies import Action, Feeler, random_points, wall_gap
     from mpc.experiment.empty_box import attempt
@@ -604,6 +612,52 @@ def test_random_plus_slides_a_cylinder_it_felt_against_a_wall_off_it() -> None:
         assert after[1] < start[1] - 0.01                               # off the wall
         assert np.hypot(*np.subtract(after[:2], follow.target)) < \
             0.5 * np.hypot(*np.subtract(start[:2], follow.target))      # most of the way there
+    finally:
+        rig.world.close()
+
+
+def test_random_plus_slides_a_box_it_felt_in_a_corner_out_of_it() -> None:
+    """The slide branch, end to end in the simulator: a 5 x 5 x 10 cm box lying in the +x/+y
+    corner, lower than the walls, where no top grasp reaches within FELT_HALF of it. A blind
+    pick over it at the fixed roll removes nothing but its pads feel it; random_plus's next
+    action is a slide (never a pick there) towards the box centre, which takes it off both
+    walls to where the hand at the roll that fits clears them, and the pick after goes there."""
+    from mpc.experiment import box_rig as br
+    from mpc.experiment.box_strategies import Action, Feeler, fitting_yaw, random_points, wall_gap
+    from mpc.experiment.empty_box import attempt
+    from mpc.sim.execution.sequence import idle
+
+    (_, _), (x1, y1) = br.INNER
+    rig = br.Rig(np.random.default_rng(0), 0, contents=[])
+    try:
+        spec = {"name": "box", **br.OBJECTS["box"], "position": [x1 - 0.06, y1 - 0.03, 0.03],
+                "orientation": [90.0, 0.0, 90.0]}
+        rig.world.objects["box"] = rig.world.add_body(spec)
+        idle(rig.world, 1.0)
+        x, y, z = rig.world.object_pose("box")[0]
+        assert z < br.WALL_HEIGHT and x1 - x < 0.07 and y1 - y < 0.04   # low, in the corner
+        feeler = Feeler(random_points(np.random.default_rng(0)))
+        feeler.last = pick = Action("pick", (float(x), float(y)), feel=True)
+        trace = attempt(rig, pick, 0)
+        assert trace["final_state"] == "fail_end" and rig.remaining() == ["box"]
+        assert rig.felt is not None and br.inside(rig.felt[0])          # felt, in the box
+        feeler.missed(pick)
+        slide = feeler(rig)
+        assert slide is not None and slide.kind == "slide" and "felt" in slide.notes
+        assert np.hypot(*wall_gap(slide.point, br.PREGRASP, fitting_yaw(slide.point))) > \
+            br.FELT_HALF                                                 # out of a pick's reach
+        assert slide.target is not None and feeler.slides == 1
+        start = rig.world.object_pose("box")[0]
+        trace = attempt(rig, slide, 0)
+        assert trace["final_state"] == "success_end", trace
+        after = rig.world.object_pose("box")[0]                         # the referee's pose
+        assert after[0] < start[0] - 0.03 and after[1] < start[1] - 0.01   # off both walls
+        assert np.hypot(*np.subtract(after[:2], slide.target)) < br.FELT_HALF
+        assert wall_gap(after[:2], br.PREGRASP, fitting_yaw(after[:2])) == (0.0, 0.0)
+        feeler.missed(slide)
+        follow = feeler(rig)
+        assert follow is not None and follow.kind == "pick" and follow.point == slide.target
+        assert follow.notes == {"after": "slide"} and follow.feel
     finally:
         rig.world.close()
 
@@ -647,6 +701,32 @@ def test_one_vision_attempt_runs_the_compiled_fsm_in_the_box() -> None:
         attempt["reason"].startswith(f"controller 'robust_grasp' failed in state "
                                      f"'{attempt['final_state']}'"), attempt
     assert result["ended"] == "attempt cap" and result["left"] == 5 - len(attempt["removed"])
+
+
+def test_the_attempt_cap_comes_from_the_papers_random_spread() -> None:
+    """The default cap is where a blind random run like the paper's (a geometric catch per
+    object, its std with one object left the paper's 39.32) has emptied the box 99.5% of the
+    time, by simulation here instead of box_rig's exact convolution; the old 50 stops most of
+    them; the CLI's help states the same cap."""
+    from click.testing import CliRunner
+
+    from mpc.cli_experiment import experiment
+    from mpc.experiment import box_rig as br
+
+    lo, hi = 1e-4, 0.5                      # p with std sqrt(1 - p) / p = 39.32, by bisection
+    for _ in range(60):
+        mid = (lo + hi) / 2
+        lo, hi = (mid, hi) if np.sqrt(1 - mid) / mid > br.PAPER_RANDOM_STD_1_LEFT else (lo, mid)
+    rng = np.random.default_rng(0)
+    last = rng.geometric(lo, 200_000)
+    assert np.std(last) == pytest.approx(39.32, rel=0.01)
+    runs = sum(rng.geometric(1 - (1 - lo) ** k, 200_000) for k in range(1, br.N_OBJECTS + 1))
+    assert np.mean(runs <= br.ATTEMPT_CAP) == pytest.approx(br.CAP_QUANTILE, abs=0.001)
+    assert np.mean(runs <= br.ATTEMPT_CAP - 10) < br.CAP_QUANTILE
+    assert np.mean(runs > 50) > 0.8          # the old cap cut most runs the paper counts
+    assert br.ATTEMPT_CAP == 274
+    text = CliRunner().invoke(experiment, ["--help"], terminal_width=200).output
+    assert f"(default: {br.ATTEMPT_CAP}," in " ".join(text.split())
 
 
 def test_empty_box_summary_means_and_stds_per_objects_left() -> None:
