@@ -364,7 +364,7 @@ class VisionPlus(Vision):
         yaw = yaw if yaw > -90.0 else 90.0
         size = opening(cluster.points, yaw)
         dx, dy = wall_gap(c, size, yaw)
-        if (dx or dy) and self.slides < 2 * N_OBJECTS:
+        if (dx or dy) and self.slides < 2 * N_OBJECTS:   # a choice, as Feeler.SLIDES_PER_OBJECT
             self.slides += 1
             step = np.array([dx, dy]) + np.sign([dx, dy]) * self.SLIDE_MARGIN
             top = float(cluster.bounds()[1][2])
