@@ -1,6 +1,8 @@
 """Check: where the objects a box-emptying run leaves lie (Sec. 5.2), for given runs.
 
-    .venv/bin/python bench/box_last.py explore:1430888079 random:4168365637 [--cap 50]
+    .venv/bin/python bench/box_last.py explore:1430888079 random:4168365637 [--cap N]
+
+--cap defaults to the campaign's (mpc.experiment.box_rig.ATTEMPT_CAP).
 
 Each argument is STRATEGY:SEED (a trial's seed, as results.jsonl records it). Runs them two at
 a time and prints per run how it ended, its attempts and probes, and per object left its
@@ -15,6 +17,7 @@ import concurrent.futures as cf
 import multiprocessing
 from typing import Any
 
+from mpc.experiment.box_rig import ATTEMPT_CAP
 from mpc.experiment.empty_box import empty_box_trial
 
 
@@ -26,7 +29,7 @@ def one(arg: str, cap: int) -> tuple[str, dict[str, Any]]:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("runs", nargs="+")
-    ap.add_argument("--cap", type=int, default=50)
+    ap.add_argument("--cap", type=int, default=ATTEMPT_CAP)
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--tail", type=int, default=6)
     args = ap.parse_args()
