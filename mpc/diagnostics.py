@@ -134,6 +134,9 @@ INIT_ARM = _code("MPC338", "init-no-arm", E, "init finds no arm chain before the
 INIT_HAND = _code("MPC339", "init-hand", E,
                   "init cannot describe the hand (no two fingers, or joints that do not move them)")
 INIT_WORKSPACE = _code("MPC340", "init-workspace", E, "init finds no reachable workspace or home")
+# Lowering: an object against the hand (MPC350-359)
+TOO_WIDE = _code("MPC350", "object-too-wide", E,
+                 "an object wider across the hand than its opposing pads open")
 # Outputs (MPC4xx): checked before any work is done
 OUTPUT_EMPTY = _code("MPC401", "empty-output-path", E, "an output path that is empty")
 OUTPUT_IS_DIRECTORY = _code("MPC402", "output-is-directory", E, "an output file path that is a directory")
@@ -154,6 +157,8 @@ JAWS_BLOCKED = _code("MPC505", "jaws-blocked", W,
                      "no roll about the approach keeps the open hand clear of a known obstacle")
 ROLL_FOR_CLEARANCE = _code("MPC506", "roll-for-clearance", N,
                            "the compiler turned the open hand about the approach to clear an obstacle")
+TIGHT_OPENING = _code("MPC507", "tight-opening", W,
+                      "an object that fits the open hand with less clearance than the approach needs")
 # Bundles (MPC6xx)
 BAD_BUNDLE = _code("MPC601", "bad-bundle", E, "a bundle that fails its integrity check")
 # (reading a bundle, as every file: MPC0xx)

@@ -7,8 +7,11 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+import pytest
+
 from mpc.asm import load, read_bytes
-from mpc.lower import compile_asm
+from mpc.lower import compile_asm, jaws, list_embodiments, opening
+from mpc.lower.embodiment import require
 
 TASKS = Path(__file__).parent / "sim" / "tasks"
 BOTTLE = """statemachine:
@@ -147,3 +150,56 @@ def test_a_mesh_is_planned_as_its_models_bounding_box() -> None:
     assert abs(x - 0.196) < 0.002 and abs(y - 0.6) < 0.002, (x, y)
     assert grasp["approach_to"][:2] == [x, y]
     assert bundle["asm"]["environment"]["objects"][0]["position"] == [0.2, 0.574, 0.0205]
+
+
+BOX = """statemachine:
+  name: wide
+  environment:
+    surface: {{position: [0.2, 0.55], size: [1.0, 0.8], height: 0.0}}
+    objects: [{{name: box, shape: box, size: [{across}, {along}, {height}], mass: 0.1,
+                position: [0.2, 0.6, {z}], approach: {approach}}}]
+  states:
+    - {{name: approach, type: move, movement: free, hand_shape: open, object: box}}
+    - {{name: grasp_it, type: grasp, object: box}}
+    - {{name: success_end, type: success}}
+    - {{name: fail_end, type: failure}}
+  transitions:
+    - {{origin: approach, destination: grasp_it, events: [success]}}
+    - {{origin: approach, destination: fail_end, events: [{{timeout: {{duration: 15}}}}]}}
+    - {{origin: grasp_it, destination: success_end, events: [success, grasp_stable]}}
+    - {{origin: grasp_it, destination: fail_end, events: [{{timeout: {{duration: 20}}}}]}}
+"""
+
+
+@pytest.mark.parametrize("target", list_embodiments())
+@pytest.mark.parametrize("approach", ["[0, 0, -1]", "[0, 1, 0]"])
+def test_an_object_wider_than_the_open_hand_is_an_error_and_a_tight_one_a_warning(
+        target: str, approach: str) -> None:
+    """Across the hand (along x: from above the box's narrower extent, from +y the horizontal
+    across the approach) a box the model's pad opening plus 1 cm wide is MPC350 at the object,
+    one with half the needed clearance a side MPC507, one with the clearance and 1 cm more
+    neither; along the other axis it is 1 cm wider than the opening (from above the factory
+    closes across the narrower extent)."""
+    emb = require(target)
+    fits, _ = compiled(BOX.format(across=0.01, along=0.03, height=0.05, z=0.025,
+                                  approach=approach), target)
+    assert fits is not None
+    grasp = next(s for s in fits["fsm"]["states"] if s["name"] == "grasp_it")
+    shape = jaws._resolve(emb, f"{grasp['params']['hand_shape']}_preshape")
+    span = opening.opening(emb, shape)
+    assert span is not None and 0.05 < span < 0.3, (target, shape, span)
+    need, _ = opening.clearance_needed(emb)
+    top = approach == "[0, 0, -1]"
+    for across, want in ((span + 0.01, "MPC350"), (span - need, "MPC507"),
+                         (span - 2 * need - 0.01, None)):
+        along = max(across, span) + 0.01 if top else 0.03
+        text = BOX.format(across=round(across, 4), along=round(along, 4), height=0.05, z=0.025,
+                          approach=approach)
+        bundle, diags = compiled(text, target)
+        found = [d for d in diags if d.code.code in ("MPC350", "MPC507")]
+        assert [d.code.code for d in found] == ([want] if want else []), (target, across, found)
+        if want == "MPC350":
+            assert bundle is None and found[0].span.line == 5 and found[0].hint
+            assert f"{span * 1000:.1f} mm" in found[0].message
+        elif want:
+            assert bundle is not None and "a side" in found[0].message

@@ -565,5 +565,10 @@ def test_a_grip_force_the_hand_cannot_press_is_a_compile_error() -> None:
     uji, diags = compile_asm(asm, "uji")
     [d] = [d for d in diags if d.code.code == "MPC203"]
     assert uji is None and "at most 20 N a finger" in d.message
+    # the hint is worded for the hand: jaws on the Panda, the opposing fingertips on uji
+    [p] = [d for d in compile_asm(asm, "panda")[1] if d.code.code == "MPC203"]
+    assert "both jaws' pads" in p.hint
+    assert "jaws" not in d.hint and "both pads" not in d.hint
+    assert "opposing fingertips press (F3 against F1 and F2)" in d.hint
     ok, _ = compile_asm(make_asm([{"name": "g", "type": "grasp", "grip_force": 20.0}]), "uji")
     assert ok is not None

@@ -309,7 +309,7 @@ def pick(b: Build, obj: EnvObject, position: Sequence[float], quat: list[float],
     if target is not None:  # the object where the hand grasps it (a push may have moved it)
         target = replace(target, centre=tuple(float(v) for v in position))
     choice = choose(reach.hand_boxes(b.embodiment, shape), sweep, position,
-                    rolls(quat, obj.approach, obj), bodies,
+                    fitting(b, shape, obj, rolls(quat, obj.approach, obj)), bodies,
                     lambda qs: reach.comfortable(b.embodiment, position, qs),
                     closing=closing_stages(b, shape), target=target)
     if choice is None or (waypoint and choice.worst_gap >= MARGIN):
@@ -317,6 +317,26 @@ def pick(b: Build, obj: EnvObject, position: Sequence[float], quat: list[float],
     _report(b, shape, position, choice, waypoint)
     turn = (choice.changed or waypoint) and (not choice.blocked or not choice.traps)
     return choice.quat if turn else (None if waypoint else quat)
+
+
+def fitting(b: Build, shape: str, obj: EnvObject,
+            candidates: list[list[float]]) -> list[list[float]]:
+    """The candidate rolls at which `obj` passes between the open hand's pads (its extent
+    across the closing direction under the opening: opening.py), the default (the first)
+    always kept: a roll turned for clearance that closed the Melfa's 68 mm jaws along a 15 cm
+    bottle's height would land them on it (MPC350 then)."""
+    from mpc.lower import opening
+
+    span = opening.opening(b.embodiment, shape)
+    if span is None:
+        return candidates
+    axis = geometry._unit(b.embodiment.data["hand"].get("closing_axis") or (0.0, 1.0, 0.0))
+
+    def fits(q: list[float]) -> bool:
+        width = opening.extent_across(obj, geometry._closing_of(q, axis))
+        return width is None or width < span
+
+    return candidates[:1] + [q for q in candidates[1:] if fits(q)]
 
 
 def _gap_text(gap: float) -> str:

@@ -354,6 +354,20 @@ def _release_preshape(b: Build) -> str | None:
     return pre if pre in emb.shapes else None
 
 
+def _holds(b: Build) -> str:
+    """What a grip holds, worded for the hand's kind: two jaws press the object from two sides;
+    a hand's opposition groups (the BH8-282's F3 against F1 and F2) press it from the two sides
+    of a group, the side pressing less setting the normal force: either way friction holds
+    about 2 x grip x the pads' friction."""
+    hand = b.embodiment.data["hand"]
+    if hand.get("kind") == "parallel":
+        return "friction on both jaws' pads holds about 2 x grip x the pads' friction"
+    groups = [g.get("sides") or () for g in hand.get("opposition") or ()]
+    sides = " against ".join(" and ".join(side) for side in groups[0]) if groups else ""
+    return ("friction where the opposing fingertips press" + (f" ({sides})" if sides else "")
+            + " holds about 2 x grip x the pads' friction")
+
+
 def _grip_force(b: Build) -> Any:
     """The state's grip_force, after checking the hand can press it (MPC203 if not): the
     parallel grasp succeeds once the pads read within 15 % of it, and the hand's motors
@@ -367,12 +381,23 @@ def _grip_force(b: Build) -> Any:
         b.error(BAD_VALUE, f"{b.where} asks for a grip_force of {float(asked):g} N, but {emb}'s "
                 f"hand presses at most {most:g} N a finger (hand.max_force)",
                 b.state.param_span("grip_force"),
-                f"give grip_force at most {most:g} N (friction on both pads holds about 2 x "
-                "grip x the pads' friction), or compile for a robot with a stronger hand")
+                f"give grip_force at most {most:g} N ({_holds(b)}), or compile for a robot "
+                "with a stronger hand")
     return b.get("grip_force")
 
 
+def _check_opening(b: Build) -> None:
+    """MPC350 / MPC507 for the state's object against the hand's opening (opening.py), at the
+    roll the grasp closes at (grasp_pose)."""
+    if b.obj is None or not b.kinematic:
+        return
+    from mpc.lower.opening import check_opening
+
+    check_opening(b, b.obj, grasp_pose(b, b.obj)[1])
+
+
 def grasp(b: Build) -> dict[str, Any]:
+    _check_opening(b)
     return {
         "hand_shape": hand_shape(b, b.defaults["hand_shape"]),
         "contact_force": b.defaults["contact_force"],
@@ -419,6 +444,7 @@ def pregrasp_size(b: Build) -> float | None:
 
 
 def robust_grasp(b: Build) -> dict[str, Any]:
+    _check_opening(b)
     d = b.defaults
     return {
         "hand_shape": hand_shape(b, d["hand_shape"]),
@@ -434,6 +460,7 @@ def robust_grasp(b: Build) -> dict[str, Any]:
 
 
 def naive_grasp(b: Build) -> dict[str, Any]:
+    _check_opening(b)
     d = b.defaults
     return {
         "hand_shape": hand_shape(b, d["hand_shape"]),

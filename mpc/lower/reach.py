@@ -67,8 +67,9 @@ class Probe:
 
 
     @lru_cache(maxsize=64)  # noqa: B019 (the probe lives as long as the process, by design)
-    def hand_boxes(self, shape: str, towards: str | None = None,
-                   fraction: float = 0.0) -> tuple[tuple[tuple[float, ...], tuple[float, ...]], ...]:
+    def hand_boxes(self, shape: str, towards: str | None = None, fraction: float = 0.0,
+                   only: tuple[int, ...] | None = None,
+                   ) -> tuple[tuple[tuple[float, ...], tuple[float, ...]], ...]:
         """The hand's links (those after the last arm joint) in the hand shape `shape` (or
         `fraction` of the way from it to the shape `towards`, joint by joint), each as its
         axis-aligned bounding box (low, high) in the tool frame (m): the arm's base is moved
@@ -90,12 +91,23 @@ class Probe:
         base = c.getBasePositionAndOrientation(body)
         c.resetBasePositionAndOrientation(body, *pb.multiplyTransforms(
             *pb.invertTransform(pos, orn), *base))
-        links = [k for k in range(c.getNumJoints(body)) if k > int(robot.arm[-1])]
+        links = ([k for k in range(c.getNumJoints(body)) if k > int(robot.arm[-1])]
+                 if only is None else list(only))
         boxes = tuple(tuple(tuple(round(v, 6) for v in corner) for corner in c.getAABB(body, k))
                       for k in links)
         c.resetBasePositionAndOrientation(body, *base)
         self._set_fingers(hand.joints, before)
         return boxes  # type: ignore[return-value]
+
+    @lru_cache(maxsize=64)  # noqa: B019 (the probe lives as long as the process, by design)
+    def pad_boxes(self, shape: str) -> dict[str, tuple[tuple[float, ...], tuple[float, ...]]]:
+        """Each finger's tactile pad in the hand shape `shape` as its tool-frame box (low,
+        high; m), by finger name (fingers without a pad left out; empty for an unknown shape)."""
+        hand = self.robot.hand
+        named = [(f, int(link)) for f, link in zip(hand.finger_names, hand.pad_links,
+                                                      strict=True) if link is not None]
+        boxes = self.hand_boxes(shape, only=tuple(link for _, link in named))
+        return {f: box for (f, _), box in zip(named, boxes, strict=False)}
 
     def _set_fingers(self, joints: Sequence[int], values: Sequence[float]) -> None:
         for j, v in zip(joints, values, strict=True):
@@ -190,3 +202,11 @@ def mesh_box(mesh: str, scale: float, position: tuple[float, ...],
         pb.disconnect(client)
     centre = [round((a + b) / 2, 4) for a, b in zip(low, high, strict=True)]
     return centre, [round(b - a, 4) for a, b in zip(low, high, strict=True)]
+
+
+def pad_boxes(embodiment: Embodiment,
+              shape: str) -> dict[str, tuple[tuple[float, ...], tuple[float, ...]]]:
+    """The fingers' pads in `shape` as tool-frame boxes (Probe.pad_boxes); empty when the model
+    cannot be loaded."""
+    p = probe(embodiment)
+    return {} if p is None else p.pad_boxes(shape)

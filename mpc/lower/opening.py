@@ -1,0 +1,171 @@
+"""Lowering: an object's width across the hand against how far the hand opens (MPC350, MPC507).
+
+A grasp closes the hand's fingers along its closing axis (`hand.closing_axis`, tool frame) at
+the roll the factory chose (approach.grasp_pose). The object's extent along that direction,
+from its shape, size and orientation, must pass between the opposing pads of the open hand:
+the pads' boxes in the preshape the grasp arrives in (`jaws.open_shape`), read from the robot
+model (`reach.pad_boxes`), give the opening between the two sides of each `hand.opposition`
+group along the closing axis. For parallel jaws that is their stroke at the pads' faces (the
+Panda 71.7 mm between its finger meshes' inner faces, the Melfa's PG-70 68 mm, the iiwa's
+WSG-50 tips 100.9 mm at 0.3 rad); for a three-finger hand the span between its opposing pads
+in the preshape (the BH8-282's F3 and F1/F2, 185.6 mm). Wider than that is an error (MPC350:
+the hand lands on the object); narrower but with less clearance a side than the approach
+needs is a warning (MPC507: `clearance_needed`).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
+
+from mpc.asm.model import EnvObject
+from mpc.diagnostics import TIGHT_OPENING, TOO_WIDE, Diagnostic
+from mpc.lower import geometry
+
+if TYPE_CHECKING:
+    from mpc.lower.params import Build
+
+Vec = tuple[float, float, float]
+
+
+def extent_across(obj: EnvObject, direction: Sequence[float]) -> float | None:
+    """The object's full extent (m) along the task-frame `direction`, its orientation (roll,
+    pitch, yaw) included: a box's projection, a cylinder's (its axis the object's z), a
+    sphere's diameter; None for a mesh or an object without a size."""
+    size = [float(v) for v in (obj.data.get("size") or ())]
+    d = geometry._norm(direction)
+    x, y, z, w = geometry.quat_from_euler_deg(obj.orientation)
+    cols = ((1 - 2 * (y * y + z * z), 2 * (x * y + z * w), 2 * (x * z - y * w)),
+            (2 * (x * y - z * w), 1 - 2 * (x * x + z * z), 2 * (y * z + x * w)),
+            (2 * (x * z + y * w), 2 * (y * z - x * w), 1 - 2 * (x * x + y * y)))
+    along = [abs(sum(a * b for a, b in zip(d, c, strict=True))) for c in cols]  # |d . R e_i|
+    if obj.shape == "box" and len(size) >= 3:
+        return sum(a * s for a, s in zip(along, size[:3], strict=True))
+    if obj.shape == "cylinder" and len(size) >= 2:
+        c = along[2]
+        return 2.0 * size[0] * math.sqrt(max(1.0 - c * c, 0.0)) + c * size[1]
+    if obj.shape == "sphere" and size:
+        return 2.0 * size[0]
+    return None
+
+
+def _interval(box: tuple[Sequence[float], Sequence[float]], u: Vec) -> tuple[float, float]:
+    """A tool-frame box's extent along the unit axis `u` (low, high)."""
+    low, high = box
+    centre = sum(0.5 * (a + b) * c for a, b, c in zip(low, high, u, strict=True))
+    half = sum(0.5 * (b - a) * abs(c) for a, b, c in zip(low, high, u, strict=True))
+    return centre - half, centre + half
+
+
+def opening(embodiment: Any, shape: str) -> float | None:
+    """How far apart (m) the hand's opposing pads are along its closing axis in `shape`: of
+    each `hand.opposition` group, the gap between its two sides' pads (each side the span of
+    its pads' boxes), the widest group's; None without the model, pads or a separating group
+    (a group whose sides sit side by side across the axis, the BH8-282's F1 and F2 at spread
+    0, separates nothing along it)."""
+    from mpc.lower import reach
+
+    boxes = reach.pad_boxes(embodiment, shape)
+    hand = embodiment.data["hand"]
+    u = geometry._norm(hand.get("closing_axis") or (0.0, 1.0, 0.0))
+    best: float | None = None
+    for group in hand.get("opposition") or ():
+        spans = []
+        for side in group.get("sides") or ():
+            parts = [_interval(boxes[f], u) for f in side if f in boxes]
+            if parts:
+                spans.append((min(p[0] for p in parts), max(p[1] for p in parts)))
+        if len(spans) != 2:
+            continue
+        (a0, a1), (b0, b1) = spans
+        gap = max(b0 - a1, a0 - b1)
+        if gap > 0.0 and (best is None or gap > best):
+            best = gap
+    return best
+
+
+def clearance_needed(embodiment: Any) -> tuple[float, str]:
+    """The clearance (m) a side between the open hand's pads and the object's faces that the
+    approach needs, and where it comes from. A hand whose grasp opens its preshape to a
+    pregrasp size (Table 3; the three-finger grasps) opens it to the object's width plus
+    params.PREGRASP_MARGIN a side, the lowering's own margin: less opening leaves the pads less
+    than a finger from the faces, where a pad landing on an edge is what the margin guards
+    against. Parallel jaws have no such parameter: their stroke is fixed, and the hand comes
+    down where the move put it, within the move controller's `position_tolerance` (5 mm on
+    every shipped robot) of the stand-off, so a pad clear of the face by less than that may
+    land on the object."""
+    from mpc.lower.params import PREGRASP_MARGIN
+
+    grasp = embodiment.primitive("grasp") or {}
+    if "pregrasp_size" in (grasp.get("parameters") or ()):
+        return PREGRASP_MARGIN, "the pregrasp margin (a finger's width, PREGRASP_MARGIN)"
+    move = embodiment.primitive("move") or {}
+    ctrl = (embodiment.data.get("controllers") or {}).get(move.get("controller") or "", {})
+    tol = float((ctrl.get("defaults") or {}).get("position_tolerance", 0.005))
+    return tol, "the move's position tolerance"
+
+
+def _fits_elsewhere(b: Build, obj: EnvObject, span: float) -> list[str]:
+    """The approaches (from above, the four horizontal ones) across which `obj` is narrower
+    than `span` (the hand's opening), as text; reach is not checked (MPC503 does)."""
+    from mpc.lower.approach import SIDES, TOP
+
+    out = []
+    up = (0.0, 0.0, 1.0)
+    yaw = geometry._yaw_axis(obj.orientation[2])
+    widths = [extent_across(obj, d) for d in (yaw, geometry._cross(up, yaw))]
+    if tuple(obj.approach) != TOP and any(w is not None and w < span for w in widths):
+        out.append("0 0 -1 (from above)")  # the factory closes across the narrower extent
+    for a in SIDES:
+        width = extent_across(obj, geometry._cross(up, a))
+        if width is not None and width < span and tuple(obj.approach) != a:
+            out.append(" ".join(f"{v:g}" for v in a))
+    return out
+
+
+def _vec(v: Sequence[float]) -> str:
+    return ", ".join(f"{round(float(c), 3):g}" for c in v)
+
+
+def check_opening(b: Build, obj: EnvObject | None, quat: Sequence[float] | None) -> None:
+    """MPC350 when `obj` is wider across the hand's closing direction (the tool orientation
+    `quat`, the grasp's) than the hand opens in the grasp's preshape, MPC507 when it fits
+    with less than `clearance_needed` a side; at the object's span. Nothing without the
+    robot model (an ASM that describes no objects), a size (meshes) or a separating pad pair."""
+    from mpc.lower.jaws import open_shape
+
+    if obj is None or quat is None or not b.kinematic:
+        return
+    shape = open_shape(b)
+    if shape is None:
+        return
+    span = opening(b.embodiment, shape)
+    axis = b.embodiment.data["hand"].get("closing_axis") or (0.0, 1.0, 0.0)
+    closing = geometry._closing_of(quat, geometry._unit(axis))
+    width = extent_across(obj, closing)
+    if span is None or width is None:
+        return
+    emb = b.embodiment.name
+    what = (f"in {b.where}, '{obj.name}' is {width * 1000:.1f} mm across {emb}'s hand (along "
+            f"{_vec(closing)}, task frame: its approach {_vec(obj.approach)} at the roll the "
+            f"compiler chose) and the pads open to {span * 1000:.1f} mm in '{shape}' (the robot "
+            "model)")
+    if width >= span:
+        others = _fits_elsewhere(b, obj, span)
+        where = (": it is narrower across the hand with the approach " + " or ".join(others)
+                 if others else "")
+        b.diagnostics.append(Diagnostic(
+            TOO_WIDE, what + ": the hand would land on it", obj.span,
+            f"give '{obj.name}' another approach or yaw{where}; or grasp a smaller object "
+            f"(under {span * 1000:.0f} mm across), or compile for a robot whose hand opens "
+            "wider (`mpc targets --task FILE`)"))
+        return
+    need, why = clearance_needed(b.embodiment)
+    side = 0.5 * (span - width)
+    if side < need:
+        b.diagnostics.append(Diagnostic(
+            TIGHT_OPENING, what + f": {side * 1000:.1f} mm a side, less than the "
+            f"{need * 1000:.0f} mm the approach needs ({why})", obj.span,
+            f"grasp '{obj.name}' across a narrower extent (another approach or yaw), give it "
+            "its measured size and position, or compile for a robot whose hand opens wider"))
