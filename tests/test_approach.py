@@ -203,3 +203,27 @@ def test_an_object_wider_than_the_open_hand_is_an_error_and_a_tight_one_a_warnin
             assert f"{span * 1000:.1f} mm" in found[0].message
         elif want:
             assert bundle is not None and "a side" in found[0].message
+
+
+@pytest.mark.parametrize("target", list_embodiments())
+def test_the_pads_reach_is_the_grasps_need_where_the_pads_are_long_enough(
+        target: str, monkeypatch: pytest.MonkeyPatch) -> None:
+    """PAD_REACH (1.5 cm past an object's near face) is what a grasp needs, so it holds for a
+    hand whose pads (the model's, along the approach) are at least that long, which every
+    shipped robot's are; the pads' own length otherwise (approach.pad_reach)."""
+    from mpc.lower import approach, reach
+    from mpc.lower.params import Build
+
+    emb = require(target)
+    lengths = [high[2] - low[2] for low, high in reach.pad_boxes(emb, "open").values()]
+    assert len(lengths) == len(emb.data["hand"]["fingers"]) and min(lengths) > 0.035, lengths
+    asm, _ = read_bytes(BOX.format(across=0.03, along=0.03, height=0.05, z=0.025,
+                                   approach="[0, 0, -1]").encode(), "wide.yaml")
+    assert asm is not None
+    b = Build(emb, asm.states[1], asm.environment.objects[0], asm.environment, asm.spans, {}, {},
+              None, kinematic=True)
+    assert approach.pad_reach(b) == approach.PAD_REACH
+    short = {f: ((lo[0], lo[1], hi[2] - 0.01), hi) for f, (lo, hi) in
+             reach.pad_boxes(emb, "open").items()}  # pads 1 cm long
+    monkeypatch.setattr(reach, "pad_boxes", lambda embodiment, shape: short)
+    assert approach.pad_reach(b) == pytest.approx(0.01)

@@ -18,8 +18,13 @@ if TYPE_CHECKING:
 
 PALM_CLEARANCE = 0.005  # m: the palm's gap to the object's near face at the deepest stand-off
 # m: how far past an object's near face a closing hand's fingertips reach at least (the
-# object's centre when that is nearer): a pad about 2 cm tall around the Panda's tool point
-# closes on 1.5 cm of the object's side with its lower part (tips_in)
+# object's centre when that is nearer; tips_in): the overlap of pad and object side a grasp
+# needs, three times the arms' 5 mm position tolerance, so that a hand stopping 5 mm short
+# still has 1 cm of its pads on the side. It is a need of the grasp, not a property of a hand,
+# so one figure holds for every robot whose pads are at least that long along the approach;
+# a shorter pad overlaps the side by its own length at most (`pad_reach`: the model's pad
+# boxes along tool z, open: Panda 61.7 mm (its finger mesh is the pad), Melfa 40 mm, iiwa
+# 60 mm, uji 45 mm; every shipped robot keeps 1.5 cm)
 PAD_REACH = 0.015
 # (the arm's position tolerance, 5 mm, so a settled approach never presses the palm on it)
 # m: a shortened side stand-off (`reachable_stand_off`) is searched this far apart, and keeps
@@ -86,10 +91,13 @@ def palm_clear(b: Build, obj: EnvObject, distance: float) -> float:
 def tips_in(b: Build, obj: EnvObject, distance: float) -> float:
     """A close stand-off (`distance` from the object's centre along its approach: the guarded
     one the grasp closes at), shortened so the open hand's fingertips reach past the object's
-    near face by PAD_REACH or to its centre, whichever is nearer, where they stay
+    near face by PAD_REACH (`pad_reach`: no more than the pads' length) or to its centre,
+    whichever is nearer, where they stay
     PALM_CLEARANCE clear of the surface (from above). The tips' reach beyond the tool point
     is the model's (the open hand's link boxes in the tool frame, `reach.hand_boxes`: Panda
-    11 mm, iiwa 3 mm, uji 2 mm, Melfa 25 mm): at the 2 cm stand-off a 2 cm cube lay below the
+    11 mm, iiwa 3 mm, uji 2 mm, Melfa 25 mm; for the surface's clearance the closing hand's
+    where deeper, `closing_tip`: the iiwa's 15.5 mm at a 2 cm cube, whose tips went into the
+    table): at the 2 cm stand-off a 2 cm cube lay below the
     Panda's and the iiwa's pads and they closed on nothing or on its edge. Never farther than
     `distance`; unchanged without the model (an ASM that describes no objects) or a size."""
     half = geometry.extent_along(obj.shape, obj.data.get("size") or (), obj.orientation[2],
@@ -101,16 +109,75 @@ def tips_in(b: Build, obj: EnvObject, distance: float) -> float:
     boxes = reach.hand_boxes(b.embodiment, "open")
     if not boxes:
         return distance
+    # the pads reach at least `overlap` past the face with the open hand's tips (a closing
+    # hand's that swing deeper reach farther), and the deepest the tips go while closing stays
+    # clear of the surface
     tip = max(high[2] for _, high in boxes)
-    deepest = half + tip - min(half, PAD_REACH)
+    lowest = max([tip, *closing_tip(b, obj)])
+    overlap = pad_reach(b)
+    deepest = half + tip - min(half, overlap)
     if geometry.from_above(obj.approach):  # past the centre, down to the surface's clearance
-        deepest = half + tip - PAD_REACH
+        deepest = half + tip - overlap
         surface = float((b.environment.surface or {}).get("height", 0.0))
-        # tool height = centre + d |a_z|; the tips are `tip` below it along the approach
+        # tool height = centre + d |a_z|; the tips are `lowest` below it along the approach
         a_z = abs(float(obj.approach[2]))
-        floor = (surface + PALM_CLEARANCE + tip * a_z - float(obj.position[2])) / a_z
+        floor = (surface + PALM_CLEARANCE + lowest * a_z - float(obj.position[2])) / a_z
         deepest = max(deepest, floor)
     return round(min(distance, deepest), 9)
+
+
+CLOSE_STEPS = 20  # the close from open to closed is followed at this many hand shapes
+
+
+def closing_tip(b: Build, obj: EnvObject) -> list[float]:
+    """How far (m) past the tool point the fingertips reach at most while the open hand
+    closes up to `obj` ([] without the model or the object's width): the hand's link boxes
+    (tool z) at CLOSE_STEPS shapes from the preshape the state's hand is open in to the
+    grasp shape it closes into (jaws.open_shape; `open` to `closed`), up to the first whose
+    pads are
+    no farther apart along the closing axis than the object's narrowest horizontal extent
+    (the width it is grasped across from above; from the side its extent across the
+    approach). Jaws on prismatic joints keep their depth; fingers on revolute joints swing
+    ahead as they close: the iiwa's WSG-50 tips pass the tool point by 3 mm open and by
+    15.5 mm at a 2 cm cube's faces, which put them into the table below the tool point that
+    the open hand's 3 mm had kept 5 mm above it (tests/sim/tasks/small_cube.yaml)."""
+    from mpc.lower import jaws, opening, reach
+
+    up = (0.0, 0.0, 1.0)
+    if geometry.from_above(obj.approach):
+        yaw = geometry._yaw_axis(obj.orientation[2])
+        widths = [opening.extent_across(obj, d) for d in (yaw, geometry._cross(up, yaw))]
+    else:
+        widths = [opening.extent_across(obj, geometry._cross(up, obj.approach))]
+    known = [w for w in widths if w is not None]
+    if not known:
+        return []
+    width = min(known)
+    start = jaws.open_shape(b) or "open"
+    end = (jaws._resolve(b.embodiment, start.removesuffix("_preshape"))
+           if start.endswith("_preshape") else "closed") or "closed"
+    out = []
+    for k in range(CLOSE_STEPS + 1):
+        f = k / CLOSE_STEPS
+        boxes = reach.hand_boxes(b.embodiment, start, end, f)
+        if not boxes:
+            return out
+        out.append(max(high[2] for _, high in boxes))
+        gap = opening.opening(b.embodiment, start, end, f)
+        if gap is None or gap <= width:
+            break
+    return out
+
+
+def pad_reach(b: Build) -> float:
+    """PAD_REACH, or the hand's pad length along the approach (tool z) when that is shorter:
+    of the open hand's pads in the model (`reach.pad_boxes`), the shortest; PAD_REACH without
+    the model or pads."""
+    from mpc.lower import reach
+
+    boxes = reach.pad_boxes(b.embodiment, "open").values()
+    lengths = [float(high[2]) - float(low[2]) for low, high in boxes]
+    return min([PAD_REACH, *lengths])
 
 
 def grasp_pose(b: Build, obj: EnvObject) -> tuple[list[float], list[float]]:

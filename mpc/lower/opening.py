@@ -58,15 +58,17 @@ def _interval(box: tuple[Sequence[float], Sequence[float]], u: Vec) -> tuple[flo
     return centre - half, centre + half
 
 
-def opening(embodiment: Any, shape: str) -> float | None:
-    """How far apart (m) the hand's opposing pads are along its closing axis in `shape`: of
+def opening(embodiment: Any, shape: str, towards: str | None = None,
+            fraction: float = 0.0) -> float | None:
+    """How far apart (m) the hand's opposing pads are along its closing axis in `shape` (or
+    `fraction` of the way to `towards`): of
     each `hand.opposition` group, the gap between its two sides' pads (each side the span of
     its pads' boxes), the widest group's; None without the model, pads or a separating group
     (a group whose sides sit side by side across the axis, the BH8-282's F1 and F2 at spread
     0, separates nothing along it)."""
     from mpc.lower import reach
 
-    boxes = reach.pad_boxes(embodiment, shape)
+    boxes = reach.pad_boxes(embodiment, shape, towards, fraction)
     hand = embodiment.data["hand"]
     u = geometry._norm(hand.get("closing_axis") or (0.0, 1.0, 0.0))
     best: float | None = None

@@ -66,7 +66,7 @@ class Probe:
         return float(self._np.linalg.norm(q - self.robot.home))
 
 
-    @lru_cache(maxsize=64)  # noqa: B019 (the probe lives as long as the process, by design)
+    @lru_cache(maxsize=1024)  # noqa: B019 (the probe lives as long as the process, by design)
     def hand_boxes(self, shape: str, towards: str | None = None, fraction: float = 0.0,
                    only: tuple[int, ...] | None = None,
                    ) -> tuple[tuple[tuple[float, ...], tuple[float, ...]], ...]:
@@ -99,14 +99,17 @@ class Probe:
         self._set_fingers(hand.joints, before)
         return boxes  # type: ignore[return-value]
 
-    @lru_cache(maxsize=64)  # noqa: B019 (the probe lives as long as the process, by design)
-    def pad_boxes(self, shape: str) -> dict[str, tuple[tuple[float, ...], tuple[float, ...]]]:
-        """Each finger's tactile pad in the hand shape `shape` as its tool-frame box (low,
-        high; m), by finger name (fingers without a pad left out; empty for an unknown shape)."""
+    @lru_cache(maxsize=512)  # noqa: B019 (the probe lives as long as the process, by design)
+    def pad_boxes(self, shape: str, towards: str | None = None,
+                  fraction: float = 0.0) -> dict[str, tuple[tuple[float, ...], tuple[float, ...]]]:
+        """Each finger's tactile pad in the hand shape `shape` (or `fraction` of the way to
+        `towards`) as its tool-frame box (low, high; m), by finger name (fingers without a pad
+        left out; empty for an unknown shape)."""
         hand = self.robot.hand
         named = [(f, int(link)) for f, link in zip(hand.finger_names, hand.pad_links,
                                                       strict=True) if link is not None]
-        boxes = self.hand_boxes(shape, only=tuple(link for _, link in named))
+        boxes = self.hand_boxes(shape, towards, fraction,
+                                only=tuple(link for _, link in named))
         return {f: box for (f, _), box in zip(named, boxes, strict=False)}
 
     def _set_fingers(self, joints: Sequence[int], values: Sequence[float]) -> None:
@@ -204,9 +207,9 @@ def mesh_box(mesh: str, scale: float, position: tuple[float, ...],
     return centre, [round(b - a, 4) for a, b in zip(low, high, strict=True)]
 
 
-def pad_boxes(embodiment: Embodiment,
-              shape: str) -> dict[str, tuple[tuple[float, ...], tuple[float, ...]]]:
-    """The fingers' pads in `shape` as tool-frame boxes (Probe.pad_boxes); empty when the model
-    cannot be loaded."""
+def pad_boxes(embodiment: Embodiment, shape: str, towards: str | None = None,
+              fraction: float = 0.0) -> dict[str, tuple[tuple[float, ...], tuple[float, ...]]]:
+    """The fingers' pads in `shape` (or `fraction` of the way to `towards`) as tool-frame boxes
+    (Probe.pad_boxes); empty when the model cannot be loaded."""
     p = probe(embodiment)
-    return {} if p is None else p.pad_boxes(shape)
+    return {} if p is None else p.pad_boxes(shape, towards, fraction)

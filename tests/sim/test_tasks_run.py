@@ -249,9 +249,6 @@ USER_KNOWN: dict[tuple[str, str], str] = {
     "follows the closing fingers) and the box is lifted 18 cm, but tilted 23 degrees in the hand: "
     "at the only roll whose fingers close on the box, F1 and F2 land on the wall's top (MPC505; "
     "with the pregrasp_size its hint suggests, 0.06 m, the goal is met: 18 cm, 1.6 degrees)",
-    ("small_cube.yaml", "iiwa"): "the WSG-50 grips the cube (pads 13 N, grip 21 N) with its "
-    "fingertips at the cube's lower half, and loses it 0.2 s into the lift",
-    ("duck.xml", "iiwa"): "lifted 12 cm, but tilted 16 degrees in the WSG-50's fingertips",
     ("small_cube.yaml", "uji"): "the robust grasp's first close pushes the cube out of the hand "
     "(pads 49, 40, 12 N), the re-grasp holds it on F2 and F3 only and loses it in the lift",
 }

@@ -17,6 +17,20 @@ from mpc.sim.world.world import pb
 # tolerance, so a grip drifts far less than the arm may miss a waypoint by (0.1 mm under a 1 N
 # side load at 20 N grip)
 CENTRE_SPAN = 0.005
+# A squeezing joint whose closing speed stays under STALL_FRACTION of its target speed for
+# STALL_TICKS physics ticks is blocked (its pad is on the object) and pushes with the set force
+# as a joint torque from then on; over RESUME_FRACTION of the target it moves again (the object
+# slipped out) and closes at the set speed. The velocity motor alone does not press with its
+# force limit on a pad with soft contact (the pads' <contact> stiffness and damping): the
+# contact gives at the velocity level, so the motor meets its target speed at a force in
+# proportion to it (the Melfa's PG-70 pressed 18.3 N at 0.03 m/s, 25.4 N at 0.0415 and about
+# 31 N at its 0.05 m/s close_velocity whatever the grip asked: 60 N, 100 N). The drive reaches
+# its target speed within one 240 Hz tick at any set force (the jaws weigh 50 g: 2 N gives
+# them 40 m/s^2, 0.17 m/s in a tick), so three ticks (12.5 ms) under a tenth of it is a stall,
+# not the start of a close; half the target speed is well above the jitter of a pressing jaw.
+STALL_FRACTION = 0.1
+STALL_TICKS = 3
+RESUME_FRACTION = 0.5
 DEFAULT_LEVER = 0.05      # m, a revolute joint's lever when its finger has no pad to measure to
 LEVER_STEP = 0.02         # of the open -> closed path: the finite difference the lever is taken over
 
@@ -94,8 +108,8 @@ class ParallelHand(Hand):
                         float(c.get("ratio", 1.0)), float(c.get("offset", 0.0)))
                        for _, c in driven]
         self._gears_engaged = True
-        if self._pairs:
-            robot.clock.add_post_step(self._centre)
+        self._squeezing = False  # close() until the next shape: the drive runs every tick
+        robot.clock.add_post_step(self._centre)
         passive = {c["joint"] for c in couplings} | in_loops
         self.held_cols = [k for k, n in enumerate(self.names)
                           if n not in actuated and n not in passive]
@@ -109,6 +123,8 @@ class ParallelHand(Hand):
         self._squeeze_joints = [int(self.joints[k]) for k in self.squeeze_cols]
         self._squeeze_direction_list = [float(d) for d in self.squeeze_direction]
         self._squeeze_lever_list = [float(v) for v in self.squeeze_levers]
+        self._stalled = [0] * len(self._squeeze_joints)  # ticks under STALL_FRACTION, per joint
+        self._pressing = [False] * len(self._squeeze_joints)  # in torque drive (blocked)
         self._set_pad_friction(description.get("pad_friction"))
         if "open" in self.shapes:
             for j, q in zip(self.joints, self.shapes["open"], strict=True):
@@ -264,6 +280,7 @@ class ParallelHand(Hand):
                          max_force: float | None = None) -> None:
         """A shape in position control for the actuated and held joints; the passive ones
         follow through their couplings."""
+        self._squeezing = False
         super()._command_targets(concrete, target, speed, max_force)
         self._free(self.passive_cols)
         self._engage_gears(True)
@@ -306,6 +323,9 @@ class ParallelHand(Hand):
                 targetPosition=float(target[k]),
                 force=self.coupling_force)
         self._engage_gears(False)
+        self._stalled = [0] * len(self._squeeze_joints)
+        self._pressing = [False] * len(self._squeeze_joints)
+        self._squeezing = True
         self.set_force(max_force)
         self.closed = True
         self.shape = None
@@ -313,53 +333,75 @@ class ParallelHand(Hand):
     def set_force(self, max_force: float) -> None:
         """Change the pad force of an ongoing close (velocity control saturates at it)."""
         self.squeeze_force = float(np.clip(max_force, 0.0, self.max_force))
-        self._drive(self._centring())
+        self._drive(*self._centring())
 
-    def _drive(self, share: list[float]) -> None:
+    def _drive(self, share: list[float], speeds: list[float] | None = None) -> None:
         """The joints that squeeze (the actuated ones; with the gears released also a jaw that
         follows one through a gear) close at the set speed; each saturates at the set force
         through its lever, times its `share` (1 but while released gears are kept by
-        `_centring`).
+        `_centring`). A joint that stalls on the object (`speeds`: the joints' velocities after
+        the tick; STALL_FRACTION, STALL_TICKS) presses with that force as a joint torque, its
+        velocity motor off, until it moves again (RESUME_FRACTION).
 
         In plain floats (it runs every physics tick while the hand squeezes): the products and
         quotients numpy made, in its order, so the same commands to the bit."""
         n = len(self._squeeze_joints) if not self._gears_engaged else len(self.actuated_cols)
         speed, top, force = self._speed, self.max_speed, self.squeeze_force
         levers = self._squeeze_lever_list[:n]
+        directions = self._squeeze_direction_list[:n]
+        targets = [d * min(speed / lever, top) for d, lever in zip(directions, levers, strict=True)]
+        forces = [force * lever * g for lever, g in zip(levers, share[:n], strict=True)]
+        if speeds is not None:
+            for k in range(n):
+                closing, wanted = speeds[k] * directions[k], abs(targets[k])
+                if self._pressing[k]:
+                    self._pressing[k] = closing <= RESUME_FRACTION * wanted
+                    self._stalled[k] = 0
+                elif closing < STALL_FRACTION * wanted:
+                    self._stalled[k] += 1
+                    self._pressing[k] = self._stalled[k] >= STALL_TICKS
+                else:
+                    self._stalled[k] = 0
+        pressing = self._pressing[:n]
+        joints = self._squeeze_joints[:n]
         self.client.setJointMotorControlArray(
-            self.body, self._squeeze_joints[:n], pb.VELOCITY_CONTROL,
-            targetVelocities=[d * min(speed / lever, top)
-                              for d, lever in zip(self._squeeze_direction_list[:n], levers,
-                                                  strict=True)],
-            forces=[force * lever * g for lever, g in zip(levers, share[:n], strict=True)])
+            self.body, joints, pb.VELOCITY_CONTROL, targetVelocities=targets,
+            forces=[0.0 if p else f for p, f in zip(pressing, forces, strict=True)])
+        if any(pressing):
+            pushed = [j for j, p in zip(joints, pressing, strict=True) if p]
+            self.client.setJointMotorControlArray(
+                self.body, pushed, pb.TORQUE_CONTROL,
+                forces=[d * f for d, f, p in zip(directions, forces, pressing, strict=True) if p])
 
-    def _centring(self) -> list[float]:
+    def _centring(self) -> tuple[list[float], list[float] | None]:
         """Each actuated joint's share of the set force while the gears between them are
-        released: a jaw pair whose coupled joint is off its geared position by e has the
-        object (and the jaws) displaced x = -e x direction x lever / 2 towards that jaw (m, at
-        the pads), and the jaw it is displaced towards pushes harder by g = x / CENTRE_SPAN
-        (at most twice the force, the other jaw then none): a spring of 2 x force / CENTRE_SPAN
-        (8000 N/m at 20 N) that keeps the object where the gear would, instead of letting it
-        float between two force-limited jaws (a box slid 13.5 mm along the Panda's jaws in a
-        lift with the gear released and no centring)."""
+        released, and the squeezing joints' velocities (None with the gears engaged): a jaw
+        pair whose coupled joint is off its geared position by e has the object (and the
+        jaws) displaced x = -e x direction x lever / 2 towards that jaw (m, at the pads), and
+        the jaw it is displaced towards pushes harder by g = x / CENTRE_SPAN (at most twice
+        the force, the other jaw then none): a spring of 2 x force / CENTRE_SPAN (8000 N/m at
+        20 N) that keeps the object where the gear would, instead of letting it float between
+        two force-limited jaws (a box slid 13.5 mm along the Panda's jaws in a lift with the
+        gear released and no centring)."""
         share = [1.0] * len(self._squeeze_joints)
-        if self._gears_engaged or not self._pairs:
-            return share
+        if self._gears_engaged:
+            return share, None
         # the encoders of the squeezing joints alone: this runs right after each step, before
         # anything else reads the joints (a full reading costs 4x as much)
-        q = [st[0] for st in self.client.getJointStates(self.body, self._squeeze_joints)]
+        states = self.client.getJointStates(self.body, self._squeeze_joints)
+        q = [st[0] for st in states]
         for lead, follow, ratio, offset in self._pairs:
             e = q[follow] - (ratio * q[lead] + offset)
             x = -e * self._squeeze_direction_list[follow] * self._squeeze_lever_list[follow] / 2.0
             g = min(max(x / CENTRE_SPAN, -1.0), 1.0)
             share[follow] += g
             share[lead] -= g
-        return share
+        return share, [st[1] for st in states]
 
     def _centre(self) -> None:
-        """Every physics tick while the hand squeezes with its gears released (`_centring`)."""
-        if self.closed and not self._gears_engaged and self.shape is None:
-            self._drive(self._centring())
+        """Every physics tick while the hand squeezes (`_drive`, `_centring`)."""
+        if self._squeezing and self.closed and self.shape is None:
+            self._drive(*self._centring())
 
     def is_fully_closed(self, tolerance: float = 0.002) -> bool:
         """True when every actuated joint reached (or passed) its `closed` target in its
