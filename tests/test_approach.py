@@ -12,6 +12,7 @@ import pytest
 from mpc.asm import load, read_bytes
 from mpc.lower import compile_asm, jaws, list_embodiments, opening
 from mpc.lower.embodiment import require
+from mpc.lower.params import PREGRASP_MARGIN
 
 TASKS = Path(__file__).parent / "sim" / "tasks"
 BOTTLE = """statemachine:
@@ -188,7 +189,7 @@ def test_an_object_wider_than_the_open_hand_is_an_error_and_a_tight_one_a_warnin
     shape = jaws._resolve(emb, f"{grasp['params']['hand_shape']}_preshape")
     span = opening.opening(emb, shape)
     assert span is not None and 0.05 < span < 0.3, (target, shape, span)
-    need, _ = opening.clearance_needed(emb)
+    need, _ = opening.clearance_needed(emb, PREGRASP_MARGIN)
     top = approach == "[0, 0, -1]"
     for across, want in ((span + 0.01, "MPC350"), (span - need, "MPC507"),
                          (span - 2 * need - 0.01, None)):

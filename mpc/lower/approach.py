@@ -293,8 +293,7 @@ def surface_gap(b: Build, poses: Sequence[Sequence[float]], quat: Sequence[float
     return min(gaps) if gaps else None
 
 
-SIDES = ((1.0, 0.0, 0.0), (-1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, -1.0, 0.0))
-TOP = (0.0, 0.0, -1.0)
+SIDES, TOP = geometry.SIDES, geometry.TOP
 
 
 def reaching_approaches(b: Build, obj: EnvObject) -> list[tuple[float, float, float]]:

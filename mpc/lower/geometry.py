@@ -101,6 +101,9 @@ def vec(values: Sequence[float]) -> list[float]:
 
 # --- the grasp frame: the hand's roll about the approach axis (docs/DESIGN.md, Frames) ---------
 
+# the four horizontal approaches and the one from above (the compiler's hints name them)
+SIDES = ((1.0, 0.0, 0.0), (-1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, -1.0, 0.0))
+TOP = (0.0, 0.0, -1.0)
 TOP_APPROACH = 0.7  # |approach z| at or above this: a grasp from above (within about 45 degrees)
 VERTICAL = 0.999  # |a_z| of a vertical approach (cos 2.6 degrees)
 TIE = 1e-3  # m: horizontal extents closer than this are equal (a square box, a cylinder)

@@ -87,39 +87,35 @@ def opening(embodiment: Any, shape: str, towards: str | None = None,
     return best
 
 
-def clearance_needed(embodiment: Any) -> tuple[float, str]:
+def clearance_needed(embodiment: Any, margin: float) -> tuple[float, str]:
     """The clearance (m) a side between the open hand's pads and the object's faces that the
     approach needs, and where it comes from. A hand whose grasp opens its preshape to a
     pregrasp size (Table 3; the three-finger grasps) opens it to the object's width plus
-    params.PREGRASP_MARGIN a side, the lowering's own margin: less opening leaves the pads less
+    `margin` a side (params.PREGRASP_MARGIN), the lowering's own margin: less opening leaves the pads less
     than a finger from the faces, where a pad landing on an edge is what the margin guards
     against. Parallel jaws have no such parameter: their stroke is fixed, and the hand comes
     down where the move put it, within the move controller's `position_tolerance` (5 mm on
     every shipped robot) of the stand-off, so a pad clear of the face by less than that may
     land on the object."""
-    from mpc.lower.params import PREGRASP_MARGIN
-
     grasp = embodiment.primitive("grasp") or {}
     if "pregrasp_size" in (grasp.get("parameters") or ()):
-        return PREGRASP_MARGIN, "the pregrasp margin (a finger's width, PREGRASP_MARGIN)"
+        return margin, "the pregrasp margin (a finger's width, PREGRASP_MARGIN)"
     move = embodiment.primitive("move") or {}
     ctrl = (embodiment.data.get("controllers") or {}).get(move.get("controller") or "", {})
     tol = float((ctrl.get("defaults") or {}).get("position_tolerance", 0.005))
     return tol, "the move's position tolerance"
 
 
-def _fits_elsewhere(b: Build, obj: EnvObject, span: float) -> list[str]:
+def _fits_elsewhere(obj: EnvObject, span: float) -> list[str]:
     """The approaches (from above, the four horizontal ones) across which `obj` is narrower
     than `span` (the hand's opening), as text; reach is not checked (MPC503 does)."""
-    from mpc.lower.approach import SIDES, TOP
-
     out = []
     up = (0.0, 0.0, 1.0)
     yaw = geometry._yaw_axis(obj.orientation[2])
     widths = [extent_across(obj, d) for d in (yaw, geometry._cross(up, yaw))]
-    if tuple(obj.approach) != TOP and any(w is not None and w < span for w in widths):
+    if tuple(obj.approach) != geometry.TOP and any(w is not None and w < span for w in widths):
         out.append("0 0 -1 (from above)")  # the factory closes across the narrower extent
-    for a in SIDES:
+    for a in geometry.SIDES:
         width = extent_across(obj, geometry._cross(up, a))
         if width is not None and width < span and tuple(obj.approach) != a:
             out.append(" ".join(f"{v:g}" for v in a))
@@ -130,17 +126,14 @@ def _vec(v: Sequence[float]) -> str:
     return ", ".join(f"{round(float(c), 3):g}" for c in v)
 
 
-def check_opening(b: Build, obj: EnvObject | None, quat: Sequence[float] | None) -> None:
+def check_opening(b: Build, obj: EnvObject | None, quat: Sequence[float] | None,
+                  shape: str | None, margin: float) -> None:
     """MPC350 when `obj` is wider across the hand's closing direction (the tool orientation
-    `quat`, the grasp's) than the hand opens in the grasp's preshape, MPC507 when it fits
-    with less than `clearance_needed` a side; at the object's span. Nothing without the
-    robot model (an ASM that describes no objects), a size (meshes) or a separating pad pair."""
-    from mpc.lower.jaws import open_shape
-
-    if obj is None or quat is None or not b.kinematic:
-        return
-    shape = open_shape(b)
-    if shape is None:
+    `quat`, the grasp's) than the hand opens in the grasp's preshape (`shape`,
+    jaws.open_shape), MPC507 when it fits with less than `clearance_needed` a side
+    (`margin`: params.PREGRASP_MARGIN); at the object's span. Nothing without the robot
+    model (an ASM that describes no objects), a size (meshes) or a separating pad pair."""
+    if obj is None or quat is None or shape is None or not b.kinematic:
         return
     span = opening(b.embodiment, shape)
     axis = b.embodiment.data["hand"].get("closing_axis") or (0.0, 1.0, 0.0)
@@ -154,7 +147,7 @@ def check_opening(b: Build, obj: EnvObject | None, quat: Sequence[float] | None)
             f"compiler chose) and the pads open to {span * 1000:.1f} mm in '{shape}' (the robot "
             "model)")
     if width >= span:
-        others = _fits_elsewhere(b, obj, span)
+        others = _fits_elsewhere(obj, span)
         where = (": it is narrower across the hand with the approach " + " or ".join(others)
                  if others else "")
         b.diagnostics.append(Diagnostic(
@@ -163,7 +156,7 @@ def check_opening(b: Build, obj: EnvObject | None, quat: Sequence[float] | None)
             f"(under {span * 1000:.0f} mm across), or compile for a robot whose hand opens "
             "wider (`mpc targets --task FILE`)"))
         return
-    need, why = clearance_needed(b.embodiment)
+    need, why = clearance_needed(b.embodiment, margin)
     side = 0.5 * (span - width)
     if side < need:
         b.diagnostics.append(Diagnostic(

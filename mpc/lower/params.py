@@ -391,9 +391,10 @@ def _check_opening(b: Build) -> None:
     roll the grasp closes at (grasp_pose)."""
     if b.obj is None or not b.kinematic:
         return
+    from mpc.lower.jaws import open_shape
     from mpc.lower.opening import check_opening
 
-    check_opening(b, b.obj, grasp_pose(b, b.obj)[1])
+    check_opening(b, b.obj, grasp_pose(b, b.obj)[1], open_shape(b), PREGRASP_MARGIN)
 
 
 def grasp(b: Build) -> dict[str, Any]:
