@@ -34,6 +34,7 @@ class Finger:
         self.mode = "shape"            # shape | closing | squeeze | stopped
         self.start = np.zeros(2)       # joint targets where the close began
         self.goal = np.zeros(2)        # joint targets of the closed grasp shape
+        self._path = (0.0, 0.0, 0.0, 0.0)   # the two as floats (set_path)
         self.target = 0.0              # proximal target while closing
         self.contact = False
         self.stall = 0.0               # s without progress while closing
@@ -41,11 +42,20 @@ class Finger:
         self.sent: tuple[float, float] | None = None   # last squeeze command (q, force)
         self.balances: list[Finger] = []   # fingers opposite, when alone on a side of the main grip
 
+    def set_path(self, start: np.ndarray, goal: np.ndarray) -> None:
+        """Where the close began and the grasp shape's targets (proximal, distal)."""
+        self.start, self.goal = start, goal
+        self._path = (float(start[0]), float(start[1]), float(goal[0]), float(goal[1]))
+
     def coupled(self, proximal: float) -> float:
-        """Distal target for a proximal angle (linear between the start and the grasp shape)."""
-        span = self.goal[0] - self.start[0]
-        u = 0.0 if abs(span) < 1e-9 else np.clip((proximal - self.start[0]) / span, 0.0, 1.0)
-        return float(self.start[1] + u * (self.goal[1] - self.start[1]))
+        """Distal target for a proximal angle (linear between the start and the grasp shape).
+        In plain floats (the firmware asks every tick it squeezes; np.clip costs microseconds
+        on a scalar): min(max(x, 0), 1) keeps a NaN and a -0.0 as np.clip does, and the
+        float64 differences, quotient and product are the same bits."""
+        s0, s1, g0, g1 = self._path
+        span = g0 - s0
+        u = 0.0 if abs(span) < 1e-9 else min(max((proximal - s0) / span, 0.0), 1.0)
+        return s1 + u * (g1 - s1)
 
 
 class ThreeFingerHand(Hand):
@@ -74,7 +84,9 @@ class ThreeFingerHand(Hand):
         self._lever_links = [link for f in self.fingers if f.pad >= 0
                              and self.pad_links[f.pad] is not None
                              for link in (f.proximal, int(self.pad_links[f.pad]))]
+        self._lever_links.append(robot.tool_link)   # tool_rotation's pose in the same pass
         self._mark_balancing()
+        self._cos = (0.0, 1.0)       # (spread angle, its cosine): see _weight
         self.squeeze_force = 0.0
         self.speed = 1.0
         self.grasp_shape = "closed"
@@ -177,7 +189,7 @@ class ThreeFingerHand(Hand):
         q = self.finger_positions()
         goal = self.shapes.get(self.grasp_shape, self.shapes.get("closed"))
         for f in self.fingers:
-            f.start, f.goal = q[list(f.dof)], np.asarray(goal)[list(f.dof)]
+            f.set_path(q[list(f.dof)], np.asarray(goal)[list(f.dof)])
             f.target, f.mode, f.contact, f.stall = float(f.start[0]), "closing", False, 0.0
             f.progress = float(f.start[0])
         self.closed = True
@@ -247,12 +259,13 @@ class ThreeFingerHand(Hand):
     def _squeeze(self, f: Finger, q: np.ndarray) -> None:
         """Push with the finger's torque; re-command only when the finger or the force moved."""
         qp = float(q[f.dof[0]])
-        key = (round(qp, 3), self.squeeze_force * self.force_weight(f))
+        force = self.squeeze_force * self._weight(f, q)
+        key = (round(qp, 3), force)
         if key == f.sent:
             return
         f.sent = key
         push = min(qp + LEAD, float(f.goal[0]) + 0.05)
-        self._position(f.proximal, push, self._torque(f, q), self.speed)
+        self._position(f.proximal, push, force * self.pad_lever(f), self.speed)  # = _torque
         self._position(f.distal, f.coupled(qp), HOLD_TORQUE)
 
     def force_weight(self, f: Finger) -> float:
@@ -262,14 +275,22 @@ class ThreeFingerHand(Hand):
         angle s: it carries n cos(s) (at least 0.3); every other finger 1. Counting only the
         squeezing ones keeps F3 from overpowering a lone finger when the other one stopped
         short (it would push the object over that finger)."""
+        return self._weight(f, self.finger_positions())
+
+    def _weight(self, f: Finger, q: np.ndarray) -> float:
+        """`force_weight` from the tick's finger positions `q` (what `spread_angle` reads);
+        cos(s) is kept while s does not change (a squeeze holds the spread still)."""
         if not f.balances:
             return 1.0
         n = max(sum(o.mode == "squeeze" for o in f.balances), 1)
-        return max(n * float(np.cos(self.spread_angle())), 0.3)
+        spread = 0.0 if self._spread_col is None else float(q[self._spread_col])
+        if spread != self._cos[0]:
+            self._cos = (spread, float(np.cos(spread)))
+        return max(n * self._cos[1], 0.3)
 
     def _torque(self, f: Finger, q: np.ndarray) -> float:
         """Proximal torque that presses the pad with the finger's share of `squeeze_force` N."""
-        return self.squeeze_force * self.force_weight(f) * self.pad_lever(f)
+        return self.squeeze_force * self._weight(f, q) * self.pad_lever(f)
 
     def pad_lever(self, f: Finger) -> float:
         """The lever (m) of a grasp force on the pad about the proximal axis. Opposing pads push
