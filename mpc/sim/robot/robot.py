@@ -274,7 +274,7 @@ class Robot:
         quaternion, computed once a tick for the sensors and the hand (read-only)."""
         orn = self.tool_pose()[1]
         if self._rotation is None:
-            rot = np.reshape(self.client.getMatrixFromQuaternion(orn), (3, 3))
+            rot = np.array(self.client.getMatrixFromQuaternion(orn)).reshape(3, 3)
             rot.flags.writeable = False
             self._rotation = rot
         return self._rotation

@@ -205,9 +205,16 @@ class ThreeFingerHand(Hand):
         stop each finger at contact, squeeze."""
         if not self.closed or self.robot.clock.tick % self.period:
             return
-        closing = [f for f in self.fingers if f.mode == "closing"]
-        squeezing = [f for f in self.fingers if f.mode == "squeeze"]
-        stopped = [f for f in self.fingers if f.mode == "stopped" and f.pad >= 0]
+        closing: list[Finger] = []
+        squeezing: list[Finger] = []
+        stopped: list[Finger] = []
+        for f in self.fingers:   # one pass (the firmware runs every `period` ticks)
+            if f.mode == "closing":
+                closing.append(f)
+            elif f.mode == "squeeze":
+                squeezing.append(f)
+            elif f.mode == "stopped" and f.pad >= 0:
+                stopped.append(f)
         if not closing and not squeezing:
             return
         q = self.finger_positions()
@@ -264,7 +271,7 @@ class ThreeFingerHand(Hand):
         if key == f.sent:
             return
         f.sent = key
-        push = min(qp + LEAD, float(f.goal[0]) + 0.05)
+        push = min(qp + LEAD, f._path[2] + 0.05)     # f.goal[0]
         self._position(f.proximal, push, force * self.pad_lever(f), self.speed)  # = _torque
         self._position(f.distal, f.coupled(qp), HOLD_TORQUE)
 
@@ -300,13 +307,14 @@ class ThreeFingerHand(Hand):
         forward kinematics); the distal joint is held, so the finger acts as one body."""
         if f.pad < 0 or self.pad_links[f.pad] is None:
             return MIN_LEVER
-        # every finger's proximal link and pad in one forward-kinematics pass (the firmware
-        # asks for each finger's lever in the same tick)
-        self.robot.link_states(self._lever_links)
-        axis = self.robot.link_state(f.proximal)[4]
-        pad = self.robot.link_state(int(self.pad_links[f.pad]))[4]
-        z = self.robot.tool_rotation()[:, 2]
-        return max(abs(float((np.asarray(pad) - np.asarray(axis)) @ z)), MIN_LEVER)
+        # every finger's proximal link and pad, and the tool, in one forward-kinematics pass
+        # (the firmware asks for each finger's lever in the same tick)
+        robot = self.robot
+        robot.link_states(self._lever_links)
+        axis = robot.link_state(f.proximal)[4]
+        pad = robot.link_state(int(self.pad_links[f.pad]))[4]
+        z = robot.tool_rotation()[:, 2]
+        return max(abs(float(np.subtract(pad, axis) @ z)), MIN_LEVER)
 
     # -- state -----------------------------------------------------------------------------
     def finger_modes(self) -> list[str]:
