@@ -337,8 +337,9 @@ class Robot:
         return self._by_link
 
     def link_pose(self, link: int) -> Pose:
-        """World pose of a link frame."""
-        st = self.client.getLinkState(self.id, link, computeForwardKinematics=1)
+        """World pose of a link frame: this tick's `link_state` (the same query, kept for the
+        tick: the controllers ask for the pads' poses the firmware's lever pass read)."""
+        st = self.link_state(link)
         return np.array(st[4]), np.array(st[5])
 
     # -- commands --------------------------------------------------------------------------

@@ -170,7 +170,7 @@ class Hand(abc.ABC):
 
     def _pad_pose(self, link: int) -> tuple[np.ndarray, np.ndarray]:
         st = self.robot.link_state(link)
-        return np.asarray(st[4]), np.reshape(self.client.getMatrixFromQuaternion(st[5]), (3, 3))
+        return np.asarray(st[4]), np.array(self.client.getMatrixFromQuaternion(st[5])).reshape(3, 3)
 
     def _pad_face(self, link: int, towards: np.ndarray) -> np.ndarray:
         """A box pad's face centre on the side towards `towards`; other pads: the link origin."""
@@ -190,7 +190,7 @@ class Hand(abc.ABC):
         if not shape or shape[0][2] != pb.GEOM_BOX:
             return None
         st = self.robot.link_state(link)
-        rot = np.reshape(self.client.getMatrixFromQuaternion(st[1]), (3, 3))  # inertial frame
+        rot = np.array(self.client.getMatrixFromQuaternion(st[1])).reshape(3, 3)  # inertial
         return np.asarray(st[0]) + rot @ np.asarray(shape[0][5]), rot, np.asarray(shape[0][3], float)
 
     def fingertips(self) -> list[np.ndarray | None]:
