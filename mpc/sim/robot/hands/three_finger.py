@@ -87,6 +87,7 @@ class ThreeFingerHand(Hand):
         self._lever_links.append(robot.tool_link)   # tool_rotation's pose in the same pass
         self._mark_balancing()
         self._cos = (0.0, 1.0)       # (spread angle, its cosine): see _weight
+        self._levers_tick = -1       # the tick pad_lever last read the links in one pass
         self.squeeze_force = 0.0
         self.speed = 1.0
         self.grasp_shape = "closed"
@@ -308,9 +309,12 @@ class ThreeFingerHand(Hand):
         if f.pad < 0 or self.pad_links[f.pad] is None:
             return MIN_LEVER
         # every finger's proximal link and pad, and the tool, in one forward-kinematics pass
-        # (the firmware asks for each finger's lever in the same tick)
+        # (the firmware asks for each finger's lever in the same tick): asked once a tick (a
+        # link the robot forgot since, by `invalidate`, link_state reads again, the same bits)
         robot = self.robot
-        robot.link_states(self._lever_links)
+        if self._levers_tick != robot.clock.tick:
+            robot.link_states(self._lever_links)
+            self._levers_tick = robot.clock.tick
         axis = robot.link_state(f.proximal)[4]
         pad = robot.link_state(int(self.pad_links[f.pad]))[4]
         z = robot.tool_rotation()[:, 2]
