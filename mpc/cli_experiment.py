@@ -76,7 +76,8 @@ class _Progress:
 @click.option("--sweep-trials", type=click.IntRange(min=0),
               help="grasp: trials per point of the error-magnitude sweep (default: 3; 0: no sweep)")
 @click.option("--attempt-cap", type=click.IntRange(min=1, max=MAX_ATTEMPTS),
-              help="empty-box: attempts (grasps tried) after which a run stops unemptied (default: 50)")
+              help="empty-box: attempts (grasps tried) after which a run stops unemptied (default: 274, "
+                   "derived from the paper's spread: README)")
 @format_option
 @reporting("result", err=True)
 def experiment(name: str, trials: int | None, seed: int, workers: int | None, out_dir: str | None,
@@ -97,6 +98,10 @@ def experiment(name: str, trials: int | None, seed: int, workers: int | None, ou
     given = {k: v for k, v in grasp_only.items() if v is not None}
     if given and name != "grasp":
         raise click.UsageError("--objects, --estimate and --sweep-trials apply to grasp only")
+    if object_file is not None:  # before OUT is made and any trial: a set no trial can use
+        from mpc.experiment.object_set import check_object_set
+
+        check_object_set(object_file)
     out = Path(out_dir if out_dir is not None else f"out/experiment-{name}")
     _check_outputs(lambda: check_output_dir(out_dir if out_dir is not None else out))
     kwargs: dict[str, Any] = {"seed": seed, "workers": workers, "backend": backend, "address": address,

@@ -10,7 +10,7 @@ when it rests outside the box; the strategies never see it (the paper's human ob
 from __future__ import annotations
 
 import json
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -29,7 +29,42 @@ EXPERIMENT = "empty-box"
 STRATEGIES = ("random", "explore", "vision", "vision_plus", "random_plus")
 BEYOND_PAPER = ("vision_plus", "random_plus")   # the paper's three, then these
 N_OBJECTS = 5
-ATTEMPT_CAP = 50
+# The attempt cap: a run that reaches it stops with objects left and is reported as stopped by
+# the cap (`ended: "attempt cap"`), not emptied. It comes from the paper, not from our runs.
+# Sec. 5.2 states no cap ("ending the whole process is decided by a human observer"); what it
+# reports of blind random is its spread with one object left: a std of PAPER_RANDOM_STD_1_LEFT
+# attempts (Fig. 17). Blind random picks are independent uniform draws, each catching a given
+# object with the same probability p (its share of the box the hand covers), so the attempts on
+# the last object are geometric, std sqrt(1 - p) / p: 39.32 gives p = 0.0251 (a mean of 39.8),
+# and with k objects left a pick catches one of them with probability 1 - (1 - p)^k. Under that
+# model 83% of the paper's random runs took more than the 50 attempts this rig used to stop at
+# (it cut runs the paper counts as emptied). The cap is where such a run has emptied the box
+# with probability CAP_QUANTILE = 0.995, so that the paper's 10 random runs all fit under it
+# with probability 0.995^10 = 95%: 274 attempts (paper_attempt_cap). A run emptied under a
+# smaller cap is the same run under a larger one (its seed comes from its key, not the cap).
+PAPER_RANDOM_STD_1_LEFT = 39.32
+CAP_QUANTILE = 0.995
+
+
+def paper_attempt_cap(std: float = PAPER_RANDOM_STD_1_LEFT, quantile: float = CAP_QUANTILE,
+                      objects: int = N_OBJECTS) -> int:
+    """The attempts within which a blind random run of `objects` objects empties the box with
+    probability `quantile`, its per-object catch probability p from the std of the geometric
+    attempts on the last object (sqrt(1 - p) / p = `std`); see ATTEMPT_CAP."""
+    p = (np.sqrt(1.0 + 4.0 * std * std) - 1.0) / (2.0 * std * std)
+    n = int(np.ceil(20.0 * objects / p))   # far past the quantile: the tail beyond is < 1e-9
+    total = np.zeros(n)
+    total[0] = 1.0                         # the pmf of the attempts so far: none
+    tries = np.arange(1, n)
+    for k in range(1, objects + 1):        # k objects left: a geometric number of attempts
+        q = 1.0 - (1.0 - p) ** k
+        step = np.zeros(n)
+        step[1:] = q * (1.0 - q) ** (tries - 1)
+        total = np.convolve(total, step)[:n]
+    return int(np.searchsorted(np.cumsum(total), quantile))
+
+
+ATTEMPT_CAP = paper_attempt_cap()   # 274
 # The box inside, task frame ((x0, y0), (x1, y1)), m: 0.48 x 0.30. The earlier 0.40 x 0.25 box
 # was sized for a hand a third as wide; for the BH8-282 it left a 0.18 x 0.15 m region where a
 # top grasp clears the walls, too small for five objects SPACING apart. Now that region
@@ -127,15 +162,21 @@ SLIDE_CLEARANCE = 0.06                     # m: the slide starts this far above 
 # walls (the objects lie 2-6 cm tall), so a slide that starts SLIDE_CLEARANCE above this clears
 # every object and wall, and Eq. 6's press moves down onto whatever is there
 BLIND_TOP = WALL_HEIGHT
-# N: a pad feels an object when its force across the approach (normal to tool z) is at least
-# the robust grasp's touching level, half uji's contact_force (1 N): the force along tool z is
-# the fingertips' ends on the support (RobustGrasp._felt_off_support)
-FEEL_FORCE = 0.5
-# m: a pad this close to the tool axis along the closing axis (tool x) has closed onto the other
-# fingers' pads, not an object: the pinch grasp's pads meet on the axis, each within half its
-# distal link's 18 mm width of it, plus the pads' 2 mm compliance at the 2 N closing force and
-# the arm's 5 mm position tolerance: 9 + 2 + 5 = 16 mm
-PAD_AT_AXIS = 0.016
+# A pad feels an object when its force across the approach (normal to tool z) is at least the
+# robust grasp's touching level, half the embodiment's `contact_force` (uji.yaml's robust_grasp
+# defaults: 1 N, so 0.5 N; Rig.feel_force reads it): the force along tool z is the fingertips'
+# ends on the support (RobustGrasp._felt_off_support).
+FEEL_SHARE = 0.5
+# rad: a closing finger the firmware counts as at its grasp shape is this far short of it
+# (three_finger.BLOCKED's "reached")
+REACHED = 0.01
+# A pad this close to the tool axis along the closing axis (tool x) has closed onto nothing, not
+# an object: Rig.pad_at_axis, from the hand model's forward kinematics: the pads' origins (the
+# point `_feel` reads) with the fingers at the grasp shape (GRASP_SHAPE) less REACHED on each
+# proximal joint, furthest off the axis (the pinch grasp: 9 mm for the BH8-282, F3 passing
+# between F1 and F2, which are 2.8 cm apart, so closed on nothing no pad presses another:
+# under 0.002 N across in a pick in the empty box), plus the arm's position tolerance (the
+# transport controller's `position_tolerance`, 5 mm): 14.7 mm.
 # physics steps between two looks at the pads while feeling: 4 steps at 240 Hz is 60 Hz, the
 # pads' 20 Hz low-pass (sensors.TactilePads) changes little in that time
 FEEL_EVERY = 4
@@ -447,6 +488,10 @@ class Rig:
         # the probe's contact plane: the fist's lowest point, as far along tool z (down) as
         # tip_below_tool m (negative: behind the tool point)
         self.tip_below_tool = self.lowest_in(PROBE_SHAPE)
+        defaults = self.desc["controllers"]
+        self.feel_force = FEEL_SHARE * float(defaults["robust_grasp"]["defaults"]["contact_force"])
+        self.pad_at_axis = self.closed_pad_offset() + float(
+            defaults["transport"]["defaults"]["position_tolerance"])
         tool, orn = self.robot.tool_pose()
         sensor = self.robot.link_pose(self.robot.joint_index(self.desc["sensors"]["wrist_ft"][
             "joint"]))[0]
@@ -460,21 +505,50 @@ class Rig:
         self.world.add_post_step(self._watch)
         self.world.add_post_step(self._feel)
 
-    def lowest_in(self, shape: str) -> float:
-        """How far (m, along the downward tool z) the hand's lowest point is from the tool point
-        with the fingers set to `shape` (the hand's forward kinematics: joints set, read and
-        restored before the first physics step, as Hand._measure_openings does)."""
+    def _posed(self, q: Sequence[float], measure: Callable[[], float]) -> float:
+        """`measure()` with the fingers set to joint targets `q` (the hand's forward kinematics:
+        joints set, read and restored before the first physics step, as
+        Hand._measure_openings does)."""
         c, body, hand = self.world.client, self.robot.id, self.robot.hand
         saved = [c.getJointState(body, int(j))[:2] for j in hand.joints]
-        for j, q in zip(hand.joints, hand.shape_targets(shape), strict=True):
-            c.resetJointState(body, int(j), float(q))
+        for j, v in zip(hand.joints, q, strict=True):
+            c.resetJointState(body, int(j), float(v))
         self.robot.invalidate()
-        lowest = min(c.getAABB(body, k)[0][2] for k in self.hand_links)
-        below = float(self.robot.tool_pose()[0][2] - lowest)
-        for j, (q, qd) in zip(hand.joints, saved, strict=True):
-            c.resetJointState(body, int(j), float(q), float(qd))
-        self.robot.invalidate()
-        return below
+        try:
+            return measure()
+        finally:
+            for j, (v, vd) in zip(hand.joints, saved, strict=True):
+                c.resetJointState(body, int(j), float(v), float(vd))
+            self.robot.invalidate()
+
+    def lowest_in(self, shape: str) -> float:
+        """How far (m, along the downward tool z) the hand's lowest point is from the tool point
+        with the fingers set to `shape`."""
+        c, body = self.world.client, self.robot.id
+
+        def below() -> float:
+            lowest = min(c.getAABB(body, k)[0][2] for k in self.hand_links)
+            return float(self.robot.tool_pose()[0][2] - lowest)
+
+        return self._posed(self.robot.hand.shape_targets(shape), below)
+
+    def closed_pad_offset(self) -> float:
+        """How far (m) off the tool axis along the closing axis (tool x) the pads' origins are,
+        furthest, with the fingers at GRASP_SHAPE less REACHED on each proximal joint: where a
+        grasp that closed on nothing leaves them (the comment at REACHED)."""
+        hand = self.robot.hand
+        q = np.array(hand.shape_targets(GRASP_SHAPE), float)
+        proximal = {int(f.proximal) for f in hand.fingers}
+        for i, j in enumerate(hand.joints):
+            if int(j) in proximal:
+                q[i] -= REACHED * np.sign(q[i])
+
+        def offset() -> float:
+            tool, rot = self.robot.tool_pose()[0], self.robot.tool_rotation()
+            return max(abs(float((self.robot.link_pose(int(link))[0] - tool) @ rot[:, 0]))
+                       for link in hand.pad_links if link is not None)
+
+        return self._posed(q, offset)
 
     def shape_hand(self, shape: str, tolerance: float = 0.03, timeout: float = 3.0) -> bool:
         """Hold the arm still until the finger encoders read `shape` (within `tolerance` rad;
@@ -514,10 +588,10 @@ class Rig:
         the box's walls (one over a wall's top or outside touches the wall, or an object in
         the hand on its way out) and below APPROACH_Z (the height the picks come down from,
         above every object in the box: a pad higher up touches an object in the hand as it
-        lifts, not one lying in the box) whose force across the approach is at least FEEL_FORCE, more
-        than PAD_AT_AXIS off the tool axis along the closing axis (not pressed on the other
-        pads). Kept as `self.felt`: the pad's point (task frame) and the unit direction (x, y)
-        of the force on it (away from the object)."""
+        lifts, not one lying in the box) whose force across the approach is at least
+        `feel_force`, more than `pad_at_axis` off the tool axis along the closing axis (not
+        closed on nothing). Kept as `self.felt`: the pad's point (task frame) and the unit
+        direction (x, y) of the force on it (away from the object)."""
         if not self.feeling or self.world.tick % FEEL_EVERY:
             return
         vectors = self.robot.pad_force_vectors()
@@ -527,10 +601,10 @@ class Rig:
                 continue
             v = vectors[name]
             across = v - (v @ rot[:, 2]) * rot[:, 2]
-            if float(np.linalg.norm(across)) < FEEL_FORCE:
+            if float(np.linalg.norm(across)) < self.feel_force:
                 continue
             point = self.robot.link_pose(link)[0]
-            if abs(float((point - tool) @ rot[:, 0])) <= PAD_AT_AXIS or not inside(point) \
+            if abs(float((point - tool) @ rot[:, 0])) <= self.pad_at_axis or not inside(point) \
                     or point[2] > APPROACH_Z:
                 continue
             self.felt = (np.array(point), across[:2] / float(np.linalg.norm(across[:2])))
