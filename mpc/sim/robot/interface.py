@@ -45,6 +45,7 @@ class RobotModel(Protocol):
     model_key: str                    # the loaded model and its placement: equal keys, equal
                                       # kinematics (hands cache what they derive from it)
     clock: Clock
+    tool_link: int                    # the link the tool frame is fixed to (its pose: tool_pose)
     joint_efforts: np.ndarray         # N or N m per DOF (URDF effort limits)
     joint_velocity_limits: np.ndarray  # m/s or rad/s per DOF (URDF velocity limits)
     mimics: list[dict[str, Any]]      # the URDF's <mimic> joints: {joint, follows, ratio, offset}
