@@ -34,7 +34,7 @@ from mpc.experiment.plots import bar_chart, mean_std_chart
 from mpc.experiment.vision import DepthCamera, clusters
 from mpc.fileio import json_text, write_atomic
 from mpc.lower.embodiment import ENV as EMBODIMENTS_ENV
-from mpc.lower.embodiment import controller_params, description
+from mpc.lower.embodiment import Embodiment, controller_defaults, require
 from mpc.lower.params import PREGRASP_MARGIN
 from mpc.sim.execution.controllers.base import Status
 from mpc.sim.execution.sequence import drive as run_one
@@ -88,19 +88,24 @@ ROBOT = "uji"
 
 # -- the robot, loaded once per worker process --------------------------------------------
 @functools.cache
-def _checked(target: str, implementation: str | None, dirs: str) -> dict[str, Any]:
-    """The validated description (implementation None) or a controller's catalogue defaults,
-    as found with MPC_EMBODIMENTS = `dirs`. Reading and checking a description (strict YAML,
-    the schema, the model) takes about 30 ms and a trial needed it three times (10% of its
-    time), so a worker process does it once per robot and controller for all its trials."""
-    if implementation is None:
-        return description(target)
-    return controller_params(target, implementation)
+def _loaded(target: str, dirs: str) -> Embodiment:
+    """The validated embodiment `target` as found with MPC_EMBODIMENTS = `dirs`. Reading and
+    checking a description (strict YAML, the schema, the model) takes about 30 ms and a trial
+    needs the description and two controllers' defaults, so a worker process reads each robot
+    once for all its trials (it read it once for each of the three before: ~40 ms a worker)."""
+    return require(target)
+
+
+def _checked(target: str, implementation: str | None, dirs: str) -> Mapping[str, Any]:
+    """The validated description (implementation None) or a controller's catalogue defaults;
+    the caller copies it before changing it."""
+    loaded = _loaded(target, dirs)
+    return loaded.data if implementation is None else controller_defaults(loaded, implementation)
 
 
 def robot_description(target: str = ROBOT) -> dict[str, Any]:
     """`description(target)`, checked once per process: a fresh copy the caller may change."""
-    return copy.deepcopy(_checked(target, None, os.environ.get(EMBODIMENTS_ENV, "")))
+    return copy.deepcopy(dict(_checked(target, None, os.environ.get(EMBODIMENTS_ENV, ""))))
 
 
 def trial_params(implementation: str, overrides: Mapping[str, Any],

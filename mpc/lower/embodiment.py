@@ -94,13 +94,19 @@ def controller_params(target: str, controller: str,
     defaults of embodiment `target`'s controller `controller` (an entry name; else the first
     entry with that implementation), `overrides` over them. Bundles get theirs from the factory,
     which merges the same defaults with the state's parameters."""
-    catalogue = require(target).data["controllers"]
+    return {**controller_defaults(require(target), controller), **dict(overrides or {})}
+
+
+def controller_defaults(embodiment: Embodiment, controller: str) -> dict[str, Any]:
+    """The catalogue defaults of `embodiment`'s controller `controller` (an entry name; else
+    the first entry with that implementation), a fresh dict; KeyError naming the catalogue."""
+    catalogue = embodiment.data["controllers"]
     entry = catalogue.get(controller) or next(
         (e for e in catalogue.values() if e["implementation"] == controller), None)
     if entry is None:
-        raise KeyError(f"{target} has no controller {controller!r} (its catalogue has "
+        raise KeyError(f"{embodiment.name} has no controller {controller!r} (its catalogue has "
                        f"{', '.join(catalogue)})")
-    return {**entry["defaults"], **dict(overrides or {})}
+    return dict(entry["defaults"])
 
 
 ENV = "MPC_EMBODIMENTS"  # more folders of descriptions, os.pathsep-separated
