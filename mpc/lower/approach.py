@@ -64,7 +64,7 @@ def open_hand_clear(b: Build, obj: EnvObject) -> float:
     from mpc.lower import reach
 
     half = geometry.extent_along(obj.shape, obj.data.get("size") or (), obj.orientation[2],
-                                 obj.approach) or 0.0
+                                 obj.approach, obj.orientation) or 0.0
     boxes = reach.hand_boxes(b.embodiment, "open")
     ahead = max((float(high[2]) for _, high in boxes), default=0.0)
     return half + max(ahead, 0.0) + STAND_OFF_CLEARANCE
@@ -77,7 +77,7 @@ def palm_clear(b: Build, obj: EnvObject, distance: float) -> float:
     centre alone let the Panda's palm press a 12 cm can into the table and tip it over."""
     depth = b.embodiment.data["hand"].get("palm_depth")
     half = geometry.extent_along(obj.shape, obj.data.get("size") or (), obj.orientation[2],
-                                 obj.approach)
+                                 obj.approach, obj.orientation)
     if depth is None or half is None:
         return distance
     return round(max(distance, half - float(depth) + PALM_CLEARANCE), 9)
@@ -93,7 +93,7 @@ def tips_in(b: Build, obj: EnvObject, distance: float) -> float:
     Panda's and the iiwa's pads and they closed on nothing or on its edge. Never farther than
     `distance`; unchanged without the model (an ASM that describes no objects) or a size."""
     half = geometry.extent_along(obj.shape, obj.data.get("size") or (), obj.orientation[2],
-                                 obj.approach)
+                                 obj.approach, obj.orientation)
     if not b.kinematic or half is None:
         return distance
     from mpc.lower import reach
@@ -139,7 +139,8 @@ def grasp_orientation(b: Build, obj: EnvObject,
     the wrist's comfortable half turn for side grasps) and whether it is a side or tilted grasp
     (the kinematic checks look at those)."""
     axis = b.embodiment.data["hand"].get("closing_axis") or (0.0, 1.0, 0.0)
-    extents = geometry.horizontal_extents(obj.shape, obj.data.get("size") or ())
+    extents = geometry.horizontal_extents(obj.shape, obj.data.get("size") or (),
+                                           obj.orientation)
     candidates = geometry.grasp_orientations(obj.approach, obj.orientation[2], extents, axis)
     if not b.kinematic or geometry.from_above(obj.approach):
         # from above the workspace box is the reach (the descriptions' boxes are the tool-down
@@ -165,7 +166,7 @@ def side_lift(b: Build, obj: EnvObject, centre: list[float], quat: list[float]) 
     gaps = [g for g in (reach.clearance(b.embodiment, p, quat, surface) for p in poses)
             if g is not None]
     half = geometry.extent_along(obj.shape, obj.data.get("size") or (), obj.orientation[2],
-                                 (0.0, 0.0, 1.0))
+                                 (0.0, 0.0, 1.0), obj.orientation)
     if not gaps or half is None:
         return 0.0
     return max(0.0, min(PALM_CLEARANCE - min(gaps), 0.5 * half))

@@ -177,8 +177,20 @@ def grasp_orientations(approach: Sequence[float], yaw_deg: float,
     return [_frame_quat(a, closing, axis), _frame_quat(a, flipped, axis)]
 
 
-def horizontal_extents(shape: str, size: Sequence[float]) -> tuple[float, float] | None:
-    """An object's extents along its yaw axis and across it (None when unknown: meshes)."""
+def horizontal_extents(shape: str, size: Sequence[float],
+                       orientation: Sequence[float] | None = None) -> tuple[float, float] | None:
+    """An object's extents along its yaw axis and across it (None when unknown: meshes).
+
+    `orientation` (roll, pitch, yaw degrees) for an object lying tilted: its extents along
+    those two horizontal directions are then its rotated shape's (`extent_along`), so a
+    cylinder lying on its side is as long as its height along its axis and 2 r across it."""
+    if orientation is not None and any(orientation[:2]):
+        yaw = float(orientation[2])
+        along, across = _yaw_axis(yaw), _cross((0.0, 0.0, 1.0), _yaw_axis(yaw))
+        halves = [extent_along(shape, size, yaw, d, orientation) for d in (along, across)]
+        if halves[0] is None or halves[1] is None:
+            return None
+        return 2.0 * halves[0], 2.0 * halves[1]
     if shape == "box" and len(size) >= 2:
         return float(size[0]), float(size[1])
     if shape in ("cylinder", "sphere") and size:
@@ -186,11 +198,34 @@ def horizontal_extents(shape: str, size: Sequence[float]) -> tuple[float, float]
     return None
 
 
+def object_axes(orientation: Sequence[float]) -> tuple[Vec, Vec, Vec]:
+    """The task-frame directions of an object's x, y and z axes for its roll, pitch, yaw
+    (degrees, extrinsic XYZ as `quat_from_euler_deg`): the columns of Rz(yaw) Ry(pitch) Rx(roll)."""
+    r, p, y = (math.radians(float(a)) for a in orientation)
+    cr, sr, cp, sp, cy, sy = math.cos(r), math.sin(r), math.cos(p), math.sin(p), math.cos(y), math.sin(y)
+    return ((cy * cp, sy * cp, -sp),
+            (cy * sp * sr - sy * cr, sy * sp * sr + cy * cr, cp * sr),
+            (cy * sp * cr + sy * sr, sy * sp * cr - cy * sr, cp * cr))
+
+
 def extent_along(shape: str, size: Sequence[float], yaw_deg: float,
-                 direction: Sequence[float]) -> float | None:
-    """Half the object's extent along `direction` (m), for an upright object of yaw `yaw_deg`
-    (box, cylinder, sphere); None when unknown (meshes)."""
+                 direction: Sequence[float],
+                 orientation: Sequence[float] | None = None) -> float | None:
+    """Half the object's extent along `direction` (m) for a box, cylinder or sphere of yaw
+    `yaw_deg`, upright, or turned by `orientation` (roll, pitch, yaw degrees; it overrides
+    `yaw_deg` where it tilts the object): a box's half sizes projected on `direction` along
+    its own axes, a cylinder's half height along its axis plus its radius across it. A
+    cylinder lying on its side (roll 90) is r high, not half its length: the lowering planned
+    the jaws' descent 2.5 cm above a lying 10 cm can and they met it there. None when
+    unknown (meshes)."""
     d = _norm(direction)
+    if orientation is not None and any(orientation[:2]):
+        ax, ay, az = object_axes(orientation)
+        if shape == "box" and len(size) >= 3:
+            return 0.5 * sum(abs(_dot(d, e)) * float(s) for e, s in zip((ax, ay, az), size[:3], strict=True))
+        if shape == "cylinder" and len(size) >= 2:
+            c = _dot(d, az)
+            return abs(c) * 0.5 * float(size[1]) + math.sqrt(max(1.0 - c * c, 0.0)) * size[0]
     if shape == "box" and len(size) >= 3:
         u, v = _yaw_axis(yaw_deg), _cross((0.0, 0.0, 1.0), _yaw_axis(yaw_deg))
         return 0.5 * (abs(_dot(d, u)) * size[0] + abs(_dot(d, v)) * size[1] + abs(d[2]) * size[2])

@@ -121,7 +121,8 @@ def rolls(quat: Sequence[float], approach: Sequence[float], obj: EnvObject) -> l
     grasp of `obj` allows, `quat` first. A box is grasped across a face: quarter turns (only
     half turns from above when its horizontal extents differ: across the narrower one, as
     geometry.grasp_orientations chose); a round object at any roll (STEP degrees apart)."""
-    extents = geometry.horizontal_extents(obj.shape, obj.data.get("size") or ())
+    extents = geometry.horizontal_extents(obj.shape, obj.data.get("size") or (),
+                                           obj.orientation)
     top = geometry.from_above(approach)
     if obj.shape == "box":
         square = extents is not None and abs(extents[0] - extents[1]) <= geometry.TIE

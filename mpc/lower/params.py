@@ -201,7 +201,7 @@ def _rest_height(b: Build) -> float:
     if b.obj is None:
         return surface + 0.02
     half = geometry.extent_along(b.obj.shape, b.obj.data.get("size") or (), b.obj.orientation[2],
-                                 (0.0, 0.0, 1.0))
+                                 (0.0, 0.0, 1.0), b.obj.orientation)
     if half is None or any(b.obj.orientation[:2]):  # a mesh, or an object lying tilted
         half = b.obj.position[2] - surface
     return surface + max(half, 0.0)
@@ -477,7 +477,7 @@ def _drag_estimate(b: Build) -> dict[str, Any]:
     mu = own * float(surface.get("friction", DEFAULT_FRICTION))
     pad = b.embodiment.data["hand"].get("pad_friction")
     half = geometry.extent_along(obj.shape, obj.data.get("size") or (), obj.orientation[2],
-                                 (0.0, 0.0, 1.0))
+                                 (0.0, 0.0, 1.0), obj.orientation)
     return {"object_weight": round(float(obj.data.get("mass", DEFAULT_MASS)) * GRAVITY, 6),
             "drag_friction": round(mu, 6),
             "grip_friction": None if pad is None else round(own * float(pad), 6),

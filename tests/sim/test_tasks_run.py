@@ -139,6 +139,23 @@ def lifted(name: str, dz: float = 0.10) -> Any:
     return check
 
 
+def rotation_deg(q0: list[float], q1: list[float]) -> float:
+    """The angle between two orientations (quaternions [x, y, z, w])."""
+    dot = abs(float(np.dot(np.asarray(q0), np.asarray(q1))))
+    return float(np.degrees(2.0 * np.arccos(np.clip(dot, -1.0, 1.0))))
+
+
+def lifted_as_it_lay(name: str, dz: float = 0.10, turn: float = 15.0) -> Any:
+    """Lifted at least `dz`, turned less than `turn` degrees from how it lay (an object lying
+    on its side is tilted 90 degrees from the start)."""
+    def check(bundle: dict[str, Any], trace: dict[str, Any]) -> None:
+        p0, p1 = moved(trace, name)
+        assert p1[2] - p0[2] >= dz, (p0, p1)
+        obj = trace["objects"][name]
+        assert rotation_deg(obj["initial"]["orientation"], obj["final"]["orientation"]) < turn
+    return check
+
+
 def pushed_then_lifted(name: str, wall: str) -> Any:
     """The object pushed up to `wall`, then lifted 10 cm, the wall not moved."""
     def check(bundle: dict[str, Any], trace: dict[str, Any]) -> None:
@@ -240,6 +257,11 @@ USER_CASES: dict[str, Any] = {
     # the grasps aimed at the duck's URDF origin, 2.6 cm off its geometry: the parallel
     # grippers closed beside it (a mesh is now planned as its model's bounding box)
     "duck.xml": lifted("duck"),
+    # the lowering took a cylinder lying on its side (roll 90) for an upright one: 5 cm high and
+    # 5 cm across both ways, so the jaws closed along its 10 cm length (melfa's open jaws landed
+    # on it, "waypoint 0 not reached"; the Panda's squeezed its ends, 72-79 N, never settling)
+    # and the guarded stand-off was planned from its half length, 2.5 cm too high
+    "lying_cylinder.yaml": lifted_as_it_lay("can"),
 }
 
 
@@ -252,6 +274,8 @@ USER_KNOWN: dict[tuple[str, str], str] = {
     ("small_cube.yaml", "iiwa"): "the WSG-50 grips the cube (pads 13 N, grip 21 N) with its "
     "fingertips at the cube's lower half, and loses it 0.2 s into the lift",
     ("duck.xml", "iiwa"): "lifted 12 cm, but tilted 16 degrees in the WSG-50's fingertips",
+    ("lying_cylinder.yaml", "uji"): "lifted 18 cm, but turned 116 degrees in the hand by the robust "
+    "grasp (75 degrees with the cylinder planned upright)",
     ("small_cube.yaml", "uji"): "the robust grasp's first close pushes the cube out of the hand "
     "(pads 49, 40, 12 N), the re-grasp holds it on F2 and F3 only and loses it in the lift",
 }
@@ -279,3 +303,30 @@ def test_user_task_meets_its_goal(task: str, target: str) -> None:
     if Path(task).stem != "slide_heavy":  # slid_or_lost: a reported loss is a goal too
         assert trace["outcome"] == "success", (trace["reason"], trace["visited"])
     USER_CASES[task](bundle, trace)
+
+
+def test_lying_cylinder_is_planned_as_it_lies() -> None:
+    """A cylinder lying on its side (roll 90: axis along y) is 2 r high and 2 r across x but
+    its length along y: the jaws close across x (its 5 cm, not its 10 cm), and the guarded
+    stand-off is planned from its radius. Before, it was planned upright (the stand-off from
+    half its length, the jaws along its length)."""
+    from mpc.lower import geometry
+
+    assert geometry.extent_along("cylinder", (0.025, 0.10), 0.0, (0, 0, 1), (90, 0, 0)) \
+        == pytest.approx(0.025)
+    assert geometry.horizontal_extents("cylinder", (0.025, 0.10), (90, 0, 0)) \
+        == pytest.approx((0.05, 0.10))
+    # a box tipped onto its side: its 10 cm height now lies along y
+    assert geometry.extent_along("box", (0.02, 0.04, 0.10), 0.0, (0, 1, 0), (90, 0, 0)) \
+        == pytest.approx(0.05)
+    for target in ("melfa", "panda"):
+        bundle, _ = user_bundle("lying_cylinder.yaml", target)
+        assert bundle is not None
+        states = {s["name"]: s for s in bundle["fsm"]["states"]}
+        [wp] = states["preshape"]["params"]["waypoints"]
+        # both close along tool y (embodiments/melfa.yaml, panda.yaml: hand.closing_axis)
+        x, y, z, w = wp["orientation"]
+        closing = (2 * (x * y - z * w), 1 - 2 * (x * x + z * z), 2 * (y * z + x * w))
+        assert abs(closing[0]) > 0.99, (target, closing)  # across the can, not along it
+        # the tool stands below the can's top plus the hand's reach (not half its length up)
+        assert wp["position"][2] < 0.025 + 0.05, (target, wp["position"])
