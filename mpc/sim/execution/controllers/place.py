@@ -6,6 +6,7 @@ import numpy as np
 
 from mpc.sim.execution.controllers.base import Context, Controller, Status, register
 from mpc.sim.execution.controllers.motion import force_norm, servo_twist
+from mpc.sim.execution.controllers.transport import LOST_TIME, Transport
 
 
 @register("place")
@@ -19,6 +20,14 @@ class Place(Controller):
     friction, tared at start) changes by `force_threshold`. A joint-velocity stall (the tool
     moving at under a third of the commanded speed for `stall_time`) is the backstop on both.
     FAILURE after `max_distance` without contact.
+
+    With `hold`, a grip held at the start (a pad reading on every side of an opposition, as the
+    transport's) must still be felt: pads that all feel nothing for LOST_TIME end the place
+    with FAILURE ("grasp lost"), and a contact read while every pad is quiet is no support but
+    the object gone (FAILURE too; one side quiet is no loss, as in the transport). The iiwa
+    dropped a mug as its place began; the wrist then read the jaws meeting the shelf 19 cm
+    lower as the support, and the release that followed "succeeded" with the mug fallen onto
+    the table, tilted 64 degrees.
     """
 
     def start(self, ctx: Context) -> None:
@@ -29,13 +38,32 @@ class Place(Controller):
         self.p0, self.q0 = (v.copy() for v in robot.tool_pose())
         self.speed = float(self.p("velocity"))
         self.stalled_since: float | None = None
+        self.gripping = bool(self.p("hold")) and Transport._grips(ctx)
+        self.lost_for = 0.0
+
+    def _grip_lost(self, ctx: Context) -> bool:
+        """A grip held at the start whose pads all felt nothing for LOST_TIME."""
+        if not self.gripping:
+            return False
+        felt = Transport._felt(ctx)
+        self.lost_for = 0.0 if felt else self.lost_for + self.control_dt
+        return self.lost_for >= LOST_TIME
 
     def update(self, ctx: Context) -> Status:
         robot = ctx.robot
         if self.p("hold"):
             ctx.hand.hold()
         travelled = float((robot.tool_pose()[0] - self.p0) @ self.direction)
+        if self._grip_lost(ctx):
+            robot.hold_position()
+            return self.finish(ctx, Status.FAILURE, f"grasp lost: the pads feel nothing after "
+                                                    f"{travelled * 1000:.0f} mm")
         contact = self._contact(ctx)
+        if contact and self.gripping and not Transport._felt(ctx):
+            # what was felt is not the held object meeting a support: every pad is quiet
+            robot.hold_position()
+            return self.finish(ctx, Status.FAILURE, f"{contact} after {travelled * 1000:.0f} mm "
+                                                    "with the grip gone: the object was lost")
         if contact:
             robot.hold_position()
             return self.finish(ctx, Status.SUCCESS, f"support felt ({contact}) after "

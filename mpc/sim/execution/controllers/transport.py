@@ -48,7 +48,9 @@ class Transport(Controller):
     With `hold`, a hand whose pads grip at the start (an opposition with a pad reading on every
     side) must keep feeling the object: pads that all feel nothing for LOST_TIME end the motion
     with FAILURE ("grasp lost": the object slipped or was squeezed out). One side alone may
-    still carry it with the links beside its pads, so a side going quiet is no loss.
+    still carry it with the links beside its pads, so a side going quiet is no loss. A force
+    stop read while every pad is quiet is FAILURE too: the pads' load changes as the
+    object leaves them, as it does when a support takes its weight.
     """
 
     def start(self, ctx: Context) -> None:
@@ -74,11 +76,16 @@ class Transport(Controller):
         hand = ctx.hand
         return hand is not None and hand.opposed([float(f) > 0 for f in hand.pad_forces()])
 
+    @staticmethod
+    def _felt(ctx: Context) -> bool:
+        """Whether some pad reads the object."""
+        return any(float(f) > 0 for f in ctx.hand.pad_forces())
+
     def _grip_lost(self, ctx: Context) -> bool:
         """A grip held at the start whose pads all felt nothing for LOST_TIME."""
         if not self.gripping:
             return False
-        felt = any(float(f) > 0 for f in ctx.hand.pad_forces())
+        felt = self._felt(ctx)
         self.lost_for = 0.0 if felt else self.lost_for + self.control_dt
         return self.lost_for >= LOST_TIME
 
@@ -126,6 +133,11 @@ class Transport(Controller):
         if self.force_limit is not None and self._force(robot) >= float(self.force_limit):
             # the stop the state asked for (Eq. 3): contact, wherever along the path it comes
             robot.stop()
+            if self.gripping and not self._felt(ctx):
+                # a held object leaving the pads changes their load as a support does: with
+                # every pad quiet, what was felt is the object lost
+                return self.finish(ctx, Status.FAILURE, f"force {self._force(robot):.1f} N >= "
+                                   "threshold with the grip gone: the object was lost")
             short = float(np.linalg.norm(robot.tool_pose()[0] - self.target))
             return self.finish(ctx, Status.SUCCESS, f"force {self._force(robot):.1f} N >= "
                                f"threshold, {short * 1000:.0f} mm short of waypoint {self.index}")
