@@ -63,14 +63,23 @@ def boxed_meshes(environment: Environment) -> Environment:
     bounding box of its model where the ASM puts it (`reach.mesh_box`: centre, extents, yaw 0),
     a box to every planning rule (stand-offs, pregrasp size, jaw and reach checks), since its
     geometry need not sit on its URDF's origin (the duck's lies 2.6 cm off it, and the
-    parallel grippers closed beside it). The scene a run builds keeps the ASM's own mesh."""
+    parallel grippers closed beside it). The scene a run builds keeps the ASM's own mesh.
+
+    A movable object's box whose bottom the ASM puts below the surface (its URDF's origin
+    placed too low: random_urdfs/012's geometry reaches 4.9 cm below it) is planned resting on
+    the surface, where the physics puts it at the first ticks (the surface's contact pushes it
+    out along its normal, up): planned 1.9 cm into the table, the Melfa's and the Panda's
+    guarded descents met it 15 mm above their waypoint and timed out."""
     if not any(o.shape == "mesh" for o in (*environment.objects, *environment.obstacles)):
         return environment
     from dataclasses import replace
 
     from mpc.lower import reach
 
-    def boxed(obj: EnvObject) -> EnvObject:
+    surface = environment.surface
+    floor = None if not surface else float(surface.get("height", 0.0))
+
+    def boxed(obj: EnvObject, movable: bool) -> EnvObject:
         if obj.shape != "mesh":
             return obj
         box = reach.mesh_box(str(obj.data.get("mesh")), float(obj.data.get("scale", 1.0)),
@@ -78,12 +87,23 @@ def boxed_meshes(environment: Environment) -> Environment:
         if box is None:
             return obj
         centre, size = box
+        if movable and floor is not None and _over(surface, centre) and \
+                centre[2] - size[2] / 2 < floor:
+            centre = [centre[0], centre[1], round(floor + size[2] / 2, 4)]
         data = {**obj.data, "shape": "box", "size": size, "position": centre,
                 "orientation": [0.0, 0.0, 0.0]}
         return replace(obj, shape="box", data=data)
 
-    return replace(environment, objects=tuple(boxed(o) for o in environment.objects),
-                   obstacles=tuple(boxed(o) for o in environment.obstacles))
+    return replace(environment, objects=tuple(boxed(o, True) for o in environment.objects),
+                   obstacles=tuple(boxed(o, False) for o in environment.obstacles))
+
+
+def _over(surface: Any, point: list[float]) -> bool:
+    """Whether `point` lies over the surface's rectangle (its centre `position`, `size`)."""
+    pos, size = surface.get("position"), surface.get("size")
+    if not pos or not size:
+        return True
+    return all(abs(float(point[i]) - float(pos[i])) <= float(size[i]) / 2 for i in range(2))
 
 
 def environment_of(asm: Asm) -> Environment:

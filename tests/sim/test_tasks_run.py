@@ -187,6 +187,23 @@ def put_at(name: str, xy: tuple[float, float], tol: float, obstacles: tuple[str,
     return check
 
 
+def raised(name: str, dz: float) -> Any:
+    """Lifted at least `dz` (an irregular mesh may hang tilted: no tilt bound)."""
+    def check(bundle: dict[str, Any], trace: dict[str, Any]) -> None:
+        p0, p1 = moved(trace, name)
+        assert p1[2] - p0[2] >= dz, (p0, p1)
+    return check
+
+
+def rested_at(name: str, xy: tuple[float, float], tol: float, z: float) -> Any:
+    """`name` put down within `tol` of `xy` with its centre at `z` (a ball may roll: no tilt)."""
+    def check(bundle: dict[str, Any], trace: dict[str, Any]) -> None:
+        _, p1 = moved(trace, name)
+        assert np.linalg.norm(p1[:2] - np.array(xy)) < tol, (p1, xy)
+        assert abs(p1[2] - z) < 0.01, p1
+    return check
+
+
 def slid_or_lost(name: str, dx: tuple[float, float], tol: float = 0.02) -> Any:
     """A slide reaches its target with the object, or says it lost it (its failure event):
     never "at target" with the object left behind (the hand's position alone said nothing)."""
@@ -262,6 +279,15 @@ USER_CASES: dict[str, Any] = {
     # on it, "waypoint 0 not reached"; the Panda's squeezed its ends, 72-79 N, never settling)
     # and the guarded stand-off was planned from its half length, 2.5 cm too high
     "lying_cylinder.yaml": lifted_as_it_lay("can"),
+    # a mesh whose URDF origin was put 1.9 cm too low: planned where it was put, in the table,
+    # the guarded descents met it where the physics had pushed it up (melfa 15.0 mm, panda
+    # 14.8 mm short); a movable mesh's box is now planned resting on the surface. The blob
+    # hangs tilted 25-28 degrees in every hand (as when put resting on the table)
+    "random_urdf.yaml": raised("thing", 0.12),
+    # the iiwa dropped the mug as the place began and reported success (the jaws meeting the
+    # shelf read as the support): the place now fails when every pad goes quiet
+    "shelf_mug.yaml": put_at("mug", (0.0, 0.5), 0.05, ("shelf",), z=0.103),
+    "ball_constrained.yaml": rested_at("ball", (0.05, 0.5), 0.04, 0.03),
 }
 
 
@@ -276,6 +302,16 @@ USER_KNOWN: dict[tuple[str, str], str] = {
     ("duck.xml", "iiwa"): "lifted 12 cm, but tilted 16 degrees in the WSG-50's fingertips",
     ("lying_cylinder.yaml", "uji"): "lifted 18 cm, but turned 116 degrees in the hand by the robust "
     "grasp (75 degrees with the cylinder planned upright)",
+    ("random_urdf.yaml", "melfa"): "the blob is 9.8 cm across the jaws, which open 6.8 cm: "
+    "they land on it, 7.7 mm above the preshape's waypoint",
+    ("shelf_mug.yaml", "melfa"): "the mug is 8.8 cm across the jaws, which open 6.8 cm: they "
+    "close on its rim (pads 30, 58 N) and never settle",
+    ("shelf_mug.yaml", "panda"): "the mug is 8.8 cm across the jaws, which open 7.2 cm: they "
+    "land on its rim, 44.5 mm above the preshape's waypoint",
+    ("shelf_mug.yaml", "iiwa"): "the WSG-50 drops the mug as the place begins (its pads read "
+    "17-18 N, then nothing): the place fails, 'grasp lost'",
+    ("ball_constrained.yaml", "iiwa"): "the WSG-50's fingertips close 1.5 cm above the ball's "
+    "equator and squeeze it out in the lift (grasp_lost at 7.8 s)",
     ("small_cube.yaml", "uji"): "the robust grasp's first close pushes the cube out of the hand "
     "(pads 49, 40, 12 N), the re-grasp holds it on F2 and F3 only and loses it in the lift",
 }
@@ -330,3 +366,31 @@ def test_lying_cylinder_is_planned_as_it_lies() -> None:
         assert abs(closing[0]) > 0.99, (target, closing)  # across the can, not along it
         # the tool stands below the can's top plus the hand's reach (not half its length up)
         assert wp["position"][2] < 0.025 + 0.05, (target, wp["position"])
+
+
+def test_a_mesh_put_into_the_table_is_planned_resting_on_it() -> None:
+    """random_urdfs/012's geometry reaches 4.9 cm below its URDF origin: put at z 0.03 it starts
+    1.9 cm into the table and the physics pushes it up to rest there. The plan is the one for
+    the blob put resting on the table (its origin at z 0.0492): before, the preshape aimed
+    1.9 cm lower and the guarded descents met the blob 15 mm above their waypoint."""
+    from mpc.lower import reach
+
+    centre, size = reach.mesh_box("random_urdfs/012/012.urdf", 1.0, (0.2, 0.6, 0.03), (0, 0, 0))
+    resting = 0.03 - (centre[2] - size[2] / 2)  # the origin height at which its bottom is z 0
+    asm, _ = load(USER_TASKS / "random_urdf.yaml")
+    assert asm is not None
+    text = (USER_TASKS / "random_urdf.yaml").read_text()
+    raised = text.replace("0.6, 0.03]", f"0.6, {resting:.4f}]")
+    assert raised != text
+    from mpc.asm import read_bytes
+
+    raised_asm, _ = read_bytes(raised.encode(), "random_urdf.yaml")
+    assert raised_asm is not None
+    for target in ("panda", "iiwa"):
+        low, _ = compile_asm(asm, target)
+        up, _ = compile_asm(raised_asm, target)
+        assert low is not None and up is not None
+        wp = {s["name"]: (s["params"] or {}).get("waypoints") for s in low["fsm"]["states"]}
+        wq = {s["name"]: (s["params"] or {}).get("waypoints") for s in up["fsm"]["states"]}
+        assert wp["preshape"][0]["position"] == pytest.approx(wq["preshape"][0]["position"],
+                                                              abs=2e-4)
