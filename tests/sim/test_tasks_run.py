@@ -297,21 +297,8 @@ USER_KNOWN: dict[tuple[str, str], str] = {
     "follows the closing fingers) and the box is lifted 18 cm, but tilted 23 degrees in the hand: "
     "at the only roll whose fingers close on the box, F1 and F2 land on the wall's top (MPC505; "
     "with the pregrasp_size its hint suggests, 0.06 m, the goal is met: 18 cm, 1.6 degrees)",
-    ("small_cube.yaml", "iiwa"): "the WSG-50 grips the cube (pads 13 N, grip 21 N) with its "
-    "fingertips at the cube's lower half, and loses it 0.2 s into the lift",
-    ("duck.xml", "iiwa"): "lifted 12 cm, but tilted 16 degrees in the WSG-50's fingertips",
     ("lying_cylinder.yaml", "uji"): "lifted 18 cm, but turned 116 degrees in the hand by the robust "
     "grasp (75 degrees with the cylinder planned upright)",
-    ("random_urdf.yaml", "melfa"): "the blob is 9.8 cm across the jaws, which open 6.8 cm: "
-    "they land on it, 7.7 mm above the preshape's waypoint",
-    ("shelf_mug.yaml", "melfa"): "the mug is 8.8 cm across the jaws, which open 6.8 cm: they "
-    "close on its rim (pads 30, 58 N) and never settle",
-    ("shelf_mug.yaml", "panda"): "the mug is 8.8 cm across the jaws, which open 7.2 cm: they "
-    "land on its rim, 44.5 mm above the preshape's waypoint",
-    ("shelf_mug.yaml", "iiwa"): "the WSG-50 drops the mug as the place begins (its pads read "
-    "17-18 N, then nothing): the place fails, 'grasp lost'",
-    ("ball_constrained.yaml", "iiwa"): "the WSG-50's fingertips close 1.5 cm above the ball's "
-    "equator and squeeze it out in the lift (grasp_lost at 7.8 s)",
     ("small_cube.yaml", "uji"): "the robust grasp's first close pushes the cube out of the hand "
     "(pads 49, 40, 12 N), the re-grasp holds it on F2 and F3 only and loses it in the lift",
 }
