@@ -286,7 +286,10 @@ USER_CASES: dict[str, Any] = {
     "random_urdf.yaml": raised("thing", 0.12),
     # the iiwa dropped the mug as the place began and reported success (the jaws meeting the
     # shelf read as the support): the place now fails when every pad goes quiet
+    # (test_place.py); the WSG-50 now holds it (its stalled joints press with the set force)
     "shelf_mug.yaml": put_at("mug", (0.0, 0.5), 0.05, ("shelf",), z=0.103),
+    # the iiwa's fingertips closed 1.5 cm above the ball's equator and squeezed it out in the
+    # lift; met since the close stand-off follows the WSG-50's swinging tips (closing_tip)
     "ball_constrained.yaml": rested_at("ball", (0.05, 0.5), 0.04, 0.03),
 }
 
@@ -373,7 +376,7 @@ def test_a_mesh_put_into_the_table_is_planned_resting_on_it() -> None:
 
     raised_asm, _ = read_bytes(raised.encode(), "random_urdf.yaml")
     assert raised_asm is not None
-    for target in ("panda", "iiwa"):
+    for target in ("iiwa", "uji"):  # the blob is too wide for melfa's and panda's jaws (MPC350)
         low, _ = compile_asm(asm, target)
         up, _ = compile_asm(raised_asm, target)
         assert low is not None and up is not None
