@@ -155,3 +155,24 @@ def test_a_transport_force_stop_with_every_pad_quiet_is_a_failure(pads_quiet: bo
     assert status is (Status.FAILURE if pads_quiet else Status.SUCCESS), ctx.log
     if pads_quiet:
         assert "the object was lost" in ctx.log[-1]
+
+
+@pytest.mark.parametrize("pads", [(3.0, 0.0), (0.0, 0.0)])
+def test_a_guarded_motion_stopped_short_says_what_blocked_it(pads: tuple[float, float]) -> None:
+    """A preshape descent whose open jaws land on the object (the tool cannot move on) ends
+    "waypoint 0 not reached", and says which pads read the contact."""
+    from mpc.sim.execution.controllers.transport import Transport
+
+    robot = TactileRobot()
+    robot.hand.finger_names = ["left", "right"]  # type: ignore[attr-defined]
+    robot.hand.forces = np.array(pads)
+    ctx = Context(robot=robot)  # type: ignore[arg-type]
+    controller = Transport({**TRANSPORT, "force_threshold": None, "hold": False,
+                            "waypoints": [{"position": [0.0, 0.5, 0.28]}]})
+    status = Status.RUNNING
+    while status is Status.RUNNING and ctx.time < 10.0:
+        status = controller.tick(ctx)  # the tool stays where it is: blocked
+        ctx.time += DT
+    assert status is Status.FAILURE
+    assert "waypoint 0 not reached (20.0 mm off" in ctx.log[-1]
+    assert ("the pads of left read 3.0 N: blocked by contact" in ctx.log[-1]) == any(pads)

@@ -183,11 +183,26 @@ class Transport(Controller):
         if ctx.time - self.settle_start > float(self.p("settle_timeout")):
             robot.stop()
             return self.finish(ctx, Status.FAILURE,
-                               f"waypoint {self.index} not reached ({d_pos * 1000:.1f} mm off)")
+                               f"waypoint {self.index} not reached ({d_pos * 1000:.1f} mm off"
+                               f"{self._blocked(ctx)})")
         v, w = servo_twist(robot, self.target, self.target_quat, fixed_axes=self._fixed(),
                            hold_quat=self.hold_quat, v_max=float(self.p("max_velocity")))
         robot.set_tool_velocity(v, w)
         return Status.RUNNING
+
+    @staticmethod
+    def _blocked(ctx: Context) -> str:
+        """What the sensors say about a motion that stopped short: the pads that read a contact
+        (the open jaws landed on the object: it is nearer, or wider, than planned)."""
+        hand = ctx.hand
+        if hand is None:
+            return ""
+        forces = [float(f) for f in hand.pad_forces()]
+        touching = [name for name, f in zip(hand.finger_names, forces, strict=False) if f > 0]
+        if not touching:
+            return ""
+        return (f"; the pads of {', '.join(touching)} read "
+                f"{', '.join(f'{f:.1f}' for f in forces if f > 0)} N: blocked by contact")
 
     def _done(self, ctx: Context) -> Status:
         if self.unreachable:
