@@ -345,14 +345,18 @@ def test_lying_cylinder_is_planned_as_it_lies() -> None:
     # a box tipped onto its side: its 10 cm height now lies along y
     assert geometry.extent_along("box", (0.02, 0.04, 0.10), 0.0, (0, 1, 0), (90, 0, 0)) \
         == pytest.approx(0.05)
-    for target in ("melfa", "panda"):
+    for target in list_embodiments():
         bundle, _ = user_bundle("lying_cylinder.yaml", target)
         assert bundle is not None
         states = {s["name"]: s for s in bundle["fsm"]["states"]}
         [wp] = states["preshape"]["params"]["waypoints"]
-        # both close along tool y (embodiments/melfa.yaml, panda.yaml: hand.closing_axis)
+        hand = bundle["embodiment"]["description"]["hand"]
+        axis = np.asarray(hand.get("closing_axis") or (0.0, 1.0, 0.0), float)
         x, y, z, w = wp["orientation"]
-        closing = (2 * (x * y - z * w), 1 - 2 * (x * x + z * z), 2 * (y * z + x * w))
+        rot = np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+        closing = rot @ axis
         assert abs(closing[0]) > 0.99, (target, closing)  # across the can, not along it
         # the tool stands below the can's top plus the hand's reach (not half its length up)
         assert wp["position"][2] < 0.025 + 0.05, (target, wp["position"])
@@ -376,11 +380,16 @@ def test_a_mesh_put_into_the_table_is_planned_resting_on_it() -> None:
 
     raised_asm, _ = read_bytes(raised.encode(), "random_urdf.yaml")
     assert raised_asm is not None
-    for target in ("iiwa", "uji"):  # the blob is too wide for melfa's and panda's jaws (MPC350)
+    compiled = 0
+    for target in list_embodiments():
         low, _ = compile_asm(asm, target)
         up, _ = compile_asm(raised_asm, target)
-        assert low is not None and up is not None
+        if low is None or up is None:  # too wide for the Melfa's and the Panda's jaws (MPC350)
+            assert low is None and up is None, target
+            continue
+        compiled += 1
         wp = {s["name"]: (s["params"] or {}).get("waypoints") for s in low["fsm"]["states"]}
         wq = {s["name"]: (s["params"] or {}).get("waypoints") for s in up["fsm"]["states"]}
         assert wp["preshape"][0]["position"] == pytest.approx(wq["preshape"][0]["position"],
                                                               abs=2e-4)
+    assert compiled >= 2
