@@ -139,6 +139,23 @@ def lifted(name: str, dz: float = 0.10) -> Any:
     return check
 
 
+def rotation_deg(q0: list[float], q1: list[float]) -> float:
+    """The angle between two orientations (quaternions [x, y, z, w])."""
+    dot = abs(float(np.dot(np.asarray(q0), np.asarray(q1))))
+    return float(np.degrees(2.0 * np.arccos(np.clip(dot, -1.0, 1.0))))
+
+
+def lifted_as_it_lay(name: str, dz: float = 0.10, turn: float = 15.0) -> Any:
+    """Lifted at least `dz`, turned less than `turn` degrees from how it lay (an object lying
+    on its side is tilted 90 degrees from the start)."""
+    def check(bundle: dict[str, Any], trace: dict[str, Any]) -> None:
+        p0, p1 = moved(trace, name)
+        assert p1[2] - p0[2] >= dz, (p0, p1)
+        obj = trace["objects"][name]
+        assert rotation_deg(obj["initial"]["orientation"], obj["final"]["orientation"]) < turn
+    return check
+
+
 def pushed_then_lifted(name: str, wall: str) -> Any:
     """The object pushed up to `wall`, then lifted 10 cm, the wall not moved."""
     def check(bundle: dict[str, Any], trace: dict[str, Any]) -> None:
@@ -167,6 +184,23 @@ def put_at(name: str, xy: tuple[float, float], tol: float, obstacles: tuple[str,
         assert tilt_deg(trace["objects"][name]["final"]["orientation"]) < 10
         for obstacle in obstacles:
             still(trace, obstacle)
+    return check
+
+
+def raised(name: str, dz: float) -> Any:
+    """Lifted at least `dz` (an irregular mesh may hang tilted: no tilt bound)."""
+    def check(bundle: dict[str, Any], trace: dict[str, Any]) -> None:
+        p0, p1 = moved(trace, name)
+        assert p1[2] - p0[2] >= dz, (p0, p1)
+    return check
+
+
+def rested_at(name: str, xy: tuple[float, float], tol: float, z: float) -> Any:
+    """`name` put down within `tol` of `xy` with its centre at `z` (a ball may roll: no tilt)."""
+    def check(bundle: dict[str, Any], trace: dict[str, Any]) -> None:
+        _, p1 = moved(trace, name)
+        assert np.linalg.norm(p1[:2] - np.array(xy)) < tol, (p1, xy)
+        assert abs(p1[2] - z) < 0.01, p1
     return check
 
 
@@ -240,6 +274,23 @@ USER_CASES: dict[str, Any] = {
     # the grasps aimed at the duck's URDF origin, 2.6 cm off its geometry: the parallel
     # grippers closed beside it (a mesh is now planned as its model's bounding box)
     "duck.xml": lifted("duck"),
+    # the lowering took a cylinder lying on its side (roll 90) for an upright one: 5 cm high and
+    # 5 cm across both ways, so the jaws closed along its 10 cm length (melfa's open jaws landed
+    # on it, "waypoint 0 not reached"; the Panda's squeezed its ends, 72-79 N, never settling)
+    # and the guarded stand-off was planned from its half length, 2.5 cm too high
+    "lying_cylinder.yaml": lifted_as_it_lay("can"),
+    # a mesh whose URDF origin was put 1.9 cm too low: planned where it was put, in the table,
+    # the guarded descents met it where the physics had pushed it up (melfa 15.0 mm, panda
+    # 14.8 mm short); a movable mesh's box is now planned resting on the surface. The blob
+    # hangs tilted 25-28 degrees in every hand (as when put resting on the table)
+    "random_urdf.yaml": raised("thing", 0.12),
+    # the iiwa dropped the mug as the place began and reported success (the jaws meeting the
+    # shelf read as the support): the place now fails when every pad goes quiet
+    # (test_place.py); the WSG-50 now holds it (its stalled joints press with the set force)
+    "shelf_mug.yaml": put_at("mug", (0.0, 0.5), 0.05, ("shelf",), z=0.103),
+    # the iiwa's fingertips closed 1.5 cm above the ball's equator and squeezed it out in the
+    # lift; met since the close stand-off follows the WSG-50's swinging tips (closing_tip)
+    "ball_constrained.yaml": rested_at("ball", (0.05, 0.5), 0.04, 0.03),
 }
 
 
@@ -249,6 +300,8 @@ USER_KNOWN: dict[tuple[str, str], str] = {
     "follows the closing fingers) and the box is lifted 18 cm, but tilted 23 degrees in the hand: "
     "at the only roll whose fingers close on the box, F1 and F2 land on the wall's top (MPC505; "
     "with the pregrasp_size its hint suggests, 0.06 m, the goal is met: 18 cm, 1.6 degrees)",
+    ("lying_cylinder.yaml", "uji"): "lifted 18 cm, but turned 116 degrees in the hand by the robust "
+    "grasp (75 degrees with the cylinder planned upright)",
     ("small_cube.yaml", "uji"): "the robust grasp's first close pushes the cube out of the hand "
     "(pads 49, 40, 12 N), the re-grasp holds it on F2 and F3 only and loses it in the lift",
 }
@@ -276,3 +329,67 @@ def test_user_task_meets_its_goal(task: str, target: str) -> None:
     if Path(task).stem != "slide_heavy":  # slid_or_lost: a reported loss is a goal too
         assert trace["outcome"] == "success", (trace["reason"], trace["visited"])
     USER_CASES[task](bundle, trace)
+
+
+def test_lying_cylinder_is_planned_as_it_lies() -> None:
+    """A cylinder lying on its side (roll 90: axis along y) is 2 r high and 2 r across x but
+    its length along y: the jaws close across x (its 5 cm, not its 10 cm), and the guarded
+    stand-off is planned from its radius. Before, it was planned upright (the stand-off from
+    half its length, the jaws along its length)."""
+    from mpc.lower import geometry
+
+    assert geometry.extent_along("cylinder", (0.025, 0.10), 0.0, (0, 0, 1), (90, 0, 0)) \
+        == pytest.approx(0.025)
+    assert geometry.horizontal_extents("cylinder", (0.025, 0.10), (90, 0, 0)) \
+        == pytest.approx((0.05, 0.10))
+    # a box tipped onto its side: its 10 cm height now lies along y
+    assert geometry.extent_along("box", (0.02, 0.04, 0.10), 0.0, (0, 1, 0), (90, 0, 0)) \
+        == pytest.approx(0.05)
+    for target in list_embodiments():
+        bundle, _ = user_bundle("lying_cylinder.yaml", target)
+        assert bundle is not None
+        states = {s["name"]: s for s in bundle["fsm"]["states"]}
+        [wp] = states["preshape"]["params"]["waypoints"]
+        hand = bundle["embodiment"]["description"]["hand"]
+        axis = np.asarray(hand.get("closing_axis") or (0.0, 1.0, 0.0), float)
+        x, y, z, w = wp["orientation"]
+        rot = np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+        closing = rot @ axis
+        assert abs(closing[0]) > 0.99, (target, closing)  # across the can, not along it
+        # the tool stands below the can's top plus the hand's reach (not half its length up)
+        assert wp["position"][2] < 0.025 + 0.05, (target, wp["position"])
+
+
+def test_a_mesh_put_into_the_table_is_planned_resting_on_it() -> None:
+    """random_urdfs/012's geometry reaches 4.9 cm below its URDF origin: put at z 0.03 it starts
+    1.9 cm into the table and the physics pushes it up to rest there. The plan is the one for
+    the blob put resting on the table (its origin at z 0.0492): before, the preshape aimed
+    1.9 cm lower and the guarded descents met the blob 15 mm above their waypoint."""
+    from mpc.lower import reach
+
+    centre, size = reach.mesh_box("random_urdfs/012/012.urdf", 1.0, (0.2, 0.6, 0.03), (0, 0, 0))
+    resting = 0.03 - (centre[2] - size[2] / 2)  # the origin height at which its bottom is z 0
+    asm, _ = load(USER_TASKS / "random_urdf.yaml")
+    assert asm is not None
+    text = (USER_TASKS / "random_urdf.yaml").read_text()
+    raised = text.replace("0.6, 0.03]", f"0.6, {resting:.4f}]")
+    assert raised != text
+    from mpc.asm import read_bytes
+
+    raised_asm, _ = read_bytes(raised.encode(), "random_urdf.yaml")
+    assert raised_asm is not None
+    compiled = 0
+    for target in list_embodiments():
+        low, _ = compile_asm(asm, target)
+        up, _ = compile_asm(raised_asm, target)
+        if low is None or up is None:  # too wide for the Melfa's and the Panda's jaws (MPC350)
+            assert low is None and up is None, target
+            continue
+        compiled += 1
+        wp = {s["name"]: (s["params"] or {}).get("waypoints") for s in low["fsm"]["states"]}
+        wq = {s["name"]: (s["params"] or {}).get("waypoints") for s in up["fsm"]["states"]}
+        assert wp["preshape"][0]["position"] == pytest.approx(wq["preshape"][0]["position"],
+                                                              abs=2e-4)
+    assert compiled >= 2

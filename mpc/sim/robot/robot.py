@@ -274,7 +274,7 @@ class Robot:
         quaternion, computed once a tick for the sensors and the hand (read-only)."""
         orn = self.tool_pose()[1]
         if self._rotation is None:
-            rot = np.reshape(self.client.getMatrixFromQuaternion(orn), (3, 3))
+            rot = np.array(self.client.getMatrixFromQuaternion(orn)).reshape(3, 3)
             rot.flags.writeable = False
             self._rotation = rot
         return self._rotation
@@ -337,8 +337,9 @@ class Robot:
         return self._by_link
 
     def link_pose(self, link: int) -> Pose:
-        """World pose of a link frame."""
-        st = self.client.getLinkState(self.id, link, computeForwardKinematics=1)
+        """World pose of a link frame: this tick's `link_state` (the same query, kept for the
+        tick: the controllers ask for the pads' poses the firmware's lever pass read)."""
+        st = self.link_state(link)
         return np.array(st[4]), np.array(st[5])
 
     # -- commands --------------------------------------------------------------------------

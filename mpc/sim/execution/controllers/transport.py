@@ -48,7 +48,9 @@ class Transport(Controller):
     With `hold`, a hand whose pads grip at the start (an opposition with a pad reading on every
     side) must keep feeling the object: pads that all feel nothing for LOST_TIME end the motion
     with FAILURE ("grasp lost": the object slipped or was squeezed out). One side alone may
-    still carry it with the links beside its pads, so a side going quiet is no loss.
+    still carry it with the links beside its pads, so a side going quiet is no loss. A force
+    stop read while every pad is quiet is FAILURE too: the pads' load changes as the
+    object leaves them, as it does when a support takes its weight.
     """
 
     def start(self, ctx: Context) -> None:
@@ -74,11 +76,16 @@ class Transport(Controller):
         hand = ctx.hand
         return hand is not None and hand.opposed([float(f) > 0 for f in hand.pad_forces()])
 
+    @staticmethod
+    def _felt(ctx: Context) -> bool:
+        """Whether some pad reads the object."""
+        return any(float(f) > 0 for f in ctx.hand.pad_forces())
+
     def _grip_lost(self, ctx: Context) -> bool:
         """A grip held at the start whose pads all felt nothing for LOST_TIME."""
         if not self.gripping:
             return False
-        felt = any(float(f) > 0 for f in ctx.hand.pad_forces())
+        felt = self._felt(ctx)
         self.lost_for = 0.0 if felt else self.lost_for + self.control_dt
         return self.lost_for >= LOST_TIME
 
@@ -126,6 +133,11 @@ class Transport(Controller):
         if self.force_limit is not None and self._force(robot) >= float(self.force_limit):
             # the stop the state asked for (Eq. 3): contact, wherever along the path it comes
             robot.stop()
+            if self.gripping and not self._felt(ctx):
+                # a held object leaving the pads changes their load as a support does: with
+                # every pad quiet, what was felt is the object lost
+                return self.finish(ctx, Status.FAILURE, f"force {self._force(robot):.1f} N >= "
+                                   "threshold with the grip gone: the object was lost")
             short = float(np.linalg.norm(robot.tool_pose()[0] - self.target))
             return self.finish(ctx, Status.SUCCESS, f"force {self._force(robot):.1f} N >= "
                                f"threshold, {short * 1000:.0f} mm short of waypoint {self.index}")
@@ -171,11 +183,26 @@ class Transport(Controller):
         if ctx.time - self.settle_start > float(self.p("settle_timeout")):
             robot.stop()
             return self.finish(ctx, Status.FAILURE,
-                               f"waypoint {self.index} not reached ({d_pos * 1000:.1f} mm off)")
+                               f"waypoint {self.index} not reached ({d_pos * 1000:.1f} mm off"
+                               f"{self._blocked(ctx)})")
         v, w = servo_twist(robot, self.target, self.target_quat, fixed_axes=self._fixed(),
                            hold_quat=self.hold_quat, v_max=float(self.p("max_velocity")))
         robot.set_tool_velocity(v, w)
         return Status.RUNNING
+
+    @staticmethod
+    def _blocked(ctx: Context) -> str:
+        """What the sensors say about a motion that stopped short: the pads that read a contact
+        (the open jaws landed on the object: it is nearer, or wider, than planned)."""
+        hand = ctx.hand
+        if hand is None:
+            return ""
+        forces = [float(f) for f in hand.pad_forces()]
+        touching = [name for name, f in zip(hand.finger_names, forces, strict=False) if f > 0]
+        if not touching:
+            return ""
+        return (f"; the pads of {', '.join(touching)} read "
+                f"{', '.join(f'{f:.1f}' for f in forces if f > 0)} N: blocked by contact")
 
     def _done(self, ctx: Context) -> Status:
         if self.unreachable:
