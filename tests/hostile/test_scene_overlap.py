@@ -106,6 +106,19 @@ def test_a_box_with_no_position_in_centimetres_is_refused_at_its_line(tmp_path: 
     assert d.hint and "no `position`" in d.hint and "metres" in d.hint
 
 
+def test_a_sunk_box_is_told_the_height_that_rests_it(tmp_path: Path) -> None:
+    """A 5 cm box at z = 0.01 starts 15 mm inside the table: the hint gives the z (0.025) that
+    rests it, from the measured depth."""
+    path = tmp_path / "sunk.yaml"
+    path.write_text("objects:\n  - {name: target, shape: box, size: [0.05, 0.05, 0.05], "
+                    "position: [0.3, 0.6, 0.01]}\n")
+    with pytest.raises(DiagnosticError) as info:
+        run(_bundle(), scene=path, max_time=1.0)
+    (d,) = info.value.diagnostics
+    assert d.code.code == "MPC705", d
+    assert d.hint and "raise 'target' by 15 mm (z = 0.025)" in d.hint, d.hint
+
+
 def test_the_static_tolerance_follows_bullets_push_out_speed() -> None:
     """RECOVERY_RATE is what Bullet does: a box 5 mm inside the table leaves it at 19.2/s x
     5 mm (so STATIC_TOLERANCE, derived from it, is the depth whose hop is 1 mm)."""

@@ -283,7 +283,7 @@ USER_CASES: dict[str, Any] = {
     # the guarded descents met it where the physics had pushed it up (melfa 15.0 mm, panda
     # 14.8 mm short); a movable mesh's box is now planned resting on the surface. The blob
     # hangs tilted 25-28 degrees in every hand (as when put resting on the table)
-    "random_urdf.yaml": raised("thing", 0.12),
+    "random_urdf.yaml": raised("thing", 0.10),
     # the iiwa dropped the mug as the place began and reported success (the jaws meeting the
     # shelf read as the support): the place now fails when every pad goes quiet
     # (test_place.py); the WSG-50 now holds it (its stalled joints press with the set force)
@@ -371,15 +371,15 @@ def test_a_mesh_put_into_the_table_is_planned_resting_on_it() -> None:
 
     centre, size = reach.mesh_box("random_urdfs/012/012.urdf", 1.0, (0.2, 0.6, 0.03), (0, 0, 0))
     resting = 0.03 - (centre[2] - size[2] / 2)  # the origin height at which its bottom is z 0
-    asm, _ = load(USER_TASKS / "random_urdf.yaml")
-    assert asm is not None
-    text = (USER_TASKS / "random_urdf.yaml").read_text()
-    raised = text.replace("0.6, 0.03]", f"0.6, {resting:.4f}]")
-    assert raised != text
     from mpc.asm import read_bytes
 
-    raised_asm, _ = read_bytes(raised.encode(), "random_urdf.yaml")
-    assert raised_asm is not None
+    # the task file stands the blob resting (the run refuses it 17 mm deep: MPC705)
+    text = (USER_TASKS / "random_urdf.yaml").read_text()
+    assert f"0.6, {resting:.4f}]" in text
+    sunk = text.replace(f"0.6, {resting:.4f}]", "0.6, 0.03]")
+    asm, _ = read_bytes(sunk.encode(), "random_urdf.yaml")
+    raised_asm, _ = read_bytes(text.encode(), "random_urdf.yaml")
+    assert asm is not None and raised_asm is not None
     compiled = 0
     for target in list_embodiments():
         low, _ = compile_asm(asm, target)

@@ -152,8 +152,15 @@ def check_overlaps(world: World, scene: Any, source: str,
                      for o in (world_scene or {}).get(group) or [] if o.get("name") == name), {})
         unplaced = f"'{name}' has no `position`, so it stands at the origin; " \
             if world_scene is not None and "position" not in spec else ""
+        raise_by = ""
+        position = spec.get("position")
+        if inside[0].second == overlap.TABLE and isinstance(position, list | tuple) \
+                and len(position) == 3:
+            # the table's contact normal is vertical: the depth is how far it is sunk
+            raise_by = (f"raise '{name}' by {inside[0].depth * 1000:.0f} mm (z = "
+                        f"{float(position[2]) + inside[0].depth:.3f}) to rest it on the table, or ")
         diags.append(Diagnostic(SCENE_OVERLAP, message if where.file else f"{source}: {message}",
-                                where, f"{unplaced}give '{name}' a position that stands it on the "
+                                where, f"{unplaced}{raise_by}give '{name}' a position that stands it on the "
                                 "surface (a box of height h: z = the surface's height + h / 2; a "
                                 "mesh: see its URDF origin); positions and sizes are in metres",
                                 notes))

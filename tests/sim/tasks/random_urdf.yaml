@@ -1,13 +1,13 @@
-# pybullet_data random_urdfs/012 (a mesh blob 9.2 cm across) put on the table with its URDF origin
-# at z 0.03: its geometry reaches 4.9 cm below that origin, so it starts 1.9 cm into the table and
-# the physics pushes it up to rest on it. Grasped from above and lifted: the goal, lifted at least
-# 10 cm from where it rests (12 cm from the position given), not tipped.
+# pybullet_data random_urdfs/012 (a mesh blob 9.2 cm across) on the table: its geometry reaches
+# 4.9 cm below its URDF origin (its bounding box), so its origin stands at z 0.0492 (at 0.03 it would start 17 mm
+# inside the table, which the run refuses: MPC705, its hint gives this z). Grasped from above
+# and lifted: the goal, lifted at least 10 cm from where it rests, not tipped.
 statemachine:
   name: random_urdf
   environment:
     surface: {position: [0.2, 0.55], size: [1.0, 0.8], height: 0.0}
     objects:
-      - {name: thing, shape: mesh, mesh: random_urdfs/012/012.urdf, mass: 0.1, position: [0.2, 0.6, 0.03],
+      - {name: thing, shape: mesh, mesh: random_urdfs/012/012.urdf, mass: 0.1, position: [0.2, 0.6, 0.0492],
          approach: [0, 0, -1]}
   states:
     - {name: approach, type: move, movement: free, hand_shape: open, object: thing, distance: 0.12}
