@@ -6,6 +6,7 @@ Cases that do not work yet are strict xfails with the reason, so fixing one show
 
 from __future__ import annotations
 
+import re
 from functools import cache
 from pathlib import Path
 from typing import Any
@@ -375,8 +376,9 @@ def test_a_mesh_put_into_the_table_is_planned_resting_on_it() -> None:
 
     # the task file stands the blob resting (the run refuses it 17 mm deep: MPC705)
     text = (USER_TASKS / "random_urdf.yaml").read_text()
-    assert f"0.6, {resting:.4f}]" in text
-    sunk = text.replace(f"0.6, {resting:.4f}]", "0.6, 0.03]")
+    given = re.search(r"position: \[0\.2, 0\.6, ([0-9.]+)\]", text)
+    assert given and float(given.group(1)) == pytest.approx(resting, abs=2e-4), (given, resting)
+    sunk = text.replace(given.group(0), "position: [0.2, 0.6, 0.03]")
     asm, _ = read_bytes(sunk.encode(), "random_urdf.yaml")
     raised_asm, _ = read_bytes(text.encode(), "random_urdf.yaml")
     assert asm is not None and raised_asm is not None
