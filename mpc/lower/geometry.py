@@ -211,6 +211,24 @@ def object_axes(orientation: Sequence[float]) -> tuple[Vec, Vec, Vec]:
             (cy * sp * cr + sy * sr, sy * sp * cr - cy * sr, cp * cr))
 
 
+def extent_turned(shape: str, size: Sequence[float], orientation: Sequence[float],
+                  direction: Sequence[float]) -> float | None:
+    """The object's full extent (m) along the task-frame `direction` at its roll, pitch, yaw
+    (degrees, `object_axes`): a box's sizes projected along its own axes, a cylinder's height
+    along its axis (the object's z) plus its diameter across it, a sphere's diameter; None for
+    a mesh or a size too short for the shape."""
+    d = _norm(direction)
+    ax, ay, az = object_axes(orientation)
+    if shape == "box" and len(size) >= 3:
+        return sum(abs(_dot(d, e)) * float(s) for e, s in zip((ax, ay, az), size[:3], strict=True))
+    if shape == "cylinder" and len(size) >= 2:
+        c = _dot(d, az)
+        return abs(c) * float(size[1]) + 2.0 * math.sqrt(max(1.0 - c * c, 0.0)) * float(size[0])
+    if shape == "sphere" and size:
+        return 2.0 * float(size[0])
+    return None
+
+
 def extent_along(shape: str, size: Sequence[float], yaw_deg: float,
                  direction: Sequence[float],
                  orientation: Sequence[float] | None = None) -> float | None:
@@ -222,13 +240,9 @@ def extent_along(shape: str, size: Sequence[float], yaw_deg: float,
     the jaws' descent 2.5 cm above a lying 10 cm can and they met it there. None when
     unknown (meshes)."""
     d = _norm(direction)
-    if orientation is not None and any(orientation[:2]):
-        ax, ay, az = object_axes(orientation)
-        if shape == "box" and len(size) >= 3:
-            return 0.5 * sum(abs(_dot(d, e)) * float(s) for e, s in zip((ax, ay, az), size[:3], strict=True))
-        if shape == "cylinder" and len(size) >= 2:
-            c = _dot(d, az)
-            return abs(c) * 0.5 * float(size[1]) + math.sqrt(max(1.0 - c * c, 0.0)) * size[0]
+    if orientation is not None and any(orientation[:2]) and shape in ("box", "cylinder"):
+        full = extent_turned(shape, size, orientation, d)
+        return None if full is None else 0.5 * full
     if shape == "box" and len(size) >= 3:
         u, v = _yaw_axis(yaw_deg), _cross((0.0, 0.0, 1.0), _yaw_axis(yaw_deg))
         return 0.5 * (abs(_dot(d, u)) * size[0] + abs(_dot(d, v)) * size[1] + abs(d[2]) * size[2])

@@ -15,7 +15,6 @@ needs is a warning (MPC507: `clearance_needed`).
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
@@ -34,20 +33,7 @@ def extent_across(obj: EnvObject, direction: Sequence[float]) -> float | None:
     pitch, yaw) included: a box's projection, a cylinder's (its axis the object's z), a
     sphere's diameter; None for a mesh or an object without a size."""
     size = [float(v) for v in (obj.data.get("size") or ())]
-    d = geometry._norm(direction)
-    x, y, z, w = geometry.quat_from_euler_deg(obj.orientation)
-    cols = ((1 - 2 * (y * y + z * z), 2 * (x * y + z * w), 2 * (x * z - y * w)),
-            (2 * (x * y - z * w), 1 - 2 * (x * x + z * z), 2 * (y * z + x * w)),
-            (2 * (x * z + y * w), 2 * (y * z - x * w), 1 - 2 * (x * x + y * y)))
-    along = [abs(sum(a * b for a, b in zip(d, c, strict=True))) for c in cols]  # |d . R e_i|
-    if obj.shape == "box" and len(size) >= 3:
-        return sum(a * s for a, s in zip(along, size[:3], strict=True))
-    if obj.shape == "cylinder" and len(size) >= 2:
-        c = along[2]
-        return 2.0 * size[0] * math.sqrt(max(1.0 - c * c, 0.0)) + c * size[1]
-    if obj.shape == "sphere" and size:
-        return 2.0 * size[0]
-    return None
+    return geometry.extent_turned(obj.shape, size, obj.orientation, direction)
 
 
 def _interval(box: tuple[Sequence[float], Sequence[float]], u: Vec) -> tuple[float, float]:
