@@ -6,7 +6,7 @@ import numpy as np
 
 from mpc.sim.execution.controllers.base import Context, Controller, Status, register
 from mpc.sim.execution.controllers.motion import force_norm, servo_twist
-from mpc.sim.execution.controllers.transport import LOST_TIME, Transport
+from mpc.sim.execution.controllers.transport import GripWatch
 
 
 @register("place")
@@ -38,28 +38,19 @@ class Place(Controller):
         self.p0, self.q0 = (v.copy() for v in robot.tool_pose())
         self.speed = float(self.p("velocity"))
         self.stalled_since: float | None = None
-        self.gripping = bool(self.p("hold")) and Transport._grips(ctx)
-        self.lost_for = 0.0
-
-    def _grip_lost(self, ctx: Context) -> bool:
-        """A grip held at the start whose pads all felt nothing for LOST_TIME."""
-        if not self.gripping:
-            return False
-        felt = Transport._felt(ctx)
-        self.lost_for = 0.0 if felt else self.lost_for + self.control_dt
-        return self.lost_for >= LOST_TIME
+        self.grip = GripWatch(ctx, bool(self.p("hold")))
 
     def update(self, ctx: Context) -> Status:
         robot = ctx.robot
         if self.p("hold"):
             ctx.hand.hold()
         travelled = float((robot.tool_pose()[0] - self.p0) @ self.direction)
-        if self._grip_lost(ctx):
+        if self.grip.lost(ctx, self.control_dt):
             robot.hold_position()
             return self.finish(ctx, Status.FAILURE, f"grasp lost: the pads feel nothing after "
                                                     f"{travelled * 1000:.0f} mm")
         contact = self._contact(ctx)
-        if contact and self.gripping and not Transport._felt(ctx):
+        if contact and self.grip.gone(ctx):
             # what was felt is not the held object meeting a support: every pad is quiet
             robot.hold_position()
             return self.finish(ctx, Status.FAILURE, f"{contact} after {travelled * 1000:.0f} mm "

@@ -34,6 +34,30 @@ def waypoint_orientation(wp: Mapping[str, Any]) -> np.ndarray | None:
     return np.asarray(orn, dtype=float)
 
 
+class GripWatch:
+    """A grip held at a motion's start that must keep being felt (transport and place with
+    `hold`): held when, at the start, some pad reads on every side of an opposition; `lost`
+    once its pads all felt nothing for LOST_TIME; `gone` while every pad is quiet."""
+
+    def __init__(self, ctx: Context, hold: bool) -> None:
+        hand = ctx.hand
+        self.held = hold and hand is not None and hand.opposed(
+            [float(f) > 0 for f in hand.pad_forces()])
+        self.quiet_for = 0.0
+
+    def gone(self, ctx: Context) -> bool:
+        """A grip held at the start whose pads all read nothing now."""
+        return self.held and not any(float(f) > 0 for f in ctx.hand.pad_forces())
+
+    def lost(self, ctx: Context, dt: float) -> bool:
+        """A grip held at the start whose pads all felt nothing for LOST_TIME (`dt`: the
+        control period since the last call)."""
+        if not self.held:
+            return False
+        self.quiet_for = self.quiet_for + dt if self.gone(ctx) else 0.0
+        return self.quiet_for >= LOST_TIME
+
+
 @register("transport")
 class Transport(Controller):
     """Move the tool through waypoints; stop when the wrist force reaches the threshold (Eq. 3).
@@ -66,28 +90,8 @@ class Transport(Controller):
             robot.tare()  # the wrist F/T, or the pads' load reference without one
         if not self.p("hold") and self.p("hand_shape"):
             ctx.hand.command_shape(self.p("hand_shape"))
-        self.gripping = bool(self.p("hold")) and self._grips(ctx)
-        self.lost_for = 0.0
+        self.grip = GripWatch(ctx, bool(self.p("hold")))
         self._next_segment(ctx)
-
-    @staticmethod
-    def _grips(ctx: Context) -> bool:
-        """Whether the hand's pads oppose: some pad on every side of an opposition reads."""
-        hand = ctx.hand
-        return hand is not None and hand.opposed([float(f) > 0 for f in hand.pad_forces()])
-
-    @staticmethod
-    def _felt(ctx: Context) -> bool:
-        """Whether some pad reads the object."""
-        return any(float(f) > 0 for f in ctx.hand.pad_forces())
-
-    def _grip_lost(self, ctx: Context) -> bool:
-        """A grip held at the start whose pads all felt nothing for LOST_TIME."""
-        if not self.gripping:
-            return False
-        felt = self._felt(ctx)
-        self.lost_for = 0.0 if felt else self.lost_for + self.control_dt
-        return self.lost_for >= LOST_TIME
 
     def _next_segment(self, ctx: Context) -> bool:
         """Plan the motion to the next waypoint; False when there is none or it is unreachable."""
@@ -125,7 +129,7 @@ class Transport(Controller):
         robot = ctx.robot
         if self.p("hold"):
             ctx.hand.hold()
-        if self._grip_lost(ctx):
+        if self.grip.lost(ctx, self.control_dt):
             robot.stop()
             return self.finish(ctx, Status.FAILURE, "grasp lost: the pads feel nothing")
         if self.unreachable or self.index >= len(self.waypoints):
@@ -133,7 +137,7 @@ class Transport(Controller):
         if self.force_limit is not None and self._force(robot) >= float(self.force_limit):
             # the stop the state asked for (Eq. 3): contact, wherever along the path it comes
             robot.stop()
-            if self.gripping and not self._felt(ctx):
+            if self.grip.gone(ctx):
                 # a held object leaving the pads changes their load as a support does: with
                 # every pad quiet, what was felt is the object lost
                 return self.finish(ctx, Status.FAILURE, f"force {self._force(robot):.1f} N >= "
