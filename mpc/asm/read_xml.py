@@ -135,7 +135,9 @@ class _Reader:
         at = self.offset(el)
         self.spans[()] = at
         if el.tag != "statemachine":
-            self.error(UNKNOWN_ELEMENT, f"the root element is <{el.tag}>, not <statemachine>", at)
+            hint = ("an ASM is one <statemachine> element (no namespace) holding <state> and "
+                    "<transition> elements")
+            self.error(UNKNOWN_ELEMENT, f"the root element is <{el.tag}>, not <statemachine>", at, hint)
             return False
         self.data.update(self.attributes(el, at, ("name", "initial")))
         return True
@@ -262,6 +264,7 @@ def read_xml(source: Source) -> tuple[dict[str, Any] | None, SpanTable, list[Dia
         msg = f"<!{forbidden.group(1).decode().upper()}> is not allowed: DTDs and entities are refused"
         hint = "remove the DOCTYPE; an ASM needs no entities or DTD"
         return None, reader.spans, [Diagnostic(FORBIDDEN, msg, source.span(forbidden.start()), hint)]
+    etree.clear_error_log()  # the log is per thread and keeps earlier parses' errors: _syntax_error reads it
     events = etree.iterparse(
         io.BytesIO(source.raw), events=("start", "end"), resolve_entities=False, no_network=True,
         load_dtd=False, dtd_validation=False, huge_tree=False, remove_comments=True, remove_pis=True,
@@ -283,9 +286,31 @@ def read_xml(source: Source) -> tuple[dict[str, Any] | None, SpanTable, list[Dia
                 while parent is not None and el.getprevious() is not None:
                     del parent[0]
     except etree.XMLSyntaxError as err:
-        line, col = err.position if err.position else (1, 1)
-        message = str(err.msg or err).split(", line ")[0]
-        return None, reader.spans, [Diagnostic(XML_SYNTAX, message, Span(source.file, line, col))]
+        return None, reader.spans, [_syntax_error(err, source)]
     if not ok:
         return None, reader.spans, reader.diags
     return reader.data, reader.spans, reader.diags
+
+
+_SYNTAX_HINT = ("fix the XML at this position: an ASM is one <statemachine> element holding <state> "
+                "and <transition> elements")
+_ENTITY_HINT = ("write & as &amp; and < as &lt;: only the five XML entities (&amp; &lt; &gt; &quot; "
+                "&apos;) and character references are defined, since DTDs are refused")
+
+
+def _syntax_error(err: Any, source: Source) -> Diagnostic:
+    """MPC003 at the parser's first fatal error, with a hint. lxml's iterparse reports some errors
+    (an undefined entity) only in its error log, with "no element found" at 0:0 as the message."""
+    if not source.raw.strip():
+        return Diagnostic(XML_SYNTAX, "the file is empty", Span(source.file, 1, 1),
+                          "an ASM in XML is one <statemachine> element holding <state> and <transition> "
+                          "elements (tasks/grasp_and_lift.xml)")
+    line, col = err.position if err.position else (0, 0)
+    message = str(err.msg or err).split(", line ")[0]
+    logged = [e for e in getattr(err, "error_log", ()) if e.line > 0]
+    if logged and (not line or message == "no element found"):
+        line, col, message = logged[0].line, max(logged[0].column, 1), logged[0].message
+    if not line:
+        line, col = 1, 1
+    hint = _ENTITY_HINT if "Entity" in message or "entity" in message else _SYNTAX_HINT
+    return Diagnostic(XML_SYNTAX, message.strip(), Span(source.file, line, max(col, 1)), hint)

@@ -67,7 +67,9 @@ def _read(source: Source, depth: int | None) -> tuple[dict[str, Any] | None, Spa
     except builder.yaml.YAMLError as err:
         return None, builder.spans, [*builder.diags, yaml_error(err, source.file)]
     if document is None:
-        return None, builder.spans, [Diagnostic(YAML_SYNTAX, "the file is empty", Span(source.file))]
+        return None, builder.spans, [Diagnostic(YAML_SYNTAX, "the file is empty", Span(source.file, 1, 1),
+                                                "an ASM in YAML is a mapping with one key, `statemachine:` "
+                                                "(tasks/grasp_and_lift.yaml)")]
     top = builder.spans.at(("<root>",))
     if not isinstance(document, dict) or "statemachine" not in document:
         hint = "an ASM in YAML is a mapping with one key, `statemachine:`"
@@ -75,11 +77,14 @@ def _read(source: Source, depth: int | None) -> tuple[dict[str, Any] | None, Spa
     for key in document:
         if key != "statemachine":
             builder.diags.append(Diagnostic(UNKNOWN_ELEMENT, f"unknown top-level key '{key}'",
-                                            builder.spans.at(("<root>", key))))
+                                            builder.spans.at(("<root>", key)),
+                                            "an ASM in YAML has one top-level key, `statemachine:`; "
+                                            "put everything under it"))
     spans = builder.spans
     data = document["statemachine"]
     if not isinstance(data, dict):
-        diag = Diagnostic(UNKNOWN_ELEMENT, "`statemachine:` must be a mapping", spans.at(()))
+        diag = Diagnostic(UNKNOWN_ELEMENT, "`statemachine:` must be a mapping", spans.at(()),
+                          "write `states:` and `transitions:` under it (tasks/grasp_and_lift.yaml)")
         return None, spans, [*builder.diags, diag]
     _normalise_events(data, spans)
     return data, spans, builder.diags
