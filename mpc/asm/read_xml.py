@@ -151,10 +151,12 @@ class _Reader:
         elif el.tag == "environment" and "environment" not in self.data:
             self.environment(el)
         elif el.tag == "environment":
-            self.error(UNKNOWN_ELEMENT, "a second <environment>: describe everything in one", self.offset(el))
+            self.error(UNKNOWN_ELEMENT, "a second <environment>: describe everything in one", self.offset(el),
+                       "move its <surface>, <object> and <obstacle> elements into the first <environment>")
         else:
             self.error(UNKNOWN_ELEMENT, f"unknown element <{el.tag}> in <statemachine>", self.offset(el),
-                       did_you_mean(el.tag, _TOP))
+                       did_you_mean(el.tag, _TOP) or "<statemachine> holds <state>, <transition> and one "
+                       "<environment>")
 
     def state(self, el: Any) -> None:
         at = self.offset(el)
@@ -164,7 +166,8 @@ class _Reader:
             c_at = self.offset(child)
             key = sys.intern(child.tag)
             if key in state:
-                self.error(BAD_VALUE, f"parameter '{key}' is given twice in state", c_at)
+                self.error(BAD_VALUE, f"parameter '{key}' is given twice in state", c_at,
+                           f"keep one <{key}> in this state")
                 continue
             if key == "path":
                 state[key] = self.path(child)
@@ -219,7 +222,8 @@ class _Reader:
                 items.append(item)
             else:
                 self.error(UNKNOWN_ELEMENT, f"unknown element <{child.tag}> in <environment>", c_at,
-                           did_you_mean(child.tag, ("surface", "object", "obstacle")))
+                           did_you_mean(child.tag, ("surface", "object", "obstacle"))
+                           or "<environment> holds one <surface>, <object>s and <obstacle>s")
         self.data["environment"] = env
 
     def fields(self, el: Any, section: str, at: Path) -> dict[str, Any]:

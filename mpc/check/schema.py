@@ -121,7 +121,8 @@ def _explain(error: Any, data: Any, spans: SpanTable) -> Iterator[Diagnostic]:
         elif missing == "size" and len(path) == 3 and path[1] in ("objects", "obstacles"):
             yield _missing_size(data, path, spans)
         else:
-            yield Diagnostic(SCHEMA, f"{where} is missing '{missing}'", spans.at(path))
+            yield Diagnostic(SCHEMA, f"{where} is missing '{missing}'", spans.at(path),
+                             hint=f"add '{missing}' (README, \"The ASM format\", lists every key)")
     elif rule == "enum" and path[-1:] == ("type",) and where == "state":
         yield _unknown(UNKNOWN_PRIMITIVE, "state type", error.instance, STATE_TYPES, spans.at(path))
     elif rule == "enum" and path[-1:] == ("type",) and where == "event":
@@ -129,15 +130,19 @@ def _explain(error: Any, data: Any, spans: SpanTable) -> Iterator[Diagnostic]:
     elif rule == "enum" and path[-1:] == ("hand_shape",):
         yield _unknown(BAD_VALUE, "hand shape", error.instance, HAND_SHAPES, spans.at(path))
     elif rule == "not" and path[:1] == ("transitions",):
-        yield Diagnostic(BAD_VALUE, "only a timeout event takes a duration", spans.at(path))
+        yield Diagnostic(BAD_VALUE, "only a timeout event takes a duration", spans.at(path),
+                         hint="remove the duration, or make the event a timeout")
     elif rule == "type" and isinstance(error.instance, str) and error.validator_value == "array":
         msg = f"'{_name(path)}' must be numbers separated by spaces (got {_short(error.instance)})"
-        yield Diagnostic(BAD_VALUE, msg, spans.at(path))
+        yield Diagnostic(BAD_VALUE, msg, spans.at(path),
+                         hint="write the numbers separated by spaces in XML (0.2 0.6 0.25), a list in "
+                         "YAML ([0.2, 0.6, 0.25])")
     elif rule in _VALUE_RULES:
         yield Diagnostic(BAD_VALUE, _value_message(error, path), spans.at(path),
                          hint=_value_hint(error, path))
     else:
-        yield Diagnostic(SCHEMA, schema.message(error), spans.at(path))
+        yield Diagnostic(SCHEMA, schema.message(error), spans.at(path),
+                         hint="README, \"The ASM format\", gives every key's form and range")
 
 
 _SIZE_FORMS = {"box": "size: x y z extents (m)", "cylinder": "size: radius height (m)",

@@ -55,6 +55,12 @@ def problems(data: Mapping[str, Any], base: Path) -> Iterator[Finding]:
     except UrdfError as err:
         yield ("model", "urdf"), MODEL_LOAD, str(err), "give a URDF file"
         return
+    for problem in urdf.problems:  # checked before pybullet reads it: some of these crash it
+        yield ("model", "urdf"), MODEL_LOAD, f"the model is not a usable URDF: {problem}", (
+            "fix the URDF at that line (every link declared once with at most one parent, masses "
+            "and inertias >= 0, finite numbers, a moving joint's axis not 0 0 0)")
+    if urdf.problems:
+        return
     yield from _arm(data["arm"], urdf)
     yield from _sensors(data.get("sensors") or {}, data["arm"], urdf)
     yield from _hand(data["hand"], urdf)

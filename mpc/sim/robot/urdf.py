@@ -4,6 +4,8 @@ description at compile time."""
 
 from __future__ import annotations
 
+import math
+import re
 from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
@@ -38,19 +40,141 @@ class UrdfError(ValueError):
     """A file that is not a URDF mpc can read (the message says why)."""
 
 
+MAX_URDF_LINKS = 1000  # pybullet_data's robots have < 100 links; beyond this no arm is described
+URDF_JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar", "spherical")
+_FORBIDDEN = re.compile(rb"<!(DOCTYPE|ENTITY)", re.IGNORECASE)
+
+
 def _parse(path: str | Path) -> Any:
-    size = Path(path).stat().st_size
-    if size > MAX_URDF_BYTES:
-        raise UrdfError(f"{Path(path).name} is {size} bytes, over the {MAX_URDF_BYTES} limit")
+    """The URDF's root element, read bounded (mpc.strictload.read_bounded: a FIFO, /dev/zero or
+    a directory is refused, not read forever); UrdfError with the file's line for bad XML."""
+    from mpc.diagnostics import DiagnosticError
+    from mpc.strictload import read_bounded
+
+    name = Path(path).name
+    try:
+        raw = read_bounded(path, MAX_URDF_BYTES, "URDF")
+    except DiagnosticError as err:
+        raise UrdfError(err.diagnostics[0].message) from None
+    forbidden = _FORBIDDEN.search(raw)
+    if forbidden:  # no entity expansion, no external reads: as for ASMs (mpc.asm.read_xml)
+        line = raw.count(b"\n", 0, forbidden.start()) + 1
+        raise UrdfError(f"{name}:{line}: <!{forbidden.group(1).decode().upper()}> is refused: a URDF "
+                        "needs no DTD or entities")
     parser = etree.XMLParser(resolve_entities=False, no_network=True, load_dtd=False,
                              huge_tree=False)
     try:
-        root = etree.parse(str(path), parser).getroot()
-    except (etree.XMLSyntaxError, OSError) as err:
-        raise UrdfError(f"{Path(path).name} is not well-formed XML: {err}") from None
-    if root.tag != "robot":
-        raise UrdfError(f"{Path(path).name} is not a URDF (its root element is <{root.tag}>)")
+        root = etree.fromstring(raw, parser)
+    except etree.XMLSyntaxError as err:
+        where = f":{err.position[0]}" if err.position and err.position[0] else ""
+        raise UrdfError(f"{name}{where} is not well-formed XML: {err.msg or err}") from None
+    if root is None or root.tag != "robot":
+        raise UrdfError(f"{name} is not a URDF (its root element is <{getattr(root, 'tag', None)}>)")
     return root
+
+
+def _number(text: str | None) -> float | None:
+    try:
+        return float(text) if text is not None else None
+    except ValueError:
+        return math.nan
+
+
+def _structure(root: Any, name: str) -> list[str]:
+    """What makes a URDF unusable before pybullet reads it (pybullet crashed with a segmentation
+    fault on a link that is its own parent or has two parents): names given twice, joints naming
+    missing links, a link with two parents, a cycle, unknown joint types, numbers that are not
+    finite, a negative mass or inertia, a moving joint's zero axis. Each message starts with
+    `FILE:LINE:`; the first 10 are kept."""
+    links = [e for e in root if e.tag == "link"]
+    joints = [e for e in root if e.tag == "joint"]
+    if len(links) > MAX_URDF_LINKS or len(joints) > MAX_URDF_LINKS:
+        return [f"{name}: {len(links):,} links and {len(joints):,} joints, over the limit of "
+                f"{MAX_URDF_LINKS:,} each"]
+    out: list[str] = []
+    link_names = _links(links, name, out)
+    parent_of: dict[str, str] = {}
+    seen: set[str] = set()
+    for e in joints:
+        _joint_problems(e, name, link_names, parent_of, seen, out)
+    out.extend(_cycle(parent_of, name))
+    return out[:10]
+
+
+def _at(name: str, el: Any, text: str) -> str:
+    return f"{name}:{el.sourceline}: {text}"
+
+
+def _links(links: list[Any], name: str, out: list[str]) -> set[str]:
+    names: set[str] = set()
+    for e in links:
+        n = e.get("name")
+        if not n or n in names:
+            out.append(_at(name, e, f"the link '{n}' is declared twice" if n else "a <link> without a name"))
+        names.add(str(n))
+        inertial = e.find("inertial")
+        mass = None if inertial is None else inertial.find("mass")
+        value = None if mass is None else _number(mass.get("value"))
+        if value is not None and not (math.isfinite(value) and value >= 0):
+            out.append(_at(name, mass, f"link '{n}': mass {mass.get('value')!r} is not a number >= 0 (kg)"))
+        inertia = None if inertial is None else inertial.find("inertia")
+        for key in ("ixx", "iyy", "izz", "ixy", "ixz", "iyz") if inertia is not None else ():
+            v = _number(inertia.get(key))
+            diagonal = key in ("ixx", "iyy", "izz")
+            if v is not None and not (math.isfinite(v) and (v >= 0 or not diagonal)):
+                want = "a number >= 0" if diagonal else "a finite number"
+                out.append(_at(name, inertia, f"link '{n}': inertia {key}={inertia.get(key)!r} is not "
+                               f"{want} (kg m^2)"))
+    return names
+
+
+def _joint_problems(e: Any, name: str, links: set[str], parent_of: dict[str, str], seen: set[str],
+                    out: list[str]) -> None:
+    n, kind = e.get("name"), e.get("type")
+    if not n or n in seen:
+        out.append(_at(name, e, f"the joint '{n}' is declared twice" if n else "a <joint> without a name"))
+    seen.add(str(n))
+    if kind not in URDF_JOINT_TYPES:
+        out.append(_at(name, e, f"joint '{n}': type {kind!r} is not one of {', '.join(URDF_JOINT_TYPES)}"))
+    ends = {role: (None if e.find(role) is None else e.find(role).get("link"))
+            for role in ("parent", "child")}
+    for role, link in ends.items():
+        if link is None or link not in links:
+            out.append(_at(name, e, f"joint '{n}' has no <{role} link=...>" if link is None else
+                           f"joint '{n}': its {role} link '{link}' is not declared"))
+    parent, child = ends["parent"], ends["child"]
+    if parent is not None and child is not None and child in parent_of:
+        out.append(_at(name, e, f"joint '{n}': the link '{child}' already has the parent "
+                       f"'{parent_of[child]}' (a link has at most one parent)"))
+    elif parent is not None and child is not None:
+        parent_of[child] = parent
+    checks = [("limit", k) for k in ("lower", "upper", "effort", "velocity")]
+    checks += [("mimic", "multiplier"), ("mimic", "offset")]
+    for tag, key in checks:
+        # lower > upper is pybullet's way of writing "no limit" (cube_no_rotation.urdf); the
+        # static checks read it so (mpc.lower.model_check._range)
+        el = e.find(tag)
+        v = None if el is None else _number(el.get(key))
+        if v is not None and not math.isfinite(v):
+            out.append(_at(name, el, f"joint '{n}': {tag} {key}={el.get(key)!r} is not a finite number"))
+    axis = e.find("axis")
+    if axis is not None and axis.get("xyz") is not None and kind in ("revolute", "continuous", "prismatic"):
+        xyz = [_number(t) for t in str(axis.get("xyz")).split()]
+        if len(xyz) != 3 or not all(v is not None and math.isfinite(v) for v in xyz) or not any(xyz):
+            out.append(_at(name, axis, f"joint '{n}': axis {axis.get('xyz')!r} is not three finite "
+                           "numbers, not all 0"))
+
+
+def _cycle(parent_of: dict[str, str], name: str) -> list[str]:
+    """A link that is its own ancestor (parent_of maps each child link to its parent)."""
+    for start, first in parent_of.items():
+        chain, link = {start}, first
+        while link in parent_of and link not in chain:
+            chain.add(link)
+            link = parent_of[link]
+        if link in chain:
+            return [f"{name}: the links {', '.join(sorted(chain))} form a cycle (a link is its own ancestor)"]
+    return []
 
 
 def _limit(element: Any, key: str) -> float | None:
@@ -69,6 +193,7 @@ class Urdf:
     def __init__(self, path: str | Path) -> None:
         self.path = Path(path)
         root = _parse(path)
+        self.problems: list[str] = _structure(root, self.path.name)  # see _structure; [] when usable
         self.links: list[str] = [str(e.get("name")) for e in root.iter("link") if e.get("name")]
         self.without_inertia: list[str] = [
             str(e.get("name")) for e in root.iter("link")
@@ -86,9 +211,11 @@ class Urdf:
                 _limit(e, "lower"), _limit(e, "upper"))
             mimic = e.find("mimic")
             if mimic is not None and mimic.get("joint") is not None:
-                self._mimics.append({"joint": e.get("name"), "follows": mimic.get("joint"),
-                                     "ratio": float(mimic.get("multiplier", 1.0)),
-                                     "offset": float(mimic.get("offset", 0.0))})
+                ratio, offset = _number(mimic.get("multiplier", "1")), _number(mimic.get("offset", "0"))
+                self._mimics.append({  # a number that is not one is among self.problems
+                    "joint": e.get("name"), "follows": mimic.get("joint"),
+                    "ratio": ratio if ratio is not None and math.isfinite(ratio) else 1.0,
+                    "offset": offset if offset is not None and math.isfinite(offset) else 0.0})
 
     @cached_property
     def movable(self) -> list[str]:

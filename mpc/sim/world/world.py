@@ -79,17 +79,37 @@ def load_error(output: str) -> str:
 
 def load_model(client: Any, urdf: str, position: Sequence[float] = (0.0, 0.0, 0.0),
                orientation: Sequence[float] = (0.0, 0.0, 0.0, 1.0), flags: int = 0) -> int:
-    """Load a fixed-base model; pb.error carrying pybullet's own message when it fails."""
+    """Load a fixed-base model; pb.error carrying pybullet's own message when it fails, and what
+    makes the URDF unusable (mpc.sim.robot.urdf: a negative mass, a NaN limit) when pybullet
+    loads it anyway. A link with two parents (or its own parent) is refused before pybullet
+    reads it: pybullet crashed on it with a segmentation fault."""
+    problems: list[str] = []
+    if str(urdf).lower().endswith(".urdf"):
+        from mpc.sim.robot.urdf import Urdf, UrdfError
+
+        try:
+            problems = Urdf(urdf).problems
+        except UrdfError:  # XML lxml refuses but pybullet reads (version="0.0"): pybullet decides
+            problems = []
+    unusable = f"{Path(urdf).name} is not a usable URDF: {'; '.join(problems[:5])}"
+    if any("already has the parent" in p or "form a cycle" in p for p in problems):
+        raise pb.error(unusable)
     with captured_output() as output:
         try:
-            return int(client.loadURDF(urdf, list(position), list(orientation),
+            body = int(client.loadURDF(urdf, list(position), list(orientation),
                                        useFixedBase=True, flags=flags))
         except pb.error:
-            pass
+            body = None
+    if body is not None and not problems:
+        return body
+    if body is not None:
+        client.removeBody(body)
+        raise pb.error(unusable)
     said = load_error(output[0]) if output else ""
     said = said.replace(f"{Path(urdf).resolve().parent}{os.sep}", "")  # paths as in the URDF
     raise pb.error(f"pybullet cannot load {Path(urdf).name}"
-                   + (f": {said}" if said else " (it printed nothing)"))
+                   + (f": {said}" if said else " (it printed nothing)")
+                   + (f"; {unusable}" if problems else ""))
 
 
 with _quiet_stdout((1, 2)):  # the "pybullet build time" banner (stdout or stderr by build)
