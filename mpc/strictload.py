@@ -378,6 +378,9 @@ _STRING = re.compile(rb'"[^"\\]*(?:\\.[^"\\]*)*"', re.DOTALL)
 _NOT_BRACKET = bytes(b for b in range(256) if b not in b"[]{}")
 _OPEN_CLOSE = bytes.maketrans(b"{}", b"[]")
 _RISKY_FLOAT = re.compile(rb"[eE]\+?[0-9]{3,}|[0-9]{300,}")  # could overflow to infinity
+# a \uD800-\uDFFF escape: only an escape can make a surrogate (UTF-8 bytes cannot), and a lone one
+# is no character: writing it back (the bundle hash, an output) was a UnicodeEncodeError
+_SURROGATE_ESCAPE = re.compile(rb"\\u[dD][89a-fA-F][0-9a-fA-F]{2}")
 
 
 class _Duplicate(Exception):
@@ -469,7 +472,21 @@ def load_json(raw: bytes, file: str, *, max_depth: int = MAX_DEPTH,
         shown = message.removeprefix("mpc-not-finite:")
         pos = text.find(shown)
         raise DiagnosticError(_not_finite(_span_of(text, file, max(pos, 0)), shown)) from None
+    escape = _SURROGATE_ESCAPE.search(raw)
+    if escape is not None:
+        _check_surrogates(data, raw, text, file, escape.start())
     return Loaded(data, spans)
+
+
+def _check_surrogates(data: Any, raw: bytes, text: str, file: str, first: int) -> None:
+    """MPC002 when a string of `data` holds a lone surrogate (a \\uD800 escape without its pair),
+    placed at the first surrogate escape of `raw` (`first`); a pair (an emoji) passes."""
+    try:
+        json.dumps(data, ensure_ascii=False).encode("utf-8")
+    except UnicodeEncodeError:
+        raise _refuse(BAD_ENCODING, "a \\u escape of a lone surrogate (D800-DFFF) is not a character",
+                      _span_of(text, file, _chars(raw, first)),
+                      "write the character itself, or both halves of its surrogate pair") from None
 
 
 # --- data given in memory (the Python API) ------------------------------------------------------

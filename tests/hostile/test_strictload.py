@@ -142,3 +142,16 @@ def test_json_strings_do_not_count_as_nesting_or_numbers() -> None:
 def test_json_depth_counts_levels() -> None:
     assert strictload.json_depth(b'{"a": [[1], {"b": []}]}', 64) == 4
     assert strictload.json_depth(b"[" * 500 + b"]" * 500, 64) == 65
+
+
+# --- lone surrogates (hostile8): a bundle with "\ud800" was an internal UnicodeEncodeError -------
+def test_a_lone_surrogate_escape_is_refused_at_its_position() -> None:
+    code, span, hint = refusal(load_json, b'{"a": 1,\n "b": "x\\ud800y"}', "b.json")
+    assert (code, span.line, span.col) == ("MPC002", 2, 9) and hint
+    code, _, _ = refusal(load_json, b'{"b": "\\udc00"}', "b.json")
+    assert code == "MPC002"
+
+
+def test_a_surrogate_pair_and_an_escaped_backslash_pass() -> None:
+    assert load_json(b'{"b": "\\ud83d\\ude00"}', "b.json").data == {"b": "\U0001f600"}
+    assert load_json(b'{"b": "\\\\ud800"}', "b.json").data == {"b": "\\ud800"}
