@@ -12,6 +12,7 @@ from typing import Any
 import yaml
 
 from mpc.diagnostics import (
+    BAD_ENCODING,
     INIT_ARM,
     INIT_HAND,
     INIT_WORKSPACE,
@@ -95,6 +96,10 @@ def init_description(urdf: str | Path, name: str, out: str | Path, *, tool: str 
         raise DiagnosticError.of(MODEL_LOAD, str(err), where,
                                  "fix the file's XML (an <?xml version=\"1.0\"?> declaration, "
                                  "one <robot> root)") from None
+    except UnicodeDecodeError as err:  # a ValueError whose args[0] is only "utf-8"
+        raise DiagnosticError.of(BAD_ENCODING, f"{path.name} is not UTF-8 text (byte 0x"
+                                 f"{err.object[err.start]:02x} at offset {err.start}): not a URDF",
+                                 where, "give the URDF file (XML text) of the robot") from None
     except (InferError, ValueError, KeyError) as err:
         code = _CODES.get(getattr(err, "what", ""), INIT_HAND)
         hint = getattr(err, "hint", None) or "write that part of the description by hand"

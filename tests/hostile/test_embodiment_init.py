@@ -54,7 +54,8 @@ def test_init_of_garbage_is_a_diagnostic(text: str, tmp_path: Path,
     urdf.write_bytes(text.encode("latin-1"))
     status, diags = _init(capsys, urdf, tmp_path)
     assert status == 1
-    assert diags and all(str(d["code"]).startswith("MPC3") for d in diags)
+    # bytes that are not UTF-8 are MPC002, as in every reader (they were "MPC339 utf-8")
+    assert diags and all(str(d["code"]).startswith("MPC3") or d["code"] == "MPC002" for d in diags)
 
 
 def test_init_of_a_missing_file(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

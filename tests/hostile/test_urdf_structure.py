@@ -98,3 +98,18 @@ def test_compile_and_check_refuse_a_link_with_two_parents(command: str, tmp_path
     assert status == 1, output  # was 0 for compile, a segmentation fault (139) for check
     assert "[MPC330]" in output and "panda.urdf:" in output and "help:" in output, output
     assert "Traceback" not in output and not (tmp_path / "o.json").exists()
+
+
+def test_init_names_the_users_file_not_its_cached_copy(tmp_path: Path) -> None:
+    urdf = tmp_path / "p.urdf"  # package:// meshes: init loads a content-named copy (p-SHA256.urdf)
+    urdf.write_text(BROKEN["two parents"][0], encoding="utf-8")
+    status, output = _mpc("embodiment", "init", str(urdf), "--name", "r", "-o", str(tmp_path / "r.yaml"))
+    assert status == 1 and "[MPC330]" in output and "p.urdf:" in output, output
+    assert not re.search(r"[0-9a-f]{64}", output), output
+
+
+def test_init_of_binary_bytes_says_they_are_not_utf8(tmp_path: Path) -> None:
+    urdf = tmp_path / "b.urdf"
+    urdf.write_bytes(bytes(range(256)) * 8)
+    status, output = _mpc("embodiment", "init", str(urdf), "--name", "r", "-o", str(tmp_path / "r.yaml"))
+    assert status == 1 and "[MPC002]" in output and "not UTF-8" in output, output  # was "MPC339 utf-8"

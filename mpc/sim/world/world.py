@@ -91,7 +91,7 @@ def load_model(client: Any, urdf: str, position: Sequence[float] = (0.0, 0.0, 0.
             problems = Urdf(urdf).problems
         except UrdfError:  # XML lxml refuses but pybullet reads (version="0.0"): pybullet decides
             problems = []
-    unusable = f"{Path(urdf).name} is not a usable URDF: {'; '.join(problems[:5])}"
+    unusable = _CACHED.sub(".urdf", f"{Path(urdf).name} is not a usable URDF: {'; '.join(problems[:5])}")
     if any("already has the parent" in p or "form a cycle" in p for p in problems):
         raise pb.error(unusable)
     with captured_output() as output:
@@ -107,9 +107,14 @@ def load_model(client: Any, urdf: str, position: Sequence[float] = (0.0, 0.0, 0.
         raise pb.error(unusable)
     said = load_error(output[0]) if output else ""
     said = said.replace(f"{Path(urdf).resolve().parent}{os.sep}", "")  # paths as in the URDF
-    raise pb.error(f"pybullet cannot load {Path(urdf).name}"
-                   + (f": {said}" if said else " (it printed nothing)")
-                   + (f"; {unusable}" if problems else ""))
+    raise pb.error(_CACHED.sub(".urdf", f"pybullet cannot load {Path(urdf).name}"
+                               + (f": {said}" if said else " (it printed nothing)")
+                               + (f"; {unusable}" if problems else "")))
+
+
+# the content-named copy mpc.sim.world.models writes of a URDF with package:// meshes
+# (NAME-SHA256.urdf): messages name the user's file, NAME.urdf
+_CACHED = re.compile(r"-[0-9a-f]{64}\.urdf")
 
 
 with _quiet_stdout((1, 2)):  # the "pybullet build time" banner (stdout or stderr by build)
