@@ -236,6 +236,7 @@ def run(file: str, target: str | None, seed: int, scene: str | None, max_time: f
                                           [file, scene, _file_target(target)]))
     bundle, raw = _read_input(file)
     if bundle is None and target is None:
+        _front_end(file, rep, only_if_invalid=True, raw=raw)  # garbage is not "an ASM": its errors
         raise DiagnosticError.of(NEEDS_TARGET, "this is an ASM: name the robot to run it on",
                                  Span.of_file(file), "add --target NAME, or compile it first")
     if bundle is None:

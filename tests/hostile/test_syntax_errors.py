@@ -3,6 +3,8 @@ with a code and a hint, including the errors lxml keeps only in its error log.""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 
 from mpc.check import validate_bytes
@@ -43,9 +45,24 @@ def test_a_malformed_xml_task_is_placed_and_has_a_hint(raw: bytes, code: str, li
     (b"", "MPC004"),
     (b"statemachine: 3\n", "MPC011"),
     (b"statemachine: {states: []}\nextra: 1\n", "MPC011"),
+    (b"statemachine:\n  states:\n    - {name: a}\n", "MPC010"),  # missing 'type': had no hint
+    (b"statemachine:\n  states:\n    - {name: [a], type: move}\n", "MPC010"),
 ])
 def test_a_malformed_yaml_task_is_placed_and_has_a_hint(raw: bytes, code: str) -> None:
     errors = _errors(raw, "t.yaml")
     found = [d for d in errors if d.code.code == code]
     assert found, errors
     assert all(d.hint and d.span.line >= 1 for d in found), found
+
+
+@pytest.mark.parametrize(("raw", "code"), [(bytes(range(256)), "MPC002"), (b"[1, 2]\n", "MPC011"),
+                                           (b"", "MPC006")])
+def test_mpc_run_of_garbage_reports_its_errors_not_that_it_is_an_asm(
+        raw: bytes, code: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    from mpc.cli import main
+
+    path = tmp_path / "g.json"
+    path.write_bytes(raw)
+    assert main(["run", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert f"[{code}]" in err and "MPC805" not in err, err  # was MPC805 "this is an ASM"
