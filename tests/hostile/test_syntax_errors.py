@@ -66,3 +66,18 @@ def test_mpc_run_of_garbage_reports_its_errors_not_that_it_is_an_asm(
     assert main(["run", str(path)]) == 2
     err = capsys.readouterr().err
     assert f"[{code}]" in err and "MPC805" not in err, err  # was MPC805 "this is an ASM"
+
+
+@pytest.mark.parametrize("options", [["--seed", "-1"], ["--max-time", "nan"], ["--inject", "grasp_lost@a+x"],
+                                     ["--inject", "grasp_lost@a+-1"]])
+def test_a_bad_run_option_has_a_hint(options: list[str], tmp_path: Path,
+                                     capsys: pytest.CaptureFixture[str]) -> None:
+    from mpc.cli import main
+
+    bundle = tmp_path / "b.json"
+    task = str(data_dir("tasks") / "grasp_and_lift.xml")
+    assert main(["compile", task, "-t", "panda", "-o", str(bundle)]) == 0
+    capsys.readouterr()
+    assert main(["run", str(bundle), *options]) == 2
+    err = capsys.readouterr().err
+    assert "error[MPC8" in err and "help:" in err, err

@@ -123,10 +123,12 @@ def check_options(seed: Any, max_time: Any, gui: bool) -> None:
                           hint="run without --gui, or record a GIF with --record")
     if not isinstance(seed, int) or isinstance(seed, bool) or not 0 <= seed < 2 ** 64:
         raise RunError.of(BAD_RUN_OPTION, f"the seed must be a whole number from 0 to "
-                                          f"{2 ** 64 - 1}, not {seed!r}")
+                                          f"{2 ** 64 - 1}, not {seed!r}",
+                          hint="give --seed a whole number in ASCII digits, e.g. --seed 0")
     if not isinstance(max_time, int | float) or not math.isfinite(max_time) or max_time <= 0:
         raise RunError.of(BAD_RUN_OPTION, "the maximum time must be a positive number of seconds, "
-                          f"not {max_time!r}")
+                          f"not {max_time!r}", hint="give --max-time a finite number of simulated "
+                          "seconds >= 0.1, e.g. --max-time 120 (the default)")
 
 
 def check_overlaps(world: World, scene: Any, source: str,

@@ -107,9 +107,10 @@ def parse_injection(text: str | Injection, states: Iterable[str] = ()) -> Inject
             delay = float(delay_text) if plus else 0.0
         except ValueError:
             raise RunError.of(BAD_INJECTION, f"--inject {text!r}: the delay {delay_text!r} is "
-                              "not a number of seconds") from None
+                              "not a number of seconds", hint="e.g. grasp_lost@lift_object+0.5") from None
         if not math.isfinite(delay) or delay < 0:
-            raise RunError.of(BAD_INJECTION, f"--inject {text!r}: the delay must be >= 0 s")
+            raise RunError.of(BAD_INJECTION, f"--inject {text!r}: the delay must be >= 0 s",
+                              hint="a finite number of seconds after the state is entered, e.g. +0.5")
         inj = Injection(fault.strip(), state.strip(), delay)
     if inj.fault not in INJECTABLE:
         raise RunError.of(BAD_INJECTION, f"--inject {str(inj)!r}: cannot inject {inj.fault!r}",
