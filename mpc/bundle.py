@@ -110,7 +110,7 @@ def parse(raw: bytes, name: str = "<bundle>") -> dict[str, Any]:
     from mpc.strictload import load_json
 
     data = load_json(raw, name).data
-    verify(data, name)
+    verify(data, name, raw)
     return data
 
 
@@ -119,8 +119,9 @@ def loads(text: str, name: str = "<bundle>") -> dict[str, Any]:
     return parse(text.encode("utf-8"), name)
 
 
-def verify(data: Any, name: str = "<bundle>") -> None:
-    """Raise BundleError unless `data` is an intact bundle of a version this mpc reads."""
+def verify(data: Any, name: str = "<bundle>", raw: bytes | None = None) -> None:
+    """Raise BundleError unless `data` is an intact bundle of a version this mpc reads (with
+    `raw`, the bytes it was read from, a problem at a path is placed at its line:col)."""
     whole = Span.of_file(name)
     if not isinstance(data, dict) or data.get("format") != FORMAT:
         raise BundleError.of(NOT_A_BUNDLE, f"not an mpc bundle (no \"format\": \"{FORMAT}\")",
@@ -131,7 +132,7 @@ def verify(data: Any, name: str = "<bundle>") -> None:
                              "truncated after it was written", whole, "recompile it")
     from mpc import bundle_semantics  # the FSM's graph, then the schema's types and ranges
 
-    problems = bundle_semantics.problems(data, name)
+    problems = bundle_semantics.problems(data, name, raw)
     if problems:
         raise BundleError(problems)
 

@@ -28,10 +28,16 @@ MAX_WAYPOINTS = 1000  # the ASM schema's limit on a path, and the bundle schema'
 RECOMPILE = "recompile the task with `mpc compile` (a bundle is only ever written by the compiler)"
 
 
-def problems(data: Any, name: str = "<bundle>") -> list[Diagnostic]:
+def problems(data: Any, name: str = "<bundle>", raw: bytes | None = None) -> list[Diagnostic]:
     """The FSM's graph problems (all of them); when there are none, the first way the bundle
-    differs from schemas/bundle.schema.json."""
-    graph = [_diag(code, name, path, msg) for code, path, msg in (*_graph(data), *_target(data))]
+    differs from schemas/bundle.schema.json. With `raw`, the bytes `data` was read from, each
+    is placed at the line:col of the path it names (mpc.strictload.json_span)."""
+    from mpc.strictload import json_span
+
+    def span(path: Any) -> Span:
+        return json_span(raw, name, path) if raw is not None else Span.of_file(name)
+
+    graph = [_diag(code, span(path), path, msg) for code, path, msg in (*_graph(data), *_target(data))]
     if graph:
         return graph
     from mpc import schema
@@ -43,9 +49,10 @@ def problems(data: Any, name: str = "<bundle>") -> list[Diagnostic]:
     errors = _schema_errors(data)
     if not errors:
         return []
+    where = tuple(errors[0].absolute_path)
     return [Diagnostic(BUNDLE_SCHEMA, f"does not match schemas/bundle.schema.json at "
-                       f"{_path(errors[0].absolute_path)}: {schema.message(errors[0])}",
-                       Span.of_file(name), "recompile the task with this mpc")]
+                       f"{_path(where)}: {schema.message(errors[0])}",
+                       span(where) if where else Span.of_file(name), "recompile the task with this mpc")]
 
 
 @cache
@@ -86,8 +93,8 @@ def _path(parts: Any) -> str:
     return "/".join(str(p) for p in parts) or "the top level"
 
 
-def _diag(code: Code, name: str, path: str, message: str) -> Diagnostic:
-    return Diagnostic(code, f"bundle at {path}: {message}", Span.of_file(name), RECOMPILE)
+def _diag(code: Code, span: Span, path: str, message: str) -> Diagnostic:
+    return Diagnostic(code, f"bundle at {path}: {message}", span, RECOMPILE)
 
 
 Finding = tuple[Code, str, str]

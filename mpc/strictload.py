@@ -489,6 +489,66 @@ def _check_surrogates(data: Any, raw: bytes, text: str, file: str, first: int) -
                       "write the character itself, or both halves of its surrogate pair") from None
 
 
+_TOKEN = re.compile(rb'"(?:[^"\\]|\\.)*"|[{}\[\],:]', re.DOTALL)
+MAX_LOCATE_BYTES = 16 * MiB  # a path is found by one pass over the tokens: about 1 s for 16 MiB
+
+
+def json_span(raw: bytes, file: str, path: str | Path) -> Span:
+    """Where the member or item at `path` ("fsm/transitions/0", or a tuple) begins in the JSON
+    `raw`: the key of an object member, the first character of a list item; the file as a
+    whole (line 0) when it is not there or `raw` is over MAX_LOCATE_BYTES. Used for bundles,
+    whose loader records no spans (they are written by machines, and big)."""
+    parts = [int(p) if isinstance(p, str) and p.isdigit() else p
+             for p in (path.split("/") if isinstance(path, str) else path)]
+    if len(raw) > MAX_LOCATE_BYTES or not parts:
+        return Span.of_file(file)
+    found = _locate(raw, parts)
+    if found is None:
+        return Span.of_file(file)
+    text = raw[:found]
+    line = text.count(b"\n") + 1
+    col = len(text[text.rfind(b"\n") + 1:].decode("utf-8", "replace")) + 1
+    return Span(file, line, col)
+
+
+def _locate(raw: bytes, parts: list[Any]) -> int | None:
+    # stack of [kind, index or key, start of the current item]; `depth` counts matched levels
+    stack: list[list[Any]] = []
+    expect_key = False
+    for token in _TOKEN.finditer(raw):
+        t = token.group()
+        if t in (b"{", b"["):
+            stack.append([t, 0 if t == b"[" else None, _skip_space(raw, token.end())])
+            expect_key = t == b"{"
+        elif t in (b"}", b"]"):
+            stack.pop() if stack else None
+            expect_key = False
+        elif t == b",":
+            if stack and stack[-1][0] == b"[":
+                stack[-1][1] += 1
+                stack[-1][2] = _skip_space(raw, token.end())
+            expect_key = bool(stack) and stack[-1][0] == b"{"
+        elif t == b":":
+            expect_key = False
+        elif expect_key and stack:
+            stack[-1][1] = json.loads(t) if b"\\" in t else t[1:-1].decode("utf-8", "replace")
+            stack[-1][2] = token.start()
+        else:
+            continue
+        if len(stack) >= len(parts) and all(lv[1] == part for lv, part in zip(stack, parts, strict=False)):
+            level = stack[len(parts) - 1]
+            if level[0] == b"[" and raw[level[2]:level[2] + 1] in (b"]", b""):
+                return None
+            return int(level[2])
+    return None
+
+
+def _skip_space(raw: bytes, pos: int) -> int:
+    while pos < len(raw) and raw[pos] in b" \t\r\n":
+        pos += 1
+    return pos
+
+
 # --- data given in memory (the Python API) ------------------------------------------------------
 def plain_problems(data: Any, span: Callable[[Path], Span], *, max_depth: int = MAX_DEPTH,
                    max_int_digits: int = MAX_INT_DIGITS) -> list[Diagnostic]:

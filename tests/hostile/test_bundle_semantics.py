@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import copy
 import json
+import re
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -89,7 +90,8 @@ def test_a_resealed_bundle_is_refused_by_mpc_run(tmp_path: Path, capsys: pytest.
     assert main(["run", str(path), "--max-time", "1"]) == 2
     err = capsys.readouterr().err
     assert "Traceback" not in err and "internal error" not in err
-    assert f"resealed.json: error[{code}]" in err and f" at {where}: " in err, err
+    # at the line:col of the path it names (it was the file as a whole)
+    assert re.search(rf"resealed\.json:\d+:\d+: error\[{code}\]", err) and f" at {where}: " in err, err
     assert "recompile" in err
 
 
@@ -147,3 +149,15 @@ def test_a_bundle_whose_target_is_not_its_embodiment_is_refused(field: str) -> N
     with pytest.raises(bundles.BundleError) as info:
         bundles.verify(data)
     assert {d.code.code for d in info.value.diagnostics} == {"MPC627"}
+
+
+def test_a_resealed_bundles_problem_is_at_the_line_of_the_path_it_names() -> None:
+    raw = bundles.dumps(_resealed(_missing_target)).encode("utf-8")
+    with pytest.raises(DiagnosticError) as info:
+        bundles.parse(raw, "b.json")
+    d = info.value.diagnostics[0]
+    line = raw.decode("utf-8").splitlines()[d.span.line - 1]
+    assert d.code.code == "MPC622" and line.strip().startswith('"destination": "nowhere"'), (d, line)
+    with pytest.raises(DiagnosticError) as info:  # a schema problem too
+        bundles.parse(bundles.dumps(_resealed(lambda b: b.update(target=[]))).encode(), "b.json")
+    assert info.value.diagnostics[0].span.line > 0

@@ -155,3 +155,13 @@ def test_a_lone_surrogate_escape_is_refused_at_its_position() -> None:
 def test_a_surrogate_pair_and_an_escaped_backslash_pass() -> None:
     assert load_json(b'{"b": "\\ud83d\\ude00"}', "b.json").data == {"b": "\U0001f600"}
     assert load_json(b'{"b": "\\\\ud800"}', "b.json").data == {"b": "\\ud800"}
+
+
+# --- json_span (hostile8): bundle problems are placed at the path they name ----------------------
+def test_json_span_finds_members_and_items() -> None:
+    raw = b'{\n  "a": [\n    {"x": 1},\n    {"x": 2, "y\\"z": [3, 4]}\n  ],\n  "b": {}\n}\n'
+    where = {p: (s.line, s.col) for p in ("a", "a/0", "a/1", "a/1/y\"z", "a/1/y\"z/1", "b", "a/2", "c")
+             for s in [strictload.json_span(raw, "f.json", p)]}
+    assert where == {"a": (2, 3), "a/0": (3, 5), "a/1": (4, 5), "a/1/y\"z": (4, 14),
+                     "a/1/y\"z/1": (4, 26), "b": (6, 3), "a/2": (0, 0), "c": (0, 0)}
+    assert strictload.json_span(raw, "f.json", ("a", 1, "x")).line == 4
