@@ -131,7 +131,7 @@ def _states(states: list[Mapping[str, Any]]) -> Iterator[Finding]:
     names: dict[str, Any] = {}
     for i, state in enumerate(states):
         name = state.get("name")
-        if name in names:
+        if isinstance(name, str) and name in names:  # a list is unhashable: the schema reports it
             yield BUNDLE_DUPLICATE_STATE, f"fsm/states/{i}/name", f"a second state '{name}'"
         elif isinstance(name, str):
             names[name] = state.get("terminal")
@@ -139,7 +139,7 @@ def _states(states: list[Mapping[str, Any]]) -> Iterator[Finding]:
 
 
 def _initial(initial: Any, names: Mapping[str, Any]) -> Iterator[Finding]:
-    if initial not in names:
+    if not isinstance(initial, str) or initial not in names:
         yield BUNDLE_UNKNOWN_STATE, "fsm/initial", f"the initial state '{initial}' does not exist"
     elif names[initial]:
         yield BUNDLE_TERMINAL_INITIAL, "fsm/initial", (
@@ -149,7 +149,7 @@ def _initial(initial: Any, names: Mapping[str, Any]) -> Iterator[Finding]:
 
 def _transition(at: str, tr: Mapping[str, Any], names: Mapping[str, Any]) -> Iterator[Finding]:
     for end in ("origin", "destination"):
-        if tr.get(end) not in names:
+        if not isinstance(tr.get(end), str) or tr.get(end) not in names:
             yield BUNDLE_UNKNOWN_STATE, f"{at}/{end}", (
                 f"the transition's {end} '{tr.get(end)}' is not a state of the FSM")
     events = tr.get("events")

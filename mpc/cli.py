@@ -170,13 +170,20 @@ def _read_input(file: str) -> tuple[Any, bytes | None]:
 
 def _read_trace(file: str) -> dict[str, Any]:
     """A run's trace, read by the strict loader; DiagnosticError when it is not one."""
-    from mpc.diagnostics import BAD_TRACE, DiagnosticError, Span
-    from mpc.strictload import MAX_TRACE_BYTES, load_json, read_bounded
+    from mpc.diagnostics import BAD_TRACE, Diagnostic, DiagnosticError, Span
+    from mpc.render.trace_check import shape_problems
+    from mpc.strictload import MAX_TRACE_BYTES, json_span, load_json, read_bounded
 
-    trace = load_json(read_bounded(file, MAX_TRACE_BYTES, "trace"), file).data
+    raw = read_bounded(file, MAX_TRACE_BYTES, "trace")
+    trace = load_json(raw, file).data
     if not isinstance(trace, dict) or not isinstance(trace.get("visited"), list):
         raise DiagnosticError.of(BAD_TRACE, "not a run trace (no \"visited\" list)", Span.of_file(file),
                                  "give the JSON that `mpc run --trace FILE` wrote")
+    found = [Diagnostic(BAD_TRACE, f"not a run trace: {message}", json_span(raw, file, path),
+                        "give the JSON that `mpc run --trace FILE` wrote, unedited")
+             for path, message in list(shape_problems(trace))[:20]]
+    if found:
+        raise DiagnosticError(found)
     return trace
 
 

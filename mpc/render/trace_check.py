@@ -61,3 +61,36 @@ def _named_states(trace: Mapping[str, Any]) -> list[str]:
             names += [str(t.get("origin")), str(t.get("destination"))]
     names.append(str(trace.get("final_state", names[-1] if names else "")))
     return [n for n in dict.fromkeys(names) if n]
+
+
+def shape_problems(trace: Mapping[str, Any]) -> Iterator[tuple[tuple[Any, ...], str]]:
+    """(path, message) for each part of a trace the drawing reads that has another form than
+    `mpc run --trace` writes: `visited` state names, `transitions` each a mapping with the names
+    `origin` and `destination`, a list of `events` and a number `time`, and the names
+    `final_state` and `outcome` (a transition whose events were a number was an internal error)."""
+    for i, name in enumerate(trace.get("visited") or []):
+        if not isinstance(name, str):
+            yield ("visited", i), f"visited/{i} is {_kind(name)}, not a state name"
+    for key in ("final_state", "outcome"):
+        if trace.get(key) is not None and not isinstance(trace.get(key), str):
+            yield (key,), f"{key} is {_kind(trace.get(key))}, not a name"
+    for i, t in enumerate(trace.get("transitions") or []):
+        if not isinstance(t, Mapping):
+            yield ("transitions", i), f"transitions/{i} is {_kind(t)}, not a mapping"
+            continue
+        for key in ("origin", "destination"):
+            if not isinstance(t.get(key), str):
+                yield ("transitions", i, key), (f"transitions/{i}/{key} is {_kind(t.get(key))}, "
+                                                "not a state name")
+        if t.get("events") is not None and not isinstance(t.get("events"), list):
+            yield ("transitions", i, "events"), (f"transitions/{i}/events is {_kind(t.get('events'))}, "
+                                                 "not a list")
+        time = t.get("time")
+        if time is not None and (isinstance(time, bool) or not isinstance(time, int | float)):
+            yield ("transitions", i, "time"), (f"transitions/{i}/time is {_kind(time)}, "
+                                               "not a number of seconds")
+
+
+def _kind(value: Any) -> str:
+    return {dict: "a mapping", list: "a list", str: "text", bool: "true or false",
+            type(None): "null"}.get(type(value), "a number")
