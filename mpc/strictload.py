@@ -115,7 +115,11 @@ def too_large(file: str, size: int | None, max_bytes: int, what: str) -> Diagnos
     size_text = f" is {size:,} bytes," if size is not None else " goes on"  # a pipe or device
     return _refuse(FILE_TOO_LARGE, f"the {what}{size_text} over the limit of {max_bytes:,} bytes "
                    f"({_human(max_bytes)})", Span(file),
-                   f"a {what} is at most {_human(max_bytes)}; check that this is the right file")
+                   f"{_a(what)} {what} is at most {_human(max_bytes)}; check that this is the right file")
+
+
+def _a(what: str) -> str:
+    return "an" if what[:1].lower() in "aeiou" else "a"
 
 
 def _human(n: int) -> str:
@@ -134,7 +138,7 @@ def read_bounded(path: str | os.PathLike[str], max_bytes: int, what: str,
     file = os.fspath(path)
     file = file if isinstance(file, str) else file.decode("utf-8", "replace")
     try:
-        with open(file, "rb", buffering=0) as fh:
+        with _open(file, what) as fh:
             info = os.fstat(fh.fileno())
             if stat.S_ISREG(info.st_mode) and info.st_size > max_bytes:
                 raise too_large(file, info.st_size, max_bytes, what)
@@ -151,14 +155,40 @@ def read_bounded(path: str | os.PathLike[str], max_bytes: int, what: str,
                 chunks.append(chunk)
                 total += len(chunk)
     except IsADirectoryError:
-        raise _refuse(UNREADABLE, f"'{file}' is a directory, not a {what}", Span(file),
-                      f"give the path of a {what}") from None
+        raise _refuse(UNREADABLE, f"'{file}' is a directory, not {_a(what)} {what}", Span(file),
+                      f"give the path of {_a(what)} {what}") from None
     except OSError as err:
         raise _refuse(UNREADABLE, f"cannot read the {what}: {err.strerror or err}", Span(file),
                       "check the path and its permissions") from None
     if total > max_bytes:
         raise too_large(file, None, max_bytes, what)
     return b"".join(chunks)
+
+
+PIPE_WAIT_S = 10.0  # s: `<(cat b.json)` delivers its first bytes at once; a FIFO nobody writes never does
+
+
+def _open(file: str, what: str) -> Any:
+    """`file` opened for reading, unbuffered. A FIFO is opened without blocking and given
+    PIPE_WAIT_S for its first bytes (or its end): opening a named FIFO that no process writes
+    blocked for ever (a stray FIFO in an --embodiments folder hung `mpc targets`)."""
+    try:
+        fifo = stat.S_ISFIFO(os.stat(file).st_mode)
+    except OSError:
+        fifo = False  # open() says why
+    if not fifo:
+        return open(file, "rb", buffering=0)
+    import select
+
+    fd = os.open(file, os.O_RDONLY | os.O_NONBLOCK)
+    poller = select.poll()
+    poller.register(fd, select.POLLIN | select.POLLHUP)
+    if not poller.poll(PIPE_WAIT_S * 1000):
+        os.close(fd)
+        raise _refuse(UNREADABLE, f"nothing came through the pipe '{file}' in {PIPE_WAIT_S:g} s",
+                      Span(file), f"give a file, or a pipe a process writes the {what} into")
+    os.set_blocking(fd, True)
+    return os.fdopen(fd, "rb", buffering=0)
 
 
 def decode_utf8(raw: bytes, file: str) -> str:

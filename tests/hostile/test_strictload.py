@@ -165,3 +165,36 @@ def test_json_span_finds_members_and_items() -> None:
     assert where == {"a": (2, 3), "a/0": (3, 5), "a/1": (4, 5), "a/1/y\"z": (4, 14),
                      "a/1/y\"z/1": (4, 26), "b": (6, 3), "a/2": (0, 0), "c": (0, 0)}
     assert strictload.json_span(raw, "f.json", ("a", 1, "x")).line == 4
+
+
+# --- FIFOs (hostile8): a named FIFO nobody writes hung every reader (`mpc targets` over a folder) --
+def test_a_fifo_nobody_writes_is_refused_after_the_wait(tmp_path: Path,
+                                                        monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(strictload, "PIPE_WAIT_S", 0.2)
+    fifo = tmp_path / "r.yaml"
+    os.mkfifo(fifo)
+    start = time.monotonic()
+    code, _, hint = refusal(read_bounded, fifo, 100, "embodiment description")
+    assert code == "MPC007" and hint and "pipe" in hint
+    assert time.monotonic() - start < 5
+
+
+def test_a_fifo_a_process_writes_into_is_read(tmp_path: Path) -> None:
+    import threading
+
+    fifo = tmp_path / "t.yaml"
+    os.mkfifo(fifo)
+
+    def write() -> None:
+        time.sleep(0.3)
+        fifo.write_bytes(b"x: 1\n")
+
+    writer = threading.Thread(target=write)
+    writer.start()
+    assert read_bounded(fifo, 100, "scene file") == b"x: 1\n"
+    writer.join()
+
+
+def test_a_directory_is_named_with_its_article(tmp_path: Path) -> None:
+    _, _, hint = refusal(read_bounded, tmp_path, 100, "embodiment description")
+    assert hint == "give the path of an embodiment description"
