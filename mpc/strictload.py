@@ -49,6 +49,9 @@ MAX_TRACE_BYTES = 64 * MiB  # a trace lists visits and transitions: a 120 s run 
 MAX_CAMPAIGN_BYTES = 256 * MiB  # results.jsonl: one ~1 KiB line a trial; 100,000 trials is 100 MiB
 MAX_DEPTH = 64  # nesting of lists and mappings: ASMs, bundles and traces need about 10
 MAX_INT_DIGITS = 64  # an integer longer than this is not a seed, count or index (2**64 has 20)
+# and within the 64-bit range: a seed is < 2**64, and the bundle writer (orjson) writes no
+# integer outside it (a description default of 10**30 was an internal error when written)
+INT_MIN, INT_MAX = -(2 ** 63), 2 ** 64 - 1
 _CHUNK = 1 * MiB  # what a pipe or device is read in
 
 
@@ -273,6 +276,8 @@ class Builder:
         value = self._constructor.yaml_constructors[tag](self._constructor, node)
         if isinstance(value, float) and not math.isfinite(value):
             raise Refused(_not_finite(self.mark(event), event.value))
+        if isinstance(value, int) and not isinstance(value, bool) and not INT_MIN <= value <= INT_MAX:
+            raise Refused(_out_of_range(self.mark(event), event.value))
         return value
 
     def _tag_refused(self, tag: str, event: Any) -> Diagnostic:
@@ -365,6 +370,19 @@ def too_deep(span: Span, max_depth: int) -> Diagnostic:
 def _long_int(span: Span, digits: int, max_digits: int) -> Diagnostic:
     return Diagnostic(BAD_NUMBER, f"an integer of {digits:,} digits (the limit is {max_digits})", span,
                       "write a number of ordinary size")
+
+
+def _out_of_range(span: Span, text: str) -> Diagnostic:
+    shown = text if len(text) <= 24 else text[:21] + "..."
+    return Diagnostic(BAD_NUMBER, f"the integer {shown} is outside the 64-bit range "
+                      f"({INT_MIN:,} to {INT_MAX:,})", span, "write a number of ordinary size")
+
+
+def _checked_int(text: str) -> int:
+    value = int(text)
+    if not INT_MIN <= value <= INT_MAX:
+        raise ValueError(f"mpc-int-range:{text}")
+    return value
 
 
 def _not_finite(span: Span, text: str) -> Diagnostic:
@@ -483,9 +501,11 @@ def load_json(raw: bytes, file: str, *, max_depth: int = MAX_DEPTH,
         span = _span_of(text, file, _chars(raw, where.start() if where else 0))
         raise DiagnosticError(_long_int(span, len(found.group()), max_int_digits))
     risky = _RISKY_FLOAT.search(stripped) is not None
+    wide = re.search(rb"[0-9]{19,}", stripped) is not None  # 2**63 has 19 digits
     try:
         data = json.loads(text, object_pairs_hook=_pairs, parse_constant=_constant,
-                          parse_float=_finite_float if risky else None)
+                          parse_float=_finite_float if risky else None,
+                          parse_int=_checked_int if wide else None)
     except _Duplicate as dup:
         found = list(re.finditer(re.escape(json.dumps(dup.key)) + r"\s*:", text))
         pos = found[1].start() if len(found) > 1 else 0
@@ -497,6 +517,10 @@ def load_json(raw: bytes, file: str, *, max_depth: int = MAX_DEPTH,
                       "the file is truncated or corrupted; write it again") from None
     except ValueError as err:
         message = str(err)
+        if message.startswith("mpc-int-range:"):
+            shown = message.removeprefix("mpc-int-range:")
+            pos = text.find(shown)
+            raise DiagnosticError(_out_of_range(_span_of(text, file, max(pos, 0)), shown)) from None
         if not message.startswith("mpc-not-finite:"):
             raise
         shown = message.removeprefix("mpc-not-finite:")
@@ -597,6 +621,8 @@ def plain_problems(data: Any, span: Callable[[Path], Span], *, max_depth: int = 
         elif isinstance(value, int) and not isinstance(value, bool) and \
                 value.bit_length() > 3.33 * max_int_digits:
             found.append(at_path(_long_int(span(path), len(str(value)), max_int_digits), path))
+        elif isinstance(value, int) and not isinstance(value, bool) and not INT_MIN <= value <= INT_MAX:
+            found.append(at_path(_out_of_range(span(path), str(value)), path))
         elif isinstance(value, dict):
             bad = [k for k in value if not isinstance(k, str)]
             found.extend(at_path(Diagnostic(BAD_KEY, f"the key {k!r} is not a string", span(path),

@@ -198,3 +198,18 @@ def test_a_fifo_a_process_writes_into_is_read(tmp_path: Path) -> None:
 def test_a_directory_is_named_with_its_article(tmp_path: Path) -> None:
     _, _, hint = refusal(read_bounded, tmp_path, 100, "embodiment description")
     assert hint == "give the path of an embodiment description"
+
+
+# --- the 64-bit integer range (hostile8): a description default of 10**30 crashed the bundle writer
+@pytest.mark.parametrize("number", ["1" + "0" * 30, str(2 ** 64), str(-(2 ** 63) - 1)])
+def test_an_integer_outside_64_bits_is_refused_in_yaml_and_json(number: str) -> None:
+    for load, text in ((load_yaml, f"a:\n  b: {number}\n"), (load_json, f'{{"a":\n {{"b": {number}}}}}')):
+        code, span, hint = refusal(load, text.encode(), "f")
+        assert (code, span.line) == ("MPC012", 2) and hint
+    assert strictload.plain_problems({"b": int(number)}, lambda p: Span("f"))
+
+
+def test_the_64_bit_ends_pass() -> None:
+    for number in (2 ** 64 - 1, -(2 ** 63)):
+        assert load_yaml(f"a: {number}\n".encode(), "f").data == {"a": number}
+        assert load_json(f'{{"a": {number}}}'.encode(), "f").data == {"a": number}
