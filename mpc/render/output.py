@@ -42,7 +42,8 @@ def render_to_file(
         raise RenderError(exc.diagnostics) from exc
     except OSError as exc:
         raise RenderError.of(OUTPUT_UNWRITABLE, f"cannot write '{out}': {exc.strerror or exc}",
-                             Span.of_file(out)) from exc
+                             Span.of_file(out), "check the disk space and the path; an existing "
+                             "file there is unchanged") from exc
 
 
 def render_bytes(

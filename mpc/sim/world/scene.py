@@ -110,6 +110,10 @@ def _data_path() -> Path:
     return pybullet_root()
 
 
+MESH_HINT = ("an alias (mug, duck, teddy, soccerball, random_urdfs/NNN) or a path inside "
+             "pybullet_data such as objects/mug.urdf (docs/SCENES.md)")
+
+
 def mesh_path(mesh: str) -> str:
     """The absolute path of a mesh object's URDF inside pybullet_data (aliases resolved)."""
     name = MESH_ALIASES.get(mesh, mesh)
@@ -117,10 +121,12 @@ def mesh_path(mesh: str) -> str:
     if match:
         name = f"random_urdfs/{match.group(1)}/{match.group(1)}.urdf"
     if ".." in Path(name).parts or Path(name).is_absolute():
-        raise SceneError.of(UNKNOWN_MESH, f"mesh {mesh!r}: give a path inside pybullet_data")
+        raise SceneError.of(UNKNOWN_MESH, f"mesh {mesh!r}: give a path inside pybullet_data",
+                            hint=MESH_HINT)
     path = _data_path() / name
     if not path.resolve().is_relative_to(_data_path()):  # a link out of pybullet_data
-        raise SceneError.of(UNKNOWN_MESH, f"mesh {mesh!r}: give a path inside pybullet_data")
+        raise SceneError.of(UNKNOWN_MESH, f"mesh {mesh!r}: give a path inside pybullet_data",
+                            hint=MESH_HINT)
     if path.suffix != ".urdf" or not path.is_file():
         raise SceneError.of(UNKNOWN_MESH, f"mesh {mesh!r}: no URDF {name!r} in pybullet_data",
                             hint=f"the aliases are {', '.join(MESH_ALIASES)}, "
@@ -345,7 +351,8 @@ def noise_of(scene: Mapping[str, Any], override: Mapping[str, Any] | float | Non
     if override is None:
         return levels
     if not isinstance(override, Mapping):
-        raise SceneError.of(BAD_RUN_OPTION, f"noise must be a mapping of {', '.join(NOISE_KEYS)}")
+        raise SceneError.of(BAD_RUN_OPTION, f"noise must be a mapping of {', '.join(NOISE_KEYS)}",
+                            hint="e.g. {'force': 0.1} (docs/SCENES.md, noise.*)")
     unknown = sorted(set(override) - set(NOISE_KEYS))
     if unknown:
         raise SceneError.of(BAD_RUN_OPTION, f"unknown noise {unknown[0]!r}",
@@ -353,7 +360,8 @@ def noise_of(scene: Mapping[str, Any], override: Mapping[str, Any] | float | Non
     for key, value in override.items():
         if isinstance(value, bool) or not isinstance(value, int | float) \
                 or not math.isfinite(value) or value < 0:
-            raise SceneError.of(BAD_RUN_OPTION, f"noise {key} must be a number >= 0, not {value!r}")
+            raise SceneError.of(BAD_RUN_OPTION, f"noise {key} must be a number >= 0, not {value!r}",
+                                hint="a finite standard deviation in the unit docs/SCENES.md gives it")
         levels[key] = float(value)
     return levels
 
