@@ -61,6 +61,12 @@ def problems(data: Mapping[str, Any], base: Path) -> Iterator[Finding]:
             "and inertias >= 0, finite numbers, a moving joint's axis not 0 0 0)")
     if urdf.problems:
         return
+    from mpc.sim.world.models import pybullet_root
+
+    for problem in urdf.missing_meshes(pybullet_root()):  # pybullet refuses to load the model
+        yield ("model", "urdf"), MODEL_LOAD, f"the model is not loadable: {problem}", (
+            "mesh paths are relative to the URDF, or package://NAME/... with NAME beside it or "
+            "in pybullet_data (docs/ADD_A_ROBOT.md, 1. The model)")
     yield from _arm(data["arm"], urdf)
     yield from _sensors(data.get("sensors") or {}, data["arm"], urdf)
     yield from _hand(data["hand"], urdf)

@@ -113,3 +113,28 @@ def test_init_of_binary_bytes_says_they_are_not_utf8(tmp_path: Path) -> None:
     urdf.write_bytes(bytes(range(256)) * 8)
     status, output = _mpc("embodiment", "init", str(urdf), "--name", "r", "-o", str(tmp_path / "r.yaml"))
     assert status == 1 and "[MPC002]" in output and "not UTF-8" in output, output  # was "MPC339 utf-8"
+
+
+def test_a_missing_mesh_is_found_without_pybullet(tmp_path: Path) -> None:
+    from mpc.sim.world.models import pybullet_root
+
+    (tmp_path / "meshes").mkdir()
+    (tmp_path / "meshes" / "here.stl").write_bytes(b"solid x\nendsolid x\n")
+    urdf = tmp_path / "m.urdf"
+    urdf.write_text('<robot name="m"><link name="a"><visual><geometry><mesh filename="meshes/here.stl"/>'
+                    '</geometry></visual><collision><geometry><mesh filename="package://nowhere/x.stl"/>'
+                    '</geometry></collision></link>\n<link name="b"><visual><geometry>'
+                    '<mesh filename="package://franka_panda/meshes/collision/link0.obj"/></geometry></visual>'
+                    "</link></robot>", encoding="utf-8")
+    missing = Urdf(urdf).missing_meshes(pybullet_root())
+    assert len(missing) == 1 and "m.urdf:1: the mesh 'package://nowhere/x.stl'" in missing[0], missing
+    for path in data_dir("embodiments").glob("models/*.urdf"):
+        assert Urdf(path).missing_meshes(pybullet_root()) == [], path
+
+
+def test_compile_refuses_a_model_whose_mesh_is_missing(tmp_path: Path) -> None:
+    broken = re.sub(r'filename="[^"]*"', 'filename="nowhere/missing.stl"', PANDA_URDF, count=1)
+    desc = _robot(tmp_path, broken)
+    status, output = _mpc("compile", str(data_dir("tasks") / "grasp_and_lift.xml"), "-t", str(desc), "-o",
+                          str(tmp_path / "o.json"))
+    assert status == 1 and "[MPC330]" in output and "nowhere/missing.stl" in output, output  # was 0

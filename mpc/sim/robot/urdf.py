@@ -73,6 +73,12 @@ def _parse(path: str | Path) -> Any:
     return root
 
 
+def read_bounded_urdf(path: Path) -> bytes:
+    from mpc.strictload import read_bounded
+
+    return read_bounded(path, MAX_URDF_BYTES, "URDF")
+
+
 def _number(text: str | None) -> float | None:
     try:
         return float(text) if text is not None else None
@@ -216,6 +222,22 @@ class Urdf:
                     "joint": e.get("name"), "follows": mimic.get("joint"),
                     "ratio": ratio if ratio is not None and math.isfinite(ratio) else 1.0,
                     "offset": offset if offset is not None and math.isfinite(offset) else 0.0})
+
+    def missing_meshes(self, data_root: Path | None = None) -> list[str]:
+        """`FILE:LINE: ...` for each <mesh filename> found neither where pybullet looks beside
+        the URDF (relative, or `package://NAME/...` with NAME beside it) nor in `data_root`
+        (pybullet_data, where package:// and relative meshes are also looked up); at most 10."""
+        root = etree.fromstring(read_bounded_urdf(self.path))
+        out: list[str] = []
+        for mesh in root.iter("mesh"):
+            name = str(mesh.get("filename") or "")
+            rel = name.removeprefix("package://")
+            places = [Path(rel)] if Path(rel).is_absolute() else \
+                [self.path.parent / rel, *([data_root / rel] if data_root is not None else [])]
+            if name and not any(p.is_file() for p in places) and len(out) < 10:
+                out.append(f"{self.path.name}:{mesh.sourceline}: the mesh '{name}' does not exist "
+                           "(looked beside the URDF and in pybullet_data)")
+        return out
 
     @cached_property
     def movable(self) -> list[str]:
