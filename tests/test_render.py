@@ -323,8 +323,10 @@ def test_missing_dot_program(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) ->
     monkeypatch.setattr(dot_module.shutil, "which", lambda name: None)
     existing = tmp_path / "g.svg"
     existing.write_text("old")
-    with pytest.raises(RenderError, match=r"apt-get install graphviz.*brew install graphviz"):
+    with pytest.raises(RenderError, match=r"'dot' program .* not on the PATH") as info:
         render_to_file(grasp_and_lift(), existing)
+    assert re.search(r"apt-get install graphviz.*brew install graphviz",
+                     info.value.diagnostics[0].hint or "")
     assert existing.read_text() == "old"
     render_to_file(grasp_and_lift(), tmp_path / "g.dot")
     render_to_file(grasp_and_lift(), tmp_path / "g.mmd")
@@ -341,8 +343,9 @@ def test_executable_not_found_is_a_render_error(
 
     monkeypatch.setattr(dot_module.shutil, "which", lambda name: "/usr/bin/dot")
     monkeypatch.setattr(graphviz.Digraph, "pipe", pipe)
-    with pytest.raises(RenderError, match="apt-get install graphviz"):
+    with pytest.raises(RenderError, match="not on the PATH") as info:
         render_to_file(grasp_and_lift(), tmp_path / "g.png")
+    assert "apt-get install graphviz" in (info.value.diagnostics[0].hint or "")
     assert list(tmp_path.iterdir()) == []
 
 

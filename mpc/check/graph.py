@@ -75,6 +75,12 @@ def duplicate_states(asm: Asm, graph: Any) -> Iterator[Diagnostic]:
         first.setdefault(s.name, s.span)
 
 
+def _listed(names: list[str], most: int = 10) -> str:
+    """Up to `most` names for a hint, with how many more there are (a task may have 100,000)."""
+    shown = ", ".join(names[:most])
+    return shown + (f" and {len(names) - most} more" if len(names) > most else "")
+
+
 def unknown_endpoints(asm: Asm, graph: Any) -> Iterator[Diagnostic]:
     names = [s.name for s in asm.states]
     for t in asm.transitions:
@@ -83,14 +89,18 @@ def unknown_endpoints(asm: Asm, graph: Any) -> Iterator[Diagnostic]:
             if name not in graph:
                 span = asm.spans.at(("transitions", t.index, role))
                 yield Diagnostic(UNKNOWN_STATE, f"transition {role} '{name}' is not a state", span,
-                                 hint=did_you_mean(name, names))
+                                 hint=did_you_mean(name, names)
+                                 or f"name one of the states ({_listed(names)}), or add a state "
+                                    f"'{name}'")
 
 
 def initial_state(asm: Asm, graph: Any) -> Iterator[Diagnostic]:
     if asm.states and asm.initial not in graph:
         span = asm.spans.at(("initial",))
         yield Diagnostic(NO_INITIAL, f"initial state '{asm.initial}' does not exist", span,
-                         hint=did_you_mean(str(asm.initial), [s.name for s in asm.states]))
+                         hint=did_you_mean(str(asm.initial), [s.name for s in asm.states])
+                         or f"name one of the states ({_listed([s.name for s in asm.states])}), "
+                            "or leave initial out to start at the first state")
 
 
 def unreachable(asm: Asm, graph: Any) -> Iterator[Diagnostic]:

@@ -40,8 +40,10 @@ def _allowed(state: State) -> set[str]:
 def force_range(asm: Asm, state: State) -> Iterator[Diagnostic]:
     value = state.params.get("force_range")
     if _numbers(value, 2) and value[0] >= value[1]:
+        hint = (f"give the smaller force first: {value[1]}, then {value[0]}" if value[0] > value[1]
+                else f"make F_max larger than F_min ({value[0]})")
         yield Diagnostic(BAD_VALUE, f"force_range must be [F_min, F_max] with F_min < F_max (got {value})",
-                         state.param_span("force_range"))
+                         state.param_span("force_range"), hint=hint)
 
 
 def object_reference(asm: Asm, state: State) -> Iterator[Diagnostic]:
@@ -84,6 +86,8 @@ def environment_rules(asm: Asm) -> Iterator[Diagnostic]:
     for obj in (*asm.environment.objects, *asm.environment.obstacles):
         if obj.name in seen:
             yield Diagnostic(DUPLICATE_OBJECT, f"duplicate object name '{obj.name}'", obj.span,
+                             hint="rename one of them: states name objects and obstacles by "
+                                  "name, so each name must be unique in the environment",
                              notes=(f"first defined at line {seen[obj.name].line}",))
         seen.setdefault(obj.name, obj.span)
         approach = obj.data.get("approach")

@@ -217,13 +217,19 @@ _METRIC = {"size": "a 5 cm box is 0.05 0.05 0.05", "position": "50 cm is 0.5",
 _BOUND_RULES = ("minimum", "maximum", "exclusiveMinimum", "exclusiveMaximum")
 
 
-def _value_hint(error: Any, path: tuple[Any, ...]) -> str | None:
+def _value_hint(error: Any, path: tuple[Any, ...]) -> str:
     """How to fix a value out of range or of the wrong form: the key's unit, and for a large
-    length or mass the metric form (millimetres and grams are the usual slip)."""
+    length or mass the metric form (millimetres and grams are the usual slip); for a key without
+    a unit the choices (an enum) or where the key's form is written down."""
     name = _name(path)
     unit = _UNITS.get(name)
     if unit is None:
-        return None
+        if error.validator == "enum" and isinstance(error.validator_value, list):
+            got = error.instance
+            close = did_you_mean(got, [str(v) for v in error.validator_value]) \
+                if isinstance(got, str) else None
+            return close or f"write one of {', '.join(map(str, error.validator_value))}"
+        return "README, \"The ASM format\", gives every key's form and range"
     hint = f"{name} is {unit}"
     got = error.instance
     if error.validator in _BOUND_RULES and name in _METRIC and isinstance(got, int | float) \

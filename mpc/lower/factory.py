@@ -135,7 +135,10 @@ class Factory:
             return []
         names = ", ".join(SENSOR_NAMES.get(n, n) for n in lacking)
         return [Diagnostic(MISSING_SENSOR,
-                           f"{self.embodiment.name} lacks {names}, which {what} needs", span)]
+                           f"{self.embodiment.name} lacks {names}, which {what} needs", span,
+                           f"compile for a robot that has {names} ('mpc targets --task FILE' "
+                           "lists the robots that can run the task), or describe the task "
+                           "without what needs it")]
 
     # --- events ---------------------------------------------------------------------------
 
@@ -145,9 +148,14 @@ class Factory:
         del transition, environment  # the shipped detectors need neither; hooks may
         entry = self.embodiment.event(event.type)
         if not entry:
+            known = ", ".join(e for e, m in (self.embodiment.data.get("events") or {}).items()
+                              if m) or "none"
             return None, [Diagnostic(UNMAPPED_EVENT,
                                      f"{self.embodiment.name} has no detector for the event "
-                                     f"'{event.type}'", event.span)]
+                                     f"'{event.type}'", event.span,
+                                     f"use an event {self.embodiment.name} detects ({known}), "
+                                     "or compile for a robot that detects it ('mpc targets "
+                                     "--task FILE' lists the robots that can run the task)")]
         diags: list[Diagnostic] = []
         detectors = []
         for det in entry["detectors"]:

@@ -92,7 +92,8 @@ def hand_shape(b: Build, default: str | None) -> str | None:
     if wanted in emb.fallbacks:
         closest = emb.fallbacks[wanted]
         b.diagnostics.append(Diagnostic(
-            FALLBACK, f"{emb.name} has no hand shape '{wanted}'; {b.where} uses '{closest}'", span))
+            FALLBACK, f"{emb.name} has no hand shape '{wanted}'; {b.where} uses '{closest}'", span,
+            f"to choose the shape yourself, give hand_shape one of {', '.join(emb.shapes)}"))
         return closest
     b.error(NO_FALLBACK, f"{b.where} needs the hand shape '{wanted}', which {emb.name} lacks "
             f"and has no fallback for", span,

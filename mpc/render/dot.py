@@ -32,10 +32,10 @@ from mpc.render.graph import (
 if TYPE_CHECKING:
     import graphviz
 
+NO_DOT = "the graphviz 'dot' program is needed for .svg, .png and .pdf output and is not on the PATH"
 INSTALL_HINT = (
-    "the graphviz 'dot' program is needed for .svg, .png and .pdf output; install it with "
-    "'apt-get install graphviz' (Debian/Ubuntu) or 'brew install graphviz' (macOS), "
-    "or write .dot or .mmd output instead"
+    "install it with 'apt-get install graphviz' (Debian/Ubuntu) or 'brew install graphviz' "
+    "(macOS), or write .dot or .mmd output instead"
 )
 FORMATS = ("svg", "png", "pdf")
 FONT = "Helvetica"
@@ -78,14 +78,17 @@ def pipe(graph: Graph, fmt: str) -> bytes:
         raise RenderError.of(OUTPUT_SUFFIX, f"unsupported output format '{fmt}'",
                              hint=f"use one of {', '.join(FORMATS)}")
     if shutil.which("dot") is None:
-        raise RenderError.of(GRAPHVIZ, INSTALL_HINT)
+        raise RenderError.of(GRAPHVIZ, NO_DOT, hint=INSTALL_HINT)
     try:
         return digraph(graph).pipe(format=fmt)
     except graphviz.ExecutableNotFound as exc:
-        raise RenderError.of(GRAPHVIZ, INSTALL_HINT) from exc
+        raise RenderError.of(GRAPHVIZ, NO_DOT, hint=INSTALL_HINT) from exc
     except graphviz.CalledProcessError as exc:
         detail = (exc.stderr or b"").decode("utf-8", "replace").strip()
-        raise RenderError.of(GRAPHVIZ, f"graphviz 'dot' failed to render {fmt}: {detail}") from exc
+        raise RenderError.of(GRAPHVIZ, f"graphviz 'dot' failed to render {fmt}: {detail}",
+                             hint="write .dot output (mpc render ... -o out.dot) and run "
+                                  f"'dot -T{fmt} out.dot' to see graphviz's own error; "
+                                  "reinstalling graphviz fixes a broken one") from exc
 
 
 # ---------------------------------------------------------------- attributes

@@ -129,7 +129,8 @@ def data_kind(data: Any) -> str:
             return "asm"
     raise RenderError.of(NOT_A_BUNDLE,
         "cannot draw this data: expected a canonical ASM (a mapping with 'states') "
-        "or a bundle (a mapping with 'fsm')"
+        "or a bundle (a mapping with 'fsm')",
+        hint="give 'mpc render' a task (.xml, .yaml) or a bundle 'mpc compile' wrote",
     )
 
 
@@ -402,7 +403,8 @@ def _node_ids(names: Iterable[str], taken: set[str] | None = None) -> dict[str, 
 
 def _apply_trace(graph: Graph, trace: Mapping[str, Any]) -> Graph:
     if not isinstance(trace, Mapping):
-        raise RenderError.of(BAD_TRACE, "cannot draw the trace: expected a mapping with 'visited'")
+        raise RenderError.of(BAD_TRACE, "cannot draw the trace: expected a mapping with 'visited'",
+                             hint="give --trace the JSON file 'mpc run BUNDLE --trace FILE' wrote")
     names = {n.id: n.name for n in graph.nodes}
     visits = _visit_steps(trace)
     final = trace.get("final_state") or (list(trace.get("visited") or [])[-1:] or [None])[0]

@@ -87,7 +87,9 @@ def make_robot(world: World, description: Mapping[str, Any], base: Path) -> Any:
         return Robot(world, description, base_dir=base)
     except (KeyError, ValueError, pb.error) as err:
         raise RunError.of(ROBOT_MISMATCH, f"cannot build the robot '{description.get('name')}' from "
-                          f"the bundle: {err.args[0] if err.args else err}") from None
+                          f"the bundle: {err.args[0] if err.args else err}",
+                          hint="check the description with 'mpc embodiment check FILE', then "
+                               "recompile the task (mpc compile TASK --target NAME)") from None
 
 
 def add_noise(robot: Any, noise: Mapping[str, float]) -> None:

@@ -441,7 +441,9 @@ def _setup(world: World, data: Mapping[str, Any], world_scene: Mapping[str, Any]
         execution.check()
     except (KeyError, ValueError) as err:
         raise RunError.of(ROBOT_MISMATCH, "the bundle does not fit its robot: "
-                          f"{err.args[0] if err.args else err}") from None
+                          f"{err.args[0] if err.args else err}",
+                          hint="recompile the task for this robot (mpc compile TASK --target "
+                               "NAME) rather than editing the bundle") from None
     return execution
 
 
