@@ -31,6 +31,21 @@ _CODES: dict[str, Code] = {"arm": INIT_ARM, "hand": INIT_HAND, "fingers": INIT_H
                            "joint": UNKNOWN_MODEL_JOINT, "link": UNKNOWN_MODEL_LINK}
 
 
+def _joint_span(path: Path, joint: str | None) -> Span | None:
+    """The file:line:col of the URDF's `<joint name="JOINT"`, None when not found (the file
+    was read and checked before the inference, so it is XML text of at most 16 MiB)."""
+    import re
+
+    if joint is None:
+        return None
+    text = path.read_text(encoding="utf-8", errors="replace")
+    found = re.search(r"<joint\s[^>]*?name\s*=\s*[\"']" + re.escape(joint) + r"[\"']", text)
+    if found is None:
+        return None
+    line = text.count("\n", 0, found.start()) + 1
+    return Span(str(path), line, found.start() - (text.rfind("\n", 0, found.start()) + 1) + 1)
+
+
 def model_reference(urdf: Path, out_dir: Path) -> str:
     """How the description names its model: `pybullet_data:PATH` for a model in pybullet_data
     (it runs anywhere), relative to its MPC_MODEL_PATH folder for one there, else the path
@@ -103,7 +118,8 @@ def init_description(urdf: str | Path, name: str, out: str | Path, *, tool: str 
     except (InferError, ValueError, KeyError) as err:
         code = _CODES.get(getattr(err, "what", ""), INIT_HAND)
         hint = getattr(err, "hint", None) or "write that part of the description by hand"
-        raise DiagnosticError.of(code, str(err.args[0] if err.args else err), where, hint) from None
+        at = _joint_span(path, getattr(err, "joint", None)) or where
+        raise DiagnosticError.of(code, str(err.args[0] if err.args else err), at, hint) from None
     sensors = {"tactile", "joint_encoders", "wrist_ft"}
     source = closest_robot(found.hand.kind, len(found.hand.joints), sensors)
     data = _description(found, name, model_reference(path, Path(out).parent), require(source).data)

@@ -165,3 +165,57 @@ def test_init_of_an_sdf_says_how_to_compose_a_urdf(tmp_path: Path,
     status, diags = _init(capsys, sdf, tmp_path)
     assert (status, [d["code"] for d in diags]) == (1, ["MPC330"])
     assert "not a URDF" in str(diags[0]["message"]) and "iiwa_wsg50.urdf" in str(diags[0]["hint"])
+
+
+def _inverted(tmp_path: Path, joints: str) -> Path:
+    """The Panda's URDF with the limits of the `joints` ("arm", "hand") swapped (lower > upper:
+    pybullet's "no limit")."""
+    import re
+
+    text = (Path(__file__).resolve().parents[2] / "embodiments" / "models" / "panda.urdf").read_text()
+    lines = text.splitlines(keepends=True)
+    joint = ""
+    for k, line in enumerate(lines):
+        named = re.search(r'<joint name="([^"]+)"', line)
+        joint = named.group(1) if named else joint
+        if ("finger" in joint) == (joints == "hand"):
+            lines[k] = re.sub(r'lower="([^"]*)" upper="([^"]*)"', r'lower="\2" upper="\1"', line)
+    urdf = tmp_path / "inverted.urdf"
+    urdf.write_text("".join(lines))
+    return urdf
+
+
+def test_init_refuses_a_finger_slide_without_limits_at_its_joint(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """Every limit inverted (the hostile sweep's case, which ran past 20 s under load and then
+    wrote fingertips 0.81 m apart read off an invented +-pi m travel): the prismatic finger
+    has no travel to read, so init says so at its <joint> line, in well under 10 s."""
+    import time
+
+    urdf = _inverted(tmp_path, "hand")
+    text = urdf.read_text()
+    start = time.perf_counter()
+    status, diags = _init(capsys, urdf, tmp_path)
+    assert time.perf_counter() - start < 10.0
+    assert (status, [d["code"] for d in diags]) == (1, ["MPC339"])
+    line = text[:text.index('<joint name="panda_finger_joint1"')].count("\n") + 1
+    assert (diags[0]["line"], diags[0]["column"]) == (line, 3)
+    assert "'panda_finger_joint1' has no limits" in str(diags[0]["message"])
+    assert "<limit lower=" in str(diags[0]["hint"])
+    assert not (tmp_path / "x.yaml").exists()
+
+
+def test_a_revolute_joint_without_limits_turns_one_turn_either_way(tmp_path: Path) -> None:
+    """The arm's revolute joints with inverted limits are continuous ones to the inference:
+    their travel is -pi..pi (what the IK and the home search use), the URDF's numbers unused."""
+    import math
+
+    from mpc.sim.robot.probe import Probe
+    from mpc.sim.robot.robot import resolve_urdf
+
+    urdf = resolve_urdf(str(_inverted(tmp_path, "arm")), tmp_path)  # its meshes: pybullet_data
+    with Probe(urdf, (0.0, 0.0, 0.0), (0.0, 0.0, 90.0)) as probe:
+        arm = probe.by_name["panda_joint4"]
+        assert not arm.limited and arm.range == (-math.pi, math.pi)
+        finger = probe.by_name["panda_finger_joint1"]
+        assert finger.limited and finger.range == (0.0, 0.04)

@@ -29,9 +29,9 @@ HOME_HEIGHT = 0.35        # m: home puts the tool this high above the table (the
 class InferError(ValueError):
     """The model cannot be described automatically: `what` is the code's key, `hint` the fix."""
 
-    def __init__(self, what: str, message: str, hint: str) -> None:
+    def __init__(self, what: str, message: str, hint: str, joint: str | None = None) -> None:
         super().__init__(message)
-        self.what, self.hint = what, hint
+        self.what, self.hint, self.joint = what, hint, joint  # joint: the URDF joint at fault
 
 
 @dataclass
@@ -495,6 +495,8 @@ def infer(urdf: str, *, tool: str | None = None, hand: Sequence[str] | None = No
     with Probe(urdf, (0.0, 0.0, 0.0), (0.0, 0.0, 90.0)) as probe:
         arm, last = find_arm(probe, hand)
         names = hand_joints(probe, last, hand)
+        _bounded_slides(probe, arm, "arm")
+        _bounded_slides(probe, names, "hand")
         fingers, frame = _any_hand(probe, names, last)
         if tool is not None:
             frame = _named_tool(probe, tool, frame)
@@ -513,6 +515,22 @@ def infer(urdf: str, *, tool: str | None = None, hand: Sequence[str] | None = No
                     [round(float(v), 3) + 0.0 for v in base], [0.0, 0.0, 90.0], (low, high),
                     [round(float(v), 3) + 0.0 for v in home], speeds,
                     notes={"reach": f"{radius:.2f}", "ft": "fixed" if ft_fixed else "arm"})
+
+
+def _bounded_slides(probe: Probe, names: Sequence[str], what: str) -> None:
+    """A prismatic joint without limits (none given, or `lower` > `upper`: pybullet's "no
+    limit") is refused: a revolute one without limits is a continuous joint and turns one turn
+    either way (`Joint.range`), but a slide has no such natural range, and the fingers' opening
+    and the workspace would be read off an invented one (+-pi m opened the Panda's fingertips
+    0.81 m apart)."""
+    for name in names:
+        joint = probe.by_name[name]
+        if joint.type == pb.JOINT_PRISMATIC and not joint.limited:
+            raise InferError(what, f"the prismatic {what} joint '{name}' has no limits (no "
+                             "<limit>, or lower > upper: pybullet's 'no limit'), so its travel "
+                             "is unknown",
+                             f"give '{name}' its travel in the URDF: <limit lower=\"...\" "
+                             "upper=\"...\"/> (m, lower < upper)", joint=name)
 
 
 def _any_hand(probe: Probe, names: list[str], flange: int) -> tuple[Any, dict[str, Any]]:
