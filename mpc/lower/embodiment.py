@@ -226,14 +226,20 @@ def _locate(target: str) -> tuple[Path | None, str]:
     if found is not None:
         shipped = found.parent == data_dir("embodiments")
         return found, f"embodiments/{target}.yaml" if shipped else str(found)
+    # Any existing path is read as a description, whatever its suffix (JSON is YAML: `x.json`
+    # was "no embodiment"); a directory or device is refused by the reader (MPC007, MPC001).
     path = Path(target)
-    if path.suffix in (".yaml", ".yml") and path.is_file():
+    if path.exists():
         return path, target
     return None, target
 
 
 def _unknown(target: str, span: Span) -> Diagnostic:
     names = list_embodiments()
+    if Path(target).suffix or "/" in target or os.sep in target:
+        return Diagnostic(UNKNOWN_TARGET, f"no embodiment '{target}': no such file", span,
+                          f"give the path of an existing description (YAML or JSON), or a "
+                          f"shipped robot: {', '.join(names)}")
     hint = did_you_mean(target, names) or f"the embodiments are {', '.join(names)}"
     return Diagnostic(UNKNOWN_TARGET, f"no embodiment '{target}'", span, hint)
 

@@ -113,3 +113,29 @@ def test_the_hook_is_chosen_by_key_not_by_name(tmp_path: Path) -> None:
     assert keyed is not None and plain is not None
     assert Factory(keyed).hook is not None and Factory(keyed).hook.__name__ == "mpc.lower.hooks.uji"
     assert Factory(plain).hook is None
+
+
+def test_a_json_description_is_read_like_a_yaml_one(tmp_path: Path,
+                                                    capsys: pytest.CaptureFixture[str]) -> None:
+    """`x.json` was "no embodiment 'x.json'" although it existed (only .yaml paths were looked
+    up): any existing path is a description (JSON is YAML), a missing one says so."""
+    import json
+
+    yaml_path = _user_copy(tmp_path, "panda", lambda d: None)
+    data = yaml.safe_load(yaml_path.read_text())
+    as_json = tmp_path / "my_panda.json"
+    as_json.write_text(json.dumps(data, indent=1), encoding="utf-8")
+    embodiment, diags = load_embodiment(str(as_json))
+    assert diags == [] and embodiment is not None and embodiment.name == "my_panda"
+
+    data["hand"]["max_force"] = -1  # a finding at its line in the JSON file, not MPC306
+    as_json.write_text(json.dumps(data, indent=1), encoding="utf-8")
+    assert main(["embodiment", "check", str(as_json), "--format", "json"]) == 1
+    found = json.loads(capsys.readouterr().out)
+    assert [(d["code"], d["file"], d["line"] is not None) for d in found] == \
+        [("MPC307", str(as_json), True)]
+
+    missing = tmp_path / "nowhere.json"
+    embodiment, diags = load_embodiment(str(missing))
+    assert embodiment is None and [d.code.code for d in diags] == ["MPC306"]
+    assert "no such file" in diags[0].message and "JSON" in (diags[0].hint or "")
