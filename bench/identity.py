@@ -6,7 +6,8 @@ change to the code around the physics changed none of it.
 Before anything is built, every pybullet function that changes a simulation (loads, creates,
 resets, motor commands, dynamics, parameters, steps) is wrapped in the module, so both
 BulletClient and World.fast go through the wrapper. Each call's name and arguments (floats at
-full precision, arrays as lists, the client id left out so a reused client hashes alike) go
+full precision, arrays as lists, the client id and resetSimulation left out so a reused
+client hashes alike) go
 into the run's sha256, and after every stepSimulation so do every body's base pose and velocity
 and every joint's position and velocity: equal digests are equal commands and equal states,
 step by step. Runs 24 grasp trials (box, thin box, cylinder; naive and robust; nominal and
@@ -99,7 +100,7 @@ def _wrap(name: str) -> None:
 def install() -> None:
     for name in dir(pb):
         if name.startswith(PREFIXES) and callable(getattr(pb, name)) and name not in (
-                "setAdditionalSearchPath", "setTimeOut"):
+                "setAdditionalSearchPath", "setTimeOut", "resetSimulation"):
             _wrap(name)
 
 

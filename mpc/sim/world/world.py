@@ -121,6 +121,12 @@ DEFAULT_SPINNING_FRICTION = 0.001
 # velocities by 0.02 rad/s and objects' by 4 mm/s at most: under what the sensors resolve.
 SOLVER_RESIDUAL = 1e-5
 Pose = tuple[np.ndarray, np.ndarray]
+# A closed DIRECT world's client, kept for the next World of this process (one at a time):
+# connecting makes a new physics server (pybullet.connect, 3-9 ms), resetSimulation empties
+# the kept one (1 ms) and _configure sets every parameter anew. Byte for byte the same (bench/
+# identity.py: every command and every body's and joint's state after each step of 24 grasp
+# trials and 6 `mpc run`s, fresh against kept clients). A GUI client is never kept.
+_IDLE: list[Any] = []
 
 
 class BoundClient:
@@ -187,9 +193,14 @@ class World:
         gui: bool = False,
         solver_iterations: int = 50,
     ) -> None:
-        with _quiet_stdout():
-            self.client = BulletClient(connection_mode=pb.GUI if gui else pb.DIRECT)
+        if not gui and _IDLE:
+            self.client = _IDLE.pop()
+            self.client.resetSimulation()
+        else:
+            with _quiet_stdout():
+                self.client = BulletClient(connection_mode=pb.GUI if gui else pb.DIRECT)
         self.fast = BoundClient(self.client._client)
+        self._gui = gui
         self._step = self.fast.stepSimulation
         self.seed = seed
         self.rng = np.random.default_rng(seed)
@@ -327,9 +338,16 @@ class World:
         return np.array(pos), np.array(orn)
 
     def close(self) -> None:
-        """Disconnect the physics client."""
+        """Release the physics client (a DIRECT one is kept, emptied, for the next World of
+        this process; see _IDLE); the world is unusable after."""
+        client, self.client = self.client, None
+        if client is None:
+            return
+        if not self._gui and not _IDLE and client.isConnected():
+            _IDLE.append(client)
+            return
         with contextlib.suppress(Exception):
-            self.client.disconnect()
+            client.disconnect()
 
     def __enter__(self) -> World:
         return self
