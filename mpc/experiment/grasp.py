@@ -29,7 +29,6 @@ from typing import Any
 import numpy as np
 
 from mpc.experiment.campaign import Progress, run_campaign
-from mpc.experiment.plots import bar_chart, mean_std_chart
 from mpc.experiment.vision import DepthCamera, clusters
 from mpc.fileio import json_text, write_atomic
 from mpc.lower.embodiment import ENV as EMBODIMENTS_ENV
@@ -424,6 +423,10 @@ def _sweep(totals: Mapping[tuple[str, str], list[int]]) -> dict[str, list[dict[s
 def write_outputs(out: Path, summary: Mapping[str, Any]) -> list[Path]:
     """OUT/summary.json, one Fig. 12 bar chart per reading and the sweep as a line chart (PNG),
     written atomically."""
+    # the charts' module (Pillow's drawing and fonts, ~25 ms) only where charts are drawn: a
+    # campaign's processes import this module to run trials
+    from mpc.experiment.plots import bar_chart
+
     write_atomic(out / "summary.json", json_text(summary, indent=2, sort_keys=True) + "\n")
     paths = [out / "summary.json"]
     per = summary["per_object"]
@@ -445,6 +448,8 @@ def write_outputs(out: Path, summary: Mapping[str, Any]) -> list[Path]:
 
 
 def _write_sweep(out: Path, sweep: Mapping[str, Sequence[Mapping[str, Any]]]) -> Path:
+    from mpc.experiment.plots import mean_std_chart
+
     xs = sorted({r["magnitude_cm"] for rows in sweep.values() for r in rows})
     series = []
     for ctl in CONTROLLERS:
