@@ -45,11 +45,15 @@ def measure(workers: int, per_condition: int, objects: list[str]) -> tuple[int, 
 
 
 def pool_cpu() -> float:
-    """CPU seconds of this process and of the campaign's workers, which the fork server forked
-    and reaped (Linux /proc; 0 for the workers elsewhere)."""
+    """CPU seconds of this process and of the campaign's workers: those it forked itself and
+    reaped (getrusage of its children: a tree that forks its workers) and those a fork server
+    forked and reaped (the server's own and its children's, Linux /proc; the server itself is
+    not yet reaped, so nothing counts twice)."""
+    import resource
     from multiprocessing import forkserver
 
-    own = time.process_time()
+    children = resource.getrusage(resource.RUSAGE_CHILDREN)
+    own = time.process_time() + children.ru_utime + children.ru_stime
     pid = getattr(forkserver._forkserver, "_forkserver_pid", None)
     stat = Path(f"/proc/{pid}/stat")
     if pid is None or not stat.exists():

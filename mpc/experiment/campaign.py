@@ -14,6 +14,8 @@ import concurrent.futures as cf
 import hashlib
 import multiprocessing
 import os
+import sys
+import threading
 import time
 import traceback
 from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
@@ -236,7 +238,15 @@ def _backend_iter(backend: str, fn: TrialFn, todo: Sequence[dict[str, Any]],
 def _process_iter(fn: TrialFn, todo: Sequence[dict[str, Any]],
                   workers: int) -> Iterator[dict[str, Any]]:
     methods = multiprocessing.get_all_start_methods()
-    ctx = multiprocessing.get_context("forkserver" if "forkserver" in methods else "spawn")
+    # Linux's fork, while this process runs one thread (pool, library or caller threads would
+    # make a fork unsafe): the workers start with this process's imports and loaded
+    # descriptions (a worker of the fork server imports numpy, pybullet and mpc again, 0.2-0.3
+    # s of CPU a campaign, which is 15 ms a trial of a 16-trial campaign). The trials read
+    # nothing of the parent but their arguments: the results are the same either way.
+    fork = sys.platform.startswith("linux") and "fork" in methods and (
+        threading.active_count() == 1)
+    ctx = multiprocessing.get_context(
+        "fork" if fork else "forkserver" if "forkserver" in methods else "spawn")
     if ctx.get_start_method() == "forkserver":
         # the fork server imports the trial's module (numpy, pybullet, mpc: 0.2-0.4 s) once,
         # before any worker is forked from it, instead of every worker importing it anew
