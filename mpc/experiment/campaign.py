@@ -11,6 +11,7 @@ flushed and fsync'd); a campaign started again on the same OUT skips the keys al
 from __future__ import annotations
 
 import concurrent.futures as cf
+import contextlib
 import hashlib
 import multiprocessing
 import os
@@ -247,6 +248,12 @@ def _process_iter(fn: TrialFn, todo: Sequence[dict[str, Any]],
         threading.active_count() == 1)
     ctx = multiprocessing.get_context(
         "fork" if fork else "forkserver" if "forkserver" in methods else "spawn")
+    warm = getattr(fn, "warm", None)
+    if fork and workers > 1 and callable(warm):
+        # what every worker would load before its first trial (a trial function's `warm`:
+        # descriptions, tables), loaded once here and inherited by the forked workers
+        with contextlib.suppress(Exception):  # a trial that needs it reports what failed
+            warm()
     if ctx.get_start_method() == "forkserver":
         # the fork server imports the trial's module (numpy, pybullet, mpc: 0.2-0.4 s) once,
         # before any worker is forked from it, instead of every worker importing it anew
@@ -310,7 +317,10 @@ def run_campaign(
     `workers` defaults to os.cpu_count() (the ray backend: the cluster's CPUs); `progress` is
     called as progress(done, total, eta_seconds) after each trial (eta None until one trial of
     this run has finished). Errors inside a trial are recorded (`result.error`) and retried
-    when the campaign is resumed; other records are kept."""
+    when the campaign is resumed; other records are kept. The process backend forks its
+    workers from this process on Linux (it runs one thread), after calling `fn.warm()` if
+    `fn` has one and more than one worker runs: what each worker would load before its first
+    trial, loaded once (it must not change what a trial computes)."""
     if backend not in BACKENDS:
         raise ValueError(f"unknown backend {backend!r}; choose one of {', '.join(BACKENDS)}")
     if not isinstance(seed, int) or isinstance(seed, bool) or not 0 <= seed < 2 ** 64:

@@ -256,6 +256,20 @@ def grasp_trial(trial: Mapping[str, Any]) -> dict[str, Any]:
                                           (centre, top, width), d_pos, d_rpy, z0)}
 
 
+def _warm() -> None:
+    """What a worker loads before its first trial (run_campaign calls it once before forking
+    its workers, who inherit it): the checked description and controllers' defaults and the
+    hand's openings table (mpc.sim.robot.hands.base, computed when a Robot is built), ~0.1 s
+    of CPU a worker."""
+    for impl in (*IMPLEMENTATION.values(), "transport"):
+        trial_params(impl, {})
+    with World({"surface": {"position": [0.3, 0.5], "size": [1.0, 1.0]}}) as world:
+        Robot(world, robot_description(), visuals=False)
+
+
+grasp_trial.warm = _warm  # type: ignore[attr-defined]
+
+
 def _grasp_and_lift(world: Any, robot: Any, body: int, name: str, controller: str,
                     seen: Estimate, d_pos: np.ndarray, d_rpy: np.ndarray,
                     z0: float) -> dict[str, Any]:
