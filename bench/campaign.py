@@ -10,7 +10,8 @@ efficiency is throughput(n) / (n * throughput(1)). Other load on the machine low
 main`) measures before (TREE's mpc) and after (this tree's mpc) interleaved: for each repeat and
 worker count, one campaign of each in a fresh process, so both see the same load; the table
 gives both rates and their ratio (the median over the repeats), and the CPU seconds a trial took
-(the campaign's process, fork server and workers: what other load on the machine changes least).
+(the campaign's process, its fork server if any and its workers, forked by either: what other
+load on the machine changes least).
 """
 
 from __future__ import annotations
