@@ -135,7 +135,9 @@ class _Reader:
         at = self.offset(el)
         self.spans[()] = at
         if el.tag != "statemachine":
-            self.error(UNKNOWN_ELEMENT, f"the root element is <{el.tag}>, not <statemachine>", at)
+            hint = ("an ASM is one <statemachine> element (no namespace) holding <state> and "
+                    "<transition> elements")
+            self.error(UNKNOWN_ELEMENT, f"the root element is <{el.tag}>, not <statemachine>", at, hint)
             return False
         self.data.update(self.attributes(el, at, ("name", "initial")))
         return True
@@ -149,10 +151,12 @@ class _Reader:
         elif el.tag == "environment" and "environment" not in self.data:
             self.environment(el)
         elif el.tag == "environment":
-            self.error(UNKNOWN_ELEMENT, "a second <environment>: describe everything in one", self.offset(el))
+            self.error(UNKNOWN_ELEMENT, "a second <environment>: describe everything in one", self.offset(el),
+                       "move its <surface>, <object> and <obstacle> elements into the first <environment>")
         else:
             self.error(UNKNOWN_ELEMENT, f"unknown element <{el.tag}> in <statemachine>", self.offset(el),
-                       did_you_mean(el.tag, _TOP))
+                       did_you_mean(el.tag, _TOP) or "<statemachine> holds <state>, <transition> and one "
+                       "<environment>")
 
     def state(self, el: Any) -> None:
         at = self.offset(el)
@@ -162,7 +166,8 @@ class _Reader:
             c_at = self.offset(child)
             key = sys.intern(child.tag)
             if key in state:
-                self.error(BAD_VALUE, f"parameter '{key}' is given twice in state", c_at)
+                self.error(BAD_VALUE, f"parameter '{key}' is given twice in state", c_at,
+                           f"keep one <{key}> in this state")
                 continue
             if key == "path":
                 state[key] = self.path(child)
@@ -217,7 +222,8 @@ class _Reader:
                 items.append(item)
             else:
                 self.error(UNKNOWN_ELEMENT, f"unknown element <{child.tag}> in <environment>", c_at,
-                           did_you_mean(child.tag, ("surface", "object", "obstacle")))
+                           did_you_mean(child.tag, ("surface", "object", "obstacle"))
+                           or "<environment> holds one <surface>, <object>s and <obstacle>s")
         self.data["environment"] = env
 
     def fields(self, el: Any, section: str, at: Path) -> dict[str, Any]:
@@ -262,6 +268,7 @@ def read_xml(source: Source) -> tuple[dict[str, Any] | None, SpanTable, list[Dia
         msg = f"<!{forbidden.group(1).decode().upper()}> is not allowed: DTDs and entities are refused"
         hint = "remove the DOCTYPE; an ASM needs no entities or DTD"
         return None, reader.spans, [Diagnostic(FORBIDDEN, msg, source.span(forbidden.start()), hint)]
+    etree.clear_error_log()  # the log is per thread and keeps earlier parses' errors: _syntax_error reads it
     events = etree.iterparse(
         io.BytesIO(source.raw), events=("start", "end"), resolve_entities=False, no_network=True,
         load_dtd=False, dtd_validation=False, huge_tree=False, remove_comments=True, remove_pis=True,
@@ -283,9 +290,31 @@ def read_xml(source: Source) -> tuple[dict[str, Any] | None, SpanTable, list[Dia
                 while parent is not None and el.getprevious() is not None:
                     del parent[0]
     except etree.XMLSyntaxError as err:
-        line, col = err.position if err.position else (1, 1)
-        message = str(err.msg or err).split(", line ")[0]
-        return None, reader.spans, [Diagnostic(XML_SYNTAX, message, Span(source.file, line, col))]
+        return None, reader.spans, [_syntax_error(err, source)]
     if not ok:
         return None, reader.spans, reader.diags
     return reader.data, reader.spans, reader.diags
+
+
+_SYNTAX_HINT = ("fix the XML at this position: an ASM is one <statemachine> element holding <state> "
+                "and <transition> elements")
+_ENTITY_HINT = ("write & as &amp; and < as &lt;: only the five XML entities (&amp; &lt; &gt; &quot; "
+                "&apos;) and character references are defined, since DTDs are refused")
+
+
+def _syntax_error(err: Any, source: Source) -> Diagnostic:
+    """MPC003 at the parser's first fatal error, with a hint. lxml's iterparse reports some errors
+    (an undefined entity) only in its error log, with "no element found" at 0:0 as the message."""
+    if not source.raw.strip():
+        return Diagnostic(XML_SYNTAX, "the file is empty", Span(source.file, 1, 1),
+                          "an ASM in XML is one <statemachine> element holding <state> and <transition> "
+                          "elements (tasks/grasp_and_lift.xml)")
+    line, col = err.position if err.position else (0, 0)
+    message = str(err.msg or err).split(", line ")[0]
+    logged = [e for e in getattr(err, "error_log", ()) if e.line > 0]
+    if logged and (not line or message == "no element found"):
+        line, col, message = logged[0].line, max(logged[0].column, 1), logged[0].message
+    if not line:
+        line, col = 1, 1
+    hint = _ENTITY_HINT if "Entity" in message or "entity" in message else _SYNTAX_HINT
+    return Diagnostic(XML_SYNTAX, message.strip(), Span(source.file, line, max(col, 1)), hint)
