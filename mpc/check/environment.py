@@ -6,6 +6,8 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterator, Mapping, Sequence
+from functools import lru_cache
+from typing import Any
 
 from mpc.asm.model import Asm, EnvObject
 from mpc.diagnostics import (
@@ -68,6 +70,79 @@ def _half_height(obj: EnvObject) -> float | None:
     return None
 
 
+@lru_cache(maxsize=64)
+def mesh_depth(mesh: str, scale: float, position: tuple[float, ...],
+               orientation: tuple[float, ...], surface: tuple[float, ...]) -> float | None:
+    """How deep (m) a mesh object placed as the ASM places it starts inside the table, measured
+    as `mpc run` measures it before its first tick (mpc/sim/world/overlap.py: the deepest of
+    pybullet's closest points, a negative distance, between the body and the table), against
+    the table the run builds (mpc/sim/world/world.py: a TABLE_THICKNESS slab of the surface's
+    size, its top at the surface's height). `surface` is (x, y, size x, size y, height). A
+    mesh's geometry may sit anywhere about its URDF origin, so its size alone cannot say it: the
+    model is loaded once in a DIRECT client (cached). None when the model does not load (MPC704
+    says why)."""
+    from mpc.sim.world.scene import SceneError, mesh_path
+    from mpc.sim.world.world import TABLE_THICKNESS, _quiet_stdout, pb, quat_from_degrees
+
+    try:
+        path = mesh_path(mesh)
+    except SceneError:
+        return None
+    x, y, sx, sy, height = surface
+    client = pb.connect(pb.DIRECT)
+    try:
+        half = [sx / 2, sy / 2, TABLE_THICKNESS / 2]
+        table = pb.createMultiBody(0.0, pb.createCollisionShape(pb.GEOM_BOX, halfExtents=half,
+                                                                physicsClientId=client),
+                                   -1, [x, y, height - half[2]], physicsClientId=client)
+        with _quiet_stdout():  # URDF warnings are printed from C; stdout may carry JSON
+            body = pb.loadURDF(path, list(position), quat_from_degrees(list(orientation)),
+                               globalScaling=scale, physicsClientId=client)
+        points = pb.getClosestPoints(body, table, 0.0, physicsClientId=client) or ()
+        return max((-p[8] for p in points), default=0.0)
+    except pb.error:
+        return None
+    finally:
+        pb.disconnect(client)
+
+
+def _surface_box(surface: Any) -> tuple[float, ...]:
+    """(x, y, size x, size y, height) of the table the run builds for the ASM's surface (the
+    World's defaults where it gives none)."""
+    s = surface if isinstance(surface, Mapping) else {}
+
+    def numbers(key: str, default: list[float]) -> list[float]:
+        v = s.get(key, default)
+        ok = isinstance(v, Sequence) and len(v) >= 2 and all(
+            isinstance(c, int | float) and not isinstance(c, bool) for c in v[:2])
+        return [float(c) for c in v[:2]] if ok else default
+
+    h = s.get("height", DEFAULT_SURFACE_HEIGHT)
+    height = float(h) if isinstance(h, int | float) and not isinstance(h, bool) else 0.0
+    return (*numbers("position", [0.3, 0.5]), *numbers("size", [1.0, 1.0]), height)
+
+
+def _mesh_sunk(asm: Asm, i: int, obj: EnvObject, which: str, level: Severity) -> Diagnostic | None:
+    """MPC205 for a mesh object that starts deeper in the table than the run accepts."""
+    scale = obj.data.get("scale", 1.0)
+    mesh = obj.data.get("mesh")
+    if not isinstance(mesh, str) or not isinstance(scale, int | float) or isinstance(scale, bool):
+        return None
+    depth = mesh_depth(mesh, float(scale), tuple(obj.position), tuple(obj.orientation),
+                       _surface_box(asm.environment.surface))
+    if depth is None or depth <= SINK_TOLERANCE:
+        return None
+    z = obj.position[2] + depth
+    return Diagnostic(
+        BELOW_SURFACE, f"object '{obj.name}' (mesh {mesh}) starts {depth * 1000:.0f} mm inside "
+        f"{which}, its URDF origin at z = {obj.position[2]:g} m; the run refuses more than "
+        f"{SINK_TOLERANCE * 1000:.1f} mm (MPC705)",
+        asm.spans.at(("environment", "objects", i, "position")),
+        f"a mesh's position is its URDF origin, and its geometry may sit off it: z = {z:.4f} "
+        f"rests '{obj.name}' on the surface (measured from its model as the run measures it)",
+        severity=level)
+
+
 def surface_rules(asm: Asm) -> Iterator[Diagnostic]:
     """MPC205 for an object whose underside starts more than SINK_TOLERANCE below the surface
     (z up from the surface: the task frame); MPC206 for an approach within 45 degrees of
@@ -85,6 +160,11 @@ def surface_rules(asm: Asm) -> Iterator[Diagnostic]:
     which = f"the surface (its top at z = {height:g} m)" if own else \
         f"the default scene's table (its top at z = {height:g} m)"
     for i, obj in enumerate(asm.environment.objects):
+        if obj.shape == "mesh":
+            sunk = _mesh_sunk(asm, i, obj, which, level)
+            if sunk is not None:
+                yield sunk
+                continue
         half = _half_height(obj)
         bottom = obj.position[2] - (half or 0.0)
         if half is not None and bottom < height - SINK_TOLERANCE:

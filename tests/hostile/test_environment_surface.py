@@ -77,3 +77,29 @@ def test_an_object_above_the_surface_approached_from_below_is_a_warning() -> Non
     """Not on the surface: what it stands on (an obstacle, another object) is the scene's."""
     assert [c[:2] for c in _codes(_task([_box(position=[0.2, 0.6, 0.4], approach=[0, 0, 1])]))] \
         == [("MPC206", "warning")]
+
+
+def _mesh(z: float) -> dict[str, Any]:
+    return {"name": "blob", "shape": "mesh", "mesh": "random_urdfs/003", "mass": 0.08,
+            "position": [0.2, 0.6, z], "approach": [0, 0, -1]}
+
+
+def test_a_mesh_sunk_in_the_table_is_an_error_at_its_position_with_the_z_that_rests_it() -> None:
+    """random_urdfs/003 at z = 0.03 starts 17 mm inside the table: `mpc validate` used to accept
+    it (a mesh's size is not in the task) and `mpc run` refused it (MPC705) with no position in
+    the file. The check measures it as the run does, and its z is one the run accepts."""
+    from mpc.check.environment import SINK_TOLERANCE, mesh_depth
+
+    _, diags = validate_bytes(_task([_mesh(0.03)]), "t.yaml")
+    (d,) = [d for d in diags if d.code.code == "MPC205"]
+    assert d.level.value == "error" and "17 mm inside" in d.message and d.span.line > 0
+    z = float((d.hint or "").split("z = ")[1].split()[0])
+    assert abs(z - 0.0471) < 0.001
+    assert _codes(_task([_mesh(z)])) == []
+    surface = (0.2, 0.55, 1.0, 0.8, 0.0)
+    depth = mesh_depth("random_urdfs/003", 1.0, (0.2, 0.6, z), (0.0, 0.0, 0.0), surface)
+    assert depth is not None and depth <= SINK_TOLERANCE
+
+
+def test_a_sunk_mesh_without_a_surface_in_the_task_is_a_warning() -> None:
+    assert [c[:2] for c in _codes(_task([_mesh(0.03)], surface=False))] == [("MPC205", "warning")]
