@@ -1,0 +1,111 @@
+"""What a newcomer, reading only README.md and docs/, relied on and found unsaid: each claim the
+README now makes is checked against the code, so the text cannot drift from what mpc does."""
+
+from __future__ import annotations
+
+import math
+import re
+from pathlib import Path
+
+import yaml
+
+from mpc.asm import load
+from mpc.check import validate_bytes
+from mpc.render.graph import MAX_TERMINAL_ORIGINS, build_graph
+from mpc.resources import data_dir
+from support import compile_data
+
+ROOT = Path(__file__).resolve().parent.parent
+README = (ROOT / "README.md").read_text(encoding="utf-8")
+CLOSING = {"y": [0, 1, 0], "x": [1, 0, 0]}
+
+
+def _lift(root: str = "<statemachine name=\"t\">", size: str = "0.03 0.12") -> bytes:
+    return (f"""<?xml version="1.0" encoding="UTF-8"?>
+<!-- a comment before the root -->
+{root}
+  <environment><object name="can"><shape>cylinder</shape><size>{size}</size><mass>0.2</mass>
+    <position>0.2 0.6 0.06</position><approach>0 0 -1</approach></object></environment>
+  <!-- a comment between states -->
+  <state name="g" type="grasp"><object>can</object></state>
+  <state name="ok" type="success"/>
+  <state name="ko" type="failure"/>
+  <transition origin="g" destination="ok"><success/><grasp_stable/></transition>
+  <transition origin="g" destination="ko"><timeout duration="5"/></transition>
+</statemachine>
+""").encode()
+
+
+def _codes(raw: bytes) -> list[str]:
+    _, diags = validate_bytes(raw, "t.xml")
+    return [d.code.code for d in diags if d.level.value == "error"]
+
+
+def test_xml_comments_and_cdata_are_read_as_the_readme_says() -> None:
+    assert "CDATA" in README and "comments" in README
+    assert _codes(_lift(size="<![CDATA[0.03 0.12]]>")) == []
+    asm, _ = validate_bytes(_lift(size="<![CDATA[0.03 0.12]]>"), "t.xml")
+    assert asm is not None and list(asm.environment.objects[0].data["size"]) == [0.03, 0.12]
+
+
+def test_xml_namespaces_are_mpc011_as_the_readme_says() -> None:
+    assert "xmlns" in README and "MPC011" in README
+    assert _codes(_lift('<statemachine xmlns="urn:mpc:asm" name="t">')) == ["MPC011"]
+    assert _codes(_lift('<statemachine xmlns:x="urn:x" name="t" x:author="me">')) == ["MPC011"]
+
+
+def test_the_closing_axes_the_readme_names_are_the_descriptions() -> None:
+    """README, `path`: "tool y on the Melfa and the Panda, tool x on the iiwa and uji"."""
+    said = re.search(r"\(tool (\w) on the Melfa and the Panda, tool (\w) on the iiwa and uji\)", README)
+    assert said is not None
+    for axis, robots in ((said.group(1), ("melfa", "panda")), (said.group(2), ("iiwa", "uji"))):
+        for robot in robots:
+            desc = yaml.safe_load((data_dir("embodiments") / f"{robot}.yaml").read_text())
+            assert desc["hand"].get("closing_axis", [0, 1, 0]) == CLOSING[axis], robot
+
+
+def _angle(q1: list[float], q2: list[float]) -> float:
+    """Degrees between two orientations (quaternions x y z w)."""
+    dot = abs(sum(a * b for a, b in zip(q1, q2, strict=True)))
+    return math.degrees(2 * math.acos(min(1.0, dot)))
+
+
+def test_one_waypoint_orientation_turns_the_held_box_by_the_robots_closing_axis() -> None:
+    """README, `path`: `180 0 0` after a top grasp across a box's y: the Panda keeps its yaw
+    (the grasp already had that tool orientation), the iiwa turns it 90 degrees."""
+    box = {"name": "box", "shape": "box", "size": [0.08, 0.04, 0.06], "mass": 0.1,
+           "position": [0.2, 0.62, 0.03], "approach": [0, 0, -1]}
+    task = {"statemachine": {"name": "turn", "environment": {"objects": [box]}, "states": [
+        {"name": "pre", "type": "move", "movement": "guarded", "hand_shape": "parallel_preshape",
+         "object": "box"},
+        {"name": "g", "type": "grasp", "object": "box"},
+        {"name": "turn", "type": "transport", "movement": "free",
+         "path": [{"position": [0.2, 0.5, 0.2], "orientation": [180, 0, 0]}]},
+        {"name": "ok", "type": "success"}, {"name": "ko", "type": "failure"}], "transitions": [
+        {"origin": "pre", "destination": "g", "events": ["success"]},
+        {"origin": "pre", "destination": "ko", "events": [{"timeout": {"duration": 9}}]},
+        {"origin": "g", "destination": "turn", "events": ["success", "grasp_stable"]},
+        {"origin": "g", "destination": "ko", "events": [{"timeout": {"duration": 9}}]},
+        {"origin": "turn", "destination": "ok", "events": ["success", "grasp_stable"]},
+        {"origin": "turn", "destination": "ko", "events": [{"timeout": {"duration": 9}}]}]}}
+    turned = {}
+    for robot in ("panda", "iiwa"):
+        b, _ = compile_data(task, robot, "turn.yaml")
+        states = {s["name"]: s for s in b["fsm"]["states"]}
+        grasp_q = states["pre"]["params"]["waypoints"][-1]["orientation"]
+        turn_q = states["turn"]["params"]["waypoints"][-1]["orientation"]
+        turned[robot] = round(_angle(grasp_q, turn_q))
+    assert turned == {"panda": 0, "iiwa": 90}
+    assert "the Panda keeps its yaw, the iiwa turns it 90 degrees" in README
+
+
+def test_a_shared_terminal_is_drawn_once_per_origin_as_the_readme_says() -> None:
+    """README, `mpc render`: a terminal state entered from more than 3 states is drawn beside each."""
+    assert f"entered from more than {MAX_TERMINAL_ORIGINS} states" in README
+    asm, diags = load(str(ROOT / "tests" / "sim" / "tasks" / "bin.xml"))
+    assert asm is not None, diags
+    origins = {t.origin for t in asm.transitions if t.destination == "fail_end"}
+    assert len(origins) > MAX_TERMINAL_ORIGINS
+    graph = build_graph(asm.to_data())
+    drawn = [n for n in graph.nodes if n.name == "fail_end"]
+    assert len(drawn) == len(origins) and sum(not n.copy for n in drawn) == 1
