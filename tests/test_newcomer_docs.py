@@ -8,12 +8,12 @@ import re
 from pathlib import Path
 
 import yaml
+from support import compile_data
 
 from mpc.asm import load
 from mpc.check import validate_bytes
 from mpc.render.graph import MAX_TERMINAL_ORIGINS, build_graph
 from mpc.resources import data_dir
-from support import compile_data
 
 ROOT = Path(__file__).resolve().parent.parent
 README = (ROOT / "README.md").read_text(encoding="utf-8")
