@@ -109,3 +109,44 @@ def test_a_shared_terminal_is_drawn_once_per_origin_as_the_readme_says() -> None
     graph = build_graph(asm.to_data())
     drawn = [n for n in graph.nodes if n.name == "fail_end"]
     assert len(drawn) == len(origins) and sum(not n.copy for n in drawn) == 1
+
+
+def _yaml_task(state: dict[str, object], events: list[object], obj: dict[str, object] | None = None) -> bytes:
+    env = {"objects": [obj]} if obj else {}
+    return yaml.safe_dump({"statemachine": {"name": "t", "environment": env, "states": [
+        state, {"name": "ok", "type": "success"}, {"name": "ko", "type": "failure"}],
+        "transitions": [{"origin": state["name"], "destination": "ok", "events": ["success"]},
+                        {"origin": state["name"], "destination": "ko", "events": events}]}},
+        sort_keys=False).encode()
+
+
+def _hint(raw: bytes, file: str, code: str) -> str:
+    _, diags = validate_bytes(raw, file)
+    (d,) = [d for d in diags if d.code.code == code]
+    return d.hint or ""
+
+
+def test_a_timeout_without_a_duration_is_told_in_the_files_own_syntax() -> None:
+    """The YAML task was told to write `<timeout duration="5"/>`."""
+    move = {"name": "m", "type": "move", "movement": "free", "path": [{"position": [0.2, 0.6, 0.2]}]}
+    hint = _hint(_yaml_task(move, ["timeout"]), "t.yaml", "MPC203")
+    assert "{timeout: {duration: 5}}" in hint and "<timeout" not in hint
+    xml = _lift().replace(b'<timeout duration="5"/>', b"<timeout/>")
+    assert '<timeout duration="5"/>' in _hint(xml, "t.xml", "MPC203")
+
+
+def test_an_inverted_force_range_says_how_to_write_it() -> None:
+    slide = {"name": "s", "type": "slide", "path": [{"position": [0.2, 0.5, 0.02]}],
+             "force_range": [10, 5]}
+    hint = _hint(_yaml_task(slide, [{"timeout": {"duration": 5}}]), "t.yaml", "MPC203")
+    assert "force_range: [5, 10]" in hint and "newtons" in hint
+
+
+def test_a_size_in_millimetres_is_one_error_per_value_not_also_a_sunk_object() -> None:
+    """A 50 x 50 x 100 'mm' box was also told it starts 49950 mm below the table (MPC205)."""
+    box = {"name": "box", "shape": "box", "size": [50, 50, 100], "mass": 0.15,
+           "position": [0.2, 0.6, 0.05], "approach": [0, 0, -1]}
+    move = {"name": "m", "type": "move", "movement": "free", "object": "box", "distance": 0.1}
+    _, diags = validate_bytes(_yaml_task(move, [{"timeout": {"duration": 5}}], box), "t.yaml")
+    codes = [d.code.code for d in diags]
+    assert codes.count("MPC203") == 3 and "MPC205" not in codes

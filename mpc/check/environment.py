@@ -28,6 +28,7 @@ UPRIGHT = 0.7
 # m: an object whose underside is this near the surface stands on it (a scene rounds its
 # positions to the millimetre; the run accepts SINK_TOLERANCE inside it)
 ON_SURFACE = 0.01
+MAX_SIZE = 5.0  # m: the schema's bound on a size (schemas/asm.schema.json)
 DEFAULT_SURFACE_HEIGHT = 0.0  # the default scene's table top (mpc/asm/defaults.py)
 
 
@@ -58,6 +59,8 @@ def _half_height(obj: EnvObject) -> float | None:
     if not isinstance(size, Sequence) or not all(
             isinstance(v, int | float) and not isinstance(v, bool) for v in size):
         return None
+    if any(not 0 < v <= MAX_SIZE for v in size):
+        return None  # out of the schema's range (MPC203 says so, in metres): no second error
     roll, pitch = (math.radians(a) for a in obj.orientation[:2])
     # the body's axes' z components (the third row of Rz(yaw) Ry(pitch) Rx(roll))
     zx, zy, zz = -math.sin(pitch), math.cos(pitch) * math.sin(roll), math.cos(pitch) * math.cos(roll)

@@ -40,8 +40,16 @@ def _allowed(state: State) -> set[str]:
 def force_range(asm: Asm, state: State) -> Iterator[Diagnostic]:
     value = state.params.get("force_range")
     if _numbers(value, 2) and value[0] >= value[1]:
+        low, high = sorted(value)
+        if _is_yaml(asm):
+            written = f"force_range: [{low:g}, {high:g}]"
+        else:
+            written = f"<force_range>{low:g} {high:g}</force_range>"
+        more = f" ({written})" if low < high else " (two different forces)"
         yield Diagnostic(BAD_VALUE, f"force_range must be [F_min, F_max] with F_min < F_max (got {value})",
-                         state.param_span("force_range"))
+                         state.param_span("force_range"),
+                         hint=f"give the smaller force first, in newtons{more}: the slide presses "
+                              "within this band (Eq. 6)")
 
 
 def object_reference(asm: Asm, state: State) -> Iterator[Diagnostic]:
@@ -62,10 +70,14 @@ def motion_target(asm: Asm, state: State) -> Iterator[Diagnostic]:
         yield Diagnostic(NO_TARGET, msg, state.span, hint=_motion_target_hint(asm))
 
 
+def _is_yaml(asm: Asm) -> bool:
+    """Whether the task's own file is YAML (hints are written in its syntax), else XML."""
+    return kind_of(asm.file, getattr(asm.spans.source, "raw", b"")) == "yaml"
+
+
 def _motion_target_hint(asm: Asm) -> str:
     """MPC204's hint in the syntax of the task's own file (XML elements or YAML keys)."""
-    source = asm.spans.source
-    if kind_of(asm.file, getattr(source, "raw", b"")) == "yaml":
+    if _is_yaml(asm):
         return ("give a path (path: [{position: [x, y, z]}]), or describe the object under "
                 "environment: objects: to move relative to it")
     return "give a <path>, or describe the object in <environment> to move relative to it"

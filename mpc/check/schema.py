@@ -93,6 +93,15 @@ def _where(path: tuple[Any, ...]) -> str:
     return "document"
 
 
+def _timeout_hint(spans: SpanTable) -> str:
+    """How to write a timeout's duration, in the syntax of the task's own file."""
+    from mpc.asm.read import kind_of
+
+    if kind_of(spans.file, getattr(spans.source, "raw", b"")) == "yaml":
+        return "write {timeout: {duration: 5}} (seconds) in the transition's events"
+    return 'write <timeout duration="5"/> (seconds)'
+
+
 def _state_type(data: Any, path: tuple[Any, ...]) -> str:
     try:
         return str(data["states"][path[1]]["type"])
@@ -117,7 +126,7 @@ def _explain(error: Any, data: Any, spans: SpanTable) -> Iterator[Diagnostic]:
                              hint=f"add '{missing}' to the state")
         elif where == "event":
             yield Diagnostic(BAD_VALUE, f"the timeout event needs a {missing}", spans.at(path),
-                             hint='write <timeout duration="5"/> (seconds)')
+                             hint=_timeout_hint(spans))
         elif missing == "size" and len(path) == 3 and path[1] in ("objects", "obstacles"):
             yield _missing_size(data, path, spans)
         else:
