@@ -7,6 +7,7 @@ import math
 import re
 from pathlib import Path
 
+import pytest
 import yaml
 from support import compile_data
 
@@ -150,3 +151,47 @@ def test_a_size_in_millimetres_is_one_error_per_value_not_also_a_sunk_object() -
     _, diags = validate_bytes(_yaml_task(move, [{"timeout": {"duration": 5}}], box), "t.yaml")
     codes = [d.code.code for d in diags]
     assert codes.count("MPC203") == 3 and "MPC205" not in codes
+
+
+@pytest.mark.xfail(strict=True, reason="the cached rewrite keeps relative mesh paths (MPC804 on "
+                   "mpc run from another folder); mpc/sim/world/models.py, not fixed here")
+def test_a_model_mixing_package_and_relative_meshes_loads_from_another_folder(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """docs/ADD_A_ROBOT.md: "Mesh paths may be relative to the URDF or package://NAME/...". A
+    composed iiwa + PR2 gripper (the arm's meshes as package://kuka_iiwa/..., the gripper's .stl
+    copied beside the URDF) ran from the URDF's folder and was MPC804 from anywhere else: the
+    cached rewrite (mpc.sim.world.models.loadable) keeps the relative mesh paths, which then
+    point into the cache (pybullet also finds a mesh it loaded before by its name, so only a
+    first load shows it). Owned by the simulator; strict xfail until the rewrite makes them
+    absolute."""
+    import shutil
+
+    import pybullet as pb
+    import pybullet_data
+
+    from mpc.sim.world.models import loadable
+
+    data = Path(pybullet_data.getDataPath())
+    model = tmp_path / "model"
+    model.mkdir()
+    shutil.copy(data / "l_finger_tip.stl", model)
+    link = ('<link name="{0}"><inertial><mass value="0.1"/><inertia ixx="1e-4" ixy="0" ixz="0" '
+            'iyy="1e-4" iyz="0" izz="1e-4"/></inertial><visual><geometry><mesh filename="{1}"/>'
+            '</geometry></visual><collision><geometry><mesh filename="{1}"/></geometry></collision>'
+            '</link>')
+    (model / "m.urdf").write_text(
+        '<robot name="m">' + link.format("a", "package://kuka_iiwa/meshes/link_0.stl")
+        + link.format("b", "l_finger_tip.stl")
+        + '<joint name="j" type="fixed"><parent link="a"/><child link="b"/></joint></robot>')
+    # apart: pybullet also looks for a mesh in the URDF's parent folders (the cache is CACHE/mpc/)
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    monkeypatch.chdir(elsewhere)
+    path = loadable("m.urdf", model)
+    assert Path(path).parent != model  # rewritten into the cache (package:// into pybullet_data)
+    client = pb.connect(pb.DIRECT)
+    try:
+        pb.loadURDF(path, physicsClientId=client)  # pb.error: the relative mesh is not found
+    finally:
+        pb.disconnect(client)
