@@ -163,6 +163,8 @@ ROLL_FOR_CLEARANCE = _code("MPC506", "roll-for-clearance", N,
                            "the compiler turned the open hand about the approach to clear an obstacle")
 TIGHT_OPENING = _code("MPC507", "tight-opening", W,
                       "an object that fits the open hand with less clearance than the approach needs")
+PATH_THROUGH_OBSTACLE = _code("MPC508", "path-through-obstacle", W,
+                              "a straight-line motion whose tool path runs through a known obstacle")
 # Bundles (MPC6xx)
 BAD_BUNDLE = _code("MPC601", "bad-bundle", E, "a bundle that fails its integrity check")
 # (reading a bundle, as every file: MPC0xx)

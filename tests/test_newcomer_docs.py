@@ -195,3 +195,55 @@ def test_a_model_mixing_package_and_relative_meshes_loads_from_another_folder(
         pb.loadURDF(path, physicsClientId=client)  # pb.error: the relative mesh is not found
     finally:
         pb.disconnect(client)
+
+
+def _carry(z: float, movement: str = "guarded", wall: dict[str, object] | None = None,
+           **extra: object) -> bytes:
+    box = {"name": "box", "shape": "box", "size": [0.05, 0.05, 0.08], "mass": 0.12,
+           "position": [0.3, 0.55, 0.04], "approach": [0, 0, -1]}
+    wall = wall or {"name": "wall", "shape": "box", "size": [0.02, 0.3, 0.15],
+                    "position": [0.2, 0.55, 0.075]}
+    states = [{"name": "g", "type": "grasp", "object": "box"},
+              {"name": "lift", "type": "transport", "movement": "guarded",
+               "path": [{"position": [0.3, 0.55, z]}]},
+              {"name": "over", "type": "transport", "movement": movement,
+               "path": [{"position": [0.05, 0.55, z]}], **extra},
+              {"name": "ok", "type": "success"}, {"name": "ko", "type": "failure"}]
+    transitions = [{"origin": a, "destination": b, "events": ["success", "grasp_stable"]}
+                   for a, b in (("g", "lift"), ("lift", "over"), ("over", "ok"))]
+    transitions += [{"origin": a, "destination": "ko", "events": [{"timeout": {"duration": 9}}]}
+                    for a in ("g", "lift", "over")]
+    return yaml.safe_dump({"statemachine": {"name": "t", "environment": {
+        "objects": [box], "obstacles": [wall]}, "states": states, "transitions": transitions}},
+        sort_keys=False).encode()
+
+
+def _mpc508(raw: bytes) -> list[tuple[int, str]]:
+    _, diags = validate_bytes(raw, "t.yaml")
+    return [(d.span.line, d.message) for d in diags if d.code.code == "MPC508"]
+
+
+def test_a_straight_carry_through_a_wall_is_a_warning_at_its_waypoint() -> None:
+    """A box carried at z = 0.12 across a 15 cm wall compiled without a word and stopped 17 cm
+    short on the Panda ("waypoint 0 not reached ... blocked by contact")."""
+    raw = _carry(0.12)
+    ((line, message),) = _mpc508(raw)
+    assert "'over'" in message and "'wall'" in message and "z = 0.15" in message
+    lines = raw.decode().splitlines()
+    assert "position" in lines[line - 1] and "0.05" in lines[line]  # the blocked waypoint
+    assert _mpc508(_carry(0.3)) == []                          # over the wall
+    assert _mpc508(_carry(0.12, force_threshold=5)) == []      # a force stop is meant
+    assert _mpc508(_carry(0.12, movement="free")) == []        # joint space: not this line
+    post = {"name": "post", "shape": "cylinder", "size": [0.02, 0.2], "position": [0.2, 0.56, 0.1]}
+    assert len(_mpc508(_carry(0.12, wall=post))) == 1
+    turned = {"name": "wall", "shape": "box", "size": [0.02, 0.3, 0.15],
+              "position": [0.2, 0.8, 0.075], "orientation": [0, 0, 90]}  # along x, beside the path
+    assert _mpc508(_carry(0.12, wall=turned)) == []
+
+
+def test_no_shipped_task_warns_of_a_path_through_an_obstacle() -> None:
+    files = sorted((ROOT / "tasks").glob("*.*")) + sorted((ROOT / "tests" / "sim" / "tasks").glob("*.*"))
+    for f in files:
+        _, diags = validate_bytes(f.read_bytes(), str(f))
+        assert [d for d in diags if d.code.code == "MPC508"] == [], f.name
+    assert "MPC508" in README
