@@ -4,8 +4,9 @@ tool point, between two of its waypoints, runs through a known obstacle of the e
 The tool point is the grasp centre between the fingertips (docs/DESIGN.md, Frames), inside the
 hand: where the line it moves along enters an obstacle's solid, the hand (and whatever it holds)
 meets the obstacle, whatever its shape, so the check needs no robot and warns of nothing the run
-could get past (measured: `tmp_user` t16, a box carried at z = 0.12 m across a 15 cm wall,
-stopped 17 cm short on the Panda, "waypoint 0 not reached ... blocked by contact"). The hand's
+could get past (measured: the box of tests/golden/validate/path_through_obstacle.yaml, carried
+at z = 0.12 m across a 15 cm wall, stopped 17 cm short on the Panda, "waypoint 0 not reached
+... blocked by contact"). The hand's
 own extent and the held object's are not added: a line that clears an obstacle by less may
 still touch it, and this check says nothing of it. A state with `force_threshold` is skipped:
 a force stop is success, so a path into a wall may be meant (README, "a push with
