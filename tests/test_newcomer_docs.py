@@ -13,6 +13,7 @@ from support import compile_data
 
 from mpc.asm import load
 from mpc.check import validate_bytes
+from mpc.lower import list_embodiments
 from mpc.render.graph import MAX_TERMINAL_ORIGINS, build_graph
 from mpc.resources import data_dir
 
@@ -55,14 +56,21 @@ def test_xml_namespaces_are_mpc011_as_the_readme_says() -> None:
     assert _codes(_lift('<statemachine xmlns:x="urn:x" name="t" x:author="me">')) == ["MPC011"]
 
 
+def _closing(robot: str) -> list[float]:
+    desc = yaml.safe_load((data_dir("embodiments") / f"{robot}.yaml").read_text())
+    return list(desc["hand"].get("closing_axis", [0, 1, 0]))
+
+
 def test_the_closing_axes_the_readme_names_are_the_descriptions() -> None:
     """README, `path`: "tool y on the Melfa and the Panda, tool x on the iiwa and uji"."""
-    said = re.search(r"\(tool (\w) on the Melfa and the Panda, tool (\w) on the iiwa and uji\)", README)
+    said = re.search(r"\(tool (\w) on the (\w+) and the (\w+), tool (\w) on the (\w+) and (\w+)\)",
+                     README)
     assert said is not None
-    for axis, robots in ((said.group(1), ("melfa", "panda")), (said.group(2), ("iiwa", "uji"))):
-        for robot in robots:
-            desc = yaml.safe_load((data_dir("embodiments") / f"{robot}.yaml").read_text())
-            assert desc["hand"].get("closing_axis", [0, 1, 0]) == CLOSING[axis], robot
+    named = {said.group(2).lower(): said.group(1), said.group(3).lower(): said.group(1),
+             said.group(5).lower(): said.group(4), said.group(6).lower(): said.group(4)}
+    assert set(named) == set(list_embodiments())  # every shipped robot, each once
+    for robot, axis in named.items():
+        assert _closing(robot) == CLOSING[axis], robot
 
 
 def _angle(q1: list[float], q2: list[float]) -> float:
@@ -89,14 +97,14 @@ def test_one_waypoint_orientation_turns_the_held_box_by_the_robots_closing_axis(
         {"origin": "g", "destination": "ko", "events": [{"timeout": {"duration": 9}}]},
         {"origin": "turn", "destination": "ok", "events": ["success", "grasp_stable"]},
         {"origin": "turn", "destination": "ko", "events": [{"timeout": {"duration": 9}}]}]}}
-    turned = {}
-    for robot in ("panda", "iiwa"):
+    for robot in list_embodiments():
         b, _ = compile_data(task, robot, "turn.yaml")
         states = {s["name"]: s for s in b["fsm"]["states"]}
         grasp_q = states["pre"]["params"]["waypoints"][-1]["orientation"]
         turn_q = states["turn"]["params"]["waypoints"][-1]["orientation"]
-        turned[robot] = round(_angle(grasp_q, turn_q))
-    assert turned == {"panda": 0, "iiwa": 90}
+        # across the box's y at the grasp: a tool-y closer keeps 180 0 0, a tool-x closer turns
+        want = 0 if _closing(robot) == CLOSING["y"] else 90
+        assert round(_angle(grasp_q, turn_q)) == want, robot
     assert "the Panda keeps its yaw, the iiwa turns it 90 degrees" in README
 
 
