@@ -142,6 +142,13 @@ def _validator() -> Any:
 def validate(data: Any, name: str = "<scene>", *, where: _Where | None = None) -> dict[str, Any]:
     """The scene mapping if `data` is a valid scene; SceneError with a diagnostic per problem."""
     where = where or _Where(name)
+    if data is None and where.is_file:  # 0 bytes or only comments: it used to run the default
+        raise SceneError(Diagnostic(    # scene silently, as if no --scene had been given
+            SCENE_SCHEMA, "the scene file is empty (nothing but whitespace or comments)",
+            Span(where.name, 1, 1),
+            "a scene is a mapping of surface, objects, obstacles, camera and noise, e.g. "
+            "`objects: [{name: box, shape: box, size: [0.05, 0.05, 0.1], mass: 0.15}]` "
+            "(docs/SCENES.md); without --scene a run uses the task's own environment"))
     if data is None:
         data = {}
     if not isinstance(data, Mapping):
