@@ -131,7 +131,28 @@ def mesh_path(mesh: str) -> str:
         raise SceneError.of(UNKNOWN_MESH, f"mesh {mesh!r}: no URDF {name!r} in pybullet_data",
                             hint=f"the aliases are {', '.join(MESH_ALIASES)}, "
                                  "random_urdfs/000 .. random_urdfs/999")
+    problems = _urdf_problems(str(path))
+    if problems:
+        raise SceneError.of(UNKNOWN_MESH, f"mesh {mesh!r}: {name} is not a usable URDF: "
+                            f"{'; '.join(problems[:3])}",
+                            hint="choose another model (" + MESH_HINT + ")")
     return str(path)
+
+
+@cache
+def _urdf_problems(path: str) -> tuple[str, ...]:
+    """What makes a mesh object's URDF unusable: the structure check every robot URDF gets
+    before pybullet loads it (mpc.sim.robot.urdf: a link with two parents, a negative mass, a
+    NaN limit, a DOCTYPE, over 1,000 links ...) and <mesh> files found neither beside it nor in
+    pybullet_data. Cached per path: pybullet_data does not change during a process."""
+    from mpc.sim.robot.urdf import Urdf, UrdfError
+
+    try:
+        urdf = Urdf(path)
+    except UrdfError as err:  # a DTD is refused; XML lxml refuses but pybullet reads
+        # (version="0.0", as in 29 of pybullet_data's 1,095 URDFs): pybullet decides, as in load_model
+        return (str(err),) if "is refused" in str(err) else ()
+    return (*urdf.problems, *urdf.missing_meshes(_data_path()))
 
 
 @cache
