@@ -469,6 +469,7 @@ def naive_grasp(b: Build) -> dict[str, Any]:
         "contact_force": d["contact_force"],
         "grip_force": _grip_force(b),
         "pregrasp_size": pregrasp_size(b),
+        "approach_to": grasp_point(b),
     }
 
 

@@ -16,7 +16,15 @@ class NaiveGrasp(Controller):
     squeeze settled with any pad touching (the object is in the hand; whether the grip holds
     is for what follows, a lift, to find out: no stability check, unlike the robust grasp),
     failure when no pad touches (closed on nothing). The preshape opens to `pregrasp_size` (m
-    between opposing pads) when one is given."""
+    between opposing pads) when one is given.
+
+    `approach_to` (task frame, the factory's grasp point; null in Sec. 5.1's campaign): the
+    forward move also ends where the tool point reaches that point's depth along the approach
+    (at once when the state is entered there or beyond). A compiled task's guarded move has
+    already brought the tool to the grasp point: from the side, the BH8-282's knuckles were
+    the first to touch a 5 x 5 x 16 cm box, 7.6 cm further on, with the box against the palm
+    and behind the pads' sweep (the cylindrical close meets on the axis 3.7 cm beyond the
+    palm's 10 cm): the fingers closed on nothing beyond it."""
 
     def start(self, ctx: Context) -> None:
         robot = ctx.robot
@@ -38,6 +46,7 @@ class NaiveGrasp(Controller):
             if self.preshape_settled(ctx, self.phase_start):
                 robot.tare()
                 self.origin = robot.tool_pose()[0].copy()
+                self.reach = self._reach(ctx)
                 self._next(ctx, "approach")
             return Status.RUNNING
         if self.phase == "approach":
@@ -54,6 +63,16 @@ class NaiveGrasp(Controller):
             return Status.RUNNING
         return self._result(ctx)
 
+    def _reach(self, ctx: Context) -> float:
+        """m: how far the forward move may go, `max_approach` or less: the depth of
+        `approach_to` along the approach (tool z) from where it starts, at least 0."""
+        limit = float(self.p("max_approach"))
+        goal = self.p("approach_to")
+        if goal is None:
+            return limit
+        depth = float(to_tool(ctx.robot, np.asarray(goal, float))[2])   # ahead: tool +z
+        return float(np.clip(depth, 0.0, limit))
+
     def _approach(self, ctx: Context) -> Status:
         robot = ctx.robot
         w = robot.wrist_wrench()
@@ -61,8 +80,10 @@ class NaiveGrasp(Controller):
         touch = force >= float(self.p("force_threshold")) or any(
             robot.hand.finger_contacts(float(self.p("contact_force"))))
         travelled = -float(to_tool(robot, self.origin)[2])
-        if touch or travelled >= float(self.p("max_approach")):
-            self.note(ctx, f"approach: {'contact' if touch else 'max_approach'} after "
+        if touch or travelled >= self.reach:
+            end = "max_approach" if self.reach >= float(self.p("max_approach")) else \
+                "the grasp point"
+            self.note(ctx, f"approach: {'contact' if touch else end} after "
                            f"{travelled:.3f} m; closing")
             robot.stop()
             # closing force 2 x the stop force, as the robust grasp's: a pad feels at least
