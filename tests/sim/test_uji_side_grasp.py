@@ -19,6 +19,7 @@ from mpc.sim.execution.runner import run
 OBJECTS: dict[str, dict[str, Any]] = {
     "box": {"shape": "box", "size": [0.05, 0.05, 0.16], "mass": 0.1},
     "can": {"shape": "cylinder", "size": [0.03, 0.12], "mass": 0.1},
+    "bottle": {"shape": "cylinder", "size": [0.03, 0.15], "mass": 0.15},
 }
 
 
@@ -42,11 +43,16 @@ def test_the_side_grasp_closes_at_the_grasp_point() -> None:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize(("name", "approach"), [
-    ("box", [1, 0, 0]), ("box", [-1, 0, 0]), ("box", [0, 1, 0]), ("can", [1, 0, 0])],
-    ids=["box+x", "box-x", "box+y", "can+x"])
-def test_uji_grasps_from_the_side_and_lifts_upright(name: str, approach: list[float]) -> None:
-    bundle, codes = compile_data(side_task(name, approach, (0.2, 0.6)), "uji", "side.yaml")
+@pytest.mark.parametrize(("name", "approach", "xy"), [
+    ("box", [1, 0, 0], (0.2, 0.6)), ("box", [-1, 0, 0], (0.2, 0.6)),
+    ("box", [0, 1, 0], (0.2, 0.6)), ("box", [0, -1, 0], (0.2, 0.5)),
+    ("bottle", [1, 0, 0], (0.2, 0.6)), ("can", [1, 0, 0], (0.2, 0.6))],
+    ids=["box+x", "box-x", "box+y", "box-y", "bottle+x", "can+x"])
+def test_uji_grasps_from_the_side_and_lifts_upright(name: str, approach: list[float],
+                                                    xy: tuple[float, float]) -> None:
+    """Seed 0; before, the box from every side and the bottle from +x closed on nothing
+    (from -y, at y 0.6 and beyond, the arm cannot reach: MPC503)."""
+    bundle, codes = compile_data(side_task(name, approach, xy), "uji", "side.yaml")
     assert "MPC503" not in [d.code.code for d in codes]
     trace = run(bundle, seed=0, max_time=40.0)
     assert trace["outcome"] == "success", (trace["reason"], trace["visited"])
