@@ -297,14 +297,20 @@ USER_CASES: dict[str, Any] = {
 
 # (task, robot) cases that do not work yet: strict xfails, so fixing one shows up
 USER_KNOWN: dict[tuple[str, str], str] = {
-    ("push_then_grasp.yaml", "uji"): "F3 no longer closes on the wall's far face (the roll check "
-    "follows the closing fingers) and the box is lifted 18 cm, but tilted 23 degrees in the hand: "
-    "at the only roll whose fingers close on the box, F1 and F2 land on the wall's top (MPC505; "
-    "with the pregrasp_size its hint suggests, 0.06 m, the goal is met: 18 cm, 1.6 degrees)",
-    ("lying_cylinder.yaml", "uji"): "lifted 18 cm, but turned 116 degrees in the hand by the robust "
-    "grasp (75 degrees with the cylinder planned upright)",
-    ("small_cube.yaml", "uji"): "the robust grasp's first close pushes the cube out of the hand "
-    "(pads 49, 40, 12 N), the re-grasp holds it on F2 and F3 only and loses it in the lift",
+    ("push_then_grasp.yaml", "uji"): "the box is lifted 18 cm but tilted 19 degrees in the hand "
+    "(pads 9.2, 8.8, 17.4 N, squeezing 11.1 N across): at the only roll whose fingers close on "
+    "the box, F1 and F2 land on the wall's top (MPC505; with the pregrasp_size its hint "
+    "suggests, 0.06 m, the goal is met)",
+    ("lying_cylinder.yaml", "uji"): "lifted 18.5 cm, but rolled 116 degrees about its own axis "
+    "(still along y) and held 4.7 cm off the tool axis: the cylindrical close's fingertips "
+    "sweep the table under the can and roll it (pads 8.6, 8.5, 17.1 N); with pinch_grasp it "
+    "rolls 30 degrees in force adaptation (F3 14.5 N against F1's and F2's 7.4 N, their "
+    "normals tilted 21-23 degrees by its curved side)",
+    ("small_cube.yaml", "uji"): "the 2 cm cube passes between F1's and F2's pads (28 mm apart "
+    "at spread 0), pushed 1.7 cm by F3: every close ends with the fingertips on the table "
+    "only (pads 0.56, 0.6, 0.63 N, all along the approach), taken for touches, and four "
+    "finger-lost retries shift 2 mm; it needs the BH8-282's two-finger pinch (spread 90 "
+    "degrees, F1 against F2), which no shape of the vocabulary names",
 }
 
 
