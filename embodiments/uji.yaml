@@ -90,15 +90,15 @@ controllers:
                close_min_s: 0.2, close_timeout_s: 8.0, pregrasp_size: null,
                regrasp_shape: pinch_grasp}
   naive_grasp:    # Sec. 5.1's baseline: forward 10 cm or to contact, close, squeeze
-    # approach_to: the factory's grasp point (a compiled task's guarded move already stands
-    #   the tool there); the forward move ends at its depth too. null (the campaign): 10 cm.
+    # (the factory adds approach_to, the grasp point a compiled task's guarded move already
+    #  stands the tool at: the forward move ends at its depth too; the campaign passes null)
     implementation: naive_grasp
     requires: [arm, hand, tactile]
     defaults: {hand_shape: cylindrical, max_approach: 0.10, contact_force: 1.0, grip_force: 10.0,
                velocity: 0.03, force_threshold: 2.0, close_speed: 0.8, settle_time: 0.5,
                control_rate: 60, preshape_min_s: 0.3, preshape_max_s: 2.5,
                preshape_still_speed: 0.02, close_min_s: 0.2, close_timeout_s: 8.0,
-               pregrasp_size: null, approach_to: null}
+               pregrasp_size: null}
   transport:      # Sec. 4.2, Eq. 3: move, push and transport
     implementation: transport
     requires: [arm]

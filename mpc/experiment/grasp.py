@@ -278,7 +278,10 @@ def _grasp_and_lift(world: Any, robot: Any, body: int, name: str, controller: st
     impl = IMPLEMENTATION[controller]
     params = trial_params(impl, {
         "object": name, "object_pose_estimate": estimate,
-        "pregrasp_size": round(width + 2 * PREGRASP_MARGIN, 4)})
+        "pregrasp_size": round(width + 2 * PREGRASP_MARGIN, 4),
+        # Sec. 5.1's naive grasp: forward up to max_approach from the pregrasp pose (a
+        # compiled task's grasp point, where the forward move would end, is the factory's)
+        **({"approach_to": None} if impl == "naive_grasp" else {})})
     grasp = drive(world, robot, impl, params, log)
     lift = None
     if grasp == "success":
