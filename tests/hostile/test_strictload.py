@@ -142,3 +142,74 @@ def test_json_strings_do_not_count_as_nesting_or_numbers() -> None:
 def test_json_depth_counts_levels() -> None:
     assert strictload.json_depth(b'{"a": [[1], {"b": []}]}', 64) == 4
     assert strictload.json_depth(b"[" * 500 + b"]" * 500, 64) == 65
+
+
+# --- lone surrogates (hostile8): a bundle with "\ud800" was an internal UnicodeEncodeError -------
+def test_a_lone_surrogate_escape_is_refused_at_its_position() -> None:
+    code, span, hint = refusal(load_json, b'{"a": 1,\n "b": "x\\ud800y"}', "b.json")
+    assert (code, span.line, span.col) == ("MPC002", 2, 9) and hint
+    code, _, _ = refusal(load_json, b'{"b": "\\udc00"}', "b.json")
+    assert code == "MPC002"
+
+
+def test_a_surrogate_pair_and_an_escaped_backslash_pass() -> None:
+    assert load_json(b'{"b": "\\ud83d\\ude00"}', "b.json").data == {"b": "\U0001f600"}
+    assert load_json(b'{"b": "\\\\ud800"}', "b.json").data == {"b": "\\ud800"}
+
+
+# --- json_span (hostile8): bundle problems are placed at the path they name ----------------------
+def test_json_span_finds_members_and_items() -> None:
+    raw = b'{\n  "a": [\n    {"x": 1},\n    {"x": 2, "y\\"z": [3, 4]}\n  ],\n  "b": {}\n}\n'
+    where = {p: (s.line, s.col) for p in ("a", "a/0", "a/1", "a/1/y\"z", "a/1/y\"z/1", "b", "a/2", "c")
+             for s in [strictload.json_span(raw, "f.json", p)]}
+    assert where == {"a": (2, 3), "a/0": (3, 5), "a/1": (4, 5), "a/1/y\"z": (4, 14),
+                     "a/1/y\"z/1": (4, 26), "b": (6, 3), "a/2": (0, 0), "c": (0, 0)}
+    assert strictload.json_span(raw, "f.json", ("a", 1, "x")).line == 4
+
+
+# --- FIFOs (hostile8): a named FIFO nobody writes hung every reader (`mpc targets` over a folder) --
+def test_a_fifo_nobody_writes_is_refused_after_the_wait(tmp_path: Path,
+                                                        monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(strictload, "PIPE_WAIT_S", 0.2)
+    fifo = tmp_path / "r.yaml"
+    os.mkfifo(fifo)
+    start = time.monotonic()
+    code, _, hint = refusal(read_bounded, fifo, 100, "embodiment description")
+    assert code == "MPC007" and hint and "pipe" in hint
+    assert time.monotonic() - start < 5
+
+
+def test_a_fifo_a_process_writes_into_is_read(tmp_path: Path) -> None:
+    import threading
+
+    fifo = tmp_path / "t.yaml"
+    os.mkfifo(fifo)
+
+    def write() -> None:
+        time.sleep(0.3)
+        fifo.write_bytes(b"x: 1\n")
+
+    writer = threading.Thread(target=write)
+    writer.start()
+    assert read_bounded(fifo, 100, "scene file") == b"x: 1\n"
+    writer.join()
+
+
+def test_a_directory_is_named_with_its_article(tmp_path: Path) -> None:
+    _, _, hint = refusal(read_bounded, tmp_path, 100, "embodiment description")
+    assert hint == "give the path of an embodiment description"
+
+
+# --- the 64-bit integer range (hostile8): a description default of 10**30 crashed the bundle writer
+@pytest.mark.parametrize("number", ["1" + "0" * 30, str(2 ** 64), str(-(2 ** 63) - 1)])
+def test_an_integer_outside_64_bits_is_refused_in_yaml_and_json(number: str) -> None:
+    for load, text in ((load_yaml, f"a:\n  b: {number}\n"), (load_json, f'{{"a":\n {{"b": {number}}}}}')):
+        code, span, hint = refusal(load, text.encode(), "f")
+        assert (code, span.line) == ("MPC012", 2) and hint
+    assert strictload.plain_problems({"b": int(number)}, lambda p: Span("f"))
+
+
+def test_the_64_bit_ends_pass() -> None:
+    for number in (2 ** 64 - 1, -(2 ** 63)):
+        assert load_yaml(f"a: {number}\n".encode(), "f").data == {"a": number}
+        assert load_json(f'{{"a": {number}}}'.encode(), "f").data == {"a": number}
