@@ -230,7 +230,8 @@ def test_robust_grasp_is_deterministic() -> None:
 def test_naive_grasp_needs_a_good_approach(dx: float, expected: Status) -> None:
     world, robot = rig([BOX])
     log: list[str] = []
-    steps = [approach(dx, z=0.14), ("naive_grasp", {**estimate(), "hand_shape": "cylindrical"})]
+    steps = [approach(dx, z=0.14), ("naive_grasp", {**estimate(), "hand_shape": "cylindrical",
+                                                     "approach_to": None})]
     assert run(world, robot, steps, log) == [Status.SUCCESS, expected], log
     world.close()
 
