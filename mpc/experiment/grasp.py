@@ -29,7 +29,6 @@ from typing import Any
 import numpy as np
 
 from mpc.experiment.campaign import Progress, run_campaign
-from mpc.experiment.plots import bar_chart, mean_std_chart
 from mpc.experiment.vision import DepthCamera, clusters
 from mpc.fileio import json_text, write_atomic
 from mpc.lower.embodiment import ENV as EMBODIMENTS_ENV
@@ -257,6 +256,20 @@ def grasp_trial(trial: Mapping[str, Any]) -> dict[str, Any]:
                                           (centre, top, width), d_pos, d_rpy, z0)}
 
 
+def _warm() -> None:
+    """What a worker loads before its first trial (run_campaign calls it once before forking
+    its workers, who inherit it): the checked description and controllers' defaults and the
+    hand's openings table (mpc.sim.robot.hands.base, computed when a Robot is built), ~0.1 s
+    of CPU a worker."""
+    for impl in (*IMPLEMENTATION.values(), "transport"):
+        trial_params(impl, {})
+    with World({"surface": {"position": [0.3, 0.5], "size": [1.0, 1.0]}}) as world:
+        Robot(world, robot_description(), visuals=False)
+
+
+grasp_trial.warm = _warm  # type: ignore[attr-defined]
+
+
 def _grasp_and_lift(world: Any, robot: Any, body: int, name: str, controller: str,
                     seen: Estimate, d_pos: np.ndarray, d_rpy: np.ndarray,
                     z0: float) -> dict[str, Any]:
@@ -427,6 +440,10 @@ def _sweep(totals: Mapping[tuple[str, str], list[int]]) -> dict[str, list[dict[s
 def write_outputs(out: Path, summary: Mapping[str, Any]) -> list[Path]:
     """OUT/summary.json, one Fig. 12 bar chart per reading and the sweep as a line chart (PNG),
     written atomically."""
+    # the charts' module (Pillow's drawing and fonts, ~25 ms) only where charts are drawn: a
+    # campaign's processes import this module to run trials
+    from mpc.experiment.plots import bar_chart
+
     write_atomic(out / "summary.json", json_text(summary, indent=2, sort_keys=True) + "\n")
     paths = [out / "summary.json"]
     per = summary["per_object"]
@@ -448,6 +465,8 @@ def write_outputs(out: Path, summary: Mapping[str, Any]) -> list[Path]:
 
 
 def _write_sweep(out: Path, sweep: Mapping[str, Sequence[Mapping[str, Any]]]) -> Path:
+    from mpc.experiment.plots import mean_std_chart
+
     xs = sorted({r["magnitude_cm"] for rows in sweep.values() for r in rows})
     series = []
     for ctl in CONTROLLERS:
