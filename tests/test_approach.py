@@ -7,12 +7,14 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pytest
 
 from mpc.asm import load, read_bytes
 from mpc.lower import compile_asm, jaws, list_embodiments, opening
 from mpc.lower.embodiment import require
 from mpc.lower.params import PREGRASP_MARGIN
+from mpc.sim.robot.robot import quat_to_matrix
 
 TASKS = Path(__file__).parent / "sim" / "tasks"
 BOTTLE = """statemachine:
@@ -119,9 +121,10 @@ def test_a_small_objects_close_stand_off_puts_the_fingertips_past_its_top() -> N
 
 
 def test_a_tilted_approach_from_above_is_checked_on_the_arm() -> None:
-    """45 degrees from above counts as a grasp from above for the roll, and had no kinematic
-    check: the iiwa found no IK solution and the Panda's hand reached 8 mm into the table, both
-    at run time only. Both are MPC503 now; uji's hand clears the table there."""
+    """A 45 degree approach had no kinematic check: the iiwa found no IK solution at run time
+    only; that is MPC503 now. It also kept the roll of a grasp from above, which on the Panda
+    closed the jaws along the slope, the lower jaw 8 mm into the table: it closes horizontally
+    now, like a side grasp (geometry.grasp_orientations), and clears the table; so does uji's."""
     cube = BOTTLE.replace("shape: cylinder, size: [0.03, 0.15]",
                           "shape: box, size: [0.045, 0.045, 0.045]").replace(
         "0.6, 0.075]", "0.6, 0.0225]")
@@ -129,11 +132,17 @@ def test_a_tilted_approach_from_above_is_checked_on_the_arm() -> None:
     def mpc503(target: str) -> list[str]:
         return [d.message for d in compiled(text, target)[1] if d.code.code == "MPC503"]
 
-    iiwa, panda = mpc503("iiwa"), mpc503("panda")
+    iiwa = mpc503("iiwa")
     assert iiwa and "cannot reach the grasp pose" in iiwa[0]
-    assert panda and "mm into the surface" in panda[0]
-    assert "raised" not in panda[0]  # no side grasp's raise from above
-    assert mpc503("uji") == []
+    assert mpc503("panda") == [] and mpc503("uji") == []
+    for target in ("panda", "melfa", "uji"):
+        bundle, _ = compiled(text, target)
+        assert bundle is not None
+        axis = bundle["embodiment"]["description"]["hand"].get("closing_axis", [0, 1, 0])
+        quat = bundle["fsm"]["states"][0]["params"]["waypoints"][0]["orientation"]
+        rot = quat_to_matrix(quat)
+        assert np.allclose(rot[:, 2], [0, 0.7071, -0.7071], atol=1e-3)
+        assert abs((rot @ np.asarray(axis, float))[2]) < 1e-6, target  # jaws level
 
 
 def test_a_mesh_is_planned_as_its_models_bounding_box() -> None:

@@ -209,14 +209,16 @@ def grasp_orientation(b: Build, obj: EnvObject,
     extents = geometry.horizontal_extents(obj.shape, obj.data.get("size") or (),
                                            obj.orientation)
     candidates = geometry.grasp_orientations(obj.approach, obj.orientation[2], extents, axis)
-    if not b.kinematic or geometry.from_above(obj.approach):
-        # from above the workspace box is the reach (the descriptions' boxes are the tool-down
-        # reach), and a quarter-turned roll either way is as comfortable: no model to load
-        # (a tilted approach from above is still checked: check_reach)
+    if not b.kinematic or geometry.vertical(obj.approach):
+        # straight down the workspace box is the reach (the descriptions' boxes are the
+        # tool-down reach), and a quarter-turned roll either way is as comfortable: no model
+        # to load. A tilted approach from above closes horizontally like a side one (both
+        # wrist half turns, the comfortable one kept) and is checked (check_reach), not raised
         return candidates[0], False
     from mpc.lower import reach  # loads the robot model (PyBullet DIRECT), once per description
 
-    return reach.comfortable(b.embodiment, centre, candidates), True
+    quat = reach.comfortable(b.embodiment, centre, candidates)
+    return quat, not geometry.from_above(obj.approach)
 
 
 def side_lift(b: Build, obj: EnvObject, centre: list[float], quat: list[float]) -> float:

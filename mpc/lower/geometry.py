@@ -154,16 +154,21 @@ def grasp_orientations(approach: Sequence[float], yaw_deg: float,
 
     The roll about the approach axis puts the hand's closing axis (`closing_axis`, tool frame)
     along the direction the object is to be grasped across:
-    - from above (|approach z| >= TOP_APPROACH): across the narrower of the object's horizontal
+    - straight down (|approach z| >= VERTICAL): across the narrower of the object's horizontal
       extents (`extents`: along its yaw axis and across it; None or equal: today's roll, the
       tool x axis along the object's yaw axis, the one candidate);
-    - from the side or tilted: horizontally, across the approach (z x approach): a jaw below the
-      object would meet the surface it stands on.
+    - from the side or tilted (tilted from above included: |approach z| < VERTICAL):
+      horizontally, across the approach (z x approach): a jaw below the object would meet the
+      surface it stands on, and a vertical object's faces push back horizontally, so jaws
+      closing along a tilted direction squeeze it down into the surface on one side and slide
+      up it on the other (at 45 degrees the closing direction of a grasp from above lay in the
+      approach's vertical plane, 45 degrees from the horizontal: the Panda's lower jaw reached
+      8 mm into the table beside a 4.5 cm cube).
     The closing direction and its opposite give the same grasp with the wrist turned half a
     turn: both are returned and the caller keeps the one nearer the arm's home posture."""
     a = _norm(approach)
     axis = _unit(closing_axis)
-    if from_above(a):
+    if vertical(a):
         current = approach_quat(a, yaw_deg)
         if extents is None or abs(extents[0] - extents[1]) <= TIE:
             return [current]

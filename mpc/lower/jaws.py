@@ -123,7 +123,9 @@ def rolls(quat: Sequence[float], approach: Sequence[float], obj: EnvObject) -> l
     geometry.grasp_orientations chose); a round object at any roll (STEP degrees apart)."""
     extents = geometry.horizontal_extents(obj.shape, obj.data.get("size") or (),
                                            obj.orientation)
-    top = geometry.from_above(approach)
+    # straight down only: a tilted hand turned off its horizontal closing (grasp_orientations)
+    # would close along a slope
+    top = geometry.vertical(approach)
     if obj.shape == "box":
         square = extents is not None and abs(extents[0] - extents[1]) <= geometry.TIE
         angles = [0, 90, 180, 270] if square or not top else [0, 180]
