@@ -95,3 +95,27 @@ def test_the_palm_depth_is_where_the_model_has_its_palm(target: str) -> None:
             if np.all(low[:2] < 0.005) and np.all(high[:2] > -0.005) and high[2] < 0:
                 faces.append(-float(high[2]))
     assert abs(min(faces) - float(desc["hand"]["palm_depth"])) < 0.005, min(faces)
+
+
+def tilted_can(lift: float) -> dict[str, Any]:
+    """The 3 cm radius, 12 cm can at (0.2, 0.55), approached 45 degrees down along +y."""
+    position = [0.2, 0.55, 0.06]
+    return grasp_and_carry(
+        "tilted_can", {"name": "can", "shape": "cylinder", "size": [0.03, 0.12], "mass": 0.15,
+                       "position": position, "approach": [0, 0.7071, -0.7071]},
+        [[position[0], position[1], position[2] + lift]], carry="lift_object", carry_timeout=15)
+
+
+@pytest.mark.parametrize("target", [pytest.param(t, marks=[pytest.mark.slow], id=t)
+                                    for t in ("panda", "melfa")])
+def test_a_can_approached_at_45_degrees_is_grasped_level_and_lifted_upright(target: str) -> None:
+    """The roll of a grasp from above closed the jaws along the slope: the can was 127 mm
+    across them (MPC350). Closing horizontally, the two-finger hands lift it upright."""
+    bundle, diags = compile_data(tilted_can(0.15), target, "tilted.yaml")
+    assert not [d for d in diags if d.code.code in ("MPC350", "MPC503")]
+    trace = run(bundle, seed=0)
+    assert trace["outcome"] == "success", trace["reason"]
+    can = trace["objects"]["can"]
+    p0, p1 = (np.array(can[k]["position"]) for k in ("initial", "final"))
+    assert p1[2] - p0[2] >= 0.10, (p0, p1)
+    assert tilt_deg(can["final"]["orientation"]) < 15
