@@ -64,7 +64,7 @@ def compile_case(robot: str, obj: str, app: str, xy: tuple[float, float]) -> dic
     assert asm is not None, diags
     bundle, diags = compile_asm(asm, robot)
     codes = [d.code.code for d in diags if d.code.code.startswith(("MPC3", "MPC5"))]
-    errors = [d.code.code for d in diags if d.severity == "error"] if bundle is None else []
+    errors = [d.code.code for d in diags if d.level == "error"] if bundle is None else []
     out = {"robot": robot, "object": obj, "approach": app, "xy": list(xy), "codes": codes,
            "errors": errors, "bundle": bundle,
            "messages": [d.message for d in diags if d.code.code == "MPC503"]}
@@ -157,17 +157,17 @@ def main() -> None:
 
 
 def show(r: dict[str, Any]) -> None:
-    if True:
-        run = r.get("run")
-        said = "refused " + ",".join(r["errors"]) if r["errors"] else (
-            "MPC503" if "MPC503" in r["codes"] else "ok")
-        ik = r.get("ik", {})
-        ran = "" if run is None else (
-            f"{'LIFT' if run['ok'] else 'fail'} {run['lift']:.3f} m {run['tilt']:.0f} deg "
-            f"{(run['reason'] or '')[:70]}")
-        print(f"{r['robot']:6} {r['object']:6} {r['approach']:4} {str(r['xy']):13} "
-              f"{said:14} ik={''.join('y' if v else 'n' for v in ik.values()):3} {ran}",
-              flush=True)
+    """One line: robot, object, approach, position, what compile said, the independent IK
+    (approach stand-off, close stand-off: y/n) of an MPC503 case, and the run."""
+    run = r.get("run")
+    said = "refused " + ",".join(r["errors"]) if r["errors"] else (
+        "MPC503" if "MPC503" in r["codes"] else "ok")
+    ik = r.get("ik", {})
+    ran = "" if run is None else (
+        f"{'LIFT' if run['ok'] else 'fail'} {run['lift']:.3f} m {run['tilt']:.0f} deg "
+        f"{(run['reason'] or '')[:70]}")
+    print(f"{r['robot']:6} {r['object']:6} {r['approach']:4} {r['xy']!s:13} "
+          f"{said:14} ik={''.join('y' if v else 'n' for v in ik.values()):3} {ran}", flush=True)
 
 
 if __name__ == "__main__":
