@@ -135,9 +135,11 @@ def test_a_tilted_approach_from_above_is_checked_on_the_arm() -> None:
     iiwa = mpc503("iiwa")
     assert iiwa and "cannot reach the grasp pose" in iiwa[0]
     assert mpc503("panda") == [] and mpc503("uji") == []
-    for target in ("panda", "melfa", "uji"):
-        bundle, _ = compiled(text, target)
+    for target in list_embodiments():
+        bundle, diags = compiled(text, target)
         assert bundle is not None
+        if any(d.code.code == "MPC503" for d in diags):
+            continue  # the iiwa, above
         axis = bundle["embodiment"]["description"]["hand"].get("closing_axis", [0, 1, 0])
         quat = bundle["fsm"]["states"][0]["params"]["waypoints"][0]["orientation"]
         rot = quat_to_matrix(quat)
