@@ -49,6 +49,9 @@ MAX_TRACE_BYTES = 64 * MiB  # a trace lists visits and transitions: a 120 s run 
 MAX_CAMPAIGN_BYTES = 256 * MiB  # results.jsonl: one ~1 KiB line a trial; 100,000 trials is 100 MiB
 MAX_DEPTH = 64  # nesting of lists and mappings: ASMs, bundles and traces need about 10
 MAX_INT_DIGITS = 64  # an integer longer than this is not a seed, count or index (2**64 has 20)
+# and within the 64-bit range: a seed is < 2**64, and the bundle writer (orjson) writes no
+# integer outside it (a description default of 10**30 was an internal error when written)
+INT_MIN, INT_MAX = -(2 ** 63), 2 ** 64 - 1
 _CHUNK = 1 * MiB  # what a pipe or device is read in
 
 
@@ -115,7 +118,11 @@ def too_large(file: str, size: int | None, max_bytes: int, what: str) -> Diagnos
     size_text = f" is {size:,} bytes," if size is not None else " goes on"  # a pipe or device
     return _refuse(FILE_TOO_LARGE, f"the {what}{size_text} over the limit of {max_bytes:,} bytes "
                    f"({_human(max_bytes)})", Span(file),
-                   f"a {what} is at most {_human(max_bytes)}; check that this is the right file")
+                   f"{_a(what)} {what} is at most {_human(max_bytes)}; check that this is the right file")
+
+
+def _a(what: str) -> str:
+    return "an" if what[:1].lower() in "aeiou" else "a"
 
 
 def _human(n: int) -> str:
@@ -134,7 +141,7 @@ def read_bounded(path: str | os.PathLike[str], max_bytes: int, what: str,
     file = os.fspath(path)
     file = file if isinstance(file, str) else file.decode("utf-8", "replace")
     try:
-        with open(file, "rb", buffering=0) as fh:
+        with _open(file, what) as fh:
             info = os.fstat(fh.fileno())
             if stat.S_ISREG(info.st_mode) and info.st_size > max_bytes:
                 raise too_large(file, info.st_size, max_bytes, what)
@@ -151,14 +158,40 @@ def read_bounded(path: str | os.PathLike[str], max_bytes: int, what: str,
                 chunks.append(chunk)
                 total += len(chunk)
     except IsADirectoryError:
-        raise _refuse(UNREADABLE, f"'{file}' is a directory, not a {what}", Span(file),
-                      f"give the path of a {what}") from None
+        raise _refuse(UNREADABLE, f"'{file}' is a directory, not {_a(what)} {what}", Span(file),
+                      f"give the path of {_a(what)} {what}") from None
     except OSError as err:
         raise _refuse(UNREADABLE, f"cannot read the {what}: {err.strerror or err}", Span(file),
                       "check the path and its permissions") from None
     if total > max_bytes:
         raise too_large(file, None, max_bytes, what)
     return b"".join(chunks)
+
+
+PIPE_WAIT_S = 10.0  # s: `<(cat b.json)` delivers its first bytes at once; a FIFO nobody writes never does
+
+
+def _open(file: str, what: str) -> Any:
+    """`file` opened for reading, unbuffered. A FIFO is opened without blocking and given
+    PIPE_WAIT_S for its first bytes (or its end): opening a named FIFO that no process writes
+    blocked for ever (a stray FIFO in an --embodiments folder hung `mpc targets`)."""
+    try:
+        fifo = stat.S_ISFIFO(os.stat(file).st_mode)
+    except OSError:
+        fifo = False  # open() says why
+    if not fifo:
+        return open(file, "rb", buffering=0)
+    import select
+
+    fd = os.open(file, os.O_RDONLY | os.O_NONBLOCK)
+    poller = select.poll()
+    poller.register(fd, select.POLLIN | select.POLLHUP)
+    if not poller.poll(PIPE_WAIT_S * 1000):
+        os.close(fd)
+        raise _refuse(UNREADABLE, f"nothing came through the pipe '{file}' in {PIPE_WAIT_S:g} s",
+                      Span(file), f"give a file, or a pipe a process writes the {what} into")
+    os.set_blocking(fd, True)
+    return os.fdopen(fd, "rb", buffering=0)
 
 
 def decode_utf8(raw: bytes, file: str) -> str:
@@ -243,6 +276,8 @@ class Builder:
         value = self._constructor.yaml_constructors[tag](self._constructor, node)
         if isinstance(value, float) and not math.isfinite(value):
             raise Refused(_not_finite(self.mark(event), event.value))
+        if isinstance(value, int) and not isinstance(value, bool) and not INT_MIN <= value <= INT_MAX:
+            raise Refused(_out_of_range(self.mark(event), event.value))
         return value
 
     def _tag_refused(self, tag: str, event: Any) -> Diagnostic:
@@ -337,6 +372,19 @@ def _long_int(span: Span, digits: int, max_digits: int) -> Diagnostic:
                       "write a number of ordinary size")
 
 
+def _out_of_range(span: Span, text: str) -> Diagnostic:
+    shown = text if len(text) <= 24 else text[:21] + "..."
+    return Diagnostic(BAD_NUMBER, f"the integer {shown} is outside the 64-bit range "
+                      f"({INT_MIN:,} to {INT_MAX:,})", span, "write a number of ordinary size")
+
+
+def _checked_int(text: str) -> int:
+    value = int(text)
+    if not INT_MIN <= value <= INT_MAX:
+        raise ValueError(f"mpc-int-range:{text}")
+    return value
+
+
 def _not_finite(span: Span, text: str) -> Diagnostic:
     shown = text if len(text) <= 20 else text[:17] + "..."
     return Diagnostic(BAD_NUMBER, f"'{shown}' is not a finite number: NaN and infinity are refused",
@@ -378,6 +426,9 @@ _STRING = re.compile(rb'"[^"\\]*(?:\\.[^"\\]*)*"', re.DOTALL)
 _NOT_BRACKET = bytes(b for b in range(256) if b not in b"[]{}")
 _OPEN_CLOSE = bytes.maketrans(b"{}", b"[]")
 _RISKY_FLOAT = re.compile(rb"[eE]\+?[0-9]{3,}|[0-9]{300,}")  # could overflow to infinity
+# a \uD800-\uDFFF escape: only an escape can make a surrogate (UTF-8 bytes cannot), and a lone one
+# is no character: writing it back (the bundle hash, an output) was a UnicodeEncodeError
+_SURROGATE_ESCAPE = re.compile(rb"\\u[dD][89a-fA-F][0-9a-fA-F]{2}")
 
 
 class _Duplicate(Exception):
@@ -450,9 +501,11 @@ def load_json(raw: bytes, file: str, *, max_depth: int = MAX_DEPTH,
         span = _span_of(text, file, _chars(raw, where.start() if where else 0))
         raise DiagnosticError(_long_int(span, len(found.group()), max_int_digits))
     risky = _RISKY_FLOAT.search(stripped) is not None
+    wide = re.search(rb"[0-9]{19,}", stripped) is not None  # 2**63 has 19 digits
     try:
         data = json.loads(text, object_pairs_hook=_pairs, parse_constant=_constant,
-                          parse_float=_finite_float if risky else None)
+                          parse_float=_finite_float if risky else None,
+                          parse_int=_checked_int if wide else None)
     except _Duplicate as dup:
         found = list(re.finditer(re.escape(json.dumps(dup.key)) + r"\s*:", text))
         pos = found[1].start() if len(found) > 1 else 0
@@ -464,12 +517,90 @@ def load_json(raw: bytes, file: str, *, max_depth: int = MAX_DEPTH,
                       "the file is truncated or corrupted; write it again") from None
     except ValueError as err:
         message = str(err)
+        if message.startswith("mpc-int-range:"):
+            shown = message.removeprefix("mpc-int-range:")
+            pos = text.find(shown)
+            raise DiagnosticError(_out_of_range(_span_of(text, file, max(pos, 0)), shown)) from None
         if not message.startswith("mpc-not-finite:"):
             raise
         shown = message.removeprefix("mpc-not-finite:")
         pos = text.find(shown)
         raise DiagnosticError(_not_finite(_span_of(text, file, max(pos, 0)), shown)) from None
+    escape = _SURROGATE_ESCAPE.search(raw)
+    if escape is not None:
+        _check_surrogates(data, raw, text, file, escape.start())
     return Loaded(data, spans)
+
+
+def _check_surrogates(data: Any, raw: bytes, text: str, file: str, first: int) -> None:
+    """MPC002 when a string of `data` holds a lone surrogate (a \\uD800 escape without its pair),
+    placed at the first surrogate escape of `raw` (`first`); a pair (an emoji) passes."""
+    try:
+        json.dumps(data, ensure_ascii=False).encode("utf-8")
+    except UnicodeEncodeError:
+        raise _refuse(BAD_ENCODING, "a \\u escape of a lone surrogate (D800-DFFF) is not a character",
+                      _span_of(text, file, _chars(raw, first)),
+                      "write the character itself, or both halves of its surrogate pair") from None
+
+
+_TOKEN = re.compile(rb'"(?:[^"\\]|\\.)*"|[{}\[\],:]', re.DOTALL)
+MAX_LOCATE_BYTES = 16 * MiB  # a path is found by one pass over the tokens: about 1 s for 16 MiB
+
+
+def json_span(raw: bytes, file: str, path: str | Path) -> Span:
+    """Where the member or item at `path` ("fsm/transitions/0", or a tuple) begins in the JSON
+    `raw`: the key of an object member, the first character of a list item; the file as a
+    whole (line 0) when it is not there or `raw` is over MAX_LOCATE_BYTES. Used for bundles,
+    whose loader records no spans (they are written by machines, and big)."""
+    parts = [int(p) if isinstance(p, str) and p.isdigit() else p
+             for p in (path.split("/") if isinstance(path, str) else path)]
+    if len(raw) > MAX_LOCATE_BYTES or not parts:
+        return Span.of_file(file)
+    found = _locate(raw, parts)
+    if found is None:
+        return Span.of_file(file)
+    text = raw[:found]
+    line = text.count(b"\n") + 1
+    col = len(text[text.rfind(b"\n") + 1:].decode("utf-8", "replace")) + 1
+    return Span(file, line, col)
+
+
+def _locate(raw: bytes, parts: list[Any]) -> int | None:
+    # stack of [kind, index or key, start of the current item]; `depth` counts matched levels
+    stack: list[list[Any]] = []
+    expect_key = False
+    for token in _TOKEN.finditer(raw):
+        t = token.group()
+        if t in (b"{", b"["):
+            stack.append([t, 0 if t == b"[" else None, _skip_space(raw, token.end())])
+            expect_key = t == b"{"
+        elif t in (b"}", b"]"):
+            stack.pop() if stack else None
+            expect_key = False
+        elif t == b",":
+            if stack and stack[-1][0] == b"[":
+                stack[-1][1] += 1
+                stack[-1][2] = _skip_space(raw, token.end())
+            expect_key = bool(stack) and stack[-1][0] == b"{"
+        elif t == b":":
+            expect_key = False
+        elif expect_key and stack:
+            stack[-1][1] = json.loads(t) if b"\\" in t else t[1:-1].decode("utf-8", "replace")
+            stack[-1][2] = token.start()
+        else:
+            continue
+        if len(stack) >= len(parts) and all(lv[1] == part for lv, part in zip(stack, parts, strict=False)):
+            level = stack[len(parts) - 1]
+            if level[0] == b"[" and raw[level[2]:level[2] + 1] in (b"]", b""):
+                return None
+            return int(level[2])
+    return None
+
+
+def _skip_space(raw: bytes, pos: int) -> int:
+    while pos < len(raw) and raw[pos] in b" \t\r\n":
+        pos += 1
+    return pos
 
 
 # --- data given in memory (the Python API) ------------------------------------------------------
@@ -490,6 +621,8 @@ def plain_problems(data: Any, span: Callable[[Path], Span], *, max_depth: int = 
         elif isinstance(value, int) and not isinstance(value, bool) and \
                 value.bit_length() > 3.33 * max_int_digits:
             found.append(at_path(_long_int(span(path), len(str(value)), max_int_digits), path))
+        elif isinstance(value, int) and not isinstance(value, bool) and not INT_MIN <= value <= INT_MAX:
+            found.append(at_path(_out_of_range(span(path), str(value)), path))
         elif isinstance(value, dict):
             bad = [k for k in value if not isinstance(k, str)]
             found.extend(at_path(Diagnostic(BAD_KEY, f"the key {k!r} is not a string", span(path),

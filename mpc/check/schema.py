@@ -93,6 +93,15 @@ def _where(path: tuple[Any, ...]) -> str:
     return "document"
 
 
+def _timeout_hint(spans: SpanTable) -> str:
+    """How to write a timeout's duration, in the syntax of the task's own file."""
+    from mpc.asm.read import kind_of
+
+    if kind_of(spans.file, getattr(spans.source, "raw", b"")) == "yaml":
+        return "write {timeout: {duration: 5}} (seconds) in the transition's events"
+    return 'write <timeout duration="5"/> (seconds)'
+
+
 def _state_type(data: Any, path: tuple[Any, ...]) -> str:
     try:
         return str(data["states"][path[1]]["type"])
@@ -117,11 +126,12 @@ def _explain(error: Any, data: Any, spans: SpanTable) -> Iterator[Diagnostic]:
                              hint=f"add '{missing}' to the state")
         elif where == "event":
             yield Diagnostic(BAD_VALUE, f"the timeout event needs a {missing}", spans.at(path),
-                             hint='write <timeout duration="5"/> (seconds)')
+                             hint=_timeout_hint(spans))
         elif missing == "size" and len(path) == 3 and path[1] in ("objects", "obstacles"):
             yield _missing_size(data, path, spans)
         else:
-            yield Diagnostic(SCHEMA, f"{where} is missing '{missing}'", spans.at(path))
+            yield Diagnostic(SCHEMA, f"{where} is missing '{missing}'", spans.at(path),
+                             hint=f"add '{missing}' (README, \"The ASM format\", lists every key)")
     elif rule == "enum" and path[-1:] == ("type",) and where == "state":
         yield _unknown(UNKNOWN_PRIMITIVE, "state type", error.instance, STATE_TYPES, spans.at(path))
     elif rule == "enum" and path[-1:] == ("type",) and where == "event":
@@ -129,15 +139,19 @@ def _explain(error: Any, data: Any, spans: SpanTable) -> Iterator[Diagnostic]:
     elif rule == "enum" and path[-1:] == ("hand_shape",):
         yield _unknown(BAD_VALUE, "hand shape", error.instance, HAND_SHAPES, spans.at(path))
     elif rule == "not" and path[:1] == ("transitions",):
-        yield Diagnostic(BAD_VALUE, "only a timeout event takes a duration", spans.at(path))
+        yield Diagnostic(BAD_VALUE, "only a timeout event takes a duration", spans.at(path),
+                         hint="remove the duration, or make the event a timeout")
     elif rule == "type" and isinstance(error.instance, str) and error.validator_value == "array":
         msg = f"'{_name(path)}' must be numbers separated by spaces (got {_short(error.instance)})"
-        yield Diagnostic(BAD_VALUE, msg, spans.at(path))
+        yield Diagnostic(BAD_VALUE, msg, spans.at(path),
+                         hint="write the numbers separated by spaces in XML (0.2 0.6 0.25), a list in "
+                         "YAML ([0.2, 0.6, 0.25])")
     elif rule in _VALUE_RULES:
         yield Diagnostic(BAD_VALUE, _value_message(error, path), spans.at(path),
                          hint=_value_hint(error, path))
     else:
-        yield Diagnostic(SCHEMA, schema.message(error), spans.at(path))
+        yield Diagnostic(SCHEMA, schema.message(error), spans.at(path),
+                         hint="README, \"The ASM format\", gives every key's form and range")
 
 
 _SIZE_FORMS = {"box": "size: x y z extents (m)", "cylinder": "size: radius height (m)",
