@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import math
 import re
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -161,8 +163,6 @@ def test_a_size_in_millimetres_is_one_error_per_value_not_also_a_sunk_object() -
     assert codes.count("MPC203") == 3 and "MPC205" not in codes
 
 
-@pytest.mark.xfail(strict=True, reason="the cached rewrite keeps relative mesh paths (MPC804 on "
-                   "mpc run from another folder); mpc/sim/world/models.py, not fixed here")
 def test_a_model_mixing_package_and_relative_meshes_loads_from_another_folder(
         tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     """docs/ADD_A_ROBOT.md: "Mesh paths may be relative to the URDF or package://NAME/...". A
@@ -170,11 +170,10 @@ def test_a_model_mixing_package_and_relative_meshes_loads_from_another_folder(
     copied beside the URDF) ran from the URDF's folder and was MPC804 from anywhere else: the
     cached rewrite (mpc.sim.world.models.loadable) keeps the relative mesh paths, which then
     point into the cache (pybullet also finds a mesh it loaded before by its name, so only a
-    first load shows it). Owned by the simulator; strict xfail until the rewrite makes them
-    absolute."""
+    first load shows it: the load runs in a fresh process). The rewrite now makes every mesh
+    path absolute."""
     import shutil
 
-    import pybullet as pb
     import pybullet_data
 
     from mpc.sim.world.models import loadable
@@ -198,11 +197,13 @@ def test_a_model_mixing_package_and_relative_meshes_loads_from_another_folder(
     monkeypatch.chdir(elsewhere)
     path = loadable("m.urdf", model)
     assert Path(path).parent != model  # rewritten into the cache (package:// into pybullet_data)
-    client = pb.connect(pb.DIRECT)
-    try:
-        pb.loadURDF(path, physicsClientId=client)  # pb.error: the relative mesh is not found
-    finally:
-        pb.disconnect(client)
+    assert 'filename="l_finger_tip.stl"' not in Path(path).read_text()
+    # a fresh process: pybullet finds a mesh it loaded before by its name alone
+    load = ("import sys, pybullet as pb; c = pb.connect(pb.DIRECT); "
+            "pb.loadURDF(sys.argv[1], physicsClientId=c)")  # pb.error: a mesh is not found
+    done = subprocess.run([sys.executable, "-c", load, path], capture_output=True, text=True,
+                          timeout=60, check=False)
+    assert done.returncode == 0, done.stdout[-600:] + done.stderr[-600:]
 
 
 def _carry(z: float, movement: str = "guarded", wall: dict[str, object] | None = None,

@@ -84,6 +84,47 @@ def test_a_symlink_out_of_the_roots_is_refused(tmp_path: Path) -> None:
     assert info.value.diagnostics[0].code.code == "MPC840"
 
 
+_MESH_LINK = ('<robot name="m">\n<link name="a"><visual><geometry>\n'
+              '  <mesh filename="{}"/></geometry></visual></link>\n</robot>\n')
+
+
+@pytest.mark.parametrize("mesh", ["../../outside.stl", "{tmp}/outside.stl", "link.stl"])
+def test_a_mesh_outside_the_roots_is_refused_at_its_urdf_line(mesh: str, tmp_path: Path) -> None:
+    """A URDF's mesh is a file pybullet opens: the same roots as the model (a symlink beside
+    the URDF to a file elsewhere included), MPC840 at the mesh's line and column."""
+    base = tmp_path / "a" / "desc"
+    base.mkdir(parents=True)
+    (tmp_path / "outside.stl").write_text("solid x\nendsolid x\n", encoding="utf-8")
+    (base / "link.stl").symlink_to(tmp_path / "outside.stl")
+    (base / "m.urdf").write_text(_MESH_LINK.format(mesh.format(tmp=tmp_path)), encoding="utf-8")
+    with pytest.raises(DiagnosticError) as info:
+        models.loadable("m.urdf", base)
+    (diag,) = info.value.diagnostics
+    assert diag.code.code == "MPC840" and "mesh" in diag.message and "outside.stl" in diag.message
+    assert (Path(diag.span.file).name, diag.span.line, diag.span.col) == ("m.urdf", 3, 19)  # the value
+    assert "MPC_MODEL_PATH" in diag.hint
+
+
+def test_every_mesh_of_a_rewritten_urdf_is_absolute(tmp_path: Path) -> None:
+    """A URDF naming one mesh package:// is rewritten into the cache: its relative meshes and
+    package:// folders beside it are made absolute there (they pointed into the cache)."""
+    base = tmp_path / "desc"
+    (base / "pkg" / "meshes").mkdir(parents=True)
+    for name in ("rel.stl", "pkg/meshes/own.stl"):
+        (base / name).write_text("solid x\nendsolid x\n", encoding="utf-8")
+    meshes = ["package://kuka_iiwa/meshes/link_0.stl", "rel.stl", "package://pkg/meshes/own.stl",
+              "missing.stl"]
+    (base / "m.urdf").write_text('<robot name="m">' + "".join(
+        f'<link name="l{i}"><visual><geometry><mesh filename=\'{m}\'/></geometry></visual></link>'
+        for i, m in enumerate(meshes)) + "</robot>", encoding="utf-8")
+    text = Path(models.loadable("m.urdf", base)).read_text(encoding="utf-8")
+    data = models.pybullet_root()
+    for expected in (data / "kuka_iiwa/meshes/link_0.stl", base.resolve() / "rel.stl",
+                     base.resolve() / "pkg/meshes/own.stl"):
+        assert f"filename='{expected.as_posix()}'" in text
+    assert "filename='missing.stl'" in text  # left as written: pybullet's message names it
+
+
 def test_the_cache_is_private_and_named_by_content(tmp_path: Path) -> None:
     path = models.cached("<robot/>", "panda")
     directory = tmp_path / "cache" / "mpc"
@@ -122,7 +163,8 @@ def test_a_cache_directory_others_can_write_is_refused(tmp_path: Path) -> None:
 def test_the_shipped_panda_loads_through_the_private_cache(tmp_path: Path) -> None:
     loadable = models.loadable("models/panda.urdf", ROOT / "embodiments")
     assert Path(loadable).parent == tmp_path / "cache" / "mpc"
-    assert "package://franka_panda" not in Path(loadable).read_text(encoding="utf-8")
+    # every mesh absolute (the URDF's comment still says package://franka_panda)
+    assert 'filename="package://' not in Path(loadable).read_text(encoding="utf-8")
 
 
 def test_a_cache_that_cannot_be_created_is_a_diagnostic(tmp_path: Path,

@@ -6,7 +6,9 @@ directory of `MPC_MODEL_PATH` (os.pathsep separated); after symlinks are resolve
 lie inside one of those roots or pybullet_data. Anything else (`/etc/passwd`, `../../x.urdf`)
 is refused: a bundle or description must not make mpc open arbitrary files.
 
-URDFs whose `package://` meshes live in pybullet_data are rewritten into a cache directory
+The meshes and textures a URDF names are files pybullet opens: after symlinks are resolved they
+must lie inside the same roots (MPC840 at the URDF's line otherwise). A URDF naming a mesh
+`package://NAME/...` is rewritten, every mesh and texture path made absolute, into a cache directory
 private to the user (`$XDG_CACHE_HOME/mpc` or `~/.cache/mpc`, mode 0700, refused when another
 user owns it or others can write it); a cached file is named by the sha256 of its content and
 that hash is checked before every use, so a planted or damaged file is replaced, never loaded.
@@ -129,21 +131,66 @@ def _holds(path: Path, digest: str) -> bool:
         return False
 
 
+# a <mesh filename> or <texture filename> attribute (URDF's only file references); the value
+# cannot hold an entity (read_bounded_urdf refuses DOCTYPEs), only the five predefined ones
+_FILENAME_RE = re.compile(r"""(<(?:mesh|texture)\b[^>]*?\bfilename\s*=\s*)(["'])(.*?)\2""", re.S)
+_XML_UNESCAPE = {"&lt;": "<", "&gt;": ">", "&quot;": '"', "&apos;": "'", "&amp;": "&"}
+_XML_ESCAPE = {"&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;", "'": "&apos;"}
+
+
+def _unescape(value: str) -> str:
+    return re.sub(r"&(?:lt|gt|quot|apos|amp);", lambda m: _XML_UNESCAPE[m.group(0)], value)
+
+
+def mesh_file(name: str, folder: Path, data: Path) -> Path | None:
+    """Where the documented search finds the mesh or texture `name` of a URDF in `folder`
+    (docs/ADD_A_ROBOT.md, 1. The model): `package://NAME/REST` is FOLDER/NAME/REST when NAME is a
+    folder beside the URDF, else pybullet_data/NAME/REST; a relative path is FOLDER/PATH, else
+    pybullet_data/PATH (pybullet's additional search path); an absolute path is itself. None when
+    the file is not there (pybullet then says it cannot find it)."""
+    if name.startswith("package://"):
+        package, _, rest = name.removeprefix("package://").partition("/")
+        base = folder if (folder / package).is_dir() else data
+        places = [base / package / rest]
+    elif Path(name).is_absolute():
+        places = [Path(name)]
+    else:
+        places = [folder / name, data / name]
+    return next((p for p in places if p.is_file()), None)
+
+
 def loadable(urdf: str, base: Path, where: str = "<embodiment>") -> str:
-    """A path pybullet can load for `urdf`: the resolved model, or its cached rewrite whose
-    `package://` meshes that do not exist beside it point into pybullet_data (pybullet's search
-    path does not apply to package:// URIs)."""
+    """A path pybullet can load for `urdf`: the resolved model itself, or, when it names a mesh
+    `package://NAME/...` (pybullet's search path does not apply to package:// URIs), its cached
+    rewrite in which every mesh and texture path is absolute (`mesh_file`), so the rewrite loads
+    from any working directory. Every mesh and texture the search finds must lie, after symlinks
+    are resolved, inside the roots a model may lie in (`roots`): one escaping them
+    (`../../etc/x.stl`, an absolute path elsewhere) is refused, MPC840 at the URDF's line."""
     path = resolve(urdf, base, where)
     if urdf.startswith(PYBULLET_PREFIX):
         return str(path)
     text = path.read_text(encoding="utf-8")
-    data = pybullet_root()
+    data, allowed = pybullet_root(), roots(base)
+    package = False
 
     def _sub(m: re.Match[str]) -> str:
-        name = m.group(1)
-        if (path.parent / name).exists() or not (data / name).exists():
+        nonlocal package
+        name = _unescape(m.group(3))
+        found = mesh_file(name, path.parent, data)
+        if found is None:  # left as written: pybullet's "cannot find" names it
             return m.group(0)
-        return f"{(data / name).as_posix()}/"
+        real = found.resolve()
+        if not any(real.is_relative_to(r) for r in allowed):
+            line = text.count("\n", 0, m.start(3)) + 1
+            col = m.start(3) - (text.rfind("\n", 0, m.start(3)) + 1) + 1
+            raise DiagnosticError(Diagnostic(
+                MODEL_OUTSIDE, f"the model's mesh '{name}' resolves to {real}, outside the "
+                "embodiment's folder, pybullet_data and MPC_MODEL_PATH", Span(str(path), line, col),
+                f"copy the mesh beside the URDF and name it relative to it, or add its directory "
+                f"to {ENV}"))
+        package = package or name.startswith("package://")
+        value = "".join(_XML_ESCAPE.get(c, c) for c in real.as_posix())
+        return f"{m.group(1)}{m.group(2)}{value}{m.group(2)}"
 
-    new = _PACKAGE_RE.sub(_sub, text)
-    return str(path) if new == text else str(cached(new, path.stem))
+    new = _FILENAME_RE.sub(_sub, text)
+    return str(cached(new, path.stem)) if package else str(path)
