@@ -58,6 +58,18 @@ def test_xml_namespaces_are_mpc011_as_the_readme_says() -> None:
     assert _codes(_lift('<statemachine xmlns:x="urn:x" name="t" x:author="me">')) == ["MPC011"]
 
 
+@pytest.mark.parametrize("root", ['<statemachine xmlns="urn:mpc:asm" name="t">',
+                                  '<a:statemachine xmlns:a="urn:mpc:asm" name="t">'])
+def test_a_namespaced_root_is_pointed_at_with_what_to_delete(root: str) -> None:
+    """user8's t06_ns.xml: MPC011 at 1:1 (the XML declaration), not at the root element."""
+    end = root.split(maxsplit=1)[0].replace("<", "</").encode() + b">"
+    raw = _lift(root).replace(b"</statemachine>", end)
+    _, diags = validate_bytes(raw, "t.xml")
+    (diag,) = [d for d in diags if d.code.code == "MPC011"]
+    assert (diag.span.line, diag.span.col) == (3, 1)
+    assert "urn:mpc:asm" in diag.message and "delete the xmlns attribute" in (diag.hint or "")
+
+
 def _closing(robot: str) -> list[float]:
     desc = yaml.safe_load((data_dir("embodiments") / f"{robot}.yaml").read_text())
     return list(desc["hand"].get("closing_axis", [0, 1, 0]))

@@ -133,7 +133,17 @@ class _Reader:
     # --- document ---------------------------------------------------------------------------
     def root(self, el: Any) -> bool:
         at = self.offset(el)
+        if el.tag.startswith("{"):  # in a namespace: the tag is {URI}NAME, no cursor matches it
+            first = re.compile(rb"<(?![?!/])").search(self._tags)  # the root's start tag
+            at = first.start() if first else 0
         self.spans[()] = at
+        if el.tag.startswith("{"):
+            uri, _, local = el.tag[1:].partition("}")
+            self.error(UNKNOWN_ELEMENT, f"the root element <{local}> is in the XML namespace "
+                       f"'{uri}': the ASM format has none", at,
+                       "delete the xmlns attribute (and any prefix on the element names): the "
+                       "root is a plain <statemachine> (README, The ASM format)")
+            return False
         if el.tag != "statemachine":
             hint = ("an ASM is one <statemachine> element (no namespace) holding <state> and "
                     "<transition> elements")
