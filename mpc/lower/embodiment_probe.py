@@ -101,6 +101,17 @@ def _fingertips(probe: Any, hand: Mapping[str, Any], tactile: Mapping[str, Any])
             "them in hand.joints")
 
 
+# what to edit; `init` sizes the workspace for a top-down tool only (docs/ADD_A_ROBOT.md), so a
+# side approach missed on init's own output is to be edited, not re-inferred
+_REACH_HINT = {
+    "top-down": "shrink the workspace box (workspace.min, workspace.max) or move "
+                "task_frame.base_position nearer it; `mpc embodiment init` sizes one that is reached",
+    "side": "a side approach (approach not 0 0 -1) at these points will not be reached: if your "
+            "tasks use one, bring workspace.min/max in from the points listed or move "
+            "task_frame.base_position nearer them (init sizes the box for a top-down tool only); "
+            "for top-down tasks this is only a warning"}
+
+
 def _workspace(probe: Any, data: Mapping[str, Any]) -> Iterator[Finding]:
     from mpc.sim.robot.probe import Reach
     from mpc.sim.robot.robot import tool_frame
@@ -119,7 +130,5 @@ def _workspace(probe: Any, data: Mapping[str, Any]) -> Iterator[Finding]:
             more = f" and {len(points) - 4} more" if len(points) > 4 else ""
             yield ("workspace",), code, (
                 f"IK finds no {approach} pose of the tool at {len(points)} of the workspace's "
-                f"centre and corners: {shown}{more}"), (
-                "shrink the workspace box (min, max) or move task_frame.base_position; "
-                "`mpc embodiment init` finds one that is reached")
+                f"centre and corners: {shown}{more}"), _REACH_HINT[approach]
 

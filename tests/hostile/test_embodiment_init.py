@@ -96,6 +96,10 @@ def test_check_reports_the_model(capsys: pytest.CaptureFixture[str]) -> None:
     status, diags = _run(capsys, "embodiment", "check", GOLDEN / "reach.yaml")
     assert status == 1
     assert sorted(d["code"] for d in diags) == ["MPC335", "MPC336", "MPC337", "MPC339"]
+    hints = {d["code"]: d["hint"] for d in diags}
+    # init sizes the box for a top-down tool only: on its own output MPC336 says what to edit,
+    # not "run init" (user8 had just run it)
+    assert "embodiment init" not in hints["MPC336"] and "workspace.min" in hints["MPC336"]
 
 
 def test_compile_checks_the_model_without_loading_pybullet(tmp_path: Path) -> None:
