@@ -616,3 +616,21 @@ def test_portability_text_orders_errors_warnings_notes() -> None:
                          "1", "note(s)"]
     assert u.split()[:4] == ["u", "no", "MPC301", "c;"]
     assert v.split() == ["v", "yes", "1", "note(s)"]
+
+
+def test_targets_text_wraps_a_long_why_under_its_column() -> None:
+    """user8's tilted can: `mpc targets --task` rows ran to 387 characters (the first MPC503);
+    the text wraps `why` at report.WRAP columns, the rows (--format json) keep every word."""
+    from mpc.lower.report import WRAP
+
+    reason = "MPC503 " + " ".join(f"word{i}" for i in range(80))
+    row = {"target": "t", "compiles": True, "errors": 0, "warnings": 1, "notes": 0, "reasons": [],
+           "warning_reasons": [reason]}
+    lines = portability_text([row, {**row, "target": "u"}]).splitlines()
+    assert max(len(line) for line in lines) <= WRAP and len(lines) > 4
+    column = lines[0].index("why")
+    t_lines = lines[2:lines.index(next(x for x in lines[3:] if x.startswith("u")))]
+    assert all(x[:column].strip() == "" for x in t_lines[1:])
+    assert " ".join(x[column:] for x in t_lines) == "warning " + reason
+    summary = {"name": "n", "loads": True, "maps": ["grasp"], "summary": reason}
+    assert max(len(line) for line in targets_text([summary]).splitlines()) <= WRAP

@@ -5,16 +5,34 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any
 
+# the width `mpc targets` wraps its last column to: a fixed 120 columns (not the terminal's, so
+# the text is the same everywhere), --format json carries every text unwrapped
+WRAP = 120
 
-def table(headers: Sequence[str], rows: Sequence[Sequence[str]]) -> str:
-    """A left-aligned text table with a rule under the headers; trailing spaces stripped."""
+
+def table(headers: Sequence[str], rows: Sequence[Sequence[str]], wrap: int | None = None) -> str:
+    """A left-aligned text table with a rule under the headers; trailing spaces stripped. With
+    `wrap`, the last column is wrapped at word boundaries so a line stays within `wrap`
+    characters (a word longer than the room left stays whole), continued under that column."""
+    import textwrap
+
     widths = [max([len(h)] + [len(r[i]) for r in rows]) for i, h in enumerate(headers)]
+    indent = sum(widths[:-1]) + 2 * (len(widths) - 1)
+    if wrap is not None:
+        widths[-1] = min(widths[-1], max(wrap - indent, len(headers[-1]), 20))
 
     def line(cells: Sequence[str]) -> str:
         return "  ".join(c.ljust(w) for c, w in zip(cells, widths, strict=True)).rstrip()
 
+    def lines(cells: Sequence[str]) -> list[str]:
+        if wrap is None or len(cells[-1]) <= widths[-1]:
+            return [line(cells)]
+        parts = textwrap.wrap(cells[-1], widths[-1], break_long_words=False,
+                              break_on_hyphens=False)
+        return [line([*cells[:-1], parts[0]])] + [" " * indent + p for p in parts[1:]]
+
     out = [line(headers), line(["-" * w for w in widths])]
-    out += [line(r) for r in rows]
+    out += [text for r in rows for text in lines(r)]
     return "\n".join(out) + "\n"
 
 
@@ -61,7 +79,7 @@ def explain_text(info: dict[str, Any]) -> str:
 def targets_text(rows: Sequence[dict[str, Any]]) -> str:
     """One line per embodiment whose description loads: name, the primitives it maps, summary."""
     return table(["target", "maps", "summary"],
-                 [[r["name"], _words(r["maps"]), r["summary"]] for r in rows if r["loads"]])
+                 [[r["name"], _words(r["maps"]), r["summary"]] for r in rows if r["loads"]], WRAP)
 
 
 def portability_text(rows: Sequence[dict[str, Any]]) -> str:
@@ -84,4 +102,4 @@ def portability_text(rows: Sequence[dict[str, Any]]) -> str:
         else:
             verdict = "yes"
         body.append([r["target"], verdict, why])
-    return table(["target", "compiles", "why"], body)
+    return table(["target", "compiles", "why"], body, WRAP)
