@@ -90,6 +90,8 @@ controllers:
                close_min_s: 0.2, close_timeout_s: 8.0, pregrasp_size: null,
                regrasp_shape: pinch_grasp}
   naive_grasp:    # Sec. 5.1's baseline: forward 10 cm or to contact, close, squeeze
+    # (the factory adds approach_to, the grasp point a compiled task's guarded move already
+    #  stands the tool at: the forward move ends at its depth too; the campaign passes null)
     implementation: naive_grasp
     requires: [arm, hand, tactile]
     defaults: {hand_shape: cylindrical, max_approach: 0.10, contact_force: 1.0, grip_force: 10.0,
