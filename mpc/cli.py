@@ -153,9 +153,10 @@ def explain(target: str, rep: Reporter) -> None:
 
 
 # --- render -------------------------------------------------------------------------------
-def _read_input(file: str) -> tuple[Any, bytes | None]:
+def _read_input(file: str) -> tuple[Any, bytes]:
     """FILE read once (bounded: a pipe works, /dev/zero does not fill memory), told apart by its
-    content: (the verified bundle, None) or (None, the ASM's bytes); DiagnosticError when unusable."""
+    content: (the verified bundle, its bytes) or (None, the ASM's bytes); DiagnosticError when
+    unusable."""
     from mpc import bundle as bundles
     from mpc.strictload import MAX_ASM_BYTES, MAX_BUNDLE_BYTES, read_bounded
 
@@ -165,7 +166,15 @@ def _read_input(file: str) -> tuple[Any, bytes | None]:
     raw = read_bounded(file, MAX_BUNDLE_BYTES, "task or bundle", limit)
     if not bundles.looks_like_bundle(raw):
         return None, raw
-    return bundles.parse(raw, file), None
+    return bundles.parse(raw, file), raw
+
+
+def _bundle_locator(raw: bytes, file: str) -> Any:
+    """Where a path of a bundle's ASM (("environment", "objects", 0, "position")) is written in
+    the bundle file `raw` (mpc.strictload.json_span: the file as a whole when not found)."""
+    from mpc.strictload import json_span
+
+    return lambda path: json_span(raw, file, ("asm", *path))
 
 
 def _read_trace(file: str) -> dict[str, Any]:
@@ -247,19 +256,22 @@ def run(file: str, target: str | None, seed: int, scene: str | None, max_time: f
         raise DiagnosticError.of(NEEDS_TARGET, "this is an ASM: name the robot to run it on",
                                  Span.of_file(file), "add --target NAME, or compile it first")
     if bundle is None:
-        bundle = _compile(_front_end(file, rep, raw=raw), target, rep)
+        asm = _front_end(file, rep, raw=raw)
+        bundle, locate = _compile(asm, target, rep), asm.spans.at
     elif target is not None and target != bundle.get("target"):
         from mpc.diagnostics import ROBOT_MISMATCH
 
         raise DiagnosticError.of(ROBOT_MISMATCH, f"this bundle was compiled for "
                                  f"'{bundle.get('target')}', not for '{target}'", Span.of_file(file),
                                  f"drop --target, or run the ASM with --target {target}")
+    else:  # a path of the bundle's ASM, where the bundle file writes it (it keeps no task spans)
+        locate = _bundle_locator(raw, file)
     from mpc.sim.execution.runner import run as run_bundle
     from mpc.sim.execution.runner import trace_text
     from mpc.sim.execution.trace import write as write_trace
 
     trace = run_bundle(bundle, seed=seed, scene=scene, max_time=max_time, inject=inject,
-                       record=record, gui=gui, max_wall=max_wall)
+                       record=record, gui=gui, max_wall=max_wall, locate=locate)
     if trace_out:
         write_trace(trace_out, trace)
     rep.result(trace, trace_text(trace).rstrip("\n"), sort_keys=True)

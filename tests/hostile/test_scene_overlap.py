@@ -137,3 +137,31 @@ def test_the_static_tolerance_follows_bullets_push_out_speed() -> None:
 def test_a_movable_obstacle_counts_as_movable() -> None:
     scene = {"objects": [_box("a", 0.3)], "obstacles": [_box("crate", 0.31, mass=1.0)]}
     assert [(o.first, o.second) for o in _overlaps(scene)] == [("a", "crate")]
+
+
+def test_bodies_of_the_tasks_own_environment_are_placed_in_the_task_and_the_bundle(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """MPC705 for a body of the task's environment (no --scene) had no file position ("mpc:
+    error[MPC705] asm environment: ..."): it points at the body's position in the task, or in
+    the bundle compiled from it."""
+    env = ("statemachine:\n  environment:\n    objects:\n"
+           "      - {name: a, shape: box, size: [0.05, 0.05, 0.05], mass: 0.1, "
+           "position: [0.2, 0.6, 0.025]}\n"
+           "      - {name: b, shape: box, size: [0.05, 0.05, 0.05], mass: 0.1,\n"
+           "         position: [0.23, 0.6, 0.025]}\n")  # 20 mm into each other
+    task = tmp_path / "ov.yaml"
+    task.write_text((ROOT / "tasks" / "grasp_and_lift.yaml").read_text(encoding="utf-8")
+                    .replace("statemachine:\n", env, 1), encoding="utf-8")
+    assert main(["run", str(task), "-t", "melfa", "--max-time", "1"]) == 2
+    err = capsys.readouterr().err
+    assert "ov.yaml:5:68: error[MPC705] 'a' and 'b' start 20 mm inside each other" in err, err
+    bundle = tmp_path / "ov.json"
+    assert main(["compile", str(task), "-t", "melfa", "-o", str(bundle)]) == 0
+    capsys.readouterr()
+    assert main(["run", str(bundle), "--max-time", "1"]) == 2
+    err = capsys.readouterr().err
+    line = next(x for x in err.splitlines() if "error[MPC705]" in x)
+    at = line.split(": error")[0].split(":")
+    assert at[0].endswith("ov.json") and int(at[1]) > 1, err
+    lines = bundle.read_text(encoding="utf-8").splitlines()
+    assert lines[int(at[1]) - 1].strip().startswith('"position"'), lines[int(at[1]) - 1]

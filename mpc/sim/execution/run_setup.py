@@ -9,7 +9,7 @@ import hashlib
 import math
 import os
 import sys
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -25,6 +25,7 @@ from mpc.diagnostics import (
     SCENE_OVERLAP,
     Diagnostic,
     DiagnosticError,
+    Span,
 )
 from mpc.resources import data_dir
 from mpc.sim.world import models
@@ -131,17 +132,34 @@ def check_options(seed: Any, max_time: Any, gui: bool) -> None:
                           "seconds >= 0.1, e.g. --max-time 120 (the default)")
 
 
+def _body_span(scene: Any, name: str, world_scene: Mapping[str, Any] | None,
+               locate: Callable[[tuple[Any, ...]], Span] | None) -> Span:
+    """Where the body `name` is written: in the scene file, else (the ASM's own environment,
+    whose bodies keep the ASM's order) at its `position` in the task or bundle by `locate`."""
+    where = scenes.span_of_body(scene, name)
+    if where.file or locate is None:
+        return where
+    for group in ("objects", "obstacles"):
+        for i, spec in enumerate((world_scene or {}).get(group) or []):
+            if spec.get("name") == name:
+                return locate(("environment", group, i, *(("position",) if "position" in spec
+                                                          else ())))
+    return where
+
+
 def check_overlaps(world: World, scene: Any, source: str,
-                   world_scene: Mapping[str, Any] | None = None) -> None:
+                   world_scene: Mapping[str, Any] | None = None,
+                   locate: Callable[[tuple[Any, ...]], Span] | None = None) -> None:
     """Refuse a world whose movable bodies start inside each other, or inside a static body
-    deeper than the push-out leaves them standing (mpc.sim.world.overlap)."""
+    deeper than the push-out leaves them standing (mpc.sim.world.overlap). `locate` places a
+    body of the ASM's own environment (no scene file) in the task or the bundle."""
     from mpc.sim.world import overlap
 
     diags = []
     found = overlap.interpenetrations(world)
     if found:
         message, notes = overlap.describe(found)
-        where = scenes.span_of_body(scene, found[0].first)
+        where = _body_span(scene, found[0].first, world_scene, locate)
         diags.append(Diagnostic(SCENE_OVERLAP, message if where.file else f"{source}: {message}",
                                 where, "move the bodies apart (a box's position is its centre; "
                                 "stack bodies by their heights)", notes))
@@ -149,7 +167,7 @@ def check_overlaps(world: World, scene: Any, source: str,
     if inside:
         message, notes = overlap.describe_static(inside)
         name = inside[0].first
-        where = scenes.span_of_body(scene, name)
+        where = _body_span(scene, name, world_scene, locate)
         spec = next((o for group in ("objects", "obstacles")
                      for o in (world_scene or {}).get(group) or [] if o.get("name") == name), {})
         unplaced = f"'{name}' has no `position`, so it stands at the origin; " \

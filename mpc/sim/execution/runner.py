@@ -45,6 +45,7 @@ from mpc.asm.vocabulary import priority
 from mpc.diagnostics import (
     BAD_INJECTION,
     ROBOT_MISMATCH,
+    Span,
 )
 from mpc.sim.execution import ending
 from mpc.sim.execution import trace as traces
@@ -451,14 +452,17 @@ def run(bundle: dict[str, Any], *, seed: int = 0,
         gui: bool = False, noise: Mapping[str, float] | None = None,
         embodiments_dir: str | Path | None = None,
         on_world: Callable[[World], None] | None = None,
-        max_wall: float | None = None) -> dict[str, Any]:
+        max_wall: float | None = None,
+        locate: Callable[[tuple[Any, ...]], Span] | None = None) -> dict[str, Any]:
     """Execute `bundle` in the world of `scene` (a scene file, a scene mapping, or None for the
     bundle's ASM environment) and return its trace (mpc.sim.execution.trace). `inject`: FAULT@STATE[+s]
     items; `record`: a GIF path; `noise`: levels over the scene's (mpc.sim.world.scene);
     `embodiments_dir`: where the embodiment's model lives (default: the installed
     embodiments); `on_world`: called with the world once it is built, before the robot (benches
     attach step hooks or World.log_physics here); `max_wall`: wall-clock seconds before the run
-    ends in failure (default WALL_FACTOR x max_time). RunError for input that cannot be used,
+    ends in failure (default WALL_FACTOR x max_time); `locate`: where a path of the bundle's
+    ASM is written (the task's spans, or the bundle file's), for a diagnostic about a body of
+    the ASM's own environment (MPC705). RunError for input that cannot be used,
     DiagnosticError for a bundle whose content the compiler never wrote (mpc.bundle_semantics),
     a bad limit, a scene file that cannot be read (mpc.strictload) or a recording path that
     cannot be written (mpc.fileio); the library never prints."""
@@ -478,7 +482,7 @@ def run(bundle: dict[str, Any], *, seed: int = 0,
     world = World(scenes.environment(world_scene), seed=seed, gui=gui)
     execution: Execution | None = None
     try:
-        check_overlaps(world, scene, source, world_scene)
+        check_overlaps(world, scene, source, world_scene, locate if scene is None else None)
         if on_world is not None:
             on_world(world)
         execution = _setup(world, data, world_scene, levels, base, record=record, gui=gui,
