@@ -242,7 +242,16 @@ Problem = tuple[tuple[Any, ...], Code, str, str | None]  # (path, code, message,
 
 
 def _problems(data: Any) -> Iterator[Problem]:
-    errors = sorted(schema.validator("embodiment").iter_errors(data), key=lambda e: list(e.path))
+    # jsonschema-rs (where installed) says first whether there is any error to explain, as for
+    # the ASMs (mpc.check.schema): a valid description then costs no import of python-jsonschema
+    # (~50 ms a process, on a campaign's first trial) and no Python validation (~30 ms)
+    fast = schema.fast_validator("embodiment")
+    try:
+        valid = fast is not None and bool(fast.is_valid(data))
+    except (TypeError, ValueError, OverflowError):  # what it cannot convert: the reference decides
+        valid = False
+    errors = [] if valid else sorted(schema.validator("embodiment").iter_errors(data),
+                                     key=lambda e: list(e.path))
     for error in errors:
         if error.validator == "additionalProperties" and "properties" in error.schema:
             yield from _unknown_keys(error)

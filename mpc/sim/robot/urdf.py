@@ -4,6 +4,7 @@ description at compile time."""
 
 from __future__ import annotations
 
+import hashlib
 import math
 import re
 from dataclasses import dataclass
@@ -45,17 +46,24 @@ URDF_JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", 
 _FORBIDDEN = re.compile(rb"<!(DOCTYPE|ENTITY)", re.IGNORECASE)
 
 
-def _parse(path: str | Path) -> Any:
-    """The URDF's root element, read bounded (mpc.strictload.read_bounded: a FIFO, /dev/zero or
-    a directory is refused, not read forever); UrdfError with the file's line for bad XML."""
+def _read(path: str | Path) -> bytes:
+    """The URDF's bytes, read bounded (mpc.strictload.read_bounded: a FIFO, /dev/zero or a
+    directory is refused, not read forever); UrdfError saying why not."""
     from mpc.diagnostics import DiagnosticError
     from mpc.strictload import read_bounded
 
-    name = Path(path).name
     try:
-        raw = read_bounded(path, MAX_URDF_BYTES, "URDF")
+        return read_bounded(path, MAX_URDF_BYTES, "URDF")
     except DiagnosticError as err:
         raise UrdfError(err.diagnostics[0].message) from None
+
+
+def _parse(path: str | Path) -> Any:
+    """The URDF's root element (`_read`); UrdfError with the file's line for bad XML."""
+    return _parse_bytes(_read(path), Path(path).name)
+
+
+def _parse_bytes(raw: bytes, name: str) -> Any:
     forbidden = _FORBIDDEN.search(raw)
     if forbidden:  # no entity expansion, no external reads: as for ASMs (mpc.asm.read_xml)
         line = raw.count(b"\n", 0, forbidden.start()) + 1
@@ -193,35 +201,63 @@ def _limit(element: Any, key: str) -> float | None:
         return None
 
 
+# URDFs read, by file name and content digest: a campaign's every trial loads the same robot
+# (two reads a trial: the runner's check and its mimic joints, ~1.5 ms each). Bounded: a
+# process that reads many descriptions (the static checks of a test run) keeps the latest.
+_READ: dict[tuple[str, bytes], tuple[Any, ...]] = {}
+_READ_MAX = 64
+
+
+def _read_model(name: str, digest: bytes, raw: bytes) -> tuple[Any, ...]:
+    """(problems, links, links without inertia, joints, mimic couplings) of the URDF `raw`
+    named `name` (its messages say the name), from _READ when these bytes were read before."""
+    key = (name, digest)
+    hit = _READ.get(key)
+    if hit is not None:
+        return hit
+    root = _parse_bytes(raw, name)
+    problems = tuple(_structure(root, name))
+    links = tuple(str(e.get("name")) for e in root.iter("link") if e.get("name"))
+    without_inertia = tuple(str(e.get("name")) for e in root.iter("link")
+                            if e.get("name") and e.find("inertial") is None)
+    joints: dict[str, UrdfJoint] = {}
+    mimics: list[dict[str, Any]] = []
+    for e in root.iter("joint"):
+        if e.getparent() is not root or e.get("name") is None:
+            continue  # <transmission> children are named joints too
+        parent, child = e.find("parent"), e.find("child")
+        joints[str(e.get("name"))] = UrdfJoint(
+            str(e.get("name")), str(e.get("type", "")),
+            "" if parent is None else str(parent.get("link", "")),
+            "" if child is None else str(child.get("link", "")),
+            _limit(e, "lower"), _limit(e, "upper"))
+        mimic = e.find("mimic")
+        if mimic is not None and mimic.get("joint") is not None:
+            ratio, offset = _number(mimic.get("multiplier", "1")), _number(mimic.get("offset", "0"))
+            mimics.append({  # a number that is not one is among the problems
+                "joint": e.get("name"), "follows": mimic.get("joint"),
+                "ratio": ratio if ratio is not None and math.isfinite(ratio) else 1.0,
+                "offset": offset if offset is not None and math.isfinite(offset) else 0.0})
+    out = (problems, links, without_inertia, joints, tuple(mimics))
+    if len(_READ) >= _READ_MAX:
+        _READ.pop(next(iter(_READ)))
+    _READ[key] = out
+    return out
+
+
 class Urdf:
     """The joints and links of a URDF file, in file order; UrdfError when it cannot be read."""
 
     def __init__(self, path: str | Path) -> None:
         self.path = Path(path)
-        root = _parse(path)
-        self.problems: list[str] = _structure(root, self.path.name)  # see _structure; [] when usable
-        self.links: list[str] = [str(e.get("name")) for e in root.iter("link") if e.get("name")]
-        self.without_inertia: list[str] = [
-            str(e.get("name")) for e in root.iter("link")
-            if e.get("name") and e.find("inertial") is None]
-        self.joints: dict[str, UrdfJoint] = {}
-        self._mimics: list[dict[str, Any]] = []
-        for e in root.iter("joint"):
-            if e.getparent() is not root or e.get("name") is None:
-                continue  # <transmission> children are named joints too
-            parent, child = e.find("parent"), e.find("child")
-            self.joints[str(e.get("name"))] = UrdfJoint(
-                str(e.get("name")), str(e.get("type", "")),
-                "" if parent is None else str(parent.get("link", "")),
-                "" if child is None else str(child.get("link", "")),
-                _limit(e, "lower"), _limit(e, "upper"))
-            mimic = e.find("mimic")
-            if mimic is not None and mimic.get("joint") is not None:
-                ratio, offset = _number(mimic.get("multiplier", "1")), _number(mimic.get("offset", "0"))
-                self._mimics.append({  # a number that is not one is among self.problems
-                    "joint": e.get("name"), "follows": mimic.get("joint"),
-                    "ratio": ratio if ratio is not None and math.isfinite(ratio) else 1.0,
-                    "offset": offset if offset is not None and math.isfinite(offset) else 0.0})
+        raw = _read(path)
+        read = _read_model(self.path.name, hashlib.sha256(raw).digest(), raw)
+        problems, links, without_inertia, joints, mimics = read
+        self.problems: list[str] = list(problems)  # see _structure; [] when usable
+        self.links: list[str] = list(links)
+        self.without_inertia: list[str] = list(without_inertia)
+        self.joints: dict[str, UrdfJoint] = dict(joints)
+        self._mimics: list[dict[str, Any]] = [dict(m) for m in mimics]
 
     def missing_meshes(self, data_root: Path | None = None) -> list[str]:
         """`FILE:LINE: ...` for each <mesh filename> found neither where pybullet looks beside
