@@ -95,8 +95,15 @@ class RobustApproach(Controller):
         self.debounce = 0.0
         self.touched = 0.0                    # s of the hold with a touch
 
-    def _move(self, ctx: Context, v_tool: np.ndarray) -> None:
-        tool_twist(ctx.robot, self.ramp(v_tool), self.hold_quat)
+    def _move(self, ctx: Context, v_tool: np.ndarray, rot: np.ndarray | None = None) -> None:
+        """motion.tool_twist of the ramped `v_tool`; `rot`: the tool's axes this tick
+        (quat_to_matrix of tool_pose's quaternion) where the caller computed them already."""
+        v = self.ramp(v_tool)
+        robot = ctx.robot
+        quat = robot.tool_pose()[1]
+        if rot is None:
+            rot = quat_to_matrix(quat)
+        robot.set_tool_velocity(rot @ v, 4.0 * rotation_error(self.hold_quat, quat))
 
     def update(self, ctx: Context) -> Status:
         handler = getattr(self, f"_{self.phase}")
@@ -124,10 +131,14 @@ class RobustApproach(Controller):
         w = robot.wrist_wrench()
         fz, fz_t = float(w[2]), float(self.p("fz_threshold"))
         touch = fz <= -fz_t or any(robot.hand.finger_contacts(float(self.p("contact_force"))))
-        if self._advance(ctx) > float(self.p("max_approach")):
+        # _advance and _move with the tool's axes computed once this tick
+        pos, quat = robot.tool_pose()
+        rot = quat_to_matrix(quat)
+        advance = float((rot.T @ (np.asarray(self.phase_origin, float) - pos))[2] * -1.0)
+        if advance > float(self.p("max_approach")):
             return self.finish(ctx, Status.FAILURE, "align: no contact within max_approach")
         if not touch and self.debounce == 0.0:
-            self._move(ctx, np.array([0.0, 0.0, float(self.p("vz"))]))
+            self._move(ctx, np.array([0.0, 0.0, float(self.p("vz"))]), rot)
             return Status.RUNNING
         self._brake(ctx)
         self.debounce += self.control_dt
@@ -428,7 +439,9 @@ class RobustApproach(Controller):
     def _shift(self, ctx: Context) -> Status:
         """Through the repositioning waypoints (tool offsets from where the phase began)."""
         robot = ctx.robot
-        moved = to_tool(robot, self.phase_origin) * -1.0
+        pos, quat = robot.tool_pose()
+        rot = quat_to_matrix(quat)   # to_tool's, and _move's: the pose is this tick's throughout
+        moved = (rot.T @ (np.asarray(self.phase_origin, float) - pos)) * -1.0
         err = self.targets[0] - moved
         if np.linalg.norm(err) < ARRIVED:
             self.targets.pop(0)
@@ -443,7 +456,7 @@ class RobustApproach(Controller):
             if not self.targets and not self._turned(ctx):
                 self.targets = [moved.copy()]   # hold here while the hand turns
             if not self.targets:
-                self._move(ctx, np.zeros(3))
+                self._move(ctx, np.zeros(3), rot)
                 robot.tare()
                 self._enter(ctx, "align")
                 return Status.RUNNING
@@ -463,7 +476,7 @@ class RobustApproach(Controller):
             # is above the object's top, wherever the hand is over it
             cap = np.inf
         speed = min(cap, float(np.sqrt(float(self.p("accel")) * n)))
-        self._move(ctx, err * (speed / max(n, 1e-9)))
+        self._move(ctx, err * (speed / max(n, 1e-9)), rot)
         return Status.RUNNING
 
     def _turned(self, ctx: Context) -> bool:
