@@ -7,7 +7,7 @@ Before anything is built, every pybullet function that changes a simulation (loa
 resets, motor commands, dynamics, parameters, steps) is wrapped in the module, so both
 BulletClient and World.fast go through the wrapper. Each call's name and arguments (floats at
 full precision, arrays as lists, the client id and resetSimulation left out so a reused
-client hashes alike) go
+client hashes alike, the tree's directory written `<tree>` so two worktrees hash alike) go
 into the run's sha256, and after every stepSimulation so do every body's base pose and velocity
 and every joint's position and velocity: equal digests are equal commands and equal states,
 step by step. Runs 24 grasp trials (box, thin box, cylinder; naive and robust; nominal and
@@ -32,6 +32,9 @@ import pybullet as pb
 PREFIXES = ("load", "create", "reset", "set", "change", "remove", "step", "apply",
             "enable", "configure")
 ROOT = Path(__file__).resolve().parent.parent
+# the tree's own directory, left out of paths (a URDF's, loadURDF's first argument): two
+# worktrees of the same code give the same digest
+TREE = str(ROOT)
 
 
 def canon(value: Any) -> Any:
@@ -46,7 +49,9 @@ def canon(value: Any) -> Any:
         return [canon(v) for v in value]
     if isinstance(value, dict):
         return {str(k): canon(v) for k, v in sorted(value.items())}
-    return value if isinstance(value, (int, str, bool, type(None))) else repr(value)
+    if isinstance(value, str):
+        return value.replace(TREE, "<tree>")
+    return value if isinstance(value, (int, bool, type(None))) else repr(value)
 
 
 class Digest:
