@@ -214,6 +214,16 @@ hand:
     pinch_grasp_preshape: [0.0, 0.624, 0.214, 0.624, 0.214, 0.624, 0.214]
     # the distal links keep the preshape's angle: the fingertips meet on the axis at 1.70
     pinch_grasp: [0.0, 1.70, 0.214, 1.70, 0.214, 1.70, 0.214]
+    # beyond the paper: the BH8-282's two-finger pinch (README "Hand shapes"), which the uji hook
+    # gives a pinch_grasp of an object narrower than F1-F2's 2.8 cm gap: spread 90 deg turns F1
+    # and F2 to face each other (pads vertical, 0.172 m apart at the preshape's 0.624); F3 stays
+    # open in the palm plane (the firmware holds a finger the grasp leaves at its preshape). F1
+    # and F2 close as the real hand's, distal coupled 48/140 (to the closed 2.443, 0.838): with
+    # the fingertips on the table a finger first meets a 2 cm cube's side 2 mm above its tip;
+    # with the distal held at 0.214 (as pinch_grasp) its inner face met the cube's top edge
+    # 2 cm up and the cube tilted 14-17 deg in the hand (small_cube, seeds 0-7, +-5 mm, 0.3 rad)
+    two_finger_pinch_preshape: [1.571, 0.624, 0.214, 0.624, 0.214, 0.0, 0.0]
+    two_finger_pinch: [1.571, 2.443, 0.838, 2.443, 0.838, 0.0, 0.0]
     # proximal along the approach, distal bent 48 + 42 deg back across it (a J)
     hook: [0.0, 1.571, 0.838, 1.571, 0.838, 1.571, 0.838]
   pad_friction: 1.2       # fingers and pads (rubber); pybullet multiplies it with the object's

@@ -156,7 +156,8 @@ UNGRASPED = _code("MPC502", "ungrasped-transport", W, "reachable without a grasp
 UNREACHABLE_APPROACH = _code("MPC503", "unreachable-approach", W,
                              "an object's approach pose the arm cannot reach")
 HOOK_CONTROLLER = _code("MPC504", "hook-controller", N,
-                        "a lowering hook chose another controller than the mapping table's")
+                        "a lowering hook chose another controller than the mapping table's, "
+                        "or another hand shape than the state's")
 JAWS_BLOCKED = _code("MPC505", "jaws-blocked", W,
                      "no roll about the approach keeps the open hand clear of a known obstacle")
 ROLL_FOR_CLEARANCE = _code("MPC506", "roll-for-clearance", N,

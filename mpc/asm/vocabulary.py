@@ -98,6 +98,8 @@ HAND_SHAPES = (
     "spherical_preshape",
     "spherical",
     "hook",
+    "two_finger_pinch_preshape",
+    "two_finger_pinch",
 )
 # Hand kinds (`hand.kind`; mpc/sim/robot/hands/) and the shapes a hand of that kind is assumed to
 # have while its description lists no `hand.shapes`.

@@ -100,6 +100,7 @@ class Factory:
             {**controller["defaults"], **(entry.get("defaults") or {})},
             entry.get("stand_off") or {}, ctx.entry, self._hook("hand_shape", state, obj),
             kinematic=ctx.kinematic, held_shape=ctx.held_shape,
+            shape_overrides=self._hook("shape_overrides", state, obj) or {},
         )
         out.params = concrete.build(controller["implementation"], build)
         out.diagnostics += build.diagnostics

@@ -249,10 +249,13 @@ def open_shape(b: Build) -> str | None:
     name = b.state.params.get("hand_shape") or b.hand_shape_hint or b.defaults.get("hand_shape")
     if b.state.type == "grasp":
         pre = f"{str(name or 'open').removesuffix('_preshape')}_preshape"
-        return _resolve(emb, pre) or "open"
+        pre = _resolve(emb, pre) or "open"
+        return pre if b.shape_overrides.get(pre) not in emb.shapes else b.shape_overrides[pre]
     if name is None:
         return "open" if not b.path else None
     concrete = _resolve(emb, str(name))
+    if concrete is not None and b.shape_overrides.get(concrete) in emb.shapes:
+        concrete = b.shape_overrides[concrete]   # the shape a lowering hook gives the object
     return concrete if concrete and (concrete == "open" or concrete.endswith("_preshape")) else None
 
 

@@ -13,6 +13,7 @@ from mpc.asm.vocabulary import PRIMITIVE
 from mpc.diagnostics import (
     BAD_VALUE,
     FALLBACK,
+    HOOK_CONTROLLER,
     MISSING_PARAM,
     MISSING_SENSOR,
     NO_FALLBACK,
@@ -57,6 +58,9 @@ class Build:
     hand_shape_hint: str | None = None
     kinematic: bool = False  # the ASM describes its objects: check and choose approach poses (reach)
     held_shape: str | None = None  # the hand_shape of the grasp that took the object ("": default)
+    # concrete shape -> the shape this state's object takes instead (a lowering hook's
+    # `shape_overrides`: uji's two-finger pinch for an object narrower than F1-F2's gap)
+    shape_overrides: Mapping[str, str] = field(default_factory=dict)
     diagnostics: list[Diagnostic] = field(default_factory=list)
     path: tuple[Waypoint, ...] = field(init=False)
 
@@ -88,16 +92,31 @@ def hand_shape(b: Build, default: str | None) -> str | None:
     span = b.state.param_span("hand_shape")
     emb = b.embodiment
     if wanted in emb.shapes:
-        return str(wanted)
+        return _override(b, str(wanted), span)
     if wanted in emb.fallbacks:
         closest = emb.fallbacks[wanted]
         b.diagnostics.append(Diagnostic(
             FALLBACK, f"{emb.name} has no hand shape '{wanted}'; {b.where} uses '{closest}'", span))
-        return closest
+        return _override(b, closest, span)
     b.error(NO_FALLBACK, f"{b.where} needs the hand shape '{wanted}', which {emb.name} lacks "
             f"and has no fallback for", span,
             f"{emb.name} has the shapes {', '.join(emb.shapes)}")
     return default
+
+
+def _override(b: Build, concrete: str, span: Span | None) -> str:
+    """`concrete`, or the shape the lowering hook gives this state's object instead (MPC504)."""
+    instead = b.shape_overrides.get(concrete)
+    if instead is None or instead not in b.embodiment.shapes:
+        return concrete
+    name = "its object" if b.obj is None else f"'{b.obj.name}'"
+    b.diagnostics.append(Diagnostic(
+        HOOK_CONTROLLER, f"{b.where} uses the hand shape '{instead}' instead of '{concrete}' on "
+        f"{b.embodiment.name}: its lowering hook chose it for {name}", span or b.state.span,
+        "uji: an object narrower than the 2.8 cm gap between F1 and F2 takes the two-finger "
+        "pinch (F1 against F2, F3 open; README 'Hand shapes'); give it a wider object or "
+        "another hand_shape to close otherwise"))
+    return instead
 
 
 # --- motion targets ------------------------------------------------------------------------
@@ -324,14 +343,15 @@ def place(b: Build) -> dict[str, Any]:
 
 
 def release(b: Build) -> dict[str, Any]:
+    pre = _release_preshape(b)
     return {
         "hand_shape": hand_shape(b, b.defaults["hand_shape"]),
         "open_time": b.defaults["open_time"],
         "retreat_velocity": b.get("velocity", "retreat_velocity"),
         "retreat_distance": b.get("distance", "retreat_distance"),
         "force_threshold": _force_threshold(b, pads_feel_load=False),
-        "clear_opening": pregrasp_size(b),
-        "clear_preshape": _release_preshape(b),
+        "clear_opening": pregrasp_size(b, pre),
+        "clear_preshape": pre,
         "jammed_shape": b.defaults["jammed_shape"],
     }
 
@@ -351,6 +371,7 @@ def _release_preshape(b: Build) -> str | None:
     grasp = emb.fallbacks.get(wanted, wanted).removesuffix("_preshape")
     pre = f"{grasp}_preshape"
     pre = pre if pre in emb.shapes else emb.fallbacks.get(pre, "")
+    pre = b.shape_overrides.get(pre, pre)   # the preshape the grasp opened to (hook)
     return pre if pre in emb.shapes else None
 
 
@@ -434,12 +455,20 @@ def object_width(obj: EnvObject | None) -> float | None:
     return None
 
 
-def pregrasp_size(b: Build) -> float | None:
+def pregrasp_size(b: Build, shape: str | None = None) -> float | None:
     """Table 3's pregrasp size: the ASM's, else the catalogue's, else the object's estimated width
     plus PREGRASP_MARGIN a side (None, the preshape's own opening, when neither is known)."""
     given = b.get("pregrasp_size")
     if given is not None:
         return float(given)
+    if shape is not None and shape.removesuffix("_preshape") in (
+            name.removesuffix("_preshape") for name in b.shape_overrides.values()):
+        # a shape the hook substitutes opens to its own preshape: the two-finger pinch's pads
+        # are vertical only there; narrowed to the width + 2 x PREGRASP_MARGIN (6 cm for a 2 cm
+        # cube) they lean 62 deg and the fingertips reach 1.5 cm inside the faces' opening
+        # (uji.urdf: the hand's pregrasp sizes measure pad faces), landing on a small object's
+        # top under an 8 mm error; from the preshape (17 cm) they sweep down to the table first
+        return None
     width = object_width(b.obj)
     return None if width is None else round(min(width + 2 * PREGRASP_MARGIN, 1.0), 6)
 
@@ -447,8 +476,9 @@ def pregrasp_size(b: Build) -> float | None:
 def robust_grasp(b: Build) -> dict[str, Any]:
     _check_opening(b)
     d = b.defaults
+    shape = hand_shape(b, d["hand_shape"])
     return {
-        "hand_shape": hand_shape(b, d["hand_shape"]),
+        "hand_shape": shape,
         "vx": d["vx"],
         "vz": b.get("velocity", "vz"),
         "torque_threshold": d["torque_threshold"],
@@ -456,19 +486,20 @@ def robust_grasp(b: Build) -> dict[str, Any]:
         "contact_force": d["contact_force"],
         "grip_force": _grip_force(b),
         "max_approach": d["max_approach"],
-        "pregrasp_size": pregrasp_size(b),
+        "pregrasp_size": pregrasp_size(b, shape),
     }
 
 
 def naive_grasp(b: Build) -> dict[str, Any]:
     _check_opening(b)
     d = b.defaults
+    shape = hand_shape(b, d["hand_shape"])
     return {
-        "hand_shape": hand_shape(b, d["hand_shape"]),
+        "hand_shape": shape,
         "max_approach": d["max_approach"],
         "contact_force": d["contact_force"],
         "grip_force": _grip_force(b),
-        "pregrasp_size": pregrasp_size(b),
+        "pregrasp_size": pregrasp_size(b, shape),
         "approach_to": grasp_point(b),
     }
 

@@ -306,11 +306,6 @@ USER_KNOWN: dict[tuple[str, str], str] = {
     "sweep the table under the can and roll it (pads 8.6, 8.5, 17.1 N); with pinch_grasp it "
     "rolls 30 degrees in force adaptation (F3 14.5 N against F1's and F2's 7.4 N, their "
     "normals tilted 21-23 degrees by its curved side)",
-    ("small_cube.yaml", "uji"): "the 2 cm cube passes between F1's and F2's pads (28 mm apart "
-    "at spread 0), pushed 1.7 cm by F3: every close ends with the fingertips on the table "
-    "only (pads 0.56, 0.6, 0.63 N, all along the approach), taken for touches, and four "
-    "finger-lost retries shift 2 mm; it needs the BH8-282's two-finger pinch (spread 90 "
-    "degrees, F1 against F2), which no shape of the vocabulary names",
 }
 
 

@@ -313,8 +313,22 @@ class RobustGrasp(RobustApproach):
 
     @staticmethod
     def _closing_axis(ctx: Context) -> np.ndarray | None:
-        """The hand's closing axis (`hand.closing_axis`) as a tool-frame unit (x, y), or None."""
-        axis = ctx.robot.hand.description.get("closing_axis")
+        """The hand's closing axis (`hand.closing_axis`) as a tool-frame unit (x, y), or None.
+        A spread that turns the fingers into another opposition (`Hand.spread_opposition`: the
+        BH8-282's two-finger pinch, F1 against F2 at spread 90 deg) closes along the line
+        between that opposition's pads instead (encoders: the hand's forward kinematics)."""
+        hand = ctx.robot.hand
+        if hand.opposition and hand.spread_opposition() is not hand.opposition[0]:
+            by_name = dict(zip(hand.finger_names, hand.pad_links, strict=True))
+            sides = [[by_name[f] for f in side if by_name[f] is not None]
+                     for side in hand.spread_opposition().sides[:2]]
+            if all(sides):
+                a, b = (np.mean([to_tool(ctx.robot, ctx.robot.link_pose(link)[0])[:2]
+                                 for link in side], axis=0) for side in sides)
+                n = float(np.linalg.norm(b - a))
+                if n > 0:
+                    return (b - a) / n
+        axis = hand.description.get("closing_axis")
         if axis is None:
             return None
         xy = np.asarray(axis, float)[:2]

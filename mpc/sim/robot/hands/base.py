@@ -156,17 +156,26 @@ class Hand(abc.ABC):
         return self.pad_opening()
 
     def pad_opening(self) -> float:
-        """Distance (m) between the pad faces on the two sides of the main opposition (the first
-        `opposition` group; each side's mean), in the palm plane (normal to the tool z axis)."""
+        """Distance (m) between the pad faces on the two sides of the opposition the spread
+        angle sets (`spread_opposition`; each side's mean), in the palm plane (normal to the
+        tool z axis)."""
         by_name = dict(zip(self.finger_names, self.pad_links, strict=True))
         sides = [[by_name[f] for f in side if by_name[f] is not None]
-                 for side in self.opposition[0].sides[:2]]
+                 for side in self.spread_opposition().sides[:2]]
         centres = [np.mean([self._pad_pose(link)[0] for link in side], axis=0) for side in sides]
         faces = [np.mean([self._pad_face(link, other) for link in side], axis=0)
                  for side, other in ((sides[0], centres[1]), (sides[1], centres[0]))]
         z = self.robot.tool_rotation()[:, 2]
         d = faces[1] - faces[0]
         return float(np.linalg.norm(d - (d @ z) * z))
+
+    def spread_opposition(self) -> Opposition:
+        """The opposition the fingers' spread sets: the last `opposition` group whose
+        `min_spread` the spread angle exceeds (the BH8-282's F1 against F2 once the spread turns
+        them towards each other, the two-finger pinch), else the main one (the first group)."""
+        spread = self.spread_angle()
+        turned = [o for o in self.opposition if o.min_spread is not None and spread > o.min_spread]
+        return turned[-1] if turned else self.opposition[0]
 
     def _pad_pose(self, link: int) -> tuple[np.ndarray, np.ndarray]:
         st = self.robot.link_state(link)

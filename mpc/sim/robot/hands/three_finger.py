@@ -189,10 +189,20 @@ class ThreeFingerHand(Hand):
             self.stop_force = float(stop_force)
         q = self.finger_positions()
         goal = self.shapes.get(self.grasp_shape, self.shapes.get("closed"))
+        preshape = self.shapes.get(f"{self.grasp_shape}_preshape")
         for f in self.fingers:
             f.set_path(q[list(f.dof)], np.asarray(goal)[list(f.dof)])
             f.target, f.mode, f.contact, f.stall = float(f.start[0]), "closing", False, 0.0
             f.progress = float(f.start[0])
+            if preshape is not None and np.array_equal(np.asarray(preshape)[list(f.dof)],
+                                                       f.goal):
+                # a finger the grasp leaves at its preshape (the two-finger pinch's F3, open):
+                # not part of the close, it keeps its posture at the shape torque (closing or
+                # stopped, it would be held only with the squeeze's torque, which F3's own
+                # weight overcomes: lying in the palm plane it fell 0.76 rad onto the table)
+                f.mode = "shape"
+                for j, x in zip((f.proximal, f.distal), f.goal, strict=True):
+                    self._position(j, float(x), SHAPE_TORQUE)
         self.closed = True
         self.shape = None
 
