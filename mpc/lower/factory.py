@@ -8,6 +8,7 @@ controller or the hand shape.
 
 from __future__ import annotations
 
+import inspect
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from functools import lru_cache
@@ -88,7 +89,7 @@ class Factory:
         if not entry:
             return MappedState(diagnostics=[self._unmapped(state)])
         obj = ctx.environment.object(state.params.get("object") or ctx.held)
-        name = self._hook("choose_controller", state, obj) or entry["controller"]
+        name = self._hook("choose_controller", state, obj, ctx.environment) or entry["controller"]
         controller = self.embodiment.controller(name)
         sensors = sorted(set(entry["requires"]) | set(controller["requires"]))
         out = MappedState(name, controller["implementation"], None, sensors)
@@ -106,9 +107,15 @@ class Factory:
         out.diagnostics += build.diagnostics
         return out
 
-    def _hook(self, function: str, state: State, obj: Any) -> Any:
+    def _hook(self, function: str, state: State, obj: Any, environment: Any = None) -> Any:
+        """The hook's `function(state, obj, embodiment)`, or None; a function that also takes
+        `environment` (the ASM's known objects) is given it."""
         fn = getattr(self.hook, function, None)
-        return fn(state, obj, self.embodiment) if callable(fn) else None
+        if not callable(fn):
+            return None
+        if environment is not None and "environment" in inspect.signature(fn).parameters:
+            return fn(state, obj, self.embodiment, environment=environment)
+        return fn(state, obj, self.embodiment)
 
     def _chosen(self, state: State, name: str, table: str) -> Diagnostic:
         hook = getattr(self.hook, "__name__", "the lowering hook")

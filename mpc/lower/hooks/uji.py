@@ -4,11 +4,15 @@ from __future__ import annotations
 
 from typing import Any
 
-from mpc.asm.model import EnvObject, State
+from mpc.asm.model import Environment, EnvObject, State
 
 # The preshape that suits an object's shape when the ASM leaves the choice to the embodiment.
 SHAPE_GRASP = {"cylinder": "cylindrical", "sphere": "spherical", "box": "pinch_grasp"}
 TOP_APPROACH = 0.7  # |approach z| above this is a grasp from above
+# m: an object whose bottom lies this near another's top stands on it (the task's heights are
+# a user's numbers: a stack written as 0.025 + 0.045 may be off by a few mm)
+REST_TOLERANCE = 0.005
+PAD_THICKNESS = 0.004  # m: the fingertip pads (uji.urdf), which wrap the fingertips' ends
 # m: the gap between F1's and F2's pads side by side (spread 0): their spread axes lie
 # +-0.025 m off the hand's axis (uji.urdf), the fingers are 0.022 m wide, so 0.05 - 0.022 =
 # 0.028 m (tests/sim/test_uji_pinch.py measures it on the model). An object narrower than this
@@ -20,13 +24,65 @@ TWO_FINGER_PINCH = {"pinch_grasp": "two_finger_pinch",
                     "pinch_grasp_preshape": "two_finger_pinch_preshape"}
 
 
-def choose_controller(state: State, obj: EnvObject | None, embodiment: Any) -> str | None:
+def choose_controller(state: State, obj: EnvObject | None, embodiment: Any,
+                      environment: Environment | None = None) -> str | None:
     """robust_grasp's alignment and sliding phases (Eqs. 1, 2) assume the hand comes down onto
-    the supporting plane; for side approaches to a known object use the naive grasp instead."""
+    the supporting plane; for side approaches to a known object, and for an object standing on
+    another that its open fingertips pass beside (they would go down to the table and close on
+    the lower one), use the naive grasp instead, which closes at the grasp point."""
     del embodiment
     if state.type != "grasp" or obj is None:
         return None
-    return "robust_grasp" if abs(obj.approach[2]) >= TOP_APPROACH else "naive_grasp"
+    if abs(obj.approach[2]) < TOP_APPROACH:
+        return "naive_grasp"
+    support = None if environment is None else _support(obj, environment)
+    if support is not None and _passes_beside(state, obj, support):
+        return "naive_grasp"
+    return "robust_grasp"
+
+
+def _support(obj: EnvObject, environment: Environment) -> EnvObject | None:
+    """The known object `obj` stands on: one whose top lies within REST_TOLERANCE of `obj`'s
+    bottom, with `obj`'s centre over its footprint (the task's description, not a sensor)."""
+    from mpc.lower import geometry
+
+    def half(o: EnvObject, d: tuple[float, float, float]) -> float | None:
+        full = geometry.extent_turned(o.shape, o.data.get("size") or (), o.orientation, d)
+        return None if full is None else 0.5 * full
+
+    low = half(obj, (0.0, 0.0, 1.0))
+    if low is None:
+        return None
+    for other in environment.objects:
+        up, hx, hy = (half(other, d) for d in ((0, 0, 1), (1, 0, 0), (0, 1, 0)))
+        if other is obj or up is None or hx is None or hy is None:
+            continue
+        top = other.position[2] + up
+        if abs(obj.position[2] - low - top) <= REST_TOLERANCE and \
+                abs(obj.position[0] - other.position[0]) <= hx and \
+                abs(obj.position[1] - other.position[1]) <= hy:
+            return other
+    return None
+
+
+def _passes_beside(state: State, obj: EnvObject, support: EnvObject) -> bool:
+    """Whether the robust grasp's open fingertips clear `support`'s sides: the pregrasp
+    opening (the state's, else the object's width + 2 x PREGRASP_MARGIN) plus a pad's
+    thickness a side (the tips wrap 4 mm beyond the pad faces, uji.urdf) is at least the
+    support's narrower horizontal extent, so Eq. 1's descent meets the table beside it."""
+    from mpc.lower import geometry
+    from mpc.lower.params import PREGRASP_MARGIN, object_width
+
+    given = state.params.get("pregrasp_size")
+    width = object_width(obj)
+    if given is None and width is None:
+        return False
+    opening = float(given) if given is not None else float(width) + 2 * PREGRASP_MARGIN
+    extents = [geometry.extent_turned(support.shape, support.data.get("size") or (),
+                                      support.orientation, d) for d in ((1, 0, 0), (0, 1, 0))]
+    if any(e is None for e in extents):
+        return False
+    return opening + 2 * PAD_THICKNESS >= min(float(e) for e in extents if e is not None)
 
 
 def hand_shape(state: State, obj: EnvObject | None, embodiment: Any) -> str | None:
