@@ -27,9 +27,9 @@ TWO_FINGER_PINCH = {"pinch_grasp": "two_finger_pinch",
 def choose_controller(state: State, obj: EnvObject | None, embodiment: Any,
                       environment: Environment | None = None) -> str | None:
     """robust_grasp's alignment and sliding phases (Eqs. 1, 2) assume the hand comes down onto
-    the supporting plane; for side approaches to a known object, and for an object standing on
-    another that its open fingertips pass beside (they would go down to the table and close on
-    the lower one), use the naive grasp instead, which closes at the grasp point."""
+    the supporting plane; for side approaches to a known object, and for one standing on an
+    object the open fingertips pass beside (they would close on that one), use the naive grasp
+    instead, which closes at the grasp point."""
     del embodiment
     if state.type != "grasp" or obj is None:
         return None
