@@ -126,3 +126,51 @@ def test_a_can_approached_at_45_degrees_is_grasped_level_and_lifted_upright(targ
     p0, p1 = (np.array(can[k]["position"]) for k in ("initial", "final"))
     assert p1[2] - p0[2] >= 0.10, (p0, p1)
     assert tilt_deg(can["final"]["orientation"]) < 15
+
+
+def side_can(lift: float) -> dict[str, Any]:
+    """The 3 cm radius, 12 cm can at (0.2, 0.55), approached along +y (bench/side_grid.py)."""
+    position = [0.2, 0.55, 0.06]
+    return grasp_and_carry(
+        "side_can", {"name": "can", "shape": "cylinder", "size": [0.03, 0.12], "mass": 0.15,
+                     "position": position, "approach": [0, 1, 0]},
+        [[position[0], position[1], position[2] + lift]], carry="lift_object", carry_timeout=15)
+
+
+@pytest.mark.parametrize("target", side_cases())
+def test_a_can_grasped_along_plus_y_is_lifted_upright(target: str) -> None:
+    """Every IK solution of the Panda's low tool along +y has joint 5 within 15 degrees of its
+    limit; velocity commands that drove it into the limit lost its share of the twist and the
+    lift stopped 95 mm off its line with the can dragged 10 cm along x."""
+    bundle, diags = compile_data(side_can(0.15), target, "side_can.yaml")
+    if any(d.code.code == "MPC503" for d in diags):
+        pytest.skip(f"{target}'s arm cannot reach the side approach pose (MPC503)")
+    trace = run(bundle, seed=0, max_time=30)
+    assert trace["outcome"] == "success", trace["reason"]
+    can = trace["objects"]["can"]
+    p0, p1 = (np.array(can[k]["position"]) for k in ("initial", "final"))
+    assert p1[2] - p0[2] >= 0.10, (p0, p1)
+    assert tilt_deg(can["final"]["orientation"]) < 15
+
+
+@pytest.mark.parametrize("target", list_embodiments())
+def test_a_tool_velocity_never_drives_a_joint_past_its_limit(target: str) -> None:
+    """With a joint at its limit, a twist that would need it to go further is re-solved over
+    the other joints: the limited joint stays put and the rest still give the twist (as far as
+    the remaining joints span it)."""
+    with World({}, seed=0) as world:
+        robot = Robot(world, description(target))
+        lo, hi = robot.lower[robot._arm_dof], robot.upper[robot._arm_dof]
+        k = int(np.argmax(np.where(lo < hi, np.minimum(hi - lo, 2 * np.pi), 0)))
+        q = robot.home.copy()
+        q[k] = hi[k]
+        robot.reset(q)
+        jac = robot.jacobian()
+        twist = jac[:, k] * 0.05  # joint k turning on at 0.05 rad/s (no speed limit binds)
+        qd = robot.set_tool_velocity(twist[:3], twist[3:], nullspace_gain=0.0)
+        assert qd[k] <= 1e-9, qd
+        free = np.arange(len(q)) != k
+        best = np.linalg.lstsq(jac[:, free], twist, rcond=None)[0]
+        assert np.max(np.abs(qd)) < 0.99 * float(np.min(robot.max_joint_velocity))  # unscaled
+        residual = np.linalg.norm(jac[:, free] @ best - twist)  # the other joints' best
+        assert np.linalg.norm(jac @ qd - twist) <= residual + 0.1 * np.linalg.norm(twist)

@@ -26,6 +26,10 @@ from mpc.sim.world.world import World, load_model, pb, quat_from_degrees
 __all__ = ["Robot", "quat_multiply", "quat_to_matrix", "resolve_urdf", "rotation_error"]
 
 Pose = tuple[np.ndarray, np.ndarray]
+# s: how far ahead a velocity command is checked against the joint limits: the longest control
+# period of the shipped catalogues (30 Hz). A command persists in the motors until the next
+# control tick replaces it, so a joint must not reach its limit before then.
+LIMIT_HORIZON = 1.0 / 30.0
 IK_SEEDS = 12  # fixed postures IK retries from when the current one and home find no solution
 
 
@@ -99,6 +103,9 @@ class Robot:
         self._jac = np.zeros((6, len(self.movable)))
         self._inv_vel_list = (1.0 / self.max_joint_velocity).tolist()
         self._eye_arm = np.eye(len(self.arm))
+        self._arm_lower = self.lower[self._arm_dof]
+        self._arm_upper = self.upper[self._arm_dof]
+        self._bounded = self._arm_lower < self._arm_upper  # pybullet: lower >= upper is unlimited
         self.dls_damping = 0.02
         self.dls_max_age = 24  # ticks (0.1 s): the Jacobian changes little in that time
         self._init_readings()
@@ -381,9 +388,11 @@ class Robot:
         Jacobian changes little between control ticks; position feedback absorbs the rest).
         Redundant arms also pull towards `home` in the Jacobian's null space."""
         pinv, null = self._damped_pinv()
-        qd = pinv @ np.concatenate((v_lin, w_ang))
+        twist = np.concatenate((v_lin, w_ang))
+        qd = pinv @ twist
         if null is not None and nullspace_gain > 0:
             qd += null @ (nullspace_gain * (self.home - self.joint_positions()))
+        qd = self._respect_limits(qd, twist, nullspace_gain)
         values = qd.tolist()  # plain floats: the same products and quotients, no numpy calls
         scale = max([abs(v) * inv for v, inv in zip(values, self._inv_vel_list, strict=True)])
         if scale > 1.0 and not any(map(math.isnan, values)):  # numpy's max is NaN with a NaN
@@ -391,6 +400,42 @@ class Robot:
             qd = np.array(values)
         self._command_velocity_list(values)
         return qd
+
+    def _respect_limits(self, qd: np.ndarray, twist: np.ndarray, gain: float) -> np.ndarray:
+        """`qd` with no joint driven past its limit within LIMIT_HORIZON: a joint that would be
+        is slowed to arrive at the limit (stopped when there) and the twist re-solved by damped
+        least squares over the other joints (clamping and re-solving, repeated while another
+        joint would pass its limit). pybullet stops a joint at its URDF limit whatever the
+        motor asks, so without this the twist loses that joint's share and the tool drifts off
+        its line (the Panda's side grasp along +y, joint 5 at -170 degrees). Commands that keep
+        every joint inside its range are returned unchanged (the same array)."""
+        q = self.joint_positions()
+        lo, hi = self._arm_lower, self._arm_upper
+        reach = q + qd * LIMIT_HORIZON
+        over = self._bounded & ((reach > hi) | (reach < lo))
+        if not over.any():
+            return qd
+        jac = self.jacobian()
+        fixed = np.zeros(len(qd), dtype=bool)
+        out = qd.copy()
+        while over.any():
+            fixed |= over
+            # the fastest speed that arrives at the limit at the horizon (0 at or past it)
+            out[fixed] = np.where(out[fixed] > 0, np.maximum(hi[fixed] - q[fixed], 0.0),
+                                  np.minimum(lo[fixed] - q[fixed], 0.0)) / LIMIT_HORIZON
+            free = ~fixed
+            if not free.any():
+                break
+            jf = jac[:, free]
+            rest = twist - jac[:, fixed] @ out[fixed]
+            pinv = np.linalg.solve(jf @ jf.T + (self.dls_damping**2) * self._eye6, jf).T
+            sol = pinv @ rest
+            if free.sum() > 6 and gain > 0:
+                sol += (np.eye(int(free.sum())) - pinv @ jf) @ (gain * (self.home - q)[free])
+            out[free] = sol
+            reach = q + out * LIMIT_HORIZON
+            over = free & self._bounded & ((reach > hi) | (reach < lo))
+        return out
 
     def _damped_pinv(self) -> tuple[np.ndarray, np.ndarray | None]:
         tick = self.world.tick
