@@ -22,6 +22,10 @@ from mpc.sim.world.world import quat_from_degrees
 # tactile debounce (0.1 s in the catalogues): over ten time constants of the pads' 20 Hz
 # low-pass (8 ms), so a sliding contact's one-tick dropouts (Bullet #2963) do not count.
 LOST_TIME = 0.1
+# points a free move's joint-space path is checked at for passing through the object's clearance
+# (Transport._cuts_in): 2 s moves at 4 mm per sample at 0.25 m/s at most a few mm apart,
+# well under the centimetres a hand's clearance spans
+PATH_SAMPLES = 100
 
 
 def waypoint_orientation(wp: Mapping[str, Any]) -> np.ndarray | None:
@@ -120,10 +124,40 @@ class Transport(Controller):
                                   float(self.p("joint_speed_scale")) * robot.max_joint_velocity)
             path.duration = max(path.duration, 1.875 * float(np.linalg.norm(self.target - p0)) / v)
             self.path: JointPath | CartesianLine = path
+            if self._cuts_in(ctx, path, p0):
+                self.note(ctx, f"the joint-space path to waypoint {self.index} passes nearer "
+                          "the object than the waypoint: a straight line instead")
+                self.path = CartesianLine.plan(p0, self.target, q0, self.target_quat,
+                                               v_max=v, w_max=w, a_max=a)
         else:
             self.path = CartesianLine.plan(p0, self.target, q0, self.target_quat,
                                            v_max=v, w_max=w, a_max=a)
         return True
+
+    def _cuts_in(self, ctx: Context, path: JointPath, p0: np.ndarray) -> bool:
+        """Whether a free move towards the object passes nearer the planner's estimate of it than
+        the waypoint is. The waypoint of an approach is the stand-off the planner chose for the
+        open hand beside the object (its extent plus the hand's, along the approach), so the
+        sphere through it about the object's estimated centre is the clearance the hand must
+        keep until it gets there. A joint-space path can swing the tool point through it: a
+        wrist turning from pointing down to the side sweeps its tool point in an arc past the
+        object (uji's +y approach of a can went 8 cm past it and knocked it over). Checked by
+        the arm's kinematic model at PATH_SAMPLES points; only for a move that starts outside
+        the sphere without holding anything (a carry starts at the object). The waypoint's
+        `position_tolerance` is the slack: the path's last stretch converges on the waypoint."""
+        estimate = self.p("object_pose_estimate")
+        if estimate is None or self.p("hold"):
+            return False
+        centre = np.asarray(estimate["position"], dtype=float)
+        radius = float(np.linalg.norm(self.target - centre)) - float(self.p("position_tolerance"))
+        if float(np.linalg.norm(p0 - centre)) <= radius:
+            return False
+        chain = ctx.robot.chain
+        for k in range(1, PATH_SAMPLES):
+            q, _ = path.at(path.duration * k / PATH_SAMPLES)
+            if float(np.linalg.norm(chain.forward(q)[0][:3, 3] - centre)) < radius:
+                return True
+        return False
 
     def update(self, ctx: Context) -> Status:
         robot = ctx.robot
