@@ -26,6 +26,9 @@ LOST_TIME = 0.1
 # (Transport._cuts_in): 2 s moves at 4 mm per sample at 0.25 m/s at most a few mm apart,
 # well under the centimetres a hand's clearance spans
 PATH_SAMPLES = 100
+# clearance radii behind the waypoint the via point of Transport._via may lie (the first whose
+# joint path stays clear): past 3 a side stand-off's via is beyond most arms' reach anyway
+VIA_STEPS = 3
 
 
 def waypoint_orientation(wp: Mapping[str, Any]) -> np.ndarray | None:
@@ -115,49 +118,88 @@ class Transport(Controller):
         self.settling = False
         v, w = float(self.p("max_velocity")), float(self.p("max_angular_velocity"))
         a = float(self.p("max_acceleration"))
+        self.then: np.ndarray | None = None
         if self.mode == "free":
             q_goal = robot.ik(self.target, self.target_quat)
             if q_goal is None:
                 self.unreachable = True
                 return False
-            path = JointPath.plan(robot.joint_positions(), q_goal,
-                                  float(self.p("joint_speed_scale")) * robot.max_joint_velocity)
-            path.duration = max(path.duration, 1.875 * float(np.linalg.norm(self.target - p0)) / v)
-            self.path: JointPath | CartesianLine = path
-            if self._cuts_in(ctx, path, p0):
-                self.note(ctx, f"the joint-space path to waypoint {self.index} passes nearer "
-                          "the object than the waypoint: a straight line instead")
-                self.path = CartesianLine.plan(p0, self.target, q0, self.target_quat,
-                                               v_max=v, w_max=w, a_max=a)
+            self.path = self._joint_path(robot, q_goal, p0)
+            clear = self._clearance()
+            if clear is not None and self._cuts_in(robot, self.path, p0, *clear):
+                self._via(ctx, p0, *clear)
         else:
             self.path = CartesianLine.plan(p0, self.target, q0, self.target_quat,
                                            v_max=v, w_max=w, a_max=a)
         return True
 
-    def _cuts_in(self, ctx: Context, path: JointPath, p0: np.ndarray) -> bool:
-        """Whether a free move towards the object passes nearer the planner's estimate of it than
-        the waypoint is. The waypoint of an approach is the stand-off the planner chose for the
-        open hand beside the object (its extent plus the hand's, along the approach), so the
-        sphere through it about the object's estimated centre is the clearance the hand must
-        keep until it gets there. A joint-space path can swing the tool point through it: a
-        wrist turning from pointing down to the side sweeps its tool point in an arc past the
-        object (uji's +y approach of a can went 8 cm past it and knocked it over). Checked by
-        the arm's kinematic model at PATH_SAMPLES points; only for a move that starts outside
-        the sphere without holding anything (a carry starts at the object). The waypoint's
-        `position_tolerance` is the slack: the path's last stretch converges on the waypoint."""
-        estimate = self.p("object_pose_estimate")
-        if estimate is None or self.p("hold"):
-            return False
+    def _joint_path(self, robot: Any, q_goal: np.ndarray, p0: np.ndarray) -> JointPath:
+        """The min-jerk joint move to `q_goal`, no faster than `max_velocity` on the straight
+        line from `p0` to the target."""
+        path = JointPath.plan(robot.joint_positions(), q_goal,
+                              float(self.p("joint_speed_scale")) * robot.max_joint_velocity)
+        v = float(self.p("max_velocity"))
+        path.duration = max(path.duration, 1.875 * float(np.linalg.norm(self.target - p0)) / v)
+        return path
+
+    def _clearance(self) -> tuple[np.ndarray, float] | None:
+        """The object's clearance a free move towards it keeps: the sphere about the planner's
+        estimate of its centre through the waypoint, less `position_tolerance`. An approach's
+        waypoint is the stand-off the planner chose for the open hand beside the object (the
+        object's extent plus the hand's, along the approach), so the hand is clear of the
+        object outside it. None without an estimate, and for a move holding the object (a
+        carry starts at it)."""
+        estimate = self.params.get("object_pose_estimate")  # factory-written; absent when a
+        if not estimate or self.p("hold"):  # controller is driven directly: nothing to keep clear
+            return None
         centre = np.asarray(estimate["position"], dtype=float)
-        radius = float(np.linalg.norm(self.target - centre)) - float(self.p("position_tolerance"))
+        return centre, float(np.linalg.norm(self.target - centre)) - float(self.p("position_tolerance"))
+
+    @staticmethod
+    def _cuts_in(robot: Any, path: JointPath, p0: np.ndarray, centre: np.ndarray,
+                 radius: float) -> bool:
+        """Whether a joint path that starts outside the sphere (`centre`, `radius`) takes the
+        tool point into it, by the arm's kinematic model at PATH_SAMPLES points. A wrist
+        turning from pointing down to the side sweeps its tool point in an arc: uji's joint
+        move to a +y stand-off went 8 cm past a can and knocked it over."""
         if float(np.linalg.norm(p0 - centre)) <= radius:
             return False
-        chain = ctx.robot.chain
         for k in range(1, PATH_SAMPLES):
             q, _ = path.at(path.duration * k / PATH_SAMPLES)
-            if float(np.linalg.norm(chain.forward(q)[0][:3, 3] - centre)) < radius:
+            if float(np.linalg.norm(robot.chain.forward(q)[0][:3, 3] - centre)) < radius:
                 return True
         return False
+
+    def _via(self, ctx: Context, p0: np.ndarray, centre: np.ndarray, radius: float) -> None:
+        """Replace a joint path that cuts into the object's clearance by a joint move to a point
+        further back on the line from the object's centre through the waypoint, `k` clearance
+        radii beyond the waypoint (k = 1 .. VIA_STEPS, the first whose joint path stays out),
+        and then a straight line in along it to the waypoint, outside the sphere all the way.
+        None clear (or reachable): a straight line from where the tool is (it starts outside
+        the sphere and ends on it; the line of a tool point above or beside the object stays
+        out unless it starts beyond the object)."""
+        robot = ctx.robot
+        out = self.target - centre
+        out /= max(float(np.linalg.norm(out)), 1e-9)
+        for k in range(1, VIA_STEPS + 1):
+            via = self.target + k * radius * out
+            q_via = robot.ik(via, self.target_quat)
+            if q_via is None:
+                continue
+            path = self._joint_path(robot, q_via, p0)
+            if not self._cuts_in(robot, path, p0, centre, radius):
+                self.path, self.then = path, via
+                self.note(ctx, f"waypoint {self.index}: the joint path passes within the "
+                          f"object's clearance ({radius * 1000:.0f} mm); via "
+                          f"{np.round(via, 3).tolist()}, then straight in")
+                return
+        self.path = CartesianLine.plan(
+            p0, self.target, robot.tool_pose()[1], self.target_quat,
+            v_max=float(self.p("max_velocity")), w_max=float(self.p("max_angular_velocity")),
+            a_max=float(self.p("max_acceleration")))
+        self.note(ctx, f"waypoint {self.index}: the joint path passes within the object's "
+                  f"clearance ({radius * 1000:.0f} mm) from every point behind it: a straight "
+                  "line instead")
 
     def update(self, ctx: Context) -> Status:
         robot = ctx.robot
@@ -180,6 +222,13 @@ class Transport(Controller):
             return self.finish(ctx, Status.SUCCESS, f"force {self._force(robot):.1f} N >= "
                                f"threshold, {short * 1000:.0f} mm short of waypoint {self.index}")
         t = ctx.time - self.segment_start
+        if self.then is not None and t >= self.path.duration:  # at the via point: straight in
+            p0, q0 = robot.tool_pose()
+            self.then = None
+            self.path = CartesianLine.plan(
+                p0, self.target, q0, self.target_quat, v_max=float(self.p("max_velocity")),
+                w_max=float(self.p("max_angular_velocity")), a_max=float(self.p("max_acceleration")))
+            self.segment_start, t = ctx.time, 0.0
         if not self.settling and t >= self.path.duration:
             self.settling = True
             self.settle_start = ctx.time
