@@ -72,8 +72,9 @@ class Transport(Controller):
     A force stop is SUCCESS wherever along the path it happens: the state asked to move until
     contact (a place meets whatever is below the object, a push meets resistance).
 
-    `free` moves in joint space to the IK solution of each waypoint, `guarded` tracks a straight
-    Cartesian line, `constrained` also servos the `fixed_axes` rotations to the start orientation.
+    `free` moves in joint space to the IK solution of each waypoint (kept out of the object's
+    clearance: `_clearance`, `_via`), `guarded` tracks a straight Cartesian line, `constrained`
+    also servos the `fixed_axes` rotations to the start orientation.
     Each waypoint ends with a short Cartesian settle until within the tolerances.
 
     With `hold`, a hand whose pads grip at the start (an opposition with a pad reading on every
