@@ -96,6 +96,8 @@ def environment_rules(asm: Asm) -> Iterator[Diagnostic]:
     for obj in (*asm.environment.objects, *asm.environment.obstacles):
         if obj.name in seen:
             yield Diagnostic(DUPLICATE_OBJECT, f"duplicate object name '{obj.name}'", obj.span,
+                             hint="rename one of them: states name objects and obstacles by "
+                                  "name, so each name must be unique in the environment",
                              notes=(f"first defined at line {seen[obj.name].line}",))
         seen.setdefault(obj.name, obj.span)
         approach = obj.data.get("approach")
