@@ -58,6 +58,20 @@ def test_the_side_grasp_closes_horizontally_across_the_approach() -> None:
         assert abs(closing[2]) < 1e-6 and abs(closing[1]) < 1e-6, (target, closing)  # along x
 
 
+def assert_lifted_upright(bundle: dict[str, Any], codes: list[str], target: str, name: str,
+                          rise: float, **run_kw: Any) -> None:
+    """Skip where the compiler says the arm cannot reach the pose (MPC503); else run (seed 0)
+    and check `name` rose at least `rise` m and ends tilted under 15 degrees."""
+    if "MPC503" in codes:
+        pytest.skip(f"{target}'s arm cannot reach the approach pose (MPC503)")
+    trace = run(bundle, seed=0, **run_kw)
+    assert trace["outcome"] == "success", trace["reason"]
+    body = trace["objects"][name]
+    p0, p1 = (np.array(body[k]["position"]) for k in ("initial", "final"))
+    assert p1[2] - p0[2] >= rise, (p0, p1)
+    assert tilt_deg(body["final"]["orientation"]) < 15
+
+
 def side_cases() -> list[Any]:
     return [pytest.param(t, marks=[pytest.mark.slow], id=t) for t in list_embodiments()]
 
@@ -65,14 +79,7 @@ def side_cases() -> list[Any]:
 @pytest.mark.parametrize("target", side_cases())
 def test_a_bottle_is_grasped_from_the_side_and_lifted_upright(target: str) -> None:
     bundle, codes = compiled(target, [0.0, 0.6, 0.075])
-    if "MPC503" in codes:
-        pytest.skip(f"{target}'s arm cannot reach the side approach pose (MPC503)")
-    trace = run(bundle, seed=0)
-    assert trace["outcome"] == "success", trace["reason"]
-    bottle = trace["objects"]["bottle"]
-    p0, p1 = (np.array(bottle[k]["position"]) for k in ("initial", "final"))
-    assert p1[2] - p0[2] >= 0.15, (p0, p1)
-    assert tilt_deg(bottle["final"]["orientation"]) < 15
+    assert_lifted_upright(bundle, codes, target, "bottle", 0.15)
 
 
 @pytest.mark.parametrize("target", list_embodiments())
@@ -118,14 +125,7 @@ def test_a_can_approached_at_45_degrees_is_grasped_level_and_lifted_upright(targ
     (the iiwa's arm does not reach the pose: MPC503, skipped)."""
     bundle, diags = compile_data(tilted_can(0.15), target, "tilted.yaml")
     assert not [d for d in diags if d.code.code == "MPC350"]
-    if any(d.code.code == "MPC503" for d in diags):
-        pytest.skip(f"{target}'s arm cannot reach the tilted approach pose (MPC503)")
-    trace = run(bundle, seed=0)
-    assert trace["outcome"] == "success", trace["reason"]
-    can = trace["objects"]["can"]
-    p0, p1 = (np.array(can[k]["position"]) for k in ("initial", "final"))
-    assert p1[2] - p0[2] >= 0.10, (p0, p1)
-    assert tilt_deg(can["final"]["orientation"]) < 15
+    assert_lifted_upright(bundle, [d.code.code for d in diags], target, "can", 0.10)
 
 
 def side_can(lift: float) -> dict[str, Any]:
@@ -143,14 +143,7 @@ def test_a_can_grasped_along_plus_y_is_lifted_upright(target: str) -> None:
     limit; velocity commands that drove it into the limit lost its share of the twist and the
     lift stopped 95 mm off its line with the can dragged 10 cm along x."""
     bundle, diags = compile_data(side_can(0.15), target, "side_can.yaml")
-    if any(d.code.code == "MPC503" for d in diags):
-        pytest.skip(f"{target}'s arm cannot reach the side approach pose (MPC503)")
-    trace = run(bundle, seed=0, max_time=30)
-    assert trace["outcome"] == "success", trace["reason"]
-    can = trace["objects"]["can"]
-    p0, p1 = (np.array(can[k]["position"]) for k in ("initial", "final"))
-    assert p1[2] - p0[2] >= 0.10, (p0, p1)
-    assert tilt_deg(can["final"]["orientation"]) < 15
+    assert_lifted_upright(bundle, [d.code.code for d in diags], target, "can", 0.10, max_time=30)
 
 
 @pytest.mark.parametrize("target", list_embodiments())
