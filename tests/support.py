@@ -133,3 +133,21 @@ def tilt_deg(quat: list[float]) -> float:
 
     x, y = quat[0], quat[1]
     return float(np.degrees(np.arccos(np.clip(1 - 2 * (x * x + y * y), -1, 1))))
+
+
+def approach_and_grasp(obj: str, distance: float | None = None) -> str:
+    """The YAML `states` and `transitions` of a task that approaches `obj` with the hand open
+    (at the stand-off `distance`, m, when given) and grasps it; a timeout from each to fail_end
+    (tests/test_approach.py, tests/test_jaws.py)."""
+    stand_off = "" if distance is None else f", distance: {distance}"
+    return f"""  states:
+    - {{name: approach, type: move, movement: free, hand_shape: open, object: {obj}{stand_off}}}
+    - {{name: grasp_it, type: grasp, object: {obj}}}
+    - {{name: success_end, type: success}}
+    - {{name: fail_end, type: failure}}
+  transitions:
+    - {{origin: approach, destination: grasp_it, events: [success]}}
+    - {{origin: approach, destination: fail_end, events: [{{timeout: {{duration: 15}}}}]}}
+    - {{origin: grasp_it, destination: success_end, events: [success, grasp_stable]}}
+    - {{origin: grasp_it, destination: fail_end, events: [{{timeout: {{duration: 20}}}}]}}
+"""

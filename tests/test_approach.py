@@ -9,6 +9,7 @@ from typing import Any
 
 import numpy as np
 import pytest
+from support import approach_and_grasp
 
 from mpc.asm import load, read_bytes
 from mpc.lower import compile_asm, jaws, list_embodiments, opening
@@ -164,22 +165,19 @@ def test_a_mesh_is_planned_as_its_models_bounding_box() -> None:
     assert bundle["asm"]["environment"]["objects"][0]["position"] == [0.2, 0.574, 0.0205]
 
 
+def box_task(*, across: float, along: float, height: float, z: float, approach: str) -> str:
+    """A box on the table to approach (`approach`) and grasp: `across` x `along` x `height` m
+    at z (its centre)."""
+    return BOX.format(across=across, along=along, height=height, z=z,
+                      approach=approach) + approach_and_grasp("box")
+
+
 BOX = """statemachine:
   name: wide
   environment:
     surface: {{position: [0.2, 0.55], size: [1.0, 0.8], height: 0.0}}
     objects: [{{name: box, shape: box, size: [{across}, {along}, {height}], mass: 0.1,
                 position: [0.2, 0.6, {z}], approach: {approach}}}]
-  states:
-    - {{name: approach, type: move, movement: free, hand_shape: open, object: box}}
-    - {{name: grasp_it, type: grasp, object: box}}
-    - {{name: success_end, type: success}}
-    - {{name: fail_end, type: failure}}
-  transitions:
-    - {{origin: approach, destination: grasp_it, events: [success]}}
-    - {{origin: approach, destination: fail_end, events: [{{timeout: {{duration: 15}}}}]}}
-    - {{origin: grasp_it, destination: success_end, events: [success, grasp_stable]}}
-    - {{origin: grasp_it, destination: fail_end, events: [{{timeout: {{duration: 20}}}}]}}
 """
 
 
@@ -193,7 +191,7 @@ def test_an_object_wider_than_the_open_hand_is_an_error_and_a_tight_one_a_warnin
     neither; along the other axis it is 1 cm wider than the opening (from above the factory
     closes across the narrower extent)."""
     emb = require(target)
-    fits, _ = compiled(BOX.format(across=0.01, along=0.03, height=0.05, z=0.025,
+    fits, _ = compiled(box_task(across=0.01, along=0.03, height=0.05, z=0.025,
                                   approach=approach), target)
     assert fits is not None
     grasp = next(s for s in fits["fsm"]["states"] if s["name"] == "grasp_it")
@@ -205,7 +203,7 @@ def test_an_object_wider_than_the_open_hand_is_an_error_and_a_tight_one_a_warnin
     for across, want in ((span + 0.01, "MPC350"), (span - need, "MPC507"),
                          (span - 2 * need - 0.01, None)):
         along = max(across, span) + 0.01 if top else 0.03
-        text = BOX.format(across=round(across, 4), along=round(along, 4), height=0.05, z=0.025,
+        text = box_task(across=round(across, 4), along=round(along, 4), height=0.05, z=0.025,
                           approach=approach)
         bundle, diags = compiled(text, target)
         found = [d for d in diags if d.code.code in ("MPC350", "MPC507")]
@@ -229,7 +227,7 @@ def test_the_pads_reach_is_the_grasps_need_where_the_pads_are_long_enough(
     emb = require(target)
     lengths = [high[2] - low[2] for low, high in reach.pad_boxes(emb, "open").values()]
     assert len(lengths) == len(emb.data["hand"]["fingers"]) and min(lengths) > 0.035, lengths
-    asm, _ = read_bytes(BOX.format(across=0.03, along=0.03, height=0.05, z=0.025,
+    asm, _ = read_bytes(box_task(across=0.03, along=0.03, height=0.05, z=0.025,
                                    approach="[0, 0, -1]").encode(), "wide.yaml")
     assert asm is not None
     b = Build(emb, asm.states[1], asm.environment.objects[0], asm.environment, asm.spans, {}, {},

@@ -8,6 +8,7 @@ from typing import Any
 
 import numpy as np
 import pytest
+from support import approach_and_grasp
 
 from mpc.asm import read_bytes
 from mpc.lower import compile_asm, jaws, list_embodiments, reach
@@ -37,17 +38,7 @@ def task(approach: str, side: str) -> str:
     objects: [{obj}]
     obstacles:
       - {{name: wall, shape: box, size: {size}, position: [{x + nx * d}, {y + ny * d}, 0.03]}}
-  states:
-    - {{name: approach, type: move, movement: free, hand_shape: open, object: it, distance: 0.1}}
-    - {{name: grasp_it, type: grasp, object: it}}
-    - {{name: success_end, type: success}}
-    - {{name: fail_end, type: failure}}
-  transitions:
-    - {{origin: approach, destination: grasp_it, events: [success]}}
-    - {{origin: approach, destination: fail_end, events: [{{timeout: {{duration: 15}}}}]}}
-    - {{origin: grasp_it, destination: success_end, events: [success, grasp_stable]}}
-    - {{origin: grasp_it, destination: fail_end, events: [{{timeout: {{duration: 20}}}}]}}
-"""
+{approach_and_grasp("it", distance=0.1)}"""
 
 
 def compiled(text: str, target: str) -> tuple[dict[str, Any], set[str], Any]:
