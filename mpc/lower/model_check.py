@@ -74,6 +74,8 @@ def problems(data: Mapping[str, Any], base: Path) -> Iterator[Finding]:
 
 def _joint(path: tuple[Any, ...], name: str, urdf: Any, *, movable: bool | None) -> Iterator[Finding]:
     joint = urdf.joints.get(name)
+    if movable is True and joint is not None and joint.movable:
+        yield from _inverted(path, joint, urdf)
     if joint is None:
         names = list(urdf.movable if movable else urdf.joints)
         yield path, UNKNOWN_MODEL_JOINT, f"the model has no joint '{name}'", (
@@ -89,6 +91,37 @@ def _joint(path: tuple[Any, ...], name: str, urdf: Any, *, movable: bool | None)
             f"the fixed joints are {', '.join(fixed)}" if fixed else
             "name the arm's last joint (its reaction is the wrench between arm and hand), or "
             "add a fixed joint between the flange and the hand to the URDF")
+
+
+def _inverted(path: tuple[Any, ...], joint: Any, urdf: Any) -> Iterator[Finding]:
+    """A revolute or prismatic joint the description drives whose URDF limits are inverted
+    (lower > upper). pybullet reads that as "no limit" (pybullet_data writes it only for
+    cube_no_rotation.urdf's virtual joints, never for a robot's), so the joint would travel
+    without a stop: a prismatic finger or slide has no travel to read (`mpc embodiment init`
+    refuses it, MPC338/MPC339), and a revolute joint would turn through the arm's own links. A
+    swapped pair is the likely cause; a joint that really turns without limits is a
+    `continuous` one, which the URDF says by its type."""
+    if joint.type not in ("revolute", "prismatic") or joint.lower is None or joint.upper is None:
+        return
+    if joint.lower <= joint.upper:
+        return
+    at = _joint_line(urdf, joint.name)
+    yield path, HOME_LIMITS, (
+        f"the {joint.type} joint '{joint.name}' has inverted limits in {urdf.path.name}{at}: "
+        f"lower {joint.lower:g} > upper {joint.upper:g}, which pybullet reads as no limit"), (
+        f"swap them (lower=\"{joint.upper:g}\" upper=\"{joint.lower:g}\")"
+        + ("; a joint that turns without limits is type=\"continuous\"" if joint.type == "revolute"
+           else ": a slide's travel must be known"))
+
+
+def _joint_line(urdf: Any, name: str) -> str:
+    """`:LINE` of the joint's declaration in the URDF's text, or "" if it is not found."""
+    try:
+        text = urdf.path.read_text(encoding="utf-8", errors="replace")
+    except OSError:
+        return ""
+    k = text.find(f'<joint name="{name}"')
+    return "" if k < 0 else f":{text.count(chr(10), 0, k) + 1}"
 
 
 def _link(path: tuple[Any, ...], name: str, urdf: Any) -> Iterator[Finding]:

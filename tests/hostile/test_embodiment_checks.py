@@ -139,3 +139,35 @@ def test_a_json_description_is_read_like_a_yaml_one(tmp_path: Path,
     embodiment, diags = load_embodiment(str(missing))
     assert embodiment is None and [d.code.code for d in diags] == ["MPC306"]
     assert "no such file" in diags[0].message and "JSON" in (diags[0].hint or "")
+
+
+@pytest.mark.parametrize("joints", ["arm", "hand"])
+def test_inverted_joint_limits_are_refused_by_check_and_compile(
+        joints: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """A URDF whose arm or finger limits are swapped (lower > upper, pybullet's "no limit":
+    fingers without travel, an arm turning through itself) passed `mpc embodiment check` and
+    compiled; it is MPC334 at the description's joint, naming the URDF line, with a hint that
+    says to swap them."""
+    import re
+
+    path = _user_copy(tmp_path, "panda", lambda data: None)
+    urdf = tmp_path / "models" / "panda.urdf"
+    text, out, joint = urdf.read_text().splitlines(keepends=True), [], ""
+    for line in text:
+        named = re.search(r'<joint name="([^"]+)"', line)
+        joint = named.group(1) if named else joint
+        if ("finger" in joint) == (joints == "hand"):
+            line = re.sub(r'lower="([^"]*)" upper="([^"]*)"', r'lower="\2" upper="\1"', line)
+        out.append(line)
+    urdf.write_text("".join(out))
+    code = main(["embodiment", "check", str(path), "--format", "json"])
+    import json
+
+    printed = json.loads(capsys.readouterr().out)
+    diags = printed["diagnostics"] if isinstance(printed, dict) else printed
+    assert code == 1 and diags and {d["code"] for d in diags} == {"MPC334"}
+    first = "panda_joint1" if joints == "arm" else "panda_finger_joint1"
+    assert f"'{first}' has inverted limits in panda.urdf:" in diags[0]["message"]
+    assert diags[0]["line"] and diags[0]["column"] and "swap them" in diags[0]["hint"]
+    code, text_out = _compile(path, tmp_path, capsys)
+    assert code == 1 and "MPC334" in text_out and "inverted limits" in text_out
