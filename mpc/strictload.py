@@ -263,6 +263,8 @@ class Builder:
         tag = event.tag
         if tag is None or tag == "!":
             tag = self._resolver.resolve(yaml.ScalarNode, event.value, event.implicit)
+            if tag not in _PLAIN:  # no tag written: YAML 1.1 reads the plain text as one
+                raise Refused(self._implicit_refused(tag, event))
         if tag not in _PLAIN:
             raise Refused(self._tag_refused(tag, event))
         if tag == _CORE + "str":
@@ -279,6 +281,19 @@ class Builder:
         if isinstance(value, int) and not isinstance(value, bool) and not INT_MIN <= value <= INT_MAX:
             raise Refused(_out_of_range(self.mark(event), event.value))
         return value
+
+    def _implicit_refused(self, tag: str, event: Any) -> Diagnostic:
+        """A plain scalar YAML 1.1 resolves to a type mpc does not read: a merge key `<<`, a
+        date or time (`2024-01-01`), the value key `=`. The user wrote no tag, so the
+        diagnostic names what they wrote and how to keep it text."""
+        if tag == _CORE + "merge":
+            return Diagnostic(FORBIDDEN, "YAML merge keys ('<<') are refused", self.mark(event),
+                              "write the merged keys out in this mapping; anchors, aliases and "
+                              "merge keys are not supported")
+        kind = tag[len(_CORE):] if tag.startswith(_CORE) else tag
+        return Diagnostic(FORBIDDEN, f"{event.value!r} reads as a YAML {kind}, which mpc does not "
+                          "accept: only text, numbers, booleans and null", self.mark(event),
+                          f"quote it to make it text: '{event.value}'")
 
     def _tag_refused(self, tag: str, event: Any) -> Diagnostic:
         msg = f"YAML tag '{tag}' is refused: only plain scalars, lists and mappings"

@@ -213,3 +213,20 @@ def test_the_64_bit_ends_pass() -> None:
     for number in (2 ** 64 - 1, -(2 ** 63)):
         assert load_yaml(f"a: {number}\n".encode(), "f").data == {"a": number}
         assert load_json(f'{{"a": {number}}}'.encode(), "f").data == {"a": number}
+
+
+@pytest.mark.parametrize(("raw", "line", "col", "says", "hint"), [
+    (b"a: &m {x: 1}\nb:\n  <<: *m\n  y: 2\n", 3, 3, "merge keys ('<<') are refused", "write the merged keys out"),
+    (b"name: 2024-01-01\n", 1, 7, "'2024-01-01' reads as a YAML timestamp", "quote it to make it text: '2024-01-01'"),
+    (b"- {name: =}\n", 1, 10, "'=' reads as a YAML value", "quote it"),
+])
+def test_plain_text_yaml_reads_as_another_type_names_what_was_written(
+        raw: bytes, line: int, col: int, says: str, hint: str) -> None:
+    """A merge key, a date or `=` resolve to YAML 1.1 types mpc refuses; the user wrote no tag,
+    so the diagnostic no longer says "YAML tag 'tag:yaml.org,2002:merge' ... remove the tag"
+    but what they wrote and how to keep it text (a user's anchors-and-merge-keys task)."""
+    with pytest.raises(DiagnosticError) as err:
+        load_yaml(raw, "f.yaml")
+    d = err.value.diagnostics[0]
+    assert (d.code.code, d.span.line, d.span.col) == ("MPC005", line, col)
+    assert says in d.message and hint in (d.hint or "") and "tag:yaml.org" not in d.message
