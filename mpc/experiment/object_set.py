@@ -126,6 +126,7 @@ def usability(objects: list[dict[str, Any]], spans: SpanTable, rig: Rig) -> list
                     f"for {ROBOT}'s hand: opened to {opening * 100:.1f} cm (it + "
                     f"{PREGRASP_MARGIN * 100:.0f} cm a side) against the pads' widest "
                     f"{widest * 100:.1f} cm"), span,
+                    _mesh_scale_hint(spec, widest - 2 * PREGRASP_MARGIN) or
                     "sizes are in metres (a 5 cm box is size 0.05); give an object at most "
                     f"{(widest - 2 * PREGRASP_MARGIN) * 100:.1f} cm across one way"))
             weight = float(spec.get("mass", 0.1)) * GRAVITY
@@ -146,8 +147,21 @@ def usability(objects: list[dict[str, Any]], spans: SpanTable, rig: Rig) -> list
                     f"object {name!r} stands {height * 100:.1f} cm tall: {ROBOT}'s arm cannot "
                     f"reach the pre-grasp pose {STANDOFF * 100:.0f} cm above it at "
                     f"({PLACE[0]}, {PLACE[1]}, {pos[2]:.2f}) m"), span,
+                    _mesh_scale_hint(spec, None) or
                     "sizes are in metres (a 10 cm tall box is 0.10); give a shorter object"))
     return out
+
+
+def _mesh_scale_hint(spec: Mapping[str, Any], fits: float | None) -> str | None:
+    """For a mesh, whose size is its model's times `scale` (it has no `size`): say so and what
+    fits (`fits`, m across, for a width; None for a height); None for a box, cylinder or
+    sphere. The width is measured on pybullet's box of the scaled collision shape, which is
+    not quite proportional to the scale, so no fitting scale is computed."""
+    if spec.get("shape") != "mesh":
+        return None
+    scale = float(spec.get("scale", 1.0))
+    what = "shorter" if fits is None else f"at most {fits * 100:.1f} cm across one way"
+    return f"a mesh is sized by its scale (now {scale:g}), not size: give a smaller scale ({what})"
 
 
 def _widest_opening(world: Any, robot: Any) -> float:

@@ -137,3 +137,23 @@ def test_the_library_checks_the_set_as_the_cli_does(tmp_path: Path) -> None:
         assert {d.code.code for d in found} == {"MPC706"} and "too wide" in found[0].message
         assert {(d.span.file, d.span.line) for d in found} == {(str(path), 2)}
     assert not (tmp_path / "out").exists()
+
+
+def test_a_mesh_too_wide_or_tall_is_told_to_take_a_smaller_scale(tmp_path: Path) -> None:
+    """A mesh has no `size`: the hint for pybullet_data's duck at scale 3 (25.6 cm across) and
+    the soccer ball at scale 1 (1 m) said "sizes are in metres (a 5 cm box is size 0.05)"; it
+    names the scale now."""
+    from mpc.experiment.grasp import load_objects
+    from mpc.sim.world.scene import SceneError
+
+    f = tmp_path / "o.yaml"
+    f.write_text("objects:\n  - {name: big_duck, shape: mesh, mesh: duck, scale: 3}\n"
+                 "  - {name: ball, shape: mesh, mesh: soccerball}\n")
+    with pytest.raises(SceneError) as err:
+        load_objects(str(f))
+    found = [(d.span.line, d.message, d.hint) for d in err.value.diagnostics]
+    assert [line for line, _, _ in found] == [2, 3, 3]
+    assert all("a mesh is sized by its scale" in str(hint) and "size 0.05" not in str(hint)
+               for _, _, hint in found)
+    assert "(now 3)" in str(found[0][2]) and "at most 22.8 cm" in str(found[0][2])
+    assert "too wide" in found[1][1] and "shorter" in str(found[2][2])
