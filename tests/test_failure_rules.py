@@ -217,3 +217,20 @@ def test_grasp_lost_in_a_grasp_state_waits_for_the_grasp_to_end() -> None:
     lost.forced, probe.status = True, Status.RUNNING
     assert lost.holds(probe)  # an injected grasp_lost is not held back
     assert v.priority({"failure"}) < v.priority({"grasp_lost"})
+
+
+def test_a_sensor_event_that_still_holds_keeps_its_transition_alive() -> None:
+    """A transport that ended holding the object: `{timeout, grasp_stable}` (wait, then go on
+    while still holding) must fire when the clock runs out. The run used to end 2 s into a 3 s
+    wait on every robot, "grasp_stable did not hold after the primitive ended", with the object
+    held (a user's hand-over task); an event that held when last sampled stays live, one that
+    did not is dead after its debounce, as before."""
+    tr, [timer, stable] = transition(("timeout", 0), ("grasp_stable", 0.1))
+    stable.detectors = [(Fixed(True, 0.1), False)]
+    probe = type("P", (), {"status": Status.SUCCESS})()
+    assert stable.holds(probe)  # type: ignore[arg-type]
+    assert blocked([(tr, [timer, stable])], Status.SUCCESS, 2.0) == []
+    stable.detectors = [(Fixed(False, 0.1), False)]
+    assert not stable.holds(probe)  # type: ignore[arg-type]
+    assert blocked([(tr, [timer, stable])], Status.SUCCESS, 2.0) == [
+        "to 'next' on {timeout, grasp_stable}: grasp_stable did not hold after the primitive ended"]

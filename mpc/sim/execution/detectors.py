@@ -297,6 +297,7 @@ class Condition:
         # holds only once the state's controller has ended (its detectors are still sampled,
         # so their debounce timers run): the runner sets it for grasp_lost in a grasp's state
         self.after_end = False
+        self.last = False  # what holds() returned last (mpc.sim.execution.ending reads it)
 
     @classmethod
     def from_bundle(cls, data: Mapping[str, Any], robot: Robot) -> Condition:
@@ -314,10 +315,12 @@ class Condition:
         """Sample every detector (no short-circuit) and combine; a forced event holds."""
         values = [det.holds(probe) != negate for det, negate in self.detectors]
         if self.forced:
-            return True
-        if self.suppressed or (self.after_end and probe.status is Status.RUNNING):
-            return False
-        return all(values) if self.combine == "all" else any(values)
+            self.last = True
+        elif self.suppressed or (self.after_end and probe.status is Status.RUNNING):
+            self.last = False
+        else:
+            self.last = all(values) if self.combine == "all" else any(values)
+        return self.last
 
     def why(self) -> str:
         """The detail of the first detector that explains the last result (for reasons)."""

@@ -10,8 +10,11 @@ transition can fire while each of its events holds or can still come to hold:
   (`success` under an injected hardware_failure, `grasp_stable` under grasp_lost) never;
 - every other event (grasp_stable, grasp_lost, hardware_failure: sensor events) for the longest
   debounce of its detectors after the end, so that it is evaluated at least once with the
-  primitive over (a debounced detector needs that long to confirm what it reads). After that the
-  arm and hand hold their commands and nothing new comes to the sensors, so a transition on
+  primitive over (a debounced detector needs that long to confirm what it reads), and after
+  that for as long as it holds: the arm and hand hold their commands, so what the sensors read
+  then stays (a transport that ended holding the object keeps `grasp_stable`, and a
+  `{timeout, grasp_stable}` transition fires when its clock runs out). One that does not hold
+  by then will not come to: nothing new comes to the sensors, so a transition on
   hardware_failure alone does not keep a run alive until the maximum time.
 """
 
@@ -49,7 +52,7 @@ def why_dead(condition: Condition, status: Status, since_end: float,
         return "" if status is wanted else f"the primitive {ENDED[status]}"
     if event in CLOCK_EVENTS or event in due:
         return ""
-    if since_end >= settle_time(condition) - 1e-9:
+    if since_end >= settle_time(condition) - 1e-9 and not condition.last:
         return f"{event} did not hold after the primitive ended"
     return ""
 
