@@ -63,7 +63,13 @@ def build(asm: Asm, fsm: dict[str, Any], embodiment: Embodiment, source: bytes) 
         "asm": _plain(asm.to_data()),
         "fsm": fsm,
     }
-    bundle["integrity"] = integrity(bundle)
+    try:
+        bundle["integrity"] = integrity(bundle)
+    except UnicodeEncodeError:  # a source file name that is not UTF-8 (in its spans): %NN
+        from mpc.diagnostics import valid_data
+
+        bundle = valid_data(bundle)
+        bundle["integrity"] = integrity(bundle)
     return bundle
 
 

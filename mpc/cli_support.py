@@ -95,28 +95,41 @@ class Reporter:
         if not diagnostics:
             return
         if self.text:
-            click.echo(self.formatter.batch(list(diagnostics)), err=self.err, nl=False)
+            echo(self.formatter.batch(list(diagnostics)), err=self.err, nl=False)
         else:
             self.collected.extend(diagnostics)
 
     def say(self, line: str) -> None:
         """A line for people (a status, "wrote FILE"): text only."""
         if self.text:
-            click.echo(line, err=self.piped)
+            echo(line, err=self.piped)
 
     def result(self, data: Any, text: str, *, sort_keys: bool = False) -> None:
         """The command's result: `text` for people, `data` as JSON for tools (not in sarif)."""
         if self.text:
-            click.echo(text)
+            echo(text)
         elif self.fmt == "json":
+            from mpc.diagnostics import valid_data
             from mpc.fileio import json_text
 
-            click.echo(json_text(data, indent=2, sort_keys=sort_keys))
+            out = json_text(data, indent=2, sort_keys=sort_keys)
+            if "\\ud" in out:  # a lone surrogate escaped: a file name that is not UTF-8
+                out = json_text(valid_data(data), indent=2, sort_keys=sort_keys)
+            echo(out)
 
     def finish(self, *, failed: bool) -> None:
         if self.text or (self.fmt == "json" and self.shape == "result" and not failed):
             return
-        click.echo(self.formatter.document(self.collected, shape=self.shape), err=self.piped)
+        echo(self.formatter.document(self.collected, shape=self.shape), err=self.piped)
+
+
+def echo(text: str | None, **options: Any) -> None:
+    """click.echo of `text` made valid Unicode (mpc.diagnostics.valid_text): a file name that is
+    not UTF-8 printed as is was an internal error on a strict UTF-8 stdout
+    (PYTHONIOENCODING=utf-8, a pipe into a tool), and mojibake on a terminal."""
+    from mpc.diagnostics import valid_text
+
+    click.echo(None if text is None else valid_text(text), **options)
 
 
 class Reported(Exception):

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from enum import StrEnum
-from typing import Self
+from typing import Any, Self
 
 
 @dataclass(frozen=True, order=True, slots=True)
@@ -245,19 +245,45 @@ class Diagnostic:
         return (self.span.file, self.span.line, self.span.col, self.code.code, self.message)
 
     def to_data(self) -> dict[str, object]:
-        """The JSON form; file, line and column are null where the span has none."""
+        """The JSON form; file, line and column are null where the span has none. Text is
+        valid Unicode (`valid_text`: a file name's undecodable bytes as %NN)."""
         positioned = self.span.has_position
         return {
-            "file": self.span.file or None,
+            "file": valid_text(self.span.file) if self.span.file else None,
             "line": self.span.line if positioned else None,
             "column": self.span.col if positioned else None,
             "severity": self.level.value,
             "code": self.code.code,
             "name": self.code.name,
-            "message": self.message,
-            "hint": self.hint,
-            "notes": list(self.notes),
+            "message": valid_text(self.message),
+            "hint": None if self.hint is None else valid_text(self.hint),
+            "notes": [valid_text(n) for n in self.notes],
         }
+
+
+def valid_text(text: str) -> str:
+    """`text` as valid Unicode. A file name whose bytes are not UTF-8 reaches Python as lone
+    surrogates (os.fsdecode's surrogateescape, U+DC80-U+DCFF), which UTF-8 cannot encode and
+    JSON readers refuse (mpc's own: MPC002): each such byte is written `%NN`, as in a URI (no
+    backslash or slash, which a bundle's file names may not hold), any other lone surrogate as
+    U+FFFD. Text without surrogates is returned as it is."""
+    try:
+        text.encode("utf-8")
+        return text
+    except UnicodeEncodeError:
+        return "".join(f"%{ord(c) - 0xDC00:02X}" if 0xDC80 <= ord(c) <= 0xDCFF else
+                       "\ufffd" if 0xD800 <= ord(c) <= 0xDFFF else c for c in text)
+
+
+def valid_data(data: Any) -> Any:
+    """`data` (plain JSON data) with every string made `valid_text`."""
+    if isinstance(data, str):
+        return valid_text(data)
+    if isinstance(data, dict):
+        return {valid_text(k) if isinstance(k, str) else k: valid_data(v) for k, v in data.items()}
+    if isinstance(data, list | tuple):
+        return [valid_data(v) for v in data]
+    return data
 
 
 def finalize(diagnostics: list[Diagnostic]) -> list[Diagnostic]:

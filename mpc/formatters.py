@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Any, ClassVar
 from urllib.parse import quote
 
-from mpc.diagnostics import CODES, Diagnostic, Severity
+from mpc.diagnostics import CODES, Diagnostic, Severity, valid_data, valid_text
 
 SARIF_SCHEMA = "https://docs.oasis-open.org/sarif/sarif/v2.1.0/errata01/os/schemas/sarif-schema-2.1.0.json"
 ECHO_WIDTH = 200  # at most this many characters of a source line are echoed, centred on the caret
@@ -160,13 +160,13 @@ class SarifFormatter(ErrorFormatter):
 
     def result(self, d: Diagnostic, rule_index: int) -> dict[str, Any]:
         out: dict[str, Any] = {"ruleId": d.code.code, "ruleIndex": rule_index,
-                               "level": _LEVELS[d.level], "message": {"text": d.message}}
+                               "level": _LEVELS[d.level], "message": {"text": valid_text(d.message)}}
         if d.span.file:
             physical: dict[str, Any] = {"artifactLocation": self.artifact(d.span.file)}
             if d.span.has_position:
                 physical["region"] = {"startLine": d.span.line, "startColumn": d.span.col}
             out["locations"] = [{"physicalLocation": physical}]
-        extra = {k: v for k, v in (("hint", d.hint), ("notes", list(d.notes))) if v}
+        extra = {k: valid_data(v) for k, v in (("hint", d.hint), ("notes", list(d.notes))) if v}
         if extra:
             out["properties"] = extra
         return out
@@ -177,7 +177,9 @@ class SarifFormatter(ErrorFormatter):
             relative = path.relative_to(self.cwd)
         except ValueError:
             return {"uri": path.as_uri()}
-        return {"uri": quote(relative.as_posix()), "uriBaseId": "SRCROOT"}
+        # quote() the bytes: a name that is not UTF-8 (surrogateescape) is percent-encoded as
+        # they are, as Path.as_uri() does for an absolute one
+        return {"uri": quote(os.fsencode(relative.as_posix())), "uriBaseId": "SRCROOT"}
 
 
 _LEVELS = {Severity.ERROR: "error", Severity.WARNING: "warning", Severity.NOTE: "note"}

@@ -63,3 +63,43 @@ def test_cli_json_results_never_print_nan(value: float, capsys: pytest.CaptureFi
 
     Reporter("json", "result").result({"x": value}, "text")
     assert _strict(capsys.readouterr().out) == {"x": None}
+
+
+def test_a_file_name_that_is_not_utf8_gives_valid_json_sarif_and_bundles(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]) -> None:
+    """A task named with bytes that are not UTF-8 (b"bad\\xff.xml", which Python hands over as
+    the lone surrogate U+DCFF): `validate --format sarif` run beside it was MPC999 ("surrogates
+    not allowed"), `compile` was MPC999 while hashing the bundle, and `--format json` printed
+    "bad\\udcff.xml", a lone surrogate mpc's own reader refuses (MPC002). The name is written
+    bad%FF.xml now, and each output is valid UTF-8 JSON."""
+    import os
+
+    import jsonschema
+
+    from mpc import bundle as bundles
+    from mpc.cli import main
+    from tests.test_formatters import SCHEMA
+
+    name = os.fsdecode(b"bad\xff.xml")
+    root = Path(__file__).resolve().parents[2]
+    (tmp_path / name).write_bytes((root / "tasks" / "pick_and_place.xml").read_bytes()
+                                  .replace(b'type="grasp"', b'type="grab"', 1))
+    monkeypatch.chdir(tmp_path)
+    for fmt in ("json", "sarif"):
+        assert main(["validate", name, "--format", fmt]) == 1
+        out = capsys.readouterr().out
+        out.encode("utf-8")  # no lone surrogate
+        data = json.loads(out)
+        assert "MPC999" not in out.replace('"id": "MPC999"', "")
+        if fmt == "json":
+            assert data[0]["file"] == "bad%FF.xml" and data[0]["code"] == "MPC101"
+        else:
+            jsonschema.validate(data, SCHEMA)
+            loc = data["runs"][0]["results"][0]["locations"][0]["physicalLocation"]
+            assert loc["artifactLocation"]["uri"] == "bad%FF.xml"
+    (tmp_path / name).write_bytes((root / "tasks" / "pick_and_place.xml").read_bytes())
+    code = main(["compile", name, "--target", "melfa", "-o", "b.json"])
+    printed = capsys.readouterr()
+    assert code == 0, printed
+    bundle = bundles.read(tmp_path / "b.json")
+    assert bundle["source"]["file"] == "bad%FF.xml"
