@@ -156,9 +156,9 @@ def test_inverted_joint_limits_are_refused_by_check_and_compile(
     for line in text:
         named = re.search(r'<joint name="([^"]+)"', line)
         joint = named.group(1) if named else joint
-        if ("finger" in joint) == (joints == "hand"):
-            line = re.sub(r'lower="([^"]*)" upper="([^"]*)"', r'lower="\2" upper="\1"', line)
-        out.append(line)
+        swap = ("finger" in joint) == (joints == "hand")
+        out.append(re.sub(r'lower="([^"]*)" upper="([^"]*)"', r'lower="\2" upper="\1"', line)
+                   if swap else line)
     urdf.write_text("".join(out))
     code = main(["embodiment", "check", str(path), "--format", "json"])
     import json

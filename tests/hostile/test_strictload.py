@@ -216,8 +216,10 @@ def test_the_64_bit_ends_pass() -> None:
 
 
 @pytest.mark.parametrize(("raw", "line", "col", "says", "hint"), [
-    (b"a: &m {x: 1}\nb:\n  <<: *m\n  y: 2\n", 3, 3, "merge keys ('<<') are refused", "write the merged keys out"),
-    (b"name: 2024-01-01\n", 1, 7, "'2024-01-01' reads as a YAML timestamp", "quote it to make it text: '2024-01-01'"),
+    (b"a: &m {x: 1}\nb:\n  <<: *m\n  y: 2\n", 3, 3, "merge keys ('<<') are refused",
+     "write the merged keys out"),
+    (b"name: 2024-01-01\n", 1, 7, "'2024-01-01' reads as a YAML timestamp",
+     "quote it to make it text: '2024-01-01'"),
     (b"- {name: =}\n", 1, 10, "'=' reads as a YAML value", "quote it"),
 ])
 def test_plain_text_yaml_reads_as_another_type_names_what_was_written(
