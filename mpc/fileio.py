@@ -48,10 +48,15 @@ def write_atomic(path: str | os.PathLike[str], data: bytes | str) -> None:
         else:
             _replace(Path(os.path.realpath(path)), payload)
     except OSError as err:
-        text = os.fspath(path)
-        raise WriteError(Diagnostic(
-            OUTPUT_UNWRITABLE, f"cannot write '{text}': {err.strerror or err}", Span(text, 0, 0),
-            "check the disk space and the path; an existing file there is unchanged")) from err
+        raise write_error(path, err) from err
+
+
+def write_error(path: str | os.PathLike[str], err: OSError) -> WriteError:
+    """MPC404 for an OSError while writing the output `path` (its temporary file included)."""
+    text = os.fspath(path)
+    return WriteError(Diagnostic(
+        OUTPUT_UNWRITABLE, f"cannot write '{text}': {err.strerror or err}", Span(text, 0, 0),
+        "check the disk space and the path; an existing file there is unchanged"))
 
 
 class WriteError(DiagnosticError, OSError):

@@ -107,3 +107,23 @@ def test_each_frame_is_cropped_to_what_changed_and_decodes_whole(tmp_path: Path)
             assert diff.mean() < 8  # the frame as shown: only quantisation differs
     assert extents[0] == (0, 0, 64, 48)
     assert all(e is not None and (e[2] - e[0]) * (e[3] - e[1]) < 64 * 48 for e in extents[1:])
+
+
+def test_a_recording_whose_temporary_file_cannot_be_made_is_mpc404(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]) -> None:
+    """`--record /sys/r.gif` (or /proc): the output checks pass (the directory exists and is
+    writable to root) but no file can be made there, and the temporary GIF's mkstemp was an
+    internal error (MPC999, PermissionError at tempfile.py); it is MPC404 now, exit 2, and
+    nothing is written. The refusal is simulated here so that it holds for any user."""
+    import tempfile
+
+    def refuse(*args: object, **kwargs: object) -> None:
+        raise PermissionError(13, "Permission denied")
+
+    monkeypatch.setattr(tempfile, "mkstemp", refuse)
+    out = tmp_path / "r.gif"
+    task = str(Path(__file__).resolve().parents[2] / "tasks" / "grasp_and_lift.xml")
+    code = main(["run", task, "--target", "melfa", "--record", str(out), "--max-time", "0.5"])
+    err = capsys.readouterr().err
+    assert code == 2 and "error[MPC404]" in err and "MPC999" not in err, err
+    assert "Permission denied" in err and not out.exists()

@@ -119,10 +119,13 @@ class Recorder:
     def _open(self) -> None:
         """The temporary GIF: beside the output (so `save` renames it into place), or in the
         temporary directory for an output that is written through (a pipe or device)."""
-        from mpc.fileio import writes_through
+        from mpc.fileio import write_error, writes_through
 
         here = None if writes_through(self.path) else Path(os.path.realpath(self.path)).parent
-        fd, tmp = tempfile.mkstemp(prefix=f".{self.path.name}.", suffix=".tmp", dir=here)
+        try:  # a directory the checks let through but that takes no file (/sys, /proc): MPC404
+            fd, tmp = tempfile.mkstemp(prefix=f".{self.path.name}.", suffix=".tmp", dir=here)
+        except OSError as err:
+            raise write_error(self.path, err) from err
         self._file, self._tmp = os.fdopen(fd, "wb"), Path(tmp)
 
     def save(self) -> Path:
