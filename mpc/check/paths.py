@@ -26,6 +26,7 @@ from typing import Any
 
 from mpc.asm.model import Asm, EnvObject, State
 from mpc.diagnostics import PATH_THROUGH_OBSTACLE, Diagnostic
+from mpc.frames import object_axes
 
 STRAIGHT = ("guarded", "constrained")
 MOVING = ("move", "transport", "push")
@@ -46,21 +47,12 @@ def _waypoints(state: State) -> list[tuple[float, float, float] | None]:
     return [_point(w) for w in path] if isinstance(path, list) else []
 
 
-def _rotation(rpy: Sequence[float]) -> list[list[float]]:
-    """Rz(yaw) Ry(pitch) Rx(roll): extrinsic x, y, z in degrees, as the world places bodies."""
-    r, p, y = (math.radians(a) for a in rpy)
-    cr, sr, cp, sp, cy, sy = math.cos(r), math.sin(r), math.cos(p), math.sin(p), math.cos(y), math.sin(y)
-    return [[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
-            [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
-            [-sp, cp * sr, cp * cr]]
-
-
 def _local(obj: EnvObject, q: Sequence[float]) -> tuple[float, float, float]:
     """A task-frame point in the obstacle's own frame (its centre, its axes)."""
-    rot = _rotation(obj.orientation)
     d = [q[i] - obj.position[i] for i in range(3)]
-    return (sum(rot[k][0] * d[k] for k in range(3)), sum(rot[k][1] * d[k] for k in range(3)),
-            sum(rot[k][2] * d[k] for k in range(3)))
+    ax, ay, az = object_axes(obj.orientation)
+    return (sum(ax[k] * d[k] for k in range(3)), sum(ay[k] * d[k] for k in range(3)),
+            sum(az[k] * d[k] for k in range(3)))
 
 
 def _size(obj: EnvObject) -> list[float] | None:

@@ -5,6 +5,8 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
+from mpc.frames import object_axes
+
 Vec = tuple[float, float, float]
 
 
@@ -204,16 +206,6 @@ def horizontal_extents(shape: str, size: Sequence[float],
     if shape in ("cylinder", "sphere") and size:
         return 2.0 * float(size[0]), 2.0 * float(size[0])
     return None
-
-
-def object_axes(orientation: Sequence[float]) -> tuple[Vec, Vec, Vec]:
-    """The task-frame directions of an object's x, y and z axes for its roll, pitch, yaw
-    (degrees, extrinsic XYZ as `quat_from_euler_deg`): the columns of Rz(yaw) Ry(pitch) Rx(roll)."""
-    r, p, y = (math.radians(float(a)) for a in orientation)
-    cr, sr, cp, sp, cy, sy = math.cos(r), math.sin(r), math.cos(p), math.sin(p), math.cos(y), math.sin(y)
-    return ((cy * cp, sy * cp, -sp),
-            (cy * sp * sr - sy * cr, sy * sp * sr + cy * cr, cp * sr),
-            (cy * sp * cr + sy * sr, sy * sp * cr - cy * sr, cp * cr))
 
 
 def extent_turned(shape: str, size: Sequence[float], orientation: Sequence[float],
