@@ -104,13 +104,19 @@ class Probe:
                   fraction: float = 0.0) -> dict[str, tuple[tuple[float, ...], tuple[float, ...]]]:
         """Each finger's tactile pad in the hand shape `shape` (or `fraction` of the way to
         `towards`) as its tool-frame box (low, high; m), by finger name (fingers without a pad
-        left out; empty for an unknown shape)."""
+        left out; empty for an unknown shape). A pad is its rigid group (`Hand.pad_groups`:
+        its link and the links fixed below it): the box spans all of them."""
         hand = self.robot.hand
-        named = [(f, int(link)) for f, link in zip(hand.finger_names, hand.pad_links,
-                                                      strict=True) if link is not None]
-        boxes = self.hand_boxes(shape, towards, fraction,
-                                only=tuple(link for _, link in named))
-        return {f: box for (f, _), box in zip(named, boxes, strict=False)}
+        named = [(f, group) for f, group in zip(hand.finger_names, hand.pad_groups,
+                                                strict=True) if group]
+        links = tuple(link for _, group in named for link in group)
+        boxes = iter(self.hand_boxes(shape, towards, fraction, only=links))
+        out = {}
+        for f, group in named:
+            parts = [next(boxes) for _ in group]
+            out[f] = (tuple(min(b[0][i] for b in parts) for i in range(3)),
+                      tuple(max(b[1][i] for b in parts) for i in range(3)))
+        return out
 
     def _set_fingers(self, joints: Sequence[int], values: Sequence[float]) -> None:
         for j, v in zip(joints, values, strict=True):

@@ -132,7 +132,7 @@ def choose_pads(probe: Probe, names: Sequence[str], flange: int) -> list[int]:
     from the flange (a linkage's inner knuckles are leaves too, but shorter)."""
     tips = _tips(probe, names)
     origin = probe.frame(flange)[0]
-    reach = {k: float(np.linalg.norm(probe.centre(k) - origin)) for k in tips}
+    reach = {k: float(np.linalg.norm(probe.group_centre(k) - origin)) for k in tips}
     pairs = [(a, b) for a, b in itertools.combinations(tips, 2)
              if _branch(probe, a, flange) != _branch(probe, b, flange)]
     if not pairs:
@@ -151,7 +151,8 @@ def choose_pads(probe: Probe, names: Sequence[str], flange: int) -> list[int]:
 
 
 def pad_gap(probe: Probe, pads: Sequence[int]) -> float:
-    return float(np.linalg.norm(probe.centre(pads[0]) - probe.centre(pads[1])))
+    """The distance (m) between the two pads' centres (each its rigid group's box centre)."""
+    return float(np.linalg.norm(probe.group_centre(pads[0]) - probe.group_centre(pads[1])))
 
 
 # -- closing -----------------------------------------------------------------------------------
@@ -320,12 +321,13 @@ def tool_frame(probe: Probe, hand: Hand, flange: int) -> tuple[dict[str, Any], d
     """The tool frame on the arm's last link and the finger joints' levers (m), measured with
     the fingertips holding the default box: z along the flange axis nearest the approach (the
     way to the fingertips), y along the line between them (square to z), the origin between
-    them, TIP_MARGIN back from their ends; each revolute drive's lever through the linkage
+    them, TIP_MARGIN back from their ends (each pad's rigid group: the farthest point of its link
+    and the links fixed below it); each revolute drive's lever through the linkage
     (_levers) to where its fingertip touches at that depth."""
     t = _grasp_pose(probe, hand)
     pads = [probe.links[p] for p in hand.pads]
     pos, rot = probe.frame(flange)
-    centres = [probe.centre(k) for k in pads]
+    centres = [probe.group_centre(k) for k in pads]
     mid = 0.5 * (centres[0] + centres[1])
     z = snap_axis(rot, mid - pos)
     across = rot.T @ (centres[1] - centres[0])
@@ -334,7 +336,7 @@ def tool_frame(probe: Probe, hand: Hand, flange: int) -> tuple[dict[str, Any], d
     z_world = rot @ z
     ends = []
     for k in pads:
-        lo, hi = probe.box(k)
+        lo, hi = probe.group_box(k)  # the pad's rigid group: a tip fixed below it too
         ends.append(max(float(np.dot(c, z_world)) for c in itertools.product(*zip(lo, hi, strict=True))))
     depth = min(ends) - TIP_MARGIN
     point = mid + (depth - float(np.dot(mid, z_world))) * z_world
@@ -367,7 +369,7 @@ def palm_depth(probe: Probe, hand: Hand, flange: int, point: np.ndarray,
     boxes = {k: c.getAABB(body, k) for k in links}
     # the jaws: links beside the tool point (their boxes span its height, off the centre line)
     jaws = {k for k, (lo, hi) in boxes.items() if lo[2] < 0 < hi[2] and (lo[1] > 0 or hi[1] < 0)}
-    hand_links = links - jaws - {probe.links[p] for p in hand.pads}
+    hand_links = links - jaws - {k for p in hand.pads for k in probe.group(probe.links[p])}
     inner = [lo[1] if lo[1] > 0 else -hi[1] for k, (lo, hi) in boxes.items() if k in jaws]
     half = min(inner, default=0.0) - PALM_STEP
     depth = None

@@ -165,6 +165,21 @@ class Probe:
         lo, hi = self.box(link)
         return 0.5 * (lo + hi)
 
+    def group(self, link: int) -> list[int]:
+        """The link and every link fixed below it (sensors.rigid_group: what its pad reads)."""
+        from mpc.sim.robot.sensors import rigid_group
+
+        return rigid_group(self.client, self.body, link)
+
+    def group_box(self, link: int) -> tuple[np.ndarray, np.ndarray]:
+        """The box around a link's rigid group (`group`: its links' boxes; world, m)."""
+        boxes = [self.box(k) for k in self.group(link)]
+        return np.min([b[0] for b in boxes], axis=0), np.max([b[1] for b in boxes], axis=0)
+
+    def group_centre(self, link: int) -> np.ndarray:
+        lo, hi = self.group_box(link)
+        return 0.5 * (lo + hi)
+
     # -- kinematics ------------------------------------------------------------------------
     def chain(self, link: str, arm: Sequence[str], xyz: Sequence[float] = (0.0, 0.0, 0.0),
               rpy: Sequence[float] | None = None) -> Chain:

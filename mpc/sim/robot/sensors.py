@@ -247,12 +247,33 @@ class WristFT(Sampled):
         return self._value - self.bias
 
 
+def rigid_group(client: Any, body: int, link: int) -> list[int]:
+    """A link and every link attached below it by fixed joints (recursively: a fixed child's
+    fixed children too), the link first, then its fixed descendants in joint-index order: the
+    parts that move as one body with it (pr2_gripper.urdf's `left_gripper` and the `left_tip`
+    fixed to it). Links above it are not included, nor anything behind a movable joint."""
+    parents: dict[int, list[int]] = {}
+    for j in range(client.getNumJoints(body)):
+        info = client.getJointInfo(body, j)
+        if info[2] == pb.JOINT_FIXED:
+            parents.setdefault(int(info[16]), []).append(j)
+    group, todo = [link], [link]
+    while todo:
+        below = parents.get(todo.pop(), [])
+        group += below
+        todo += below
+    return [link, *sorted(group[1:])]
+
+
 class TactilePads(Sampled):
     """Tactile pads: per-pad summed contact normal force, its direction, plus the pads' total
     3-D load.
 
-    A pad reads every contact on its link (the robot's contact points of the step, by link:
-    `contacts_by_link`); points inside the contact margin carry 0 N, so readings below
+    A pad is a finger's rigid group: the link it is named by and every link fixed below it
+    (`rigid_group`), or the links `sensors.tactile.links` lists for it. It reads every contact
+    on those links (the robot's contact points of the step, by link: `contacts_by_link`),
+    summed as one pad: a fingertip fixed to the moving finger link is the same rigid part of the
+    finger, and a tactile skin on it reports it as one. Points inside the contact margin carry 0 N, so readings below
     `threshold` are reported as 0. A pad also reads the sum of its normal forces as a vector
     (world frame, the force on the pad): a tactile array knows which of its cells are pressed
     and the pad's surface normal there, so a press on the pad's end (a fingertip resting on an
@@ -260,10 +281,16 @@ class TactilePads(Sampled):
     """
 
     def __init__(self, robot: RobotModel, pads: Sequence[str], rng: np.random.Generator, *,
-                 cutoff_hz: float = 20.0, noise: float = 0.0, threshold: float = 0.05) -> None:
+                 cutoff_hz: float = 20.0, noise: float = 0.0, threshold: float = 0.05,
+                 links: Mapping[str, Sequence[str]] | None = None) -> None:
         super().__init__(robot)
         self.names = list(pads)
         self.links = [robot.link_index(n) for n in self.names]
+        given = links or {}
+        # per pad the links it reads: `links`' list for it, else its rigid group
+        self.groups = [[robot.link_index(n) for n in given[name]] if name in given
+                       else rigid_group(robot.client, robot.id, link)
+                       for name, link in zip(self.names, self.links, strict=True)]
         self.rng = rng
         self.noise = noise
         self.threshold = threshold
@@ -287,7 +314,8 @@ class TactilePads(Sampled):
         return cls(robot, spec["pads"], rng,
                    cutoff_hz=float(spec.get("cutoff_hz", 20.0)),
                    noise=float(spec.get("noise", 0.0)),
-                   threshold=float(spec.get("threshold", 0.05)))
+                   threshold=float(spec.get("threshold", 0.05)),
+                   links=spec.get("links"))
 
     def sample(self, k: int) -> None:
         """Read the contacts of every pad and filter the sums."""
@@ -295,14 +323,15 @@ class TactilePads(Sampled):
         totals: list[float] = []
         lx = ly = lz = 0.0
         flat: list[float] = []   # the pads' vectors, row after row (plain floats: see _force_on_a)
-        for link in self.links:
+        for group in self.groups:
             total = vx = vy = vz = 0.0
-            for pt in by_link.get(link, ()):
-                f, (nx, ny, nz) = pt[9], pt[7]
-                total += f
-                x, y, z = _force_on_a(pt)
-                lx, ly, lz = lx + x, ly + y, lz + z
-                vx, vy, vz = vx + f * nx, vy + f * ny, vz + f * nz
+            for link in group:
+                for pt in by_link.get(link, ()):
+                    f, (nx, ny, nz) = pt[9], pt[7]
+                    total += f
+                    x, y, z = _force_on_a(pt)
+                    lx, ly, lz = lx + x, ly + y, lz + z
+                    vx, vy, vz = vx + f * nx, vy + f * ny, vz + f * nz
             totals.append(total)
             flat += (vx, vy, vz)
         normal = np.array(totals, dtype=float)

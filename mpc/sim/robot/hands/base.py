@@ -97,6 +97,7 @@ class Hand(abc.ABC):
         self.pad_names: list[str | None] = [f.get("pad") for f in fingers.values()]
         self.pad_links: list[int | None] = [
             None if p is None else self.robot.link_index(p) for p in self.pad_names]
+        self.pad_groups: list[list[int]] = [self._pad_group(p) for p in self.pad_names]
         spread = (description.get("spread") or {}).get("joint")
         self._spread_col = None if spread is None else self.names.index(spread)
         self.opposition = [Opposition.from_data(o) for o in description.get("opposition") or []]
@@ -177,6 +178,18 @@ class Hand(abc.ABC):
         turned = [o for o in self.opposition if o.min_spread is not None and spread > o.min_spread]
         return turned[-1] if turned else self.opposition[0]
 
+    def _pad_group(self, pad: str | None) -> list[int]:
+        """The links a finger's pad reads (TactilePads.groups: its link and the links fixed
+        below it, or `sensors.tactile.links`' list); empty for a finger without a pad."""
+        if pad is None:
+            return []
+        tactile = getattr(self.robot, "tactile", None)
+        if tactile is not None and pad in tactile.names:
+            return list(tactile.groups[tactile.names.index(pad)])
+        from mpc.sim.robot.sensors import rigid_group
+
+        return rigid_group(self.client, self.body, self.robot.link_index(pad))
+
     def _pad_pose(self, link: int) -> tuple[np.ndarray, np.ndarray]:
         st = self.robot.link_state(link)
         return np.asarray(st[4]), np.array(self.client.getMatrixFromQuaternion(st[5])).reshape(3, 3)
@@ -204,16 +217,16 @@ class Hand(abc.ABC):
 
     def fingertips(self) -> list[np.ndarray | None]:
         """Per finger, its point furthest along the approach (tool z): of the collision boxes of
-        the finger's last link (its last joint's child) and of its pad, the corner furthest
+        the finger's last link (its last joint's child) and of its pad's links (the pad link
+        and the links fixed below it: `pad_groups`), the corner furthest
         along z (a face's centre across an axis normal to z); another shape's link origin; None
         for a finger without joints. The joint encoders and the hand's forward kinematics give
         it, like `pad_opening`."""
         z = self.robot.tool_rotation()[:, 2]
         out: list[np.ndarray | None] = []
-        for name, pad in zip(self.finger_names, self.pad_links, strict=True):
+        for name, group in zip(self.finger_names, self.pad_groups, strict=True):
             joints = self.finger_joints[name]
-            links = ([self.robot.joint_index(joints[-1])] if joints else []) + \
-                ([] if pad is None else [pad])
+            links = ([self.robot.joint_index(joints[-1])] if joints else []) + group
             points = [self._far_point(link, z) for link in links]
             out.append(max(points, key=lambda q: float(q @ z)) if points else None)
         return out

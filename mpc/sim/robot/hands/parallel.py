@@ -271,8 +271,8 @@ class ParallelHand(Hand):
     def _set_pad_friction(self, pad_friction: float | None) -> None:
         if pad_friction is None:
             return
-        for link in self.pad_links:
-            if link is not None:
+        for group in self.pad_groups:  # the pad's every link (its rigid group)
+            for link in group:
                 self.client.changeDynamics(self.body, link, lateralFriction=float(pad_friction))
 
     # -- commands --------------------------------------------------------------------------

@@ -127,7 +127,7 @@ class ThreeFingerHand(Hand):
         k = float(description.get("contact_stiffness", 1000.0))
         d = float(description.get("contact_damping", 20.0))
         links = [f.proximal for f in self.fingers] + [f.distal for f in self.fingers]
-        links += [link for link in self.pad_links if link is not None]
+        links += [link for group in self.pad_groups for link in group]  # each pad's links
         links += [self.robot.link_index(n) for n in description.get("rubber_links") or []]
         for link in links:
             self.client.changeDynamics(self.body, link, lateralFriction=mu,
