@@ -264,8 +264,8 @@ def _problems(data: Any) -> Iterator[Problem]:
         else:
             yield tuple(error.absolute_path), BAD_EMBODIMENT, schema.message(error), None
     if not errors:
-        for path, message in _references(data):
-            yield path, EMBODIMENT_REFERENCE, message, None
+        for path, message, *hint in _references(data):  # a reference may carry its own hint
+            yield path, EMBODIMENT_REFERENCE, message, hint[0] if hint else None
 
 
 def _unknown_keys(error: Any) -> Iterator[Problem]:
@@ -279,7 +279,7 @@ def _unknown_keys(error: Any) -> Iterator[Problem]:
         yield (*error.absolute_path, key), BAD_EMBODIMENT, f"unknown key '{key}' in {where}", hint
 
 
-def _references(data: Mapping[str, Any]) -> Iterator[tuple[tuple[Any, ...], str]]:
+def _references(data: Mapping[str, Any]) -> Iterator[tuple[Any, ...]]:
     controllers = data["controllers"]
     for prim, entry in data["primitives"].items():  # absent or null: not mapped
         if entry and entry["controller"] not in controllers:
@@ -298,7 +298,14 @@ def _references(data: Mapping[str, Any]) -> Iterator[tuple[tuple[Any, ...], str]
         if closest not in shapes:
             yield ("hand", "fallbacks", lacking), (
                 f"fallback '{lacking}' -> '{closest}': the hand has no shape '{closest}'")
-    yield from _finger_references(hand, (data["sensors"].get("tactile") or {}).get("pads") or [])
+    tactile = data["sensors"].get("tactile") or {}
+    yield from _finger_references(hand, tactile.get("pads") or [])
+    for pad in tactile.get("links") or {}:
+        if pad not in (tactile.get("pads") or []):
+            pads = tactile.get("pads") or []
+            yield ("sensors", "tactile", "links", pad), (
+                f"links names the pad '{pad}', which is not in sensors.tactile.pads"), (
+                did_you_mean(str(pad), pads) or f"name one of the pads: {', '.join(pads)}")
 
 
 def _finger_references(hand: Mapping[str, Any],

@@ -147,6 +147,9 @@ def _sensors(sensors: Mapping[str, Any], arm: Mapping[str, Any], urdf: Any) -> I
                           movable=None if last else False)
     for k, pad in enumerate((sensors.get("tactile") or {}).get("pads") or []):
         yield from _link(("sensors", "tactile", "pads", k), pad, urdf)
+    for pad, links in ((sensors.get("tactile") or {}).get("links") or {}).items():
+        for k, link in enumerate(links):
+            yield from _link(("sensors", "tactile", "links", pad, k), link, urdf)
 
 
 def _hand(hand: Mapping[str, Any], urdf: Any) -> Iterator[Finding]:

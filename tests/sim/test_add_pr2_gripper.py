@@ -1,7 +1,8 @@
 """docs/ADD_A_ROBOT.md, "Other arms from pybullet_data": kuka_iiwa/model.urdf with pr2_gripper.urdf,
 composed as the doc says, then init, check, compile and run of tasks/grasp_and_lift.xml from
-another folder; and what init names that the doc warns of (the pads are the moving links, not
-the fixed tips)."""
+another folder, and of a 4 cm cube stacked on a 5 cm one: init names the moving links as pads,
+each a rigid group with the fixed tip below it (the pad reads both; the tool frame is found from
+the tips' ends), and its output runs both as written."""
 
 from __future__ import annotations
 
@@ -49,11 +50,16 @@ def test_the_iiwa_with_the_pr2_gripper_as_the_doc_says(tmp_path: Path, monkeypat
     assert main(["embodiment", "init", str(urdf), "--name", "iiwapr2", "-o", "iiwapr2.yaml"]) == 0
     desc = yaml.safe_load((model / "iiwapr2.yaml").read_text(encoding="utf-8"))
     assert desc["sensors"]["wrist_ft"]["joint"] == "iiwa_to_pr2"
-    # the doc: init names the moving links as pads, not the fixed tips below them
+    # the doc: init names the moving links as pads; each reads the fixed tip below it too
     assert desc["sensors"]["tactile"]["pads"] == ["left_gripper", "right_gripper"]
+    # the tool point 2 cm back from the tips' ends (the pads' rigid groups), not the moving
+    # links' (0.3111 m when a pad was its link alone: the tips then reached 34 mm past it)
+    assert desc["arm"]["tool"]["xyz"][2] == pytest.approx(0.334, abs=0.002)
     assert main(["embodiment", "check", "iiwapr2.yaml"]) == 0
-    assert main(["compile", str(ROOT / "tasks" / "grasp_and_lift.xml"), "--target", "iiwapr2.yaml",
-                 "-o", str(tmp_path / "lift.json")]) == 0
+    (tmp_path / "stack.yaml").write_text(STACK, encoding="utf-8")
+    for task, out in ((ROOT / "tasks" / "grasp_and_lift.xml", "lift.json"),
+                      (tmp_path / "stack.yaml", "stack.json")):
+        assert main(["compile", str(task), "--target", "iiwapr2.yaml", "-o", str(tmp_path / out)]) == 0
     capsys.readouterr()
     monkeypatch.chdir(tmp_path)  # not the model's folder: the bundle runs from anywhere
     assert main(["run", str(tmp_path / "lift.json"), "--format", "json"]) == 0
@@ -61,3 +67,52 @@ def test_the_iiwa_with_the_pr2_gripper_as_the_doc_says(tmp_path: Path, monkeypat
     (motion,) = trace["objects"].values()
     assert trace["final_state"] == "success_end"
     assert motion["final"]["position"][2] - motion["initial"]["position"][2] >= 0.10
+    assert main(["run", str(tmp_path / "stack.json"), "--format", "json"]) == 0
+    trace = json.loads(capsys.readouterr().out)
+    assert trace["final_state"] == "success_end"
+    top = trace["objects"]["b"]["final"]["position"]
+    assert top[:2] == pytest.approx([0.1, 0.6], abs=0.01)  # on cube a
+    assert top[2] == pytest.approx(0.05 + 0.02, abs=0.005)  # its centre 2 cm above a's top
+
+
+# a 4 cm cube (b) picked from above and stacked on a 5 cm one (a): the fixed tips, which reach
+# past the moving links, must close on b, not press into the table beside it (they did when the
+# tool frame was found from the moving links alone: "no stable grasp")
+STACK = """\
+statemachine:
+  name: stack_b_on_a
+  environment:
+    surface: {position: [0.2, 0.55], size: [1.0, 0.8], height: 0.0}
+    objects:
+      - {name: a, shape: box, size: [0.05, 0.05, 0.05], mass: 0.1, position: [0.1, 0.6, 0.025], approach: [0, 0, -1]}
+      - {name: b, shape: box, size: [0.04, 0.04, 0.04], mass: 0.05, position: [0.3, 0.6, 0.02], approach: [0, 0, -1]}
+  states:
+    - {name: approach, type: move, movement: free, hand_shape: open, object: b, distance: 0.12}
+    - {name: preshape, type: move, movement: guarded, hand_shape: parallel_preshape, object: b, velocity: 0.1}
+    - {name: grasp, type: grasp, object: b}
+    - {name: lift, type: transport, movement: guarded, object: b, path: [{position: [0.3, 0.6, 0.2]}], velocity: 0.15}
+    - {name: carry, type: transport, movement: guarded, object: b, path: [{position: [0.1, 0.6, 0.2]}], velocity: 0.15}
+    - {name: put_down, type: place, movement: guarded, object: b, velocity: 0.05, force_threshold: 3}
+    - {name: let_go, type: release, hand_shape: open, distance: 0.08}
+    - {name: success_end, type: success}
+    - {name: fail_end, type: failure}
+  transitions:
+    - {origin: approach, destination: preshape, events: [success]}
+    - {origin: approach, destination: fail_end, events: [{timeout: {duration: 15}}]}
+    - {origin: preshape, destination: grasp, events: [success]}
+    - {origin: preshape, destination: fail_end, events: [{timeout: {duration: 10}}]}
+    - {origin: grasp, destination: lift, events: [success, grasp_stable]}
+    - {origin: grasp, destination: fail_end, events: [failure]}
+    - {origin: grasp, destination: fail_end, events: [{timeout: {duration: 15}}]}
+    - {origin: lift, destination: carry, events: [success, grasp_stable]}
+    - {origin: lift, destination: fail_end, events: [grasp_lost]}
+    - {origin: lift, destination: fail_end, events: [{timeout: {duration: 10}}]}
+    - {origin: carry, destination: put_down, events: [success, grasp_stable]}
+    - {origin: carry, destination: fail_end, events: [grasp_lost]}
+    - {origin: carry, destination: fail_end, events: [{timeout: {duration: 15}}]}
+    - {origin: put_down, destination: let_go, events: [success]}
+    - {origin: put_down, destination: fail_end, events: [failure]}
+    - {origin: put_down, destination: fail_end, events: [{timeout: {duration: 10}}]}
+    - {origin: let_go, destination: success_end, events: [success]}
+    - {origin: let_go, destination: fail_end, events: [{timeout: {duration: 10}}]}
+"""

@@ -273,11 +273,11 @@ class TactilePads(Sampled):
     (`rigid_group`), or the links `sensors.tactile.links` lists for it. It reads every contact
     on those links (the robot's contact points of the step, by link: `contacts_by_link`),
     summed as one pad: a fingertip fixed to the moving finger link is the same rigid part of the
-    finger, and a tactile skin on it reports it as one. Points inside the contact margin carry 0 N, so readings below
-    `threshold` are reported as 0. A pad also reads the sum of its normal forces as a vector
-    (world frame, the force on the pad): a tactile array knows which of its cells are pressed
-    and the pad's surface normal there, so a press on the pad's end (a fingertip resting on an
-    object's top) reads along the finger, not across the grasp.
+    finger, and a tactile skin on it reports it as one. Points inside the contact margin carry
+    0 N, so readings below `threshold` are reported as 0. A pad also reads the sum of its
+    normal forces as a vector (world frame, the force on the pad): a tactile array knows which
+    of its cells are pressed and the pad's surface normal there, so a press on the pad's end (a
+    fingertip resting on an object's top) reads along the finger, not across the grasp.
     """
 
     def __init__(self, robot: RobotModel, pads: Sequence[str], rng: np.random.Generator, *,
