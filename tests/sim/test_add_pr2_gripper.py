@@ -84,14 +84,18 @@ statemachine:
   environment:
     surface: {position: [0.2, 0.55], size: [1.0, 0.8], height: 0.0}
     objects:
-      - {name: a, shape: box, size: [0.05, 0.05, 0.05], mass: 0.1, position: [0.1, 0.6, 0.025], approach: [0, 0, -1]}
-      - {name: b, shape: box, size: [0.04, 0.04, 0.04], mass: 0.05, position: [0.3, 0.6, 0.02], approach: [0, 0, -1]}
+      - {name: a, shape: box, size: [0.05, 0.05, 0.05], mass: 0.1, position: [0.1, 0.6, 0.025],
+         approach: [0, 0, -1]}
+      - {name: b, shape: box, size: [0.04, 0.04, 0.04], mass: 0.05, position: [0.3, 0.6, 0.02],
+         approach: [0, 0, -1]}
   states:
     - {name: approach, type: move, movement: free, hand_shape: open, object: b, distance: 0.12}
     - {name: preshape, type: move, movement: guarded, hand_shape: parallel_preshape, object: b, velocity: 0.1}
     - {name: grasp, type: grasp, object: b}
-    - {name: lift, type: transport, movement: guarded, object: b, path: [{position: [0.3, 0.6, 0.2]}], velocity: 0.15}
-    - {name: carry, type: transport, movement: guarded, object: b, path: [{position: [0.1, 0.6, 0.2]}], velocity: 0.15}
+    - {name: lift, type: transport, movement: guarded, object: b,
+       path: [{position: [0.3, 0.6, 0.2]}], velocity: 0.15}
+    - {name: carry, type: transport, movement: guarded, object: b,
+       path: [{position: [0.1, 0.6, 0.2]}], velocity: 0.15}
     - {name: put_down, type: place, movement: guarded, object: b, velocity: 0.05, force_threshold: 3}
     - {name: let_go, type: release, hand_shape: open, distance: 0.08}
     - {name: success_end, type: success}

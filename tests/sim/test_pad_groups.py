@@ -14,11 +14,11 @@ from pybullet_utils.bullet_client import BulletClient
 
 from mpc.lower import list_embodiments
 from mpc.lower.embodiment import require
+from mpc.resources import data_dir
 from mpc.sim.robot.probe import Probe
 from mpc.sim.robot.robot import resolve_urdf
 from mpc.sim.robot.sensors import TactilePads, rigid_group
 from mpc.sim.world.world import pb
-from mpc.resources import data_dir
 
 PR2 = str(Path(pybullet_data.getDataPath()) / "pr2_gripper.urdf")
 
