@@ -13,6 +13,7 @@ from typing import Any
 
 from mpc.diagnostics import (
     BAD_EMBODIMENT,
+    BAD_VALUE,
     EMB_LENGTH,
     EMB_MODEL_PATH,
     EMB_SHIPPED_NAME,
@@ -30,6 +31,7 @@ def problems(data: Mapping[str, Any], file: str, source: Path | None) -> Iterato
     (None for bytes from elsewhere: models are then relative to `file`'s folder)."""
     yield from _duplicates(data)
     yield from _lengths(data)
+    yield from _grip(data)
     yield from _hook(data)
     yield from _model(data, file, source.parent if source is not None else Path(file).parent)
     yield from _shipped_name(data, source)
@@ -65,6 +67,25 @@ def _lengths(data: Mapping[str, Any]) -> Iterator[Finding]:
     for shape, targets in (hand.get("shapes") or {}).items():
         yield from _length(("hand", "shapes", shape), targets, hand["joints"],
                            f"the hand shape '{shape}'")
+
+
+def _grip(data: Mapping[str, Any]) -> Iterator[Finding]:
+    """A controller's default grip_force the hand cannot press (above `hand.max_force`, N a
+    finger): its grasps never settle ("no stable grasp" at run time), as MPC203 says of a
+    state's own grip_force at compile time. `init` copies the catalogue's grip and takes
+    max_force from the URDF's effort, which a model may hold as a placeholder (pybullet_data's
+    WSG-50 SDF gives its fingers 1 N)."""
+    most = data["hand"].get("max_force")
+    if most is None:
+        return
+    for name, entry in data["controllers"].items():
+        grip = (entry.get("defaults") or {}).get("grip_force")
+        if isinstance(grip, int | float) and float(grip) > float(most):
+            yield BAD_VALUE, ("controllers", name, "defaults", "grip_force"), (
+                f"controller '{name}' grips with {float(grip):g} N by default, but the hand "
+                f"presses at most {float(most):g} N a finger (hand.max_force)"), (
+                "set hand.max_force to what the finger motors press (the data sheet's force; "
+                "for a revolute drive its torque over hand.levers), or lower grip_force")
 
 
 def _hook(data: Mapping[str, Any]) -> Iterator[Finding]:

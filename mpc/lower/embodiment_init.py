@@ -248,6 +248,27 @@ def _hand_comment(hand: Any) -> str:
             "effort (over the lever, at most 50 N) and velocity of the drive joints")
 
 
+def _pads_comment(hand: Any) -> str:
+    below = getattr(hand, "fixed_below", None) or {}
+    if not below:
+        return "tactile pads: the fingertip links"
+    return ("tactile pads: the fingertip links, each with the links fixed below it, whose "
+            "contacts it reads too and whose extent the tool frame takes (" + "; ".join(
+                f"{pad}: {', '.join(links)}" for pad, links in below.items()) + ")")
+
+
+def _grip_comment(data: Mapping[str, Any]) -> str:
+    """A warning in the hand's comment when the copied catalogue grips harder than the URDF's
+    effort lets the hand press (`mpc embodiment check` reports it as MPC203)."""
+    most = float(data["hand"].get("max_force") or 0.0)
+    grips = [float(e["defaults"]["grip_force"]) for e in data["controllers"].values()
+             if isinstance((e.get("defaults") or {}).get("grip_force"), int | float)]
+    if not grips or max(grips) <= most:
+        return ""
+    return (f"; EDIT max_force: {most:g} N is less than the copied grip_force of "
+            f"{max(grips):g} N (the URDF's effort may be a placeholder): set the motors' force")
+
+
 def _yaml_text(data: Mapping[str, Any], found: Any, source: str, model_name: str) -> str:
     hand = found.hand
     parts = [
@@ -281,12 +302,12 @@ def _yaml_text(data: Mapping[str, Any], found: Any, source: str, model_name: str
                 "wrist_ft: the arm's last joint (the URDF has no fixed joint between the arm and "
                 "the hand): its reaction is the wrench between arm and hand, in tool axes, but "
                 "for the torque about that joint's axis, which its motor carries (add a fixed "
-                "joint to the URDF for all six axes); ") + "tactile pads: the fingertip links"),
+                "joint to the URDF for all six axes); ") + _pads_comment(hand)),
         f"# --- lowering: copied from embodiments/{source}.yaml (the closest shipped robot: a "
         f"{'parallel gripper' if hand.kind == 'parallel' else 'three-finger hand'}) ---\n",
         _block("controllers", data["controllers"]),
         _block("primitives", data["primitives"]),
         _block("events", data["events"]),
-        _block("hand", data["hand"], _hand_comment(hand)),
+        _block("hand", data["hand"], _hand_comment(hand) + _grip_comment(data)),
     ]
     return "".join(parts)

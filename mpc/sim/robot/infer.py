@@ -52,6 +52,7 @@ class Hand:
     gap: tuple[float, float] = (0.0, 0.0)  # m between the pads: open, closed
     kind: str = "parallel"
     palm_depth: float | None = None  # m along tool z from the palm's face to the tool point
+    fixed_below: dict[str, list[str]] = field(default_factory=dict)  # pad -> links fixed below it
 
 
 @dataclass
@@ -204,6 +205,8 @@ def infer_hand(probe: Probe, names: list[str], flange: int) -> Hand:
                 [round(opened[n], 4) for n in names], [round(closed[n], 4) for n in names],
                 mimic=mimic, held=held)
     hand.couplings = _couplings([n for n in actuated if n not in mimic], opened, closed)
+    hand.fixed_below = {probe.joints[k].child: [probe.joints[m].child for m in probe.group(k)[1:]]
+                        for k in pads if len(probe.group(k)) > 1}
     hand.loops = find_loops(probe, hand, flange)
     probe.set(opened)
     gap_open = pad_gap(probe, pads)
