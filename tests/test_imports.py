@@ -130,9 +130,9 @@ def test_the_path_check_shares_the_object_frames_without_importing_the_lowering(
     """mpc/check/paths.py kept its own copy of geometry.object_axes (`_rotation`, the same
     Rz Ry Rx) so that `mpc validate` need not import mpc.lower; the one copy now lives in
     mpc/frames.py, which both import, and nothing the path check imports is in mpc.lower."""
-    import mpc.check.paths as paths
-    import mpc.lower.geometry as geometry
     from mpc import frames
+    from mpc.check import paths
+    from mpc.lower import geometry
 
     graph = import_graph()
     assert not {m for m in nx.descendants(graph, "mpc.check.paths") if m.startswith("mpc.lower")}
