@@ -295,8 +295,17 @@ class RobustGrasp(RobustApproach):
         pressed by F1 at the table's height read so, and the hand searched 8 s longer instead
         of shifting to it; the nominal trial that motivated it lifts without it.)"""
         hand = ctx.robot.hand
-        return [t or g for t, g in zip(hand.finger_contacts(0.5 * float(self.p("contact_force"))),
-                                       hand.gripping(), strict=True)]
+        # A gripping finger counts while its pad still feels something (above the tactile
+        # sensor's threshold, under which a pad reads 0 N): a finger the firmware stopped on a
+        # brief contact whose pad then reads nothing lost that contact (the object slid off
+        # the pad, or was pushed away); the teddy's 0.48 N still counts. A finger pressing with
+        # its link alone would never pass the stability rule, which reads the pads
+        # (grip_holds). Counting it sent the finger-lost shift 2.5 cm towards a pad that felt
+        # nothing while the fingers had closed to the axis (`_closed_on_nothing` applies).
+        felt = hand.pad_forces() > 0.0
+        return [t or (g and bool(f)) for t, g, f in zip(
+            hand.finger_contacts(0.5 * float(self.p("contact_force"))), hand.gripping(), felt,
+            strict=True)]
 
     def _contact_xy(self, ctx: Context, touching: list[bool]) -> np.ndarray:
         """The finger-lost shift (tool x, y) towards the object the touching pads felt
