@@ -161,15 +161,23 @@ class RobustGrasp(RobustApproach):
         touching level) too lightly to stop its finger (Sec. 4.1.1: "the contact can also be
         detected using tactile sensors"), or a wrist contact at the detection force that lies
         off the axis and not among the fingertips on the support."""
-        hand = ctx.robot.hand
-        pads = [ctx.robot.link_pose(link)[0] for link, t in zip(hand.pad_links,
-                                                                 self._felt_off_support(ctx),
-                                                                 strict=True)
-                if t and link is not None]
-        if pads:
-            self.last_contact = np.mean(pads, axis=0)
-            self.pad_felt = True
-            return
+        robot = ctx.robot
+        hand = robot.hand
+        felt = self._felt_off_support(ctx)
+        if any(felt):
+            # a pad felt the object's surface; its centre lies half its estimated width
+            # beyond, against the force in the palm plane (`beyond_pads`, as the finger-lost
+            # shift reads it): moving the axis over the pad's own point left the object beside
+            # the fingers again (a teddy and a thin blob under the +-5 cm error each moved
+            # twice over F1's pad, 2.5 cm off the closing axis, and closed on nothing twice)
+            points = [None if link is None or not f else to_tool(robot, robot.link_pose(link)[0])[:2]
+                      for link, f in zip(hand.pad_links, felt, strict=True)]
+            centres = [c for c in beyond_pads(points, hand.pad_vectors(), self._half_width())
+                       if c is not None]
+            if centres:
+                self.last_contact = self._to_task(ctx, np.mean(centres, axis=0))
+                self.pad_felt = True
+                return
         if fz > -float(self.p("fz_threshold")) or self.support_contact is not None:
             return   # fingertips resting on the support: the wrist's contact is the support's
         r = self._contact_point(ctx, ctx.robot.wrist_wrench())
@@ -303,9 +311,38 @@ class RobustGrasp(RobustApproach):
         # (grip_holds). Counting it sent the finger-lost shift 2.5 cm towards a pad that felt
         # nothing while the fingers had closed to the axis (`_closed_on_nothing` applies).
         felt = hand.pad_forces() > 0.0
-        return [t or (g and bool(f)) for t, g, f in zip(
+        touching = [t or (g and bool(f)) for t, g, f in zip(
             hand.finger_contacts(0.5 * float(self.p("contact_force"))), hand.gripping(), felt,
             strict=True)]
+        pressed = self._support_pressed(ctx)
+        return [t and not s for t, s in zip(touching, pressed, strict=True)]
+
+    def _support_pressed(self, ctx: Context) -> list[bool]:
+        """Per finger: what its pad feels is the support pressing the fingertip's end, not the
+        object. The pad reads the sum of its contacts' normal forces (TactilePads), so a
+        horizontal surface under the fingertip pushes it along the surface's normal, task z:
+        in the tool frame within the approach's tilt (15 deg under the campaign's error) of
+        tool z, and a face beside the fingers (the object's side, vertical) within that tilt
+        of the palm plane. The direction split is `beyond_pads`'s: the force's part in the
+        palm plane at most half the whole (within 30 deg of the approach, twice that tilt).
+        Of the horizontal surfaces, the support is the one at the support's height: the
+        fingertip within SUPPORT_CLEARANCE of `support_z` (an object's top is higher: the
+        1.5 cm plate's top read 1.3 cm above it). Unknown support height: none. (The dropped
+        variant, see `_touching`, took a weak push across the hand for the support; a side
+        pressed at the table's height reads in the palm plane and still touches here.) Such
+        fingers touching read "only F2 touch" and shifted towards the table (campaign seed 0
+        at +-5 cm: F2 at [0.34, 0.09, -1.56] N, 9 mm below the support's height, three
+        retries alike)."""
+        hand = ctx.robot.hand
+        if self.support_z is None:
+            return [False] * len(hand.finger_names)
+        out = []
+        for v, tip in zip(hand.pad_vectors(), hand.fingertips(), strict=True):
+            n = float(np.linalg.norm(v))
+            along = n > 0.0 and float(np.hypot(v[0], v[1])) <= 0.5 * n
+            out.append(bool(along and tip is not None
+                            and abs(float(tip[2]) - self.support_z) <= SUPPORT_CLEARANCE))
+        return out
 
     def _contact_xy(self, ctx: Context, touching: list[bool]) -> np.ndarray:
         """The finger-lost shift (tool x, y) towards the object the touching pads felt
@@ -315,10 +352,15 @@ class RobustGrasp(RobustApproach):
         points = [None if link is None else to_tool(robot, robot.link_pose(link)[0])[:2]
                   for link in robot.hand.pad_links]
         size = self.p("pregrasp_size")
-        half = 0.0 if size is None else max(0.5 * float(size) - PREGRASP_MARGIN, 0.0)
-        points = beyond_pads(points, robot.hand.pad_vectors(), half)
+        points = beyond_pads(points, robot.hand.pad_vectors(), self._half_width())
         reach = 0.5 * float(size or 0.2)
         return towards_contacts(points, touching, reach, self._closing_axis(ctx))
+
+    def _half_width(self) -> float:
+        """m: half the object's estimated width, half the pregrasp size less the margin it
+        adds (PREGRASP_MARGIN); 0 without a pregrasp size."""
+        size = self.p("pregrasp_size")
+        return 0.0 if size is None else max(0.5 * float(size) - PREGRASP_MARGIN, 0.0)
 
     @staticmethod
     def _closing_axis(ctx: Context) -> np.ndarray | None:
@@ -376,6 +418,14 @@ class RobustGrasp(RobustApproach):
         if holds:
             return self._not_across(ctx, f"pads {shown} N {pushes_out}")
         touching = self._touching(ctx)
+        if not any(touching):
+            # no pad feels the object any more (it slid out or was pushed away while the
+            # grip rose): the hand holds nothing where it is, and the finger-lost shift
+            # towards the touching pads is zero, a retry that repeats the same close (thin
+            # boxes and a blob under the +-5 cm error, pads [0, 0, 0] N): as a close on
+            # nothing, move over the contact this close located, or search across
+            self._locate_blocked(ctx)
+            return self._closed_on_nothing(ctx)
         if not self.raised and hand.opposed(touching) and self._raise_can_hold(ctx, level):
             self.raised = True
             self.note(ctx, f"force adaptation: a side of the grip under {level:.1f} N, pads "
