@@ -18,10 +18,9 @@ class FakeHand:
     """Three fingers; per finger a pad force vector (tool frame), a fingertip (task frame)
     and the firmware's squeeze flag."""
 
-    finger_names = ["F1", "F2", "F3"]
-    pad_links = [None, None, None]
-
     def __init__(self, vectors, tips, gripping=(False, False, False)):
+        self.finger_names = ["F1", "F2", "F3"]
+        self.pad_links = [None, None, None]
         self.vectors = [np.asarray(v, float) for v in vectors]
         self.tips = [np.asarray(t, float) for t in tips]
         self._gripping = list(gripping)
