@@ -117,12 +117,14 @@ def test_force_adaptation_does_not_raise_a_squeeze_that_cannot_hold(
     no pad feeling anything at 10 N (pads [0.0, 0.0, 0.0] N), and force adaptation raised the
     squeeze to 20 N for another 0.5 s, a push no pad felt (a thin box tipped from 27 to 77 deg
     so). A side under 5 x 10 / 20 = 2.5 N cannot reach the 5 N hold level at 20 N: the finger
-    is lost at once."""
+    is lost at once. (Since a stopped finger whose pad reads 0 N no longer touches, F3 there
+    does not oppose F1 and the close is a finger lost before force adaptation: either way the
+    first retry comes with no raise.)"""
     _, notes = logged_trial(monkeypatch, "box", "perturbed", 528351220)
-    lost = [i for i, n in enumerate(notes)
-            if "finger lost (a side of the grip under 5.0 N in force adaptation" in n]
-    assert lost, notes
-    assert not any("squeezing with 20.0 N" in n for n in notes[:lost[0]]), notes
+    retry = [i for i, n in enumerate(notes) if "(retry 1)" in n]
+    assert retry, notes
+    assert "finger lost" in notes[retry[0]], notes
+    assert not any("squeezing with 20.0 N" in n for n in notes[:retry[0]]), notes
 
 
 def logged_trial(monkeypatch: pytest.MonkeyPatch, obj: str, reading: str, seed: int,
