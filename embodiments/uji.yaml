@@ -216,7 +216,7 @@ hand:
     pinch_grasp: [0.0, 1.70, 0.214, 1.70, 0.214, 1.70, 0.214]
     # beyond the paper: the BH8-282's two-finger pinch (README "Hand shapes"), which the uji hook
     # gives a pinch_grasp of an object narrower than F1-F2's 2.8 cm gap: spread 90 deg turns F1
-    # and F2 to face each other (pads vertical, 0.172 m apart at the preshape's 0.624); F3 stays
+    # and F2 to face each other (pads vertical, 0.237 m apart at the preshape's 0.624); F3 stays
     # open in the palm plane (the firmware holds a finger the grasp leaves at its preshape). F1
     # and F2 close as the real hand's, distal coupled 48/140 (to the closed 2.443, 0.838): with
     # the fingertips on the table a finger first meets a 2 cm cube's side 2 mm above its tip;

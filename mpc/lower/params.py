@@ -114,9 +114,9 @@ def _override(b: Build, concrete: str, span: Span | None) -> str:
     b.diagnostics.append(Diagnostic(
         HOOK_CONTROLLER, f"{b.where} uses the hand shape '{instead}' instead of '{concrete}' on "
         f"{b.embodiment.name}: its lowering hook chose it for {name}", span or b.state.span,
-        "uji: an object narrower than the 2.8 cm gap between F1 and F2 takes the two-finger "
-        "pinch (F1 against F2, F3 open; README 'Hand shapes'); give it a wider object or "
-        "another hand_shape to close otherwise"))
+        "uji: an object narrower than the 2.8 cm gap between F1 and F2, and a cylinder lying "
+        "on its side, take the two-finger pinch (F1 against F2, F3 open; README 'Hand "
+        "shapes'); give another hand_shape to close otherwise"))
     return instead
 
 
@@ -468,7 +468,7 @@ def pregrasp_size(b: Build, shape: str | None = None) -> float | None:
         # are vertical only there; narrowed to the width + 2 x PREGRASP_MARGIN (6 cm for a 2 cm
         # cube) they lean 62 deg and the fingertips reach 1.5 cm inside the faces' opening
         # (uji.urdf: the hand's pregrasp sizes measure pad faces), landing on a small object's
-        # top under an 8 mm error; from the preshape (17 cm) they sweep down to the table first
+        # top under an 8 mm error; from the preshape (23.7 cm) they sweep down to the table first
         return None
     width = object_width(b.obj)
     return None if width is None else round(min(width + 2 * PREGRASP_MARGIN, 1.0), 6)

@@ -301,11 +301,6 @@ USER_KNOWN: dict[tuple[str, str], str] = {
     "(pads 9.2, 8.8, 17.4 N, squeezing 11.1 N across): at the only roll whose fingers close on "
     "the box, F1 and F2 land on the wall's top (MPC505; with the pregrasp_size its hint "
     "suggests, 0.06 m, the goal is met)",
-    ("lying_cylinder.yaml", "uji"): "lifted 18.5 cm, but rolled 116 degrees about its own axis "
-    "(still along y) and held 4.7 cm off the tool axis: the cylindrical close's fingertips "
-    "sweep the table under the can and roll it (pads 8.6, 8.5, 17.1 N); with pinch_grasp it "
-    "rolls 30 degrees in force adaptation (F3 14.5 N against F1's and F2's 7.4 N, their "
-    "normals tilted 21-23 degrees by its curved side)",
 }
 
 

@@ -22,6 +22,13 @@ F1_F2_GAP = 0.028
 # open; what a fingertip grasp of an object narrower than F1_F2_GAP closes with instead.
 TWO_FINGER_PINCH = {"pinch_grasp": "two_finger_pinch",
                     "pinch_grasp_preshape": "two_finger_pinch_preshape"}
+# m: the two-finger pinch's preshape opening, F1's pad face to F2's (spread 90 deg turns each
+# finger about its knuckle, 0.025 m off the axis, so their pads, 0.093 m out along the hand at
+# spread 0, face each other 2 x (0.025 + 0.093) apart; tests/sim/test_uji_lying.py measures
+# 0.2376 m on the model)
+PINCH_OPENING = 0.237
+# |axis z| under this (cos 45 deg): a cylinder lies on its curved side, not on an end face
+LYING = 0.7
 
 
 def choose_controller(state: State, obj: EnvObject | None, embodiment: Any,
@@ -86,21 +93,51 @@ def _passes_beside(state: State, obj: EnvObject, support: EnvObject) -> bool:
 
 
 def hand_shape(state: State, obj: EnvObject | None, embodiment: Any) -> str | None:
-    """A grasp without a hand_shape takes the preshape that fits the object's shape."""
+    """A grasp without a hand_shape takes the preshape that fits the object's shape; a
+    cylinder lying on its side the fingertip grasp (`pinch_grasp`, which `shape_overrides`
+    turns into the two-finger pinch when the cylinder fits between F1 and F2)."""
     del embodiment
     if state.type != "grasp" or obj is None:
         return None
-    return SHAPE_GRASP.get(obj.shape)
+    return "pinch_grasp" if _pinched_lying(obj) else SHAPE_GRASP.get(obj.shape)
+
+
+def _pinched_lying(obj: EnvObject) -> bool:
+    """A cylinder lying on its curved side (its axis within 45 deg of the table) whose widest
+    horizontal extent fits the two-finger pinch's preshape opening with PREGRASP_MARGIN (a
+    finger's width) a side: 0.237 - 2 x 0.02 = 0.197 m (a 10 cm can lying: yes).
+
+    Its side meets the table along a line and curves away above it. F3 against F1 and F2 (the
+    cylindrical close and the three-finger pinch) pushes with twice a finger's force, and the
+    curve tilts the pads' normals (lying_cylinder: 21-23 deg, F3 14.5 N against 7.4 N each):
+    the side pushed harder gives and the can rolls on the table (116 deg with the cylindrical
+    close, 30 deg with the pinch). The two-finger pinch presses F1 against F2 with equal forces
+    along one line, and at the roll the factory chooses (the closing axis across the can's
+    narrower extent, F1-F2 along its wider one) it closes on the can's flat end faces (a short
+    disc's curved side, also opposed one to one): measured in tests/sim/test_uji_lying.py."""
+    from mpc.lower import geometry
+    from mpc.lower.params import PREGRASP_MARGIN
+
+    size = obj.data.get("size") or ()
+    if obj.shape != "cylinder" or len(size) < 2:
+        return False
+    if abs(geometry.object_axes(obj.orientation)[2][2]) >= LYING:
+        return False
+    extents = geometry.horizontal_extents(obj.shape, size, obj.orientation)
+    return extents is not None and max(extents) + 2 * PREGRASP_MARGIN <= PINCH_OPENING
 
 
 def shape_overrides(state: State, obj: EnvObject | None, embodiment: Any) -> dict[str, str] | None:
     """The fingertip grasp of an object narrower than the gap between F1 and F2 (its largest
-    horizontal extent, so at any roll) is the two-finger pinch: spread 90 deg, F1 against F2, F3
-    open (the BH8-282's pinch; the three-finger pinch pushes such an object between F1 and F2)."""
+    horizontal extent, so at any roll), or of a cylinder lying on its side that fits the pinch
+    (`_pinched_lying`), is the two-finger pinch: spread 90 deg, F1 against F2, F3 open (the
+    BH8-282's pinch; the three-finger pinch pushes a narrow object between F1 and F2 and rolls
+    a lying cylinder)."""
     del state, embodiment
     if obj is None:
         return None
     from mpc.lower.params import object_width
 
     width = object_width(obj)
-    return dict(TWO_FINGER_PINCH) if width is not None and width < F1_F2_GAP else None
+    narrow = width is not None and width < F1_F2_GAP
+    return dict(TWO_FINGER_PINCH) if narrow or _pinched_lying(obj) else None
