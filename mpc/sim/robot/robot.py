@@ -106,6 +106,8 @@ class Robot:
         self._arm_lower = self.lower[self._arm_dof]
         self._arm_upper = self.upper[self._arm_dof]
         self._bounded = self._arm_lower < self._arm_upper  # pybullet: lower >= upper is unlimited
+        self._lower_list, self._upper_list = self._arm_lower.tolist(), self._arm_upper.tolist()
+        self._bounded_list = self._bounded.tolist()
         self.dls_damping = 0.02
         self.dls_max_age = 24  # ticks (0.1 s): the Jacobian changes little in that time
         self._init_readings()
@@ -216,6 +218,7 @@ class Robot:
         self._contacts: tuple[Any, ...] = ()
         self._by_link: dict[int, list[Any]] = {}
         self._pose: Pose = (np.zeros(3), np.array([0.0, 0.0, 0.0, 1.0]))
+        self._orn: Sequence[float] = (0.0, 0.0, 0.0, 1.0)
 
     def invalidate(self) -> None:
         """Forget cached readings (after resetJointState during setup)."""
@@ -272,6 +275,7 @@ class Robot:
             if self._tool_offset[1] is not None:
                 pos, orn = pb.multiplyTransforms(pos, orn, *self._tool_offset)
             self._pose = (np.array(pos), np.array(orn))
+            self._orn = orn  # pybullet's tuple: tool_rotation passes it back as it came
             self._rotation = None
             self._pose_tick = self.world.tick
         return self._pose
@@ -279,9 +283,11 @@ class Robot:
     def tool_rotation(self) -> np.ndarray:
         """The tool frame's axes (columns, task frame): pybullet's matrix of the `tool_pose`
         quaternion, computed once a tick for the sensors and the hand (read-only)."""
-        orn = self.tool_pose()[1]
+        self.tool_pose()
         if self._rotation is None:
-            rot = np.array(self.client.getMatrixFromQuaternion(orn)).reshape(3, 3)
+            # the quaternion as pybullet gave it (a tuple of the same floats as the pose's
+            # array: pybullet reads a tuple in 1 us, a numpy array element by element in 2)
+            rot = np.array(self.client.getMatrixFromQuaternion(self._orn)).reshape(3, 3)
             rot.flags.writeable = False
             self._rotation = rot
         return self._rotation
@@ -410,11 +416,20 @@ class Robot:
         its line (the Panda's side grasp along +y, joint 5 at -170 degrees). Commands that keep
         every joint inside its range are returned unchanged (the same array)."""
         q = self.joint_positions()
+        # the check first in plain floats (the same product and sum per joint as numpy's
+        # elementwise q + qd * LIMIT_HORIZON, so the same bits; ~2 us against numpy's ~7):
+        # most commands keep every joint inside its range
+        for qi, vi, low, high, bounded in zip(q.tolist(), qd.tolist(), self._lower_list,
+                                              self._upper_list, self._bounded_list,
+                                              strict=True):
+            r = qi + vi * LIMIT_HORIZON
+            if bounded and (r > high or r < low):
+                break
+        else:
+            return qd
         lo, hi = self._arm_lower, self._arm_upper
         reach = q + qd * LIMIT_HORIZON
         over = self._bounded & ((reach > hi) | (reach < lo))
-        if not over.any():
-            return qd
         jac = self.jacobian()
         fixed = np.zeros(len(qd), dtype=bool)
         out = qd.copy()
