@@ -174,6 +174,7 @@ class WristFT(Sampled):
         self.weight = self.mass * GRAVITY
         weights = np.array(masses) / self.mass if self.mass > 0 else np.zeros(len(masses))
         self.c_total = weights @ np.array(coms)
+        self._c_hand, self._c_total = self.c_hand.tolist(), self.c_total.tolist()
         _, t_orn = self.robot.tool_pose()
         self.r_tool_sensor = _matrix(t_orn).T @ r_s  # sensor axes -> tool axes
 
@@ -209,13 +210,22 @@ class WristFT(Sampled):
 
     def _reaction_wrench(self) -> np.ndarray:
         """The joint reaction less the hand's weight, in tool axes."""
+        # The matrix products stay numpy's (BLAS: its own order of sums); the elementwise
+        # sums, differences and cross products are plain floats, the same operations in the
+        # same order as numpy's, so the same bits (~5 us less a reading).
         reaction = self.robot.reaction()
-        f_s = self.r_inertial @ np.asarray(reaction[:3])
-        m_s = self.r_inertial @ np.asarray(reaction[3:]) + _cross(self.c_hand, f_s)
+        r_i = self.r_inertial
+        f_s = r_i @ np.array(reaction[:3])
+        (fx, fy, fz), (mx, my, mz) = f_s.tolist(), (r_i @ np.array(reaction[3:])).tolist()
+        (cx, cy, cz), (kx, ky, kz) = self._c_hand, self._c_total
+        # m_s = r_i m + c_hand x f_s
+        mx, my, mz = mx + (cy * fz - cz * fy), my + (cz * fx - cx * fz), mz + (cx * fy - cy * fx)
         r_s = self.robot.tool_rotation() @ self.r_tool_sensor
-        g_s = r_s.T @ self.weight
-        f_ext = -f_s - g_s
-        m_ext = -m_s - _cross(self.c_total, g_s)
+        gx, gy, gz = (r_s.T @ self.weight).tolist()
+        # f_ext = -f_s - g_s; m_ext = -m_s - c_total x g_s
+        f_ext = np.array((-fx - gx, -fy - gy, -fz - gz))
+        m_ext = np.array((-mx - (ky * gz - kz * gy), -my - (kz * gx - kx * gz),
+                          -mz - (kx * gy - ky * gx)))
         rt = self.r_tool_sensor
         return np.concatenate([rt @ f_ext, rt @ m_ext])
 
