@@ -54,14 +54,14 @@ def opening(embodiment: Any, shape: str, towards: str | None = None,
     0, separates nothing along it)."""
     from mpc.lower import reach
 
-    boxes = reach.pad_boxes(embodiment, shape, towards, fraction)
     hand = embodiment.data["hand"]
     u = geometry._norm(hand.get("closing_axis") or (0.0, 1.0, 0.0))
+    faces = reach.held_faces(embodiment, shape, u, towards, fraction)
     best: float | None = None
     for group in hand.get("opposition") or ():
         spans = []
         for side in group.get("sides") or ():
-            parts = [_interval(boxes[f], u) for f in side if f in boxes]
+            parts = [faces[f] for f in side if f in faces]
             if parts:
                 spans.append((min(p[0] for p in parts), max(p[1] for p in parts)))
         if len(spans) != 2:

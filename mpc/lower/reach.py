@@ -118,6 +118,85 @@ class Probe:
                       tuple(max(b[1][i] for b in parts) for i in range(3)))
         return out
 
+    @lru_cache(maxsize=512)  # noqa: B019 (the probe lives as long as the process, by design)
+    def held_faces(self, shape: str, axis: tuple[float, ...], towards: str | None = None,
+                   fraction: float = 0.0) -> dict[str, tuple[float, float]]:
+        """Each finger's pad (its rigid group) as its extent (low, high; m) along the tool-frame
+        unit `axis` (normal to tool z), of its collision shapes within the stretch of the
+        approach where a grasp holds the object: tool z from the pads' deepest point in `shape`
+        back by the pads' reach on the object's side (approach.pad_reach: PAD_REACH, 1.5 cm, or
+        a shorter pad's length), the stretch `approach.tips_in` puts on the object's faces; the
+        hand in `shape`, or `fraction` of the way to `towards` (the stretch stays the one
+        `shape` sets: the tool does not move while the hand closes). Each bound is found by
+        bisection on pybullet's closest points (the collision shapes physics uses, a mesh's
+        convex hull) between the pad's links and a half-space box bounded by that stretch, to
+        0.1 um. A pincer's pad spans from its pivot to its tip, so its box says nothing of
+        where it meets the object. A pad with no part in the stretch (shallower than the
+        object's near face) is left out: it cannot land on the object. Empty for a shape the
+        hand lacks."""
+        import math
+
+        from mpc.lower.approach import PAD_REACH
+        from mpc.sim.world.world import pb
+
+        start = self.pad_boxes(shape)
+        boxes = self.pad_boxes(shape, towards, fraction) if towards is not None else start
+        if not start or not boxes:
+            return {}
+        deepest = max(float(high[2]) for _, high in start.values())
+        reach = min([PAD_REACH, *(float(h[2]) - float(lo[2]) for lo, h in start.values())])
+        u = self._np.array([float(axis[0]), float(axis[1]), 0.0])
+        u /= float(self._np.linalg.norm(u))
+        robot = self.robot
+        c, body, hand = robot.client, robot.id, robot.hand
+        big = 0.5  # m: the half-space box's half size, beyond any hand
+        half = [big, big, 0.5 * reach]
+        shape_id = c.createCollisionShape(pb.GEOM_BOX, halfExtents=half)
+        box = c.createMultiBody(0.0, shape_id, -1, [0.0, 0.0, 10.0])
+        quat = pb.getQuaternionFromEuler([0.0, 0.0, math.atan2(float(u[1]), float(u[0]))])
+        targets = hand.shape_targets(shape)
+        if towards is not None:
+            targets = targets + fraction * (hand.shape_targets(towards) - targets)
+        before = [c.getJointState(body, int(j))[0] for j in hand.joints]
+        self._set_fingers(hand.joints, targets)
+        pos, orn = robot.tool_pose()
+        base = c.getBasePositionAndOrientation(body)
+        c.resetBasePositionAndOrientation(body, *pb.multiplyTransforms(
+            *pb.invertTransform(pos, orn), *base))
+        centre_z = deepest - 0.5 * reach
+
+        def touches(links: list[int], s: float, side: float) -> bool:
+            # the box fills the stretch on the `side` (-1: below s along u, +1: above)
+            at = s * u + side * big * u
+            c.resetBasePositionAndOrientation(box, [float(at[0]), float(at[1]), centre_z], quat)
+            return any(cp[8] <= 0.0 for link in links
+                       for cp in c.getClosestPoints(body, box, 0.0, linkIndexA=link))
+
+        out = {}
+        named = {f: g for f, g in zip(hand.finger_names, hand.pad_groups, strict=True) if g}
+        for f, (low, high) in boxes.items():
+            lo_u = sum(min(a * x, b * x) for a, b, x in zip(low, high, u, strict=True))
+            hi_u = sum(max(a * x, b * x) for a, b, x in zip(low, high, u, strict=True))
+            bounds = []
+            for side in (-1.0, 1.0):
+                # side -1: the pad's low bound (the box below s first touches it there)
+                free, hit = (lo_u - 0.01, hi_u + 0.01) if side < 0 else (hi_u + 0.01, lo_u - 0.01)
+                if not touches(named[f], hit, side):
+                    break  # no part of the pad in the stretch: it cannot land on the object
+                for _ in range(24):  # (hi - lo + 2 cm) / 2^24 < 0.1 um
+                    mid = 0.5 * (free + hit)
+                    if touches(named[f], mid, side):
+                        hit = mid
+                    else:
+                        free = mid
+                bounds.append(round(hit, 7))
+            if len(bounds) == 2:
+                out[f] = (bounds[0], bounds[1])
+        c.removeBody(box)
+        c.resetBasePositionAndOrientation(body, *base)
+        self._set_fingers(hand.joints, before)
+        return out
+
     def _set_fingers(self, joints: Sequence[int], values: Sequence[float]) -> None:
         for j, v in zip(joints, values, strict=True):
             self.robot.client.resetJointState(self.robot.id, int(j), float(v))
@@ -211,6 +290,16 @@ def mesh_box(mesh: str, scale: float, position: tuple[float, ...],
         pb.disconnect(client)
     centre = [round((a + b) / 2, 4) for a, b in zip(low, high, strict=True)]
     return centre, [round(b - a, 4) for a, b in zip(low, high, strict=True)]
+
+
+def held_faces(embodiment: Embodiment, shape: str, axis: Sequence[float],
+               towards: str | None = None, fraction: float = 0.0,
+               ) -> dict[str, tuple[float, float]]:
+    """Each finger's pad extent along the tool-frame `axis` where the object is held
+    (Probe.held_faces); empty when the model cannot be loaded."""
+    p = probe(embodiment)
+    return {} if p is None else p.held_faces(shape, tuple(float(v) for v in axis), towards,
+                                             fraction)
 
 
 def pad_boxes(embodiment: Embodiment, shape: str, towards: str | None = None,
