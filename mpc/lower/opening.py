@@ -3,12 +3,18 @@
 A grasp closes the hand's fingers along its closing axis (`hand.closing_axis`, tool frame) at
 the roll the factory chose (approach.grasp_pose). The object's extent along that direction,
 from its shape, size and orientation, must pass between the opposing pads of the open hand:
-the pads' boxes in the preshape the grasp arrives in (`jaws.open_shape`), read from the robot
-model (`reach.pad_boxes`), give the opening between the two sides of each `hand.opposition`
-group along the closing axis. For parallel jaws that is their stroke at the pads' faces (the
-Panda 71.7 mm between its finger meshes' inner faces, the Melfa's PG-70 68 mm, the iiwa's
-WSG-50 tips 100.9 mm at 0.3 rad); for a three-finger hand the span between its opposing pads
-in the preshape (the BH8-282's F3 and F1/F2, 185.6 mm). Wider than that is an error (MPC350:
+the pads in the preshape the grasp arrives in (`jaws.open_shape`), measured in the robot model
+where the grasp holds the object (`reach.held_faces`: their collision surfaces within the last
+PAD_REACH of the pads along the approach, the stretch approach.tips_in puts on the object's
+faces), give the opening between the two sides of each `hand.opposition` group along the
+closing axis. For parallel jaws that is their stroke at the pads' faces (the Panda 77.7 mm
+between its finger meshes' inner faces, the Melfa's PG-70 68 mm, the iiwa's WSG-50 tips
+115.4 mm at 0.3 rad, where they lean out); for pincers the gap between their tips (pybullet's
+PR2 gripper on the iiwa 106.0 mm, r2d2's on the xArm6 128.9 mm: their pads' boxes, which span
+from the pivots, said 8.2 mm or nothing); for a three-finger hand the span between its
+opposing pads in the preshape (the BH8-282's F3 and F1/F2, 187.6 mm). The pads' boxes
+(`reach.pad_boxes`) are pybullet's, a mesh's ~3 mm a side larger than its surface: they gave
+the Panda 71.7 mm. Wider than that is an error (MPC350:
 the hand lands on the object); narrower but with less clearance a side than the approach
 needs is a warning (MPC507: `clearance_needed`).
 """
@@ -36,20 +42,12 @@ def extent_across(obj: EnvObject, direction: Sequence[float]) -> float | None:
     return geometry.extent_turned(obj.shape, size, obj.orientation, direction)
 
 
-def _interval(box: tuple[Sequence[float], Sequence[float]], u: Vec) -> tuple[float, float]:
-    """A tool-frame box's extent along the unit axis `u` (low, high)."""
-    low, high = box
-    centre = sum(0.5 * (a + b) * c for a, b, c in zip(low, high, u, strict=True))
-    half = sum(0.5 * (b - a) * abs(c) for a, b, c in zip(low, high, u, strict=True))
-    return centre - half, centre + half
-
-
 def opening(embodiment: Any, shape: str, towards: str | None = None,
             fraction: float = 0.0) -> float | None:
     """How far apart (m) the hand's opposing pads are along its closing axis in `shape` (or
-    `fraction` of the way to `towards`): of
-    each `hand.opposition` group, the gap between its two sides' pads (each side the span of
-    its pads' boxes), the widest group's; None without the model, pads or a separating group
+    `fraction` of the way to `towards`), where the grasp holds the object (reach.held_faces,
+    the stretch set by `shape`): of each `hand.opposition` group, the gap between its two
+    sides' pads (each side the span of its pads' faces there), the widest group's; None without the model, pads or a separating group
     (a group whose sides sit side by side across the axis, the BH8-282's F1 and F2 at spread
     0, separates nothing along it)."""
     from mpc.lower import reach

@@ -1,11 +1,11 @@
-# a 6.5 cm cube from above: the Panda's jaws open to 72 mm, 3.4 mm a side
+# a 7 cm cube from above: the Panda's jaws open to 77.7 mm where they hold it, 3.9 mm a side
 statemachine:
   name: tight_opening
   environment:
     surface: {position: [0.2, 0.55], size: [1.0, 0.8], height: 0.0}
     objects:
-      - {name: cube, shape: box, size: [0.065, 0.065, 0.065], mass: 0.2,
-         position: [0.2, 0.6, 0.0325], approach: [0, 0, -1]}
+      - {name: cube, shape: box, size: [0.07, 0.07, 0.07], mass: 0.2,
+         position: [0.2, 0.6, 0.035], approach: [0, 0, -1]}
   states:
     - {name: approach, type: move, movement: free, hand_shape: open, object: cube}
     - {name: grasp_object, type: grasp, object: cube}
