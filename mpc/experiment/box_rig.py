@@ -533,7 +533,8 @@ class Rig:
         return self._posed(self.robot.hand.shape_targets(shape), below)
 
     def closed_pad_offset(self) -> float:
-        """How far (m) off the tool axis along the closing axis (tool x) the pads' origins are,
+        """How far (m) off the tool axis along the closing axis (tool x) the pads' origins
+        (`Hand.pad_point`: a pad of one link, every shipped one, its origin) are,
         furthest, with the fingers at GRASP_SHAPE less REACHED on each proximal joint: where a
         grasp that closed on nothing leaves them (the comment at REACHED)."""
         hand = self.robot.hand
@@ -545,8 +546,8 @@ class Rig:
 
         def offset() -> float:
             tool, rot = self.robot.tool_pose()[0], self.robot.tool_rotation()
-            return max(abs(float((self.robot.link_pose(int(link))[0] - tool) @ rot[:, 0]))
-                       for link in hand.pad_links if link is not None)
+            return max(abs(float((hand.pad_point(group) - tool) @ rot[:, 0]))
+                       for group in hand.pad_groups if group)
 
         return self._posed(q, offset)
 
@@ -596,14 +597,15 @@ class Rig:
             return
         vectors = self.robot.pad_force_vectors()
         tool, rot = self.robot.tool_pose()[0], self.robot.tool_rotation()
-        for name, link in zip(self.robot.hand.pad_names, self.robot.hand.pad_links, strict=True):
-            if name is None or link is None or name not in vectors:
+        hand = self.robot.hand
+        for name, group in zip(hand.pad_names, hand.pad_groups, strict=True):
+            if name is None or not group or name not in vectors:
                 continue
             v = vectors[name]
             across = v - (v @ rot[:, 2]) * rot[:, 2]
             if float(np.linalg.norm(across)) < self.feel_force:
                 continue
-            point = self.robot.link_pose(link)[0]
+            point = hand.pad_point(group)  # a pad of one link: its origin (Hand.pad_point)
             if abs(float((point - tool) @ rot[:, 0])) <= self.pad_at_axis or not inside(point) \
                     or point[2] > APPROACH_Z:
                 continue

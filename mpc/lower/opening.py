@@ -47,9 +47,9 @@ def opening(embodiment: Any, shape: str, towards: str | None = None,
     """How far apart (m) the hand's opposing pads are along its closing axis in `shape` (or
     `fraction` of the way to `towards`), where the grasp holds the object (reach.held_faces,
     the stretch set by `shape`): of each `hand.opposition` group, the gap between its two
-    sides' pads (each side the span of its pads' faces there), the widest group's; None without the model, pads or a separating group
-    (a group whose sides sit side by side across the axis, the BH8-282's F1 and F2 at spread
-    0, separates nothing along it)."""
+    sides' pads (each side the span of its pads' faces there), the widest group's; None
+    without the model, pads or a separating group (a group whose sides sit side by side across
+    the axis, the BH8-282's F1 and F2 at spread 0, separates nothing along it)."""
     from mpc.lower import reach
 
     hand = embodiment.data["hand"]

@@ -120,3 +120,29 @@ statemachine:
     - {origin: let_go, destination: success_end, events: [success]}
     - {origin: let_go, destination: fail_end, events: [{timeout: {duration: 10}}]}
 """
+
+
+def test_the_hands_pad_faces_are_the_tips(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Hand.pad_opening (the release's and the pregrasp sizes' pad-to-pad distance) reads each
+    pad's rigid group where it meets the object, the fixed tip's box, not the pincer link's
+    origin, its pivot: 103.8 mm open and 10.0 mm closed between the tips' inner faces (20.0 mm,
+    the pivots, in both before); `opening.opening` (the compiler's, over the tips' last 1.5 cm
+    by closest points) says 106.0 mm open."""
+    from mpc.lower import opening
+    from mpc.lower.embodiment import require
+    from mpc.sim.robot.robot import Robot
+    from mpc.sim.world.world import World
+
+    urdf = _compose(tmp_path)
+    monkeypatch.chdir(tmp_path)
+    assert main(["embodiment", "init", str(urdf), "--name", "iiwapr2", "-o", "iiwapr2.yaml"]) == 0
+    data = yaml.safe_load((tmp_path / "iiwapr2.yaml").read_text(encoding="utf-8"))
+    hand = Robot(World({}, seed=0), data, base_dir=tmp_path).hand
+    widths = {}
+    for shape in ("open", "closed"):
+        hand._opening_at(hand.shape_targets(shape))
+        widths[shape] = hand.pad_opening()
+    assert widths["open"] == pytest.approx(0.1038, abs=0.001)
+    assert widths["closed"] == pytest.approx(0.0100, abs=0.001)
+    span = opening.opening(require(str(tmp_path / "iiwapr2.yaml")), "open")
+    assert span == pytest.approx(0.1060, abs=0.001)  # None before: the pads' boxes overlapped

@@ -16,12 +16,11 @@ from pathlib import Path
 import pybullet_data
 import pytest
 import yaml
+from test_add_pr2_gripper import STACK  # tests/sim is on the path (rootdir conftest)
 
 from mpc.cli import main
 from mpc.lower import opening
 from mpc.lower.embodiment import require
-
-from test_add_pr2_gripper import STACK  # tests/sim is on the path (rootdir conftest)
 
 ROOT = Path(__file__).resolve().parents[2]
 DATA = Path(pybullet_data.getDataPath())

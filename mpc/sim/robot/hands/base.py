@@ -160,11 +160,11 @@ class Hand(abc.ABC):
         """Distance (m) between the pad faces on the two sides of the opposition the spread
         angle sets (`spread_opposition`; each side's mean), in the palm plane (normal to the
         tool z axis)."""
-        by_name = dict(zip(self.finger_names, self.pad_links, strict=True))
-        sides = [[by_name[f] for f in side if by_name[f] is not None]
+        by_name = dict(zip(self.finger_names, self.pad_groups, strict=True))
+        sides = [[by_name[f] for f in side if by_name[f]]
                  for side in self.spread_opposition().sides[:2]]
-        centres = [np.mean([self._pad_pose(link)[0] for link in side], axis=0) for side in sides]
-        faces = [np.mean([self._pad_face(link, other) for link in side], axis=0)
+        centres = [np.mean([self.pad_point(group) for group in side], axis=0) for side in sides]
+        faces = [np.mean([self._group_face(group, other) for group in side], axis=0)
                  for side, other in ((sides[0], centres[1]), (sides[1], centres[0]))]
         z = self.robot.tool_rotation()[:, 2]
         d = faces[1] - faces[0]
@@ -194,6 +194,40 @@ class Hand(abc.ABC):
         st = self.robot.link_state(link)
         return np.asarray(st[4]), np.array(self.client.getMatrixFromQuaternion(st[5])).reshape(3, 3)
 
+    def holding_link(self, group: list[int]) -> int:
+        """Of a pad's rigid group, the link that meets the object: the pad's own link when it
+        is alone (every shipped pad); else the link reaching furthest along the approach (tool
+        z; `_far_point`), pr2_gripper.urdf's fixed `left_tip`, not the pincer `left_gripper`
+        whose origin is the pivot."""
+        if len(group) == 1:
+            return group[0]
+        z = self.robot.tool_rotation()[:, 2]
+        return max(group, key=lambda link: float(self._far_point(link, z, group) @ z))
+
+    def pad_point(self, group: list[int]) -> np.ndarray:
+        """Where a pad (its rigid group) is: its link's origin when the group is that link
+        alone (every shipped pad); else the centre of the holding link's collision shapes
+        (`holding_link`; a box's centre, another shape's bounding box's: a pincer's link
+        origin is its pivot). By the joint encoders and the hand's forward kinematics."""
+        link = self.holding_link(group)
+        if len(group) == 1:
+            return self._pad_pose(link)[0]
+        box = self._box(link)
+        if box is not None:
+            return box[0]
+        low, high = (np.asarray(v, float) for v in self.client.getAABB(self.body, link))
+        return 0.5 * (low + high)
+
+    def _group_face(self, group: list[int], towards: np.ndarray) -> np.ndarray:
+        """A pad's (rigid group's) face on the side towards `towards`: `_pad_face` of its link
+        alone; else of the holding link, a box's face centre, another shape's bounding-box
+        point nearest `towards` (the inner face of a pincer's tip)."""
+        link = self.holding_link(group)
+        if len(group) == 1 or self._box(link) is not None:
+            return self._pad_face(link, towards)
+        low, high = (np.asarray(v, float) for v in self.client.getAABB(self.body, link))
+        return np.clip(towards, low, high)
+
     def _pad_face(self, link: int, towards: np.ndarray) -> np.ndarray:
         """A box pad's face centre on the side towards `towards`; other pads: the link origin."""
         box = self._box(link)
@@ -219,7 +253,8 @@ class Hand(abc.ABC):
         """Per finger, its point furthest along the approach (tool z): of the collision boxes of
         the finger's last link (its last joint's child) and of its pad's links (the pad link
         and the links fixed below it: `pad_groups`), the corner furthest
-        along z (a face's centre across an axis normal to z); another shape's link origin; None
+        along z (a face's centre across an axis normal to z); another shape's link origin (in a
+        pad of more than one link its bounding box's corner, `_far_point`); None
         for a finger without joints. The joint encoders and the hand's forward kinematics give
         it, like `pad_opening`."""
         z = self.robot.tool_rotation()[:, 2]
@@ -227,12 +262,19 @@ class Hand(abc.ABC):
         for name, group in zip(self.finger_names, self.pad_groups, strict=True):
             joints = self.finger_joints[name]
             links = ([self.robot.joint_index(joints[-1])] if joints else []) + group
-            points = [self._far_point(link, z) for link in links]
+            points = [self._far_point(link, z, group) for link in links]
             out.append(max(points, key=lambda q: float(q @ z)) if points else None)
         return out
 
-    def _far_point(self, link: int, z: np.ndarray) -> np.ndarray:
+    def _far_point(self, link: int, z: np.ndarray, group: list[int] | None = None) -> np.ndarray:
+        """The link's point furthest along `z`: a box's corner (a face's centre across an axis
+        normal to z); another shape's link origin, or, for a link of a pad's rigid group of
+        more than one link (`group`), its bounding box's corner (pr2_gripper.urdf's tips are
+        meshes whose links' origins are the pincer's pivot)."""
         box = self._box(link)
+        if box is None and group is not None and len(group) > 1:
+            low, high = (np.asarray(v, float) for v in self.client.getAABB(self.body, link))
+            return np.where(z >= 0.0, high, low)
         if box is None:
             return self._pad_pose(link)[0]
         centre, rot, size = box
