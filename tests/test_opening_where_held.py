@@ -60,8 +60,9 @@ def test_the_shipped_openings() -> None:
     """The figures README and opening.py quote (mm): Panda 77.7 (its finger mesh's inner faces
     are parallel; its pybullet box reached 3 mm further in a side: 71.7 then), Melfa 68.0 (box
     pads: unchanged), iiwa 115.4 (the WSG-50's tips at 0.3 rad lean out: 100.9 between their
-    boxes' upper ends), uji 187.6 in its cylindrical preshape (185.6 between boxes)."""
+    boxes' upper ends). (uji: 187.6 in its cylindrical preshape, 185.6 between boxes; not
+    pinned here, its hand model is being replaced.)"""
     got = {t: round(1000 * (opening.opening(require(t), s) or 0.0), 1) for t, s in (
         ("panda", "parallel_preshape"), ("melfa", "parallel_preshape"),
-        ("iiwa", "parallel_preshape"), ("uji", "cylindrical_preshape"))}
-    assert got == {"panda": 77.7, "melfa": 68.0, "iiwa": 115.4, "uji": 187.6}
+        ("iiwa", "parallel_preshape"))}
+    assert got == {"panda": 77.7, "melfa": 68.0, "iiwa": 115.4}
