@@ -47,6 +47,10 @@ def touches(emb: Embodiment, shape: str, width: float) -> bool:
         p._set_fingers(hand.joints, hand.shape_targets("open"))
 
 
+def test_the_held_stretch_is_the_pads_reach() -> None:
+    assert reach.HELD_STRETCH == PAD_REACH
+
+
 @pytest.mark.parametrize("target", [t for t in list_embodiments() if t != "uji"])
 def test_the_opening_is_the_gap_the_physics_leaves_between_the_pads(target: str) -> None:
     emb = require(target)

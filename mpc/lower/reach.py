@@ -124,7 +124,7 @@ class Probe:
         """Each finger's pad (its rigid group) as its extent (low, high; m) along the tool-frame
         unit `axis` (normal to tool z), of its collision shapes within the stretch of the
         approach where a grasp holds the object: tool z from the pads' deepest point in `shape`
-        back by the pads' reach on the object's side (approach.pad_reach: PAD_REACH, 1.5 cm, or
+        back by the pads' reach on the object's side (HELD_STRETCH, approach.PAD_REACH: 1.5 cm, or
         a shorter pad's length), the stretch `approach.tips_in` puts on the object's faces; the
         hand in `shape`, or `fraction` of the way to `towards` (the stretch stays the one
         `shape` sets: the tool does not move while the hand closes). Each bound is found by
@@ -136,7 +136,6 @@ class Probe:
         hand lacks."""
         import math
 
-        from mpc.lower.approach import PAD_REACH
         from mpc.sim.world.world import pb
 
         start = self.pad_boxes(shape)
@@ -144,7 +143,7 @@ class Probe:
         if not start or not boxes:
             return {}
         deepest = max(float(high[2]) for _, high in start.values())
-        reach = min([PAD_REACH, *(float(h[2]) - float(lo[2]) for lo, h in start.values())])
+        reach = min([HELD_STRETCH, *(float(h[2]) - float(lo[2]) for lo, h in start.values())])
         u = self._np.array([float(axis[0]), float(axis[1]), 0.0])
         u /= float(self._np.linalg.norm(u))
         robot = self.robot
@@ -204,6 +203,11 @@ class Probe:
 
 
 SEARCH = 0.1  # m: clearances beyond this are not measured (reported as SEARCH)
+# m: how far back from the pads' deepest point a grasp holds the object, where `held_faces`
+# measures the opening: approach.PAD_REACH, the overlap of pad and object side the close
+# stand-off gives (approach.tips_in); its own name here because approach imports this module
+# (tests/test_opening_where_held.py keeps the two equal)
+HELD_STRETCH = 0.015
 _PROBES: dict[tuple[str, str, str], Probe | None] = {}
 
 
