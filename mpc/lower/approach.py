@@ -99,7 +99,9 @@ def tips_in(b: Build, obj: EnvObject, distance: float) -> float:
     where deeper, `closing_tip`: the iiwa's 15.5 mm at a 2 cm cube, whose tips went into the
     table): at the 2 cm stand-off a 2 cm cube lay below the
     Panda's and the iiwa's pads and they closed on nothing or on its edge. Never farther than
-    `distance`; unchanged without the model (an ASM that describes no objects) or a size."""
+    `distance`, except from above where `distance` itself would take the closing tips within
+    PALM_CLEARANCE of the surface; unchanged without the model (an ASM that describes no
+    objects) or a size."""
     half = geometry.extent_along(obj.shape, obj.data.get("size") or (), obj.orientation[2],
                                  obj.approach, obj.orientation)
     if not b.kinematic or half is None:
@@ -122,7 +124,10 @@ def tips_in(b: Build, obj: EnvObject, distance: float) -> float:
         # tool height = centre + d |a_z|; the tips are `lowest` below it along the approach
         a_z = abs(float(obj.approach[2]))
         floor = (surface + PALM_CLEARANCE + lowest * a_z - float(obj.position[2])) / a_z
-        deepest = max(deepest, floor)
+        # the surface wins over `distance` too: a hand whose tips swing deeper as they close
+        # than the guarded stand-off allows (r2d2's pincers on the xArm6: 33 mm past the tool
+        # point closing, 25 mm open) would otherwise press them into the table at a 2 cm cube
+        return round(max(min(distance, deepest), floor), 9)
     return round(min(distance, deepest), 9)
 
 

@@ -105,3 +105,22 @@ def test_a_stack_and_a_place_run_as_written(described: Path, tmp_path: Path,
     assert trace["final_state"] == "success_end"
     box = trace["objects"]["box"]["final"]["position"]
     assert box == pytest.approx([0.0, 0.5, 0.06 + 0.05], abs=0.01)  # on the 6 cm block
+
+
+@pytest.mark.slow
+def test_a_two_centimetre_cube_is_lifted_with_the_tips_clear_of_the_table(
+        described: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+        capsys: pytest.CaptureFixture[str]) -> None:
+    """The pincers' tips swing 8 mm deeper closing than open (33 mm past the tool point against
+    25 mm): the close stand-off's surface floor (`approach.tips_in`) puts the tool 3.8 cm above
+    the cube's centre, not the 2 cm guarded stand-off, at which the right tip pressed ~53 N into
+    the table and the grasp ended "no stable grasp in 5.0 s"."""
+    task = ROOT / "tests" / "sim" / "tasks" / "small_cube.yaml"
+    assert main(["compile", str(task), "--target", str(described), "-o",
+                 str(tmp_path / "cube.json")]) == 0
+    capsys.readouterr()
+    monkeypatch.chdir(tmp_path)
+    assert main(["run", str(tmp_path / "cube.json"), "--format", "json"]) == 0
+    trace = json.loads(capsys.readouterr().out)
+    assert trace["final_state"] == "success_end", trace["reason"]
+    assert trace["objects"]["dice"]["final"]["position"][2] > 0.01 + 0.10  # lifted >= 10 cm
