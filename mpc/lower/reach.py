@@ -85,8 +85,8 @@ class Probe:
                 targets = targets + fraction * (hand.shape_targets(towards) - targets)
         except KeyError:
             return ()
-        before = [c.getJointState(body, int(j))[0] for j in hand.joints]
-        self._set_fingers(hand.joints, targets)
+        before = hand.finger_state()
+        hand.set_fingers(targets)
         pos, orn = robot.tool_pose()
         base = c.getBasePositionAndOrientation(body)
         c.resetBasePositionAndOrientation(body, *pb.multiplyTransforms(
@@ -96,7 +96,7 @@ class Probe:
         boxes = tuple(tuple(tuple(round(v, 6) for v in corner) for corner in c.getAABB(body, k))
                       for k in links)
         c.resetBasePositionAndOrientation(body, *base)
-        self._set_fingers(hand.joints, before)
+        hand.restore_fingers(before)
         return boxes  # type: ignore[return-value]
 
     @lru_cache(maxsize=512)  # noqa: B019 (the probe lives as long as the process, by design)
@@ -156,8 +156,8 @@ class Probe:
         targets = hand.shape_targets(shape)
         if towards is not None:
             targets = targets + fraction * (hand.shape_targets(towards) - targets)
-        before = [c.getJointState(body, int(j))[0] for j in hand.joints]
-        self._set_fingers(hand.joints, targets)
+        before = hand.finger_state()
+        hand.set_fingers(targets)
         pos, orn = robot.tool_pose()
         base = c.getBasePositionAndOrientation(body)
         c.resetBasePositionAndOrientation(body, *pb.multiplyTransforms(
@@ -193,13 +193,8 @@ class Probe:
                 out[f] = (bounds[0], bounds[1])
         c.removeBody(box)
         c.resetBasePositionAndOrientation(body, *base)
-        self._set_fingers(hand.joints, before)
+        hand.restore_fingers(before)
         return out
-
-    def _set_fingers(self, joints: Sequence[int], values: Sequence[float]) -> None:
-        for j, v in zip(joints, values, strict=True):
-            self.robot.client.resetJointState(self.robot.id, int(j), float(v))
-        self.robot.invalidate()
 
 
 SEARCH = 0.1  # m: clearances beyond this are not measured (reported as SEARCH)

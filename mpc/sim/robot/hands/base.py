@@ -100,6 +100,10 @@ class Hand(abc.ABC):
         self.pad_groups: list[list[int]] = [self._pad_group(p) for p in self.pad_names]
         spread = (description.get("spread") or {}).get("joint")
         self._spread_col = None if spread is None else self.names.index(spread)
+        # `spread: {mirror: NAME}`: a joint outside `joints` the spread turns with it (uji's
+        # finger2_spread_joint turns F2 as finger_spread_joint turns F1); -1 for none
+        mirror = (description.get("spread") or {}).get("mirror")
+        self.mirror_joint = -1 if mirror is None else self.robot.joint_index(mirror)
         self.opposition = [Opposition.from_data(o) for o in description.get("opposition") or []]
         unknown = {f for o in self.opposition for side in o.sides for f in side} - set(fingers)
         if unknown:
@@ -121,10 +125,38 @@ class Hand(abc.ABC):
             _OPENINGS[key] = self._tabulate_openings(samples)
         self._openings = _OPENINGS[key]
 
+    # -- shapes by reset (forward kinematics, before or outside physics) ----------------------
+    def set_fingers(self, q: Sequence[float]) -> None:
+        """Put the fingers at joint positions `q` (`joints` order; m or rad) at rest by
+        resetJointState, without physics, as driving the shape would leave them: the spread's
+        mirror joint (`spread.mirror`, not in `joints`) at the spread's value, as
+        ThreeFingerHand._drive_spread drives it. The robot's cached readings are invalidated.
+        Every measurement that puts the hand in a shape by reset uses it (the openings table,
+        the compiler's probe: mpc/lower/reach.py), so none sees a mirrored finger left behind."""
+        for j, x in zip(self.joints, q, strict=True):
+            self.client.resetJointState(self.body, int(j), float(x))
+        if self.mirror_joint >= 0 and self._spread_col is not None:
+            self.client.resetJointState(self.body, self.mirror_joint,
+                                        float(q[self._spread_col]))
+        self.robot.invalidate()
+
+    def finger_state(self) -> list[tuple[int, float, float]]:
+        """Each joint `set_fingers` moves (`joints`, then the spread's mirror): (index,
+        position, velocity) as pybullet holds them, for `restore_fingers`."""
+        joints = [int(j) for j in self.joints] + ([self.mirror_joint]
+                                                  if self.mirror_joint >= 0 else [])
+        return [(j, *(float(v) for v in self.client.getJointState(self.body, j)[:2]))
+                for j in joints]
+
+    def restore_fingers(self, state: Sequence[tuple[int, float, float]]) -> None:
+        """Put back what `finger_state` read (positions and velocities); readings invalidated."""
+        for j, q, qd in state:
+            self.client.resetJointState(self.body, int(j), q, qd)
+        self.robot.invalidate()
+
     def _tabulate_openings(self, samples: int) -> Openings:
         openings: Openings = {}
-        q0 = self.finger_positions().copy()
-        qd0 = self.finger_velocities().copy()
+        saved = self.finger_state()
         for pre in (n for n in self.shapes if n.endswith("_preshape")):
             grasp = pre.removesuffix("_preshape")
             if grasp not in self.shapes:
@@ -134,9 +166,7 @@ class Hand(abc.ABC):
             s.setflags(write=False)       # shared by every hand built from the same key
             widths.setflags(write=False)
             openings[pre] = (s, widths)
-        for j, q, qd in zip(self.joints, q0, qd0, strict=True):
-            self.client.resetJointState(self.body, int(j), float(q), float(qd))
-        self.robot.invalidate()
+        self.restore_fingers(saved)
         return openings
 
     def _path_targets(self, pre: str, grasp: str, s: float) -> np.ndarray:
@@ -151,9 +181,7 @@ class Hand(abc.ABC):
         return q
 
     def _opening_at(self, q: np.ndarray) -> float:
-        for j, x in zip(self.joints, q, strict=True):
-            self.client.resetJointState(self.body, int(j), float(x))
-        self.robot.invalidate()
+        self.set_fingers(q)
         return self.pad_opening()
 
     def pad_opening(self) -> float:

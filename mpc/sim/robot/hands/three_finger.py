@@ -76,8 +76,7 @@ class ThreeFingerHand(Hand):
         if "joint" not in spread:
             raise ValueError(f"{robot.name}: a three-finger hand needs `spread: {{joint: ...}}`")
         self.spread = robot.joint_index(spread["joint"])
-        mirror = spread.get("mirror")
-        self.spread_mirror = -1 if mirror is None else robot.joint_index(mirror)
+        self.spread_mirror = self.mirror_joint   # Hand._read_fingers: `spread.mirror`'s index
         self.max_force = float(description.get("max_force", 20.0))
         self.max_speed = float(description.get("max_speed", 2.0))
         self.fingers = [self._finger(k, name) for k, name in enumerate(self.finger_names)]
