@@ -127,9 +127,7 @@ class ParallelHand(Hand):
         self._pressing = [False] * len(self._squeeze_joints)  # in torque drive (blocked)
         self._set_pad_friction(description.get("pad_friction"))
         if "open" in self.shapes:
-            for j, q in zip(self.joints, self.shapes["open"], strict=True):
-                self.client.resetJointState(self.body, int(j), float(q))
-            robot.invalidate()
+            self.set_fingers(self.shapes["open"])
             self.command_shape("open")
 
     # -- the description -------------------------------------------------------------------
@@ -251,21 +249,17 @@ class ParallelHand(Hand):
         travel = float(self.shapes["closed"][col] - self.shapes["open"][col])
         if pad is None or other is None:
             return DEFAULT_LEVER
-        q0 = self.finger_positions().copy()
+        saved = self.finger_state()
 
         def points(s: float) -> tuple[np.ndarray, np.ndarray]:
-            q = self.shapes["open"] + s * (self.shapes["closed"] - self.shapes["open"])
-            for j, x in zip(self.joints, q, strict=True):
-                self.client.resetJointState(self.body, int(j), float(x))
+            self.set_fingers(self.shapes["open"] + s * (self.shapes["closed"] - self.shapes["open"]))
             a, b = (np.array(self.client.getLinkState(self.body, int(link),
                                                       computeForwardKinematics=1)[0])
                     for link in (pad, other))
             return a, b
 
         lever = path_lever(points, 0.5, travel)
-        for j, x in zip(self.joints, q0, strict=True):
-            self.client.resetJointState(self.body, int(j), float(x))
-        self.robot.invalidate()
+        self.restore_fingers(saved)
         return lever
 
     def _set_pad_friction(self, pad_friction: float | None) -> None:
