@@ -4,15 +4,19 @@ a joint outside `hand.joints`), and before `Hand.set_fingers` every reset left F
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
-from mpc.lower import reach
+from mpc.asm import load
+from mpc.lower import compile_asm, reach
 from mpc.lower.embodiment import description, require
 from mpc.sim.robot.robot import Robot
 from mpc.sim.world.world import World
 
 TABLE = {"position": [0.3, 0.5], "size": [1.0, 1.0], "height": 0.0}
+TASKS = Path(__file__).parent / "tasks"
 SHAPES = ("two_finger_pinch_preshape", "spherical_preshape")   # spread 90 and 60 deg
 
 
@@ -77,3 +81,14 @@ def test_a_shape_set_by_reset_is_the_driven_one(shape: str) -> None:
     for f, box in live_pad_boxes(robot).items():
         assert np.array(probed[f]) == pytest.approx(box, abs=1e-3), f
     world.close()
+
+
+def test_the_lying_can_fits_the_two_finger_pinchs_opening() -> None:
+    """The 5 cm lying can (tests/sim/tasks/lying_cylinder.yaml) compiles for uji without MPC507:
+    the probe sees the pinch preshape's pads 0.2376 m apart less the pads' stretch, not F1
+    against F2 left at spread 0 (before: "the pads open to 82.8 mm", 16.4 mm a side)."""
+    asm, diags = load(TASKS / "lying_cylinder.yaml")
+    assert asm is not None, diags
+    bundle, diags = compile_asm(asm, "uji")
+    assert bundle is not None, diags
+    assert "MPC507" not in [d.code.code for d in diags], diags
