@@ -91,6 +91,28 @@ def test_a_side_grasp_whose_hand_would_reach_into_the_table_is_mpc503() -> None:
     assert "MPC503" not in {d.code.code for d in diags}  # the Panda's hand clears it
 
 
+def test_a_wrist_the_table_turns_within_the_settle_tolerance_is_no_mpc503() -> None:
+    """The iiwa at a 12 cm can from +x and the Panda at a 16 cm box from +x at (0.2, 0.7):
+    their home-seeded IK solutions at the free stand-off laid the wrist 1.8 mm and 11.7 mm into
+    the table and MPC503 said the run would fail; the runs arrived with the wrist resting on
+    the table, the tool turned within the move's orientation_tolerance (0.040 rad), and lifted.
+    The check now settles the hand as the run does (reach.settled_clearance); the hand fixed
+    to the tool with its fingers 15 mm into the table (a 4 cm cube from the side) stays
+    MPC503, as does the iiwa's wrist 22 mm in at the can from -x (the run stopped 18 mm
+    short)."""
+    def mpc503(shape: str, size: str, xyz: str, approach: str, target: str) -> list[str]:
+        text = BOTTLE.replace("shape: cylinder, size: [0.03, 0.15]", f"shape: {shape}, size: {size}"
+                              ).replace("[0.2, 0.6, 0.075]", xyz)
+        _, diags = compiled(text.format(approach=approach, extra="", lift="[0.2, 0.6, 0.3]"), target)
+        return [d.message for d in diags if d.code.code == "MPC503"]
+
+    assert mpc503("cylinder", "[0.03, 0.12]", "[0.2, 0.55, 0.06]", "[1, 0, 0]", "iiwa") == []
+    assert mpc503("box", "[0.05, 0.05, 0.16]", "[0.2, 0.7, 0.08]", "[1, 0, 0]", "panda") == []
+    [cube] = mpc503("box", "[0.04, 0.04, 0.04]", "[0.48, 0.6, 0.02]", "[1, 0, 0]", "panda")
+    assert "mm into the surface" in cube and "orientation_tolerance" in cube
+    assert mpc503("cylinder", "[0.03, 0.12]", "[0.2, 0.55, 0.06]", "[-1, 0, 0]", "iiwa")
+
+
 def test_a_small_objects_close_stand_off_puts_the_fingertips_past_its_top() -> None:
     """At the 2 cm guarded stand-off a 2 cm cube lay below the Panda's pads (its fingertips
     reach 11 mm past the tool point) and the jaws closed on nothing: the close stand-off now

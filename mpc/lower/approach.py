@@ -271,7 +271,8 @@ def check_reach(b: Build, obj: EnvObject, position: list[float], centre: list[fl
         b.diagnostics.append(Diagnostic(
             UNREACHABLE_APPROACH,
             f"{b.embodiment.name}'s wrist or hand would reach {-gap * 1000:.0f} mm into the "
-            f"surface along the approach ({along}) of '{obj.name}' in {b.where}, with the grasp "
+            f"surface along the approach ({along}) of '{obj.name}' in {b.where}, even turned "
+            f"as far as the move's orientation_tolerance lets it settle, with the grasp "
             f"at ({at})" + ("" if geometry.from_above(obj.approach) else
                             ", raised the most a side grasp is (a quarter of the object's height)"),
             b.state.span, _reach_hint(b, obj)))
@@ -287,12 +288,19 @@ def close_pose(b: Build, obj: EnvObject, centre: list[float]) -> list[float]:
 
 def surface_gap(b: Build, poses: Sequence[Sequence[float]], quat: Sequence[float]) -> float | None:
     """The least clearance (m) of the arm's wrist and hand above the surface over `poses` with
-    the tool at `quat` (reach.clearance; negative: into it), None when the model gives none."""
+    the tool at `quat` (negative: into it), None when the model gives none. Each pose is a
+    move's waypoint, reached once the tool is within the move's `orientation_tolerance` of it
+    (the state's transport defaults): a wrist the surface turns the hand up by no more than
+    that is no failure (reach.settled_clearance); without it, the gap at the pose itself
+    (reach.clearance)."""
     from mpc.lower import reach
 
     surface = float((b.environment.surface or {}).get("height", 0.0))
-    gaps = [g for g in (reach.clearance(b.embodiment, p, quat, surface) for p in poses)
-            if g is not None]
+    tolerance = b.defaults.get("orientation_tolerance")
+    found = [reach.clearance(b.embodiment, p, quat, surface) if tolerance is None else
+             reach.settled_clearance(b.embodiment, p, quat, surface, float(tolerance))
+             for p in poses]
+    gaps = [g for g in found if g is not None]
     return min(gaps) if gaps else None
 
 

@@ -46,15 +46,60 @@ class Probe:
         if q is None:
             return None
         c, body = robot.client, robot.id
-        links = [int(robot.arm[-3])]
-        for k in range(links[0] + 1, c.getNumJoints(body)):
-            if c.getJointInfo(body, k)[16] in links:
-                links.append(k)
         robot.reset(q)
-        gaps = [float(cp[8]) for link in links
+        gaps = [float(cp[8]) for link in self._wrist_links()
                 for cp in c.getClosestPoints(body, self.floor, SEARCH, linkIndexA=link)]
         robot.reset(robot.home)
         return min(gaps, default=SEARCH)
+
+    def _wrist_links(self) -> list[int]:
+        """The links from the third-last arm joint on: the wrist and the hand."""
+        c, body = self.robot.client, self.robot.id
+        links = [int(self.robot.arm[-3])]
+        for k in range(links[0] + 1, c.getNumJoints(body)):
+            if c.getJointInfo(body, k)[16] in links:
+                links.append(k)
+        return links
+
+    @lru_cache(maxsize=4096)  # noqa: B019 (the probe lives as long as the process, by design)
+    def settled_clearance(self, position: tuple[float, ...], quat: tuple[float, ...],
+                          orientation_tolerance: float) -> float | None:
+        """`clearance` at the pose, or where the wrist or hand reaches into the surface there,
+        the most it clears at the pose the arm settles at instead. A move's waypoint counts as
+        reached with the tool turned by up to `orientation_tolerance` (rad; the transport
+        controller's settle), and a surface pushing up on the wrist while the settle servos
+        the tool point onto the waypoint turns the hand about that point: the tool turned by
+        `orientation_tolerance` about the horizontal axis through the tool point that lifts
+        the deepest point (a point a horizontal distance h from it rises by about
+        orientation_tolerance h), the gap there by the arm's collision shapes at its IK
+        solution. Measured at run time: the Panda at a 16 cm box from +x at (0.2, 0.7)
+        arrived at its stand-off with its wrist resting on the table (11.7 mm into it at the
+        home-seeded solution here), the tool turned 0.040 rad and 2 mm off, and lifted the
+        box; the iiwa at a 12 cm can from -x (22 mm in) stopped 18 mm short, turned 0.032 rad:
+        turning alone leaves it 4 mm in, as a hand fixed to the tool with its fingers in the
+        table (a 4 cm cube from the side, 15 mm) stays too."""
+        gap = self.clearance(position, quat)
+        if gap is None or gap >= 0.0:
+            return gap
+        from mpc.sim.world.world import pb
+
+        np, robot = self._np, self.robot
+        q = robot.ik(position, quat, seed=robot.home)
+        robot.reset(q)
+        deepest = min((cp for link in self._wrist_links() for cp in robot.client.getClosestPoints(
+            robot.id, self.floor, SEARCH, linkIndexA=link)), key=lambda cp: cp[8])
+        robot.reset(robot.home)
+        lever = np.asarray(deepest[5], float) - np.asarray(position, float)
+        lever[2] = 0.0
+        if float(np.linalg.norm(lever)) < 1e-9:  # right below the tool point: no turn lifts it
+            return gap
+        axis = np.cross(lever, (0.0, 0.0, 1.0))  # turning about it lifts the lever's end
+        axis = axis / float(np.linalg.norm(axis))
+        half = 0.5 * orientation_tolerance
+        turn = (*(np.sin(half) * axis).tolist(), float(np.cos(half)))
+        turned = pb.multiplyTransforms((0.0, 0.0, 0.0), turn, (0.0, 0.0, 0.0), quat)[1]
+        other = self.clearance(position, tuple(round(float(v), 9) for v in turned))
+        return gap if other is None else max(gap, other)
 
     @lru_cache(maxsize=4096)  # noqa: B019 (the probe lives as long as the process, by design)
     def motion(self, position: tuple[float, ...], quat: tuple[float, ...]) -> float | None:
@@ -179,6 +224,19 @@ def clearance(embodiment: Embodiment, position: Sequence[float], quat: Sequence[
         return None
     at = (float(position[0]), float(position[1]), float(position[2]) - surface)
     return p.clearance(at, tuple(quat))
+
+
+def settled_clearance(embodiment: Embodiment, position: Sequence[float],
+                      quat: Sequence[float], surface: float,
+                      orientation_tolerance: float) -> float | None:
+    """How far (m) the wrist and hand stay above a surface at height `surface` with the tool
+    settled at the pose within `orientation_tolerance` (rad; Probe.settled_clearance); None
+    when the model cannot be loaded or the pose is out of reach."""
+    p = probe(embodiment)
+    if p is None:
+        return None
+    at = (float(position[0]), float(position[1]), float(position[2]) - surface)
+    return p.settled_clearance(at, tuple(float(v) for v in quat), float(orientation_tolerance))
 
 
 @lru_cache(maxsize=256)
