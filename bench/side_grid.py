@@ -3,7 +3,8 @@
 For each robot, object, approach and position: what `mpc compile` says (accepted, MPC503,
 MPC350 or another error), whether MPC503 is true (an independent IK check of the stand-off and
 grasp poses the bundle holds, from home and from 64 random seeds over the joint ranges), and,
-with `--run`, whether `mpc run` (seed 0) lifts the object >= 10 cm with it upright (< 15 deg).
+with `--run`, whether `mpc run` (seed 0) lifts the object >= 10 cm with it upright (< 15 deg)
+when the tool rises LIFT (15 cm) from the grasp point.
 A grid, not a test; its table is summarised in docs/APPROACHES.md.
 
     nice .venv/bin/python bench/side_grid.py [--run] [--workers 2] [--robots melfa,panda]
@@ -43,16 +44,21 @@ POSITIONS: dict[str, list[tuple[float, float]]] = {
 LIFT = 0.15  # m: the carry's rise; success needs >= 0.10 of it
 
 
-def task(obj: str, approach: list[float], xy: tuple[float, float]) -> dict[str, Any]:
+def task(obj: str, approach: list[float], xy: tuple[float, float],
+         grasp_z: float | None = None) -> dict[str, Any]:
+    """The grid's task: grasp `obj` at `xy` along `approach` and lift the tool LIFT above the
+    grasp point (`grasp_z`, the tool's height there; the object's centre until compiled: a
+    grasp from above a tall object closes above its centre, nearer its top)."""
     sys.path.insert(0, "tests")
     from support import grasp_and_carry
 
     data = OBJECTS[obj]
     z = data["size"][1] / 2 if data["shape"] == "cylinder" else data["size"][2] / 2
     pos = [xy[0], xy[1], z]
+    up = pos[2] if grasp_z is None else grasp_z
     return grasp_and_carry(f"grid_{obj}", {"name": obj, **data, "position": pos,
                                            "approach": approach},
-                           [[pos[0], pos[1], pos[2] + LIFT]], carry="lift_object",
+                           [[pos[0], pos[1], round(up + LIFT, 6)]], carry="lift_object",
                            carry_timeout=15)
 
 
@@ -63,6 +69,14 @@ def compile_case(robot: str, obj: str, app: str, xy: tuple[float, float]) -> dic
     asm, diags = read_bytes(yaml.safe_dump(task(obj, APPROACHES[app], xy)).encode(), "g.yaml")
     assert asm is not None, diags
     bundle, diags = compile_asm(asm, robot)
+    grasp = None if bundle is None else next(
+        (s["params"].get("approach_to") for s in bundle["fsm"]["states"]
+         if s["name"] == "grasp_object"), None)
+    if grasp is not None and abs(grasp[2] - asm_z(obj)) > 1e-9:  # lift from the grasp point
+        asm, diags = read_bytes(yaml.safe_dump(task(obj, APPROACHES[app], xy, grasp[2])).encode(),
+                                "g.yaml")
+        assert asm is not None, diags
+        bundle, diags = compile_asm(asm, robot)
     codes = [d.code.code for d in diags if d.code.code.startswith(("MPC3", "MPC5"))]
     errors = [d.code.code for d in diags if d.level == "error"] if bundle is None else []
     out = {"robot": robot, "object": obj, "approach": app, "xy": list(xy), "codes": codes,
@@ -71,6 +85,12 @@ def compile_case(robot: str, obj: str, app: str, xy: tuple[float, float]) -> dic
     if bundle is not None and "MPC503" in codes:  # is it true?
         out["ik"] = independent_ik(robot, bundle)
     return out
+
+
+def asm_z(obj: str) -> float:
+    """The object's centre height (m) as `task` places it."""
+    data = OBJECTS[obj]
+    return data["size"][1] / 2 if data["shape"] == "cylinder" else data["size"][2] / 2
 
 
 def independent_ik(robot: str, bundle: dict[str, Any]) -> dict[str, bool]:

@@ -113,6 +113,27 @@ def test_a_wrist_the_table_turns_within_the_settle_tolerance_is_no_mpc503() -> N
     assert mpc503("cylinder", "[0.03, 0.12]", "[0.2, 0.55, 0.06]", "[-1, 0, 0]", "iiwa")
 
 
+def test_a_tall_object_from_above_stays_below_the_finger_links_between_the_pads() -> None:
+    """The iiwa's WSG-50 finger bases reach in between its tips (its pads) 2.9 cm behind the
+    tool point: its grasp of a 16 cm box from above closed 6 cm below the box's top (2 cm
+    above its centre) and the finger bases met its top edges (tests/sim/test_side_grasp.py
+    runs it). The grasp point now keeps the top that near the tool point, plus the palm's 5 mm;
+    the Panda, whose fingers are its pads, keeps its palm depth."""
+    box = BOTTLE.replace("shape: cylinder, size: [0.03, 0.15]",
+                         "shape: box, size: [0.05, 0.05, 0.16]").replace("0.6, 0.075]", "0.6, 0.08]")
+    text = box.format(approach="[0, 0, -1]", extra="", lift="[0.2, 0.6, 0.3]")
+
+    def grasp_z(target: str) -> float:
+        bundle, _ = compiled(text, target)
+        assert bundle is not None
+        return next(s["params"]["approach_to"][2] for s in bundle["fsm"]["states"]
+                    if s["name"] == "grasp_it")
+
+    top = 0.16
+    assert 0.02 < top - grasp_z("iiwa") < 0.029 - 0.005 + 1e-6  # top just below the bases
+    assert grasp_z("panda") == pytest.approx(top - 0.035 + 0.005)  # the Panda's palm depth
+
+
 def test_a_small_objects_close_stand_off_puts_the_fingertips_past_its_top() -> None:
     """At the 2 cm guarded stand-off a 2 cm cube lay below the Panda's pads (its fingertips
     reach 11 mm past the tool point) and the jaws closed on nothing: the close stand-off now

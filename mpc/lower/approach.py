@@ -78,14 +78,50 @@ def open_hand_clear(b: Build, obj: EnvObject) -> float:
 def palm_clear(b: Build, obj: EnvObject, distance: float) -> float:
     """`distance`, or more when the palm would reach the object: the tool point may come no
     nearer the object's centre than the object's half extent along the approach less the hand's
-    `palm_depth` (palm face to tool point), plus PALM_CLEARANCE. A stand-off measured from the
-    centre alone let the Panda's palm press a 12 cm can into the table and tip it over."""
+    `palm_depth` (palm face to tool point; or less the depth of a finger link that closes
+    between the pads, `finger_depth`, where that is nearer), plus PALM_CLEARANCE. A stand-off
+    measured from the centre alone let the Panda's palm press a 12 cm can into the table and
+    tip it over."""
     depth = b.embodiment.data["hand"].get("palm_depth")
     half = geometry.extent_along(obj.shape, obj.data.get("size") or (), obj.orientation[2],
                                  obj.approach, obj.orientation)
     if depth is None or half is None:
         return distance
+    finger = finger_depth(b, obj)
+    if finger is not None:
+        depth = min(float(depth), finger)
     return round(max(distance, half - float(depth) + PALM_CLEARANCE), 9)
+
+
+def finger_depth(b: Build, obj: EnvObject) -> float | None:
+    """How far (m) behind the tool point, along the approach, the nearest finger link other
+    than the pads reaches in between the jaws once they have closed onto `obj` (None when none
+    does, without the model or the object's width, or for a hand that is not parallel jaws):
+    the fingers' links (each finger's joints' links and those below them, less its pad's rigid
+    group; reach.finger_links) as tool-frame boxes at the hand shape whose pads are the
+    object's width apart (`grasp_fraction`), those whose extent along the closing axis
+    overlaps the object's (the width about the tool point). Such a link meets the object's
+    near face before the pads meet its sides: the iiwa's WSG-50 finger bases come inside the
+    tips' faces 2.9 cm behind the tool point, and from above a 16 cm box they closed on its
+    top edges, the pads (the tips) 2 cm apart from its faces and reading nothing: 'no stable
+    grasp'."""
+    if not b.kinematic or b.embodiment.data["hand"].get("kind") != "parallel":
+        return None
+    from mpc.lower import reach
+
+    found = grasp_fraction(b, obj)
+    if found is None:
+        return None
+    start, end, f, width = found
+    axis = geometry._norm(b.embodiment.data["hand"].get("closing_axis") or (0.0, 1.0, 0.0))
+    depths = []
+    for low, high in reach.finger_boxes(b.embodiment, start, end, f):
+        corners = [(x, y, z) for x in (low[0], high[0]) for y in (low[1], high[1])
+                   for z in (low[2], high[2])]
+        along = [geometry._dot(c, axis) for c in corners]
+        if min(along) < 0.5 * width and max(along) > -0.5 * width and float(high[2]) < 0.0:
+            depths.append(-float(high[2]))
+    return min(depths) if depths else None
 
 
 def tips_in(b: Build, obj: EnvObject, distance: float) -> float:
@@ -141,7 +177,32 @@ def closing_tip(b: Build, obj: EnvObject) -> list[float]:
     ahead as they close: the iiwa's WSG-50 tips pass the tool point by 3 mm open and by
     15.5 mm at a 2 cm cube's faces, which put them into the table below the tool point that
     the open hand's 3 mm had kept 5 mm above it (tests/sim/tasks/small_cube.yaml)."""
-    from mpc.lower import jaws, opening, reach
+    from mpc.lower import reach
+
+    found = grasp_fraction(b, obj)
+    if found is None:
+        return []
+    start, end, last, _ = found
+    out = []
+    for k in range(CLOSE_STEPS + 1):
+        f = k / CLOSE_STEPS
+        if f > last + 1e-12:
+            break
+        boxes = reach.hand_boxes(b.embodiment, start, end, f)
+        if not boxes:
+            return out
+        out.append(max(high[2] for _, high in boxes))
+    return out
+
+
+def grasp_fraction(b: Build, obj: EnvObject) -> tuple[str, str, float, float] | None:
+    """The close from the preshape the state's hand is open in to the grasp shape it closes
+    into (jaws.open_shape; `open` to `closed`) followed at CLOSE_STEPS shapes up to the first
+    whose pads are no farther apart along the closing axis than the object's narrowest
+    horizontal extent (the width it is grasped across from above; from the side its extent
+    across the approach): (start shape, end shape, that fraction, the width), the last
+    fraction where the pads never get that near; None without the object's width."""
+    from mpc.lower import jaws, opening
 
     up = (0.0, 0.0, 1.0)
     if geometry.from_above(obj.approach):
@@ -151,22 +212,18 @@ def closing_tip(b: Build, obj: EnvObject) -> list[float]:
         widths = [opening.extent_across(obj, geometry._cross(up, obj.approach))]
     known = [w for w in widths if w is not None]
     if not known:
-        return []
+        return None
     width = min(known)
     start = jaws.open_shape(b) or "open"
     end = (jaws._resolve(b.embodiment, start.removesuffix("_preshape"))
            if start.endswith("_preshape") else "closed") or "closed"
-    out = []
+    f = 1.0
     for k in range(CLOSE_STEPS + 1):
-        f = k / CLOSE_STEPS
-        boxes = reach.hand_boxes(b.embodiment, start, end, f)
-        if not boxes:
-            return out
-        out.append(max(high[2] for _, high in boxes))
-        gap = opening.opening(b.embodiment, start, end, f)
+        gap = opening.opening(b.embodiment, start, end, k / CLOSE_STEPS)
         if gap is None or gap <= width:
+            f = k / CLOSE_STEPS
             break
-    return out
+    return start, end, f, width
 
 
 def pad_reach(b: Build) -> float:

@@ -163,6 +163,21 @@ class Probe:
                       tuple(max(b[1][i] for b in parts) for i in range(3)))
         return out
 
+    def finger_links(self) -> tuple[int, ...]:
+        """The fingers' links other than their pads: each finger's joints' links and the links
+        below them (the model's tree), less every pad's rigid group (Hand.pad_groups)."""
+        robot = self.robot
+        c, body, hand = robot.client, robot.id, robot.hand
+        pads = {link for group in hand.pad_groups for link in group}
+        found: set[int] = set()
+        for names in hand.finger_joints.values():
+            for name in names:
+                found.add(int(robot.joint_index(name)))
+        for k in range(c.getNumJoints(body)):  # parents come before their children
+            if c.getJointInfo(body, k)[16] in found:
+                found.add(k)
+        return tuple(sorted(found - pads))
+
     def _set_fingers(self, joints: Sequence[int], values: Sequence[float]) -> None:
         for j, v in zip(joints, values, strict=True):
             self.robot.client.resetJointState(self.robot.id, int(j), float(v))
@@ -212,6 +227,17 @@ def hand_boxes(embodiment: Embodiment, shape: str, towards: str | None = None,
     (Probe.hand_boxes); empty when the model cannot be loaded or the hand lacks the shape."""
     p = probe(embodiment)
     return () if p is None else p.hand_boxes(shape, towards, fraction)
+
+
+def finger_boxes(embodiment: Embodiment, shape: str, towards: str | None = None,
+                 fraction: float = 0.0) -> tuple[tuple[tuple[float, ...], tuple[float, ...]], ...]:
+    """The fingers' links other than their pads (Probe.finger_links) in `shape` (or `fraction`
+    of the way to `towards`) as tool-frame boxes; empty without the model."""
+    p = probe(embodiment)
+    if p is None:
+        return ()
+    links = p.finger_links()
+    return p.hand_boxes(shape, towards, fraction, only=links) if links else ()
 
 
 def clearance(embodiment: Embodiment, position: Sequence[float], quat: Sequence[float],

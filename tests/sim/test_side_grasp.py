@@ -167,3 +167,18 @@ def test_a_tool_velocity_never_drives_a_joint_past_its_limit(target: str) -> Non
         assert np.max(np.abs(qd)) < 0.99 * float(np.min(robot.max_joint_velocity))  # unscaled
         residual = np.linalg.norm(jac[:, free] @ best - twist)  # the other joints' best
         assert np.linalg.norm(jac @ qd - twist) <= residual + 0.1 * np.linalg.norm(twist)
+
+
+@pytest.mark.slow
+def test_the_iiwa_lifts_a_16_cm_box_from_above() -> None:
+    """The WSG-50's finger bases come in between its tips 2.9 cm behind the tool point; the
+    grasp closed 6 cm below the box's top, the finger bases met its top edges and the tips
+    (the pads) read nothing: 'no stable grasp'. The grasp point now keeps the top below
+    the finger bases (approach.finger_depth), and the box is lifted."""
+    position = [0.2, 0.55, 0.08]
+    box = {"name": "box", "shape": "box", "size": [0.05, 0.05, 0.16], "mass": 0.15,
+           "position": position, "approach": [0, 0, -1]}
+    bundle, diags = compile_data(grasp_and_carry("tall_box", box, [[0.2, 0.55, 0.3]],
+                                                 carry="lift_object", carry_timeout=15),
+                                 "iiwa", "tall_box.yaml")
+    assert_lifted_upright(bundle, [d.code.code for d in diags], "iiwa", "box", 0.10)
