@@ -29,7 +29,7 @@ def touches(emb: Embodiment, shape: str, width: float) -> bool:
     lows = sorted(faces.values())
     centre = 0.5 * (lows[0][1] + lows[-1][0])  # midway between the outermost pair's faces
     deepest = max(high[2] for _, high in p.pad_boxes(shape).values())
-    p._set_fingers(hand.joints, hand.shape_targets(shape))
+    hand.set_fingers(hand.shape_targets(shape))
     pos, orn = robot.tool_pose()
     base = c.getBasePositionAndOrientation(body)
     c.resetBasePositionAndOrientation(body, *pb.multiplyTransforms(*pb.invertTransform(pos, orn),
@@ -44,7 +44,7 @@ def touches(emb: Embodiment, shape: str, width: float) -> bool:
     finally:
         c.removeBody(box)
         c.resetBasePositionAndOrientation(body, *base)
-        p._set_fingers(hand.joints, hand.shape_targets("open"))
+        hand.set_fingers(hand.shape_targets("open"))
 
 
 def test_the_held_stretch_is_the_pads_reach() -> None:
