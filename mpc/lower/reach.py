@@ -46,15 +46,60 @@ class Probe:
         if q is None:
             return None
         c, body = robot.client, robot.id
-        links = [int(robot.arm[-3])]
-        for k in range(links[0] + 1, c.getNumJoints(body)):
-            if c.getJointInfo(body, k)[16] in links:
-                links.append(k)
         robot.reset(q)
-        gaps = [float(cp[8]) for link in links
+        gaps = [float(cp[8]) for link in self._wrist_links()
                 for cp in c.getClosestPoints(body, self.floor, SEARCH, linkIndexA=link)]
         robot.reset(robot.home)
         return min(gaps, default=SEARCH)
+
+    def _wrist_links(self) -> list[int]:
+        """The links from the third-last arm joint on: the wrist and the hand."""
+        c, body = self.robot.client, self.robot.id
+        links = [int(self.robot.arm[-3])]
+        for k in range(links[0] + 1, c.getNumJoints(body)):
+            if c.getJointInfo(body, k)[16] in links:
+                links.append(k)
+        return links
+
+    @lru_cache(maxsize=4096)  # noqa: B019 (the probe lives as long as the process, by design)
+    def settled_clearance(self, position: tuple[float, ...], quat: tuple[float, ...],
+                          orientation_tolerance: float) -> float | None:
+        """`clearance` at the pose, or where the wrist or hand reaches into the surface there,
+        the most it clears at the pose the arm settles at instead. A move's waypoint counts as
+        reached with the tool turned by up to `orientation_tolerance` (rad; the transport
+        controller's settle), and a surface pushing up on the wrist while the settle servos
+        the tool point onto the waypoint turns the hand about that point: the tool turned by
+        `orientation_tolerance` about the horizontal axis through the tool point that lifts
+        the deepest point (a point a horizontal distance h from it rises by about
+        orientation_tolerance h), the gap there by the arm's collision shapes at its IK
+        solution. Measured at run time: the Panda at a 16 cm box from +x at (0.2, 0.7)
+        arrived at its stand-off with its wrist resting on the table (11.7 mm into it at the
+        home-seeded solution here), the tool turned 0.040 rad and 2 mm off, and lifted the
+        box; the iiwa at a 12 cm can from -x (22 mm in) stopped 18 mm short, turned 0.032 rad:
+        turning alone leaves it 4 mm in, as a hand fixed to the tool with its fingers in the
+        table (a 4 cm cube from the side, 15 mm) stays too."""
+        gap = self.clearance(position, quat)
+        if gap is None or gap >= 0.0:
+            return gap
+        from mpc.sim.world.world import pb
+
+        np, robot = self._np, self.robot
+        q = robot.ik(position, quat, seed=robot.home)
+        robot.reset(q)
+        deepest = min((cp for link in self._wrist_links() for cp in robot.client.getClosestPoints(
+            robot.id, self.floor, SEARCH, linkIndexA=link)), key=lambda cp: cp[8])
+        robot.reset(robot.home)
+        lever = np.asarray(deepest[5], float) - np.asarray(position, float)
+        lever[2] = 0.0
+        if float(np.linalg.norm(lever)) < 1e-9:  # right below the tool point: no turn lifts it
+            return gap
+        axis = np.cross(lever, (0.0, 0.0, 1.0))  # turning about it lifts the lever's end
+        axis = axis / float(np.linalg.norm(axis))
+        half = 0.5 * orientation_tolerance
+        turn = (*(np.sin(half) * axis).tolist(), float(np.cos(half)))
+        turned = pb.multiplyTransforms((0.0, 0.0, 0.0), turn, (0.0, 0.0, 0.0), quat)[1]
+        other = self.clearance(position, tuple(round(float(v), 9) for v in turned))
+        return gap if other is None else max(gap, other)
 
     @lru_cache(maxsize=4096)  # noqa: B019 (the probe lives as long as the process, by design)
     def motion(self, position: tuple[float, ...], quat: tuple[float, ...]) -> float | None:
@@ -118,6 +163,99 @@ class Probe:
                       tuple(max(b[1][i] for b in parts) for i in range(3)))
         return out
 
+    def finger_links(self) -> tuple[int, ...]:
+        """The fingers' links other than their pads: each finger's joints' links and the links
+        below them (the model's tree), less every pad's rigid group (Hand.pad_groups)."""
+        robot = self.robot
+        c, body, hand = robot.client, robot.id, robot.hand
+        pads = {link for group in hand.pad_groups for link in group}
+        found: set[int] = set()
+        for names in hand.finger_joints.values():
+            for name in names:
+                found.add(int(robot.joint_index(name)))
+        for k in range(c.getNumJoints(body)):  # parents come before their children
+            if c.getJointInfo(body, k)[16] in found:
+                found.add(k)
+        return tuple(sorted(found - pads))
+
+    @lru_cache(maxsize=512)  # noqa: B019 (the probe lives as long as the process, by design)
+    def held_faces(self, shape: str, axis: tuple[float, ...], towards: str | None = None,
+                   fraction: float = 0.0) -> dict[str, tuple[float, float]]:
+        """Each finger's pad (its rigid group) as its extent (low, high; m) along the tool-frame
+        unit `axis` (normal to tool z), of its collision shapes within the stretch of the
+        approach where a grasp holds the object: tool z from the pads' deepest point in `shape`
+        back by the pads' reach on the object's side (HELD_STRETCH, approach.PAD_REACH: 1.5 cm, or
+        a shorter pad's length), the stretch `approach.tips_in` puts on the object's faces; the
+        hand in `shape`, or `fraction` of the way to `towards` (the stretch stays the one
+        `shape` sets: the tool does not move while the hand closes). Each bound is found by
+        bisection on pybullet's closest points (the collision shapes physics uses, a mesh's
+        convex hull) between the pad's links and a half-space box bounded by that stretch, to
+        0.1 um. A pincer's pad spans from its pivot to its tip, so its box says nothing of
+        where it meets the object. A pad with no part in the stretch (shallower than the
+        object's near face) is left out: it cannot land on the object. Empty for a shape the
+        hand lacks."""
+        import math
+
+        from mpc.sim.world.world import pb
+
+        start = self.pad_boxes(shape)
+        boxes = self.pad_boxes(shape, towards, fraction) if towards is not None else start
+        if not start or not boxes:
+            return {}
+        deepest = max(float(high[2]) for _, high in start.values())
+        reach = min([HELD_STRETCH, *(float(h[2]) - float(lo[2]) for lo, h in start.values())])
+        u = self._np.array([float(axis[0]), float(axis[1]), 0.0])
+        u /= float(self._np.linalg.norm(u))
+        robot = self.robot
+        c, body, hand = robot.client, robot.id, robot.hand
+        big = 0.5  # m: the half-space box's half size, beyond any hand
+        half = [big, big, 0.5 * reach]
+        shape_id = c.createCollisionShape(pb.GEOM_BOX, halfExtents=half)
+        box = c.createMultiBody(0.0, shape_id, -1, [0.0, 0.0, 10.0])
+        quat = pb.getQuaternionFromEuler([0.0, 0.0, math.atan2(float(u[1]), float(u[0]))])
+        targets = hand.shape_targets(shape)
+        if towards is not None:
+            targets = targets + fraction * (hand.shape_targets(towards) - targets)
+        before = [c.getJointState(body, int(j))[0] for j in hand.joints]
+        self._set_fingers(hand.joints, targets)
+        pos, orn = robot.tool_pose()
+        base = c.getBasePositionAndOrientation(body)
+        c.resetBasePositionAndOrientation(body, *pb.multiplyTransforms(
+            *pb.invertTransform(pos, orn), *base))
+        centre_z = deepest - 0.5 * reach
+
+        def touches(links: list[int], s: float, side: float) -> bool:
+            # the box fills the stretch on the `side` (-1: below s along u, +1: above)
+            at = s * u + side * big * u
+            c.resetBasePositionAndOrientation(box, [float(at[0]), float(at[1]), centre_z], quat)
+            return any(cp[8] <= 0.0 for link in links
+                       for cp in c.getClosestPoints(body, box, 0.0, linkIndexA=link))
+
+        out = {}
+        named = {f: g for f, g in zip(hand.finger_names, hand.pad_groups, strict=True) if g}
+        for f, (low, high) in boxes.items():
+            lo_u = sum(min(a * x, b * x) for a, b, x in zip(low, high, u, strict=True))
+            hi_u = sum(max(a * x, b * x) for a, b, x in zip(low, high, u, strict=True))
+            bounds = []
+            for side in (-1.0, 1.0):
+                # side -1: the pad's low bound (the box below s first touches it there)
+                free, hit = (lo_u - 0.01, hi_u + 0.01) if side < 0 else (hi_u + 0.01, lo_u - 0.01)
+                if not touches(named[f], hit, side):
+                    break  # no part of the pad in the stretch: it cannot land on the object
+                for _ in range(24):  # (hi - lo + 2 cm) / 2^24 < 0.1 um
+                    mid = 0.5 * (free + hit)
+                    if touches(named[f], mid, side):
+                        hit = mid
+                    else:
+                        free = mid
+                bounds.append(round(hit, 7))
+            if len(bounds) == 2:
+                out[f] = (bounds[0], bounds[1])
+        c.removeBody(box)
+        c.resetBasePositionAndOrientation(body, *base)
+        self._set_fingers(hand.joints, before)
+        return out
+
     def _set_fingers(self, joints: Sequence[int], values: Sequence[float]) -> None:
         for j, v in zip(joints, values, strict=True):
             self.robot.client.resetJointState(self.robot.id, int(j), float(v))
@@ -125,6 +263,11 @@ class Probe:
 
 
 SEARCH = 0.1  # m: clearances beyond this are not measured (reported as SEARCH)
+# m: how far back from the pads' deepest point a grasp holds the object, where `held_faces`
+# measures the opening: approach.PAD_REACH, the overlap of pad and object side the close
+# stand-off gives (approach.tips_in); its own name here because approach imports this module
+# (tests/test_opening_where_held.py keeps the two equal)
+HELD_STRETCH = 0.015
 _PROBES: dict[tuple[str, str, str], Probe | None] = {}
 
 
@@ -169,6 +312,17 @@ def hand_boxes(embodiment: Embodiment, shape: str, towards: str | None = None,
     return () if p is None else p.hand_boxes(shape, towards, fraction)
 
 
+def finger_boxes(embodiment: Embodiment, shape: str, towards: str | None = None,
+                 fraction: float = 0.0) -> tuple[tuple[tuple[float, ...], tuple[float, ...]], ...]:
+    """The fingers' links other than their pads (Probe.finger_links) in `shape` (or `fraction`
+    of the way to `towards`) as tool-frame boxes; empty without the model."""
+    p = probe(embodiment)
+    if p is None:
+        return ()
+    links = p.finger_links()
+    return p.hand_boxes(shape, towards, fraction, only=links) if links else ()
+
+
 def clearance(embodiment: Embodiment, position: Sequence[float], quat: Sequence[float],
               surface: float = 0.0) -> float | None:
     """How far (m) the wrist and hand stay above a surface at height `surface` with the tool at
@@ -179,6 +333,19 @@ def clearance(embodiment: Embodiment, position: Sequence[float], quat: Sequence[
         return None
     at = (float(position[0]), float(position[1]), float(position[2]) - surface)
     return p.clearance(at, tuple(quat))
+
+
+def settled_clearance(embodiment: Embodiment, position: Sequence[float],
+                      quat: Sequence[float], surface: float,
+                      orientation_tolerance: float) -> float | None:
+    """How far (m) the wrist and hand stay above a surface at height `surface` with the tool
+    settled at the pose within `orientation_tolerance` (rad; Probe.settled_clearance); None
+    when the model cannot be loaded or the pose is out of reach."""
+    p = probe(embodiment)
+    if p is None:
+        return None
+    at = (float(position[0]), float(position[1]), float(position[2]) - surface)
+    return p.settled_clearance(at, tuple(float(v) for v in quat), float(orientation_tolerance))
 
 
 @lru_cache(maxsize=256)
@@ -211,6 +378,16 @@ def mesh_box(mesh: str, scale: float, position: tuple[float, ...],
         pb.disconnect(client)
     centre = [round((a + b) / 2, 4) for a, b in zip(low, high, strict=True)]
     return centre, [round(b - a, 4) for a, b in zip(low, high, strict=True)]
+
+
+def held_faces(embodiment: Embodiment, shape: str, axis: Sequence[float],
+               towards: str | None = None, fraction: float = 0.0,
+               ) -> dict[str, tuple[float, float]]:
+    """Each finger's pad extent along the tool-frame `axis` where the object is held
+    (Probe.held_faces); empty when the model cannot be loaded."""
+    p = probe(embodiment)
+    return {} if p is None else p.held_faces(shape, tuple(float(v) for v in axis), towards,
+                                             fraction)
 
 
 def pad_boxes(embodiment: Embodiment, shape: str, towards: str | None = None,
