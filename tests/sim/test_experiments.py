@@ -573,8 +573,8 @@ def test_random_plus_follows_what_a_missed_pick_felt() -> None:
 
 @pytest.mark.xfail(strict=True, reason=(
     "the slide (Eq. 6) rolls a lying cylinder pushed across its axis: on 8faf95c's grasp "
-    "(robust10) the felt touch is towards its +x end (x 0.343, the centre 0.3195), the roll that fits there is 90 "
-    "and the slide goes 8 cm off the +y wall, across the axis; the hand slid off it "
+    "(robust10) the felt touch is towards its +x end (x 0.343, the centre 0.3195), the roll "
+    "that fits there is 90 and the slide goes 8 cm off the +y wall, across the axis; the hand slid off it "
     "(moved 7.3 mm). Across the axis from nearer its middle it rolls at half the hand's "
     "travel (3.4 cm for 7 cm, press x 0.29 and 0.31), along it it is dragged (4.8 cm for 5 cm): "
     "the slide controller's, not the scenario's; strict, so a fix (or a pick here) shows"))
