@@ -11,12 +11,13 @@ from __future__ import annotations
 
 from collections import deque
 from collections.abc import Callable
+from dataclasses import replace
 from typing import Any
 
 from mpc.asm.defaults import environment_or_default
 from mpc.asm.model import Asm, Environment, EnvObject, SpanTable, State
 from mpc.asm.vocabulary import ARM_MOTIONS, CARRYING
-from mpc.diagnostics import Diagnostic
+from mpc.diagnostics import MOVED_OBJECT_AMBIGUOUS, Diagnostic
 from mpc.lower.factory import Factory, MappedState, StateContext, span_data
 
 Position = tuple[float, float, float]
@@ -37,10 +38,12 @@ def translate(asm: Asm, factory: Factory) -> tuple[dict[str, Any], list[Diagnost
         environment = boxed_meshes(environment)
     held = held_objects(asm, environment)
     shapes = held_shapes(asm, environment)
+    slid, ambiguous = slid_objects(asm, environment, held)
+    diags += ambiguous
     states = []
     for state in asm.states:
-        ctx = StateContext(environment, asm.spans, entries.get(state.name), held.get(state.name),
-                           kinematic, shapes.get(state.name))
+        ctx = StateContext(slid.get(state.name, environment), asm.spans, entries.get(state.name),
+                           held.get(state.name), kinematic, shapes.get(state.name))
         mapped = factory.map_state(state, ctx)
         diags += mapped.diagnostics
         states.append(_fsm_state(state, mapped))
@@ -203,6 +206,77 @@ def _grasp_labels(asm: Asm, label: Callable[[State], str | None]) -> dict[str, s
                         frontier.append(nxt)
     return {name: next(iter(values)) for name, values in labels.items()
             if len(values) == 1 and by_name[name].type in CARRYING}
+
+
+# --- book-keeping: where a slide left its object --------------------------------------------
+
+
+def slid_objects(asm: Asm, environment: Environment, held: dict[str, str]
+                 ) -> tuple[dict[str, Environment], list[Diagnostic]]:
+    """Per state that names an object (`object`, or the one a grasp before it took) which a
+    slide before it moved, the environment with that object where the slide left it: a slide's
+    target is where its object should end (Eq. 6 drags it there along the surface), so it is
+    planned at the target's x and y, at its own height. Every way from the initial state to the
+    state must agree: where one way passes a slide of the object and another does not (or two
+    slides to different targets), the object is planned where the ASM put it and MPC509 warns.
+    A failed slide's `failure` exit leaves the object somewhere between: it counts as moved."""
+    by_name = {s.name: s for s in asm.states}
+    moved = {s.name: environment.object(s.params.get("object")) for s in asm.states
+             if s.type == "slide" and s.path}
+    moved = {name: obj for name, obj in moved.items() if obj is not None}
+    if not moved or asm.initial not in by_name:
+        return {}, []
+    succs: dict[str, set[str]] = {name: set() for name in by_name}
+    for t in asm.transitions:
+        if t.origin in by_name and t.destination in by_name:
+            succs[t.origin].add(t.destination)
+    places: dict[str, dict[str, tuple[float, float, float] | None]] = {}
+    diags = []
+    for obj in {o.name: o for o in moved.values()}.values():
+        here = _slid_positions(asm.initial, by_name, succs, moved, obj)
+        for name, found in here.items():
+            state = by_name[name]
+            named = state.params.get("object") or held.get(name)
+            if named is None or environment.object(named) is not obj or found == {None}:
+                continue  # a state that names no object keeps the default one where it was
+            if len(found) == 1:
+                places.setdefault(name, {})[obj.name] = next(iter(found))
+                continue
+            where = " or ".join("where the ASM put it" if p is None else
+                                f"at ({p[0]:g}, {p[1]:g})" for p in sorted(
+                                    found, key=lambda p: (p is not None, p or ())))
+            diags.append(Diagnostic(
+                MOVED_OBJECT_AMBIGUOUS,
+                f"state '{name}': '{obj.name}' may be {where} (the ways here pass different "
+                "slides of it, or none): it is planned where the ASM put it", state.span,
+                f"let every way to '{name}' pass the same slide of '{obj.name}' (or none): give "
+                "each way its own states"))
+    out = {}
+    for name, objects in places.items():
+        out[name] = replace(environment, objects=tuple(
+            o if o.name not in objects else replace(o, data={
+                **o.data, "position": [*objects[o.name][:2], o.position[2]]})
+            for o in environment.objects))
+    return out, diags
+
+
+def _slid_positions(initial: str, by_name: dict[str, State], succs: dict[str, set[str]],
+                    moved: dict[str, EnvObject], obj: EnvObject
+                    ) -> dict[str, set[tuple[float, float, float] | None]]:
+    """Per state, where `obj` can be on entry along the ways from `initial`: None (where the ASM
+    put it) or a slide's target. A work list to the fixed point of the sets."""
+    found: dict[str, set[tuple[float, float, float] | None]] = {initial: {None}}
+    work = [initial]
+    while work:
+        name = work.pop()
+        state = by_name[name]
+        leaves = ({state.path[-1].position} if moved.get(name) is obj else found[name])
+        for nxt in succs[name]:
+            have = found.setdefault(nxt, set())
+            if not leaves <= have:
+                have |= leaves
+                work.append(nxt)
+    return found
 
 
 # --- book-keeping: where the tool is when a state starts ---------------------------------------
