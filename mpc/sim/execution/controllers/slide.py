@@ -132,7 +132,12 @@ class Slide(Controller):
         if dist <= float(self.p("position_tolerance")):
             return self.finish(ctx, Status.SUCCESS, f"at target, error {dist:.4f} m")
         if self.start_z - float(pos[2]) > float(self.p("max_press")):
-            return self.finish(ctx, Status.FAILURE, "nothing under the hand")
+            # the slide comes straight down from where it starts (Fig. 9(a)): nothing met within
+            # max_press means the hand did not start over its object (validate: MPC510)
+            return self.finish(ctx, Status.FAILURE, (
+                f"nothing under the hand: it came down {float(self.p('max_press')) * 100:.0f} cm "
+                "from where the slide started without touching anything; start the slide over "
+                "its object (a move with `object` and `distance` before it)"))
         wrench = robot.wrist_wrench()
         v = self._eq6(ctx, wrench, error)
         self._watch_drag(ctx, wrench, v)
