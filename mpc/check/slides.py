@@ -66,7 +66,7 @@ def _start_problem(asm: Asm, state: State, obj: EnvObject,
                    origins: dict[str, set[str]], by_name: dict[str, State]) -> str | None:
     """Why the slide's hand is known not to start over `obj`, or None."""
     if state.name == asm.initial:
-        return "it is the initial state: the hand starts at the robot's home"
+        return "it is the initial state (the hand starts at the robot's home)"
     found = origins.get(state.name, set())
     before = by_name.get(next(iter(found))) if len(found) == 1 else None
     if before is None:

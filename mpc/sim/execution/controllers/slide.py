@@ -149,8 +149,11 @@ class Slide(Controller):
         drop = self.p("drop_limit")
         if self.contact_z is not None and drop is not None and (
                 self.contact_z - float(pos[2]) > float(drop)):
+            # an object tall for its base tips over its leading edge when dragged from the top
+            # (Coulomb moments; validate warns, MPC511): the hand then slides off its tilted top
             return (f"the hand sank {(self.contact_z - float(pos[2])) * 1000:.0f} mm below where "
-                    "it pressed on it (slid off)")
+                    "it pressed on it (slid off: pressed off its centre, or tipped over, see "
+                    "MPC511)")
         if self.slip_since is not None and ctx.time - self.slip_since >= float(self.p("debounce")):
             return (f"the hand slips over it (horizontal force {self.drag[0]:.1f} N, dragging it "
                     f"takes {self.drag[1]:.1f} N)")
