@@ -132,7 +132,12 @@ class Slide(Controller):
         if dist <= float(self.p("position_tolerance")):
             return self.finish(ctx, Status.SUCCESS, f"at target, error {dist:.4f} m")
         if self.start_z - float(pos[2]) > float(self.p("max_press")):
-            return self.finish(ctx, Status.FAILURE, "nothing under the hand")
+            # the slide comes straight down from where it starts (Fig. 9(a)): nothing met within
+            # max_press means the hand did not start over its object (validate: MPC510)
+            return self.finish(ctx, Status.FAILURE, (
+                f"nothing under the hand: it came down {float(self.p('max_press')) * 100:.0f} cm "
+                "from where the slide started without touching anything; start the slide over "
+                "its object (a move with `object` and `distance` before it)"))
         wrench = robot.wrist_wrench()
         v = self._eq6(ctx, wrench, error)
         self._watch_drag(ctx, wrench, v)
@@ -144,8 +149,11 @@ class Slide(Controller):
         drop = self.p("drop_limit")
         if self.contact_z is not None and drop is not None and (
                 self.contact_z - float(pos[2]) > float(drop)):
+            # an object tall for its base tips over its leading edge when dragged from the top
+            # (Coulomb moments; validate warns, MPC511): the hand then slides off its tilted top
             return (f"the hand sank {(self.contact_z - float(pos[2])) * 1000:.0f} mm below where "
-                    "it pressed on it (slid off)")
+                    "it pressed on it (slid off: pressed off its centre, or tipped over, see "
+                    "MPC511)")
         if self.slip_since is not None and ctx.time - self.slip_since >= float(self.p("debounce")):
             return (f"the hand slips over it (horizontal force {self.drag[0]:.1f} N, dragging it "
                     f"takes {self.drag[1]:.1f} N)")
