@@ -10,7 +10,7 @@ from typing import Any
 
 from mpc import bundle as bundle_io
 from mpc.asm import load
-from mpc.lower import compile_asm
+from mpc.lower import compile_asm, list_embodiments, load_embodiment
 from mpc.resources import data_dir
 
 
@@ -151,3 +151,13 @@ def approach_and_grasp(obj: str, distance: float | None = None) -> str:
     - {{origin: grasp_it, destination: success_end, events: [success, grasp_stable]}}
     - {{origin: grasp_it, destination: fail_end, events: [{{timeout: {{duration: 20}}}}]}}
 """
+
+
+def sliders() -> list[str]:
+    """Every embodiment that maps the slide primitive."""
+    out = []
+    for name in list_embodiments():
+        embodiment, _ = load_embodiment(name)
+        if embodiment is not None and "slide" in embodiment.mapped_primitives:
+            out.append(name)
+    return out

@@ -5,8 +5,10 @@ from __future__ import annotations
 
 from typing import Any
 
+from support import sliders
+
 from mpc.asm.model import Asm, SpanTable
-from mpc.lower import compile_asm, list_embodiments, load_embodiment
+from mpc.lower import compile_asm
 
 TILE = {"name": "tile", "shape": "box", "size": [0.05, 0.05, 0.04], "mass": 0.1,
         "position": [0.1, 0.6, 0.02], "orientation": [0, 0, 0], "approach": [0, 0, -1]}
@@ -29,17 +31,7 @@ def _asm(states: list[dict[str, Any]], transitions: list[tuple[str, str, str]],
                                           "objects": objects}}, SpanTable("t.yaml"))
 
 
-def _sliders() -> list[str]:
-    """Every embodiment that maps the slide primitive."""
-    out = []
-    for name in list_embodiments():
-        embodiment, _ = load_embodiment(name)
-        if embodiment is not None and "slide" in embodiment.mapped_primitives:
-            out.append(name)
-    return out
-
-
-SLIDERS = _sliders()
+SLIDERS = sliders()
 
 
 def _params(bun: dict[str, Any], name: str) -> dict[str, Any]:

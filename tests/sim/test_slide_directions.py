@@ -7,9 +7,10 @@ from typing import Any
 import numpy as np
 import pytest
 import yaml
+from support import sliders
 
 from mpc.asm.read import read_bytes
-from mpc.lower import compile_asm, list_embodiments, load_embodiment
+from mpc.lower import compile_asm
 from mpc.sim.execution.runner import run
 
 START = (0.2, 0.6, 0.015)
@@ -57,16 +58,6 @@ def compiled(direction: tuple[float, float], target: str, movement: str | None) 
     bundle, diags = compile_asm(asm, target)
     assert bundle is not None, [d.message for d in diags]
     return bundle
-
-
-def sliders() -> list[str]:
-    """Every embodiment that maps the slide primitive."""
-    out = []
-    for name in list_embodiments():
-        embodiment, _ = load_embodiment(name)
-        if embodiment is not None and "slide" in embodiment.mapped_primitives:
-            out.append(name)
-    return out
 
 
 DIRECTIONS = {"+x": (1.0, 0.0), "-x": (-1.0, 0.0), "+y": (0.0, 1.0), "-y": (0.0, -1.0)}
