@@ -105,23 +105,13 @@ def _inverted(path: tuple[Any, ...], joint: Any, urdf: Any) -> Iterator[Finding]
         return
     if joint.lower <= joint.upper:
         return
-    at = _joint_line(urdf, joint.name)
+    at = f":{joint.line}" if joint.line else ""
     yield path, HOME_LIMITS, (
         f"the {joint.type} joint '{joint.name}' has inverted limits in {urdf.path.name}{at}: "
         f"lower {joint.lower:g} > upper {joint.upper:g}, which pybullet reads as no limit"), (
         f"swap them (lower=\"{joint.upper:g}\" upper=\"{joint.lower:g}\")"
         + ("; a joint that turns without limits is type=\"continuous\"" if joint.type == "revolute"
            else ": a slide's travel must be known"))
-
-
-def _joint_line(urdf: Any, name: str) -> str:
-    """`:LINE` of the joint's declaration in the URDF's text, or "" if it is not found."""
-    try:
-        text = urdf.path.read_text(encoding="utf-8", errors="replace")
-    except OSError:
-        return ""
-    k = text.find(f'<joint name="{name}"')
-    return "" if k < 0 else f":{text.count(chr(10), 0, k) + 1}"
 
 
 def _link(path: tuple[Any, ...], name: str, urdf: Any) -> Iterator[Finding]:

@@ -167,7 +167,8 @@ def test_inverted_joint_limits_are_refused_by_check_and_compile(
     diags = printed["diagnostics"] if isinstance(printed, dict) else printed
     assert code == 1 and diags and {d["code"] for d in diags} == {"MPC334"}
     first = "panda_joint1" if joints == "arm" else "panda_finger_joint1"
-    assert f"'{first}' has inverted limits in panda.urdf:" in diags[0]["message"]
+    at = next(k for k, line in enumerate(text, 1) if f'<joint name="{first}"' in line)
+    assert f"'{first}' has inverted limits in panda.urdf:{at}:" in diags[0]["message"]
     assert diags[0]["line"] and diags[0]["column"] and "swap them" in diags[0]["hint"]
     code, text_out = _compile(path, tmp_path, capsys)
     assert code == 1 and "MPC334" in text_out and "inverted limits" in text_out

@@ -27,6 +27,7 @@ class UrdfJoint:
     child: str
     lower: float | None
     upper: float | None
+    line: int = 0  # the line of its <joint> element in the URDF (0: unknown)
 
     @property
     def fixed(self) -> bool:
@@ -230,7 +231,7 @@ def _read_model(name: str, digest: bytes, raw: bytes) -> tuple[Any, ...]:
             str(e.get("name")), str(e.get("type", "")),
             "" if parent is None else str(parent.get("link", "")),
             "" if child is None else str(child.get("link", "")),
-            _limit(e, "lower"), _limit(e, "upper"))
+            _limit(e, "lower"), _limit(e, "upper"), int(e.sourceline or 0))
         mimic = e.find("mimic")
         if mimic is not None and mimic.get("joint") is not None:
             ratio, offset = _number(mimic.get("multiplier", "1")), _number(mimic.get("offset", "0"))
