@@ -19,10 +19,12 @@ from mpc.cli_support import (
     Failed,
     Reported,
     Reporter,
+    _check_inputs,
     _check_outputs,
     _counts,
     _file_target,
     _no_gc,
+    _target_input,
     embodiments_option,
     format_option,
     reporting,
@@ -38,7 +40,7 @@ def cli() -> None:
 
 # --- validate -----------------------------------------------------------------------------
 @cli.command()
-@click.argument("files", nargs=-1, required=True, type=click.Path(exists=True, dir_okay=False))
+@click.argument("files", nargs=-1, required=True, type=click.Path())
 @click.option("--strict", is_flag=True, help="treat warnings as errors")
 @sarif_format_option
 @reporting("list")
@@ -46,9 +48,16 @@ def validate(files: tuple[str, ...], strict: bool, rep: Reporter) -> int:
     """Check ASM files (XML or YAML): schema, graph and parameter checks."""
     from mpc.check import validate_file
     from mpc.diagnostics import has_errors
+    from mpc.fileio import input_problems
 
     failed = False
     for file in files:
+        missing = input_problems([(file, "task file")])  # reported, and the other files go on
+        if missing:
+            failed = True
+            rep.report(missing)
+            rep.say(f"{file}: invalid ({_counts(missing)})")
+            continue
         with _no_gc():
             _, diags = validate_file(file, strict=strict)
         failed |= has_errors(diags)
@@ -86,7 +95,7 @@ def _compile(asm: Any, target: str, rep: Reporter) -> dict[str, Any]:
 # --- compile ------------------------------------------------------------------------------
 @cli.command("compile")
 @embodiments_option
-@click.argument("file", type=click.Path(exists=True, dir_okay=False))
+@click.argument("file", type=click.Path())
 @click.option("--target", "-t", required=True,
               help="embodiment name (see `mpc targets`) or a description file")
 @click.option("--output", "-o", type=click.Path(),
@@ -98,6 +107,7 @@ def compile_cmd(file: str, target: str, output: str | None, rep: Reporter) -> No
     from mpc import bundle as bundles
     from mpc.fileio import check_distinct, check_output, writes_through
 
+    _check_inputs((file, "task file"), (_target_input(target), "embodiment description"))
     if output is not None:
         _check_outputs(lambda: check_output(output, what="bundle"),
                        lambda: check_distinct([(output, "bundle")], [file, _file_target(target)]))
@@ -114,7 +124,7 @@ def compile_cmd(file: str, target: str, output: str | None, rep: Reporter) -> No
 # --- targets and explain ------------------------------------------------------------------
 @cli.command()
 @embodiments_option
-@click.option("--task", type=click.Path(exists=True, dir_okay=False),
+@click.option("--task", type=click.Path(),
               help="tell for each target whether it compiles")
 @sarif_format_option
 @reporting("result")
@@ -125,6 +135,7 @@ def targets(task: str | None, rep: Reporter) -> None:
     from mpc import lower
     from mpc.lower import report
 
+    _check_inputs((task, "task file"))
     if task is None:
         if rep.fmt == "sarif":
             raise click.UsageError("--format sarif needs --task")
@@ -148,6 +159,7 @@ def explain(target: str, rep: Reporter) -> None:
     from mpc import lower
     from mpc.lower import report
 
+    _check_inputs((_target_input(target), "embodiment description"))
     info = lower.explain(target)
     rep.result(info, report.explain_text(info))
 
@@ -197,10 +209,10 @@ def _read_trace(file: str) -> dict[str, Any]:
 
 
 @cli.command()
-@click.argument("file", type=click.Path(exists=True, dir_okay=False))
+@click.argument("file", type=click.Path())
 @click.option("--output", "-o", required=True, type=click.Path(),
               help="the diagram: .svg, .png, .pdf (need graphviz's dot), .dot or .mmd")
-@click.option("--trace", "trace_file", type=click.Path(exists=True, dir_okay=False),
+@click.option("--trace", "trace_file", type=click.Path(),
               help="a run's trace (from `mpc run --trace`) to highlight")
 @format_option
 @reporting("result", err=True)
@@ -209,6 +221,7 @@ def render(file: str, output: str, trace_file: str | None, rep: Reporter) -> Non
     from mpc.fileio import check_distinct, check_output
     from mpc.render import SUFFIXES, render_to_file
 
+    _check_inputs((file, "task or bundle"), (trace_file, "trace"))
     _check_outputs(lambda: check_output(output, suffixes=SUFFIXES, what="diagram"),
                    lambda: check_distinct([(output, "diagram")], [file, trace_file]))
     data, raw = _read_input(file)
@@ -222,11 +235,11 @@ def render(file: str, output: str, trace_file: str | None, rep: Reporter) -> Non
 # --- run ----------------------------------------------------------------------------------
 @cli.command()
 @embodiments_option
-@click.argument("file", type=click.Path(exists=True, dir_okay=False))
+@click.argument("file", type=click.Path())
 @click.option("--target", "-t", help="compile FILE (an ASM) for this embodiment in memory")
 @click.option("--seed", type=RUN_SEED, default=0, show_default=True,
               help="seed of sensor noise and the scene")
-@click.option("--scene", type=click.Path(exists=True, dir_okay=False), help="a scene file (YAML)")
+@click.option("--scene", type=click.Path(), help="a scene file (YAML)")
 @click.option("--max-time", type=click.FloatRange(min=0.1), default=120.0, show_default=True,
               help="simulated seconds after which the run ends in failure")
 @click.option("--max-wall", type=float, default=None,
@@ -246,6 +259,8 @@ def run(file: str, target: str | None, seed: int, scene: str | None, max_time: f
     from mpc.fileio import check_distinct, check_output
     from mpc.sim.execution.runner import check_recording
 
+    _check_inputs((file, "bundle or task"), (scene, "scene file"),
+                  (_target_input(target), "embodiment description"))
     _check_outputs(lambda: trace_out is None or check_output(trace_out, what="trace"),
                    lambda: record is None or check_recording(record),
                    lambda: check_distinct([(trace_out, "trace"), (record, "recording")],

@@ -15,6 +15,7 @@ from mpc.cli_support import (
     OK,
     SEED,
     Reporter,
+    _check_inputs,
     _check_outputs,
     _counts,
     embodiments_option,
@@ -69,7 +70,7 @@ class _Progress:
 @click.option("--backend", type=click.Choice(["process", "ray", "inline"]), default="process",
               show_default=True, help="ray needs `pip install mpc[ray]`")
 @click.option("--address", help="Ray cluster address (with --backend ray)")
-@click.option("--objects", "object_file", type=click.Path(dir_okay=False),
+@click.option("--objects", "object_file", type=click.Path(),
               help="grasp: the objects to grasp, a scene file (default: the ten shipped objects)")
 @click.option("--estimate", type=click.Choice(["bbox", "camera"]),
               help="grasp: the planner's estimate of the object (default: bbox)")
@@ -98,6 +99,7 @@ def experiment(name: str, trials: int | None, seed: int, workers: int | None, ou
     given = {k: v for k, v in grasp_only.items() if v is not None}
     if given and name != "grasp":
         raise click.UsageError("--objects, --estimate and --sweep-trials apply to grasp only")
+    _check_inputs((object_file, "object set"))
     if object_file is not None:  # before OUT is made and any trial: a set no trial can use
         from mpc.experiment.grasp import load_objects  # the check run_grasp runs, once
 
@@ -123,7 +125,7 @@ def embodiment() -> None:
 
 
 @embodiment.command("init")
-@click.argument("urdf", type=click.Path(dir_okay=False))
+@click.argument("urdf", type=click.Path())
 @click.option("--name", required=True, help="the robot's name (the --target of compile and run)")
 @click.option("--output", "-o", required=True, type=click.Path(), help="the description, NAME.yaml")
 @click.option("--tool", help="the tool link (default: the arm's last link, at the fingertips)")
@@ -136,6 +138,7 @@ def embodiment_init(urdf: str, name: str, output: str, tool: str | None, hand: s
     from mpc.fileio import check_output, write_atomic
     from mpc.lower.embodiment_init import init_description
 
+    _check_inputs((urdf, "URDF model"))
     _check_outputs(lambda: check_output(output, what="description"))
     joints = [j.strip() for j in hand.split(",") if j.strip()] if hand else None
     text, data = init_description(urdf, name, output, tool=tool, hand=joints)
@@ -147,7 +150,7 @@ def embodiment_init(urdf: str, name: str, output: str, tool: str | None, hand: s
 
 
 @embodiment.command("check")
-@click.argument("file", type=click.Path(exists=True, dir_okay=False))
+@click.argument("file", type=click.Path())
 @sarif_format_option
 @reporting("list")
 def embodiment_check(file: str, rep: Reporter) -> int:
@@ -155,6 +158,7 @@ def embodiment_check(file: str, rep: Reporter) -> int:
     from mpc.diagnostics import finalize, has_errors
     from mpc.lower.embodiment_probe import check
 
+    _check_inputs((file, "embodiment description"))
     diags = finalize(check(file))
     rep.report(diags)
     rep.say(f"{file}: {'invalid' if has_errors(diags) else 'ok'} ({_counts(diags)})")

@@ -7,6 +7,7 @@ from __future__ import annotations
 import contextlib
 import functools
 import gc
+import os
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
@@ -147,6 +148,28 @@ class Refused(Exception):
 def _file_target(target: str | None) -> str | None:
     """`--target` when it names a description file (an input), else None."""
     return target if target is not None and Path(target).is_file() else None
+
+
+def _target_input(target: str | None) -> str | None:
+    """`--target` when it is meant as a description file: not a known embodiment's name, and an
+    existing path or one written as a path (a suffix or a folder: `my_arm.yaml`, `robots/x`).
+    A bare unknown name stays the compiler's MPC306 with its "did you mean"."""
+    if target is None:
+        return None
+    from mpc.lower.embodiment import list_embodiments
+
+    if target in list_embodiments():
+        return None
+    looks_like_path = bool(Path(target).suffix) or "/" in target or os.sep in target
+    return target if looks_like_path or os.path.lexists(target) else None
+
+
+def _check_inputs(*inputs: tuple[str | None, str]) -> None:
+    """Every input file is there to be read, before any work (mpc.fileio.check_inputs): a
+    missing, unreadable or directory input is MPC007 with its path, an error in the input."""
+    from mpc.fileio import check_inputs
+
+    check_inputs(inputs)
 
 
 def _check_outputs(*checks: Any) -> None:

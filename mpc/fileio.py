@@ -26,6 +26,7 @@ from mpc.diagnostics import (
     OUTPUT_NOT_DIRECTORY,
     OUTPUT_SUFFIX,
     OUTPUT_UNWRITABLE,
+    UNREADABLE,
     Code,
     Diagnostic,
     DiagnosticError,
@@ -124,6 +125,44 @@ def check_distinct(outputs: Iterable[tuple[str | os.PathLike[str] | None, str]],
             raise _error(OUTPUT_IS_INPUT, f"the {what} '{text}' is also the {seen[real]}", text,
                          "give each output its own path")
         seen[real] = what
+
+
+def check_inputs(inputs: Iterable[tuple[str | os.PathLike[str] | None, str]]) -> None:
+    """Refuse, before any work, every input that is not there to be read: for each (path, what)
+    (None skipped) a path that does not exist, is a directory or may not be read is MPC007 with
+    the path, all of them in one DiagnosticError. Nothing is opened (a FIFO is left to the
+    reader, which waits for it a bounded time), so what the file holds is the reader's to check."""
+    found = input_problems(inputs)
+    if found:
+        raise DiagnosticError(found)
+
+
+def input_problems(inputs: Iterable[tuple[str | os.PathLike[str] | None, str]]) -> list[Diagnostic]:
+    """check_inputs' findings as a list (`mpc validate` reports a missing file and goes on)."""
+    return [d for path, what in inputs if path is not None
+            for d in [_input_problem(os.fspath(path), what)] if d is not None]
+
+
+def _input_problem(path: str, what: str) -> Diagnostic | None:
+    article = "an" if what[:1] in "aeiou" else "a"
+    if path == "":
+        return Diagnostic(UNREADABLE, f"the {what} path is empty", Span.of_file(path),
+                          f"give the path of {article} {what}")
+    try:
+        info = os.stat(path)
+    except OSError as err:
+        missing = isinstance(err, FileNotFoundError | NotADirectoryError)
+        why = "does not exist" if missing else f"cannot be read: {err.strerror or err}"
+        cwd = "" if os.path.isabs(path) else " (relative to the working directory)"
+        return Diagnostic(UNREADABLE, f"the {what} '{path}' {why}", Span.of_file(path),
+                          f"check the path{cwd} and its spelling")
+    if stat.S_ISDIR(info.st_mode):
+        return Diagnostic(UNREADABLE, f"'{path}' is a directory, not {article} {what}",
+                          Span.of_file(path), f"give the path of {article} {what}")
+    if not os.access(path, os.R_OK):
+        return Diagnostic(UNREADABLE, f"the {what} '{path}' cannot be read: permission denied",
+                          Span.of_file(path), "check its permissions (`chmod u+r FILE`)")
+    return None
 
 
 def check_output_dir(path: str | os.PathLike[str] | None, *, what: str = "output directory") -> Path:

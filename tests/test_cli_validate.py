@@ -60,7 +60,7 @@ def test_strict_turns_warnings_into_errors() -> None:
 
 
 def test_usage_errors_exit_2(tmp_path: Path) -> None:
-    assert main(["validate", str(tmp_path / "missing.xml")]) == 2
+    assert main(["validate", str(tmp_path / "missing.xml")]) == 1  # an input error: MPC007
     assert main(["validate", "--format", "csv", FIG2]) == 2
     assert main(["validate"]) == 2
     assert main(["frobnicate"]) == 2

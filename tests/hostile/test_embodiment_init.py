@@ -60,7 +60,7 @@ def test_init_of_garbage_is_a_diagnostic(text: str, tmp_path: Path,
 
 def test_init_of_a_missing_file(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     status, diags = _init(capsys, tmp_path / "nowhere.urdf", tmp_path)
-    assert (status, [d["code"] for d in diags]) == (1, ["MPC330"])
+    assert (status, [d["code"] for d in diags]) == (1, ["MPC007"])  # as every missing input
 
 
 def test_init_names_a_tool_or_hand_the_model_lacks(tmp_path: Path,

@@ -1,2 +1,2 @@
-# a missing file, with --format json: the usage error as JSON on stdout
-mpc validate missing.xml --format json
+# a usage error (an unknown option), with --format json: the usage error as JSON on stdout
+mpc validate task.xml --no-such-option --format json
