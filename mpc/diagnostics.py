@@ -172,6 +172,8 @@ SLIDE_NOT_OVER_OBJECT = _code("MPC510", "slide-not-over-object", W,
                               "a slide whose hand is known not to start over its object")
 SLIDE_TIPS_OBJECT = _code("MPC511", "slide-tips-object", W,
                           "a slide whose drag on the object's top would tip it over")
+FORCE_UNRESOLVED = _code("MPC515", "force-threshold-unresolved", W,
+                         "a force_threshold outside what the wrist force sensor resolves")
 # Bundles (MPC6xx)
 BAD_BUNDLE = _code("MPC601", "bad-bundle", E, "a bundle that fails its integrity check")
 # (reading a bundle, as every file: MPC0xx)

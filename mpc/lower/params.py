@@ -13,6 +13,7 @@ from mpc.asm.vocabulary import PRIMITIVE
 from mpc.diagnostics import (
     BAD_VALUE,
     FALLBACK,
+    FORCE_UNRESOLVED,
     HOOK_CONTROLLER,
     MISSING_PARAM,
     MISSING_SENSOR,
@@ -41,6 +42,16 @@ PLACE_PRESS = 0.01  # m: a place aims this far below resting contact, so the for
 PREGRASP_MARGIN = 0.02
 GRAVITY = 9.81  # m/s^2, as the simulated world's
 PLACE_MARGIN = 0.05  # m: a place controller may travel this much past the expected contact
+# N: what a wrist F/T resolves and the most it reads, where its description gives neither
+# (`sensors.wrist_ft.resolution`, `max_force`). The robots' sensor is a JR3 (hardware.md: full
+# scale Fx, Fy 100 N, Fz 200 N; no datasheet found); a strain-gauge F/T resolves about a
+# thousandth of its full scale, 0.1 N, and a force over the smaller axes' full scale, 100 N, it
+# reads saturated. A description's `noise_force` (the reading's standard deviation) raises the
+# floor to 3 sigma: a threshold under it trips on noise alone in one reading in 370 (0.27 %),
+# every 12 s at the controllers' 30 Hz.
+FT_RESOLUTION = 0.1
+FT_MAX_FORCE = 100.0
+NOISE_SIGMAS = 3.0
 
 
 @dataclass
@@ -294,7 +305,48 @@ def _force_threshold(b: Build, *, pads_feel_load: bool) -> Any:
                 b.state.param_span("force_threshold"),
                 f"{emb} has no wrist force sensor; remove force_threshold or compile for "
                 f"{_wrist_ft_targets()}")
+    _resolved(b)
     return b.get("force_threshold")
+
+
+def ft_limits(embodiment: Embodiment) -> tuple[float, float, str] | None:
+    """(the least force, the most force the wrist F/T resolves, how the least was found), from
+    its description (sensors.wrist_ft: `resolution`, `noise_force`, `max_force`; the defaults
+    above); None without a wrist F/T."""
+    ft = (embodiment.data.get("sensors") or {}).get("wrist_ft")
+    if not ft:
+        return None
+    resolution = float(ft.get("resolution", FT_RESOLUTION))
+    noisy = NOISE_SIGMAS * float(ft.get("noise_force", 0.0))
+    least, why = (noisy, f"{NOISE_SIGMAS:g} sigma of its {ft['noise_force']:g} N noise") \
+        if noisy > resolution else (resolution, "its resolution")
+    return least, float(ft.get("max_force", FT_MAX_FORCE)), why
+
+
+def _resolved(b: Build) -> None:
+    """MPC515 (warning) for a state's own `force_threshold` that the wrist F/T cannot tell:
+    under its resolution (or its noise's 3 sigma) the stop fires at once, on noise or the hand's
+    own motion (a place at 0.01 N stopped after 0 mm with the object still held); over its most
+    it never fires."""
+    asked = b.state.params.get("force_threshold")
+    limits = ft_limits(b.embodiment)
+    if asked is None or limits is None:
+        return
+    least, most, why = limits
+    emb, span = b.embodiment.name, b.state.param_span("force_threshold")
+    if asked < least:
+        b.diagnostics.append(Diagnostic(
+            FORCE_UNRESOLVED, f"{b.where} stops at a force_threshold of {asked:g} N, under what "
+            f"{emb}'s wrist force sensor resolves ({least:g} N, {why}): the stop can fire at once, "
+            "on noise or the hand's own motion", span,
+            f"give a force_threshold of at least {least:g} N (sensors.wrist_ft.resolution and "
+            "noise_force in the description set this floor)"))
+    elif asked > most:
+        b.diagnostics.append(Diagnostic(
+            FORCE_UNRESOLVED, f"{b.where} stops at a force_threshold of {asked:g} N, over the most "
+            f"{emb}'s wrist force sensor reads ({most:g} N): the stop never fires", span,
+            f"give a force_threshold of at most {most:g} N, or none for no force stop "
+            "(sensors.wrist_ft.max_force in the description sets this limit)"))
 
 
 def _wrist_ft_targets() -> str:
@@ -334,6 +386,7 @@ def place(b: Build) -> dict[str, Any]:
         _path_waypoints(b)  # only checked: the place controller moves down to contact
     if b.entry is not None:
         max_distance = round(max(b.entry[2] - _rest_height(b), 0.0) + PLACE_MARGIN, 6)
+    _resolved(b)  # without a wrist F/T the place feels the pads' load (its own threshold)
     return {
         "velocity": b.get("velocity"),
         "force_threshold": b.get("force_threshold"),
