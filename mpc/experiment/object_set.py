@@ -7,6 +7,9 @@ trials use (the campaign robot, `mpc.experiment.grasp.ROBOT`, loaded once in a D
 the campaign hands its rig over as a `Rig`, so this module does not import the campaign's):
 
 - pybullet loads it (a mesh URDF that fails to load would fail every trial);
+- it is one rigid body: a URDF with a joint that moves (revolute, prismatic, continuous, ...:
+  pybullet_data's `cartpole.urdf`) is parts that move against each other, not an object the
+  trial's bounding box, pre-grasp pose and lift describe;
 - the nominal pre-grasp pose above it (the tool `STANDOFF` above its highest point, as it
   stands on the table with its roll and pitch) has an inverse-kinematics solution: the trials
   place it at `PLACE`, so an unreachable one fails every trial as "unreachable";
@@ -118,6 +121,15 @@ def usability(objects: list[dict[str, Any]], spans: SpanTable, rig: Rig) -> list
                 out.append(Diagnostic(UNKNOWN_MESH, f"object {name!r}: pybullet cannot load "
                                       f"it: {err}", span, "give a URDF pybullet loads"))
                 continue
+            moving = _moving_joints(world, body)
+            if moving:
+                out.append(Diagnostic(UNGRASPABLE_OBJECT, (
+                    f"object {name!r} is articulated: its model has {len(moving)} joint"
+                    f"{'s' if len(moving) != 1 else ''} that move ({', '.join(moving[:4])}"
+                    f"{', ...' if len(moving) > 4 else ''}); the campaign grasps one rigid body"),
+                    span, "give a URDF whose joints are all fixed (one rigid object), or another "
+                    "object"))
+                continue
             narrow, height = _narrowest(world, body, bbox)
             opening = narrow + 2 * PREGRASP_MARGIN
             if opening > widest + 1e-4:
@@ -177,6 +189,21 @@ def _widest_opening(world: Any, robot: Any) -> float:
         c.resetJointState(robot.id, int(j), float(q), float(qd))
     robot.invalidate()
     return widest
+
+
+def _moving_joints(world: Any, body: int) -> list[str]:
+    """The names (and pybullet types) of the body's joints that are not fixed."""
+    import pybullet as pb
+
+    c = world.client
+    kinds = {pb.JOINT_REVOLUTE: "revolute", pb.JOINT_PRISMATIC: "prismatic",
+             pb.JOINT_SPHERICAL: "spherical", pb.JOINT_PLANAR: "planar"}
+    out = []
+    for j in range(c.getNumJoints(body)):
+        info = c.getJointInfo(body, j)
+        if info[2] != pb.JOINT_FIXED:
+            out.append(f"{info[1].decode('utf-8', 'replace')} ({kinds.get(info[2], 'moving')})")
+    return out
 
 
 def _narrowest(world: Any, body: int, bbox: Any) -> tuple[float, float]:

@@ -53,6 +53,10 @@ BAD = {
     "cylinder_form": ("objects:\n  - {name: c, shape: cylinder, size: [0.03, 0.1, 0.2]}\n", "MPC701", 2,
                       "[radius, height]"),
     "a_list": (f"- {BOX}}}\n", "MPC701", 1, "objects:"),
+    # user10's: cartpole.urdf's slider and pole move (prismatic, revolute): no rigid object
+    "articulated": ("objects:\n  - {name: box, shape: box, size: [0.05, 0.05, 0.1], mass: 0.15}\n"
+                    "  - {name: cartpole, shape: mesh, mesh: cartpole.urdf}\n", "MPC706", 3,
+                    "slider_to_cart (prismatic)"),
 }
 
 
