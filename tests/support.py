@@ -4,6 +4,7 @@ is on sys.path)."""
 from __future__ import annotations
 
 import json
+from collections.abc import Iterable
 from functools import cache
 from pathlib import Path
 from typing import Any
@@ -161,3 +162,58 @@ def sliders() -> list[str]:
         if embodiment is not None and "slide" in embodiment.mapped_primitives:
             out.append(name)
     return out
+
+
+def compose_urdf(folder: Path, arm: str, mount: tuple[str, str, str, str, str],
+                 parts: Iterable[Any], name: str, *, trees: Iterable[str] = (),
+                 files: Iterable[str] = ()) -> Path:
+    """docs/ADD_A_ROBOT.md's composition of an arm and a hand from pybullet_data: the arm's URDF
+    (`arm`, a path in pybullet_data) with a fixed joint `mount` (its name, the flange link, the
+    hand's root link, origin xyz and rpy, as URDF text) and the hand's `parts` (URDF link and
+    joint elements) appended, written as folder/`name`; the mesh folders `trees` are copied
+    into `folder` under their own names and the mesh `files` beside the URDF (paths in
+    pybullet_data), so every mesh path stays relative."""
+    import shutil
+    import xml.etree.ElementTree as ET
+
+    import pybullet_data
+
+    data = Path(pybullet_data.getDataPath())
+    root = ET.parse(data / arm).getroot()
+    for tree in trees:
+        shutil.copytree(data / tree, folder / Path(tree).name, dirs_exist_ok=True)
+    for file in files:
+        shutil.copy(data / file, folder)
+    joint_name, parent, child, xyz, rpy = mount
+    joint = ET.SubElement(root, "joint", name=joint_name, type="fixed")
+    ET.SubElement(joint, "parent", link=parent)
+    ET.SubElement(joint, "child", link=child)
+    ET.SubElement(joint, "origin", xyz=xyz, rpy=rpy)
+    root.extend(parts)
+    out = folder / name
+    ET.ElementTree(root).write(out)
+    return out
+
+
+def init_robot(folder: Path, compose: Any, name: str, monkeypatch: Any) -> tuple[Path, dict[str, Any]]:
+    """`compose(folder)` (a URDF written there, as compose_urdf does), then `mpc embodiment init`
+    of it as `name` in `folder` (the working directory from then on): the description's path
+    and its data."""
+    import yaml
+
+    from mpc.cli import main
+
+    folder.mkdir(exist_ok=True)
+    urdf = compose(folder)
+    monkeypatch.chdir(folder)
+    assert main(["embodiment", "init", str(urdf), "--name", name, "-o", f"{name}.yaml"]) == 0
+    path = folder / f"{name}.yaml"
+    return path, yaml.safe_load(path.read_text(encoding="utf-8"))
+
+
+def assert_lifted(trace: dict[str, Any], height: float = 0.10) -> None:
+    """A run's trace ended in `success_end` with its one object at least `height` m higher."""
+    (motion,) = trace["objects"].values()
+    assert trace["final_state"] == "success_end", trace.get("reason")
+    assert motion["final"]["position"][2] - motion["initial"]["position"][2] >= height
+

@@ -7,13 +7,12 @@ the tips' ends), and its output runs both as written."""
 from __future__ import annotations
 
 import json
-import shutil
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import pybullet_data
 import pytest
-import yaml
+from support import assert_lifted, compose_urdf, init_robot
 
 from mpc.cli import main
 
@@ -24,18 +23,11 @@ DATA = Path(pybullet_data.getDataPath())
 def _compose(folder: Path) -> Path:
     """The doc's composition: the gripper's links and joints appended, a fixed joint onto the
     flange, every mesh copied beside the URDF (relative paths)."""
-    arm = ET.parse(DATA / "kuka_iiwa" / "model.urdf").getroot()
-    shutil.copytree(DATA / "kuka_iiwa" / "meshes", folder / "meshes")
-    for mesh in ("l_finger_collision.stl", "l_finger_tip.stl"):
-        shutil.copy(DATA / mesh, folder)
-    joint = ET.SubElement(arm, "joint", name="iiwa_to_pr2", type="fixed")
-    ET.SubElement(joint, "parent", link="lbr_iiwa_link_7")
-    ET.SubElement(joint, "child", link="gripper_pole")
-    ET.SubElement(joint, "origin", xyz="0 0 0.045", rpy="0 -1.5707963 0")
-    arm.extend(el for el in ET.parse(DATA / "pr2_gripper.urdf").getroot() if el.tag in ("link", "joint"))
-    out = folder / "iiwa_pr2.urdf"
-    ET.ElementTree(arm).write(out)
-    return out
+    gripper = ET.parse(DATA / "pr2_gripper.urdf").getroot()
+    return compose_urdf(folder, "kuka_iiwa/model.urdf",
+                        ("iiwa_to_pr2", "lbr_iiwa_link_7", "gripper_pole", "0 0 0.045", "0 -1.5707963 0"),
+                        [el for el in gripper if el.tag in ("link", "joint")], "iiwa_pr2.urdf",
+                        trees=["kuka_iiwa/meshes"], files=["l_finger_collision.stl", "l_finger_tip.stl"])
 
 
 @pytest.mark.slow
@@ -44,11 +36,7 @@ def test_the_iiwa_with_the_pr2_gripper_as_the_doc_says(tmp_path: Path, monkeypat
     doc = (ROOT / "docs" / "ADD_A_ROBOT.md").read_text(encoding="utf-8")
     assert "pr2_gripper.urdf" in doc and "`rpy 0 -1.5708 0`" in doc
     model = tmp_path / "model"
-    model.mkdir()
-    urdf = _compose(model)
-    monkeypatch.chdir(model)
-    assert main(["embodiment", "init", str(urdf), "--name", "iiwapr2", "-o", "iiwapr2.yaml"]) == 0
-    desc = yaml.safe_load((model / "iiwapr2.yaml").read_text(encoding="utf-8"))
+    _, desc = init_robot(model, _compose, "iiwapr2", monkeypatch)
     assert desc["sensors"]["wrist_ft"]["joint"] == "iiwa_to_pr2"
     # the doc: init names the moving links as pads; each reads the fixed tip below it too
     assert desc["sensors"]["tactile"]["pads"] == ["left_gripper", "right_gripper"]
@@ -63,10 +51,7 @@ def test_the_iiwa_with_the_pr2_gripper_as_the_doc_says(tmp_path: Path, monkeypat
     capsys.readouterr()
     monkeypatch.chdir(tmp_path)  # not the model's folder: the bundle runs from anywhere
     assert main(["run", str(tmp_path / "lift.json"), "--format", "json"]) == 0
-    trace = json.loads(capsys.readouterr().out)
-    (motion,) = trace["objects"].values()
-    assert trace["final_state"] == "success_end"
-    assert motion["final"]["position"][2] - motion["initial"]["position"][2] >= 0.10
+    assert_lifted(json.loads(capsys.readouterr().out))
     assert main(["run", str(tmp_path / "stack.json"), "--format", "json"]) == 0
     trace = json.loads(capsys.readouterr().out)
     assert trace["final_state"] == "success_end"
@@ -133,10 +118,7 @@ def test_the_hands_pad_faces_are_the_tips(tmp_path: Path, monkeypatch: pytest.Mo
     from mpc.sim.robot.robot import Robot
     from mpc.sim.world.world import World
 
-    urdf = _compose(tmp_path)
-    monkeypatch.chdir(tmp_path)
-    assert main(["embodiment", "init", str(urdf), "--name", "iiwapr2", "-o", "iiwapr2.yaml"]) == 0
-    data = yaml.safe_load((tmp_path / "iiwapr2.yaml").read_text(encoding="utf-8"))
+    _, data = init_robot(tmp_path, _compose, "iiwapr2", monkeypatch)
     hand = Robot(World({}, seed=0), data, base_dir=tmp_path).hand
     widths = {}
     for shape in ("open", "closed"):

@@ -9,13 +9,12 @@ placed on a block then run to success as written."""
 from __future__ import annotations
 
 import json
-import shutil
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import pybullet_data
 import pytest
-import yaml
+from support import compose_urdf, init_robot
 from test_add_pr2_gripper import STACK  # tests/sim is on the path (rootdir conftest)
 
 from mpc.cli import main
@@ -31,22 +30,16 @@ def _compose(folder: Path) -> Path:
     """The doc's composition: r2d2's gripper links and the joints below the pole appended to
     the xArm6, a fixed joint from `link6` to `gripper_pole` (`rpy 0 -1.5708 0`: the pole's x,
     along which the fingers point, onto the flange's z), the meshes copied beside the URDF."""
-    arm = ET.parse(DATA / "xarm" / "xarm6_robot.urdf").getroot()
-    shutil.copytree(DATA / "xarm" / "xarm_description", folder / "xarm_description")
-    for mesh in ("l_finger.stl", "l_finger_tip.stl"):
-        shutil.copy(DATA / mesh, folder)
-    joint = ET.SubElement(arm, "joint", name="xarm_to_gripper", type="fixed")
-    ET.SubElement(joint, "parent", link="link6")
-    ET.SubElement(joint, "child", link="gripper_pole")
-    ET.SubElement(joint, "origin", xyz="0 0 0", rpy="0 -1.5707963 0")
+    parts = []
     for el in ET.parse(DATA / "r2d2.urdf").getroot():
         child = el.find("child")
         if (el.tag == "link" and el.get("name") in GRIPPER) or (
                 el.tag == "joint" and child is not None and child.get("link") in GRIPPER[1:]):
-            arm.append(el)
-    out = folder / "xarm_r2d2.urdf"
-    ET.ElementTree(arm).write(out)
-    return out
+            parts.append(el)
+    return compose_urdf(folder, "xarm/xarm6_robot.urdf",
+                        ("xarm_to_gripper", "link6", "gripper_pole", "0 0 0", "0 -1.5707963 0"),
+                        parts, "xarm_r2d2.urdf", trees=["xarm/xarm_description"],
+                        files=["l_finger.stl", "l_finger_tip.stl"])
 
 
 def _box(width: float) -> str:
@@ -58,15 +51,10 @@ def _box(width: float) -> str:
 def described(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
     doc = (ROOT / "docs" / "ADD_A_ROBOT.md").read_text(encoding="utf-8")
     assert "r2d2.urdf" in doc and "xarm/xarm6_robot.urdf" in doc
-    model = tmp_path / "model"
-    model.mkdir()
-    urdf = _compose(model)
-    monkeypatch.chdir(model)
-    assert main(["embodiment", "init", str(urdf), "--name", "xarmr2", "-o", "xarmr2.yaml"]) == 0
-    desc = yaml.safe_load((model / "xarmr2.yaml").read_text(encoding="utf-8"))
+    path, desc = init_robot(tmp_path / "model", _compose, "xarmr2", monkeypatch)
     assert desc["sensors"]["tactile"]["pads"] == ["left_gripper", "right_gripper"]
     assert main(["embodiment", "check", "xarmr2.yaml"]) == 0
-    return model / "xarmr2.yaml"
+    return path
 
 
 def test_the_pincers_open_where_the_object_is_held(described: Path, tmp_path: Path,

@@ -7,7 +7,6 @@ with max_force edited it runs grasp_and_lift."""
 from __future__ import annotations
 
 import json
-import shutil
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -15,6 +14,7 @@ import pybullet as pb
 import pybullet_data
 import pytest
 import yaml
+from support import assert_lifted, compose_urdf
 
 from mpc.cli import main
 
@@ -43,18 +43,16 @@ def _text(el: ET.Element, path: str) -> str:
 def _compose(folder: Path) -> Path:
     """The doc's composition: every SDF link but `world` and every joint but `base_joint`, the
     SDF's model-frame poses turned into joint origins, a fixed joint onto the flange."""
-    arm = ET.parse(DATA / "kuka_iiwa" / "model.urdf").getroot()
-    shutil.copytree(DATA / "kuka_iiwa" / "meshes", folder / "meshes")
-    shutil.copytree(SDF.parent / "meshes", folder / "meshes", dirs_exist_ok=True)
     model = ET.parse(SDF).getroot().find(".//model")
     assert model is not None
-    poses = {}
+    poses, parts = {}, []
     for link in model.findall("link"):
         name = str(link.get("name"))
         if name == "world":
             continue
         poses[name] = _pose(link)
-        out = ET.SubElement(arm, "link", name=name)
+        out = ET.Element("link", name=name)
+        parts.append(out)
         inertial = link.find("inertial")
         if inertial is not None:
             i = ET.SubElement(out, "inertial")
@@ -72,15 +70,12 @@ def _compose(folder: Path) -> Path:
                 else:
                     ET.SubElement(g, "mesh", filename=_text(shape, "geometry/mesh/uri"),
                                   scale=_text(shape, "geometry/mesh/scale"))
-    mount = ET.SubElement(arm, "joint", name="iiwa_to_wsg", type="fixed")
-    ET.SubElement(mount, "parent", link="lbr_iiwa_link_7")
-    ET.SubElement(mount, "child", link="base_link")
-    ET.SubElement(mount, "origin", xyz="0 0 0.045", rpy="0 0 0")
     for joint in model.findall("joint"):
         parent, child = _text(joint, "parent"), _text(joint, "child")
         if parent == "world":
             continue
-        out = ET.SubElement(arm, "joint", name=str(joint.get("name")), type=str(joint.get("type")))
+        out = ET.Element("joint", name=str(joint.get("name")), type=str(joint.get("type")))
+        parts.append(out)
         ET.SubElement(out, "parent", link=parent)
         ET.SubElement(out, "child", link=child)
         xyz, q = pb.multiplyTransforms(*pb.invertTransform(*poses[parent]), *poses[child])
@@ -89,9 +84,9 @@ def _compose(folder: Path) -> Path:
             ET.SubElement(out, "axis", xyz=_text(joint, "axis/xyz"))
             ET.SubElement(out, "limit", **{k: _text(joint, f"axis/limit/{k}")
                                            for k in ("lower", "upper", "effort", "velocity")})
-    path = folder / "iiwa_wsg50_one_motor.urdf"
-    ET.ElementTree(arm).write(path)
-    return path
+    return compose_urdf(folder, "kuka_iiwa/model.urdf",
+                        ("iiwa_to_wsg", "lbr_iiwa_link_7", "base_link", "0 0 0.045", "0 0 0"),
+                        parts, "iiwa_wsg50_one_motor.urdf", trees=["kuka_iiwa/meshes", "gripper/meshes"])
 
 
 @pytest.mark.slow
@@ -119,7 +114,4 @@ def test_the_one_motor_wsg50_as_the_doc_says(tmp_path: Path, monkeypatch: pytest
                  "-o", "lift.json"]) == 0
     capsys.readouterr()
     assert main(["run", "lift.json", "--format", "json"]) == 0
-    trace = json.loads(capsys.readouterr().out)
-    (motion,) = trace["objects"].values()
-    assert trace["final_state"] == "success_end"
-    assert motion["final"]["position"][2] - motion["initial"]["position"][2] >= 0.10
+    assert_lifted(json.loads(capsys.readouterr().out))
