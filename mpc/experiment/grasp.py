@@ -331,7 +331,8 @@ def object_rig() -> Any:
     """The campaign's rig as the object-set check sees it (mpc.experiment.object_set.Rig)."""
     from mpc.experiment.object_set import Rig
 
-    return Rig(PLACE, ROBOT, STANDOFF, bbox, pregrasp, robot_description)
+    shapes = tuple(sorted({str(trial_params(impl, {})["hand_shape"]) for impl in IMPLEMENTATION.values()}))
+    return Rig(PLACE, ROBOT, STANDOFF, bbox, pregrasp, robot_description, shapes)
 
 
 def objects_digest(objects: Mapping[str, Any]) -> str:

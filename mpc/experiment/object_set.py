@@ -17,6 +17,13 @@ the campaign hands its rig over as a `Rig`, so this module does not import the c
   (yaws sampled every 5 degrees; the trials draw the yaw at random), its width plus
   `PREGRASP_MARGIN` a side is at most the widest opening between the hand's opposing pads
   (the hand's `open` shape, from which every preshape narrows: the hand's forward kinematics);
+- its pads reach it: from the preshape opened to its width plus `PREGRASP_MARGIN` a side with
+  the fingertips on the table (where the grasp's approach stops), the fingers close along their
+  path (each finger's joints linearly from there to the grasp shape, as the hand's close does:
+  `three_finger.Finger.coupled`); where the opposing pads first come within its width, their
+  lowest point must be below its top, else they close over it (the BH8-282 model's pads,
+  closing from a 5.4 cm preshape, are within 1 cm of each other 2.4 cm above the table: a 1 cm
+  cube failed every trial "closed on nothing"); in every shape the campaign grasps with;
 - its weight can be held: m g at most the friction the pads can give squeezing with every
   finger at `hand.max_force`, `len(fingers) x max_force x pad_friction x friction` (Coulomb;
   pybullet multiplies the two bodies' friction coefficients).
@@ -43,6 +50,7 @@ from mpc.strictload import SpanTable, load_yaml, read_bounded
 GRAVITY = 9.81          # m/s^2
 YAW_STEP_DEG = 5.0      # the narrowest width across the hand, sampled
 PARKED = 2.0            # m: the checked bodies sit this far from the robot and each other
+CLOSE_STEPS = 100       # the close's path sampled: 1/100 of it moves a BH8-282 fingertip < 1 mm
 
 
 class Rig(NamedTuple):
@@ -55,6 +63,7 @@ class Rig(NamedTuple):
     bbox: Callable[..., Any]
     pregrasp: Callable[..., Any]
     description: Callable[[], dict[str, Any]]
+    hand_shapes: tuple[str, ...] = ("cylindrical",)  # the grasps' shapes (the controllers' defaults)
 
 
 # the sets already checked in this process, by file and content: the CLI checks a set before it
@@ -154,7 +163,22 @@ def usability(objects: list[dict[str, Any]], spans: SpanTable, rig: Rig) -> list
             top = height  # standing on the table (z = 0) at PLACE
             pos, quat = pregrasp(np.array([PLACE[0], PLACE[1], top / 2]), top, np.zeros(3),
                                  np.zeros(3))
-            if robot.ik(pos, quat) is None:
+            q = robot.ik(pos, quat)
+            over = [] if q is None or opening > widest + 1e-4 else \
+                [h for h in (_closing_height(world, robot, q, s, narrow, opening)
+                             for s in rig.hand_shapes) if h is not None and h >= height]
+            if q is not None and len(over) == len(rig.hand_shapes):
+                taller = (f"give an object taller than {min(over) * 100:.1f} cm, or wider (the "
+                          "pads stop on a wider object's sides lower down)")
+                if spec.get("shape") == "mesh":
+                    taller = (f"a mesh is sized by its scale (now {float(spec.get('scale', 1.0)):g}), "
+                              f"not size: give a larger scale; or {taller}")
+                out.append(Diagnostic(UNGRASPABLE_OBJECT, (
+                    f"object {name!r} is {narrow * 100:.1f} cm across and {height * 100:.1f} cm "
+                    f"tall: {ROBOT}'s fingertips, closing from their preshape on the table, come "
+                    f"within {narrow * 100:.1f} cm of each other only {min(over) * 1000:.0f} mm "
+                    "above it, over its top: the hand closes on nothing"), span, taller))
+            if q is None:
                 out.append(Diagnostic(UNGRASPABLE_OBJECT, (
                     f"object {name!r} stands {height * 100:.1f} cm tall: {ROBOT}'s arm cannot "
                     f"reach the pre-grasp pose {STANDOFF * 100:.0f} cm above it at "
@@ -189,6 +213,35 @@ def _widest_opening(world: Any, robot: Any) -> float:
         c.resetJointState(robot.id, int(j), float(q), float(qd))
     robot.invalidate()
     return widest
+
+
+def _closing_height(world: Any, robot: Any, q: Any, shape: str, width: float,
+                    opening: float) -> float | None:
+    """How high (m) above where they start the opposing pads' lowest point is when, closing
+    from `shape`'s preshape opened to `opening`, they first come `width` apart (None if they
+    never do); the arm at `q` (the pre-grasp pose: the hand's orientation of a trial)."""
+    hand, c = robot.hand, world.client
+    robot.reset(q)
+    pre, grasp = hand.grasp_shapes(shape)
+    try:
+        start = np.asarray(hand.preshape_targets(pre, opening), dtype=float)
+    except ValueError:  # a shape without pregrasp sizes: its own preshape
+        start = np.asarray(hand.shape_targets(pre), dtype=float)
+    goal = np.asarray(hand.shape_targets(grasp), dtype=float)
+    pads = [link for group in hand.pad_groups for link in group]
+
+    def at(x: float) -> tuple[float, float]:
+        for j, v in zip(hand.joints, start + x * (goal - start), strict=True):
+            c.resetJointState(robot.id, int(j), float(v))
+        robot.invalidate()
+        return float(hand.pad_opening()), min(c.getAABB(robot.id, link)[0][2] for link in pads)
+
+    _, low0 = at(0.0)
+    for x in np.linspace(0.0, 1.0, CLOSE_STEPS + 1):
+        gap, low = at(float(x))
+        if gap <= width:
+            return low - low0
+    return None
 
 
 def _moving_joints(world: Any, body: int) -> list[str]:

@@ -54,6 +54,12 @@ BAD = {
                       "[radius, height]"),
     "a_list": (f"- {BOX}}}\n", "MPC701", 1, "objects:"),
     # user10's: cartpole.urdf's slider and pole move (prismatic, revolute): no rigid object
+    # user10's 1 cm cube (and a 1.5 cm one): the pads come within 1 cm of each other 22 mm
+    # above where they start on the table, over its top (every trial: "closed on nothing")
+    "tiny": ("objects:\n  - {name: cube1cm, shape: box, size: [0.01, 0.01, 0.01], mass: 0.005}\n",
+             "MPC706", 2, "closes on nothing"),
+    "small": ("objects:\n  - {name: dice, shape: box, size: [0.015, 0.015, 0.015], mass: 0.005}\n",
+              "MPC706", 2, "taller than 2.0 cm"),
     "articulated": ("objects:\n  - {name: box, shape: box, size: [0.05, 0.05, 0.1], mass: 0.15}\n"
                     "  - {name: cartpole, shape: mesh, mesh: cartpole.urdf}\n", "MPC706", 3,
                     "slider_to_cart (prismatic)"),
@@ -78,7 +84,7 @@ def test_the_shipped_objects_and_a_heavy_a_tiny_and_a_mesh_object_are_accepted(t
     lines = [f"  - {{name: {n}, " + ", ".join(f"{k}: {v}" for k, v in spec.items()) + "}"
              for n, spec in OBJECTS.items()]
     lines += ["  - {name: brick, shape: box, size: [0.06, 0.06, 0.10], mass: 1.5}",
-              "  - {name: dice, shape: box, size: [0.015, 0.015, 0.015], mass: 0.005}",
+              "  - {name: dice, shape: box, size: [0.02, 0.02, 0.02], mass: 0.005}",
               "  - {name: blob12, shape: mesh, mesh: random_urdfs/012, mass: 0.1}"]
     path = tmp_path / "set.yaml"
     path.write_text("objects:\n" + "\n".join(lines) + "\n", encoding="utf-8")
