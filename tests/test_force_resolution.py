@@ -12,7 +12,7 @@ import pytest
 import yaml
 from support import compile_data
 
-from mpc.lower.embodiment import require
+from mpc.lower.embodiment import list_embodiments, require
 from mpc.lower.params import FT_MAX_FORCE, FT_RESOLUTION, ft_limits
 from mpc.resources import data_dir
 
@@ -42,7 +42,11 @@ def _warned(task: dict, target: str) -> list:
     return [d for d in diags if d.code.code == "MPC515"]
 
 
-@pytest.mark.parametrize("target", ["panda", "uji", "iiwa"])
+def _with_wrist_ft() -> list[str]:
+    return [name for name in list_embodiments() if ft_limits(require(name)) is not None]
+
+
+@pytest.mark.parametrize("target", _with_wrist_ft())
 def test_a_threshold_under_the_resolution_is_warned_at_its_line(target: str) -> None:
     (found,) = _warned(_task(place=0.01), target)
     assert found.code.severity.value == "warning"
@@ -60,8 +64,10 @@ def test_a_threshold_over_the_sensors_most_is_warned() -> None:
 
 
 def test_without_a_wrist_sensor_nothing_is_warned() -> None:
-    assert ft_limits(require("melfa")) is None
-    assert _warned(_task(place=0.01, lift=500), "melfa") == []
+    without = [name for name in list_embodiments() if name not in _with_wrist_ft()]
+    assert without  # the Melfa: the place feels the pads' load
+    for name in without:
+        assert _warned(_task(place=0.01, lift=500), name) == []
 
 
 def test_the_descriptions_noise_and_resolution_set_the_floor(tmp_path: Path,
