@@ -507,19 +507,15 @@ class Rig:
 
     def _posed(self, q: Sequence[float], measure: Callable[[], float]) -> float:
         """`measure()` with the fingers set to joint targets `q` (the hand's forward kinematics:
-        joints set, read and restored before the first physics step, as
-        Hand._measure_openings does)."""
-        c, body, hand = self.world.client, self.robot.id, self.robot.hand
-        saved = [c.getJointState(body, int(j))[:2] for j in hand.joints]
-        for j, v in zip(hand.joints, q, strict=True):
-            c.resetJointState(body, int(j), float(v))
-        self.robot.invalidate()
+        Hand.set_fingers, read and restored before the first physics step, as the openings
+        table does)."""
+        hand = self.robot.hand
+        saved = hand.finger_state()
+        hand.set_fingers(q)   # the spread's mirror joint too (tests/sim/test_hand_reset.py)
         try:
             return measure()
         finally:
-            for j, (v, vd) in zip(hand.joints, saved, strict=True):
-                c.resetJointState(body, int(j), float(v), float(vd))
-            self.robot.invalidate()
+            hand.restore_fingers(saved)
 
     def lowest_in(self, shape: str) -> float:
         """How far (m, along the downward tool z) the hand's lowest point is from the tool point

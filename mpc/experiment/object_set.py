@@ -107,7 +107,7 @@ def usability(objects: list[dict[str, Any]], spans: SpanTable, rig: Rig) -> list
     out: list[Diagnostic] = []
     with World({"surface": {"position": [0.3, 0.5], "size": [1.0, 1.0]}}, seed=0) as world:
         robot = Robot(world, desc, visuals=False)
-        widest = _widest_opening(world, robot)
+        widest = _widest_opening(robot)
         grip = len(hand["fingers"]) * float(hand["max_force"]) * float(hand.get("pad_friction", 1.0))
         for i, spec in enumerate(objects):
             span = spans.at(("objects", i))
@@ -164,18 +164,14 @@ def _mesh_scale_hint(spec: Mapping[str, Any], fits: float | None) -> str | None:
     return f"a mesh is sized by its scale (now {scale:g}), not size: give a smaller scale ({what})"
 
 
-def _widest_opening(world: Any, robot: Any) -> float:
+def _widest_opening(robot: Any) -> float:
     """The opposing pads' distance (m) with the hand in its `open` shape (forward kinematics;
     the finger joints are restored)."""
-    hand, c = robot.hand, world.client
-    saved = [c.getJointState(robot.id, int(j))[:2] for j in hand.joints]
-    for j, q in zip(hand.joints, hand.shapes["open"], strict=True):
-        c.resetJointState(robot.id, int(j), float(q))
-    robot.invalidate()
+    hand = robot.hand
+    saved = hand.finger_state()
+    hand.set_fingers(hand.shapes["open"])   # with the spread's mirror joint (Hand.set_fingers)
     widest = float(hand.pad_opening())
-    for j, (q, qd) in zip(hand.joints, saved, strict=True):
-        c.resetJointState(robot.id, int(j), float(q), float(qd))
-    robot.invalidate()
+    hand.restore_fingers(saved)
     return widest
 
 
