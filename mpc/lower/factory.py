@@ -50,6 +50,11 @@ class StateContext:
     held: str | None = None  # the object a grasp before this state took, when known
     kinematic: bool = False  # the ASM describes objects: approach poses are checked by kinematics
     held_shape: str | None = None  # the hand_shape of the grasp that took it ("": its default)
+    grasp_after: State | None = None  # a move whose success leads to this grasp (preshape_moves)
+    # a grasp's shapes -> the ones its preshape moves took instead to clear a solid (jaws.pick),
+    # with the reason (MPC504's message)
+    overrides: Mapping[str, str] | None = None
+    override_reason: str | None = None
 
 
 @dataclass
@@ -59,6 +64,9 @@ class MappedState:
     params: dict[str, Any] | None = None
     sensors: list[str] = field(default_factory=list)
     diagnostics: list[Diagnostic] = field(default_factory=list)
+    # a preshape move's: the shapes the grasp after it takes instead (Build.chosen), and why
+    chosen: dict[str, str] = field(default_factory=dict)
+    chosen_reason: str | None = None
 
 
 @lru_cache(maxsize=64)
@@ -101,11 +109,43 @@ class Factory:
             {**controller["defaults"], **(entry.get("defaults") or {})},
             entry.get("stand_off") or {}, ctx.entry, self._hook("hand_shape", state, obj),
             kinematic=ctx.kinematic, held_shape=ctx.held_shape,
-            shape_overrides=self._hook("shape_overrides", state, obj) or {},
+            shape_overrides={**(self._hook("shape_overrides", state, obj) or {}),
+                             **(ctx.overrides or {})},
+            shape_reasons=dict.fromkeys(ctx.overrides or {}, ctx.override_reason or ""),
         )
+        if ctx.grasp_after is not None and ctx.kinematic:
+            self._preshape_for(build, ctx.grasp_after, ctx.environment)
         out.params = concrete.build(controller["implementation"], build)
         out.diagnostics += build.diagnostics
+        out.chosen, out.chosen_reason = build.chosen, build.chosen_reason
         return out
+
+    def _preshape_for(self, build: concrete.Build, grasp: State, environment: Environment) -> None:
+        """Tell a move before `grasp` which object that grasp takes and the hook's shapes
+        that keep its open hand clear of a solid (`clearing_shapes(grasp, obj, embodiment)`:
+        grasp shape -> alternative), keyed by the grasp's concrete preshape and grasp shape
+        (the state's hand_shape, else the hook's, else the controller's default)."""
+        from mpc.lower.jaws import _resolve
+
+        obj = environment.object(grasp.params.get("object"))
+        alternatives = self._hook("clearing_shapes", grasp, obj) or {}
+        if obj is None or not alternatives:
+            return
+        emb = self.embodiment
+        entry = emb.primitive("grasp") or {}
+        name = self._hook("choose_controller", grasp, obj, environment) or entry.get("controller")
+        default = (emb.controller(name)["defaults"] or {}).get("hand_shape") if name else None
+        wanted = grasp.params.get("hand_shape") or self._hook("hand_shape", grasp, obj) or default
+        shape = _resolve(emb, str(wanted)) if wanted else None
+        if shape is None or shape.endswith("_preshape"):
+            shape = None if shape is None else _resolve(emb, shape.removesuffix("_preshape"))
+        other = alternatives.get(shape) if shape else None
+        pre = _resolve(emb, f"{shape}_preshape") if shape else None
+        alt_pre = _resolve(emb, f"{other}_preshape") if other else None
+        if shape is None or other is None or pre is None or alt_pre is None:
+            return
+        build.grasp_after, build.grasp_obj = grasp, obj
+        build.clearing = {pre: alt_pre, shape: other}
 
     def _hook(self, function: str, state: State, obj: Any, environment: Any = None) -> Any:
         """The hook's `function(state, obj, embodiment)`, or None; a function that also takes

@@ -320,9 +320,47 @@ def pick(b: Build, obj: EnvObject, position: Sequence[float], quat: list[float],
                     closing=closing_stages(b, shape), target=target)
     if choice is None or (waypoint and choice.worst_gap >= MARGIN):
         return None if waypoint else quat
+    if choice.blocked and waypoint:
+        other = _clearing(b, shape, position, quat, sweep, choice)
+        if other is not None:
+            return other
     _report(b, shape, position, choice, waypoint)
     turn = (choice.changed or waypoint) and (not choice.blocked or not choice.traps)
     return choice.quat if turn else (None if waypoint else quat)
+
+
+def _clearing(b: Build, shape: str, position: Sequence[float], quat: list[float],
+              sweep: float, blocked: Choice) -> list[float] | None:
+    """A move before a grasp (`b.grasp_after`) whose open hand in `shape`, the grasp's
+    preshape, meets a known solid at every roll (`blocked`): the roll at which the lowering
+    hook's alternative preshape (`b.clearing`, uji: the two-finger pinch) clears every solid
+    by MARGIN, the open hand swept and closing as `choose` scores it, about the grasp object's
+    approach. The move then takes that preshape and the grasp after it the alternative's grasp
+    shape (`b.chosen`, passed on by the translator), so the hand never changes shape beside the
+    solid; None (MPC505 then) when the alternative does not clear either."""
+    from mpc.lower import reach
+
+    obj, alt = b.grasp_obj, b.clearing.get(shape)
+    if obj is None or alt is None or alt not in b.embodiment.shapes:
+        return None
+    bodies = solids(b.environment, obj.name, surface=not geometry.from_above(obj.approach))
+    target = next(iter(solids(Environment(objects=(obj,)), None, surface=False)), None)
+    if target is not None:
+        target = replace(target, centre=tuple(float(v) for v in position))
+    choice = choose(reach.hand_boxes(b.embodiment, alt), sweep, position,
+                    rolls(quat, obj.approach, obj), bodies,
+                    lambda qs: reach.comfortable(b.embodiment, position, qs),
+                    closing=closing_stages(b, alt), target=target)
+    if choice is None or choice.gap < MARGIN:
+        return None
+    closes = [k for k, v in b.clearing.items() if not k.endswith("_preshape")]
+    b.chosen = {shape: alt, **{k: b.clearing[k] for k in closes}}
+    b.chosen_reason = (
+        f"in '{shape}' the open hand {_gap_text(blocked.gap)} '{blocked.nearest}' at every roll "
+        f"about the approach; in '{alt}' it clears it by {choice.gap * 1000:.0f} mm")
+    b.shape_overrides = {**b.shape_overrides, shape: alt}
+    b.shape_reasons = {**b.shape_reasons, shape: b.chosen_reason}
+    return choice.quat
 
 
 def fitting(b: Build, shape: str, obj: EnvObject,

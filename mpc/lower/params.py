@@ -61,6 +61,18 @@ class Build:
     # concrete shape -> the shape this state's object takes instead (a lowering hook's
     # `shape_overrides`: uji's two-finger pinch for an object narrower than F1-F2's gap)
     shape_overrides: Mapping[str, str] = field(default_factory=dict)
+    # why each of `shape_overrides` was chosen (MPC504's hint), when not the hook's own rule
+    shape_reasons: Mapping[str, str] = field(default_factory=dict)
+    # a move whose success leads to this grasp (the translator's `preshape_moves`): the hand
+    # arrives in the grasp's preshape there, so its roll is chosen for that grasp's object
+    grasp_after: State | None = None
+    grasp_obj: EnvObject | None = None
+    # the grasp's preshape and grasp shapes -> the lowering hook's alternatives that keep the
+    # open hand clear of a solid no roll of the preshape clears (`clearing_shapes`)
+    clearing: Mapping[str, str] = field(default_factory=dict)
+    # out: the shapes the grasp after this move takes instead (jaws.pick chose them)
+    chosen: dict[str, str] = field(default_factory=dict)
+    chosen_reason: str | None = None
     diagnostics: list[Diagnostic] = field(default_factory=list)
     path: tuple[Waypoint, ...] = field(init=False)
 
@@ -111,12 +123,15 @@ def _override(b: Build, concrete: str, span: Span | None) -> str:
     if instead is None or instead not in b.embodiment.shapes:
         return concrete
     name = "its object" if b.obj is None else f"'{b.obj.name}'"
+    reason = b.shape_reasons.get(concrete)
     b.diagnostics.append(Diagnostic(
         HOOK_CONTROLLER, f"{b.where} uses the hand shape '{instead}' instead of '{concrete}' on "
-        f"{b.embodiment.name}: its lowering hook chose it for {name}", span or b.state.span,
+        f"{b.embodiment.name}: its lowering hook chose it for {name}"
+        + (f" ({reason})" if reason else ""), span or b.state.span,
         "uji: an object narrower than the 2.8 cm gap between F1 and F2, and a cylinder lying "
         "on its side, take the two-finger pinch (F1 against F2, F3 open; README 'Hand "
-        "shapes'); give another hand_shape to close otherwise"))
+        "shapes'), and so does a grasp whose preshape no roll keeps clear of a known solid "
+        "while the pinch's does (MPC505); give another hand_shape to close otherwise"))
     return instead
 
 

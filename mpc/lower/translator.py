@@ -40,11 +40,20 @@ def translate(asm: Asm, factory: Factory) -> tuple[dict[str, Any], list[Diagnost
     shapes = held_shapes(asm, environment)
     slid, ambiguous = slid_objects(asm, environment, held)
     diags += ambiguous
+    before = preshape_moves(asm)
+    by_name = {s.name: s for s in asm.states}
+    mapped_states: dict[str, MappedState] = {}
+    # the moves before a grasp first: the shapes they choose to clear a solid are the grasp's
+    for state in sorted(asm.states, key=lambda s: s.name not in before):
+        grasp = by_name.get(before.get(state.name, ""))
+        overrides, reason = _overrides(state, asm, mapped_states, before)
+        ctx = StateContext(slid.get(state.name, environment), asm.spans, entries.get(state.name),
+                           held.get(state.name), kinematic, shapes.get(state.name),
+                           grasp_after=grasp, overrides=overrides, override_reason=reason)
+        mapped_states[state.name] = factory.map_state(state, ctx)
     states = []
     for state in asm.states:
-        ctx = StateContext(slid.get(state.name, environment), asm.spans, entries.get(state.name),
-                           held.get(state.name), kinematic, shapes.get(state.name))
-        mapped = factory.map_state(state, ctx)
+        mapped = mapped_states[state.name]
         diags += mapped.diagnostics
         states.append(_fsm_state(state, mapped))
     transitions = []
@@ -59,6 +68,37 @@ def translate(asm: Asm, factory: Factory) -> tuple[dict[str, Any], list[Diagnost
     fsm = {"initial": asm.initial, "states": states, "transitions": transitions}
     check_rules(asm, fsm)
     return fsm, diags
+
+
+def preshape_moves(asm: Asm) -> dict[str, str]:
+    """move -> grasp, for each `move` state whose every `success` transition leads to that one
+    grasp state: the hand arrives there in the grasp's preshape (when the move names it), so
+    the move's roll and shape are chosen for the grasp's object (jaws.pick)."""
+    by_name = {s.name: s for s in asm.states}
+    after: dict[str, set[str]] = {}
+    for t in asm.transitions:
+        if t.origin in by_name and any(e.type == "success" for e in t.events):
+            after.setdefault(t.origin, set()).add(t.destination)
+    return {name: next(iter(to)) for name, to in after.items()
+            if by_name[name].type == "move" and len(to) == 1
+            and getattr(by_name.get(next(iter(to))), "type", None) == "grasp"}
+
+
+def _overrides(state: State, asm: Asm, mapped: dict[str, MappedState],
+               before: dict[str, str]) -> tuple[dict[str, str] | None, str | None]:
+    """The shapes a grasp takes instead of its own because the preshape moves before it chose
+    them (MappedState.chosen): only when every state with a transition into the grasp is such a
+    move and all chose the same."""
+    if state.type != "grasp":
+        return None, None
+    origins = {t.origin for t in asm.transitions if t.destination == state.name}
+    if not origins or any(before.get(o) != state.name or o not in mapped for o in origins):
+        return None, None
+    chosen = [(tuple(sorted(mapped[o].chosen.items())), mapped[o].chosen_reason)
+              for o in sorted(origins)]
+    if not chosen[0][0] or any(c[0] != chosen[0][0] for c in chosen):
+        return None, None
+    return dict(chosen[0][0]), chosen[0][1]
 
 
 def boxed_meshes(environment: Environment) -> Environment:

@@ -141,3 +141,35 @@ def shape_overrides(state: State, obj: EnvObject | None, embodiment: Any) -> dic
     width = object_width(obj)
     narrow = width is not None and width < F1_F2_GAP
     return dict(TWO_FINGER_PINCH) if narrow or _pinched_lying(obj) else None
+
+
+# the three-finger grasps (F3 against F1 and F2) and the two-finger pinch that replaces them
+# beside a solid no roll of their preshape clears
+THREE_FINGER_GRASPS = ("cylindrical", "pinch_grasp", "spherical")
+
+
+def clearing_shapes(state: State, obj: EnvObject | None, embodiment: Any) -> dict[str, str] | None:
+    """The shapes a grasp from above may take instead of its own when its open preshape meets
+    a known solid at every roll about the approach (jaws._clearing tries them at the preshape
+    move before the grasp, and takes them only when they clear every solid): the two-finger
+    pinch for a three-finger grasp. F3 opposes F1 and F2 across the closing axis, so whatever
+    the roll one of them reaches towards the solid beside the object; and narrowing the opening
+    (`pregrasp_size`) does not move F1's and F2's knuckles, 5 cm apart across the closing axis
+    (push_then_grasp, the box against the wall: 9.0 mm into it at every pregrasp_size
+    0.055-0.188 m). The pinch's F1 and F2 close along the hand's other axis with F3 folded flat
+    in the palm plane, so with the pair along the solid no finger reaches it. Only for an
+    object the pinch's preshape opening takes with PREGRASP_MARGIN a side (as `_pinched_lying`)
+    and no narrower than the F1-F2 gap (those already take the pinch: `shape_overrides`)."""
+    del embodiment
+    if state.type != "grasp" or obj is None or abs(obj.approach[2]) < TOP_APPROACH:
+        return None
+    from mpc.lower import geometry
+    from mpc.lower.params import PREGRASP_MARGIN, object_width
+
+    width = object_width(obj)
+    extents = geometry.horizontal_extents(obj.shape, obj.data.get("size") or (),
+                                           obj.orientation)
+    if width is None or width < F1_F2_GAP or extents is None or \
+            min(extents) + 2 * PREGRASP_MARGIN > PINCH_OPENING:
+        return None
+    return dict.fromkeys(THREE_FINGER_GRASPS, TWO_FINGER_PINCH["pinch_grasp"])
