@@ -320,11 +320,15 @@ def pick(b: Build, obj: EnvObject, position: Sequence[float], quat: list[float],
                     closing=closing_stages(b, shape), target=target)
     if choice is None or (waypoint and choice.worst_gap >= MARGIN):
         return None if waypoint else quat
-    if choice.blocked and waypoint:
-        other = _clearing(b, shape, position, quat, sweep, choice)
-        if other is not None:
-            return other
-    _report(b, shape, position, choice, waypoint)
+    narrower = None
+    if choice.blocked:
+        if waypoint:
+            other = _clearing(b, shape, position, quat, sweep, choice)
+            if other is not None:
+                return other
+        narrower = narrowing_clears(b, shape, position, rolls(quat, obj.approach, obj), sweep,
+                                    bodies, target)
+    _report(b, shape, position, choice, waypoint, narrower)
     turn = (choice.changed or waypoint) and (not choice.blocked or not choice.traps)
     return choice.quat if turn else (None if waypoint else quat)
 
@@ -363,6 +367,45 @@ def _clearing(b: Build, shape: str, position: Sequence[float], quat: list[float]
     return choice.quat
 
 
+def narrowing_clears(b: Build, shape: str, position: Sequence[float],
+                     candidates: Sequence[Sequence[float]], sweep: float,
+                     bodies: Sequence[Solid], target: Solid | None) -> bool:
+    """Whether a smaller pregrasp opening would clear every solid: at some candidate roll, the
+    hand part way from the open `shape` to its grasp shape (one of the CLOSING_STAGES shapes of
+    `closing_stages`: the narrowed preshapes a `pregrasp_size` gives) whose fingers do not yet
+    reach the grasped `target` (a narrower opening than the object is no pregrasp), swept along
+    the approach as the open hand is and then closing on to the target, clears them by MARGIN.
+    False for a hand whose overlap with the solid does not shrink as it closes: uji's F1 and F2
+    knuckles, 5 cm apart across the closing axis, beside a wall the box leans on."""
+    import numpy as np
+
+    from mpc.lower import reach
+
+    grasp = _resolve(b.embodiment, shape.removesuffix("_preshape")) if shape.endswith(
+        "_preshape") else "closed"
+    if grasp is None or grasp == shape:
+        return False
+    stages = [reach.hand_boxes(b.embodiment, shape, grasp, k / CLOSING_STAGES)
+              for k in range(1, CLOSING_STAGES + 1)]
+    if not all(stages):
+        return False
+    still = [_points(boxes, 0.0) for boxes in stages]
+    moving = moving_stages(reach.hand_boxes(b.embodiment, shape), stages)   # the fingers
+    for q in candidates:
+        rot, at = np.array(_matrix(q)).T, np.array(position, float)
+        gaps = []   # each stage's clearance at the grasp pose, up to the first on the target
+        for points, fingers in zip(still, moving, strict=True):
+            if target is not None and len(fingers) and \
+                    float(_distance(fingers @ rot + at, target).min()) <= 0.0:
+                break
+            gaps.append(clearance(points, position, q, bodies)[0])
+        for k in range(len(gaps)):
+            if min(gaps[k:]) >= MARGIN and \
+                    clearance(_points(stages[k], sweep), position, q, bodies)[0] >= MARGIN:
+                return True
+    return False
+
+
 def fitting(b: Build, shape: str, obj: EnvObject,
             candidates: list[list[float]]) -> list[list[float]]:
     """The candidate rolls at which `obj` passes between the open hand's pads (its extent
@@ -383,13 +426,27 @@ def fitting(b: Build, shape: str, obj: EnvObject,
     return candidates[:1] + [q for q in candidates[1:] if fits(q)]
 
 
+def _blocked_hint(b: Build, choice: Choice, narrower: bool | None) -> str:
+    """MPC505's help: a smaller pregrasp_size only where a narrower opening clears the solid
+    (narrowing_clears), else what can: the object farther from it, another hand shape."""
+    grasp = "the grasp" if b.state.type != "grasp" else "the state"
+    solid = f"'{choice.nearest}'"
+    if narrower:
+        return (f"give {grasp} a smaller pregrasp_size (a narrower opening clears {solid}), "
+                f"move the object farther from {solid}, or push it away from it first")
+    return (f"a smaller pregrasp_size does not clear {solid} (opened no wider than the object "
+            f"the hand still meets it; it needs {max(MARGIN - choice.gap, 0.0) * 1000:.0f} mm "
+            f"more room there): move the object farther from {solid} or push it away first, or "
+            f"give {grasp} a hand_shape whose open fingers keep clear of it")
+
+
 def _gap_text(gap: float) -> str:
     mm = round(abs(gap) * 1000)
     return f"reaches {mm} mm into" if gap < 0 else f"comes within {mm} mm of"
 
 
 def _report(b: Build, shape: str, position: Sequence[float], choice: Choice,
-            waypoint: bool) -> None:
+            waypoint: bool, narrower: bool | None = None) -> None:
     at = ", ".join(f"{v:g}" for v in position)
     if choice.blocked:
         then = (": a finger would close on it instead of the object" if choice.traps else
@@ -399,8 +456,7 @@ def _report(b: Build, shape: str, position: Sequence[float], choice: Choice,
             JAWS_BLOCKED, f"in {b.where} the hand, open in '{shape}' at ({at}), "
             f"{_gap_text(choice.gap)} '{choice.nearest}' at every roll about the approach"
             f"{then}", b.state.span,
-            f"move the grasp farther from '{choice.nearest}', give the state a smaller "
-            "pregrasp_size or a narrower preshape, or push the object away from it first"))
+            _blocked_hint(b, choice, narrower)))
     elif waypoint:
         b.diagnostics.append(Diagnostic(
             ROLL_FOR_CLEARANCE, f"{b.where}: its waypoint at ({at}) has no orientation and the "

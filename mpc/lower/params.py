@@ -128,10 +128,12 @@ def _override(b: Build, concrete: str, span: Span | None) -> str:
         HOOK_CONTROLLER, f"{b.where} uses the hand shape '{instead}' instead of '{concrete}' on "
         f"{b.embodiment.name}: its lowering hook chose it for {name}"
         + (f" ({reason})" if reason else ""), span or b.state.span,
+        "the grasp's own preshape would meet that solid at every roll (MPC505) and this one "
+        "clears it (README 'Hand shapes'); move the object farther from the solid to grasp "
+        "it with the state's shape" if reason else
         "uji: an object narrower than the 2.8 cm gap between F1 and F2, and a cylinder lying "
         "on its side, take the two-finger pinch (F1 against F2, F3 open; README 'Hand "
-        "shapes'), and so does a grasp whose preshape no roll keeps clear of a known solid "
-        "while the pinch's does (MPC505); give another hand_shape to close otherwise"))
+        "shapes'); give another hand_shape to close otherwise"))
     return instead
 
 

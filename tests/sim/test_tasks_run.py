@@ -302,13 +302,6 @@ USER_KNOWN: dict[tuple[str, str], str] = {
     "the pads (approach.finger_depth, for the 16 cm box from above), the blob is grasped at tool "
     "z 0.0715 instead of 0.0692 m, and the irregular blob (lifted hanging 25-28 degrees before) "
     "is not held; not investigated further",
-    ("push_then_grasp.yaml", "uji"): "the box is lifted 18 cm but tilted 19 degrees in the hand "
-    "(pads 9.2, 8.8, 17.4 N, squeezing 11.1 N across): at the only roll whose fingers close on "
-    "the box, F2 lands on the wall's top (MPC505). No opening clears it: the hand reaches 9.0 mm "
-    "into the wall at every pregrasp_size from 0.055 to 0.188 m (F2's overlap is across the "
-    "closing axis, set by the knuckles); 0.06-0.08 m meet the goal by the grasp's levelling on "
-    "the wall's top, not by clearance. The two-finger pinch closing parallel to the wall "
-    "(roll 0) clears it and meets the goal (lifted 19.6 cm, turned 0.5 degrees; uji10's report)",
 }
 
 

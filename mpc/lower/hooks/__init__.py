@@ -3,7 +3,11 @@
 A hook module may define, each taking `(state, obj, embodiment)` and returning None to keep
 the description's choice:
   - `choose_controller(...) -> str | None`: a controller name from the catalogue;
-  - `hand_shape(...) -> str | None`: the abstract hand shape when the state names none.
+  - `hand_shape(...) -> str | None`: the abstract hand shape when the state names none;
+  - `shape_overrides(...) -> dict | None`: concrete shape -> the shape the object takes instead;
+  - `clearing_shapes(...) -> dict | None`: for a grasp, its concrete grasp shape -> another whose
+    preshape a move before the grasp takes when no roll of its own clears a known solid and the
+    other's does (mpc/lower/jaws.py `_clearing`).
 """
 
 from __future__ import annotations

@@ -1,0 +1,128 @@
+"""A box grasped from above beside a wall on uji (tests/sim/tasks/push_then_grasp.yaml, variants).
+
+With the box against a wall (or 1 cm from it) the cylindrical preshape meets the wall at every
+roll: F3 opposes F1 and F2 across the closing axis, and F1's and F2's knuckles sit 5 cm apart
+across it, so a smaller pregrasp_size does not help (9.0 mm into the wall at every size
+0.055-0.188 m). The preshape move before the grasp now takes the two-finger pinch with F1 and F2
+along the wall (jaws._clearing, the uji hook's `clearing_shapes`), and the grasp after it the
+pinch. Before: 0 of the 8 side x gap runs below met the goal (tilted 19-24 deg, or closed on
+nothing); the hand clear of the wall (>= 2 cm) keeps the cylindrical grasp (MPC506).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import pytest
+from support import compile_data, tilt_deg
+
+from mpc.sim.execution.runner import run
+
+BOX = 0.05  # m: the box's edge
+HIGH = 0.2  # m: the tool above the box before the preshape move, and the lift's target
+
+
+def beside_wall(side: str, gap: float, xy: tuple[float, float] = (0.2, 0.6)) -> dict[str, Any]:
+    """A 5 cm box at `xy` with a 2 x 30 x 4 cm wall on `side` (+x, -x, +y, -y) `gap` m from it:
+    over it open, the preshape move down to it, the grasp, the lift (push_then_grasp's states
+    after the push)."""
+    x, y = xy
+    d = BOX / 2 + gap + 0.01
+    dx, dy = {"+x": (d, 0.0), "-x": (-d, 0.0), "+y": (0.0, d), "-y": (0.0, -d)}[side]
+    wall = [0.02, 0.3, 0.04] if side in ("+x", "-x") else [0.3, 0.02, 0.04]
+    return {"statemachine": {
+        "name": "box_beside_wall",
+        "environment": {
+            "surface": {"position": [0.2, 0.55], "size": [1.0, 0.8], "height": 0.0},
+            "objects": [{"name": "box", "shape": "box", "size": [BOX] * 3, "mass": 0.1,
+                         "position": [x, y, BOX / 2], "approach": [0, 0, -1]}],
+            "obstacles": [{"name": "wall", "shape": "box", "size": wall,
+                           "position": [round(x + dx, 4), round(y + dy, 4), 0.02]}]},
+        "states": [
+            {"name": "over_box", "type": "move", "movement": "free", "hand_shape": "open",
+             "path": [{"position": [x, y, HIGH]}]},
+            {"name": "preshape", "type": "move", "movement": "guarded",
+             "hand_shape": "cylindrical_preshape", "velocity": 0.1,
+             "path": [{"position": [x, y, BOX / 2]}]},
+            {"name": "grasp", "type": "grasp", "hand_shape": "cylindrical", "object": "box"},
+            {"name": "lift", "type": "transport", "movement": "guarded", "velocity": 0.15,
+             "path": [{"position": [x, y, HIGH]}]},
+            {"name": "success_end", "type": "success"},
+            {"name": "fail_end", "type": "failure"}],
+        "transitions": [
+            {"origin": "over_box", "destination": "preshape", "events": ["success"]},
+            {"origin": "over_box", "destination": "fail_end", "events": [{"timeout": {"duration": 20}}]},
+            {"origin": "preshape", "destination": "grasp", "events": ["success"]},
+            {"origin": "preshape", "destination": "fail_end", "events": [{"timeout": {"duration": 20}}]},
+            {"origin": "grasp", "destination": "lift", "events": ["success", "grasp_stable"]},
+            {"origin": "grasp", "destination": "fail_end", "events": ["grasp_lost"]},
+            {"origin": "grasp", "destination": "fail_end", "events": [{"timeout": {"duration": 20}}]},
+            {"origin": "lift", "destination": "success_end",
+             "events": ["success", "grasp_stable"]},
+            {"origin": "lift", "destination": "fail_end", "events": ["grasp_lost"]},
+            {"origin": "lift", "destination": "fail_end", "events": [{"timeout": {"duration": 20}}]}]}}
+
+
+def shapes(bundle: dict[str, Any]) -> tuple[str, str]:
+    by_name = {s["name"]: s["params"] for s in bundle["fsm"]["states"]}
+    return by_name["preshape"]["hand_shape"], by_name["grasp"]["hand_shape"]
+
+
+@pytest.mark.parametrize("side", ["+x", "-x", "+y", "-y"])
+@pytest.mark.parametrize("gap", [0.0, 0.01])
+def test_a_grasp_against_a_wall_takes_the_pinch_in_its_preshape_move(side: str,
+                                                                     gap: float) -> None:
+    """No roll of the cylindrical preshape clears the wall: the preshape move and the grasp
+    both take the two-finger pinch (MPC504 on each, saying why), and nothing warns MPC505."""
+    bundle, diags = compile_data(beside_wall(side, gap), "uji", "wall.yaml")
+    codes = [d.code.code for d in diags]
+    assert shapes(bundle) == ("two_finger_pinch_preshape", "two_finger_pinch"), codes
+    assert "MPC505" not in codes
+    notes = [d.message for d in diags if d.code.code == "MPC504"]
+    assert len(notes) == 2 and all("at every roll" in m and "clears it by" in m for m in notes)
+
+
+@pytest.mark.parametrize("side", ["+x", "+y"])
+def test_a_grasp_clear_of_the_wall_keeps_its_shape(side: str) -> None:
+    """3 cm from the wall a roll of the cylindrical preshape clears it: kept (turned, MPC506)."""
+    bundle, diags = compile_data(beside_wall(side, 0.03), "uji", "wall.yaml")
+    assert shapes(bundle) == ("cylindrical_preshape", "cylindrical")
+    assert not any(d.code.code in ("MPC504", "MPC505") for d in diags)
+
+
+def test_mpc505s_hint_offers_a_smaller_pregrasp_only_where_it_clears() -> None:
+    """A box 1 cm inside a four-sided slot: on uji no roll and no narrower opening clears (the
+    hint says so and that the pinch cannot either, it meets the slot's other sides); on the
+    Panda 5 cm inside one, the jaws narrowed clear it: the hint offers a smaller pregrasp_size."""
+    def slot(gap: float) -> dict[str, Any]:
+        task = beside_wall("+x", gap)
+        env = task["statemachine"]["environment"]
+        d = BOX / 2 + gap + 0.01
+        env["obstacles"] = [
+            {"name": n, "shape": "box", "size": s, "position": [0.2 + dx, 0.6 + dy, 0.02]}
+            for n, s, dx, dy in (("n", [0.2, 0.02, 0.04], 0, d), ("s", [0.2, 0.02, 0.04], 0, -d),
+                                 ("e", [0.02, 0.2, 0.04], d, 0), ("w", [0.02, 0.2, 0.04], -d, 0))]
+        return task
+
+    _, diags = compile_data(slot(0.01), "uji", "slot.yaml")
+    hints = [d.hint for d in diags if d.code.code == "MPC505"]
+    assert hints and all("a smaller pregrasp_size does not clear" in h for h in hints)
+    _, diags = compile_data(slot(0.05), "panda", "slot.yaml")
+    hints = [d.hint for d in diags if d.code.code == "MPC505"]
+    assert hints and all("a smaller pregrasp_size (a narrower opening clears" in h for h in hints)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("side", "gap"), [("-x", 0.0), ("+y", 0.01)])
+def test_the_pinch_beside_the_wall_lifts_the_box(side: str, gap: float) -> None:
+    """Seed 0: lifted >= 10 cm, tilted < 15 deg, the wall not moved (measured: 19.6 cm, 0.4-0.8
+    deg; before, -x closed on nothing and +y 1 cm failed likewise)."""
+    bundle, _ = compile_data(beside_wall(side, gap), "uji", "wall.yaml")
+    trace = run(bundle, seed=0, max_time=40.0)
+    assert trace["outcome"] == "success", trace["reason"]
+    box, wall = trace["objects"]["box"], trace["obstacles"]["wall"]
+    assert box["final"]["position"][2] - box["initial"]["position"][2] >= 0.10
+    assert tilt_deg(box["final"]["orientation"]) < 15
+    moved = np.subtract(wall["final"]["position"], wall["initial"]["position"])
+    assert np.linalg.norm(moved) <= 0.005
