@@ -266,8 +266,9 @@ def grasp_orientation(b: Build, obj: EnvObject,
                        centre: list[float]) -> tuple[list[float], bool]:
     """The default tool orientation for grasping `obj` at `centre` (geometry.grasp_orientations,
     the wrist's comfortable half turn for side grasps) and whether it is a side or tilted grasp
-    (the kinematic checks look at those)."""
-    axis = b.embodiment.data["hand"].get("closing_axis") or (0.0, 1.0, 0.0)
+    (the kinematic checks look at those). The hand's `closing_axis`, or the one the lowering
+    hook gives this object (Build.closing_axis)."""
+    axis = b.closing_axis or b.embodiment.data["hand"].get("closing_axis") or (0.0, 1.0, 0.0)
     extents = geometry.horizontal_extents(obj.shape, obj.data.get("size") or (),
                                            obj.orientation)
     candidates = geometry.grasp_orientations(obj.approach, obj.orientation[2], extents, axis)

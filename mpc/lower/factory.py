@@ -112,6 +112,7 @@ class Factory:
             shape_overrides={**(self._hook("shape_overrides", state, obj) or {}),
                              **(ctx.overrides or {})},
             shape_reasons=dict.fromkeys(ctx.overrides or {}, ctx.override_reason or ""),
+            closing_axis=self._hook("closing_axis", state, obj),
         )
         if ctx.grasp_after is not None and ctx.kinematic:
             self._preshape_for(build, ctx.grasp_after, ctx.environment)

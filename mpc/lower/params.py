@@ -61,6 +61,9 @@ class Build:
     # concrete shape -> the shape this state's object takes instead (a lowering hook's
     # `shape_overrides`: uji's two-finger pinch for an object narrower than F1-F2's gap)
     shape_overrides: Mapping[str, str] = field(default_factory=dict)
+    # the tool-frame axis the state's object is grasped across when not `hand.closing_axis`
+    # (a lowering hook's `closing_axis`: uji's two-finger pinch across a long lying cylinder)
+    closing_axis: tuple[float, float, float] | None = None
     # why each of `shape_overrides` was chosen (MPC504's hint), when not the hook's own rule
     shape_reasons: Mapping[str, str] = field(default_factory=dict)
     # a move whose success leads to this grasp (the translator's `preshape_moves`): the hand
@@ -132,8 +135,9 @@ def _override(b: Build, concrete: str, span: Span | None) -> str:
         "clears it (README 'Hand shapes'); move the object farther from the solid to grasp "
         "it with the state's shape" if reason else
         "uji: an object narrower than the 2.8 cm gap between F1 and F2, and a cylinder lying "
-        "on its side, take the two-finger pinch (F1 against F2, F3 open; README 'Hand "
-        "shapes'); give another hand_shape to close otherwise"))
+        "on its side (along its length when it fits the opening, else across its axis), take "
+        "the two-finger pinch (F1 against F2, F3 open; README 'Hand shapes'); give another "
+        "hand_shape to close otherwise"))
     return instead
 
 

@@ -66,7 +66,8 @@ def test_the_pinch_preshape_opening_is_the_models() -> None:
 def test_a_lying_cylinder_that_fits_takes_the_two_finger_pinch() -> None:
     """The lying 10 cm can (axis along y or x) lowers to the two-finger pinch with its own
     preshape opening and a note (MPC504); the same can upright keeps the cylindrical close; a
-    lying one longer than the pinch's opening less a finger a side (0.197 m) keeps it too."""
+    lying one longer than the pinch's opening less a finger a side (0.197 m) takes the pinch
+    across its axis (test_a_long_lying_cylinder_is_pinched_across_its_axis)."""
     for orientation in ([90, 0, 0], [0, 90, 0], [90, 0, 45]):
         bundle, diags = compile_data(lying(0.025, 0.10, orientation), "uji", "lying.yaml")
         params = grasp_params(bundle)
@@ -75,13 +76,50 @@ def test_a_lying_cylinder_that_fits_takes_the_two_finger_pinch() -> None:
         assert any(d.code.code == "MPC504" and "'grasp'" in d.message for d in diags)
     bundle, _ = compile_data(lying(0.025, 0.10, [0, 0, 0]), "uji", "upright.yaml")
     assert grasp_params(bundle)["hand_shape"] == "cylindrical"
-    bundle, _ = compile_data(lying(0.025, 0.20, [90, 0, 0]), "uji", "long.yaml")
-    assert grasp_params(bundle)["hand_shape"] == "cylindrical"
+
+
+def closing_directions(bundle: dict[str, Any]) -> dict[str, np.ndarray]:
+    """Per state with a waypoint orientation, the task-frame directions of tool x (F3
+    against F1 and F2) and tool y (the two-finger pinch's F1 against F2) at its last one."""
+    out = {}
+    for s in bundle["fsm"]["states"]:
+        orn = ((s["params"] or {}).get("waypoints") or [{}])[-1].get("orientation")
+        if orn is not None:
+            x, y, z, w = orn
+            out[s["name"]] = np.array([[1 - 2 * (y * y + z * z), 2 * (x * y + z * w)],
+                                       [2 * (x * y - z * w), 1 - 2 * (x * x + z * z)]])
+    return out
+
+
+@pytest.mark.parametrize(("length", "orientation", "axis"), [
+    (0.20, [90, 0, 0], (0.0, 1.0)), (0.25, [0, 90, 0], (1.0, 0.0)),
+    (0.30, [90, 0, 45], (-0.7071, 0.7071))])
+def test_a_long_lying_cylinder_is_pinched_across_its_axis(length: float,
+                                                          orientation: list[float],
+                                                          axis: tuple[float, float]) -> None:
+    """Too long for the pinch along its length (> 0.197 m), a lying can is grasped with the
+    two-finger pinch across its axis: the grasp takes two_finger_pinch (its preshape's own
+    opening), and the approach and preshape moves' roll puts tool y (F1 against F2) across the
+    can's axis (`axis`, task frame xy), tool x along it (before: cylindrical, F3 against F1
+    and F2 across the axis, which rolled a 2.5 x 20 cm can 79 deg)."""
+    bundle, diags = compile_data(lying(0.025, length, orientation), "uji", "long.yaml")
+    params = grasp_params(bundle)
+    assert params["hand_shape"] == "two_finger_pinch"
+    assert params["pregrasp_size"] is None
+    assert any(d.code.code == "MPC504" and "'grasp'" in d.message for d in diags)
+    turned = closing_directions(bundle)
+    assert {"approach", "preshape"} <= set(turned)
+    for name in ("approach", "preshape"):
+        tool_x, tool_y = turned[name]
+        assert abs(float(np.dot(tool_y, axis))) < 1e-3, (name, turned[name])
+        assert abs(float(np.dot(tool_x, axis))) == pytest.approx(1.0, abs=1e-3)
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize(("radius", "length", "orientation"), [
     (0.025, 0.10, [0, 90, 0]),    # its axis along x: the cylindrical close rolled it 90 deg
+    (0.025, 0.20, [90, 0, 0]),    # too long for the pinch along it: cylindrical rolled 79 deg
+    (0.025, 0.30, [90, 0, 45]),   # 30 cm, yawed 45 deg: rolled 57.8 deg
     (0.035, 0.10, [90, 0, 30]),   # yawed 30 deg: rolled 27.5 deg
     (0.015, 0.12, [90, 0, 0]),    # thin: rolled 52.9 deg
 ])

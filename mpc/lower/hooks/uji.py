@@ -99,7 +99,8 @@ def hand_shape(state: State, obj: EnvObject | None, embodiment: Any) -> str | No
     del embodiment
     if state.type != "grasp" or obj is None:
         return None
-    return "pinch_grasp" if _pinched_lying(obj) else SHAPE_GRASP.get(obj.shape)
+    return "pinch_grasp" if _pinched_lying(obj) or _pinched_across(obj) else \
+        SHAPE_GRASP.get(obj.shape)
 
 
 def _pinched_lying(obj: EnvObject) -> bool:
@@ -140,7 +141,48 @@ def shape_overrides(state: State, obj: EnvObject | None, embodiment: Any) -> dic
 
     width = object_width(obj)
     narrow = width is not None and width < F1_F2_GAP
-    return dict(TWO_FINGER_PINCH) if narrow or _pinched_lying(obj) else None
+    pinched = narrow or _pinched_lying(obj) or _pinched_across(obj)
+    return dict(TWO_FINGER_PINCH) if pinched else None
+
+
+# tool frame: the approach (tool z) and the hand's closing axis (uji.yaml, F3 against F1 and
+# F2); the two-finger pinch's spread of 90 deg turns F1 and F2 about their knuckles to face
+# each other across the other palm axis, z x closing = tool y
+APPROACH_AXIS = (0.0, 0.0, 1.0)
+
+
+def _pinched_across(obj: EnvObject) -> bool:
+    """A cylinder lying on its side too long for the two-finger pinch along its length
+    (`_pinched_lying` false: its widest horizontal extent + 2 x PREGRASP_MARGIN over the
+    opening) whose diameter fits it across (2 r + 2 x PREGRASP_MARGIN <= PINCH_OPENING): the
+    pinch closes across its axis, F1 and F2 pressing the curved sides one to one along a line
+    through the axis (no side pushed harder, so it does not roll on the table). The cylindrical
+    close across the axis, F3 against F1 and F2, rolled a 2.5 x 20 cm can 79 deg (tests/sim/
+    test_uji_lying.py measures both)."""
+    from mpc.lower import geometry
+    from mpc.lower.params import PREGRASP_MARGIN
+
+    size = obj.data.get("size") or ()
+    if obj.shape != "cylinder" or len(size) < 2 or _pinched_lying(obj):
+        return False
+    if abs(geometry.object_axes(obj.orientation)[2][2]) >= LYING:
+        return False
+    return 2.0 * float(size[0]) + 2 * PREGRASP_MARGIN <= PINCH_OPENING
+
+
+def closing_axis(state: State, obj: EnvObject | None,
+                 embodiment: Any) -> tuple[float, float, float] | None:
+    """The tool-frame axis a long lying cylinder (`_pinched_across`) is grasped across: the
+    two-finger pinch's F1-F2 axis, the approach crossed with the hand's closing axis (F3's),
+    so the roll puts F1 and F2 across the cylinder's axis (every state of that object, so the
+    moves before the grasp arrive at that roll)."""
+    del state
+    if obj is None or not _pinched_across(obj):
+        return None
+    from mpc.lower import geometry
+
+    axis = geometry._unit(embodiment.data["hand"].get("closing_axis") or (1.0, 0.0, 0.0))
+    return tuple(round(v, 9) for v in geometry._cross(APPROACH_AXIS, axis))  # type: ignore[return-value]
 
 
 # the three-finger grasps (F3 against F1 and F2) and the two-finger pinch that replaces them
