@@ -60,6 +60,10 @@ class StubRobot:
     def hold_position(self) -> None:
         self.v = np.zeros(3)
 
+    def tool_rotation(self) -> np.ndarray:
+        # the quaternion [1, 0, 0, 0] (x, y, z, w): a half turn about x, the tool's z down
+        return np.diag([1.0, -1.0, -1.0])
+
     def wrist_wrench(self) -> np.ndarray:
         return self.wrench
 
@@ -78,7 +82,8 @@ def place(pads_off_at: float | None, force_at: float) -> tuple[Status, str]:
         if pads_off_at is not None and ctx.time >= pads_off_at:
             robot.hand.forces = np.zeros(2)
         if ctx.time >= force_at:
-            robot.wrench = np.array([0.0, 0.0, 5.0, 0.0, 0.0, 0.0])
+            # the support pushes the object up: on the hand world +z, tool -z (the tool points down)
+            robot.wrench = np.array([0.0, 0.0, -5.0, 0.0, 0.0, 0.0])
         status = controller.tick(ctx)
         robot.p = robot.p + robot.v * DT
         ctx.time += DT
