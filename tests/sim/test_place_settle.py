@@ -8,6 +8,7 @@ stop's transient and the reading relaxed 4 N along the motion within 1 s)."""
 
 from __future__ import annotations
 
+from itertools import pairwise
 from typing import Any
 
 import numpy as np
@@ -113,7 +114,7 @@ def brick_task() -> dict[str, Any]:
         state("success_end", "success"), state("fail_end", "failure")]
     names = ["approach", "preshape", "grasp", "lift", "down", "success_end"]
     transitions = []
-    for origin, destination in zip(names, names[1:], strict=False):
+    for origin, destination in pairwise(names):
         held = origin in ("grasp", "lift")
         transitions += [
             {"origin": origin, "destination": destination,
