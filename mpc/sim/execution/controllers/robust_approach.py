@@ -171,7 +171,15 @@ class RobustApproach(Controller):
         above the object's top); at the ramp's profile 10 cm takes about 0.6 s. The contact is
         still detected at any speed; a surface of the object higher than free_z + 1 cm under
         the moved hand (a round object's crown, where a fingertip met its shoulder) is met at
-        sqrt(accel x h) for h above that height (0.1 m/s at 1 cm: a 3.2 mm stop, not 2 mm)."""
+        sqrt(accel x h) for h above that height (0.1 m/s at 1 cm: a 3.2 mm stop, not 2 mm).
+        Known limit: the wrist locates the contact in the tool's plane, not in height, so
+        `_felt_top` takes the nearest fingertip's end for it; a contact higher on that finger
+        (its side on a cylinder's rim) leaves free_z under the top, which the re-approach then
+        meets fast (campaign seed 0, +-5 cm: once in 100 trials, Fz -8.4 N on the still hand
+        against the 4 N the guarded speed keeps to). Reading the top only where a pad presses
+        along the approach (the fingertip's end on a face) is sound but rarely holds at a
+        judged contact: it saved no time there (14.47 -> 14.43 s a trial, 76/100) and was
+        dropped."""
         vz = float(self.p("vz"))
         if self.free_z is None:
             return vz
