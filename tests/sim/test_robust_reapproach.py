@@ -14,9 +14,9 @@ from mpc.sim.execution.controllers.robust_grasp import RobustGrasp
 VZ, ACCEL = 0.06, 1.0
 
 
-def speed(free_z: float | None, lowest: float) -> float:
+def speed(free_z: float | None, lowest: float, cleared: bool = True) -> float:
     grasp = RobustGrasp({"vz": VZ, "accel": ACCEL})
-    grasp.free_z = free_z
+    grasp.free_z, grasp.cleared = free_z, cleared
     tips = [np.array([0.0, 0.025, lowest + 0.01]), np.array([0.0, -0.025, lowest]),
             np.array([0.0, 0.0, lowest + 0.02])]
     hand = SimpleNamespace(fingertips=lambda: tips)
@@ -25,6 +25,10 @@ def speed(free_z: float | None, lowest: float) -> float:
 
 def test_the_first_approach_runs_at_the_guarded_speed():
     assert speed(None, 0.30) == VZ
+
+
+def test_a_corrections_re_approach_is_guarded_throughout():
+    assert speed(0.10, 0.25, cleared=False) == VZ
 
 
 @pytest.mark.parametrize("above", [0.0, 0.5 * SUPPORT_CLEARANCE, SUPPORT_CLEARANCE])

@@ -160,8 +160,9 @@ class RobustApproach(Controller):
     def _approach_speed(self, ctx: Context) -> float:
         """m/s along the approach: `vz` (Eq. 1's guarded speed, which stops within 2 mm of a
         contact, uji.yaml), except above the object's top as a fingertip met it earlier in this
-        grasp (`free_z`, `_felt_top`). Beyond the paper: a re-approach (after a correction or a
-        retry's back-off) comes down through height the hand has seen clear: the fingertip stood
+        grasp (`free_z`, `_felt_top`). Beyond the paper: a retry's re-approach from the pre-grasp
+        height (`cleared`, `_reposition(clear=True)`) comes down through height the hand has
+        seen clear: the fingertip stood
         still on the object's top at `free_z`, within the stop's 2 mm and the pads' 2 mm
         compliance of it, so nothing of that object reached SUPPORT_CLEARANCE (1 cm) above it
         there. Over that height the approach runs at the ramp's stopping speed to it,
@@ -179,9 +180,13 @@ class RobustApproach(Controller):
         against the 4 N the guarded speed keeps to). Reading the top only where a pad presses
         along the approach (the fingertip's end on a face) is sound but rarely holds at a
         judged contact: it saved no time there (14.47 -> 14.43 s a trial, 76/100) and was
-        dropped."""
+        dropped. An Eq. 1 correction's re-approach keeps vz throughout: it comes back only the
+        3 cm `retreat` (0.5 s at vz, about 0.35 s at the ramp's profile), and it moves the hand
+        towards the object's centre, where a round object's surface rises above the shoulder a
+        fingertip met (seed 0, +-2.5 cm, fast there too: a teddy and a duck met it at speed,
+        read another off-centre contact and were lost, 91 -> 90/100)."""
         vz = float(self.p("vz"))
-        if self.free_z is None:
+        if self.free_z is None or not self.cleared:
             return vz
         tips = [float(t[2]) for t in ctx.robot.hand.fingertips() if t is not None]
         if not tips:
