@@ -138,7 +138,7 @@ class RobustApproach(Controller):
         if advance > float(self.p("max_approach")):
             return self.finish(ctx, Status.FAILURE, "align: no contact within max_approach")
         if not touch and self.debounce == 0.0:
-            self._move(ctx, np.array([0.0, 0.0, self._approach_speed(ctx)]), rot)
+            self._move(ctx, np.array([0.0, 0.0, float(self.p("vz"))]), rot)
             return Status.RUNNING
         self._brake(ctx)
         self.debounce += self.control_dt
@@ -156,53 +156,6 @@ class RobustApproach(Controller):
         if not held or not pressed:
             return Status.RUNNING   # the contact was lost while stopping: approach again
         return self._judge_contact(ctx, w, fz)
-
-    def _approach_speed(self, ctx: Context) -> float:
-        """m/s along the approach: `vz` (Eq. 1's guarded speed, which stops within 2 mm of a
-        contact, uji.yaml), except above the object's top as a fingertip met it earlier in this
-        grasp (`free_z`, `_felt_top`). Beyond the paper: a retry's re-approach from the pre-grasp
-        height (`cleared`, `_reposition(clear=True)`) comes down through height the hand has
-        seen clear: the fingertip stood
-        still on the object's top at `free_z`, within the stop's 2 mm and the pads' 2 mm
-        compliance of it, so nothing of that object reached SUPPORT_CLEARANCE (1 cm) above it
-        there. Over that height the approach runs at the ramp's stopping speed to it,
-        sqrt(accel x d) for the lowest fingertip d above free_z + SUPPORT_CLEARANCE (half the
-        ramp's deceleration stops within d, as `_shift`'s waypoints), never under vz; within it
-        at vz. The whole descent at vz took 1.3-2.2 s a retry from the pre-grasp height (8-13 cm
-        above the object's top); at the ramp's profile 10 cm takes about 0.6 s. The contact is
-        still detected at any speed; a surface of the object higher than free_z + 1 cm under
-        the moved hand (a round object's crown, where a fingertip met its shoulder) is met at
-        sqrt(accel x h) for h above that height (0.1 m/s at 1 cm: a 3.2 mm stop, not 2 mm).
-        Known limit: the wrist locates the contact in the tool's plane, not in height, so
-        `_felt_top` takes the nearest fingertip's end for it; a contact higher on that finger
-        (its side on a cylinder's rim) leaves free_z under the top, which the re-approach then
-        meets fast (campaign seed 0, +-5 cm: once in 100 trials, Fz -8.4 N on the still hand
-        against the 4 N the guarded speed keeps to). Reading the top only where a pad presses
-        along the approach (the fingertip's end on a face) is sound but rarely holds at a
-        judged contact: it saved no time there (14.47 -> 14.43 s a trial, 76/100) and was
-        dropped. An Eq. 1 correction's re-approach keeps vz throughout: it comes back only the
-        3 cm `retreat` (0.5 s at vz, about 0.35 s at the ramp's profile), and it moves the hand
-        towards the object's centre, where a round object's surface rises above the shoulder a
-        fingertip met (seed 0, +-2.5 cm, fast there too: a teddy and a duck met it at speed,
-        read another off-centre contact and were lost, 91 -> 90/100)."""
-        vz = float(self.p("vz"))
-        if self.free_z is None or not self.cleared:
-            return vz
-        tips = [float(t[2]) for t in ctx.robot.hand.fingertips() if t is not None]
-        if not tips:
-            return vz
-        d = min(tips) - (self.free_z + SUPPORT_CLEARANCE)
-        return vz if d <= 0.0 else max(vz, float(np.sqrt(float(self.p("accel")) * d)))
-
-    def _felt_top(self, ctx: Context, r: np.ndarray) -> None:
-        """Remember the height (task z) of the fingertip nearest the contact at `r` (tool x, y),
-        a contact judged off the axis and not the support (Eq. 1's correction, or a raised
-        fingertip: the object's top): the highest such height this grasp is `free_z`
-        (`_approach_speed`). A contact on the support or centred under the hand is not read:
-        the object may stand between the fingers there, up to the palm."""
-        z = self._tip_height(ctx, r)
-        if z is not None and (self.free_z is None or z > self.free_z):
-            self.free_z = z
 
     def _brake(self, ctx: Context) -> None:
         """Stop at `brake_accel` (the ramp's `accel` only limits speeding up: its inertia
@@ -226,7 +179,6 @@ class RobustApproach(Controller):
                 self._level_or_close(ctx, r)
                 return Status.RUNNING
             self.last_contact = self._to_task(ctx, r)
-            self._felt_top(ctx, r)
             return self._off_centre(ctx, r, fz, w)
         self.last_contact = self._to_task(ctx, r)
         self.note(ctx, f"align: contact centred (Fz={fz:+.2f} N, Tx={w[3]:+.3f}, "
@@ -342,7 +294,6 @@ class RobustApproach(Controller):
         self.note(ctx, f"align: the fingertip at x={r[0]:+.3f}, y={r[1]:+.3f} m is "
                        f"{why} by over {SUPPORT_CLEARANCE:.2f} m: the object, not the support")
         self.last_contact = self._to_task(ctx, r)
-        self._felt_top(ctx, r)
         w = ctx.robot.wrist_wrench()
         if self.corrections >= int(self.p("max_corrections")):
             self.note(ctx, "align: no correction left; closing (Eq. 2)")

@@ -98,7 +98,6 @@ class RobustGrasp(RobustApproach):
         self.last_contact: np.ndarray | None = None   # task frame, located by the wrist sensor
         self.support_z: float | None = None   # task z of the support the fingertips met
         self.support_contact: np.ndarray | None = None   # task frame, the support's contact
-        self.free_z: float | None = None      # task z of the object's top a fingertip met
         self.pad_felt = False                 # a pad felt the object during this close
         self.levelled = False                 # the hand turned onto the support once
         self.searched = False                 # the search across the closing axis ran once
