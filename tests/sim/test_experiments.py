@@ -572,12 +572,16 @@ def test_random_plus_follows_what_a_missed_pick_felt() -> None:
 
 
 @pytest.mark.xfail(strict=True, reason=(
-    "the slide (Eq. 6) rolls a lying cylinder pushed across its axis: on 8faf95c's grasp "
-    "(robust10) the felt touch is towards its +x end (x 0.343, the centre 0.3195), the roll "
-    "that fits there is 90 and the slide goes 8 cm off the +y wall, across the axis; the hand slid off it "
-    "(moved 7.3 mm). Across the axis from nearer its middle it rolls at half the hand's "
-    "travel (3.4 cm for 7 cm, press x 0.29 and 0.31), along it it is dragged (4.8 cm for 5 cm): "
-    "the slide controller's, not the scenario's; strict, so a fix (or a pick here) shows"))
+    "random_plus slides a lying cylinder across its axis, which no press on its top can do (the "
+    "hand's friction on its top and the table's on its bottom turn it the same way: it rolls): "
+    "the felt touch is towards its +x end (x 0.343, the centre 0.3195), the roll that fits there "
+    "is 90 and the slide goes 8 cm off the +y wall, across the axis. Since slide11 the slide says "
+    "so (lost the object: the hand slides over it, 6.3 N at its own friction 6.3 N, dragging it "
+    "takes 4.8 N) 0.2 s into the drag, the cylinder unmoved; before, the hand slid 4 cm over it "
+    "and sank off it (moved 7.3 mm), and pressed at x 0.29 the slide reported 'at target' with "
+    "it rolled 3.5 cm of 8.9 (now FAILURE there too). Along the axis it is dragged (4.8 cm for "
+    "5 cm): the strategy's choice of direction (box_strategies), not the controller's; strict, "
+    "so a fix (or a pick here) shows"))
 def test_random_plus_slides_a_cylinder_it_felt_against_a_wall_off_it() -> None:
     """The last object of random run 9 (seed 0, 10 runs): a cylinder lying against the +y wall.
     A random pick there (closing along the wall) touches it with F3 only and removes nothing;

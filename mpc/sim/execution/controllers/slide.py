@@ -16,6 +16,16 @@ from mpc.sim.robot.robot import quat_to_matrix
 # coefficient the ASM gives (or the 0.8 default) up to a factor of two too high.
 DRAG_FRACTION = 0.5
 
+# The other way the object stays behind: the hand's contact slides over it. A dragged object
+# sticks to the hand, so the wrist's horizontal force is the surface's friction, drag_friction
+# x (weight + F); a hand sliding over its top (a lying cylinder pressed off its middle, which
+# rolls and turns under it: 3.5 cm for 8.9 cm of hand travel) feels its own Coulomb friction
+# there, grip_friction x F, whatever the object does. The press is chosen so that the second
+# exceeds the first (_press), and SLIP_SHARE puts the boundary at their midpoint: equally far
+# from what either reading predicts (the two differ by drag_friction x weight at the
+# PRESS_MARGIN press, 0.6 N for the box's 0.15 kg cylinder, well above the low-passed ripple).
+SLIP_SHARE = 0.5
+
 # The press that drags the object rather than slipping over it (Coulomb): the hand's friction on
 # the object's top, grip_friction x F, must exceed the surface's, drag_friction x (weight + F),
 # so F > drag_friction x weight / (grip_friction - drag_friction). The slide presses at least
@@ -43,12 +53,17 @@ class Slide(Controller):
     applied force constant").
 
     The object must come along: while the hand slides at cruise speed (at least half of
-    `velocity`, past the ramp), the wrist's horizontal force must be at least DRAG_FRACTION of
-    the object's expected friction on the surface (`drag_friction` x (`object_weight` + the
-    pressing force)); less for longer than `debounce` means the hand slips over the object, and
-    a hand that sinks `drop_limit` below the height where it first pressed has slid off it:
-    both are FAILURE (the object is lost), never "at target" (the hand's position alone said
-    nothing about the object's).
+    `velocity`, past the ramp), the wrist's horizontal force against the hand's heading must be
+    at least DRAG_FRACTION of the object's expected friction on the surface (`drag_friction` x
+    (`object_weight` + the pressing force)) and the horizontal force must stay nearer that than
+    the hand's own friction on the object (`grip_friction` x the press, SLIP_SHARE); otherwise
+    for longer than `debounce` the object rolls or turns under a hand that slips over it. That
+    and a hand that sinks `drop_limit` below the height where it first pressed (it slid off)
+    are FAILURE (the object is lost), never "at target" (the hand's position alone said nothing
+    about the object's). No press stops a roll: a lying cylinder dragged across its axis by
+    its top feels the hand's friction there and the table's at its bottom, both turning it the
+    same way about its axis, whatever the normal force, so the slide reports it and the ASM's
+    `failure` transition decides (slide it along its axis, or grasp it).
 
     The target is where the object should end; the hand aims at it plus the hand's offset from
     the planner's `object_pose_estimate` (none: the hand itself goes to the target). `mode` is the
@@ -84,7 +99,9 @@ class Slide(Controller):
         self.outside_since: float | None = None
         self.slip_since: float | None = None
         self.cruise_since: float | None = None
-        self.drag = np.zeros(2)  # low-passed (horizontal force, the drag's friction), N
+        # low-passed, N: the horizontal force against the hand's heading, the drag's friction, the
+        # hand's own friction on the object, the horizontal force's magnitude
+        self.drag = np.zeros(4)
         self.ramp = Ramp(float(self.p("accel")), self.control_dt)
         shape = self.p("hand_shape")
         if shape:
@@ -155,14 +172,20 @@ class Slide(Controller):
                     "it pressed on it (slid off: pressed off its centre, or tipped over, see "
                     "MPC511)")
         if self.slip_since is not None and ctx.time - self.slip_since >= float(self.p("debounce")):
-            return (f"the hand slips over it (horizontal force {self.drag[0]:.1f} N, dragging it "
-                    f"takes {self.drag[1]:.1f} N)")
+            fh, dragging, sliding, friction = self.drag
+            if fh >= DRAG_FRACTION * dragging:   # the hand's own friction: it slides over the top
+                return (f"the hand slides over it (horizontal force {friction:.1f} N, the hand's "
+                        f"own friction on it {sliding:.1f} N, dragging it takes {dragging:.1f} "
+                        "N): it does not move with the hand (it rolls or turns under it)")
+            return (f"it does not come along: it resists the hand's motion with {fh:.1f} N, "
+                    f"dragging it takes {dragging:.1f} N (it rolls, or the hand slips over it)")
         return None
 
     def _watch_drag(self, ctx: Context, wrench: np.ndarray | None, v: np.ndarray) -> None:
-        """Eq. 6 moving horizontally at cruise speed: is the wrist's horizontal force the
-        object's friction on the surface (it comes along), or much less (the hand slips)?
-        Both forces are low-passed with the time constant `debounce` (a rigid finger's contact
+        """Eq. 6 moving horizontally at cruise speed: is the wrist's resistance along the
+        heading the object's friction on the surface (it comes along), or much less (it rolls,
+        or the hand slips), or is the horizontal force the hand's own friction on it (the hand
+        slides over it)? The forces are low-passed with the time constant `debounce` (a rigid finger's contact
         chatters tick by tick), and judged after two of them at cruise (the friction builds
         up as the hand starts)."""
         weight, mu = self.p("object_weight"), self.p("drag_friction")
@@ -172,13 +195,26 @@ class Slide(Controller):
             self.slip_since, self.cruise_since = None, None
             return
         force = quat_to_matrix(ctx.robot.tool_pose()[1]) @ np.asarray(wrench[:3], float)
-        sample = np.array([float(np.linalg.norm(force[:2])),
-                           float(mu) * (float(weight) + abs(float(force[2])))])
+        grip = self.p("grip_friction")
+        press = abs(float(force[2]))
+        # the resistance along the hand's motion: a force across it (the object dragged along
+        # its axis by a hand that drifts sideways, a hook finger against its side) drags nothing
+        # where the hand goes (the box campaign's lying cylinder pressed 3 cm off its middle
+        # and slid across its axis read about 6 N horizontally, mostly across the motion, and
+        # 2.7 N along it while it rolled and turned 3.5 cm for the hand's 8.9 cm)
+        heading = v[:2] / float(np.linalg.norm(v[:2]))
+        # (the wrench is the force on the hand: a resistance points against the heading)
+        sample = np.array([max(-float(force[:2] @ heading), 0.0), float(mu) * (float(weight) + press),
+                           0.0 if grip is None else float(grip) * press,  # 0: not judged
+                           float(np.linalg.norm(force[:2]))])
         tau = float(self.p("debounce"))
         if self.cruise_since is None:
             self.cruise_since, self.drag = ctx.time, sample
         self.drag = self.drag + (sample - self.drag) * min(self.control_dt / tau, 1.0)
-        if ctx.time - self.cruise_since < 2.0 * tau or self.drag[0] >= DRAG_FRACTION * self.drag[1]:
+        fh, dragging, sliding, friction = self.drag
+        slides_over = sliding > dragging and friction - dragging > SLIP_SHARE * (sliding - dragging)
+        if ctx.time - self.cruise_since < 2.0 * tau or (
+                fh >= DRAG_FRACTION * dragging and not slides_over):
             self.slip_since = None
         elif self.slip_since is None:
             self.slip_since = ctx.time
