@@ -167,7 +167,7 @@ TIGHT_OPENING = _code("MPC507", "tight-opening", W,
 PATH_THROUGH_OBSTACLE = _code("MPC508", "path-through-obstacle", W,
                               "a straight-line motion whose tool path runs through a known obstacle")
 MOVED_OBJECT_AMBIGUOUS = _code("MPC509", "moved-object-ambiguous", W,
-                               "a state whose object a slide moves on some ways to it, not on others")
+                               "a state whose object a slide or push moves on some ways to it, not on others")
 SLIDE_NOT_OVER_OBJECT = _code("MPC510", "slide-not-over-object", W,
                               "a slide whose hand is known not to start over its object")
 SLIDE_TIPS_OBJECT = _code("MPC511", "slide-tips-object", W,

@@ -159,3 +159,55 @@ def test_a_slide_that_would_tip_its_object_is_warned_about() -> None:
     asm = _asm([{**ABOVE, "object": "book"}, along_y],
                [("above", "slide", "success"), ("slide", "ok", "success")], [BOOK])
     assert not {"MPC510", "MPC511"} & set(_codes(_validate(asm)))
+
+
+BLOCKER = {"name": "blocker", "shape": "box", "size": [0.05, 0.05, 0.05], "mass": 0.1,
+           "position": [0.25, 0.5, 0.025], "orientation": [0, 0, 0], "approach": [0, 0, -1]}
+LOWER = {"name": "lower", "type": "move", "movement": "guarded", "hand_shape": "closed",
+         "path": [{"position": [0.15, 0.5, 0.035]}]}
+PUSH = {"name": "push", "type": "push", "movement": "guarded", "object": "blocker",
+        "path": [{"position": [0.38, 0.5, 0.035]}]}
+OVER = {"name": "over", "type": "move", "movement": "free", "object": "blocker",
+        "distance": 0.1}
+
+
+def _pushed(push: dict[str, Any], target: str = "panda") -> tuple[dict[str, Any], list[Any]]:
+    asm = _asm([LOWER, push, OVER], [("lower", "push", "success"), ("push", "over", "success"),
+                                     ("over", "ok", "success")], [BLOCKER])
+    bun, diags = compile_asm(asm, target)
+    assert bun is not None, diags
+    return bun, diags
+
+
+def test_a_state_after_a_push_plans_the_object_where_the_push_left_it() -> None:
+    """tasks/push.xml's push: the hand's work point goes from x 0.15 to 0.38 (23 cm) and meets
+    the 5 cm blocker's near face at 0.225 (a 7.5 cm gap): the blocker moves 15.5 cm, to
+    x 0.405, and a state naming it after the push plans it there (before: at the ASM's 0.25;
+    run on seed 0 it ends at 0.419-0.433, the hand's front ahead of its work point); the push
+    itself still plans it where it starts."""
+    for target in ("panda", "uji", "iiwa", "melfa"):
+        bun, diags = _pushed(PUSH, target)
+        assert "MPC509" not in _codes(diags)
+        assert _params(bun, "push")["object_pose_estimate"]["position"] == [0.25, 0.5, 0.025]
+        assert _params(bun, "over")["object_pose_estimate"]["position"] == \
+            [0.405, 0.5, 0.025], target
+
+
+def test_a_push_whose_end_is_not_known_leaves_the_plan_alone() -> None:
+    """A force stop (`force_threshold`: it stops wherever the blocker meets resistance), a
+    line 5 cm beside the blocker (farther than its half width), one over its top and one that
+    ends short of it: the state after plans the blocker where the ASM put it."""
+    beside = {**PUSH, "path": [{"position": [0.38, 0.45, 0.035]}]}
+    lower_beside = {**LOWER, "path": [{"position": [0.15, 0.45, 0.035]}]}
+    short = {**PUSH, "path": [{"position": [0.22, 0.5, 0.035]}]}
+    over = {**PUSH, "path": [{"position": [0.38, 0.5, 0.06]}]}
+    lower_over = {**LOWER, "path": [{"position": [0.15, 0.5, 0.06]}]}
+    cases = [([LOWER, {**PUSH, "force_threshold": 8}]), ([lower_beside, beside]),
+             ([LOWER, short]), ([lower_over, over])]
+    for lower, push in cases:
+        asm = _asm([lower, push, OVER], [("lower", "push", "success"),
+                                         ("push", "over", "success"), ("over", "ok", "success")],
+                   [BLOCKER])
+        bun, _ = compile_asm(asm, "panda")
+        assert bun is not None
+        assert _params(bun, "over")["object_pose_estimate"]["position"] == [0.25, 0.5, 0.025], push

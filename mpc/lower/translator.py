@@ -38,7 +38,7 @@ def translate(asm: Asm, factory: Factory) -> tuple[dict[str, Any], list[Diagnost
         environment = boxed_meshes(environment)
     held = held_objects(asm, environment)
     shapes = held_shapes(asm, environment)
-    slid, ambiguous = slid_objects(asm, environment, held)
+    slid, ambiguous = slid_objects(asm, environment, held, entries)
     diags += ambiguous
     states = []
     for state in asm.states:
@@ -211,18 +211,22 @@ def _grasp_labels(asm: Asm, label: Callable[[State], str | None]) -> dict[str, s
 # --- book-keeping: where a slide left its object --------------------------------------------
 
 
-def slid_objects(asm: Asm, environment: Environment, held: dict[str, str]
+def slid_objects(asm: Asm, environment: Environment, held: dict[str, str],
+                 entries: dict[str, Position] | None = None
                  ) -> tuple[dict[str, Environment], list[Diagnostic]]:
     """Per state that names an object (`object`, or the one a grasp before it took) which a
-    slide before it moved, the environment with that object where the slide left it: a slide's
-    target is where its object should end (Eq. 6 drags it there along the surface), so it is
-    planned at the target's x and y, at its own height. Every way from the initial state to the
-    state must agree: where one way passes a slide of the object and another does not (or two
-    slides to different targets), the object is planned where the ASM put it and MPC509 warns.
-    A failed slide's `failure` exit leaves the object somewhere between: it counts as moved."""
+    slide or a push before it moved, the environment with that object where it left it, at its
+    own height. A slide's target is where its object should end (Eq. 6 drags it there along
+    the surface), so it is planned at the target's x and y. A push whose end is known
+    (`_pushed_to`: no `force_threshold`, a straight path from a known entry) moves it by the
+    hand's travel less the gap between the hand and the object's near face. Every way from
+    the initial state to the state must agree: where one way passes a slide or push of the
+    object and another does not (or two of them leave it at different places), the object is
+    planned where the ASM put it and MPC509 warns. A failed slide's or push's `failure` exit
+    leaves the object somewhere between: it counts as moved."""
     by_name = {s.name: s for s in asm.states}
     moved = {s.name: environment.object(s.params.get("object")) for s in asm.states
-             if s.type == "slide" and s.path}
+             if s.type in ("slide", "push") and s.path}
     moved = {name: obj for name, obj in moved.items() if obj is not None}
     if not moved or asm.initial not in by_name:
         return {}, []
@@ -233,7 +237,7 @@ def slid_objects(asm: Asm, environment: Environment, held: dict[str, str]
     places: dict[str, dict[str, tuple[float, float, float] | None]] = {}
     diags = []
     for obj in {o.name: o for o in moved.values()}.values():
-        here = _slid_positions(asm.initial, by_name, succs, moved, obj)
+        here = _slid_positions(asm.initial, by_name, succs, moved, obj, entries or {})
         for name, found in here.items():
             state = by_name[name]
             named = state.params.get("object") or held.get(name)
@@ -248,9 +252,10 @@ def slid_objects(asm: Asm, environment: Environment, held: dict[str, str]
             diags.append(Diagnostic(
                 MOVED_OBJECT_AMBIGUOUS,
                 f"state '{name}': '{obj.name}' may be {where} (the ways here pass different "
-                "slides of it, or none): it is planned where the ASM put it", state.span,
-                f"let every way to '{name}' pass the same slide of '{obj.name}' (or none): give "
-                "each way its own states"))
+                "slides or pushes of it, or none): it is planned where the ASM put it",
+                state.span,
+                f"let every way to '{name}' pass the same slide or push of '{obj.name}' (or "
+                "none): give each way its own states"))
     out = {}
     for name, objects in places.items():
         out[name] = replace(environment, objects=tuple(
@@ -261,22 +266,74 @@ def slid_objects(asm: Asm, environment: Environment, held: dict[str, str]
 
 
 def _slid_positions(initial: str, by_name: dict[str, State], succs: dict[str, set[str]],
-                    moved: dict[str, EnvObject], obj: EnvObject
+                    moved: dict[str, EnvObject], obj: EnvObject, entries: dict[str, Position]
                     ) -> dict[str, set[tuple[float, float, float] | None]]:
     """Per state, where `obj` can be on entry along the ways from `initial`: None (where the ASM
-    put it) or a slide's target. A work list to the fixed point of the sets."""
+    put it), a slide's target or where a push left it. A work list to the fixed point of the
+    sets."""
     found: dict[str, set[tuple[float, float, float] | None]] = {initial: {None}}
     work = [initial]
     while work:
         name = work.pop()
         state = by_name[name]
-        leaves = ({state.path[-1].position} if moved.get(name) is obj else found[name])
+        leaves = found[name]
+        if moved.get(name) is obj and state.type == "slide":
+            leaves = {state.path[-1].position}
+        elif moved.get(name) is obj:
+            leaves = {_pushed_to(state, obj, p, entries.get(name)) for p in found[name]}
         for nxt in succs[name]:
             have = found.setdefault(nxt, set())
             if not leaves <= have:
                 have |= leaves
                 work.append(nxt)
     return found
+
+
+def _pushed_to(push: State, obj: EnvObject, at: Position | None, entry: Position | None
+               ) -> Position | None:
+    """Where `push` leaves `obj` that starts it at `at` (None: where the ASM put it; returned
+    as None when it does not move it or where it ends is not known). The tool's work point
+    (the ASM's path) moves in a straight line from `entry` to the last waypoint; the object,
+    at its ASM orientation, is met when the work point reaches its near face along that line
+    and then goes with the hand (it is pushed, not thrown: the push's speed is low and the
+    table's friction stops it within the controller's tolerance): it moves by the travel less
+    that gap. Not known, and so left where it was: a push with `force_threshold` (it stops
+    where the object meets resistance, wherever that is), an unknown entry, a path that bends,
+    a mesh (no extents), a hand that starts inside its extent along the line. Not moved: a
+    line that passes beside it (farther from its centre than its half width across the line;
+    the hand's own width is not known here) or above its top, or that ends short of it."""
+    if entry is None or not push.path or push.params.get("force_threshold") is not None:
+        return at
+    from mpc.lower.opening import extent_across
+
+    centre = obj.position if at is None else at
+    end = push.path[-1].position
+    span = (end[0] - entry[0], end[1] - entry[1])
+    travel = (span[0] ** 2 + span[1] ** 2) ** 0.5
+    if travel < 1e-6:
+        return at
+    u = (span[0] / travel, span[1] / travel)
+    n = (-u[1], u[0])
+    for w in push.path[:-1]:   # a straight push only: every waypoint on the line (1 mm)
+        if abs((w.position[0] - entry[0]) * n[0] + (w.position[1] - entry[1]) * n[1]) > 1e-3:
+            return at
+    length = extent_across(obj, (u[0], u[1], 0.0))
+    width = extent_across(obj, (n[0], n[1], 0.0))
+    height = extent_across(obj, (0.0, 0.0, 1.0))
+    if length is None or width is None or height is None:
+        return at
+    rel = (centre[0] - entry[0], centre[1] - entry[1])
+    if abs(rel[0] * n[0] + rel[1] * n[1]) > width / 2 or min(entry[2], end[2]) > \
+            centre[2] + height / 2:
+        return at   # beside it or over it
+    gap = rel[0] * u[0] + rel[1] * u[1] - length / 2
+    if gap < 0:
+        return at   # the hand starts within its length: not known how it meets it
+    if gap >= travel:
+        return at   # ends short of it
+    moved = travel - gap
+    return (round(centre[0] + moved * u[0], 6), round(centre[1] + moved * u[1], 6),
+            float(centre[2]))
 
 
 # --- book-keeping: where the tool is when a state starts ---------------------------------------
