@@ -172,6 +172,9 @@ SLIDE_NOT_OVER_OBJECT = _code("MPC510", "slide-not-over-object", W,
                               "a slide whose hand is known not to start over its object")
 SLIDE_TIPS_OBJECT = _code("MPC511", "slide-tips-object", W,
                           "a slide whose drag on the object's top would tip it over")
+HOLD_ENDS_UNSUPPORTED = _code("MPC515", "hold-ends-unsupported", W,
+                              "a move that opens the hand on a held object, or a release of it "
+                              "where nothing supports it")
 # Bundles (MPC6xx)
 BAD_BUNDLE = _code("MPC601", "bad-bundle", E, "a bundle that fails its integrity check")
 # (reading a bundle, as every file: MPC0xx)

@@ -8,7 +8,7 @@ from typing import Any
 from support import sliders
 
 from mpc.asm.model import Asm, SpanTable
-from mpc.lower import compile_asm
+from mpc.lower import compile_asm, list_embodiments
 
 TILE = {"name": "tile", "shape": "box", "size": [0.05, 0.05, 0.04], "mass": 0.1,
         "position": [0.1, 0.6, 0.02], "orientation": [0, 0, 0], "approach": [0, 0, -1]}
@@ -185,7 +185,7 @@ def test_a_state_after_a_push_plans_the_object_where_the_push_left_it() -> None:
     x 0.405, and a state naming it after the push plans it there (before: at the ASM's 0.25;
     run on seed 0 it ends at 0.419-0.433, the hand's front ahead of its work point); the push
     itself still plans it where it starts."""
-    for target in ("panda", "uji", "iiwa", "melfa"):
+    for target in list_embodiments():   # every shipped robot maps push
         bun, diags = _pushed(PUSH, target)
         assert "MPC509" not in _codes(diags)
         assert _params(bun, "push")["object_pose_estimate"]["position"] == [0.25, 0.5, 0.025]

@@ -12,7 +12,7 @@ from mpc.diagnostics import Diagnostic, Severity, finalize
 def check_asm(asm: Asm) -> list[Diagnostic]:
     """Graph and parameter diagnostics of a model (the schema is checked on its plain data:
     `check_bytes`)."""
-    from mpc.check import environment, graph, params, paths, slides
+    from mpc.check import environment, graph, holds, params, paths, slides
 
     g = graph.state_graph(asm)
     out: list[Diagnostic] = []
@@ -26,6 +26,7 @@ def check_asm(asm: Asm) -> list[Diagnostic]:
     out.extend(environment.surface_rules(asm))
     out.extend(paths.path_rules(asm))
     out.extend(slides.slide_rules(asm))
+    out.extend(holds.hold_rules(asm))
     return out
 
 
