@@ -142,3 +142,37 @@ def test_a_brick_lifted_fast_is_placed_on_the_table(robot: str) -> None:
     assert trace["outcome"] == "success", (trace["reason"], trace["visited"])
     brick = np.array(trace["objects"]["brick"]["final"]["position"])
     assert brick[2] < 0.04 + 0.01, brick
+
+
+class PadLoad:
+    """The Melfa's pads: their summed load change (world frame, the force on the pads)."""
+
+    threshold = 0.05
+
+    def __init__(self) -> None:
+        self.load = np.zeros(3)
+
+    def load_change(self) -> np.ndarray:
+        return self.load
+
+
+@pytest.mark.parametrize("shift", [0.0, 6.0])
+def test_the_pads_feel_the_support_against_the_motion_only(shift: float) -> None:
+    """Without a wrist F/T: the object shifting in the jaws (6 N across the motion, world x)
+    is no support; the support taking the weight off the pads (4 N up) is."""
+    robot = StubRobot()
+    robot.has_wrist_ft = False   # type: ignore[misc]
+    robot.tactile = PadLoad()    # type: ignore[assignment]
+    ctx = Context(robot=robot)  # type: ignore[arg-type]
+    controller = Place(dict(PARAMS))
+    status = Status.RUNNING
+    while status is Status.RUNNING and ctx.time < 5.0:
+        if ctx.time > 0.5:
+            robot.tactile.load = np.array([shift, 0.0, 0.0])
+        if robot.p[2] <= 0.2:
+            robot.tactile.load = np.array([shift, 0.0, 4.0])
+        status = controller.tick(ctx)
+        robot.p = robot.p + robot.v * DT
+        ctx.time += DT
+    assert status is Status.SUCCESS and "tactile load" in ctx.log[-1]
+    assert robot.p[2] == pytest.approx(0.2, abs=0.002)

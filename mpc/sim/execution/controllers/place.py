@@ -17,10 +17,11 @@ from mpc.sim.execution.controllers.transport import GripWatch
 FT_RESOLUTION = 0.1
 # s: the longest the place waits for a moving reading to settle before it tares. Measured: the
 # slowest settle, uji's wrist after a transport stopped at 10 m/s^2 holding a 0.2 kg brick
-# (tests/sim/test_place_settle.py), moved under 0.1 N a control period 0.35 s after the stop;
-# three times that. A reading still moving then is a vibration that does not decay (the Panda's
-# brick rocked +-3.7 N across the jaws for 3 s): it is tared as it is, and only the force along
-# the motion counts (below), which that rocking does not move.
+# (tests/sim/test_place_settle.py), moved under 0.1 N in 1/30 s about 0.4 s after the stop
+# (its descent began 0.43 s into the place); 2.5 times that. A reading still moving then is a
+# vibration that does not decay (the Panda's brick rocked +-3.7 N across the jaws for 3 s): it
+# is tared as it is, and only the force along the motion counts (below), which that rocking
+# does not move.
 SETTLE_MAX = 1.0
 # s: the window the reading must stay within that resolution over: 1/30 s, the place's control
 # period in every shipped catalogue (control_rate 30), at any control rate. A reading moving
