@@ -337,10 +337,16 @@ class TactilePads(Sampled):
             total = vx = vy = vz = 0.0
             for link in group:
                 for pt in by_link.get(link, ()):
-                    f, (nx, ny, nz) = pt[9], pt[7]
+                    # _force_on_a inlined (a call a contact point is ~0.4 us, the pads sum
+                    # thousands a trial): the same operations in the same order, so the same bits
+                    (nx, ny, nz), (ax, ay, az), (bx, by, bz) = pt[7], pt[11], pt[13]
+                    f, f1, f2 = float(pt[9]), float(pt[10]), float(pt[12])
                     total += f
-                    x, y, z = _force_on_a(pt)
-                    lx, ly, lz = lx + x, ly + y, lz + z
+                    dot = (ay * nz - az * ny) * bx + (az * nx - ax * nz) * by + (ax * ny - ay * nx) * bz
+                    side = -1.0 if dot > 0 else 1.0
+                    lx = lx + (f * nx + side * (f1 * ax + f2 * bx))
+                    ly = ly + (f * ny + side * (f1 * ay + f2 * by))
+                    lz = lz + (f * nz + side * (f1 * az + f2 * bz))
                     vx, vy, vz = vx + f * nx, vy + f * ny, vz + f * nz
             totals.append(total)
             flat += (vx, vy, vz)
