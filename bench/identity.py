@@ -15,6 +15,10 @@ step by step. Runs 24 grasp trials (box, thin box, cylinder; naive and robust; n
 iiwa and pick_and_place.xml on uji and panda; prints one JSON object: per run the digest, the
 number of calls and the record (a trial's result, a trace less its wall time). Compare two
 trees' outputs with `diff`.
+
+`--ignore NAME[,NAME...]` leaves those functions' calls out of the digest (and the count): for
+a change that adds a call which must leave every state alone (a collision filter), run both
+trees with it; every step's states are still hashed.
 """
 
 from __future__ import annotations
@@ -65,6 +69,7 @@ class Digest:
 
 
 CURRENT = [Digest()]
+IGNORED: set[str] = set()
 
 
 def _state(cid: int) -> list[Any]:
@@ -95,7 +100,8 @@ def _wrap(name: str) -> None:
             item.append(canon(out))
         if name == "stepSimulation":
             item.append(canon(_state(cid)))
-        CURRENT[0].add(item)
+        if name not in IGNORED:
+            CURRENT[0].add(item)
         return out
 
     setattr(pb, "_real_" + name, real)
@@ -145,7 +151,9 @@ def run_runs() -> dict[str, Any]:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", type=Path)
+    ap.add_argument("--ignore", default="", help="functions whose calls are not hashed (a,b)")
     args = ap.parse_args()
+    IGNORED.update(n for n in args.ignore.split(",") if n)
     install()
     text = json.dumps({"grasp": grasp_runs(), "run": run_runs()}, indent=1, sort_keys=True)
     if args.out:
