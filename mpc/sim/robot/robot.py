@@ -30,6 +30,10 @@ Pose = tuple[np.ndarray, np.ndarray]
 # period of the shipped catalogues (30 Hz). A command persists in the motors until the next
 # control tick replaces it, so a joint must not reach its limit before then.
 LIMIT_HORIZON = 1.0 / 30.0
+# Bullet's collision filter groups (btBroadphaseProxy): pybullet's static group, and one of
+# the robot's own for its moving links (Robot._filter_own_pairs)
+STATIC_GROUP = 2
+ROBOT_GROUP = 64
 IK_SEEDS = 12  # fixed postures IK retries from when the current one and home find no solution
 
 
@@ -79,6 +83,7 @@ class Robot:
         self.name = str(description.get("name", "robot"))
         self.id = self._load(base_dir)
         self._index_joints()
+        self._filter_own_pairs()
         arm = description["arm"]
         self.arm = np.array([self.joint_index(n) for n in arm["joints"]])
         tool = tool_frame(arm["tool"])
@@ -166,6 +171,33 @@ class Robot:
         self._q = np.zeros(len(movable))
         self._qd: np.ndarray | None = np.zeros(len(movable))
         self._states: tuple[Any, ...] = ()
+
+    def _filter_own_pairs(self) -> None:
+        """Keep pairs of the robot's own links out of Bullet's broadphase.
+
+        They never touch: the model is loaded without URDF_USE_SELF_COLLISION, so the
+        narrowphase refuses every such pair (btMultiBodyLinkCollider::checkCollideWithOverride),
+        yet the broadphase still finds each pair whose boxes overlap (a hand's links, a wrist's,
+        every joint's two neighbours), adds it to the pair cache, sorts it with the others
+        (deterministicOverlappingPairs) and dispatches it, every step. A pair is kept only if
+        each collider's group is in the other's mask; pybullet puts a moving link in group 1
+        (mask: all) and a fixed base or a static body in group 2 (mask: all but 2). Here the
+        moving links take group ROBOT_GROUP with a mask of all but it, and the fixed base (and a
+        massless link, static too) keeps group 2 with a mask of all but 2 and ROBOT_GROUP: the robot's links still meet every
+        object, obstacle and the table (whose groups are 1 and 2) and nothing of its own.
+        Contacts, and so the simulation, are the same (bench/identity.py --ignore
+        setCollisionFilterGroupMask: every body's and joint's state after every step equal)."""
+        c = self.client
+        everything = -1
+        for link in (-1, *range(c.getNumJoints(self.id))):
+            if not c.getCollisionShapeData(self.id, link):
+                continue  # no collider (a tool frame, a flange without geometry)
+            if link < 0 or c.getDynamicsInfo(self.id, link)[0] <= 0:  # fixed base, massless
+                c.setCollisionFilterGroupMask(self.id, link, STATIC_GROUP,
+                                              everything & ~STATIC_GROUP & ~ROBOT_GROUP)
+            else:
+                c.setCollisionFilterGroupMask(self.id, link, ROBOT_GROUP,
+                                              everything & ~ROBOT_GROUP)
 
     def joint_index(self, name: str) -> int:
         """Joint index by URDF name."""
