@@ -61,6 +61,21 @@ class Build:
     # concrete shape -> the shape this state's object takes instead (a lowering hook's
     # `shape_overrides`: uji's two-finger pinch for an object narrower than F1-F2's gap)
     shape_overrides: Mapping[str, str] = field(default_factory=dict)
+    # the tool-frame axis the state's object is grasped across when not `hand.closing_axis`
+    # (a lowering hook's `closing_axis`: uji's two-finger pinch across a long lying cylinder)
+    closing_axis: tuple[float, float, float] | None = None
+    # why each of `shape_overrides` was chosen (MPC504's hint), when not the hook's own rule
+    shape_reasons: Mapping[str, str] = field(default_factory=dict)
+    # a move whose success leads to this grasp (the translator's `preshape_moves`): the hand
+    # arrives in the grasp's preshape there, so its roll is chosen for that grasp's object
+    grasp_after: State | None = None
+    grasp_obj: EnvObject | None = None
+    # the grasp's preshape and grasp shapes -> the lowering hook's alternatives that keep the
+    # open hand clear of a solid no roll of the preshape clears (`clearing_shapes`)
+    clearing: Mapping[str, str] = field(default_factory=dict)
+    # out: the shapes the grasp after this move takes instead (jaws.pick chose them)
+    chosen: dict[str, str] = field(default_factory=dict)
+    chosen_reason: str | None = None
     diagnostics: list[Diagnostic] = field(default_factory=list)
     path: tuple[Waypoint, ...] = field(init=False)
 
@@ -111,12 +126,18 @@ def _override(b: Build, concrete: str, span: Span | None) -> str:
     if instead is None or instead not in b.embodiment.shapes:
         return concrete
     name = "its object" if b.obj is None else f"'{b.obj.name}'"
+    reason = b.shape_reasons.get(concrete)
     b.diagnostics.append(Diagnostic(
         HOOK_CONTROLLER, f"{b.where} uses the hand shape '{instead}' instead of '{concrete}' on "
-        f"{b.embodiment.name}: its lowering hook chose it for {name}", span or b.state.span,
+        f"{b.embodiment.name}: its lowering hook chose it for {name}"
+        + (f" ({reason})" if reason else ""), span or b.state.span,
+        "the grasp's own preshape would meet that solid at every roll (MPC505) and this one "
+        "clears it (README 'Hand shapes'); move the object farther from the solid to grasp "
+        "it with the state's shape" if reason else
         "uji: an object narrower than the 2.8 cm gap between F1 and F2, and a cylinder lying "
-        "on its side, take the two-finger pinch (F1 against F2, F3 open; README 'Hand "
-        "shapes'); give another hand_shape to close otherwise"))
+        "on its side (along its length when it fits the opening, else across its axis), take "
+        "the two-finger pinch (F1 against F2, F3 open; README 'Hand shapes'); give another "
+        "hand_shape to close otherwise"))
     return instead
 
 
