@@ -182,9 +182,11 @@ class Robot:
         (deterministicOverlappingPairs) and dispatches it, every step. A pair is kept only if
         each collider's group is in the other's mask; pybullet puts a moving link in group 1
         (mask: all) and a fixed base or a static body in group 2 (mask: all but 2). Here the
-        moving links take group ROBOT_GROUP with a mask of all but it, and the fixed base (and a
-        massless link, static too) keeps group 2 with a mask of all but 2 and ROBOT_GROUP: the robot's links still meet every
-        object, obstacle and the table (whose groups are 1 and 2) and nothing of its own.
+        moving links take group ROBOT_GROUP with a mask of all but it, and the fixed base (and
+        a massless link, static too) keeps group 2 with a mask of all but 2 and ROBOT_GROUP:
+        the robot's links still meet every object, obstacle and the table (whose groups are 1
+        and 2) and nothing of its own. Every World builds one Robot; a second one in the same
+        world would need a group of its own (with this one they would not meet).
         Contacts, and so the simulation, are the same (bench/identity.py --ignore
         setCollisionFilterGroupMask: every body's and joint's state after every step equal)."""
         c = self.client
