@@ -70,3 +70,24 @@ def test_the_campaign_refuses_an_empty_object_set(tmp_path: Path,
     assert result.exit_code == 1, result.output
     assert f"{objects}:1:1: error[MPC701]" in result.output and "empty" in result.output
     assert not (tmp_path / "out" / "results.jsonl").exists()
+
+
+@pytest.mark.parametrize("text", ["# to do\n", "statemachine: {states: []}\n"])
+def test_an_object_set_refusal_hints_at_object_sets_not_scenes(tmp_path: Path, text: str,
+                                                               monkeypatch: pytest.MonkeyPatch
+                                                               ) -> None:
+    """An empty --objects file (MPC701) or a task given as one (MPC702): the help spoke of
+    --scene only ("without --scene a run uses the task's own environment"), which a campaign
+    does not take; it now says what leaving --objects out does."""
+    from click.testing import CliRunner
+
+    from mpc.cli import cli
+
+    monkeypatch.setattr("mpc.experiment.grasp.run_campaign",
+                        lambda *a, **k: pytest.fail("a trial was started"))
+    objects = tmp_path / "objects.yaml"
+    objects.write_text(text)
+    result = CliRunner().invoke(cli, ["experiment", "grasp", "--objects", str(objects),
+                                      "--out", str(tmp_path / "out")])
+    assert result.exit_code == 1, result.output
+    assert "--objects" in result.output and "shipped objects" in result.output, result.output

@@ -169,7 +169,8 @@ def validate(data: Any, name: str = "<scene>", *, where: _Where | None = None) -
             Span(where.name, 1, 1),
             "a scene is a mapping of surface, objects, obstacles, camera and noise, e.g. "
             "`objects: [{name: box, shape: box, size: [0.05, 0.05, 0.1], mass: 0.15}]` "
-            "(docs/SCENES.md); without --scene a run uses the task's own environment"))
+            "(docs/SCENES.md); or leave the option out: without --scene a run uses the task's "
+            "own environment, without --objects the grasp campaign the ten shipped objects"))
     if data is None:
         data = {}
     if not isinstance(data, Mapping):
@@ -182,7 +183,9 @@ def validate(data: Any, name: str = "<scene>", *, where: _Where | None = None) -
         raise SceneError([where.diagnostic(d.code, d.message, (), d.hint) for d in problems])
     if "statemachine" in data:
         raise where.error(SCENE_IS_TASK, "this is a task (ASM) file, not a scene",
-                          hint="run the task without --scene: its environment is used")
+                          hint="run the task without --scene: its environment is used (an "
+                               "--objects set is a scene's objects: docs/SCENES.md; without "
+                               "--objects the grasp campaign takes the ten shipped objects)")
     errors = list(_validator().iter_errors(data))
     if errors:
         raise SceneError(_schema_diagnostics(errors, where))
