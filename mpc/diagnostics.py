@@ -167,11 +167,14 @@ TIGHT_OPENING = _code("MPC507", "tight-opening", W,
 PATH_THROUGH_OBSTACLE = _code("MPC508", "path-through-obstacle", W,
                               "a straight-line motion whose tool path runs through a known obstacle")
 MOVED_OBJECT_AMBIGUOUS = _code("MPC509", "moved-object-ambiguous", W,
-                               "a state whose object a slide moves on some ways to it, not on others")
+                               "a state whose object a slide or push moves on some ways to it, not on others")
 SLIDE_NOT_OVER_OBJECT = _code("MPC510", "slide-not-over-object", W,
                               "a slide whose hand is known not to start over its object")
 SLIDE_TIPS_OBJECT = _code("MPC511", "slide-tips-object", W,
                           "a slide whose drag on the object's top would tip it over")
+HOLD_ENDS_UNSUPPORTED = _code("MPC512", "hold-ends-unsupported", W,
+                              "a move that opens the hand on a held object, or a release of it "
+                              "where nothing supports it")
 FORCE_UNRESOLVED = _code("MPC515", "force-threshold-unresolved", W,
                          "a force_threshold outside what the wrist force sensor resolves")
 # Bundles (MPC6xx)
