@@ -94,34 +94,70 @@ def palm_clear(b: Build, obj: EnvObject, distance: float) -> float:
 
 
 def finger_depth(b: Build, obj: EnvObject) -> float | None:
-    """How far (m) behind the tool point, along the approach, the nearest finger link other
-    than the pads reaches in between the jaws once they have closed onto `obj` (None when none
-    does, without the model or the object's width, or for a hand that is not parallel jaws):
-    the fingers' links (each finger's joints' links and those below them, less its pad's rigid
-    group; reach.finger_links) as tool-frame boxes at the hand shape whose pads are the
-    object's width apart (`grasp_fraction`), those whose extent along the closing axis
-    overlaps the object's (the width about the tool point). Such a link meets the object's
-    near face before the pads meet its sides: the iiwa's WSG-50 finger bases come inside the
-    tips' faces 2.9 cm behind the tool point, and from above a 16 cm box they closed on its
-    top edges, the pads (the tips) 2 cm apart from its faces and reading nothing: 'no stable
-    grasp'."""
+    """How far (m) behind the tool point the object's near face may come (its half extent
+    along the approach from its grasp point, as `palm_clear` counts it) before the fingers'
+    links other than the pads meet the object while the jaws close onto it (None when no such
+    link limits the grasp, without the model or the object's width, or for a hand that is not
+    parallel jaws): reach.fingers_clear, with the hand closing from the state's open shape to
+    its grasp shape (`grasp_fraction`) until both pads touch, finds the nearest stand-off at
+    which those links (each finger's joints' links and those below them, less its pad's rigid
+    group) stay PALM_CLEARANCE (the arm's 5 mm position tolerance) clear of the object's own
+    collision shape: a box's, cylinder's or sphere's, and a mesh's model (its convex hull),
+    not its bounding box. Such a link meets the object's near face before the pads meet its
+    sides: the iiwa's WSG-50 finger bases come inside the tips' faces behind the tool point,
+    and from above a 16 cm box they closed on its top edges, the pads (the tips) 2 cm apart
+    from its faces and reading nothing: 'no stable grasp'. Their boxes overlapping the
+    object's width (their axis-aligned bounds) put the 9.2 cm random_urdfs/012 blob's top
+    (its bounding box's) 3.2 cm behind the tool point, and grasped it 2.3 mm higher, no longer
+    held; the blob's shape lies below the bases' slanted links where its box's top edges
+    would be."""
     if not b.kinematic or b.embodiment.data["hand"].get("kind") != "parallel":
         return None
-    from mpc.lower import reach
-
+    depth = b.embodiment.data["hand"].get("palm_depth")
+    half = geometry.extent_along(obj.shape, obj.data.get("size") or (), obj.orientation[2],
+                                 obj.approach, obj.orientation)
     found = grasp_fraction(b, obj)
-    if found is None:
+    solid = _solid(obj)
+    if found is None or depth is None or half is None or solid is None:
         return None
-    start, end, f, width = found
-    axis = geometry._norm(b.embodiment.data["hand"].get("closing_axis") or (0.0, 1.0, 0.0))
-    depths = []
-    for low, high in reach.finger_boxes(b.embodiment, start, end, f):
-        corners = [(x, y, z) for x in (low[0], high[0]) for y in (low[1], high[1])
-                   for z in (low[2], high[2])]
-        along = [geometry._dot(c, axis) for c in corners]
-        if min(along) < 0.5 * width and max(along) > -0.5 * width and float(high[2]) < 0.0:
-            depths.append(-float(high[2]))
-    return min(depths) if depths else None
+    from mpc.lower import reach
+    from mpc.sim.world.world import pb, quat_from_degrees
+
+    start, end, _, _ = found
+    centre = geometry.vec(obj.position)
+    quat, _ = grasp_orientation(b, obj, centre)
+    origin, orientation = centre, obj.orientation
+    placed = obj.data.get("mesh_origin")  # a mesh planned as its box (translator.boxed_meshes)
+    if solid[0] == "mesh" and placed:
+        origin, orientation = placed["position"], placed["orientation"]
+    inverse = pb.invertTransform(centre, quat)
+    offset, turn = pb.multiplyTransforms(*inverse, list(origin), quat_from_degrees(orientation))
+    low = half - float(depth) + PALM_CLEARANCE  # the palm's own limit
+    s = reach.fingers_clear(b.embodiment, start, end, solid, offset, turn, low,
+                            half + reach.SEARCH, PALM_CLEARANCE)
+    return None if s is None else round(half - s + PALM_CLEARANCE, 6)
+
+
+def _solid(obj: EnvObject) -> tuple | None:
+    """The object's collision shape for reach.fingers_clear: ("box", half extents),
+    ("cylinder", radius, height), ("sphere", radius) or a mesh's ("mesh", its URDF's path,
+    scale); None for a shape without its size or a mesh whose model is not found."""
+    size = [float(v) for v in obj.data.get("size") or ()]
+    mesh = obj.data.get("mesh")
+    if mesh is not None and obj.data.get("mesh_origin"):
+        from mpc.sim.world.scene import SceneError, mesh_path
+
+        try:
+            return ("mesh", mesh_path(str(mesh)), float(obj.data.get("scale", 1.0)))
+        except SceneError:
+            return None
+    if obj.shape == "box" and len(size) >= 3:
+        return ("box", *(round(0.5 * v, 9) for v in size[:3]))
+    if obj.shape == "cylinder" and len(size) >= 2:
+        return ("cylinder", size[0], size[1])
+    if obj.shape == "sphere" and size:
+        return ("sphere", size[0])
+    return None
 
 
 def tips_in(b: Build, obj: EnvObject, distance: float) -> float:

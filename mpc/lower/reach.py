@@ -178,6 +178,85 @@ class Probe:
                 found.add(k)
         return tuple(sorted(found - pads))
 
+    @lru_cache(maxsize=256)  # noqa: B019 (the probe lives as long as the process, by design)
+    def fingers_clear(self, shape: str, towards: str, solid: tuple, offset: tuple[float, ...],
+                      turn: tuple[float, ...], low: float, high: float,
+                      margin: float) -> float | None:
+        """The nearest stand-off s (m, in [low, high]: the object's grasp point s ahead of the
+        tool point along tool z) at which the object could come `margin` nearer the hand along
+        the approach and still no finger link other than the pads (`finger_links`) would touch
+        it before both pads do, while the hand closes from `shape` towards `towards`
+        (FINGER_STEPS shapes, up to the first at which every pad touches it; all the way when
+        they never do). The object is its own collision shape (`solid`: ("box", half
+        extents), ("cylinder", radius, height), ("sphere", radius) or ("mesh", URDF path,
+        scale): pybullet's, the convex hull the physics uses for a movable mesh), put in the
+        tool frame with its origin at `offset` from the grasp point and turned by `turn`
+        (quaternion). Jaws whose pads stand proud of their fingers (the Melfa's, 4 mm) touch
+        the object's sides with the pads first at any stand-off; links that come in between
+        the pads behind them (the WSG-50's finger bases) meet its near face first unless it
+        stays far enough ahead. Found by bisection to 0.1 mm on pybullet's closest points,
+        assuming the links stay clear farther out once they are. None when they are clear at
+        `low` already (no finger link limits the grasp) or not even at `high`."""
+        from mpc.sim.world.world import _quiet_stdout, pb
+
+        robot = self.robot
+        c, body, hand = robot.client, robot.id, robot.hand
+        links = self.finger_links()
+        if not links:
+            return None
+        kind, far = solid[0], [0.0, 0.0, 10.0]
+        if kind == "mesh":
+            with _quiet_stdout():
+                other = int(c.loadURDF(str(solid[1]), far, globalScaling=float(solid[2])))
+        else:
+            if kind == "box":
+                made = c.createCollisionShape(pb.GEOM_BOX, halfExtents=list(solid[1:4]))
+            elif kind == "cylinder":
+                made = c.createCollisionShape(pb.GEOM_CYLINDER, radius=solid[1], height=solid[2])
+            else:
+                made = c.createCollisionShape(pb.GEOM_SPHERE, radius=solid[1])
+            other = int(c.createMultiBody(0.0, made, -1, far))
+        start, end = hand.shape_targets(shape), hand.shape_targets(towards)
+        pads = [g for g in hand.pad_groups if g]
+        before = hand.finger_state()
+        pos, orn = robot.tool_pose()
+        base = c.getBasePositionAndOrientation(body)
+        c.resetBasePositionAndOrientation(body, *pb.multiplyTransforms(
+            *pb.invertTransform(pos, orn), *base))
+
+        def touches(group: Sequence[int]) -> bool:
+            return any(float(cp[8]) <= 0.0 for link in group for cp in c.getClosestPoints(
+                body, other, 0.0, linkIndexA=int(link)))
+
+        def clear(s: float) -> bool:  # the object `margin` nearer than s
+            c.resetBasePositionAndOrientation(
+                other, [float(offset[0]), float(offset[1]), float(offset[2]) + s - margin],
+                list(turn))
+            for k in range(FINGER_STEPS + 1):
+                hand.set_fingers(start + (k / FINGER_STEPS) * (end - start))
+                if pads and all(touches(g) for g in pads):
+                    return True
+                if touches(links):
+                    return False
+            return True
+
+        try:
+            if clear(low) or not clear(high):
+                return None
+            for _ in range(30):  # bisection, to 0.1 mm
+                if high - low < 1e-4:
+                    break
+                mid = 0.5 * (low + high)
+                if clear(mid):
+                    high = mid
+                else:
+                    low = mid
+            return round(high, 6)
+        finally:
+            c.removeBody(other)
+            c.resetBasePositionAndOrientation(body, *base)
+            hand.restore_fingers(before)
+
     @lru_cache(maxsize=512)  # noqa: B019 (the probe lives as long as the process, by design)
     def held_faces(self, shape: str, axis: tuple[float, ...], towards: str | None = None,
                    fraction: float = 0.0) -> dict[str, tuple[float, float]]:
@@ -257,6 +336,9 @@ class Probe:
         return out
 
 
+# the close from the preshape to the grasp shape is followed at this many hand shapes where the
+# fingers' links are checked against the object (as approach.CLOSE_STEPS, which imports this)
+FINGER_STEPS = 20
 SEARCH = 0.1  # m: clearances beyond this are not measured (reported as SEARCH)
 # m: how far back from the pads' deepest point a grasp holds the object, where `held_faces`
 # measures the opening: approach.PAD_REACH, the overlap of pad and object side the close
@@ -316,6 +398,19 @@ def finger_boxes(embodiment: Embodiment, shape: str, towards: str | None = None,
         return ()
     links = p.finger_links()
     return p.hand_boxes(shape, towards, fraction, only=links) if links else ()
+
+
+def fingers_clear(embodiment: Embodiment, shape: str, towards: str, solid: tuple,
+                  offset: Sequence[float], turn: Sequence[float], low: float, high: float,
+                  margin: float) -> float | None:
+    """The nearest stand-off at which the fingers' non-pad links clear the object while the
+    hand closes onto it (Probe.fingers_clear); None without the model or a limit."""
+    p = probe(embodiment)
+    if p is None:
+        return None
+    return p.fingers_clear(shape, towards, tuple(solid), tuple(round(float(v), 9) for v in offset),
+                           tuple(round(float(v), 9) for v in turn), round(float(low), 9),
+                           round(float(high), 9), float(margin))
 
 
 def clearance(embodiment: Embodiment, position: Sequence[float], quat: Sequence[float],

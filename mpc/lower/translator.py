@@ -90,11 +90,17 @@ def boxed_meshes(environment: Environment) -> Environment:
         if box is None:
             return obj
         centre, size = box
+        lift = 0.0
         if movable and floor is not None and _over(surface, centre) and \
                 centre[2] - size[2] / 2 < floor:
+            lift = round(floor + size[2] / 2, 4) - centre[2]
             centre = [centre[0], centre[1], round(floor + size[2] / 2, 4)]
+        # where the model itself stands (raised with its box), for the rules that need its
+        # shape, not its box (approach.finger_depth)
+        origin = {"position": [*obj.position[:2], round(obj.position[2] + lift, 9)],
+                  "orientation": list(obj.orientation)}
         data = {**obj.data, "shape": "box", "size": size, "position": centre,
-                "orientation": [0.0, 0.0, 0.0]}
+                "orientation": [0.0, 0.0, 0.0], "mesh_origin": origin}
         return replace(obj, shape="box", data=data)
 
     return replace(environment, objects=tuple(boxed(o, True) for o in environment.objects),

@@ -297,11 +297,6 @@ USER_CASES: dict[str, Any] = {
 
 # (task, robot) cases that do not work yet: strict xfails, so fixing one shows up
 USER_KNOWN: dict[tuple[str, str], str] = {
-    ("random_urdf.yaml", "iiwa"): "no stable grasp in 5.0 s (pads 5.5 and 13.8 N): since the "
-    "grasp depth keeps an object's top below the WSG-50's finger-base links that close between "
-    "the pads (approach.finger_depth, for the 16 cm box from above), the blob is grasped at tool "
-    "z 0.0715 instead of 0.0692 m, and the irregular blob (lifted hanging 25-28 degrees before) "
-    "is not held; not investigated further",
     ("push_then_grasp.yaml", "uji"): "the box is lifted 18 cm but tilted 19 degrees in the hand "
     "(pads 9.2, 8.8, 17.4 N, squeezing 11.1 N across): at the only roll whose fingers close on "
     "the box, F2 lands on the wall's top (MPC505). No opening clears it: the hand reaches 9.0 mm "
