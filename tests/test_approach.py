@@ -114,11 +114,13 @@ def test_a_wrist_the_table_turns_within_the_settle_tolerance_is_no_mpc503() -> N
 
 
 def test_a_tall_object_from_above_stays_below_the_finger_links_between_the_pads() -> None:
-    """The iiwa's WSG-50 finger bases reach in between its tips (its pads) 2.9 cm behind the
-    tool point: its grasp of a 16 cm box from above closed 6 cm below the box's top (2 cm
-    above its centre) and the finger bases met its top edges (tests/sim/test_side_grasp.py
-    runs it). The grasp point now keeps the top that near the tool point, plus the palm's 5 mm;
-    the Panda, whose fingers are its pads, keeps its palm depth."""
+    """The iiwa's WSG-50 finger bases reach in between its tips (its pads) as they close: its
+    grasp of a 16 cm box from above closed 6 cm below the box's top (2 cm above its centre)
+    and the finger bases met its top edges (tests/sim/test_side_grasp.py runs it). The grasp
+    point now keeps the top where the closing bases would not touch it 5 mm nearer before the
+    pads touch its sides (reach.fingers_clear on the box's own shape: 4.0 cm below the tool
+    point); the Panda, whose fingers are its pads, keeps its palm depth, and so does the
+    Melfa, whose pads stand 4 mm proud of its jaws."""
     box = BOTTLE.replace("shape: cylinder, size: [0.03, 0.15]",
                          "shape: box, size: [0.05, 0.05, 0.16]").replace("0.6, 0.075]", "0.6, 0.08]")
     text = box.format(approach="[0, 0, -1]", extra="", lift="[0.2, 0.6, 0.3]")
@@ -130,8 +132,35 @@ def test_a_tall_object_from_above_stays_below_the_finger_links_between_the_pads(
                     if s["name"] == "grasp_it")
 
     top = 0.16
-    assert 0.02 < top - grasp_z("iiwa") < 0.029 - 0.005 + 1e-6  # top just below the bases
+    assert 0.035 < top - grasp_z("iiwa") < 0.06 - 0.015  # well short of the 6 cm that failed
     assert grasp_z("panda") == pytest.approx(top - 0.035 + 0.005)  # the Panda's palm depth
+    assert grasp_z("melfa") == pytest.approx(top - 0.035 + 0.005)  # the Melfa's palm depth
+
+
+def test_the_finger_links_clear_the_objects_own_shape_not_its_box() -> None:
+    """reach.fingers_clear: at the stand-off it returns, the WSG-50's finger bases closing onto
+    a 5 cm box touch it (5 mm nearer) no sooner than both pads; 1 mm nearer still, they touch
+    it first. Of random_urdfs/012 (a 9.2 cm blob, planned as its bounding box), the bases
+    never touch the shape first anywhere the palm allows (check10's rule on its box's top
+    raised the grasp 2.3 mm and the blob was not held: tests/sim/tasks/random_urdf.yaml)."""
+    from mpc.lower import reach
+
+    iiwa = require("iiwa")
+    half = (0.025, 0.025, 0.08)
+    args = ("parallel_preshape", "parallel", ("box", *half), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0))
+    low, high, margin = half[2] - 0.103 + 0.005, half[2] + 0.1, 0.005
+    s = reach.fingers_clear(iiwa, *args, low, high, margin)
+    assert s is not None and 0.08 - 0.06 + 0.005 < s < high
+    assert reach.fingers_clear(iiwa, *args, s, high, margin) is None  # clear there
+    assert reach.fingers_clear(iiwa, *args, s - 0.001, high, margin) is not None  # not 1 mm nearer
+    assert reach.fingers_clear(require("melfa"), *args, low, high, margin) is None
+    asm, _ = load(TASKS / "random_urdf.yaml")
+    bundle, _ = compile_asm(asm, "iiwa")
+    assert bundle is not None
+    grasp = next(st["params"]["approach_to"] for st in bundle["fsm"]["states"]
+                 if st["name"] == "grasp")
+    # tips_in's close stand-off: the 2 cm guarded one above the box's centre (0.0492)
+    assert grasp[2] == pytest.approx(0.0492 + 0.02)
 
 
 def test_a_small_objects_close_stand_off_puts_the_fingertips_past_its_top() -> None:
