@@ -141,6 +141,8 @@ INIT_WORKSPACE = _code("MPC340", "init-workspace", E, "init finds no reachable w
 # Lowering: an object against the hand (MPC350-359)
 TOO_WIDE = _code("MPC350", "object-too-wide", E,
                  "an object wider across the hand than its opposing pads open")
+PADS_MISS = _code("MPC351", "pads-miss-object", W,
+                  "a grasp point from which the closing pads would reach too little of the object")
 # Outputs (MPC4xx): checked before any work is done
 OUTPUT_EMPTY = _code("MPC401", "empty-output-path", E, "an output path that is empty")
 OUTPUT_IS_DIRECTORY = _code("MPC402", "output-is-directory", E, "an output file path that is a directory")

@@ -163,6 +163,36 @@ def test_the_finger_links_clear_the_objects_own_shape_not_its_box() -> None:
     assert grasp[2] == pytest.approx(0.0492 + 0.02)
 
 
+def test_a_grasp_point_the_pads_barely_reach_is_mpc351(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The iiwa at a 16 cm box along `0.707 0 -0.707` (bench/side_grid.py's t+x) compiled
+    without a warning and lifted it 1 mm: check10's finger-base rule held the grasp point
+    5.25 cm before the box's centre along the approach, where only the tips' corners reach
+    the box. The rule on the box's own shape lets tips_in's 2 cm stand-off stand (the run
+    lifts it 15.1 cm, seed 0); held back as before, the grasp is MPC351 (approach.check_pads:
+    the pads would not close on it with the arm 5 mm short)."""
+    from mpc.lower import approach
+
+    h = 0.70710678
+    box = BOTTLE.replace("shape: cylinder, size: [0.03, 0.15]",
+                         "shape: box, size: [0.05, 0.05, 0.16]").replace(
+        "0.2, 0.6, 0.075]", "0.2, 0.55, 0.08]")
+    text = box.format(approach=f"[{h}, 0, {-h}]", extra="", lift="[0.2, 0.55, 0.25]")
+
+    def grasp() -> tuple[float, set[str]]:
+        bundle, diags = compiled(text, "iiwa")
+        assert bundle is not None
+        point = next(s["params"]["approach_to"] for s in bundle["fsm"]["states"]
+                     if s["name"] == "grasp_it")
+        return round((0.2 - point[0]) / h, 4), {d.code.code for d in diags}
+
+    assert grasp() == (0.02, set())  # tips_in's close stand-off, no warning
+    half = 0.5 * h * (0.05 + 0.16)  # the box's half extent along the approach
+    monkeypatch.setattr(approach, "finger_depth", lambda b, obj: round(
+        half - 0.0525 + approach.PALM_CLEARANCE, 6))  # check10's grasp point on this box
+    stand_off, codes = grasp()
+    assert stand_off == pytest.approx(0.0525, abs=1e-4) and "MPC351" in codes
+
+
 def test_a_small_objects_close_stand_off_puts_the_fingertips_past_its_top() -> None:
     """At the 2 cm guarded stand-off a 2 cm cube lay below the Panda's pads (its fingertips
     reach 11 mm past the tool point) and the jaws closed on nothing: the close stand-off now

@@ -10,7 +10,7 @@ from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
 from mpc.asm.model import EnvObject
-from mpc.diagnostics import UNREACHABLE_APPROACH, Diagnostic
+from mpc.diagnostics import PADS_MISS, UNREACHABLE_APPROACH, Diagnostic
 from mpc.lower import geometry
 
 if TYPE_CHECKING:
@@ -136,6 +136,66 @@ def finger_depth(b: Build, obj: EnvObject) -> float | None:
     s = reach.fingers_clear(b.embodiment, start, end, solid, offset, turn, low,
                             half + reach.SEARCH, PALM_CLEARANCE)
     return None if s is None else round(half - s + PALM_CLEARANCE, 6)
+
+
+def check_pads(b: Build, obj: EnvObject) -> None:
+    """MPC351 when, from the grasp point (the close stand-off `grasp_point` puts the tool at:
+    `tips_in`, held back by `palm_clear`), the pads of parallel jaws would no longer close on
+    the object were the arm to stop PALM_CLEARANCE (its 5 mm position tolerance) short along
+    the approach: with the object that much farther, the closing hand's pads do not both
+    touch its own shape before another finger link does (reach.first_touch, the robot
+    model). `tips_in` aims the pads PAD_REACH (1.5 cm) past the object's extent along the
+    approach, but the palm or the finger links may hold the tool back, and on a tilted
+    approach that extent is an edge the pads do not cover: the iiwa at a 16 cm box along
+    `0.707 0 -0.707`, held 5.25 cm before its centre by check10's finger-base rule (tips_in:
+    2 cm), reached it with its tips' corners only and lifted it 1 mm. The shipped grasps that
+    lift keep at least 7 mm (the iiwa's at random_urdfs/012, 8 mm at the 2 cm cube, whose
+    tips swing 15.5 mm past the tool point at most). Nothing for other hands, without the
+    model or the object's shape."""
+    if not b.kinematic or b.embodiment.data["hand"].get("kind") != "parallel":
+        return
+    found = grasp_fraction(b, obj)
+    solid = _solid(obj)
+    if found is None or solid is None:
+        return
+    from mpc.lower import reach
+    from mpc.sim.world.world import pb, quat_from_degrees
+
+    start, end, _, _ = found
+    move = b.embodiment.primitive("move") or {}
+    distance = palm_clear(b, obj, tips_in(b, obj, float((move.get("stand_off") or {}).get(
+        "guarded", 0.0))))
+    centre, quat = grasp_pose(b, obj)
+    origin, orientation = geometry.vec(obj.position), obj.orientation
+    placed = obj.data.get("mesh_origin")
+    if solid[0] == "mesh" and placed:
+        origin, orientation = placed["position"], placed["orientation"]
+    offset, turn = pb.multiplyTransforms(*pb.invertTransform(centre, quat), list(origin),
+                                         quat_from_degrees(orientation))
+    need = PALM_CLEARANCE
+
+    def lands(short: float) -> bool:
+        return reach.first_touch(b.embodiment, start, end, solid, offset, turn,
+                                 distance + short) in ("pads", None)
+
+    if need <= 0.0 or lands(need):
+        return
+    reached = next((k * 0.001 for k in range(int(need * 1000), -1, -1) if lands(k * 0.001)),
+                   None)  # the most it reaches, to the millimetre
+    at = ", ".join(f"{v:g}" for v in geometry.stand_off(centre, obj.approach, distance))
+    along = ", ".join(f"{v:g}" for v in obj.approach)
+    how = ("would not close on it at all" if reached is None else
+           f"would reach only {reached * 1000:.0f} mm onto it")
+    b.diagnostics.append(Diagnostic(
+        PADS_MISS,
+        f"in {b.where}, {b.embodiment.name}'s pads {how} from the grasp point ({at}) along the "
+        f"approach ({along}) of '{obj.name}' (the robot model closing onto its shape), less "
+        f"than the arm's {need * 1000:.0f} mm position tolerance: the palm or the finger links "
+        "keep the tool back",
+        obj.span,
+        f"give '{obj.name}' an approach along which the pads reach farther onto it (from "
+        "above, `0 0 -1`, or a horizontal one), or compile for a robot whose fingers reach "
+        "deeper (`mpc targets --task FILE`)"))
 
 
 def _solid(obj: EnvObject) -> tuple | None:

@@ -185,29 +185,55 @@ class Probe:
         """The nearest stand-off s (m, in [low, high]: the object's grasp point s ahead of the
         tool point along tool z) at which the object could come `margin` nearer the hand along
         the approach and still no finger link other than the pads (`finger_links`) would touch
-        it before both pads do, while the hand closes from `shape` towards `towards`
-        (FINGER_STEPS shapes, up to the first at which every pad touches it; all the way when
-        they never do). The object is its own collision shape (`solid`: ("box", half
-        extents), ("cylinder", radius, height), ("sphere", radius) or ("mesh", URDF path,
-        scale): pybullet's, the convex hull the physics uses for a movable mesh), put in the
-        tool frame with its origin at `offset` from the grasp point and turned by `turn`
-        (quaternion). Jaws whose pads stand proud of their fingers (the Melfa's, 4 mm) touch
-        the object's sides with the pads first at any stand-off; links that come in between
-        the pads behind them (the WSG-50's finger bases) meet its near face first unless it
-        stays far enough ahead. Found by bisection to 0.1 mm on pybullet's closest points,
+        it before both pads do (`first_touch`). Jaws whose pads stand proud of their fingers
+        (the Melfa's, 4 mm) touch the object's sides with the pads first at any stand-off;
+        links that come in between the pads behind them (the WSG-50's finger bases) meet its
+        near face first unless it stays far enough ahead. Found by bisection to 0.1 mm,
         assuming the links stay clear farther out once they are. None when they are clear at
         `low` already (no finger link limits the grasp) or not even at `high`."""
+        if not self.finger_links():
+            return None
+
+        def clear(s: float) -> bool:
+            return self.first_touch(shape, towards, solid, offset, turn, s - margin) != "links"
+
+        if clear(low) or not clear(high):
+            return None
+        for _ in range(30):  # bisection, to 0.1 mm
+            if high - low < 1e-4:
+                break
+            mid = round(0.5 * (low + high), 9)
+            if clear(mid):
+                high = mid
+            else:
+                low = mid
+        return round(high, 6)
+
+    @lru_cache(maxsize=4096)  # noqa: B019 (the probe lives as long as the process, by design)
+    def first_touch(self, shape: str, towards: str, solid: tuple, offset: tuple[float, ...],
+                    turn: tuple[float, ...], s: float) -> str:
+        """What of the hand first touches the object as it closes from `shape` towards
+        `towards` (FINGER_STEPS shapes) with the object's grasp point `s` (m) ahead of the tool
+        point along tool z: "pads" (every pad touches it, at a shape where no other finger
+        link has touched it before), "links" (a finger link other than the pads,
+        `finger_links`, touches it first) or "none" (the hand closes on nothing). The object
+        is its own collision shape (`solid`: ("box", half extents), ("cylinder", radius,
+        height), ("sphere", radius) or ("mesh", URDF path, scale): pybullet's, the convex hull
+        the physics uses for a movable mesh), put in the tool frame with its origin at `offset`
+        from the grasp point and turned by `turn` (quaternion); contacts by pybullet's
+        closest points."""
         from mpc.sim.world.world import _quiet_stdout, pb
 
         robot = self.robot
         c, body, hand = robot.client, robot.id, robot.hand
         links = self.finger_links()
-        if not links:
-            return None
-        kind, far = solid[0], [0.0, 0.0, 10.0]
+        pads = [g for g in hand.pad_groups if g]
+        kind = solid[0]
+        at = [float(offset[0]), float(offset[1]), float(offset[2]) + s]
         if kind == "mesh":
             with _quiet_stdout():
-                other = int(c.loadURDF(str(solid[1]), far, globalScaling=float(solid[2])))
+                other = int(c.loadURDF(str(solid[1]), at, list(turn),
+                                       globalScaling=float(solid[2])))
         else:
             if kind == "box":
                 made = c.createCollisionShape(pb.GEOM_BOX, halfExtents=list(solid[1:4]))
@@ -215,9 +241,8 @@ class Probe:
                 made = c.createCollisionShape(pb.GEOM_CYLINDER, radius=solid[1], height=solid[2])
             else:
                 made = c.createCollisionShape(pb.GEOM_SPHERE, radius=solid[1])
-            other = int(c.createMultiBody(0.0, made, -1, far))
+            other = int(c.createMultiBody(0.0, made, -1, at, list(turn)))
         start, end = hand.shape_targets(shape), hand.shape_targets(towards)
-        pads = [g for g in hand.pad_groups if g]
         before = hand.finger_state()
         pos, orn = robot.tool_pose()
         base = c.getBasePositionAndOrientation(body)
@@ -228,30 +253,14 @@ class Probe:
             return any(float(cp[8]) <= 0.0 for link in group for cp in c.getClosestPoints(
                 body, other, 0.0, linkIndexA=int(link)))
 
-        def clear(s: float) -> bool:  # the object `margin` nearer than s
-            c.resetBasePositionAndOrientation(
-                other, [float(offset[0]), float(offset[1]), float(offset[2]) + s - margin],
-                list(turn))
+        try:
             for k in range(FINGER_STEPS + 1):
                 hand.set_fingers(start + (k / FINGER_STEPS) * (end - start))
                 if pads and all(touches(g) for g in pads):
-                    return True
-                if touches(links):
-                    return False
-            return True
-
-        try:
-            if clear(low) or not clear(high):
-                return None
-            for _ in range(30):  # bisection, to 0.1 mm
-                if high - low < 1e-4:
-                    break
-                mid = 0.5 * (low + high)
-                if clear(mid):
-                    high = mid
-                else:
-                    low = mid
-            return round(high, 6)
+                    return "pads"
+                if links and touches(links):
+                    return "links"
+            return "none"
         finally:
             c.removeBody(other)
             c.resetBasePositionAndOrientation(body, *base)
@@ -411,6 +420,17 @@ def fingers_clear(embodiment: Embodiment, shape: str, towards: str, solid: tuple
     return p.fingers_clear(shape, towards, tuple(solid), tuple(round(float(v), 9) for v in offset),
                            tuple(round(float(v), 9) for v in turn), round(float(low), 9),
                            round(float(high), 9), float(margin))
+
+
+def first_touch(embodiment: Embodiment, shape: str, towards: str, solid: tuple,
+                offset: Sequence[float], turn: Sequence[float], s: float) -> str | None:
+    """What of the closing hand first touches the object (Probe.first_touch: "pads", "links"
+    or "none"); None without the model."""
+    p = probe(embodiment)
+    if p is None:
+        return None
+    return p.first_touch(shape, towards, tuple(solid), tuple(round(float(v), 9) for v in offset),
+                         tuple(round(float(v), 9) for v in turn), round(float(s), 9))
 
 
 def clearance(embodiment: Embodiment, position: Sequence[float], quat: Sequence[float],
