@@ -140,9 +140,6 @@ def check_opening(b: Build, obj: EnvObject | None, quat: Sequence[float] | None,
             f"(under {span * 1000:.0f} mm across), or compile for a robot whose hand opens "
             "wider (`mpc targets --task FILE`)"))
         return
-    from mpc.lower.approach import check_pads
-
-    check_pads(b, obj)  # MPC351: the pads reach enough of it from the grasp point
     need, why = clearance_needed(b.embodiment, margin)
     side = 0.5 * (span - width)
     if side < need:

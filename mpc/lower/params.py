@@ -417,6 +417,10 @@ def _check_opening(b: Build) -> None:
     from mpc.lower.opening import check_opening
 
     check_opening(b, b.obj, grasp_pose(b, b.obj)[1], open_shape(b), PREGRASP_MARGIN)
+    if not any(d.code.code == "MPC350" for d in b.diagnostics):
+        from mpc.lower.approach import check_pads
+
+        check_pads(b, b.obj)  # MPC351: the pads reach enough of it from the grasp point
 
 
 def grasp(b: Build) -> dict[str, Any]:
