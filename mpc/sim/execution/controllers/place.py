@@ -12,7 +12,7 @@ from mpc.sim.execution.controllers.transport import GripWatch
 
 # N: the least change of the wrist force the F/T resolves, where its noise is lower: the JR3's
 # 0.1 N, a thousandth of its 100 N full scale (as mpc.lower.params.FT_RESOLUTION; the simulated
-# sensor does not quantise). Two readings a control period apart within it (or within 3 sigma
+# sensor does not quantise). Two readings SETTLE_WINDOW apart within it (or within 3 sigma
 # of the difference of two noisy readings, 3 sqrt(2) sigma) are a reading that is not moving.
 FT_RESOLUTION = 0.1
 # s: the longest the place waits for a moving reading to settle before it tares. Measured: the
@@ -45,14 +45,15 @@ class Place(Controller):
     `max_distance` without contact.
 
     **Settled tare.** The reading is tared where it is not moving: the place tares at its start
-    and compares that reading with the next control tick's; while they differ by more than the
-    sensor resolves (FT_RESOLUTION or 3 sqrt(2) sigma of its noise; the pads' `threshold`), the
-    arm holds still and the place tares again, for at most SETTLE_MAX. A start whose reading is
-    still costs nothing: the first tick commands no speed anyway (the ramp starts at 0) and its
-    tare is kept. A brick lifted at 10 m/s^2 (user10's edge_params) had stopped the place in mid
-    air: on the Panda the brick rocked between the jaws, +-3.7 N across them (tool y), a norm of
-    8.4 N at once; on uji the wrist, tared 0.03 s after the stop, relaxed by 4 N (along the
-    motion: the tare had caught the stop's transient) within 1 s.
+    and compares that reading with the one SETTLE_WINDOW later; while they differ by more than
+    the sensor resolves (FT_RESOLUTION or 3 sqrt(2) sigma of its noise; the pads' `threshold`),
+    the arm holds the start pose and the place tares again, for at most SETTLE_MAX (then a note
+    says the reading still moved). A start whose reading is still costs nothing: it descends
+    from its first tick while the check runs, with the same commands and the same tare. A brick
+    lifted at 10 m/s^2 (user10's edge_params) had stopped the place in mid air: on the Panda the
+    brick rocked between the jaws, +-3.7 N across them (tool y), a norm of 8.4 N at once; on uji
+    the wrist, tared 0.03 s after the stop, relaxed by 4 N (along the motion: the tare had
+    caught the stop's transient) within 1 s.
 
     With `hold`, a grip held at the start (a pad reading on every side of an opposition, as the
     transport's) must still be felt: pads that all feel nothing for LOST_TIME end the place
@@ -100,7 +101,6 @@ class Place(Controller):
         if travelled > float(self.p("max_distance")):
             robot.hold_position()
             return self.finish(ctx, Status.FAILURE, "no support within max_distance")
-        # until the tare is settled the ramp stays at 0 (the servo holds the start pose)
         # a still start descends from its first tick while the check runs; a moving reading
         # holds the start pose (the servo, no speed along the motion) until it settles
         start = self.tared_at if self.settled_at is None else self.settled_at
@@ -136,7 +136,8 @@ class Place(Controller):
         self.last_reading = self._against(ctx.robot)
         if elapsed >= SETTLE_MAX:
             self.settled_at = elapsed
-            ctx.log.append(f"place: the wrist reading still moved after {SETTLE_MAX:g} s; "
+            sensor = "wrist force" if ctx.robot.has_wrist_ft else "pads' load"
+            ctx.log.append(f"place: the {sensor} still moved after {SETTLE_MAX:g} s; "
                            "tared as it was")
 
     def _against(self, robot: Any) -> float | None:
