@@ -36,6 +36,7 @@ class StubRobot:
     """A tool that moves with the commanded velocity; a wrist F/T whose reading the test sets."""
 
     has_wrist_ft = True
+    wrist_ft = None   # the sensor's model (its noise): none, the reading is the test's
     tactile = None
 
     def __init__(self) -> None:

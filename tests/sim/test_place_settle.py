@@ -16,6 +16,8 @@ import pytest
 from support import compile_data
 from test_place import PARAMS, StubRobot
 
+from mpc.lower.embodiment import list_embodiments, require
+from mpc.lower.params import ft_limits
 from mpc.sim.execution.controllers.base import Context, Status
 from mpc.sim.execution.controllers.place import SETTLE_MAX, Place
 from mpc.sim.execution.runner import run
@@ -132,12 +134,19 @@ def brick_task() -> dict[str, Any]:
         "states": states, "transitions": transitions}}
 
 
+def _with_wrist_ft() -> list[str]:
+    return [name for name in list_embodiments() if ft_limits(require(name)) is not None]
+
+
 @pytest.mark.slow
-@pytest.mark.parametrize("robot", ["panda", "uji"])
+@pytest.mark.parametrize("robot", _with_wrist_ft())
 def test_a_brick_lifted_fast_is_placed_on_the_table(robot: str) -> None:
-    """Seed 0: the place ends with the brick on the table (its centre 4 cm up), not where the
-    fast lift left it (before: panda z 0.232 after 0 mm, uji z 0.169 after 74 mm)."""
+    """Seed 0, every robot with a wrist F/T: the place ends with the brick on the table (its
+    centre 4 cm up), not where the fast lift left it (before: panda z 0.232 after 0 mm, uji
+    z 0.169 after 74 mm)."""
     bundle, _ = compile_data(brick_task(), robot, "edge_params.yaml")
+    down = next(s for s in bundle["fsm"]["states"] if s["name"] == "down")
+    assert down["implementation"] == "place"
     trace = run(bundle, seed=0, max_time=60.0)
     assert trace["outcome"] == "success", (trace["reason"], trace["visited"])
     brick = np.array(trace["objects"]["brick"]["final"]["position"])

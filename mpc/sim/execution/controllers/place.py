@@ -156,8 +156,8 @@ class Place(Controller):
 
     def _resolution(self, robot: Any) -> float:
         """The least change of the reading that is not the sensor's own (see FT_RESOLUTION)."""
-        ft = getattr(robot, "wrist_ft", None)   # (a test's stub robot has none)
         if robot.has_wrist_ft:
+            ft = robot.wrist_ft
             sigma = float(np.max(ft.noise[:3])) if ft is not None else 0.0
             return max(FT_RESOLUTION, 3.0 * np.sqrt(2.0) * sigma)
         # the pads' load (contact forces summed, noise-free in the model): the pads' threshold,
