@@ -139,6 +139,11 @@ def test_the_roll_check_follows_the_closing_fingers() -> None:
                          closing=stages, target=target)
     assert choice is not None and choice.default_traps and not choice.traps
     assert choice.quat == list(quarter) and choice.changed
-    _, diags = compile_asm(asm, "uji")
-    blocked = [d for d in diags if d.code.code == "MPC505"]
-    assert blocked and "no finger closes on it" in blocked[0].message
+    # and since no roll clears, the move to the box before the grasp (`object: box, distance`)
+    # and the grasp take the two-finger pinch, which does (before uji12: MPC505 on both, "it
+    # takes the roll at which no finger closes on it"; the path form took the pinch already)
+    bundle, diags = compile_asm(asm, "uji")
+    codes = [d.code.code for d in diags]
+    assert "MPC505" not in codes and codes.count("MPC504") == 2, codes
+    assert [s["params"].get("hand_shape") for s in bundle["fsm"]["states"][:2]] == [
+        "two_finger_pinch_preshape", "two_finger_pinch"]

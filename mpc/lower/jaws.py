@@ -322,10 +322,22 @@ def pick(b: Build, obj: EnvObject, position: Sequence[float], quat: list[float],
         return None if waypoint else quat
     narrower = None
     if choice.blocked:
-        if waypoint:
+        # a preshape move before a grasp, whichever way it names where it goes (a path's last
+        # waypoint, or `object` with or without `distance`: approach.grasp_pose): the grasp
+        # after it descends to this pose in the same preshape, so the hook's clearing shape
+        # is chosen here for both
+        if waypoint or b.grasp_after is not None:
             other = _clearing(b, shape, position, quat, sweep, choice)
             if other is not None:
                 return other
+        end = None if waypoint else _stops_short(b, obj, position, sweep)
+        if end is not None:   # a move that stops at its stand-off: the hand is open there
+            stop = choose(reach.hand_boxes(b.embodiment, shape), end[1], end[0],
+                          fitting(b, shape, obj, rolls(quat, obj.approach, obj)), bodies,
+                          lambda qs: reach.comfortable(b.embodiment, end[0], qs))
+            if stop is None or not stop.blocked:   # the roll as the grasp pose's, no MPC505
+                return choice.quat if choice.changed and not choice.traps else quat
+            position, choice = end[0], stop
         narrower = narrowing_clears(b, shape, position, rolls(quat, obj.approach, obj), sweep,
                                     bodies, target)
     _report(b, shape, position, choice, waypoint, narrower)
@@ -333,15 +345,55 @@ def pick(b: Build, obj: EnvObject, position: Sequence[float], quat: list[float],
     return choice.quat if turn else (None if waypoint else quat)
 
 
+def _stops_short(b: Build, obj: EnvObject, centre: Sequence[float],
+                 sweep: float) -> tuple[list[float], float] | None:
+    """Where a move to `obj` given a `distance` and followed by no grasp (the hand stays open
+    there, not descending to `centre`) stops, and how far (m) along the approach its open
+    hand is checked swept: from the free stand-off the grasp pose is checked swept from
+    (`sweep`) down to its own stand-off (approach.palm_clear, as params._stand_off_waypoint
+    places it); None for any other state. A move without `distance` stops at the robot's
+    stand-off, chosen after the grasp pose (reachable_stand_off): checked at the grasp pose."""
+    from mpc.lower.approach import palm_clear
+
+    distance = b.state.params.get("distance")
+    if b.state.type != "move" or b.path or b.grasp_after is not None or distance is None:
+        return None
+    along = palm_clear(b, obj, float(distance))
+    return geometry.stand_off(list(centre), obj.approach, along), max(0.0, sweep - along)
+
+
+def keep_roll(b: Build, obj: EnvObject, position: Sequence[float], quat: list[float],
+              sweep: float) -> None:
+    """A preshape move's last waypoint given an orientation: the roll is the user's, and the
+    move and the grasp after it take the hook's clearing shape (`_clearing`) when the grasp's
+    preshape at that roll meets a known solid (as `pick` scores it: swept, then closing) and
+    the clearing shape at that same roll clears it by MARGIN; else nothing changes (the grasp
+    warns MPC505 where its preshape meets it)."""
+    from mpc.lower import reach
+
+    shape = open_shape(b)
+    if b.grasp_after is None or b.grasp_obj is None or shape is None or not b.kinematic:
+        return
+    bodies = solids(b.environment, obj.name, surface=not geometry.from_above(obj.approach))
+    target = next(iter(solids(Environment(objects=(obj,)), None, surface=False)), None)
+    if target is not None:
+        target = replace(target, centre=tuple(float(v) for v in position))
+    choice = choose(reach.hand_boxes(b.embodiment, shape), sweep, position, [quat], bodies,
+                    closing=closing_stages(b, shape), target=target)
+    if choice is not None and choice.blocked:
+        _clearing(b, shape, position, quat, sweep, choice, fixed=True)
+
+
 def _clearing(b: Build, shape: str, position: Sequence[float], quat: list[float],
-              sweep: float, blocked: Choice) -> list[float] | None:
+              sweep: float, blocked: Choice, *, fixed: bool = False) -> list[float] | None:
     """A move before a grasp (`b.grasp_after`) whose open hand in `shape`, the grasp's
     preshape, meets a known solid at every roll (`blocked`): the roll at which the lowering
     hook's alternative preshape (`b.clearing`, uji: the two-finger pinch) clears every solid
     by MARGIN, the open hand swept and closing as `choose` scores it, about the grasp object's
     approach. The move then takes that preshape and the grasp after it the alternative's grasp
     shape (`b.chosen`, passed on by the translator), so the hand never changes shape beside the
-    solid; None (MPC505 then) when the alternative does not clear either."""
+    solid; None (MPC505 then) when the alternative does not clear either. `fixed`: only at
+    the roll `quat` (a waypoint's own orientation, keep_roll)."""
     from mpc.lower import reach
 
     obj, alt = b.grasp_obj, b.clearing.get(shape)
@@ -352,7 +404,7 @@ def _clearing(b: Build, shape: str, position: Sequence[float], quat: list[float]
     if target is not None:
         target = replace(target, centre=tuple(float(v) for v in position))
     choice = choose(reach.hand_boxes(b.embodiment, alt), sweep, position,
-                    rolls(quat, obj.approach, obj), bodies,
+                    [quat] if fixed else rolls(quat, obj.approach, obj), bodies,
                     lambda qs: reach.comfortable(b.embodiment, position, qs),
                     closing=closing_stages(b, alt), target=target)
     if choice is None or choice.gap < MARGIN:
@@ -360,8 +412,9 @@ def _clearing(b: Build, shape: str, position: Sequence[float], quat: list[float]
     closes = [k for k, v in b.clearing.items() if not k.endswith("_preshape")]
     b.chosen = {shape: alt, **{k: b.clearing[k] for k in closes}}
     b.chosen_reason = (
-        f"in '{shape}' the open hand {_gap_text(blocked.gap)} '{blocked.nearest}' at every roll "
-        f"about the approach; in '{alt}' it clears it by {choice.gap * 1000:.0f} mm")
+        f"in '{shape}' the open hand {_gap_text(blocked.gap)} '{blocked.nearest}' "
+        + ("at the waypoint's orientation" if fixed else "at every roll about the approach")
+        + f"; in '{alt}' it clears it by {choice.gap * 1000:.0f} mm")
     b.shape_overrides = {**b.shape_overrides, shape: alt}
     b.shape_reasons = {**b.shape_reasons, shape: b.chosen_reason}
     return choice.quat

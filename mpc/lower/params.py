@@ -171,13 +171,17 @@ def _path_waypoints(b: Build) -> list[dict[str, Any]]:
                          orientation)
     if out and out[-1]["orientation"] is None and b.obj is not None:
         out[-1]["orientation"] = _clear_waypoint(b, b.obj, out[-1]["position"])
+    elif out and b.obj is not None:
+        _clear_waypoint(b, b.obj, out[-1]["position"], out[-1]["orientation"])
     return out
 
 
-def _clear_waypoint(b: Build, obj: EnvObject, position: list[float]) -> list[float] | None:
+def _clear_waypoint(b: Build, obj: EnvObject, position: list[float],
+                    given: list[float] | None = None) -> list[float] | None:
     """An orientation for a path's last waypoint that has none, where the hand is open and a
     roll about the object's approach would meet a known solid (jaws.pick); the hand sweeps
-    there along the approach from the state's entry, when known."""
+    there along the approach from the state's entry, when known. With its own orientation
+    (`given`) the roll is kept and only the hand shape may change (jaws.keep_roll)."""
     from mpc.lower import jaws
 
     if not b.kinematic or not (b.environment.obstacles or len(b.environment.objects) > 1):
@@ -185,6 +189,9 @@ def _clear_waypoint(b: Build, obj: EnvObject, position: list[float]) -> list[flo
     a = geometry._norm(obj.approach)
     sweep = 0.0 if b.entry is None else max(
         0.0, sum((p - e) * c for p, e, c in zip(position, b.entry, a, strict=True)))
+    if given is not None:
+        jaws.keep_roll(b, obj, position, given, sweep)
+        return given
     base, _ = grasp_orientation(b, obj, position)
     return jaws.pick(b, obj, position, base, sweep, waypoint=True)
 

@@ -23,10 +23,20 @@ BOX = 0.05  # m: the box's edge
 HIGH = 0.2  # m: the tool above the box before the preshape move, and the lift's target
 
 
-def beside_wall(side: str, gap: float, xy: tuple[float, float] = (0.2, 0.6)) -> dict[str, Any]:
+# the ways a move names where it goes (`beside_wall`'s `over` and `preshape`): a path (its
+# last waypoint with or without an orientation), the object alone (the robot's stand-off), the
+# object and a distance (m)
+FORMS = {"path": {}, "oriented": {}, "object": {"object": "box"},
+         "distance": {"object": "box", "distance": 0.01},
+         "far": {"object": "box", "distance": 0.15}}
+
+
+def beside_wall(side: str, gap: float, xy: tuple[float, float] = (0.2, 0.6), *,
+                over: str = "path", preshape: str = "path") -> dict[str, Any]:
     """A 5 cm box at `xy` with a 2 x 30 x 4 cm wall on `side` (+x, -x, +y, -y) `gap` m from it:
     over it open, the preshape move down to it, the grasp, the lift (push_then_grasp's states
-    after the push)."""
+    after the push); `over` and `preshape` say how those two moves name where they go (FORMS:
+    tasks/pick_and_place.xml's is `object` with a `distance`)."""
     x, y = xy
     d = BOX / 2 + gap + 0.01
     dx, dy = {"+x": (d, 0.0), "-x": (-d, 0.0), "+y": (0.0, d), "-y": (0.0, -d)}[side]
@@ -41,10 +51,10 @@ def beside_wall(side: str, gap: float, xy: tuple[float, float] = (0.2, 0.6)) -> 
                            "position": [round(x + dx, 4), round(y + dy, 4), 0.02]}]},
         "states": [
             {"name": "over_box", "type": "move", "movement": "free", "hand_shape": "open",
-             "path": [{"position": [x, y, HIGH]}]},
+             **_goal(over, [x, y, HIGH])},
             {"name": "preshape", "type": "move", "movement": "guarded",
              "hand_shape": "cylindrical_preshape", "velocity": 0.1,
-             "path": [{"position": [x, y, BOX / 2]}]},
+             **_goal(preshape, [x, y, BOX / 2])},
             {"name": "grasp", "type": "grasp", "hand_shape": "cylindrical", "object": "box"},
             {"name": "lift", "type": "transport", "movement": "guarded", "velocity": 0.15,
              "path": [{"position": [x, y, HIGH]}]},
@@ -64,6 +74,13 @@ def beside_wall(side: str, gap: float, xy: tuple[float, float] = (0.2, 0.6)) -> 
             {"origin": "lift", "destination": "fail_end", "events": [{"timeout": {"duration": 20}}]}]}}
 
 
+def _goal(form: str, position: list[float]) -> dict[str, Any]:
+    if form in ("path", "oriented"):   # "oriented": the tool down, the default roll
+        turn = {"orientation": [180, 0, 0]} if form == "oriented" else {}
+        return {"path": [{"position": position, **turn}]}
+    return dict(FORMS[form])
+
+
 def shapes(bundle: dict[str, Any]) -> tuple[str, str]:
     by_name = {s["name"]: s["params"] for s in bundle["fsm"]["states"]}
     return by_name["preshape"]["hand_shape"], by_name["grasp"]["hand_shape"]
@@ -81,6 +98,65 @@ def test_a_grasp_against_a_wall_takes_the_pinch_in_its_preshape_move(side: str,
     assert "MPC505" not in codes
     notes = [d.message for d in diags if d.code.code == "MPC504"]
     assert len(notes) == 2 and all("at every roll" in m and "clears it by" in m for m in notes)
+
+
+@pytest.mark.parametrize("side", ["+x", "-x", "+y", "-y"])
+@pytest.mark.parametrize("gap", [0.0, 0.01])
+@pytest.mark.parametrize("preshape", ["object", "distance"])
+def test_a_preshape_move_to_the_object_takes_the_pinch_too(side: str, gap: float,
+                                                           preshape: str) -> None:
+    """The preshape move in the form users write (`object: box`, with or without a distance;
+    the approach before it `object: box, distance: 0.15`, as tasks/pick_and_place.xml): the
+    move and the grasp take the pinch as with a path (before: MPC505 and the cylindrical
+    grasp, whose run pressed the box's top), at the same roll, and the move stops at its
+    stand-off above the box."""
+    task = beside_wall(side, gap, over="far", preshape=preshape)
+    bundle, diags = compile_data(task, "uji", "wall.yaml")
+    codes = [d.code.code for d in diags]
+    assert shapes(bundle) == ("two_finger_pinch_preshape", "two_finger_pinch"), codes
+    assert "MPC505" not in codes
+    assert len([c for c in codes if c == "MPC504"]) == 2
+    by_name = {s["name"]: s["params"] for s in bundle["fsm"]["states"]}
+    path, _ = compile_data(beside_wall(side, gap), "uji", "wall.yaml")
+    pinch = {s["name"]: s["params"] for s in path["fsm"]["states"]}["preshape"]["waypoints"][-1]
+    end = by_name["preshape"]["waypoints"][-1]
+    assert end["orientation"] == pinch["orientation"]
+    assert BOX / 2 < end["position"][2] < HIGH
+
+
+def test_an_approach_stopping_short_of_the_wall_is_checked_where_it_stops() -> None:
+    """MPC505 on a move with a `distance` and no grasp after it is about the pose it ends at:
+    15 cm above the box the open hand is far over the 4 cm wall (before: "at (0.2, 0.6,
+    0.025)", the box's centre, on uji); beside a wall 30 cm high it still meets it, and the
+    warning says where: 15 cm above the box's centre."""
+    for target in ("uji", "panda"):
+        _, diags = compile_data(beside_wall("+x", 0.0, over="far"), target, "wall.yaml")
+        assert not [d for d in diags if d.code.code == "MPC505" and "'over_box'" in d.message]
+    task = beside_wall("+x", 0.0, over="far")   # a wall 30 cm high: over it at 15 cm too
+    task["statemachine"]["environment"]["obstacles"][0].update(
+        {"size": [0.02, 0.3, 0.3], "position": [0.235, 0.6, 0.15]})
+    _, diags = compile_data(task, "uji", "wall.yaml")
+    warned = [d.message for d in diags if d.code.code == "MPC505" and "'over_box'" in d.message]
+    assert len(warned) == 1 and "open in 'open' at (0.2, 0.6, 0.175)" in warned[0], warned
+
+
+@pytest.mark.parametrize(("side", "pinch"), [("+x", True), ("-x", True), ("+y", False)])
+def test_a_preshape_waypoint_with_an_orientation_keeps_its_roll(side: str, pinch: bool) -> None:
+    """The preshape move's waypoint given the tool-down orientation (F1 and F2 side by side
+    along task y): the roll is the user's, and the pinch is taken where at that roll it clears
+    the wall (a wall at +-x, along y) and not where it does not (+y: the grasp warns MPC505)."""
+    bundle, diags = compile_data(beside_wall(side, 0.0, preshape="oriented"), "uji", "wall.yaml")
+    codes = [d.code.code for d in diags]
+    by_name = {s["name"]: s["params"] for s in bundle["fsm"]["states"]}
+    assert by_name["preshape"]["waypoints"][-1]["orientation"] == [1.0, 0.0, 0.0, 0.0]
+    if pinch:
+        assert shapes(bundle) == ("two_finger_pinch_preshape", "two_finger_pinch"), codes
+        assert "MPC505" not in codes
+        assert any("at the waypoint's orientation" in d.message for d in diags
+                   if d.code.code == "MPC504")
+    else:
+        assert shapes(bundle) == ("cylindrical_preshape", "cylindrical")
+        assert "MPC505" in codes
 
 
 @pytest.mark.parametrize("side", ["+x", "+y"])
