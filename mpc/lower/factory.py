@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import inspect
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import lru_cache
 from pathlib import PurePath
 from types import ModuleType
@@ -21,6 +21,7 @@ from mpc.diagnostics import (
     BAD_VALUE,
     HOOK_CONTROLLER,
     MISSING_SENSOR,
+    TOO_WIDE,
     UNMAPPED_EVENT,
     UNMAPPED_PRIMITIVE,
     Diagnostic,
@@ -117,7 +118,9 @@ class Factory:
         if ctx.grasp_after is not None and ctx.kinematic:
             self._preshape_for(build, ctx.grasp_after, ctx.environment)
         out.params = concrete.build(controller["implementation"], build)
-        out.diagnostics += build.diagnostics
+        wide = self._hook("too_wide_hint", state, obj)   # what the hook would do instead
+        out.diagnostics += [replace(d, hint=f"{wide}; or {d.hint}") if wide and d.code is TOO_WIDE
+                            else d for d in build.diagnostics]
         out.chosen, out.chosen_reason = build.chosen, build.chosen_reason
         return out
 

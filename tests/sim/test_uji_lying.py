@@ -16,8 +16,9 @@ from typing import Any
 import numpy as np
 import pytest
 import yaml
-from support import compile_data
+from support import compile_asm, compile_data
 
+from mpc.asm.read import read_bytes
 from mpc.lower.embodiment import description
 from mpc.lower.hooks.uji import PINCH_OPENING
 from mpc.sim.execution.runner import run
@@ -113,6 +114,38 @@ def test_a_long_lying_cylinder_is_pinched_across_its_axis(length: float,
         tool_x, tool_y = turned[name]
         assert abs(float(np.dot(tool_y, axis))) < 1e-3, (name, turned[name])
         assert abs(float(np.dot(tool_x, axis))) == pytest.approx(1.0, abs=1e-3)
+
+
+def test_mpc350_on_a_long_lying_can_says_the_pinch_takes_it_without_the_hand_shape() -> None:
+    """The can 28 cm long given `hand_shape: cylindrical` (and its preshape on the move before):
+    too wide for the cylindrical preshape's 187.6 mm (MPC350), and the help says first that
+    leaving the hand_shape out pinches it across its axis, which compiles (MPC504, no MPC350);
+    a can the pinch does not take across (r 10 cm) keeps MPC350's own help."""
+    def given(radius: float) -> dict[str, Any]:
+        task = lying(radius, 0.28, [0, 90, 0])
+        for state in task["statemachine"]["states"]:
+            if state["name"] == "grasp":
+                state["hand_shape"] = "cylindrical"
+            elif state["name"] == "preshape":
+                state["hand_shape"] = "cylindrical_preshape"
+        return task
+
+    def diagnostics(task: dict[str, Any]) -> list[Any]:
+        asm, diags = read_bytes(yaml.safe_dump(task).encode(), "can.yaml")
+        assert asm is not None, diags
+        return compile_asm(asm, "uji")[1]
+
+    diags = diagnostics(given(0.03))
+    wide = [d for d in diags if d.code.code == "MPC350"]
+    assert wide and wide[0].hint.startswith("leave out the state's hand_shape"), wide
+    assert "two-finger pinch across its axis" in wide[0].hint and "60 mm" in wide[0].hint
+    bundle, diags = compile_data(lying(0.03, 0.28, [0, 90, 0]), "uji", "can.yaml")
+    assert grasp_params(bundle)["hand_shape"] == "two_finger_pinch"
+    assert not [d for d in diags if d.code.code == "MPC350"]
+    diags = diagnostics(given(0.1))
+    assert [d for d in diags if d.code.code == "MPC350"]
+    assert not any(d.hint.startswith("leave out") for d in diags
+                   if d.code.code == "MPC350" and d.hint)
 
 
 @pytest.mark.slow

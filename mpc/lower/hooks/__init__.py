@@ -7,7 +7,9 @@ the description's choice:
   - `shape_overrides(...) -> dict | None`: concrete shape -> the shape the object takes instead;
   - `clearing_shapes(...) -> dict | None`: for a grasp, its concrete grasp shape -> another whose
     preshape a move before the grasp takes when no roll of its own clears a known solid and the
-    other's does (mpc/lower/jaws.py `_clearing`).
+    other's does (mpc/lower/jaws.py `_clearing`);
+  - `too_wide_hint(...) -> str | None`: help put first in MPC350's hint for the state (uji: a
+    long lying cylinder the two-finger pinch takes across its axis without the hand_shape).
 """
 
 from __future__ import annotations

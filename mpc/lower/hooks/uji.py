@@ -170,6 +170,19 @@ def _pinched_across(obj: EnvObject) -> bool:
     return 2.0 * float(size[0]) + 2 * PREGRASP_MARGIN <= PINCH_OPENING
 
 
+def too_wide_hint(state: State, obj: EnvObject | None, embodiment: Any) -> str | None:
+    """MPC350's first help for a state whose own `hand_shape` does not open over a cylinder
+    lying on its side that the two-finger pinch takes across its axis (`_pinched_across`: a
+    grasp without hand_shape takes it, `hand_shape` and `closing_axis`)."""
+    del embodiment
+    if obj is None or not state.params.get("hand_shape") or not _pinched_across(obj):
+        return None
+    diameter = 2000.0 * float((obj.data.get("size") or (0.0,))[0])
+    return (f"leave out the state's hand_shape (and the preshape move's before it): uji then "
+            f"grasps '{obj.name}' with the two-finger pinch across its axis, F1 against F2 "
+            f"over its {diameter:.0f} mm diameter (README 'Hand shapes')")
+
+
 def closing_axis(state: State, obj: EnvObject | None,
                  embodiment: Any) -> tuple[float, float, float] | None:
     """The tool-frame axis a long lying cylinder (`_pinched_across`) is grasped across: the
