@@ -190,11 +190,16 @@ def test_mpc505s_hint_offers_a_smaller_pregrasp_only_where_it_clears() -> None:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize(("side", "gap"), [("-x", 0.0), ("+y", 0.01)])
-def test_the_pinch_beside_the_wall_lifts_the_box(side: str, gap: float) -> None:
+@pytest.mark.parametrize(("side", "gap", "form"), [("-x", 0.0, "path"), ("+y", 0.01, "path"),
+                                                   ("+x", 0.0, "object")])
+def test_the_pinch_beside_the_wall_lifts_the_box(side: str, gap: float, form: str) -> None:
     """Seed 0: lifted >= 10 cm, tilted < 15 deg, the wall not moved (measured: 19.6 cm, 0.4-0.8
-    deg; before, -x closed on nothing and +y 1 cm failed likewise)."""
-    bundle, _ = compile_data(beside_wall(side, gap), "uji", "wall.yaml")
+    deg; before, -x closed on nothing and +y 1 cm failed likewise). `object`: the approach
+    `object: box, distance: 0.15` and the preshape move `object: box` (before uji12: 'grasp
+    not stable', the pads pressing the box's top)."""
+    task = beside_wall(side, gap) if form == "path" else beside_wall(
+        side, gap, over="far", preshape=form)
+    bundle, _ = compile_data(task, "uji", "wall.yaml")
     trace = run(bundle, seed=0, max_time=40.0)
     assert trace["outcome"] == "success", trace["reason"]
     box, wall = trace["objects"]["box"], trace["obstacles"]["wall"]
