@@ -1,4 +1,5 @@
-# open jaws beside walls: 'boxed' stands in a slot every roll of the open hand meets (MPC505);
+# open jaws beside walls: 'boxed' stands in a slot every roll of the open hand meets 1 cm above
+# it, where over_boxed stops (MPC505; 10 cm above, it clears the 4 cm walls);
 # the Panda's default roll would put a jaw on 'rail' beside 'cube', so the hand turns (MPC506)
 statemachine:
   name: jaws_clearance
@@ -16,7 +17,7 @@ statemachine:
   states:
     - {name: over_cube, type: move, movement: free, hand_shape: open, object: cube, distance: 0.1}
     - {name: grasp_cube, type: grasp, object: cube}
-    - {name: over_boxed, type: move, movement: free, hand_shape: open, object: boxed, distance: 0.1}
+    - {name: over_boxed, type: move, movement: free, hand_shape: open, object: boxed, distance: 0.01}
     - {name: success_end, type: success}
     - {name: fail_end, type: failure}
   transitions:
