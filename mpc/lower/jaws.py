@@ -350,16 +350,13 @@ def _stops_short(b: Build, obj: EnvObject, centre: Sequence[float],
     """Where a move to `obj` given a `distance` and followed by no grasp (the hand stays open
     there, not descending to `centre`) stops, and how far (m) along the approach its open
     hand is checked swept: from the free stand-off the grasp pose is checked swept from
-    (`sweep`) down to its own stand-off (approach.palm_clear, as params._stand_off_waypoint
+    (`sweep`) down to its own stand-off (`b.stops_at`, set where params._stand_off_waypoint
     places it); None for any other state. A move without `distance` stops at the robot's
     stand-off, chosen after the grasp pose (reachable_stand_off): checked at the grasp pose."""
-    from mpc.lower.approach import palm_clear
-
-    distance = b.state.params.get("distance")
-    if b.state.type != "move" or b.path or b.grasp_after is not None or distance is None:
+    if b.stops_at is None or b.grasp_after is not None:
         return None
-    along = palm_clear(b, obj, float(distance))
-    return geometry.stand_off(list(centre), obj.approach, along), max(0.0, sweep - along)
+    return (geometry.stand_off(list(centre), obj.approach, b.stops_at),
+            max(0.0, sweep - b.stops_at))
 
 
 def keep_roll(b: Build, obj: EnvObject, position: Sequence[float], quat: list[float],

@@ -87,6 +87,9 @@ class Build:
     # out: the shapes the grasp after this move takes instead (jaws.pick chose them)
     chosen: dict[str, str] = field(default_factory=dict)
     chosen_reason: str | None = None
+    # a move given `distance`: how far (m) from the grasp pose along the approach it stops
+    # (palm_clear of it), where jaws.pick checks its open hand when no grasp follows
+    stops_at: float | None = None
     diagnostics: list[Diagnostic] = field(default_factory=list)
     path: tuple[Waypoint, ...] = field(init=False)
 
@@ -272,6 +275,8 @@ def _stand_off_waypoint(b: Build) -> list[dict[str, Any]]:
         return []
     movement = b.state.params.get("movement", "free")
     distance = b.state.params.get("distance")
+    if distance is not None and b.state.type == "move":
+        b.stops_at = palm_clear(b, obj, float(distance))
     centre, quat = grasp_pose(b, obj)
     if distance is None:
         distance = reachable_stand_off(b, obj, centre, quat,

@@ -17,6 +17,7 @@ import numpy as np
 import pytest
 from support import compile_data, tilt_deg
 
+from mpc.lower.embodiment import list_embodiments
 from mpc.sim.execution.runner import run
 
 BOX = 0.05  # m: the box's edge
@@ -124,14 +125,16 @@ def test_a_preshape_move_to_the_object_takes_the_pinch_too(side: str, gap: float
     assert BOX / 2 < end["position"][2] < HIGH
 
 
-def test_an_approach_stopping_short_of_the_wall_is_checked_where_it_stops() -> None:
+@pytest.mark.parametrize("target", list_embodiments())
+def test_an_approach_stopping_short_of_the_wall_is_checked_where_it_stops(target: str) -> None:
     """MPC505 on a move with a `distance` and no grasp after it is about the pose it ends at:
-    15 cm above the box the open hand is far over the 4 cm wall (before: "at (0.2, 0.6,
-    0.025)", the box's centre, on uji); beside a wall 30 cm high it still meets it, and the
+    15 cm above the box the open hand is far over the 4 cm wall, on every robot (before: "at
+    (0.2, 0.6, 0.025)", the box's centre, on uji); beside a wall 30 cm high it still meets it, and the
     warning says where: 15 cm above the box's centre."""
-    for target in ("uji", "panda"):
-        _, diags = compile_data(beside_wall("+x", 0.0, over="far"), target, "wall.yaml")
-        assert not [d for d in diags if d.code.code == "MPC505" and "'over_box'" in d.message]
+    _, diags = compile_data(beside_wall("+x", 0.0, over="far"), target, "wall.yaml")
+    assert not [d for d in diags if d.code.code == "MPC505" and "'over_box'" in d.message]
+    if target != "uji":
+        return
     task = beside_wall("+x", 0.0, over="far")   # a wall 30 cm high: over it at 15 cm too
     task["statemachine"]["environment"]["obstacles"][0].update(
         {"size": [0.02, 0.3, 0.3], "position": [0.235, 0.6, 0.15]})
