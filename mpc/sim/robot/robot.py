@@ -187,8 +187,12 @@ class Robot:
         the robot's links still meet every object, obstacle and the table (whose groups are 1
         and 2) and nothing of its own. Every World builds one Robot; a second one in the same
         world would need a group of its own (with this one they would not meet).
-        Contacts, and so the simulation, are the same (bench/identity.py --ignore
-        setCollisionFilterGroupMask: every body's and joint's state after every step equal)."""
+        Not byte for byte the same in every trial: bench/identity.py --ignore
+        setCollisionFilterGroupMask gives equal digests on its 30 runs, but of the grasp
+        campaign's 680 trials (seed 0) one differs (robust nominal blob 3: lifted 0.164
+        instead of 0.1645 m, the pads' forces at the judged grasp [0.0, 8.04, 7.86] instead of
+        [0.75, 8.02, 7.27] N, the same outcome): with fewer pairs in the cache Bullet meets the
+        remaining contacts in another order, as valid a solution of the same contact problem."""
         c = self.client
         everything = -1
         for link in (-1, *range(c.getNumJoints(self.id))):
